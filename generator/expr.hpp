@@ -1,0 +1,69 @@
+// A model file's value: a number, a parameter name or a small arithmetic expression.
+//
+// Model files are untrusted input (DESIGN.md, Conventions): an expression accepts only
+// decimal numbers, parameter names, `pi`, `+ - * / ^`, parentheses and the functions
+// sqrt, sin and cos. Anything else is rejected by `parse_expr` before it can reach a
+// generated source file.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dhgen {
+
+/// Thrown by parse_expr; `column` is 1-based within the expression text.
+class ExprError : public std::runtime_error {
+ public:
+  ExprError(const std::string& what, int column) : std::runtime_error(what), column(column) {}
+  int column;
+};
+
+/// Immutable expression tree. Leaves are numbers (kept as their decimal text so the
+/// generator can make them exact rationals), parameter names and `pi`.
+class Expr {
+ public:
+  enum class Kind { number, parameter, pi, neg, add, sub, mul, div, pow, sqrt, sin, cos };
+
+  Expr() : Expr(Kind::number, "0", {}) {}
+  static Expr number(const std::string& decimal_text);
+  static Expr number(double value);
+  static Expr parameter(const std::string& name);
+
+  Kind kind() const { return node_->kind; }
+  /// Decimal text of a number, name of a parameter; empty otherwise.
+  const std::string& text() const { return node_->text; }
+  const std::vector<Expr>& args() const { return node_->args; }
+
+  /// Value with the given parameter values; throws std::out_of_range on an unknown name.
+  double evaluate(const std::map<std::string, double>& parameters) const;
+  /// Names of the parameters the expression uses, each once, in first-use order.
+  void collect_parameters(std::vector<std::string>& names) const;
+  bool is_number() const { return kind() == Kind::number; }
+  /// Text as it would be written in a model file (fully parenthesised operators).
+  std::string str() const;
+
+ private:
+  struct Node {
+    Kind kind;
+    std::string text;
+    std::vector<Expr> args;
+  };
+  Expr(Kind kind, std::string text, std::vector<Expr> args);
+  friend class ExprParser;
+  std::shared_ptr<const Node> node_;
+};
+
+/// Parses `text` (grammar: sum := term (('+'|'-') term)*, term := unary (('*'|'/') unary)*,
+/// unary := '-' unary | power, power := atom ('^' unary)?, atom := number | name | name '(' sum ')'
+/// | '(' sum ')'). Names other than pi, sqrt, sin and cos are parameter names and must match
+/// [A-Za-z_][A-Za-z0-9_]*. Throws ExprError naming the column.
+Expr parse_expr(const std::string& text);
+
+/// True if `name` is a valid identifier for generated code: [A-Za-z_][A-Za-z0-9_]*, and not
+/// one of the reserved words pi, sqrt, sin, cos.
+bool is_identifier(const std::string& name);
+
+}  // namespace dhgen

@@ -1,0 +1,104 @@
+// A serial arm as a model file states it: DH rows, joint types, inertial data, gravity.
+//
+// A Model is validated once by load_model and never changes afterwards (DESIGN.md). Its
+// values are expressions (numbers, named parameters, `pi/2`, ...): the generator keeps them
+// exact, the numeric backends evaluate them with `evaluate_model`.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "expr.hpp"
+
+namespace dhgen {
+
+enum class Convention { standard, modified };
+enum class JointType { revolute, prismatic, fixed };
+
+const char* to_string(Convention c);
+const char* to_string(JointType j);
+
+/// One DH row and the rigid body that ends in its frame.
+/// Standard DH (METHODS.md §1): T = Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha).
+/// Modified DH (Craig): row i holds (a_{i-1}, alpha_{i-1}, d_i, theta_i) and
+/// T = Rot_x(alpha) Trans_x(a) Rot_z(theta) Trans_z(d).
+/// Revolute: theta = q + theta; prismatic: d = q + d; fixed: no joint variable.
+struct Link {
+  std::string name;                // identifier; "link<i>" (1-based) when the file gives none
+  JointType joint = JointType::revolute;
+  Expr a, alpha, d, theta;         // m, rad, m, rad
+  Expr mass;                       // kg
+  std::array<Expr, 3> com;         // centre of mass in this link's own frame, m
+  std::array<Expr, 6> inertia;     // about the COM in link axes: Ixx Iyy Izz Ixy Iyz Ixz, kg m^2
+  std::optional<double> q_min, q_max;  // joint limits (rad or m), when the file gives them
+  int line = 0;                    // line of the row in the model file (1-based)
+};
+
+struct Parameter {
+  std::string name;  // identifier; becomes a field of the generated Params struct
+  double value;      // the file's value: the Params default
+};
+
+struct Model {
+  std::string name;         // identifier: namespace and file names of the generated kernels
+  std::string description;
+  std::string source;       // path the model was read from ("<text>" for in-memory input)
+  std::string sha256;       // of the file's bytes, hex
+  Convention convention = Convention::standard;
+  std::array<Expr, 3> gravity;  // gravitational acceleration in the base frame, m/s^2
+  std::vector<int> task;        // rows of the end-point position used by analyses: 0=x 1=y 2=z
+  std::vector<Parameter> parameters;
+  std::vector<Link> links;
+
+  /// Number of joint variables (revolute and prismatic rows).
+  int dof() const;
+  /// Parameter values in declaration order, as the file gives them.
+  std::vector<double> default_parameters() const;
+};
+
+/// Thrown for any invalid model file. what() reads "FILE:LINE: field 'F': message".
+class ModelError : public std::runtime_error {
+ public:
+  ModelError(const std::string& file, int line, const std::string& field,
+             const std::string& message);
+  std::string file;
+  int line;
+  std::string field;
+  std::string message;
+};
+
+/// Reads and validates a model file. Throws ModelError; nothing is half-loaded.
+/// Warnings (such as unused parameters) are appended to `warnings` when it is given.
+Model load_model(const std::string& path, std::vector<std::string>* warnings = nullptr);
+/// The same from text in memory; `source` names it in messages.
+Model load_model_text(const std::string& text, const std::string& source,
+                      std::vector<std::string>* warnings = nullptr);
+
+/// A link with every value evaluated.
+struct NumericLink {
+  JointType joint;
+  double a, alpha, d, theta;
+  double mass;
+  Eigen::Vector3d com;
+  Eigen::Matrix3d inertia;  // symmetric, about the COM, link axes
+};
+
+/// A Model evaluated at one set of parameter values, for the numeric backends.
+struct NumericModel {
+  std::string name;
+  Convention convention;
+  Eigen::Vector3d gravity;
+  std::vector<int> task;
+  std::vector<NumericLink> links;
+  int dof;
+};
+
+/// Evaluates every expression of `model` with `parameters` (in Model::parameters order;
+/// empty means the file's values). Throws std::invalid_argument on a size mismatch.
+NumericModel evaluate_model(const Model& model, const std::vector<double>& parameters = {});
+
+}  // namespace dhgen

@@ -1,0 +1,44 @@
+// Shared test helpers: bundled model paths, reproducible random states, matrix closeness.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace dhgen::test {
+
+/// Path of robots/<name>.yaml in the source tree.
+std::string robot_path(const std::string& name);
+/// Names of every model file under robots/, sorted.
+std::vector<std::string> bundled_model_names();
+
+/// Reproducible random joint vectors: uniform in [-range, range].
+class RandomStates {
+ public:
+  explicit RandomStates(unsigned seed = 12345) : engine_(seed) {}
+  Eigen::VectorXd vector(int n, double range = 3.14159);
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+/// Max-norm of (a - b) relative to the larger max-norm of the two; 0 when both are 0.
+double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
+}  // namespace dhgen::test
+
+/// Asserts relative_error(a, b) <= rtol, printing both matrices when it fails. An absolute
+/// floor of 1e-12 covers quantities that are zero in exact arithmetic.
+#define EXPECT_MATRIX_NEAR(a, b, rtol)                                                     \
+  do {                                                                                     \
+    const Eigen::MatrixXd dhgen_a_ = (a), dhgen_b_ = (b);                                   \
+    ASSERT_EQ(dhgen_a_.rows(), dhgen_b_.rows());                                           \
+    ASSERT_EQ(dhgen_a_.cols(), dhgen_b_.cols());                                           \
+    const double dhgen_abs_ = (dhgen_a_ - dhgen_b_).cwiseAbs().maxCoeff();                  \
+    EXPECT_TRUE(dhgen_abs_ <= 1e-12 || ::dhgen::test::relative_error(dhgen_a_, dhgen_b_) <= (rtol)) \
+        << #a " vs " #b ": relative error " << ::dhgen::test::relative_error(dhgen_a_, dhgen_b_) \
+        << "\n" #a " =\n" << dhgen_a_ << "\n" #b " =\n" << dhgen_b_;                        \
+  } while (0)
