@@ -114,7 +114,7 @@ if(DHGEN_BUILD_TESTS)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/test_*.cpp)
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)
+    add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/tests/support.cpp)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(${name} PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       DHGEN_BINARY="$<TARGET_FILE:dhgen>" DHGEN_REGEN_DIR="${REGEN_DIR}")

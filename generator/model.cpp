@@ -1,0 +1,75 @@
+#include "model.hpp"
+
+#include <algorithm>
+#include <map>
+
+namespace dhgen {
+
+const char* to_string(Convention c) { return c == Convention::standard ? "standard" : "modified"; }
+
+const char* to_string(JointType j) {
+  switch (j) {
+    case JointType::revolute: return "revolute";
+    case JointType::prismatic: return "prismatic";
+    case JointType::fixed: return "fixed";
+  }
+  return "?";
+}
+
+int Model::dof() const {
+  return static_cast<int>(std::count_if(links.begin(), links.end(),
+                                        [](const Link& l) { return l.joint != JointType::fixed; }));
+}
+
+std::vector<double> Model::default_parameters() const {
+  std::vector<double> values;
+  for (const Parameter& p : parameters) values.push_back(p.value);
+  return values;
+}
+
+static std::string locate(const std::string& file, int line) {
+  return line > 0 ? file + ":" + std::to_string(line) : file;
+}
+
+ModelError::ModelError(const std::string& file, int line, const std::string& field,
+                       const std::string& message)
+    : std::runtime_error(locate(file, line) + ": field '" + field + "': " + message),
+      file(file),
+      line(line),
+      field(field),
+      message(message) {}
+
+NumericModel evaluate_model(const Model& model, const std::vector<double>& parameters) {
+  const std::vector<double> values = parameters.empty() ? model.default_parameters() : parameters;
+  if (values.size() != model.parameters.size())
+    throw std::invalid_argument("model '" + model.name + "' has " +
+                                std::to_string(model.parameters.size()) + " parameters, got " +
+                                std::to_string(values.size()));
+  std::map<std::string, double> env;
+  for (std::size_t i = 0; i < values.size(); ++i) env[model.parameters[i].name] = values[i];
+  const auto ev = [&](const Expr& e) { return e.evaluate(env); };
+
+  NumericModel out;
+  out.name = model.name;
+  out.convention = model.convention;
+  out.gravity = {ev(model.gravity[0]), ev(model.gravity[1]), ev(model.gravity[2])};
+  out.task = model.task;
+  out.dof = model.dof();
+  for (const Link& l : model.links) {
+    NumericLink n;
+    n.joint = l.joint;
+    n.a = ev(l.a);
+    n.alpha = ev(l.alpha);
+    n.d = ev(l.d);
+    n.theta = ev(l.theta);
+    n.mass = ev(l.mass);
+    n.com = {ev(l.com[0]), ev(l.com[1]), ev(l.com[2])};
+    const double ixx = ev(l.inertia[0]), iyy = ev(l.inertia[1]), izz = ev(l.inertia[2]);
+    const double ixy = ev(l.inertia[3]), iyz = ev(l.inertia[4]), ixz = ev(l.inertia[5]);
+    n.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+    out.links.push_back(n);
+  }
+  return out;
+}
+
+}  // namespace dhgen

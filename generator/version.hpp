@@ -1,0 +1,5 @@
+#pragma once
+namespace dhgen {
+/// Version of the generator, written into every generated banner and cache key.
+const char* generator_version();
+}
