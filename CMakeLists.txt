@@ -43,11 +43,16 @@ target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 # The generator: GiNaC derivation, simplification/CSE, emission through templates/.
 file(GLOB GENERATOR_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp)
 list(FILTER GENERATOR_SOURCES EXCLUDE REGEX "/(expr|model|model_loader|sha256)\\.cpp$")
-add_library(dhgen_generator STATIC ${GENERATOR_SOURCES})
+file(GLOB TEMPLATE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*.mustache)
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/embedded_templates.cpp
+  COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/templates
+          -DOUT=${PROJECT_BINARY_DIR}/embedded_templates.cpp
+          -P ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake
+  DEPENDS ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake)
+add_library(dhgen_generator STATIC ${GENERATOR_SOURCES} ${PROJECT_BINARY_DIR}/embedded_templates.cpp)
 target_include_directories(dhgen_generator PUBLIC ${PROJECT_SOURCE_DIR}/generator
                                            PRIVATE ${MUSTACHE_INCLUDE_DIR})
-target_compile_definitions(dhgen_generator PRIVATE
-  DHGEN_VERSION="${PROJECT_VERSION}" DHGEN_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/templates")
+target_compile_definitions(dhgen_generator PRIVATE DHGEN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(dhgen_generator PUBLIC dhgen_model PkgConfig::GINAC fmt::fmt)
 
 # Kernels emitted for robots/*.yaml, committed under generated/, compiled in.
@@ -94,7 +99,6 @@ set(REGEN_OUTPUTS "")
 foreach(model ${BUNDLED_MODELS})
   get_filename_component(robot ${model} NAME_WE)
   set(outs ${REGEN_DIR}/${robot}/${robot}.hpp ${REGEN_DIR}/${robot}/${robot}.cpp)
-  file(GLOB TEMPLATE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*)
   add_custom_command(OUTPUT ${outs}
     COMMAND dhgen generate ${model} -o ${REGEN_DIR} --quiet
     DEPENDS dhgen ${model} ${TEMPLATE_FILES}

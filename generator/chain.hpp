@@ -1,0 +1,86 @@
+// A Model as a chain of joint frames with exact symbolic constants: the form every
+// derivation in derive.cpp works on.
+//
+// Both DH conventions reduce to one chain. Body k (one per joint variable) has a joint
+// frame whose z axis is the joint axis and whose origin lies on it; it is reached from the
+// previous joint frame (or the base) by a constant transform `pre`, then the joint's own
+// motion: Rot_z(theta_k) for a revolute joint (theta_k = q_k + offset), Trans_z(q_k) for a
+// prismatic one. Standard DH rows split as [Rot_z(theta) Trans_z(d)] [Trans_x(a) Rot_x(alpha)]
+// and modified rows as [Rot_x(alpha) Trans_x(a)] [Rot_z(theta) Trans_z(d)]; the constant
+// halves and every fixed row fold into the `pre` of the next joint (or the tip). Each
+// link's inertia is moved, exactly, into the joint frame of the body it is rigidly part of.
+// This is the link-by-link, local-frame formulation of SYMORO and Craig's Newton-Euler,
+// which keeps twists of +-pi/2 exact and the closed forms small.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <array>
+#include <vector>
+
+#include "model.hpp"
+
+namespace dhgen {
+
+using Vec3 = std::array<GiNaC::ex, 3>;
+using Mat3 = std::array<Vec3, 3>;  // rows
+
+/// A rigid transform: x_parent = R x_child + p.
+struct Transform {
+  Mat3 R;
+  Vec3 p;
+};
+
+Transform identity_transform();
+/// a * b
+Transform compose(const Transform& a, const Transform& b);
+
+/// Mass, first moment h = m c and rotational inertia about the frame origin of a rigid body,
+/// all in one frame's axes.
+struct BodyInertia {
+  GiNaC::ex mass = 0;
+  Vec3 h{0, 0, 0};
+  Mat3 I{Vec3{0, 0, 0}, Vec3{0, 0, 0}, Vec3{0, 0, 0}};
+};
+
+struct Body {
+  JointType joint;         // revolute or prismatic
+  Transform pre;           // constant: previous joint frame (base for k = 0) to the axis frame
+  GiNaC::ex angle;         // revolute: q_k + offset; prismatic: 0
+  GiNaC::ex c, s;          // cos and sin of `angle`
+  BodyInertia inertia;     // everything rigidly attached to body k, in its joint frame
+};
+
+/// Where a DH frame sits: `owner` is the body it moves with (-1: the base), `offset` the
+/// constant transform from that body's joint frame to the DH frame.
+struct FrameRef {
+  int owner;
+  Transform offset;
+};
+
+/// The symbols a kernel takes as inputs.
+struct Inputs {
+  std::vector<GiNaC::symbol> q, qd, qdd;  // joint positions, rates, accelerations
+  std::vector<GiNaC::symbol> params;      // named model parameters, declaration order
+};
+
+struct Chain {
+  Inputs in;
+  std::vector<Body> bodies;
+  std::vector<FrameRef> frames;  // one per DH row
+  Vec3 gravity;                  // base frame
+  BodyInertia base_inertia;      // links fixed to the base (they contribute only to V)
+  std::vector<int> task;
+};
+
+/// cos and sin of `angle`, exact for offsets that are multiples of pi/2
+/// (cos(q + pi) = -cos q); GiNaC leaves such shifts unevaluated.
+std::pair<GiNaC::ex, GiNaC::ex> cos_sin(const GiNaC::ex& angle);
+
+/// Builds the chain of `model`. Numbers become exact rationals, named parameters symbols.
+Chain build_chain(const Model& model);
+
+/// The GiNaC value of a model expression; `params` maps parameter names to symbols.
+GiNaC::ex to_ginac(const Expr& e, const std::map<std::string, GiNaC::symbol>& params);
+
+}  // namespace dhgen

@@ -1,0 +1,15 @@
+# Writes OUT, a C++ file holding every templates/*.mustache as a string, so that the dhgen
+# binary emits kernels wherever it runs (the templates stay the one source of the text).
+file(GLOB templates ${DIR}/*.mustache)
+list(SORT templates)
+set(body "// Written by generator/embed_templates.cmake from templates/. Do not edit.\n")
+string(APPEND body "#include <stdexcept>\n#include <string>\n\nnamespace dhgen {\n\n")
+string(APPEND body "const char* embedded_template(const std::string& name) {\n")
+foreach(t ${templates})
+  get_filename_component(name ${t} NAME)
+  file(READ ${t} text)
+  string(APPEND body "  if (name == \"${name}\") return R\"DHGEN_TEMPLATE(${text})DHGEN_TEMPLATE\";\n")
+endforeach()
+string(APPEND body "  throw std::logic_error(\"no template \" + name);\n}\n\n}  // namespace dhgen\n")
+file(WRITE ${OUT}.tmp "${body}")
+file(RENAME ${OUT}.tmp ${OUT})

@@ -1,0 +1,193 @@
+#include "printer.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+
+namespace dhgen {
+
+using GiNaC::ex;
+
+OpCount& OpCount::operator+=(const OpCount& o) {
+  mul += o.mul;
+  add += o.add;
+  calls += o.calls;
+  return *this;
+}
+
+std::string double_literal(double value) {
+  char buffer[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
+    if (std::strtod(buffer, nullptr) == value) break;
+  }
+  std::string text(buffer);
+  if (text.find_first_of(".en") == std::string::npos) text += ".0";
+  return text;
+}
+
+namespace {
+
+double to_double(const ex& e) { return GiNaC::ex_to<GiNaC::numeric>(e.evalf()).to_double(); }
+
+bool is_negative_number(const ex& e) {
+  return GiNaC::is_a<GiNaC::numeric>(e) && to_double(e) < 0;
+}
+
+/// A product's numeric coefficient and its other factors.
+std::pair<double, std::vector<ex>> split_product(const ex& e) {
+  double coeff = 1.0;
+  std::vector<ex> factors;
+  if (!GiNaC::is_a<GiNaC::mul>(e)) return {coeff, {e}};
+  for (std::size_t i = 0; i < e.nops(); ++i) {
+    if (GiNaC::is_a<GiNaC::numeric>(e.op(i))) coeff *= to_double(e.op(i));
+    else factors.push_back(e.op(i));
+  }
+  return {coeff, factors};
+}
+
+}  // namespace
+
+std::string Printer::print(const ex& e) {
+  if (GiNaC::is_a<GiNaC::numeric>(e)) return double_literal(to_double(e));
+  if (auto it = names_.find(e); it != names_.end()) return it->second;
+  if (GiNaC::is_a<GiNaC::add>(e)) return print_add(e);
+  if (GiNaC::is_a<GiNaC::mul>(e)) return print_mul(e);
+  if (GiNaC::is_a<GiNaC::power>(e)) return print_power(e);
+  throw std::logic_error(std::string("cannot print ") + GiNaC::ex_to<GiNaC::basic>(e).class_name() +
+                         " in generated code");
+}
+
+std::string Printer::print_add(const ex& e) {
+  // Each term as (negative?, text of its magnitude), sorted by text for a stable order.
+  std::vector<std::pair<std::string, bool>> terms;
+  for (std::size_t i = 0; i < e.nops(); ++i) {
+    const ex& t = e.op(i);
+    const auto [coeff, factors] = split_product(t);
+    const bool negative = coeff < 0;
+    terms.emplace_back(print(negative ? ex(-t) : t), negative);
+  }
+  std::sort(terms.begin(), terms.end(), [](const auto& a, const auto& b) {
+    if (a.second != b.second) return !a.second;  // positive terms first
+    return a.first < b.first;
+  });
+  ops_.add += static_cast<int>(terms.size()) - 1;
+  std::string out = terms[0].second ? "-" + terms[0].first : terms[0].first;
+  for (std::size_t i = 1; i < terms.size(); ++i)
+    out += (terms[i].second ? " - " : " + ") + terms[i].first;
+  return "(" + out + ")";
+}
+
+std::string Printer::print_mul(const ex& e) {
+  const auto [coeff, factors] = split_product(e);
+  std::vector<std::string> numerators, denominators;
+  for (const ex& f : factors) {
+    if (GiNaC::is_a<GiNaC::power>(f) && is_negative_number(f.op(1))) {
+      denominators.push_back(factor(GiNaC::pow(f.op(0), -f.op(1))));
+    } else {
+      numerators.push_back(factor(f));
+    }
+  }
+  std::sort(numerators.begin(), numerators.end());
+  std::sort(denominators.begin(), denominators.end());
+  const double magnitude = std::abs(coeff);
+  if (magnitude != 1.0 || numerators.empty()) numerators.insert(numerators.begin(), double_literal(magnitude));
+  std::string out;
+  for (std::size_t i = 0; i < numerators.size(); ++i) out += (i ? "*" : "") + numerators[i];
+  for (const std::string& d : denominators) out += "/" + d;
+  ops_.mul += static_cast<int>(numerators.size() + denominators.size()) - 1;
+  return coeff < 0 ? "(-" + out + ")" : out;
+}
+
+std::string Printer::print_power(const ex& e) {
+  const ex& base = e.op(0);
+  const ex& exponent = e.op(1);
+  if (exponent.is_equal(GiNaC::numeric(1, 2))) {
+    ops_.calls += 1;
+    return "std::sqrt(" + print(base) + ")";
+  }
+  if (GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::ex_to<GiNaC::numeric>(exponent).is_integer()) {
+    const int n = GiNaC::ex_to<GiNaC::numeric>(exponent).to_int();
+    if (n > 0) {
+      const std::string b = factor(base);
+      std::string out = b;
+      for (int i = 1; i < n; ++i) out += "*" + b;
+      ops_.mul += n - 1;
+      return "(" + out + ")";
+    }
+    const std::string inverse = factor(GiNaC::pow(base, -n));
+    ops_.mul += 1;
+    return "(1.0/" + inverse + ")";
+  }
+  ops_.calls += 1;
+  return "std::pow(" + print(base) + ", " + print(exponent) + ")";
+}
+
+std::string Printer::factor(const ex& e) {
+  const std::string text = print(e);
+  const bool product = GiNaC::is_a<GiNaC::mul>(e) && names_.count(e) == 0;
+  return product && text[0] != '(' ? "(" + text + ")" : text;
+}
+
+std::string Printer::statement(const ex& e) {
+  const std::string text = print(e);
+  const bool sum = GiNaC::is_a<GiNaC::add>(e) && names_.count(e) == 0;
+  return sum ? text.substr(1, text.size() - 2) : text;
+}
+
+PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
+                           const std::vector<GiNaC::symbol>& joint_angles) {
+  NameMap names = inputs;
+  PrintedKernel out;
+
+  // sin/cos of each distinct angle, computed once, in order of first use.
+  std::vector<ex> angles;
+  std::set<ex, GiNaC::ex_is_less> seen;
+  const auto find_trig = [&](const ex& e) {
+    for (GiNaC::const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
+      if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(*it) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(*it))
+        if (seen.insert(it->op(0)).second) angles.push_back(it->op(0));
+  };
+  for (const Temp& t : program.temps) find_trig(t.value);
+  for (const ex& o : program.outputs) find_trig(o);
+  Printer angle_printer(names);
+  int generic = 0;
+  for (const ex& angle : angles) {
+    // s23 = sin(q[1] + q[2]) for sums of joint angles (1-based), sn0.. otherwise.
+    std::string suffix;
+    bool plain_sum = true;
+    ex rest = angle.expand();
+    for (std::size_t k = 0; k < joint_angles.size(); ++k) {
+      const ex c = rest.coeff(joint_angles[k], 1);
+      if (c.is_equal(1)) {
+        if (joint_angles.size() > 9 && !suffix.empty()) suffix += "_";
+        suffix += std::to_string(k + 1);
+      } else if (!c.is_zero()) {
+        plain_sum = false;
+      }
+      rest = rest.coeff(joint_angles[k], 0);
+    }
+    if (!plain_sum || suffix.empty() || !rest.is_zero()) suffix = "n" + std::to_string(generic++);
+    const std::string arg = angle_printer.statement(angle);
+    names[GiNaC::sin(angle)] = "s" + suffix;
+    names[GiNaC::cos(angle)] = "c" + suffix;
+    out.lines.push_back("const double s" + suffix + " = std::sin(" + arg + "), c" + suffix +
+                        " = std::cos(" + arg + ");");
+    out.ops.calls += 2;
+  }
+  out.ops += angle_printer.ops();
+
+  Printer printer(names);
+  for (std::size_t i = 0; i < program.temps.size(); ++i) {
+    const std::string name = "t" + std::to_string(i);
+    out.lines.push_back("const double " + name + " = " + printer.statement(program.temps[i].value) + ";");
+    names[program.temps[i].name] = name;
+  }
+  for (std::size_t i = 0; i < program.outputs.size(); ++i)
+    out.lines.push_back("out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) + ";");
+  out.ops += printer.ops();
+  return out;
+}
+
+}  // namespace dhgen

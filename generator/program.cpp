@@ -1,0 +1,86 @@
+#include "program.hpp"
+
+#include <set>
+
+namespace dhgen {
+
+using GiNaC::ex;
+
+namespace {
+
+using SymbolSet = std::set<ex, GiNaC::ex_is_less>;
+
+void collect_symbols(const ex& e, SymbolSet& out) {
+  if (GiNaC::is_a<GiNaC::symbol>(e)) {
+    out.insert(e);
+    return;
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i) collect_symbols(e.op(i), out);
+}
+
+bool is_trig(const ex& e) {
+  return GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
+}
+
+}  // namespace
+
+bool is_trivial(const ex& e) {
+  if (GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::symbol>(e) || is_trig(e)) return true;
+  if (GiNaC::is_a<GiNaC::mul>(e) && e.nops() == 2) {
+    const ex& coeff = e.op(e.nops() - 1);
+    return (coeff == -1) && (GiNaC::is_a<GiNaC::symbol>(e.op(0)) || is_trig(e.op(0)));
+  }
+  return false;
+}
+
+ex Recorder::intern(const ex& e) {
+  if (is_trivial(e)) return e;
+  if (auto it = memo_.find(e); it != memo_.end()) return it->second;
+  if (auto it = memo_.find(-e); it != memo_.end()) return -it->second;
+  GiNaC::symbol name("t" + std::to_string(temps_.size()));
+  temps_.push_back({name, e});
+  memo_.emplace(e, name);
+  return name;
+}
+
+Program Recorder::program(const std::vector<ex>& outputs) const {
+  return eliminate_dead_code(Program{temps_, outputs});
+}
+
+Program eliminate_dead_code(const Program& p) {
+  SymbolSet live;
+  for (const ex& o : p.outputs) collect_symbols(o, live);
+  std::vector<Temp> kept;
+  for (auto it = p.temps.rbegin(); it != p.temps.rend(); ++it) {
+    if (live.count(it->name) == 0) continue;
+    collect_symbols(it->value, live);
+    kept.push_back(*it);
+  }
+  return Program{std::vector<Temp>(kept.rbegin(), kept.rend()), p.outputs};
+}
+
+std::vector<ex> differentiate(const Program& p, const GiNaC::exmap& seeds, Recorder& rec) {
+  std::map<ex, ex, GiNaC::ex_is_less> derivative(seeds.begin(), seeds.end());
+  // d/dx f(s_1, ..., s_k) = sum_j (df/ds_j) (ds_j/dx) over the symbols f uses; trig calls
+  // of joint angles are differentiated by GiNaC's chain rule through their argument.
+  const auto total = [&](const ex& value) {
+    SymbolSet used;
+    collect_symbols(value, used);
+    ex sum = 0;
+    for (const ex& s : used) {
+      auto it = derivative.find(s);
+      if (it == derivative.end() || it->second.is_zero()) continue;
+      sum += value.diff(GiNaC::ex_to<GiNaC::symbol>(s)) * it->second;
+    }
+    return sum.expand();
+  };
+  for (const Temp& t : p.temps) {
+    const ex d = rec.intern(total(t.value));
+    if (!d.is_zero()) derivative[t.name] = d;
+  }
+  std::vector<ex> out;
+  for (const ex& o : p.outputs) out.push_back(rec.intern(total(o)));
+  return out;
+}
+
+}  // namespace dhgen

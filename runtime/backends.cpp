@@ -1,0 +1,49 @@
+#include "backends.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <stdexcept>
+
+#include "generated_backend.hpp"
+#include "kdl_backend.hpp"
+#include "numeric_reference.hpp"
+
+namespace dhgen {
+
+namespace fs = std::filesystem;
+
+std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& backend,
+                                      const std::vector<double>& params) {
+  if (backend == "generated") return bundled_kernels(model, params);
+  const NumericModel numeric = evaluate_model(model, params);
+  if (backend == "numeric") return std::make_unique<NumericReference>(numeric);
+  if (backend == "kdl") {
+    std::string why;
+    if (!KdlKernels::can_represent(numeric, &why))
+      throw std::runtime_error("the kdl backend cannot represent " + model.name + ": " + why);
+    return std::make_unique<KdlKernels>(numeric);
+  }
+  throw std::runtime_error("unknown backend '" + backend + "'; expected generated, numeric or kdl");
+}
+
+static fs::path robots_dir() { return fs::path(DHGEN_SOURCE_DIR) / "robots"; }
+
+std::vector<std::string> bundled_model_names() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(robots_dir(), ec))
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string resolve_model_path(const std::string& robot) {
+  if (fs::is_regular_file(robot)) return robot;
+  const fs::path bundled = robots_dir() / (robot + ".yaml");
+  if (robot.find('/') == std::string::npos && fs::is_regular_file(bundled)) return bundled.string();
+  std::string names;
+  for (const std::string& n : bundled_model_names()) names += (names.empty() ? "" : ", ") + n;
+  throw std::runtime_error("no model file '" + robot + "' (bundled robots: " + names + ")");
+}
+
+}  // namespace dhgen

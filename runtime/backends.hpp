@@ -1,0 +1,25 @@
+// Choosing an implementation of the kernel interface by name, and finding model files.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kernels.hpp"
+#include "model.hpp"
+
+namespace dhgen {
+
+/// "generated" (the compiled-in kernels), "numeric" (the reference model) or "kdl".
+/// Throws std::runtime_error naming the backend and why it cannot serve this model.
+std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& backend,
+                                      const std::vector<double>& params = {});
+
+/// `robot` as a path if such a file exists, else the bundled robots/<robot>.yaml.
+/// Throws std::runtime_error listing the bundled names when neither exists.
+std::string resolve_model_path(const std::string& robot);
+
+/// Names of the model files under robots/ of the source tree, sorted.
+std::vector<std::string> bundled_model_names();
+
+}  // namespace dhgen

@@ -1,0 +1,51 @@
+// The generated kernels behind the Kernels interface: a kernel table (compiled in, or
+// loaded from a shared library) plus the parameter values it is called with.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kernel_abi.h"
+#include "kernels.hpp"
+#include "model.hpp"
+
+namespace dhgen {
+
+class GeneratedKernels : public Kernels {
+ public:
+  /// `params` in the table's order; empty means the model file's values.
+  /// `keep_alive` holds whatever owns the table's code (a loaded library), if anything.
+  GeneratedKernels(const dhgen_kernel_table* table, std::vector<double> params = {},
+                   std::shared_ptr<void> keep_alive = nullptr);
+
+  std::string backend() const override { return "generated"; }
+  int dof() const override { return table_->dof; }
+  int task_rows() const override { return table_->task_rows; }
+  int frame_count() const override { return table_->frame_count; }
+  const dhgen_kernel_table& table() const { return *table_; }
+
+  void fk(const double* q, double* out) const override;
+  void frames(const double* q, double* out) const override;
+  void jacobian(const double* q, double* out) const override;
+  void jacobian_geometric(const double* q, double* out) const override;
+  void jacobian_dot(const double* q, const double* qd, double* out) const override;
+  void mass_matrix(const double* q, double* out) const override;
+  void coriolis(const double* q, const double* qd, double* out) const override;
+  void gravity(const double* q, double* out) const override;
+  void inverse_dynamics(const double* q, const double* qd, const double* qdd,
+                        double* out) const override;
+  void kinetic_energy(const double* q, const double* qd, double* out) const override;
+  void potential_energy(const double* q, double* out) const override;
+
+ private:
+  const dhgen_kernel_table* table_;
+  std::vector<double> params_;
+  std::shared_ptr<void> keep_alive_;
+};
+
+/// The compiled-in kernels of `model`, if its file is the one they were generated from
+/// (same name and sha256); throws std::runtime_error saying why not otherwise.
+std::unique_ptr<Kernels> bundled_kernels(const Model& model, std::vector<double> params = {});
+
+}  // namespace dhgen
