@@ -1,0 +1,253 @@
+#include "kdl_backend.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace dhgen {
+
+namespace {
+
+KDL::Vector to_kdl(const Eigen::Vector3d& v) { return KDL::Vector(v.x(), v.y(), v.z()); }
+
+/// Position (3) then rotation (9, column-major): the layout of Kernels::fk and frames.
+void store_frame(const KDL::Frame& f, double* out) {
+  for (int i = 0; i < 3; ++i) out[i] = f.p(i);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) out[3 + 3 * c + r] = f.M(r, c);
+}
+
+/// KDL solvers report failure by a non-zero status; with the sizes fixed at construction
+/// that means a broken invariant, not bad input.
+void check(int status, const char* solver) {
+  if (status != 0)
+    throw std::runtime_error(std::string("kdl backend: ") + solver + " failed with status " +
+                             std::to_string(status));
+}
+
+bool finite(const NumericLink& link) {
+  return std::isfinite(link.a) && std::isfinite(link.alpha) && std::isfinite(link.d) &&
+         std::isfinite(link.theta) && std::isfinite(link.mass) && link.com.allFinite() &&
+         link.inertia.allFinite();
+}
+
+/// Empty when KDL can hold `model`, else the reason.
+std::string unrepresentable_reason(const NumericModel& model) {
+  if (model.links.empty()) return "the model has no DH rows";
+  int joints = 0;
+  for (std::size_t i = 0; i < model.links.size(); ++i) {
+    if (!finite(model.links[i]))
+      return "row " + std::to_string(i + 1) + " has a non-finite value";
+    if (model.links[i].joint != JointType::fixed) ++joints;
+  }
+  if (joints == 0) return "the model has no joint variable";
+  if (model.dof != joints)
+    return "dof is " + std::to_string(model.dof) + " but the rows have " +
+           std::to_string(joints) + " joint variables";
+  if (!model.gravity.allFinite()) return "gravity has a non-finite component";
+  for (int row : model.task)
+    if (row < 0 || row > 2)
+      return "task row " + std::to_string(row) + " is not 0 (x), 1 (y) or 2 (z)";
+  return "";
+}
+
+/// The link's inertial data in its own frame, which is the segment's tip frame.
+KDL::RigidBodyInertia link_inertia(const NumericLink& link) {
+  const Eigen::Matrix3d& I = link.inertia;
+  return KDL::RigidBodyInertia(
+      link.mass, to_kdl(link.com),
+      KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
+}
+
+/// Standard DH, T = Rz(theta) Tz(d) Tx(a) Rx(alpha) (METHODS.md §1): the joint acts about
+/// or along the root z axis, first, as in a KDL segment. f_tip is the row at q = 0.
+KDL::Segment standard_segment(const NumericLink& link) {
+  const KDL::Joint joint(link.joint == JointType::revolute    ? KDL::Joint::RotZ
+                         : link.joint == JointType::prismatic ? KDL::Joint::TransZ
+                                                              : KDL::Joint::Fixed);
+  return KDL::Segment(joint, KDL::Frame::DH(link.a, link.alpha, link.d, link.theta),
+                      link_inertia(link));
+}
+
+/// Modified DH, T = Rx(alpha) Tx(a) Rz(theta) Tz(d): the joint comes after Rx Tx. Since
+/// Rx(alpha) Rz(q) = Rot(Rx(alpha) z, q) Rx(alpha), that is a joint about (or along) the
+/// axis (0, -sin alpha, cos alpha) through (a, 0, 0) of the root frame, so one segment
+/// per row still ends in the row's frame and carries the link's inertia unchanged.
+KDL::Segment modified_segment(const NumericLink& link) {
+  const KDL::Frame at_zero = KDL::Frame::DH_Craig1989(link.a, link.alpha, link.d, link.theta);
+  if (link.joint == JointType::fixed)
+    return KDL::Segment(KDL::Joint(KDL::Joint::Fixed), at_zero, link_inertia(link));
+  const KDL::Vector origin(link.a, 0.0, 0.0);
+  const KDL::Vector axis(0.0, -std::sin(link.alpha), std::cos(link.alpha));
+  const KDL::Joint joint(origin, axis,
+                         link.joint == JointType::revolute ? KDL::Joint::RotAxis
+                                                           : KDL::Joint::TransAxis);
+  return KDL::Segment(joint, at_zero, link_inertia(link));
+}
+
+KDL::Chain build_chain(const NumericModel& model) {
+  const std::string reason = unrepresentable_reason(model);
+  if (!reason.empty())
+    throw std::runtime_error("kdl backend cannot represent model '" + model.name + "': " +
+                             reason);
+  KDL::Chain chain;
+  for (const NumericLink& link : model.links)
+    chain.addSegment(model.convention == Convention::standard ? standard_segment(link)
+                                                              : modified_segment(link));
+  return chain;
+}
+
+}  // namespace
+
+bool KdlKernels::can_represent(const NumericModel& model, std::string* why) {
+  const std::string reason = unrepresentable_reason(model);
+  if (why) *why = reason;
+  return reason.empty();
+}
+
+KdlKernels::KdlKernels(const NumericModel& model)
+    : dof_(model.dof),
+      task_(model.task),
+      gravity_(to_kdl(model.gravity)),
+      chain_(build_chain(model)),
+      fk_solver_(chain_),
+      fk_vel_solver_(chain_),
+      jac_solver_(chain_),
+      jac_dot_solver_(chain_),
+      dyn_param_(chain_, gravity_),
+      id_solver_(chain_, gravity_),
+      state_(dof_),
+      qdd_(dof_),
+      torque_(dof_),
+      torque_minus_(dof_),
+      velocity_(dof_),
+      jac_(dof_),
+      mass_(dof_),
+      frames_(chain_.getNrOfSegments()),
+      frame_vels_(chain_.getNrOfSegments()),
+      no_external_wrenches_(chain_.getNrOfSegments(), KDL::Wrench::Zero()) {
+  jac_dot_solver_.setHybridRepresentation();
+}
+
+void KdlKernels::set_q(const double* q) const {
+  state_.q.data = Eigen::Map<const Eigen::VectorXd>(q, dof_);
+}
+
+void KdlKernels::set_qd(const double* qd) const {
+  state_.qdot.data = Eigen::Map<const Eigen::VectorXd>(qd, dof_);
+}
+
+void KdlKernels::update_frames(const double* q) const {
+  set_q(q);
+  check(fk_solver_.JntToCart(state_.q, frames_), "ChainFkSolverPos_recursive");
+}
+
+void KdlKernels::fk(const double* q, double* out) const {
+  set_q(q);
+  KDL::Frame end;
+  check(fk_solver_.JntToCart(state_.q, end), "ChainFkSolverPos_recursive");
+  store_frame(end, out);
+}
+
+void KdlKernels::frames(const double* q, double* out) const {
+  update_frames(q);
+  for (std::size_t i = 0; i < frames_.size(); ++i) store_frame(frames_[i], out + 12 * i);
+}
+
+void KdlKernels::jacobian_geometric(const double* q, double* out) const {
+  set_q(q);
+  check(jac_solver_.JntToJac(state_.q, jac_), "ChainJntToJacSolver");
+  Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>>(out, 6, dof_) = jac_.data;
+}
+
+void KdlKernels::jacobian(const double* q, double* out) const {
+  set_q(q);
+  check(jac_solver_.JntToJac(state_.q, jac_), "ChainJntToJacSolver");
+  const int m = task_rows();
+  for (int c = 0; c < dof_; ++c)
+    for (int r = 0; r < m; ++r) out[r + m * c] = jac_(task_[r], c);
+}
+
+void KdlKernels::jacobian_dot(const double* q, const double* qd, double* out) const {
+  set_q(q);
+  set_qd(qd);
+  check(jac_dot_solver_.JntToJacDot(state_, jac_), "ChainJntToJacDotSolver");
+  const int m = task_rows();
+  for (int c = 0; c < dof_; ++c)
+    for (int r = 0; r < m; ++r) out[r + m * c] = jac_(task_[r], c);
+}
+
+void KdlKernels::mass_matrix(const double* q, double* out) const {
+  set_q(q);
+  check(dyn_param_.JntToMass(state_.q, mass_), "ChainDynParam::JntToMass");
+  Eigen::Map<Eigen::MatrixXd>(out, dof_, dof_) = mass_.data;
+}
+
+void KdlKernels::coriolis_vector(const double* q, const double* qd, double* out) const {
+  set_q(q);
+  set_qd(qd);
+  check(dyn_param_.JntToCoriolis(state_.q, state_.qdot, torque_),
+        "ChainDynParam::JntToCoriolis");
+  Eigen::Map<Eigen::VectorXd>(out, dof_) = torque_.data;
+}
+
+void KdlKernels::coriolis(const double* q, const double* qd, double* out) const {
+  set_q(q);
+  const Eigen::Map<const Eigen::VectorXd> v(qd, dof_);
+  Eigen::Map<Eigen::MatrixXd> C(out, dof_, dof_);
+  const double s = v.cwiseAbs().maxCoeff();
+  if (s == 0.0) {
+    C.setZero();
+    return;
+  }
+  for (int j = 0; j < dof_; ++j) {
+    velocity_.data = v;
+    velocity_(j) += s;
+    check(dyn_param_.JntToCoriolis(state_.q, velocity_, torque_), "ChainDynParam::JntToCoriolis");
+    velocity_(j) = v[j] - s;
+    check(dyn_param_.JntToCoriolis(state_.q, velocity_, torque_minus_),
+          "ChainDynParam::JntToCoriolis");
+    C.col(j) = (torque_.data - torque_minus_.data) / (4.0 * s);
+  }
+}
+
+void KdlKernels::gravity(const double* q, double* out) const {
+  set_q(q);
+  check(dyn_param_.JntToGravity(state_.q, torque_), "ChainDynParam::JntToGravity");
+  Eigen::Map<Eigen::VectorXd>(out, dof_) = torque_.data;
+}
+
+void KdlKernels::inverse_dynamics(const double* q, const double* qd, const double* qdd,
+                                  double* out) const {
+  set_q(q);
+  set_qd(qd);
+  qdd_.data = Eigen::Map<const Eigen::VectorXd>(qdd, dof_);
+  check(id_solver_.CartToJnt(state_.q, state_.qdot, qdd_, no_external_wrenches_, torque_),
+        "ChainIdSolver_RNE");
+  Eigen::Map<Eigen::VectorXd>(out, dof_) = torque_.data;
+}
+
+void KdlKernels::kinetic_energy(const double* q, const double* qd, double* out) const {
+  set_q(q);
+  set_qd(qd);
+  check(fk_vel_solver_.JntToCart(state_, frame_vels_), "ChainFkSolverVel_recursive");
+  double twice_t = 0.0;
+  for (std::size_t i = 0; i < frame_vels_.size(); ++i) {
+    // The segment twist in its tip frame, tip origin as reference point: the frame and
+    // point its RigidBodyInertia is expressed in.
+    const KDL::Twist twist = frame_vels_[i].GetFrame().M.Inverse(frame_vels_[i].GetTwist());
+    twice_t += KDL::dot(twist, chain_.getSegment(i).getInertia() * twist);
+  }
+  *out = 0.5 * twice_t;
+}
+
+void KdlKernels::potential_energy(const double* q, double* out) const {
+  update_frames(q);
+  double v = 0.0;
+  for (std::size_t i = 0; i < frames_.size(); ++i) {
+    const KDL::RigidBodyInertia& inertia = chain_.getSegment(i).getInertia();
+    v -= inertia.getMass() * KDL::dot(gravity_, frames_[i] * inertia.getCOG());
+  }
+  *out = v;
+}
+
+}  // namespace dhgen

@@ -1,0 +1,113 @@
+// The Orocos KDL peer: the kernel interface computed by an independent library
+// (DESIGN.md, Data flow), so `dhgen compare` can hold the generated kernels and the
+// numeric reference against code dhgen did not write.
+//
+// The model becomes a KDL::Chain with one segment per DH row, built so that the tip of
+// segment i is the frame row i ends in (METHODS.md §1). KDL conventions this relies on,
+// read from KDL 1.5.1's sources:
+//  - Segment::pose(q) = joint.pose(q) * f_tip, and the constructor stores
+//    joint.pose(0)^-1 * f_tip: the f_tip passed in is the row's transform at q = 0.
+//  - A segment's RigidBodyInertia is expressed in its tip frame with the tip origin as
+//    reference point (ChainIdSolver_RNE multiplies it by tip-frame twists);
+//    RigidBodyInertia(m, c, Ic) takes the COM c from that origin and Ic about the COM.
+//  - Jacobians (ChainJntToJacSolver, ChainJntToJacDotSolver in its HYBRID
+//    representation) have the end point as reference point and base-frame axes, rows
+//    0..2 linear and 3..5 angular: the layout of Kernels::jacobian_geometric.
+//  - The gravity vector given to ChainDynParam and ChainIdSolver_RNE is the gravitational
+//    acceleration, e.g. (0, 0, -9.81); JntToGravity returns g(q) = dV/dq.
+//
+// Thread safety: none. KDL's solvers keep mutable work data (and RotAxis joints cache
+// their last pose), so a KdlKernels object, although its kernels are const, must not be
+// used from two threads at once. Give each thread its own object.
+#pragma once
+
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainfksolvervel_recursive.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/chainjnttojacdotsolver.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/jacobian.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntarrayvel.hpp>
+#include <kdl/jntspaceinertiamatrix.hpp>
+#include <string>
+#include <vector>
+
+#include "kernels.hpp"
+#include "model.hpp"
+
+namespace dhgen {
+
+class KdlKernels : public Kernels {
+ public:
+  /// Builds the chain and its solvers once. Throws std::runtime_error naming the reason
+  /// when can_represent(model) is false.
+  explicit KdlKernels(const NumericModel& model);
+  // KDL's solvers hold references to chain_: the object cannot be copied or moved.
+  KdlKernels(const KdlKernels&) = delete;
+  KdlKernels& operator=(const KdlKernels&) = delete;
+
+  /// Whether KDL can hold `model`; if not and `why` is given, says why. Standard and
+  /// modified DH, revolute, prismatic and fixed rows are all representable; rejected are
+  /// models without a joint variable, non-finite values, a dof field that disagrees with
+  /// the rows, and task rows other than 0, 1, 2.
+  static bool can_represent(const NumericModel& model, std::string* why = nullptr);
+
+  std::string backend() const override { return "kdl"; }
+  int dof() const override { return dof_; }
+  int task_rows() const override { return static_cast<int>(task_.size()); }
+  int frame_count() const override { return static_cast<int>(chain_.getNrOfSegments()); }
+
+  void fk(const double* q, double* out) const override;
+  void frames(const double* q, double* out) const override;
+  void jacobian(const double* q, double* out) const override;
+  void jacobian_geometric(const double* q, double* out) const override;
+  void jacobian_dot(const double* q, const double* qd, double* out) const override;
+  void mass_matrix(const double* q, double* out) const override;
+  /// Christoffel C(q, qd), n x n (METHODS.md §4). KDL gives only the vector c(v) = C(q, v) v;
+  /// since the Christoffel symbols are symmetric in their two velocity indices, c is a
+  /// quadratic form whose polarisation recovers C exactly: column j of C is
+  /// [c(qd + s e_j) - c(qd - s e_j)] / (4 s) for any s > 0 (s = |qd|_inf here).
+  /// Costs 2n RNE passes.
+  void coriolis(const double* q, const double* qd, double* out) const override;
+  void gravity(const double* q, double* out) const override;
+  void inverse_dynamics(const double* q, const double* qd, const double* qdd,
+                        double* out) const override;
+  /// T = 1/2 sum_i (twist_i . I_i twist_i), from the segment twists of
+  /// ChainFkSolverVel_recursive and the segment inertias.
+  void kinetic_energy(const double* q, const double* qd, double* out) const override;
+  void potential_energy(const double* q, double* out) const override;
+
+  /// C(q, qd) qd as KDL computes it (ChainDynParam::JntToCoriolis), n. One RNE pass.
+  void coriolis_vector(const double* q, const double* qd, double* out) const;
+
+ private:
+  void set_q(const double* q) const;
+  void set_qd(const double* qd) const;
+  void update_frames(const double* q) const;
+
+  int dof_;
+  std::vector<int> task_;
+  KDL::Vector gravity_;  // gravitational acceleration, base frame, m/s^2
+  KDL::Chain chain_;  // declared before the solvers, which keep a reference to it
+
+  mutable KDL::ChainFkSolverPos_recursive fk_solver_;
+  mutable KDL::ChainFkSolverVel_recursive fk_vel_solver_;
+  mutable KDL::ChainJntToJacSolver jac_solver_;
+  mutable KDL::ChainJntToJacDotSolver jac_dot_solver_;
+  mutable KDL::ChainDynParam dyn_param_;
+  mutable KDL::ChainIdSolver_RNE id_solver_;
+
+  // Work data sized once, so the kernels do not allocate.
+  mutable KDL::JntArrayVel state_;  // q and qd
+  mutable KDL::JntArray qdd_, torque_, torque_minus_, velocity_;
+  mutable KDL::Jacobian jac_;
+  mutable KDL::JntSpaceInertiaMatrix mass_;
+  mutable std::vector<KDL::Frame> frames_;
+  mutable std::vector<KDL::FrameVel> frame_vels_;
+  const KDL::Wrenches no_external_wrenches_;
+};
+
+}  // namespace dhgen
