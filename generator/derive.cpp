@@ -77,6 +77,7 @@ class Deriver {
   /// Pose of every joint frame in the base: origin o_k, axis z_k, rotation R_k.
   struct Poses {
     std::vector<Vec3> origin, axis;
+    std::vector<Vec3> step;  // origin[k] - origin[k-1] (origin[-1] = base origin)
     std::vector<Mat3> rotation;
   };
 
@@ -90,14 +91,16 @@ class Deriver {
     for (int k = 0; k < n(); ++k) {
       const Body& b = body(k);
       const Mat3 current = rotation(B, theta);
-      p = add(p, mul(current, b.pre.p));
+      Vec3 step = mul(current, b.pre.p);
       if (!is_identity(b.pre.R)) {
         B = rotate(current, b.pre.R);
         theta = 0;
       }
       const Vec3 z{B[0][2], B[1][2], B[2][2]};
       if (b.joint == JointType::revolute) theta = (theta + b.angle).expand();
-      else p = add(p, scale(in().q[k], z));
+      else step = add(step, scale(in().q[k], z));
+      p = add(p, step);
+      out.step.push_back(step);
       out.origin.push_back(p);
       out.axis.push_back(z);
       out.rotation.push_back(rotation(B, theta));
@@ -129,26 +132,26 @@ class Deriver {
     return {add(poses.origin[ref.owner], mul(R, ref.offset.p)), rotate(R, ref.offset.R)};
   }
   /// Geometric Jacobian of the end point: columns [z_k x (p_e - o_k); z_k] or [z_k; 0].
-  std::vector<std::array<ex, 6>> geometric_jacobian(const Poses& poses, const Vec3& end) {
-    std::vector<std::array<ex, 6>> cols;
-    for (int k = 0; k < n(); ++k) {
+  /// p_e - o_k is summed from the end, step by step, so that nothing cancels at run time.
+  std::vector<std::array<ex, 6>> geometric_jacobian(const Poses& poses) {
+    const FrameRef& tip = ch_.frames.back();
+    Vec3 r = mul(poses.rotation[tip.owner], tip.offset.p);
+    std::vector<std::array<ex, 6>> cols(n());
+    for (int k = n() - 1; k >= 0; --k) {
       const Vec3& z = poses.axis[k];
       if (body(k).joint == JointType::prismatic) {
-        cols.push_back({z[0], z[1], z[2], 0, 0, 0});
-        continue;
+        cols[k] = {z[0], z[1], z[2], 0, 0, 0};
+      } else {
+        const Vec3 v = cross(z, r);
+        cols[k] = {v[0], v[1], v[2], z[0], z[1], z[2]};
       }
-      const Vec3 r = I(Vec3{end[0] - poses.origin[k][0], end[1] - poses.origin[k][1],
-                            end[2] - poses.origin[k][2]});
-      const Vec3 v = cross(z, r);
-      cols.push_back({v[0], v[1], v[2], z[0], z[1], z[2]});
+      r = add(r, poses.step[k]);
     }
     return cols;
   }
   std::vector<ex> task_jacobian(const Poses& poses) {
-    const Vec3 end = frame_pose(poses, static_cast<int>(ch_.frames.size()) - 1).first;
-    const auto cols = geometric_jacobian(poses, end);
     std::vector<ex> out;
-    for (const auto& col : cols)
+    for (const auto& col : geometric_jacobian(poses))
       for (int row : ch_.task) out.push_back(col[row]);
     return out;
   }
@@ -372,10 +375,8 @@ std::vector<KernelProgram> derive_kernels(const Chain& chain) {
   {
     Recorder rec;
     Deriver d(chain, rec);
-    const auto poses = d.poses();
-    const Vec3 end = d.frame_pose(poses, frames - 1).first;
     std::vector<ex> all;
-    for (const auto& col : d.geometric_jacobian(poses, end)) all.insert(all.end(), col.begin(), col.end());
+    for (const auto& col : d.geometric_jacobian(d.poses())) all.insert(all.end(), col.begin(), col.end());
     out.push_back(kernel("jacobian_geometric", "geometric Jacobian [v; w] of the end point", 6,
                          n, false, false, rec, all));
   }

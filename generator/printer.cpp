@@ -47,6 +47,25 @@ std::pair<double, std::vector<ex>> split_product(const ex& e) {
   return {coeff, factors};
 }
 
+/// s23/c23 name sin/cos(q[1] + q[2]) (1-based joints); other angles are numbered n0, n1, ...
+std::string angle_suffix(const ex& angle, const std::vector<GiNaC::symbol>& joint_angles, int& generic) {
+  std::string suffix;
+  bool plain_sum = true;
+  ex rest = angle.expand();
+  for (std::size_t k = 0; k < joint_angles.size(); ++k) {
+    const ex c = rest.coeff(joint_angles[k], 1);
+    if (c.is_equal(1)) {
+      if (joint_angles.size() > 9 && !suffix.empty()) suffix += "_";
+      suffix += std::to_string(k + 1);
+    } else if (!c.is_zero()) {
+      plain_sum = false;
+    }
+    rest = rest.coeff(joint_angles[k], 0);
+  }
+  if (!plain_sum || suffix.empty() || !rest.is_zero()) suffix = "n" + std::to_string(generic++);
+  return suffix;
+}
+
 }  // namespace
 
 std::string Printer::print(const ex& e) {
@@ -132,8 +151,14 @@ std::string Printer::factor(const ex& e) {
 
 std::string Printer::statement(const ex& e) {
   const std::string text = print(e);
-  const bool sum = GiNaC::is_a<GiNaC::add>(e) && names_.count(e) == 0;
-  return sum ? text.substr(1, text.size() - 2) : text;
+  if (text.front() != '(') return text;
+  // Drop the outer parentheses only if they enclose the whole text.
+  int depth = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    depth += text[i] == '(' ? 1 : text[i] == ')' ? -1 : 0;
+    if (depth == 0 && i + 1 < text.size()) return text;
+  }
+  return text.substr(1, text.size() - 2);
 }
 
 PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
@@ -141,40 +166,32 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   NameMap names = inputs;
   PrintedKernel out;
 
-  // sin/cos of each distinct angle, computed once, in order of first use.
+  // sin/cos of each distinct angle, computed once, in order of first use; each function
+  // is emitted only where the kernel uses it.
   std::vector<ex> angles;
-  std::set<ex, GiNaC::ex_is_less> seen;
+  std::set<ex, GiNaC::ex_is_less> seen, used;
   const auto find_trig = [&](const ex& e) {
     for (GiNaC::const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
-      if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(*it) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(*it))
+      if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(*it) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(*it)) {
+        used.insert(*it);
         if (seen.insert(it->op(0)).second) angles.push_back(it->op(0));
+      }
   };
   for (const Temp& t : program.temps) find_trig(t.value);
   for (const ex& o : program.outputs) find_trig(o);
   Printer angle_printer(names);
   int generic = 0;
   for (const ex& angle : angles) {
-    // s23 = sin(q[1] + q[2]) for sums of joint angles (1-based), sn0.. otherwise.
-    std::string suffix;
-    bool plain_sum = true;
-    ex rest = angle.expand();
-    for (std::size_t k = 0; k < joint_angles.size(); ++k) {
-      const ex c = rest.coeff(joint_angles[k], 1);
-      if (c.is_equal(1)) {
-        if (joint_angles.size() > 9 && !suffix.empty()) suffix += "_";
-        suffix += std::to_string(k + 1);
-      } else if (!c.is_zero()) {
-        plain_sum = false;
-      }
-      rest = rest.coeff(joint_angles[k], 0);
-    }
-    if (!plain_sum || suffix.empty() || !rest.is_zero()) suffix = "n" + std::to_string(generic++);
+    const std::string suffix = angle_suffix(angle, joint_angles, generic);
     const std::string arg = angle_printer.statement(angle);
-    names[GiNaC::sin(angle)] = "s" + suffix;
-    names[GiNaC::cos(angle)] = "c" + suffix;
-    out.lines.push_back("const double s" + suffix + " = std::sin(" + arg + "), c" + suffix +
-                        " = std::cos(" + arg + ");");
-    out.ops.calls += 2;
+    const std::pair<ex, std::string> functions[] = {{GiNaC::sin(angle), "sin"}, {GiNaC::cos(angle), "cos"}};
+    for (const auto& [fn, call] : functions) {
+      if (used.count(fn) == 0) continue;
+      const std::string name = call.substr(0, 1) + suffix;
+      names[fn] = name;
+      out.lines.push_back("const double " + name + " = std::" + call + "(" + arg + ");");
+      out.ops.calls += 1;
+    }
   }
   out.ops += angle_printer.ops();
 

@@ -1,0 +1,97 @@
+// The generated kernels against the numeric reference (an independent evaluation of the
+// same model: DH products, CRBA, RNEA, exact dM/dq), and against identities they must meet.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+
+#include "backends.hpp"
+#include "bundled.hpp"
+#include "numeric_reference.hpp"
+#include "support.hpp"
+
+namespace dhgen {
+namespace {
+
+constexpr int kStates = 200;
+constexpr double kTol = 1e-10;
+
+class Generated : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    model = load_model(test::robot_path(GetParam()));
+    generated = make_kernels(model, "generated");
+    numeric = make_kernels(model, "numeric");
+  }
+  Model model;
+  std::unique_ptr<Kernels> generated, numeric;
+};
+
+TEST_P(Generated, MatchesNumericReferenceAtRandomStates) {
+  test::RandomStates rs(2024);
+  const int n = generated->dof();
+  ASSERT_EQ(n, numeric->dof());
+  ASSERT_EQ(generated->task_rows(), numeric->task_rows());
+  ASSERT_EQ(generated->frame_count(), numeric->frame_count());
+  for (int s = 0; s < kStates; ++s) {
+    const Eigen::VectorXd q = rs.vector(n), qd = rs.vector(n, 2.0), qdd = rs.vector(n, 5.0);
+    SCOPED_TRACE("state " + std::to_string(s));
+    Eigen::VectorXd fg(12 * generated->frame_count()), fn(12 * numeric->frame_count());
+    generated->frames(q.data(), fg.data());
+    numeric->frames(q.data(), fn.data());
+    EXPECT_MATRIX_NEAR(fg, fn, kTol);
+    EXPECT_MATRIX_NEAR(generated->position(q), numeric->position(q), kTol);
+    EXPECT_MATRIX_NEAR(generated->orientation(q), numeric->orientation(q), kTol);
+    EXPECT_MATRIX_NEAR(generated->J(q), numeric->J(q), kTol);
+    EXPECT_MATRIX_NEAR(generated->Jgeo(q), numeric->Jgeo(q), kTol);
+    EXPECT_MATRIX_NEAR(generated->Jdot(q, qd), numeric->Jdot(q, qd), kTol);
+    EXPECT_MATRIX_NEAR(generated->M(q), numeric->M(q), kTol);
+    EXPECT_MATRIX_NEAR(generated->C(q, qd), numeric->C(q, qd), kTol);
+    EXPECT_MATRIX_NEAR(generated->g(q), numeric->g(q), kTol);
+    EXPECT_MATRIX_NEAR(generated->tau(q, qd, qdd), numeric->tau(q, qd, qdd), kTol);
+    EXPECT_NEAR(generated->T(q, qd), numeric->T(q, qd), kTol * std::max(1.0, std::abs(numeric->T(q, qd))));
+    EXPECT_NEAR(generated->V(q), numeric->V(q), kTol * std::max(1.0, std::abs(numeric->V(q))));
+    if (HasFailure()) return;
+  }
+}
+
+TEST_P(Generated, DynamicsIdentities) {
+  test::RandomStates rs(7);
+  const int n = generated->dof();
+  const double h = 1e-6;
+  for (int s = 0; s < kStates; ++s) {
+    const Eigen::VectorXd q = rs.vector(n), qd = rs.vector(n, 2.0), qdd = rs.vector(n, 5.0);
+    SCOPED_TRACE("state " + std::to_string(s));
+    const Eigen::MatrixXd M = generated->M(q), C = generated->C(q, qd);
+    // tau = M qdd + C qd + g (Newton-Euler against the Lagrangian terms).
+    EXPECT_MATRIX_NEAR(generated->tau(q, qd, qdd), M * qdd + C * qd + generated->g(q), 1e-10);
+    // M symmetric positive definite.
+    EXPECT_MATRIX_NEAR(M, M.transpose(), 1e-14);
+    EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(M).info(), Eigen::Success);
+    // Mdot - 2C skew-symmetric, Mdot by central differences along qd.
+    const Eigen::MatrixXd Mdot = (generated->M(q + h * qd) - generated->M(q - h * qd)) / (2 * h);
+    const Eigen::MatrixXd S = Mdot - 2 * C;
+    EXPECT_MATRIX_NEAR(S, -S.transpose(), 1e-6);
+    // T = 1/2 qd^T M qd.
+    EXPECT_NEAR(generated->T(q, qd), 0.5 * qd.dot(M * qd), 1e-10 * (1 + generated->T(q, qd)));
+    // g = dV/dq and J = dfk/dq by central differences.
+    Eigen::VectorXd dV(n);
+    Eigen::MatrixXd dfk(3, n);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, i) * h;
+      dV[i] = (generated->V(q + e) - generated->V(q - e)) / (2 * h);
+      dfk.col(i) = (generated->position(q + e) - generated->position(q - e)) / (2 * h);
+    }
+    EXPECT_MATRIX_NEAR(dV, generated->g(q), 1e-6);
+    EXPECT_MATRIX_NEAR(dfk, generated->Jgeo(q).topRows(3), 1e-6);
+    // Jdot by central differences of J along qd.
+    const Eigen::MatrixXd dJ = (generated->J(q + h * qd) - generated->J(q - h * qd)) / (2 * h);
+    EXPECT_MATRIX_NEAR(dJ, generated->Jdot(q, qd), 1e-6);
+    if (HasFailure()) return;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, Generated, ::testing::ValuesIn(test::bundled_model_names()),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace dhgen
