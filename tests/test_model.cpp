@@ -1,0 +1,494 @@
+// Model files: the bundled robots load with the values their sources give, every kind of
+// bad input is rejected with a message naming file, line and field, the expression
+// language stays closed, and SHA-256 matches the FIPS 180-4 test vectors.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "model.hpp"
+#include "sha256.hpp"
+#include "support.hpp"
+
+namespace dhgen {
+namespace {
+
+using test::bundled_model_names;
+using test::robot_path;
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+/// End point of the last row's frame at joint values q (METHODS.md §1; Craig's form for the
+/// modified convention). An independent few-line product, to check the DH tables.
+Eigen::Vector3d end_point(const NumericModel& m, const Eigen::VectorXd& q) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  int j = 0;
+  for (const NumericLink& l : m.links) {
+    double theta = l.theta, d = l.d;
+    if (l.joint == JointType::revolute) theta += q[j++];
+    if (l.joint == JointType::prismatic) d += q[j++];
+    const Eigen::AngleAxisd rz(theta, Eigen::Vector3d::UnitZ()), rx(l.alpha, Eigen::Vector3d::UnitX());
+    const Eigen::Translation3d tz(0, 0, d), tx(l.a, 0, 0);
+    T = m.convention == Convention::standard ? T * rz * tz * tx * rx : T * rx * tx * rz * tz;
+  }
+  return T.translation();
+}
+
+// ---------------------------------------------------------------- bundled models
+
+struct Expected {
+  const char* name;
+  int dof;
+  std::size_t links;
+  std::vector<std::string> nonphysical;  // links whose published inertia needs the opt-out
+};
+const Expected bundled[] = {{"planar2r", 2, 2, {}},
+                            {"puma3", 3, 4, {"links[1].inertia"}},
+                            {"puma560", 6, 6, {"links[1].inertia", "links[3].inertia"}},
+                            {"stanford", 6, 6, {"links[5].inertia"}},
+                            {"panda", 7, 8, {}}};
+
+TEST(BundledModels, EveryFileLoadsWithoutUnexpectedWarnings) {
+  const std::vector<std::string> names = bundled_model_names();
+  ASSERT_FALSE(names.empty());
+  for (const std::string& name : names) {
+    std::vector<std::string> warnings;
+    const Model m = load_model(robot_path(name), &warnings);
+    EXPECT_EQ(m.name, name);
+    EXPECT_EQ(m.source, robot_path(name));
+    EXPECT_EQ(m.sha256, sha256_hex(read_bytes(robot_path(name))));
+    for (const std::string& w : warnings)
+      EXPECT_NE(w.find("allow_nonphysical_inertia is set"), std::string::npos) << name << ": " << w;
+  }
+}
+
+TEST(BundledModels, SizesAndNonphysicalInertiaWarnings) {
+  for (const Expected& e : bundled) {
+    SCOPED_TRACE(e.name);
+    std::vector<std::string> warnings;
+    const Model m = load_model(robot_path(e.name), &warnings);
+    EXPECT_EQ(m.dof(), e.dof);
+    EXPECT_EQ(m.links.size(), e.links);
+    ASSERT_EQ(warnings.size(), e.nonphysical.size());
+    for (std::size_t i = 0; i < warnings.size(); ++i) {
+      EXPECT_NE(warnings[i].find(e.nonphysical[i]), std::string::npos) << warnings[i];
+      EXPECT_NE(warnings[i].find("triangle inequality"), std::string::npos) << warnings[i];
+    }
+  }
+}
+
+TEST(BundledModels, Puma3MatchesMethodsSection2) {
+  const Model model = load_model(robot_path("puma3"));
+  const NumericModel m = evaluate_model(model);
+  ASSERT_EQ(m.links.size(), 4u);
+  EXPECT_EQ(m.convention, Convention::standard);
+  EXPECT_EQ(m.task, (std::vector<int>{0, 1, 2}));
+  EXPECT_MATRIX_NEAR(m.gravity, Eigen::Vector3d(0, 0, -9.81), 1e-15);
+  // Rows (a, alpha, d, theta offset), METHODS.md §2 / thesis table 2.3.
+  const double rows[4][4] = {{0, M_PI / 2, 0.6604, M_PI},
+                             {0.432, 0, 0.14909, M_PI},
+                             {0.02032, -M_PI / 2, 0, -M_PI / 2},
+                             {0, M_PI / 2, 0.432, 0}};
+  const double masses[3] = {2.27, 15.91, 11.36};
+  const double moments[3][3] = {{0.00376, 0.0169, 0.00376},
+                                {0.1237, 0.9897, 0.9897},
+                                {0.7067, 0.7067, 0.0074}};
+  for (int i = 0; i < 4; ++i) {
+    SCOPED_TRACE(i + 1);
+    const NumericLink& l = m.links[i];
+    EXPECT_DOUBLE_EQ(l.a, rows[i][0]);
+    EXPECT_DOUBLE_EQ(l.alpha, rows[i][1]);
+    EXPECT_DOUBLE_EQ(l.d, rows[i][2]);
+    EXPECT_DOUBLE_EQ(l.theta, rows[i][3]);
+    EXPECT_EQ(l.joint, i < 3 ? JointType::revolute : JointType::fixed);
+    EXPECT_DOUBLE_EQ(l.mass, i < 3 ? masses[i] : 0.0);
+    if (i < 3)
+      EXPECT_MATRIX_NEAR(l.inertia, Eigen::Vector3d(moments[i][0], moments[i][1], moments[i][2])
+                                        .asDiagonal().toDenseMatrix(), 1e-15);
+  }
+  EXPECT_MATRIX_NEAR(end_point(m, Eigen::Vector3d::Zero()), Eigen::Vector3d(0.864, 0.14909, 0.68072),
+                     1e-12);
+  // The twists stay exact expressions, not rounded numbers (METHODS.md §1).
+  EXPECT_EQ(model.links[0].alpha.str(), "(pi / 2)");
+}
+
+TEST(BundledModels, ZeroPoseEndPoints) {
+  const NumericModel puma = evaluate_model(load_model(robot_path("puma560")));
+  EXPECT_MATRIX_NEAR(end_point(puma, Eigen::VectorXd::Zero(6)),
+                     Eigen::Vector3d(0.4521, -0.15005, 0.4318), 1e-12);
+  const NumericModel panda = evaluate_model(load_model(robot_path("panda")));
+  EXPECT_EQ(panda.convention, Convention::modified);
+  EXPECT_MATRIX_NEAR(end_point(panda, Eigen::VectorXd::Zero(7)), Eigen::Vector3d(0.088, 0, 0.926),
+                     1e-12);
+  const NumericModel stanford = evaluate_model(load_model(robot_path("stanford")));
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
+  q[2] = 0.5;  // prismatic joint 3, m
+  EXPECT_MATRIX_NEAR(end_point(stanford, q), Eigen::Vector3d(0, 0.154, 0.412 + 0.5 + 0.263), 1e-12);
+  EXPECT_EQ(stanford.links[2].joint, JointType::prismatic);
+}
+
+TEST(BundledModels, Planar2rIsParameterised) {
+  const Model model = load_model(robot_path("planar2r"));
+  ASSERT_EQ(model.parameters.size(), 4u);
+  EXPECT_EQ(model.task, (std::vector<int>{0, 1}));
+  const NumericModel m = evaluate_model(model);
+  EXPECT_DOUBLE_EQ(m.links[1].a, 0.25);
+  EXPECT_DOUBLE_EQ(m.links[1].com.x(), -0.125);
+  EXPECT_DOUBLE_EQ(m.links[1].inertia(2, 2), 1.0 * 0.25 * 0.25 / 12);
+  EXPECT_DOUBLE_EQ(m.links[1].inertia(0, 0), 0.0);
+  // Parameters in declaration order: l1, l2, m1, m2.
+  const NumericModel longer = evaluate_model(model, {0.5, 0.25, 2.0, 1.0});
+  EXPECT_DOUBLE_EQ(longer.links[0].com.x(), -0.25);
+  EXPECT_DOUBLE_EQ(longer.links[0].inertia(1, 1), 2.0 * 0.5 * 0.5 / 12);
+}
+
+TEST(BundledModels, PandaFullInertiaOrder) {
+  // Gaz et al. link 1: Ixy = -1.39e-4, Ixz = 6.772e-3, Iyz = 1.9169e-2.
+  const NumericModel m = evaluate_model(load_model(robot_path("panda")));
+  const Eigen::Matrix3d& I = m.links[0].inertia;
+  EXPECT_DOUBLE_EQ(I(0, 1), -1.39e-4);
+  EXPECT_DOUBLE_EQ(I(0, 2), 6.772e-3);
+  EXPECT_DOUBLE_EQ(I(1, 2), 1.9169e-2);
+  EXPECT_DOUBLE_EQ(I(2, 1), 1.9169e-2);
+  EXPECT_DOUBLE_EQ(m.links[6].mass, 0.735522);
+}
+
+TEST(BundledModels, JointLimits) {
+  const Model m = load_model(robot_path("puma560"));
+  ASSERT_TRUE(m.links[1].q_min && m.links[1].q_max);
+  EXPECT_DOUBLE_EQ(*m.links[1].q_min, -45 * M_PI / 180);
+  EXPECT_DOUBLE_EQ(*m.links[1].q_max, 225 * M_PI / 180);
+  EXPECT_FALSE(load_model(robot_path("planar2r")).links[0].q_min);
+}
+
+// ---------------------------------------------------------------- rejected input
+
+// A valid one-link model. Lines: 1 name, 2 gravity, 3 links, 4 mass, 5 joint, 6 a, 7 alpha,
+// 8 d, 9 theta; text appended by the cases starts on line 10.
+const std::string base =
+    "name: arm\n"
+    "gravity: [0, 0, -9.81]\n"
+    "links:\n"
+    "  - mass: 1\n"
+    "    joint: revolute\n"
+    "    a: 0.5\n"
+    "    alpha: 0\n"
+    "    d: 0\n"
+    "    theta: 0\n";
+
+/// `base` with the link's line `key: value` replaced, or removed when `value` is empty
+/// (not for `mass`, the key that opens the list item).
+std::string with_link_value(const std::string& key, const std::string& value) {
+  std::string text = base;
+  for (const std::string indent : {"    ", "  - "}) {
+    const std::size_t at = text.find("\n" + indent + key + ":");
+    if (at == std::string::npos) continue;
+    const std::size_t end = text.find('\n', at + 1);
+    return text.replace(at + 1, end - at, value.empty() ? "" : indent + key + ": " + value + "\n");
+  }
+  ADD_FAILURE() << "no key " << key << " in the base model";
+  return text;
+}
+
+/// Asserts that `text` is rejected with a message naming bad.yaml, `line`, `field` and
+/// containing `message`.
+void expect_rejected(const std::string& text, int line, const std::string& field,
+                     const std::string& message) {
+  try {
+    load_model_text(text, "bad.yaml");
+    ADD_FAILURE() << "accepted:\n" << text;
+  } catch (const ModelError& e) {
+    const std::string what = e.what();
+    const std::string where = line > 0 ? "bad.yaml:" + std::to_string(line) + ":" : "bad.yaml:";
+    EXPECT_EQ(what.rfind(where, 0), 0u) << what;
+    EXPECT_NE(what.find("field '" + field + "'"), std::string::npos) << what;
+    EXPECT_NE(what.find(message), std::string::npos) << what;
+    EXPECT_EQ(e.line, line) << what;
+  }
+}
+
+TEST(RejectedInput, TheBaseModelIsValid) {
+  std::vector<std::string> warnings;
+  const Model m = load_model_text(base, "bad.yaml", &warnings);
+  EXPECT_EQ(m.dof(), 1);
+  EXPECT_EQ(m.links[0].name, "link1");
+  EXPECT_EQ(m.links[0].line, 4);
+  EXPECT_EQ(m.source, "bad.yaml");
+  EXPECT_EQ(m.sha256, sha256_hex(base));
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST(RejectedInput, UnknownKeys) {
+  expect_rejected(base + "colour: red\n", 10, "colour",
+                  "unknown key 'colour'; expected one of name, description, convention");
+  expect_rejected(base + "    mas: 1\n", 10, "links[1].mas",
+                  "unknown key 'mas'; expected one of name, joint, a, alpha");
+  expect_rejected(base + "    a: 2\n", 10, "links[1].a", "duplicate key 'a' (first given on line 6)");
+  expect_rejected(base + "<<: {x: 1}\n", 10, "<<", "unknown key '<<'");
+}
+
+TEST(RejectedInput, MissingFields) {
+  expect_rejected(base.substr(base.find('\n') + 1), 1, "name", "missing required key 'name'");
+  expect_rejected("name: arm\nlinks: []\n", 1, "gravity", "missing required key 'gravity'");
+  expect_rejected("name: arm\ngravity: [0, 0, -9.81]\n", 1, "links", "missing required key 'links'");
+  for (const char* key : {"joint", "a", "alpha", "d", "theta"})
+    expect_rejected(with_link_value(key, ""), 4, std::string("links[1].") + key,
+                    std::string("missing required key '") + key + "'");
+}
+
+TEST(RejectedInput, MistypedFields) {
+  expect_rejected(with_link_value("a", "[1, 2]"), 6, "links[1].a",
+                  "expected a number or an expression such as pi/2 or l1/2, got a list");
+  expect_rejected(with_link_value("a", ""), 4, "links[1].a", "missing required key 'a'");
+  expect_rejected(with_link_value("alpha", "{x: 1}"), 7, "links[1].alpha", "got a mapping");
+  expect_rejected(with_link_value("d", ""), 4, "links[1].d", "missing");
+  expect_rejected(with_link_value("mass", "~"), 4, "links[1].mass", "got nothing");
+  expect_rejected("name: arm\ngravity: 9.81\nlinks: []\n", 2, "gravity",
+                  "expected a list of 3 values [x, y, z], got the scalar '9.81'");
+  expect_rejected("name: arm\ngravity: [0, -9.81]\nlinks: []\n", 2, "gravity", "got a list of 2 item(s)");
+  expect_rejected(base + "    com: [0, 0]\n", 10, "links[1].com", "expected a list of 3 values");
+  expect_rejected(base + "    inertia: [1, 1, 1, 0]\n", 10, "links[1].inertia",
+                  "expected [Ixx, Iyy, Izz] or [Ixx, Iyy, Izz, Ixy, Iyz, Ixz], got a list of 4 items");
+  expect_rejected("- 1\n- 2\n", 1, "", "expected a mapping of model keys");
+  expect_rejected("", 1, "", "got nothing");
+  expect_rejected("name: [arm]\n", 1, "name", "expected a name, got a list");
+  expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks: {joint: revolute}\n", 3, "links",
+                  "expected a list of 1 to 64 DH rows, got a mapping");
+  expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks:\n  - 5\n", 4, "links[1]",
+                  "expected a mapping (joint, a, alpha, d, theta, ...)");
+  expect_rejected(base + "allow_nonphysical_inertia: yes\n", 10, "allow_nonphysical_inertia",
+                  "expected true or false, got 'yes'");
+}
+
+TEST(RejectedInput, UnknownJointTypeAndConvention) {
+  expect_rejected(with_link_value("joint", "spherical"), 5, "links[1].joint",
+                  "unknown joint type 'spherical'; expected one of revolute, prismatic, fixed");
+  expect_rejected(base + "convention: craig\n", 10, "convention",
+                  "unknown convention 'craig'; expected standard or modified");
+}
+
+TEST(RejectedInput, NegativeMass) {
+  expect_rejected(with_link_value("mass", "-1"), 4, "links[1].mass", "negative mass -1 kg");
+  expect_rejected(with_link_value("mass", "m") + "parameters: {m: -2}\n", 4, "links[1].mass",
+                  "negative mass -2 kg");
+  EXPECT_NO_THROW(load_model_text(with_link_value("mass", "0"), "bad.yaml"));
+}
+
+TEST(RejectedInput, NonphysicalInertia) {
+  expect_rejected(base + "    inertia: [1, 1, 1, 2, 0, 0]\n", 10, "links[1].inertia",
+                  "inertia is not positive semidefinite");
+  expect_rejected(base + "    inertia: [-1, 1, 1]\n", 10, "links[1].inertia", "not positive semidefinite");
+  expect_rejected(base + "    inertia: [1, 1, 3]\n", 10, "links[1].inertia",
+                  "principal moments (1, 1, 3) break the triangle inequality I1 + I2 >= I3");
+  // Off-diagonal terms count: the diagonal (1, 2, 2) is fine, the principal moments
+  // (1, 1, 3) are not.
+  expect_rejected(base + "    inertia: [1, 2, 2, 0, 1, 0]\n", 10, "links[1].inertia",
+                  "principal moments (1, 1, 3) break the triangle inequality");
+  // A thin rod sits on the boundary, up to rounding of the published digits.
+  EXPECT_NO_THROW(load_model_text(base + "    inertia: [0, 0.0052083333, 0.0052083333]\n", "bad.yaml"));
+  EXPECT_NO_THROW(load_model_text(base + "    inertia: [0.002, 0.001, 0.001]\n", "bad.yaml"));
+}
+
+TEST(RejectedInput, NonphysicalInertiaOptOut) {
+  const std::string rod = base + "    inertia: [0, 0.35, 0]\n";
+  expect_rejected(rod, 10, "links[1].inertia", "set allow_nonphysical_inertia: true");
+  std::vector<std::string> warnings;
+  EXPECT_NO_THROW(load_model_text(rod + "allow_nonphysical_inertia: true\n", "bad.yaml", &warnings));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].rfind("bad.yaml: links[1].inertia: principal moments (0, 0, 0.35)", 0), 0u)
+      << warnings[0];
+  // The opt-out covers the triangle inequality only, never an indefinite inertia.
+  expect_rejected(base + "    inertia: [-1, 1, 1]\nallow_nonphysical_inertia: true\n", 10,
+                  "links[1].inertia", "not positive semidefinite");
+  warnings.clear();
+  load_model_text(base + "allow_nonphysical_inertia: true\n", "bad.yaml", &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("every inertia is physical"), std::string::npos);
+}
+
+TEST(RejectedInput, NonFiniteNumbers) {
+  for (const char* text : {".inf", "-.inf", "+.Inf", ".nan", ".NaN"})
+    expect_rejected(with_link_value("a", text), 6, "links[1].a",
+                    std::string("non-finite number '") + text + "'");
+  expect_rejected(with_link_value("a", "1/0"), 6, "links[1].a",
+                  "'1/0' evaluates to inf with the parameters' default values");
+  expect_rejected(with_link_value("a", "sqrt(-1)"), 6, "links[1].a", "evaluates to");
+  expect_rejected(with_link_value("a", "1e999"), 6, "links[1].a", "evaluates to inf");
+  expect_rejected(with_link_value("a", "1/(l-1)") + "parameters: {l: 1}\n", 6, "links[1].a",
+                  "evaluates to inf");
+  expect_rejected(base + "parameters: {l: .inf}\n", 10, "parameters.l", "non-finite number");
+  expect_rejected("name: arm\ngravity: [0, 0, .nan]\nlinks: []\n", 2, "gravity[3]", "non-finite");
+}
+
+TEST(RejectedInput, UnknownParameters) {
+  expect_rejected(with_link_value("a", "l9"), 6, "links[1].a",
+                  "unknown parameter 'l9' in 'l9'; the file declares no parameters");
+  expect_rejected(with_link_value("a", "2*l9") + "parameters: {l1: 1, l2: 2}\n", 6, "links[1].a",
+                  "unknown parameter 'l9' in '2*l9'; declared parameters: l1, l2");
+  // A Python-style injection is just an unknown name, then a syntax error.
+  expect_rejected(with_link_value("a", "__import__"), 6, "links[1].a", "unknown parameter '__import__'");
+  expect_rejected(with_link_value("a", "__import__('os')"), 6, "links[1].a", "malformed expression");
+}
+
+TEST(RejectedInput, MalformedExpressions) {
+  expect_rejected(with_link_value("a", "1+"), 6, "links[1].a",
+                  "malformed expression '1+': expected a number, a name or '(' at column 3");
+  expect_rejected(with_link_value("a", "pi//2"), 6, "links[1].a", "unexpected '/' at column 4");
+  expect_rejected(with_link_value("a", "'system(\"x\")'"), 6, "links[1].a", "malformed expression");
+  expect_rejected(with_link_value("a", "a;b"), 6, "links[1].a", "unexpected ';'");
+  expect_rejected(with_link_value("a", "exp(1)"), 6, "links[1].a", "malformed expression 'exp(1)'");
+  expect_rejected(with_link_value("a", "true"), 6, "links[1].a", "reserved word");
+  expect_rejected(with_link_value("a", "0x10"), 6, "links[1].a", "malformed expression");
+  expect_rejected(with_link_value("a", "''"), 6, "links[1].a", "malformed expression ''");
+}
+
+TEST(RejectedInput, ParametersAndLimitsAreConstants) {
+  expect_rejected(base + "parameters: {l1: [1]}\n", 10, "parameters.l1", "expected a number");
+  expect_rejected(base + "parameters: {l1: 1, l2: l1}\n", 10, "parameters.l2",
+                  "expected a constant, found the name 'l1'");
+  expect_rejected(base + "parameters: [l1]\n", 10, "parameters", "expected a mapping of parameter names");
+  expect_rejected(base + "parameters: {l1: 1, l1: 2}\n", 10, "parameters.l1", "duplicate parameter 'l1'");
+  expect_rejected(base + "    limits: [1, 0]\n", 10, "links[1].limits", "expected min < max, got [1, 0]");
+  expect_rejected(base + "    limits: [-1]\n", 10, "links[1].limits", "expected [min, max]");
+  expect_rejected(base + "    limits: [-lim, 1]\nparameters: {lim: 1}\n", 10, "links[1].limits[1]",
+                  "parameters cannot be used here");
+  expect_rejected(with_link_value("joint", "fixed") + "    limits: [-1, 1]\n", 10, "links[1].limits",
+                  "a fixed row has no joint variable to limit");
+  const Model m = load_model_text(base + "    limits: [-pi/2, pi/2]\n", "bad.yaml");
+  EXPECT_DOUBLE_EQ(*m.links[0].q_max, M_PI / 2);
+}
+
+TEST(RejectedInput, Names) {
+  for (const char* name : {"9lives", "int", "pi", "a-b", "__x", "_Arm", "'arm; rm -rf /'"})
+    expect_rejected(std::string("name: ") + name + base.substr(base.find('\n')), 1, "name",
+                    "is not a valid name");
+  expect_rejected(base + "    name: a.b\n", 10, "links[1].name", "'a.b' is not a valid name");
+  expect_rejected(base + "parameters: {__import__: 1}\n", 10, "parameters.__import__", "not a valid name");
+  expect_rejected(base + "parameters: {two words: 1}\n", 10, "parameters.two words", "not a valid name");
+  const std::string two = base + "    name: arm1\n" + base.substr(base.find("  - mass")) + "    name: arm1\n";
+  expect_rejected(two, 11, "links[2]", "duplicate link name 'arm1' (also links[1], line 4)");
+}
+
+TEST(RejectedInput, NoJoint) {
+  expect_rejected(with_link_value("joint", "fixed"), 3, "links",
+                  "the model has no joint: every row is fixed");
+  expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks: []\n", 3, "links",
+                  "expected a list of 1 to 64 DH rows, got a list of 0 item(s)");
+}
+
+TEST(RejectedInput, Task) {
+  expect_rejected(base + "task: [y, x]\n", 10, "task", "expected a non-empty subset of [x, y, z] in that order");
+  expect_rejected(base + "task: [x, x]\n", 10, "task", "without repeats");
+  expect_rejected(base + "task: [x, w]\n", 10, "task[2]", "unknown task coordinate 'w'");
+  expect_rejected(base + "task: []\n", 10, "task", "got a list of 0 item(s)");
+  EXPECT_EQ(load_model_text(base + "task: [x, z]\n", "bad.yaml").task, (std::vector<int>{0, 2}));
+}
+
+TEST(RejectedInput, Description) {
+  const Model m = load_model_text(base + "description: >\n  two\n  lines\n", "bad.yaml");
+  EXPECT_EQ(m.description, "two lines");
+  expect_rejected(base + "description: ends */ a comment\n", 10, "description", "must not contain '*/'");
+  expect_rejected(base + "description: \"a\\\\b\"\n", 10, "description", "control characters or '\\'");
+  expect_rejected(base + "description: \"bell \\a\"\n", 10, "description", "control characters");
+}
+
+TEST(RejectedInput, YamlSyntaxError) {
+  try {
+    load_model_text("name: arm\ngravity: [0, 0, -9.81\nlinks: []\n", "bad.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ModelError& e) {
+    EXPECT_GT(e.line, 0);
+    EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RejectedInput, Sizes) {
+  expect_rejected(base + "# " + std::string(1 << 20, 'x') + "\n", 0, "", "larger than 1 MiB");
+  std::string many = base;
+  for (int i = 0; i < 64; ++i) many += base.substr(base.find("  - mass"));
+  expect_rejected(many, 3, "links", "expected a list of 1 to 64 DH rows, got a list of 65 item(s)");
+}
+
+TEST(RejectedInput, UnreadableFile) {
+  const std::string path = "/nonexistent/dir/robot.yaml";
+  try {
+    load_model(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(e.file, path);
+    EXPECT_EQ(e.line, 0);
+    EXPECT_NE(std::string(e.what()).find("cannot read file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Warnings, UnusedParameters) {
+  std::vector<std::string> warnings;
+  const Model m = load_model_text(with_link_value("a", "l1") + "parameters: {l1: 0.5, spare: 3}\n",
+                                  "bad.yaml", &warnings);
+  EXPECT_EQ(m.parameters.size(), 2u);
+  EXPECT_EQ(warnings, (std::vector<std::string>{"bad.yaml: parameter 'spare' is never used"}));
+  // Without a warnings vector the model still loads.
+  EXPECT_NO_THROW(load_model_text(base + "parameters: {spare: 3}\n", "bad.yaml"));
+}
+
+// ---------------------------------------------------------------- expression language
+
+TEST(Expressions, AcceptsTheModelFileLanguage) {
+  const std::map<std::string, double> p = {{"l1", 0.25}, {"m1", 2.0}};
+  EXPECT_DOUBLE_EQ(parse_expr("-pi/2").evaluate(p), -M_PI / 2);
+  EXPECT_DOUBLE_EQ(parse_expr("l1/2").evaluate(p), 0.125);
+  EXPECT_DOUBLE_EQ(parse_expr("2*m1*l1^2/12").evaluate(p), 2 * 2.0 * 0.0625 / 12);
+  EXPECT_DOUBLE_EQ(parse_expr("sqrt(2)/2").evaluate(p), std::sqrt(2.0) / 2);
+  EXPECT_DOUBLE_EQ(parse_expr(" cos(pi) + sin(0) ").evaluate(p), -1.0);
+  EXPECT_DOUBLE_EQ(parse_expr("1.5e-3").evaluate(p), 1.5e-3);
+}
+
+TEST(Expressions, RejectsEverythingElse) {
+  for (const char* text : {"system(\"x\")", "a;b", "1+", "__import__(\"os\")", "exp(1)", "int",
+                           "return", "sin", "pi(2)", "1 2", "l1 ** 2", "\"x\"", "$(ls)", "", "(1"})
+    EXPECT_THROW(parse_expr(text), ExprError) << text;
+  try {
+    parse_expr("1+");
+  } catch (const ExprError& e) {
+    EXPECT_EQ(e.column, 3);
+  }
+  EXPECT_FALSE(is_identifier("pi"));
+  EXPECT_FALSE(is_identifier("double"));
+  EXPECT_TRUE(is_identifier("l1"));
+}
+
+// ---------------------------------------------------------------- SHA-256
+
+TEST(Sha256, Fips180Vectors) {
+  EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST(Sha256, PaddingBoundaries) {
+  // Reference digests from Python's hashlib: lengths around the 56- and 64-byte boundaries.
+  const std::pair<int, const char*> cases[] = {
+      {55, "9f4390f8d30c2dd92ec9f095b65e2b9ae9b0a925a5258e241c9f1e910f734318"},
+      {56, "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a"},
+      {63, "7d3e74a05d7db15bce4ad9ec0658ea98e3f06eeecf16b4c6fff2da457ddc2f34"},
+      {64, "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb"},
+      {65, "635361c48bb9eab14198e76ea8ab7f1a41685d6ad62aa9146d301d4f17eb0ae0"},
+      {120, "2f3d335432c70b580af0e8e1b3674a7c020d683aa5f73aaaedfdc55af904c21c"}};
+  for (const auto& [n, digest] : cases) EXPECT_EQ(sha256_hex(std::string(n, 'a')), digest) << n;
+  std::string all_bytes;
+  for (int b = 0; b < 256; ++b) all_bytes += static_cast<char>(b);
+  EXPECT_EQ(sha256_hex(all_bytes), "40aff2e9d2d8922e47afd4648e6967497158785fbd1da870e7110266bf944880");
+}
+
+}  // namespace
+}  // namespace dhgen
