@@ -30,16 +30,9 @@ GiNaC::numeric decimal(const std::string& text) {
   return exponent >= 0 ? value * scale : value / scale;
 }
 
-/// Constants that are not rational (cos(1/10), sqrt(2)) become floating-point numbers; exact
-/// values such as cos(pi/2) = 0 have already been evaluated by GiNaC.
-ex fold(const ex& e) {
-  const ex x = e.expand();
-  if (GiNaC::is_a<GiNaC::numeric>(x)) return x;
-  bool has_symbol = false;
-  for (GiNaC::const_preorder_iterator it = x.preorder_begin(); it != x.preorder_end(); ++it)
-    if (GiNaC::is_a<GiNaC::symbol>(*it)) has_symbol = true;
-  return has_symbol ? x : x.evalf();
-}
+/// Expanded, exact: irrational constants such as sqrt(2) or cos(1/10) stay symbolic and
+/// become numbers only when printed, so that results do not depend on summation order.
+ex fold(const ex& e) { return e.expand(); }
 
 Vec3 fold(const Vec3& v) { return {fold(v[0]), fold(v[1]), fold(v[2])}; }
 

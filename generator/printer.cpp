@@ -31,6 +31,13 @@ namespace {
 
 double to_double(const ex& e) { return GiNaC::ex_to<GiNaC::numeric>(e.evalf()).to_double(); }
 
+/// Constants stay exact through derivation (sqrt(2), cos(1/10)) and become numbers here.
+bool is_constant(const ex& e) {
+  for (GiNaC::const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
+    if (GiNaC::is_a<GiNaC::symbol>(*it)) return false;
+  return true;
+}
+
 bool is_negative_number(const ex& e) {
   return GiNaC::is_a<GiNaC::numeric>(e) && to_double(e) < 0;
 }
@@ -41,7 +48,7 @@ std::pair<double, std::vector<ex>> split_product(const ex& e) {
   std::vector<ex> factors;
   if (!GiNaC::is_a<GiNaC::mul>(e)) return {coeff, {e}};
   for (std::size_t i = 0; i < e.nops(); ++i) {
-    if (GiNaC::is_a<GiNaC::numeric>(e.op(i))) coeff *= to_double(e.op(i));
+    if (is_constant(e.op(i))) coeff *= to_double(e.op(i));
     else factors.push_back(e.op(i));
   }
   return {coeff, factors};
@@ -69,7 +76,7 @@ std::string angle_suffix(const ex& angle, const std::vector<GiNaC::symbol>& join
 }  // namespace
 
 std::string Printer::print(const ex& e) {
-  if (GiNaC::is_a<GiNaC::numeric>(e)) return double_literal(to_double(e));
+  if (is_constant(e)) return double_literal(to_double(e));
   if (auto it = names_.find(e); it != names_.end()) return it->second;
   if (GiNaC::is_a<GiNaC::add>(e)) return print_add(e);
   if (GiNaC::is_a<GiNaC::mul>(e)) return print_mul(e);
@@ -173,13 +180,22 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   const auto find_trig = [&](const ex& e) {
     for (GiNaC::const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
       if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(*it) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(*it)) {
+        if (is_constant(it->op(0))) continue;
         used.insert(*it);
         if (seen.insert(it->op(0)).second) angles.push_back(it->op(0));
       }
   };
   for (const Temp& t : program.temps) find_trig(t.value);
   for (const ex& o : program.outputs) find_trig(o);
+  // GiNaC orders terms by hash values that change from build to build: sort by text.
   Printer angle_printer(names);
+  std::vector<std::pair<std::string, ex>> by_text;
+  for (const ex& angle : angles) by_text.emplace_back(Printer(names).statement(angle), angle);
+  std::sort(by_text.begin(), by_text.end(), [](const auto& a, const auto& b) {
+    return a.first.size() != b.first.size() ? a.first.size() < b.first.size() : a.first < b.first;
+  });
+  angles.clear();
+  for (const auto& [text, angle] : by_text) angles.push_back(angle);
   int generic = 0;
   for (const ex& angle : angles) {
     const std::string suffix = angle_suffix(angle, joint_angles, generic);

@@ -31,7 +31,7 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 }
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
-/// Operations: 122 mul, 86 add, 14 calls.
+/// Operations: 80 mul, 44 add, 14 calls.
 void fk(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 1> out;
@@ -41,7 +41,7 @@ inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, c
 }
 
 /// every DH frame: position (3) and rotation (3x3). Output: 12 x 8, 96 values.
-/// Operations: 122 mul, 86 add, 14 calls.
+/// Operations: 80 mul, 44 add, 14 calls.
 void frames(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 8> frames(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 8> out;
@@ -51,7 +51,7 @@ inline Eigen::Matrix<double, 12, 8> frames(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// task-row position Jacobian du/dq. Output: 3 x 7, 21 values.
-/// Operations: 143 mul, 94 add, 12 calls.
+/// Operations: 102 mul, 53 add, 12 calls.
 void jacobian(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 7> jacobian(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 7> out;
@@ -61,7 +61,7 @@ inline Eigen::Matrix<double, 3, 7> jacobian(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// geometric Jacobian [v; w] of the end point. Output: 6 x 7, 42 values.
-/// Operations: 143 mul, 94 add, 12 calls.
+/// Operations: 102 mul, 53 add, 12 calls.
 void jacobian_geometric(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 7> jacobian_geometric(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 7> out;
@@ -71,7 +71,7 @@ inline Eigen::Matrix<double, 6, 7> jacobian_geometric(const Eigen::Matrix<double
 }
 
 /// time derivative of the task-row Jacobian. Output: 3 x 7, 21 values.
-/// Operations: 417 mul, 257 add, 12 calls.
+/// Operations: 323 mul, 174 add, 12 calls.
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 7> jacobian_dot(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 7> out;
@@ -81,7 +81,7 @@ inline Eigen::Matrix<double, 3, 7> jacobian_dot(const Eigen::Matrix<double, dof,
 }
 
 /// joint-space inertia matrix M(q). Output: 7 x 7, 49 values.
-/// Operations: 380 mul, 345 add, 12 calls.
+/// Operations: 235 mul, 200 add, 12 calls.
 void mass_matrix(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 7, 7> mass_matrix(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 7, 7> out;
@@ -91,7 +91,7 @@ inline Eigen::Matrix<double, 7, 7> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 7 x 7, 49 values.
-/// Operations: 1994 mul, 1470 add, 12 calls.
+/// Operations: 1425 mul, 914 add, 12 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 7, 7> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 7, 7> out;
@@ -101,7 +101,7 @@ inline Eigen::Matrix<double, 7, 7> coriolis(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// gravity torque g(q) = dV/dq. Output: 7 x 1, 7 values.
-/// Operations: 157 mul, 121 add, 12 calls.
+/// Operations: 120 mul, 81 add, 12 calls.
 void gravity(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 7, 1> gravity(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 7, 1> out;
@@ -111,7 +111,7 @@ inline Eigen::Matrix<double, 7, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g (Newton-Euler). Output: 7 x 1, 7 values.
-/// Operations: 519 mul, 425 add, 12 calls.
+/// Operations: 447 mul, 351 add, 12 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 7, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
   Eigen::Matrix<double, 7, 1> out;
@@ -121,7 +121,7 @@ inline Eigen::Matrix<double, 7, 1> inverse_dynamics(const Eigen::Matrix<double, 
 }
 
 /// kinetic energy T. Output: 1 x 1, 1 values.
-/// Operations: 223 mul, 156 add, 12 calls.
+/// Operations: 194 mul, 128 add, 12 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;
@@ -131,7 +131,7 @@ inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, do
 }
 
 /// potential energy V. Output: 1 x 1, 1 values.
-/// Operations: 58 mul, 51 add, 12 calls.
+/// Operations: 46 mul, 36 add, 12 calls.
 void potential_energy(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;

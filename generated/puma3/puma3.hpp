@@ -31,7 +31,7 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 }
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
-/// Operations: 27 mul, 22 add, 6 calls.
+/// Operations: 17 mul, 10 add, 6 calls.
 void fk(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 1> out;
@@ -41,7 +41,7 @@ inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, c
 }
 
 /// every DH frame: position (3) and rotation (3x3). Output: 12 x 4, 48 values.
-/// Operations: 39 mul, 33 add, 6 calls.
+/// Operations: 22 mul, 13 add, 6 calls.
 void frames(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 4> frames(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 4> out;
@@ -51,7 +51,7 @@ inline Eigen::Matrix<double, 12, 4> frames(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// task-row position Jacobian du/dq. Output: 3 x 3, 9 values.
-/// Operations: 39 mul, 27 add, 6 calls.
+/// Operations: 25 mul, 11 add, 6 calls.
 void jacobian(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 3> jacobian(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 3> out;
@@ -61,7 +61,7 @@ inline Eigen::Matrix<double, 3, 3> jacobian(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// geometric Jacobian [v; w] of the end point. Output: 6 x 3, 18 values.
-/// Operations: 39 mul, 27 add, 6 calls.
+/// Operations: 25 mul, 11 add, 6 calls.
 void jacobian_geometric(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 3> jacobian_geometric(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 3> out;
@@ -71,7 +71,7 @@ inline Eigen::Matrix<double, 6, 3> jacobian_geometric(const Eigen::Matrix<double
 }
 
 /// time derivative of the task-row Jacobian. Output: 3 x 3, 9 values.
-/// Operations: 139 mul, 71 add, 6 calls.
+/// Operations: 91 mul, 37 add, 6 calls.
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 3> jacobian_dot(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 3> out;
@@ -81,7 +81,7 @@ inline Eigen::Matrix<double, 3, 3> jacobian_dot(const Eigen::Matrix<double, dof,
 }
 
 /// joint-space inertia matrix M(q). Output: 3 x 3, 9 values.
-/// Operations: 46 mul, 41 add, 4 calls.
+/// Operations: 32 mul, 26 add, 4 calls.
 void mass_matrix(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 3> mass_matrix(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 3> out;
@@ -91,7 +91,7 @@ inline Eigen::Matrix<double, 3, 3> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 3 x 3, 9 values.
-/// Operations: 116 mul, 67 add, 4 calls.
+/// Operations: 98 mul, 48 add, 4 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 3> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 3> out;
@@ -101,7 +101,7 @@ inline Eigen::Matrix<double, 3, 3> coriolis(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// gravity torque g(q) = dV/dq. Output: 3 x 1, 3 values.
-/// Operations: 30 mul, 21 add, 4 calls.
+/// Operations: 21 mul, 10 add, 4 calls.
 void gravity(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 1> gravity(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 1> out;
@@ -111,7 +111,7 @@ inline Eigen::Matrix<double, 3, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g (Newton-Euler). Output: 3 x 1, 3 values.
-/// Operations: 128 mul, 93 add, 4 calls.
+/// Operations: 110 mul, 72 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 1> out;
@@ -121,7 +121,7 @@ inline Eigen::Matrix<double, 3, 1> inverse_dynamics(const Eigen::Matrix<double, 
 }
 
 /// kinetic energy T. Output: 1 x 1, 1 values.
-/// Operations: 57 mul, 33 add, 4 calls.
+/// Operations: 50 mul, 24 add, 4 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;
@@ -131,7 +131,7 @@ inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, do
 }
 
 /// potential energy V. Output: 1 x 1, 1 values.
-/// Operations: 6 mul, 10 add, 3 calls.
+/// Operations: 6 mul, 7 add, 3 calls.
 void potential_energy(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;

@@ -31,7 +31,7 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 }
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
-/// Operations: 80 mul, 55 add, 12 calls.
+/// Operations: 51 mul, 25 add, 12 calls.
 void fk(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 1> out;
@@ -41,7 +41,7 @@ inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, c
 }
 
 /// every DH frame: position (3) and rotation (3x3). Output: 12 x 6, 72 values.
-/// Operations: 90 mul, 60 add, 12 calls.
+/// Operations: 58 mul, 28 add, 12 calls.
 void frames(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 6> frames(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 6> out;
@@ -51,7 +51,7 @@ inline Eigen::Matrix<double, 12, 6> frames(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// task-row position Jacobian du/dq. Output: 3 x 6, 18 values.
-/// Operations: 39 mul, 25 add, 6 calls.
+/// Operations: 25 mul, 11 add, 6 calls.
 void jacobian(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 6> jacobian(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 6> out;
@@ -61,7 +61,7 @@ inline Eigen::Matrix<double, 3, 6> jacobian(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// geometric Jacobian [v; w] of the end point. Output: 6 x 6, 36 values.
-/// Operations: 71 mul, 49 add, 10 calls.
+/// Operations: 41 mul, 18 add, 10 calls.
 void jacobian_geometric(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> jacobian_geometric(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
@@ -71,7 +71,7 @@ inline Eigen::Matrix<double, 6, 6> jacobian_geometric(const Eigen::Matrix<double
 }
 
 /// time derivative of the task-row Jacobian. Output: 3 x 6, 18 values.
-/// Operations: 141 mul, 71 add, 6 calls.
+/// Operations: 93 mul, 39 add, 6 calls.
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 6> jacobian_dot(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 6> out;
@@ -81,7 +81,7 @@ inline Eigen::Matrix<double, 3, 6> jacobian_dot(const Eigen::Matrix<double, dof,
 }
 
 /// joint-space inertia matrix M(q). Output: 6 x 6, 36 values.
-/// Operations: 183 mul, 163 add, 8 calls.
+/// Operations: 120 mul, 96 add, 8 calls.
 void mass_matrix(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> mass_matrix(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
@@ -91,7 +91,7 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 6 x 6, 36 values.
-/// Operations: 733 mul, 498 add, 8 calls.
+/// Operations: 568 mul, 340 add, 8 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
@@ -101,7 +101,7 @@ inline Eigen::Matrix<double, 6, 6> coriolis(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// gravity torque g(q) = dV/dq. Output: 6 x 1, 6 values.
-/// Operations: 103 mul, 75 add, 10 calls.
+/// Operations: 78 mul, 46 add, 10 calls.
 void gravity(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 1> out;
@@ -111,7 +111,7 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g (Newton-Euler). Output: 6 x 1, 6 values.
-/// Operations: 320 mul, 248 add, 10 calls.
+/// Operations: 265 mul, 191 add, 10 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 1> out;
@@ -121,7 +121,7 @@ inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, 
 }
 
 /// kinetic energy T. Output: 1 x 1, 1 values.
-/// Operations: 141 mul, 89 add, 10 calls.
+/// Operations: 119 mul, 68 add, 10 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;
@@ -131,7 +131,7 @@ inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, do
 }
 
 /// potential energy V. Output: 1 x 1, 1 values.
-/// Operations: 24 mul, 24 add, 8 calls.
+/// Operations: 16 mul, 12 add, 7 calls.
 void potential_energy(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;

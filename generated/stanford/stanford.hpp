@@ -31,7 +31,7 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 }
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
-/// Operations: 82 mul, 58 add, 10 calls.
+/// Operations: 46 mul, 22 add, 10 calls.
 void fk(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 1> out;
@@ -41,7 +41,7 @@ inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, c
 }
 
 /// every DH frame: position (3) and rotation (3x3). Output: 12 x 6, 72 values.
-/// Operations: 85 mul, 61 add, 10 calls.
+/// Operations: 46 mul, 22 add, 10 calls.
 void frames(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 6> frames(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 6> out;
@@ -51,7 +51,7 @@ inline Eigen::Matrix<double, 12, 6> frames(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// task-row position Jacobian du/dq. Output: 3 x 6, 18 values.
-/// Operations: 76 mul, 51 add, 8 calls.
+/// Operations: 44 mul, 19 add, 8 calls.
 void jacobian(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 6> jacobian(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 6> out;
@@ -61,7 +61,7 @@ inline Eigen::Matrix<double, 3, 6> jacobian(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// geometric Jacobian [v; w] of the end point. Output: 6 x 6, 36 values.
-/// Operations: 79 mul, 54 add, 8 calls.
+/// Operations: 44 mul, 19 add, 8 calls.
 void jacobian_geometric(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> jacobian_geometric(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
@@ -71,7 +71,7 @@ inline Eigen::Matrix<double, 6, 6> jacobian_geometric(const Eigen::Matrix<double
 }
 
 /// time derivative of the task-row Jacobian. Output: 3 x 6, 18 values.
-/// Operations: 226 mul, 133 add, 8 calls.
+/// Operations: 150 mul, 68 add, 8 calls.
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 6> jacobian_dot(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 6> out;
@@ -81,7 +81,7 @@ inline Eigen::Matrix<double, 3, 6> jacobian_dot(const Eigen::Matrix<double, dof,
 }
 
 /// joint-space inertia matrix M(q). Output: 6 x 6, 36 values.
-/// Operations: 183 mul, 154 add, 6 calls.
+/// Operations: 83 mul, 57 add, 6 calls.
 void mass_matrix(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> mass_matrix(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
@@ -91,7 +91,7 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 6 x 6, 36 values.
-/// Operations: 651 mul, 439 add, 6 calls.
+/// Operations: 389 mul, 204 add, 6 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
@@ -101,7 +101,7 @@ inline Eigen::Matrix<double, 6, 6> coriolis(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// gravity torque g(q) = dV/dq. Output: 6 x 1, 6 values.
-/// Operations: 106 mul, 80 add, 8 calls.
+/// Operations: 71 mul, 43 add, 8 calls.
 void gravity(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 1> out;
@@ -111,7 +111,7 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g (Newton-Euler). Output: 6 x 1, 6 values.
-/// Operations: 332 mul, 256 add, 8 calls.
+/// Operations: 255 mul, 182 add, 8 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 1> out;
@@ -121,7 +121,7 @@ inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, 
 }
 
 /// kinetic energy T. Output: 1 x 1, 1 values.
-/// Operations: 147 mul, 92 add, 8 calls.
+/// Operations: 120 mul, 66 add, 8 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;
@@ -131,7 +131,7 @@ inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, do
 }
 
 /// potential energy V. Output: 1 x 1, 1 values.
-/// Operations: 27 mul, 27 add, 6 calls.
+/// Operations: 17 mul, 13 add, 6 calls.
 void potential_energy(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;
