@@ -165,12 +165,14 @@ class Deriver {
     std::vector<Vec3> F(n()), N(n());
     Vec3 w = zero, wd = zero;
     Vec3 a = with_gravity ? Vec3{-ch_.gravity[0], -ch_.gravity[1], -ch_.gravity[2]} : zero;
+    // U = [wd x] + [w x]^2 (Khalil's customised Newton-Euler): U r = wd x r + w x (w x r),
+    // formed once per body and used for its own COM and for its child's origin.
+    Mat3 U = spatial_rate(w, wd);
     for (int k = 0; k < n(); ++k) {
       const ex qd = with_qd ? ex(in().qd[k]) : ex(0);
       const ex qdd = with_qdd ? ex(in().qdd[k]) : ex(0);
-      const Vec3 r = offset(k);
       // Acceleration of the new origin as a point of the parent body.
-      const Vec3 a_point = add(add(cross(wd, r), cross(w, cross(w, r))), a);
+      const Vec3 a_point = add(mul(U, offset(k)), a);
       const Vec3 wc = to_child(k, w), wdc = to_child(k, wd);
       a = to_child(k, a_point);
       if (body(k).joint == JointType::revolute) {
@@ -181,9 +183,10 @@ class Deriver {
         wd = wdc;
         a = I(Vec3{a[0] + 2 * w[1] * qd, a[1] - 2 * w[0] * qd, a[2] + qdd});
       }
+      U = spatial_rate(w, wd);
       const BodyInertia& b = body(k).inertia;
-      // F = m a + wd x h + w x (w x h);  N = I wd + w x (I w) + h x a.
-      F[k] = add(add(scale(b.mass, a), cross(wd, b.h)), cross(w, cross(w, b.h)));
+      // F = m a + wd x h + w x (w x h) = m a + U h;  N = I wd + w x (I w) + h x a.
+      F[k] = add(scale(b.mass, a), mul(U, b.h));
       N[k] = add(add(mul(b.I, wd), cross(w, mul(b.I, w))), cross(b.h, a));
     }
     std::vector<ex> tau(n());
@@ -232,6 +235,14 @@ class Deriver {
         out.I[j][i] = out.I[i][j];
       }
     return out;
+  }
+  /// [wd x] + [w x]^2, whose entries are w_i w_j - |w|^2 delta_ij +- wd_k.
+  Mat3 spatial_rate(const Vec3& w, const Vec3& wd) {
+    const ex xx = I(w[0] * w[0]), yy = I(w[1] * w[1]), zz = I(w[2] * w[2]);
+    const ex xy = I(w[0] * w[1]), yz = I(w[1] * w[2]), xz = I(w[0] * w[2]);
+    return {Vec3{I(-yy - zz), I(xy - wd[2]), I(xz + wd[1])},
+            Vec3{I(xy + wd[2]), I(-xx - zz), I(yz - wd[0])},
+            Vec3{I(xz - wd[1]), I(yz + wd[0]), I(-xx - yy)}};
   }
   static Mat3 skew(const Vec3& v) {
     return {Vec3{0, -v[2], v[1]}, Vec3{v[2], 0, -v[0]}, Vec3{-v[1], v[0], 0}};
