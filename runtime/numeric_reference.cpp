@@ -1,0 +1,468 @@
+#include "numeric_reference.hpp"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <Eigen/Geometry>
+#include <unsupported/Eigen/AutoDiff>
+#include <utility>
+
+namespace dhgen {
+namespace {
+
+constexpr int max_dof = NumericReference::max_dof;
+constexpr int max_rows = NumericReference::max_rows;
+using Row = NumericReference::Row;
+
+template <class S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <class S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+/// n x n workspace of fixed capacity: lives on the stack.
+template <class S>
+using MatN = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, 0, max_dof, max_dof>;
+/// 6 x n geometric Jacobian workspace.
+template <class S>
+using Mat6N = Eigen::Matrix<S, 6, Eigen::Dynamic, 0, 6, max_dof>;
+/// Forward-mode dual number carrying one directional derivative.
+using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
+
+// Spatial algebra in the notation of Featherstone, Rigid Body Dynamics Algorithms (2008),
+// ch. 2, with 3-vectors instead of 6x6 matrices.
+
+/// Spatial motion vector (velocity, acceleration, joint axis) at a frame's origin, in its axes.
+template <class S>
+struct Motion {
+  Vec3<S> w, v;  // angular, linear
+};
+
+/// Spatial force vector at a frame's origin, in its axes.
+template <class S>
+struct Force {
+  Vec3<S> n, f;  // moment, force
+};
+
+/// Plücker transform from frame i-1 to frame i of one DH row: E takes frame i-1 coordinates to
+/// frame i coordinates (E = Q_i^T), r is the origin of frame i in frame i-1 (p_i, METHODS.md §1).
+template <class S>
+struct Transform {
+  Mat3<S> E;
+  Vec3<S> r;
+};
+
+/// Rigid-body inertia about a frame's origin, in its axes: mass, first moment, rotational inertia.
+template <class S>
+struct Inertia {
+  S m;
+  Vec3<S> h;
+  Mat3<S> J;
+};
+
+/// Pose of a frame in the base: orientation P and origin o.
+template <class S>
+struct Pose {
+  Mat3<S> P;
+  Vec3<S> o;
+};
+
+template <class S>
+using Poses = std::array<Pose<S>, max_rows + 1>;
+
+/// |x|^2 1 - x x^T: the rotational inertia of a unit point mass at x about the origin.
+template <class S>
+Mat3<S> point_inertia(const Vec3<S>& x) {
+  return Mat3<S>::Identity() * x.squaredNorm() - x * x.transpose();
+}
+
+/// X m: a motion of frame i-1 expressed at frame i.
+template <class S>
+Motion<S> transform_motion(const Transform<S>& X, const Motion<S>& m) {
+  return {X.E * m.w, X.E * (m.v - X.r.cross(m.w))};
+}
+
+/// X^T f: a force at frame i expressed at frame i-1.
+template <class S>
+Force<S> force_to_parent(const Transform<S>& X, const Force<S>& f) {
+  const Vec3<S> force = X.E.transpose() * f.f;
+  return {X.E.transpose() * f.n + X.r.cross(force), force};
+}
+
+/// X^T I X: a rigid-body inertia of frame i expressed about frame i-1's origin
+/// (the parallel-axis theorem on J).
+template <class S>
+Inertia<S> inertia_to_parent(const Transform<S>& X, const Inertia<S>& I) {
+  const Vec3<S> h = X.E.transpose() * I.h;  // m c, c in frame i-1 axes, from frame i's origin
+  const Vec3<S>& r = X.r;
+  const S hr = h.dot(r);
+  const Mat3<S> shift = Mat3<S>::Identity() * (S(2) * hr) + I.m * point_inertia(r) -
+                        h * r.transpose() - r * h.transpose();
+  return {I.m, h + I.m * r, X.E.transpose() * I.J * X.E + shift};
+}
+
+template <class S>
+void add_to(Inertia<S>& a, const Inertia<S>& b) {
+  a.m += b.m;
+  a.h += b.h;
+  a.J += b.J;
+}
+
+/// I m: momentum of a body moving with m: n = J w + h x v, f = m v - h x w.
+template <class S>
+Force<S> apply_inertia(const Inertia<S>& I, const Motion<S>& m) {
+  return {I.J * m.w + I.h.cross(m.v), I.m * m.v - I.h.cross(m.w)};
+}
+
+/// v x m, the spatial cross product on motions.
+template <class S>
+Motion<S> cross_motion(const Motion<S>& v, const Motion<S>& m) {
+  return {v.w.cross(m.w), v.w.cross(m.v) + v.v.cross(m.w)};
+}
+
+/// v x* f, the spatial cross product on forces.
+template <class S>
+Force<S> cross_force(const Motion<S>& v, const Force<S>& f) {
+  return {v.w.cross(f.n) + v.v.cross(f.f), v.w.cross(f.f)};
+}
+
+/// S^T f: the power-conjugate joint force.
+template <class S>
+S joint_force(const Motion<S>& s, const Force<S>& f) {
+  return s.w.dot(f.n) + s.v.dot(f.f);
+}
+
+template <class S>
+Motion<S> scaled(const Motion<S>& m, const S& k) {
+  return {m.w * k, m.v * k};
+}
+
+template <class S>
+Motion<S> sum(const Motion<S>& a, const Motion<S>& b) {
+  return {a.w + b.w, a.v + b.v};
+}
+
+template <class S>
+Motion<S> joint_axis(const Row& row) {
+  return {row.axis_angular.cast<S>(), row.axis_linear.cast<S>()};
+}
+
+template <class S>
+Inertia<S> body_inertia(const Row& row) {
+  return {S(row.mass), row.first_moment.cast<S>(), row.rotational_inertia.cast<S>()};
+}
+
+/// Transform of one DH row at joint values q (METHODS.md §1): standard
+/// T = Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha), modified
+/// T = Rot_x(alpha) Trans_x(a) Rot_z(theta) Trans_z(d); theta (revolute) or d (prismatic)
+/// carries the joint variable.
+template <class S>
+Transform<S> row_transform(const Row& row, Convention convention, const S* q) {
+  using std::cos;
+  using std::sin;
+  S theta(row.theta), d(row.d);
+  if (row.joint == JointType::revolute) theta += q[row.index];
+  if (row.joint == JointType::prismatic) d += q[row.index];
+  const S ct = cos(theta), st = sin(theta);
+  const double ca = row.cos_alpha, sa = row.sin_alpha, a = row.a;
+  Mat3<S> Q;
+  Transform<S> X;
+  if (convention == Convention::standard) {
+    Q << ct, -st * ca, st * sa,
+         st, ct * ca, -ct * sa,
+         S(0), S(sa), S(ca);
+    X.r << a * ct, a * st, d;
+  } else {
+    Q << ct, -st, S(0),
+         ca * st, ca * ct, S(-sa),
+         sa * st, sa * ct, S(ca);
+    X.r << S(a), -sa * d, ca * d;
+  }
+  X.E = Q.transpose();
+  return X;
+}
+
+/// Poses of frames 0..L in the base: P_i = P_{i-1} Q_i, o_i = o_{i-1} + P_{i-1} p_i
+/// (METHODS.md §1).
+template <class S>
+void base_poses(const NumericReference& ref, const S* q, Poses<S>& poses) {
+  poses[0] = {Mat3<S>::Identity(), Vec3<S>::Zero()};
+  const std::vector<Row>& rows = ref.rows();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Transform<S> X = row_transform(rows[i], ref.model().convention, q);
+    poses[i + 1].o = poses[i].o + poses[i].P * X.r;
+    poses[i + 1].P = poses[i].P * X.E.transpose();
+  }
+}
+
+/// Geometric Jacobian of the end point (METHODS.md §3): revolute column [z x (u - o); z],
+/// prismatic [z; 0]. Standard DH moves joint i about z_{i-1} through o_{i-1} (the frame before
+/// row i); modified DH about z_i through o_i (the frame row i ends in).
+template <class S>
+void geometric_jacobian(const NumericReference& ref, const S* q, Mat6N<S>& J) {
+  Poses<S> poses;
+  base_poses(ref, q, poses);
+  const std::vector<Row>& rows = ref.rows();
+  const Vec3<S>& u = poses[rows.size()].o;
+  const std::size_t shift = ref.model().convention == Convention::standard ? 0 : 1;
+  J.resize(6, ref.dof());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].joint == JointType::fixed) continue;
+    const Pose<S>& axis = poses[i + shift];
+    const Vec3<S> z = axis.P.col(2);
+    if (rows[i].joint == JointType::revolute)
+      J.col(rows[i].index) << z.cross(u - axis.o), z;
+    else
+      J.col(rows[i].index) << z, Vec3<S>::Zero();
+  }
+}
+
+/// Transforms of every row at q.
+template <class S>
+void row_transforms(const NumericReference& ref, const S* q,
+                    std::array<Transform<S>, max_rows>& X) {
+  const std::vector<Row>& rows = ref.rows();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    X[i] = row_transform(rows[i], ref.model().convention, q);
+}
+
+/// M(q) by the composite-rigid-body algorithm (Featherstone 2008, Table 6.2): with I^c_i the
+/// inertia of bodies i..L about frame i, M_ij = S_j^T (X^T ... I^c_i S_i) for rows j <= i.
+/// Fixed rows are bodies without a joint.
+template <class S>
+void composite_rigid_body(const NumericReference& ref, const S* q, MatN<S>& M) {
+  const std::vector<Row>& rows = ref.rows();
+  const int L = static_cast<int>(rows.size());
+  std::array<Transform<S>, max_rows> X;
+  row_transforms(ref, q, X);
+  std::array<Inertia<S>, max_rows> Ic;
+  for (int i = 0; i < L; ++i) Ic[i] = body_inertia<S>(rows[i]);
+  for (int i = L - 1; i > 0; --i) add_to(Ic[i - 1], inertia_to_parent(X[i], Ic[i]));
+
+  M.resize(ref.dof(), ref.dof());
+  for (int i = 0; i < L; ++i) {
+    if (rows[i].joint == JointType::fixed) continue;
+    const int j = rows[i].index;
+    Force<S> F = apply_inertia(Ic[i], joint_axis<S>(rows[i]));
+    M(j, j) = joint_force(joint_axis<S>(rows[i]), F);
+    for (int k = i; k > 0; --k) {
+      F = force_to_parent(X[k], F);
+      const Row& parent = rows[k - 1];
+      if (parent.joint == JointType::fixed) continue;
+      M(j, parent.index) = M(parent.index, j) = joint_force(joint_axis<S>(parent), F);
+    }
+  }
+}
+
+/// Body velocities v_i = X_i v_{i-1} + S_i qd_i, v_0 = 0 (the forward pass of Table 5.1).
+void body_velocities(const NumericReference& ref, const std::array<Transform<double>, max_rows>& X,
+                     const double* qd, std::array<Motion<double>, max_rows>& v) {
+  const std::vector<Row>& rows = ref.rows();
+  Motion<double> parent{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    v[i] = transform_motion(X[i], parent);
+    if (rows[i].joint != JointType::fixed)
+      v[i] = sum(v[i], scaled(joint_axis<double>(rows[i]), qd[rows[i].index]));
+    parent = v[i];
+  }
+}
+
+/// Recursive Newton–Euler (Featherstone 2008, Table 5.1), gravity as a base acceleration
+/// a_0 = -g: tau = M qdd + C qd + g (METHODS.md §4).
+void recursive_newton_euler(const NumericReference& ref, const double* q, const double* qd,
+                            const double* qdd, double* tau) {
+  const std::vector<Row>& rows = ref.rows();
+  const int L = static_cast<int>(rows.size());
+  std::array<Transform<double>, max_rows> X;
+  row_transforms(ref, q, X);
+  std::array<Motion<double>, max_rows> v;
+  body_velocities(ref, X, qd, v);
+
+  std::array<Force<double>, max_rows> f;
+  Motion<double> a_parent{Eigen::Vector3d::Zero(), -ref.model().gravity};
+  for (int i = 0; i < L; ++i) {
+    Motion<double> a = transform_motion(X[i], a_parent);
+    if (rows[i].joint != JointType::fixed) {
+      const Motion<double> s = joint_axis<double>(rows[i]);
+      const int j = rows[i].index;
+      a = sum(a, sum(scaled(s, qdd[j]), cross_motion(v[i], scaled(s, qd[j]))));
+    }
+    const Inertia<double> I = body_inertia<double>(rows[i]);
+    const Force<double> fi = apply_inertia(I, a);
+    const Force<double> gyro = cross_force(v[i], apply_inertia(I, v[i]));
+    f[i] = {fi.n + gyro.n, fi.f + gyro.f};
+    a_parent = a;
+  }
+  for (int i = L - 1; i >= 0; --i) {
+    if (rows[i].joint != JointType::fixed)
+      tau[rows[i].index] = joint_force(joint_axis<double>(rows[i]), f[i]);
+    if (i == 0) break;
+    const Force<double> up = force_to_parent(X[i], f[i]);
+    f[i - 1].n += up.n;
+    f[i - 1].f += up.f;
+  }
+}
+
+}  // namespace
+
+NumericReference::NumericReference(NumericModel model) : model_(std::move(model)) {
+  const int L = static_cast<int>(model_.links.size());
+  if (L > max_rows)
+    throw std::invalid_argument("model '" + model_.name + "': expected at most " +
+                                std::to_string(max_rows) + " DH rows, got " + std::to_string(L));
+  if (model_.dof > max_dof)
+    throw std::invalid_argument("model '" + model_.name + "': expected at most " +
+                                std::to_string(max_dof) + " joints, got " +
+                                std::to_string(model_.dof));
+  for (int t : model_.task)
+    if (t < 0 || t > 2)
+      throw std::invalid_argument("model '" + model_.name +
+                                  "': task row expected 0, 1 or 2, got " + std::to_string(t));
+
+  int index = 0;
+  for (const NumericLink& link : model_.links) {
+    Row row;
+    row.joint = link.joint;
+    row.index = link.joint == JointType::fixed ? -1 : index++;
+    row.a = link.a;
+    row.d = link.d;
+    row.theta = link.theta;
+    row.cos_alpha = std::cos(link.alpha);
+    row.sin_alpha = std::sin(link.alpha);
+    // Joint axis in the frame the row ends in. Standard DH: z_{i-1} = (0, sin alpha, cos alpha)
+    // through the point (-a, 0, 0); modified DH: z_i through the origin.
+    const Eigen::Vector3d z = model_.convention == Convention::standard
+                                  ? Eigen::Vector3d(0, row.sin_alpha, row.cos_alpha)
+                                  : Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d through = model_.convention == Convention::standard
+                                        ? Eigen::Vector3d(-link.a, 0, 0)
+                                        : Eigen::Vector3d::Zero();
+    row.axis_angular = Eigen::Vector3d::Zero();
+    row.axis_linear = Eigen::Vector3d::Zero();
+    if (link.joint == JointType::revolute) {
+      row.axis_angular = z;
+      row.axis_linear = through.cross(z);
+    } else if (link.joint == JointType::prismatic) {
+      row.axis_linear = z;
+    }
+    row.mass = link.mass;
+    row.first_moment = link.mass * link.com;
+    row.rotational_inertia = link.inertia + link.mass * point_inertia<double>(link.com);
+    rows_.push_back(row);
+  }
+  if (index != model_.dof)
+    throw std::invalid_argument("model '" + model_.name + "': expected dof " +
+                                std::to_string(index) + " (its joint rows), got " +
+                                std::to_string(model_.dof));
+}
+
+NumericReference::NumericReference(const Model& model, const std::vector<double>& parameters)
+    : NumericReference(evaluate_model(model, parameters)) {}
+
+void NumericReference::fk(const double* q, double* out) const {
+  Poses<double> poses;
+  base_poses(*this, q, poses);
+  const Pose<double>& end = poses[rows_.size()];
+  Eigen::Map<Eigen::Vector3d>{out} = end.o;
+  Eigen::Map<Eigen::Matrix3d>{out + 3} = end.P;
+}
+
+void NumericReference::frames(const double* q, double* out) const {
+  Poses<double> poses;
+  base_poses(*this, q, poses);
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    Eigen::Map<Eigen::Vector3d>(out + 12 * i) = poses[i + 1].o;
+    Eigen::Map<Eigen::Matrix3d>(out + 12 * i + 3) = poses[i + 1].P;
+  }
+}
+
+void NumericReference::jacobian(const double* q, double* out) const {
+  Mat6N<double> J;
+  geometric_jacobian(*this, q, J);
+  Eigen::Map<Eigen::MatrixXd> task(out, task_rows(), dof());
+  for (int r = 0; r < task_rows(); ++r) task.row(r) = J.row(model_.task[r]);
+}
+
+void NumericReference::jacobian_geometric(const double* q, double* out) const {
+  Mat6N<double> J;
+  geometric_jacobian(*this, q, J);
+  Eigen::Map<Eigen::MatrixXd>(out, 6, dof()) = J;
+}
+
+/// J̇ = sum_j dJ/dq_j qd_j (METHODS.md §3): the Jacobian evaluated on dual numbers
+/// q_j + qd_j eps, whose eps parts are exactly the directional derivative along qd.
+void NumericReference::jacobian_dot(const double* q, const double* qd, double* out) const {
+  std::array<Dual, max_dof> qe;
+  for (int j = 0; j < dof(); ++j) qe[j] = Dual(q[j], Eigen::Matrix<double, 1, 1>(qd[j]));
+  Mat6N<Dual> J;
+  geometric_jacobian(*this, qe.data(), J);
+  Eigen::Map<Eigen::MatrixXd> task(out, task_rows(), dof());
+  for (int r = 0; r < task_rows(); ++r)
+    for (int j = 0; j < dof(); ++j) task(r, j) = J(model_.task[r], j).derivatives()[0];
+}
+
+void NumericReference::mass_matrix(const double* q, double* out) const {
+  MatN<double> M;
+  composite_rigid_body(*this, q, M);
+  Eigen::Map<Eigen::MatrixXd>(out, dof(), dof()) = M;
+}
+
+/// Christoffel form (METHODS.md §4): C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qd_i.
+/// With Ṁ = sum_i dM/dq_i qd_i and D the matrix whose column j is (dM/dq_j) qd, and M symmetric,
+/// this is C = 1/2 (Ṁ + D - D^T). Each dM/dq_j is the composite-rigid-body algorithm run on
+/// dual numbers seeded along q_j.
+void NumericReference::coriolis(const double* q, const double* qd, double* out) const {
+  const int n = dof();
+  const Eigen::Map<const Eigen::VectorXd> rate(qd, n);
+  MatN<double> Mdot = MatN<double>::Zero(n, n), D(n, n), dM(n, n);
+  std::array<Dual, max_dof> qe;
+  MatN<Dual> Me;
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k < n; ++k) qe[k] = Dual(q[k], Eigen::Matrix<double, 1, 1>(k == j ? 1.0 : 0.0));
+    composite_rigid_body(*this, qe.data(), Me);
+    for (int c = 0; c < n; ++c)
+      for (int r = 0; r < n; ++r) dM(r, c) = Me(r, c).derivatives()[0];
+    Mdot += qd[j] * dM;
+    D.col(j) = dM * rate;
+  }
+  Eigen::Map<Eigen::MatrixXd>(out, n, n) = 0.5 * (Mdot + D - D.transpose());
+}
+
+void NumericReference::gravity(const double* q, double* out) const {
+  const std::array<double, max_dof> zero{};
+  recursive_newton_euler(*this, q, zero.data(), zero.data(), out);
+}
+
+void NumericReference::inverse_dynamics(const double* q, const double* qd, const double* qdd,
+                                        double* out) const {
+  recursive_newton_euler(*this, q, qd, qdd, out);
+}
+
+/// T = 1/2 sum_i (m_i v_ci . v_ci + w_i . I_ci w_i) (METHODS.md §4), each term in link axes with
+/// v_ci = v_i + w_i x c_i the velocity of the centre of mass.
+void NumericReference::kinetic_energy(const double* q, const double* qd, double* out) const {
+  std::array<Transform<double>, max_rows> X;
+  row_transforms(*this, q, X);
+  std::array<Motion<double>, max_rows> v;
+  body_velocities(*this, X, qd, v);
+  double T = 0.0;
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    const NumericLink& link = model_.links[i];
+    const Eigen::Vector3d vc = v[i].v + v[i].w.cross(link.com);
+    T += link.mass * vc.squaredNorm() + v[i].w.dot(link.inertia * v[i].w);
+  }
+  *out = 0.5 * T;
+}
+
+/// V = -sum_i m_i g^T r_i, r_i = o_i + P_i c_i the centre of mass in the base (METHODS.md §4).
+void NumericReference::potential_energy(const double* q, double* out) const {
+  Poses<double> poses;
+  base_poses(*this, q, poses);
+  double V = 0.0;
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    const NumericLink& link = model_.links[i];
+    const Eigen::Vector3d r = poses[i + 1].o + poses[i + 1].P * link.com;
+    V -= link.mass * model_.gravity.dot(r);
+  }
+  *out = V;
+}
+
+}  // namespace dhgen

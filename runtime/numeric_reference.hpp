@@ -1,0 +1,77 @@
+// The numeric reference model: every kernel computed directly from the DH rows.
+//
+// It is the independent check the generated closed forms are held against (DESIGN.md, Data
+// flow), so it shares no code with the generator and uses no finite differences: kinematics
+// are products of DH matrices (METHODS.md §1, §3), the mass matrix comes from the
+// composite-rigid-body algorithm, torques from recursive Newton–Euler, and the derivatives
+// J̇ and ∂M/∂q (for the Christoffel form of C, METHODS.md §4) from forward-mode automatic
+// differentiation of those same algorithms, exact to rounding.
+//
+// Sizes and layouts of every output are those of `Kernels` (kernels.hpp). Working storage is
+// fixed-capacity and on the stack: no kernel allocates, none mutates the object.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "kernels.hpp"
+#include "model.hpp"
+
+namespace dhgen {
+
+class NumericReference : public Kernels {
+ public:
+  /// Capacity of the stack workspaces: joint variables and DH rows (fixed rows included).
+  static constexpr int max_dof = 16;
+  static constexpr int max_rows = 32;
+
+  /// Constants of one DH row, derived once from its NumericLink.
+  struct Row {
+    JointType joint;
+    int index;                 // joint variable of the row, -1 for a fixed row
+    double a, d, theta;        // m, m, rad (offsets; the joint variable is added per call)
+    double cos_alpha, sin_alpha;
+    // Motion subspace S of the joint in the frame the row ends in, [angular; linear]
+    // (Featherstone 2008). Constant in that frame for both DH conventions.
+    Eigen::Vector3d axis_angular, axis_linear;
+    // Rigid-body inertia about the row's frame origin:
+    // mass m, first moment h = m c, rotational inertia J = I_c + m (|c|^2 1 - c c^T).
+    double mass;
+    Eigen::Vector3d first_moment;
+    Eigen::Matrix3d rotational_inertia;
+  };
+
+  /// Throws std::invalid_argument if the model exceeds max_dof or max_rows, if its dof does
+  /// not match its joint rows, or if a task row is not 0, 1 or 2.
+  explicit NumericReference(NumericModel model);
+  /// The model evaluated at `parameters` (Model::parameters order; empty: the file's values).
+  explicit NumericReference(const Model& model, const std::vector<double>& parameters = {});
+
+  const NumericModel& model() const { return model_; }
+  const std::vector<Row>& rows() const { return rows_; }
+
+  std::string backend() const override { return "numeric"; }
+  int dof() const override { return model_.dof; }
+  int task_rows() const override { return static_cast<int>(model_.task.size()); }
+  int frame_count() const override { return static_cast<int>(model_.links.size()); }
+
+  void fk(const double* q, double* out) const override;
+  void frames(const double* q, double* out) const override;
+  void jacobian(const double* q, double* out) const override;
+  void jacobian_geometric(const double* q, double* out) const override;
+  void jacobian_dot(const double* q, const double* qd, double* out) const override;
+  void mass_matrix(const double* q, double* out) const override;
+  void coriolis(const double* q, const double* qd, double* out) const override;
+  void gravity(const double* q, double* out) const override;
+  void inverse_dynamics(const double* q, const double* qd, const double* qdd,
+                        double* out) const override;
+  void kinetic_energy(const double* q, const double* qd, double* out) const override;
+  void potential_energy(const double* q, double* out) const override;
+
+ private:
+  NumericModel model_;
+  std::vector<Row> rows_;
+};
+
+}  // namespace dhgen
