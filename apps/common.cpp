@@ -1,0 +1,50 @@
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "backends.hpp"
+#include "cli.hpp"
+
+namespace dhgen::cli {
+
+Model load(const std::string& robot) {
+  std::vector<std::string> warnings;
+  Model model = load_model(resolve_model_path(robot), &warnings);
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  return model;
+}
+
+Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(v))
+      throw std::runtime_error(option + ": '" + item + "' is not a number");
+    values.push_back(v);
+  }
+  if (static_cast<int>(values.size()) != expected)
+    throw std::runtime_error(option + ": expected " + std::to_string(expected) +
+                             " comma-separated values, got " + std::to_string(values.size()));
+  return Eigen::Map<Eigen::VectorXd>(values.data(), expected);
+}
+
+nlohmann::json to_json(const Eigen::MatrixXd& m) {
+  if (m.cols() == 1) return std::vector<double>(m.data(), m.data() + m.rows());
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    std::vector<double> row(m.cols());
+    for (int j = 0; j < m.cols(); ++j) row[j] = m(i, j);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace dhgen::cli
