@@ -1,0 +1,110 @@
+// The `dhgen` program as a user runs it: exit codes, JSON keys, messages.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support.hpp"
+
+namespace {
+
+struct Outcome {
+  int status;
+  std::string out;  // stdout and stderr
+};
+
+/// Runs dhgen with `args` (a fixed string from this file), capturing stdout and, unless
+/// `quiet_stderr`, stderr too.
+Outcome dhgen(const std::string& args, bool quiet_stderr = false) {
+  const std::string command = std::string(DHGEN_BINARY) + " " + args + (quiet_stderr ? " 2>/dev/null" : " 2>&1");
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+nlohmann::json json_of(const std::string& args) {
+  const Outcome r = dhgen(args, true);
+  EXPECT_EQ(r.status, 0) << r.out;
+  return nlohmann::json::parse(r.out);
+}
+
+TEST(Cli, GenerateJsonNamesEveryKernel) {
+  const auto out_dir = std::filesystem::temp_directory_path() / "dhgen_test_cli";
+  const nlohmann::json j = json_of("generate puma560 --json -o " + out_dir.string());
+  EXPECT_EQ(j["robot"], "puma560");
+  EXPECT_GT(j["seconds"].get<double>(), 0.0);
+  for (const char* name : {"fk", "frames", "jacobian", "jacobian_geometric", "jacobian_dot",
+                           "mass_matrix", "coriolis", "gravity", "inverse_dynamics",
+                           "kinetic_energy", "potential_energy"}) {
+    ASSERT_TRUE(j["kernels"].contains(name)) << name;
+    for (const char* key : {"mul", "add", "calls"}) EXPECT_TRUE(j["kernels"][name].contains(key));
+  }
+  // The issue's operation budgets for the PUMA 560 (counts are exact, not timings).
+  const auto flops = [&](const char* k) { return j["kernels"][k]["mul"].get<int>() + j["kernels"][k]["add"].get<int>(); };
+  EXPECT_LE(flops("inverse_dynamics"), 450);
+  EXPECT_LE(flops("mass_matrix"), 300);
+  // What it wrote is what is committed.
+  for (const char* ext : {".hpp", ".cpp"}) {
+    std::ifstream a(out_dir / "puma560" / (std::string("puma560") + ext)),
+        b(std::string(DHGEN_SOURCE_DIR) + "/generated/puma560/puma560" + ext);
+    const std::string ta((std::istreambuf_iterator<char>(a)), {}), tb((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_FALSE(ta.empty());
+    EXPECT_EQ(ta, tb) << ext;
+  }
+}
+
+TEST(Cli, GenerateLatex) {
+  const auto out_dir = std::filesystem::temp_directory_path() / "dhgen_test_cli_tex";
+  const Outcome r = dhgen("generate planar2r --latex -o " + out_dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream tex(out_dir / "planar2r" / "planar2r.tex");
+  const std::string text((std::istreambuf_iterator<char>(tex)), {});
+  EXPECT_NE(text.find("\\begin{document}"), std::string::npos);
+  EXPECT_NE(text.find("mass\\_matrix"), std::string::npos);
+  EXPECT_NE(text.find("\\end{document}"), std::string::npos);
+}
+
+TEST(Cli, EvalJsonKeysAndBackendsAgree) {
+  const std::string state = "puma560 --q 0.1,0.2,0.3,0.4,0.5,0.6 --qd 1,-1,0.5,0.2,0.1,-0.3 --qdd 0.3,0.2,0.1,0,-0.1,-0.2 --json";
+  const nlohmann::json gen = json_of("eval " + state);
+  const nlohmann::json num = json_of("eval " + state + " --backend numeric");
+  const nlohmann::json kdl = json_of("eval " + state + " --backend kdl");
+  for (const char* key : {"q", "qd", "qdd", "fk", "R", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "T", "V"})
+    ASSERT_TRUE(gen.contains(key)) << key;
+  EXPECT_EQ(gen["backend"], "generated");
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(gen["tau"][i].get<double>(), num["tau"][i].get<double>(), 1e-9);
+    EXPECT_NEAR(gen["tau"][i].get<double>(), kdl["tau"][i].get<double>(), 1e-9);
+    for (std::size_t j = 0; j < 6; ++j)
+      EXPECT_NEAR(gen["M"][i][j].get<double>(), kdl["M"][i][j].get<double>(), 1e-9);
+  }
+  EXPECT_NEAR(gen["T"].get<double>(), num["T"].get<double>(), 1e-9);
+}
+
+TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
+  Outcome r = dhgen("eval nosuchrobot --q 0");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("no model file 'nosuchrobot'"), std::string::npos) << r.out;
+  r = dhgen("eval planar2r --q 0.1");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("--q: expected 2 comma-separated values, got 1"), std::string::npos) << r.out;
+  r = dhgen("eval planar2r --q 0.1,abc");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("'abc' is not a number"), std::string::npos) << r.out;
+  const auto bad = std::filesystem::temp_directory_path() / "dhgen_bad_model.yaml";
+  std::ofstream(bad) << "name: bad\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n    a: 1\n    alpha: 0\n    d: 0\n    theta: 0\n    mass: -1\n";
+  r = dhgen("generate " + bad.string() + " -o " + std::filesystem::temp_directory_path().string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("dhgen_bad_model.yaml:9"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mass"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::temp_directory_path() / "bad"));
+}
+
+}  // namespace
