@@ -2,7 +2,8 @@
 // identities that need no other dhgen backend: the 2R closed form (METHODS.md §2), the
 // PUMA 560 gravity load and pose from Corke's toolbox, finite differences (J = dfk/dq,
 // J̇ = dJ/dt, g = dV/dq, Ṁ = C + Cᵀ), tau = M qdd + C qd + g, and a standard-DH arm
-// against the same arm written in modified DH.
+// against the same arm written in modified DH. Last, KDL against the numeric reference on
+// every bundled model.
 #include "kdl_backend.hpp"
 
 #include <Eigen/Geometry>
@@ -10,6 +11,7 @@
 #include <cstddef>
 #include <stdexcept>
 
+#include "numeric_reference.hpp"
 #include "support.hpp"
 
 // Heap allocations made while `counting_allocations` is set. Interposes glibc's malloc,
@@ -382,6 +384,35 @@ TEST(KdlBackend, KernelsDoNotAllocate) {
   kdl.potential_energy(q.data(), out.data());
   counting_allocations = false;
   EXPECT_EQ(allocations, 0);
+}
+
+TEST(KdlBackend, MatchesNumericReferenceOnBundledModels) {
+  const std::vector<std::string> names = test::bundled_model_names();
+  ASSERT_FALSE(names.empty());
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    const NumericModel model = evaluate_model(load_model(test::robot_path(name)));
+    std::string why;
+    ASSERT_TRUE(KdlKernels::can_represent(model, &why)) << why;
+    const KdlKernels kdl(model);
+    const NumericReference reference(model);
+    const int n = model.dof;
+    RandomStates states;
+    for (int s = 0; s < 200; ++s) {
+      const Eigen::VectorXd q = states.vector(n), qd = states.vector(n), qdd = states.vector(n);
+      EXPECT_MATRIX_NEAR(position_and_axes(kdl, q), position_and_axes(reference, q), 1e-9);
+      EXPECT_MATRIX_NEAR(kdl.J(q), reference.J(q), 1e-9);
+      EXPECT_MATRIX_NEAR(kdl.Jgeo(q), reference.Jgeo(q), 1e-9);
+      EXPECT_MATRIX_NEAR(kdl.Jdot(q, qd), reference.Jdot(q, qd), 1e-9);
+      EXPECT_MATRIX_NEAR(kdl.M(q), reference.M(q), 1e-9);
+      EXPECT_MATRIX_NEAR(kdl.g(q), reference.g(q), 1e-9);
+      EXPECT_MATRIX_NEAR(kdl.tau(q, qd, qdd), reference.tau(q, qd, qdd), 1e-9);
+      EXPECT_MATRIX_NEAR(coriolis_vector(kdl, q, qd), reference.C(q, qd) * qd, 1e-9);
+      EXPECT_MATRIX_NEAR(kdl.C(q, qd), reference.C(q, qd), 1e-9);
+      EXPECT_NEAR(kdl.T(q, qd), reference.T(q, qd), 1e-9 * reference.T(q, qd));
+      EXPECT_NEAR(kdl.V(q), reference.V(q), 1e-9 * (1.0 + std::abs(reference.V(q))));
+    }
+  }
 }
 
 TEST(KdlBackend, ReportsItsShape) {
