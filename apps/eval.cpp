@@ -19,12 +19,7 @@ int run_eval(const std::string& robot, const std::string& q_text, const std::str
   const Eigen::VectorXd qd = qd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(qd_text, n, "--qd");
   const Eigen::VectorXd qdd = qdd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(qdd_text, n, "--qdd");
 
-  // The kdl backend has no Christoffel matrix (it gives only C qd); it is reported as absent.
-  json C = nullptr;
-  try {
-    C = to_json(kernels->C(q, qd));
-  } catch (const std::logic_error&) {
-  }
+  const json C = to_json(kernels->C(q, qd));
   const json out = {{"robot", model.name},
                     {"backend", kernels->backend()},
                     {"q", to_json(q)},
@@ -59,7 +54,7 @@ int run_eval(const std::string& robot, const std::string& q_text, const std::str
   show("Jgeo: geometric Jacobian [v; w]", kernels->Jgeo(q));
   show("Jdot", kernels->Jdot(q, qd));
   show("M: mass matrix", kernels->M(q));
-  if (!C.is_null()) show("C: Coriolis matrix (Christoffel)", kernels->C(q, qd));
+  show("C: Coriolis matrix (Christoffel)", kernels->C(q, qd));
   show("g: gravity torque", kernels->g(q).transpose());
   show("tau = M qdd + C qd + g", kernels->tau(q, qd, qdd).transpose());
   std::cout << "T = " << kernels->T(q, qd) << " J\nV = " << kernels->V(q) << " J\n";
