@@ -17,6 +17,7 @@ using Action = std::function<int()>;
 // Each adds its subcommand to `app` and returns the action to run when it was chosen.
 Action add_generate(CLI::App& app);
 Action add_eval(CLI::App& app);
+Action add_compare(CLI::App& app);
 
 /// Loads a model file or bundled robot, printing the loader's warnings on stderr.
 Model load(const std::string& robot);

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   const std::vector<dhgen::cli::Action> actions = {
       dhgen::cli::add_generate(app),
       dhgen::cli::add_eval(app),
+      dhgen::cli::add_compare(app),
   };
   CLI11_PARSE(app, argc, argv);
   const auto chosen = app.get_subcommands();

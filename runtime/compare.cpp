@@ -1,0 +1,125 @@
+#include "compare.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <random>
+
+#include "backends.hpp"
+#include "kdl_backend.hpp"
+
+namespace dhgen {
+
+namespace {
+
+double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const double scale = std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), 1e-300});
+  return (a - b).cwiseAbs().maxCoeff() / scale;
+}
+
+/// One kernel call on sample `i`, writing `out`.
+using Call = std::function<void(const Kernels&, std::size_t i, double* out)>;
+
+struct Samples {
+  std::vector<Eigen::VectorXd> q, qd, qdd;
+};
+
+Samples draw(int n, int count, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), rate(-2, 2), accel(-5, 5);
+  Samples s;
+  for (int i = 0; i < count; ++i) {
+    Eigen::VectorXd q(n), qd(n), qdd(n);
+    for (int j = 0; j < n; ++j) {
+      q[j] = angle(rng);
+      qd[j] = rate(rng);
+      qdd[j] = accel(rng);
+    }
+    s.q.push_back(q);
+    s.qd.push_back(qd);
+    s.qdd.push_back(qdd);
+  }
+  return s;
+}
+
+/// Median over 5 rounds of the mean time of one call, each round calling at every sample.
+double time_per_call(const Kernels& k, const Call& call, std::size_t samples, std::size_t size) {
+  std::vector<double> out(size), rounds;
+  const std::size_t calls = std::max<std::size_t>(samples, 2000);
+  for (int round = 0; round < 5; ++round) {
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t c = 0; c < calls; ++c) call(k, c % samples, out.data());
+    const auto stop = std::chrono::steady_clock::now();
+    rounds.push_back(std::chrono::duration<double, std::nano>(stop - start).count() / calls);
+  }
+  std::sort(rounds.begin(), rounds.end());
+  return rounds[2];
+}
+
+}  // namespace
+
+Comparison compare_backends(const Model& model, int samples, unsigned seed) {
+  Comparison out;
+  out.robot = model.name;
+  out.samples = samples;
+  std::map<std::string, std::unique_ptr<Kernels>> backends;
+  backends["generated"] = make_kernels(model, "generated");
+  backends["numeric"] = make_kernels(model, "numeric");
+  out.backends = {"generated", "numeric"};
+  if (KdlKernels::can_represent(evaluate_model(model))) {
+    backends["kdl"] = make_kernels(model, "kdl");
+    out.backends.push_back("kdl");
+  }
+  const Kernels& gen = *backends["generated"];
+  const int n = gen.dof(), m = gen.task_rows(), L = gen.frame_count();
+  const Samples s = draw(n, samples, seed);
+
+  const std::vector<std::pair<std::string, std::pair<int, Call>>> calls = {
+      {"fk", {12, [&](const Kernels& k, std::size_t i, double* o) { k.fk(s.q[i].data(), o); }}},
+      {"frames", {12 * L, [&](const Kernels& k, std::size_t i, double* o) { k.frames(s.q[i].data(), o); }}},
+      {"jacobian", {m * n, [&](const Kernels& k, std::size_t i, double* o) { k.jacobian(s.q[i].data(), o); }}},
+      {"jacobian_geometric", {6 * n, [&](const Kernels& k, std::size_t i, double* o) { k.jacobian_geometric(s.q[i].data(), o); }}},
+      {"jacobian_dot", {m * n, [&](const Kernels& k, std::size_t i, double* o) { k.jacobian_dot(s.q[i].data(), s.qd[i].data(), o); }}},
+      {"mass_matrix", {n * n, [&](const Kernels& k, std::size_t i, double* o) { k.mass_matrix(s.q[i].data(), o); }}},
+      {"coriolis", {n * n, [&](const Kernels& k, std::size_t i, double* o) { k.coriolis(s.q[i].data(), s.qd[i].data(), o); }}},
+      {"gravity", {n, [&](const Kernels& k, std::size_t i, double* o) { k.gravity(s.q[i].data(), o); }}},
+      {"inverse_dynamics", {n, [&](const Kernels& k, std::size_t i, double* o) {
+         k.inverse_dynamics(s.q[i].data(), s.qd[i].data(), s.qdd[i].data(), o); }}},
+      {"kinetic_energy", {1, [&](const Kernels& k, std::size_t i, double* o) { k.kinetic_energy(s.q[i].data(), s.qd[i].data(), o); }}},
+      {"potential_energy", {1, [&](const Kernels& k, std::size_t i, double* o) { k.potential_energy(s.q[i].data(), o); }}},
+  };
+  for (const auto& [name, sized] : calls) {
+    const auto& [size, call] = sized;
+    KernelComparison kc;
+    kc.kernel = name;
+    for (const std::string& b : out.backends) {
+      double worst = 0;
+      Eigen::VectorXd mine(size), theirs(size);
+      for (int i = 0; i < samples; ++i) {
+        call(gen, i, mine.data());
+        call(*backends[b], i, theirs.data());
+        worst = std::max(worst, relative(theirs, mine));
+      }
+      if (b != "generated") kc.error[b] = worst;
+      kc.ns[b] = time_per_call(*backends[b], call, samples, size);
+    }
+    out.kernels.push_back(kc);
+  }
+
+  const double h = 1e-6;
+  out.min_mass_eigenvalue = INFINITY;
+  for (int i = 0; i < samples; ++i) {
+    const Eigen::VectorXd &q = s.q[i], &qd = s.qd[i], &qdd = s.qdd[i];
+    const Eigen::MatrixXd M = gen.M(q), C = gen.C(q, qd);
+    out.symmetry_error = std::max(out.symmetry_error, (M - M.transpose()).cwiseAbs().maxCoeff() / M.cwiseAbs().maxCoeff());
+    out.min_mass_eigenvalue = std::min(out.min_mass_eigenvalue, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues()[0]);
+    const Eigen::MatrixXd S = (gen.M(q + h * qd) - gen.M(q - h * qd)) / (2 * h) - 2 * C;
+    out.skew_error = std::max(out.skew_error, (S + S.transpose()).cwiseAbs().maxCoeff() / std::max(S.cwiseAbs().maxCoeff(), 1e-300));
+    const Eigen::VectorXd tau = gen.tau(q, qd, qdd);
+    out.lagrange_error = std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q), tau));
+  }
+  return out;
+}
+
+}  // namespace dhgen
