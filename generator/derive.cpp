@@ -7,6 +7,8 @@
 // consecutive parallel joints, so that cos(q2 + q3) appears instead of products of sines.
 #include "derive.hpp"
 
+#include "simplify.hpp"
+
 namespace dhgen {
 
 using GiNaC::ex;
@@ -24,7 +26,7 @@ class Deriver {
  public:
   Deriver(const Chain& chain, Recorder& rec) : ch_(chain), rec_(rec) {}
 
-  ex I(const ex& e) { return rec_.intern(e.expand()); }
+  ex I(const ex& e) { return rec_.intern(simplify_trig(e.expand())); }
   Vec3 I(const Vec3& v) { return {I(v[0]), I(v[1]), I(v[2])}; }
 
   Vec3 add(const Vec3& a, const Vec3& b) { return I(Vec3{a[0] + b[0], a[1] + b[1], a[2] + b[2]}); }

@@ -697,7 +697,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double c7 = std::cos(q[6]);
   const double t0 = 0.003127439544*s7 + 0.007735484874*c7;
   const double t1 = 0.007735484874*s7 - 0.003127439544*c7;
-  const double t2 = (c7*c7) - (s7*s7);
+  const double t2 = -1.0 + 2.0*(c7*c7);
   const double t3 = 2.0*c7*s7;
   const double t4 = 0.000395108718315752*t3 + 0.001210471889260615*t2;
   const double t5 = 0.01410953650168897 + t4;
@@ -720,7 +720,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t22 = 0.01179456023023895 + t14;
   const double t23 = 0.068832705569*s6 + c6*t15;
   const double t24 = s6*t15 - 0.068832705569*c6;
-  const double t25 = (c6*c6) - (s6*s6);
+  const double t25 = -1.0 + 2.0*(c6*c6);
   const double t26 = 2.0*c6*s6;
   const double t27 = 0.5*t17 + 0.5*t20;
   const double t28 = 0.5*t17 - 0.5*t20;
@@ -741,7 +741,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t43 = 0.010869510762828565 + t31;
   const double t44 = c5*t35 - s5*t36;
   const double t45 = c5*t36 + s5*t35;
-  const double t46 = (c5*c5) - (s5*s5);
+  const double t46 = -1.0 + 2.0*(c5*c5);
   const double t47 = 2.0*c5*s5;
   const double t48 = 0.5*t38 + 0.5*t41;
   const double t49 = 0.5*t38 - 0.5*t41;
@@ -770,7 +770,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t72 = 0.07758614905253959 + t63;
   const double t73 = c4*t64 - s4*t65;
   const double t74 = c4*t65 + s4*t64;
-  const double t75 = (c4*c4) - (s4*s4);
+  const double t75 = -1.0 + 2.0*(c4*c4);
   const double t76 = 2.0*c4*s4;
   const double t77 = 0.5*t67 + 0.5*t70;
   const double t78 = 0.5*t67 - 0.5*t70;
@@ -796,7 +796,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t98 = 0.01824920229252011 + t89;
   const double t99 = c3*t90 - s3*t91;
   const double t100 = c3*t91 + s3*t90;
-  const double t101 = (c3*c3) - (s3*s3);
+  const double t101 = -1.0 + 2.0*(c3*c3);
   const double t102 = 2.0*c3*s3;
   const double t103 = 0.5*t93 + 0.5*t96;
   const double t104 = 0.5*t93 - 0.5*t96;
@@ -816,7 +816,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t118 = 0.028124284712194955 + t98;
   const double t119 = 0.0007689361029464 + t113;
   const double t120 = 0.026534991901690206 + t114;
-  const double t121 = (c2*c2) - (s2*s2);
+  const double t121 = -1.0 + 2.0*(c2*c2);
   const double t122 = 2.0*c2*s2;
   const double t123 = 0.5*t115 + 0.5*t118;
   const double t124 = 0.5*t115 - 0.5*t118;
@@ -987,7 +987,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double c7 = std::cos(q[6]);
   const double t0 = 0.003127439544*s7 + 0.007735484874*c7;
   const double t1 = 0.007735484874*s7 - 0.003127439544*c7;
-  const double t2 = (c7*c7) - (s7*s7);
+  const double t2 = -1.0 + 2.0*(c7*c7);
   const double t3 = 2.0*c7*s7;
   const double t4 = 0.000395108718315752*t3 + 0.001210471889260615*t2;
   const double t5 = 0.01410953650168897 + t4;
@@ -1010,7 +1010,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t22 = 0.01179456023023895 + t14;
   const double t23 = 0.068832705569*s6 + c6*t15;
   const double t24 = s6*t15 - 0.068832705569*c6;
-  const double t25 = (c6*c6) - (s6*s6);
+  const double t25 = -1.0 + 2.0*(c6*c6);
   const double t26 = 2.0*c6*s6;
   const double t27 = 0.5*t17 + 0.5*t20;
   const double t28 = 0.5*t17 - 0.5*t20;
@@ -1031,7 +1031,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t43 = 0.010869510762828565 + t31;
   const double t44 = c5*t35 - s5*t36;
   const double t45 = c5*t36 + s5*t35;
-  const double t46 = (c5*c5) - (s5*s5);
+  const double t46 = -1.0 + 2.0*(c5*c5);
   const double t47 = 2.0*c5*s5;
   const double t48 = 0.5*t38 + 0.5*t41;
   const double t49 = 0.5*t38 - 0.5*t41;
@@ -1060,7 +1060,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t72 = 0.07758614905253959 + t63;
   const double t73 = c4*t64 - s4*t65;
   const double t74 = c4*t65 + s4*t64;
-  const double t75 = (c4*c4) - (s4*s4);
+  const double t75 = -1.0 + 2.0*(c4*c4);
   const double t76 = 2.0*c4*s4;
   const double t77 = 0.5*t67 + 0.5*t70;
   const double t78 = 0.5*t67 - 0.5*t70;
@@ -1086,7 +1086,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t98 = 0.01824920229252011 + t89;
   const double t99 = c3*t90 - s3*t91;
   const double t100 = c3*t91 + s3*t90;
-  const double t101 = (c3*c3) - (s3*s3);
+  const double t101 = -1.0 + 2.0*(c3*c3);
   const double t102 = 2.0*c3*s3;
   const double t103 = 0.5*t93 + 0.5*t96;
   const double t104 = 0.5*t93 - 0.5*t96;
@@ -1103,7 +1103,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t115 = 0.01026110182100817 + t107;
   const double t116 = 0.028124284712194955 + t98;
   const double t117 = 0.0007689361029464 + t112;
-  const double t118 = (c2*c2) - (s2*s2);
+  const double t118 = -1.0 + 2.0*(c2*c2);
   const double t119 = 2.0*c2*s2;
   const double t120 = 0.5*t113 - 0.5*t116;
   const double t121 = c2*t115 - s2*t117;

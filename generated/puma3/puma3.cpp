@@ -299,7 +299,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double c3 = std::cos(q[2]);
   const double t0 = 0.2308352*s3 + 2.45376*c3;
   const double t1 = 2.45376*s3 - 0.2308352*c3;
-  const double t2 = (s3*s3) - (c3*c3);
+  const double t2 = 1.0 - 2.0*(c3*c3);
   const double t3 = -2.0*c3*s3;
   const double t4 = 0.0498604032*t3 + 0.612310794368*t2;
   const double t5 = 0.624401365632 + t4;
@@ -314,7 +314,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t14 = 1.73199696 + t10;
   const double t15 = 1.73199696 + t11;
   const double t16 = -c2*t1 - s2*t12;
-  const double t17 = (c2*c2) - (s2*s2);
+  const double t17 = -1.0 + 2.0*(c2*c2);
   const double t18 = 2.0*c2*s2;
   const double t19 = 0.5*t13 + 0.5*t14;
   const double t20 = 0.5*t13 - 0.5*t14;
@@ -346,7 +346,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double c3 = std::cos(q[2]);
   const double t0 = 0.2308352*s3 + 2.45376*c3;
   const double t1 = 2.45376*s3 - 0.2308352*c3;
-  const double t2 = (s3*s3) - (c3*c3);
+  const double t2 = 1.0 - 2.0*(c3*c3);
   const double t3 = -2.0*c3*s3;
   const double t4 = 0.0498604032*t3 + 0.612310794368*t2;
   const double t5 = 0.624401365632 + t4;
@@ -359,7 +359,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t12 = 0.1237 + t5;
   const double t13 = 1.73199696 + t10;
   const double t14 = s2*t1 - c2*t11;
-  const double t15 = (c2*c2) - (s2*s2);
+  const double t15 = -1.0 + 2.0*(c2*c2);
   const double t16 = 2.0*c2*s2;
   const double t17 = 0.5*t12 - 0.5*t13;
   const double t18 = 0.14909*t14;

@@ -404,7 +404,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double c5 = std::cos(q[4]);
   const double t0 = -0.00288*s5;
   const double t1 = 0.00288*c5;
-  const double t2 = (c5*c5) - (s5*s5);
+  const double t2 = -1.0 + 2.0*(c5*c5);
   const double t3 = 2.0*c5*s5;
   const double t4 = 0.00010108*t2;
   const double t5 = 0.00044108 + t4;
@@ -415,7 +415,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t10 = 0.0013 + t6;
   const double t11 = c4*t0;
   const double t12 = s4*t0;
-  const double t13 = (c4*c4) - (s4*s4);
+  const double t13 = -1.0 + 2.0*(c4*c4);
   const double t14 = 2.0*c4*s4;
   const double t15 = 0.00136909 + 0.5*t9;
   const double t16 = -0.00136909 + 0.5*t9;
@@ -441,7 +441,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t36 = 0.10952 + t30;
   const double t37 = c3*t23 - s3*t31;
   const double t38 = c3*t31 + s3*t23;
-  const double t39 = (c3*c3) - (s3*s3);
+  const double t39 = -1.0 + 2.0*(c3*c3);
   const double t40 = 2.0*c3*s3;
   const double t41 = 0.5*t33 + 0.5*t34;
   const double t42 = 0.5*t33 - 0.5*t34;
@@ -463,7 +463,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t58 = 1.50501635 + t52;
   const double t59 = -0.023751 + t53;
   const double t60 = 0.620084 + t54;
-  const double t61 = (c2*c2) - (s2*s2);
+  const double t61 = -1.0 + 2.0*(c2*c2);
   const double t62 = 2.0*c2*s2;
   const double t63 = 0.5*t55 + 0.5*t58;
   const double t64 = 0.5*t55 - 0.5*t58;
@@ -572,7 +572,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double c5 = std::cos(q[4]);
   const double t0 = -0.00288*s5;
   const double t1 = 0.00288*c5;
-  const double t2 = (c5*c5) - (s5*s5);
+  const double t2 = -1.0 + 2.0*(c5*c5);
   const double t3 = 2.0*c5*s5;
   const double t4 = 0.00010108*t2;
   const double t5 = 0.00044108 + t4;
@@ -583,7 +583,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t10 = 0.0013 + t6;
   const double t11 = c4*t0;
   const double t12 = s4*t0;
-  const double t13 = (c4*c4) - (s4*s4);
+  const double t13 = -1.0 + 2.0*(c4*c4);
   const double t14 = 2.0*c4*s4;
   const double t15 = 0.00136909 + 0.5*t9;
   const double t16 = -0.00136909 + 0.5*t9;
@@ -606,7 +606,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t33 = -0.0047376 + t28;
   const double t34 = c3*t22 - s3*t29;
   const double t35 = c3*t29 + s3*t22;
-  const double t36 = (c3*c3) - (s3*s3);
+  const double t36 = -1.0 + 2.0*(c3*c3);
   const double t37 = 2.0*c3*s3;
   const double t38 = 0.5*t31 + 0.5*t32;
   const double t39 = 0.5*t31 - 0.5*t32;
@@ -626,7 +626,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t53 = -0.269178 + t48;
   const double t54 = 1.50501635 + t49;
   const double t55 = -0.023751 + t50;
-  const double t56 = (c2*c2) - (s2*s2);
+  const double t56 = -1.0 + 2.0*(c2*c2);
   const double t57 = 2.0*c2*s2;
   const double t58 = 0.5*t51 - 0.5*t54;
   const double t59 = c2*t53 - s2*t55;

@@ -437,7 +437,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double c5 = std::cos(q[4]);
   const double t0 = 0.92856*s5;
   const double t1 = -0.92856*c5;
-  const double t2 = (c5*c5) - (s5*s5);
+  const double t2 = -1.0 + 2.0*(c5*c5);
   const double t3 = 2.0*c5*s5;
   const double t4 = 0.84973253*t2;
   const double t5 = 1.05185681 + t4;
@@ -451,7 +451,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t13 = 0.00414928 + t6;
   const double t14 = c4*t0 - 0.29826*s4;
   const double t15 = 0.29826*c4 + s4*t0;
-  const double t16 = (c4*c4) - (s4*s4);
+  const double t16 = -1.0 + 2.0*(c4*c4);
   const double t17 = 2.0*c4*s4;
   const double t18 = 0.5*t11 + 0.85365309;
   const double t19 = -0.85365309 + 0.5*t11;
@@ -476,7 +476,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t38 = 5.66568916 + t29;
   const double t39 = 0.018 + t35;
   const double t40 = c2*t31 + s2*t15;
-  const double t41 = (c2*c2) - (s2*s2);
+  const double t41 = -1.0 + 2.0*(c2*c2);
   const double t42 = 2.0*c2*s2;
   const double t43 = 0.5*t37 + 0.5*t38;
   const double t44 = 0.5*t37 - 0.5*t38;
@@ -564,7 +564,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double c5 = std::cos(q[4]);
   const double t0 = 0.92856*s5;
   const double t1 = -0.92856*c5;
-  const double t2 = (c5*c5) - (s5*s5);
+  const double t2 = -1.0 + 2.0*(c5*c5);
   const double t3 = 2.0*c5*s5;
   const double t4 = 0.84973253*t2;
   const double t5 = 1.05185681 + t4;
@@ -578,7 +578,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t13 = 0.00414928 + t6;
   const double t14 = c4*t0 - 0.29826*s4;
   const double t15 = 0.29826*c4 + s4*t0;
-  const double t16 = (c4*c4) - (s4*s4);
+  const double t16 = -1.0 + 2.0*(c4*c4);
   const double t17 = 2.0*c4*s4;
   const double t18 = 0.5*t11 + 0.85365309;
   const double t19 = -0.85365309 + 0.5*t11;
@@ -598,7 +598,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t33 = 5.67368916 + t30;
   const double t34 = 5.66568916 + t27;
   const double t35 = c2*t15 - s2*t29;
-  const double t36 = (c2*c2) - (s2*s2);
+  const double t36 = -1.0 + 2.0*(c2*c2);
   const double t37 = 2.0*c2*s2;
   const double t38 = 0.5*t33 - 0.5*t34;
   const double t39 = -c2*t22 - s2*t32;
