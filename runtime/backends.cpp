@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "bundled.hpp"
 #include "generated_backend.hpp"
 #include "kdl_backend.hpp"
+#include "kernel_cache.hpp"
 #include "numeric_reference.hpp"
 
 namespace dhgen {
@@ -14,7 +16,11 @@ namespace fs = std::filesystem;
 
 std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& backend,
                                       const std::vector<double>& params) {
-  if (backend == "generated") return bundled_kernels(model, params);
+  if (backend == "generated") {
+    const dhgen_kernel_table* bundled = find_bundled(model.name);
+    if (bundled && model.sha256 == bundled->model_sha256) return bundled_kernels(model, params);
+    return cached_kernels(model, params);
+  }
   const NumericModel numeric = evaluate_model(model, params);
   if (backend == "numeric") return std::make_unique<NumericReference>(numeric);
   if (backend == "kdl") {

@@ -1,0 +1,349 @@
+#include "kernel_cache.hpp"
+
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "emit.hpp"
+#include "generated_backend.hpp"
+#include "kernel_abi.h"
+#include "sha256.hpp"
+#include "version.hpp"
+
+extern char** environ;
+
+namespace dhgen {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kKeyDigits = 16;  // hex digits of a sha256 in entry and library names
+constexpr const char* kManifest = "manifest";
+constexpr const char* kLog = "compile.log";
+constexpr int kLogTailLines = 20;
+
+std::optional<std::string> read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return std::nullopt;
+  return text.str();
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+/// What an entry claims to hold; every field must match before its library is opened.
+struct Manifest {
+  std::string robot, model_sha256, generator, abi_version, library, library_sha256;
+};
+
+std::string to_text(const Manifest& m) {
+  return "robot " + m.robot + "\nmodel_sha256 " + m.model_sha256 + "\ngenerator " + m.generator +
+         "\nabi_version " + m.abi_version + "\nlibrary " + m.library + "\nlibrary_sha256 " +
+         m.library_sha256 + "\n";
+}
+
+/// The manifest of `text`, or nullopt when any line is unknown or any field is missing.
+std::optional<Manifest> parse_manifest(const std::string& text) {
+  Manifest m;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const std::size_t space = line.find(' ');
+    if (space == std::string::npos) return std::nullopt;
+    const std::string key = line.substr(0, space), value = line.substr(space + 1);
+    std::string* field = key == "robot"            ? &m.robot
+                         : key == "model_sha256"   ? &m.model_sha256
+                         : key == "generator"      ? &m.generator
+                         : key == "abi_version"    ? &m.abi_version
+                         : key == "library"        ? &m.library
+                         : key == "library_sha256" ? &m.library_sha256
+                                                   : nullptr;
+    if (!field || !field->empty() || value.empty()) return std::nullopt;
+    *field = value;
+  }
+  for (const std::string* f : {&m.robot, &m.model_sha256, &m.generator, &m.abi_version,
+                               &m.library, &m.library_sha256})
+    if (f->empty()) return std::nullopt;
+  return m;
+}
+
+std::string library_name(const std::string& robot, const std::string& library_sha256) {
+  return robot + "-" + library_sha256.substr(0, kKeyDigits) + ".so";
+}
+
+/// The manifest an entry of `model` built from a library with hash `library_sha256` has.
+Manifest expected_manifest(const Model& model, const std::string& library_sha256) {
+  return {model.name,
+          model.sha256,
+          generator_version(),
+          std::to_string(DHGEN_KERNEL_ABI_VERSION),
+          library_name(model.name, library_sha256),
+          library_sha256};
+}
+
+std::optional<fs::path> find_on_path(const std::string& program) {
+  const auto runnable = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+  };
+  if (program.find('/') != std::string::npos) {
+    if (runnable(program)) return fs::absolute(program).lexically_normal();
+    return std::nullopt;
+  }
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "/usr/local/bin:/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':'))
+    if (!dir.empty() && runnable(fs::path(dir) / program)) return fs::path(dir) / program;
+  return std::nullopt;
+}
+
+/// $CXX (validated as one program: it is run without a shell, so it cannot carry flags),
+/// else the first of c++, g++, clang++ on PATH.
+fs::path find_compiler() {
+  const char* cxx = std::getenv("CXX");
+  if (cxx && *cxx) {
+    const std::string name = cxx;
+    if (name.find_first_of(" \t\n") != std::string::npos || name[0] == '-')
+      throw std::runtime_error("CXX='" + name + "': expected one program (a name on PATH or a "
+                               "path), without arguments");
+    if (auto found = find_on_path(name)) return *found;
+    throw std::runtime_error("no C++ compiler found: install g++ or set CXX (CXX='" + name +
+                             "' is not an executable program)");
+  }
+  for (const char* name : {"c++", "g++", "clang++"})
+    if (auto found = find_on_path(name)) return *found;
+  throw std::runtime_error(
+      "no C++ compiler found: install g++ or set CXX (none of c++, g++, clang++ is on PATH)");
+}
+
+/// The directory holding Eigen/Core, which every generated header includes.
+fs::path eigen_include_dir() {
+  for (const char* dir : {"/usr/include/eigen3", "/usr/local/include/eigen3"})
+    if (fs::is_regular_file(fs::path(dir) / "Eigen" / "Core")) return dir;
+  throw std::runtime_error("the Eigen headers were not found (looked for Eigen/Core in "
+                           "/usr/include/eigen3 and /usr/local/include/eigen3): install "
+                           "libeigen3-dev");
+}
+
+/// The text of runtime/kernel_abi.h, which every generated header includes.
+std::string abi_header() {
+  const fs::path path = fs::path(DHGEN_SOURCE_DIR) / "runtime" / "kernel_abi.h";
+  if (auto text = read_file(path)) return *text;
+  throw std::runtime_error("cannot read " + path.string() + ", needed to compile kernels");
+}
+
+/// The last `lines` lines of the compiler's log at `path`, introduced for an error message.
+std::string log_tail(const fs::path& path, int lines) {
+  const std::string text = read_file(path).value_or("");
+  if (text.empty()) return "the compiler printed nothing";
+  std::size_t start = text.size() - (text.back() == '\n' ? 1 : 0);
+  for (int n = 0; start > 0; --start)
+    if (text[start - 1] == '\n' && ++n == lines) break;
+  return "the compiler's last lines:\n" + text.substr(start);
+}
+
+/// Runs `argv` (argv[0] a full path) without a shell, stdin from /dev/null, stdout and stderr
+/// into `log`. Returns the wait status.
+int run(const std::vector<std::string>& argv, const fs::path& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = 0;
+  const int error = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0)
+    throw std::runtime_error("cannot run the C++ compiler " + argv[0] + ": " +
+                             std::strerror(error));
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR)
+      throw std::runtime_error(std::string("waiting for the C++ compiler: ") +
+                               std::strerror(errno));
+  return status;
+}
+
+std::string describe(int status) {
+  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
+  return "wait status " + std::to_string(status);
+}
+
+/// A fresh, empty directory `<root>/<prefix>XXXXXX`, on the same file system as the entries so
+/// that renaming it is atomic.
+fs::path make_temp_dir(const fs::path& root, const std::string& prefix) {
+  std::string name = (root / (prefix + "XXXXXX")).string();
+  if (!::mkdtemp(name.data()))
+    throw std::runtime_error("cannot create a directory in " + root.string() + ": " +
+                             std::strerror(errno));
+  return name;
+}
+
+/// Removes a directory when it goes out of scope, unless it was renamed away.
+struct RemoveOnExit {
+  fs::path dir;
+  ~RemoveOnExit() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+/// Takes `entry` out of use: renamed first (atomic, so no process sees it half removed), then
+/// removed. Losing a race with another process discarding it too is harmless.
+void discard(const fs::path& entry) {
+  RemoveOnExit trash{make_temp_dir(entry.parent_path(), ".trash-")};
+  std::error_code ec;
+  fs::rename(entry, trash.dir, ec);  // onto an empty directory: replaces it
+  if (ec && fs::exists(entry) && !fs::is_directory(entry)) fs::remove(entry, ec);  // not an entry
+}
+
+/// A loaded library's kernel table; `handle` keeps the library open.
+struct Loaded {
+  std::shared_ptr<void> handle;
+  const dhgen_kernel_table* table;
+};
+
+/// The kernels of `entry` if every check passes; otherwise nullopt, with the first failed check
+/// in `why`.
+std::optional<Loaded> load_entry(const fs::path& entry, const Model& model, std::string& why) {
+  const std::optional<std::string> text = read_file(entry / kManifest);
+  const std::optional<Manifest> m = text ? parse_manifest(*text) : std::nullopt;
+  if (!m) {
+    why = "its manifest is missing or unreadable";
+    return std::nullopt;
+  }
+  // Compared as text, field by field; this also pins the library's file name inside the entry.
+  if (to_text(*m) != to_text(expected_manifest(model, m->library_sha256))) {
+    why = "its manifest does not match the model, this generator or this kernel ABI";
+    return std::nullopt;
+  }
+  const fs::path library = entry / m->library;
+  const std::optional<std::string> bytes = read_file(library);
+  if (!bytes || sha256_hex(*bytes) != m->library_sha256) {
+    why = library.string() + " is missing or differs from the library its manifest records";
+    return std::nullopt;
+  }
+  void* raw = ::dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!raw) {
+    why = "dlopen failed: " + std::string(::dlerror());
+    return std::nullopt;
+  }
+  std::shared_ptr<void> handle(raw, [](void* h) { ::dlclose(h); });
+  const std::string symbol = "dhgen_" + model.name + "_kernels";
+  auto* entry_point = reinterpret_cast<dhgen_table_fn>(::dlsym(raw, symbol.c_str()));
+  const dhgen_kernel_table* table = entry_point ? entry_point() : nullptr;
+  if (!table) {
+    why = library.string() + " has no kernel table " + symbol;
+    return std::nullopt;
+  }
+  if (table->abi_version != DHGEN_KERNEL_ABI_VERSION) {
+    why = library.string() + " has kernel ABI version " + std::to_string(table->abi_version) +
+          ", expected " + std::to_string(DHGEN_KERNEL_ABI_VERSION);
+    return std::nullopt;
+  }
+  if (model.name != table->robot || model.sha256 != table->model_sha256 ||
+      std::string(generator_version()) != table->generator || table->dof != model.dof() ||
+      table->param_count != static_cast<int>(model.parameters.size())) {
+    why = library.string() + " holds the kernels of " + table->robot + " (sha256 " +
+          table->model_sha256 + ") by generator " + table->generator + ", not of " + model.name +
+          " (sha256 " + model.sha256 + ") by generator " + generator_version();
+    return std::nullopt;
+  }
+  return Loaded{std::move(handle), table};
+}
+
+/// Generates and compiles `model`'s kernels into a fresh directory, then renames it to `entry`.
+/// If another process renamed its own build there first, theirs is kept.
+void build_entry(const Model& model, const fs::path& entry) {
+  const fs::path compiler = find_compiler();
+  const fs::path eigen = eigen_include_dir();
+  const std::string abi = abi_header();
+  const Generated generated = generate(model);
+
+  fs::create_directories(entry.parent_path());
+  const RemoveOnExit build{make_temp_dir(entry.parent_path(), ".build-" + model.name + "-")};
+  const fs::path source = build.dir / (model.name + ".cpp");
+  const fs::path object = build.dir / (model.name + ".so");
+  write_file(build.dir / (model.name + ".hpp"), generated.header);
+  write_file(source, generated.source);
+  write_file(build.dir / "kernel_abi.h", abi);
+  // -Bsymbolic: the library's references to its own kernels bind inside it, even when the
+  // loading program exports functions of the same name (a bundled robot of that name).
+  const std::vector<std::string> argv = {compiler.string(), "-std=c++17", "-O2", "-fPIC",
+                                         "-shared", "-Wl,-Bsymbolic", "-I" + build.dir.string(),
+                                         "-I" + eigen.string(), "-o", object.string(),
+                                         source.string()};
+  const int status = run(argv, build.dir / kLog);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::is_regular_file(object))
+    throw std::runtime_error("compiling the kernels of '" + model.name + "' with " +
+                             compiler.string() + " failed (" + describe(status) +
+                             "); " + log_tail(build.dir / kLog, kLogTailLines));
+
+  const std::optional<std::string> bytes = read_file(object);
+  if (!bytes) throw std::runtime_error("cannot read " + object.string());
+  const Manifest manifest = expected_manifest(model, sha256_hex(*bytes));
+  fs::rename(object, build.dir / manifest.library);
+  write_file(build.dir / kManifest, to_text(manifest));
+
+  std::error_code ec;
+  fs::rename(build.dir, entry, ec);
+  if (ec && !fs::is_directory(entry))
+    throw std::runtime_error("cannot move " + build.dir.string() + " to " + entry.string() + ": " +
+                             ec.message());
+}
+
+}  // namespace
+
+fs::path kernel_cache_root() {
+  if (const char* dir = std::getenv("DHGEN_CACHE"); dir && *dir) return fs::absolute(dir);
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return fs::absolute(fs::path(home) / ".cache" / "dhgen");
+  throw std::runtime_error("no kernel cache directory: set DHGEN_CACHE or HOME");
+}
+
+fs::path kernel_cache_entry(const Model& model) {
+  return kernel_cache_root() /
+         (model.name + "-" + model.sha256.substr(0, kKeyDigits) + "-" + generator_version());
+}
+
+std::unique_ptr<Kernels> cached_kernels(const Model& model, std::vector<double> params) {
+  const fs::path entry = kernel_cache_entry(model);
+  std::string why;
+  std::optional<Loaded> loaded;
+  if (fs::exists(entry) && !(loaded = load_entry(entry, model, why))) discard(entry);
+  if (!loaded) {
+    build_entry(model, entry);
+    loaded = load_entry(entry, model, why);
+  }
+  if (!loaded)
+    throw std::runtime_error("the kernels compiled for '" + model.name + "' in " +
+                             entry.string() + " cannot be used: " + why + "; " +
+                             log_tail(entry / kLog, kLogTailLines));
+  return std::make_unique<GeneratedKernels>(loaded->table, std::move(params), loaded->handle);
+}
+
+}  // namespace dhgen
