@@ -1,0 +1,481 @@
+#include "ik.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "numeric_reference.hpp"
+
+namespace dhgen {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double structure_tol = 1e-12;  // exact-zero and exact-twist checks on model values
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+/// Six significant digits, as in every message.
+std::string num(double x) {
+  std::ostringstream out;
+  out.precision(6);
+  out << x;
+  return out.str();
+}
+
+std::string vec(const VectorXd& v) {
+  std::string s = "(";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+  return s + ")";
+}
+
+/// Angle in (-pi, pi].
+double wrap(double angle) {
+  const double w = std::remainder(angle, 2 * pi);
+  return w <= -pi ? w + 2 * pi : w;
+}
+
+void require_size(const VectorXd& v, Eigen::Index n, const std::string& what,
+                  const std::string& expected) {
+  if (v.size() != n)
+    throw std::invalid_argument(what + " has " + std::to_string(v.size()) + " entries, expected " +
+                                std::to_string(n) + " (" + expected + ")");
+}
+
+void require_finite(const VectorXd& v, const std::string& what) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw std::invalid_argument(what + "[" + std::to_string(i) + "] is " + num(v[i]) +
+                                  ", expected a finite number");
+}
+
+/// Guards the promise that nothing returns NaN: a non-finite result is a bug or a kernel fault.
+void ensure_finite(const VectorXd& v, const std::string& what) {
+  if (!v.allFinite()) throw std::runtime_error(what + " is not finite: " + vec(v));
+}
+
+bool near(double value, double expected) { return std::abs(value - expected) <= structure_tol; }
+
+std::string task_names(const std::vector<int>& task) {
+  std::string s;
+  for (int row : task) s += std::string(s.empty() ? "" : ", ") + "xyz"[row];
+  return s;
+}
+
+/// Why the planar 2R closed form does not fit `m`, or "" when it does.
+std::string planar2r_mismatch(const NumericModel& m) {
+  if (m.convention != Convention::standard) return "expected standard DH";
+  if (m.links.size() != 2) return "expected 2 DH rows, got " + std::to_string(m.links.size());
+  for (std::size_t i = 0; i < 2; ++i) {
+    const NumericLink& l = m.links[i];
+    const std::string row = "row " + std::to_string(i + 1) + ": expected ";
+    if (l.joint != JointType::revolute) return row + "a revolute joint";
+    if (!near(l.alpha, 0)) return row + "alpha = 0, got " + num(l.alpha);
+    if (!near(l.theta, 0)) return row + "theta offset 0, got " + num(l.theta);
+    if (!(l.a > 0)) return row + "a > 0, got " + num(l.a);
+  }
+  if (m.task != std::vector<int>{0, 1}) return "expected task rows [x, y], got [" + task_names(m.task) + "]";
+  return "";
+}
+
+/// Why the PUMA-3 closed form does not fit `m`, or "" when it does.
+std::string puma3_mismatch(const NumericModel& m) {
+  if (m.convention != Convention::standard) return "expected standard DH";
+  if (m.links.size() != 4) return "expected 4 DH rows, got " + std::to_string(m.links.size());
+  const JointType joints[4] = {JointType::revolute, JointType::revolute, JointType::revolute,
+                               JointType::fixed};
+  const double alphas[3] = {pi / 2, 0, -pi / 2};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const NumericLink& l = m.links[i];
+    const std::string row = "row " + std::to_string(i + 1) + ": expected ";
+    if (l.joint != joints[i]) return row + "a " + to_string(joints[i]) + " joint";
+    if (i < 3 && !near(l.alpha, alphas[i]))
+      return row + "alpha = " + num(alphas[i]) + ", got " + num(l.alpha);
+  }
+  if (!near(m.links[0].a, 0)) return "row 1: expected a = 0, got " + num(m.links[0].a);
+  if (!near(m.links[2].d, 0)) return "row 3: expected d = 0, got " + num(m.links[2].d);
+  if (!near(m.links[3].a, 0)) return "row 4: expected a = 0, got " + num(m.links[3].a);
+  if (!(m.links[1].a > 0)) return "row 2: expected a > 0, got " + num(m.links[1].a);
+  if (std::hypot(m.links[2].a, m.links[3].d) == 0) return "rows 3-4: expected a3 or d4 nonzero";
+  if (m.task != std::vector<int>{0, 1, 2})
+    return "expected task rows [x, y, z], got [" + task_names(m.task) + "]";
+  return "";
+}
+
+void require_fit(const std::string& mismatch, const char* solver, const NumericModel& m) {
+  if (!mismatch.empty())
+    throw std::invalid_argument(std::string(solver) + ": model '" + m.name +
+                                "' does not have the structure this closed form solves: " +
+                                mismatch);
+}
+
+double min_singular_value(const MatrixXd& J) {
+  return Eigen::JacobiSVD<MatrixXd>(J).singularValues().minCoeff();
+}
+
+/// End-point position on the task rows.
+VectorXd task_position(const Kernels& kernels, const std::vector<int>& task, const VectorXd& q) {
+  double out[12];
+  kernels.fk(q.data(), out);
+  VectorXd u(task.size());
+  for (std::size_t i = 0; i < task.size(); ++i) u[i] = out[task[i]];
+  return u;
+}
+
+/// The report of a closed-form solution, checked on the numeric reference model.
+IkSolution closed_form_report(const NumericModel& model, VectorXd q, const VectorXd& target,
+                              const char* branch, double boundary_distance,
+                              const IkOptions& options) {
+  ensure_finite(q, std::string("closed-form IK (") + branch + ") q");
+  const NumericReference reference(model);
+  IkSolution s;
+  s.residual = (target - task_position(reference, model.task, q)).norm();
+  s.min_singular_value = min_singular_value(reference.J(q));
+  s.near_singular = s.min_singular_value < options.singular_threshold;
+  s.converged = s.residual <= options.boundary_tolerance;
+  s.on_boundary = boundary_distance <= options.boundary_tolerance;
+  s.boundary_distance = boundary_distance;
+  s.branch = branch;
+  s.q = std::move(q);
+  return s;
+}
+
+/// Distance from (r, w), r >= 0, to the arc of radius `radius` about the origin where r >= c
+/// (0 <= c <= radius).
+double arc_distance(double r, double w, double radius, double c) {
+  const double half_angle = std::acos(std::min(1.0, c / radius));
+  if (std::abs(std::atan2(w, r)) <= half_angle) return std::abs(std::hypot(r, w) - radius);
+  return std::hypot(r - c, std::abs(w) - std::sqrt(std::max(0.0, radius * radius - c * c)));
+}
+
+void validate(const IkOptions& o) {
+  if (!(o.tolerance > 0) || !(o.boundary_tolerance >= 0) || !(o.singular_threshold >= 0) ||
+      o.max_iterations < 1)
+    throw std::invalid_argument(
+        "IkOptions: expected tolerance > 0, boundary_tolerance >= 0, singular_threshold >= 0, "
+        "max_iterations >= 1");
+}
+
+/// Checks limits against n joints; empty limits mean none.
+void validate(const JointLimits& limits, int n) {
+  if (limits.lower.size() == 0 && limits.upper.size() == 0) return;
+  require_size(limits.lower, n, "joint limits (lower)", "one per joint");
+  require_size(limits.upper, n, "joint limits (upper)", "one per joint");
+  for (int i = 0; i < n; ++i)
+    if (std::isnan(limits.lower[i]) || std::isnan(limits.upper[i]) ||
+        limits.lower[i] > limits.upper[i])
+      throw std::invalid_argument("joint limits of joint " + std::to_string(i + 1) + ": expected " +
+                                  "lower <= upper, got [" + num(limits.lower[i]) + ", " +
+                                  num(limits.upper[i]) + "]");
+}
+
+VectorXd project(const VectorXd& q, const JointLimits& limits) {
+  if (limits.lower.size() == 0) return q;
+  return q.cwiseMax(limits.lower).cwiseMin(limits.upper);
+}
+
+/// J⁺ rhs through the SVD, damped below the singular threshold (see inverse_velocity).
+JointRates damped_solve(const MatrixXd& J, const VectorXd& rhs, const RateOptions& options) {
+  if (!(options.singular_threshold >= 0) || !(options.max_damping >= 0))
+    throw std::invalid_argument("RateOptions: expected singular_threshold >= 0, max_damping >= 0");
+  const Eigen::JacobiSVD<MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const VectorXd& s = svd.singularValues();
+  JointRates out;
+  out.pseudo_inverse = J.rows() != J.cols();
+  out.min_singular_value = s.minCoeff();
+  out.near_singular = out.min_singular_value < options.singular_threshold;
+  if (out.near_singular) {
+    const double ratio = out.min_singular_value / options.singular_threshold;
+    out.damping = options.max_damping * std::sqrt(1 - ratio * ratio);
+  }
+  VectorXd gain(s.size());
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    const double denominator = s[i] * s[i] + out.damping * out.damping;
+    gain[i] = denominator > 0 ? s[i] / denominator : 0.0;
+  }
+  out.rates = svd.matrixV() * gain.asDiagonal() * (svd.matrixU().transpose() * rhs);
+  ensure_finite(out.rates, "joint rates");
+  return out;
+}
+
+void require_state(const Kernels& kernels, const VectorXd& q, const char* name) {
+  require_size(q, kernels.dof(), name, "one per joint");
+  require_finite(q, name);
+}
+
+void require_task_vector(const Kernels& kernels, const VectorXd& u, const char* name) {
+  require_size(u, kernels.task_rows(), name, "one per task row");
+  require_finite(u, name);
+}
+
+}  // namespace
+
+UnreachableTarget::UnreachableTarget(const std::string& message, double distance)
+    : std::runtime_error(message), distance(distance) {}
+
+const char* to_string(Branch2R branch) {
+  return branch == Branch2R::elbow_down ? "elbow-down" : "elbow-up";
+}
+
+const char* to_string(Puma3Branch branch) {
+  switch (branch) {
+    case Puma3Branch::left_up: return "left-up";
+    case Puma3Branch::left_down: return "left-down";
+    case Puma3Branch::right_up: return "right-up";
+    case Puma3Branch::right_down: return "right-down";
+  }
+  return "";
+}
+
+std::optional<Branch2R> parse_branch2r(const std::string& name) {
+  for (Branch2R b : {Branch2R::elbow_down, Branch2R::elbow_up})
+    if (name == to_string(b)) return b;
+  return std::nullopt;
+}
+
+std::optional<Puma3Branch> parse_puma3_branch(const std::string& name) {
+  for (Puma3Branch b : {Puma3Branch::left_up, Puma3Branch::left_down, Puma3Branch::right_up,
+                        Puma3Branch::right_down})
+    if (name == to_string(b)) return b;
+  return std::nullopt;
+}
+
+JointLimits joint_limits(const Model& model) {
+  JointLimits limits{VectorXd::Constant(model.dof(), -inf), VectorXd::Constant(model.dof(), inf)};
+  int j = 0;
+  for (const Link& link : model.links) {
+    if (link.joint == JointType::fixed) continue;
+    if (link.q_min) limits.lower[j] = *link.q_min;
+    if (link.q_max) limits.upper[j] = *link.q_max;
+    ++j;
+  }
+  return limits;
+}
+
+IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target, Branch2R branch,
+                       const IkOptions& options) {
+  require_fit(planar2r_mismatch(model), "ik_planar2r", model);
+  validate(options);
+  require_finite(target, "target");
+  const double a1 = model.links[0].a, a2 = model.links[1].a;
+  const double r = target.norm(), outer = a1 + a2, inner = std::abs(a1 - a2);
+  const std::string where = "target " + vec(target) + " is ";
+  if (r - outer > options.boundary_tolerance)
+    throw UnreachableTarget(where + num(r - outer) + " m beyond the outer boundary r = " +
+                                num(outer) + " m of planar 2R '" + model.name + "'",
+                            r - outer);
+  if (inner - r > options.boundary_tolerance)
+    throw UnreachableTarget(where + num(inner - r) + " m inside the inner boundary r = " +
+                                num(inner) + " m of planar 2R '" + model.name + "'",
+                            inner - r);
+  const double c2 = std::clamp((r * r - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
+  const double q2 = (branch == Branch2R::elbow_down ? 1 : -1) * std::acos(c2);
+  const double q1 = std::atan2(target.y(), target.x()) -
+                    std::atan2(a2 * std::sin(q2), a1 + a2 * std::cos(q2));
+  return closed_form_report(model, Eigen::Vector2d(wrap(q1), q2), target, to_string(branch),
+                            std::min(std::abs(r - outer), std::abs(r - inner)), options);
+}
+
+IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Puma3Branch branch,
+                    const IkOptions& options) {
+  require_fit(puma3_mismatch(model), "ik_puma3", model);
+  validate(options);
+  require_finite(target, "target");
+  const double h = model.links[0].d, g = model.links[1].d, k = model.links[1].a;
+  const double l = model.links[2].a, f = model.links[3].d;
+  const double L = std::hypot(l, f), beta = std::atan2(f, l);
+
+  // Workspace in the meridian half-plane (r, w) = (|p_xy|, z − h): the shell
+  // inner <= |(r, w)| <= outer with r >= |g|.
+  const double r = std::hypot(target.x(), target.y()), w = target.z() - h, c = std::abs(g);
+  const double outer = std::hypot(g, k + L), inner = std::hypot(g, k - L);
+  const double to_outer = arc_distance(r, w, outer, c), to_inner = arc_distance(r, w, inner, c);
+  const double to_cylinder =
+      std::hypot(r - c, std::abs(w) - std::clamp(std::abs(w), std::abs(k - L), k + L));
+  const double boundary = std::min({to_outer, to_inner, to_cylinder});
+  const double radius = std::hypot(r, w);
+  const bool inside = r >= c && radius >= inner && radius <= outer;
+  if (!inside && boundary > options.boundary_tolerance) {
+    const std::string sphere = " m about the shoulder (0, 0, " + num(h) + ")";
+    std::string nearest;
+    if (boundary == to_outer)
+      nearest = "beyond the outer boundary (sphere of radius " + num(outer) + sphere +
+                ", elbow stretched)";
+    else if (boundary == to_inner)
+      nearest = "inside the inner boundary (sphere of radius " + num(inner) + sphere +
+                ", elbow folded)";
+    else
+      nearest = "inside the cylinder of radius |g| = " + num(c) +
+                " m about the z0 axis, which the shoulder offset keeps the wrist centre out of";
+    throw UnreachableTarget("target " + vec(target) + " is " + num(boundary) +
+                                " m outside the workspace of '" + model.name + "': " + nearest,
+                            boundary);
+  }
+
+  const bool right = branch == Puma3Branch::right_up || branch == Puma3Branch::right_down;
+  const bool up = branch == Puma3Branch::left_up || branch == Puma3Branch::right_up;
+  const double arm = right ? 1.0 : -1.0;
+  const double rho2 = std::max(0.0, r * r - g * g), rho = arm * std::sqrt(rho2);
+  const double th1 = std::atan2(g * target.x() + rho * target.y(), rho * target.x() - g * target.y());
+  // Planar 2R (k, L) in the arm plane; elbow-up <=> rho sin(phi) < 0 (see ik.hpp).
+  const double cos_phi = std::clamp((rho2 + w * w - k * k - L * L) / (2 * k * L), -1.0, 1.0);
+  const double sin_phi = (up ? -arm : arm) * std::sqrt(1 - cos_phi * cos_phi);
+  const double th2 = std::atan2(w, rho) - std::atan2(L * sin_phi, k + L * cos_phi);
+  const double th3 = std::atan2(sin_phi, cos_phi) - beta;
+  const Eigen::Vector3d q(wrap(th1 - model.links[0].theta), wrap(th2 - model.links[1].theta),
+                          wrap(th3 - model.links[2].theta));
+  return closed_form_report(model, q, target, to_string(branch), boundary, options);
+}
+
+IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
+                      const VectorXd& target, const VectorXd& q0, const IkOptions& options) {
+  validate(options);
+  const int n = kernels.dof(), m = kernels.task_rows();
+  if (static_cast<int>(task.size()) != m)
+    throw std::invalid_argument("task has " + std::to_string(task.size()) +
+                                " rows, expected the kernels' " + std::to_string(m));
+  for (int row : task)
+    if (row < 0 || row > 2)
+      throw std::invalid_argument("task row " + std::to_string(row) + ": expected 0, 1 or 2");
+  require_size(target, m, "target", "task rows " + task_names(task));
+  require_finite(target, "target");
+  require_state(kernels, q0, "q0");
+  validate(options.limits, n);
+  const JointLimits& limits = options.limits;
+  const bool limited = limits.lower.size() != 0;
+
+  // Levenberg–Marquardt with mu in m²: the task Jacobian's J Jᵀ is O(reach²).
+  constexpr double mu_start = 1e-3, mu_min = 1e-12, mu_max = 1e8;
+  double mu = mu_start;
+  VectorXd q = project(q0, limits);
+  VectorXd e = target - task_position(kernels, task, q);
+  double error = e.norm();
+  if (!std::isfinite(error))
+    throw std::runtime_error("ik_numeric: the end point is not finite at q0 = " + vec(q));
+  int iterations = 0;
+  bool stalled = false;
+  while (error > options.tolerance && iterations < options.max_iterations && !stalled) {
+    MatrixXd J = kernels.J(q);
+    ++iterations;
+    if (limited) {  // a joint at a limit that the descent direction Jᵀe pushes past is held
+      const VectorXd descent = J.transpose() * e;
+      for (int i = 0; i < n; ++i)
+        if ((q[i] <= limits.lower[i] && descent[i] < 0) ||
+            (q[i] >= limits.upper[i] && descent[i] > 0))
+          J.col(i).setZero();
+    }
+    for (;;) {
+      MatrixXd A = J * J.transpose();
+      A.diagonal().array() += mu;
+      const VectorXd dq = J.transpose() * A.ldlt().solve(e);
+      const VectorXd q_next = project(q + dq, limits);
+      const VectorXd e_next = target - task_position(kernels, task, q_next);
+      const double error_next = e_next.norm();
+      if (error_next < error) {
+        q = q_next;
+        e = e_next;
+        error = error_next;
+        mu = std::max(mu * 0.1, mu_min);
+        break;
+      }
+      mu *= 10;
+      if (mu > mu_max) {
+        stalled = true;
+        break;
+      }
+    }
+  }
+  ensure_finite(q, "ik_numeric q");
+  IkSolution s;
+  s.iterations = iterations;
+  s.residual = error;
+  s.converged = error <= options.tolerance;
+  s.min_singular_value = min_singular_value(kernels.J(q));
+  s.near_singular = s.min_singular_value < options.singular_threshold;
+  s.branch = "numeric";
+  s.q = std::move(q);
+  if (!s.converged && options.require_convergence)
+    throw UnreachableTarget("target " + vec(target) + " not reached by damped least squares from " +
+                                "q0 = " + vec(q0) + ": final residual " + num(error) + " m after " +
+                                std::to_string(iterations) +
+                                " iterations (outside the workspace or the joint limits, or "
+                                "the start is too far from a solution)",
+                            error);
+  return s;
+}
+
+std::vector<std::string> ik_branch_names(const Model& model) {
+  const NumericModel numeric = evaluate_model(model);
+  std::vector<std::string> names;
+  if (planar2r_mismatch(numeric).empty())
+    for (Branch2R b : {Branch2R::elbow_down, Branch2R::elbow_up}) names.push_back(to_string(b));
+  if (puma3_mismatch(numeric).empty())
+    for (Puma3Branch b : {Puma3Branch::left_up, Puma3Branch::left_down, Puma3Branch::right_up,
+                          Puma3Branch::right_down})
+      names.push_back(to_string(b));
+  names.push_back("numeric");
+  return names;
+}
+
+IkSolution ik_solve(const Model& model, const Kernels& kernels, const VectorXd& target,
+                    const std::string& branch, const VectorXd& q0, IkOptions options) {
+  if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
+    throw std::invalid_argument("ik_solve: kernels (" + kernels.backend() + ") do not match model '" +
+                                model.name + "'");
+  if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
+    options.limits = joint_limits(model);
+  require_size(target, static_cast<Eigen::Index>(model.task.size()), "target",
+               "task rows " + task_names(model.task) + " of '" + model.name + "'");
+
+  if (branch == "numeric") {
+    if (q0.size() != 0) return ik_numeric(kernels, model.task, target, q0, options);
+    // Default start: mid-range where both limits are finite, 0 elsewhere (projected).
+    const JointLimits& limits = options.limits;
+    VectorXd start = VectorXd::Zero(model.dof());
+    for (int i = 0; i < model.dof(); ++i)
+      if (std::isfinite(limits.lower[i]) && std::isfinite(limits.upper[i]))
+        start[i] = (limits.lower[i] + limits.upper[i]) / 2;
+    return ik_numeric(kernels, model.task, target, project(start, limits), options);
+  }
+  IkSolution solution;
+  if (const auto b = parse_branch2r(branch))
+    solution = ik_planar2r(evaluate_model(model), target, *b, options);
+  else if (const auto b = parse_puma3_branch(branch))
+    solution = ik_puma3(evaluate_model(model), target, *b, options);
+  else {
+    std::string valid;
+    for (const std::string& name : ik_branch_names(model)) valid += (valid.empty() ? "" : ", ") + name;
+    throw std::invalid_argument("unknown IK branch '" + branch + "' for model '" + model.name +
+                                "'; expected one of: " + valid);
+  }
+  validate(options.limits, model.dof());
+  for (int i = 0; i < model.dof(); ++i)
+    if (solution.q[i] < options.limits.lower[i] || solution.q[i] > options.limits.upper[i])
+      throw std::out_of_range("branch '" + branch + "' gives q" + std::to_string(i + 1) + " = " +
+                              num(solution.q[i]) + ", outside its joint limits [" +
+                              num(options.limits.lower[i]) + ", " + num(options.limits.upper[i]) +
+                              "]; use branch \"numeric\" from a start within the limits");
+  return solution;
+}
+
+JointRates inverse_velocity(const Kernels& kernels, const VectorXd& q, const VectorXd& ud,
+                            const RateOptions& options) {
+  require_state(kernels, q, "q");
+  require_task_vector(kernels, ud, "ud");
+  return damped_solve(kernels.J(q), ud, options);
+}
+
+JointRates inverse_acceleration(const Kernels& kernels, const VectorXd& q, const VectorXd& qd,
+                                const VectorXd& udd, const RateOptions& options) {
+  require_state(kernels, q, "q");
+  require_state(kernels, qd, "qd");
+  require_task_vector(kernels, udd, "udd");
+  return damped_solve(kernels.J(q), udd - kernels.Jdot(q, qd) * qd, options);
+}
+
+}  // namespace dhgen

@@ -1,0 +1,177 @@
+// Inverse kinematics: inverse position, velocity and acceleration (METHODS.md §3).
+//
+// Inverse position has three solvers, each returning the same report (IkSolution):
+//  - ik_planar2r: the closed form of the planar 2R, two branches named by the sign of q2;
+//  - ik_puma3:    the closed form of the PUMA's first three joints (wrist centre), four
+//                 branches, left/right arm x elbow up/down (definitions below);
+//  - ik_numeric:  damped least squares (Levenberg–Marquardt) on the task rows of any arm,
+//                 started from a configuration that selects the branch, within joint limits.
+// ik_solve dispatches among them by branch name. Inverse velocity and acceleration
+// (q̇ = J⁻¹ u̇, q̈ = J⁻¹ (ü − J̇ q̇)) run on any Kernels backend, with the damped
+// pseudo-inverse when J is not square or is near-singular.
+//
+// Errors: malformed input (wrong size, non-finite number, unknown branch name, a model a
+// closed form does not fit) throws std::invalid_argument saying what was expected; a target
+// outside the workspace throws UnreachableTarget saying how far outside. Nothing returns NaN:
+// a target on a singular boundary is solved and flagged, and every output is checked finite.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "kernels.hpp"
+#include "model.hpp"
+
+namespace dhgen {
+
+/// A target outside the workspace. `distance` (m) is how far outside: exact for the closed
+/// forms (distance to the workspace), the final task-space residual for ik_numeric (an upper
+/// bound on that distance: the last iterate is a reachable point).
+class UnreachableTarget : public std::runtime_error {
+ public:
+  UnreachableTarget(const std::string& message, double distance);
+  double distance;
+};
+
+/// Planar 2R branches, by the sign of q2 (METHODS.md §3): elbow-down q2 > 0, elbow-up q2 < 0.
+enum class Branch2R { elbow_down, elbow_up };
+
+/// PUMA first-three-joint branches (ik_puma3 defines arm side and elbow).
+enum class Puma3Branch { left_up, left_down, right_up, right_down };
+
+const char* to_string(Branch2R branch);     // "elbow-down", "elbow-up"
+const char* to_string(Puma3Branch branch);  // "left-up", "left-down", "right-up", "right-down"
+/// The branch a name denotes, or nullopt for any other string.
+std::optional<Branch2R> parse_branch2r(const std::string& name);
+std::optional<Puma3Branch> parse_puma3_branch(const std::string& name);
+
+/// Joint limits, n each (rad or m); -inf / +inf where a joint has none. Empty: no limits.
+struct JointLimits {
+  Eigen::VectorXd lower, upper;
+};
+/// The limits a model file states (Link::q_min, q_max), infinite where it states none.
+JointLimits joint_limits(const Model& model);
+
+struct IkOptions {
+  int max_iterations = 200;          // ik_numeric: Jacobian evaluations at most
+  double tolerance = 1e-12;          // ik_numeric: converged when |target - u(q)| <= this (m)
+  double singular_threshold = 1e-4;  // near-singular when sigma_min(J) < this (m/rad)
+  double boundary_tolerance = 1e-9;  // closed forms: a target this close (m) to a singular
+                                     // boundary is flagged, and accepted up to this far outside
+  bool require_convergence = true;   // ik_numeric: throw UnreachableTarget when not converged;
+                                     // false returns the best iterate with converged = false
+  JointLimits limits;                // ik_numeric: q is projected into these after every step;
+                                     // ik_solve: closed-form solutions are checked against them
+};
+
+/// Report of an inverse-position solve.
+struct IkSolution {
+  Eigen::VectorXd q;          // joint variables, n (closed forms: angles in [-pi, pi])
+  int iterations = 0;         // Jacobian evaluations (0 for a closed form)
+  double residual = 0;        // |target - u(q)| over the task rows (m)
+  bool converged = false;     // residual <= tolerance (closed forms: <= boundary_tolerance)
+  double min_singular_value = 0;  // smallest singular value of the task Jacobian at q (m/rad)
+  bool near_singular = false;     // min_singular_value < IkOptions::singular_threshold
+  bool on_boundary = false;       // closed forms: target within boundary_tolerance of a
+                                  // singular boundary of the workspace
+  std::optional<double> boundary_distance;  // closed forms: distance (m) from the target to
+                                            // the nearest singular boundary; none for ik_numeric
+  std::string branch;         // branch name (to_string), or "numeric"
+};
+
+/// Closed form of the planar 2R (METHODS.md §3): with c2 = (x² + y² − a1² − a2²)/(2 a1 a2),
+/// q2 = ± acos(c2) (+ elbow-down, − elbow-up) and
+/// q1 = atan2(y, x) − atan2(a2 sin q2, a1 + a2 cos q2).
+/// The workspace is the annulus |a1 − a2| <= r <= a1 + a2; both circles are singular (q2 = 0,
+/// q2 = ±pi). Link lengths are read from the model, which must be two revolute standard-DH
+/// rows with alpha = 0 and theta offsets 0, a1, a2 > 0, and task rows [x, y]; otherwise
+/// std::invalid_argument.
+IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target,
+                       Branch2R branch, const IkOptions& options = {});
+
+/// Closed form of the PUMA's first three joints: the wrist centre (the end point) at `target`
+/// (base frame, m). The model must be four standard-DH rows — revolute, revolute, revolute,
+/// fixed — with alpha1 = pi/2, alpha2 = 0, alpha3 = -pi/2, a1 = d3 = a4 = 0 (robots/puma3.yaml,
+/// thesis table 2.3); h = d1, g = d2, k = a2, l = a3, f = d4 and the theta offsets are read
+/// from it. With theta_i = q_i + offset_i, the wrist centre is
+///     (x, y) = rho (cos th1, sin th1) + g (sin th1, -cos th1),   z = h + zeta,
+///     rho  = k cos th2 + l cos th23 − f sin th23,   zeta = k sin th2 + l sin th23 + f cos th23,
+/// a planar 2R (links k and L = sqrt(l² + f²), elbow angle phi = th3 + atan2(f, l)) in the
+/// arm's vertical plane, offset by g along the shoulder axis z1. Inverse: rho = ±sqrt(x² + y²
+/// − g²) (sign: arm), th1 = atan2(g x + rho y, rho x − g y), then the 2R closed form for
+/// (rho, z − h) with cos phi = (rho² + zeta² − k² − L²)/(2 k L) (sign of sin phi: elbow).
+///
+/// Branches (derived here from the DH table; they are Lee & Ziegler's (1984) geometric ARM and
+/// ELBOW indicators, stated for this table — the thesis's eqs. 2.32–2.48 were not available):
+///  - arm: rho = x1 · p is the wrist centre's horizontal reach along x1, the axis of frame 1
+///    perpendicular to the shoulder axis. Right arm: rho > 0, where a positive q2 raises the
+///    wrist (dz/dq2 = rho); left arm: rho < 0. The thesis's pose q = 0 is left-arm (rho = −k − f).
+///  - elbow: up when the elbow (origin of frame 2) lies above the line from the shoulder (origin
+///    of frame 1) to the wrist centre, in the arm's vertical plane; down when below. In joint
+///    terms: elbow-up <=> rho · (f sin q3 − l cos q3) < 0 for the thesis's offsets (the factor
+///    f s3 − l c3 = L sin phi is the elbow term of det J, METHODS.md §2).
+/// The workspace is the spherical shell g² + (k − L)² <= |p − (0, 0, h)|² <= g² + (k + L)²
+/// about the shoulder, minus the cylinder x² + y² < g² about z0. All three surfaces are
+/// singular: the two spheres have the elbow stretched or folded (sin phi = 0, elbow branches
+/// meet), the cylinder has rho = 0 (arm branches meet).
+IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target,
+                    Puma3Branch branch, const IkOptions& options = {});
+
+/// Damped least squares (Levenberg–Marquardt) on the task rows `task` (0 = x, 1 = y, 2 = z;
+/// Model::task) of the end point: from q0, steps dq = Jᵀ (J Jᵀ + mu 1)⁻¹ (target − u(q)),
+/// projected into options.limits, with mu (m²) lowered after a step that reduces the residual
+/// and raised (the step retried) after one that does not. A joint at a limit that the descent
+/// direction Jᵀ e pushes past is held for that step (its column of J dropped). The start
+/// selects the branch; q is not wrapped. Throws UnreachableTarget (final residual) when it
+/// does not converge, unless options.require_convergence is false.
+IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
+                      const Eigen::VectorXd& target, const Eigen::VectorXd& q0,
+                      const IkOptions& options = {});
+
+/// Dispatcher. `branch` is a closed-form branch name — "elbow-down"/"elbow-up" (ik_planar2r),
+/// "left-up"/"left-down"/"right-up"/"right-down" (ik_puma3) — or "numeric" (ik_numeric from
+/// q0; q0 empty means the middle of each joint's range, 0 where a limit is infinite). The
+/// model is evaluated at the file's parameter values, so `kernels` must be built with those
+/// too. options.limits, when empty, become the file's joint limits; a closed-form solution
+/// outside them throws std::out_of_range naming the joint (use "numeric" there). Unknown
+/// branch names throw std::invalid_argument listing the valid ones (ik_branch_names).
+IkSolution ik_solve(const Model& model, const Kernels& kernels, const Eigen::VectorXd& target,
+                    const std::string& branch, const Eigen::VectorXd& q0 = {},
+                    IkOptions options = {});
+
+/// Branch names ik_solve accepts for `model`: its closed-form branches, if a closed form fits
+/// it, then "numeric".
+std::vector<std::string> ik_branch_names(const Model& model);
+
+struct RateOptions {
+  double singular_threshold = 1e-4;  // near-singular when sigma_min(J) < this (m/rad)
+  double max_damping = 1e-2;         // damping lambda at sigma_min = 0 (m/rad)
+};
+
+/// Joint rates from task rates, and how they were obtained.
+struct JointRates {
+  Eigen::VectorXd rates;          // n: qd (inverse_velocity) or qdd (inverse_acceleration)
+  bool pseudo_inverse = false;    // J is not square: minimum-norm (least-squares) solution
+  bool near_singular = false;     // min_singular_value < singular_threshold: damped
+  double min_singular_value = 0;  // smallest of the min(m, n) singular values of J (m/rad)
+  double damping = 0;             // lambda of the damped inverse; 0 when J is well conditioned
+};
+
+/// q̇ = J⁺ u̇ (METHODS.md §3), J the m x n task Jacobian at q, ud m task rates (m/s). Through the
+/// SVD J = U S Vᵀ, J⁺ = V diag(s / (s² + lambda²)) Uᵀ: the inverse (square J) or the
+/// minimum-norm pseudo-inverse (non-square) when sigma_min >= singular_threshold, and the
+/// damped one with lambda² = max_damping² (1 − (sigma_min / threshold)²) below it
+/// (Nakamura & Hanafusa 1986), which stays finite at a singularity.
+JointRates inverse_velocity(const Kernels& kernels, const Eigen::VectorXd& q,
+                            const Eigen::VectorXd& ud, const RateOptions& options = {});
+
+/// q̈ = J⁺ (ü − J̇ q̇) (METHODS.md §3), with J⁺ as in inverse_velocity; udd m task
+/// accelerations (m/s²).
+JointRates inverse_acceleration(const Kernels& kernels, const Eigen::VectorXd& q,
+                                const Eigen::VectorXd& qd, const Eigen::VectorXd& udd,
+                                const RateOptions& options = {});
+
+}  // namespace dhgen
