@@ -42,7 +42,8 @@ int run_eval(const std::string& robot, const std::string& q_text, const std::str
   }
   const Eigen::IOFormat fmt(6, 0, "  ", "\n", "    [", "]");
   const auto show = [&](const std::string& name, const Eigen::MatrixXd& m) {
-    std::cout << name << " =\n" << m.format(fmt) << "\n";
+    // Adding 0.0 turns -0.0 into 0.0, which is what a reader expects to see.
+    std::cout << name << " =\n" << (m.array() + 0.0).matrix().format(fmt) << "\n";
   };
   std::cout << model.name << " (" << kernels->backend() << " backend)\n";
   show("q", q.transpose());
