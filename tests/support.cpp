@@ -1,6 +1,7 @@
 #include "support.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 namespace dhgen::test {
@@ -22,6 +23,30 @@ Eigen::VectorXd RandomStates::vector(int n, double range) {
   Eigen::VectorXd v(n);
   for (int i = 0; i < n; ++i) v[i] = u(engine_);
   return v;
+}
+
+Planar2RClosedForm planar2r_closed_form(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  const double a1 = 0.25, a2 = 0.25, m1 = 1, m2 = 1, g0 = 9.81;
+  const double lc1 = a1 / 2, lc2 = a2 / 2, I1 = m1 * a1 * a1 / 12, I2 = m2 * a2 * a2 / 12;
+  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]), c2 = std::cos(q[1]);
+  const double s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+  const double h = m2 * a1 * lc2 * std::sin(q[1]);
+  Planar2RClosedForm f;
+  f.M(0, 0) = I1 + I2 + m1 * lc1 * lc1 + m2 * (a1 * a1 + lc2 * lc2 + 2 * a1 * lc2 * c2);
+  f.M(0, 1) = f.M(1, 0) = I2 + m2 * (lc2 * lc2 + a1 * lc2 * c2);
+  f.M(1, 1) = I2 + m2 * lc2 * lc2;
+  f.Cqd << -h * (2 * qd[0] * qd[1] + qd[1] * qd[1]), h * qd[0] * qd[0];
+  f.C << -h * qd[1], -h * (qd[0] + qd[1]), h * qd[0], 0;
+  f.g << (m1 * lc1 + m2 * a1) * g0 * c1 + m2 * lc2 * g0 * c12, m2 * lc2 * g0 * c12;
+  f.V = g0 * (m1 * lc1 * s1 + m2 * (a1 * s1 + lc2 * s12));
+  f.J << -a1 * s1 - a2 * s12, -a2 * s12, a1 * c1 + a2 * c12, a2 * c12;
+  return f;
+}
+
+double puma3_det_J(const Eigen::VectorXd& q) {
+  const double k = 0.432, f = 0.432, l = 0.02032;
+  return k * (f * std::sin(q[2]) - l * std::cos(q[2])) *
+         (k * std::cos(q[1]) + f * std::cos(q[1] + q[2]) + l * std::sin(q[1] + q[2]));
 }
 
 double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {

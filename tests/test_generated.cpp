@@ -117,30 +117,20 @@ TEST_P(Generated, MatchesKdlForStandardDh) {
 INSTANTIATE_TEST_SUITE_P(Bundled, Generated, ::testing::ValuesIn(test::bundled_model_names()),
                          [](const auto& info) { return info.param; });
 
-// METHODS.md §2: the planar 2R's closed form, with lc = a/2 and I = m a^2/12.
+// METHODS.md §2: the planar 2R's closed form.
 TEST(GeneratedPlanar2R, ClosedForm) {
   const auto k = make_kernels(load_model(test::robot_path("planar2r")), "generated");
-  const double a1 = 0.25, a2 = 0.25, m1 = 1, m2 = 1, g0 = 9.81;
-  const double lc1 = a1 / 2, lc2 = a2 / 2, I1 = m1 * a1 * a1 / 12, I2 = m2 * a2 * a2 / 12;
   test::RandomStates rs(5);
   for (int s = 0; s < kStates; ++s) {
     const Eigen::VectorXd q = rs.vector(2), qd = rs.vector(2, 2.0);
-    const double c2 = std::cos(q[1]), h = m2 * a1 * lc2 * std::sin(q[1]);
-    Eigen::Matrix2d M;
-    M(0, 0) = I1 + I2 + m1 * lc1 * lc1 + m2 * (a1 * a1 + lc2 * lc2 + 2 * a1 * lc2 * c2);
-    M(0, 1) = M(1, 0) = I2 + m2 * (lc2 * lc2 + a1 * lc2 * c2);
-    M(1, 1) = I2 + m2 * lc2 * lc2;
-    const Eigen::Vector2d Cqd(-h * (2 * qd[0] * qd[1] + qd[1] * qd[1]), h * qd[0] * qd[0]);
-    const Eigen::Vector2d g((m1 * lc1 + m2 * a1) * g0 * std::cos(q[0]) + m2 * lc2 * g0 * std::cos(q[0] + q[1]),
-                            m2 * lc2 * g0 * std::cos(q[0] + q[1]));
-    EXPECT_MATRIX_NEAR(k->M(q), M, 1e-12);
-    EXPECT_MATRIX_NEAR(k->C(q, qd) * qd, Cqd, 1e-12);
-    // The Christoffel matrix itself: C = [[-h qd2, -h (qd1 + qd2)], [h qd1, 0]].
-    Eigen::Matrix2d C;
-    C << -h * qd[1], -h * (qd[0] + qd[1]), h * qd[0], 0;
-    EXPECT_MATRIX_NEAR(k->C(q, qd), C, 1e-12);
-    EXPECT_MATRIX_NEAR(k->g(q), g, 1e-12);
-    EXPECT_NEAR(k->J(q).determinant(), a1 * a2 * std::sin(q[1]), 1e-15);
+    const test::Planar2RClosedForm f = test::planar2r_closed_form(q, qd);
+    EXPECT_MATRIX_NEAR(k->M(q), f.M, 1e-12);
+    EXPECT_MATRIX_NEAR(k->C(q, qd), f.C, 1e-12);
+    EXPECT_MATRIX_NEAR(k->C(q, qd) * qd, f.Cqd, 1e-12);
+    EXPECT_MATRIX_NEAR(k->g(q), f.g, 1e-12);
+    EXPECT_MATRIX_NEAR(k->J(q), f.J, 1e-12);
+    EXPECT_NEAR(k->V(q), f.V, 1e-12);
+    EXPECT_NEAR(k->J(q).determinant(), 0.25 * 0.25 * std::sin(q[1]), 1e-15);
   }
 }
 
@@ -161,14 +151,10 @@ TEST(GeneratedPuma560, KnownValues) {
 TEST(GeneratedPuma3, EndPointAndJacobianDeterminant) {
   const auto k = make_kernels(load_model(test::robot_path("puma3")), "generated");
   EXPECT_MATRIX_NEAR(k->position(Eigen::Vector3d::Zero()), Eigen::Vector3d(0.864, 0.14909, 0.68072), 1e-12);
-  const double kk = 0.432, f = 0.432, l = 0.02032;
   test::RandomStates rs(11);
   for (int s = 0; s < kStates; ++s) {
     const Eigen::VectorXd q = rs.vector(3);
-    const double q2 = q[1], q3 = q[2];
-    const double expected = kk * (f * std::sin(q3) - l * std::cos(q3)) *
-                            (kk * std::cos(q2) + f * std::cos(q2 + q3) + l * std::sin(q2 + q3));
-    EXPECT_NEAR(std::abs(k->J(q).determinant()), std::abs(expected), 1e-12);
+    EXPECT_NEAR(std::abs(k->J(q).determinant()), std::abs(test::puma3_det_J(q)), 1e-12);
   }
 }
 

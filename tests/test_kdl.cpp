@@ -172,34 +172,18 @@ Eigen::VectorXd unit(int n, int j) { return Eigen::VectorXd::Unit(n, j); }
 
 TEST(KdlBackend, Planar2rMatchesClosedForm) {
   const KdlKernels kdl(planar2r());
-  const double a1 = 0.25, lc = 0.125, m = 1.0, I = m * a1 * a1 / 12, g0 = 9.81;
   RandomStates states;
   for (int s = 0; s < 50; ++s) {
     const Eigen::VectorXd q = states.vector(2), qd = states.vector(2), qdd = states.vector(2);
-    const double c2 = std::cos(q[1]), h = m * a1 * lc * std::sin(q[1]);
-    Eigen::Matrix2d M;
-    M(0, 0) = I + I + m * lc * lc + m * (a1 * a1 + lc * lc + 2 * a1 * lc * c2);
-    M(0, 1) = M(1, 0) = I + m * (lc * lc + a1 * lc * c2);
-    M(1, 1) = I + m * lc * lc;
-    const Eigen::Vector2d Cqd(-h * (2 * qd[0] * qd[1] + qd[1] * qd[1]), h * qd[0] * qd[0]);
-    Eigen::Matrix2d C;  // Christoffel form
-    C << -h * qd[1], -h * (qd[0] + qd[1]), h * qd[0], 0.0;
-    const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]);
-    const Eigen::Vector2d g((m * lc + m * a1) * g0 * c1 + m * lc * g0 * c12, m * lc * g0 * c12);
-    const double V = g0 * (m * lc * std::sin(q[0]) +
-                           m * (a1 * std::sin(q[0]) + lc * std::sin(q[0] + q[1])));
-    Eigen::Matrix2d J;
-    J << -a1 * std::sin(q[0]) - a1 * std::sin(q[0] + q[1]), -a1 * std::sin(q[0] + q[1]),
-        a1 * c1 + a1 * c12, a1 * c12;
-
-    EXPECT_MATRIX_NEAR(kdl.M(q), M, 1e-10);
-    EXPECT_MATRIX_NEAR(coriolis_vector(kdl, q, qd), Cqd, 1e-10);
-    EXPECT_MATRIX_NEAR(kdl.C(q, qd), C, 1e-10);
-    EXPECT_MATRIX_NEAR(kdl.g(q), g, 1e-10);
-    EXPECT_MATRIX_NEAR(kdl.tau(q, qd, qdd), M * qdd + Cqd + g, 1e-10);
-    EXPECT_MATRIX_NEAR(kdl.J(q), J, 1e-10);
-    EXPECT_NEAR(kdl.T(q, qd), 0.5 * qd.dot(M * qd), 1e-10 * qd.squaredNorm());
-    EXPECT_NEAR(kdl.V(q), V, 1e-10 * g0);
+    const test::Planar2RClosedForm f = test::planar2r_closed_form(q, qd);
+    EXPECT_MATRIX_NEAR(kdl.M(q), f.M, 1e-10);
+    EXPECT_MATRIX_NEAR(coriolis_vector(kdl, q, qd), f.Cqd, 1e-10);
+    EXPECT_MATRIX_NEAR(kdl.C(q, qd), f.C, 1e-10);
+    EXPECT_MATRIX_NEAR(kdl.g(q), f.g, 1e-10);
+    EXPECT_MATRIX_NEAR(kdl.tau(q, qd, qdd), f.M * qdd + f.Cqd + f.g, 1e-10);
+    EXPECT_MATRIX_NEAR(kdl.J(q), f.J, 1e-10);
+    EXPECT_NEAR(kdl.T(q, qd), 0.5 * qd.dot(f.M * qd), 1e-10 * qd.squaredNorm());
+    EXPECT_NEAR(kdl.V(q), f.V, 1e-10 * 9.81);
   }
 }
 

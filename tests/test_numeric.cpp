@@ -380,24 +380,15 @@ GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(NumericProperties);
 // METHODS.md §2: the planar 2R closed form, to rounding.
 TEST(NumericReference, Planar2RClosedForm) {
   const NumericReference k(planar2r());
-  const double a1 = 0.25, a2 = 0.25, m1 = 1, m2 = 1, lc1 = a1 / 2, lc2 = a2 / 2, g0 = 9.81;
-  const double I1 = m1 * a1 * a1 / 12, I2 = m2 * a2 * a2 / 12;
   RandomStates random(7);
   for (int s = 0; s < samples; ++s) {
     const VectorXd q = random.vector(2), qd = random.vector(2, 2.0);
-    const double c2 = std::cos(q[1]), h = m2 * a1 * lc2 * std::sin(q[1]);
-    Eigen::Matrix2d M;
-    M(0, 0) = I1 + I2 + m1 * lc1 * lc1 + m2 * (a1 * a1 + lc2 * lc2 + 2 * a1 * lc2 * c2);
-    M(0, 1) = M(1, 0) = I2 + m2 * (lc2 * lc2 + a1 * lc2 * c2);
-    M(1, 1) = I2 + m2 * lc2 * lc2;
-    const Eigen::Vector2d Cqd(-h * (2 * qd[0] * qd[1] + qd[1] * qd[1]), h * qd[0] * qd[0]);
-    const Eigen::Vector2d g((m1 * lc1 + m2 * a1) * g0 * std::cos(q[0]) +
-                                m2 * lc2 * g0 * std::cos(q[0] + q[1]),
-                            m2 * lc2 * g0 * std::cos(q[0] + q[1]));
-    EXPECT_MATRIX_NEAR(k.M(q), M, 1e-12);
-    EXPECT_MATRIX_NEAR(k.C(q, qd) * qd, Cqd, 1e-12);
-    EXPECT_MATRIX_NEAR(k.g(q), g, 1e-12);
-    EXPECT_NEAR(k.J(q).determinant(), a1 * a2 * std::sin(q[1]), 1e-14);
+    const test::Planar2RClosedForm f = test::planar2r_closed_form(q, qd);
+    EXPECT_MATRIX_NEAR(k.M(q), f.M, 1e-12);
+    EXPECT_MATRIX_NEAR(k.C(q, qd) * qd, f.Cqd, 1e-12);
+    EXPECT_MATRIX_NEAR(k.C(q, qd), f.C, 1e-12);
+    EXPECT_MATRIX_NEAR(k.g(q), f.g, 1e-12);
+    EXPECT_NEAR(k.J(q).determinant(), 0.25 * 0.25 * std::sin(q[1]), 1e-14);
   }
 }
 
@@ -406,14 +397,10 @@ TEST(NumericReference, Puma3EndPointAndJacobianDeterminant) {
   const NumericReference k(puma3());
   EXPECT_MATRIX_NEAR(k.position(VectorXd::Zero(3)), Eigen::Vector3d(0.864, 0.14909, 0.68072),
                      1e-12);
-  const double kk = 0.432, f = 0.432, l = 0.02032;
   RandomStates random(11);
   for (int s = 0; s < samples; ++s) {
     const VectorXd q = random.vector(3);
-    const double s3 = std::sin(q[2]), c3 = std::cos(q[2]), c2 = std::cos(q[1]);
-    const double c23 = std::cos(q[1] + q[2]), s23 = std::sin(q[1] + q[2]);
-    EXPECT_NEAR(k.J(q).determinant(), kk * (f * s3 - l * c3) * (kk * c2 + f * c23 + l * s23),
-                1e-12);
+    EXPECT_NEAR(k.J(q).determinant(), test::puma3_det_J(q), 1e-12);
   }
 }
 
