@@ -18,6 +18,7 @@ using Action = std::function<int()>;
 Action add_generate(CLI::App& app);
 Action add_eval(CLI::App& app);
 Action add_compare(CLI::App& app);
+Action add_ellipse(CLI::App& app);
 
 /// Loads a model file or bundled robot, printing the loader's warnings on stderr.
 Model load(const std::string& robot);

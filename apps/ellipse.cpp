@@ -1,0 +1,260 @@
+// dhgen ellipse ROBOT (--q ... | --point ... [--branch ...]) [--backend ...] [--rows x,z]
+// [--joints 2,3] [--samples N] [--json]: kinematic and dynamic manipulability at one
+// configuration (METHODS.md §5, §6; runtime/manipulability.hpp).
+#include <fmt/format.h>
+
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "backends.hpp"
+#include "cli.hpp"
+#include "ik.hpp"
+#include "manipulability.hpp"
+
+namespace dhgen::cli {
+namespace {
+
+using nlohmann::json;
+
+const char* const axis_names[] = {"x", "y", "z"};
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
+    items.push_back(first == std::string::npos ? "" : item.substr(first, last - first + 1));
+  }
+  return items;
+}
+
+/// "x,z" -> {0, 2}.
+std::vector<int> parse_axes(const std::string& text) {
+  std::vector<int> axes;
+  for (const std::string& item : split(text)) {
+    if (item == "x" || item == "y" || item == "z") {
+      axes.push_back(item[0] - 'x');
+      continue;
+    }
+    throw std::runtime_error("--rows: '" + item + "' is not a task row; expected x, y or z");
+  }
+  return axes;
+}
+
+/// "2,3" (1-based) -> {1, 2}.
+std::vector<int> parse_joints(const std::string& text) {
+  std::vector<int> joints;
+  for (const std::string& item : split(text)) {
+    std::size_t used = 0;
+    int j = 0;
+    try {
+      j = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || j < 1)
+      throw std::runtime_error("--joints: '" + item + "' is not a joint number (1-based)");
+    joints.push_back(j - 1);
+  }
+  return joints;
+}
+
+std::string list(const std::vector<std::string>& items) {
+  std::string s;
+  for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
+  return s;
+}
+
+std::string numbers(const Eigen::VectorXd& v) {
+  std::string s;
+  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? "  " : "", v(i));
+  return s;
+}
+
+std::string bracketed(const Eigen::VectorXd& v) {
+  std::string s;
+  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v(i));
+  return "[" + s + "]";
+}
+
+std::string optional_number(const std::optional<double>& x) {
+  return x ? fmt::format("{:.6g}", *x) : std::string("inf (singular)");
+}
+
+json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(nullptr); }
+
+json sampled_json(const Eigen::VectorXd& sampled) {
+  return sampled.size() ? to_json(sampled) : json(nullptr);
+}
+
+json difference_json(const Eigen::VectorXd& sampled, const Ellipsoid& e) {
+  return sampled.size() ? to_json(sampled - e.semi_axes) : json(nullptr);
+}
+
+json ellipse_json(const Ellipsoid& e, const Eigen::VectorXd& sampled) {
+  return {{"semi_axes", to_json(e.semi_axes)},
+          {"axes", to_json(e.axes.transpose())},  // one array per axis, major first
+          {"angles", to_json(e.angles)},
+          {"sampled_semi_axes", sampled_json(sampled)},
+          {"sampling_difference", difference_json(sampled, e)}};
+}
+
+json report_json(const Manipulability& r) {
+  json velocity = ellipse_json(r.velocity, r.velocity_sampled);
+  json acceleration = ellipse_json(r.acceleration, r.acceleration_sampled);
+  acceleration["kappa_r"] = r.acceleration.kappa_r;
+  acceleration["center"] = to_json(r.acceleration_center);
+  return {{"q", to_json(r.q)},
+          {"w", r.kinematic.w},
+          {"kappa_2", optional_json(r.kinematic.kappa_2)},
+          {"kappa_F", optional_json(r.kinematic.kappa_F)},
+          {"kappa_r", r.kinematic.kappa_r},
+          {"sigma_min", r.kinematic.sigma_min},
+          {"singular", r.kinematic.singular},
+          {"near_singular", r.near_singular},
+          {"velocity", velocity},
+          {"acceleration", acceleration},
+          {"dci", r.dci},
+          {"det_M", r.det_M},
+          {"static_torque", to_json(r.static_torque)}};
+}
+
+void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd& sampled,
+                   int samples, const std::vector<std::string>& rows) {
+  const int m = static_cast<int>(e.semi_axes.size());
+  std::cout << title << "\n";
+  std::cout << fmt::format("  {:<28}{}\n", "semi-axes (major first)", numbers(e.semi_axes));
+  if (sampled.size())
+    std::cout << fmt::format("  {:<28}{}   (sampled - eigen: {})\n",
+                             fmt::format("sampled ({} points)", samples), numbers(sampled),
+                             numbers(sampled - e.semi_axes));
+  else
+    std::cout << fmt::format("  {:<28}{}\n", "sampled",
+                             "n/a (needs as many joints as task rows, 2 or 3)");
+  std::string axes;
+  for (int i = 0; i < m; ++i) axes += (i ? "  " : "") + bracketed(e.axes.col(i));
+  std::cout << fmt::format("  {:<28}{}   (components along {})\n", "axes", axes, list(rows));
+  if (m == 2)
+    std::cout << fmt::format("  {:<28}{:.6g} rad   (line angle of the major axis from {} towards {})\n",
+                             "psi", e.angles(0), rows[0], rows[1]);
+  else if (m == 3)
+    std::cout << fmt::format("  {:<28}{} rad   (acos of the major axis's components)\n",
+                             "Psi_x, Psi_y, Psi_z", numbers(e.angles));
+}
+
+/// `origin` says where q came from (a line, or empty).
+void print_report(const std::string& robot, const std::string& backend, const Manipulability& r,
+                  const std::vector<std::string>& rows, const std::vector<std::string>& joints,
+                  int samples, const std::string& origin) {
+  const Conditioning& c = r.kinematic;
+  std::cout << fmt::format("{} ({} backend); task rows {}; joints {}\n", robot, backend, list(rows),
+                           list(joints));
+  std::cout << origin << fmt::format("q = {}\n", bracketed(r.q));
+  if (c.singular)
+    std::cout << fmt::format("SINGULAR: J is rank-deficient (sigma_min = {:.3g}, w = {:.3g}); "
+                             "kappa is infinite, the minor semi-axes are 0\n", c.sigma_min, c.w);
+  else if (r.near_singular)
+    std::cout << fmt::format("near-singular: kappa_r = {:.3g} (sigma_min = {:.3g}, w = {:.3g})\n",
+                             c.kappa_r, c.sigma_min, c.w);
+  std::cout << "kinematic manipulability (METHODS.md §5)\n";
+  std::cout << fmt::format("  {:<28}{:.6g}\n", "w = sqrt(det J J^T)", c.w);
+  std::cout << fmt::format("  {:<28}{:.6g}  {:.6g}\n", "sigma_max, sigma_min of J", c.sigma_max, c.sigma_min);
+  std::cout << fmt::format("  {:<28}{}  {}\n", "kappa_2, kappa_F of A", optional_number(c.kappa_2),
+                           optional_number(c.kappa_F));
+  std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r = s_min/s_max", c.kappa_r);
+  print_ellipse("velocity ellipse, per unit |qd| (METHODS.md §5)", r.velocity, r.velocity_sampled,
+                samples, rows);
+  print_ellipse("acceleration ellipse, per unit |tau~| (Yoshikawa, METHODS.md §6)", r.acceleration,
+                r.acceleration_sampled, samples, rows);
+  std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r^a", r.acceleration.kappa_r);
+  std::cout << fmt::format("  {:<28}{}   (at rest with gravity, Chiacchio 1992)\n",
+                           "centre -J M^-1 g", bracketed(r.acceleration_center));
+  std::cout << "inertia and gravity (METHODS.md §6)\n";
+  std::cout << fmt::format("  {:<28}{:.6g}\n", "det M", r.det_M);
+  std::cout << fmt::format("  {:<28}{:.6g}\n", "DCI mu (W = 1)", r.dci);
+  std::cout << fmt::format("  {:<28}{}   (joints {})\n", "static torque g(q)", bracketed(r.static_torque),
+                           list(joints));
+}
+
+struct Options {
+  std::string robot, q, point, branch, rows, joints, backend = "generated";
+  int samples = 0;
+  bool json = false;
+};
+
+int run_ellipse(const Options& o) {
+  const Model model = load(o.robot);
+  const auto kernels = make_kernels(model, o.backend);
+  const Selection selection = make_selection(model, o.rows.empty() ? std::vector<int>{} : parse_axes(o.rows),
+                                             o.joints.empty() ? std::vector<int>{} : parse_joints(o.joints));
+  // The configuration: given, or by inverse kinematics on the chosen branch (the first closed
+  // form the model has when none is named).
+  std::optional<IkSolution> ik;
+  Eigen::VectorXd point;
+  std::vector<std::string> task;
+  for (int t : model.task) task.push_back(axis_names[t]);
+  if (!o.point.empty()) {
+    const std::string branch = o.branch.empty() ? ik_branch_names(model).front() : o.branch;
+    point = parse_vector(o.point, static_cast<int>(task.size()),
+                                               "--point (task rows " + list(task) + ")");
+    ik = ik_solve(model, *kernels, point, branch);
+  }
+  const Eigen::VectorXd q = ik ? ik->q : parse_vector(o.q, kernels->dof(), "--q");
+  ManipulabilityOptions options;
+  options.samples = o.samples;
+  const Manipulability r = manipulability(*kernels, q, selection, options);
+  if (o.json) {
+    json out = report_json(r);
+    if (ik) out["ik"] = {{"point", to_json(point)}, {"branch", ik->branch},
+                         {"residual", ik->residual}};
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::vector<std::string> rows, joints;
+  for (int i : selection.rows) rows.push_back(task[i]);
+  for (int j : selection.joints) joints.push_back(std::to_string(j + 1));
+  const int samples = o.samples > 0 ? o.samples
+                      : rows.size() == 2 ? default_circle_samples
+                                         : default_sphere_samples;
+  const std::string origin =
+      ik ? fmt::format("point ({}) = {}: inverse kinematics, branch {}, residual {:.2g} m\n",
+                       list(task), bracketed(point), ik->branch, ik->residual)
+         : "";
+  print_report(model.name, kernels->backend(), r, rows, joints, samples, origin);
+  return 0;
+}
+
+}  // namespace
+
+Action add_ellipse(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("ellipse", "velocity and acceleration ellipses, conditioning, DCI at one configuration");
+  cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
+  auto* q = cmd->add_option("--q", o->q, "joint positions, comma-separated (every joint)");
+  auto* point = cmd->add_option("--point", o->point,
+                                "end point on the model's task rows, comma-separated; solved by IK");
+  q->excludes(point);
+  point->excludes(q);
+  cmd->add_option("--branch", o->branch,
+                  "IK branch for --point: elbow-down/elbow-up (planar2r), left-up/left-down/"
+                  "right-up/right-down (puma3), numeric (default: the first the model has)")
+      ->needs(point);
+  cmd->add_option("--backend", o->backend, "generated, numeric or kdl")
+      ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
+  cmd->add_option("--rows", o->rows, "task rows to keep, e.g. x,z (default: the model's task rows)");
+  cmd->add_option("--joints", o->joints,
+                  "joints that move, 1-based, e.g. 2,3 (default: all; the others stay where --q or --point puts them)");
+  cmd->add_option("--samples", o->samples, "points of the sampling procedure (default 3600 on a "
+                                           "circle, 40000 on a sphere)")
+      ->check(CLI::Range(1, 10000000));
+  cmd->add_flag("--json", o->json, "print one JSON object");
+  cmd->callback([cmd] {
+    if (cmd->count("--q") + cmd->count("--point") == 0)
+      throw CLI::RequiredError("one of --q and --point");
+  });
+  return [o] { return run_ellipse(*o); };
+}
+
+}  // namespace dhgen::cli

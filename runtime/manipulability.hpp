@@ -1,0 +1,140 @@
+// Kinematic and dynamic manipulability at one configuration (METHODS.md §5, §6): Yoshikawa's
+// measure, condition numbers, the velocity ellipse/ellipsoid, Ma & Angeles' dynamic
+// conditioning index, Yoshikawa's acceleration ellipse/ellipsoid and its gravity shift
+// (Chiacchio et al. 1992), each by the eigen procedure and, where it applies, by sampling.
+//
+// Every ellipse here is the image of a unit sphere under a linear map G (m x k): the velocity
+// ellipse of ‖q̇‖ = 1 under G = J, the acceleration ellipse of ‖τ̃‖ = 1 under G = J M^-1. Its
+// semi-axes are the singular values of G and its axes the left singular vectors, which is the
+// eigen procedure on the shape matrix A = (G Gᵀ)^-1 (eigenvalues λ, semi-axes λ^-1/2) without
+// forming the inverse, so a singular J gives a zero semi-axis instead of an infinite λ.
+//
+// Task rows and joints can be reduced (METHODS.md §5: the vertical plane of a spatial arm with
+// q1 fixed uses rows x, z and joints 2, 3): J, M and g are cut to the selected rows and
+// columns; unselected joints keep their values in q and do not move.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "kernels.hpp"
+#include "model.hpp"
+
+namespace dhgen {
+
+/// The task rows and joints an analysis looks at.
+struct Selection {
+  std::vector<int> rows;    // indices into the kernels' task rows, in ascending x, y, z order
+  std::vector<int> joints;  // 0-based joint indices, ascending
+};
+
+/// Rows of `model.task` that hold `axes` (0 = x, 1 = y, 2 = z), and `joints` (0-based); empty
+/// means every task row resp. every joint. Rows come out ordered x, y, z whatever the order of
+/// `axes` or of the model's task, which is what the sign rule and the angles below assume.
+/// Throws std::invalid_argument naming the axis or joint that the model does not have, or a
+/// repeated one.
+Selection make_selection(const Model& model, const std::vector<int>& axes = {},
+                         const std::vector<int>& joints = {});
+
+/// An ellipse (m = 2) or ellipsoid (m = 3): the image of the unit sphere under a map G.
+struct Ellipsoid {
+  Eigen::VectorXd semi_axes;  // m, major first (the singular values of G, zero-padded)
+  Eigen::MatrixXd axes;       // m x m; column i is the unit axis of semi_axes(i), sign rule applied
+  /// m = 2: {ψ}, the line angle of the major axis in [0, π) from the first row's axis towards
+  /// the second's. m = 3: {Ψx, Ψy, Ψz} = acos of the major axis's components. m = 1: empty.
+  Eigen::VectorXd angles;
+  double kappa_r = 0;  // minor / major semi-axis (σ_min/σ_max of G); 0 when G = 0
+};
+
+/// Eigen procedure (METHODS.md §5): semi-axes, axes and angles of the image of ‖x‖ = 1 under G.
+/// Rows of G are task rows in x, y, z order (Selection::rows).
+Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G);
+
+/// The deterministic sign of an axis (METHODS.md §5): flips `v` so that its first non-zero
+/// component in the order y, x, z is positive. For two rows (a plane) the second row plays the
+/// part of y: order (second, first). |component| <= 1e-12 counts as zero.
+Eigen::VectorXd canonical_axis(const Eigen::VectorXd& v);
+
+/// Numeric procedure (METHODS.md §5, §6): semi-axes from the extreme norms of G x over samples
+/// of the unit circle (k = 2, `samples` equally spaced angles) or unit sphere (k = 3: the major
+/// axis is the largest norm over a Fibonacci sphere of `samples` points, the middle one the
+/// largest over `samples` points of the great circle orthogonal to the major's preimage, the
+/// minor the smallest norm seen). Applies to square 2 x 2 and 3 x 3 maps; returns an empty
+/// vector for any other G. `samples` <= 0 chooses the default (3600 circle, 40000 sphere).
+Eigen::VectorXd sampled_semi_axes(const Eigen::MatrixXd& G, int samples = 0);
+
+/// Default sample counts of sampled_semi_axes.
+constexpr int default_circle_samples = 3600;
+constexpr int default_sphere_samples = 40000;
+
+/// Condition numbers of the velocity shape matrix A = (J Jᵀ)^-1 (METHODS.md §5).
+struct Conditioning {
+  double sigma_max = 0, sigma_min = 0;  // extreme singular values of J (m of them, zero-padded)
+  double w = 0;                          // Yoshikawa: sqrt(det(J Jᵀ)) = product of singular values
+  /// κ = ‖A‖‖A^-1‖ in the 2-norm, (σ_max/σ_min)², and Frobenius, sqrt(Σσ⁴ Σσ^-4); absent when
+  /// J is singular (they are infinite). Note κ_2 is the square of J's own condition number.
+  std::optional<double> kappa_2, kappa_F;
+  double kappa_r = 0;  // the thesis's κ_r = σ_min/σ_max of J, in [0, 1]
+  bool singular = false;  // σ_min <= singular_ratio σ_max: rank-deficient to rounding
+};
+
+/// σ_min/σ_max at or below which J counts as singular (rounding level of the kernels).
+constexpr double singular_ratio = 1e-10;
+
+Conditioning conditioning(const Eigen::MatrixXd& J);
+
+/// Velocity shape matrix A = (J Jᵀ)^-1: the ellipse is u̇ᵀ A u̇ = 1. Throws std::domain_error
+/// when J is singular.
+Eigen::MatrixXd velocity_shape(const Eigen::MatrixXd& J);
+
+/// The acceleration map J M^-1 (m x k) of ũ = J M^-1 τ̃ (METHODS.md §6). Throws
+/// std::domain_error when M is not positive definite.
+Eigen::MatrixXd acceleration_map(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M);
+
+/// Acceleration shape matrix, general form B = (J M^-1 M^-ᵀ Jᵀ)^-1: ũᵀ B ũ = 1. Throws
+/// std::domain_error when J is singular or M is not positive definite.
+Eigen::MatrixXd acceleration_shape(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M);
+
+/// The same for a square J, as Yoshikawa writes it: B = (M J^-1)ᵀ (M J^-1). Throws
+/// std::invalid_argument when J is not square, std::domain_error when it is singular.
+Eigen::MatrixXd acceleration_shape_square(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M);
+
+/// Ma & Angeles' dynamic conditioning index (METHODS.md §6): μ = ½ e_dᵀ W e_d, where e_d holds
+/// the upper triangle of E = M - (tr M / n) 1 ordered E11..Enn, then E12..E1n, E23, ..., and
+/// W = diag(weights), n(n+1)/2 entries (empty: identity). Throws std::invalid_argument on a
+/// size mismatch.
+double dynamic_conditioning_index(const Eigen::MatrixXd& M, const Eigen::VectorXd& weights = {});
+
+/// The vector e_d of dynamic_conditioning_index, in its order.
+Eigen::VectorXd dci_deviation(const Eigen::MatrixXd& M);
+
+struct ManipulabilityOptions {
+  int samples = 0;              // sampled_semi_axes' count; <= 0: its defaults
+  Eigen::VectorXd dci_weights;  // diagonal of W; empty: identity
+  double near_singular_kappa_r = 1e-2;  // κ_r below this is reported as near-singular
+};
+
+/// Everything METHODS.md §5–6 reports at one configuration, for the selected rows and joints.
+struct Manipulability {
+  Eigen::VectorXd q;  // the full configuration (every joint)
+  Conditioning kinematic;  // of the reduced J
+  bool near_singular = false;  // κ_r < near_singular_kappa_r (true as well when singular)
+  Ellipsoid velocity;                  // of J, semi-axes per unit ‖q̇‖ (m/s per rad/s)
+  Eigen::VectorXd velocity_sampled;    // sampling procedure; empty when it does not apply
+  Ellipsoid acceleration;              // of J M^-1, semi-axes per unit ‖τ̃‖ (m/s² per N m)
+  Eigen::VectorXd acceleration_sampled;
+  Eigen::VectorXd acceleration_center;  // -J M^-1 g: centre of the ellipse at rest with gravity
+  double det_M = 0;                     // of the reduced M
+  double dci = 0;                       // μ of the reduced M
+  Eigen::VectorXd static_torque;        // g(q) of the selected joints (N m or N)
+};
+
+/// Manipulability of `kernels` at `q` (dof() values) for `selection`. Uses the J, M and g
+/// kernels only (so the kdl backend, which has no Christoffel C, serves too). Throws
+/// std::invalid_argument on a size mismatch, std::domain_error when M is not positive definite.
+Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
+                              const Selection& selection,
+                              const ManipulabilityOptions& options = {});
+
+}  // namespace dhgen
