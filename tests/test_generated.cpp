@@ -92,10 +92,10 @@ TEST_P(Generated, DynamicsIdentities) {
   }
 }
 
-// KDL is an independent library: the standard-DH arms against its solvers (Jacobian,
-// JntToMass, JntToCoriolis, JntToGravity, RNE).
-TEST_P(Generated, MatchesKdlForStandardDh) {
-  if (model.convention != Convention::standard) GTEST_SKIP() << "KDL comparison for standard DH arms";
+// KDL is an independent library: every bundled arm against its solvers (Jacobian, JntToMass,
+// JntToCoriolis, JntToGravity, RNE). Modified-DH rows become KDL joints about an axis of
+// the previous frame (kdl_backend.cpp).
+TEST_P(Generated, MatchesKdl) {
   const KdlKernels kdl(evaluate_model(model));
   test::RandomStates rs(99);
   const int n = generated->dof();
