@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -17,14 +18,69 @@ constexpr double pi = 3.14159265358979323846;
 constexpr double zero_component = 1e-12;
 const char* const axis_names[] = {"x", "y", "z"};
 
-/// Singular values of G, m of them (zero-padded when G has fewer columns than rows), descending.
+// Task maps have at most 3 rows; joint-space matrices at most kMaxJoints rows and columns.
+// Fixed maximum sizes keep a whole report on the stack (bench/bench_ellipse.cpp).
+constexpr int kMaxJoints = 16;
+using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxJoints>;
+using JointMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
+
+/// Singular values of G (m of them, zero-padded when G has fewer columns than rows,
+/// descending) and its left singular vectors: one SVD serves every quantity of a map.
+struct MapSvd {
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> s;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3> U;
+};
+
+/// Eigen-decomposition of the Gram matrix G G^T with the row count fixed at compile time
+/// (Eigen unrolls the 2 x 2 and 3 x 3 solvers). False when the SVD must decide.
+template <int Rows>
+bool gram_decomposition(const TaskMap& G, MapSvd& out) {
+  const Eigen::Matrix<double, Rows, Rows> gram = G * G.transpose();
+  // The closed-form solver first; its eigenvectors degrade as two eigenvalues approach each
+  // other, so there the iterative solver decides.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Rows, Rows>> eig;
+  eig.computeDirect(gram);
+  for (int i = 0; i + 1 < Rows; ++i)
+    if (eig.eigenvalues()(i + 1) - eig.eigenvalues()(i) < 1e-6 * eig.eigenvalues()(Rows - 1)) {
+      eig.compute(gram);
+      break;
+    }
+  const auto& lambda = eig.eigenvalues();  // ascending
+  if (eig.info() != Eigen::Success || !(lambda(0) > 1e-8 * lambda(Rows - 1))) return false;
+  for (int i = 0; i < Rows; ++i) {
+    out.s(i) = std::sqrt(lambda(Rows - 1 - i));
+    out.U.col(i) = eig.eigenvectors().col(Rows - 1 - i);
+  }
+  return true;
+}
+
+MapSvd svd_of(const TaskMap& G) {
+  const int m = static_cast<int>(G.rows());
+  MapSvd out;
+  out.s.setZero(m);
+  out.U.setIdentity(m, m);
+  if (G.size() == 0) return out;
+  // Well conditioned: the eigenvectors and eigenvalues of the m x m Gram matrix G G^T are the
+  // left singular vectors and squared singular values, at a fraction of an SVD's cost.
+  // Squaring loses precision in tiny singular values, so near a singularity (sigma_min /
+  // sigma_max below 1e-4) the SVD decides.
+  if (m == 2 && gram_decomposition<2>(G, out)) return out;
+  if (m == 3 && gram_decomposition<3>(G, out)) return out;
+  const Eigen::JacobiSVD<TaskMap> svd(G, Eigen::ComputeFullU);
+  out.s.head(svd.singularValues().size()) = svd.singularValues();
+  out.U = svd.matrixU();
+  return out;
+}
+
 Eigen::VectorXd singular_values(const Eigen::MatrixXd& G) {
-  Eigen::VectorXd s = Eigen::VectorXd::Zero(G.rows());
-  if (G.size() > 0) {
+  if (G.rows() > 3 || G.cols() > kMaxJoints) {
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(G.rows());
     const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(G).singularValues();
     s.head(sv.size()) = sv;
+    return s;
   }
-  return s;
+  return svd_of(G).s;
 }
 
 bool is_singular(const Eigen::VectorXd& s) {
@@ -128,24 +184,41 @@ Selection make_selection(const Model& model, const std::vector<int>& axes,
   return s;
 }
 
-Eigen::VectorXd canonical_axis(const Eigen::VectorXd& v) {
-  std::vector<int> order;
-  if (v.size() == 2) order = {1, 0};
-  else if (v.size() == 3) order = {1, 0, 2};
-  else for (int i = 0; i < v.size(); ++i) order.push_back(i);
-  // Adding 0.0 turns -0.0 into +0.0, so that printed axes are free of "-0".
-  for (int i : order)
-    if (std::abs(v(i)) > zero_component) return (v(i) < 0 ? -v : v).array() + 0.0;
-  return v.array() + 0.0;
+namespace {
+
+/// Index of the component that decides an axis's sign: the first non-zero one in the order
+/// y, x, z (two rows: second, first), or -1 when every component is zero.
+template <class Vector>
+int deciding_component(const Vector& v) {
+  static const int plane[] = {1, 0}, space[] = {1, 0, 2};
+  const int size = static_cast<int>(v.size());
+  for (int k = 0; k < size; ++k) {
+    const int i = size == 2 ? plane[k] : size == 3 ? space[k] : k;
+    if (std::abs(v(i)) > zero_component) return i;
+  }
+  return -1;
 }
 
-Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
-  const int m = static_cast<int>(G.rows());
+}  // namespace
+
+Eigen::VectorXd canonical_axis(const Eigen::VectorXd& v) {
+  const int i = deciding_component(v);
+  // Adding 0.0 turns -0.0 into +0.0, so that printed axes are free of "-0".
+  return ((i >= 0 && v(i) < 0) ? -v : v).array() + 0.0;
+}
+
+namespace {
+
+Ellipsoid ellipsoid_of_svd(const MapSvd& svd) {
+  const int m = static_cast<int>(svd.s.size());
   Ellipsoid e;
-  e.semi_axes = singular_values(G);
-  e.axes = Eigen::MatrixXd::Identity(m, m);
-  if (G.size() > 0) e.axes = Eigen::JacobiSVD<Eigen::MatrixXd>(G, Eigen::ComputeFullU).matrixU();
-  for (int i = 0; i < m; ++i) e.axes.col(i) = canonical_axis(e.axes.col(i));
+  e.semi_axes = svd.s;
+  e.axes = svd.U;
+  for (int c = 0; c < m; ++c) {
+    const int i = deciding_component(e.axes.col(c));
+    if (i >= 0 && e.axes(i, c) < 0) e.axes.col(c) = -e.axes.col(c);
+  }
+  e.axes.array() += 0.0;
   if (m > 0 && e.semi_axes(0) > 0) e.kappa_r = e.semi_axes(m - 1) / e.semi_axes(0);
   if (m == 2) {
     // The sign rule puts the major axis in the upper half-plane: atan2 lands in [0, π].
@@ -158,15 +231,7 @@ Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
   return e;
 }
 
-Eigen::VectorXd sampled_semi_axes(const Eigen::MatrixXd& G, int samples) {
-  if (G.rows() != G.cols()) return {};
-  if (G.rows() == 2) return sampled_circle(G, samples > 0 ? samples : default_circle_samples);
-  if (G.rows() == 3) return sampled_sphere(G, samples > 0 ? samples : default_sphere_samples);
-  return {};
-}
-
-Conditioning conditioning(const Eigen::MatrixXd& J) {
-  const Eigen::VectorXd s = singular_values(J);
+Conditioning conditioning_of(const Eigen::VectorXd& s) {
   Conditioning c;
   if (s.size() == 0) return c;
   c.sigma_max = s(0);
@@ -177,9 +242,27 @@ Conditioning conditioning(const Eigen::MatrixXd& J) {
   if (c.singular) return c;
   const double ratio = c.sigma_max / c.sigma_min;
   c.kappa_2 = ratio * ratio;
-  c.kappa_F = std::sqrt(s.array().pow(4).sum() * s.array().pow(-4).sum());
+  const Eigen::ArrayXd s2 = s.array().square();
+  c.kappa_F = std::sqrt(s2.square().sum() * s2.square().inverse().sum());
   return c;
 }
+
+}  // namespace
+
+Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
+  if (G.rows() > 3 || G.cols() > kMaxJoints)
+    throw std::invalid_argument("ellipsoid: expected at most 3 rows and " + std::to_string(kMaxJoints) + " columns");
+  return ellipsoid_of_svd(svd_of(G));
+}
+
+Eigen::VectorXd sampled_semi_axes(const Eigen::MatrixXd& G, int samples) {
+  if (G.rows() != G.cols()) return {};
+  if (G.rows() == 2) return sampled_circle(G, samples > 0 ? samples : default_circle_samples);
+  if (G.rows() == 3) return sampled_sphere(G, samples > 0 ? samples : default_sphere_samples);
+  return {};
+}
+
+Conditioning conditioning(const Eigen::MatrixXd& J) { return conditioning_of(singular_values(J)); }
 
 Eigen::MatrixXd velocity_shape(const Eigen::MatrixXd& J) {
   require_nonsingular(J, "velocity shape matrix");
@@ -224,15 +307,32 @@ Eigen::VectorXd dci_deviation(const Eigen::MatrixXd& M) {
   return e;
 }
 
-double dynamic_conditioning_index(const Eigen::MatrixXd& M, const Eigen::VectorXd& weights) {
-  if (M.rows() != M.cols() || M.rows() == 0)
+namespace {
+
+/// μ = ½ Σ w_k e_k² over e_d's order (diagonal first, then rows of the upper triangle),
+/// formed entry by entry: no e_d vector is built.
+template <class Matrix>
+double dci_of(const Matrix& M, const Eigen::VectorXd& weights) {
+  const int n = static_cast<int>(M.rows());
+  if (M.rows() != M.cols() || n == 0)
     throw std::invalid_argument("dynamic conditioning index: M must be square and non-empty");
-  const Eigen::VectorXd e = dci_deviation(M);
-  if (weights.size() == 0) return 0.5 * e.squaredNorm();
-  if (weights.size() != e.size())
-    throw std::invalid_argument("dynamic conditioning index: expected " + std::to_string(e.size()) +
+  if (weights.size() != 0 && weights.size() != n * (n + 1) / 2)
+    throw std::invalid_argument("dynamic conditioning index: expected " + std::to_string(n * (n + 1) / 2) +
                                 " weights, got " + std::to_string(weights.size()));
-  return 0.5 * e.dot(weights.cwiseProduct(e));
+  const double sigma = M.trace() / n;
+  double sum = 0;
+  int k = 0;
+  const auto term = [&](double e) { sum += (weights.size() ? weights(k) : 1.0) * e * e; ++k; };
+  for (int i = 0; i < n; ++i) term(M(i, i) - sigma);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) term(M(i, j));
+  return 0.5 * sum;
+}
+
+}  // namespace
+
+double dynamic_conditioning_index(const Eigen::MatrixXd& M, const Eigen::VectorXd& weights) {
+  return dci_of(M, weights);
 }
 
 Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
@@ -248,22 +348,42 @@ Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
   for (int j : selection.joints)
     if (j < 0 || j >= n) throw std::invalid_argument("manipulability: joint index " + std::to_string(j) + " out of range");
 
-  const Eigen::MatrixXd J = kernels.J(q)(selection.rows, selection.joints);
-  const Eigen::MatrixXd M = kernels.M(q)(selection.joints, selection.joints);
-  const Eigen::VectorXd g = kernels.g(q)(selection.joints);
-  const Eigen::MatrixXd G = acceleration_map(J, M);
+  if (n > kMaxJoints) throw std::invalid_argument("manipulability: at most " + std::to_string(kMaxJoints) + " joints");
+
+  // The kernels write into stack buffers; the selected rows and joints are copied out.
+  double j_full[3 * kMaxJoints], m_full[kMaxJoints * kMaxJoints], g_full[kMaxJoints];
+  kernels.jacobian(q.data(), j_full);
+  kernels.mass_matrix(q.data(), m_full);
+  kernels.gravity(q.data(), g_full);
+  const int rows = static_cast<int>(selection.rows.size()), k = static_cast<int>(selection.joints.size());
+  TaskMap J(rows, k);
+  JointMatrix M(k, k);
+  JointVector g(k);
+  for (int b = 0; b < k; ++b) {
+    const int jb = selection.joints[b];
+    g(b) = g_full[jb];
+    for (int a = 0; a < rows; ++a) J(a, b) = j_full[jb * m + selection.rows[a]];
+    for (int a = 0; a < k; ++a) M(a, b) = m_full[jb * n + selection.joints[a]];
+  }
+  const Eigen::LLT<JointMatrix> llt(M);
+  if (llt.info() != Eigen::Success) throw std::domain_error("the mass matrix is not positive definite");
+  // M is symmetric, so J M^-1 = (M^-1 Jᵀ)ᵀ.
+  TaskMap G(rows, k);
+  for (int a = 0; a < rows; ++a) G.row(a) = llt.solve(J.row(a).transpose()).transpose();
+  const MapSvd velocity = svd_of(J), acceleration = svd_of(G);
 
   Manipulability r;
   r.q = q;
-  r.kinematic = conditioning(J);
+  r.kinematic = conditioning_of(velocity.s);
   r.near_singular = r.kinematic.singular || r.kinematic.kappa_r < options.near_singular_kappa_r;
-  r.velocity = ellipsoid_of_map(J);
-  r.velocity_sampled = sampled_semi_axes(J, options.samples);
-  r.acceleration = ellipsoid_of_map(G);
-  r.acceleration_sampled = sampled_semi_axes(G, options.samples);
+  r.velocity = ellipsoid_of_svd(velocity);
+  if (options.sample) r.velocity_sampled = sampled_semi_axes(J, options.samples);
+  r.acceleration = ellipsoid_of_svd(acceleration);
+  if (options.sample) r.acceleration_sampled = sampled_semi_axes(G, options.samples);
   r.acceleration_center = -G * g;
-  r.det_M = M.determinant();
-  r.dci = dynamic_conditioning_index(M, options.dci_weights);
+  const double det_L = llt.matrixLLT().diagonal().prod();
+  r.det_M = det_L * det_L;
+  r.dci = dci_of(M, options.dci_weights);
   r.static_torque = g;
   return r;
 }

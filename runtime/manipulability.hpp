@@ -110,6 +110,7 @@ double dynamic_conditioning_index(const Eigen::MatrixXd& M, const Eigen::VectorX
 Eigen::VectorXd dci_deviation(const Eigen::MatrixXd& M);
 
 struct ManipulabilityOptions {
+  bool sample = true;           // run the sampling procedure too (it costs ~1000x the rest)
   int samples = 0;              // sampled_semi_axes' count; <= 0: its defaults
   Eigen::VectorXd dci_weights;  // diagonal of W; empty: identity
   double near_singular_kappa_r = 1e-2;  // κ_r below this is reported as near-singular
