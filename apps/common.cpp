@@ -37,11 +37,16 @@ Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::s
 }
 
 nlohmann::json to_json(const Eigen::MatrixXd& m) {
-  if (m.cols() == 1) return std::vector<double>(m.data(), m.data() + m.rows());
+  // Adding 0.0 turns -0.0 into 0.0.
+  if (m.cols() == 1) {
+    std::vector<double> v(m.data(), m.data() + m.rows());
+    for (double& x : v) x += 0.0;
+    return v;
+  }
   nlohmann::json rows = nlohmann::json::array();
   for (int i = 0; i < m.rows(); ++i) {
     std::vector<double> row(m.cols());
-    for (int j = 0; j < m.cols(); ++j) row[j] = m(i, j);
+    for (int j = 0; j < m.cols(); ++j) row[j] = m(i, j) + 0.0;
     rows.push_back(row);
   }
   return rows;
