@@ -207,6 +207,32 @@ class Deriver {
     return tau;
   }
 
+  /// Gravity torque from composite first moments (no velocities, so no Newton-Euler): with
+  /// a_k = -g in joint frame k and h^c_k, m^c_k the first moment and mass of bodies k..n about
+  /// origin k, g_k = (h^c_k x a_k)_z for a revolute joint, m^c_k (a_k)_z for a prismatic one.
+  std::vector<ex> gravity_torque() {
+    std::vector<Vec3> a(n());
+    Vec3 acc{-ch_.gravity[0], -ch_.gravity[1], -ch_.gravity[2]};
+    for (int k = 0; k < n(); ++k) a[k] = acc = to_child(k, acc);
+    std::vector<ex> tau(n());
+    ex mass = 0;
+    Vec3 h{0, 0, 0};
+    for (int k = n() - 1; k >= 0; --k) {
+      if (k + 1 < n()) {
+        // h^c_k = h_k + pre.R Rot_z h^c_{k+1} + m^c_{k+1} r_{k+1}.
+        const Vec3 moved = add(mul(body(k + 1).pre.R, rot_z(body(k + 1).c, body(k + 1).s, h)),
+                               scale(mass, offset(k + 1)));
+        h = add(moved, body(k).inertia.h);
+      } else {
+        h = body(k).inertia.h;
+      }
+      mass = I(mass + body(k).inertia.mass);
+      tau[k] = body(k).joint == JointType::revolute ? I(h[0] * a[k][1] - h[1] * a[k][0])
+                                                    : I(mass * a[k][2]);
+    }
+    return tau;
+  }
+
   /// Inertia of a body moved from joint frame k into its parent joint frame:
   /// rotate by Rot_z(angle) then pre.R, shift the origin by r:
   /// h' = R h + m r,  I' = R I R^T - [h'' x][r x] - [r x][h'' x] - m [r x]^2 with h'' = R h.
@@ -437,7 +463,7 @@ std::vector<KernelProgram> derive_kernels(const Chain& chain) {
     Recorder rec;
     Deriver d(chain, rec);
     out.push_back(kernel("gravity", "gravity torque g(q) = dV/dq", n, 1, false, false, rec,
-                         d.newton_euler(false, false, true)));
+                         d.gravity_torque()));
   }
   {
     Recorder rec;

@@ -101,7 +101,7 @@ inline Eigen::Matrix<double, 7, 7> coriolis(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// gravity torque g(q) = dV/dq. Output: 7 x 1, 7 values.
-/// Operations: 120 mul, 81 add, 12 calls.
+/// Operations: 50 mul, 41 add, 12 calls.
 void gravity(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 7, 1> gravity(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 7, 1> out;

@@ -164,7 +164,7 @@ void coriolis(const double* q, const double* qd, const double* p, double* out) {
   out[3] = 0.0;
 }
 
-// gravity torque g(q) = dV/dq: 17 mul, 5 add, 4 calls.
+// gravity torque g(q) = dV/dq: 18 mul, 4 add, 4 calls.
 void gravity(const double* q, const double* p, double* out) {
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
@@ -172,18 +172,16 @@ void gravity(const double* q, const double* p, double* out) {
   const double c2 = std::cos(q[1]);
   const double t0 = 9.81*s1;
   const double t1 = 9.81*c1;
-  const double t2 = 0.5*p[0]*p[2]*t1;
-  const double t3 = c2*t0 + s2*t1;
-  const double t4 = c2*t1 - s2*t0;
-  const double t5 = p[3]*t3;
-  const double t6 = p[3]*t4;
-  const double t7 = 0.5*p[1]*p[3]*t4;
-  const double t8 = c2*t6 + s2*t5;
-  const double t9 = p[0]*t8;
-  const double t10 = t7 + t9;
-  const double t11 = t10 + t2;
-  out[0] = t11;
-  out[1] = t7;
+  const double t2 = c2*t1 - s2*t0;
+  const double t3 = 0.5*p[1]*p[3]*t2;
+  const double t4 = p[0]*p[3];
+  const double t5 = 0.5*c2*p[1]*p[3];
+  const double t6 = 0.5*p[1]*p[3]*s2;
+  const double t7 = t4 + t5;
+  const double t8 = 0.5*p[0]*p[2] + t7;
+  const double t9 = t1*t8 - t0*t6;
+  out[0] = t9;
+  out[1] = t3;
 }
 
 // tau = M qdd + C qd + g (Newton-Euler): 35 mul, 13 add, 4 calls.

@@ -104,7 +104,7 @@ inline Eigen::Matrix<double, 2, 2> coriolis(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// gravity torque g(q) = dV/dq. Output: 2 x 1, 2 values.
-/// Operations: 17 mul, 5 add, 4 calls.
+/// Operations: 18 mul, 4 add, 4 calls.
 void gravity(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 2, 1> gravity(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 2, 1> out;

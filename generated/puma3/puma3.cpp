@@ -403,7 +403,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   out[8] = 0.0;
 }
 
-// gravity torque g(q) = dV/dq: 21 mul, 10 add, 4 calls.
+// gravity torque g(q) = dV/dq: 14 mul, 8 add, 4 calls.
 void gravity(const double* q, const double* /*p*/, double* out) {
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
@@ -411,26 +411,17 @@ void gravity(const double* q, const double* /*p*/, double* out) {
   const double c3 = std::cos(q[2]);
   const double t0 = -9.81*s2;
   const double t1 = -9.81*c2;
-  const double t2 = 15.91*t0;
-  const double t3 = 15.91*t1;
-  const double t4 = 3.43656*t1;
-  const double t5 = s3*t0 - c3*t1;
-  const double t6 = c3*t0 + s3*t1;
-  const double t7 = 11.36*t5;
-  const double t8 = 11.36*t6;
-  const double t9 = 0.2308352*t6 - 2.45376*t5;
-  const double t10 = c3*t8 + s3*t7;
-  const double t11 = s3*t8 - c3*t7;
-  const double t12 = 0.432*t11;
-  const double t13 = t12 + t9;
-  const double t14 = t13 + t4;
-  const double t15 = t10 + t2;
-  const double t16 = t11 + t3;
-  const double t17 = s2*t16 - c2*t15;
-  const double t18 = 0.14909*t17;
-  out[0] = t18;
-  out[1] = t14;
-  out[2] = t9;
+  const double t2 = s3*t0 - c3*t1;
+  const double t3 = c3*t0 + s3*t1;
+  const double t4 = 0.2308352*t3 - 2.45376*t2;
+  const double t5 = 0.2308352*s3 + 2.45376*c3;
+  const double t6 = 2.45376*s3 - 0.2308352*c3;
+  const double t7 = 4.90752 + t5;
+  const double t8 = 3.43656 + t7;
+  const double t9 = t1*t8 - t0*t6;
+  out[0] = 0.0;
+  out[1] = t9;
+  out[2] = t4;
 }
 
 // tau = M qdd + C qd + g (Newton-Euler): 103 mul, 71 add, 4 calls.

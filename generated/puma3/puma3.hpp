@@ -101,7 +101,7 @@ inline Eigen::Matrix<double, 3, 3> coriolis(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// gravity torque g(q) = dV/dq. Output: 3 x 1, 3 values.
-/// Operations: 21 mul, 10 add, 4 calls.
+/// Operations: 14 mul, 8 add, 4 calls.
 void gravity(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 1> gravity(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 1> out;

@@ -101,7 +101,7 @@ inline Eigen::Matrix<double, 6, 6> coriolis(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// gravity torque g(q) = dV/dq. Output: 6 x 1, 6 values.
-/// Operations: 71 mul, 43 add, 8 calls.
+/// Operations: 17 mul, 7 add, 6 calls.
 void gravity(const double* q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 1> out;
