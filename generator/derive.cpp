@@ -189,7 +189,10 @@ class Deriver {
       const BodyInertia& b = body(k).inertia;
       // F = m a + wd x h + w x (w x h) = m a + U h;  N = I wd + w x (I w) + h x a.
       F[k] = add(scale(b.mass, a), mul(U, b.h));
-      N[k] = add(add(mul(b.I, wd), cross(w, mul(b.I, w))), cross(b.h, a));
+      const int off_diagonal = !b.I[0][1].is_zero() + !b.I[0][2].is_zero() + !b.I[1][2].is_zero();
+      const bool sparse = off_diagonal <= 1;
+      const Vec3 gyro = sparse ? gyroscopic(w, b.I) : cross(w, mul(b.I, w));
+      N[k] = add(add(mul(b.I, wd), gyro), cross(b.h, a));
     }
     std::vector<ex> tau(n());
     Vec3 f = zero, m = zero;
@@ -262,6 +265,20 @@ class Deriver {
         out.I[i][j] = I(out.I[i][j] - shift);
         out.I[j][i] = out.I[i][j];
       }
+    return out;
+  }
+  /// w x (I w) as constant combinations of the products w_i w_j, which spatial_rate has
+  /// already formed: for a diagonal inertia, one multiplication per component (for a full
+  /// one, I w and a cross product are cheaper).
+  Vec3 gyroscopic(const Vec3& w, const Mat3& In) {
+    const auto p = [&](int i, int j) { return I(w[i] * w[j]); };
+    Vec3 out;
+    for (int r = 0; r < 3; ++r) {
+      const int y = (r + 1) % 3, z = (r + 2) % 3;  // (w x v)_r = w_y v_z - w_z v_y
+      ex sum = 0;
+      for (int c = 0; c < 3; ++c) sum += In[z][c] * p(y, c) - In[y][c] * p(z, c);
+      out[r] = I(sum);
+    }
     return out;
   }
   /// [wd x] + [w x]^2, whose entries are w_i w_j - |w|^2 delta_ij +- wd_k.

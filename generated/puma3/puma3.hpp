@@ -111,7 +111,7 @@ inline Eigen::Matrix<double, 3, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g (Newton-Euler). Output: 3 x 1, 3 values.
-/// Operations: 103 mul, 71 add, 4 calls.
+/// Operations: 92 mul, 66 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 1> out;

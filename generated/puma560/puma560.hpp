@@ -111,7 +111,7 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g (Newton-Euler). Output: 6 x 1, 6 values.
-/// Operations: 251 mul, 191 add, 10 calls.
+/// Operations: 228 mul, 178 add, 10 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 1> out;
