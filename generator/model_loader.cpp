@@ -393,17 +393,13 @@ class Loader {
     l.alpha = expression(required(f, "alpha"));
     l.d = expression(required(f, "d"));
     l.theta = expression(required(f, "theta"));
-    l.mass = Expr::number("0");
-    LinkLines at{f.line, f.line};
-    if (const auto m = member(f, "mass")) {
-      l.mass = expression(*m);
-      at.mass = m->line;
-    }
-    if (const auto c = member(f, "com")) l.com = vector3(*c);
-    if (const auto in = member(f, "inertia")) {
-      l.inertia = inertia(*in);
-      at.inertia = in->line;
-    }
+    // Mass, centre of mass and inertia are required on every row (a massless row says so
+    // with mass: 0): a forgotten line must not load as a massless link.
+    const Field mass = required(f, "mass"), com = required(f, "com"), in = required(f, "inertia");
+    l.mass = expression(mass);
+    l.com = vector3(com);
+    l.inertia = inertia(in);
+    LinkLines at{mass.line, in.line};
     if (const auto lim = member(f, "limits")) limits(*lim, l);
     lines.push_back(at);
     return l;

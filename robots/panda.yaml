@@ -98,3 +98,5 @@ links:
     d: 0.107
     theta: 0
     mass: 0
+    com: [0, 0, 0]
+    inertia: [0, 0, 0]

@@ -66,3 +66,5 @@ links:
     d: 0.432           # f
     theta: 0
     mass: 0
+    com: [0, 0, 0]
+    inertia: [0, 0, 0]

@@ -99,7 +99,7 @@ TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("'abc' is not a number"), std::string::npos) << r.out;
   const auto bad = std::filesystem::temp_directory_path() / "dhgen_bad_model.yaml";
-  std::ofstream(bad) << "name: bad\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n    a: 1\n    alpha: 0\n    d: 0\n    theta: 0\n    mass: -1\n";
+  std::ofstream(bad) << "name: bad\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n    a: 1\n    alpha: 0\n    d: 0\n    theta: 0\n    mass: -1\n    com: [0, 0, 0]\n    inertia: [0, 0, 0]\n";
   r = dhgen("generate " + bad.string() + " -o " + std::filesystem::temp_directory_path().string());
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("dhgen_bad_model.yaml:9"), std::string::npos) << r.out;

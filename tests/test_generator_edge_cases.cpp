@@ -28,7 +28,7 @@ links:
      inertia: [0.001, 0.006, 0.006, 0, 0, 0.0002]}
   - {joint: revolute, a: 0.0, alpha: sqrt(2)/2, d: 0.12, theta: 0, mass: 0.4, com: [0, 0.02, 0.04],
      inertia: [0.0011, 0.0012, 0.0009]}
-  - {joint: fixed, a: 0.0, alpha: 0, d: 0.08, theta: 0}
+  - {joint: fixed, a: 0.0, alpha: 0, d: 0.08, theta: 0, mass: 0, com: [0, 0, 0], inertia: [0, 0, 0]}
 )";
 
 class EdgeCases : public ::testing::TestWithParam<std::string> {};

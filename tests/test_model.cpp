@@ -170,13 +170,15 @@ TEST(BundledModels, JointLimits) {
 
 // ---------------------------------------------------------------- rejected input
 
-// A valid one-link model. Lines: 1 name, 2 gravity, 3 links, 4 mass, 5 joint, 6 a, 7 alpha,
-// 8 d, 9 theta; text appended by the cases starts on line 10.
+// A valid one-link model. Lines: 1 name, 2 gravity, 3 links, 4 mass, 5 com, 6 inertia,
+// 7 joint, 8 a, 9 alpha, 10 d, 11 theta; text appended by the cases starts on line 12.
 const std::string base =
     "name: arm\n"
     "gravity: [0, 0, -9.81]\n"
     "links:\n"
     "  - mass: 1\n"
+    "    com: [0, 0, 0]\n"
+    "    inertia: [0, 0, 0]\n"
     "    joint: revolute\n"
     "    a: 0.5\n"
     "    alpha: 0\n"
@@ -226,35 +228,40 @@ TEST(RejectedInput, TheBaseModelIsValid) {
 }
 
 TEST(RejectedInput, UnknownKeys) {
-  expect_rejected(base + "colour: red\n", 10, "colour",
+  expect_rejected(base + "colour: red\n", 12, "colour",
                   "unknown key 'colour'; expected one of name, description, convention");
-  expect_rejected(base + "    mas: 1\n", 10, "links[1].mas",
+  expect_rejected(base + "    mas: 1\n", 12, "links[1].mas",
                   "unknown key 'mas'; expected one of name, joint, a, alpha");
-  expect_rejected(base + "    a: 2\n", 10, "links[1].a", "duplicate key 'a' (first given on line 6)");
-  expect_rejected(base + "<<: {x: 1}\n", 10, "<<", "unknown key '<<'");
+  expect_rejected(base + "    a: 2\n", 12, "links[1].a", "duplicate key 'a' (first given on line 8)");
+  expect_rejected(base + "<<: {x: 1}\n", 12, "<<", "unknown key '<<'");
 }
 
 TEST(RejectedInput, MissingFields) {
   expect_rejected(base.substr(base.find('\n') + 1), 1, "name", "missing required key 'name'");
   expect_rejected("name: arm\nlinks: []\n", 1, "gravity", "missing required key 'gravity'");
   expect_rejected("name: arm\ngravity: [0, 0, -9.81]\n", 1, "links", "missing required key 'links'");
-  for (const char* key : {"joint", "a", "alpha", "d", "theta"})
+  for (const char* key : {"joint", "a", "alpha", "d", "theta", "com", "inertia"})
     expect_rejected(with_link_value(key, ""), 4, std::string("links[1].") + key,
                     std::string("missing required key '") + key + "'");
+  // A forgotten mass line must not load as a massless link.
+  const std::string no_mass = "name: arm\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n"
+                              "    a: 0.5\n    alpha: 0\n    d: 0\n    theta: 0\n"
+                              "    com: [0, 0, 0]\n    inertia: [0, 0, 0]\n";
+  expect_rejected(no_mass, 4, "links[1].mass", "missing required key 'mass'");
 }
 
 TEST(RejectedInput, MistypedFields) {
-  expect_rejected(with_link_value("a", "[1, 2]"), 6, "links[1].a",
+  expect_rejected(with_link_value("a", "[1, 2]"), 8, "links[1].a",
                   "expected a number or an expression such as pi/2 or l1/2, got a list");
   expect_rejected(with_link_value("a", ""), 4, "links[1].a", "missing required key 'a'");
-  expect_rejected(with_link_value("alpha", "{x: 1}"), 7, "links[1].alpha", "got a mapping");
+  expect_rejected(with_link_value("alpha", "{x: 1}"), 9, "links[1].alpha", "got a mapping");
   expect_rejected(with_link_value("d", ""), 4, "links[1].d", "missing");
   expect_rejected(with_link_value("mass", "~"), 4, "links[1].mass", "got nothing");
   expect_rejected("name: arm\ngravity: 9.81\nlinks: []\n", 2, "gravity",
                   "expected a list of 3 values [x, y, z], got the scalar '9.81'");
   expect_rejected("name: arm\ngravity: [0, -9.81]\nlinks: []\n", 2, "gravity", "got a list of 2 item(s)");
-  expect_rejected(base + "    com: [0, 0]\n", 10, "links[1].com", "expected a list of 3 values");
-  expect_rejected(base + "    inertia: [1, 1, 1, 0]\n", 10, "links[1].inertia",
+  expect_rejected(with_link_value("com", "[0, 0]"), 5, "links[1].com", "expected a list of 3 values");
+  expect_rejected(with_link_value("inertia", "[1, 1, 1, 0]"), 6, "links[1].inertia",
                   "expected [Ixx, Iyy, Izz] or [Ixx, Iyy, Izz, Ixy, Iyz, Ixz], got a list of 4 items");
   expect_rejected("- 1\n- 2\n", 1, "", "expected a mapping of model keys");
   expect_rejected("", 1, "", "got nothing");
@@ -263,14 +270,14 @@ TEST(RejectedInput, MistypedFields) {
                   "expected a list of 1 to 64 DH rows, got a mapping");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks:\n  - 5\n", 4, "links[1]",
                   "expected a mapping (joint, a, alpha, d, theta, ...)");
-  expect_rejected(base + "allow_nonphysical_inertia: yes\n", 10, "allow_nonphysical_inertia",
+  expect_rejected(base + "allow_nonphysical_inertia: yes\n", 12, "allow_nonphysical_inertia",
                   "expected true or false, got 'yes'");
 }
 
 TEST(RejectedInput, UnknownJointTypeAndConvention) {
-  expect_rejected(with_link_value("joint", "spherical"), 5, "links[1].joint",
+  expect_rejected(with_link_value("joint", "spherical"), 7, "links[1].joint",
                   "unknown joint type 'spherical'; expected one of revolute, prismatic, fixed");
-  expect_rejected(base + "convention: craig\n", 10, "convention",
+  expect_rejected(base + "convention: craig\n", 12, "convention",
                   "unknown convention 'craig'; expected standard or modified");
 }
 
@@ -282,30 +289,30 @@ TEST(RejectedInput, NegativeMass) {
 }
 
 TEST(RejectedInput, NonphysicalInertia) {
-  expect_rejected(base + "    inertia: [1, 1, 1, 2, 0, 0]\n", 10, "links[1].inertia",
+  expect_rejected(with_link_value("inertia", "[1, 1, 1, 2, 0, 0]"), 6, "links[1].inertia",
                   "inertia is not positive semidefinite");
-  expect_rejected(base + "    inertia: [-1, 1, 1]\n", 10, "links[1].inertia", "not positive semidefinite");
-  expect_rejected(base + "    inertia: [1, 1, 3]\n", 10, "links[1].inertia",
+  expect_rejected(with_link_value("inertia", "[-1, 1, 1]"), 6, "links[1].inertia", "not positive semidefinite");
+  expect_rejected(with_link_value("inertia", "[1, 1, 3]"), 6, "links[1].inertia",
                   "principal moments (1, 1, 3) break the triangle inequality I1 + I2 >= I3");
   // Off-diagonal terms count: the diagonal (1, 2, 2) is fine, the principal moments
   // (1, 1, 3) are not.
-  expect_rejected(base + "    inertia: [1, 2, 2, 0, 1, 0]\n", 10, "links[1].inertia",
+  expect_rejected(with_link_value("inertia", "[1, 2, 2, 0, 1, 0]"), 6, "links[1].inertia",
                   "principal moments (1, 1, 3) break the triangle inequality");
   // A thin rod sits on the boundary, up to rounding of the published digits.
-  EXPECT_NO_THROW(load_model_text(base + "    inertia: [0, 0.0052083333, 0.0052083333]\n", "bad.yaml"));
-  EXPECT_NO_THROW(load_model_text(base + "    inertia: [0.002, 0.001, 0.001]\n", "bad.yaml"));
+  EXPECT_NO_THROW(load_model_text(with_link_value("inertia", "[0, 0.0052083333, 0.0052083333]"), "bad.yaml"));
+  EXPECT_NO_THROW(load_model_text(with_link_value("inertia", "[0.002, 0.001, 0.001]"), "bad.yaml"));
 }
 
 TEST(RejectedInput, NonphysicalInertiaOptOut) {
-  const std::string rod = base + "    inertia: [0, 0.35, 0]\n";
-  expect_rejected(rod, 10, "links[1].inertia", "set allow_nonphysical_inertia: true");
+  const std::string rod = with_link_value("inertia", "[0, 0.35, 0]");
+  expect_rejected(rod, 6, "links[1].inertia", "set allow_nonphysical_inertia: true");
   std::vector<std::string> warnings;
   EXPECT_NO_THROW(load_model_text(rod + "allow_nonphysical_inertia: true\n", "bad.yaml", &warnings));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_EQ(warnings[0].rfind("bad.yaml: links[1].inertia: principal moments (0, 0, 0.35)", 0), 0u)
       << warnings[0];
   // The opt-out covers the triangle inequality only, never an indefinite inertia.
-  expect_rejected(base + "    inertia: [-1, 1, 1]\nallow_nonphysical_inertia: true\n", 10,
+  expect_rejected(with_link_value("inertia", "[-1, 1, 1]") + "allow_nonphysical_inertia: true\n", 6,
                   "links[1].inertia", "not positive semidefinite");
   warnings.clear();
   load_model_text(base + "allow_nonphysical_inertia: true\n", "bad.yaml", &warnings);
@@ -315,51 +322,51 @@ TEST(RejectedInput, NonphysicalInertiaOptOut) {
 
 TEST(RejectedInput, NonFiniteNumbers) {
   for (const char* text : {".inf", "-.inf", "+.Inf", ".nan", ".NaN"})
-    expect_rejected(with_link_value("a", text), 6, "links[1].a",
+    expect_rejected(with_link_value("a", text), 8, "links[1].a",
                     std::string("non-finite number '") + text + "'");
-  expect_rejected(with_link_value("a", "1/0"), 6, "links[1].a",
+  expect_rejected(with_link_value("a", "1/0"), 8, "links[1].a",
                   "'1/0' evaluates to inf with the parameters' default values");
-  expect_rejected(with_link_value("a", "sqrt(-1)"), 6, "links[1].a", "evaluates to");
-  expect_rejected(with_link_value("a", "1e999"), 6, "links[1].a", "evaluates to inf");
-  expect_rejected(with_link_value("a", "1/(l-1)") + "parameters: {l: 1}\n", 6, "links[1].a",
+  expect_rejected(with_link_value("a", "sqrt(-1)"), 8, "links[1].a", "evaluates to");
+  expect_rejected(with_link_value("a", "1e999"), 8, "links[1].a", "evaluates to inf");
+  expect_rejected(with_link_value("a", "1/(l-1)") + "parameters: {l: 1}\n", 8, "links[1].a",
                   "evaluates to inf");
-  expect_rejected(base + "parameters: {l: .inf}\n", 10, "parameters.l", "non-finite number");
+  expect_rejected(base + "parameters: {l: .inf}\n", 12, "parameters.l", "non-finite number");
   expect_rejected("name: arm\ngravity: [0, 0, .nan]\nlinks: []\n", 2, "gravity[3]", "non-finite");
 }
 
 TEST(RejectedInput, UnknownParameters) {
-  expect_rejected(with_link_value("a", "l9"), 6, "links[1].a",
+  expect_rejected(with_link_value("a", "l9"), 8, "links[1].a",
                   "unknown parameter 'l9' in 'l9'; the file declares no parameters");
-  expect_rejected(with_link_value("a", "2*l9") + "parameters: {l1: 1, l2: 2}\n", 6, "links[1].a",
+  expect_rejected(with_link_value("a", "2*l9") + "parameters: {l1: 1, l2: 2}\n", 8, "links[1].a",
                   "unknown parameter 'l9' in '2*l9'; declared parameters: l1, l2");
   // A Python-style injection is just an unknown name, then a syntax error.
-  expect_rejected(with_link_value("a", "__import__"), 6, "links[1].a", "unknown parameter '__import__'");
-  expect_rejected(with_link_value("a", "__import__('os')"), 6, "links[1].a", "malformed expression");
+  expect_rejected(with_link_value("a", "__import__"), 8, "links[1].a", "unknown parameter '__import__'");
+  expect_rejected(with_link_value("a", "__import__('os')"), 8, "links[1].a", "malformed expression");
 }
 
 TEST(RejectedInput, MalformedExpressions) {
-  expect_rejected(with_link_value("a", "1+"), 6, "links[1].a",
+  expect_rejected(with_link_value("a", "1+"), 8, "links[1].a",
                   "malformed expression '1+': expected a number, a name or '(' at column 3");
-  expect_rejected(with_link_value("a", "pi//2"), 6, "links[1].a", "unexpected '/' at column 4");
-  expect_rejected(with_link_value("a", "'system(\"x\")'"), 6, "links[1].a", "malformed expression");
-  expect_rejected(with_link_value("a", "a;b"), 6, "links[1].a", "unexpected ';'");
-  expect_rejected(with_link_value("a", "exp(1)"), 6, "links[1].a", "malformed expression 'exp(1)'");
-  expect_rejected(with_link_value("a", "true"), 6, "links[1].a", "reserved word");
-  expect_rejected(with_link_value("a", "0x10"), 6, "links[1].a", "malformed expression");
-  expect_rejected(with_link_value("a", "''"), 6, "links[1].a", "malformed expression ''");
+  expect_rejected(with_link_value("a", "pi//2"), 8, "links[1].a", "unexpected '/' at column 4");
+  expect_rejected(with_link_value("a", "'system(\"x\")'"), 8, "links[1].a", "malformed expression");
+  expect_rejected(with_link_value("a", "a;b"), 8, "links[1].a", "unexpected ';'");
+  expect_rejected(with_link_value("a", "exp(1)"), 8, "links[1].a", "malformed expression 'exp(1)'");
+  expect_rejected(with_link_value("a", "true"), 8, "links[1].a", "reserved word");
+  expect_rejected(with_link_value("a", "0x10"), 8, "links[1].a", "malformed expression");
+  expect_rejected(with_link_value("a", "''"), 8, "links[1].a", "malformed expression ''");
 }
 
 TEST(RejectedInput, ParametersAndLimitsAreConstants) {
-  expect_rejected(base + "parameters: {l1: [1]}\n", 10, "parameters.l1", "expected a number");
-  expect_rejected(base + "parameters: {l1: 1, l2: l1}\n", 10, "parameters.l2",
+  expect_rejected(base + "parameters: {l1: [1]}\n", 12, "parameters.l1", "expected a number");
+  expect_rejected(base + "parameters: {l1: 1, l2: l1}\n", 12, "parameters.l2",
                   "expected a constant, found the name 'l1'");
-  expect_rejected(base + "parameters: [l1]\n", 10, "parameters", "expected a mapping of parameter names");
-  expect_rejected(base + "parameters: {l1: 1, l1: 2}\n", 10, "parameters.l1", "duplicate parameter 'l1'");
-  expect_rejected(base + "    limits: [1, 0]\n", 10, "links[1].limits", "expected min < max, got [1, 0]");
-  expect_rejected(base + "    limits: [-1]\n", 10, "links[1].limits", "expected [min, max]");
-  expect_rejected(base + "    limits: [-lim, 1]\nparameters: {lim: 1}\n", 10, "links[1].limits[1]",
+  expect_rejected(base + "parameters: [l1]\n", 12, "parameters", "expected a mapping of parameter names");
+  expect_rejected(base + "parameters: {l1: 1, l1: 2}\n", 12, "parameters.l1", "duplicate parameter 'l1'");
+  expect_rejected(base + "    limits: [1, 0]\n", 12, "links[1].limits", "expected min < max, got [1, 0]");
+  expect_rejected(base + "    limits: [-1]\n", 12, "links[1].limits", "expected [min, max]");
+  expect_rejected(base + "    limits: [-lim, 1]\nparameters: {lim: 1}\n", 12, "links[1].limits[1]",
                   "parameters cannot be used here");
-  expect_rejected(with_link_value("joint", "fixed") + "    limits: [-1, 1]\n", 10, "links[1].limits",
+  expect_rejected(with_link_value("joint", "fixed") + "    limits: [-1, 1]\n", 12, "links[1].limits",
                   "a fixed row has no joint variable to limit");
   const Model m = load_model_text(base + "    limits: [-pi/2, pi/2]\n", "bad.yaml");
   EXPECT_DOUBLE_EQ(*m.links[0].q_max, M_PI / 2);
@@ -369,11 +376,11 @@ TEST(RejectedInput, Names) {
   for (const char* name : {"9lives", "int", "pi", "a-b", "__x", "_Arm", "'arm; rm -rf /'"})
     expect_rejected(std::string("name: ") + name + base.substr(base.find('\n')), 1, "name",
                     "is not a valid name");
-  expect_rejected(base + "    name: a.b\n", 10, "links[1].name", "'a.b' is not a valid name");
-  expect_rejected(base + "parameters: {__import__: 1}\n", 10, "parameters.__import__", "not a valid name");
-  expect_rejected(base + "parameters: {two words: 1}\n", 10, "parameters.two words", "not a valid name");
+  expect_rejected(base + "    name: a.b\n", 12, "links[1].name", "'a.b' is not a valid name");
+  expect_rejected(base + "parameters: {__import__: 1}\n", 12, "parameters.__import__", "not a valid name");
+  expect_rejected(base + "parameters: {two words: 1}\n", 12, "parameters.two words", "not a valid name");
   const std::string two = base + "    name: arm1\n" + base.substr(base.find("  - mass")) + "    name: arm1\n";
-  expect_rejected(two, 11, "links[2]", "duplicate link name 'arm1' (also links[1], line 4)");
+  expect_rejected(two, 13, "links[2]", "duplicate link name 'arm1' (also links[1], line 4)");
 }
 
 TEST(RejectedInput, NoJoint) {
@@ -384,19 +391,19 @@ TEST(RejectedInput, NoJoint) {
 }
 
 TEST(RejectedInput, Task) {
-  expect_rejected(base + "task: [y, x]\n", 10, "task", "expected a non-empty subset of [x, y, z] in that order");
-  expect_rejected(base + "task: [x, x]\n", 10, "task", "without repeats");
-  expect_rejected(base + "task: [x, w]\n", 10, "task[2]", "unknown task coordinate 'w'");
-  expect_rejected(base + "task: []\n", 10, "task", "got a list of 0 item(s)");
+  expect_rejected(base + "task: [y, x]\n", 12, "task", "expected a non-empty subset of [x, y, z] in that order");
+  expect_rejected(base + "task: [x, x]\n", 12, "task", "without repeats");
+  expect_rejected(base + "task: [x, w]\n", 12, "task[2]", "unknown task coordinate 'w'");
+  expect_rejected(base + "task: []\n", 12, "task", "got a list of 0 item(s)");
   EXPECT_EQ(load_model_text(base + "task: [x, z]\n", "bad.yaml").task, (std::vector<int>{0, 2}));
 }
 
 TEST(RejectedInput, Description) {
   const Model m = load_model_text(base + "description: >\n  two\n  lines\n", "bad.yaml");
   EXPECT_EQ(m.description, "two lines");
-  expect_rejected(base + "description: ends */ a comment\n", 10, "description", "must not contain '*/'");
-  expect_rejected(base + "description: \"a\\\\b\"\n", 10, "description", "control characters or '\\'");
-  expect_rejected(base + "description: \"bell \\a\"\n", 10, "description", "control characters");
+  expect_rejected(base + "description: ends */ a comment\n", 12, "description", "must not contain '*/'");
+  expect_rejected(base + "description: \"a\\\\b\"\n", 12, "description", "control characters or '\\'");
+  expect_rejected(base + "description: \"bell \\a\"\n", 12, "description", "control characters");
 }
 
 TEST(RejectedInput, YamlSyntaxError) {
