@@ -32,6 +32,7 @@ namespace {
 constexpr std::size_t kKeyDigits = 16;  // hex digits of a sha256 in entry and library names
 constexpr const char* kManifest = "manifest";
 constexpr const char* kLog = "compile.log";
+constexpr const char* kSourceId = "source_id.cpp";
 constexpr int kLogTailLines = 20;
 
 std::optional<std::string> read_file(const fs::path& path) {
@@ -52,13 +53,14 @@ void write_file(const fs::path& path, const std::string& text) {
 
 /// What an entry claims to hold; every field must match before its library is opened.
 struct Manifest {
-  std::string robot, model_sha256, generator, abi_version, library, library_sha256;
+  std::string robot, model_sha256, generator, source_sha256, abi_version, library,
+      library_sha256;
 };
 
 std::string to_text(const Manifest& m) {
   return "robot " + m.robot + "\nmodel_sha256 " + m.model_sha256 + "\ngenerator " + m.generator +
-         "\nabi_version " + m.abi_version + "\nlibrary " + m.library + "\nlibrary_sha256 " +
-         m.library_sha256 + "\n";
+         "\nsource_sha256 " + m.source_sha256 + "\nabi_version " + m.abi_version +
+         "\nlibrary " + m.library + "\nlibrary_sha256 " + m.library_sha256 + "\n";
 }
 
 /// The manifest of `text`, or nullopt when any line is unknown or any field is missing.
@@ -73,6 +75,7 @@ std::optional<Manifest> parse_manifest(const std::string& text) {
     std::string* field = key == "robot"            ? &m.robot
                          : key == "model_sha256"   ? &m.model_sha256
                          : key == "generator"      ? &m.generator
+                         : key == "source_sha256"  ? &m.source_sha256
                          : key == "abi_version"    ? &m.abi_version
                          : key == "library"        ? &m.library
                          : key == "library_sha256" ? &m.library_sha256
@@ -80,8 +83,8 @@ std::optional<Manifest> parse_manifest(const std::string& text) {
     if (!field || !field->empty() || value.empty()) return std::nullopt;
     *field = value;
   }
-  for (const std::string* f : {&m.robot, &m.model_sha256, &m.generator, &m.abi_version,
-                               &m.library, &m.library_sha256})
+  for (const std::string* f : {&m.robot, &m.model_sha256, &m.generator, &m.source_sha256,
+                               &m.abi_version, &m.library, &m.library_sha256})
     if (f->empty()) return std::nullopt;
   return m;
 }
@@ -90,11 +93,33 @@ std::string library_name(const std::string& robot, const std::string& library_sh
   return robot + "-" + library_sha256.substr(0, kKeyDigits) + ".so";
 }
 
-/// The manifest an entry of `model` built from a library with hash `library_sha256` has.
-Manifest expected_manifest(const Model& model, const std::string& library_sha256) {
+/// The sha256 of the generated sources: <robot>.hpp, a NUL byte, <robot>.cpp. Generated text
+/// holds no NUL, so the boundary is unambiguous.
+std::string source_sha256(const Generated& generated) {
+  return sha256_hex(generated.header + '\0' + generated.source);
+}
+
+/// The symbol through which a library records the source_sha256 of the sources it was built
+/// from (compiled in from source_id.cpp, beside the kernels).
+std::string source_id_symbol(const Model& model) {
+  return "dhgen_" + model.name + "_source_sha256";
+}
+
+/// The entry of `model` whose generated sources have sha256 `source_hash`.
+fs::path entry_path(const Model& model, const std::string& source_hash) {
+  return kernel_cache_root() /
+         (model.name + "-" + model.sha256.substr(0, kKeyDigits) + "-" + generator_version() +
+          "-" + source_hash.substr(0, kKeyDigits));
+}
+
+/// The manifest an entry of `model`, built from generated sources with hash `source_hash` into
+/// a library with hash `library_sha256`, has.
+Manifest expected_manifest(const Model& model, const std::string& source_hash,
+                           const std::string& library_sha256) {
   return {model.name,
           model.sha256,
           generator_version(),
+          source_hash,
           std::to_string(DHGEN_KERNEL_ABI_VERSION),
           library_name(model.name, library_sha256),
           library_sha256};
@@ -229,7 +254,8 @@ struct Loaded {
 
 /// The kernels of `entry` if every check passes; otherwise nullopt, with the first failed check
 /// in `why`.
-std::optional<Loaded> load_entry(const fs::path& entry, const Model& model, std::string& why) {
+std::optional<Loaded> load_entry(const fs::path& entry, const Model& model,
+                                 const std::string& source_hash, std::string& why) {
   const std::optional<std::string> text = read_file(entry / kManifest);
   const std::optional<Manifest> m = text ? parse_manifest(*text) : std::nullopt;
   if (!m) {
@@ -237,8 +263,9 @@ std::optional<Loaded> load_entry(const fs::path& entry, const Model& model, std:
     return std::nullopt;
   }
   // Compared as text, field by field; this also pins the library's file name inside the entry.
-  if (to_text(*m) != to_text(expected_manifest(model, m->library_sha256))) {
-    why = "its manifest does not match the model, this generator or this kernel ABI";
+  if (to_text(*m) != to_text(expected_manifest(model, source_hash, m->library_sha256))) {
+    why = "its manifest does not match the model, this generator, the sources it generates "
+          "now or this kernel ABI";
     return std::nullopt;
   }
   const fs::path library = entry / m->library;
@@ -273,16 +300,26 @@ std::optional<Loaded> load_entry(const fs::path& entry, const Model& model, std:
           " (sha256 " + model.sha256 + ") by generator " + generator_version();
     return std::nullopt;
   }
+  const std::string id_symbol = source_id_symbol(model);
+  const auto* id = static_cast<const char*>(::dlsym(raw, id_symbol.c_str()));
+  if (!id || id != source_hash) {
+    why = library.string() + " was built from generated sources with sha256 " +
+          (id ? std::string(id) : "(unrecorded: no symbol " + id_symbol + ")") +
+          ", not from this generator's output for " + model.name + " (sha256 " + source_hash +
+          ")";
+    return std::nullopt;
+  }
   return Loaded{std::move(handle), table};
 }
 
-/// Generates and compiles `model`'s kernels into a fresh directory, then renames it to `entry`.
-/// If another process renamed its own build there first, theirs is kept.
-void build_entry(const Model& model, const fs::path& entry) {
+/// Compiles `generated`, `model`'s kernels with sha256 `source_hash`, into a fresh directory,
+/// then renames it to `entry`. If another process renamed its own build there first, theirs is
+/// kept.
+void build_entry(const Model& model, const Generated& generated, const std::string& source_hash,
+                 const fs::path& entry) {
   const fs::path compiler = find_compiler();
   const fs::path eigen = eigen_include_dir();
   const std::string abi = abi_header();
-  const Generated generated = generate(model);
 
   fs::create_directories(entry.parent_path());
   const RemoveOnExit build{make_temp_dir(entry.parent_path(), ".build-" + model.name + "-")};
@@ -291,12 +328,18 @@ void build_entry(const Model& model, const fs::path& entry) {
   write_file(build.dir / (model.name + ".hpp"), generated.header);
   write_file(source, generated.source);
   write_file(build.dir / "kernel_abi.h", abi);
+  const fs::path source_id = build.dir / kSourceId;
+  write_file(source_id,
+             "// The sha256 of the generated sources compiled with this file "
+             "(runtime/kernel_cache.hpp).\n"
+             "extern \"C\" __attribute__((visibility(\"default\"))) const char " +
+                 source_id_symbol(model) + "[] = \"" + source_hash + "\";\n");
   // -Bsymbolic: the library's references to its own kernels bind inside it, even when the
   // loading program exports functions of the same name (a bundled robot of that name).
   const std::vector<std::string> argv = {compiler.string(), "-std=c++17", "-O2", "-fPIC",
                                          "-shared", "-Wl,-Bsymbolic", "-I" + build.dir.string(),
                                          "-I" + eigen.string(), "-o", object.string(),
-                                         source.string()};
+                                         source.string(), source_id.string()};
   const int status = run(argv, build.dir / kLog);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::is_regular_file(object))
     throw std::runtime_error("compiling the kernels of '" + model.name + "' with " +
@@ -305,7 +348,7 @@ void build_entry(const Model& model, const fs::path& entry) {
 
   const std::optional<std::string> bytes = read_file(object);
   if (!bytes) throw std::runtime_error("cannot read " + object.string());
-  const Manifest manifest = expected_manifest(model, sha256_hex(*bytes));
+  const Manifest manifest = expected_manifest(model, source_hash, sha256_hex(*bytes));
   fs::rename(object, build.dir / manifest.library);
   write_file(build.dir / kManifest, to_text(manifest));
 
@@ -326,18 +369,21 @@ fs::path kernel_cache_root() {
 }
 
 fs::path kernel_cache_entry(const Model& model) {
-  return kernel_cache_root() /
-         (model.name + "-" + model.sha256.substr(0, kKeyDigits) + "-" + generator_version());
+  return entry_path(model, source_sha256(generate(model)));
 }
 
 std::unique_ptr<Kernels> cached_kernels(const Model& model, std::vector<double> params) {
-  const fs::path entry = kernel_cache_entry(model);
+  // The generator's output, not its version number, says whether an entry is current: the
+  // version stays the same from commit to commit while the output changes.
+  const Generated generated = generate(model);
+  const std::string source_hash = source_sha256(generated);
+  const fs::path entry = entry_path(model, source_hash);
   std::string why;
   std::optional<Loaded> loaded;
-  if (fs::exists(entry) && !(loaded = load_entry(entry, model, why))) discard(entry);
+  if (fs::exists(entry) && !(loaded = load_entry(entry, model, source_hash, why))) discard(entry);
   if (!loaded) {
-    build_entry(model, entry);
-    loaded = load_entry(entry, model, why);
+    build_entry(model, generated, source_hash, entry);
+    loaded = load_entry(entry, model, source_hash, why);
   }
   if (!loaded)
     throw std::runtime_error("the kernels compiled for '" + model.name + "' in " +

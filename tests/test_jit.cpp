@@ -1,6 +1,7 @@
 // Kernels compiled on demand (runtime/kernel_cache.hpp): a model that is not bundled is
 // generated, compiled, loaded and cached; the cache is reused; stale or corrupt entries are
-// rebuilt, never trusted; a missing compiler gives the documented error.
+// rebuilt, never trusted (including entries built from another generator's output for the same
+// model file); a missing compiler gives the documented error.
 //
 // Compiling takes seconds, so the suite compiles three times: one entry shared by most tests
 // (they work on copies of it), one rebuild, and two processes racing to build one entry.
@@ -16,6 +17,7 @@
 
 #include "backends.hpp"
 #include "bundled.hpp"
+#include "emit.hpp"
 #include "kernel_cache.hpp"
 #include "numeric_reference.hpp"
 #include "sha256.hpp"
@@ -81,6 +83,30 @@ std::string read(const fs::path& path) {
 
 void write(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
+}
+
+/// The sha256 by which the cache identifies the generator's output for `model`
+/// (runtime/kernel_cache.hpp): of <robot>.hpp, a NUL byte and <robot>.cpp.
+std::string source_sha256(const Model& model) {
+  const Generated g = generate(model);
+  return sha256_hex(g.header + '\0' + g.source);
+}
+
+/// The value of manifest field `key`.
+std::string manifest_field(const std::string& manifest, const std::string& key) {
+  const std::size_t at = manifest.find("\n" + key + " ");
+  if (at == std::string::npos) return {};
+  const std::size_t start = at + key.size() + 2;
+  return manifest.substr(start, manifest.find('\n', start) - start);
+}
+
+/// `text` with its only occurrence of `from` replaced by `to`.
+std::string replace_once(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
 }
 
 /// The one shared library in a cache entry.
@@ -187,9 +213,14 @@ TEST_F(Jit, UnbundledModelIsCompiledAndMatchesTheNumericReference) {
 
   const fs::path entry = kernel_cache_entry(arm3);
   EXPECT_EQ(entry.parent_path(), root / "cache");
-  EXPECT_EQ(entry.filename(), "arm3-" + arm3.sha256.substr(0, 16) + "-" + generator_version());
-  for (const char* file : {"arm3.hpp", "arm3.cpp", "kernel_abi.h", "manifest", "compile.log"})
+  const std::string source_hash = source_sha256(arm3);
+  EXPECT_EQ(entry.filename(), "arm3-" + arm3.sha256.substr(0, 16) + "-" + generator_version() +
+                                  "-" + source_hash.substr(0, 16));
+  for (const char* file : {"arm3.hpp", "arm3.cpp", "kernel_abi.h", "source_id.cpp", "manifest",
+                           "compile.log"})
     EXPECT_TRUE(fs::is_regular_file(entry / file)) << file;
+  EXPECT_EQ(sha256_hex(read(entry / "arm3.hpp") + '\0' + read(entry / "arm3.cpp")), source_hash);
+  EXPECT_EQ(manifest_field(read(entry / "manifest"), "source_sha256"), source_hash);
   EXPECT_FALSE(library_of(entry).empty());
   EXPECT_TRUE(leftovers(root / "cache").empty());
 }
@@ -266,12 +297,71 @@ TEST_F(Jit, LibraryOfAnotherModelFileIsNotTrusted) {
   ASSERT_NE(edited.sha256, arm3.sha256);
   std::string manifest = read(entry / "manifest");
   manifest.replace(manifest.find(arm3.sha256), arm3.sha256.size(), edited.sha256);
+  manifest = replace_once(manifest, source_sha256(arm3), source_sha256(edited));
   const fs::path stale = kernel_cache_entry(edited);
   fs::rename(entry, stale);
   write(stale / "manifest", manifest);
   ::setenv("CXX", "/nonexistent/c++", 1);
   expect_error([&] { make_kernels(edited, "generated"); }, kMissingCompiler);
   EXPECT_FALSE(fs::exists(stale));
+}
+
+TEST_F(Jit, EntryFromAnotherGeneratorOutputIsNotTrusted) {
+  // An older generator (same version number, other output) built an entry for this very model
+  // file: its arm3.cpp differs, and its manifest records that source's hash consistently.
+  const fs::path entry = copy_of_arm3_entry("older-generator");
+  const std::string current = source_sha256(arm3);
+  const std::string older_source = read(entry / "arm3.cpp") + "// emitted by an older generator\n";
+  write(entry / "arm3.cpp", older_source);
+  const std::string older = sha256_hex(read(entry / "arm3.hpp") + '\0' + older_source);
+  const std::string manifest = read(entry / "manifest");
+  ASSERT_EQ(manifest_field(manifest, "source_sha256"), current);
+  const std::string older_manifest = replace_once(manifest, current, older);
+  write(entry / "manifest", older_manifest);
+
+  // Under the name the current key gives it, it is discarded: the missing compiler shows that
+  // a rebuild was attempted instead of the entry being loaded.
+  ::setenv("CXX", "/nonexistent/c++", 1);
+  expect_error([] { make_kernels(arm3, "generated"); }, kMissingCompiler);
+  EXPECT_FALSE(fs::exists(entry));
+  EXPECT_TRUE(leftovers(entry.parent_path()).empty());
+
+  // Under the name its own output gives it, and under the generator-version-only name of
+  // earlier caches, it is not the current entry at all and is never looked at.
+  const fs::path cache = entry.parent_path();
+  const std::string model_key = "arm3-" + arm3.sha256.substr(0, 16) + "-" + generator_version();
+  for (const fs::path& dir : {cache / (model_key + "-" + older.substr(0, 16)), cache / model_key}) {
+    SCOPED_TRACE(dir.filename().string());
+    fs::copy(root / "cache" / entry.filename(), dir, fs::copy_options::recursive);
+    write(dir / "arm3.cpp", older_source);
+    write(dir / "manifest", older_manifest);
+    ASSERT_NE(kernel_cache_entry(arm3), dir);
+    expect_error([] { make_kernels(arm3, "generated"); }, kMissingCompiler);
+    EXPECT_TRUE(fs::exists(dir));  // not the current entry: left alone
+  }
+}
+
+TEST_F(Jit, LibraryBuiltFromOtherSourcesIsNotTrusted) {
+  // The manifest claims the current sources, consistently with its library, but the library
+  // records (in dhgen_arm3_source_sha256) that it was built from other sources.
+  const fs::path entry = copy_of_arm3_entry("other-sources");
+  const std::string current = source_sha256(arm3);
+  const std::string other = sha256_hex("other sources");
+  const fs::path library = library_of(entry);
+  const std::string bytes = replace_once(read(library), current, other);
+  const std::string old_hash = sha256_hex(read(library)), new_hash = sha256_hex(bytes);
+  fs::remove(library);
+  write(entry / ("arm3-" + new_hash.substr(0, 16) + ".so"), bytes);
+  std::string manifest = read(entry / "manifest");
+  for (const std::string& h : {old_hash.substr(0, 16), old_hash}) {
+    const std::size_t at = manifest.find(h);
+    ASSERT_NE(at, std::string::npos);
+    manifest.replace(at, h.size(), new_hash.substr(0, h.size()));
+  }
+  write(entry / "manifest", manifest);
+  ::setenv("CXX", "/nonexistent/c++", 1);
+  expect_error([] { make_kernels(arm3, "generated"); }, kMissingCompiler);
+  EXPECT_FALSE(fs::exists(entry));
 }
 
 TEST_F(Jit, MissingCompilerGivesTheDocumentedError) {
