@@ -20,11 +20,14 @@ Action add_eval(CLI::App& app);
 Action add_compare(CLI::App& app);
 Action add_ellipse(CLI::App& app);
 
-/// Loads a model file or bundled robot, printing the loader's warnings on stderr.
-Model load(const std::string& robot);
+/// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
+/// `all_warnings` (dhgen generate), otherwise as one line that says how many there are.
+Model load(const std::string& robot, bool all_warnings = false);
 /// "0.1, 0.2,0.3" -> {0.1, 0.2, 0.3}; `option` names the option in errors.
 Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::string& option);
-/// Vectors as arrays, matrices as arrays of rows.
+/// A vector (one column) as an array, any other matrix as an array of rows.
 nlohmann::json to_json(const Eigen::MatrixXd& m);
+/// A matrix as an array of rows, even when it has one column (a one-joint arm's J).
+nlohmann::json to_json_rows(const Eigen::MatrixXd& m);
 
 }  // namespace dhgen::cli

@@ -7,10 +7,14 @@
 
 namespace dhgen::cli {
 
-Model load(const std::string& robot) {
+Model load(const std::string& robot, bool all_warnings) {
   std::vector<std::string> warnings;
   Model model = load_model(resolve_model_path(robot), &warnings);
-  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  if (all_warnings)
+    for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  else if (!warnings.empty())
+    std::cerr << "note: " << model.source << " has " << warnings.size()
+              << " warning(s); `dhgen generate " << robot << "` lists them\n";
   return model;
 }
 
@@ -43,6 +47,10 @@ nlohmann::json to_json(const Eigen::MatrixXd& m) {
     for (double& x : v) x += 0.0;
     return v;
   }
+  return to_json_rows(m);
+}
+
+nlohmann::json to_json_rows(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();
   for (int i = 0; i < m.rows(); ++i) {
     std::vector<double> row(m.cols());

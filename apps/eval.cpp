@@ -19,18 +19,18 @@ int run_eval(const std::string& robot, const std::string& q_text, const std::str
   const Eigen::VectorXd qd = qd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(qd_text, n, "--qd");
   const Eigen::VectorXd qdd = qdd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(qdd_text, n, "--qdd");
 
-  const json C = to_json(kernels->C(q, qd));
+  const json C = to_json_rows(kernels->C(q, qd));
   const json out = {{"robot", model.name},
                     {"backend", kernels->backend()},
                     {"q", to_json(q)},
                     {"qd", to_json(qd)},
                     {"qdd", to_json(qdd)},
                     {"fk", to_json(kernels->position(q))},
-                    {"R", to_json(kernels->orientation(q))},
-                    {"J", to_json(kernels->J(q))},
-                    {"Jgeo", to_json(kernels->Jgeo(q))},
-                    {"Jdot", to_json(kernels->Jdot(q, qd))},
-                    {"M", to_json(kernels->M(q))},
+                    {"R", to_json_rows(kernels->orientation(q))},
+                    {"J", to_json_rows(kernels->J(q))},
+                    {"Jgeo", to_json_rows(kernels->Jgeo(q))},
+                    {"Jdot", to_json_rows(kernels->Jdot(q, qd))},
+                    {"M", to_json_rows(kernels->M(q))},
                     {"C", C},
                     {"g", to_json(kernels->g(q))},
                     {"tau", to_json(kernels->tau(q, qd, qdd))},

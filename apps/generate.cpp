@@ -13,7 +13,7 @@ using nlohmann::json;
 
 int run_generate(const std::string& robot, const std::string& out_dir, bool latex, bool as_json,
                  bool quiet) {
-  const Model model = load(robot);
+  const Model model = load(robot, true);
   const Generated g = generate(model);
   write_generated(g, out_dir, latex);
   if (as_json) {

@@ -203,18 +203,36 @@ Generated generate(const Model& model) {
 void write_generated(const Generated& g, const std::string& dir, bool with_latex) {
   namespace fs = std::filesystem;
   const fs::path folder = fs::path(dir) / g.robot;
-  fs::create_directories(folder);
   std::vector<std::pair<fs::path, const std::string*>> files = {
       {folder / (g.robot + ".hpp"), &g.header}, {folder / (g.robot + ".cpp"), &g.source}};
   if (with_latex) files.push_back({folder / (g.robot + ".tex"), &g.latex});
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (!fs::is_directory(folder)) throw std::runtime_error("cannot create the folder " + folder.string());
+  // Every target must be replaceable before anything is replaced, and every temporary is
+  // removed on failure: either all files are new or none is.
+  for (const auto& [path, text] : files)
+    if (fs::exists(path) && !fs::is_regular_file(path))
+      throw std::runtime_error("cannot write " + path.string() + ": it exists and is not a file");
+  const auto discard = [&] {
+    for (const auto& [path, text] : files) fs::remove(path.string() + ".tmp", ec);
+  };
   for (const auto& [path, text] : files) {
-    const fs::path tmp = path.string() + ".tmp";
-    std::ofstream out(tmp, std::ios::binary);
+    std::ofstream out(path.string() + ".tmp", std::ios::binary);
     out << *text;
     out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    if (!out) {
+      discard();
+      throw std::runtime_error("cannot write " + path.string() + ".tmp");
+    }
   }
-  for (const auto& [path, text] : files) fs::rename(path.string() + ".tmp", path);
+  for (const auto& [path, text] : files) {
+    fs::rename(path.string() + ".tmp", path, ec);
+    if (ec) {
+      discard();
+      throw std::runtime_error("cannot write " + path.string() + ": " + ec.message());
+    }
+  }
 }
 
 }  // namespace dhgen

@@ -1,8 +1,10 @@
 // The `dhgen` program as a user runs it: exit codes, JSON keys, messages.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +31,14 @@ Outcome dhgen(const std::string& args, bool quiet_stderr = false) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+/// An empty folder of this test process's own.
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
 nlohmann::json json_of(const std::string& args) {
   const Outcome r = dhgen(args, true);
   EXPECT_EQ(r.status, 0) << r.out;
@@ -36,7 +46,7 @@ nlohmann::json json_of(const std::string& args) {
 }
 
 TEST(Cli, GenerateJsonNamesEveryKernel) {
-  const auto out_dir = std::filesystem::temp_directory_path() / "dhgen_test_cli";
+  const auto out_dir = fresh_dir("dhgen_test_cli");
   const nlohmann::json j = json_of("generate puma560 --json -o " + out_dir.string());
   EXPECT_EQ(j["robot"], "puma560");
   EXPECT_GT(j["seconds"].get<double>(), 0.0);
@@ -61,7 +71,7 @@ TEST(Cli, GenerateJsonNamesEveryKernel) {
 }
 
 TEST(Cli, GenerateLatex) {
-  const auto out_dir = std::filesystem::temp_directory_path() / "dhgen_test_cli_tex";
+  const auto out_dir = fresh_dir("dhgen_test_cli_tex");
   const Outcome r = dhgen("generate planar2r --latex -o " + out_dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
   std::ifstream tex(out_dir / "planar2r" / "planar2r.tex");
@@ -88,6 +98,24 @@ TEST(Cli, EvalJsonKeysAndBackendsAgree) {
   EXPECT_NEAR(gen["T"].get<double>(), num["T"].get<double>(), 1e-9);
 }
 
+// Matrices stay arrays of rows even for a one-joint arm (J is m x 1).
+TEST(Cli, EvalJsonMatricesAreRowsForOneJoint) {
+  const auto model = fresh_dir("dhgen_test_cli_one") / "one.yaml";
+  std::ofstream(model) << "name: one\ngravity: [0, -9.81, 0]\ntask: [x, y]\nlinks:\n"
+                          "  - {joint: revolute, a: 0.3, alpha: 0, d: 0, theta: 0, mass: 1,"
+                          " com: [-0.15, 0, 0], inertia: [0, 0.0075, 0.0075]}\n";
+  ::setenv("DHGEN_CACHE", (model.parent_path() / "cache").c_str(), 1);
+  const nlohmann::json j = json_of("eval " + model.string() + " --q 0.5 --backend numeric --json");
+  ::unsetenv("DHGEN_CACHE");
+  ASSERT_TRUE(j["J"].is_array());
+  ASSERT_EQ(j["J"].size(), 2u);
+  EXPECT_TRUE(j["J"][0].is_array());
+  EXPECT_NEAR(j["J"][0][0].get<double>(), -0.3 * std::sin(0.5), 1e-15);
+  EXPECT_TRUE(j["M"][0].is_array());
+  EXPECT_TRUE(j["g"].is_array());
+  EXPECT_NEAR(j["g"][0].get<double>(), 9.81 * 0.15 * std::cos(0.5), 1e-12);
+}
+
 TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
   Outcome r = dhgen("eval nosuchrobot --q 0");
   EXPECT_NE(r.status, 0);
@@ -98,13 +126,24 @@ TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
   r = dhgen("eval planar2r --q 0.1,abc");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("'abc' is not a number"), std::string::npos) << r.out;
-  const auto bad = std::filesystem::temp_directory_path() / "dhgen_bad_model.yaml";
+  const auto bad = fresh_dir("dhgen_test_cli_bad") / "dhgen_bad_model.yaml";
   std::ofstream(bad) << "name: bad\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n    a: 1\n    alpha: 0\n    d: 0\n    theta: 0\n    mass: -1\n    com: [0, 0, 0]\n    inertia: [0, 0, 0]\n";
-  r = dhgen("generate " + bad.string() + " -o " + std::filesystem::temp_directory_path().string());
+  r = dhgen("generate " + bad.string() + " -o " + bad.parent_path().string());
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("dhgen_bad_model.yaml:9"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("mass"), std::string::npos) << r.out;
-  EXPECT_FALSE(std::filesystem::exists(std::filesystem::temp_directory_path() / "bad"));
+  EXPECT_FALSE(std::filesystem::exists(bad.parent_path() / "bad"));
+}
+
+// A target that cannot be replaced leaves nothing half-written.
+TEST(Cli, GenerateWritesAllFilesOrNone) {
+  const auto dir = fresh_dir("dhgen_test_cli_blocked");
+  std::filesystem::create_directories(dir / "planar2r" / "planar2r.cpp");
+  const Outcome r = dhgen("generate planar2r -o " + dir.string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("planar2r.cpp: it exists and is not a file"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "planar2r" / "planar2r.hpp"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "planar2r" / "planar2r.hpp.tmp"));
 }
 
 }  // namespace
