@@ -20,13 +20,15 @@ Model load(const std::string& robot, bool all_warnings) {
 
 Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::string& option) {
   std::vector<double> values;
-  std::stringstream ss(text);
+  std::stringstream ss(text + ",");  // so that a trailing comma yields an empty, rejected item
   std::string item;
   while (std::getline(ss, item, ',')) {
     std::size_t used = 0;
     double v = 0;
     try {
       v = std::stod(item, &used);
+    } catch (const std::out_of_range&) {
+      throw std::runtime_error(option + ": '" + item + "' is out of the range of a double");
     } catch (const std::exception&) {
       used = 0;
     }
