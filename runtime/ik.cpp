@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "numeric_reference.hpp"
@@ -179,6 +180,135 @@ VectorXd project(const VectorXd& q, const JointLimits& limits) {
   return q.cwiseMax(limits.lower).cwiseMin(limits.upper);
 }
 
+/// Where ik_numeric's descents stop: q (within the limits the descent kept), its residual
+/// |target - u(q)| (m) and the Jacobian evaluations it took.
+struct Descent {
+  VectorXd q;
+  double error = inf;
+  int iterations = 0;
+};
+
+constexpr double ik_max_step = 0.5;  // trust region: |dq| (rad or m) of one step at most
+constexpr int ik_restarts = 8;       // restarts after q0 before ik_numeric gives up: the
+constexpr int ik_samples = 256;      // nearest to the target of this many random samples
+constexpr int ik_stall_window = 10;  // a descent whose residual falls by less than 10 % in
+                                     // this many iterations is abandoned (a saddle or a limit
+                                     // holds it, or it converges only linearly)
+
+/// Levenberg–Marquardt from `start` (projected into `limits`; empty: none), mu in m² (the task
+/// Jacobian's J Jᵀ is O(reach²)). Each step is capped at ik_max_step and accepted only when
+/// the residual of the projected point decreases; otherwise mu rises (the step shrinks and
+/// turns towards steepest descent) and the step is retried. Stops when converged, after
+/// options.max_iterations Jacobian evaluations, when no step decreases the residual, or when
+/// the residual falls by less than 10 % in ik_stall_window iterations (`patient`: by nothing).
+Descent descend(const Kernels& kernels, const std::vector<int>& task, const VectorXd& target,
+                const VectorXd& start, const JointLimits& limits, const IkOptions& options,
+                bool patient = false) {
+  constexpr double mu_start = 1e-3, mu_min = 1e-12, mu_max = 1e8;
+  const int n = kernels.dof();
+  const bool limited = limits.lower.size() != 0;
+  double mu = mu_start;
+  Descent d;
+  d.q = project(start, limits);
+  VectorXd e = target - task_position(kernels, task, d.q);
+  d.error = e.norm();
+  if (!std::isfinite(d.error)) {
+    d.error = inf;
+    return d;
+  }
+  bool stalled = false;
+  double checkpoint = d.error;
+  while (d.error > options.tolerance && d.iterations < options.max_iterations && !stalled) {
+    if (d.iterations % ik_stall_window == 0 && d.iterations > 0) {
+      if (patient ? d.error >= checkpoint : d.error > 0.9 * checkpoint) break;
+      checkpoint = d.error;
+    }
+    MatrixXd J = kernels.J(d.q);
+    ++d.iterations;
+    if (limited) {  // a joint at a limit that the descent direction Jᵀe pushes past is held
+      const VectorXd descent = J.transpose() * e;
+      for (int i = 0; i < n; ++i)
+        if ((d.q[i] <= limits.lower[i] && descent[i] < 0) ||
+            (d.q[i] >= limits.upper[i] && descent[i] > 0))
+          J.col(i).setZero();
+    }
+    const MatrixXd JJt = J * J.transpose();
+    for (;;) {
+      MatrixXd A = JJt;
+      A.diagonal().array() += mu;
+      VectorXd dq = J.transpose() * A.ldlt().solve(e);
+      const double length = dq.norm();
+      if (length > ik_max_step) dq *= ik_max_step / length;
+      const VectorXd q_next = project(d.q + dq, limits);
+      const VectorXd e_next = target - task_position(kernels, task, q_next);
+      const double error_next = e_next.norm();
+      if (error_next < d.error) {
+        d.q = q_next;
+        e = e_next;
+        d.error = error_next;
+        mu = std::max(mu * 0.1, mu_min);
+        break;
+      }
+      mu *= 10;
+      if (mu > mu_max) {
+        stalled = true;
+        break;
+      }
+    }
+  }
+  return d;
+}
+
+/// q with every entry outside its limits shifted by the whole number of turns (2 pi) that
+/// brings it inside, where one does; the other entries unchanged. (Meant for revolute joints;
+/// the caller checks the residual afterwards, which a shifted prismatic joint would spoil.)
+VectorXd by_turns_into(VectorXd q, const JointLimits& limits) {
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    double turns = 0;
+    if (q[i] < limits.lower[i]) turns = std::ceil((limits.lower[i] - q[i]) / (2 * pi));
+    else if (q[i] > limits.upper[i]) turns = -std::ceil((q[i] - limits.upper[i]) / (2 * pi));
+    const double shifted = q[i] + 2 * pi * turns;
+    if (turns != 0 && shifted >= limits.lower[i] - 1e-12 && shifted <= limits.upper[i] + 1e-12)
+      q[i] = shifted;
+  }
+  return q;
+}
+
+/// Starts for ik_numeric after q0: ik_samples fixed-seed random configurations, uniform
+/// within the limits (a joint with an infinite limit draws from a 2 pi interval at its finite
+/// limit, or from [-pi, pi] when both are infinite), of which the ik_restarts whose end points
+/// lie nearest the target, nearest first. mt19937_64 and the conversion to [0, 1) are fully
+/// specified (std::uniform_real_distribution is not), so the samples are the same everywhere.
+std::vector<VectorXd> restart_points(const Kernels& kernels, const std::vector<int>& task,
+                                     const VectorXd& target, const JointLimits& limits) {
+  const int n = kernels.dof();
+  std::mt19937_64 engine(0x5eed1c0ffee5eedULL);
+  std::vector<std::pair<double, VectorXd>> samples;
+  samples.reserve(ik_samples);
+  for (int k = 0; k < ik_samples; ++k) {
+    VectorXd q(n);
+    for (int i = 0; i < n; ++i) {
+      const double u = static_cast<double>(engine() >> 11) * 0x1.0p-53;
+      double lo = -pi, hi = pi;
+      if (limits.lower.size() != 0) {
+        const double l = limits.lower[i], h = limits.upper[i];
+        if (std::isfinite(l) && std::isfinite(h)) lo = l, hi = h;
+        else if (std::isfinite(l)) lo = l, hi = l + 2 * pi;
+        else if (std::isfinite(h)) lo = h - 2 * pi, hi = h;
+      }
+      q[i] = lo + u * (hi - lo);
+    }
+    const double error = (target - task_position(kernels, task, q)).norm();
+    samples.emplace_back(std::isfinite(error) ? error : inf, std::move(q));
+  }
+  std::stable_sort(samples.begin(), samples.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<VectorXd> starts;
+  for (int k = 0; k < ik_restarts && k < ik_samples; ++k)
+    starts.push_back(std::move(samples[k].second));
+  return starts;
+}
+
 /// J⁺ rhs through the SVD, damped below the singular threshold (see inverse_velocity).
 JointRates damped_solve(const MatrixXd& J, const VectorXd& rhs, const RateOptions& options) {
   if (!(options.singular_threshold >= 0) || !(options.max_damping >= 0))
@@ -347,65 +477,66 @@ IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
   require_state(kernels, q0, "q0");
   validate(options.limits, n);
   const JointLimits& limits = options.limits;
-  const bool limited = limits.lower.size() != 0;
+  const bool limited = limits.lower.size() != 0 && (limits.lower.array().isFinite().any() ||
+                                                    limits.upper.array().isFinite().any());
+  const VectorXd start = project(q0, limits);
+  if (!std::isfinite((target - task_position(kernels, task, start)).norm()))
+    throw std::runtime_error("ik_numeric: the end point is not finite at q0 = " + vec(start));
 
-  // Levenberg–Marquardt with mu in m²: the task Jacobian's J Jᵀ is O(reach²).
-  constexpr double mu_start = 1e-3, mu_min = 1e-12, mu_max = 1e8;
-  double mu = mu_start;
-  VectorXd q = project(q0, limits);
-  VectorXd e = target - task_position(kernels, task, q);
-  double error = e.norm();
-  if (!std::isfinite(error))
-    throw std::runtime_error("ik_numeric: the end point is not finite at q0 = " + vec(q));
-  int iterations = 0;
-  bool stalled = false;
-  while (error > options.tolerance && iterations < options.max_iterations && !stalled) {
-    MatrixXd J = kernels.J(q);
-    ++iterations;
-    if (limited) {  // a joint at a limit that the descent direction Jᵀe pushes past is held
-      const VectorXd descent = J.transpose() * e;
-      for (int i = 0; i < n; ++i)
-        if ((q[i] <= limits.lower[i] && descent[i] < 0) ||
-            (q[i] >= limits.upper[i] && descent[i] > 0))
-          J.col(i).setZero();
-    }
-    for (;;) {
-      MatrixXd A = J * J.transpose();
-      A.diagonal().array() += mu;
-      const VectorXd dq = J.transpose() * A.ldlt().solve(e);
-      const VectorXd q_next = project(q + dq, limits);
-      const VectorXd e_next = target - task_position(kernels, task, q_next);
-      const double error_next = e_next.norm();
-      if (error_next < error) {
-        q = q_next;
-        e = e_next;
-        error = error_next;
-        mu = std::max(mu * 0.1, mu_min);
-        break;
-      }
-      mu *= 10;
-      if (mu > mu_max) {
-        stalled = true;
-        break;
-      }
-    }
+  // Starts: q0, then the restart points. From each, a descent within the limits; when that
+  // stalls, an unconstrained descent from the same start, whose solution is accepted if it
+  // lies within the limits (joints shifted by whole turns where that brings them in, the
+  // residual re-checked), else projected into them and descended from once more. Only points
+  // within the limits compete for `best`.
+  Descent best;
+  int iterations = 0, starts = 0;
+  const auto consider = [&](Descent d) {
+    iterations += d.iterations;
+    if (d.error < best.error) best = std::move(d);
+    return best.error <= options.tolerance;
+  };
+  const auto attempt = [&](const VectorXd& s) {
+    ++starts;
+    if (consider(descend(kernels, task, target, s, limits, options))) return true;
+    if (!limited) return false;
+    const Descent free = descend(kernels, task, target, s, JointLimits{}, options);
+    iterations += free.iterations;
+    if (free.error > options.tolerance) return false;
+    const VectorXd turned = project(by_turns_into(free.q, limits), limits);
+    Descent at_turned;
+    at_turned.q = turned;
+    at_turned.error = (target - task_position(kernels, task, turned)).norm();
+    return consider(std::move(at_turned)) ||
+           consider(descend(kernels, task, target, turned, limits, options));
+  };
+  bool converged = attempt(start);
+  if (!converged)
+    for (const VectorXd& s : restart_points(kernels, task, target, limits))
+      if ((converged = attempt(s))) break;
+  if (!converged) {  // the best descent may converge, if only linearly (near a singularity)
+    converged = consider(descend(kernels, task, target, best.q, limits, options, true));
   }
+  VectorXd q = std::move(best.q);
+  const double error = best.error;
   ensure_finite(q, "ik_numeric q");
   IkSolution s;
   s.iterations = iterations;
   s.residual = error;
-  s.converged = error <= options.tolerance;
+  s.converged = converged;
   s.min_singular_value = min_singular_value(kernels.J(q));
   s.near_singular = s.min_singular_value < options.singular_threshold;
   s.branch = "numeric";
   s.q = std::move(q);
   if (!s.converged && options.require_convergence)
-    throw UnreachableTarget("target " + vec(target) + " not reached by damped least squares from " +
-                                "q0 = " + vec(q0) + ": final residual " + num(error) + " m after " +
-                                std::to_string(iterations) +
-                                " iterations (outside the workspace or the joint limits, or "
-                                "the start is too far from a solution)",
-                            error);
+    throw UnreachableTarget(
+        "target " + vec(target) + " not reached by damped least squares from " +
+            std::to_string(starts) + " starts (q0 = " + vec(q0) + ", then " +
+            std::to_string(starts - 1) + " fixed-seed random configurations" +
+            (limited ? " within the joint limits" : "") + "); best residual " +
+            num(error) + " m after " + std::to_string(iterations) +
+            " iterations in all (the target may be outside the workspace" +
+            (limited ? " or beyond the joint limits)" : ")"),
+        error);
   return s;
 }
 

@@ -5,7 +5,8 @@
 //  - ik_puma3:    the closed form of the PUMA's first three joints (wrist centre), four
 //                 branches, left/right arm x elbow up/down (definitions below);
 //  - ik_numeric:  damped least squares (Levenberg–Marquardt) on the task rows of any arm,
-//                 started from a configuration that selects the branch, within joint limits.
+//                 started from a configuration that selects the branch, within joint limits,
+//                 with deterministic restarts when the descent from that start stalls.
 // ik_solve dispatches among them by branch name. Inverse velocity and acceleration
 // (q̇ = J⁻¹ u̇, q̈ = J⁻¹ (ü − J̇ q̇)) run on any Kernels backend, with the damped
 // pseudo-inverse when J is not square or is near-singular.
@@ -28,8 +29,9 @@
 namespace dhgen {
 
 /// A target outside the workspace. `distance` (m) is how far outside: exact for the closed
-/// forms (distance to the workspace), the final task-space residual for ik_numeric (an upper
-/// bound on that distance: the last iterate is a reachable point).
+/// forms (distance to the workspace), the best task-space residual for ik_numeric (an upper
+/// bound on that distance: the best iterate is a reachable point within the limits; the
+/// target may also be reachable and simply not found).
 class UnreachableTarget : public std::runtime_error {
  public:
   UnreachableTarget(const std::string& message, double distance);
@@ -56,7 +58,7 @@ struct JointLimits {
 JointLimits joint_limits(const Model& model);
 
 struct IkOptions {
-  int max_iterations = 200;          // ik_numeric: Jacobian evaluations at most
+  int max_iterations = 200;          // ik_numeric: Jacobian evaluations at most per descent
   double tolerance = 1e-12;          // ik_numeric: converged when |target - u(q)| <= this (m)
   double singular_threshold = 1e-4;  // near-singular when sigma_min(J) < this (m/rad)
   double boundary_tolerance = 1e-9;  // closed forms: a target this close (m) to a singular
@@ -70,7 +72,8 @@ struct IkOptions {
 /// Report of an inverse-position solve.
 struct IkSolution {
   Eigen::VectorXd q;          // joint variables, n (closed forms: angles in [-pi, pi])
-  int iterations = 0;         // Jacobian evaluations (0 for a closed form)
+  int iterations = 0;         // Jacobian evaluations, summed over every descent ik_numeric
+                              // ran (0 for a closed form)
   double residual = 0;        // |target - u(q)| over the task rows (m)
   bool converged = false;     // residual <= tolerance (closed forms: <= boundary_tolerance)
   double min_singular_value = 0;  // smallest singular value of the task Jacobian at q (m/rad)
@@ -122,11 +125,31 @@ IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target,
 
 /// Damped least squares (Levenberg–Marquardt) on the task rows `task` (0 = x, 1 = y, 2 = z;
 /// Model::task) of the end point: from q0, steps dq = Jᵀ (J Jᵀ + mu 1)⁻¹ (target − u(q)),
-/// projected into options.limits, with mu (m²) lowered after a step that reduces the residual
-/// and raised (the step retried) after one that does not. A joint at a limit that the descent
-/// direction Jᵀ e pushes past is held for that step (its column of J dropped). The start
-/// selects the branch; q is not wrapped. Throws UnreachableTarget (final residual) when it
-/// does not converge, unless options.require_convergence is false.
+/// capped at |dq| <= 0.5 (rad or m; a trust region, so that a near-singular J cannot throw q
+/// across the range onto a limit) and projected into options.limits, with mu (m²) lowered
+/// after a step that reduces the residual and raised (the step retried, shorter and nearer
+/// steepest descent) after one that does not: the residual decreases at every step. A joint
+/// at a limit that the descent direction Jᵀ e pushes past is held for that step (its column
+/// of J dropped). A descent ends when converged, after options.max_iterations Jacobian
+/// evaluations, when no step decreases the residual, or when the residual falls by less than
+/// 10 % in 10 iterations (a limit or a saddle holds it).
+///
+/// When the descent from q0 does not converge, ik_numeric tries, in order:
+///  1. an unconstrained descent from the same start. If it converges, its solution is accepted
+///     when it lies within the limits after shifting joints by whole turns (2 pi) where that
+///     brings them in (the residual is re-checked, so a shifted prismatic joint is never
+///     accepted); otherwise it is projected into the limits and descended from again;
+///  2. the same from up to 8 restarts: of 256 fixed-seed random configurations within the
+///     limits (within [-pi, pi] where a joint has none), those whose end points lie nearest
+///     the target, nearest first;
+///  3. a last descent from the best iterate, without the 10 % rule (it may converge slowly,
+///     near a singularity).
+/// The result always lies within the limits. The start selects the branch when the descent
+/// from it converges; otherwise the branch is whichever restart converged. No clock or global
+/// random state is involved: the same call gives the same result. q is not wrapped.
+/// IkSolution::iterations sums every descent. Throws UnreachableTarget (the best residual and
+/// how many starts were tried) when nothing converges, unless options.require_convergence is
+/// false, which returns the best iterate with converged = false.
 IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
                       const Eigen::VectorXd& target, const Eigen::VectorXd& q0,
                       const IkOptions& options = {});

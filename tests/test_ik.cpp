@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <string>
 
@@ -389,7 +390,7 @@ TEST(IkNumeric, ProjectsOntoTheLimitsAndFindsTheBranchTheyAllow) {
       << sol.q.transpose();
 }
 
-TEST(IkNumeric, UnreachableTargetsReportTheFinalResidual) {
+TEST(IkNumeric, UnreachableTargetsReportTheBestResidual) {
   const Robot robot("panda");
   IkOptions options;
   options.limits = joint_limits(robot.model);
@@ -402,7 +403,15 @@ TEST(IkNumeric, UnreachableTargetsReportTheFinalResidual) {
     FAIL() << "expected UnreachableTarget";
   } catch (const UnreachableTarget& e) {
     EXPECT_GE(e.distance, target.norm() - reach);
-    EXPECT_NE(std::string(e.what()).find("final residual"), std::string::npos) << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find("not reached by damped least squares from 9 starts"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("best residual " + std::to_string(e.distance).substr(0, 4)),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("(the target may be outside the workspace or beyond the joint limits)"),
+              std::string::npos)
+        << what;
   }
   options.require_convergence = false;
   const IkSolution sol =
@@ -410,7 +419,76 @@ TEST(IkNumeric, UnreachableTargetsReportTheFinalResidual) {
   EXPECT_FALSE(sol.converged);
   EXPECT_TRUE(sol.q.allFinite());
   EXPECT_GE(sol.residual, target.norm() - reach);
+  EXPECT_TRUE((sol.q.array() >= options.limits.lower.array()).all() &&
+              (sol.q.array() <= options.limits.upper.array()).all())
+      << sol.q.transpose();
+  // Deterministic: the restarts come from a fixed seed.
+  const IkSolution again =
+      ik_numeric(*robot.kernels, robot.model.task, target, VectorXd::Zero(7), options);
+  EXPECT_EQ(again.q, sol.q);
+  EXPECT_EQ(again.iterations, sol.iterations);
 }
+
+// Targets on which the limited descent from ik_solve's default start used to stall with q1 at
+// its 160 degree limit (the first step, at the near-singular mid-range elbow, was huge) and
+// report them as possibly outside the workspace; an unconstrained descent from the same start
+// reaches each within the limits.
+TEST(IkNumeric, ReachesPuma560TargetsThatUsedToStallAtAJointLimit) {
+  const Robot robot("puma560");
+  const JointLimits limits = joint_limits(robot.model);
+  const Vector3d points[] = {{0.5, 0.1, 0.3}, {0.4, 0.1, 0.5}, {0.3, 0.3, 0.3},
+                             {0.4, 0.2, 0.2}, {0.6, -0.15, 0.1}};
+  for (const Vector3d& x : points) {
+    SCOPED_TRACE("target " + std::to_string(x.x()) + ", " + std::to_string(x.y()) + ", " +
+                 std::to_string(x.z()));
+    const IkSolution sol = ik_solve(robot.model, *robot.kernels, x, "numeric");
+    EXPECT_TRUE(sol.converged);
+    EXPECT_LE(sol.residual, IkOptions{}.tolerance);
+    EXPECT_LE((robot.kernels->position(sol.q) - x).norm(), position_tol);
+    EXPECT_TRUE((sol.q.array() >= limits.lower.array()).all() &&
+                (sol.q.array() <= limits.upper.array()).all())
+        << sol.q.transpose();
+    EXPECT_EQ(sol.branch, "numeric");
+  }
+}
+
+// fk of random configurations within the limits, solved from ik_solve's default start (the
+// middle of each joint's range): every converged solution is exact and within the limits, and
+// at most 0.5 % of the targets are missed.
+class IkDefaultStart : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(IkDefaultStart, ReachesRandomReachableTargetsWithinTheLimits) {
+  const Robot robot(GetParam());
+  const JointLimits limits = joint_limits(robot.model);
+  IkOptions options;
+  options.require_convergence = false;
+  RandomStates rs(16);
+  int converged = 0, total_iterations = 0;
+  for (int s = 0; s < targets; ++s) {
+    SCOPED_TRACE("target " + std::to_string(s));
+    const VectorXd q_true = random_within(rs, limits);
+    const VectorXd x = task_point(*robot.kernels, robot.model, q_true);
+    const IkSolution sol = ik_solve(robot.model, *robot.kernels, x, "numeric", {}, options);
+    ASSERT_TRUE(sol.q.allFinite());
+    EXPECT_TRUE((sol.q.array() >= limits.lower.array()).all() &&
+                (sol.q.array() <= limits.upper.array()).all())
+        << sol.q.transpose();
+    if (sol.converged) {
+      ++converged;
+      EXPECT_LE((task_point(*robot.kernels, robot.model, sol.q) - x).norm(), position_tol);
+    }
+    total_iterations += sol.iterations;
+    if (HasFailure()) return;
+  }
+  const double rate = static_cast<double>(converged) / targets;
+  std::cout << "[ rate     ] " << GetParam() << ": " << converged << "/" << targets
+            << " targets reached from the default start, " << total_iterations / targets
+            << " iterations per solve on average\n";
+  RecordProperty("converged", converged);
+  EXPECT_GE(rate, 0.995);
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, IkDefaultStart, ::testing::Values("puma560", "panda"));
 
 // ---------------------------------------------------------------------------------------------
 // Dispatcher and malformed input
