@@ -1,5 +1,5 @@
-// dhgen ellipse ROBOT (--q ... | --point ... [--branch ...]) [--backend ...] [--rows x,z]
-// [--joints 2,3] [--samples N] [--json]: kinematic and dynamic manipulability at one
+// dhgen ellipse ROBOT (--q ... | --point ... [--branch ...] [--start q0]) [--backend ...]
+// [--rows x,z] [--joints 2,3] [--samples N] [--json]: kinematic and dynamic manipulability at one
 // configuration (METHODS.md §5, §6; runtime/manipulability.hpp).
 #include <fmt/format.h>
 
@@ -69,13 +69,13 @@ std::string list(const std::vector<std::string>& items) {
 
 std::string numbers(const Eigen::VectorXd& v) {
   std::string s;
-  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? "  " : "", v(i));
+  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? "  " : "", v(i) + 0.0);
   return s;
 }
 
 std::string bracketed(const Eigen::VectorXd& v) {
   std::string s;
-  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v(i));
+  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v(i) + 0.0);
   return "[" + s + "]";
 }
 
@@ -131,8 +131,7 @@ void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd&
                              fmt::format("sampled ({} points)", samples), numbers(sampled),
                              numbers(sampled - e.semi_axes));
   else
-    std::cout << fmt::format("  {:<28}{}\n", "sampled",
-                             "n/a (needs as many joints as task rows, 2 or 3)");
+    std::cout << fmt::format("  {:<28}{}\n", "sampled", "n/a (needs 2 or 3 task rows)");
   std::string axes;
   for (int i = 0; i < m; ++i) axes += (i ? "  " : "") + bracketed(e.axes.col(i));
   std::cout << fmt::format("  {:<28}{}   (components along {})\n", "axes", axes, list(rows));
@@ -179,7 +178,7 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
 }
 
 struct Options {
-  std::string robot, q, point, branch, rows, joints, backend = "generated";
+  std::string robot, q, point, branch, start, rows, joints, backend = "generated";
   int samples = 0;
   bool json = false;
 };
@@ -196,10 +195,18 @@ int run_ellipse(const Options& o) {
   std::vector<std::string> task;
   for (int t : model.task) task.push_back(axis_names[t]);
   if (!o.point.empty()) {
-    const std::string branch = o.branch.empty() ? ik_branch_names(model).front() : o.branch;
+    // A start configuration is the numeric branch's: it implies that branch when none is named.
+    const std::string branch = !o.branch.empty() ? o.branch
+                               : !o.start.empty() ? std::string("numeric")
+                                                  : ik_branch_names(model).front();
+    if (!o.start.empty() && branch != "numeric")
+      throw std::runtime_error("--start: the start configuration selects the numeric branch; branch '" +
+                               branch + "' is a closed form and takes none (use --branch numeric)");
     point = parse_vector(o.point, static_cast<int>(task.size()),
                                                "--point (task rows " + list(task) + ")");
-    ik = ik_solve(model, *kernels, point, branch);
+    const Eigen::VectorXd start =
+        o.start.empty() ? Eigen::VectorXd() : parse_vector(o.start, kernels->dof(), "--start");
+    ik = ik_solve(model, *kernels, point, branch, start);
   }
   const Eigen::VectorXd q = ik ? ik->q : parse_vector(o.q, kernels->dof(), "--q");
   ManipulabilityOptions options;
@@ -207,8 +214,10 @@ int run_ellipse(const Options& o) {
   const Manipulability r = manipulability(*kernels, q, selection, options);
   if (o.json) {
     json out = report_json(r);
-    if (ik) out["ik"] = {{"point", to_json(point)}, {"branch", ik->branch},
-                         {"residual", ik->residual}};
+    if (ik) out["ik"] = {{"point", to_json(point)},           {"branch", ik->branch},
+                         {"residual", ik->residual},          {"iterations", ik->iterations},
+                         {"on_boundary", ik->on_boundary},    {"near_singular", ik->near_singular},
+                         {"min_singular_value", ik->min_singular_value}};
     std::cout << out.dump(2) << "\n";
     return 0;
   }
@@ -218,10 +227,17 @@ int run_ellipse(const Options& o) {
   const int samples = o.samples > 0 ? o.samples
                       : rows.size() == 2 ? default_circle_samples
                                          : default_sphere_samples;
-  const std::string origin =
-      ik ? fmt::format("point ({}) = {}: inverse kinematics, branch {}, residual {:.2g} m\n",
-                       list(task), bracketed(point), ik->branch, ik->residual)
-         : "";
+  std::string origin;
+  if (ik) {
+    origin = fmt::format("point ({}) = {}: inverse kinematics, branch {}, residual {:.2g} m, {} iterations{}\n",
+                         list(task), bracketed(point), ik->branch, ik->residual, ik->iterations,
+                         o.start.empty() ? "" : ", from --start");
+    if (ik->on_boundary)
+      origin += "IK: the point is on a singular boundary of the workspace\n";
+    if (ik->near_singular)
+      origin += fmt::format("IK: near-singular solution (sigma_min of the task J = {:.3g} m/rad)\n",
+                            ik->min_singular_value);
+  }
   print_report(model.name, kernels->backend(), r, rows, joints, samples, origin);
   return 0;
 }
@@ -240,6 +256,10 @@ Action add_ellipse(CLI::App& app) {
   cmd->add_option("--branch", o->branch,
                   "IK branch for --point: elbow-down/elbow-up (planar2r), left-up/left-down/"
                   "right-up/right-down (puma3), numeric (default: the first the model has)")
+      ->needs(point);
+  cmd->add_option("--start", o->start,
+                  "start configuration of numeric IK for --point, comma-separated (every joint); "
+                  "it selects the branch (implies --branch numeric)")
       ->needs(point);
   cmd->add_option("--backend", o->backend, "generated, numeric or kdl")
       ->check(CLI::IsMember({"generated", "numeric", "kdl"}));

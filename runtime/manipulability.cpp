@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -90,7 +91,8 @@ bool is_singular(const Eigen::VectorXd& s) {
 Eigen::LLT<Eigen::MatrixXd> factor_mass_matrix(const Eigen::MatrixXd& M) {
   Eigen::LLT<Eigen::MatrixXd> llt(M);
   if (M.rows() != M.cols() || llt.info() != Eigen::Success)
-    throw std::domain_error("the mass matrix is not positive definite");
+    throw std::domain_error("the mass matrix is not positive definite (a massless or degenerate "
+                            "model?): no acceleration ellipse exists");
   return llt;
 }
 
@@ -109,9 +111,11 @@ template <class Direction>
 Extremes extremes(const Eigen::MatrixXd& G, int count, Direction direction) {
   Extremes e;
   e.min = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd image(G.rows());  // reused: no allocation per sample
   for (int i = 0; i < count; ++i) {
-    const Eigen::VectorXd x = direction(i);
-    const double norm = (G * x).norm();
+    const auto x = direction(i);
+    image.noalias() = G * x;
+    const double norm = image.norm();
     if (norm > e.max || e.argmax.size() == 0) {
       e.max = norm;
       e.argmax = x;
@@ -121,6 +125,7 @@ Extremes extremes(const Eigen::MatrixXd& G, int count, Direction direction) {
   return e;
 }
 
+/// Extreme norms of G x over `n` equally spaced x on the unit circle (G has 2 columns).
 Eigen::VectorXd sampled_circle(const Eigen::MatrixXd& G, int n) {
   const Extremes e = extremes(G, n, [n](int i) {
     const double t = 2 * pi * i / n;
@@ -129,6 +134,9 @@ Eigen::VectorXd sampled_circle(const Eigen::MatrixXd& G, int n) {
   return Eigen::Vector2d(e.max, e.min);
 }
 
+/// Over the unit sphere (G has 3 columns): the largest norm over a Fibonacci sphere of `n`
+/// points, the largest over `n` points of the great circle orthogonal to its argument, and the
+/// smallest seen on either.
 Eigen::VectorXd sampled_sphere(const Eigen::MatrixXd& G, int n) {
   const double golden = pi * (3.0 - std::sqrt(5.0));
   const Extremes sphere = extremes(G, n, [n, golden](int i) {
@@ -144,6 +152,17 @@ Eigen::VectorXd sampled_sphere(const Eigen::MatrixXd& G, int n) {
     return Eigen::Vector3d(std::cos(t) * u + std::sin(t) * v);
   });
   return Eigen::Vector3d(sphere.max, circle.max, std::min(sphere.min, circle.min));
+}
+
+/// "[a, b, c]" with 6 significant digits, for messages.
+std::string vector_text(const Eigen::VectorXd& v) {
+  std::string s;
+  char buffer[32];
+  for (int i = 0; i < v.size(); ++i) {
+    std::snprintf(buffer, sizeof buffer, "%.6g", v(i));
+    s += (i ? ", " : "") + std::string(buffer);
+  }
+  return "[" + s + "]";
 }
 
 }  // namespace
@@ -221,10 +240,17 @@ Ellipsoid ellipsoid_of_svd(const MapSvd& svd) {
   e.axes.array() += 0.0;
   if (m > 0 && e.semi_axes(0) > 0) e.kappa_r = e.semi_axes(m - 1) / e.semi_axes(0);
   if (m == 2) {
-    // The sign rule puts the major axis in the upper half-plane: atan2 lands in [0, π].
+    // ψ is the line angle of the major axis, atan2 reduced into [0, π) whatever the sign rule's
+    // tie threshold did; the major axis is then oriented to agree with it exactly: second
+    // component >= 0, and first > 0 when the second is 0. (The threshold rule leaves
+    // (1, -1e-13) as it is, which would give ψ = -1e-13.)
     double psi = std::atan2(e.axes(1, 0), e.axes(0, 0));
+    if (psi < 0) psi += pi;
     if (psi >= pi) psi -= pi;
-    e.angles = Eigen::VectorXd::Constant(1, psi);
+    const bool flip = e.axes(1, 0) < 0 || (e.axes(1, 0) == 0 && e.axes(0, 0) < 0);
+    if (flip) e.axes.col(0) = -e.axes.col(0);
+    e.axes.col(0).array() += 0.0;
+    e.angles = Eigen::VectorXd::Constant(1, psi + 0.0);
   } else if (m == 3) {
     e.angles = e.axes.col(0).unaryExpr([](double c) { return std::acos(std::clamp(c, -1.0, 1.0)); });
   }
@@ -256,10 +282,16 @@ Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
 }
 
 Eigen::VectorXd sampled_semi_axes(const Eigen::MatrixXd& G, int samples) {
-  if (G.rows() != G.cols()) return {};
-  if (G.rows() == 2) return sampled_circle(G, samples > 0 ? samples : default_circle_samples);
-  if (G.rows() == 3) return sampled_sphere(G, samples > 0 ? samples : default_sphere_samples);
-  return {};
+  const Eigen::Index m = G.rows();
+  if (m != 2 && m != 3) return {};
+  const int n = samples > 0 ? samples : m == 2 ? default_circle_samples : default_sphere_samples;
+  // Square: the thesis's procedure, unit x in joint space mapped through G. Otherwise the
+  // support function ‖Gᵀ u‖ = max over ‖x‖ = 1 of uᵀ G x over unit task directions u, whose
+  // extremes over the circle/sphere are the same singular values (zero-padded when G has
+  // fewer columns than rows).
+  if (G.cols() == m) return m == 2 ? sampled_circle(G, n) : sampled_sphere(G, n);
+  const Eigen::MatrixXd Gt = G.transpose();
+  return m == 2 ? sampled_circle(Gt, n) : sampled_sphere(Gt, n);
 }
 
 Conditioning conditioning(const Eigen::MatrixXd& J) { return conditioning_of(singular_values(J)); }
@@ -366,7 +398,13 @@ Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
     for (int a = 0; a < k; ++a) M(a, b) = m_full[jb * n + selection.joints[a]];
   }
   const Eigen::LLT<JointMatrix> llt(M);
-  if (llt.info() != Eigen::Success) throw std::domain_error("the mass matrix is not positive definite");
+  if (llt.info() != Eigen::Success) {
+    std::string joints;
+    for (int j : selection.joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
+    throw std::domain_error("the mass matrix of joints " + joints + " at q = " + vector_text(q) +
+                            " is not positive definite (a massless or degenerate model?): no "
+                            "acceleration ellipse exists there");
+  }
   // M is symmetric, so J M^-1 = (M^-1 Jᵀ)ᵀ.
   TaskMap G(rows, k);
   for (int a = 0; a < rows; ++a) G.row(a) = llt.solve(J.row(a).transpose()).transpose();

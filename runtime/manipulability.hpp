@@ -1,7 +1,7 @@
 // Kinematic and dynamic manipulability at one configuration (METHODS.md §5, §6): Yoshikawa's
 // measure, condition numbers, the velocity ellipse/ellipsoid, Ma & Angeles' dynamic
 // conditioning index, Yoshikawa's acceleration ellipse/ellipsoid and its gravity shift
-// (Chiacchio et al. 1992), each by the eigen procedure and, where it applies, by sampling.
+// (Chiacchio et al. 1992), each by the eigen procedure and by sampling (2 or 3 task rows).
 //
 // Every ellipse here is the image of a unit sphere under a linear map G (m x k): the velocity
 // ellipse of ‖q̇‖ = 1 under G = J, the acceleration ellipse of ‖τ̃‖ = 1 under G = J M^-1. Its
@@ -42,7 +42,10 @@ struct Ellipsoid {
   Eigen::VectorXd semi_axes;  // m, major first (the singular values of G, zero-padded)
   Eigen::MatrixXd axes;       // m x m; column i is the unit axis of semi_axes(i), sign rule applied
   /// m = 2: {ψ}, the line angle of the major axis in [0, π) from the first row's axis towards
-  /// the second's. m = 3: {Ψx, Ψy, Ψz} = acos of the major axis's components. m = 1: empty.
+  /// the second's, atan2 of the axis reduced into [0, π); the major axis is then (cos ψ, sin ψ)
+  /// to rounding (its sign follows ψ exactly: second component >= 0, first > 0 when the second
+  /// is 0, even where canonical_axis's 1e-12 tie threshold would decide otherwise).
+  /// m = 3: {Ψx, Ψy, Ψz} = acos of the major axis's components. m = 1: empty.
   Eigen::VectorXd angles;
   double kappa_r = 0;  // minor / major semi-axis (σ_min/σ_max of G); 0 when G = 0
 };
@@ -56,12 +59,20 @@ Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G);
 /// part of y: order (second, first). |component| <= 1e-12 counts as zero.
 Eigen::VectorXd canonical_axis(const Eigen::VectorXd& v);
 
-/// Numeric procedure (METHODS.md §5, §6): semi-axes from the extreme norms of G x over samples
-/// of the unit circle (k = 2, `samples` equally spaced angles) or unit sphere (k = 3: the major
-/// axis is the largest norm over a Fibonacci sphere of `samples` points, the middle one the
-/// largest over `samples` points of the great circle orthogonal to the major's preimage, the
-/// minor the smallest norm seen). Applies to square 2 x 2 and 3 x 3 maps; returns an empty
-/// vector for any other G. `samples` <= 0 chooses the default (3600 circle, 40000 sphere).
+/// Numeric procedure (METHODS.md §5, §6): the semi-axes of the image of ‖x‖ = 1 under an
+/// m x k map G, m = 2 or 3, from extreme norms over samples of a unit circle (m = 2, `samples`
+/// equally spaced angles) or unit sphere (m = 3: the major axis is the largest norm over a
+/// Fibonacci sphere of `samples` points, the middle one the largest over `samples` points of
+/// the great circle orthogonal to the major's argument, the minor the smallest norm seen).
+/// Which norms are sampled depends on the shape of G:
+///  - square (k = m): the thesis's procedure, ‖G x‖ over unit joint-space x (q̇ or τ̃);
+///  - any other k: the support function ‖Gᵀ u‖ = max over ‖x‖ = 1 of uᵀ G x over unit task
+///    directions u (the same sample sets, now in task space), whose maximum is σ_max, minimum
+///    σ_min (0 when k < m) and, for m = 3, maximum over the great circle orthogonal to the
+///    argmax the middle singular value. This covers the PUMA 560's 3 x 6 J, the Panda, and
+///    reduced rows without reduced joints.
+/// Returns m values, major first, comparable with Ellipsoid::semi_axes; an empty vector when
+/// m is not 2 or 3. `samples` <= 0 chooses the default (3600 circle, 40000 sphere).
 Eigen::VectorXd sampled_semi_axes(const Eigen::MatrixXd& G, int samples = 0);
 
 /// Default sample counts of sampled_semi_axes.
@@ -89,7 +100,7 @@ Conditioning conditioning(const Eigen::MatrixXd& J);
 Eigen::MatrixXd velocity_shape(const Eigen::MatrixXd& J);
 
 /// The acceleration map J M^-1 (m x k) of ũ = J M^-1 τ̃ (METHODS.md §6). Throws
-/// std::domain_error when M is not positive definite.
+/// std::domain_error when M is not positive definite (then no acceleration ellipse exists).
 Eigen::MatrixXd acceleration_map(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M);
 
 /// Acceleration shape matrix, general form B = (J M^-1 M^-ᵀ Jᵀ)^-1: ũᵀ B ũ = 1. Throws
@@ -122,7 +133,9 @@ struct Manipulability {
   Conditioning kinematic;  // of the reduced J
   bool near_singular = false;  // κ_r < near_singular_kappa_r (true as well when singular)
   Ellipsoid velocity;                  // of J, semi-axes per unit ‖q̇‖ (m/s per rad/s)
-  Eigen::VectorXd velocity_sampled;    // sampling procedure; empty when it does not apply
+  Eigen::VectorXd velocity_sampled;    // sampled_semi_axes (joint-space samples when the
+                                       // reduced J is square, task directions otherwise);
+                                       // empty unless 2 or 3 rows, or options.sample is false
   Ellipsoid acceleration;              // of J M^-1, semi-axes per unit ‖τ̃‖ (m/s² per N m)
   Eigen::VectorXd acceleration_sampled;
   Eigen::VectorXd acceleration_center;  // -J M^-1 g: centre of the ellipse at rest with gravity
@@ -133,7 +146,9 @@ struct Manipulability {
 
 /// Manipulability of `kernels` at `q` (dof() values) for `selection`. Uses the J, M and g
 /// kernels only (so the kdl backend, which has no Christoffel C, serves too). Throws
-/// std::invalid_argument on a size mismatch, std::domain_error when M is not positive definite.
+/// std::invalid_argument on a size mismatch, std::domain_error when the reduced M is not
+/// positive definite (a massless model, say), naming q and saying that no acceleration
+/// ellipse exists there.
 Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
                               const Selection& selection,
                               const ManipulabilityOptions& options = {});

@@ -318,6 +318,8 @@ TEST(ThesisTables, RowsAreTheNamedIkBranches) {
   }
 }
 
+std::string run(const std::string& args, int* status, bool merge_stderr = false);
+
 // ---- the procedures agree -------------------------------------------------------------------
 
 /// Rigorous bounds on sampled - eigen semi-axes, from the largest angle delta between any unit
@@ -366,14 +368,62 @@ TEST(Procedures, EigenAndSamplingAgreeToTheSamplingResolution) {
                 .abs().maxCoeff(), 2e-5);
 }
 
-TEST(Procedures, SamplingAppliesToSquareMapsOnly) {
-  EXPECT_EQ(sampled_semi_axes(MatrixXd::Ones(2, 3)).size(), 0);
+TEST(Procedures, SamplingCoversNonSquareMapsThroughTaskDirections) {
+  // Only the row count matters: 2 or 3 task rows, any number of joints.
   EXPECT_EQ(sampled_semi_axes(MatrixXd::Identity(4, 4)).size(), 0);
-  const Model model = robot("puma560");
+  EXPECT_EQ(sampled_semi_axes(MatrixXd::Ones(1, 3)).size(), 0);
+  MatrixXd wide(2, 3);
+  wide << 3, 0, 0, 0, 0, 1;  // singular values 3, 1
+  EXPECT_MATRIX_NEAR(sampled_semi_axes(wide), Eigen::Vector2d(3, 1), 1e-12);
+  // Fewer joints than rows: the zero-padded semi-axes (the minor is 0).
+  const VectorXd tall = sampled_semi_axes(Eigen::Vector3d(0, 2, 0), 2000);
+  ASSERT_EQ(tall.size(), 3);
+  EXPECT_NEAR(tall(0), 2, 2 * (1 - std::cos(3 / std::sqrt(2000.0))) + 1e-12);
+  EXPECT_LT(tall(2), 2 * 3 / std::sqrt(2000.0));
+
+  // The PUMA 560's 3 x 6 J and J M^-1, the Panda's 3 x 7, and the PUMA 3's x, z rows over all
+  // three joints (2 x 3): the sampled semi-axes agree with the eigen procedure's to the
+  // sampling's resolution (expect_sampling_agrees' bounds); relative to each semi-axis that is
+  // ~1e-4 for the major at the sphere's default and 1e-3 for every axis on well-conditioned
+  // states. (The minor's error grows like (sigma_max/sigma_min)² delta², as in the square case.)
+  RandomStates random(19);
+  for (const auto& [name, rows] : std::vector<std::pair<std::string, std::vector<int>>>{
+           {"puma560", {}}, {"panda", {}}, {"puma3", {0, 2}}}) {
+    const Model model = robot(name);
+    const auto kernels = make_kernels(model, "generated");
+    const Selection s = make_selection(model, rows);
+    const int m = static_cast<int>(s.rows.size());
+    ASSERT_NE(m, static_cast<int>(s.joints.size())) << name;
+    const int used = m == 2 ? default_circle_samples : default_sphere_samples;
+    int well_conditioned = 0;
+    for (int t = 0; t < 10; ++t) {
+      const VectorXd q = random.vector(kernels->dof(), 2.5);
+      const Manipulability r = manipulability(*kernels, q, s);
+      SCOPED_TRACE(name + " t = " + std::to_string(t));
+      expect_sampling_agrees(r.velocity, r.velocity_sampled, used);
+      expect_sampling_agrees(r.acceleration, r.acceleration_sampled, used);
+      for (const auto& [e, sampled] : {std::pair{r.velocity, r.velocity_sampled},
+                                       std::pair{r.acceleration, r.acceleration_sampled}}) {
+        const VectorXd relative = ((sampled - e.semi_axes).array() / e.semi_axes.array()).abs();
+        EXPECT_LT(relative(0), 2e-4) << "major: eigen " << e.semi_axes(0) << ", sampled " << sampled(0);
+        if (e.kappa_r < 0.15) continue;
+        ++well_conditioned;
+        EXPECT_LT(relative.maxCoeff(), 1e-3)
+            << "eigen " << e.semi_axes.transpose() << ", sampled " << sampled.transpose();
+      }
+    }
+    EXPECT_GE(well_conditioned, 2) << name;
+  }
+  // The same map sampled in joint space when square and in task space otherwise agree too: a
+  // square J padded with a zero column has the same semi-axes.
+  const Model model = robot("puma3");
   const auto kernels = make_kernels(model, "generated");
-  const Manipulability r = manipulability(*kernels, VectorXd::Constant(6, 0.3), make_selection(model));
-  EXPECT_EQ(r.velocity_sampled.size(), 0);
-  EXPECT_EQ(r.velocity.semi_axes.size(), 3);
+  const MatrixXd J = kernels->J(Eigen::Vector3d(0.3, 0.8, -1.2));
+  MatrixXd padded = MatrixXd::Zero(3, 4);
+  padded.leftCols(3) = J;
+  const VectorXd exact = Eigen::JacobiSVD<MatrixXd>(J).singularValues();
+  EXPECT_LT(((sampled_semi_axes(J) - exact).array() / exact.array()).abs().maxCoeff(), 1e-3);
+  EXPECT_LT(((sampled_semi_axes(padded) - exact).array() / exact.array()).abs().maxCoeff(), 1e-3);
 }
 
 TEST(Procedures, SemiAxesAreSingularValuesAndSolveTheShapeEquations) {
@@ -427,6 +477,79 @@ TEST(Procedures, AxesFollowTheSignRule) {
   EXPECT_MATRIX_NEAR(e.semi_axes, Eigen::Vector3d(3, 2, 1), 1e-15);
   EXPECT_MATRIX_NEAR(e.angles, Eigen::Vector3d(pi / 2, 0, pi / 2), 1e-15);
   EXPECT_MATRIX_NEAR(e.axes.col(1), Eigen::Vector3d(0, 0, 1), 0);
+}
+
+/// ψ from atan2 reduced into [0, π), and the major axis oriented with it: at this point of the
+/// 2R the major axis is horizontal to rounding, (1, -1.8e-13) under the 1e-12 tie threshold,
+/// which once gave ψ = -1.8e-13.
+void expect_psi_agrees_with_axis(const Ellipsoid& e, const std::string& what) {
+  ASSERT_EQ(e.angles.size(), 1);
+  const double psi = e.angles(0);
+  EXPECT_GE(psi, 0.0) << what;
+  EXPECT_LT(psi, pi) << what;
+  EXPECT_GE(e.axes(1, 0), 0.0) << what;
+  if (e.axes(1, 0) == 0) {
+    EXPECT_GT(e.axes(0, 0), 0.0) << what;
+  }
+  EXPECT_MATRIX_NEAR(VectorXd(e.axes.col(0)), Eigen::Vector2d(std::cos(psi), std::sin(psi)), 1e-12);
+}
+
+TEST(Procedures, PsiIsInItsRangeAndAgreesWithTheAxisSign) {
+  const Model model = robot("planar2r");
+  for (const char* backend : {"generated", "numeric", "kdl"}) {
+    const auto kernels = make_kernels(model, backend);
+    const VectorXd q = ik_solve(model, *kernels, Eigen::Vector2d(0.125, 0.2165063509462), "elbow-down").q;
+    const Manipulability r = manipulability(*kernels, q, make_selection(model));
+    expect_psi_agrees_with_axis(r.velocity, std::string(backend) + " velocity");
+    expect_psi_agrees_with_axis(r.acceleration, std::string(backend) + " acceleration");
+    // The axis line is horizontal: ψ is 0 or π to rounding.
+    EXPECT_NEAR(std::sin(r.velocity.angles(0)), 0, 1e-11) << backend;
+  }
+  // Axes within the tie threshold of horizontal, on either side and either sign.
+  for (double y : {-1e-13, 1e-13, -0.0, 0.0})
+    for (double x : {1.0, -1.0}) {
+      MatrixXd G(2, 2);
+      G.col(0) = 3 * Eigen::Vector2d(x, y).normalized();
+      G.col(1) = Eigen::Vector2d(-y, x).normalized();
+      expect_psi_agrees_with_axis(ellipsoid_of_map(G), "x = " + std::to_string(x) + ", y = " + std::to_string(y));
+    }
+  int status = 0;
+  const auto j = nlohmann::json::parse(run("ellipse planar2r --point 0.125,0.2165063509462 --json", &status));
+  ASSERT_EQ(status, 0);
+  for (const char* ellipse : {"velocity", "acceleration"}) {
+    const double psi = j[ellipse]["angles"][0].get<double>();
+    EXPECT_GE(psi, 0.0) << ellipse;
+    EXPECT_LT(psi, pi) << ellipse;
+    EXPECT_GE(j[ellipse]["axes"][0][1].get<double>(), 0.0) << ellipse;
+  }
+}
+
+TEST(Procedures, MassMatrixNotPositiveDefiniteSaysWhereAndWhat) {
+  std::string text = R"(
+name: massless2r
+task: [x, y]
+gravity: [0, -9.81, 0]
+links:
+  - {joint: revolute, a: 0.25, alpha: 0, d: 0, theta: 0, mass: 0, com: [0, 0, 0], inertia: [0, 0, 0]}
+  - {joint: revolute, a: 0.25, alpha: 0, d: 0, theta: 0, mass: 0, com: [0, 0, 0], inertia: [0, 0, 0]}
+)";
+  const Model model = load_model_text(text, "<massless2r>");
+  const auto kernels = make_kernels(model, "numeric");
+  try {
+    manipulability(*kernels, Eigen::Vector2d(0.3, 1.25), make_selection(model));
+    ADD_FAILURE() << "expected std::domain_error";
+  } catch (const std::domain_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("q = [0.3, 1.25]"), std::string::npos) << what;
+    EXPECT_NE(what.find("no acceleration ellipse"), std::string::npos) << what;
+    EXPECT_NE(what.find("not positive definite"), std::string::npos) << what;
+  }
+  try {
+    acceleration_map(kernels->J(Eigen::Vector2d(0.3, 1.25)), MatrixXd::Zero(2, 2));
+    ADD_FAILURE() << "expected std::domain_error";
+  } catch (const std::domain_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no acceleration ellipse"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Procedures, DciOrdersDiagonalFirstThenUpperTriangleByRows) {
@@ -529,7 +652,7 @@ TEST(Singular, Planar2rStretchedAndFoldedAreFlaggedAndFinite) {
 // ---- the command line -------------------------------------------------------------------
 
 /// Runs `dhgen args`; returns its standard output, or with `merge_stderr` both streams.
-std::string run(const std::string& args, int* status, bool merge_stderr = false) {
+std::string run(const std::string& args, int* status, bool merge_stderr) {
   const std::string command =
       std::string(DHGEN_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
@@ -589,6 +712,22 @@ TEST(Cli, EllipseReportsSingularAndReducedPlane) {
   EXPECT_NE(out.find("branch elbow-up"), std::string::npos) << out;
   EXPECT_NE(out.find("1.0472 rad"), std::string::npos) << out;
 
+  out = run("ellipse puma560 --json --q 0.3,0.3,0.3,0.3,0.3,0.3", &status);
+  ASSERT_EQ(status, 0) << out;
+  j = nlohmann::json::parse(out);
+  for (const char* ellipse : {"velocity", "acceleration"}) {
+    ASSERT_TRUE(j[ellipse]["sampled_semi_axes"].is_array()) << ellipse;
+    EXPECT_EQ(j[ellipse]["sampled_semi_axes"].size(), 3u);
+    ASSERT_TRUE(j[ellipse]["sampling_difference"].is_array()) << ellipse;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_LT(std::abs(j[ellipse]["sampling_difference"][i].get<double>()),
+                2e-2 * j[ellipse]["semi_axes"][i].get<double>()) << ellipse << " " << i;
+  }
+  out = run("ellipse puma3 --q 0,1.36448,-2.67675 --rows x,z", &status);
+  EXPECT_EQ(status, 0);
+  EXPECT_NE(out.find("sampled (3600 points)"), std::string::npos) << out;
+  EXPECT_EQ(out.find("n/a"), std::string::npos) << out;
+
   out = run("ellipse planar2r --point 0.6,0", &status, true);
   EXPECT_NE(status, 0);
   out = run("ellipse planar2r --q 0,1 --point 0.2,0", &status, true);
@@ -596,6 +735,54 @@ TEST(Cli, EllipseReportsSingularAndReducedPlane) {
   out = run("ellipse planar2r --q 0,1 --rows x,z", &status, true);
   EXPECT_NE(status, 0);
   EXPECT_NE(out.find("not a task row"), std::string::npos) << out;
+}
+
+TEST(Cli, EllipseStartSelectsTheNumericBranch) {
+  // Two starts on either side of the PUMA 560's elbow: two configurations reaching the point.
+  int status = 0;
+  const std::string point = "--point 0.4,0.2,0.3";
+  std::vector<VectorXd> qs;
+  for (const char* start : {"0.8,1.5,-3.4,0,0,0", "0.8,-0.3,0.3,0,0,0"}) {
+    const std::string out = run("ellipse puma560 --json " + point + " --start " + start, &status);
+    ASSERT_EQ(status, 0) << out;
+    const auto j = nlohmann::json::parse(out);
+    EXPECT_EQ(j["ik"]["branch"], "numeric");
+    for (const char* key : {"on_boundary", "near_singular", "iterations", "residual"})
+      EXPECT_TRUE(j["ik"].contains(key)) << key;
+    EXPECT_FALSE(j["ik"]["on_boundary"].get<bool>());
+    EXPECT_GE(j["ik"]["iterations"].get<int>(), 0);
+    EXPECT_LT(j["ik"]["residual"].get<double>(), 1e-9);
+    VectorXd q(6);
+    for (int i = 0; i < 6; ++i) q(i) = j["q"][i].get<double>();
+    qs.push_back(q);
+  }
+  const Model model = robot("puma560");
+  const auto kernels = make_kernels(model, "generated");
+  for (const VectorXd& q : qs)
+    EXPECT_MATRIX_NEAR(kernels->position(q), Eigen::Vector3d(0.4, 0.2, 0.3), 1e-9);
+  EXPECT_GT(std::abs(qs[0](2) - qs[1](2)), 0.5) << "the starts should select different elbows";
+
+  // The text report says how IK went.
+  std::string out = run("ellipse puma560 " + point + " --start 0.8,1.5,-3.4,0,0,0", &status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("branch numeric"), std::string::npos) << out;
+  EXPECT_NE(out.find("iterations, from --start"), std::string::npos) << out;
+
+  // --start needs --point, dof values, and the numeric branch.
+  out = run("ellipse puma560 --q 0,0,0,0,0,0 --start 0,0,0,0,0,0", &status, true);
+  EXPECT_NE(status, 0);
+  out = run("ellipse puma560 " + point + " --start 0,0,0", &status, true);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find("--start"), std::string::npos) << out;
+  out = run("ellipse planar2r --point 0.25,0 --branch elbow-up --start 0,1", &status, true);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find("numeric"), std::string::npos) << out;
+  // Without --branch, --start on a model with a closed form means the numeric branch.
+  out = run("ellipse planar2r --json --point 0.25,0 --start 0,-1", &status);
+  ASSERT_EQ(status, 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["ik"]["branch"], "numeric");
+  EXPECT_LT(j["q"][1].get<double>(), 0) << "the start selects elbow-up";
 }
 
 }  // namespace
