@@ -6,6 +6,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "model.hpp"
 
@@ -23,6 +24,8 @@ Action add_ellipse(CLI::App& app);
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate), otherwise as one line that says how many there are.
 Model load(const std::string& robot, bool all_warnings = false);
+/// "a, b,c" -> {"a", "b", "c"}, each item trimmed; empty items are kept (and "a," has two).
+std::vector<std::string> split_list(const std::string& text);
 /// "0.1, 0.2,0.3" -> {0.1, 0.2, 0.3}; `option` names the option in errors.
 Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::string& option);
 /// A vector (one column) as an array, any other matrix as an array of rows.

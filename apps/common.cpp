@@ -18,11 +18,20 @@ Model load(const std::string& robot, bool all_warnings) {
   return model;
 }
 
-Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::string& option) {
-  std::vector<double> values;
-  std::stringstream ss(text + ",");  // so that a trailing comma yields an empty, rejected item
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream ss(text + ",");  // so that a trailing comma yields an empty item
   std::string item;
   while (std::getline(ss, item, ',')) {
+    const auto first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
+    items.push_back(first == std::string::npos ? "" : item.substr(first, last - first + 1));
+  }
+  return items;
+}
+
+Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::string& option) {
+  std::vector<double> values;
+  for (const std::string& item : split_list(text)) {
     std::size_t used = 0;
     double v = 0;
     try {
@@ -32,7 +41,7 @@ Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::s
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(v))
+    if (used == 0 || used != item.size() || !std::isfinite(v))
       throw std::runtime_error(option + ": '" + item + "' is not a number");
     values.push_back(v);
   }

@@ -19,21 +19,10 @@ using nlohmann::json;
 
 const char* const axis_names[] = {"x", "y", "z"};
 
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
-    items.push_back(first == std::string::npos ? "" : item.substr(first, last - first + 1));
-  }
-  return items;
-}
-
 /// "x,z" -> {0, 2}.
 std::vector<int> parse_axes(const std::string& text) {
   std::vector<int> axes;
-  for (const std::string& item : split(text)) {
+  for (const std::string& item : split_list(text)) {
     if (item == "x" || item == "y" || item == "z") {
       axes.push_back(item[0] - 'x');
       continue;
@@ -46,7 +35,7 @@ std::vector<int> parse_axes(const std::string& text) {
 /// "2,3" (1-based) -> {1, 2}.
 std::vector<int> parse_joints(const std::string& text) {
   std::vector<int> joints;
-  for (const std::string& item : split(text)) {
+  for (const std::string& item : split_list(text)) {
     std::size_t used = 0;
     int j = 0;
     try {
