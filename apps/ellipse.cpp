@@ -17,7 +17,6 @@ namespace {
 
 using nlohmann::json;
 
-const char* const axis_names[] = {"x", "y", "z"};
 
 /// "x,z" -> {0, 2}.
 std::vector<int> parse_axes(const std::string& text) {
@@ -182,7 +181,7 @@ int run_ellipse(const Options& o) {
   std::optional<IkSolution> ik;
   Eigen::VectorXd point;
   std::vector<std::string> task;
-  for (int t : model.task) task.push_back(axis_names[t]);
+  for (int t : model.task) task.push_back(axis_name(t));
   if (!o.point.empty()) {
     // A start configuration is the numeric branch's: it implies that branch when none is named.
     const std::string branch = !o.branch.empty() ? o.branch

@@ -17,7 +17,6 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 constexpr double zero_component = 1e-12;
-const char* const axis_names[] = {"x", "y", "z"};
 
 // Task maps have at most 3 rows; joint-space matrices at most kMaxJoints rows and columns.
 // Fixed maximum sizes keep a whole report on the stack (bench/bench_ellipse.cpp).
@@ -176,12 +175,12 @@ Selection make_selection(const Model& model, const std::vector<int>& axes,
     if (wanted[i] < 0 || wanted[i] > 2)
       throw std::invalid_argument("task axis " + std::to_string(wanted[i]) + ": expected 0 (x), 1 (y) or 2 (z)");
     if (i > 0 && wanted[i] == wanted[i - 1])
-      throw std::invalid_argument(std::string("task row ") + axis_names[wanted[i]] + " is given twice");
+      throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) + " is given twice");
     const auto row = std::find(model.task.begin(), model.task.end(), wanted[i]);
     if (row == model.task.end()) {
       std::string rows;
-      for (int t : model.task) rows += std::string(rows.empty() ? "" : ", ") + axis_names[t];
-      throw std::invalid_argument(std::string("task row ") + axis_names[wanted[i]] + " is not a task row of " +
+      for (int t : model.task) rows += std::string(rows.empty() ? "" : ", ") + axis_name(t);
+      throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) + " is not a task row of " +
                                   model.name + " (its task rows: " + rows + ")");
     }
     s.rows.push_back(static_cast<int>(row - model.task.begin()));

@@ -23,6 +23,12 @@
 
 namespace dhgen {
 
+/// "x", "y" or "z" for a task axis 0, 1 or 2.
+inline const char* axis_name(int axis) {
+  static const char* const names[] = {"x", "y", "z"};
+  return names[axis];
+}
+
 /// The task rows and joints an analysis looks at.
 struct Selection {
   std::vector<int> rows;    // indices into the kernels' task rows, in ascending x, y, z order
