@@ -76,13 +76,13 @@ target_include_directories(dhgen_generated PUBLIC ${PROJECT_SOURCE_DIR}/generate
 target_link_libraries(dhgen_generated PUBLIC Eigen3::Eigen)
 
 # The runtime: kernel interface, numeric reference, KDL peer, analyses.
-file(GLOB RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/*.cpp)
+file(GLOB_RECURSE RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/*.cpp)
 add_library(dhgen_runtime STATIC ${RUNTIME_SOURCES})
 target_include_directories(dhgen_runtime PUBLIC ${PROJECT_SOURCE_DIR}/runtime
                                          ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(dhgen_runtime PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_generated ${orocos_kdl_LIBRARIES}
-                                    ${CMAKE_DL_LIBS} PRIVATE dhgen_generator)
+                                    ${CMAKE_DL_LIBS} fmt::fmt PRIVATE dhgen_generator)
 
 # The command-line program.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)

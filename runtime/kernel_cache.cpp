@@ -2,8 +2,6 @@
 
 #include <dlfcn.h>
 #include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -18,10 +16,10 @@
 #include "emit.hpp"
 #include "generated_backend.hpp"
 #include "kernel_abi.h"
+#include "process.hpp"
 #include "sha256.hpp"
 #include "version.hpp"
 
-extern char** environ;
 
 namespace dhgen {
 
@@ -125,23 +123,6 @@ Manifest expected_manifest(const Model& model, const std::string& source_hash,
           library_sha256};
 }
 
-std::optional<fs::path> find_on_path(const std::string& program) {
-  const auto runnable = [](const fs::path& p) {
-    std::error_code ec;
-    return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
-  };
-  if (program.find('/') != std::string::npos) {
-    if (runnable(program)) return fs::absolute(program).lexically_normal();
-    return std::nullopt;
-  }
-  const char* path = std::getenv("PATH");
-  std::istringstream dirs(path ? path : "/usr/local/bin:/usr/bin:/bin");
-  std::string dir;
-  while (std::getline(dirs, dir, ':'))
-    if (!dir.empty() && runnable(fs::path(dir) / program)) return fs::path(dir) / program;
-  return std::nullopt;
-}
-
 /// $CXX (validated as one program: it is run without a shell, so it cannot carry flags),
 /// else the first of c++, g++, clang++ on PATH.
 fs::path find_compiler() {
@@ -185,37 +166,6 @@ std::string log_tail(const fs::path& path, int lines) {
   for (int n = 0; start > 0; --start)
     if (text[start - 1] == '\n' && ++n == lines) break;
   return "the compiler's last lines:\n" + text.substr(start);
-}
-
-/// Runs `argv` (argv[0] a full path) without a shell, stdin from /dev/null, stdout and stderr
-/// into `log`. Returns the wait status.
-int run(const std::vector<std::string>& argv, const fs::path& log) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = 0;
-  const int error = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0)
-    throw std::runtime_error("cannot run the C++ compiler " + argv[0] + ": " +
-                             std::strerror(error));
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR)
-      throw std::runtime_error(std::string("waiting for the C++ compiler: ") +
-                               std::strerror(errno));
-  return status;
-}
-
-std::string describe(int status) {
-  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
-  return "wait status " + std::to_string(status);
 }
 
 /// A fresh, empty directory `<root>/<prefix>XXXXXX`, on the same file system as the entries so
@@ -340,10 +290,12 @@ void build_entry(const Model& model, const Generated& generated, const std::stri
                                          "-shared", "-Wl,-Bsymbolic", "-I" + build.dir.string(),
                                          "-I" + eigen.string(), "-o", object.string(),
                                          source.string(), source_id.string()};
-  const int status = run(argv, build.dir / kLog);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::is_regular_file(object))
+  ProcessOptions run_options;
+  run_options.log = build.dir / kLog;
+  const ProcessResult result = run_process(argv, run_options);
+  if (!result.ok() || !fs::is_regular_file(object))
     throw std::runtime_error("compiling the kernels of '" + model.name + "' with " +
-                             compiler.string() + " failed (" + describe(status) +
+                             compiler.string() + " failed (" + result.describe(run_options) +
                              "); " + log_tail(build.dir / kLog, kLogTailLines));
 
   const std::optional<std::string> bytes = read_file(object);

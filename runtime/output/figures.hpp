@@ -1,0 +1,35 @@
+// Figures through gnuplot (DESIGN.md: gnuplot renders figures from the CSV files dhgen
+// writes). Each figure is written as NAME.svg and NAME.png. gnuplot runs without a shell in
+// the output folder and reads its data by relative, dhgen-chosen file names, so no
+// user-supplied path ever appears inside a gnuplot script; text that does (titles) goes
+// through gnuplot_string.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dhgen {
+
+struct Figure {
+  std::string name;    // file stem, [A-Za-z0-9_-]+
+  std::string script;  // gnuplot commands that draw it once the terminal and output are set
+  int width = 900, height = 700;  // pixels
+};
+
+/// gnuplot on $PATH, or nullopt.
+std::optional<std::filesystem::path> find_gnuplot();
+
+/// `text` as a gnuplot single-quoted string: quotes doubled, control characters replaced by
+/// spaces (so a title can neither end the string nor the command).
+std::string gnuplot_string(const std::string& text);
+
+/// Renders every figure into `dir` (NAME.svg, NAME.png) with one gnuplot run. Returns the
+/// warnings for the user: one line when gnuplot is missing (nothing is drawn then), or what
+/// gnuplot said when it failed. Throws std::invalid_argument on a bad figure name.
+std::vector<std::string> render_figures(const std::vector<Figure>& figures,
+                                        const std::filesystem::path& dir,
+                                        double timeout_seconds = 300);
+
+}  // namespace dhgen

@@ -1,0 +1,81 @@
+#include "files.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+
+namespace dhgen {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Creates a new file beside `target` and writes `contents`; returns its path.
+fs::path write_temporary(const fs::path& target, const std::string& contents) {
+  static thread_local std::mt19937_64 random{std::random_device{}()};
+  for (int attempt = 0; attempt < 16; ++attempt) {
+    const fs::path tmp = target.string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                         std::to_string(random() % 1000000000);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno == EEXIST) continue;
+    if (fd < 0) throw std::runtime_error("cannot write " + target.string() + ": " + std::strerror(errno));
+    const char* data = contents.data();
+    std::size_t left = contents.size();
+    while (left > 0) {
+      const ssize_t n = ::write(fd, data, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const std::string why = std::strerror(errno);
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        throw std::runtime_error("cannot write " + target.string() + ": " + why);
+      }
+      data += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    if (::close(fd) != 0) {
+      ::unlink(tmp.c_str());
+      throw std::runtime_error("cannot write " + target.string() + ": " + std::strerror(errno));
+    }
+    return tmp;
+  }
+  throw std::runtime_error("cannot write " + target.string() + ": no free temporary name");
+}
+
+}  // namespace
+
+void write_files(const FileSet& files) {
+  for (const auto& [path, contents] : files) {
+    std::error_code ec;
+    if (!path.parent_path().empty()) fs::create_directories(path.parent_path(), ec);
+    const fs::file_status status = fs::symlink_status(path, ec);
+    if (fs::exists(status) && !fs::is_regular_file(status))
+      throw std::runtime_error("cannot write " + path.string() +
+                               ": it exists and is not a regular file");
+  }
+  std::vector<fs::path> temporaries;
+  const auto discard = [&] {
+    for (const fs::path& tmp : temporaries) ::unlink(tmp.c_str());
+  };
+  try {
+    for (const auto& [path, contents] : files) temporaries.push_back(write_temporary(path, contents));
+  } catch (...) {
+    discard();
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (::rename(temporaries[i].c_str(), files[i].first.c_str()) != 0) {
+      const std::string why = std::strerror(errno);
+      discard();
+      throw std::runtime_error("cannot write " + files[i].first.string() + ": " + why);
+    }
+  }
+}
+
+void write_file(const fs::path& path, const std::string& contents) { write_files({{path, contents}}); }
+
+}  // namespace dhgen

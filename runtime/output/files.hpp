@@ -1,0 +1,25 @@
+// Writing a folder of results all or nothing: every file goes to a temporary name created
+// with O_EXCL | O_NOFOLLOW (a planted file or symlink there is never followed or
+// overwritten) and is renamed into place only when all of them were written.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dhgen {
+
+/// Files to write: path and contents.
+using FileSet = std::vector<std::pair<std::filesystem::path, std::string>>;
+
+/// Writes every file of `files` (creating their folders), or none of them: on any failure the
+/// temporaries are removed, targets already there are left as they were, and
+/// std::runtime_error names the file and the reason. A target that exists and is not a
+/// regular file (a folder, a symlink) is an error.
+void write_files(const FileSet& files);
+
+/// One file, the same way.
+void write_file(const std::filesystem::path& path, const std::string& contents);
+
+}  // namespace dhgen

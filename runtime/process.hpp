@@ -1,0 +1,35 @@
+// Running another program (the C++ compiler, gnuplot) without a shell: argv is passed as
+// it is, so no file name or option can be read as shell syntax.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dhgen {
+
+/// `program` as an executable file: a path when it contains '/', else the first match on
+/// $PATH (/usr/local/bin:/usr/bin:/bin when PATH is unset). nullopt when there is none.
+std::optional<std::filesystem::path> find_on_path(const std::string& program);
+
+struct ProcessOptions {
+  std::filesystem::path stdin_file = "/dev/null";  // standard input
+  std::filesystem::path log = "/dev/null";         // standard output and error, truncated
+  std::filesystem::path directory;                 // working directory; empty: this one
+  double timeout_seconds = 0;  // > 0: the program's process group is killed after this long
+};
+
+struct ProcessResult {
+  int status = 0;          // the wait status (waitpid)
+  bool timed_out = false;  // killed after ProcessOptions::timeout_seconds
+  bool ok() const;         // exited with status 0
+  /// "exit status 1", "killed by signal 9", "timed out after 60 s".
+  std::string describe(const ProcessOptions& options) const;
+};
+
+/// Runs argv (argv[0] a full path) in a process group of its own, so that a time-out kills
+/// whatever it started too. Throws std::runtime_error when it cannot be started.
+ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options = {});
+
+}  // namespace dhgen
