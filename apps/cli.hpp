@@ -28,6 +28,14 @@ Model load(const std::string& robot, bool all_warnings = false);
 std::vector<std::string> split_list(const std::string& text);
 /// "0.1, 0.2,0.3" -> {0.1, 0.2, 0.3}; `option` names the option in errors.
 Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::string& option);
+/// --rows "x,z" -> {0, 2} (task axes).
+std::vector<int> parse_axes(const std::string& text);
+/// --joints "2,3" (1-based) -> {1, 2}.
+std::vector<int> parse_joints(const std::string& text);
+/// The IK branch that --branch and --start select: --branch if given, "numeric" when only
+/// --start is, else the model's first (ik_branch_names). A --start with a closed-form branch is
+/// an error.
+std::string resolve_branch(const Model& model, const std::string& branch, const std::string& start);
 /// A vector (one column) as an array, any other matrix as an array of rows.
 nlohmann::json to_json(const Eigen::MatrixXd& m);
 /// A matrix as an array of rows, even when it has one column (a one-joint arm's J).

@@ -4,6 +4,7 @@
 
 #include "backends.hpp"
 #include "cli.hpp"
+#include "ik.hpp"
 
 namespace dhgen::cli {
 
@@ -49,6 +50,46 @@ Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::s
     throw std::runtime_error(option + ": expected " + std::to_string(expected) +
                              " comma-separated values, got " + std::to_string(values.size()));
   return Eigen::Map<Eigen::VectorXd>(values.data(), expected);
+}
+
+std::vector<int> parse_axes(const std::string& text) {
+  std::vector<int> axes;
+  for (const std::string& item : split_list(text)) {
+    if (item == "x" || item == "y" || item == "z") {
+      axes.push_back(item[0] - 'x');
+      continue;
+    }
+    throw std::runtime_error("--rows: '" + item + "' is not a task row; expected x, y or z");
+  }
+  return axes;
+}
+
+std::vector<int> parse_joints(const std::string& text) {
+  std::vector<int> joints;
+  for (const std::string& item : split_list(text)) {
+    std::size_t used = 0;
+    int j = 0;
+    try {
+      j = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || j < 1)
+      throw std::runtime_error("--joints: '" + item + "' is not a joint number (1-based)");
+    joints.push_back(j - 1);
+  }
+  return joints;
+}
+
+std::string resolve_branch(const Model& model, const std::string& branch, const std::string& start) {
+  // A start configuration is the numeric branch's: it implies that branch when none is named.
+  const std::string chosen = !branch.empty() ? branch
+                             : !start.empty() ? std::string("numeric")
+                                              : ik_branch_names(model).front();
+  if (!start.empty() && chosen != "numeric")
+    throw std::runtime_error("--start: the start configuration selects the numeric branch; branch '" +
+                             chosen + "' is a closed form and takes none (use --branch numeric)");
+  return chosen;
 }
 
 nlohmann::json to_json(const Eigen::MatrixXd& m) {

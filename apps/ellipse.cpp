@@ -18,37 +18,6 @@ namespace {
 using nlohmann::json;
 
 
-/// "x,z" -> {0, 2}.
-std::vector<int> parse_axes(const std::string& text) {
-  std::vector<int> axes;
-  for (const std::string& item : split_list(text)) {
-    if (item == "x" || item == "y" || item == "z") {
-      axes.push_back(item[0] - 'x');
-      continue;
-    }
-    throw std::runtime_error("--rows: '" + item + "' is not a task row; expected x, y or z");
-  }
-  return axes;
-}
-
-/// "2,3" (1-based) -> {1, 2}.
-std::vector<int> parse_joints(const std::string& text) {
-  std::vector<int> joints;
-  for (const std::string& item : split_list(text)) {
-    std::size_t used = 0;
-    int j = 0;
-    try {
-      j = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || j < 1)
-      throw std::runtime_error("--joints: '" + item + "' is not a joint number (1-based)");
-    joints.push_back(j - 1);
-  }
-  return joints;
-}
-
 std::string list(const std::vector<std::string>& items) {
   std::string s;
   for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
@@ -183,13 +152,7 @@ int run_ellipse(const Options& o) {
   std::vector<std::string> task;
   for (int t : model.task) task.push_back(axis_name(t));
   if (!o.point.empty()) {
-    // A start configuration is the numeric branch's: it implies that branch when none is named.
-    const std::string branch = !o.branch.empty() ? o.branch
-                               : !o.start.empty() ? std::string("numeric")
-                                                  : ik_branch_names(model).front();
-    if (!o.start.empty() && branch != "numeric")
-      throw std::runtime_error("--start: the start configuration selects the numeric branch; branch '" +
-                               branch + "' is a closed form and takes none (use --branch numeric)");
+    const std::string branch = resolve_branch(model, o.branch, o.start);
     point = parse_vector(o.point, static_cast<int>(task.size()),
                                                "--point (task rows " + list(task) + ")");
     const Eigen::VectorXd start =
