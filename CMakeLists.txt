@@ -44,9 +44,10 @@ target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 file(GLOB GENERATOR_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp)
 list(FILTER GENERATOR_SOURCES EXCLUDE REGEX "/(expr|model|model_loader|sha256)\\.cpp$")
 file(GLOB TEMPLATE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*.mustache)
+list(APPEND TEMPLATE_FILES ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h)  # embedded in every header
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/embedded_templates.cpp
   COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/templates
-          -DOUT=${PROJECT_BINARY_DIR}/embedded_templates.cpp
+          -DOUT=${PROJECT_BINARY_DIR}/embedded_templates.cpp -DABI=${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
           -P ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake
   DEPENDS ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake)
 add_library(dhgen_generator STATIC ${GENERATOR_SOURCES} ${PROJECT_BINARY_DIR}/embedded_templates.cpp)
@@ -139,4 +140,74 @@ if(DHGEN_BUILD_BENCHMARKS)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE dhgen_runtime benchmark::benchmark)
   endforeach()
+endif()
+
+# --- Installing, the CMake package, the Debian package, the Python module, URDF tests ---
+# `cmake --install build` installs the program, the runtime libraries and headers (under
+# include/dhgen), the bundled models (share/dhgen/robots, found by the installed program
+# beside itself: runtime/data_dir.hpp) and the package dhgenConfig.cmake with
+# dhgen_add_kernels (cmake/).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(DHGEN_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/dhgen)
+set(DHGEN_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/dhgen)
+set(DHGEN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/dhgen)
+target_compile_definitions(dhgen_runtime PRIVATE
+  DHGEN_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/dhgen")
+target_link_libraries(dhgen_runtime PUBLIC nlohmann_json::nlohmann_json)  # output/json.hpp
+# The source-tree include folders serve the build tree only; installed, the headers are in one.
+foreach(lib model generator generated runtime)
+  get_target_property(dirs dhgen_${lib} INTERFACE_INCLUDE_DIRECTORIES)
+  set(interface "$<INSTALL_INTERFACE:${DHGEN_INSTALL_INCLUDEDIR}>")
+  foreach(dir ${dirs})
+    if(dir MATCHES "^${PROJECT_SOURCE_DIR}/")
+      list(APPEND interface "$<BUILD_INTERFACE:${dir}>")
+    else()
+      list(APPEND interface "${dir}")
+    endif()
+  endforeach()
+  set_target_properties(dhgen_${lib} PROPERTIES EXPORT_NAME ${lib}
+                                                INTERFACE_INCLUDE_DIRECTORIES "${interface}")
+endforeach()
+install(TARGETS dhgen dhgen_model dhgen_generator dhgen_generated dhgen_runtime
+        EXPORT dhgenTargets)
+install(DIRECTORY runtime/ generator/ DESTINATION ${DHGEN_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
+install(DIRECTORY generated/ DESTINATION ${DHGEN_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY robots/ DESTINATION ${DHGEN_INSTALL_DATADIR}/robots)
+install(EXPORT dhgenTargets NAMESPACE dhgen:: DESTINATION ${DHGEN_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/dhgenConfig.cmake.in ${PROJECT_BINARY_DIR}/dhgenConfig.cmake
+  INSTALL_DESTINATION ${DHGEN_INSTALL_CMAKEDIR} PATH_VARS DHGEN_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/dhgenConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/dhgenConfig.cmake ${PROJECT_BINARY_DIR}/dhgenConfigVersion.cmake
+              cmake/dhgen_add_kernels.cmake DESTINATION ${DHGEN_INSTALL_CMAKEDIR})
+
+# `cpack -G DEB` in build/: a Debian package of all of the above (prefix /usr).
+set(CPACK_PACKAGE_NAME dhgen)
+set(CPACK_PACKAGE_CONTACT "dhgen maintainers <dhgen@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "closed-form kinematics and dynamics kernels for serial arms from a DH table")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# Kernels of a new model are compiled on demand: a compiler and Eigen are needed at run time.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "g++ | c++-compiler, libeigen3-dev")
+# What find_package(dhgen) and `import dhgen` need besides.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+    "cmake, pkg-config, libginac-dev, libyaml-cpp-dev, libfmt-dev, liborocos-kdl-dev, python3-numpy")
+include(CPack)
+
+add_subdirectory(python)
+
+if(DHGEN_BUILD_TESTS)
+  # A consumer project (tests/consumer/) configured and built against a fresh install prefix.
+  add_test(NAME cmake_consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/consumer
+            -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)
+  set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600)
+  if(TARGET test_urdf)
+    find_package(urdfdom REQUIRED)
+    target_link_libraries(test_urdf PRIVATE urdfdom::urdfdom_model)
+  endif()
 endif()

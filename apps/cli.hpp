@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "model.hpp"
+#include "output/json.hpp"
 
 namespace dhgen::cli {
 
@@ -36,9 +37,6 @@ std::vector<int> parse_joints(const std::string& text);
 /// --start is, else the model's first (ik_branch_names). A --start with a closed-form branch is
 /// an error.
 std::string resolve_branch(const Model& model, const std::string& branch, const std::string& start);
-/// A vector (one column) as an array, any other matrix as an array of rows.
-nlohmann::json to_json(const Eigen::MatrixXd& m);
-/// A matrix as an array of rows, even when it has one column (a one-joint arm's J).
-nlohmann::json to_json_rows(const Eigen::MatrixXd& m);
+// to_json and to_json_rows (matrices as JSON) are in runtime/output/json.hpp.
 
 }  // namespace dhgen::cli

@@ -92,24 +92,4 @@ std::string resolve_branch(const Model& model, const std::string& branch, const 
   return chosen;
 }
 
-nlohmann::json to_json(const Eigen::MatrixXd& m) {
-  // Adding 0.0 turns -0.0 into 0.0.
-  if (m.cols() == 1) {
-    std::vector<double> v(m.data(), m.data() + m.rows());
-    for (double& x : v) x += 0.0;
-    return v;
-  }
-  return to_json_rows(m);
-}
-
-nlohmann::json to_json_rows(const Eigen::MatrixXd& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < m.rows(); ++i) {
-    std::vector<double> row(m.cols());
-    for (int j = 0; j < m.cols(); ++j) row[j] = m(i, j) + 0.0;
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 }  // namespace dhgen::cli

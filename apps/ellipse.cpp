@@ -40,44 +40,6 @@ std::string optional_number(const std::optional<double>& x) {
   return x ? fmt::format("{:.6g}", *x) : std::string("inf (singular)");
 }
 
-json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(nullptr); }
-
-json sampled_json(const Eigen::VectorXd& sampled) {
-  return sampled.size() ? to_json(sampled) : json(nullptr);
-}
-
-json difference_json(const Eigen::VectorXd& sampled, const Ellipsoid& e) {
-  return sampled.size() ? to_json(sampled - e.semi_axes) : json(nullptr);
-}
-
-json ellipse_json(const Ellipsoid& e, const Eigen::VectorXd& sampled) {
-  return {{"semi_axes", to_json(e.semi_axes)},
-          {"axes", to_json(e.axes.transpose())},  // one array per axis, major first
-          {"angles", to_json(e.angles)},
-          {"sampled_semi_axes", sampled_json(sampled)},
-          {"sampling_difference", difference_json(sampled, e)}};
-}
-
-json report_json(const Manipulability& r) {
-  json velocity = ellipse_json(r.velocity, r.velocity_sampled);
-  json acceleration = ellipse_json(r.acceleration, r.acceleration_sampled);
-  acceleration["kappa_r"] = r.acceleration.kappa_r;
-  acceleration["center"] = to_json(r.acceleration_center);
-  return {{"q", to_json(r.q)},
-          {"w", r.kinematic.w},
-          {"kappa_2", optional_json(r.kinematic.kappa_2)},
-          {"kappa_F", optional_json(r.kinematic.kappa_F)},
-          {"kappa_r", r.kinematic.kappa_r},
-          {"sigma_min", r.kinematic.sigma_min},
-          {"singular", r.kinematic.singular},
-          {"near_singular", r.near_singular},
-          {"velocity", velocity},
-          {"acceleration", acceleration},
-          {"dci", r.dci},
-          {"det_M", r.det_M},
-          {"static_torque", to_json(r.static_torque)}};
-}
-
 void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd& sampled,
                    int samples, const std::vector<std::string>& rows) {
   const int m = static_cast<int>(e.semi_axes.size());
@@ -164,11 +126,8 @@ int run_ellipse(const Options& o) {
   options.samples = o.samples;
   const Manipulability r = manipulability(*kernels, q, selection, options);
   if (o.json) {
-    json out = report_json(r);
-    if (ik) out["ik"] = {{"point", to_json(point)},           {"branch", ik->branch},
-                         {"residual", ik->residual},          {"iterations", ik->iterations},
-                         {"on_boundary", ik->on_boundary},    {"near_singular", ik->near_singular},
-                         {"min_singular_value", ik->min_singular_value}};
+    json out = manipulability_json(r);
+    if (ik) out["ik"] = ik_json(*ik, point);
     std::cout << out.dump(2) << "\n";
     return 0;
   }

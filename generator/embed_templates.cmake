@@ -1,6 +1,9 @@
-# Writes OUT, a C++ file holding every templates/*.mustache as a string, so that the dhgen
-# binary emits kernels wherever it runs (the templates stay the one source of the text).
+# Writes OUT, a C++ file holding every templates/*.mustache and the files in ABI (the C
+# entry-point header runtime/kernel_abi.h, which every generated header includes verbatim) as
+# strings, so that the dhgen binary emits kernels wherever it runs (the files stay the one
+# source of the text).
 file(GLOB templates ${DIR}/*.mustache)
+list(APPEND templates ${ABI})
 list(SORT templates)
 set(body "// Written by generator/embed_templates.cmake from templates/. Do not edit.\n")
 string(APPEND body "#include <stdexcept>\n#include <string>\n\nnamespace dhgen {\n\n")

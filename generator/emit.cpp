@@ -39,6 +39,7 @@ bool uses_any(const Program& p, const std::vector<GiNaC::symbol>& symbols) {
 /// the Eigen wrapper's and the ABI wrapper's.
 struct Signature {
   std::string raw, definition, eigen, eigen_call, abi_definition, abi_call;
+  bool uses_params = false;  // the definition reads p (and so substitutes the defaults for null)
 };
 
 Signature signature(const KernelProgram& k, const Chain& chain) {
@@ -52,6 +53,7 @@ Signature signature(const KernelProgram& k, const Chain& chain) {
                       {"qdd", k.uses_qdd, uses_any(p, chain.in.qdd)},
                       {"p", true, uses_any(p, chain.in.params)}};
   Signature s;
+  s.uses_params = args[3].used;
   for (const Arg& a : args) {
     if (a.present) {
       s.raw += "const double* " + a.name + ", ";
@@ -158,6 +160,7 @@ Generated generate(const Model& model) {
     params.push_back(p);
   }
   data.set("params", params);
+  data.set("kernel_abi", embedded_template("kernel_abi.h"));
 
   mu::data list{mu::data::type::list};
   for (std::size_t i = 0; i < kernels.size(); ++i) {
@@ -180,6 +183,7 @@ Generated generate(const Model& model) {
     kd.set("eigen_call", s.eigen_call);
     kd.set("abi_definition", s.abi_definition);
     kd.set("abi_call", s.abi_call);
+    kd.set("uses_params", s.uses_params);
     kd.set("last", i + 1 == kernels.size());
     mu::data lines{mu::data::type::list};
     for (const std::string& line : printed.lines) lines.push_back(mu::data(line));

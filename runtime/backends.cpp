@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "bundled.hpp"
+#include "data_dir.hpp"
 #include "generated_backend.hpp"
 #include "kdl_backend.hpp"
 #include "kernel_cache.hpp"
@@ -32,7 +33,7 @@ std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& bac
   throw std::runtime_error("unknown backend '" + backend + "'; expected generated, numeric or kdl");
 }
 
-static fs::path robots_dir() { return fs::path(DHGEN_SOURCE_DIR) / "robots"; }
+static fs::path robots_dir() { return data_dir() / "robots"; }
 
 std::vector<std::string> bundled_model_names() {
   std::vector<std::string> names;

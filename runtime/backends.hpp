@@ -21,7 +21,7 @@ std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& bac
 /// Throws std::runtime_error listing the bundled names when neither exists.
 std::string resolve_model_path(const std::string& robot);
 
-/// Names of the model files under robots/ of the source tree, sorted.
+/// Names of the bundled model files (robots/ under data_dir()), sorted.
 std::vector<std::string> bundled_model_names();
 
 }  // namespace dhgen

@@ -1,10 +1,12 @@
 /* The C entry points of a generated kernel library.
  *
  * Every generated robot exports one table, `dhgen_<robot>_kernels()`, so that a library built
- * on demand can be loaded with dlopen and used through plain pointers (DESIGN.md). Every
- * kernel has the same signature; inputs it does not use may be null.
+ * on demand can be loaded with dlopen and used through plain pointers (docs/design.md). Every
+ * kernel has the same signature; inputs it does not use may be null. Every generated header
+ * holds a copy of this file, so that the generated sources compile with nothing but Eigen.
  *   q, qd, qdd: joint positions, rates, accelerations (dof each)
- *   params:     values of the model's named parameters, in declaration order (param_count)
+ *   params:     values of the model's named parameters, in declaration order (param_count);
+ *               null means the model file's values (param_defaults)
  *   out:        caller-owned output, sized and laid out as runtime/kernels.hpp documents
  */
 #ifndef DHGEN_KERNEL_ABI_H

@@ -151,13 +151,6 @@ fs::path eigen_include_dir() {
                            "libeigen3-dev");
 }
 
-/// The text of runtime/kernel_abi.h, which every generated header includes.
-std::string abi_header() {
-  const fs::path path = fs::path(DHGEN_SOURCE_DIR) / "runtime" / "kernel_abi.h";
-  if (auto text = read_file(path)) return *text;
-  throw std::runtime_error("cannot read " + path.string() + ", needed to compile kernels");
-}
-
 /// The last `lines` lines of the compiler's log at `path`, introduced for an error message.
 std::string log_tail(const fs::path& path, int lines) {
   const std::string text = read_file(path).value_or("");
@@ -269,7 +262,6 @@ void build_entry(const Model& model, const Generated& generated, const std::stri
                  const fs::path& entry) {
   const fs::path compiler = find_compiler();
   const fs::path eigen = eigen_include_dir();
-  const std::string abi = abi_header();
 
   fs::create_directories(entry.parent_path());
   const RemoveOnExit build{make_temp_dir(entry.parent_path(), ".build-" + model.name + "-")};
@@ -277,7 +269,6 @@ void build_entry(const Model& model, const Generated& generated, const std::stri
   const fs::path object = build.dir / (model.name + ".so");
   write_file(build.dir / (model.name + ".hpp"), generated.header);
   write_file(source, generated.source);
-  write_file(build.dir / "kernel_abi.h", abi);
   const fs::path source_id = build.dir / kSourceId;
   write_file(source_id,
              "// The sha256 of the generated sources compiled with this file "

@@ -9,7 +9,7 @@
 // so that no process ever sees half an entry:
 //
 //   <root>/<robot>-<model sha16>-<generator version>-<source sha16>/
-//       <robot>.hpp, <robot>.cpp, kernel_abi.h    the sources compiled
+//       <robot>.hpp, <robot>.cpp                  the sources compiled
 //       source_id.cpp                             compiled with them: defines
 //                                                 dhgen_<robot>_source_sha256, the source sha256
 //       <robot>-<library sha16>.so

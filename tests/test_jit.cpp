@@ -216,7 +216,7 @@ TEST_F(Jit, UnbundledModelIsCompiledAndMatchesTheNumericReference) {
   const std::string source_hash = source_sha256(arm3);
   EXPECT_EQ(entry.filename(), "arm3-" + arm3.sha256.substr(0, 16) + "-" + generator_version() +
                                   "-" + source_hash.substr(0, 16));
-  for (const char* file : {"arm3.hpp", "arm3.cpp", "kernel_abi.h", "source_id.cpp", "manifest",
+  for (const char* file : {"arm3.hpp", "arm3.cpp", "source_id.cpp", "manifest",
                            "compile.log"})
     EXPECT_TRUE(fs::is_regular_file(entry / file)) << file;
   EXPECT_EQ(sha256_hex(read(entry / "arm3.hpp") + '\0' + read(entry / "arm3.cpp")), source_hash);

@@ -7,8 +7,12 @@
 
 namespace dhgen::generated::panda {
 
+// The model file's parameter values, used when a kernel is called with p == nullptr.
+const double param_defaults[] = {0.0};
+
 // end point position (3) and orientation (3x3): 80 mul, 44 add, 14 calls.
 void fk(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -101,6 +105,7 @@ void fk(const double* q, const double* /*p*/, double* out) {
 
 // every DH frame: position (3) and rotation (3x3): 80 mul, 44 add, 14 calls.
 void frames(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -277,6 +282,7 @@ void frames(const double* q, const double* /*p*/, double* out) {
 
 // task-row position Jacobian du/dq: 102 mul, 53 add, 12 calls.
 void jacobian(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -387,6 +393,7 @@ void jacobian(const double* q, const double* /*p*/, double* out) {
 
 // geometric Jacobian [v; w] of the end point: 102 mul, 53 add, 12 calls.
 void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -518,6 +525,7 @@ void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
 
 // time derivative of the task-row Jacobian: 323 mul, 174 add, 12 calls.
 void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -683,6 +691,7 @@ void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double
 
 // joint-space inertia matrix M(q): 235 mul, 200 add, 12 calls.
 void mass_matrix(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -973,6 +982,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
 
 // Coriolis matrix C(q, qd), Christoffel form: 1425 mul, 914 add, 12 calls.
 void coriolis(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -1767,6 +1777,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
 
 // gravity torque g(q) = dV/dq: 50 mul, 41 add, 12 calls.
 void gravity(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -1835,6 +1846,7 @@ void gravity(const double* q, const double* /*p*/, double* out) {
 
 // tau = M qdd + C qd + g (Newton-Euler): 414 mul, 354 add, 12 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -2236,6 +2248,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 
 // kinetic energy T: 194 mul, 128 add, 12 calls.
 void kinetic_energy(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -2353,6 +2366,7 @@ void kinetic_energy(const double* q, const double* qd, const double* /*p*/, doub
 
 // potential energy V: 46 mul, 36 add, 12 calls.
 void potential_energy(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -2429,11 +2443,10 @@ void abi_kinetic_energy(const double* q, const double* qd, const double* , const
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
 
 const char* const param_names[] = {nullptr};
-const double param_defaults[] = {0.0};
 
 const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "panda", "0.1.0", "ba813d5e00185218450b48736af47e6fe848ec411a988617643bf3b07fbbfbf6",
-    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, param_defaults,
+    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
     &abi_fk, &abi_frames, &abi_jacobian, &abi_jacobian_geometric, &abi_jacobian_dot, &abi_mass_matrix, &abi_coriolis, &abi_gravity, &abi_inverse_dynamics, &abi_kinetic_energy, &abi_potential_energy};
 
 }  // namespace

@@ -7,8 +7,12 @@
 
 namespace dhgen::generated::planar2r {
 
+// The model file's parameter values, used when a kernel is called with p == nullptr.
+const double param_defaults[] = {0.25, 0.25, 1.0, 1.0, 0.0};
+
 // end point position (3) and orientation (3x3): 4 mul, 3 add, 4 calls.
 void fk(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s12 = std::sin(q[0] + q[1]);
@@ -35,6 +39,7 @@ void fk(const double* q, const double* p, double* out) {
 
 // every DH frame: position (3) and rotation (3x3): 4 mul, 3 add, 4 calls.
 void frames(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s12 = std::sin(q[0] + q[1]);
@@ -73,6 +78,7 @@ void frames(const double* q, const double* p, double* out) {
 
 // task-row position Jacobian du/dq: 4 mul, 3 add, 4 calls.
 void jacobian(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s12 = std::sin(q[0] + q[1]);
@@ -91,6 +97,7 @@ void jacobian(const double* q, const double* p, double* out) {
 
 // geometric Jacobian [v; w] of the end point: 4 mul, 3 add, 4 calls.
 void jacobian_geometric(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s12 = std::sin(q[0] + q[1]);
@@ -117,6 +124,7 @@ void jacobian_geometric(const double* q, const double* p, double* out) {
 
 // time derivative of the task-row Jacobian: 12 mul, 5 add, 4 calls.
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s12 = std::sin(q[0] + q[1]);
@@ -135,6 +143,7 @@ void jacobian_dot(const double* q, const double* qd, const double* p, double* ou
 
 // joint-space inertia matrix M(q): 17 mul, 4 add, 1 calls.
 void mass_matrix(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double c2 = std::cos(q[1]);
   const double t0 = 0.5*c2*p[1]*p[3];
   const double t1 = 0.3333333333333333*(p[1]*p[1])*p[3];
@@ -150,6 +159,7 @@ void mass_matrix(const double* q, const double* p, double* out) {
 
 // Coriolis matrix C(q, qd), Christoffel form: 16 mul, 3 add, 1 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s2 = std::sin(q[1]);
   const double t0 = 0.5*p[1]*p[3]*s2;
   const double t1 = -2.0*p[0]*t0;
@@ -166,6 +176,7 @@ void coriolis(const double* q, const double* qd, const double* p, double* out) {
 
 // gravity torque g(q) = dV/dq: 18 mul, 4 add, 4 calls.
 void gravity(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -186,6 +197,7 @@ void gravity(const double* q, const double* p, double* out) {
 
 // tau = M qdd + C qd + g (Newton-Euler): 35 mul, 13 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -224,6 +236,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 
 // kinetic energy T: 23 mul, 5 add, 2 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double t0 = 0.3333333333333333*(p[0]*p[0])*p[2]*qd[0];
@@ -245,6 +258,7 @@ void kinetic_energy(const double* q, const double* qd, const double* p, double* 
 
 // potential energy V: 9 mul, 3 add, 2 calls.
 void potential_energy(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
   const double s12 = std::sin(q[0] + q[1]);
   const double t0 = p[0]*s1;
@@ -276,11 +290,10 @@ void abi_kinetic_energy(const double* q, const double* qd, const double* , const
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
 
 const char* const param_names[] = {"l1", "l2", "m1", "m2", nullptr};
-const double param_defaults[] = {0.25, 0.25, 1.0, 1.0, 0.0};
 
 const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "planar2r", "0.1.0", "e64b9c4198bb4a86c284389d000a5321ed23bea653367a0b17a1ca85471d8957",
-    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, param_defaults,
+    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
     &abi_fk, &abi_frames, &abi_jacobian, &abi_jacobian_geometric, &abi_jacobian_dot, &abi_mass_matrix, &abi_coriolis, &abi_gravity, &abi_inverse_dynamics, &abi_kinetic_energy, &abi_potential_energy};
 
 }  // namespace

@@ -7,8 +7,12 @@
 
 namespace dhgen::generated::puma3 {
 
+// The model file's parameter values, used when a kernel is called with p == nullptr.
+const double param_defaults[] = {0.0};
+
 // end point position (3) and orientation (3x3): 17 mul, 10 add, 6 calls.
 void fk(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -51,6 +55,7 @@ void fk(const double* q, const double* /*p*/, double* out) {
 
 // every DH frame: position (3) and rotation (3x3): 22 mul, 13 add, 6 calls.
 void frames(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -137,6 +142,7 @@ void frames(const double* q, const double* /*p*/, double* out) {
 
 // task-row position Jacobian du/dq: 25 mul, 11 add, 6 calls.
 void jacobian(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -181,6 +187,7 @@ void jacobian(const double* q, const double* /*p*/, double* out) {
 
 // geometric Jacobian [v; w] of the end point: 25 mul, 11 add, 6 calls.
 void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -234,6 +241,7 @@ void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
 
 // time derivative of the task-row Jacobian: 91 mul, 37 add, 6 calls.
 void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -293,6 +301,7 @@ void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double
 
 // joint-space inertia matrix M(q): 32 mul, 26 add, 4 calls.
 void mass_matrix(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -340,6 +349,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
 
 // Coriolis matrix C(q, qd), Christoffel form: 98 mul, 48 add, 4 calls.
 void coriolis(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -405,6 +415,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
 
 // gravity torque g(q) = dV/dq: 14 mul, 8 add, 4 calls.
 void gravity(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -426,6 +437,7 @@ void gravity(const double* q, const double* /*p*/, double* out) {
 
 // tau = M qdd + C qd + g (Newton-Euler): 92 mul, 66 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -543,6 +555,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 
 // kinetic energy T: 50 mul, 24 add, 4 calls.
 void kinetic_energy(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -587,6 +600,7 @@ void kinetic_energy(const double* q, const double* qd, const double* /*p*/, doub
 
 // potential energy V: 6 mul, 7 add, 3 calls.
 void potential_energy(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double s23 = std::sin(q[1] + q[2]);
   const double c23 = std::cos(q[1] + q[2]);
@@ -622,11 +636,10 @@ void abi_kinetic_energy(const double* q, const double* qd, const double* , const
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
 
 const char* const param_names[] = {nullptr};
-const double param_defaults[] = {0.0};
 
 const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "puma3", "0.1.0", "d9b4ee5b2bbe25bb1aeec00405e9543d27b3ef173f889bb946dcd5871c44716a",
-    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, param_defaults,
+    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
     &abi_fk, &abi_frames, &abi_jacobian, &abi_jacobian_geometric, &abi_jacobian_dot, &abi_mass_matrix, &abi_coriolis, &abi_gravity, &abi_inverse_dynamics, &abi_kinetic_energy, &abi_potential_energy};
 
 }  // namespace

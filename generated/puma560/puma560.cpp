@@ -7,8 +7,12 @@
 
 namespace dhgen::generated::puma560 {
 
+// The model file's parameter values, used when a kernel is called with p == nullptr.
+const double param_defaults[] = {0.0};
+
 // end point position (3) and orientation (3x3): 51 mul, 25 add, 12 calls.
 void fk(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -70,6 +74,7 @@ void fk(const double* q, const double* /*p*/, double* out) {
 
 // every DH frame: position (3) and rotation (3x3): 58 mul, 28 add, 12 calls.
 void frames(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -201,6 +206,7 @@ void frames(const double* q, const double* /*p*/, double* out) {
 
 // task-row position Jacobian du/dq: 25 mul, 11 add, 6 calls.
 void jacobian(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -250,6 +256,7 @@ void jacobian(const double* q, const double* /*p*/, double* out) {
 
 // geometric Jacobian [v; w] of the end point: 41 mul, 18 add, 10 calls.
 void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -330,6 +337,7 @@ void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
 
 // time derivative of the task-row Jacobian: 93 mul, 39 add, 6 calls.
 void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -394,6 +402,7 @@ void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double
 
 // joint-space inertia matrix M(q): 120 mul, 96 add, 8 calls.
 void mass_matrix(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -562,6 +571,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
 
 // Coriolis matrix C(q, qd), Christoffel form: 568 mul, 340 add, 8 calls.
 void coriolis(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -912,6 +922,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
 
 // gravity torque g(q) = dV/dq: 23 mul, 14 add, 8 calls.
 void gravity(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -953,6 +964,7 @@ void gravity(const double* q, const double* /*p*/, double* out) {
 
 // tau = M qdd + C qd + g (Newton-Euler): 228 mul, 178 add, 10 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -1219,6 +1231,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 
 // kinetic energy T: 119 mul, 68 add, 10 calls.
 void kinetic_energy(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s3 = std::sin(q[2]);
@@ -1308,6 +1321,7 @@ void kinetic_energy(const double* q, const double* qd, const double* /*p*/, doub
 
 // potential energy V: 16 mul, 12 add, 7 calls.
 void potential_energy(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double c4 = std::cos(q[3]);
@@ -1358,11 +1372,10 @@ void abi_kinetic_energy(const double* q, const double* qd, const double* , const
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
 
 const char* const param_names[] = {nullptr};
-const double param_defaults[] = {0.0};
 
 const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "puma560", "0.1.0", "b2a902420a64871a1dab6ebdc3b48531e90ef7d0766a45ff376f24dd58e17361",
-    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, param_defaults,
+    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
     &abi_fk, &abi_frames, &abi_jacobian, &abi_jacobian_geometric, &abi_jacobian_dot, &abi_mass_matrix, &abi_coriolis, &abi_gravity, &abi_inverse_dynamics, &abi_kinetic_energy, &abi_potential_energy};
 
 }  // namespace

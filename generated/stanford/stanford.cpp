@@ -7,8 +7,12 @@
 
 namespace dhgen::generated::stanford {
 
+// The model file's parameter values, used when a kernel is called with p == nullptr.
+const double param_defaults[] = {0.0};
+
 // end point position (3) and orientation (3x3): 46 mul, 22 add, 10 calls.
 void fk(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -71,6 +75,7 @@ void fk(const double* q, const double* /*p*/, double* out) {
 
 // every DH frame: position (3) and rotation (3x3): 46 mul, 22 add, 10 calls.
 void frames(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -193,6 +198,7 @@ void frames(const double* q, const double* /*p*/, double* out) {
 
 // task-row position Jacobian du/dq: 44 mul, 19 add, 8 calls.
 void jacobian(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -258,6 +264,7 @@ void jacobian(const double* q, const double* /*p*/, double* out) {
 
 // geometric Jacobian [v; w] of the end point: 44 mul, 19 add, 8 calls.
 void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -341,6 +348,7 @@ void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
 
 // time derivative of the task-row Jacobian: 150 mul, 68 add, 8 calls.
 void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s1 = std::sin(q[0]);
   const double c1 = std::cos(q[0]);
   const double s2 = std::sin(q[1]);
@@ -429,6 +437,7 @@ void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double
 
 // joint-space inertia matrix M(q): 83 mul, 57 add, 6 calls.
 void mass_matrix(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s4 = std::sin(q[3]);
@@ -556,6 +565,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
 
 // Coriolis matrix C(q, qd), Christoffel form: 389 mul, 204 add, 6 calls.
 void coriolis(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s4 = std::sin(q[3]);
@@ -787,6 +797,7 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
 
 // gravity torque g(q) = dV/dq: 17 mul, 7 add, 6 calls.
 void gravity(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s4 = std::sin(q[3]);
@@ -819,6 +830,7 @@ void gravity(const double* q, const double* /*p*/, double* out) {
 
 // tau = M qdd + C qd + g (Newton-Euler): 208 mul, 165 add, 8 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s4 = std::sin(q[3]);
@@ -1090,6 +1102,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 
 // kinetic energy T: 120 mul, 66 add, 8 calls.
 void kinetic_energy(const double* q, const double* qd, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s4 = std::sin(q[3]);
@@ -1182,6 +1195,7 @@ void kinetic_energy(const double* q, const double* qd, const double* /*p*/, doub
 
 // potential energy V: 17 mul, 13 add, 6 calls.
 void potential_energy(const double* q, const double* /*p*/, double* out) {
+
   const double s2 = std::sin(q[1]);
   const double c2 = std::cos(q[1]);
   const double s4 = std::sin(q[3]);
@@ -1234,11 +1248,10 @@ void abi_kinetic_energy(const double* q, const double* qd, const double* , const
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
 
 const char* const param_names[] = {nullptr};
-const double param_defaults[] = {0.0};
 
 const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "stanford", "0.1.0", "c326dfd442a301d023af91ea764a08d9048d3003710873352f5eb64cc6cb4107",
-    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, param_defaults,
+    k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
     &abi_fk, &abi_frames, &abi_jacobian, &abi_jacobian_geometric, &abi_jacobian_dot, &abi_mass_matrix, &abi_coriolis, &abi_gravity, &abi_inverse_dynamics, &abi_kinetic_energy, &abi_potential_energy};
 
 }  // namespace

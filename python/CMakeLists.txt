@@ -1,0 +1,18 @@
+# The Python module `dhgen` (pybind11 over the runtime): python/dhgen_module.cpp.
+# Built into build/python/; `PYTHONPATH=build/python python3 -c "import dhgen"`.
+find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
+set(Python_EXECUTABLE ${Python3_EXECUTABLE})
+find_package(pybind11 CONFIG REQUIRED)
+pybind11_add_module(dhgen_python dhgen_module.cpp)
+set_target_properties(dhgen_python PROPERTIES OUTPUT_NAME dhgen
+                                              LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(dhgen_python PRIVATE dhgen_runtime)
+# Debian's place for modules of the system Python (<prefix>/lib/python3/dist-packages).
+install(TARGETS dhgen_python LIBRARY DESTINATION lib/python3/dist-packages)
+
+if(DHGEN_BUILD_TESTS)
+  add_test(NAME python_module
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};DHGEN_BINARY=$<TARGET_FILE:dhgen>;DHGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,79 @@
+#include "output/json.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace dhgen {
+
+using nlohmann::json;
+
+json to_json(const Eigen::MatrixXd& m) {
+  // Adding 0.0 turns -0.0 into 0.0.
+  if (m.cols() == 1) {
+    std::vector<double> v(m.data(), m.data() + m.rows());
+    for (double& x : v) x += 0.0;
+    return v;
+  }
+  return to_json_rows(m);
+}
+
+json to_json_rows(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    std::vector<double> row(m.cols());
+    for (int j = 0; j < m.cols(); ++j) row[j] = m(i, j) + 0.0;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+namespace {
+
+json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(nullptr); }
+
+json sampled_json(const Eigen::VectorXd& sampled) {
+  return sampled.size() ? to_json(sampled) : json(nullptr);
+}
+
+json difference_json(const Eigen::VectorXd& sampled, const Ellipsoid& e) {
+  return sampled.size() ? to_json(sampled - e.semi_axes) : json(nullptr);
+}
+
+json ellipse_json(const Ellipsoid& e, const Eigen::VectorXd& sampled) {
+  return {{"semi_axes", to_json(e.semi_axes)},
+          {"axes", to_json(e.axes.transpose())},  // one array per axis, major first
+          {"angles", to_json(e.angles)},
+          {"sampled_semi_axes", sampled_json(sampled)},
+          {"sampling_difference", difference_json(sampled, e)}};
+}
+
+}  // namespace
+
+json manipulability_json(const Manipulability& r) {
+  json velocity = ellipse_json(r.velocity, r.velocity_sampled);
+  json acceleration = ellipse_json(r.acceleration, r.acceleration_sampled);
+  acceleration["kappa_r"] = r.acceleration.kappa_r;
+  acceleration["center"] = to_json(r.acceleration_center);
+  return {{"q", to_json(r.q)},
+          {"w", r.kinematic.w},
+          {"kappa_2", optional_json(r.kinematic.kappa_2)},
+          {"kappa_F", optional_json(r.kinematic.kappa_F)},
+          {"kappa_r", r.kinematic.kappa_r},
+          {"sigma_min", r.kinematic.sigma_min},
+          {"singular", r.kinematic.singular},
+          {"near_singular", r.near_singular},
+          {"velocity", velocity},
+          {"acceleration", acceleration},
+          {"dci", r.dci},
+          {"det_M", r.det_M},
+          {"static_torque", to_json(r.static_torque)}};
+}
+
+json ik_json(const IkSolution& ik, const Eigen::VectorXd& point) {
+  return {{"point", to_json(point)},           {"branch", ik.branch},
+          {"residual", ik.residual},          {"iterations", ik.iterations},
+          {"on_boundary", ik.on_boundary},    {"near_singular", ik.near_singular},
+          {"min_singular_value", ik.min_singular_value}};
+}
+
+}  // namespace dhgen

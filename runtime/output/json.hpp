@@ -1,0 +1,29 @@
+// JSON forms of matrices and of the per-point reports: what `--json` prints and what the
+// Python module returns as dicts (one writer, so the keys are the same everywhere).
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "ik.hpp"
+#include "manipulability.hpp"
+
+namespace dhgen {
+
+/// A vector (one column) as an array, any other matrix as an array of rows; -0.0 becomes 0.0.
+nlohmann::json to_json(const Eigen::MatrixXd& m);
+/// A matrix as an array of rows, even when it has one column (a one-joint arm's J).
+nlohmann::json to_json_rows(const Eigen::MatrixXd& m);
+
+/// The ellipse report of `dhgen ellipse --json` (runtime/manipulability.hpp): q, w, kappa_2,
+/// kappa_F (null when singular), kappa_r, sigma_min, singular, near_singular, velocity and
+/// acceleration ({semi_axes, axes (one array per axis, major first), angles,
+/// sampled_semi_axes, sampling_difference}; acceleration also kappa_r and center), dci, det_M,
+/// static_torque.
+nlohmann::json manipulability_json(const Manipulability& r);
+
+/// An inverse-kinematics solution for `point`: point, branch, residual, iterations,
+/// on_boundary, near_singular, min_singular_value.
+nlohmann::json ik_json(const IkSolution& ik, const Eigen::VectorXd& point);
+
+}  // namespace dhgen
