@@ -1,5 +1,10 @@
 # The Python module `dhgen` (pybind11 over the runtime): python/dhgen_module.cpp.
 # Built into build/python/; `PYTHONPATH=build/python python3 -c "import dhgen"`.
+# Debian's interpreter, for which tools/setup.sh installs numpy and pytest, unless another is
+# chosen with -DPython3_EXECUTABLE=...
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
 set(Python_EXECUTABLE ${Python3_EXECUTABLE})
 find_package(pybind11 CONFIG REQUIRED)

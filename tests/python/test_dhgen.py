@@ -1,0 +1,160 @@
+"""The Python module `dhgen` (python/dhgen_module.cpp), run by ctest (python_module) with
+PYTHONPATH at the build tree's module and DHGEN_BINARY at the command-line program."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import dhgen
+
+RTOL = 1e-10
+rng = np.random.default_rng(7)
+
+
+def relative_error(a, b):
+    scale = max(np.abs(a).max(), np.abs(b).max())
+    return 0.0 if scale == 0 else np.abs(a - b).max() / scale
+
+
+def planar2r_closed_form(q, qd, m1=1.0, m2=1.0, a1=0.25, a2=0.25, g0=9.81):
+    """docs/methods.md section 2, written out independently of dhgen."""
+    lc1, lc2 = a1 / 2, a2 / 2
+    I1, I2 = m1 * a1**2 / 12, m2 * a2**2 / 12
+    c2, s2 = np.cos(q[1]), np.sin(q[1])
+    h = m2 * a1 * lc2 * s2
+    M = np.array([[I1 + I2 + m1 * lc1**2 + m2 * (a1**2 + lc2**2 + 2 * a1 * lc2 * c2),
+                   I2 + m2 * (lc2**2 + a1 * lc2 * c2)],
+                  [I2 + m2 * (lc2**2 + a1 * lc2 * c2), I2 + m2 * lc2**2]])
+    Cqd = np.array([-h * (2 * qd[0] * qd[1] + qd[1]**2), h * qd[0]**2])
+    c1, c12 = np.cos(q[0]), np.cos(q[0] + q[1])
+    g = np.array([(m1 * lc1 + m2 * a1) * g0 * c1 + m2 * lc2 * g0 * c12, m2 * lc2 * g0 * c12])
+    return M, Cqd, g
+
+
+def cli(*args):
+    return subprocess.run([os.environ["DHGEN_BINARY"], *args], capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("robot", dhgen.bundled())
+def test_generated_matches_numeric_at_random_states(robot):
+    generated, numeric = dhgen.load(robot), dhgen.load(robot, backend="numeric")
+    n = generated.dof
+    assert generated.backend == "generated" and numeric.backend == "numeric"
+    Q, QD, QDD = (rng.uniform(-np.pi, np.pi, (50, n)) for _ in range(3))
+    for name, args in [("fk", (Q,)), ("J", (Q,)), ("Jgeo", (Q,)), ("M", (Q,)), ("g", (Q,)),
+                       ("C", (Q, QD)), ("Jdot", (Q, QD)), ("tau", (Q, QD, QDD)),
+                       ("T", (Q, QD)), ("V", (Q,))]:
+        a, b = getattr(generated, name)(*args), getattr(numeric, name)(*args)
+        for k in range(len(Q)):
+            assert relative_error(a[k], b[k]) <= RTOL, (robot, name, k)
+
+
+def test_batched_is_the_single_state_call_stacked():
+    arm = dhgen.load("puma560")
+    Q, QD, QDD = (rng.uniform(-1, 1, (20, 6)) for _ in range(3))
+    M, tau, T = arm.M(Q), arm.tau(Q, QD, QDD), arm.fk(Q)
+    assert M.shape == (20, 6, 6) and tau.shape == (20, 6) and T.shape == (20, 4, 4)
+    assert arm.J(Q).shape == (20, 3, 6) and arm.V(Q).shape == (20,)
+    for k in range(20):
+        assert np.array_equal(M[k], arm.M(Q[k]))
+        assert np.array_equal(tau[k], arm.tau(Q[k], QD[k], QDD[k]))
+        assert np.array_equal(T[k], arm.fk(Q[k]))
+
+
+def test_dynamics_identities():
+    arm = dhgen.load("stanford")
+    for _ in range(20):
+        q, qd, qdd = (rng.uniform(-1, 1, 6) for _ in range(3))
+        assert relative_error(arm.tau(q, qd, qdd), arm.M(q) @ qdd + arm.C(q, qd) @ qd + arm.g(q)) <= RTOL
+        assert np.isclose(arm.T(q, qd), 0.5 * qd @ arm.M(q) @ qd, rtol=1e-12)
+
+
+def test_planar2r_against_its_closed_form():
+    arm = dhgen.load("planar2r")
+    for _ in range(20):
+        q, qd = rng.uniform(-np.pi, np.pi, 2), rng.uniform(-2, 2, 2)
+        M, Cqd, g = planar2r_closed_form(q, qd)
+        assert relative_error(arm.M(q), M) <= 1e-12
+        assert relative_error(arm.C(q, qd) @ qd, Cqd) <= 1e-12
+        assert relative_error(arm.g(q), g) <= 1e-12
+
+
+def test_fk_is_a_homogeneous_transform():
+    arm = dhgen.load("panda")
+    q = rng.uniform(-1, 1, 7)
+    T = arm.fk(q)
+    assert T.shape == (4, 4)
+    assert np.array_equal(T[3], [0, 0, 0, 1])
+    assert np.abs(T[:3, :3].T @ T[:3, :3] - np.eye(3)).max() < 1e-14
+    # The position column moves as the Jacobian says (central differences).
+    h, J = 1e-6, np.zeros((3, 7))
+    for j in range(7):
+        dq = np.zeros(7)
+        dq[j] = h
+        J[:, j] = (arm.fk(q + dq)[:3, 3] - arm.fk(q - dq)[:3, 3]) / (2 * h)
+    assert relative_error(J, arm.J(q)) <= 1e-8
+
+
+def test_parameters_by_name():
+    arm = dhgen.load("planar2r")
+    assert arm.params == {"l1": 0.25, "l2": 0.25, "m1": 1.0, "m2": 1.0}
+    heavy = arm.with_params(m2=3.0, m1=2.0)
+    assert heavy.params["m2"] == 3.0 and arm.params["m2"] == 1.0
+    q, qd = np.array([0.4, -1.3]), np.array([0.2, 0.5])
+    M, Cqd, g = planar2r_closed_form(q, qd, m1=2.0, m2=3.0)
+    assert relative_error(heavy.M(q), M) <= 1e-12
+    assert relative_error(heavy.g(q), g) <= 1e-12
+    numeric = dhgen.load("planar2r", backend="numeric", params={"m2": 3.0, "m1": 2.0})
+    assert relative_error(heavy.tau(q, qd, qd), numeric.tau(q, qd, qd)) <= RTOL
+    with pytest.raises(ValueError, match=r"unknown parameter 'm3'; planar2r has l1, l2, m1, m2"):
+        arm.with_params(m3=1.0)
+
+
+def test_ellipse_check_values_and_the_keys_of_the_command_line():
+    arm = dhgen.load("planar2r")
+    report = arm.ellipse(point=[0.25, 0], branch="elbow-down")
+    # docs/methods.md section 5: semi-axes 0.306186 and 0.176777, psi = 2.0944 (elbow-down).
+    assert np.allclose(report["velocity"]["semi_axes"], [0.306186, 0.176777], atol=1e-6)
+    assert np.isclose(report["velocity"]["angles"][0], 2.0944, atol=1e-4)
+    assert report["ik"]["branch"] == "elbow-down"
+    printed = cli("ellipse", "planar2r", "--point", "0.25,0", "--branch", "elbow-down", "--json")
+    assert printed.returncode == 0, printed.stderr
+    assert report == json.loads(printed.stdout)
+    at_q = arm.ellipse(q=report["q"], sample=False)
+    assert at_q["velocity"]["semi_axes"] == report["velocity"]["semi_axes"]
+    assert at_q["velocity"]["sampled_semi_axes"] is None and "ik" not in at_q
+    reduced = dhgen.load("puma3").ellipse(q=[0, 0.5, 1.0], rows=["x", "z"], joints=[2, 3])
+    assert len(reduced["velocity"]["semi_axes"]) == 2 and len(reduced["static_torque"]) == 2
+
+
+def test_errors_carry_the_command_line_messages():
+    def message(call):
+        with pytest.raises(Exception) as error:
+            call()
+        return str(error.value)
+
+    for call, args in [(lambda: dhgen.load("no_such_robot"), ["eval", "no_such_robot", "--q", "0"]),
+                       (lambda: dhgen.load("planar2r").ellipse(point=[2, 0]),
+                        ["ellipse", "planar2r", "--point", "2,0"])]:
+        printed = cli(*args)
+        assert printed.returncode == 1
+        assert printed.stderr.strip() == "dhgen: " + message(call)
+    with pytest.raises(dhgen.UnreachableTarget, match="beyond the outer boundary"):
+        dhgen.load("planar2r").ellipse(point=[2, 0])
+    with pytest.raises(ValueError, match=r"q: expected 6 values or an \(N, 6\) array, got shape \(2,\)"):
+        dhgen.load("puma560").M([1.0, 2.0])
+    with pytest.raises(ValueError, match="qd: expected as many states as q"):
+        dhgen.load("puma560").C(np.zeros((3, 6)), np.zeros((2, 6)))
+
+
+def test_a_bad_model_file_raises_model_error(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(open(os.path.join(os.environ["DHGEN_SOURCE_DIR"], "robots", "planar2r.yaml"))
+                   .read().replace("mass: m1", "mass: -m1"))
+    with pytest.raises(dhgen.ModelError) as error:
+        dhgen.load(str(bad))
+    printed = cli("eval", str(bad), "--q", "0,0")
+    assert printed.stderr.strip() == "dhgen: " + str(error.value)
+    assert "bad.yaml:" in str(error.value) and "links[1].mass" in str(error.value)
