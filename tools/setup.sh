@@ -16,6 +16,8 @@ packages=(
   libgtest-dev libgmock-dev        # tests
   libbenchmark-dev                 # bench/
   gnuplot-nox                      # figures
+  pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (python/)
+  liburdfdom-dev                   # tests of the URDF export
 )
 
 missing=()
