@@ -1,4 +1,5 @@
-// dhgen compare ROBOT [--samples N] [--seed S] [--json]: generated vs numeric vs KDL.
+// dhgen compare ROBOT [--samples N] [--seed S] [--tolerance T] [--json]: generated vs numeric vs
+// KDL; exits 1 when a difference or identity exceeds the tolerance, so it can serve as a check.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -9,9 +10,20 @@
 namespace dhgen::cli {
 namespace {
 
-int run_compare(const std::string& robot, int samples, unsigned seed, bool as_json) {
+/// Prints what failed on stderr; the exit code.
+int verdict(const std::vector<std::string>& failures, double tolerance) {
+  for (const std::string& f : failures) std::cerr << "dhgen compare: FAILED " << f << "\n";
+  if (failures.empty()) return 0;
+  std::cerr << "dhgen compare: " << failures.size() << " check(s) failed at relative tolerance "
+            << tolerance << "\n";
+  return 1;
+}
+
+int run_compare(const std::string& robot, int samples, unsigned seed, double tolerance, bool as_json) {
   if (samples < 1) throw std::runtime_error("--samples: expected at least 1, got " + std::to_string(samples));
+  if (!(tolerance > 0)) throw std::runtime_error("--tolerance: expected a positive number");
   const Comparison c = compare_backends(load(robot), samples, seed);
+  const std::vector<std::string> failures = check_comparison(c, tolerance);
   if (as_json) {
     nlohmann::json kernels = nlohmann::json::object();
     for (const KernelComparison& k : c.kernels) kernels[k.kernel] = {{"error", k.error}, {"ns", k.ns}};
@@ -20,9 +32,10 @@ int run_compare(const std::string& robot, int samples, unsigned seed, bool as_js
         {"identities", {{"mass_matrix_symmetry", c.symmetry_error},
                         {"mass_matrix_min_eigenvalue", c.min_mass_eigenvalue},
                         {"mdot_minus_2c_skew", c.skew_error},
-                        {"tau_minus_lagrange_form", c.lagrange_error}}}};
+                        {"tau_minus_lagrange_form", c.lagrange_error}}},
+        {"check", {{"tolerance", tolerance}, {"passed", failures.empty()}, {"failures", failures}}}};
     std::cout << out.dump(2) << "\n";
-    return 0;
+    return verdict(failures, tolerance);
   }
   std::cout << fmt::format("{}: {} random states; errors relative to the generated kernels, "
                            "time per call as the median of 5 rounds\n\n", c.robot, c.samples);
@@ -42,7 +55,9 @@ int run_compare(const std::string& robot, int samples, unsigned seed, bool as_js
                            "  Mdot - 2C skew-symmetric  {:.1e} (Mdot by central differences)\n"
                            "  tau = M qdd + C qd + g    {:.1e}\n",
                            c.symmetry_error, c.min_mass_eigenvalue, c.skew_error, c.lagrange_error);
-  return 0;
+  if (failures.empty())
+    std::cout << fmt::format("\nall checks pass at relative tolerance {:.3g}\n", tolerance);
+  return verdict(failures, tolerance);
 }
 
 }  // namespace
@@ -52,6 +67,7 @@ Action add_compare(CLI::App& app) {
     std::string robot;
     int samples = 200;
     unsigned seed = 1;
+    double tolerance = default_compare_tolerance;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
@@ -59,8 +75,10 @@ Action add_compare(CLI::App& app) {
   cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
   cmd->add_option("--samples", o->samples, "random states (default 200)");
   cmd->add_option("--seed", o->seed, "random seed (default 1)");
+  cmd->add_option("--tolerance", o->tolerance,
+                  "relative tolerance of the checks (default 1e-9); exit status 1 when one fails");
   cmd->add_flag("--json", o->json, "print one JSON object");
-  return [o] { return run_compare(o->robot, o->samples, o->seed, o->json); };
+  return [o] { return run_compare(o->robot, o->samples, o->seed, o->tolerance, o->json); };
 }
 
 }  // namespace dhgen::cli

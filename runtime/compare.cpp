@@ -6,6 +6,8 @@
 #include <functional>
 #include <random>
 
+#include <fmt/format.h>
+
 #include "backends.hpp"
 #include "kdl_backend.hpp"
 
@@ -120,6 +122,23 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
     out.lagrange_error = std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q), tau));
   }
   return out;
+}
+
+std::vector<std::string> check_comparison(const Comparison& c, double tolerance) {
+  std::vector<std::string> failures;
+  const auto exceeds = [&](const std::string& what, double value, double bound) {
+    if (!(value <= bound))  // NaN fails too
+      failures.push_back(fmt::format("{}: {:.3g} exceeds {:.3g}", what, value, bound));
+  };
+  for (const KernelComparison& k : c.kernels)
+    for (const auto& [backend, error] : k.error) exceeds(k.kernel + " vs " + backend, error, tolerance);
+  exceeds("M symmetry", c.symmetry_error, tolerance);
+  exceeds("tau - (M qdd + C qd + g)", c.lagrange_error, tolerance);
+  exceeds("Mdot - 2C skew-symmetry", c.skew_error, skew_check_tolerance);
+  if (!(c.min_mass_eigenvalue > 0))
+    failures.push_back(fmt::format("M is not positive definite: smallest eigenvalue {:.3g}",
+                                   c.min_mass_eigenvalue));
+  return failures;
 }
 
 }  // namespace dhgen

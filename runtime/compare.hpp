@@ -28,6 +28,18 @@ struct Comparison {
   double lagrange_error = 0;           // |tau - (M qdd + C qd + g)| / |tau|
 };
 
+/// Default relative tolerance of check_comparison (`dhgen compare --tolerance`).
+constexpr double default_compare_tolerance = 1e-9;
+/// Ṁ − 2C skew-symmetry is measured with Ṁ from central differences (h = 1e-6), whose error is
+/// about 1e-9 relative: its check uses this looser bound, whatever the tolerance.
+constexpr double skew_check_tolerance = 1e-5;
+
+/// What fails in `c`, one line each (empty: everything passes): a kernel whose backends differ
+/// from the generated one by more than `tolerance` (relative), M not symmetric or
+/// τ ≠ M q̈ + C q̇ + g beyond it, M not positive definite, Ṁ − 2C not skew-symmetric beyond
+/// skew_check_tolerance.
+std::vector<std::string> check_comparison(const Comparison& c, double tolerance = default_compare_tolerance);
+
 /// Compares every kernel at `samples` random states (joint values in [-pi, pi], rates in
 /// [-2, 2], accelerations in [-5, 5], from `seed`). KDL is included when it can hold the model.
 Comparison compare_backends(const Model& model, int samples, unsigned seed = 1);

@@ -147,3 +147,21 @@ TEST(Cli, GenerateWritesAllFilesOrNone) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, CompareIsACheckWithATolerance) {
+  const nlohmann::json j = json_of("compare planar2r --samples 20 --json");
+  EXPECT_EQ(j["check"]["tolerance"].get<double>(), 1e-9);
+  EXPECT_TRUE(j["check"]["passed"].get<bool>()) << j["check"].dump();
+  for (const auto& [kernel, row] : j["kernels"].items())
+    EXPECT_LE(row["error"]["numeric"].get<double>(), 1e-9) << kernel;
+  // The generated and numeric kernels differ by rounding, which a tolerance below the
+  // rounding level must catch: exit status 1 and the failed kernels on stderr.
+  const Outcome strict = dhgen("compare planar2r --samples 20 --tolerance 1e-300");
+  EXPECT_EQ(strict.status, 1) << strict.out;
+  EXPECT_NE(strict.out.find("FAILED"), std::string::npos) << strict.out;
+  EXPECT_NE(dhgen("compare planar2r --samples 2 --tolerance -1").status, 0);
+}
+
+}  // namespace
