@@ -1,9 +1,13 @@
-// Kernels side by side in one run: generated vs numeric reference vs KDL, for M, g and tau
-// (and C, J) on the PUMA 560 and the Panda. Run: ./build/bench_kernels
-//   --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
-// and compare medians (the machine is shared and noisy).
+// Kernels side by side in one run: generated vs numeric reference vs KDL, for FK, J, J̇, M, C,
+// g and τ on every bundled arm (states drawn in set-up). Run:
+//   ./build/bench_kernels --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
+// and compare medians (the machine is shared and noisy); tools/benchmarks.py runs it and
+// writes docs/benchmarks.md with the ratios.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <map>
+#include <memory>
 #include <random>
 
 #include "backends.hpp"
@@ -39,17 +43,19 @@ const dhgen::Kernels& kernels(const std::string& robot, const std::string& backe
   return *k;
 }
 
-enum class Quantity { M, g, tau, C, J };
+enum class Quantity { fk, J, Jdot, M, C, g, tau };
 
 void run(benchmark::State& state, const std::string& robot, const std::string& backend, Quantity what) {
   const dhgen::Kernels& k = kernels(robot, backend);
   const int n = k.dof();
   const States s = random_states(n, 64);
-  std::vector<double> out(static_cast<std::size_t>(std::max(n * n, 6 * n)));
+  std::vector<double> out(static_cast<std::size_t>(std::max({n * n, 6 * n, 12})));
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t j = i++ & 63;
     switch (what) {
+      case Quantity::fk: k.fk(s.q[j].data(), out.data()); break;
+      case Quantity::Jdot: k.jacobian_dot(s.q[j].data(), s.qd[j].data(), out.data()); break;
       case Quantity::M: k.mass_matrix(s.q[j].data(), out.data()); break;
       case Quantity::g: k.gravity(s.q[j].data(), out.data()); break;
       case Quantity::tau: k.inverse_dynamics(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data()); break;
@@ -63,8 +69,9 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
 
 void register_all() {
   const std::pair<const char*, Quantity> quantities[] = {
-      {"M", Quantity::M}, {"g", Quantity::g}, {"tau", Quantity::tau}, {"C", Quantity::C}, {"Jgeo", Quantity::J}};
-  for (const char* robot : {"puma560", "panda"})
+      {"fk", Quantity::fk}, {"Jgeo", Quantity::J}, {"Jdot", Quantity::Jdot}, {"M", Quantity::M},
+      {"C", Quantity::C},   {"g", Quantity::g},    {"tau", Quantity::tau}};
+  for (const char* robot : {"planar2r", "puma3", "puma560", "stanford", "panda"})
     for (const auto& [name, what] : quantities)
       for (const char* backend : {"generated", "numeric", "kdl"}) {
         const std::string label = std::string(robot) + "/" + name + "/" + backend;
