@@ -34,22 +34,36 @@ find_package(nlohmann_json REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_path(MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
 
-# Model files: expressions, loading, validation. No GiNaC here: the runtime uses it too.
+# Model files: expressions, loading, validation; sha256 and all-or-nothing file writing (files.hpp).
+# No GiNaC here: the runtime uses it too.
 add_library(dhgen_model STATIC generator/expr.cpp generator/model.cpp generator/model_loader.cpp
-                               generator/sha256.cpp)
+                               generator/sha256.cpp generator/files.cpp)
 target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator)
 target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 
 # The generator: GiNaC derivation, simplification/CSE, emission through templates/.
 file(GLOB GENERATOR_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp)
-list(FILTER GENERATOR_SOURCES EXCLUDE REGEX "/(expr|model|model_loader|sha256)\\.cpp$")
+list(FILTER GENERATOR_SOURCES EXCLUDE REGEX "/(expr|model|model_loader|sha256|files)\\.cpp$")
 file(GLOB TEMPLATE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*.mustache)
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/embedded_templates.cpp
   COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/templates
           -DOUT=${PROJECT_BINARY_DIR}/embedded_templates.cpp
           -P ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake
   DEPENDS ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake)
-add_library(dhgen_generator STATIC ${GENERATOR_SOURCES} ${PROJECT_BINARY_DIR}/embedded_templates.cpp)
+# The build id (version.hpp): the sha256 of everything that decides what a kernel library
+# compiled on demand holds, computed whenever one of these files changes.
+file(GLOB BUILD_ID_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp
+     ${PROJECT_SOURCE_DIR}/generator/*.hpp ${PROJECT_SOURCE_DIR}/generator/*.cmake)
+list(APPEND BUILD_ID_FILES ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
+     ${PROJECT_SOURCE_DIR}/runtime/kernel_cache.cpp)
+string(REPLACE ";" "|" BUILD_ID_LIST "${BUILD_ID_FILES}")
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/build_id.cpp
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} "-DFILES=${BUILD_ID_LIST}"
+          "-DEXTRA=dhgen ${PROJECT_VERSION}, GiNaC ${GINAC_VERSION}"
+          -DOUT=${PROJECT_BINARY_DIR}/build_id.cpp -P ${PROJECT_SOURCE_DIR}/generator/build_id.cmake
+  DEPENDS ${BUILD_ID_FILES} VERBATIM)
+add_library(dhgen_generator STATIC ${GENERATOR_SOURCES} ${PROJECT_BINARY_DIR}/embedded_templates.cpp
+                                   ${PROJECT_BINARY_DIR}/build_id.cpp)
 target_include_directories(dhgen_generator PUBLIC ${PROJECT_SOURCE_DIR}/generator
                                            PRIVATE ${MUSTACHE_INCLUDE_DIR})
 target_compile_definitions(dhgen_generator PRIVATE DHGEN_VERSION="${PROJECT_VERSION}")

@@ -1,15 +1,20 @@
 #include "emit.hpp"
 
+#include <fmt/format.h>
+
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <kainjow/mustache.hpp>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
 
 #include "chain.hpp"
 #include "derive.hpp"
+#include "files.hpp"
 #include "version.hpp"
 
 namespace dhgen {
@@ -84,8 +89,51 @@ NameMap input_names(const Chain& chain) {
   return names;
 }
 
+/// Code point of the UTF-8 sequence at text[i] (advancing i past it), or nullopt for a byte
+/// that does not start a valid, shortest-form sequence (i then advances by one).
+std::optional<char32_t> next_code_point(const std::string& text, std::size_t& i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char lead = byte(i);
+  const int length = lead < 0x80          ? 1
+                     : lead >> 5 == 0x6   ? 2
+                     : lead >> 4 == 0xE   ? 3
+                     : lead >> 3 == 0x1E  ? 4
+                                          : 0;
+  if (length == 0 || i + length > text.size()) return ++i, std::nullopt;
+  char32_t c = length == 1 ? lead : lead & (0x7F >> length);
+  for (int k = 1; k < length; ++k) {
+    if (byte(i + k) >> 6 != 0x2) return ++i, std::nullopt;
+    c = c << 6 | (byte(i + k) & 0x3F);
+  }
+  const char32_t shortest[] = {0, 0, 0x80, 0x800, 0x10000};
+  if (c < shortest[length] || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF)) return ++i, std::nullopt;
+  i += length;
+  return c;
+}
+
+/// `text` as printable ASCII, for the comments of generated files: every other character, and
+/// a backslash (which would continue a `//` comment onto the next line), becomes <U+XXXX>; a
+/// byte that is not UTF-8 becomes <0xNN>. A file name or description can then neither end
+/// a comment (LF, CR, U+2028, U+2029) nor make the code read differently from how it
+/// compiles (the bidirectional controls U+202A-202E and U+2066-2069).
+std::string comment_text(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t start = i;
+    const std::optional<char32_t> c = next_code_point(text, i);
+    if (c && *c >= 0x20 && *c < 0x7F && *c != '\\')
+      out += static_cast<char>(*c);
+    else if (c)
+      out += fmt::format("<U+{:04X}>", static_cast<std::uint32_t>(*c));
+    else
+      out += fmt::format("<0x{:02X}>", static_cast<unsigned char>(text[start]));
+  }
+  return out;
+}
+
+/// The model file's name (without its folder) as the banners show it.
 std::string source_name(const Model& model) {
-  return std::filesystem::path(model.source).filename().string();
+  return comment_text(std::filesystem::path(model.source).filename().string());
 }
 
 /// The closed forms as LaTeX: each kernel's temporaries and outputs as aligned equations.
@@ -129,9 +177,14 @@ std::string latex(const Model& model, const Chain& chain, const std::vector<Kern
   return os.str();
 }
 
+std::atomic<long> generated_count{0};
+
 }  // namespace
 
+long generate_calls() { return generated_count; }
+
 Generated generate(const Model& model) {
+  ++generated_count;
   const auto start = std::chrono::steady_clock::now();
   const Chain chain = build_chain(model);
   const std::vector<KernelProgram> kernels = derive_kernels(chain);
@@ -144,7 +197,7 @@ Generated generate(const Model& model) {
   data.set("version", generator_version());
   data.set("source", source_name(model));
   data.set("sha256", model.sha256);
-  data.set("description", model.description.empty() ? model.name : model.description);
+  data.set("description", comment_text(model.description.empty() ? model.name : model.description));
   data.set("dof", std::to_string(model.dof()));
   data.set("task_rows", std::to_string(model.task.size()));
   data.set("frame_count", std::to_string(model.links.size()));
@@ -201,38 +254,10 @@ Generated generate(const Model& model) {
 }
 
 void write_generated(const Generated& g, const std::string& dir, bool with_latex) {
-  namespace fs = std::filesystem;
-  const fs::path folder = fs::path(dir) / g.robot;
-  std::vector<std::pair<fs::path, const std::string*>> files = {
-      {folder / (g.robot + ".hpp"), &g.header}, {folder / (g.robot + ".cpp"), &g.source}};
-  if (with_latex) files.push_back({folder / (g.robot + ".tex"), &g.latex});
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (!fs::is_directory(folder)) throw std::runtime_error("cannot create the folder " + folder.string());
-  // Every target must be replaceable before anything is replaced, and every temporary is
-  // removed on failure: either all files are new or none is.
-  for (const auto& [path, text] : files)
-    if (fs::exists(path) && !fs::is_regular_file(path))
-      throw std::runtime_error("cannot write " + path.string() + ": it exists and is not a file");
-  const auto discard = [&] {
-    for (const auto& [path, text] : files) fs::remove(path.string() + ".tmp", ec);
-  };
-  for (const auto& [path, text] : files) {
-    std::ofstream out(path.string() + ".tmp", std::ios::binary);
-    out << *text;
-    out.close();
-    if (!out) {
-      discard();
-      throw std::runtime_error("cannot write " + path.string() + ".tmp");
-    }
-  }
-  for (const auto& [path, text] : files) {
-    fs::rename(path.string() + ".tmp", path, ec);
-    if (ec) {
-      discard();
-      throw std::runtime_error("cannot write " + path.string() + ": " + ec.message());
-    }
-  }
+  const std::filesystem::path folder = std::filesystem::path(dir) / g.robot;
+  FileSet files = {{folder / (g.robot + ".hpp"), g.header}, {folder / (g.robot + ".cpp"), g.source}};
+  if (with_latex) files.push_back({folder / (g.robot + ".tex"), g.latex});
+  write_files(files);
 }
 
 }  // namespace dhgen

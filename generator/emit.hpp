@@ -28,8 +28,12 @@ struct Generated {
 /// file gives byte-identical output.
 Generated generate(const Model& model);
 
-/// Writes <dir>/<robot>/<robot>.{hpp,cpp} (and .tex when `latex`). Each file is written
-/// to a temporary name and renamed, so a failure never leaves half a kernel behind.
+/// How many times generate() has run in this process: the kernel cache's tests check with it
+/// that a cache hit generates nothing.
+long generate_calls();
+
+/// Writes <dir>/<robot>/<robot>.{hpp,cpp} (and .tex when `latex`) all or nothing, through
+/// fresh temporaries that are never a planted file or symlink (files.hpp).
 void write_generated(const Generated& g, const std::string& dir, bool latex);
 
 }  // namespace dhgen

@@ -13,7 +13,7 @@
 
 #include "output/csv.hpp"
 #include "output/figures.hpp"
-#include "output/files.hpp"
+#include "files.hpp"
 #include "process.hpp"
 
 namespace dhgen {
