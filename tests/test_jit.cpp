@@ -1,19 +1,25 @@
 // Kernels compiled on demand (runtime/kernel_cache.hpp): a model that is not bundled is
-// generated, compiled, loaded and cached; the cache is reused; stale or corrupt entries are
-// rebuilt, never trusted (including entries built from another generator's output for the same
-// model file); a missing compiler gives the documented error.
+// generated, compiled, loaded and cached; the cache is reused without generating anything;
+// stale or corrupt entries are rebuilt, never trusted (including entries built by another
+// build of the generator for the same model file); a cache that others can write is refused;
+// symlinks are never followed; the compiler is timed out and its log capped; a missing
+// compiler gives the documented error.
 //
-// Compiling takes seconds, so the suite compiles three times: one entry shared by most tests
-// (they work on copies of it), one rebuild, and two processes racing to build one entry.
+// Compiling takes seconds, so the suite compiles four times: one entry shared by most tests
+// (they work on copies of it), two rebuilds, and two processes racing to build one entry.
+// Other compilers are shell scripts set as $CXX.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "backends.hpp"
 #include "bundled.hpp"
@@ -85,13 +91,6 @@ void write(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-/// The sha256 by which the cache identifies the generator's output for `model`
-/// (runtime/kernel_cache.hpp): of <robot>.hpp, a NUL byte and <robot>.cpp.
-std::string source_sha256(const Model& model) {
-  const Generated g = generate(model);
-  return sha256_hex(g.header + '\0' + g.source);
-}
-
 /// The value of manifest field `key`.
 std::string manifest_field(const std::string& manifest, const std::string& key) {
   const std::size_t at = manifest.find("\n" + key + " ");
@@ -156,6 +155,27 @@ void expect_error(F f, const std::string& text) {
   }
 }
 
+/// Writes an executable shell script to `path`: a stand-in for the compiler.
+void write_script(const fs::path& path, const std::string& body) {
+  write(path, "#!/bin/sh\n" + body);
+  fs::permissions(path, fs::perms::owner_all);
+}
+
+/// Whether process `pid` is still running (not gone, not a zombie) a second after a SIGKILL,
+/// which takes effect asynchronously.
+bool still_running(pid_t pid) {
+  const auto running = [pid] {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    if (!std::getline(stat, line)) return false;
+    const std::size_t paren = line.rfind(')');
+    return paren != std::string::npos && line.size() > paren + 2 && line[paren + 2] != 'Z';
+  };
+  for (int i = 0; i < 100 && running(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return running();
+}
+
 /// Names in `dir` other than the entries: build and trash directories left behind.
 std::vector<std::string> leftovers(const fs::path& dir) {
   std::vector<std::string> names;
@@ -179,8 +199,12 @@ class Jit : public ::testing::Test {
   void SetUp() override {
     use_cache(root / "cache");
     ::unsetenv("CXX");
+    ::unsetenv("DHGEN_COMPILE_TIMEOUT");
   }
-  void TearDown() override { ::unsetenv("CXX"); }
+  void TearDown() override {
+    ::unsetenv("CXX");
+    ::unsetenv("DHGEN_COMPILE_TIMEOUT");
+  }
 
   static void use_cache(const fs::path& dir) { ::setenv("DHGEN_CACHE", dir.c_str(), 1); }
 
@@ -213,16 +237,29 @@ TEST_F(Jit, UnbundledModelIsCompiledAndMatchesTheNumericReference) {
 
   const fs::path entry = kernel_cache_entry(arm3);
   EXPECT_EQ(entry.parent_path(), root / "cache");
-  const std::string source_hash = source_sha256(arm3);
+  const std::string build_id = generator_build_id();
+  ASSERT_EQ(build_id.size(), 64u);
   EXPECT_EQ(entry.filename(), "arm3-" + arm3.sha256.substr(0, 16) + "-" + generator_version() +
-                                  "-" + source_hash.substr(0, 16));
-  for (const char* file : {"arm3.hpp", "arm3.cpp", "kernel_abi.h", "source_id.cpp", "manifest",
+                                  "-" + build_id.substr(0, 16));
+  for (const char* file : {"arm3.hpp", "arm3.cpp", "kernel_abi.h", "build_id.cpp", "manifest",
                            "compile.log"})
     EXPECT_TRUE(fs::is_regular_file(entry / file)) << file;
-  EXPECT_EQ(sha256_hex(read(entry / "arm3.hpp") + '\0' + read(entry / "arm3.cpp")), source_hash);
-  EXPECT_EQ(manifest_field(read(entry / "manifest"), "source_sha256"), source_hash);
+  // The entry holds what this generator emits for the model, and records this build.
+  const Generated g = generate(arm3);
+  EXPECT_EQ(read(entry / "arm3.hpp"), g.header);
+  EXPECT_EQ(read(entry / "arm3.cpp"), g.source);
+  EXPECT_EQ(manifest_field(read(entry / "manifest"), "build_id"), build_id);
+  EXPECT_NE(read(entry / "build_id.cpp").find("\"" + build_id + "\""), std::string::npos);
   EXPECT_FALSE(library_of(entry).empty());
   EXPECT_TRUE(leftovers(root / "cache").empty());
+  // Nobody but the owner can write the root, the entry or what it holds.
+  EXPECT_EQ(fs::status(root / "cache").permissions(), fs::perms::owner_all);
+  for (const fs::path& p : {entry, library_of(entry), entry / "manifest"}) {
+    struct stat st;
+    ASSERT_EQ(::lstat(p.c_str(), &st), 0) << p;
+    EXPECT_EQ(st.st_uid, ::geteuid()) << p;
+    EXPECT_EQ(st.st_mode & (S_IWGRP | S_IWOTH), 0u) << p;
+  }
 }
 
 TEST_F(Jit, SecondCallReusesTheEntry) {
@@ -230,9 +267,11 @@ TEST_F(Jit, SecondCallReusesTheEntry) {
   const fs::path entry = kernel_cache_entry(arm3), library = library_of(entry);
   const auto library_time = fs::last_write_time(library);
   const auto manifest_time = fs::last_write_time(entry / "manifest");
-  // With no compiler at all, only a cached entry can serve the call.
+  // With no compiler at all, only a cached entry can serve the call, and it generates nothing.
   ::setenv("CXX", "/nonexistent/c++", 1);
+  const long generated = generate_calls();
   const auto again = make_kernels(arm3, "generated");
+  EXPECT_EQ(generate_calls(), generated);
   EXPECT_EQ(library_of(entry), library);
   EXPECT_EQ(fs::last_write_time(library), library_time);
   EXPECT_EQ(fs::last_write_time(entry / "manifest"), manifest_time);
@@ -297,7 +336,6 @@ TEST_F(Jit, LibraryOfAnotherModelFileIsNotTrusted) {
   ASSERT_NE(edited.sha256, arm3.sha256);
   std::string manifest = read(entry / "manifest");
   manifest.replace(manifest.find(arm3.sha256), arm3.sha256.size(), edited.sha256);
-  manifest = replace_once(manifest, source_sha256(arm3), source_sha256(edited));
   const fs::path stale = kernel_cache_entry(edited);
   fs::rename(entry, stale);
   write(stale / "manifest", manifest);
@@ -306,16 +344,16 @@ TEST_F(Jit, LibraryOfAnotherModelFileIsNotTrusted) {
   EXPECT_FALSE(fs::exists(stale));
 }
 
-TEST_F(Jit, EntryFromAnotherGeneratorOutputIsNotTrusted) {
-  // An older generator (same version number, other output) built an entry for this very model
-  // file: its arm3.cpp differs, and its manifest records that source's hash consistently.
+TEST_F(Jit, EntryFromAnotherGeneratorBuildIsNotTrusted) {
+  // Another build of the generator (same version number, other sources or templates) built an
+  // entry for this very model file: its arm3.cpp differs, and its manifest records that build.
   const fs::path entry = copy_of_arm3_entry("older-generator");
-  const std::string current = source_sha256(arm3);
+  const std::string current = generator_build_id();
+  const std::string older = sha256_hex("an older build of the generator");
   const std::string older_source = read(entry / "arm3.cpp") + "// emitted by an older generator\n";
   write(entry / "arm3.cpp", older_source);
-  const std::string older = sha256_hex(read(entry / "arm3.hpp") + '\0' + older_source);
   const std::string manifest = read(entry / "manifest");
-  ASSERT_EQ(manifest_field(manifest, "source_sha256"), current);
+  ASSERT_EQ(manifest_field(manifest, "build_id"), current);
   const std::string older_manifest = replace_once(manifest, current, older);
   write(entry / "manifest", older_manifest);
 
@@ -326,7 +364,7 @@ TEST_F(Jit, EntryFromAnotherGeneratorOutputIsNotTrusted) {
   EXPECT_FALSE(fs::exists(entry));
   EXPECT_TRUE(leftovers(entry.parent_path()).empty());
 
-  // Under the name its own output gives it, and under the generator-version-only name of
+  // Under the name its own build gives it, and under the generator-version-only name of
   // earlier caches, it is not the current entry at all and is never looked at.
   const fs::path cache = entry.parent_path();
   const std::string model_key = "arm3-" + arm3.sha256.substr(0, 16) + "-" + generator_version();
@@ -341,12 +379,12 @@ TEST_F(Jit, EntryFromAnotherGeneratorOutputIsNotTrusted) {
   }
 }
 
-TEST_F(Jit, LibraryBuiltFromOtherSourcesIsNotTrusted) {
-  // The manifest claims the current sources, consistently with its library, but the library
-  // records (in dhgen_arm3_source_sha256) that it was built from other sources.
-  const fs::path entry = copy_of_arm3_entry("other-sources");
-  const std::string current = source_sha256(arm3);
-  const std::string other = sha256_hex("other sources");
+TEST_F(Jit, LibraryBuiltByAnotherGeneratorBuildIsNotTrusted) {
+  // The manifest claims this build, consistently with its library, but the library records
+  // (in dhgen_arm3_build_id) that another build of the generator emitted its sources.
+  const fs::path entry = copy_of_arm3_entry("other-build");
+  const std::string current = generator_build_id();
+  const std::string other = sha256_hex("another build of the generator");
   const fs::path library = library_of(entry);
   const std::string bytes = replace_once(read(library), current, other);
   const std::string old_hash = sha256_hex(read(library)), new_hash = sha256_hex(bytes);
@@ -362,6 +400,140 @@ TEST_F(Jit, LibraryBuiltFromOtherSourcesIsNotTrusted) {
   ::setenv("CXX", "/nonexistent/c++", 1);
   expect_error([] { make_kernels(arm3, "generated"); }, kMissingCompiler);
   EXPECT_FALSE(fs::exists(entry));
+}
+
+TEST_F(Jit, CacheThatOthersCanWriteIsRefused) {
+  // A group-writable root: refused before anything in it is opened, with the fix in the message.
+  const fs::path entry = copy_of_arm3_entry("group-writable");
+  const fs::path cache = entry.parent_path();
+  fs::permissions(cache, fs::perms::group_write, fs::perm_options::add);
+  expect_error([] { make_kernels(arm3, "generated"); }, "writable by group or others");
+  expect_error([] { make_kernels(arm3, "generated"); }, "chmod go-w '" + cache.string() + "'");
+  fs::permissions(cache, fs::perms::group_write, fs::perm_options::remove);
+
+  // A group-writable entry, then a world-writable library and manifest in it: refused, and
+  // left as they are (the user decides).
+  for (const fs::path& p : {entry, library_of(entry), entry / "manifest"}) {
+    SCOPED_TRACE(p.string());
+    const fs::perms before = fs::status(p).permissions();
+    fs::permissions(p, p == entry ? fs::perms::group_write : fs::perms::others_write,
+                    fs::perm_options::add);
+    expect_error([] { make_kernels(arm3, "generated"); }, "chmod go-w '" + p.string() + "'");
+    EXPECT_TRUE(fs::exists(p));
+    fs::permissions(p, before);
+  }
+  expect_same_kernels(*make_kernels(arm3, "generated"), NumericReference(arm3), 2);  // fixed
+}
+
+TEST_F(Jit, CacheOwnedBySomeoneElseIsRefused) {
+  if (::geteuid() != 0) GTEST_SKIP() << "giving an entry another owner needs root";
+  const fs::path entry = copy_of_arm3_entry("foreign");
+  const uid_t other = 54321;
+  for (const fs::path& p : {entry.parent_path(), entry, library_of(entry)}) {
+    SCOPED_TRACE(p.string());
+    ASSERT_EQ(::lchown(p.c_str(), other, static_cast<gid_t>(-1)), 0);
+    expect_error([] { make_kernels(arm3, "generated"); }, "is owned by uid 54321, not by you");
+    expect_error([] { make_kernels(arm3, "generated"); }, "chown -R 0 '" + p.string() + "'");
+    EXPECT_TRUE(fs::exists(p));
+    ASSERT_EQ(::lchown(p.c_str(), 0, static_cast<gid_t>(-1)), 0);
+  }
+}
+
+TEST_F(Jit, SymlinkEntryIsReplacedNotFollowed) {
+  // A symlink where the entry goes, to a valid copy of it elsewhere: not followed (the missing
+  // compiler shows a rebuild was attempted), removed, and its target left alone.
+  const fs::path entry = copy_of_arm3_entry("symlink");
+  const fs::path elsewhere = root / "elsewhere";
+  fs::rename(entry, elsewhere);
+  fs::create_directory_symlink(elsewhere, entry);
+  ::setenv("CXX", "/nonexistent/c++", 1);
+  expect_error([] { make_kernels(arm3, "generated"); }, kMissingCompiler);
+  EXPECT_FALSE(fs::is_symlink(entry));
+  EXPECT_TRUE(fs::is_regular_file(elsewhere / "manifest"));
+
+  // A dangling symlink: rebuilt as a directory; its target is never created.
+  ::unsetenv("CXX");
+  fs::create_directory_symlink(root / "nowhere", entry);
+  expect_same_kernels(*make_kernels(arm3, "generated"), NumericReference(arm3), 5);
+  EXPECT_TRUE(fs::is_directory(fs::symlink_status(entry)));
+  EXPECT_FALSE(fs::exists(root / "nowhere"));
+}
+
+TEST_F(Jit, CompilerIsKilledAfterTheTimeLimit) {
+  // A "compiler" that starts a child and waits forever: both are killed after the limit, the
+  // error says how to allow longer, and no entry or build folder is left behind.
+  const fs::path cache = root / "timeout";
+  use_cache(cache);
+  const fs::path pids = root / "timeout-pids";
+  write_script(root / "slow-c++", "echo $$ > '" + pids.string() + "'\nsleep 60 &\necho $! >> '" +
+                                      pids.string() + "'\nwait\n");
+  ::setenv("CXX", (root / "slow-c++").c_str(), 1);
+  ::setenv("DHGEN_COMPILE_TIMEOUT", "0.5", 1);
+  expect_error([] { make_kernels(arm3, "generated"); }, "timed out after 0.5 s");
+  expect_error([] { make_kernels(arm3, "generated"); }, "set DHGEN_COMPILE_TIMEOUT");
+  std::ifstream in(pids);
+  pid_t shell = 0, child = 0;
+  ASSERT_TRUE(in >> shell >> child);
+  EXPECT_FALSE(still_running(shell));
+  EXPECT_FALSE(still_running(child));
+  EXPECT_TRUE(fs::is_directory(cache));
+  EXPECT_TRUE(fs::is_empty(cache));
+
+  for (const char* bad : {"0", "-1", "abc", "5s", "inf", "nan"}) {
+    ::setenv("DHGEN_COMPILE_TIMEOUT", bad, 1);
+    expect_error([] { make_kernels(arm3, "generated"); },
+                 "DHGEN_COMPILE_TIMEOUT='" + std::string(bad) + "': expected");
+  }
+}
+
+TEST_F(Jit, CompilerLogInAnErrorIsCapped) {
+  use_cache(root / "long-log");
+  // One line of 1 MB (the case: a 200 MB line was copied to stderr whole).
+  write_script(root / "loud-c++", "head -c 1000000 /dev/zero | tr '\\0' x\nexit 1\n");
+  ::setenv("CXX", (root / "loud-c++").c_str(), 1);
+  try {
+    make_kernels(arm3, "generated");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_LT(message.size(), 5000u);
+    EXPECT_NE(message.find("exit status 1"), std::string::npos) << message.substr(0, 300);
+    EXPECT_NE(message.find("1000000-byte log"), std::string::npos) << message.substr(0, 300);
+    EXPECT_NE(message.find("xxxxxxxx"), std::string::npos);
+  }
+  // Many short lines: the last 20.
+  write_script(root / "chatty-c++", "i=1\nwhile [ $i -le 100 ]; do echo \"line $i\"; i=$((i+1)); "
+                                    "done\nexit 1\n");
+  ::setenv("CXX", (root / "chatty-c++").c_str(), 1);
+  try {
+    make_kernels(arm3, "generated");
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("\nline 81\n"), std::string::npos) << message;
+    EXPECT_NE(message.find("\nline 100"), std::string::npos) << message;
+    EXPECT_EQ(message.find("\nline 80\n"), std::string::npos) << message;
+  }
+}
+
+TEST_F(Jit, StaleBuildFoldersAreRemoved) {
+  // Left by killed processes: a build folder and a trash folder two days old, and a build
+  // folder of a compile still running.
+  const fs::path cache = root / "stale";
+  fs::create_directories(cache);
+  fs::permissions(cache, fs::perms::owner_all);
+  use_cache(cache);
+  const auto two_days_ago = fs::file_time_type::clock::now() - std::chrono::hours(48);
+  for (const char* name : {".build-arm3-old123", ".trash-old123", ".build-arm3-new123"}) {
+    fs::create_directories(cache / name);
+    write(cache / name / "arm3.cpp", "// half written");
+  }
+  for (const char* name : {".build-arm3-old123", ".trash-old123"})
+    fs::last_write_time(cache / name, two_days_ago);
+  write_script(root / "failing-c++", "exit 1\n");
+  ::setenv("CXX", (root / "failing-c++").c_str(), 1);
+  expect_error([] { make_kernels(arm3, "generated"); }, "exit status 1");
+  EXPECT_EQ(leftovers(cache), std::vector<std::string>{".build-arm3-new123"});
 }
 
 TEST_F(Jit, MissingCompilerGivesTheDocumentedError) {
