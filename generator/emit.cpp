@@ -106,7 +106,8 @@ std::optional<char32_t> next_code_point(const std::string& text, std::size_t& i)
     c = c << 6 | (byte(i + k) & 0x3F);
   }
   const char32_t shortest[] = {0, 0, 0x80, 0x800, 0x10000};
-  if (c < shortest[length] || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF)) return ++i, std::nullopt;
+  if (c < shortest[length] || c > 0x10FFFF || (c >= 0xD800 && c <= 0xDFFF))
+    return ++i, std::nullopt;
   i += length;
   return c;
 }
@@ -255,7 +256,8 @@ Generated generate(const Model& model) {
 
 void write_generated(const Generated& g, const std::string& dir, bool with_latex) {
   const std::filesystem::path folder = std::filesystem::path(dir) / g.robot;
-  FileSet files = {{folder / (g.robot + ".hpp"), g.header}, {folder / (g.robot + ".cpp"), g.source}};
+  FileSet files = {{folder / (g.robot + ".hpp"), g.header},
+                   {folder / (g.robot + ".cpp"), g.source}};
   if (with_latex) files.push_back({folder / (g.robot + ".tex"), g.latex});
   write_files(files);
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -14,6 +15,11 @@ namespace dhgen::test {
 std::string robot_path(const std::string& name);
 /// Names of every model file under robots/, sorted.
 std::vector<std::string> bundled_model_names();
+
+/// The bytes of a file ("" when it cannot be read).
+std::string read_text(const std::filesystem::path& path);
+/// Replaces a file's contents with `text`.
+void write_text(const std::filesystem::path& path, const std::string& text);
 
 /// Reproducible random joint vectors: uniform in [-range, range].
 class RandomStates {

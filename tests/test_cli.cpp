@@ -141,9 +141,11 @@ TEST(Cli, GenerateWritesAllFilesOrNone) {
   std::filesystem::create_directories(dir / "planar2r" / "planar2r.cpp");
   const Outcome r = dhgen("generate planar2r -o " + dir.string());
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.out.find("planar2r.cpp: it exists and is not a file"), std::string::npos) << r.out;
-  EXPECT_FALSE(std::filesystem::exists(dir / "planar2r" / "planar2r.hpp"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "planar2r" / "planar2r.hpp.tmp"));
+  EXPECT_NE(r.out.find("planar2r.cpp: it exists and is not a regular file"), std::string::npos)
+      << r.out;
+  // Nothing else was written, not even a temporary.
+  for (const auto& file : std::filesystem::directory_iterator(dir / "planar2r"))
+    EXPECT_EQ(file.path().filename(), "planar2r.cpp");
 }
 
 }  // namespace

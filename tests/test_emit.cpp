@@ -8,8 +8,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <cstdio>
 
 #include "emit.hpp"
 #include "process.hpp"
@@ -20,20 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
 /// planar2r's model file under another robot name: not bundled, so `eval` compiles it.
 std::string unbundled_model_text() {
-  std::string text = read(test::robot_path("planar2r"));
+  std::string text = test::read_text(test::robot_path("planar2r"));
   const std::size_t at = text.find("name: planar2r\n");
   EXPECT_NE(at, std::string::npos);
   return text.replace(at, 15, "name: armx\n");
@@ -109,11 +97,12 @@ TEST(Emit, HostileFileNamesAndDescriptionsReachEveryFileAsPrintableAscii) {
 }
 
 TEST(Emit, GenerateDoesNotFollowAPlantedTemporaryFile) {
-  const fs::path dir = fs::temp_directory_path() / ("dhgen-test-emit-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("dhgen-test-emit-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "out" / "armx");
-  write(dir / "armx.yaml", unbundled_model_text());
-  write(dir / "victim", "precious\n");
+  test::write_text(dir / "armx.yaml", unbundled_model_text());
+  test::write_text(dir / "victim", "precious\n");
   // The names the previous writer used for its temporaries, planted as symlinks to a victim.
   for (const char* ext : {".hpp", ".cpp", ".tex"})
     fs::create_symlink(dir / "victim", dir / "out" / "armx" / ("armx" + std::string(ext) + ".tmp"));
@@ -125,11 +114,11 @@ TEST(Emit, GenerateDoesNotFollowAPlantedTemporaryFile) {
   };
   generate_into(dir / "out");
   generate_into(dir / "reference");  // an empty folder
-  EXPECT_EQ(read(dir / "victim"), "precious\n");
+  EXPECT_EQ(test::read_text(dir / "victim"), "precious\n");
   for (const char* ext : {".hpp", ".cpp", ".tex"}) {
     const std::string file = "armx" + std::string(ext);
-    const std::string out = read(dir / "out" / "armx" / file);
-    const std::string reference = read(dir / "reference" / "armx" / file);
+    const std::string out = test::read_text(dir / "out" / "armx" / file);
+    const std::string reference = test::read_text(dir / "reference" / "armx" / file);
     EXPECT_FALSE(fs::is_symlink(dir / "out" / "armx" / file)) << file;
     EXPECT_GT(out.size(), 1000u) << file;
     // The .tex's term order differs from run to run; its banner and size do not.
@@ -149,22 +138,23 @@ TEST(Emit, EvalOfAModelWhoseNameHoldsCodeRunsNoneOfIt) {
       "arm\n#ifndef P\n#define P\n#include <cstdlib>\nstatic int x = std::system(\"touch owned\");"
       "\n#endif\n#pragma x.yaml",
       "arm\r#include <cstdlib>\rstatic int x = std::system(\"touch owned\");\r#pragma x.yaml"};
-  const fs::path base = fs::temp_directory_path() / ("dhgen-test-owned-" + std::to_string(::getpid()));
+  const fs::path base =
+      fs::temp_directory_path() / ("dhgen-test-owned-" + std::to_string(::getpid()));
   for (std::size_t i = 0; i < std::size(names); ++i) {
     SCOPED_TRACE(i);
     const fs::path dir = base / std::to_string(i);
     fs::remove_all(dir);
     fs::create_directories(dir / "work");
-    write(dir / "work" / names[i], unbundled_model_text());
+    test::write_text(dir / "work" / names[i], unbundled_model_text());
     ::setenv("DHGEN_CACHE", (dir / "cache").c_str(), 1);  // its own: the file name is compiled in
     ProcessOptions options;
     options.directory = dir / "work";
     options.log = dir / "log";
     const ProcessResult r =
         run_process({DHGEN_BINARY, "eval", names[i], "--q", "0.1,0.2"}, options);
-    EXPECT_TRUE(r.ok()) << r.describe(options) << "\n" << read(dir / "log");
-    EXPECT_NE(read(dir / "log").find("armx (generated backend)"), std::string::npos)
-        << read(dir / "log");
+    EXPECT_TRUE(r.ok()) << r.describe(options) << "\n" << test::read_text(dir / "log");
+    EXPECT_NE(test::read_text(dir / "log").find("armx (generated backend)"), std::string::npos)
+        << test::read_text(dir / "log");
     EXPECT_FALSE(fs::exists(dir / "work" / "owned"));
     EXPECT_FALSE(fs::exists(dir / "cache" / "owned"));
   }

@@ -18,7 +18,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "backends.hpp"
@@ -80,17 +79,6 @@ links:
     inertia: [0.003, 0.003, 0.0005]
 )";
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
 /// The value of manifest field `key`.
 std::string manifest_field(const std::string& manifest, const std::string& key) {
   const std::size_t at = manifest.find("\n" + key + " ");
@@ -144,20 +132,29 @@ void expect_same_kernels(const Kernels& a, const Kernels& b, int states) {
   }
 }
 
+/// The message of the std::runtime_error `f` throws; a test failure if it throws none.
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error";
+  return {};
+}
+
 /// Runs `f` expecting a std::runtime_error whose message contains `text`.
 template <class F>
 void expect_error(F f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one saying '" << text << "'";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-  }
+  const std::string message = error_of(f);
+  EXPECT_NE(message.find(text), std::string::npos) << "expected an error saying '" << text
+                                                   << "', got: " << message;
 }
 
 /// Writes an executable shell script to `path`: a stand-in for the compiler.
 void write_script(const fs::path& path, const std::string& body) {
-  write(path, "#!/bin/sh\n" + body);
+  test::write_text(path, "#!/bin/sh\n" + body);
   fs::permissions(path, fs::perms::owner_all);
 }
 
@@ -190,7 +187,7 @@ class Jit : public ::testing::Test {
     std::string dir = (fs::temp_directory_path() / "dhgen-test-jit-XXXXXX").string();
     ASSERT_NE(::mkdtemp(dir.data()), nullptr);
     root = dir;
-    write(root / "arm3.yaml", kArm3);
+    test::write_text(root / "arm3.yaml", kArm3);
     arm3 = load_model((root / "arm3.yaml").string());
   }
   static void TearDownTestSuite() { fs::remove_all(root); }
@@ -246,10 +243,11 @@ TEST_F(Jit, UnbundledModelIsCompiledAndMatchesTheNumericReference) {
     EXPECT_TRUE(fs::is_regular_file(entry / file)) << file;
   // The entry holds what this generator emits for the model, and records this build.
   const Generated g = generate(arm3);
-  EXPECT_EQ(read(entry / "arm3.hpp"), g.header);
-  EXPECT_EQ(read(entry / "arm3.cpp"), g.source);
-  EXPECT_EQ(manifest_field(read(entry / "manifest"), "build_id"), build_id);
-  EXPECT_NE(read(entry / "build_id.cpp").find("\"" + build_id + "\""), std::string::npos);
+  EXPECT_EQ(test::read_text(entry / "arm3.hpp"), g.header);
+  EXPECT_EQ(test::read_text(entry / "arm3.cpp"), g.source);
+  EXPECT_EQ(manifest_field(test::read_text(entry / "manifest"), "build_id"), build_id);
+  EXPECT_NE(test::read_text(entry / "build_id.cpp").find("\"" + build_id + "\""),
+            std::string::npos);
   EXPECT_FALSE(library_of(entry).empty());
   EXPECT_TRUE(leftovers(root / "cache").empty());
   // Nobody but the owner can write the root, the entry or what it holds.
@@ -288,19 +286,19 @@ TEST_F(Jit, BundledModelIsNotCompiled) {
 TEST_F(Jit, TruncatedLibraryIsRebuilt) {
   const fs::path entry = copy_of_arm3_entry("truncated");
   const fs::path library = library_of(entry);
-  const std::string bytes = read(library);
-  write(library, bytes.substr(0, bytes.size() / 2));
+  const std::string bytes = test::read_text(library);
+  test::write_text(library, bytes.substr(0, bytes.size() / 2));
 
   expect_same_kernels(*make_kernels(arm3, "generated"), NumericReference(arm3), 20);
-  EXPECT_EQ(read(library_of(entry)), bytes);  // rebuilt (the compiler is deterministic)
+  EXPECT_EQ(test::read_text(library_of(entry)), bytes);  // rebuilt (the compiler is deterministic)
   EXPECT_TRUE(leftovers(entry.parent_path()).empty());
 }
 
 TEST_F(Jit, GarbledManifestIsNotTrusted) {
   const fs::path entry = copy_of_arm3_entry("garbled");
-  std::string manifest = read(entry / "manifest");
+  std::string manifest = test::read_text(entry / "manifest");
   manifest[manifest.find("library_sha256 ") + 20] ^= 1;
-  write(entry / "manifest", manifest);
+  test::write_text(entry / "manifest", manifest);
   // The entry must be rebuilt, which the missing compiler makes visible.
   ::setenv("CXX", "/nonexistent/c++", 1);
   expect_error([] { make_kernels(arm3, "generated"); }, kMissingCompiler);
@@ -312,17 +310,17 @@ TEST_F(Jit, UnloadableLibraryIsNotTrusted) {
   // A manifest consistent with its library, which is not a shared object.
   const fs::path entry = copy_of_arm3_entry("unloadable");
   const fs::path library = library_of(entry);
-  std::string manifest = read(entry / "manifest");
+  std::string manifest = test::read_text(entry / "manifest");
   const std::string old_hash = manifest.substr(manifest.find("library_sha256 ") + 15, 64);
   const std::string junk = "not an ELF file";
   const std::string new_hash = sha256_hex(junk);
   fs::remove(library);
-  write(entry / ("arm3-" + new_hash.substr(0, 16) + ".so"), junk);
+  test::write_text(entry / ("arm3-" + new_hash.substr(0, 16) + ".so"), junk);
   for (const std::string& h : {old_hash.substr(0, 16), old_hash}) {
     const std::size_t at = manifest.find(h);
     manifest.replace(at, h.size(), new_hash.substr(0, h.size()));
   }
-  write(entry / "manifest", manifest);
+  test::write_text(entry / "manifest", manifest);
   ::setenv("CXX", "/nonexistent/c++", 1);
   expect_error([] { make_kernels(arm3, "generated"); }, kMissingCompiler);
   EXPECT_FALSE(fs::exists(entry));
@@ -334,11 +332,11 @@ TEST_F(Jit, LibraryOfAnotherModelFileIsNotTrusted) {
   const fs::path entry = copy_of_arm3_entry("stale");
   const Model edited = load_model_text(std::string(kArm3) + "# edited\n", "edited.yaml");
   ASSERT_NE(edited.sha256, arm3.sha256);
-  std::string manifest = read(entry / "manifest");
+  std::string manifest = test::read_text(entry / "manifest");
   manifest.replace(manifest.find(arm3.sha256), arm3.sha256.size(), edited.sha256);
   const fs::path stale = kernel_cache_entry(edited);
   fs::rename(entry, stale);
-  write(stale / "manifest", manifest);
+  test::write_text(stale / "manifest", manifest);
   ::setenv("CXX", "/nonexistent/c++", 1);
   expect_error([&] { make_kernels(edited, "generated"); }, kMissingCompiler);
   EXPECT_FALSE(fs::exists(stale));
@@ -350,12 +348,13 @@ TEST_F(Jit, EntryFromAnotherGeneratorBuildIsNotTrusted) {
   const fs::path entry = copy_of_arm3_entry("older-generator");
   const std::string current = generator_build_id();
   const std::string older = sha256_hex("an older build of the generator");
-  const std::string older_source = read(entry / "arm3.cpp") + "// emitted by an older generator\n";
-  write(entry / "arm3.cpp", older_source);
-  const std::string manifest = read(entry / "manifest");
+  const std::string older_source =
+      test::read_text(entry / "arm3.cpp") + "// emitted by an older generator\n";
+  test::write_text(entry / "arm3.cpp", older_source);
+  const std::string manifest = test::read_text(entry / "manifest");
   ASSERT_EQ(manifest_field(manifest, "build_id"), current);
   const std::string older_manifest = replace_once(manifest, current, older);
-  write(entry / "manifest", older_manifest);
+  test::write_text(entry / "manifest", older_manifest);
 
   // Under the name the current key gives it, it is discarded: the missing compiler shows that
   // a rebuild was attempted instead of the entry being loaded.
@@ -371,8 +370,8 @@ TEST_F(Jit, EntryFromAnotherGeneratorBuildIsNotTrusted) {
   for (const fs::path& dir : {cache / (model_key + "-" + older.substr(0, 16)), cache / model_key}) {
     SCOPED_TRACE(dir.filename().string());
     fs::copy(root / "cache" / entry.filename(), dir, fs::copy_options::recursive);
-    write(dir / "arm3.cpp", older_source);
-    write(dir / "manifest", older_manifest);
+    test::write_text(dir / "arm3.cpp", older_source);
+    test::write_text(dir / "manifest", older_manifest);
     ASSERT_NE(kernel_cache_entry(arm3), dir);
     expect_error([] { make_kernels(arm3, "generated"); }, kMissingCompiler);
     EXPECT_TRUE(fs::exists(dir));  // not the current entry: left alone
@@ -386,17 +385,17 @@ TEST_F(Jit, LibraryBuiltByAnotherGeneratorBuildIsNotTrusted) {
   const std::string current = generator_build_id();
   const std::string other = sha256_hex("another build of the generator");
   const fs::path library = library_of(entry);
-  const std::string bytes = replace_once(read(library), current, other);
-  const std::string old_hash = sha256_hex(read(library)), new_hash = sha256_hex(bytes);
+  const std::string bytes = replace_once(test::read_text(library), current, other);
+  const std::string old_hash = sha256_hex(test::read_text(library)), new_hash = sha256_hex(bytes);
   fs::remove(library);
-  write(entry / ("arm3-" + new_hash.substr(0, 16) + ".so"), bytes);
-  std::string manifest = read(entry / "manifest");
+  test::write_text(entry / ("arm3-" + new_hash.substr(0, 16) + ".so"), bytes);
+  std::string manifest = test::read_text(entry / "manifest");
   for (const std::string& h : {old_hash.substr(0, 16), old_hash}) {
     const std::size_t at = manifest.find(h);
     ASSERT_NE(at, std::string::npos);
     manifest.replace(at, h.size(), new_hash.substr(0, h.size()));
   }
-  write(entry / "manifest", manifest);
+  test::write_text(entry / "manifest", manifest);
   ::setenv("CXX", "/nonexistent/c++", 1);
   expect_error([] { make_kernels(arm3, "generated"); }, kMissingCompiler);
   EXPECT_FALSE(fs::exists(entry));
@@ -491,29 +490,20 @@ TEST_F(Jit, CompilerLogInAnErrorIsCapped) {
   // One line of 1 MB (the issue's case: a 200 MB line was copied to stderr whole).
   write_script(root / "loud-c++", "head -c 1000000 /dev/zero | tr '\\0' x\nexit 1\n");
   ::setenv("CXX", (root / "loud-c++").c_str(), 1);
-  try {
-    make_kernels(arm3, "generated");
-    ADD_FAILURE() << "no error";
-  } catch (const std::runtime_error& e) {
-    const std::string message = e.what();
-    EXPECT_LT(message.size(), 5000u);
-    EXPECT_NE(message.find("exit status 1"), std::string::npos) << message.substr(0, 300);
-    EXPECT_NE(message.find("1000000-byte log"), std::string::npos) << message.substr(0, 300);
-    EXPECT_NE(message.find("xxxxxxxx"), std::string::npos);
-  }
+  const std::string loud = error_of([] { make_kernels(arm3, "generated"); });
+  EXPECT_LT(loud.size(), 5000u);
+  EXPECT_NE(loud.find("exit status 1"), std::string::npos) << loud.substr(0, 300);
+  EXPECT_NE(loud.find("1000000-byte log"), std::string::npos) << loud.substr(0, 300);
+  EXPECT_NE(loud.find("xxxxxxxx"), std::string::npos);
+
   // Many short lines: the last 20.
   write_script(root / "chatty-c++", "i=1\nwhile [ $i -le 100 ]; do echo \"line $i\"; i=$((i+1)); "
                                     "done\nexit 1\n");
   ::setenv("CXX", (root / "chatty-c++").c_str(), 1);
-  try {
-    make_kernels(arm3, "generated");
-    ADD_FAILURE() << "no error";
-  } catch (const std::runtime_error& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find("\nline 81\n"), std::string::npos) << message;
-    EXPECT_NE(message.find("\nline 100"), std::string::npos) << message;
-    EXPECT_EQ(message.find("\nline 80\n"), std::string::npos) << message;
-  }
+  const std::string chatty = error_of([] { make_kernels(arm3, "generated"); });
+  EXPECT_NE(chatty.find("\nline 81\n"), std::string::npos) << chatty;
+  EXPECT_NE(chatty.find("\nline 100"), std::string::npos) << chatty;
+  EXPECT_EQ(chatty.find("\nline 80\n"), std::string::npos) << chatty;
 }
 
 TEST_F(Jit, StaleBuildFoldersAreRemoved) {
@@ -526,7 +516,7 @@ TEST_F(Jit, StaleBuildFoldersAreRemoved) {
   const auto two_days_ago = fs::file_time_type::clock::now() - std::chrono::hours(48);
   for (const char* name : {".build-arm3-old123", ".trash-old123", ".build-arm3-new123"}) {
     fs::create_directories(cache / name);
-    write(cache / name / "arm3.cpp", "// half written");
+    test::write_text(cache / name / "arm3.cpp", "// half written");
   }
   for (const char* name : {".build-arm3-old123", ".trash-old123"})
     fs::last_write_time(cache / name, two_days_ago);
@@ -557,7 +547,7 @@ TEST_F(Jit, MissingCompilerGivesTheDocumentedError) {
 TEST_F(Jit, ConcurrentBuildsOfOneEntryAgree) {
   // A bundled robot's name with another link length: compiled, and it must not be confused
   // with the compiled-in kernels of the same name.
-  std::string text = read(test::robot_path("planar2r"));
+  std::string text = test::read_text(test::robot_path("planar2r"));
   const std::size_t at = text.find("l1: 0.25");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 8, "l1: 0.35");
