@@ -178,14 +178,14 @@ std::string latex(const Model& model, const Chain& chain, const std::vector<Kern
   return os.str();
 }
 
-std::atomic<long> generated_count{0};
+std::atomic<long> calls_of_generate{0};
 
 }  // namespace
 
-long generate_calls() { return generated_count; }
+long generate_calls() { return calls_of_generate; }
 
 Generated generate(const Model& model) {
-  ++generated_count;
+  ++calls_of_generate;
   const auto start = std::chrono::steady_clock::now();
   const Chain chain = build_chain(model);
   const std::vector<KernelProgram> kernels = derive_kernels(chain);
@@ -198,7 +198,8 @@ Generated generate(const Model& model) {
   data.set("version", generator_version());
   data.set("source", source_name(model));
   data.set("sha256", model.sha256);
-  data.set("description", comment_text(model.description.empty() ? model.name : model.description));
+  data.set("description",
+           comment_text(model.description.empty() ? model.name : model.description));
   data.set("dof", std::to_string(model.dof()));
   data.set("task_rows", std::to_string(model.task.size()));
   data.set("frame_count", std::to_string(model.links.size()));

@@ -67,13 +67,13 @@ void require_private(const fs::path& path, const struct stat& st) {
     throw std::runtime_error(
         "refusing the kernel cache: " + path.string() + " is owned by uid " +
         std::to_string(st.st_uid) + ", not by you (uid " + std::to_string(me) + ")" + risk +
-        ". Remove it (rm -r " + shell_quoted(path) + "), take it over (chown -R " +
+        ". Remove it (rm -r " + shell_quoted(path) + "), take it over (sudo chown -R " +
         std::to_string(me) + " " + shell_quoted(path) +
         ") or set DHGEN_CACHE to a directory of your own");
   if (st.st_mode & (S_IWGRP | S_IWOTH))
     throw std::runtime_error(fmt::format(
         "refusing the kernel cache: {} is writable by group or others (mode {:04o}){}. Run: "
-        "chmod go-w {}",
+        "chmod go-w {}, or set DHGEN_CACHE to a directory of your own",
         path.string(), st.st_mode & 07777, risk, shell_quoted(path)));
 }
 

@@ -432,7 +432,7 @@ TEST_F(Jit, CacheOwnedBySomeoneElseIsRefused) {
     SCOPED_TRACE(p.string());
     ASSERT_EQ(::lchown(p.c_str(), other, static_cast<gid_t>(-1)), 0);
     expect_error([] { make_kernels(arm3, "generated"); }, "is owned by uid 54321, not by you");
-    expect_error([] { make_kernels(arm3, "generated"); }, "chown -R 0 '" + p.string() + "'");
+    expect_error([] { make_kernels(arm3, "generated"); }, "sudo chown -R 0 '" + p.string() + "'");
     EXPECT_TRUE(fs::exists(p));
     ASSERT_EQ(::lchown(p.c_str(), 0, static_cast<gid_t>(-1)), 0);
   }
