@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "cli.hpp"
-#include "output/files.hpp"
+#include "files.hpp"
 #include "output/urdf.hpp"
 
 namespace dhgen::cli {
