@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -164,6 +165,28 @@ IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
 IkSolution ik_solve(const Model& model, const Kernels& kernels, const Eigen::VectorXd& target,
                     const std::string& branch, const Eigen::VectorXd& q0 = {},
                     IkOptions options = {});
+
+/// ik_solve prepared once for many targets (workspace maps): the model is evaluated and its
+/// structure checked at construction, and a closed-form solve allocates nothing. solve() gives
+/// the same q as ik_solve on the same branch (the same formulas), but none of its report:
+/// it returns false instead of throwing when the target is unreachable or the solution is
+/// outside the joint limits. The "numeric" branch runs ik_numeric from `q0` (ik_solve's
+/// default start when empty) for every target. Thread-safe: solve() is const.
+class IkSolver {
+ public:
+  IkSolver(const Model& model, const Kernels& kernels, const std::string& branch,
+           const Eigen::VectorXd& q0 = {}, IkOptions options = {});
+  ~IkSolver();
+  IkSolver(IkSolver&&) noexcept;
+  /// q (dof() values) for `target` (task rows of the model); false when unreachable.
+  bool solve(const double* target, double* q) const;
+  const std::string& branch() const { return branch_; }
+
+ private:
+  struct Impl;
+  std::string branch_;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Branch names ik_solve accepts for `model`: its closed-form branches, if a closed form fits
 /// it, then "numeric".
