@@ -154,6 +154,62 @@ double arc_distance(double r, double w, double radius, double c) {
   return std::hypot(r - c, std::abs(w) - std::sqrt(std::max(0.0, radius * radius - c * c)));
 }
 
+/// The 2R closed form (ik_planar2r) for a target within reach (c2 is clamped).
+Eigen::Vector2d planar2r_angles(double a1, double a2, const Eigen::Vector2d& target, Branch2R branch) {
+  const double r = target.norm();
+  const double c2 = std::clamp((r * r - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
+  const double q2 = (branch == Branch2R::elbow_down ? 1 : -1) * std::acos(c2);
+  const double q1 = std::atan2(target.y(), target.x()) -
+                    std::atan2(a2 * std::sin(q2), a1 + a2 * std::cos(q2));
+  return Eigen::Vector2d(wrap(q1), q2);
+}
+
+/// Where a wrist-centre target lies relative to the PUMA-3 workspace (ik_puma3).
+struct Puma3Place {
+  bool inside = false;
+  double to_outer = 0, to_inner = 0, boundary = 0;  // distances (m); boundary: the least
+};
+
+/// The PUMA-3 closed form's lengths (ik.hpp: h, g, k, l, f, L, beta) and offsets.
+struct Puma3Geometry {
+  double h, g, k, l, f, L, beta, offset[3];
+  explicit Puma3Geometry(const NumericModel& model)
+      : h(model.links[0].d), g(model.links[1].d), k(model.links[1].a), l(model.links[2].a),
+        f(model.links[3].d), L(std::hypot(l, f)), beta(std::atan2(f, l)),
+        offset{model.links[0].theta, model.links[1].theta, model.links[2].theta} {}
+
+  // Workspace in the meridian half-plane (r, w) = (|p_xy|, z − h): the shell
+  // inner <= |(r, w)| <= outer with r >= |g|, minus the cylinder r < |g|.
+  Puma3Place place(const Eigen::Vector3d& target) const {
+    const double r = std::hypot(target.x(), target.y()), w = target.z() - h, c = std::abs(g);
+    const double outer = std::hypot(g, k + L), inner = std::hypot(g, k - L);
+    Puma3Place p;
+    p.to_outer = arc_distance(r, w, outer, c);
+    p.to_inner = arc_distance(r, w, inner, c);
+    const double to_cylinder =
+        std::hypot(r - c, std::abs(w) - std::clamp(std::abs(w), std::abs(k - L), k + L));
+    p.boundary = std::min({p.to_outer, p.to_inner, to_cylinder});
+    const double radius = std::hypot(r, w);
+    p.inside = r >= c && radius >= inner && radius <= outer;
+    return p;
+  }
+
+  Eigen::Vector3d angles(const Eigen::Vector3d& target, Puma3Branch branch) const {
+    const bool right = branch == Puma3Branch::right_up || branch == Puma3Branch::right_down;
+    const bool up = branch == Puma3Branch::left_up || branch == Puma3Branch::right_up;
+    const double arm = right ? 1.0 : -1.0;
+    const double r = std::hypot(target.x(), target.y()), w = target.z() - h;
+    const double rho2 = std::max(0.0, r * r - g * g), rho = arm * std::sqrt(rho2);
+    const double th1 = std::atan2(g * target.x() + rho * target.y(), rho * target.x() - g * target.y());
+    // Planar 2R (k, L) in the arm plane; elbow-up <=> rho sin(phi) < 0 (see ik.hpp).
+    const double cos_phi = std::clamp((rho2 + w * w - k * k - L * L) / (2 * k * L), -1.0, 1.0);
+    const double sin_phi = (up ? -arm : arm) * std::sqrt(1 - cos_phi * cos_phi);
+    const double th2 = std::atan2(w, rho) - std::atan2(L * sin_phi, k + L * cos_phi);
+    const double th3 = std::atan2(sin_phi, cos_phi) - beta;
+    return Eigen::Vector3d(wrap(th1 - offset[0]), wrap(th2 - offset[1]), wrap(th3 - offset[2]));
+  }
+};
+
 void validate(const IkOptions& o) {
   if (!(o.tolerance > 0) || !(o.boundary_tolerance >= 0) || !(o.singular_threshold >= 0) ||
       o.max_iterations < 1)
@@ -403,12 +459,9 @@ IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target,
     throw UnreachableTarget(where + num(inner - r) + " m inside the inner boundary r = " +
                                 num(inner) + " m of planar 2R '" + model.name + "'",
                             inner - r);
-  const double c2 = std::clamp((r * r - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
-  const double q2 = (branch == Branch2R::elbow_down ? 1 : -1) * std::acos(c2);
-  const double q1 = std::atan2(target.y(), target.x()) -
-                    std::atan2(a2 * std::sin(q2), a1 + a2 * std::cos(q2));
-  return closed_form_report(model, Eigen::Vector2d(wrap(q1), q2), target, to_string(branch),
-                            std::min(std::abs(r - outer), std::abs(r - inner)), options);
+  return closed_form_report(model, planar2r_angles(a1, a2, target, branch), target,
+                            to_string(branch), std::min(std::abs(r - outer), std::abs(r - inner)),
+                            options);
 }
 
 IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Puma3Branch branch,
@@ -416,21 +469,12 @@ IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Pu
   require_fit(puma3_mismatch(model), "ik_puma3", model);
   validate(options);
   require_finite(target, "target");
-  const double h = model.links[0].d, g = model.links[1].d, k = model.links[1].a;
-  const double l = model.links[2].a, f = model.links[3].d;
-  const double L = std::hypot(l, f), beta = std::atan2(f, l);
-
-  // Workspace in the meridian half-plane (r, w) = (|p_xy|, z − h): the shell
-  // inner <= |(r, w)| <= outer with r >= |g|.
-  const double r = std::hypot(target.x(), target.y()), w = target.z() - h, c = std::abs(g);
-  const double outer = std::hypot(g, k + L), inner = std::hypot(g, k - L);
-  const double to_outer = arc_distance(r, w, outer, c), to_inner = arc_distance(r, w, inner, c);
-  const double to_cylinder =
-      std::hypot(r - c, std::abs(w) - std::clamp(std::abs(w), std::abs(k - L), k + L));
-  const double boundary = std::min({to_outer, to_inner, to_cylinder});
-  const double radius = std::hypot(r, w);
-  const bool inside = r >= c && radius >= inner && radius <= outer;
-  if (!inside && boundary > options.boundary_tolerance) {
+  const Puma3Geometry p(model);
+  const double h = p.h, g = p.g, k = p.k, L = p.L;
+  const Puma3Place place = p.place(target);
+  const double boundary = place.boundary, to_outer = place.to_outer, to_inner = place.to_inner;
+  const double outer = std::hypot(g, k + L), inner = std::hypot(g, k - L), c = std::abs(g);
+  if (!place.inside && boundary > options.boundary_tolerance) {
     const std::string sphere = " m about the shoulder (0, 0, " + num(h) + ")";
     std::string nearest;
     if (boundary == to_outer)
@@ -447,19 +491,8 @@ IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Pu
                             boundary);
   }
 
-  const bool right = branch == Puma3Branch::right_up || branch == Puma3Branch::right_down;
-  const bool up = branch == Puma3Branch::left_up || branch == Puma3Branch::right_up;
-  const double arm = right ? 1.0 : -1.0;
-  const double rho2 = std::max(0.0, r * r - g * g), rho = arm * std::sqrt(rho2);
-  const double th1 = std::atan2(g * target.x() + rho * target.y(), rho * target.x() - g * target.y());
-  // Planar 2R (k, L) in the arm plane; elbow-up <=> rho sin(phi) < 0 (see ik.hpp).
-  const double cos_phi = std::clamp((rho2 + w * w - k * k - L * L) / (2 * k * L), -1.0, 1.0);
-  const double sin_phi = (up ? -arm : arm) * std::sqrt(1 - cos_phi * cos_phi);
-  const double th2 = std::atan2(w, rho) - std::atan2(L * sin_phi, k + L * cos_phi);
-  const double th3 = std::atan2(sin_phi, cos_phi) - beta;
-  const Eigen::Vector3d q(wrap(th1 - model.links[0].theta), wrap(th2 - model.links[1].theta),
-                          wrap(th3 - model.links[2].theta));
-  return closed_form_report(model, q, target, to_string(branch), boundary, options);
+  return closed_form_report(model, p.angles(target, branch), target, to_string(branch), boundary,
+                            options);
 }
 
 IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
@@ -592,6 +625,90 @@ IkSolution ik_solve(const Model& model, const Kernels& kernels, const VectorXd& 
                               num(options.limits.lower[i]) + ", " + num(options.limits.upper[i]) +
                               "]; use branch \"numeric\" from a start within the limits");
   return solution;
+}
+
+struct IkSolver::Impl {
+  const Kernels& kernels;
+  std::vector<int> task;
+  IkOptions options;
+  VectorXd q0;                        // numeric branch: the start of every solve
+  std::optional<Branch2R> planar;     // closed forms: the branch and the model's lengths
+  std::optional<Puma3Branch> puma;
+  double a1 = 0, a2 = 0;
+  std::optional<Puma3Geometry> geometry;
+
+  bool within_limits(const double* q) const {
+    for (int i = 0; i < kernels.dof(); ++i)
+      if (q[i] < options.limits.lower[i] || q[i] > options.limits.upper[i]) return false;
+    return true;
+  }
+};
+
+IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string& branch,
+                   const VectorXd& q0, IkOptions options)
+    : branch_(branch) {
+  if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
+    throw std::invalid_argument("IkSolver: kernels (" + kernels.backend() + ") do not match model '" +
+                                model.name + "'");
+  validate(options);
+  if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
+    options.limits = joint_limits(model);
+  validate(options.limits, model.dof());
+  impl_.reset(new Impl{kernels, model.task, options, q0, {}, {}, 0, 0, {}});
+  const NumericModel numeric = evaluate_model(model);
+  if (branch == "numeric") {
+    if (q0.size() != 0) {
+      require_state(kernels, q0, "q0");
+      return;
+    }
+    VectorXd start = VectorXd::Zero(model.dof());  // as ik_solve: mid-range, 0 elsewhere
+    for (int i = 0; i < model.dof(); ++i)
+      if (std::isfinite(options.limits.lower[i]) && std::isfinite(options.limits.upper[i]))
+        start[i] = (options.limits.lower[i] + options.limits.upper[i]) / 2;
+    impl_->q0 = project(start, options.limits);
+  } else if ((impl_->planar = parse_branch2r(branch))) {
+    require_fit(planar2r_mismatch(numeric), "ik_planar2r", numeric);
+    impl_->a1 = numeric.links[0].a;
+    impl_->a2 = numeric.links[1].a;
+  } else if ((impl_->puma = parse_puma3_branch(branch))) {
+    require_fit(puma3_mismatch(numeric), "ik_puma3", numeric);
+    impl_->geometry.emplace(numeric);
+  } else {
+    std::string valid;
+    for (const std::string& name : ik_branch_names(model)) valid += (valid.empty() ? "" : ", ") + name;
+    throw std::invalid_argument("unknown IK branch '" + branch + "' for model '" + model.name +
+                                "'; expected one of: " + valid);
+  }
+}
+
+IkSolver::~IkSolver() = default;
+IkSolver::IkSolver(IkSolver&&) noexcept = default;
+
+bool IkSolver::solve(const double* target, double* q) const {
+  const Impl& s = *impl_;
+  const double tolerance = s.options.boundary_tolerance;
+  if (s.planar) {
+    const Eigen::Vector2d t(target[0], target[1]);
+    const double r = t.norm();
+    if (r - (s.a1 + s.a2) > tolerance || std::abs(s.a1 - s.a2) - r > tolerance) return false;
+    Eigen::Map<Eigen::Vector2d>{q} = planar2r_angles(s.a1, s.a2, t, *s.planar);
+    return s.within_limits(q);
+  }
+  if (s.puma) {
+    const Eigen::Vector3d t(target[0], target[1], target[2]);
+    const Puma3Place place = s.geometry->place(t);
+    if (!place.inside && place.boundary > tolerance) return false;
+    Eigen::Map<Eigen::Vector3d>{q} = s.geometry->angles(t, *s.puma);
+    return s.within_limits(q);
+  }
+  IkOptions options = s.options;
+  options.require_convergence = false;
+  const int n = s.kernels.dof();
+  const IkSolution solution = ik_numeric(
+      s.kernels, s.task, Eigen::Map<const VectorXd>(target, static_cast<Eigen::Index>(s.task.size())),
+      s.q0, options);
+  Eigen::Map<VectorXd>{q, n} = solution.q;
+  return solution.converged;
 }
 
 JointRates inverse_velocity(const Kernels& kernels, const VectorXd& q, const VectorXd& ud,

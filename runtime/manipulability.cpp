@@ -20,7 +20,7 @@ constexpr double zero_component = 1e-12;
 
 // Task maps have at most 3 rows; joint-space matrices at most kMaxJoints rows and columns.
 // Fixed maximum sizes keep a whole report on the stack (bench/bench_ellipse.cpp).
-constexpr int kMaxJoints = 16;
+constexpr int kMaxJoints = max_report_joints;
 using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxJoints>;
 using JointMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
@@ -83,7 +83,8 @@ Eigen::VectorXd singular_values(const Eigen::MatrixXd& G) {
   return svd_of(G).s;
 }
 
-bool is_singular(const Eigen::VectorXd& s) {
+template <class Vector>
+bool is_singular(const Vector& s) {
   return s.size() == 0 || s(0) == 0.0 || s(s.size() - 1) <= singular_ratio * s(0);
 }
 
@@ -227,9 +228,9 @@ Eigen::VectorXd canonical_axis(const Eigen::VectorXd& v) {
 
 namespace {
 
-Ellipsoid ellipsoid_of_svd(const MapSvd& svd) {
+void ellipsoid_of_svd(const MapSvd& svd, EllipsoidValues& e) {
   const int m = static_cast<int>(svd.s.size());
-  Ellipsoid e;
+  e.kappa_r = 0;
   e.semi_axes = svd.s;
   e.axes = svd.U;
   for (int c = 0; c < m; ++c) {
@@ -249,14 +250,31 @@ Ellipsoid ellipsoid_of_svd(const MapSvd& svd) {
     const bool flip = e.axes(1, 0) < 0 || (e.axes(1, 0) == 0 && e.axes(0, 0) < 0);
     if (flip) e.axes.col(0) = -e.axes.col(0);
     e.axes.col(0).array() += 0.0;
-    e.angles = Eigen::VectorXd::Constant(1, psi + 0.0);
+    e.angles.setConstant(1, psi + 0.0);
   } else if (m == 3) {
     e.angles = e.axes.col(0).unaryExpr([](double c) { return std::acos(std::clamp(c, -1.0, 1.0)); });
+  } else {
+    e.angles.resize(0);
   }
+}
+
+Ellipsoid to_ellipsoid(const EllipsoidValues& v) {
+  Ellipsoid e;
+  e.semi_axes = v.semi_axes;
+  e.axes = v.axes;
+  e.angles = v.angles;
+  e.kappa_r = v.kappa_r;
   return e;
 }
 
-Conditioning conditioning_of(const Eigen::VectorXd& s) {
+Ellipsoid ellipsoid_of_svd(const MapSvd& svd) {
+  EllipsoidValues v;
+  ellipsoid_of_svd(svd, v);
+  return to_ellipsoid(v);
+}
+
+template <class Vector>
+Conditioning conditioning_of(const Vector& s) {
   Conditioning c;
   if (s.size() == 0) return c;
   c.sigma_max = s(0);
@@ -267,8 +285,8 @@ Conditioning conditioning_of(const Eigen::VectorXd& s) {
   if (c.singular) return c;
   const double ratio = c.sigma_max / c.sigma_min;
   c.kappa_2 = ratio * ratio;
-  const Eigen::ArrayXd s2 = s.array().square();
-  c.kappa_F = std::sqrt(s2.square().sum() * s2.square().inverse().sum());
+  const auto s4 = s.array().square().square();
+  c.kappa_F = std::sqrt(s4.sum() * s4.inverse().sum());
   return c;
 }
 
@@ -360,47 +378,55 @@ double dci_of(const Matrix& M, const Eigen::VectorXd& weights) {
   return 0.5 * sum;
 }
 
-}  // namespace
-
-double dynamic_conditioning_index(const Eigen::MatrixXd& M, const Eigen::VectorXd& weights) {
-  return dci_of(M, weights);
-}
-
-Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
-                              const Selection& selection, const ManipulabilityOptions& options) {
+/// J, M and g at q cut to the selected rows and joints. The kernels write into stack buffers.
+void reduced_model(const Kernels& kernels, const double* q, const Selection& selection, TaskMap& J,
+                   JointMatrix& M, JointVector& g) {
   const int n = kernels.dof(), m = kernels.task_rows();
-  if (q.size() != n)
-    throw std::invalid_argument("manipulability: expected " + std::to_string(n) +
-                                " joint values, got " + std::to_string(q.size()));
-  if (selection.rows.empty() || selection.joints.empty())
-    throw std::invalid_argument("manipulability: the selection needs at least one task row and one joint");
-  for (int r : selection.rows)
-    if (r < 0 || r >= m) throw std::invalid_argument("manipulability: task row index " + std::to_string(r) + " out of range");
-  for (int j : selection.joints)
-    if (j < 0 || j >= n) throw std::invalid_argument("manipulability: joint index " + std::to_string(j) + " out of range");
-
-  if (n > kMaxJoints) throw std::invalid_argument("manipulability: at most " + std::to_string(kMaxJoints) + " joints");
-
-  // The kernels write into stack buffers; the selected rows and joints are copied out.
   double j_full[3 * kMaxJoints], m_full[kMaxJoints * kMaxJoints], g_full[kMaxJoints];
-  kernels.jacobian(q.data(), j_full);
-  kernels.mass_matrix(q.data(), m_full);
-  kernels.gravity(q.data(), g_full);
+  kernels.jacobian(q, j_full);
+  kernels.mass_matrix(q, m_full);
+  kernels.gravity(q, g_full);
   const int rows = static_cast<int>(selection.rows.size()), k = static_cast<int>(selection.joints.size());
-  TaskMap J(rows, k);
-  JointMatrix M(k, k);
-  JointVector g(k);
+  J.resize(rows, k);
+  M.resize(k, k);
+  g.resize(k);
   for (int b = 0; b < k; ++b) {
     const int jb = selection.joints[b];
     g(b) = g_full[jb];
     for (int a = 0; a < rows; ++a) J(a, b) = j_full[jb * m + selection.rows[a]];
     for (int a = 0; a < k; ++a) M(a, b) = m_full[jb * n + selection.joints[a]];
   }
+}
+
+}  // namespace
+
+double dynamic_conditioning_index(const Eigen::MatrixXd& M, const Eigen::VectorXd& weights) {
+  return dci_of(M, weights);
+}
+
+void manipulability_values(const Kernels& kernels, const double* q, const Selection& selection,
+                           const ManipulabilityOptions& options, ManipulabilityValues& r) {
+  const int n = kernels.dof(), m = kernels.task_rows();
+  if (selection.rows.empty() || selection.joints.empty())
+    throw std::invalid_argument("manipulability: the selection needs at least one task row and one joint");
+  for (int row : selection.rows)
+    if (row < 0 || row >= m) throw std::invalid_argument("manipulability: task row index " + std::to_string(row) + " out of range");
+  for (int j : selection.joints)
+    if (j < 0 || j >= n) throw std::invalid_argument("manipulability: joint index " + std::to_string(j) + " out of range");
+
+  if (n > kMaxJoints) throw std::invalid_argument("manipulability: at most " + std::to_string(kMaxJoints) + " joints");
+
+  TaskMap J;
+  JointMatrix M;
+  JointVector& g = r.static_torque;
+  reduced_model(kernels, q, selection, J, M, g);
+  const int rows = static_cast<int>(J.rows()), k = static_cast<int>(J.cols());
   const Eigen::LLT<JointMatrix> llt(M);
   if (llt.info() != Eigen::Success) {
     std::string joints;
     for (int j : selection.joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
-    throw std::domain_error("the mass matrix of joints " + joints + " at q = " + vector_text(q) +
+    throw std::domain_error("the mass matrix of joints " + joints + " at q = " +
+                            vector_text(Eigen::Map<const Eigen::VectorXd>(q, n)) +
                             " is not positive definite (a massless or degenerate model?): no "
                             "acceleration ellipse exists there");
   }
@@ -409,19 +435,42 @@ Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
   for (int a = 0; a < rows; ++a) G.row(a) = llt.solve(J.row(a).transpose()).transpose();
   const MapSvd velocity = svd_of(J), acceleration = svd_of(G);
 
-  Manipulability r;
-  r.q = q;
   r.kinematic = conditioning_of(velocity.s);
   r.near_singular = r.kinematic.singular || r.kinematic.kappa_r < options.near_singular_kappa_r;
-  r.velocity = ellipsoid_of_svd(velocity);
-  if (options.sample) r.velocity_sampled = sampled_semi_axes(J, options.samples);
-  r.acceleration = ellipsoid_of_svd(acceleration);
-  if (options.sample) r.acceleration_sampled = sampled_semi_axes(G, options.samples);
-  r.acceleration_center = -G * g;
+  ellipsoid_of_svd(velocity, r.velocity);
+  ellipsoid_of_svd(acceleration, r.acceleration);
+  r.acceleration_center.noalias() = -G * g;
   const double det_L = llt.matrixLLT().diagonal().prod();
   r.det_M = det_L * det_L;
   r.dci = dci_of(M, options.dci_weights);
-  r.static_torque = g;
+}
+
+Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
+                              const Selection& selection, const ManipulabilityOptions& options) {
+  if (q.size() != kernels.dof())
+    throw std::invalid_argument("manipulability: expected " + std::to_string(kernels.dof()) +
+                                " joint values, got " + std::to_string(q.size()));
+  ManipulabilityValues v;
+  manipulability_values(kernels, q.data(), selection, options, v);
+  Manipulability r;
+  r.q = q;
+  r.kinematic = v.kinematic;
+  r.near_singular = v.near_singular;
+  r.velocity = to_ellipsoid(v.velocity);
+  r.acceleration = to_ellipsoid(v.acceleration);
+  r.acceleration_center = v.acceleration_center;
+  r.det_M = v.det_M;
+  r.dci = v.dci;
+  r.static_torque = v.static_torque;
+  if (options.sample) {
+    // The sampling procedure needs the reduced J and M again (cheap beside sampling).
+    TaskMap J;
+    JointMatrix M;
+    JointVector g;
+    reduced_model(kernels, q.data(), selection, J, M, g);
+    r.velocity_sampled = sampled_semi_axes(J, options.samples);
+    r.acceleration_sampled = sampled_semi_axes(acceleration_map(J, M), options.samples);
+  }
   return r;
 }
 

@@ -150,6 +150,37 @@ struct Manipulability {
   Eigen::VectorXd static_torque;        // g(q) of the selected joints (N m or N)
 };
 
+/// Fixed-capacity forms of the report, for loops over many configurations (workspace maps):
+/// at most 3 task rows and max_report_joints joints, held on the stack, nothing allocated.
+constexpr int max_report_joints = 16;
+using TaskValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+using TaskAxes = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+using JointValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_report_joints, 1>;
+
+/// Ellipsoid in fixed-capacity storage; the same fields and meaning.
+struct EllipsoidValues {
+  TaskValues semi_axes;
+  TaskAxes axes;
+  TaskValues angles;
+  double kappa_r = 0;
+};
+
+/// Manipulability without the configuration and the sampled semi-axes; the same meaning.
+struct ManipulabilityValues {
+  Conditioning kinematic;
+  bool near_singular = false;
+  EllipsoidValues velocity, acceleration;
+  TaskValues acceleration_center;
+  double det_M = 0, dci = 0;
+  JointValues static_torque;
+};
+
+/// The eigen procedure of manipulability() into `out`, allocation-free (options.sample is
+/// ignored): the one per-point computation, which manipulability() wraps. `q` holds dof()
+/// values. Throws as manipulability() does.
+void manipulability_values(const Kernels& kernels, const double* q, const Selection& selection,
+                           const ManipulabilityOptions& options, ManipulabilityValues& out);
+
 /// Manipulability of `kernels` at `q` (dof() values) for `selection`. Uses the J, M and g
 /// kernels only (so the kdl backend, which has no Christoffel C, serves too). Throws
 /// std::invalid_argument on a size mismatch, std::domain_error when the reduced M is not

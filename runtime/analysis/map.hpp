@@ -81,6 +81,7 @@ struct Fit {
   double center = 0, half_width = 1;
   double r2 = 0;  // 1 - SS_res / SS_tot (1 when both vanish)
   int samples = 0;
+  std::vector<double> sample_r, sample_values;  // the points fitted (angles unwrapped by π)
   double operator()(double r) const;  // evaluated through the scaled form
 };
 
