@@ -245,7 +245,8 @@ double spread_value(ColumnKind kind, double value, double phi, double& reference
   if (kind != ColumnKind::plane_angle) return value;
   const double d = value - phi;
   if (first) reference = d;
-  return reference + std::remainder(d - reference, pi);
+  const double x = d - reference;
+  return reference + (x - pi * std::nearbyint(x / pi));
 }
 
 void accumulate(const Layout& L, const double* row, double phi, std::size_t kappa_column, CircleStats& c) {
@@ -325,7 +326,7 @@ double reach_bound(const Model& model, const Eigen::Vector3d& origin) {
       reach += link.q_min && link.q_max ? std::max(std::abs(*link.q_min), std::abs(*link.q_max)) : 10.0;
     }
   }
-  return reach;
+  return 1.05 * reach + 1e-3;  // beyond the farthest point, so that the outer boundary is crossed
 }
 
 }  // namespace
@@ -369,8 +370,12 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
 
   // One point: IK, then the report; the row is zero but for r, Φ, x, y, z when unreachable.
   const int n = kernels.dof();
+  std::vector<double> cos_phi(grid.angles), sin_phi(grid.angles);  // as MapGrid::point has them
+  for (int j = 0; j < grid.angles; ++j) cos_phi[j] = std::cos(grid.angle(j)), sin_phi[j] = std::sin(grid.angle(j));
   const auto evaluate = [&](int i, int j, double* row) {
-    const Eigen::Vector3d p = grid.point(i, j);
+    Eigen::Vector3d p = grid.origin;
+    p[plane_a] += grid.radius(i) * cos_phi[j];
+    p[plane_b] += grid.radius(i) * sin_phi[j];
     double target[3], q[max_report_joints];
     for (std::size_t t = 0; t < model.task.size(); ++t) target[t] = p[model.task[t]];
     std::fill(row, row + ncol, 0.0);

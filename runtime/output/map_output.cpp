@@ -64,7 +64,7 @@ std::string overlays(const MapResult& map, bool splot) {
 }
 
 std::string axes_setup(const MapResult& map) {
-  return fmt::format("set datafile separator ','\nset datafile missing '?'\nset xlabel '{} (m)'\nset ylabel '{} (m)'\n"
+  return fmt::format("set termoption noenhanced\nset datafile separator ','\nset datafile missing '?'\nset xlabel '{} (m)'\nset ylabel '{} (m)'\n"
                      "set key below\nset grid\n",
                      plane_name(map, 0), plane_name(map, 1));
 }
@@ -204,12 +204,13 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     heat += "\n";
   }
   files.emplace_back(dir / "fig_heat.csv", heat);
+  const std::string legend = (map.boundaries.empty() ? std::string() : "\ndashed red: singular boundaries") +
+                             (map.arm.empty() ? std::string() : "; black: the arm at q = (" + numbers(map.arm_q) + ")");
   const auto heat_plot = [&](std::size_t column, const std::string& label) {
-    return "set title " + gnuplot_string(label) + "\nsplot 'fig_heat.csv' using 1:2:" + std::to_string(column + 3) +
+    return "set title " + gnuplot_string(label + legend) + "\nsplot 'fig_heat.csv' using 1:2:" + std::to_string(column + 3) +
            " skip 1 with pm3d notitle" + overlays(map, true) + "\n";
   };
-  const std::string heat_setup = axes_setup(map) + "set view map\nset view equal xy\nset palette rgb 33,13,10\n"
-                                                   "set pm3d corners2color c1\nunset surface\nset style data pm3d\n";
+  const std::string heat_setup = axes_setup(map) + "set pm3d map\nset size ratio -1\nset palette rgb 33,13,10\nunset key\n";
   const char* heat_labels[] = {"kappa_r = sigma_min/sigma_max of J", "kappa^a_r of the acceleration ellipse",
                                "DCI mu (kg^2 m^4)", "Yoshikawa's w = sqrt(det J J^T)"};
   const char* heat_names[] = {"heat_kappa_r", "heat_kappa_a_r", "heat_dci", "heat_w"};
@@ -279,7 +280,7 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
              "\n" + plot + "\n";
     };
     const auto has = [](const std::string& name, const char* part) { return name.find(part) != std::string::npos; };
-    std::string script = "set datafile separator ','\nset key top left font ',9'\nset grid\n";
+    std::string script = "set termoption noenhanced\nset datafile separator ','\nset key top left font ',9'\nset grid\n";
     script += fmt::format("set multiplot layout 2,2 title {}\n",
                           gnuplot_string(title(map, fmt::format("fits against r along phi = {:.4g}", g.angle(map.ray)))));
     script += panel("velocity semi-axes", "m/s per unit |qd|", [&](const std::string& n) {
