@@ -37,20 +37,21 @@ struct MapSvd {
 template <int Rows>
 bool gram_decomposition(const TaskMap& G, MapSvd& out) {
   const Eigen::Matrix<double, Rows, Rows> gram = G * G.transpose();
-  // Nearly equal eigenvalues (a near-circle) go to Eigen's solvers below.
-  if constexpr (Rows == 2) if (std::hypot((gram(0, 0) - gram(1, 1)) / 2, gram(0, 1)) >= 0.5e-6 * gram.trace()) {
+  if constexpr (Rows == 2) {
     // 2 x 2 in closed form: λ = m ± h with m = (a + c)/2, h = hypot((a - c)/2, b); the major
     // eigenvector from whichever row of A - λ1 has no cancellation; λ_min = det / λ_max.
     const double a = gram(0, 0), b = gram(0, 1), c = gram(1, 1), d = (a - c) / 2;
-    const double h = std::hypot(d, b), major = (a + c) / 2 + h;
+    const double h = std::sqrt(d * d + b * b), major = (a + c) / 2 + h;
     if (!(major > 0)) return false;
     const double minor = (a * c - b * b) / major;
     if (!(minor > 1e-8 * major)) return false;
-    Eigen::Vector2d v = d >= 0 ? Eigen::Vector2d(d + h, b) : Eigen::Vector2d(b, h - d);
-    v.normalize();
-    out.s << std::sqrt(major), std::sqrt(minor);
-    out.U << v(0), -v(1), v(1), v(0);
-    return true;
+    if (2 * h >= 1e-6 * major) {  // else a near-circle: Eigen's solvers below decide
+      Eigen::Vector2d v = d >= 0 ? Eigen::Vector2d(d + h, b) : Eigen::Vector2d(b, h - d);
+      v.normalize();
+      out.s << std::sqrt(major), std::sqrt(minor);
+      out.U << v(0), -v(1), v(1), v(0);
+      return true;
+    }
   }
   // The closed-form solver first; its eigenvectors degrade as two eigenvalues approach each
   // other, so there the iterative solver decides.

@@ -204,10 +204,11 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     heat += "\n";
   }
   files.emplace_back(dir / "fig_heat.csv", heat);
-  const std::string legend = (map.boundaries.empty() ? std::string() : "\ndashed red: singular boundaries") +
-                             (map.arm.empty() ? std::string() : "; black: the arm at q = (" + numbers(map.arm_q) + ")");
+  const std::string legend = (map.boundaries.empty() ? std::string() : "dashed red: singular boundaries on phi = 0; ") +
+                             (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
   const auto heat_plot = [&](std::size_t column, const std::string& label) {
-    return "set title " + gnuplot_string(label + legend) + "\nsplot 'fig_heat.csv' using 1:2:" + std::to_string(column + 3) +
+    return "set title " + gnuplot_string(label) + "\nset label 99 " + gnuplot_string(legend) +
+           " at screen 0.01,0.02 left font ',9'\nsplot 'fig_heat.csv' using 1:2:" + std::to_string(column + 3) +
            " skip 1 with pm3d notitle" + overlays(map, true) + "\n";
   };
   const std::string heat_setup = axes_setup(map) + "set pm3d map\nset size ratio -1\nset palette rgb 33,13,10\nunset key\n";
@@ -237,7 +238,7 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
       p[ib] += b.radius * std::sin(a);
       circles += plane_xy(map, p) + "\n";
     }
-    circles += "\n";
+    circles += "\n\n";  // a data block of its own (splot would join scans into a surface)
   }
   files.emplace_back(dir / "fig_boundaries.csv", circles);
   std::string arm;
