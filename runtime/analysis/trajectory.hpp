@@ -1,0 +1,142 @@
+// Trajectories in task space and the joint motion and torques along them (docs/methods.md §7).
+//
+// A motion is a path u(s), s in [0, 1], in the selected task rows, timed by a profile s(t) on
+// [0, tf] and sampled at t_i = i tf / N, N even (Simpson's rule needs it). At every sample:
+//   u, u̇ = u'(s) ṡ, ü = u''(s) ṡ² + u'(s) s̈            (path and profile)
+//   q by inverse kinematics on the chosen branch, continued from the previous sample
+//   q̇ = J⁺ u̇, q̈ = J⁺ (ü − J̇ q̇)                          (docs/methods.md §3)
+//   τ_static = g(q), τ_inertial = M q̈ + C q̇, τ = τ_static + τ_inertial   (§4)
+//   κ_r = σ_min/σ_max of J, κ^a_r = σ_min/σ_max of J M⁻¹      (§5, §6)
+// A path point that is unreachable, singular (σ_min(J) below a threshold) or outside the joint
+// limits, and a branch flip (det J changes sign between two samples: the solution crossed a
+// singularity onto another branch), throw TrajectoryError naming the time and the point.
+//
+// Task rows and joints can be reduced as in the ellipse report (manipulability.hpp,
+// Selection): the path is given in the selected rows, the selected joints move and the others
+// stay where TrajectoryOptions::q puts them.
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+
+#include "kernels.hpp"
+#include "manipulability.hpp"
+#include "model.hpp"
+
+namespace dhgen {
+
+enum class PathKind { line, arc, halfsine };
+const char* to_string(PathKind kind);  // "line", "arc", "halfsine"
+
+/// A path in the selected task rows (m). For three rows, `normal` is the normal of the plane of
+/// an arc or a half-sine (unit length not required); for two rows the plane is the rows' own,
+/// angles turning from the first row's axis towards the second's.
+struct Path {
+  PathKind kind = PathKind::line;
+  Eigen::VectorXd from;    // start point
+  Eigen::VectorXd to;      // end point (line, halfsine)
+  Eigen::VectorXd centre;  // arc: centre of rotation
+  double angle = 0;        // arc: swept angle (rad), signed (positive: counter-clockwise about normal)
+  double amplitude = 0;    // halfsine: peak lateral offset (m), signed
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+};
+
+/// The path's point and its first and second derivatives with respect to s.
+struct PathPoint {
+  Eigen::VectorXd u, du, ddu;
+};
+
+/// u(s) of `path`:
+///  line:     u = p0 + (pf − p0) s;
+///  arc:      p0 − c rotated by s·angle about `normal` through c (Rodrigues), p0 − c ⟂ normal;
+///  halfsine: Diken's path u = p0 + (pf − p0) s + A sin(π s) n̂, n̂ the unit direction
+///            perpendicular to pf − p0 in the path's plane (two rows: pf − p0 turned by +90°;
+///            three rows: normal × (pf − p0), normalised).
+/// Throws std::invalid_argument on inconsistent sizes, a zero-length line or half-sine, an arc
+/// with a zero radius or angle or a start off the plane through the centre, a half-sine whose
+/// chord is parallel to the normal.
+PathPoint path_point(const Path& path, double s);
+/// The same checks, without evaluating.
+void validate(const Path& path);
+
+/// The thesis's chord (docs/methods.md §7): a line of length `length` whose ends lie on the
+/// circle of radius r about the origin, ending at polar angle `end_angle` and travelling
+/// counter-clockwise. With end_angle = π/2 it is p0 = (r sin α, r cos α), pf = (0, r),
+/// α = acos((L² − 2r²)/(−2r²)). Two task rows. Throws std::invalid_argument when L > 2r.
+Path chord_on_circle(double r, double length, double end_angle = 1.5707963267948966);
+
+enum class ProfileKind { cycloidal, quintic, trapezoid };
+const char* to_string(ProfileKind kind);  // "cycloidal", "quintic", "trapezoid"
+
+/// The timing s(t) of a path, from s(0) = 0 to s(tf) = 1 at rest at both ends.
+///  cycloidal: s = t/tf − sin(2πt/tf)/(2π) (the thesis's);
+///  quintic:   s = 10τ³ − 15τ⁴ + 6τ⁵, τ = t/tf;
+///  trapezoid: constant acceleration for accel_time, cruise, constant deceleration for
+///             accel_time (0 < accel_time <= tf/2; cruise speed 1/(tf − accel_time)).
+struct Profile {
+  ProfileKind kind = ProfileKind::cycloidal;
+  double accel_time = 0;  // s, trapezoid only
+};
+
+struct ProfilePoint {
+  double s = 0, sd = 0, sdd = 0;  // s, ds/dt (1/s), d²s/dt² (1/s²)
+};
+/// s, ṡ, s̈ at t in [0, tf]. Throws std::invalid_argument when tf <= 0, t is outside [0, tf] or
+/// the trapezoid's accel_time is not in (0, tf/2].
+ProfilePoint profile_point(const Profile& profile, double t, double tf);
+
+/// What to run: a path, its timing, the duration tf (s) and the number of intervals N (even).
+struct Motion {
+  Path path;
+  Profile profile;
+  double duration = 1;
+  int samples = 2000;  // N: the motion is sampled at N + 1 instants
+};
+
+struct TrajectoryOptions {
+  Selection selection;   // rows and joints (make_selection); empty vectors: all of them
+  std::string branch;    // ik_branch_names(model); "" = the model's first. With a reduced
+                         // selection only "numeric" (or "") is accepted
+  Eigen::VectorXd q;     // every joint: the values of the joints that do not move, and the
+                         // start of numeric IK for the ones that do; empty = zeros (numeric
+                         // IK then starts as ik_solve's default)
+  double singular_threshold = 1e-4;  // a sample with σ_min(J) below this (m/rad) is an error
+};
+
+/// Thrown for a motion that cannot be followed; `time` (s) is where.
+class TrajectoryError : public std::runtime_error {
+ public:
+  TrajectoryError(const std::string& message, double time);
+  double time;
+};
+
+/// The sampled motion. Columns are samples (N + 1); rows are the selected task rows (u, ud, udd)
+/// or the selected joints (q ... tau), in Selection order.
+struct Trajectory {
+  Motion motion;
+  Selection selection;      // as resolved (never empty)
+  std::string branch;       // the IK branch of the first sample
+  Eigen::VectorXd q_fixed;  // every joint; the unselected ones keep these values throughout
+  Eigen::VectorXd t;        // N + 1 instants (s)
+  Eigen::MatrixXd u, ud, udd;                  // task position (m), velocity, acceleration
+  Eigen::MatrixXd q, qd, qdd;                  // joint positions, rates, accelerations
+  Eigen::MatrixXd tau_static, tau_inertial, tau;  // g(q), M q̈ + C q̇, their sum (N m or N)
+  Eigen::VectorXd kappa_r, kappa_a_r;          // σ_min/σ_max of J and of J M⁻¹ per sample
+  double kinetic_start = 0, kinetic_end = 0;      // T at t = 0 and t = tf (J)
+  double potential_start = 0, potential_end = 0;  // V at t = 0 and t = tf (J)
+
+  int samples() const { return static_cast<int>(t.size()) - 1; }  // N
+  double step() const { return motion.duration / samples(); }      // h = tf / N
+};
+
+/// Runs `motion` on `kernels` (built from `model` at the file's parameter values). The first
+/// sample is solved by ik_solve on options.branch (by ik_numeric on the reduced rows and joints,
+/// from options.q, when the selection is reduced); every later one by Newton steps on the
+/// selected rows and joints from the previous sample's Taylor prediction, falling back to
+/// ik_solve / ik_numeric when those do not converge. Throws std::invalid_argument on bad
+/// input (odd or non-positive N, tf <= 0, sizes), TrajectoryError as described above.
+Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& motion,
+                      const TrajectoryOptions& options = {});
+
+}  // namespace dhgen
