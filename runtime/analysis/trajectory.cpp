@@ -345,6 +345,7 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
   if (!options.selection.rows.empty()) tr.selection.rows = options.selection.rows;
   if (!options.selection.joints.empty()) tr.selection.joints = options.selection.joints;
   const Selection& sel = tr.selection;
+  for (int row : sel.rows) tr.axes.push_back(model.task[row]);
   const int rows = static_cast<int>(sel.rows.size()), k = static_cast<int>(sel.joints.size());
   if (rows > k)
     throw std::invalid_argument("trajectory: " + std::to_string(rows) + " task rows but only " + std::to_string(k) +

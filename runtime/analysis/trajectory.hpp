@@ -116,6 +116,7 @@ class TrajectoryError : public std::runtime_error {
 struct Trajectory {
   Motion motion;
   Selection selection;      // as resolved (never empty)
+  std::vector<int> axes;    // task axis (0 = x, 1 = y, 2 = z) of each selected row
   std::string branch;       // the IK branch of the first sample
   Eigen::VectorXd q_fixed;  // every joint; the unselected ones keep these values throughout
   Eigen::VectorXd t;        // N + 1 instants (s)
