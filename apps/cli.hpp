@@ -4,10 +4,14 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "analysis/energy.hpp"
+#include "analysis/trajectory.hpp"
+#include "kernels.hpp"
 #include "model.hpp"
 
 namespace dhgen::cli {
@@ -20,6 +24,8 @@ Action add_generate(CLI::App& app);
 Action add_eval(CLI::App& app);
 Action add_compare(CLI::App& app);
 Action add_ellipse(CLI::App& app);
+Action add_energy(CLI::App& app);
+Action add_place(CLI::App& app);
 
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate), otherwise as one line that says how many there are.
@@ -40,5 +46,31 @@ std::string resolve_branch(const Model& model, const std::string& branch, const 
 nlohmann::json to_json(const Eigen::MatrixXd& m);
 /// A matrix as an array of rows, even when it has one column (a one-joint arm's J).
 nlohmann::json to_json_rows(const Eigen::MatrixXd& m);
+
+/// Options that `energy` and `place` share (apps/energy.cpp): robot, timing, IK branch and
+/// selection, backend, power model.
+struct MotionOptions {
+  std::string robot, profile = "cycloidal", branch, start, rows, joints, q, backend = "generated";
+  std::string power = "abs", quadrature = "simpson", plane;
+  double time = 0, accel_time = 0;
+  int samples = 0;
+};
+void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples);
+
+/// What MotionOptions resolve to.
+struct MotionSetup {
+  Model model;
+  std::unique_ptr<Kernels> kernels;
+  TrajectoryOptions trajectory;
+  EnergyOptions energy;
+  Profile profile;
+  std::vector<std::string> row_names;  // the selected task rows' axes, "x", "y", "z"
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // --plane of three rows: e_first x e_second
+  int plane_first = 0, plane_second = 1;             // --plane: indices into the selected rows
+};
+MotionSetup resolve_motion(const MotionOptions& o);
+
+/// The keys of `dhgen energy --json` (an EnergyReport; joints 1-based).
+nlohmann::json energy_json(const EnergyReport& e, const Trajectory& trajectory);
 
 }  // namespace dhgen::cli

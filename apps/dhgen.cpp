@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
       dhgen::cli::add_eval(app),
       dhgen::cli::add_compare(app),
       dhgen::cli::add_ellipse(app),
+      dhgen::cli::add_energy(app),
+      dhgen::cli::add_place(app),
   };
   CLI11_PARSE(app, argc, argv);
   const auto chosen = app.get_subcommands();

@@ -17,7 +17,7 @@ std::map<std::string, int> column_numbers(const std::vector<std::string>& column
 }
 
 std::string header(const std::string& title, const std::string& xlabel, const std::string& ylabel) {
-  return "set datafile separator ','\nset grid\nset key outside right top\n" +
+  return "set datafile separator ','\nset grid\nset key below\n" +
          fmt::format("set title {}\nset xlabel {}\nset ylabel {}\n", gnuplot_string(title),
                      gnuplot_string(xlabel), gnuplot_string(ylabel));
 }

@@ -1,0 +1,231 @@
+// dhgen energy ROBOT --from ... --to ... --time T [--path line|arc|halfsine ...]
+// [--profile cycloidal|quintic|trapezoid] [--samples N] [--branch ...] [--power abs|signed|positive]
+// [--json] [--out DIR]: a task-space motion, its joint motion and torques, power and energy
+// (docs/methods.md §7; runtime/analysis/trajectory.hpp, energy.hpp). Also the options that
+// `dhgen place` shares (MotionOptions).
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "analysis/energy.hpp"
+#include "backends.hpp"
+#include "cli.hpp"
+#include "ik.hpp"
+#include "output/files.hpp"
+#include "output/trajectory_files.hpp"
+
+namespace dhgen::cli {
+
+void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples) {
+  o.samples = default_samples;
+  cmd.add_option("robot", o.robot, "model file, or a bundled robot's name")->required();
+  cmd.add_option("--time", o.time, "duration tf of the motion (s)")->required()->check(CLI::PositiveNumber);
+  cmd.add_option("--profile", o.profile, "timing s(t): cycloidal (the thesis's), quintic or trapezoid")
+      ->check(CLI::IsMember({"cycloidal", "quintic", "trapezoid"}));
+  cmd.add_option("--accel-time", o.accel_time, "trapezoid: acceleration (and deceleration) time (s), at most tf/2");
+  cmd.add_option("--samples", o.samples,
+                 fmt::format("intervals N, even: the motion is sampled at N + 1 instants (default {})", default_samples));
+  cmd.add_option("--branch", o.branch,
+                 "IK branch of the first path point: elbow-down/elbow-up (planar2r), left-up/left-down/"
+                 "right-up/right-down (puma3), numeric (default: the first the model has); later points "
+                 "continue it");
+  cmd.add_option("--start", o.start,
+                 "start configuration of numeric IK, comma-separated (every joint); it selects the branch "
+                 "(implies --branch numeric)");
+  cmd.add_option("--q", o.q,
+                 "joint positions, comma-separated (every joint): the joints outside --joints stay there; "
+                 "with --rows/--joints also the start of numeric IK");
+  cmd.add_option("--rows", o.rows, "task rows the path is given in, e.g. x,z (default: the model's task rows)");
+  cmd.add_option("--joints", o.joints,
+                 "joints that move, 1-based, e.g. 2,3 (default: all; the others stay where --q puts them, "
+                 "and only the moving joints' energy counts)");
+  cmd.add_option("--plane", o.plane,
+                 "three task rows: the plane of an arc, half-sine or placement, xy, xz or yz (default xy)")
+      ->check(CLI::IsMember({"xy", "xz", "yz"}));
+  cmd.add_option("--backend", o.backend, "generated, numeric or kdl")
+      ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
+  cmd.add_option("--power", o.power,
+                 "power model: abs = sum |tau_j qd_j| (the thesis's, default), signed (full regeneration), "
+                 "positive (no regeneration)")
+      ->check(CLI::IsMember({"abs", "signed", "positive"}));
+  cmd.add_option("--quadrature", o.quadrature, "simpson (default) or trapezoid")
+      ->check(CLI::IsMember({"simpson", "trapezoid"}));
+}
+
+MotionSetup resolve_motion(const MotionOptions& o) {
+  MotionSetup s;
+  s.model = load(o.robot);
+  s.kernels = make_kernels(s.model, o.backend);
+  const int n = s.kernels->dof();
+  TrajectoryOptions& t = s.trajectory;
+  t.selection = make_selection(s.model, o.rows.empty() ? std::vector<int>{} : parse_axes(o.rows),
+                               o.joints.empty() ? std::vector<int>{} : parse_joints(o.joints));
+  for (int row : t.selection.rows) s.row_names.push_back(axis_name(s.model.task[row]));
+  const bool full = static_cast<int>(t.selection.joints.size()) == n && t.selection.rows.size() == s.model.task.size();
+  t.branch = full ? resolve_branch(s.model, o.branch, o.start) : o.branch;
+  if (!o.q.empty()) t.q = parse_vector(o.q, n, "--q");
+  if (!o.start.empty()) {
+    const Eigen::VectorXd start = parse_vector(o.start, n, "--start");
+    if (t.q.size() == 0) t.q = start;
+    for (int j : t.selection.joints) t.q[j] = start[j];
+  }
+  s.profile.kind = o.profile == "quintic" ? ProfileKind::quintic
+                   : o.profile == "trapezoid" ? ProfileKind::trapezoid
+                                              : ProfileKind::cycloidal;
+  s.profile.accel_time = o.accel_time;
+  if (s.profile.kind == ProfileKind::trapezoid && o.accel_time <= 0)
+    throw std::runtime_error("--profile trapezoid needs --accel-time (s, at most tf/2)");
+  s.energy.power = *parse_power_model(o.power);
+  s.energy.quadrature = o.quadrature == "trapezoid" ? Quadrature::trapezoid : Quadrature::simpson;
+  const std::string plane = o.plane.empty() ? "xy" : o.plane;
+  if (s.row_names.size() == 3) {
+    s.plane_first = plane[0] - 'x';
+    s.plane_second = plane[1] - 'x';
+    s.normal.setZero();
+    s.normal[3 - s.plane_first - s.plane_second] = s.plane_second - s.plane_first == 1 ? 1 : -1;
+  } else if (!o.plane.empty()) {
+    throw std::runtime_error("--plane: only for three task rows; with two the plane is the rows' own");
+  }
+  return s;
+}
+
+nlohmann::json energy_json(const EnergyReport& e, const Trajectory& tr) {
+  std::vector<int> joints;
+  for (int j : tr.selection.joints) joints.push_back(j + 1);
+  return {{"E_joint", to_json(e.E_joint)},
+          {"E", e.E},
+          {"kappa_r_mean", e.kappa_r_mean},
+          {"omega_mean", e.omega_mean},
+          {"kappa_a_r_mean", e.kappa_a_r_mean},
+          {"alpha_mean", e.alpha_mean},
+          {"kappa_mean", e.kappa_mean},
+          {"kappa_a_mean", e.kappa_a_mean},
+          {"peak_power", e.peak_power},
+          {"peak_power_joint", to_json(e.peak_power_joint)},
+          {"peak_torque", to_json(e.peak_torque)},
+          {"peak_static_torque", to_json(e.peak_static_torque)},
+          {"peak_inertial_torque", to_json(e.peak_inertial_torque)},
+          {"rms_static_torque", to_json(e.rms_static_torque)},
+          {"rms_inertial_torque", to_json(e.rms_inertial_torque)},
+          {"E_static_joint", to_json(e.E_static_joint)},
+          {"E_inertial_joint", to_json(e.E_inertial_joint)},
+          {"samples", e.samples},
+          {"power", to_string(e.power)},
+          {"quadrature", to_string(e.quadrature)},
+          {"E_signed", e.E_signed},
+          {"delta_T", e.delta_T},
+          {"delta_V", e.delta_V},
+          {"energy_balance_residual", e.energy_balance_residual},
+          {"branch", tr.branch},
+          {"joints", joints},
+          {"q_start", to_json(tr.q.col(0))},
+          {"q_end", to_json(tr.q.col(tr.samples()))}};
+}
+
+namespace {
+
+struct Options {
+  MotionOptions motion;
+  std::string path = "line", from, to, centre, out;
+  double angle = 0, amplitude = 0;
+  bool json = false, no_figures = false;
+};
+
+std::string numbers(const Eigen::VectorXd& v) {
+  std::string s;
+  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v[i] + 0.0);
+  return "[" + s + "]";
+}
+
+void print_report(const MotionSetup& s, const Trajectory& tr, const EnergyReport& e) {
+  std::string rows, joints;
+  for (const std::string& r : s.row_names) rows += (rows.empty() ? "" : ", ") + r;
+  for (int j : tr.selection.joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
+  std::cout << fmt::format("{} ({} backend); task rows {}; moving joints {}; IK branch {}\n", s.model.name,
+                           s.kernels->backend(), rows, joints, tr.branch);
+  std::cout << fmt::format("{} from {} to {}, {} profile, tf = {:.6g} s, N = {} (docs/methods.md §7)\n",
+                           to_string(tr.motion.path.kind), numbers(tr.u.col(0)), numbers(tr.u.col(tr.samples())),
+                           to_string(tr.motion.profile.kind), tr.motion.duration, tr.samples());
+  std::cout << fmt::format("  q from {} to {}\n", numbers(tr.q.col(0)), numbers(tr.q.col(tr.samples())));
+  std::cout << fmt::format("energy, power model {} ({} rule)\n", to_string(e.power), to_string(e.quadrature));
+  std::cout << fmt::format("  {:<30}{} J\n", "E per joint", numbers(e.E_joint));
+  std::cout << fmt::format("  {:<30}{:.6g} J\n", "E", e.E);
+  std::cout << fmt::format("  {:<30}{} J  /  {} J\n", "static / inertial part alone", numbers(e.E_static_joint),
+                           numbers(e.E_inertial_joint));
+  std::cout << fmt::format("  {:<30}{:.6g} W   (per joint {})\n", "peak power", e.peak_power, numbers(e.peak_power_joint));
+  std::cout << fmt::format("  {:<30}{}\n", "peak |tau|", numbers(e.peak_torque));
+  std::cout << fmt::format("  {:<30}{}  /  {}\n", "rms static / inertial tau", numbers(e.rms_static_torque),
+                           numbers(e.rms_inertial_torque));
+  std::cout << "averages over the motion\n";
+  std::cout << fmt::format("  {:<30}{:.6g}   (1/mean = {:.6g})\n", "kappa_r mean", e.kappa_r_mean, e.kappa_mean);
+  std::cout << fmt::format("  {:<30}{:.6g}   (1/mean = {:.6g})\n", "kappa^a_r mean", e.kappa_a_r_mean, e.kappa_a_mean);
+  std::cout << fmt::format("  {:<30}{:.6g} rad/s\n", "omega mean |qd|", e.omega_mean);
+  std::cout << fmt::format("  {:<30}{:.6g} rad/s^2\n", "alpha mean |qdd|", e.alpha_mean);
+  std::cout << fmt::format("energy balance: signed E = {:.9g} J, dT + dV = {:.9g} J, residual {:.3g} J\n", e.E_signed,
+                           e.delta_T + e.delta_V, e.energy_balance_residual);
+}
+
+int run_energy(const Options& o) {
+  const MotionSetup s = resolve_motion(o.motion);
+  const int rows = static_cast<int>(s.row_names.size());
+  const std::string row_text = "task rows " + std::to_string(rows);
+  Motion motion;
+  motion.path.kind = o.path == "arc" ? PathKind::arc : o.path == "halfsine" ? PathKind::halfsine : PathKind::line;
+  motion.path.from = parse_vector(o.from, rows, "--from (" + row_text + ")");
+  if (motion.path.kind == PathKind::arc) {
+    if (o.centre.empty()) throw std::runtime_error("--path arc needs --centre and --angle");
+    if (!o.to.empty()) throw std::runtime_error("--to: an arc ends where --angle takes it; give --centre and --angle");
+    motion.path.centre = parse_vector(o.centre, rows, "--centre (" + row_text + ")");
+    motion.path.angle = o.angle;
+  } else {
+    if (o.to.empty()) throw std::runtime_error("--path " + o.path + " needs --to");
+    motion.path.to = parse_vector(o.to, rows, "--to (" + row_text + ")");
+  }
+  motion.path.amplitude = o.amplitude;
+  motion.path.normal = s.normal;
+  motion.profile = s.profile;
+  motion.duration = o.motion.time;
+  motion.samples = o.motion.samples;
+  const Trajectory tr = trajectory(s.model, *s.kernels, motion, s.trajectory);
+  const EnergyReport e = energy(tr, s.energy);
+  const nlohmann::json json = energy_json(e, tr);
+  if (o.json)
+    std::cout << json.dump(2) << "\n";
+  else
+    print_report(s, tr, e);
+  if (o.out.empty()) return 0;
+  const std::filesystem::path dir = o.out;
+  write_files({{dir / "trajectory.csv", trajectory_table(tr, s.energy.power).text()},
+               {dir / "energy.json", json.dump(2) + "\n"}});
+  std::vector<std::string> warnings;
+  if (!o.no_figures)
+    warnings = render_figures(trajectory_figures(tr, "trajectory.csv", s.model.name + " " + to_string(motion.path.kind)),
+                              dir);
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  std::cerr << "wrote " << (dir / "trajectory.csv").string() << ", energy.json"
+            << (o.no_figures || !warnings.empty() ? "" : " and figures (velocities, accelerations, torques, power, energy)")
+            << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Action add_energy(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("energy", "a task-space motion: joint motion, torque split, power and energy");
+  add_motion_options(*cmd, o->motion, 2000);
+  cmd->add_option("--path", o->path, "line (default), arc or halfsine (Diken's half-sine)")
+      ->check(CLI::IsMember({"line", "arc", "halfsine"}));
+  cmd->add_option("--from", o->from, "start point on the task rows, comma-separated")->required();
+  cmd->add_option("--to", o->to, "end point (line, halfsine)");
+  cmd->add_option("--centre", o->centre, "arc: centre of rotation, comma-separated");
+  cmd->add_option("--angle", o->angle, "arc: swept angle (rad), positive counter-clockwise in the plane");
+  cmd->add_option("--amplitude", o->amplitude, "halfsine: peak offset from the chord (m), positive to its left");
+  cmd->add_flag("--json", o->json, "print one JSON object");
+  cmd->add_option("--out", o->out, "folder for trajectory.csv, energy.json and the figures");
+  cmd->add_flag("--no-figures", o->no_figures, "with --out: write the CSV and JSON only");
+  return [o] { return run_energy(*o); };
+}
+
+}  // namespace dhgen::cli
