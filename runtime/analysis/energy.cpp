@@ -1,5 +1,6 @@
 #include "analysis/energy.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -64,48 +65,66 @@ Eigen::VectorXd cumulative_integral(const Eigen::Ref<const Eigen::VectorXd>& f, 
 
 namespace {
 
-/// ∫ of each row of `values`.
-Eigen::VectorXd integrate_rows(const Eigen::MatrixXd& values, double h, Quadrature rule) {
-  Eigen::VectorXd out(values.rows());
-  for (Eigen::Index j = 0; j < values.rows(); ++j) out[j] = integrate(values.row(j).transpose(), h, rule);
-  return out;
+/// Quadrature weights of sample i of 0..N: h/3 (1, 4, 2, ..., 4, 1) or h (1/2, 1, ..., 1, 1/2).
+double weight(int i, int N, double h, Quadrature rule) {
+  if (rule == Quadrature::trapezoid) return i == 0 || i == N ? h / 2 : h;
+  return h / 3 * (i == 0 || i == N ? 1 : i % 2 ? 4 : 2);
 }
 
-Eigen::VectorXd peak(const Eigen::MatrixXd& values) { return values.cwiseAbs().rowwise().maxCoeff(); }
-
-Eigen::VectorXd rms(const Eigen::MatrixXd& values, double h, Quadrature rule, double tf) {
-  return (integrate_rows(values.cwiseAbs2(), h, rule) / tf).cwiseSqrt();
+double drawn(double p, PowerModel model) {
+  switch (model) {
+    case PowerModel::abs: return std::abs(p);
+    case PowerModel::signed_power: return p;
+    case PowerModel::positive: return std::max(p, 0.0);
+  }
+  return p;
 }
 
 }  // namespace
 
 EnergyReport energy(const Trajectory& tr, const EnergyOptions& options) {
+  const int N = tr.samples(), k = static_cast<int>(tr.q.rows());
   const double h = tr.step(), tf = tr.motion.duration;
-  const Quadrature rule = options.quadrature;
-  const auto mean = [&](const Eigen::VectorXd& f) { return integrate(f, h, rule) / tf; };
+  if (options.quadrature == Quadrature::simpson) simpson(Eigen::VectorXd::Zero(N + 1), h);  // checks N
   EnergyReport r;
   r.power = options.power;
-  r.quadrature = rule;
-  r.samples = tr.samples();
-  const Eigen::MatrixXd p = joint_power(tr.tau, tr.qd, options.power);
-  r.E_joint = integrate_rows(p, h, rule);
+  r.quadrature = options.quadrature;
+  r.samples = N;
+  for (Eigen::VectorXd* v : {&r.E_joint, &r.E_static_joint, &r.E_inertial_joint, &r.peak_power_joint, &r.peak_torque,
+                             &r.peak_static_torque, &r.peak_inertial_torque, &r.rms_static_torque,
+                             &r.rms_inertial_torque})
+    v->setZero(k);
+  // One pass over the samples: every integral is Σ_i w_i f_i.
+  for (int i = 0; i <= N; ++i) {
+    const double w = weight(i, N, h, options.quadrature);
+    double P = 0;
+    for (int j = 0; j < k; ++j) {
+      const double qd = tr.qd(j, i), tau = tr.tau(j, i), gs = tr.tau_static(j, i), gi = tr.tau_inertial(j, i);
+      const double p = drawn(tau * qd, options.power);
+      P += p;
+      r.E_joint[j] += w * p;
+      r.E_static_joint[j] += w * drawn(gs * qd, options.power);
+      r.E_inertial_joint[j] += w * drawn(gi * qd, options.power);
+      r.E_signed += w * tau * qd;
+      r.rms_static_torque[j] += w * gs * gs;
+      r.rms_inertial_torque[j] += w * gi * gi;
+      r.peak_power_joint[j] = std::max(r.peak_power_joint[j], p);
+      r.peak_torque[j] = std::max(r.peak_torque[j], std::abs(tau));
+      r.peak_static_torque[j] = std::max(r.peak_static_torque[j], std::abs(gs));
+      r.peak_inertial_torque[j] = std::max(r.peak_inertial_torque[j], std::abs(gi));
+    }
+    r.peak_power = i == 0 ? P : std::max(r.peak_power, P);
+    r.kappa_r_mean += w * tr.kappa_r[i];
+    r.kappa_a_r_mean += w * tr.kappa_a_r[i];
+    r.omega_mean += w * tr.qd.col(i).norm();
+    r.alpha_mean += w * tr.qdd.col(i).norm();
+  }
   r.E = r.E_joint.sum();
-  r.E_static_joint = integrate_rows(joint_power(tr.tau_static, tr.qd, options.power), h, rule);
-  r.E_inertial_joint = integrate_rows(joint_power(tr.tau_inertial, tr.qd, options.power), h, rule);
-  r.kappa_r_mean = mean(tr.kappa_r);
-  r.kappa_a_r_mean = mean(tr.kappa_a_r);
-  r.omega_mean = mean(tr.qd.colwise().norm().transpose());
-  r.alpha_mean = mean(tr.qdd.colwise().norm().transpose());
+  for (double* mean : {&r.kappa_r_mean, &r.kappa_a_r_mean, &r.omega_mean, &r.alpha_mean}) *mean /= tf;
+  r.rms_static_torque = (r.rms_static_torque / tf).cwiseSqrt();
+  r.rms_inertial_torque = (r.rms_inertial_torque / tf).cwiseSqrt();
   r.kappa_mean = r.kappa_r_mean > 0 ? 1 / r.kappa_r_mean : 0;
   r.kappa_a_mean = r.kappa_a_r_mean > 0 ? 1 / r.kappa_a_r_mean : 0;
-  r.peak_power = p.colwise().sum().maxCoeff();
-  r.peak_power_joint = p.rowwise().maxCoeff();
-  r.peak_torque = peak(tr.tau);
-  r.peak_static_torque = peak(tr.tau_static);
-  r.peak_inertial_torque = peak(tr.tau_inertial);
-  r.rms_static_torque = rms(tr.tau_static, h, rule, tf);
-  r.rms_inertial_torque = rms(tr.tau_inertial, h, rule, tf);
-  r.E_signed = integrate_rows(joint_power(tr.tau, tr.qd, PowerModel::signed_power), h, rule).sum();
   r.delta_T = tr.kinetic_end - tr.kinetic_start;
   r.delta_V = tr.potential_end - tr.potential_start;
   r.energy_balance_residual = r.E_signed - (r.delta_T + r.delta_V);

@@ -165,7 +165,18 @@ class Reduced {
 /// J⁺ rhs (docs/methods.md §3): the inverse for a square J, Jᵀ (J Jᵀ)⁻¹ rhs for more joints
 /// than rows. The same q̇ as ik.hpp's inverse_velocity away from singularities, where the
 /// trajectory rejects a sample anyway; here without allocation.
+template <int Rows>
+JointVector solve_fixed(const TaskMap& J, const TaskVector& rhs) {
+  const Eigen::Matrix<double, Rows, 1> b = rhs;
+  if (J.cols() == Rows) return Eigen::Matrix<double, Rows, Rows>(J).partialPivLu().solve(b);
+  const Eigen::Matrix<double, Rows, Rows> A = J * J.transpose();
+  return J.transpose() * A.llt().solve(b);
+}
+
 JointVector solve(const TaskMap& J, const TaskVector& rhs) {
+  // Fixed sizes for the usual two and three rows: Eigen unrolls them.
+  if (J.rows() == 2) return solve_fixed<2>(J, rhs);
+  if (J.rows() == 3) return solve_fixed<3>(J, rhs);
   if (J.rows() == J.cols()) return Eigen::PartialPivLU<JointMatrix>(JointMatrix(J)).solve(rhs);
   const Gram A = J * J.transpose();
   return J.transpose() * Eigen::LLT<Gram>(A).solve(rhs);
@@ -458,8 +469,7 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
     const Eigen::LLT<JointMatrix> llt(M);
     if (llt.info() != Eigen::Success)
       throw TrajectoryError(at(t, u) + "the mass matrix of the moving joints is not positive definite", t);
-    TaskMap G(rows, k);
-    for (int a = 0; a < rows; ++a) G.row(a) = llt.solve(J.row(a).transpose()).transpose();
+    const TaskMap G = llt.solve(J.transpose()).transpose();  // J M⁻¹, M symmetric
     if (!qd.allFinite() || !qdd.allFinite() || !tau.allFinite())
       throw TrajectoryError(at(t, u) + "joint rates or torques are not finite", t);
     tr.t[i] = t;
