@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,8 @@
 #include "analysis/trajectory.hpp"
 #include "kernels.hpp"
 #include "model.hpp"
+#include "output/figures.hpp"
+#include "output/files.hpp"
 
 namespace dhgen::cli {
 
@@ -69,6 +72,10 @@ struct MotionSetup {
   int plane_first = 0, plane_second = 1;             // --plane: indices into the selected rows
 };
 MotionSetup resolve_motion(const MotionOptions& o);
+
+/// Writes `files` (names relative to `dir`) all or nothing, then renders `figures` in `dir`;
+/// warnings and what was written go to stderr.
+void write_results(const std::filesystem::path& dir, const FileSet& files, const std::vector<Figure>& figures);
 
 /// The keys of `dhgen energy --json` (an EnergyReport; joints 1-based).
 nlohmann::json energy_json(const EnergyReport& e, const Trajectory& trajectory);

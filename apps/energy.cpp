@@ -123,6 +123,22 @@ nlohmann::json energy_json(const EnergyReport& e, const Trajectory& tr) {
           {"q_end", to_json(tr.q.col(tr.samples()))}};
 }
 
+void write_results(const std::filesystem::path& dir, const FileSet& files, const std::vector<Figure>& figures) {
+  FileSet placed;
+  std::string names;
+  for (const auto& [name, text] : files) {
+    placed.emplace_back(dir / name, text);
+    names += (names.empty() ? "" : ", ") + name.string();
+  }
+  write_files(placed);
+  const std::vector<std::string> warnings = render_figures(figures, dir);
+  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+  std::string drawn;
+  for (const Figure& f : figures) drawn += (drawn.empty() ? "" : ", ") + f.name;
+  std::cerr << "wrote " << names << (warnings.empty() && !drawn.empty() ? " and figures (" + drawn + ")" : "")
+            << " in " << dir.string() << "\n";
+}
+
 namespace {
 
 struct Options {
@@ -195,17 +211,9 @@ int run_energy(const Options& o) {
   else
     print_report(s, tr, e);
   if (o.out.empty()) return 0;
-  const std::filesystem::path dir = o.out;
-  write_files({{dir / "trajectory.csv", trajectory_table(tr, s.energy.power).text()},
-               {dir / "energy.json", json.dump(2) + "\n"}});
-  std::vector<std::string> warnings;
-  if (!o.no_figures)
-    warnings = render_figures(trajectory_figures(tr, "trajectory.csv", s.model.name + " " + to_string(motion.path.kind)),
-                              dir);
-  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
-  std::cerr << "wrote " << (dir / "trajectory.csv").string() << ", energy.json"
-            << (o.no_figures || !warnings.empty() ? "" : " and figures (velocities, accelerations, torques, power, energy)")
-            << "\n";
+  write_results(o.out, {{"trajectory.csv", trajectory_table(tr, s.energy.power).text()}, {"energy.json", json.dump(2) + "\n"}},
+                o.no_figures ? std::vector<Figure>{}
+                             : trajectory_figures(tr, "trajectory.csv", s.model.name + " " + to_string(motion.path.kind)));
   return 0;
 }
 

@@ -135,15 +135,9 @@ int run_place(const Options& o) {
                              text(sweep.correlations.kappa_r_middle), text(sweep.correlations.static_torque_middle),
                              text(sweep.correlations.kappa_r_mean));
   }
-  const std::filesystem::path dir = o.out;
-  write_files({{dir / "placements.csv", placement_table(sweep).text()}, {dir / "placement.json", json.dump(2) + "\n"}});
-  std::vector<std::string> warnings;
-  if (!o.no_figures)
-    warnings = render_figures(placement_figures(sweep, "placements.csv", s.model.name + " " + to_string(task.kind), a, b), dir);
-  for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
-  std::cerr << "wrote " << (dir / "placements.csv").string() << ", placement.json"
-            << (o.no_figures || !warnings.empty() ? "" : " and figures (energy_map, energy_vs_kappa_r, energy_vs_static_torque)")
-            << "\n";
+  write_results(o.out, {{"placements.csv", placement_table(sweep).text()}, {"placement.json", json.dump(2) + "\n"}},
+                o.no_figures ? std::vector<Figure>{}
+                             : placement_figures(sweep, "placements.csv", s.model.name + " " + to_string(task.kind), a, b));
   return 0;
 }
 

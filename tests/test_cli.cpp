@@ -146,4 +146,35 @@ TEST(Cli, GenerateWritesAllFilesOrNone) {
   EXPECT_FALSE(std::filesystem::exists(dir / "planar2r" / "planar2r.hpp.tmp"));
 }
 
+// dhgen energy: the JSON keys, for the thesis's first chord (docs/methods.md §7).
+TEST(Cli, EnergyJson) {
+  const nlohmann::json j =
+      json_of("energy planar2r --from 0.175697,0.113754 --to 0,0.209307 --time 9 --branch elbow-down --json");
+  for (const char* key : {"E_joint", "E", "kappa_r_mean", "omega_mean", "kappa_a_r_mean", "alpha_mean", "peak_power",
+                          "peak_torque", "samples", "energy_balance_residual"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["samples"], 2000);
+  EXPECT_NEAR(j["E"].get<double>(), j["E_joint"][0].get<double>() + j["E_joint"][1].get<double>(), 1e-12);
+  EXPECT_NEAR(j["kappa_r_mean"].get<double>(), 0.615, 5e-4);
+  EXPECT_LT(std::abs(j["energy_balance_residual"].get<double>()), 1e-6);
+  const Outcome odd = dhgen("energy planar2r --from 0.3,0.1 --to 0.3,0.2 --time 1 --samples 11");
+  EXPECT_EQ(odd.status, 1);
+  EXPECT_NE(odd.out.find("must be even"), std::string::npos) << odd.out;
+}
+
+// dhgen place: the thesis's chord family as a placement sweep writes its files.
+TEST(Cli, PlaceChordsWritesTheMap) {
+  const auto dir = fresh_dir("dhgen_test_cli_place");
+  const Outcome r = dhgen("place planar2r --time 9 --chords --radii 0.209307,0.267426,0.325544,0.383663,0.441781,0.4999 "
+                          "--angles 1.5707963267948966 --branch elbow-down --json --no-figures --out " + dir.string(),
+                          true);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["placements"], 6);
+  EXPECT_EQ(j["failed"], 0);
+  EXPECT_LT(j["cheapest"]["E"].get<double>(), j["dearest"]["E"].get<double>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "placements.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "placement.json"));
+}
+
 }  // namespace
