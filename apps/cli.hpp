@@ -3,13 +3,20 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <filesystem>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "analysis/energy.hpp"
+#include "analysis/trajectory.hpp"
+#include "kernels.hpp"
 #include "model.hpp"
 #include "output/json.hpp"
+#include "output/figures.hpp"
+#include "files.hpp"
 
 namespace dhgen::cli {
 
@@ -23,6 +30,8 @@ Action add_compare(CLI::App& app);
 Action add_ellipse(CLI::App& app);
 Action add_urdf(CLI::App& app);
 Action add_map(CLI::App& app);
+Action add_energy(CLI::App& app);
+Action add_place(CLI::App& app);
 
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate), otherwise as one line that says how many there are.
@@ -40,5 +49,35 @@ std::vector<int> parse_joints(const std::string& text);
 /// an error.
 std::string resolve_branch(const Model& model, const std::string& branch, const std::string& start);
 // to_json and to_json_rows (matrices as JSON) are in runtime/output/json.hpp.
+
+/// Options that `energy` and `place` share (apps/energy.cpp): robot, timing, IK branch and
+/// selection, backend, power model.
+struct MotionOptions {
+  std::string robot, profile = "cycloidal", branch, start, rows, joints, q, backend = "generated";
+  std::string power = "abs", quadrature = "simpson", plane;
+  double time = 0, accel_time = 0;
+  int samples = 0;
+};
+void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples);
+
+/// What MotionOptions resolve to.
+struct MotionSetup {
+  Model model;
+  std::unique_ptr<Kernels> kernels;
+  TrajectoryOptions trajectory;
+  EnergyOptions energy;
+  Profile profile;
+  std::vector<std::string> row_names;  // the selected task rows' axes, "x", "y", "z"
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // --plane of three rows: e_first x e_second
+  int plane_first = 0, plane_second = 1;             // --plane: indices into the selected rows
+};
+MotionSetup resolve_motion(const MotionOptions& o);
+
+/// Writes `files` (names relative to `dir`) all or nothing, then renders `figures` in `dir`;
+/// warnings and what was written go to stderr.
+void write_results(const std::filesystem::path& dir, const FileSet& files, const std::vector<Figure>& figures);
+
+/// The keys of `dhgen energy --json` (an EnergyReport; joints 1-based).
+nlohmann::json energy_json(const EnergyReport& e, const Trajectory& trajectory);
 
 }  // namespace dhgen::cli

@@ -13,7 +13,7 @@
 #include "backends.hpp"
 #include "cli.hpp"
 #include "output/figures.hpp"
-#include "output/files.hpp"
+#include "files.hpp"
 #include "output/map_output.hpp"
 
 namespace dhgen::cli {
