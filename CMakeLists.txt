@@ -4,6 +4,7 @@ project(dhgen VERSION 0.1.0 LANGUAGES C CXX)
 option(DHGEN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DHGEN_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" OFF)
 option(DHGEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DHGEN_BUILD_FUZZERS "Build the libFuzzer harness tests/fuzz/ (needs CXX=clang++)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,6 +24,18 @@ if(DHGEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(DHGEN_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DHGEN_BUILD_FUZZERS needs clang: configure with CXX=clang++ CC=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+# Sanitizer settings for everything the suite runs (tests, and dhgen at build time): libcln
+# keeps a small allocation until exit, which LeakSanitizer would report in every program.
+set(DHGEN_SANITIZER_ENV
+    "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0"
+    "ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
@@ -34,9 +47,22 @@ find_package(nlohmann_json REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_path(MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
 
+# Macros of the headers generated kernels include: names a model may not use.
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/reserved_macros.cpp
+  COMMAND ${CMAKE_CXX_COMPILER} -x c++ -std=c++17 -dM -E
+          "-I$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;-I>"
+          -I${PROJECT_SOURCE_DIR}/runtime ${PROJECT_SOURCE_DIR}/generator/kernel_headers.hpp
+          -o ${PROJECT_BINARY_DIR}/kernel_header_macros.txt
+  COMMAND ${CMAKE_COMMAND} -DDUMP=${PROJECT_BINARY_DIR}/kernel_header_macros.txt
+          -DOUT=${PROJECT_BINARY_DIR}/reserved_macros.cpp
+          -P ${PROJECT_SOURCE_DIR}/generator/reserved_macros.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/generator/kernel_headers.hpp ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
+          ${PROJECT_SOURCE_DIR}/generator/reserved_macros.cmake
+  COMMAND_EXPAND_LISTS)
+
 # Model files: expressions, loading, validation. No GiNaC here: the runtime uses it too.
 add_library(dhgen_model STATIC generator/expr.cpp generator/model.cpp generator/model_loader.cpp
-                               generator/sha256.cpp)
+                               generator/sha256.cpp ${PROJECT_BINARY_DIR}/reserved_macros.cpp)
 target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator)
 target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 
@@ -100,7 +126,8 @@ foreach(model ${BUNDLED_MODELS})
   get_filename_component(robot ${model} NAME_WE)
   set(outs ${REGEN_DIR}/${robot}/${robot}.hpp ${REGEN_DIR}/${robot}/${robot}.cpp)
   add_custom_command(OUTPUT ${outs}
-    COMMAND dhgen generate ${model} -o ${REGEN_DIR} --quiet
+    COMMAND ${CMAKE_COMMAND} -E env ${DHGEN_SANITIZER_ENV}
+            $<TARGET_FILE:dhgen> generate ${model} -o ${REGEN_DIR} --quiet
     DEPENDS dhgen ${model} ${TEMPLATE_FILES}
     COMMENT "Regenerating kernels for ${robot}")
   list(APPEND REGEN_OUTPUTS ${outs})
@@ -124,11 +151,28 @@ if(DHGEN_BUILD_TESTS)
       DHGEN_BINARY="$<TARGET_FILE:dhgen>" DHGEN_REGEN_DIR="${REGEN_DIR}")
     target_link_libraries(${name} PRIVATE dhgen_runtime dhgen_generator GTest::gtest_main
                                           nlohmann_json::nlohmann_json)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
+  endforeach()
+  # The hostile inputs of tests/hostile/ through the fuzz entry point, each in its own
+  # process that ctest kills after TIMEOUT: a located error or a valid model, never a hang.
+  add_executable(fuzz_model_replay tests/fuzz/model_fuzzer.cpp tests/fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_model_replay PRIVATE dhgen_generator)
+  file(GLOB HOSTILE_INPUTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/hostile/*.yaml)
+  foreach(input ${HOSTILE_INPUTS})
+    get_filename_component(name ${input} NAME_WE)
+    add_test(NAME hostile.${name} COMMAND fuzz_model_replay ${input})
+    set_tests_properties(hostile.${name} PROPERTIES TIMEOUT 60 ENVIRONMENT "${DHGEN_SANITIZER_ENV}"
+      PASS_REGULAR_EXPRESSION "located error: fuzz.yaml:[1-9][0-9]*: field|valid model")
   endforeach()
   add_test(NAME generated_up_to_date
     COMMAND ${CMAKE_COMMAND} -DREGEN_DIR=${REGEN_DIR} -DGENERATED_DIR=${PROJECT_SOURCE_DIR}/generated
             -P ${PROJECT_SOURCE_DIR}/tests/compare_generated.cmake)
+endif()
+
+if(DHGEN_BUILD_FUZZERS)
+  add_executable(fuzz_model tests/fuzz/model_fuzzer.cpp)
+  target_link_libraries(fuzz_model PRIVATE dhgen_generator)
+  target_link_options(fuzz_model PRIVATE -fsanitize=fuzzer)
 endif()
 
 if(DHGEN_BUILD_BENCHMARKS)

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "backends.hpp"
+#include "compare.hpp"
 #include "cli.hpp"
 
 namespace dhgen::cli {
@@ -18,6 +19,15 @@ int run_eval(const std::string& robot, const std::string& q_text, const std::str
   const Eigen::VectorXd q = parse_vector(q_text, n, "--q");
   const Eigen::VectorXd qd = qd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(qd_text, n, "--qd");
   const Eigen::VectorXd qdd = qdd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(qdd_text, n, "--qdd");
+  // The generated code evaluates the model's constants exactly, the numeric reference in
+  // double precision: they must agree, or what is printed would depend on the backend.
+  if (kernels->backend() == "generated") {
+    const std::string differs = disagreement(*kernels, *make_kernels(model, "numeric"), q);
+    if (!differs.empty())
+      throw std::runtime_error("the generated kernels and the numeric reference disagree at this "
+                               "q (" + differs + "); the model means different things in exact "
+                               "and in double-precision arithmetic");
+  }
 
   const json C = to_json_rows(kernels->C(q, qd));
   const json out = {{"robot", model.name},

@@ -1,6 +1,11 @@
 #include "chain.hpp"
 
+#include <cmath>
+#include <functional>
+#include <sstream>
 #include <tuple>
+
+#include "printer.hpp"
 
 namespace dhgen {
 
@@ -22,7 +27,7 @@ GiNaC::numeric decimal(const std::string& text) {
     digits += text[i];
     if (after_point) --exponent;
   }
-  if (i < text.size()) exponent += std::stol(text.substr(i + 1));
+  if (i < text.size()) exponent += std::stol(text.substr(i + 1));  // bounded by parse_expr
   digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size()));
   if (digits.empty()) return 0;
   GiNaC::numeric value(digits.c_str());
@@ -100,6 +105,74 @@ void accumulate(BodyInertia& into, const BodyInertia& b) {
   }
 }
 
+// Constants the generator folds are at most this large: every product the derivation forms
+// from a few of them (m c^2 g, ...) then stays far from a double's overflow at 1.8e308.
+constexpr double max_constant = 1e15;
+// Relative agreement required between a field's exact value and its double-precision value.
+constexpr double agreement_rtol = 1e-9;
+
+std::string shown(const ex& e) {
+  std::ostringstream os;
+  os << e;
+  std::string text = os.str();
+  return text.size() > 60 ? text.substr(0, 57) + "..." : text;
+}
+
+/// Checks every maximal constant sub-expression of `e` (the values the printer turns into
+/// double literals): real and at most max_constant in magnitude.
+void check_constants(const ex& e, const std::function<void(const std::string&)>& fail) {
+  const ex v = e.evalf();
+  if (!GiNaC::is_a<GiNaC::numeric>(v)) {
+    for (std::size_t i = 0; i < e.nops(); ++i) check_constants(e.op(i), fail);
+    return;
+  }
+  const GiNaC::numeric& n = GiNaC::ex_to<GiNaC::numeric>(v);
+  if (!n.is_real()) fail("its constant " + shown(e) + " is not real in exact arithmetic");
+  if (GiNaC::abs(n) > max_constant)
+    fail("its constant " + (GiNaC::is_a<GiNaC::numeric>(e) ? "" : shown(e) + " = ") + shown(v) +
+         " exceeds 1e15 in magnitude, the largest constant dhgen folds (products of a few of "
+         "them must stay far from overflow)");
+}
+
+/// The exact value of the model field at `path` (docs/methods.md §1), checked so that the
+/// generated code means what the numeric backends compute: GiNaC's errors (0^0, a division by
+/// an exact zero) become model errors, constants are real and bounded, and the value at the
+/// parameters' defaults agrees with the double-precision one.
+ex field_value(const Model& model, const Expr& e, const std::string& path,
+               const std::map<std::string, GiNaC::symbol>& params) {
+  const auto fail = [&](const std::string& message) {
+    const auto line = model.lines.find(path);
+    throw ModelError(model.source, line == model.lines.end() ? 0 : line->second, path,
+                     "'" + e.str() + "': " + message);
+  };
+  try {
+    const ex value = fold(to_ginac(e, params));
+    check_constants(value, fail);
+    GiNaC::exmap at_defaults;
+    std::map<std::string, double> defaults;
+    for (const Parameter& p : model.parameters) {
+      at_defaults[params.at(p.name)] = decimal(double_literal(p.value));
+      defaults[p.name] = p.value;
+    }
+    const ex exact = value.subs(at_defaults).evalf();
+    const double rounded = e.evaluate(defaults);
+    if (!GiNaC::is_a<GiNaC::numeric>(exact) || !GiNaC::ex_to<GiNaC::numeric>(exact).is_real())
+      fail("with the parameters' default values it is " + shown(exact) +
+           " in exact arithmetic, not a real number");
+    const double x = GiNaC::ex_to<GiNaC::numeric>(exact).to_double();
+    if (!(std::abs(x - rounded) <= agreement_rtol * std::max({1.0, std::abs(x), std::abs(rounded)})))
+      fail("it is " + double_literal(x) + " in exact arithmetic (as the generated code computes "
+           "it) but " + double_literal(rounded) + " in double precision (as the numeric backends "
+           "do), a cancellation that rounding decides; write the intended value directly");
+    return value;
+  } catch (const ModelError&) {
+    throw;
+  } catch (const std::exception& error) {
+    fail(std::string("cannot be evaluated exactly: ") + error.what());
+  }
+  return 0;
+}
+
 }  // namespace
 
 std::pair<ex, ex> cos_sin(const ex& angle) {
@@ -154,23 +227,32 @@ Chain build_chain(const Model& model) {
     chain.in.params.emplace_back(p.name);
     params.emplace(p.name, chain.in.params.back());
   }
-  const auto value = [&](const Expr& e) { return fold(to_ginac(e, params)); };
+  const auto value = [&](const Expr& e, const std::string& path) {
+    return field_value(model, e, path, params);
+  };
   for (int k = 0; k < model.dof(); ++k) {
     const std::string i = std::to_string(k);
     chain.in.q.emplace_back("q" + i);
     chain.in.qd.emplace_back("qd" + i);
     chain.in.qdd.emplace_back("qdd" + i);
   }
-  for (int i = 0; i < 3; ++i) chain.gravity[i] = value(model.gravity[i]);
+  for (int i = 0; i < 3; ++i)
+    chain.gravity[i] = value(model.gravity[i], "gravity[" + std::to_string(i + 1) + "]");
   chain.task = model.task;
 
   // `acc` is the constant transform from the owner's joint frame (or the base) to the
   // frame reached so far.
   Transform acc = identity_transform();
   int owner = -1;
-  for (const Link& link : model.links) {
-    const ex a = value(link.a), alpha = value(link.alpha), d = value(link.d),
-             theta = value(link.theta);
+  for (std::size_t row = 0; row < model.links.size(); ++row) {
+    const Link& link = model.links[row];
+    const std::string at = "links[" + std::to_string(row + 1) + "].";
+    const auto field = [&](const Expr& e, const std::string& name) { return value(e, at + name); };
+    const auto item = [&](const Expr& e, const std::string& name, int i) {
+      return value(e, at + name + "[" + std::to_string(i + 1) + "]");
+    };
+    const ex a = field(link.a, "a"), alpha = field(link.alpha, "alpha"), d = field(link.d, "d"),
+             theta = field(link.theta, "theta");
     const bool standard = model.convention == Convention::standard;
     const Transform head = standard ? identity_transform() : compose(rot_x(alpha), trans(a, 0, 0));
     const Transform tail = standard ? compose(trans(a, 0, 0), rot_x(alpha)) : identity_transform();
@@ -196,12 +278,13 @@ Chain build_chain(const Model& model) {
     }
     chain.frames.push_back({owner, acc});
 
-    Mat3 inertia_com;
-    const ex ixx = value(link.inertia[0]), iyy = value(link.inertia[1]), izz = value(link.inertia[2]);
-    const ex ixy = value(link.inertia[3]), iyz = value(link.inertia[4]), ixz = value(link.inertia[5]);
-    inertia_com = {Vec3{ixx, ixy, ixz}, Vec3{ixy, iyy, iyz}, Vec3{ixz, iyz, izz}};
+    std::array<ex, 6> in;
+    for (int i = 0; i < 6; ++i) in[i] = item(link.inertia[i], "inertia", i);
+    const Mat3 inertia_com = {Vec3{in[0], in[3], in[5]}, Vec3{in[3], in[1], in[4]},
+                              Vec3{in[5], in[4], in[2]}};
     const BodyInertia moved = move_inertia(
-        value(link.mass), Vec3{value(link.com[0]), value(link.com[1]), value(link.com[2])},
+        field(link.mass, "mass"),
+        Vec3{item(link.com[0], "com", 0), item(link.com[1], "com", 1), item(link.com[2], "com", 2)},
         inertia_com, acc);
     accumulate(owner < 0 ? chain.base_inertia : chain.bodies[owner].inertia, moved);
   }

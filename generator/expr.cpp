@@ -4,12 +4,92 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 
 namespace dhgen {
 
+namespace {
+
+// The bounds of expr.hpp: generous for a robot (a double has 17 digits and exponents within
+// +-308; link lengths and inertias are polynomials of degree 2 or 3 in a few parameters),
+// small enough that exact evaluation of any accepted expression takes milliseconds.
+constexpr int max_digits = 40;
+constexpr int max_decimal_exponent = 400;
+constexpr double max_power = 64;
+constexpr double max_degree = 64;
+constexpr double max_terms = 10000;
+constexpr double max_bits = 65536;
+constexpr double bits_per_digit = 3.3219280948873623;  // log2(10)
+
+/// Significant digits and decimal exponent of a literal the parser accepted.
+std::pair<int, long> digits_and_exponent(const std::string& text) {
+  int digits = 0;
+  long exponent = 0;
+  bool leading = true;
+  std::size_t i = 0;
+  for (; i < text.size() && text[i] != 'e' && text[i] != 'E'; ++i) {
+    if (text[i] == '.') continue;
+    leading = leading && text[i] == '0';
+    if (!leading) ++digits;
+  }
+  if (i < text.size()) exponent = std::strtol(text.c_str() + i + 1, nullptr, 10);
+  return {digits, exponent};
+}
+
+std::string shown(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+
+/// Terms of (t terms)^n expanded: at most C(n + t - 1, t - 1).
+double power_terms(double t, double n) {
+  if (t <= 1) return 1;
+  return std::exp(std::lgamma(n + t) - std::lgamma(n + 1) - std::lgamma(t));
+}
+
+}  // namespace
+
+Expr::Size Expr::size_of(Kind kind, const std::string& text, const std::vector<Expr>& args) {
+  const auto arg = [&](std::size_t i) { return args[i].node_->size; };
+  switch (kind) {
+    case Kind::number: {
+      const auto [digits, exponent] = digits_and_exponent(text);
+      return {(digits + std::labs(exponent)) * bits_per_digit, 0, 1};
+    }
+    case Kind::parameter:
+    case Kind::pi: return {0, 1, 1};
+    case Kind::neg: return arg(0);
+    case Kind::add:
+    case Kind::sub: {
+      const Size a = arg(0), b = arg(1);
+      return {a.bits + b.bits, std::max(a.degree, b.degree), a.terms + b.terms};
+    }
+    case Kind::mul:
+    case Kind::div: {
+      const Size a = arg(0), b = arg(1);
+      return {a.bits + b.bits, a.degree + b.degree, a.terms * b.terms};
+    }
+    case Kind::pow: {
+      const Size a = arg(0), b = arg(1);
+      std::vector<std::string> names;
+      args[1].collect_parameters(names);
+      if (!names.empty()) return {a.bits + b.bits, 1, 1};
+      const double n = std::ceil(std::abs(args[1].evaluate({})));
+      if (!(n <= max_power)) return {HUGE_VAL, HUGE_VAL, HUGE_VAL};
+      return {a.bits * std::max(n, 1.0) + b.bits, a.degree * n, power_terms(a.terms, n)};
+    }
+    case Kind::sqrt:
+    case Kind::sin:
+    case Kind::cos: return {arg(0).bits, 1, 1};
+  }
+  return {0, 0, 1};
+}
+
 Expr::Expr(Kind kind, std::string text, std::vector<Expr> args)
-    : node_(std::make_shared<const Node>(Node{kind, std::move(text), std::move(args)})) {}
+    : node_(std::make_shared<const Node>(
+          Node{kind, text, args, size_of(kind, text, args)})) {}
 
 Expr Expr::number(const std::string& decimal_text) { return Expr(Kind::number, decimal_text, {}); }
 
@@ -71,32 +151,55 @@ std::string Expr::str() const {
 namespace {
 
 const std::set<std::string>& reserved_words() {
-  // The expression language's own names, and C++ keywords and names the generated code
-  // uses, none of which may become a parameter field or a file name.
+  // The expression language's own names; C++ keywords and alternative tokens; the
+  // namespaces, declarations and local names of the generated code (templates/,
+  // printer.cpp); macros that compilers predefine in GNU mode.
   static const std::set<std::string> words = {
       "pi", "sqrt", "sin", "cos", "alignas", "alignof", "and", "and_eq", "asm", "auto",
-      "bitand", "bitor", "bool", "break", "case", "catch", "char", "class", "compl",
-      "concept", "const", "consteval", "constexpr", "constinit", "const_cast", "continue",
-      "co_await", "co_return", "co_yield", "decltype", "default", "delete", "do", "double",
-      "dynamic_cast", "else", "enum", "explicit", "export", "extern", "false", "float", "for",
-      "friend", "goto", "if", "inline", "int", "long", "mutable", "namespace", "new",
-      "noexcept", "not", "not_eq", "nullptr", "operator", "or", "or_eq", "private",
-      "protected", "public", "register", "reinterpret_cast", "requires", "return", "short",
-      "signed", "sizeof", "static", "static_assert", "static_cast", "struct", "switch",
-      "template", "this", "thread_local", "throw", "true", "try", "typedef", "typeid",
-      "typename", "union", "unsigned", "using", "virtual", "void", "volatile", "wchar_t",
-      "while", "xor", "xor_eq", "std", "p", "q", "qd", "qdd", "out", "params"};
+      "bitand", "bitor", "bool", "break", "case", "catch", "char", "char8_t", "char16_t",
+      "char32_t", "class", "compl", "concept", "const", "consteval", "constexpr", "constinit",
+      "const_cast", "continue", "co_await", "co_return", "co_yield", "decltype", "default",
+      "delete", "do", "double", "dynamic_cast", "else", "enum", "explicit", "export", "extern",
+      "false", "final", "float", "for", "friend", "goto", "if", "import", "inline", "int",
+      "long", "module", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr",
+      "operator", "or", "or_eq", "override", "private", "protected", "public", "register",
+      "reinterpret_cast", "requires", "return", "short", "signed", "sizeof", "static",
+      "static_assert", "static_cast", "struct", "switch", "template", "this", "thread_local",
+      "throw", "true", "try", "typedef", "typeid", "typename", "union", "unsigned", "using",
+      "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq",
+      "std", "Eigen", "dhgen", "generated", "Params", "to_array", "params", "dof", "task_rows",
+      "frame_count", "param_count", "k", "table", "param_names", "param_defaults", "p", "q",
+      "qd", "qdd", "out", "linux", "unix", "i386"};
   return words;
 }
 
+/// Names of the generated kernels' temporaries: t0, t1, ... and the sines and cosines
+/// s1, c12, s1_2_10, sn0, cn3 (printer.cpp).
+bool is_generated_local(const std::string& name) {
+  const auto number_from = [&](std::size_t i, const char* allowed) {
+    return i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])) &&
+           name.find_first_not_of(allowed, i) == std::string::npos;
+  };
+  if (name[0] == 't') return number_from(1, "0123456789");
+  if (name[0] != 's' && name[0] != 'c') return false;
+  return number_from(1, "0123456789_") || (name.size() > 1 && name[1] == 'n' && number_from(2, "0123456789"));
+}
+
 }  // namespace
+
+extern const char* const kernel_header_macros[];  // reserved_macros.cpp, made by the build
 
 bool is_identifier(const std::string& name) {
   if (name.empty() || name.size() > 64) return false;
   if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
   for (char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
-  return reserved_words().count(name) == 0;
+  static const std::set<std::string> macros = [] {
+    std::set<std::string> out;
+    for (const char* const* m = kernel_header_macros; *m; ++m) out.insert(*m);
+    return out;
+  }();
+  return reserved_words().count(name) == 0 && macros.count(name) == 0 && !is_generated_local(name);
 }
 
 /// Recursive-descent parser over the grammar documented in expr.hpp.
@@ -126,19 +229,43 @@ class ExprParser {
     }
     return false;
   }
+  /// A node for the operator at `column`, within the bounds of expr.hpp.
+  Expr make(Expr::Kind kind, std::vector<Expr> args, std::size_t column) const {
+    if (kind == Expr::Kind::pow) check_exponent(args[1], column);
+    Expr e(kind, "", std::move(args));
+    const Expr::Size& size = e.node_->size;
+    const auto at = [&](const std::string& what) {
+      throw ExprError("expanding this exactly gives " + what, static_cast<int>(column) + 1);
+    };
+    if (size.degree > max_degree) at("a polynomial of degree above 64");
+    if (size.terms > max_terms) at("more than 10000 terms");
+    if (size.bits > max_bits) at("numbers of more than 65536 bits");
+    return e;
+  }
+  void check_exponent(const Expr& exponent, std::size_t column) const {
+    std::vector<std::string> names;
+    exponent.collect_parameters(names);
+    if (!names.empty()) return;
+    const double n = exponent.evaluate({});
+    if (!(std::abs(n) <= max_power))
+      throw ExprError("the exponent of '^' is " + shown(n) + "; expected a value within +-64",
+                      static_cast<int>(column) + 1);
+  }
   Expr sum() {
     Expr e = term();
     for (;;) {
-      if (accept('+')) e = Expr(Expr::Kind::add, "", {e, term()});
-      else if (accept('-')) e = Expr(Expr::Kind::sub, "", {e, term()});
+      const std::size_t at = pos_;
+      if (accept('+')) e = make(Expr::Kind::add, {e, term()}, at);
+      else if (accept('-')) e = make(Expr::Kind::sub, {e, term()}, at);
       else return e;
     }
   }
   Expr term() {
     Expr e = unary();
     for (;;) {
-      if (accept('*')) e = Expr(Expr::Kind::mul, "", {e, unary()});
-      else if (accept('/')) e = Expr(Expr::Kind::div, "", {e, unary()});
+      const std::size_t at = pos_;
+      if (accept('*')) e = make(Expr::Kind::mul, {e, unary()}, at);
+      else if (accept('/')) e = make(Expr::Kind::div, {e, unary()}, at);
       else return e;
     }
   }
@@ -149,7 +276,9 @@ class ExprParser {
   }
   Expr power() {
     Expr base = atom();
-    if (accept('^')) return Expr(Expr::Kind::pow, "", {base, unary()});
+    skip_space();
+    const std::size_t at = pos_;
+    if (accept('^')) return make(Expr::Kind::pow, {base, unary()}, at);
     return base;
   }
   Expr atom() {
@@ -190,9 +319,22 @@ class ExprParser {
     if (pos_ < text_.size() && (text_[pos_] == 'e' || text_[pos_] == 'E')) {
       ++pos_;
       if (pos_ < text_.size() && (text_[pos_] == '+' || text_[pos_] == '-')) ++pos_;
+      const std::size_t exponent_start = pos_;
       if (digits() == 0) fail("malformed exponent");
+      const std::string exponent = text_.substr(exponent_start, pos_ - exponent_start);
+      const std::size_t first = std::min(exponent.find_first_not_of('0'), exponent.size());
+      if (exponent.size() - first > 3 || std::stoi("0" + exponent.substr(first)) > max_decimal_exponent) {
+        pos_ = start;
+        fail("the decimal exponent of a number must lie within +-400 (a double's range is "
+             "about 1e-324 to 1e308)");
+      }
     }
-    return Expr::number(text_.substr(start, pos_ - start));
+    const Expr e = Expr::number(text_.substr(start, pos_ - start));
+    if (digits_and_exponent(e.text()).first > max_digits) {
+      pos_ = start;
+      fail("a number has at most 40 significant digits (a double holds 17)");
+    }
+    return e;
   }
   Expr name() {
     const std::size_t start = pos_;

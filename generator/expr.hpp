@@ -3,7 +3,11 @@
 // Model files are untrusted input (DESIGN.md, Conventions): an expression accepts only
 // decimal numbers, parameter names, `pi`, `+ - * / ^`, parentheses and the functions
 // sqrt, sin and cos. Anything else is rejected by `parse_expr` before it can reach a
-// generated source file.
+// generated source file. The generator evaluates expressions exactly (rationals, symbolic
+// powers), so parse_expr also bounds that work: numbers have at most 40 digits and a decimal
+// exponent within +-400, a constant exponent of `^` lies within +-64, and no sub-expression
+// may expand to a polynomial of degree above 64, more than 10000 terms or numbers of more
+// than 65536 bits (the analogue of CPython's limit on integer digits, CVE-2020-10735).
 #pragma once
 
 #include <map>
@@ -46,11 +50,19 @@ class Expr {
   std::string str() const;
 
  private:
+  /// Upper bounds on the exact form of the expression once the generator expands it:
+  /// bits of its rational numbers, polynomial degree in its atoms (parameters, pi, sqrt,
+  /// sin, cos) and number of terms.
+  struct Size {
+    double bits, degree, terms;
+  };
   struct Node {
     Kind kind;
     std::string text;
     std::vector<Expr> args;
+    Size size;
   };
+  static Size size_of(Kind kind, const std::string& text, const std::vector<Expr>& args);
   Expr(Kind kind, std::string text, std::vector<Expr> args);
   friend class ExprParser;
   std::shared_ptr<const Node> node_;

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -53,6 +54,7 @@ struct Model {
   std::vector<int> task;        // rows of the end-point position used by analyses: 0=x 1=y 2=z
   std::vector<Parameter> parameters;
   std::vector<Link> links;
+  std::map<std::string, int> lines;  // line of every expression field, by path ("links[2].a")
 
   /// Number of joint variables (revolute and prismatic rows).
   int dof() const;

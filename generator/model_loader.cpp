@@ -120,6 +120,7 @@ class Loader {
 
   Model load(const std::string& text) {
     const Field root{parse_yaml(text), "", 1};
+    check_tags(root);
     if (!root.node.IsMap())
       fail(root, "expected a mapping of model keys (name, gravity, links, ...) at the top "
                  "level, got " + kind_of(root.node));
@@ -146,6 +147,7 @@ class Loader {
                         "revolute or prismatic row");
     check_physics(model, lines, allow_nonphysical, allow);
     warn_unused_parameters(model);
+    model.lines = field_lines_;
     return model;
   }
 
@@ -158,13 +160,46 @@ class Loader {
     if (warnings_) warnings_->push_back(source_ + ": " + message);
   }
 
+  /// The file's one YAML document. A second one is an error, as in PyYAML's safe_load,
+  /// rather than silently ignored.
   YAML::Node parse_yaml(const std::string& text) const {
+    std::vector<YAML::Node> documents;
     try {
-      return YAML::Load(text);
+      documents = YAML::LoadAll(text);
     } catch (const YAML::Exception& e) {
       throw ModelError(source_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                        "YAML syntax error: " + e.msg);
     }
+    if (documents.size() > 1)
+      fail({documents[1], "", line_of(documents[1], 1)},
+           "a second YAML document; a model file holds exactly one");
+    return documents.empty() ? YAML::Node() : documents[0];
+  }
+
+  /// Rejects every explicit tag (`!!python/object:...`, `!!str`, `!x`): a model file's values
+  /// are plain scalars, lists and mappings. Aliases are followed, within a budget of nodes,
+  /// so that nested aliases cannot make the walk exponential.
+  void check_tags(const Field& f) const {
+    std::size_t budget = 100000;
+    check_tags(f, budget);
+  }
+  void check_tags(const Field& f, std::size_t& budget) const {
+    if (budget-- == 0)
+      fail(f, "the document's aliases expand to more than 100000 nodes");
+    const std::string& tag = f.node.Tag();
+    if (!tag.empty() && tag != "?" && tag != "!")
+      fail(f, "unsupported YAML tag " + quote(tag) + "; a model file uses no tags");
+    if (f.node.IsSequence())
+      for (std::size_t i = 0; i < f.node.size(); ++i)
+        check_tags({f.node[i], f.path + "[" + std::to_string(i + 1) + "]", line_of(f.node[i], f.line)},
+                   budget);
+    if (f.node.IsMap())
+      for (auto it = f.node.begin(); it != f.node.end(); ++it) {
+        const int line = line_of(it->first, f.line);
+        const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+        check_tags({it->first, f.path, line}, budget);
+        check_tags({it->second, child_path(f.path, key), line}, budget);
+      }
   }
 
   static std::string child_path(const std::string& parent, const std::string& key) {
@@ -229,8 +264,10 @@ class Loader {
     const std::string text = scalar(f, "a name");
     if (!is_valid_name(text))
       fail(f, quote(text) + " is not a valid name: expected [A-Za-z_][A-Za-z0-9_]*, at most 64 "
-                            "characters, not a reserved word, without '__' and not '_' followed "
-                            "by a capital");
+                            "characters, without '__', not '_' followed by a capital, and not a "
+                            "C++ keyword, a macro of the headers generated code includes (errno, "
+                            "M_PI, EIGEN_...) or a name the generated code uses (q, p, out, t0, "
+                            "s1, c12, Params, Eigen, ...)");
     return text;
   }
 
@@ -312,6 +349,7 @@ class Loader {
                                        : "; declared parameters: " + join(declared_)));
     finite_value(f, e);
     used_.insert(names.begin(), names.end());
+    field_lines_[f.path] = f.line;
     return e;
   }
 
@@ -472,6 +510,7 @@ class Loader {
   std::map<std::string, double> values_;  // parameter defaults, for evaluation
   std::vector<std::string> declared_;     // parameter names in file order, for messages
   std::set<std::string> used_;
+  std::map<std::string, int> field_lines_;
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "printer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
@@ -17,6 +18,9 @@ OpCount& OpCount::operator+=(const OpCount& o) {
 }
 
 std::string double_literal(double value) {
+  // Never an inf or nan token in C++: build_chain bounds the model's constants, so this is
+  // an internal error.
+  if (!std::isfinite(value)) throw std::domain_error("a constant of the generated code is not finite");
   char buffer[40];
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
@@ -29,7 +33,11 @@ std::string double_literal(double value) {
 
 namespace {
 
-double to_double(const ex& e) { return GiNaC::ex_to<GiNaC::numeric>(e.evalf()).to_double(); }
+double to_double(const ex& e) {
+  const GiNaC::numeric value = GiNaC::ex_to<GiNaC::numeric>(e.evalf());
+  if (!value.is_real()) throw std::domain_error("a constant of the generated code is not real");
+  return value.to_double();
+}
 
 /// Constants stay exact through derivation (sqrt(2), cos(1/10)) and become numbers here.
 bool is_constant(const ex& e) {

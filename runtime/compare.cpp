@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <random>
 
@@ -16,6 +17,15 @@ namespace {
 double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const double scale = std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), 1e-300});
   return (a - b).cwiseAbs().maxCoeff() / scale;
+}
+
+std::string disagreement_text(const std::string& quantity, const Eigen::VectorXd& a,
+                              const Eigen::VectorXd& b, double rtol) {
+  const double error = relative(a, b);
+  if (error <= rtol) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "%s: relative difference %.3g", quantity.c_str(), error);
+  return text;
 }
 
 /// One kernel call on sample `i`, writing `out`.
@@ -58,6 +68,17 @@ double time_per_call(const Kernels& k, const Call& call, std::size_t samples, st
 }
 
 }  // namespace
+
+std::string disagreement(const Kernels& a, const Kernels& b, const Eigen::VectorXd& q,
+                         double rtol) {
+  Eigen::VectorXd fa(12), fb(12);
+  a.fk(q.data(), fa.data());
+  b.fk(q.data(), fb.data());
+  const std::string fk = disagreement_text("fk", fa, fb, rtol);
+  if (!fk.empty()) return fk;
+  const Eigen::MatrixXd ma = a.M(q), mb = b.M(q);
+  return disagreement_text("M", ma.reshaped(), mb.reshaped(), rtol);
+}
 
 Comparison compare_backends(const Model& model, int samples, unsigned seed) {
   Comparison out;

@@ -2,6 +2,7 @@
 // random states — relative errors, identities, and time per call, measured side by side.
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
@@ -27,6 +28,14 @@ struct Comparison {
   double skew_error = 0;               // |S + S^T| / |S|, S = Mdot - 2C (Mdot by differences)
   double lagrange_error = 0;           // |tau - (M qdd + C qd + g)| / |tau|
 };
+
+class Kernels;
+
+/// The first of fk and M on which `a` and `b` differ at `q` by more than `rtol` relative to
+/// the larger (a cheap check that two backends hold the same model), e.g. "M: relative
+/// difference 3e-05"; empty when they agree.
+std::string disagreement(const Kernels& a, const Kernels& b, const Eigen::VectorXd& q,
+                         double rtol = 1e-8);
 
 /// Compares every kernel at `samples` random states (joint values in [-pi, pi], rates in
 /// [-2, 2], accelerations in [-5, 5], from `seed`). KDL is included when it can hold the model.

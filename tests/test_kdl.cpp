@@ -14,25 +14,7 @@
 #include "numeric_reference.hpp"
 #include "support.hpp"
 
-// Heap allocations made while `counting_allocations` is set. Interposes glibc's malloc,
-// which operator new and Eigen's aligned allocator both end in; not under AddressSanitizer,
-// which owns malloc itself.
-#if defined(__SANITIZE_ADDRESS__)
-#define DHGEN_COUNTS_ALLOCATIONS 0
-#else
-#define DHGEN_COUNTS_ALLOCATIONS 1
-#endif
-namespace {
-bool counting_allocations = false;
-int allocations = 0;
-}  // namespace
-#if DHGEN_COUNTS_ALLOCATIONS
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  if (counting_allocations) ++allocations;
-  return __libc_malloc(size);
-}
-#endif
+#include "allocation_counter.hpp"
 
 namespace dhgen {
 namespace {
@@ -345,15 +327,15 @@ TEST(KdlBackend, KernelsDoNotAllocate) {
   RandomStates states;
   const Eigen::VectorXd q = states.vector(n), qd = states.vector(n), qdd = states.vector(n);
   std::vector<double> out(12 * L + 6 * n + n * n);
-  allocations = 0;
-  counting_allocations = true;
+  test::allocations = 0;
+  test::counting_allocations = true;
   const Eigen::MatrixXd probe = kdl.M(q);  // the convenience wrappers do allocate
-  counting_allocations = false;
-  ASSERT_GT(allocations, 0) << "allocation counting does not work here";
+  test::counting_allocations = false;
+  ASSERT_GT(test::allocations, 0) << "allocation counting does not work here";
   EXPECT_EQ(probe.rows(), n);
 
-  allocations = 0;
-  counting_allocations = true;
+  test::allocations = 0;
+  test::counting_allocations = true;
   kdl.fk(q.data(), out.data());
   kdl.frames(q.data(), out.data());
   kdl.jacobian(q.data(), out.data());
@@ -366,8 +348,8 @@ TEST(KdlBackend, KernelsDoNotAllocate) {
   kdl.inverse_dynamics(q.data(), qd.data(), qdd.data(), out.data());
   kdl.kinetic_energy(q.data(), qd.data(), out.data());
   kdl.potential_energy(q.data(), out.data());
-  counting_allocations = false;
-  EXPECT_EQ(allocations, 0);
+  test::counting_allocations = false;
+  EXPECT_EQ(test::allocations, 0);
 }
 
 TEST(KdlBackend, MatchesNumericReferenceOnBundledModels) {

@@ -327,7 +327,7 @@ TEST(RejectedInput, NonFiniteNumbers) {
   expect_rejected(with_link_value("a", "1/0"), 8, "links[1].a",
                   "'1/0' evaluates to inf with the parameters' default values");
   expect_rejected(with_link_value("a", "sqrt(-1)"), 8, "links[1].a", "evaluates to");
-  expect_rejected(with_link_value("a", "1e999"), 8, "links[1].a", "evaluates to inf");
+  expect_rejected(with_link_value("a", "1e400"), 8, "links[1].a", "evaluates to inf");
   expect_rejected(with_link_value("a", "1/(l-1)") + "parameters: {l: 1}\n", 8, "links[1].a",
                   "evaluates to inf");
   expect_rejected(base + "parameters: {l: .inf}\n", 12, "parameters.l", "non-finite number");
@@ -443,6 +443,81 @@ TEST(Warnings, UnusedParameters) {
   EXPECT_EQ(warnings, (std::vector<std::string>{"bad.yaml: parameter 'spare' is never used"}));
   // Without a warnings vector the model still loads.
   EXPECT_NO_THROW(load_model_text(base + "parameters: {spare: 3}\n", "bad.yaml"));
+}
+
+// ---------------------------------------------------------------- hostile input
+
+TEST(HostileInput, NumbersHaveBoundedExponentsAndDigits) {
+  for (const char* text : {"1e-9999999", "1e-99999999999999999999", "1e999", "2.5E+401"})
+    expect_rejected(with_link_value("a", text), 8, "links[1].a",
+                    "the decimal exponent of a number must lie within +-400");
+  expect_rejected(with_link_value("a", "0.12345678901234567890123456789012345678901"), 8,
+                  "links[1].a", "a number has at most 40 significant digits");
+  // Leading zeros are not significant; the bounds themselves are accepted.
+  EXPECT_NO_THROW(load_model_text(with_link_value("a", "0.000000000000000000000000000000000000000005"), "bad.yaml"));
+  EXPECT_NO_THROW(load_model_text(with_link_value("a", "1e-400"), "bad.yaml"));
+  EXPECT_NO_THROW(load_model_text(with_link_value("a", "5e-0000000000000000001"), "bad.yaml"));
+}
+
+TEST(HostileInput, PowersAndExpansionsAreBounded) {
+  expect_rejected(with_link_value("a", "(1+1e-9)^1000000000"), 8, "links[1].a",
+                  "the exponent of '^' is 1e+09; expected a value within +-64 at column 9");
+  const std::string l1 = "parameters: {l1: 0.5, l2: 0.2, l3: 0.1}\n";
+  expect_rejected(with_link_value("a", "(l1/2+0.5)^2000") + l1, 8, "links[1].a",
+                  "the exponent of '^' is 2000");
+  expect_rejected(with_link_value("a", "l1^-65") + l1, 8, "links[1].a", "the exponent of '^' is -65");
+  expect_rejected(with_link_value("a", "((l1+1)^64)^2") + l1, 8, "links[1].a",
+                  "expanding this exactly gives a polynomial of degree above 64");
+  expect_rejected(with_link_value("a", "(l1+l2+l3+1)^40") + l1, 8, "links[1].a",
+                  "expanding this exactly gives more than 10000 terms");
+  expect_rejected(with_link_value("a", "(1.2345678901234567890123456789e-300)^64"), 8, "links[1].a",
+                  "expanding this exactly gives numbers of more than 65536 bits");
+  // What a robot needs stays well inside: (40 choose 3) terms, degree 64.
+  EXPECT_NO_THROW(load_model_text(with_link_value("a", "(l1+l2+l3+1)^2*l1^62/(1+l2)") + l1, "bad.yaml"));
+  EXPECT_NO_THROW(load_model_text(with_link_value("a", "(l1+l2+l3+1)^12") + l1, "bad.yaml"));
+}
+
+TEST(HostileInput, NamesThatAreMacrosOrUsedByTheGeneratedCode) {
+  // Macros of the headers generated kernels include, C++ keywords, reserved identifiers and
+  // the generated code's own names: each would break or change the emitted code.
+  for (const char* name : {"errno", "EOF", "M_PI", "INFINITY", "NAN", "NULL", "assert", "stdin",
+                           "EIGEN_DEVICE_FUNC", "DHGEN_KERNEL_ABI_VERSION", "Eigen", "std", "dhgen",
+                           "char16_t", "co_await", "linux", "q", "qd", "qdd", "p", "out", "params",
+                           "Params", "t0", "t12", "s1", "c12", "s1_2_10", "sn0", "cn3", "x__y", "_Q"}) {
+    SCOPED_TRACE(name);
+    expect_rejected(std::string("name: ") + name + base.substr(base.find('\n')), 1, "name",
+                    "is not a valid name");
+    expect_rejected(base + "parameters: {" + name + ": 1}\n", 12, std::string("parameters.") + name,
+                    "not a valid name");
+  }
+  // Names near those stay valid.
+  for (const char* name : {"l1", "errno_", "m_pi", "t", "s", "c", "t_1", "cost", "s1x", "Params2", "qq"})
+    EXPECT_NO_THROW(load_model_text(base + "parameters: {" + std::string(name) + ": 1}\n", "bad.yaml"))
+        << name;
+}
+
+TEST(HostileInput, OneDocumentWithoutTags) {
+  expect_rejected(base + "---\nname: other\n", 13, "", "a second YAML document; a model file holds exactly one");
+  for (const char* tagged : {"!!python/object/apply:os.system ['ls']", "!!str 0.5", "!x 0.5",
+                             "!<tag:yaml.org,2002:float> 0.5"})
+    expect_rejected(with_link_value("a", tagged), 8, "links[1].a", "unsupported YAML tag");
+  expect_rejected(base + "!!python/object:x colour: red\n", 12, "", "unsupported YAML tag");
+  // Nested aliases are followed within a budget, not expanded exponentially.
+  std::string laughs = base + "description: &a [x, x, x, x, x, x, x, x, x, x]\n";
+  for (char c = 'b'; c <= 'j'; ++c) {
+    laughs += std::string("x") + c + ": &" + c + " [";
+    for (int i = 0; i < 10; ++i) laughs += std::string(i ? ", *" : "*") + static_cast<char>(c - 1);
+    laughs += "]\n";
+  }
+  try {
+    load_model_text(laughs, "bad.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(e.message, "the document's aliases expand to more than 100000 nodes");
+    EXPECT_GT(e.line, 12);
+  }
+  // A quoted scalar (YAML's "!" tag) and an explicit document start are plain YAML.
+  EXPECT_NO_THROW(load_model_text("---\n" + with_link_value("a", "'0.5'"), "bad.yaml"));
 }
 
 // ---------------------------------------------------------------- expression language

@@ -16,20 +16,7 @@
 #include "numeric_reference.hpp"
 #include "support.hpp"
 
-// Counts heap allocations, to check that kernels do not allocate. Eigen allocates with
-// malloc, not operator new, so malloc itself is interposed (glibc; elsewhere the test skips).
-#ifdef __GLIBC__
-#define DHGEN_COUNTS_ALLOCATIONS 1
-static long allocation_count = 0;
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  ++allocation_count;
-  return __libc_malloc(size);
-}
-#else
-#define DHGEN_COUNTS_ALLOCATIONS 0
-static long allocation_count = 0;
-#endif
+#include "allocation_counter.hpp"
 
 namespace dhgen {
 namespace {
@@ -351,11 +338,12 @@ TEST_P(NumericProperties, PowerIsRateOfEnergy) {
 }
 
 TEST_P(NumericProperties, KernelsDoNotAllocate) {
-  if (!DHGEN_COUNTS_ALLOCATIONS) GTEST_SKIP() << "allocation counting needs glibc";
+  if (!DHGEN_COUNTS_ALLOCATIONS) GTEST_SKIP() << "malloc is not glibc's or belongs to the sanitizer";
   const NumericReference k = ref();
   const VectorXd q = random_.vector(n()), qd = random_.vector(n()), qdd = random_.vector(n());
   std::vector<double> out(12 * k.frame_count() + 6 * n() + n() * n());
-  const long before = allocation_count;
+  test::allocations = 0;
+  test::counting_allocations = true;
   k.fk(q.data(), out.data());
   k.frames(q.data(), out.data());
   k.jacobian(q.data(), out.data());
@@ -367,7 +355,8 @@ TEST_P(NumericProperties, KernelsDoNotAllocate) {
   k.inverse_dynamics(q.data(), qd.data(), qdd.data(), out.data());
   k.kinetic_energy(q.data(), qd.data(), out.data());
   k.potential_energy(q.data(), out.data());
-  EXPECT_EQ(allocation_count, before);
+  test::counting_allocations = false;
+  EXPECT_EQ(test::allocations, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(HandBuilt, NumericProperties,

@@ -1,0 +1,13 @@
+# Hostile input (issue 8): a 2001-term expansion with huge rationals
+name: arm
+gravity: [0, 0, -9.81]
+parameters: {l1: 0.5}
+links:
+  - joint: revolute
+    a: "(l1/2+0.5)^2000"
+    alpha: 0
+    d: l1
+    theta: 0
+    mass: 1
+    com: [0, 0, 0]
+    inertia: [0, 0, 0]

@@ -1,0 +1,15 @@
+# Hostile input (issue 8): a second YAML document, ignored before
+name: arm
+gravity: [0, 0, -9.81]
+parameters: {l1: 0.5}
+links:
+  - joint: revolute
+    a: 0.5
+    alpha: 0
+    d: l1
+    theta: 0
+    mass: 1
+    com: [0, 0, 0]
+    inertia: [0, 0, 0]
+---
+name: other
