@@ -27,7 +27,10 @@ namespace dhgen {
 namespace {
 
 constexpr std::size_t max_file_bytes = 1 << 20;
-constexpr std::size_t max_links = 64;
+// The exact derivation grows about 1.7x per joint: on this project's 2-core machine (loaded)
+// a 10-joint arm takes 4-8 s and a 15-joint one 53-157 s, so longer chains are refused
+// rather than left to run for minutes.
+constexpr std::size_t max_links = 12;
 constexpr std::size_t max_parameters = 256;
 constexpr std::size_t max_description = 500;
 // Relative tolerance of the inertia checks: published tables are rounded, and a thin rod's
@@ -404,6 +407,10 @@ class Loader {
   }
 
   std::vector<Link> links(const Field& f, std::vector<LinkLines>& lines) {
+    if (f.node.IsSequence() && f.node.size() > max_links)
+      fail(f, "a list of " + std::to_string(f.node.size()) + " DH rows; dhgen takes at most " +
+                  std::to_string(max_links) + ", because its exact derivation grows about 1.7x "
+                  "per joint (15 joints take about a minute on a 2-core machine)");
     const std::vector<Field> rows =
         list(f, "a list of 1 to " + std::to_string(max_links) + " DH rows", 1, max_links);
     std::vector<Link> out;

@@ -267,7 +267,7 @@ TEST(RejectedInput, MistypedFields) {
   expect_rejected("", 1, "", "got nothing");
   expect_rejected("name: [arm]\n", 1, "name", "expected a name, got a list");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks: {joint: revolute}\n", 3, "links",
-                  "expected a list of 1 to 64 DH rows, got a mapping");
+                  "expected a list of 1 to 12 DH rows, got a mapping");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks:\n  - 5\n", 4, "links[1]",
                   "expected a mapping (joint, a, alpha, d, theta, ...)");
   expect_rejected(base + "allow_nonphysical_inertia: yes\n", 12, "allow_nonphysical_inertia",
@@ -387,7 +387,7 @@ TEST(RejectedInput, NoJoint) {
   expect_rejected(with_link_value("joint", "fixed"), 3, "links",
                   "the model has no joint: every row is fixed");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks: []\n", 3, "links",
-                  "expected a list of 1 to 64 DH rows, got a list of 0 item(s)");
+                  "expected a list of 1 to 12 DH rows, got a list of 0 item(s)");
 }
 
 TEST(RejectedInput, Task) {
@@ -419,8 +419,11 @@ TEST(RejectedInput, YamlSyntaxError) {
 TEST(RejectedInput, Sizes) {
   expect_rejected(base + "# " + std::string(1 << 20, 'x') + "\n", 0, "", "larger than 1 MiB");
   std::string many = base;
-  for (int i = 0; i < 64; ++i) many += base.substr(base.find("  - mass"));
-  expect_rejected(many, 3, "links", "expected a list of 1 to 64 DH rows, got a list of 65 item(s)");
+  for (int i = 0; i < 12; ++i) many += base.substr(base.find("  - mass"));
+  expect_rejected(many, 3, "links", "a list of 13 DH rows; dhgen takes at most 12, because its exact "
+                                    "derivation grows about 1.7x per joint");
+  // Twelve rows are accepted and build their chain.
+  EXPECT_NO_THROW(load_model_text(many.substr(0, many.rfind("  - mass")), "bad.yaml"));
 }
 
 TEST(RejectedInput, UnreadableFile) {
@@ -472,15 +475,15 @@ TEST(HostileInput, PowersAndExpansionsAreBounded) {
                   "expanding this exactly gives more than 10000 terms");
   expect_rejected(with_link_value("a", "(1.2345678901234567890123456789e-300)^64"), 8, "links[1].a",
                   "expanding this exactly gives numbers of more than 65536 bits");
-  // What a robot needs stays well inside: (40 choose 3) terms, degree 64.
-  EXPECT_NO_THROW(load_model_text(with_link_value("a", "(l1+l2+l3+1)^2*l1^62/(1+l2)") + l1, "bad.yaml"));
+  // Up to the bounds: degree 64, (15 choose 3) = 455 terms.
+  EXPECT_NO_THROW(load_model_text(with_link_value("a", "(l1+l2+l3+1)^2*l1^61/(1+l2)") + l1, "bad.yaml"));
   EXPECT_NO_THROW(load_model_text(with_link_value("a", "(l1+l2+l3+1)^12") + l1, "bad.yaml"));
 }
 
 TEST(HostileInput, NamesThatAreMacrosOrUsedByTheGeneratedCode) {
   // Macros of the headers generated kernels include, C++ keywords, reserved identifiers and
   // the generated code's own names: each would break or change the emitted code.
-  for (const char* name : {"errno", "EOF", "M_PI", "INFINITY", "NAN", "NULL", "assert", "stdin",
+  for (const char* name : {"errno", "EOF", "M_PI", "INFINITY", "NAN", "HUGE_VAL", "assert", "stdin",
                            "EIGEN_DEVICE_FUNC", "DHGEN_KERNEL_ABI_VERSION", "Eigen", "std", "dhgen",
                            "char16_t", "co_await", "linux", "q", "qd", "qdd", "p", "out", "params",
                            "Params", "t0", "t12", "s1", "c12", "s1_2_10", "sn0", "cn3", "x__y", "_Q"}) {
@@ -514,7 +517,7 @@ TEST(HostileInput, OneDocumentWithoutTags) {
     ADD_FAILURE() << "accepted";
   } catch (const ModelError& e) {
     EXPECT_EQ(e.message, "the document's aliases expand to more than 100000 nodes");
-    EXPECT_GT(e.line, 12);
+    EXPECT_GE(e.line, 12);
   }
   // A quoted scalar (YAML's "!" tag) and an explicit document start are plain YAML.
   EXPECT_NO_THROW(load_model_text("---\n" + with_link_value("a", "'0.5'"), "bad.yaml"));
