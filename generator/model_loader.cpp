@@ -8,6 +8,7 @@
 // naming the file, the line and the field path, e.g. `links[2].inertia`; list indices in
 // field paths are 1-based, like DH row numbers. The Model is built locally and returned
 // only when every check has passed.
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
@@ -19,6 +20,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 
 #include "model.hpp"
 #include "sha256.hpp"
@@ -164,20 +166,38 @@ class Loader {
   }
 
   /// The file's one YAML document. A second one is an error, as in PyYAML's safe_load,
-  /// rather than silently ignored.
+  /// rather than silently ignored. (YAML::LoadAll is not used: it never returns on some
+  /// inputs, such as a lone ",". The parser is asked for two documents at most.)
   YAML::Node parse_yaml(const std::string& text) const {
-    std::vector<YAML::Node> documents;
     try {
-      documents = YAML::LoadAll(text);
+      const YAML::Node root = YAML::Load(text);
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      DocumentStarts starts;
+      if (parser.HandleNextDocument(starts) && parser.HandleNextDocument(starts))
+        fail({{}, "", starts.line}, "a second YAML document; a model file holds exactly one");
+      return root;
     } catch (const YAML::Exception& e) {
       throw ModelError(source_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                        "YAML syntax error: " + e.msg);
     }
-    if (documents.size() > 1)
-      fail({documents[1], "", line_of(documents[1], 1)},
-           "a second YAML document; a model file holds exactly one");
-    return documents.empty() ? YAML::Node() : documents[0];
   }
+
+  /// Remembers the line of the last document start and ignores every other parser event.
+  struct DocumentStarts : YAML::EventHandler {
+    int line = 1;
+    void OnDocumentStart(const YAML::Mark& mark) override { line = mark.line + 1; }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                         YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                    YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  };
 
   /// Rejects every explicit tag (`!!python/object:...`, `!!str`, `!x`): a model file's values
   /// are plain scalars, lists and mappings. Aliases are followed, within a budget of nodes,

@@ -500,7 +500,7 @@ TEST(HostileInput, NamesThatAreMacrosOrUsedByTheGeneratedCode) {
 }
 
 TEST(HostileInput, OneDocumentWithoutTags) {
-  expect_rejected(base + "---\nname: other\n", 13, "", "a second YAML document; a model file holds exactly one");
+  expect_rejected(base + "---\nname: other\n", 12, "", "a second YAML document; a model file holds exactly one");
   for (const char* tagged : {"!!python/object/apply:os.system ['ls']", "!!str 0.5", "!x 0.5",
                              "!<tag:yaml.org,2002:float> 0.5"})
     expect_rejected(with_link_value("a", tagged), 8, "links[1].a", "unsupported YAML tag");
