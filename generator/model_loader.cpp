@@ -8,6 +8,7 @@
 // naming the file, the line and the field path, e.g. `links[2].inertia`; list indices in
 // field paths are 1-based, like DH row numbers. The Model is built locally and returned
 // only when every check has passed.
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Eigenvalues>
@@ -19,6 +20,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 
 #include "model.hpp"
 #include "sha256.hpp"
@@ -27,7 +29,10 @@ namespace dhgen {
 namespace {
 
 constexpr std::size_t max_file_bytes = 1 << 20;
-constexpr std::size_t max_links = 64;
+// The exact derivation grows about 1.7x per joint: on this project's 2-core machine (loaded)
+// a 10-joint arm takes 4-8 s and a 15-joint one 53-157 s, so longer chains are refused
+// rather than left to run for minutes.
+constexpr std::size_t max_links = 12;
 constexpr std::size_t max_parameters = 256;
 constexpr std::size_t max_description = 500;
 // Relative tolerance of the inertia checks: published tables are rounded, and a thin rod's
@@ -120,6 +125,7 @@ class Loader {
 
   Model load(const std::string& text) {
     const Field root{parse_yaml(text), "", 1};
+    check_tags(root);
     if (!root.node.IsMap())
       fail(root, "expected a mapping of model keys (name, gravity, links, ...) at the top "
                  "level, got " + kind_of(root.node));
@@ -146,6 +152,7 @@ class Loader {
                         "revolute or prismatic row");
     check_physics(model, lines, allow_nonphysical, allow);
     warn_unused_parameters(model);
+    model.lines = field_lines_;
     return model;
   }
 
@@ -158,13 +165,64 @@ class Loader {
     if (warnings_) warnings_->push_back(source_ + ": " + message);
   }
 
+  /// The file's one YAML document. A second one is an error, as in PyYAML's safe_load,
+  /// rather than silently ignored. (YAML::LoadAll is not used: it never returns on some
+  /// inputs, such as a lone ",". The parser is asked for two documents at most.)
   YAML::Node parse_yaml(const std::string& text) const {
     try {
-      return YAML::Load(text);
+      const YAML::Node root = YAML::Load(text);
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      DocumentStarts starts;
+      if (parser.HandleNextDocument(starts) && parser.HandleNextDocument(starts))
+        fail({{}, "", starts.line}, "a second YAML document; a model file holds exactly one");
+      return root;
     } catch (const YAML::Exception& e) {
       throw ModelError(source_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                        "YAML syntax error: " + e.msg);
     }
+  }
+
+  /// Remembers the line of the last document start and ignores every other parser event.
+  struct DocumentStarts : YAML::EventHandler {
+    int line = 1;
+    void OnDocumentStart(const YAML::Mark& mark) override { line = mark.line + 1; }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                         YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                    YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  };
+
+  /// Rejects every explicit tag (`!!python/object:...`, `!!str`, `!x`): a model file's values
+  /// are plain scalars, lists and mappings. Aliases are followed, within a budget of nodes,
+  /// so that nested aliases cannot make the walk exponential.
+  void check_tags(const Field& f) const {
+    std::size_t budget = 100000;
+    check_tags(f, budget);
+  }
+  void check_tags(const Field& f, std::size_t& budget) const {
+    if (budget-- == 0)
+      fail(f, "the document's aliases expand to more than 100000 nodes");
+    const std::string& tag = f.node.Tag();
+    if (!tag.empty() && tag != "?" && tag != "!")
+      fail(f, "unsupported YAML tag " + quote(tag) + "; a model file uses no tags");
+    if (f.node.IsSequence())
+      for (std::size_t i = 0; i < f.node.size(); ++i)
+        check_tags({f.node[i], f.path + "[" + std::to_string(i + 1) + "]", line_of(f.node[i], f.line)},
+                   budget);
+    if (f.node.IsMap())
+      for (auto it = f.node.begin(); it != f.node.end(); ++it) {
+        const int line = line_of(it->first, f.line);
+        const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+        check_tags({it->first, f.path, line}, budget);
+        check_tags({it->second, child_path(f.path, key), line}, budget);
+      }
   }
 
   static std::string child_path(const std::string& parent, const std::string& key) {
@@ -229,8 +287,10 @@ class Loader {
     const std::string text = scalar(f, "a name");
     if (!is_valid_name(text))
       fail(f, quote(text) + " is not a valid name: expected [A-Za-z_][A-Za-z0-9_]*, at most 64 "
-                            "characters, not a reserved word, without '__' and not '_' followed "
-                            "by a capital");
+                            "characters, without '__', not '_' followed by a capital, and not a "
+                            "C++ keyword, a macro of the headers generated code includes (errno, "
+                            "M_PI, EIGEN_...) or a name the generated code uses (q, p, out, t0, "
+                            "s1, c12, Params, Eigen, ...)");
     return text;
   }
 
@@ -312,6 +372,7 @@ class Loader {
                                        : "; declared parameters: " + join(declared_)));
     finite_value(f, e);
     used_.insert(names.begin(), names.end());
+    field_lines_[f.path] = f.line;
     return e;
   }
 
@@ -366,6 +427,10 @@ class Loader {
   }
 
   std::vector<Link> links(const Field& f, std::vector<LinkLines>& lines) {
+    if (f.node.IsSequence() && f.node.size() > max_links)
+      fail(f, "a list of " + std::to_string(f.node.size()) + " DH rows; dhgen takes at most " +
+                  std::to_string(max_links) + ", because its exact derivation grows about 1.7x "
+                  "per joint (15 joints take about a minute on a 2-core machine)");
     const std::vector<Field> rows =
         list(f, "a list of 1 to " + std::to_string(max_links) + " DH rows", 1, max_links);
     std::vector<Link> out;
@@ -472,6 +537,7 @@ class Loader {
   std::map<std::string, double> values_;  // parameter defaults, for evaluation
   std::vector<std::string> declared_;     // parameter names in file order, for messages
   std::set<std::string> used_;
+  std::map<std::string, int> field_lines_;
 };
 
 }  // namespace
