@@ -1,4 +1,4 @@
-// dhgen: one program, subcommands (DESIGN.md, The command line).
+// dhgen: one program, subcommands (docs/design.md).
 #include <iostream>
 
 #include "cli.hpp"

@@ -1,6 +1,6 @@
 // dhgen ellipse ROBOT (--q ... | --point ... [--branch ...] [--start q0]) [--backend ...]
 // [--rows x,z] [--joints 2,3] [--samples N] [--json]: kinematic and dynamic manipulability at one
-// configuration (METHODS.md §5, §6; runtime/manipulability.hpp).
+// configuration (docs/methods.md §5, §6; runtime/manipulability.hpp).
 #include <fmt/format.h>
 
 #include <iostream>
@@ -76,20 +76,20 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
   else if (r.near_singular)
     std::cout << fmt::format("near-singular: kappa_r = {:.3g} (sigma_min = {:.3g}, w = {:.3g})\n",
                              c.kappa_r, c.sigma_min, c.w);
-  std::cout << "kinematic manipulability (METHODS.md §5)\n";
+  std::cout << "kinematic manipulability (docs/methods.md §5)\n";
   std::cout << fmt::format("  {:<28}{:.6g}\n", "w = sqrt(det J J^T)", c.w);
   std::cout << fmt::format("  {:<28}{:.6g}  {:.6g}\n", "sigma_max, sigma_min of J", c.sigma_max, c.sigma_min);
   std::cout << fmt::format("  {:<28}{}  {}\n", "kappa_2, kappa_F of A", optional_number(c.kappa_2),
                            optional_number(c.kappa_F));
   std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r = s_min/s_max", c.kappa_r);
-  print_ellipse("velocity ellipse, per unit |qd| (METHODS.md §5)", r.velocity, r.velocity_sampled,
+  print_ellipse("velocity ellipse, per unit |qd| (docs/methods.md §5)", r.velocity, r.velocity_sampled,
                 samples, rows);
-  print_ellipse("acceleration ellipse, per unit |tau~| (Yoshikawa, METHODS.md §6)", r.acceleration,
+  print_ellipse("acceleration ellipse, per unit |tau~| (Yoshikawa, docs/methods.md §6)", r.acceleration,
                 r.acceleration_sampled, samples, rows);
   std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r^a", r.acceleration.kappa_r);
   std::cout << fmt::format("  {:<28}{}   (at rest with gravity, Chiacchio 1992)\n",
                            "centre -J M^-1 g", bracketed(r.acceleration_center));
-  std::cout << "inertia and gravity (METHODS.md §6)\n";
+  std::cout << "inertia and gravity (docs/methods.md §6)\n";
   std::cout << fmt::format("  {:<28}{:.6g}\n", "det M", r.det_M);
   std::cout << fmt::format("  {:<28}{:.6g}\n", "DCI mu (W = 1)", r.dci);
   std::cout << fmt::format("  {:<28}{}   (joints {})\n", "static torque g(q)", bracketed(r.static_torque),

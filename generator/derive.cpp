@@ -453,7 +453,7 @@ std::vector<KernelProgram> derive_kernels(const Chain& chain) {
   }
   {
     // Christoffel form: with D_j = dM/dq_j and u_j = D_j qd,
-    // C_kj = 1/2 (Mdot_kj + (u_j)_k - (u_k)_j), Mdot = sum_j D_j qd_j (METHODS.md §4).
+    // C_kj = 1/2 (Mdot_kj + (u_j)_k - (u_k)_j), Mdot = sum_j D_j qd_j (docs/methods.md §4).
     Recorder rec;
     Deriver d(chain, rec);
     const Program M = rec.program(d.mass_matrix());

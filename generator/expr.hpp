@@ -1,6 +1,6 @@
 // A model file's value: a number, a parameter name or a small arithmetic expression.
 //
-// Model files are untrusted input (DESIGN.md, Conventions): an expression accepts only
+// Model files are untrusted input (docs/design.md, Untrusted input): an expression accepts only
 // decimal numbers, parameter names, `pi`, `+ - * / ^`, parentheses and the functions
 // sqrt, sin and cos. Anything else is rejected by `parse_expr` before it can reach a
 // generated source file. The generator evaluates expressions exactly (rationals, symbolic

@@ -1,6 +1,6 @@
 // A serial arm as a model file states it: DH rows, joint types, inertial data, gravity.
 //
-// A Model is validated once by load_model and never changes afterwards (DESIGN.md). Its
+// A Model is validated once by load_model and never changes afterwards (docs/design.md). Its
 // values are expressions (numbers, named parameters, `pi/2`, ...): the generator keeps them
 // exact, the numeric backends evaluate them with `evaluate_model`.
 #pragma once
@@ -24,7 +24,7 @@ const char* to_string(Convention c);
 const char* to_string(JointType j);
 
 /// One DH row and the rigid body that ends in its frame.
-/// Standard DH (METHODS.md §1): T = Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha).
+/// Standard DH (docs/methods.md §1): T = Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha).
 /// Modified DH (Craig): row i holds (a_{i-1}, alpha_{i-1}, d_i, theta_i) and
 /// T = Rot_x(alpha) Trans_x(a) Rot_z(theta) Trans_z(d).
 /// Revolute: theta = q + theta; prismatic: d = q + d; fixed: no joint variable.

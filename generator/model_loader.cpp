@@ -1,4 +1,4 @@
-// Model files: YAML text to a validated Model (DESIGN.md, Conventions).
+// Model files: YAML text to a validated Model (docs/design.md, Untrusted input).
 //
 // A model file is untrusted input, so everything is checked here, at the boundary, before
 // any of it can reach a generated source: the keys (unknown and duplicate keys are errors),

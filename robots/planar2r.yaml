@@ -1,10 +1,10 @@
-# Planar 2R arm of the thesis (Flores Díaz, UNAM 2013), as METHODS.md §2 restates it.
+# Planar 2R arm of the thesis (Flores Díaz, UNAM 2013), as docs/methods.md §2 restates it.
 #
 # Sources of the numbers:
 #   - DH rows, a1 = a2 = 0.25 m, alpha = d = theta offset = 0: thesis table 2.2.
-#   - gravity (0, -9.81, 0): the arm moves in a vertical plane with y up (METHODS.md §2).
+#   - gravity (0, -9.81, 0): the arm moves in a vertical plane with y up (docs/methods.md §2).
 #   - m1 = m2 = 1 kg: the masses chapters 5 and 6 of the thesis use.
-#   - uniform thin rods (thesis, METHODS.md §2): the COM is at mid-link, which in the link's
+#   - uniform thin rods (thesis, docs/methods.md §2): the COM is at mid-link, which in the link's
 #     own DH frame (at the distal end of the link, x along the link) is (-l/2, 0, 0); the
 #     inertia about the COM is m l^2/12 about both axes perpendicular to the rod, 0 along it.
 # Link lengths and masses are named parameters so that design studies can vary them.

@@ -1,4 +1,4 @@
-# PUMA, first three joints, as the thesis (Flores Díaz, UNAM 2013) models it and METHODS.md
+# PUMA, first three joints, as the thesis (Flores Díaz, UNAM 2013) models it and docs/methods.md
 # §2 restates it: left-arm configuration, standard DH, the wrist centre as a fixed fourth row.
 #
 # Sources of the numbers:
@@ -6,13 +6,13 @@
 #     k = 0.432, l = 0.02032, f = 0.432 m:
 #       1: (0, +pi/2, h, q1 + pi)   2: (k, 0, g, q2 + pi)   3: (l, -pi/2, 0, q3 - pi/2)
 #       4: (0, +pi/2, f, 0), fixed (wrist centre offset).
-#     Check: at q = 0 the end point is (0.864, 0.14909, 0.68072) (METHODS.md §2), verified
+#     Check: at q = 0 the end point is (0.864, 0.14909, 0.68072) (docs/methods.md §2), verified
 #     by multiplying the four DH matrices.
-#   - gravity (0, 0, -9.81): METHODS.md §2.
+#   - gravity (0, 0, -9.81): docs/methods.md §2.
 #   - masses 2.27, 15.91, 11.36 kg and the principal inertias about the COM in link axes
 #     (Ix, Iy, Iz): thesis table 3.1.
 #   - centres of mass: ASSUMED. The thesis shows the COMs only in a figure and gives no
-#     numbers, so this file states its own choice (METHODS.md §2 asks for exactly this):
+#     numbers, so this file states its own choice (docs/methods.md §2 asks for exactly this):
 #       link 1: on its joint axis, at the frame-1 origin, (0, 0, 0);
 #       link 2: at mid-link along its x axis, (-k/2, 0, 0) = (-0.216, 0, 0);
 #       link 3: half-way from the frame-3 origin to the wrist centre along z3, (0, 0, f/2).

@@ -1,4 +1,4 @@
-// Inverse kinematics: inverse position, velocity and acceleration (METHODS.md §3).
+// Inverse kinematics: inverse position, velocity and acceleration (docs/methods.md §3).
 //
 // Inverse position has three solvers, each returning the same report (IkSolution):
 //  - ik_planar2r: the closed form of the planar 2R, two branches named by the sign of q2;
@@ -39,7 +39,7 @@ class UnreachableTarget : public std::runtime_error {
   double distance;
 };
 
-/// Planar 2R branches, by the sign of q2 (METHODS.md §3): elbow-down q2 > 0, elbow-up q2 < 0.
+/// Planar 2R branches, by the sign of q2 (docs/methods.md §3): elbow-down q2 > 0, elbow-up q2 < 0.
 enum class Branch2R { elbow_down, elbow_up };
 
 /// PUMA first-three-joint branches (ik_puma3 defines arm side and elbow).
@@ -86,7 +86,7 @@ struct IkSolution {
   std::string branch;         // branch name (to_string), or "numeric"
 };
 
-/// Closed form of the planar 2R (METHODS.md §3): with c2 = (x² + y² − a1² − a2²)/(2 a1 a2),
+/// Closed form of the planar 2R (docs/methods.md §3): with c2 = (x² + y² − a1² − a2²)/(2 a1 a2),
 /// q2 = ± acos(c2) (+ elbow-down, − elbow-up) and
 /// q1 = atan2(y, x) − atan2(a2 sin q2, a1 + a2 cos q2).
 /// The workspace is the annulus |a1 − a2| <= r <= a1 + a2; both circles are singular (q2 = 0,
@@ -116,7 +116,7 @@ IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target,
 ///  - elbow: up when the elbow (origin of frame 2) lies above the line from the shoulder (origin
 ///    of frame 1) to the wrist centre, in the arm's vertical plane; down when below. In joint
 ///    terms: elbow-up <=> rho · (f sin q3 − l cos q3) < 0 for the thesis's offsets (the factor
-///    f s3 − l c3 = L sin phi is the elbow term of det J, METHODS.md §2).
+///    f s3 − l c3 = L sin phi is the elbow term of det J, docs/methods.md §2).
 /// The workspace is the spherical shell g² + (k − L)² <= |p − (0, 0, h)|² <= g² + (k + L)²
 /// about the shoulder, minus the cylinder x² + y² < g² about z0. All three surfaces are
 /// singular: the two spheres have the elbow stretched or folded (sin phi = 0, elbow branches
@@ -206,7 +206,7 @@ struct JointRates {
   double damping = 0;             // lambda of the damped inverse; 0 when J is well conditioned
 };
 
-/// q̇ = J⁺ u̇ (METHODS.md §3), J the m x n task Jacobian at q, ud m task rates (m/s). Through the
+/// q̇ = J⁺ u̇ (docs/methods.md §3), J the m x n task Jacobian at q, ud m task rates (m/s). Through the
 /// SVD J = U S Vᵀ, J⁺ = V diag(s / (s² + lambda²)) Uᵀ: the inverse (square J) or the
 /// minimum-norm pseudo-inverse (non-square) when sigma_min >= singular_threshold, and the
 /// damped one with lambda² = max_damping² (1 − (sigma_min / threshold)²) below it
@@ -214,7 +214,7 @@ struct JointRates {
 JointRates inverse_velocity(const Kernels& kernels, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& ud, const RateOptions& options = {});
 
-/// q̈ = J⁺ (ü − J̇ q̇) (METHODS.md §3), with J⁺ as in inverse_velocity; udd m task
+/// q̈ = J⁺ (ü − J̇ q̇) (docs/methods.md §3), with J⁺ as in inverse_velocity; udd m task
 /// accelerations (m/s²).
 JointRates inverse_acceleration(const Kernels& kernels, const Eigen::VectorXd& q,
                                 const Eigen::VectorXd& qd, const Eigen::VectorXd& udd,

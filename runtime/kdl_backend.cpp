@@ -58,7 +58,7 @@ KDL::RigidBodyInertia link_inertia(const NumericLink& link) {
       KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
 }
 
-/// Standard DH, T = Rz(theta) Tz(d) Tx(a) Rx(alpha) (METHODS.md §1): the joint acts about
+/// Standard DH, T = Rz(theta) Tz(d) Tx(a) Rx(alpha) (docs/methods.md §1): the joint acts about
 /// or along the root z axis, first, as in a KDL segment. f_tip is the row at q = 0.
 KDL::Segment standard_segment(const NumericLink& link) {
   const KDL::Joint joint(link.joint == JointType::revolute    ? KDL::Joint::RotZ

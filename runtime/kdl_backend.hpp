@@ -1,9 +1,9 @@
 // The Orocos KDL peer: the kernel interface computed by an independent library
-// (DESIGN.md, Data flow), so `dhgen compare` can hold the generated kernels and the
+// (docs/design.md, Data flow), so `dhgen compare` can hold the generated kernels and the
 // numeric reference against code dhgen did not write.
 //
 // The model becomes a KDL::Chain with one segment per DH row, built so that the tip of
-// segment i is the frame row i ends in (METHODS.md §1). KDL conventions this relies on,
+// segment i is the frame row i ends in (docs/methods.md §1). KDL conventions this relies on,
 // read from KDL 1.5.1's sources:
 //  - Segment::pose(q) = joint.pose(q) * f_tip, and the constructor stores
 //    joint.pose(0)^-1 * f_tip: the f_tip passed in is the row's transform at q = 0.
@@ -66,7 +66,7 @@ class KdlKernels : public Kernels {
   void jacobian_geometric(const double* q, double* out) const override;
   void jacobian_dot(const double* q, const double* qd, double* out) const override;
   void mass_matrix(const double* q, double* out) const override;
-  /// Christoffel C(q, qd), n x n (METHODS.md §4). KDL gives only the vector c(v) = C(q, v) v;
+  /// Christoffel C(q, qd), n x n (docs/methods.md §4). KDL gives only the vector c(v) = C(q, v) v;
   /// since the Christoffel symbols are symmetric in their two velocity indices, c is a
   /// quadratic form whose polarisation recovers C exactly: column j of C is
   /// [c(qd + s e_j) - c(qd - s e_j)] / (4 s) for any s > 0 (s = |qd|_inf here).

@@ -1,4 +1,4 @@
-// The kernel interface: the spine of dhgen (DESIGN.md, Data flow).
+// The kernel interface: the spine of dhgen (docs/design.md, Data flow).
 //
 // Two implementations hold the same quantities: the generated kernels (closed forms emitted
 // by the generator) and the numeric reference model (computed directly from the DH rows).
@@ -50,7 +50,7 @@ class Kernels {
   virtual void jacobian_dot(const double* q, const double* qd, double* out) const = 0;
   /// Joint-space inertia matrix M(q), n x n (kg m^2, kg m, kg).
   virtual void mass_matrix(const double* q, double* out) const = 0;
-  /// Coriolis/centrifugal matrix C(q, qd) in Christoffel form (METHODS.md §4), n x n.
+  /// Coriolis/centrifugal matrix C(q, qd) in Christoffel form (docs/methods.md §4), n x n.
   virtual void coriolis(const double* q, const double* qd, double* out) const = 0;
   /// Gravity torque g(q) = dV/dq, n (N m or N).
   virtual void gravity(const double* q, double* out) const = 0;

@@ -1,4 +1,4 @@
-// Kinematic and dynamic manipulability at one configuration (METHODS.md §5, §6): Yoshikawa's
+// Kinematic and dynamic manipulability at one configuration (docs/methods.md §5, §6): Yoshikawa's
 // measure, condition numbers, the velocity ellipse/ellipsoid, Ma & Angeles' dynamic
 // conditioning index, Yoshikawa's acceleration ellipse/ellipsoid and its gravity shift
 // (Chiacchio et al. 1992), each by the eigen procedure and by sampling (2 or 3 task rows).
@@ -9,7 +9,7 @@
 // eigen procedure on the shape matrix A = (G Gᵀ)^-1 (eigenvalues λ, semi-axes λ^-1/2) without
 // forming the inverse, so a singular J gives a zero semi-axis instead of an infinite λ.
 //
-// Task rows and joints can be reduced (METHODS.md §5: the vertical plane of a spatial arm with
+// Task rows and joints can be reduced (docs/methods.md §5: the vertical plane of a spatial arm with
 // q1 fixed uses rows x, z and joints 2, 3): J, M and g are cut to the selected rows and
 // columns; unselected joints keep their values in q and do not move.
 #pragma once
@@ -56,16 +56,16 @@ struct Ellipsoid {
   double kappa_r = 0;  // minor / major semi-axis (σ_min/σ_max of G); 0 when G = 0
 };
 
-/// Eigen procedure (METHODS.md §5): semi-axes, axes and angles of the image of ‖x‖ = 1 under G.
+/// Eigen procedure (docs/methods.md §5): semi-axes, axes and angles of the image of ‖x‖ = 1 under G.
 /// Rows of G are task rows in x, y, z order (Selection::rows).
 Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G);
 
-/// The deterministic sign of an axis (METHODS.md §5): flips `v` so that its first non-zero
+/// The deterministic sign of an axis (docs/methods.md §5): flips `v` so that its first non-zero
 /// component in the order y, x, z is positive. For two rows (a plane) the second row plays the
 /// part of y: order (second, first). |component| <= 1e-12 counts as zero.
 Eigen::VectorXd canonical_axis(const Eigen::VectorXd& v);
 
-/// Numeric procedure (METHODS.md §5, §6): the semi-axes of the image of ‖x‖ = 1 under an
+/// Numeric procedure (docs/methods.md §5, §6): the semi-axes of the image of ‖x‖ = 1 under an
 /// m x k map G, m = 2 or 3, from extreme norms over samples of a unit circle (m = 2, `samples`
 /// equally spaced angles) or unit sphere (m = 3: the major axis is the largest norm over a
 /// Fibonacci sphere of `samples` points, the middle one the largest over `samples` points of
@@ -85,7 +85,7 @@ Eigen::VectorXd sampled_semi_axes(const Eigen::MatrixXd& G, int samples = 0);
 constexpr int default_circle_samples = 3600;
 constexpr int default_sphere_samples = 40000;
 
-/// Condition numbers of the velocity shape matrix A = (J Jᵀ)^-1 (METHODS.md §5).
+/// Condition numbers of the velocity shape matrix A = (J Jᵀ)^-1 (docs/methods.md §5).
 struct Conditioning {
   double sigma_max = 0, sigma_min = 0;  // extreme singular values of J (m of them, zero-padded)
   double w = 0;                          // Yoshikawa: sqrt(det(J Jᵀ)) = product of singular values
@@ -105,7 +105,7 @@ Conditioning conditioning(const Eigen::MatrixXd& J);
 /// when J is singular.
 Eigen::MatrixXd velocity_shape(const Eigen::MatrixXd& J);
 
-/// The acceleration map J M^-1 (m x k) of ũ = J M^-1 τ̃ (METHODS.md §6). Throws
+/// The acceleration map J M^-1 (m x k) of ũ = J M^-1 τ̃ (docs/methods.md §6). Throws
 /// std::domain_error when M is not positive definite (then no acceleration ellipse exists).
 Eigen::MatrixXd acceleration_map(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M);
 
@@ -117,7 +117,7 @@ Eigen::MatrixXd acceleration_shape(const Eigen::MatrixXd& J, const Eigen::Matrix
 /// std::invalid_argument when J is not square, std::domain_error when it is singular.
 Eigen::MatrixXd acceleration_shape_square(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M);
 
-/// Ma & Angeles' dynamic conditioning index (METHODS.md §6): μ = ½ e_dᵀ W e_d, where e_d holds
+/// Ma & Angeles' dynamic conditioning index (docs/methods.md §6): μ = ½ e_dᵀ W e_d, where e_d holds
 /// the upper triangle of E = M - (tr M / n) 1 ordered E11..Enn, then E12..E1n, E23, ..., and
 /// W = diag(weights), n(n+1)/2 entries (empty: identity). Throws std::invalid_argument on a
 /// size mismatch.
@@ -133,7 +133,7 @@ struct ManipulabilityOptions {
   double near_singular_kappa_r = 1e-2;  // κ_r below this is reported as near-singular
 };
 
-/// Everything METHODS.md §5–6 reports at one configuration, for the selected rows and joints.
+/// Everything docs/methods.md §5–6 reports at one configuration, for the selected rows and joints.
 struct Manipulability {
   Eigen::VectorXd q;  // the full configuration (every joint)
   Conditioning kinematic;  // of the reduced J

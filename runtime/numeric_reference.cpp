@@ -43,7 +43,7 @@ struct Force {
 };
 
 /// Plücker transform from frame i-1 to frame i of one DH row: E takes frame i-1 coordinates to
-/// frame i coordinates (E = Q_i^T), r is the origin of frame i in frame i-1 (p_i, METHODS.md §1).
+/// frame i coordinates (E = Q_i^T), r is the origin of frame i in frame i-1 (p_i, docs/methods.md §1).
 template <class S>
 struct Transform {
   Mat3<S> E;
@@ -150,7 +150,7 @@ Inertia<S> body_inertia(const Row& row) {
   return {S(row.mass), row.first_moment.cast<S>(), row.rotational_inertia.cast<S>()};
 }
 
-/// Transform of one DH row at joint values q (METHODS.md §1): standard
+/// Transform of one DH row at joint values q (docs/methods.md §1): standard
 /// T = Rot_z(theta) Trans_z(d) Trans_x(a) Rot_x(alpha), modified
 /// T = Rot_x(alpha) Trans_x(a) Rot_z(theta) Trans_z(d); theta (revolute) or d (prismatic)
 /// carries the joint variable.
@@ -181,7 +181,7 @@ Transform<S> row_transform(const Row& row, Convention convention, const S* q) {
 }
 
 /// Poses of frames 0..L in the base: P_i = P_{i-1} Q_i, o_i = o_{i-1} + P_{i-1} p_i
-/// (METHODS.md §1).
+/// (docs/methods.md §1).
 template <class S>
 void base_poses(const NumericReference& ref, const S* q, Poses<S>& poses) {
   poses[0] = {Mat3<S>::Identity(), Vec3<S>::Zero()};
@@ -193,7 +193,7 @@ void base_poses(const NumericReference& ref, const S* q, Poses<S>& poses) {
   }
 }
 
-/// Geometric Jacobian of the end point (METHODS.md §3): revolute column [z x (u - o); z],
+/// Geometric Jacobian of the end point (docs/methods.md §3): revolute column [z x (u - o); z],
 /// prismatic [z; 0]. Standard DH moves joint i about z_{i-1} through o_{i-1} (the frame before
 /// row i); modified DH about z_i through o_i (the frame row i ends in).
 template <class S>
@@ -266,7 +266,7 @@ void body_velocities(const NumericReference& ref, const std::array<Transform<dou
 }
 
 /// Recursive Newton–Euler (Featherstone 2008, Table 5.1), gravity as a base acceleration
-/// a_0 = -g: tau = M qdd + C qd + g (METHODS.md §4).
+/// a_0 = -g: tau = M qdd + C qd + g (docs/methods.md §4).
 void recursive_newton_euler(const NumericReference& ref, const double* q, const double* qd,
                             const double* qdd, double* tau) {
   const std::vector<Row>& rows = ref.rows();
@@ -387,7 +387,7 @@ void NumericReference::jacobian_geometric(const double* q, double* out) const {
   Eigen::Map<Eigen::MatrixXd>(out, 6, dof()) = J;
 }
 
-/// J̇ = sum_j dJ/dq_j qd_j (METHODS.md §3): the Jacobian evaluated on dual numbers
+/// J̇ = sum_j dJ/dq_j qd_j (docs/methods.md §3): the Jacobian evaluated on dual numbers
 /// q_j + qd_j eps, whose eps parts are exactly the directional derivative along qd.
 void NumericReference::jacobian_dot(const double* q, const double* qd, double* out) const {
   std::array<Dual, max_dof> qe;
@@ -405,7 +405,7 @@ void NumericReference::mass_matrix(const double* q, double* out) const {
   Eigen::Map<Eigen::MatrixXd>(out, dof(), dof()) = M;
 }
 
-/// Christoffel form (METHODS.md §4): C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qd_i.
+/// Christoffel form (docs/methods.md §4): C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qd_i.
 /// With Ṁ = sum_i dM/dq_i qd_i and D the matrix whose column j is (dM/dq_j) qd, and M symmetric,
 /// this is C = 1/2 (Ṁ + D - D^T). Each dM/dq_j is the composite-rigid-body algorithm run on
 /// dual numbers seeded along q_j.
@@ -436,7 +436,7 @@ void NumericReference::inverse_dynamics(const double* q, const double* qd, const
   recursive_newton_euler(*this, q, qd, qdd, out);
 }
 
-/// T = 1/2 sum_i (m_i v_ci . v_ci + w_i . I_ci w_i) (METHODS.md §4), each term in link axes with
+/// T = 1/2 sum_i (m_i v_ci . v_ci + w_i . I_ci w_i) (docs/methods.md §4), each term in link axes with
 /// v_ci = v_i + w_i x c_i the velocity of the centre of mass.
 void NumericReference::kinetic_energy(const double* q, const double* qd, double* out) const {
   std::array<Transform<double>, max_rows> X;
@@ -452,7 +452,7 @@ void NumericReference::kinetic_energy(const double* q, const double* qd, double*
   *out = 0.5 * T;
 }
 
-/// V = -sum_i m_i g^T r_i, r_i = o_i + P_i c_i the centre of mass in the base (METHODS.md §4).
+/// V = -sum_i m_i g^T r_i, r_i = o_i + P_i c_i the centre of mass in the base (docs/methods.md §4).
 void NumericReference::potential_energy(const double* q, double* out) const {
   Poses<double> poses;
   base_poses(*this, q, poses);

@@ -1,10 +1,10 @@
 // The numeric reference model: every kernel computed directly from the DH rows.
 //
-// It is the independent check the generated closed forms are held against (DESIGN.md, Data
+// It is the independent check the generated closed forms are held against (docs/design.md, Data
 // flow), so it shares no code with the generator and uses no finite differences: kinematics
-// are products of DH matrices (METHODS.md §1, §3), the mass matrix comes from the
+// are products of DH matrices (docs/methods.md §1, §3), the mass matrix comes from the
 // composite-rigid-body algorithm, torques from recursive Newton–Euler, and the derivatives
-// J̇ and ∂M/∂q (for the Christoffel form of C, METHODS.md §4) from forward-mode automatic
+// J̇ and ∂M/∂q (for the Christoffel form of C, docs/methods.md §4) from forward-mode automatic
 // differentiation of those same algorithms, exact to rounding.
 //
 // Sizes and layouts of every output are those of `Kernels` (kernels.hpp). Working storage is

@@ -31,7 +31,7 @@ class RandomStates {
   std::mt19937_64 engine_;
 };
 
-/// METHODS.md §2: the planar 2R's closed form (a1 = a2 = 0.25 m, m1 = m2 = 1 kg, uniform
+/// docs/methods.md §2: the planar 2R's closed form (a1 = a2 = 0.25 m, m1 = m2 = 1 kg, uniform
 /// rods, g0 = 9.81), written out independently of every backend.
 struct Planar2RClosedForm {
   Eigen::Matrix2d M, C, J;  // C in Christoffel form
@@ -40,7 +40,7 @@ struct Planar2RClosedForm {
 };
 Planar2RClosedForm planar2r_closed_form(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
 
-/// METHODS.md §2: det J of the thesis's PUMA, k (f s3 - l c3)(k c2 + f c23 + l s23).
+/// docs/methods.md §2: det J of the thesis's PUMA, k (f s3 - l c3)(k c2 + f c23 + l s23).
 double puma3_det_J(const Eigen::VectorXd& q);
 
 /// Max-norm of (a - b) relative to the larger max-norm of the two; 0 when both are 0.

@@ -117,7 +117,7 @@ TEST_P(Generated, MatchesKdl) {
 INSTANTIATE_TEST_SUITE_P(Bundled, Generated, ::testing::ValuesIn(test::bundled_model_names()),
                          [](const auto& info) { return info.param; });
 
-// METHODS.md §2: the planar 2R's closed form.
+// docs/methods.md §2: the planar 2R's closed form.
 TEST(GeneratedPlanar2R, ClosedForm) {
   const auto k = make_kernels(load_model(test::robot_path("planar2r")), "generated");
   test::RandomStates rs(5);
@@ -147,7 +147,7 @@ TEST(GeneratedPuma560, KnownValues) {
   EXPECT_LT((k->g(q) - g1).cwiseAbs().maxCoeff(), 5e-5);
 }
 
-// METHODS.md §2: the thesis's PUMA (first three joints).
+// docs/methods.md §2: the thesis's PUMA (first three joints).
 TEST(GeneratedPuma3, EndPointAndJacobianDeterminant) {
   const auto k = make_kernels(load_model(test::robot_path("puma3")), "generated");
   EXPECT_MATRIX_NEAR(k->position(Eigen::Vector3d::Zero()), Eigen::Vector3d(0.864, 0.14909, 0.68072), 1e-12);

@@ -1,5 +1,5 @@
 // The KDL peer (runtime/kdl_backend.hpp) against closed forms, published values and
-// identities that need no other dhgen backend: the 2R closed form (METHODS.md §2), the
+// identities that need no other dhgen backend: the 2R closed form (docs/methods.md §2), the
 // PUMA 560 gravity load and pose from Corke's toolbox, finite differences (J = dfk/dq,
 // J̇ = dJ/dt, g = dV/dq, Ṁ = C + Cᵀ), tau = M qdd + C qd + g, and a standard-DH arm
 // against the same arm written in modified DH. Last, KDL against the numeric reference on
@@ -28,7 +28,7 @@ NumericLink revolute_link(double a, double alpha, double d, double theta, double
   return NumericLink{JointType::revolute, a, alpha, d, theta, mass, com, inertia};
 }
 
-/// METHODS.md §2: two uniform 0.25 m rods of 1 kg in a vertical plane.
+/// docs/methods.md §2: two uniform 0.25 m rods of 1 kg in a vertical plane.
 NumericModel planar2r() {
   const double a = 0.25, m = 1.0;
   const Eigen::Matrix3d I = Eigen::Vector3d(0.0, m * a * a / 12, m * a * a / 12).asDiagonal();
@@ -87,7 +87,7 @@ Eigen::Matrix3d rot_x(double angle) {
   return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix();
 }
 
-/// The same arm in modified DH (METHODS.md §1): row i takes (a, alpha) of standard row
+/// The same arm in modified DH (docs/methods.md §1): row i takes (a, alpha) of standard row
 /// i-1, a massless fixed row (a_n, alpha_n) closes the chain, and link i's inertial data
 /// moves from standard frame i to modified frame i = standard frame i (Tx(a_i) Rx(alpha_i))^-1.
 NumericModel to_modified(const NumericModel& standard) {
@@ -259,7 +259,7 @@ TEST(KdlBackend, DynamicsIdentities) {
       EXPECT_MATRIX_NEAR(Mq, Mq.transpose(), 1e-14);
       EXPECT_MATRIX_NEAR(kdl.tau(q, qd, qdd), Mq * qdd + Cqd + g, 1e-10);
       EXPECT_MATRIX_NEAR(C * qd, Cqd, 1e-10);
-      // Christoffel form: Ṁ = C + Cᵀ, so Ṁ - 2C is skew-symmetric (METHODS.md §4).
+      // Christoffel form: Ṁ = C + Cᵀ, so Ṁ - 2C is skew-symmetric (docs/methods.md §4).
       EXPECT_MATRIX_NEAR(directional_difference(M, q, qd), C + C.transpose(), 1e-7);
       EXPECT_NEAR(kdl.T(q, qd), 0.5 * qd.dot(Mq * qd), 1e-10 * kdl.T(q, qd));
       Eigen::VectorXd dV(n);

@@ -1,11 +1,11 @@
-// Tests of runtime/manipulability.hpp: the check values of METHODS.md §5–6, the thesis's sound
+// Tests of runtime/manipulability.hpp: the check values of docs/methods.md §5–6, the thesis's sound
 // ellipse tables (thesis-tables.yaml: planar2r_velocity_ellipses, planar2r_acceleration_ellipses,
 // puma3_vertical_plane_ellipses, puma3_horizontal_plane_ellipses) to their printed digits,
 // the eigen procedure against the sampling procedure and against the shape matrices, the three
 // backends against each other, singular configurations, and the `dhgen ellipse` command.
 //
 // Configurations for the thesis's points come from the closed forms written out here (the 2R
-// of METHODS.md §3, and the PUMA wrist centre as a 2R in the arm's vertical plane).
+// of docs/methods.md §3, and the PUMA wrist centre as a 2R in the arm's vertical plane).
 #include "manipulability.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -51,7 +51,7 @@ void expect_printed(double computed, const std::string& printed, const std::stri
 
 // ---- configurations from closed forms --------------------------------------------------
 
-/// Planar 2R inverse position (METHODS.md §3), a1 = a2 = 0.25; elbow-down is q2 > 0.
+/// Planar 2R inverse position (docs/methods.md §3), a1 = a2 = 0.25; elbow-down is q2 > 0.
 VectorXd planar2r_q(double x, double y, bool elbow_down) {
   const double a1 = 0.25, a2 = 0.25;
   const double c2 = (x * x + y * y - a1 * a1 - a2 * a2) / (2 * a1 * a2);
@@ -83,7 +83,7 @@ VectorXd puma3_left_q(const Model& model, const Eigen::Vector3d& p, bool phi_pos
   return q;
 }
 
-// ---- METHODS.md check values -----------------------------------------------------------
+// ---- docs/methods.md check values -----------------------------------------------------------
 
 TEST(Manipulability, Planar2rCheckPointBothBranches) {
   const Model model = robot("planar2r");
@@ -360,7 +360,7 @@ TEST(Procedures, EigenAndSamplingAgreeToTheSamplingResolution) {
       expect_sampling_agrees(r.acceleration, r.acceleration_sampled, used);
     }
   }
-  // At the thesis's resolution the planar 2R agrees to better than its 2e-5 (METHODS.md §6).
+  // At the thesis's resolution the planar 2R agrees to better than its 2e-5 (docs/methods.md §6).
   const Model model = robot("planar2r");
   const auto kernels = make_kernels(model, "generated");
   const Manipulability r = manipulability(*kernels, planar2r_q(0.25, 0, true), make_selection(model));

@@ -25,7 +25,7 @@ std::string read_bytes(const std::string& path) {
   return out.str();
 }
 
-/// End point of the last row's frame at joint values q (METHODS.md §1; Craig's form for the
+/// End point of the last row's frame at joint values q (docs/methods.md §1; Craig's form for the
 /// modified convention). An independent few-line product, to check the DH tables.
 Eigen::Vector3d end_point(const NumericModel& m, const Eigen::VectorXd& q) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -91,7 +91,7 @@ TEST(BundledModels, Puma3MatchesMethodsSection2) {
   EXPECT_EQ(m.convention, Convention::standard);
   EXPECT_EQ(m.task, (std::vector<int>{0, 1, 2}));
   EXPECT_MATRIX_NEAR(m.gravity, Eigen::Vector3d(0, 0, -9.81), 1e-15);
-  // Rows (a, alpha, d, theta offset), METHODS.md §2 / thesis table 2.3.
+  // Rows (a, alpha, d, theta offset), docs/methods.md §2 / thesis table 2.3.
   const double rows[4][4] = {{0, M_PI / 2, 0.6604, M_PI},
                              {0.432, 0, 0.14909, M_PI},
                              {0.02032, -M_PI / 2, 0, -M_PI / 2},
@@ -115,7 +115,7 @@ TEST(BundledModels, Puma3MatchesMethodsSection2) {
   }
   EXPECT_MATRIX_NEAR(end_point(m, Eigen::Vector3d::Zero()), Eigen::Vector3d(0.864, 0.14909, 0.68072),
                      1e-12);
-  // The twists stay exact expressions, not rounded numbers (METHODS.md §1).
+  // The twists stay exact expressions, not rounded numbers (docs/methods.md §1).
   EXPECT_EQ(model.links[0].alpha.str(), "(pi / 2)");
 }
 

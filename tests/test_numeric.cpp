@@ -1,6 +1,6 @@
 // Tests of the numeric reference model (runtime/numeric_reference.hpp) on its own: every
-// kernel against finite differences of another kernel, the identities of METHODS.md §3–4, the
-// planar 2R closed form of METHODS.md §2, and standard vs modified DH on the same arm.
+// kernel against finite differences of another kernel, the identities of docs/methods.md §3–4, the
+// planar 2R closed form of docs/methods.md §2, and standard vs modified DH on the same arm.
 //
 // Hand-built models run before the model loader exists; every bundled model file joins the
 // same property tests once robots/*.yaml are there.
@@ -41,7 +41,7 @@ Eigen::Matrix3d inertia(double xx, double yy, double zz, double xy, double yz, d
   return I;
 }
 
-/// METHODS.md §2: uniform rods a = 0.25, m = 1, gravity (0, -9.81, 0).
+/// docs/methods.md §2: uniform rods a = 0.25, m = 1, gravity (0, -9.81, 0).
 NumericModel planar2r() {
   const double a = 0.25, m = 1.0, I = m * a * a / 12;
   NumericModel model;
@@ -100,7 +100,7 @@ NumericModel to_modified(const NumericModel& standard) {
   return model;
 }
 
-/// METHODS.md §2, PUMA first three joints and the wrist-centre row. The COMs are assumed
+/// docs/methods.md §2, PUMA first three joints and the wrist-centre row. The COMs are assumed
 /// (mid-link), as the thesis gives them only in a figure.
 NumericModel puma3() {
   const double h = 0.6604, g = 0.14909, k = 0.432, f = 0.432, l = 0.02032;
@@ -129,7 +129,7 @@ NumericModel model_named(const std::string& name) {
   return evaluate_model(load_model(test::robot_path(name)));
 }
 
-/// Elementary homogeneous transforms, multiplied out as METHODS.md §1 writes them.
+/// Elementary homogeneous transforms, multiplied out as docs/methods.md §1 writes them.
 Eigen::Matrix4d rot_x(double t) {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T.block<3, 3>(0, 0) = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitX()).matrix();
@@ -288,7 +288,7 @@ TEST_P(NumericProperties, CoriolisTimesRateIsVelocityProductOfNewtonEuler) {
   }
 }
 
-// METHODS.md §4: C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qd_i, here with
+// docs/methods.md §4: C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qd_i, here with
 // dM/dq_i by central differences.
 TEST_P(NumericProperties, CoriolisIsChristoffelForm) {
   const NumericReference k = ref();
@@ -366,7 +366,7 @@ INSTANTIATE_TEST_SUITE_P(Bundled, NumericProperties,
                          ::testing::ValuesIn(test::bundled_model_names()));
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(NumericProperties);
 
-// METHODS.md §2: the planar 2R closed form, to rounding.
+// docs/methods.md §2: the planar 2R closed form, to rounding.
 TEST(NumericReference, Planar2RClosedForm) {
   const NumericReference k(planar2r());
   RandomStates random(7);
@@ -381,7 +381,7 @@ TEST(NumericReference, Planar2RClosedForm) {
   }
 }
 
-// METHODS.md §2: the PUMA's end point at q = 0 and det J = k (f s3 - l c3)(k c2 + f c23 + l s23).
+// docs/methods.md §2: the PUMA's end point at q = 0 and det J = k (f s3 - l c3)(k c2 + f c23 + l s23).
 TEST(NumericReference, Puma3EndPointAndJacobianDeterminant) {
   const NumericReference k(puma3());
   EXPECT_MATRIX_NEAR(k.position(VectorXd::Zero(3)), Eigen::Vector3d(0.864, 0.14909, 0.68072),

@@ -1,4 +1,4 @@
-// Figures through gnuplot (DESIGN.md: gnuplot renders figures from the CSV files dhgen
+// Figures through gnuplot (docs/design.md: gnuplot renders figures from the CSV files dhgen
 // writes). Each figure is written as NAME.svg and NAME.png. gnuplot runs without a shell in
 // the output folder and reads its data by relative, dhgen-chosen file names, so no
 // user-supplied path ever appears inside a gnuplot script; text that does (titles) goes
