@@ -82,7 +82,7 @@ target_include_directories(dhgen_runtime PUBLIC ${PROJECT_SOURCE_DIR}/runtime
                                          ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(dhgen_runtime PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_generated ${orocos_kdl_LIBRARIES}
-                                    ${CMAKE_DL_LIBS} fmt::fmt PRIVATE dhgen_generator)
+                                    ${CMAKE_DL_LIBS} fmt::fmt PRIVATE dhgen_generator yaml-cpp)
 
 # The command-line program.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)

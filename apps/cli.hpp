@@ -20,6 +20,7 @@ Action add_generate(CLI::App& app);
 Action add_eval(CLI::App& app);
 Action add_compare(CLI::App& app);
 Action add_ellipse(CLI::App& app);
+Action add_thesis(CLI::App& app);
 
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate), otherwise as one line that says how many there are.

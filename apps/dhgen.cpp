@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
       dhgen::cli::add_eval(app),
       dhgen::cli::add_compare(app),
       dhgen::cli::add_ellipse(app),
+      dhgen::cli::add_thesis(app),
   };
   CLI11_PARSE(app, argc, argv);
   const auto chosen = app.get_subcommands();

@@ -1,0 +1,71 @@
+// dhgen thesis [--out DIR] [--no-figures]: the thesis's case studies end to end, as a report
+// (report.html, report.md), CSV files and figures in DIR (runtime/analysis/thesis.hpp).
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "analysis/thesis.hpp"
+#include "cli.hpp"
+#include "output/thesis_report.hpp"
+
+namespace dhgen::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+int run_thesis_report(const std::string& out, bool no_figures) {
+  const ThesisResult result = run_thesis();
+  const fs::path dir(out);
+  FileSet data = thesis_data_files(result);
+  std::vector<std::string> data_names, figure_names;
+  for (auto& [path, contents] : data) {
+    data_names.push_back(path.string());
+    path = dir / path;
+  }
+  write_files(data);
+  bool figures = false;
+  if (!no_figures) {
+    const std::vector<Figure> list = thesis_figures(result);
+    const std::vector<std::string> warnings = render_figures(list, dir);
+    for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
+    figures = warnings.empty();
+    if (figures) {
+      for (const Figure& f : list) {
+        figure_names.push_back(f.name + ".png");
+        figure_names.push_back(f.name + ".svg");
+      }
+      figure_names.push_back("figures.gp");
+    }
+  }
+  const report::Document doc = thesis_document(result, figures, data_names, figure_names);
+  write_files({{dir / "report.md", report::to_markdown(doc)}, {dir / "report.html", report::to_html(doc)}});
+  int numbers = 0, differ = 0;
+  for (const ThesisTable* t : thesis_tables(result)) {
+    numbers += t->comparisons();
+    differ += t->disagreements();
+  }
+  std::cout << fmt::format("the thesis's case studies: {} published numbers recomputed, {} agree to the "
+                           "printed digits, {} differ (each explained in the report)\n",
+                           numbers, numbers - differ, differ);
+  std::cout << fmt::format("report: {} (and report.md, {} CSV files{})\n", (dir / "report.html").string(),
+                           data_names.size(), figures ? fmt::format(", {} figures", figure_names.size() / 2) : "");
+  return 0;
+}
+
+}  // namespace
+
+Action add_thesis(CLI::App& app) {
+  struct Options {
+    std::string out = "thesis-report";
+    bool no_figures = false;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("thesis", "the thesis's case studies end to end: a report beside its published numbers");
+  cmd->add_option("--out", o->out, "folder of the report (default: thesis-report); report.html, report.md, "
+                                   "CSV files and figures go there");
+  cmd->add_flag("--no-figures", o->no_figures, "do not draw the figures (no gnuplot run)");
+  return [o] { return run_thesis_report(o->out, o->no_figures); };
+}
+
+}  // namespace dhgen::cli

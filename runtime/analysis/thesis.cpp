@@ -1,0 +1,317 @@
+#include "analysis/thesis.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "backends.hpp"
+#include "ik.hpp"
+#include "manipulability.hpp"
+#include "model.hpp"
+
+namespace dhgen {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+using Rows = std::vector<std::vector<std::string>>;
+
+/// The published tables, as printed.
+class Tables {
+ public:
+  explicit Tables(const std::string& path) : path_(path) {
+    try {
+      root_ = YAML::LoadFile(path);
+    } catch (const YAML::Exception& e) {
+      throw std::runtime_error("cannot read the thesis's tables " + path + ": " + e.what());
+    }
+  }
+  /// `table`'s `key` (a list of rows of scalars), each scalar as printed.
+  Rows rows(const std::string& table, const std::string& key = "rows") const {
+    const YAML::Node node = find(table)[key];
+    if (!node || !node.IsSequence()) missing(table + "." + key);
+    Rows rows;
+    for (const YAML::Node& row : node) {
+      std::vector<std::string> cells;
+      for (const YAML::Node& cell : row) cells.push_back(cell.Scalar());
+      rows.push_back(cells);
+    }
+    return rows;
+  }
+  /// `table`'s `key`'s field `field`, as printed.
+  std::string scalar(const std::string& table, const std::string& key, const std::string& field) const {
+    const YAML::Node node = find(table)[key][field];
+    if (!node || !node.IsScalar()) missing(table + "." + key + "." + field);
+    return node.Scalar();
+  }
+
+ private:
+  YAML::Node find(const std::string& table) const {
+    const YAML::Node node = root_[table];
+    if (!node) missing(table);
+    return node;
+  }
+  [[noreturn]] void missing(const std::string& what) const {
+    throw std::runtime_error(path_ + ": the thesis's tables have no '" + what + "'");
+  }
+  std::string path_;
+  YAML::Node root_;
+};
+
+/// Point i of a table whose first column is a uniform grid printed rounded (0.093648 for
+/// 0.0936477): the grid is rebuilt from its printed ends.
+double grid(const Rows& rows, std::size_t i) {
+  const double first = printed(rows.front()[0]).value, last = printed(rows.back()[0]).value;
+  return first + (last - first) * static_cast<double>(i) / static_cast<double>(rows.size() - 1);
+}
+
+/// `quantity` is "COLUMN (UNIT)" or "COLUMN".
+ThesisComparison compare(const std::string& quantity, double dhgen, const std::string& thesis,
+                   const std::string& note = "") {
+  return {quantity, quantity.substr(0, quantity.find(' ')), dhgen, printed(thesis), note};
+}
+
+/// The arms and their kernels.
+struct Arm {
+  Model model;
+  std::unique_ptr<Kernels> kernels;
+  Arm(const std::string& name, const std::string& backend)
+      : model(load_model(resolve_model_path(name))), kernels(make_kernels(model, backend)) {}
+  Manipulability at(const Eigen::VectorXd& point, const std::string& branch, const Selection& s) const {
+    ManipulabilityOptions options;
+    options.sample = false;
+    return manipulability(*kernels, ik_solve(model, *kernels, point, branch).q, s, options);
+  }
+};
+
+/// Why a printed ψ of the elbow-up ("car") column differs from its pose, when it does: the
+/// thesis printed π minus its *printed* elbow-down value, or misprinted it.
+std::string car_note(const ThesisComparison& car, const std::string& cab_printed) {
+  if (car.agrees()) return "";
+  const double mirrored = pi - printed(cab_printed).value;
+  if (std::abs(mirrored - car.thesis->value) <= car.thesis->tolerance())
+    return fmt::format("the thesis printed pi - its printed psi_cab ({:.6f}), one unit off in "
+                       "the last digit; the pose gives {:.6f}", mirrored, car.dhgen);
+  return fmt::format("misprint in the thesis: the pose gives {:.6f}, and pi - its psi_cab = {:.6f}",
+                     car.dhgen, mirrored);
+}
+
+/// Tables 4.3, 4.5, 5.2: [r, s_a, s_b, psi_cab, psi_car] at points `point(r)` on the branches
+/// `cab` and `car`, ellipse chosen by `pick`.
+template <class Point, class Pick>
+ThesisTable planar_table(const Arm& arm, const Selection& s, const Rows& rows, Point point,
+                             const std::string& cab, const std::string& car, Pick pick,
+                             const std::string& unit) {
+  ThesisTable table;
+  double branch_spread = 0;  // semi-axes of cab vs car
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& row = rows[i];
+    const Eigen::VectorXd p = point(grid(rows, i));
+    const Ellipsoid down = pick(arm.at(p, cab, s)), up = pick(arm.at(p, car, s));
+    branch_spread = std::max(branch_spread, (down.semi_axes - up.semi_axes).cwiseAbs().maxCoeff() /
+                                                down.semi_axes(0));
+    ThesisRow out{row[0], {}};
+    out.values.push_back(compare("s_a (" + unit + ")", down.semi_axes(0), row[1]));
+    out.values.push_back(compare("s_b (" + unit + ")", down.semi_axes(1), row[2]));
+    out.values.push_back(compare("psi_cab (rad, " + cab + ")", down.angles(0), row[3]));
+    ThesisComparison psi_car = compare("psi_car (rad, " + car + ")", up.angles(0), row[4]);
+    psi_car.note = car_note(psi_car, row[3]);
+    out.values.push_back(psi_car);
+    table.rows.push_back(out);
+  }
+  table.notes = fmt::format(
+      "Points: the radii are printed rounded; dhgen uses the uniform grid between the printed "
+      "ends. Semi-axes are the {} branch's; the {} branch gives the same ones (largest relative "
+      "difference {:.1e}). psi is the line angle of the major axis in [0, pi).",
+      cab, car, branch_spread);
+  return table;
+}
+
+ThesisTable horizontal_table(const Arm& arm, const Rows& rows) {
+  ThesisTable table;
+  const Selection s = make_selection(arm.model);
+  const char* const names[] = {"s_a (m/s)", "s_b (m/s)", "s_c (m/s)", "Psi_x (rad)", "Psi_y (rad)", "Psi_z (rad)"};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Ellipsoid e = arm.at(Eigen::Vector3d(grid(rows, i), 0, 0.6604), "left-down", s).velocity;
+    ThesisRow out{rows[i][0], {}};
+    for (int j = 0; j < 6; ++j)
+      out.values.push_back(compare(names[j], j < 3 ? e.semi_axes(j) : e.angles(j - 3), rows[i][1 + j]));
+    table.rows.push_back(out);
+  }
+  table.notes = "Points (x, 0, 0.6604), all three joints, the left-down branch (the vertical "
+                "table's cab); left-up gives the same semi-axes, Psi_x and Psi_y, and pi - Psi_z. "
+                "Psi are acos of the major axis's components (sign: y component >= 0).";
+  return table;
+}
+
+/// The q2 in (0, pi) of the planar 2R's best κ_r (independent of q1) and that κ_r: a scan,
+/// then golden-section refinement.
+std::pair<double, double> best_kappa_r(const Kernels& kernels) {
+  const auto kappa_r = [&](double q2) { return conditioning(kernels.J(Eigen::Vector2d(0, q2))).kappa_r; };
+  double best = 0.01;
+  for (double q2 = 0.01; q2 < pi; q2 += 0.01)
+    if (kappa_r(q2) > kappa_r(best)) best = q2;
+  const double golden = (std::sqrt(5.0) - 1) / 2;
+  double lo = best - 0.01, hi = best + 0.01;
+  while (hi - lo > 1e-10) {
+    const double a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
+    if (kappa_r(a) < kappa_r(b))
+      lo = a;
+    else
+      hi = b;
+  }
+  const double q2 = (lo + hi) / 2;
+  return {q2, kappa_r(q2)};
+}
+
+ThesisTable conditioning_table(const Arm& arm, const Tables& tables, double* best_radius) {
+  ThesisTable table;
+  table.id = "conditioning";
+  table.title = "Best kappa_r (chapter 4) and DCI extremes (chapter 5), planar 2R";
+  table.key = "quantity";
+  const NumericModel nm = evaluate_model(arm.model);
+  const double a1 = nm.links[0].a, a2 = nm.links[1].a;
+  const auto [q2, kappa] = best_kappa_r(*arm.kernels);
+  *best_radius = std::sqrt(a1 * a1 + a2 * a2 + 2 * a1 * a2 * std::cos(q2));
+  const std::string kr = "planar2r_velocity_ellipses";
+  table.rows.push_back({"best kappa_r", {compare("kappa_r", kappa, tables.scalar(kr, "best_kappa_r", "value"),
+                                                 "kappa_r depends on q2 only (checked at q1 = 0)")}});
+  table.rows.push_back({"its q2", {compare("q2 (rad)", q2, tables.scalar(kr, "best_kappa_r", "q2"),
+                                           fmt::format("on the circle r = {:.6f} m", *best_radius))}});
+  // DCI over q2 in [0, pi] (it does not depend on q1): its extremes and where they are.
+  const int n = 3600;
+  std::vector<double> mu(n + 1);
+  for (int i = 0; i <= n; ++i) mu[i] = dynamic_conditioning_index(arm.kernels->M(Eigen::Vector2d(0, pi * i / n)));
+  const auto max = std::max_element(mu.begin(), mu.end()), min = std::min_element(mu.begin(), mu.end());
+  const std::string d = "planar2r_acceleration_ellipses";
+  const std::string scan = fmt::format("largest of {} values of q2 over [0, pi]", n + 1);
+  table.rows.push_back({"DCI maximum", {compare("mu", *max, tables.scalar(d, "dci", "max"), "W = identity")}});
+  table.rows.push_back({"at q2", {compare("q2 (rad)", pi * (max - mu.begin()) / n, tables.scalar(d, "dci", "at_q2_max"), scan)}});
+  table.rows.push_back({"DCI minimum", {compare("mu", *min, tables.scalar(d, "dci", "min"), "W = identity")}});
+  table.rows.push_back({"at q2", {compare("q2 (rad)", pi * (min - mu.begin()) / n, tables.scalar(d, "dci", "at_q2_min"),
+                                          "smallest of the same values")}});
+  return table;
+}
+
+std::vector<StaticTorqueCase> static_torque_circle(const Arm& arm, double r, int n) {
+  const NumericModel nm = evaluate_model(arm.model);
+  const double m2 = nm.links[1].mass, lc2 = -nm.links[1].com.x(), g0 = -nm.gravity.y();
+  std::vector<StaticTorqueCase> cases;
+  for (int i = 0; i < n; ++i) {
+    StaticTorqueCase c;
+    c.r = r;
+    c.phi = 2 * pi * i / n;
+    c.q = ik_solve(arm.model, *arm.kernels, Eigen::Vector2d(r * std::cos(c.phi), r * std::sin(c.phi)), "elbow-down").q;
+    c.g = arm.kernels->g(c.q);
+    c.case_b = std::cos(c.q(0) + c.q(1)) < 0;
+    c.g_case_b = thesis_case_b_gravity(c.q, c.g, m2, lc2, g0);
+    cases.push_back(c);
+  }
+  return cases;
+}
+
+}  // namespace
+
+double Printed::tolerance() const {
+  const auto dot = text.find('.');
+  const int decimals = dot == std::string::npos ? 0 : static_cast<int>(text.size() - dot - 1);
+  const double sixth = value == 0 ? 0 : std::pow(10.0, std::floor(std::log10(std::abs(value))) - 5);
+  return 0.5 * std::max(std::pow(10.0, -decimals), sixth);
+}
+
+Printed printed(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value))
+    throw std::invalid_argument("'" + text + "' is not a printed number");
+  return {text, value};
+}
+
+int ThesisTable::comparisons() const {
+  int n = 0;
+  for (const ThesisRow& row : rows)
+    for (const ThesisComparison& c : row.values) n += c.thesis.has_value();
+  return n;
+}
+
+std::vector<const ThesisTable*> thesis_tables(const ThesisResult& r) {
+  return {&r.velocity_2r, &r.velocity_puma_vertical, &r.velocity_puma_horizontal, &r.acceleration_2r,
+          &r.conditioning_2r};
+}
+
+int ThesisTable::disagreements() const {
+  int n = 0;
+  for (const ThesisRow& row : rows)
+    for (const ThesisComparison& c : row.values) n += c.thesis && !c.agrees();
+  return n;
+}
+
+Eigen::Vector2d thesis_case_b_gravity(const Eigen::Vector2d& q, const Eigen::Vector2d& g, double m2,
+                                      double lc2, double g0) {
+  const double c12 = std::cos(q(0) + q(1));
+  if (c12 >= 0) return g;
+  return {g(0) - 2 * m2 * lc2 * g0 * c12, g(1)};
+}
+
+double thesis_tau2(double tau2, const Eigen::Vector2d& q, const Eigen::Vector2d& qd, double m2,
+                   double a1, double lc2) {
+  return tau2 - 2 * m2 * a1 * lc2 * std::sin(q(1)) * qd(0) * qd(0);
+}
+
+ThesisResult run_thesis(const ThesisOptions& options) {
+  ThesisResult result;
+  result.tables_path = options.tables.empty()
+                           ? (std::filesystem::path(DHGEN_SOURCE_DIR) / "docs" / "thesis-tables.yaml").string()
+                           : options.tables;
+  const Tables tables(result.tables_path);
+  const Arm planar("planar2r", options.backend), puma("puma3", options.backend);
+
+  const Selection planar_all = make_selection(planar.model);
+  const auto on_x = [](double r) { return Eigen::VectorXd(Eigen::Vector2d(r, 0)); };
+  const auto velocity = [](const Manipulability& m) { return m.velocity; };
+  const auto acceleration = [](const Manipulability& m) { return m.acceleration; };
+
+  result.velocity_2r = planar_table(planar, planar_all, tables.rows("planar2r_velocity_ellipses"), on_x,
+                                    "elbow-down", "elbow-up", velocity, "m/s");
+  result.velocity_2r.id = "table_4_3";
+  result.velocity_2r.title = "Table 4.3: planar 2R velocity ellipses at (r, 0), per unit |qd|";
+  result.velocity_2r.key = "r (m)";
+
+  const Selection vertical = make_selection(puma.model, {0, 2}, {1, 2});
+  result.velocity_puma_vertical =
+      planar_table(puma, vertical, tables.rows("puma3_vertical_plane_ellipses"),
+                   [](double r) { return Eigen::VectorXd(Eigen::Vector3d(r, 0.14909, 0.6604)); },
+                   "left-down", "left-up", velocity, "m/s");
+  result.velocity_puma_vertical.id = "table_4_5";
+  result.velocity_puma_vertical.title =
+      "Table 4.5: PUMA vertical plane (q1 = 0) velocity ellipses at (r, 0.14909, 0.6604), rows x, z, joints 2, 3";
+  result.velocity_puma_vertical.key = "r (m)";
+
+  result.velocity_puma_horizontal = horizontal_table(puma, tables.rows("puma3_horizontal_plane_ellipsoids"));
+  result.velocity_puma_horizontal.id = "tables_4_7_4_8";
+  result.velocity_puma_horizontal.title = "Tables 4.7 and 4.8: PUMA horizontal plane z = 0.6604, velocity ellipsoids";
+  result.velocity_puma_horizontal.key = "x (m)";
+
+  result.acceleration_2r = planar_table(planar, planar_all, tables.rows("planar2r_acceleration_ellipses"), on_x,
+                                        "elbow-down", "elbow-up", acceleration, "m/s^2 per N m");
+  result.acceleration_2r.id = "table_5_2";
+  result.acceleration_2r.title = "Table 5.2: planar 2R acceleration ellipses at (r, 0), m1 = m2 = 1 kg, per unit |tau~|";
+  result.acceleration_2r.key = "r (m)";
+
+  result.conditioning_2r = conditioning_table(planar, tables, &result.best_kappa_r_radius);
+  result.static_torque = static_torque_circle(planar, 0.35, 72);
+  return result;
+}
+
+}  // namespace dhgen

@@ -1,0 +1,111 @@
+// The thesis's case studies end to end (`dhgen thesis`): its ellipse tables, conditioning and
+// DCI extremes, static torque, and what its errata (docs/methods.md §4) change, computed on the
+// bundled planar2r and puma3 and set beside the numbers it published (docs/thesis-tables.yaml).
+//
+// Branch naming (docs/methods.md §3): the thesis's "cab" (codo abajo, elbow down) columns are
+// the planar 2R's q2 > 0 branch, which runtime/ik.hpp calls elbow-down, and the PUMA's left-down
+// branch; "car" (codo arriba) is q2 < 0, elbow-up, resp. left-up.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dhgen {
+
+/// A number as the thesis printed it.
+struct Printed {
+  std::string text;  // as printed, e.g. "0.250000"
+  double value = 0;
+  /// Half a unit of the last printed digit, or of the sixth significant digit if that is
+  /// coarser (the thesis prints six significant digits; a zero padded beyond the sixth, as in
+  /// 1.008770, carries no information).
+  double tolerance() const;
+};
+
+/// Parses a printed number; throws std::invalid_argument when `text` is not one.
+Printed printed(const std::string& text);
+
+/// One of dhgen's numbers beside the thesis's.
+struct ThesisComparison {
+  std::string quantity;           // as shown, e.g. "s_a (m/s)", "psi elbow-up = car (rad)"
+  std::string column;             // as a CSV column, e.g. "s_a", "psi_car"
+  double dhgen = 0;
+  std::optional<Printed> thesis;  // none: the thesis printed no such number
+  std::string note;               // why the two differ (or what the row shows), may be empty
+  double difference() const { return thesis ? dhgen - thesis->value : 0; }
+  /// The thesis's number is printed and dhgen's rounds to it (|difference| <= tolerance).
+  bool agrees() const { return thesis && std::abs(difference()) <= thesis->tolerance() * (1 + 1e-9); }
+};
+
+struct ThesisRow {
+  std::string key;  // the row's point, as printed (e.g. "0.05008")
+  std::vector<ThesisComparison> values;
+};
+
+/// A thesis table reproduced by dhgen.
+struct ThesisTable {
+  std::string id;      // short file-friendly name, e.g. "table_4_3"
+  std::string title;   // e.g. "Table 4.3 — planar 2R velocity ellipses at (r, 0)"
+  std::string key;     // the key column, e.g. "r (m)"
+  bool errata = false; // the thesis's values are known to be wrong (docs/methods.md §4)
+  std::string notes;   // how the points and branches were chosen
+  std::vector<ThesisRow> rows;
+  /// Comparisons with a printed value.
+  int comparisons() const;
+  /// Comparisons with a printed value that dhgen does not round to.
+  int disagreements() const;
+};
+
+/// The planar 2R's static torque (docs/methods.md §2, §4) at one configuration, correct and as
+/// the thesis's erroneous quadrant rule gives it.
+struct StaticTorqueCase {
+  double phi = 0;                // polar angle of the end point (rad)
+  double r = 0;                  // its radius (m)
+  Eigen::Vector2d q;             // elbow-down configuration
+  Eigen::Vector2d g;             // g(q) = dV/dq from the kernels (N m)
+  bool case_b = false;           // the erroneous rule's half: cos(q1 + q2) < 0
+  Eigen::Vector2d g_case_b;      // what the thesis's rule gives (equal to g outside case b)
+};
+
+/// The thesis's static-torque "case b" (its section 5.3.2), implemented only to display the
+/// error: where link 2 points to the left of the vertical through the elbow, cos(q1 + q2) < 0
+/// (its absolute angle q1 + q2 in quadrants II and III), the rule takes the moment of link 2's
+/// weight about its own centre line in joint 1's torque, m2 lc2 g0 cos(q1 + q2), with the
+/// opposite sign; joint 2's torque is left alone. `g` is the correct g(q); m2, lc2 (the COM's
+/// distance from joint 2) and g0 are the model's. Correct physics needs no case analysis:
+/// g = dV/dq everywhere (docs/methods.md §4).
+Eigen::Vector2d thesis_case_b_gravity(const Eigen::Vector2d& q, const Eigen::Vector2d& g, double m2,
+                                      double lc2, double g0);
+
+/// The thesis's wrong sign on the q̇1² term of τ2 (its eqs. 3.13/3.14): τ2 − 2 h q̇1² with
+/// h = m2 a1 lc2 sin q2 (docs/methods.md §2), implemented only to display the error.
+double thesis_tau2(double tau2, const Eigen::Vector2d& q, const Eigen::Vector2d& qd, double m2,
+                   double a1, double lc2);
+
+struct ThesisOptions {
+  std::string tables;              // path of thesis-tables.yaml; empty: docs/ of the source tree
+  std::string backend = "generated";
+};
+
+struct ThesisResult {
+  std::string tables_path;  // the file the published numbers came from
+  ThesisTable velocity_2r;          // table 4.3
+  ThesisTable velocity_puma_vertical;    // table 4.5
+  ThesisTable velocity_puma_horizontal;  // tables 4.7–4.8
+  ThesisTable acceleration_2r;      // table 5.2
+  ThesisTable conditioning_2r;      // best κ_r and DCI extremes (sections 4 and 5 of the thesis)
+  double best_kappa_r_radius = 0;       // radius of the circle where κ_r is best (m)
+  std::vector<StaticTorqueCase> static_torque;  // the circle r = 0.35 m, elbow-down, every 5 degrees
+};
+
+/// The sound tables of `result`, in the report's order.
+std::vector<const ThesisTable*> thesis_tables(const ThesisResult& result);
+
+/// Runs the case studies. Throws std::runtime_error when the tables file cannot be read or
+/// lacks a table, naming the file and the table.
+ThesisResult run_thesis(const ThesisOptions& options = {});
+
+}  // namespace dhgen
