@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/energy.hpp"
+#include "analysis/placement.hpp"
+
 namespace dhgen {
 
 /// A number as the thesis printed it.
@@ -35,6 +38,8 @@ struct ThesisComparison {
   double dhgen = 0;
   std::optional<Printed> thesis;  // none: the thesis printed no such number
   std::string note;               // why the two differ (or what the row shows), may be empty
+  bool erratum = false;           // the thesis's value is known to be wrong (docs/methods.md §4);
+                                  // dhgen's is the correct one, and they are not meant to agree
   double difference() const { return thesis ? dhgen - thesis->value : 0; }
   /// The thesis's number is printed and dhgen's rounds to it (|difference| <= tolerance).
   bool agrees() const { return thesis && std::abs(difference()) <= thesis->tolerance() * (1 + 1e-9); }
@@ -85,6 +90,28 @@ Eigen::Vector2d thesis_case_b_gravity(const Eigen::Vector2d& q, const Eigen::Vec
 double thesis_tau2(double tau2, const Eigen::Vector2d& q, const Eigen::Vector2d& qd, double m2,
                    double a1, double lc2);
 
+/// One chord of the thesis's family (its table 6.1) on one branch at one duration.
+struct ChordRun {
+  std::string id;               // "T5" ... "T10"
+  double r = 0;                 // radius of the circle both ends lie on (m)
+  double duration = 0;          // tf (s)
+  std::string branch;           // "elbow-down" or "elbow-up"
+  std::string error;            // why the motion could not be followed; empty when it was
+  EnergyReport energy;          // correct physics, |τ_j q̇_j| power (the thesis's), converged N
+  EnergyReport energy_coarse;   // the same at the thesis's N = 20 intervals
+  Eigen::Vector2d E_errata = Eigen::Vector2d::Zero();  // E1, E2 at N = 20 with the thesis's
+                                // case-b static torque and τ2 sign (its two errata)
+};
+
+/// The placement question at one duration on one branch: the chord of length 0.2 m with both
+/// ends on circles of many radii (ending at polar angle π/2), its energy at each.
+struct PlacementStudy {
+  double duration = 0;
+  std::string branch;
+  std::vector<double> radii;
+  PlacementSweep sweep;
+};
+
 struct ThesisOptions {
   std::string tables;              // path of thesis-tables.yaml; empty: docs/ of the source tree
   std::string backend = "generated";
@@ -99,10 +126,19 @@ struct ThesisResult {
   ThesisTable conditioning_2r;      // best κ_r and DCI extremes (sections 4 and 5 of the thesis)
   double best_kappa_r_radius = 0;       // radius of the circle where κ_r is best (m)
   std::vector<StaticTorqueCase> static_torque;  // the circle r = 0.35 m, elbow-down, every 5 degrees
+  int chord_samples = 0;                // N of every chord run (the thesis's: thesis_samples)
+  static constexpr int thesis_samples = 20;  // the N that reproduces its chapter-6 integrals
+  std::vector<ChordRun> chords;         // T5..T10 at tf = 9 s and 0.1 s, elbow-down and elbow-up
+  ThesisTable chord_family;             // table 6.1: the chords' ends
+  ThesisTable averages_slow, averages_fast;  // tables 6.2 (tf = 9 s), 6.4 (0.1 s), elbow-down
+  ThesisTable energies_slow, energies_fast;  // tables 6.3, 6.5: errata, beside dhgen's
+  std::vector<PlacementStudy> placement;     // tf = 9 s and 0.1 s, both branches
 };
 
-/// The sound tables of `result`, in the report's order.
+/// The tables of `result` the thesis got right (sound), in the report's order.
 std::vector<const ThesisTable*> thesis_tables(const ThesisResult& result);
+/// Its errata tables (6.3, 6.5).
+std::vector<const ThesisTable*> thesis_errata_tables(const ThesisResult& result);
 
 /// Runs the case studies. Throws std::runtime_error when the tables file cannot be read or
 /// lacks a table, naming the file and the table.

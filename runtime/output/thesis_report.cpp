@@ -36,9 +36,8 @@ std::string difference_text(const ThesisComparison& c) {
   return d == 0 ? "0" : fmt::format("{:+.1e}", d);
 }
 
-std::string verdict(const ThesisComparison& c, bool errata) {
-  if (!c.thesis) return c.note;
-  if (errata) return c.note.empty() ? "erratum: the thesis's value is wrong" : c.note;
+std::string verdict(const ThesisComparison& c) {
+  if (!c.thesis || c.erratum) return c.note;
   if (c.agrees()) return c.note.empty() ? "agrees to the printed digits" : "agrees; " + c.note;
   return c.note.empty() ? "differs (unexplained)" : c.note;
 }
@@ -46,15 +45,14 @@ std::string verdict(const ThesisComparison& c, bool errata) {
 /// A comparison table in long form: one line per (point, quantity).
 Table comparison_table(const ThesisTable& t) {
   Table out;
-  out.caption = t.title;
   out.columns = {t.key, "quantity", "dhgen", "thesis", "dhgen - thesis", "note"};
   out.numeric = {true, false, true, true, true, false};
   for (const ThesisRow& row : t.rows)
     for (std::size_t j = 0; j < row.values.size(); ++j) {
       const ThesisComparison& c = row.values[j];
       out.rows.push_back({j == 0 ? row.key : "", c.quantity, dhgen_text(c), c.thesis ? c.thesis->text : "—",
-                          difference_text(c), verdict(c, t.errata)});
-      out.row_classes.push_back(t.errata ? "erratum" : c.thesis && !c.agrees() ? "differs" : "");
+                          difference_text(c), verdict(c)});
+      out.row_classes.push_back(c.erratum ? "erratum" : !t.errata && c.thesis && !c.agrees() ? "differs" : "");
     }
   return out;
 }
