@@ -44,6 +44,14 @@ class Tables {
     }
     return rows;
   }
+  /// `table`'s `key`'s field `field`, a list of scalars as printed.
+  std::vector<std::string> list(const std::string& table, const std::string& key, const std::string& field) const {
+    const YAML::Node node = find(table)[key][field];
+    if (!node || !node.IsSequence()) missing(table + "." + key + "." + field);
+    std::vector<std::string> items;
+    for (const YAML::Node& item : node) items.push_back(item.Scalar());
+    return items;
+  }
   /// `table`'s `key`'s field `field`, as printed.
   std::string scalar(const std::string& table, const std::string& key, const std::string& field) const {
     const YAML::Node node = find(table)[key][field];
@@ -388,7 +396,65 @@ PlacementStudy placement_study(const Arm& arm, double tf, const std::string& bra
   return study;
 }
 
+/// Map of `arm` on the radii of `rows` (its first column) and `angles` full-circle angles.
+MapResult table_map(const Arm& arm, const Rows& rows, int angles, MapOptions options) {
+  options.grid.r0 = printed(rows.front()[0]).value;
+  options.grid.rf = printed(rows.back()[0]).value;
+  options.grid.radii = static_cast<int>(rows.size());
+  options.grid.angles = angles;
+  return workspace_map(arm.model, *arm.kernels, options);
+}
+
+const Fit& find_fit(const MapResult& map, const std::string& column) {
+  for (const Fit& f : map.fits)
+    if (f.column == column) return f;
+  throw std::logic_error("the map has no fit of " + column);
+}
+
+/// The fits of s_a, s_b, psi_cab (vel_major, vel_minor, vel_angle) beside the thesis's.
+void compare_fits(const MapResult& map, const ThesisTable& table, const Tables& tables, const std::string& name,
+                  const std::string& arm, const char* const equations[3], std::vector<FitComparison>& out) {
+  const char* const quantities[3] = {"s_a", "s_b", "psi_cab"};
+  const char* const columns[3] = {"vel_major", "vel_minor", "vel_angle"};
+  const Rows rows = tables.rows(name);
+  for (int k = 0; k < 3; ++k) {
+    FitComparison c;
+    c.arm = arm;
+    c.quantity = quantities[k];
+    c.equation = equations[k];
+    c.fit = find_fit(map, columns[k]);
+    for (const std::string& text : tables.list(name, "fits", quantities[k])) c.thesis_coefficients.push_back(printed(text));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const double r = grid(rows, i);
+      c.radii.push_back(r);
+      c.exact.push_back(table.rows[i].values[k].dhgen);
+      c.published.push_back(printed(rows[i][1 + k]).value);
+      c.thesis_curve.push_back(c.thesis_polynomial(r));
+      c.dhgen_curve.push_back(c.fit(r));
+    }
+    out.push_back(c);
+  }
+}
+
 }  // namespace
+
+double FitComparison::thesis_polynomial(double r) const {
+  double y = 0;
+  for (std::size_t k = thesis_coefficients.size(); k-- > 0;) y = y * r + thesis_coefficients[k].value;
+  return y;
+}
+
+double FitComparison::max_thesis_error() const {
+  double e = 0;
+  for (std::size_t i = 0; i < radii.size(); ++i) e = std::max(e, std::abs(thesis_curve[i] - exact[i]));
+  return e;
+}
+
+double FitComparison::max_dhgen_error() const {
+  double e = 0;
+  for (std::size_t i = 0; i < radii.size(); ++i) e = std::max(e, std::abs(dhgen_curve[i] - exact[i]));
+  return e;
+}
 
 double Printed::tolerance() const {
   const auto dot = text.find('.');
@@ -488,10 +554,43 @@ ThesisResult run_thesis(const ThesisOptions& options) {
   result.conditioning_2r = conditioning_table(planar, tables, &result.best_kappa_r_radius);
   result.static_torque = static_torque_circle(planar, 0.35, 72);
 
+  // Degree-6 fits along Φ = 0 on the tables' own radii (workspace_map), beside eqs. 4.26–4.28
+  // and 4.43–4.45, and the invariance of the ellipses around each circle.
+  MapOptions planar_map;
+  planar_map.branch = "elbow-down";
+  planar_map.threads = 1;
+  const MapResult fits_2r = table_map(planar, tables.rows("planar2r_velocity_ellipses"), 36, planar_map);
+  const char* const planar_equations[3] = {"4.26", "4.27", "4.28"};
+  compare_fits(fits_2r, result.velocity_2r, tables, "planar2r_velocity_ellipses", "planar 2R", planar_equations,
+               result.fits);
+  result.invariance_2r = fits_2r.invariance;
+  MapOptions vertical_map;
+  vertical_map.branch = "left-down";
+  vertical_map.threads = 1;
+  vertical_map.grid.plane = Plane::xz;
+  vertical_map.grid.origin = Eigen::Vector3d(0, 0.14909, 0.6604);
+  vertical_map.axes = {0, 2};
+  vertical_map.joints = {1, 2};
+  const MapResult fits_puma = table_map(puma, tables.rows("puma3_vertical_plane_ellipses"), 36, vertical_map);
+  const char* const puma_equations[3] = {"4.43", "4.44", "4.45"};
+  compare_fits(fits_puma, result.velocity_puma_vertical, tables, "puma3_vertical_plane_ellipses", "PUMA vertical plane",
+               puma_equations, result.fits);
+  result.invariance_puma = fits_puma.invariance;
+  // The static-torque map of the 2R over its workspace.
+  planar_map.grid.r0 = 0.01;
+  planar_map.grid.rf = 0.4999;
+  planar_map.grid.radii = 50;
+  planar_map.grid.angles = 120;
+  result.torque_map = workspace_map(planar.model, *planar.kernels, planar_map);
+
   // Chapter 6: the chord family (table 6.1) at both durations on both branches.
   const Rows chords = tables.rows("planar2r_trajectory_family");
   result.chord_family = chord_table(chords);
   const Rods rods(planar.model);
+  result.m2 = rods.m2;
+  result.lc2 = rods.lc2;
+  result.a1 = rods.a1;
+  result.g0 = rods.g0;
   result.chord_samples = 2000;
   for (double tf : {9.0, 0.1})
     for (const char* branch : {"elbow-down", "elbow-up"})

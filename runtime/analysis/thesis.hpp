@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "analysis/energy.hpp"
+#include "analysis/map.hpp"
 #include "analysis/placement.hpp"
 
 namespace dhgen {
@@ -112,6 +113,24 @@ struct PlacementStudy {
   PlacementSweep sweep;
 };
 
+/// A degree-6 fit of dhgen's map along Φ = 0 beside the thesis's polynomial. The two are
+/// compared by their values at the table's radii: the coefficients of a degree-6 fit are
+/// ill-conditioned (nearby data give very different coefficients), so theirs differing says
+/// nothing by itself.
+struct FitComparison {
+  std::string arm, quantity, equation;  // "planar 2R", "s_a", "4.26"
+  Fit fit;                              // dhgen's (workspace_map), on the table's radii
+  std::vector<Printed> thesis_coefficients;  // a0..a6 as printed
+  std::vector<double> radii;            // the table's points
+  std::vector<double> exact;            // dhgen's value at each (the ellipse report)
+  std::vector<double> published;        // the thesis's table value at each
+  std::vector<double> thesis_curve;     // the thesis's polynomial at each
+  std::vector<double> dhgen_curve;      // dhgen's fit at each
+  double thesis_polynomial(double r) const;
+  double max_thesis_error() const;      // max |thesis_curve - exact|
+  double max_dhgen_error() const;       // max |dhgen_curve - exact|
+};
+
 struct ThesisOptions {
   std::string tables;              // path of thesis-tables.yaml; empty: docs/ of the source tree
   std::string backend = "generated";
@@ -119,6 +138,7 @@ struct ThesisOptions {
 
 struct ThesisResult {
   std::string tables_path;  // the file the published numbers came from
+  double m2 = 0, lc2 = 0, a1 = 0, g0 = 0;  // the planar 2R's parameters the errata use
   ThesisTable velocity_2r;          // table 4.3
   ThesisTable velocity_puma_vertical;    // table 4.5
   ThesisTable velocity_puma_horizontal;  // tables 4.7–4.8
@@ -126,6 +146,9 @@ struct ThesisResult {
   ThesisTable conditioning_2r;      // best κ_r and DCI extremes (sections 4 and 5 of the thesis)
   double best_kappa_r_radius = 0;       // radius of the circle where κ_r is best (m)
   std::vector<StaticTorqueCase> static_torque;  // the circle r = 0.35 m, elbow-down, every 5 degrees
+  std::vector<FitComparison> fits;      // eqs. 4.26–4.28 (planar 2R), 4.43–4.45 (PUMA vertical)
+  std::vector<std::pair<std::string, double>> invariance_2r, invariance_puma;  // spreads over Φ
+  MapResult torque_map;                 // planar 2R, elbow-down: static torque over the workspace
   int chord_samples = 0;                // N of every chord run (the thesis's: thesis_samples)
   static constexpr int thesis_samples = 20;  // the N that reproduces its chapter-6 integrals
   std::vector<ChordRun> chords;         // T5..T10 at tf = 9 s and 0.1 s, elbow-down and elbow-up
