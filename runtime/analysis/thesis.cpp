@@ -286,6 +286,10 @@ ThesisTable chord_table(const Rows& rows) {
     table.rows.push_back({row[0] + " (r = " + row[1] + ")",
                           {compare("x0 (m)", p.from(0), row[2]), compare("y0 (m)", p.from(1), row[3]),
                            compare("xf (m)", p.to(0), row[4]), compare("yf (m)", p.to(1), row[5])}});
+    for (ThesisComparison& c : table.rows.back().values)
+      if (!c.agrees() && std::abs(c.difference()) < 2 * c.thesis->tolerance())
+        c.note = "one unit of the sixth digit: the printed radius is itself rounded, and the start point's "
+                 "sixth digit depends on the unrounded one";
   }
   table.notes = "p0 = (r sin a, r cos a), pf = (0, r), a = acos((L^2 - 2 r^2)/(-2 r^2)), L = 0.20 m "
                 "(docs/methods.md §7). The radii are a uniform grid printed rounded; dhgen uses the grid "
@@ -327,10 +331,12 @@ ThesisTable averages_table(const std::vector<ChordRun>& runs, const Rows& rows, 
         c.note = inverse ? fmt::format("the thesis printed 1 / its rounded {} (1/{} = {:.4f}); dhgen: 1 / {:.6f}",
                                        j == 1 ? "kappa_r_mean" : "kappa_a_r_mean", row[j], 1 / printed(row[j]).value,
                                        converged[j - 1])
-                 : coarse_c.agrees()
+                 : std::abs(coarse_c.difference()) <= 2 * c.thesis->tolerance()
                      ? fmt::format("the thesis integrated with N = {} Simpson intervals: dhgen at N = {} gives {:.6g}, "
-                                   "which rounds to it; converged (N = {}): {:.6g}",
-                                   ThesisResult::thesis_samples, ThesisResult::thesis_samples, coarse[j], samples, converged[j])
+                                   "{}; converged (N = {}): {:.6g}",
+                                   ThesisResult::thesis_samples, ThesisResult::thesis_samples, coarse[j],
+                                   coarse_c.agrees() ? "which rounds to it" : "within one unit of its last digit",
+                                   samples, converged[j])
                      : fmt::format("unexplained; at N = {} dhgen gives {:.6g}", ThesisResult::thesis_samples, coarse[j]);
       }
       out.values.push_back(c);
@@ -367,8 +373,9 @@ ThesisTable energies_table(const std::vector<ChordRun>& runs, const Rows& rows, 
       reproduced.column = std::string(names[j]) + "_errata";
       reproduced.note = reproduced.agrees()
                             ? "the thesis's two errata and its N = 20 applied to dhgen's motion reproduce its value"
-                            : fmt::format("the thesis's two errata and its N = 20 applied to dhgen's motion: {:+.3f} % "
-                                          "from its value", 100 * reproduced.difference() / reproduced.thesis->value);
+                            : fmt::format("the thesis's two errata and its N = 20 applied to dhgen's motion: {:+.4f} % "
+                                          "from its value (its E is printed from the unrounded sum)",
+                                          100 * reproduced.difference() / reproduced.thesis->value);
       out.values.push_back(correct);
       out.values.push_back(reproduced);
     }
@@ -381,7 +388,7 @@ PlacementStudy placement_study(const Arm& arm, double tf, const std::string& bra
   PlacementStudy study;
   study.duration = tf;
   study.branch = branch;
-  for (int i = 0; i <= 38; ++i) study.radii.push_back(0.12 + 0.01 * i);
+  for (int i = 12; i <= 49; ++i) study.radii.push_back(i / 100.0);
   study.radii.push_back(0.4999);
   PlacementTask task;
   task.length = chord_length;

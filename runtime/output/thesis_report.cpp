@@ -320,20 +320,29 @@ const ChordRun* cheapest_chord(const ThesisResult& r, double tf, const std::stri
   return best;
 }
 
-std::string placement_answer(const ThesisResult& r) {
-  std::string text;
+/// What a correlation of E with a predictor says, in words.
+std::string correlation_words(const std::optional<double>& c, const std::string& more, const std::string& name) {
+  if (!c) return name + ": not available";
+  if (std::abs(*c) < 0.4) return fmt::format("{} = {:+.2f}: no clear trend with {}", name, *c, more);
+  return fmt::format("{} = {:+.2f}: placements with {} cost {} ({} correlation)", name, *c, more,
+                     *c > 0 ? "more" : "less", std::abs(*c) >= 0.7 ? "strong" : "moderate");
+}
+
+std::vector<std::string> placement_answer(const ThesisResult& r) {
+  std::vector<std::string> items;
   for (const PlacementStudy& s : r.placement) {
-    if (!s.sweep.cheapest) continue;
-    const PlacementResult& best = s.sweep.results[*s.sweep.cheapest];
+    if (!s.sweep.cheapest || !s.sweep.dearest) continue;
     const ChordRun* chord = cheapest_chord(r, s.duration, s.branch);
-    text += fmt::format("tf = {} s, {}: cheapest at r = {} m (E = {} J){}; ", number(s.duration), s.branch,
-                        number(s.radii[*s.sweep.cheapest]), number(best.energy.E, 4),
-                        chord ? fmt::format(", of the thesis's six chords {} (r = {} m, E = {} J)", chord->id,
-                                            number(chord->r), number(chord->energy.E, 4))
-                              : "");
+    const Correlations& c = s.sweep.correlations;
+    items.push_back(fmt::format(
+        "tf = {} s, {}: cheapest at r = {} m (E = {} J), dearest at r = {} m (E = {} J){}. {}; {}.", number(s.duration),
+        s.branch, number(s.radii[*s.sweep.cheapest]), number(s.sweep.results[*s.sweep.cheapest].energy.E, 4),
+        number(s.radii[*s.sweep.dearest]), number(s.sweep.results[*s.sweep.dearest].energy.E, 4),
+        chord ? fmt::format("; of the thesis's six chords {} (r = {} m) is cheapest", chord->id, number(chord->r)) : "",
+        correlation_words(c.kappa_r_mean, "a larger mean kappa_r (better conditioned)", "corr(E, kappa_r_mean)"),
+        correlation_words(c.static_torque_middle, "a larger static torque at mid-motion", "corr(E, |g| mid)")));
   }
-  if (!text.empty()) text.resize(text.size() - 2);
-  return text + ".";
+  return items;
 }
 
 }  // namespace
@@ -356,7 +365,7 @@ std::vector<Figure> thesis_figures(const ThesisResult& r) {
   const auto fits_figure = [&](const std::string& name, std::size_t first, const std::string& arm) {
     std::string script = "set datafile separator ','\nset multiplot layout 1,3 title " +
                          gnuplot_string(arm + ": degree-6 fits against r, phi = 0") + "\nset grid\nset key bottom right\n";
-    const char* const labels[3] = {"s_a (m/s per rad/s)", "s_b (m/s per rad/s)", "psi_cab (rad)"};
+    const char* const labels[3] = {"s_a (m/s per rad/s)", "s_b (m/s per rad/s)", "psi_{cab} (rad)"};
     for (std::size_t k = first; k < first + 3 && k < r.fits.size(); ++k) {
       const std::size_t c = 3 * k + 2;  // fit_curves.csv: t, then r, dhgen, thesis per fit
       script += "set xlabel 'r (m)'\nset ylabel " + gnuplot_string(labels[k - first]) + "\n";
@@ -386,6 +395,7 @@ std::vector<Figure> thesis_figures(const ThesisResult& r) {
     const std::size_t first = slow ? 0 : 2;  // placement studies: slow down/up, fast down/up
     const std::string tf = slow ? "9" : "0.1";
     energy_script += "set title " + gnuplot_string("tf = " + tf + " s") + "\n";
+    if (!slow) energy_script += "set logscale y\nset ylabel 'E (J, log scale)'\n";
     energy_script += fmt::format(
         "plot 'placement.csv' every ::1 using 1:{} with lines lw 2 lc rgb '#1f4e9c' title 'elbow-down', "
         "'' every ::1 using 1:{} with lines lw 2 lc rgb '#2e8b57' title 'elbow-up', "
@@ -529,16 +539,19 @@ report::Document thesis_document(const ThesisResult& r, bool figures, const std:
   b.push_back(Paragraph{
       "The thesis's question: where in the workspace should a task be placed so that it costs least energy, and do "
       "the ellipse and torque maps predict it? dhgen runs the same 0.20 m chord (cycloidal profile) with both ends "
-      "on circles of 40 radii from 0.12 m to 0.4999 m, on both branches and at both durations (`dhgen place`; "
-      "400 intervals each)."});
+      "on circles of " + std::to_string(r.placement.front().radii.size()) + " radii from 0.12 m to 0.4999 m, on "
+      "both branches and at both durations (`dhgen place`; 400 intervals each)."});
   b.push_back(placement_table_of(r));
-  b.push_back(Paragraph{"Answer: " + placement_answer(r)});
+  b.push_back(Paragraph{"The answer, study by study:"});
+  b.push_back(List{placement_answer(r)});
   b.push_back(Paragraph{
-      "Reading the correlations: a negative corr(E, kappa_r_mean) means that better-conditioned placements cost "
-      "less; a positive corr(E, |g| mid) that placements needing more static torque cost more. For the slow task "
-      "the static torque is the energy (E = integral of |g_j qd_j|), so it predicts E; kappa_r does not, since the "
-      "cheapest chords lie near the outer boundary where kappa_r is smallest — there the arm holds the load with a "
-      "stretched arm but barely moves joint 1. For the fast task inertia dominates and neither map alone predicts E."});
+      "Why: for the slow task gravity is nearly all of the torque, so E is close to the integral of |g_j qd_j|: "
+      "what counts is how much joint 1 must turn against its static torque, and chords on large circles need "
+      "little joint motion per metre. Those chords are badly conditioned (kappa_r falls towards the outer "
+      "boundary), so a good velocity ellipse does not predict a cheap slow task: the correlation with kappa_r has "
+      "the opposite sign to the intuition that well-conditioned means cheap. For the fast task inertia dominates; "
+      "the correlations are weak and neither map alone predicts the energy, whose minimum lies a little inside "
+      "the outer boundary."});
   add_figure(b, figures, "chord_energy",
              "Energy of the 0.20 m chord against the radius of its circle, both branches (lines: dhgen's sweep; "
              "points: the thesis's six chords, correct values; crosses: the thesis's published, erroneous values)");
