@@ -39,7 +39,7 @@ const ThesisComparison& find(const ThesisTable& t, const std::string& key, const
 
 TEST(ThesisReport, PrintedToleranceIsHalfTheLastDigit) {
   EXPECT_DOUBLE_EQ(printed("0.250000").tolerance(), 0.5e-6);
-  EXPECT_DOUBLE_EQ(printed("2.0944").tolerance(), 0.5e-5);    // six significant digits at most
+  EXPECT_DOUBLE_EQ(printed("2.0944").tolerance(), 0.5e-4);    // its last digit
   EXPECT_DOUBLE_EQ(printed("1.008770").tolerance(), 0.5e-5);  // a padded zero carries nothing
   EXPECT_DOUBLE_EQ(printed("0.615").tolerance(), 0.5e-3);
   EXPECT_THROW(printed("1.2x"), std::invalid_argument);
@@ -171,6 +171,9 @@ TEST(ThesisReport, FitsMatchTheExactValuesAndAreComparedByValue) {
                          *std::min_element(f.exact.begin(), f.exact.end());
     EXPECT_LT(f.max_dhgen_error(), 0.05 * range) << f.arm << " " << f.quantity;
     EXPECT_LT(f.max_thesis_error(), 0.05 * range) << f.arm << " " << f.quantity;
+    // The thesis's equation is the same least-squares fit on the same points, its coefficients
+    // rounded to six digits: the two curves agree far better than either follows the data.
+    EXPECT_LT(f.max_curve_difference(), 1e-3 * range) << f.arm << " " << f.quantity;
   }
   // The thesis's eq. 4.26 is a0 + a1 r + ... with a0 = 0.249816 (evaluated at r = 0).
   EXPECT_NEAR(r.fits[0].thesis_polynomial(0), 0.249816, 1e-12);

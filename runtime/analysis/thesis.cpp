@@ -304,17 +304,21 @@ const ChordRun& find_run(const std::vector<ChordRun>& runs, const std::string& i
   throw std::logic_error("no chord run " + id);
 }
 
+/// A run that failed becomes a row saying why; returns whether it failed.
+bool failed(const ChordRun& run, ThesisRow& out, ThesisTable& table) {
+  if (run.error.empty()) return false;
+  out.values.push_back({"error", "error", 0, std::nullopt, run.error});
+  table.rows.push_back(out);
+  return true;
+}
+
 ThesisTable averages_table(const std::vector<ChordRun>& runs, const Rows& rows, double tf, int samples) {
   ThesisTable table;
   table.key = "chord";
   for (const auto& row : rows) {
     const ChordRun& run = find_run(runs, row[0], tf, "elbow-down");
     ThesisRow out{row[0], {}};
-    if (!run.error.empty()) {
-      out.values.push_back({"error", "error", 0, std::nullopt, run.error});
-      table.rows.push_back(out);
-      continue;
-    }
+    if (failed(run, out, table)) continue;
     const auto values = [](const EnergyReport& e) {
       return std::vector<double>{e.kappa_r_mean, e.kappa_mean, e.omega_mean, e.kappa_a_r_mean, e.kappa_a_mean, e.alpha_mean};
     };
@@ -355,11 +359,7 @@ ThesisTable energies_table(const std::vector<ChordRun>& runs, const Rows& rows, 
   for (const auto& row : rows) {
     const ChordRun& run = find_run(runs, row[0], tf, "elbow-down");
     ThesisRow out{row[0], {}};
-    if (!run.error.empty()) {
-      out.values.push_back({"error", "error", 0, std::nullopt, run.error});
-      table.rows.push_back(out);
-      continue;
-    }
+    if (failed(run, out, table)) continue;
     const double E[3] = {run.energy.E_joint(0), run.energy.E_joint(1), run.energy.E};
     const double errata[3] = {run.E_errata(0), run.E_errata(1), run.E_errata.sum()};
     const char* const names[3] = {"E1", "E2", "E"};
@@ -460,6 +460,12 @@ double FitComparison::max_thesis_error() const {
 double FitComparison::max_dhgen_error() const {
   double e = 0;
   for (std::size_t i = 0; i < radii.size(); ++i) e = std::max(e, std::abs(dhgen_curve[i] - exact[i]));
+  return e;
+}
+
+double FitComparison::max_curve_difference() const {
+  double e = 0;
+  for (std::size_t i = 0; i < radii.size(); ++i) e = std::max(e, std::abs(dhgen_curve[i] - thesis_curve[i]));
   return e;
 }
 

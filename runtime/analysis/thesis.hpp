@@ -129,6 +129,7 @@ struct FitComparison {
   double thesis_polynomial(double r) const;
   double max_thesis_error() const;      // max |thesis_curve - exact|
   double max_dhgen_error() const;       // max |dhgen_curve - exact|
+  double max_curve_difference() const;  // max |dhgen_curve - thesis_curve|
 };
 
 struct ThesisOptions {

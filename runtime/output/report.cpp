@@ -195,7 +195,7 @@ struct HtmlBlock {
 
 const char* const style_sheet = R"(
 body { font-family: "DejaVu Serif", Georgia, serif; font-size: 17px; line-height: 1.55;
-       color: #1d1d1f; background: #fff; max-width: 62rem; margin: 2rem auto; padding: 0 1.5rem; }
+       color: #1d1d1f; background: #fff; max-width: 70rem; margin: 2rem auto; padding: 0 1.5rem; }
 h1, h2, h3, h4, caption, nav, th, .callout strong { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; }
 h1 { font-size: 2rem; margin-bottom: 0.3rem; }
 h2 { font-size: 1.45rem; margin-top: 2.6rem; border-bottom: 1px solid #ccc; padding-bottom: 0.2rem; }

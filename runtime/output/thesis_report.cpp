@@ -68,6 +68,24 @@ Table summary_table(const ThesisResult& r) {
                         bad == 0 ? "sound: reproduced" : "sound; every difference is explained in its note"});
     out.row_classes.push_back(bad ? "differs" : "");
   }
+  for (const ThesisTable* t : thesis_errata_tables(r)) {
+    int errata = 0, differ = 0, reproduced = 0, reconstructions = 0;
+    for (const ThesisRow& row : t->rows)
+      for (const ThesisComparison& c : row.values) {
+        if (!c.thesis) continue;
+        if (c.erratum) {
+          ++errata;
+          differ += !c.agrees();
+        } else {
+          ++reconstructions;
+          reproduced += std::abs(c.difference()) <= 2 * c.thesis->tolerance();
+        }
+      }
+    out.rows.push_back({t->title, std::to_string(errata), std::to_string(errata - differ), std::to_string(differ),
+                        fmt::format("errata: dhgen's correct values differ; the thesis's two errata at its N = 20 "
+                                    "reproduce {} of {} to the last printed digit", reproduced, reconstructions)});
+    out.row_classes.push_back("erratum");
+  }
   return out;
 }
 
@@ -404,15 +422,26 @@ std::vector<Figure> thesis_figures(const ThesisResult& r) {
         2 + 3 * first, 2 + 3 * (first + 1), tf, tf);
   }
   figures.push_back({"chord_energy", energy_script + "unset multiplot\n", 1400, 560});
+  // Shade the case-b half: one rectangle per run of consecutive case-b samples (5 degrees apart).
+  std::string shading;
+  const auto& cases = r.static_torque;
+  const double step = cases.size() > 1 ? (cases[1].phi - cases[0].phi) * 180 / pi : 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (!cases[i].case_b || (i > 0 && cases[i - 1].case_b)) continue;
+    std::size_t j = i;
+    while (j + 1 < cases.size() && cases[j + 1].case_b) ++j;
+    shading += fmt::format("set object rect from {:.3f}, graph 0 to {:.3f}, graph 1 fc rgb '#fde8e8' "
+                           "fs solid 1.0 noborder behind\n",
+                           std::max(0.0, cases[i].phi * 180 / pi - step / 2), std::min(360.0, cases[j].phi * 180 / pi + step / 2));
+  }
   figures.push_back(
       {"static_torque_errata",
        "set datafile separator ','\n"
        "set title " + gnuplot_string("Planar 2R static torque of joint 1 on the circle r = 0.35 m (elbow-down)") + "\n"
        "set xlabel 'polar angle of the end point, phi (deg)'\nset ylabel 'g_1 (N m)'\n"
-       "set xrange [0:360]\nset xtics 30\nset grid\nset key top right box opaque\n"
-       "plot 'static_torque_2r.csv' every ::1 using 1:(column(7) > 0 ? 0 : NaN) with filledcurves y1=0 "
-       "fc rgb '#fde8e8' notitle, \\\n"
-       "  '' every ::1 using 1:8 with lines lw 2.5 lc rgb '#1f4e9c' title 'correct: g = dV/dq', \\\n"
+       "set xrange [0:360]\nset xtics 30\nset grid\nset key top right box opaque\n" + shading +
+       "set label 1 'shaded: case b applies (cos(q_1+q_2) < 0)' at graph 0.02, graph 0.05\n"
+       "plot 'static_torque_2r.csv' every ::1 using 1:8 with lines lw 2.5 lc rgb '#1f4e9c' title 'correct: g = dV/dq', \\\n"
        "  '' every ::1 using 1:10 with lines lw 2 dt 2 lc rgb '#c0392b' title 'thesis case b (erratum)', \\\n"
        "  '' every ::1 using 1:9 with lines lw 1.5 lc rgb '#777777' title 'g_2 (same in both)'\n",
        900, 560});
@@ -474,8 +503,11 @@ report::Document thesis_document(const ThesisResult& r, bool figures, const std:
     std::vector<std::string> items;
     for (const FitComparison& f : r.fits)
       items.push_back(fmt::format("{} {} (eq. {}): the thesis's curve is within {:.1e} of the exact values at the "
-                                  "table radii, dhgen's within {:.1e} (R^2 = {:.6f})",
-                                  f.arm, f.quantity, f.equation, f.max_thesis_error(), f.max_dhgen_error(), f.fit.r2));
+                                  "table radii, dhgen's within {:.1e} (R^2 = {:.6f}); the two curves differ by at most "
+                                  "{:.1e} there: the thesis's equation is the same least-squares fit, its coefficients "
+                                  "rounded to six digits",
+                                  f.arm, f.quantity, f.equation, f.max_thesis_error(), f.max_dhgen_error(), f.fit.r2,
+                                  f.max_curve_difference()));
     b.push_back(List{items});
   }
   add_figure(b, figures, "fits_2r", "Planar 2R: dhgen's fits (lines), the thesis's eqs. 4.26–4.28 (dashed), exact values (points)");
