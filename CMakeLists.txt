@@ -4,6 +4,7 @@ project(dhgen VERSION 0.1.0 LANGUAGES C CXX)
 option(DHGEN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DHGEN_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" OFF)
 option(DHGEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DHGEN_BUILD_FUZZERS "Build the libFuzzer harness tests/fuzz/ (needs CXX=clang++)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,6 +24,18 @@ if(DHGEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(DHGEN_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DHGEN_BUILD_FUZZERS needs clang: configure with CXX=clang++ CC=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+# Sanitizer settings for everything the suite runs (tests, and dhgen at build time): libcln
+# keeps a small allocation until exit, which LeakSanitizer would report in every program.
+set(DHGEN_SANITIZER_ENV
+    "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0"
+    "ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
@@ -32,25 +45,54 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(orocos_kdl REQUIRED)
-find_package(OpenMP REQUIRED)  # workspace maps run on every core (libgomp comes with g++)
+find_package(OpenMP REQUIRED)  # maps and placement sweeps run on every core (libgomp comes with g++)
 find_path(MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
 
-# Model files: expressions, loading, validation. No GiNaC here: the runtime uses it too.
+# Macros of the headers generated kernels include: names a model may not use.
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/reserved_macros.cpp
+  COMMAND ${CMAKE_CXX_COMPILER} -x c++ -std=c++17 -dM -E
+          "-I$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;-I>"
+          -I${PROJECT_SOURCE_DIR}/runtime ${PROJECT_SOURCE_DIR}/generator/kernel_headers.hpp
+          -o ${PROJECT_BINARY_DIR}/kernel_header_macros.txt
+  COMMAND ${CMAKE_COMMAND} -DDUMP=${PROJECT_BINARY_DIR}/kernel_header_macros.txt
+          -DOUT=${PROJECT_BINARY_DIR}/reserved_macros.cpp
+          -P ${PROJECT_SOURCE_DIR}/generator/reserved_macros.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/generator/kernel_headers.hpp ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
+          ${PROJECT_SOURCE_DIR}/generator/reserved_macros.cmake
+  COMMAND_EXPAND_LISTS)
+
+# Model files: expressions, loading, validation; sha256 and all-or-nothing file writing (files.hpp).
+# No GiNaC here: the runtime uses it too.
 add_library(dhgen_model STATIC generator/expr.cpp generator/model.cpp generator/model_loader.cpp
-                               generator/sha256.cpp)
+                               generator/sha256.cpp generator/files.cpp
+                               ${PROJECT_BINARY_DIR}/reserved_macros.cpp)
 target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator)
 target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 
 # The generator: GiNaC derivation, simplification/CSE, emission through templates/.
 file(GLOB GENERATOR_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp)
-list(FILTER GENERATOR_SOURCES EXCLUDE REGEX "/(expr|model|model_loader|sha256)\\.cpp$")
+list(FILTER GENERATOR_SOURCES EXCLUDE REGEX "/(expr|model|model_loader|sha256|files)\\.cpp$")
 file(GLOB TEMPLATE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*.mustache)
+list(APPEND TEMPLATE_FILES ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h)  # embedded in every header
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/embedded_templates.cpp
   COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/templates
-          -DOUT=${PROJECT_BINARY_DIR}/embedded_templates.cpp
+          -DOUT=${PROJECT_BINARY_DIR}/embedded_templates.cpp -DABI=${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
           -P ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake
   DEPENDS ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake)
-add_library(dhgen_generator STATIC ${GENERATOR_SOURCES} ${PROJECT_BINARY_DIR}/embedded_templates.cpp)
+# The build id (version.hpp): the sha256 of everything that decides what a kernel library
+# compiled on demand holds, computed whenever one of these files changes.
+file(GLOB BUILD_ID_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp
+     ${PROJECT_SOURCE_DIR}/generator/*.hpp ${PROJECT_SOURCE_DIR}/generator/*.cmake)
+list(APPEND BUILD_ID_FILES ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
+     ${PROJECT_SOURCE_DIR}/runtime/kernel_cache.cpp)
+string(REPLACE ";" "|" BUILD_ID_LIST "${BUILD_ID_FILES}")
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/build_id.cpp
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} "-DFILES=${BUILD_ID_LIST}"
+          "-DEXTRA=dhgen ${PROJECT_VERSION}, GiNaC ${GINAC_VERSION}"
+          -DOUT=${PROJECT_BINARY_DIR}/build_id.cpp -P ${PROJECT_SOURCE_DIR}/generator/build_id.cmake
+  DEPENDS ${BUILD_ID_FILES} VERBATIM)
+add_library(dhgen_generator STATIC ${GENERATOR_SOURCES} ${PROJECT_BINARY_DIR}/embedded_templates.cpp
+                                   ${PROJECT_BINARY_DIR}/build_id.cpp)
 target_include_directories(dhgen_generator PUBLIC ${PROJECT_SOURCE_DIR}/generator
                                            PRIVATE ${MUSTACHE_INCLUDE_DIR})
 target_compile_definitions(dhgen_generator PRIVATE DHGEN_VERSION="${PROJECT_VERSION}")
@@ -83,8 +125,8 @@ target_include_directories(dhgen_runtime PUBLIC ${PROJECT_SOURCE_DIR}/runtime
                                          ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(dhgen_runtime PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_generated ${orocos_kdl_LIBRARIES}
-                                    ${CMAKE_DL_LIBS} fmt::fmt OpenMP::OpenMP_CXX
-                                    nlohmann_json::nlohmann_json PRIVATE dhgen_generator yaml-cpp)
+                                    ${CMAKE_DL_LIBS} fmt::fmt nlohmann_json::nlohmann_json
+                                    PRIVATE dhgen_generator OpenMP::OpenMP_CXX yaml-cpp)
 
 # The command-line program.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
@@ -102,7 +144,8 @@ foreach(model ${BUNDLED_MODELS})
   get_filename_component(robot ${model} NAME_WE)
   set(outs ${REGEN_DIR}/${robot}/${robot}.hpp ${REGEN_DIR}/${robot}/${robot}.cpp)
   add_custom_command(OUTPUT ${outs}
-    COMMAND dhgen generate ${model} -o ${REGEN_DIR} --quiet
+    COMMAND ${CMAKE_COMMAND} -E env ${DHGEN_SANITIZER_ENV}
+            $<TARGET_FILE:dhgen> generate ${model} -o ${REGEN_DIR} --quiet
     DEPENDS dhgen ${model} ${TEMPLATE_FILES}
     COMMENT "Regenerating kernels for ${robot}")
   list(APPEND REGEN_OUTPUTS ${outs})
@@ -126,11 +169,28 @@ if(DHGEN_BUILD_TESTS)
       DHGEN_BINARY="$<TARGET_FILE:dhgen>" DHGEN_REGEN_DIR="${REGEN_DIR}")
     target_link_libraries(${name} PRIVATE dhgen_runtime dhgen_generator GTest::gtest_main
                                           nlohmann_json::nlohmann_json)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
+  endforeach()
+  # The hostile inputs of tests/hostile/ through the fuzz entry point, each in its own
+  # process that ctest kills after TIMEOUT: a located error or a valid model, never a hang.
+  add_executable(fuzz_model_replay tests/fuzz/model_fuzzer.cpp tests/fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_model_replay PRIVATE dhgen_generator)
+  file(GLOB HOSTILE_INPUTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/hostile/*.yaml)
+  foreach(input ${HOSTILE_INPUTS})
+    get_filename_component(name ${input} NAME_WE)
+    add_test(NAME hostile.${name} COMMAND fuzz_model_replay ${input})
+    set_tests_properties(hostile.${name} PROPERTIES TIMEOUT 60 ENVIRONMENT "${DHGEN_SANITIZER_ENV}"
+      PASS_REGULAR_EXPRESSION "located error: fuzz.yaml:[1-9][0-9]*: field|valid model")
   endforeach()
   add_test(NAME generated_up_to_date
     COMMAND ${CMAKE_COMMAND} -DREGEN_DIR=${REGEN_DIR} -DGENERATED_DIR=${PROJECT_SOURCE_DIR}/generated
             -P ${PROJECT_SOURCE_DIR}/tests/compare_generated.cmake)
+endif()
+
+if(DHGEN_BUILD_FUZZERS)
+  add_executable(fuzz_model tests/fuzz/model_fuzzer.cpp)
+  target_link_libraries(fuzz_model PRIVATE dhgen_generator)
+  target_link_options(fuzz_model PRIVATE -fsanitize=fuzzer)
 endif()
 
 if(DHGEN_BUILD_BENCHMARKS)
@@ -141,4 +201,74 @@ if(DHGEN_BUILD_BENCHMARKS)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE dhgen_runtime benchmark::benchmark)
   endforeach()
+endif()
+
+# --- Installing, the CMake package, the Debian package, the Python module, URDF tests ---
+# `cmake --install build` installs the program, the runtime libraries and headers (under
+# include/dhgen), the bundled models (share/dhgen/robots, found by the installed program
+# beside itself: runtime/data_dir.hpp) and the package dhgenConfig.cmake with
+# dhgen_add_kernels (cmake/).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(DHGEN_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/dhgen)
+set(DHGEN_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/dhgen)
+set(DHGEN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/dhgen)
+target_compile_definitions(dhgen_runtime PRIVATE
+  DHGEN_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/dhgen")
+target_link_libraries(dhgen_runtime PUBLIC nlohmann_json::nlohmann_json)  # output/json.hpp
+# The source-tree include folders serve the build tree only; installed, the headers are in one.
+foreach(lib model generator generated runtime)
+  get_target_property(dirs dhgen_${lib} INTERFACE_INCLUDE_DIRECTORIES)
+  set(interface "$<INSTALL_INTERFACE:${DHGEN_INSTALL_INCLUDEDIR}>")
+  foreach(dir ${dirs})
+    if(dir MATCHES "^${PROJECT_SOURCE_DIR}/")
+      list(APPEND interface "$<BUILD_INTERFACE:${dir}>")
+    else()
+      list(APPEND interface "${dir}")
+    endif()
+  endforeach()
+  set_target_properties(dhgen_${lib} PROPERTIES EXPORT_NAME ${lib}
+                                                INTERFACE_INCLUDE_DIRECTORIES "${interface}")
+endforeach()
+install(TARGETS dhgen dhgen_model dhgen_generator dhgen_generated dhgen_runtime
+        EXPORT dhgenTargets)
+install(DIRECTORY runtime/ generator/ DESTINATION ${DHGEN_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
+install(DIRECTORY generated/ DESTINATION ${DHGEN_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY robots/ DESTINATION ${DHGEN_INSTALL_DATADIR}/robots)
+install(EXPORT dhgenTargets NAMESPACE dhgen:: DESTINATION ${DHGEN_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/dhgenConfig.cmake.in ${PROJECT_BINARY_DIR}/dhgenConfig.cmake
+  INSTALL_DESTINATION ${DHGEN_INSTALL_CMAKEDIR} PATH_VARS DHGEN_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/dhgenConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/dhgenConfig.cmake ${PROJECT_BINARY_DIR}/dhgenConfigVersion.cmake
+              cmake/dhgen_add_kernels.cmake DESTINATION ${DHGEN_INSTALL_CMAKEDIR})
+
+# `cpack -G DEB` in build/: a Debian package of all of the above (prefix /usr).
+set(CPACK_PACKAGE_NAME dhgen)
+set(CPACK_PACKAGE_CONTACT "dhgen maintainers <dhgen@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "closed-form kinematics and dynamics kernels for serial arms from a DH table")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# Kernels of a new model are compiled on demand: a compiler and Eigen are needed at run time.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "g++ | c++-compiler, libeigen3-dev")
+# What find_package(dhgen) and `import dhgen` need besides.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+    "cmake, pkg-config, libginac-dev, libyaml-cpp-dev, libfmt-dev, liborocos-kdl-dev, python3-numpy")
+include(CPack)
+
+add_subdirectory(python)
+
+if(DHGEN_BUILD_TESTS)
+  # A consumer project (tests/consumer/) configured and built against a fresh install prefix.
+  add_test(NAME cmake_consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/consumer
+            -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)
+  set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600)
+  if(TARGET test_urdf)
+    find_package(urdfdom REQUIRED)
+    target_link_libraries(test_urdf PRIVATE urdfdom::urdfdom_model)
+  endif()
 endif()

@@ -14,8 +14,9 @@
 #include "analysis/trajectory.hpp"
 #include "kernels.hpp"
 #include "model.hpp"
+#include "output/json.hpp"
 #include "output/figures.hpp"
-#include "output/files.hpp"
+#include "files.hpp"
 
 namespace dhgen::cli {
 
@@ -27,6 +28,7 @@ Action add_generate(CLI::App& app);
 Action add_eval(CLI::App& app);
 Action add_compare(CLI::App& app);
 Action add_ellipse(CLI::App& app);
+Action add_urdf(CLI::App& app);
 Action add_map(CLI::App& app);
 Action add_energy(CLI::App& app);
 Action add_place(CLI::App& app);
@@ -47,10 +49,7 @@ std::vector<int> parse_joints(const std::string& text);
 /// --start is, else the model's first (ik_branch_names). A --start with a closed-form branch is
 /// an error.
 std::string resolve_branch(const Model& model, const std::string& branch, const std::string& start);
-/// A vector (one column) as an array, any other matrix as an array of rows.
-nlohmann::json to_json(const Eigen::MatrixXd& m);
-/// A matrix as an array of rows, even when it has one column (a one-joint arm's J).
-nlohmann::json to_json_rows(const Eigen::MatrixXd& m);
+// to_json and to_json_rows (matrices as JSON) are in runtime/output/json.hpp.
 
 /// Options that `energy` and `place` share (apps/energy.cpp): robot, timing, IK branch and
 /// selection, backend, power model.

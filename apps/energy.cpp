@@ -12,7 +12,7 @@
 #include "backends.hpp"
 #include "cli.hpp"
 #include "ik.hpp"
-#include "output/files.hpp"
+#include "files.hpp"
 #include "output/trajectory_files.hpp"
 
 namespace dhgen::cli {

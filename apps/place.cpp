@@ -10,7 +10,7 @@
 
 #include "analysis/placement.hpp"
 #include "cli.hpp"
-#include "output/files.hpp"
+#include "files.hpp"
 #include "output/trajectory_files.hpp"
 
 namespace dhgen::cli {

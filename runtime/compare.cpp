@@ -3,8 +3,11 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <random>
+
+#include <fmt/format.h>
 
 #include "backends.hpp"
 #include "kdl_backend.hpp"
@@ -16,6 +19,15 @@ namespace {
 double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const double scale = std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), 1e-300});
   return (a - b).cwiseAbs().maxCoeff() / scale;
+}
+
+std::string disagreement_text(const std::string& quantity, const Eigen::VectorXd& a,
+                              const Eigen::VectorXd& b, double rtol) {
+  const double error = relative(a, b);
+  if (error <= rtol) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "%s: relative difference %.3g", quantity.c_str(), error);
+  return text;
 }
 
 /// One kernel call on sample `i`, writing `out`.
@@ -58,6 +70,17 @@ double time_per_call(const Kernels& k, const Call& call, std::size_t samples, st
 }
 
 }  // namespace
+
+std::string disagreement(const Kernels& a, const Kernels& b, const Eigen::VectorXd& q,
+                         double rtol) {
+  Eigen::VectorXd fa(12), fb(12);
+  a.fk(q.data(), fa.data());
+  b.fk(q.data(), fb.data());
+  const std::string fk = disagreement_text("fk", fa, fb, rtol);
+  if (!fk.empty()) return fk;
+  const Eigen::MatrixXd ma = a.M(q), mb = b.M(q);
+  return disagreement_text("M", ma.reshaped(), mb.reshaped(), rtol);
+}
 
 Comparison compare_backends(const Model& model, int samples, unsigned seed) {
   Comparison out;
@@ -120,6 +143,23 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
     out.lagrange_error = std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q), tau));
   }
   return out;
+}
+
+std::vector<std::string> check_comparison(const Comparison& c, double tolerance) {
+  std::vector<std::string> failures;
+  const auto exceeds = [&](const std::string& what, double value, double bound) {
+    if (!(value <= bound))  // NaN fails too
+      failures.push_back(fmt::format("{}: {:.3g} exceeds {:.3g}", what, value, bound));
+  };
+  for (const KernelComparison& k : c.kernels)
+    for (const auto& [backend, error] : k.error) exceeds(k.kernel + " vs " + backend, error, tolerance);
+  exceeds("M symmetry", c.symmetry_error, tolerance);
+  exceeds("tau - (M qdd + C qd + g)", c.lagrange_error, tolerance);
+  exceeds("Mdot - 2C skew-symmetry", c.skew_error, skew_check_tolerance);
+  if (!(c.min_mass_eigenvalue > 0))
+    failures.push_back(fmt::format("M is not positive definite: smallest eigenvalue {:.3g}",
+                                   c.min_mass_eigenvalue));
+  return failures;
 }
 
 }  // namespace dhgen

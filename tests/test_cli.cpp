@@ -141,9 +141,29 @@ TEST(Cli, GenerateWritesAllFilesOrNone) {
   std::filesystem::create_directories(dir / "planar2r" / "planar2r.cpp");
   const Outcome r = dhgen("generate planar2r -o " + dir.string());
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.out.find("planar2r.cpp: it exists and is not a file"), std::string::npos) << r.out;
-  EXPECT_FALSE(std::filesystem::exists(dir / "planar2r" / "planar2r.hpp"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "planar2r" / "planar2r.hpp.tmp"));
+  EXPECT_NE(r.out.find("planar2r.cpp: it exists and is not a regular file"), std::string::npos)
+      << r.out;
+  // Nothing else was written, not even a temporary.
+  for (const auto& file : std::filesystem::directory_iterator(dir / "planar2r"))
+    EXPECT_EQ(file.path().filename(), "planar2r.cpp");
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, CompareIsACheckWithATolerance) {
+  const nlohmann::json j = json_of("compare planar2r --samples 20 --json");
+  EXPECT_EQ(j["check"]["tolerance"].get<double>(), 1e-9);
+  EXPECT_TRUE(j["check"]["passed"].get<bool>()) << j["check"].dump();
+  for (const auto& [kernel, row] : j["kernels"].items())
+    EXPECT_LE(row["error"]["numeric"].get<double>(), 1e-9) << kernel;
+  // The generated and numeric kernels differ by rounding, which a tolerance below the
+  // rounding level must catch: exit status 1 and the failed kernels on stderr.
+  const Outcome strict = dhgen("compare planar2r --samples 20 --tolerance 1e-300");
+  EXPECT_EQ(strict.status, 1) << strict.out;
+  EXPECT_NE(strict.out.find("FAILED"), std::string::npos) << strict.out;
+  EXPECT_NE(dhgen("compare planar2r --samples 2 --tolerance -1").status, 0);
 }
 
 // dhgen energy: the JSON keys, for the thesis's first chord (docs/methods.md §7).

@@ -9,7 +9,7 @@
 
 #include "analysis/map.hpp"
 #include "output/figures.hpp"
-#include "output/files.hpp"
+#include "files.hpp"
 
 namespace dhgen {
 

@@ -7,7 +7,7 @@
 
 #include "analysis/thesis.hpp"
 #include "output/figures.hpp"
-#include "output/files.hpp"
+#include "files.hpp"
 #include "output/report.hpp"
 
 namespace dhgen {
