@@ -32,6 +32,7 @@ Action add_urdf(CLI::App& app);
 Action add_map(CLI::App& app);
 Action add_energy(CLI::App& app);
 Action add_place(CLI::App& app);
+Action add_thesis(CLI::App& app);
 
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate), otherwise as one line that says how many there are.
