@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "ik.hpp"
 
@@ -59,16 +60,21 @@ void require_points(const Path& p, const Eigen::VectorXd& v, const char* name) {
 struct Extremes {
   double min = 0, max = 0;
 };
-Extremes singular_extremes(const TaskMap& G) {
-  const Gram A = G * G.transpose();
+template <class Map>
+Extremes singular_extremes(const Map& G) {
+  constexpr int R = Map::RowsAtCompileTime, MR = Map::MaxRowsAtCompileTime;
+  const Eigen::Matrix<double, R, R, 0, MR, MR> A = G * G.transpose();
   if (A.rows() == 1) return {std::sqrt(A(0, 0)), std::sqrt(A(0, 0))};
   if (A.rows() == 2) {
     const double mean = (A(0, 0) + A(1, 1)) / 2, det = A(0, 0) * A(1, 1) - A(0, 1) * A(0, 1);
     const double big = mean + std::hypot((A(0, 0) - A(1, 1)) / 2, A(0, 1));
     return {big > 0 ? std::sqrt(std::max(0.0, det / big)) : 0.0, std::sqrt(big)};
   }
+  Eigen::Matrix3d A3;
+  for (int b = 0; b < 3; ++b)
+    for (int a = 0; a < 3; ++a) A3(a, b) = A(a, b);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(Eigen::Matrix3d(A));
+  eig.computeDirect(A3);
   return {std::sqrt(std::max(0.0, eig.eigenvalues()(0))), std::sqrt(std::max(0.0, eig.eigenvalues()(2)))};
 }
 
@@ -180,6 +186,57 @@ JointVector solve(const TaskMap& J, const TaskVector& rhs) {
   if (J.rows() == J.cols()) return Eigen::PartialPivLU<JointMatrix>(JointMatrix(J)).solve(rhs);
   const Gram A = J * J.transpose();
   return J.transpose() * Eigen::LLT<Gram>(A).solve(rhs);
+}
+
+template <int R, int K>
+Eigen::Matrix<double, K, 1> solve(const Eigen::Matrix<double, R, K>& J, const Eigen::Matrix<double, R, 1>& rhs) {
+  if constexpr (R == K) {
+    return J.partialPivLu().solve(rhs);
+  } else {
+    const Eigen::Matrix<double, R, R> A = J * J.transpose();
+    return J.transpose() * A.llt().solve(rhs);
+  }
+}
+
+/// A sample's kinematics and dynamics once q is known: σ extremes of J and of J M⁻¹, the sign
+/// of det J (0 unless J is square), q̇, q̈, g, τ; `spd` is false when M is not positive definite.
+struct SampleDynamics {
+  Extremes sv, sv_mobility;
+  double det_sign = 0;
+  JointVector qd, qdd, g, tau;
+  bool spd = true;
+};
+
+/// With R rows and K joints known at compile time (R, K != Dynamic) Eigen unrolls the small
+/// products and factorisations and needs no dynamic-size kernels; Dynamic, Dynamic is the
+/// general case.
+template <int R, int K>
+SampleDynamics sample_dynamics(Reduced& system, const JointVector& q, const TaskVector& ud, const TaskVector& udd) {
+  constexpr bool fixed = R != Eigen::Dynamic;
+  using Map = std::conditional_t<fixed, Eigen::Matrix<double, R, K>, TaskMap>;
+  using Square = std::conditional_t<fixed, Eigen::Matrix<double, K, K>, JointMatrix>;
+  using Vector = std::conditional_t<fixed, Eigen::Matrix<double, K, 1>, JointVector>;
+  using Task = std::conditional_t<fixed, Eigen::Matrix<double, R, 1>, TaskVector>;
+  SampleDynamics out;
+  const Map J = system.jacobian(q);
+  out.sv = singular_extremes(J);
+  if constexpr (fixed) {
+    if constexpr (R == K) out.det_sign = J.determinant() > 0 ? 1 : -1;
+  } else if (J.rows() == J.cols()) {
+    out.det_sign = JointMatrix(J).determinant() > 0 ? 1 : -1;
+  }
+  const Vector qd = solve(J, Task(ud));
+  out.qd = qd;
+  const Map Jd = system.jacobian_dot(q, out.qd);
+  const Vector qdd = solve(J, Task(Task(udd) - Jd * qd));
+  out.qdd = qdd;
+  out.g = system.gravity(q), out.tau = system.torque(q, out.qd, out.qdd);
+  const Square M = system.mass_matrix(q);
+  const Eigen::LLT<Square> llt(M);
+  out.spd = llt.info() == Eigen::Success;
+  const Map G = llt.solve(J.transpose()).transpose();  // J M⁻¹, M symmetric
+  out.sv_mobility = singular_extremes(G);
+  return out;
 }
 
 struct Newton {
@@ -389,6 +446,11 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
   for (Eigen::MatrixXd* m : {&tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau}) m->resize(k, N + 1);
   tr.kappa_r.resize(N + 1), tr.kappa_a_r.resize(N + 1);
 
+  using Step = SampleDynamics (*)(Reduced&, const JointVector&, const TaskVector&, const TaskVector&);
+  const Step step = rows == 3 && k == 6   ? &sample_dynamics<3, 6>
+                    : rows == 3 && k == 3 ? &sample_dynamics<3, 3>
+                    : rows == 2 && k == 2 ? &sample_dynamics<2, 2>
+                                          : &sample_dynamics<Eigen::Dynamic, Eigen::Dynamic>;
   const double h = motion.duration / N;
   double det_sign = 0;
   JointVector q(k), qd(k), qdd(k);
@@ -449,35 +511,29 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
         throw TrajectoryError(at(t, u) + "q" + std::to_string(j + 1) + " = " + num(q[b]) + " is outside its joint limits [" +
                                   num(limits.lower[j]) + ", " + num(limits.upper[j]) + "]", t);
     }
-    const TaskMap J = system.jacobian(q);
-    const Extremes sv = singular_extremes(J);
-    if (!(sv.min >= options.singular_threshold))
-      throw TrajectoryError(at(t, u) + "singular: sigma_min of J = " + num(sv.min) + " m/rad is below " +
+    const SampleDynamics d = step(system, q, ud, udd);
+    if (!(d.sv.min >= options.singular_threshold))
+      throw TrajectoryError(at(t, u) + "singular: sigma_min of J = " + num(d.sv.min) + " m/rad is below " +
                                 num(options.singular_threshold) + " (q = " + vec(q) + ")", t);
-    if (rows == k) {
-      const double sign = JointMatrix(J).determinant() > 0 ? 1 : -1;
-      if (det_sign != 0 && sign != det_sign)
+    if (d.det_sign != 0) {
+      if (det_sign != 0 && d.det_sign != det_sign)
         throw TrajectoryError("branch flip between t = " + num(t - h) + " s and t = " + num(t) + " s at point " + vec(u) +
                                   ": det J changed sign, the IK solution crossed a singularity onto another branch "
                                   "(more samples, or a path further from the singular configurations)", t);
-      det_sign = sign;
+      det_sign = d.det_sign;
     }
-    qd = solve(J, ud);
-    qdd = solve(J, udd - system.jacobian_dot(q, qd) * qd);
-    const JointVector g = system.gravity(q), tau = system.torque(q, qd, qdd);
-    const JointMatrix M = system.mass_matrix(q);
-    const Eigen::LLT<JointMatrix> llt(M);
-    if (llt.info() != Eigen::Success)
-      throw TrajectoryError(at(t, u) + "the mass matrix of the moving joints is not positive definite", t);
-    const TaskMap G = llt.solve(J.transpose()).transpose();  // J M⁻¹, M symmetric
+    qd = d.qd, qdd = d.qdd;
+    const JointVector& g = d.g;
+    const JointVector& tau = d.tau;
+    if (!d.spd) throw TrajectoryError(at(t, u) + "the mass matrix of the moving joints is not positive definite", t);
     if (!qd.allFinite() || !qdd.allFinite() || !tau.allFinite())
       throw TrajectoryError(at(t, u) + "joint rates or torques are not finite", t);
     tr.t[i] = t;
     tr.u.col(i) = u, tr.ud.col(i) = ud, tr.udd.col(i) = udd;
     tr.q.col(i) = q, tr.qd.col(i) = qd, tr.qdd.col(i) = qdd;
     tr.tau.col(i) = tau, tr.tau_static.col(i) = g, tr.tau_inertial.col(i) = tau - g;
-    tr.kappa_r[i] = ratio(sv);
-    tr.kappa_a_r[i] = ratio(singular_extremes(G));
+    tr.kappa_r[i] = ratio(d.sv);
+    tr.kappa_a_r[i] = ratio(d.sv_mobility);
     if (i == 0) tr.kinetic_start = system.kinetic(q, qd), tr.potential_start = system.potential(q);
     if (i == N) tr.kinetic_end = system.kinetic(q, qd), tr.potential_end = system.potential(q);
   }
