@@ -74,7 +74,7 @@ Extremes singular_extremes(const Map& G) {
   for (int b = 0; b < 3; ++b)
     for (int a = 0; a < 3; ++a) A3(a, b) = A(a, b);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(A3);
+  eig.computeDirect(A3, Eigen::EigenvaluesOnly);
   return {std::sqrt(std::max(0.0, eig.eigenvalues()(0))), std::sqrt(std::max(0.0, eig.eigenvalues()(2)))};
 }
 
@@ -234,7 +234,8 @@ SampleDynamics sample_dynamics(Reduced& system, const JointVector& q, const Task
   const Square M = system.mass_matrix(q);
   const Eigen::LLT<Square> llt(M);
   out.spd = llt.info() == Eigen::Success;
-  const Map G = llt.solve(J.transpose()).transpose();  // J M⁻¹, M symmetric
+  Map G(J.rows(), J.cols());  // J M⁻¹ row by row, M symmetric (vector solves: no matrix kernels)
+  for (Eigen::Index a = 0; a < J.rows(); ++a) G.row(a) = llt.solve(Vector(J.row(a).transpose())).transpose();
   out.sv_mobility = singular_extremes(G);
   return out;
 }
