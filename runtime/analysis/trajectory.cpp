@@ -5,7 +5,13 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <sstream>
+#include <cstdint>
 #include <type_traits>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "ik.hpp"
 
@@ -299,6 +305,20 @@ PathPoint evaluate(const Path& p, double s) {
 }
 
 
+/// Asks Linux for transparent huge pages under a large result array before it is first
+/// written: on a long trajectory the 4 kB page faults of the ~40 MB result took about as long
+/// as the computation. A hint only; nothing changes where it is not honoured.
+void advise_huge_pages(double* data, Eigen::Index count) {
+#ifdef __linux__
+  const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE)), huge = std::uintptr_t(2) << 20;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) / page * page;
+  const std::uintptr_t end = reinterpret_cast<std::uintptr_t>(data + count) / page * page;
+  if (end >= begin + huge) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data, (void)count;
+#endif
+}
+
 bool is_full(const Model& model, const Selection& s) {
   return static_cast<int>(s.joints.size()) == model.dof() && s.rows.size() == model.task.size();
 }
@@ -446,6 +466,9 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
   tr.u.resize(rows, N + 1), tr.ud.resize(rows, N + 1), tr.udd.resize(rows, N + 1);
   for (Eigen::MatrixXd* m : {&tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau}) m->resize(k, N + 1);
   tr.kappa_r.resize(N + 1), tr.kappa_a_r.resize(N + 1);
+  for (Eigen::MatrixXd* m : {&tr.u, &tr.ud, &tr.udd, &tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau})
+    advise_huge_pages(m->data(), m->size());
+  for (Eigen::VectorXd* v : {&tr.t, &tr.kappa_r, &tr.kappa_a_r}) advise_huge_pages(v->data(), v->size());
 
   using Step = SampleDynamics (*)(Reduced&, const JointVector&, const TaskVector&, const TaskVector&);
   const Step step = rows == 3 && k == 6   ? &sample_dynamics<3, 6>
