@@ -443,6 +443,13 @@ void compare_fits(const MapResult& map, const ThesisTable& table, const Tables& 
   }
 }
 
+/// max_i |a_i - b_i| over two curves sampled at the same radii.
+double max_abs_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double e = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) e = std::max(e, std::abs(a[i] - b[i]));
+  return e;
+}
+
 }  // namespace
 
 double FitComparison::thesis_polynomial(double r) const {
@@ -451,23 +458,11 @@ double FitComparison::thesis_polynomial(double r) const {
   return y;
 }
 
-double FitComparison::max_thesis_error() const {
-  double e = 0;
-  for (std::size_t i = 0; i < radii.size(); ++i) e = std::max(e, std::abs(thesis_curve[i] - exact[i]));
-  return e;
-}
+double FitComparison::max_thesis_error() const { return max_abs_difference(thesis_curve, exact); }
 
-double FitComparison::max_dhgen_error() const {
-  double e = 0;
-  for (std::size_t i = 0; i < radii.size(); ++i) e = std::max(e, std::abs(dhgen_curve[i] - exact[i]));
-  return e;
-}
+double FitComparison::max_dhgen_error() const { return max_abs_difference(dhgen_curve, exact); }
 
-double FitComparison::max_curve_difference() const {
-  double e = 0;
-  for (std::size_t i = 0; i < radii.size(); ++i) e = std::max(e, std::abs(dhgen_curve[i] - thesis_curve[i]));
-  return e;
-}
+double FitComparison::max_curve_difference() const { return max_abs_difference(dhgen_curve, thesis_curve); }
 
 double Printed::tolerance() const {
   const auto dot = text.find('.');
