@@ -154,14 +154,16 @@ double arc_distance(double r, double w, double radius, double c) {
   return std::hypot(r - c, std::abs(w) - std::sqrt(std::max(0.0, radius * radius - c * c)));
 }
 
-/// The 2R closed form (ik_planar2r) for a target within reach (c2 is clamped).
+/// The 2R closed form (ik_planar2r) for a target within reach (c2 is clamped), with
+/// sin q2 = ±sqrt((1 − c2)(1 + c2)) and the difference of the two atan2 of ik.hpp taken as one
+/// atan2 of the target rotated by −atan2(a2 sin q2, a1 + a2 cos q2): q1 in (−π, π].
 Eigen::Vector2d planar2r_angles(double a1, double a2, const Eigen::Vector2d& target, Branch2R branch) {
-  const double r = target.norm();
-  const double c2 = std::clamp((r * r - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
-  const double q2 = (branch == Branch2R::elbow_down ? 1 : -1) * std::acos(c2);
-  const double q1 = std::atan2(target.y(), target.x()) -
-                    std::atan2(a2 * std::sin(q2), a1 + a2 * std::cos(q2));
-  return Eigen::Vector2d(wrap(q1), q2);
+  const double sign = branch == Branch2R::elbow_down ? 1 : -1;
+  const double c2 = std::clamp((target.squaredNorm() - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
+  const double q2 = sign * std::acos(c2), s2 = sign * std::sqrt((1 - c2) * (1 + c2));
+  const double u = a1 + a2 * c2, v = a2 * s2;
+  const double q1 = std::atan2(target.y() * u - target.x() * v, target.x() * u + target.y() * v);
+  return Eigen::Vector2d(q1 <= -pi ? q1 + 2 * pi : q1, q2);
 }
 
 /// Where a wrist-centre target lies relative to the PUMA-3 workspace (ik_puma3).

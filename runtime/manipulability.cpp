@@ -34,8 +34,8 @@ struct MapSvd {
 
 /// Eigen-decomposition of the Gram matrix G G^T with the row count fixed at compile time
 /// (Eigen unrolls the 2 x 2 and 3 x 3 solvers). False when the SVD must decide.
-template <int Rows>
-bool gram_decomposition(const TaskMap& G, MapSvd& out) {
+template <int Rows, class Map>
+bool gram_decomposition(const Map& G, MapSvd& out) {
   const Eigen::Matrix<double, Rows, Rows> gram = G * G.transpose();
   if constexpr (Rows == 2) {
     // 2 x 2 in closed form: λ = m ± h with m = (a + c)/2, h = hypot((a - c)/2, b); the major
@@ -71,7 +71,9 @@ bool gram_decomposition(const TaskMap& G, MapSvd& out) {
   return true;
 }
 
-MapSvd svd_of(const TaskMap& G) {
+/// Map: TaskMap or a fixed-size matrix of at most 3 rows (the report's fixed-size paths).
+template <class Map>
+MapSvd svd_of(const Map& G) {
   const int m = static_cast<int>(G.rows());
   MapSvd out;
   out.s.setZero(m);
@@ -81,9 +83,12 @@ MapSvd svd_of(const TaskMap& G) {
   // left singular vectors and squared singular values, at a fraction of an SVD's cost.
   // Squaring loses precision in tiny singular values, so near a singularity (sigma_min /
   // sigma_max below 1e-4) the SVD decides.
-  if (m == 2 && gram_decomposition<2>(G, out)) return out;
-  if (m == 3 && gram_decomposition<3>(G, out)) return out;
-  const Eigen::JacobiSVD<TaskMap> svd(G, Eigen::ComputeFullU);
+  constexpr int rows = Map::RowsAtCompileTime;
+  if constexpr (rows == 2 || rows == Eigen::Dynamic)
+    if (m == 2 && gram_decomposition<2>(G, out)) return out;
+  if constexpr (rows == 3 || rows == Eigen::Dynamic)
+    if (m == 3 && gram_decomposition<3>(G, out)) return out;
+  const Eigen::JacobiSVD<Map> svd(G, Eigen::ComputeFullU);
   out.s.head(svd.singularValues().size()) = svd.singularValues();
   out.U = svd.matrixU();
   return out;
@@ -96,7 +101,7 @@ Eigen::VectorXd singular_values(const Eigen::MatrixXd& G) {
     s.head(sv.size()) = sv;
     return s;
   }
-  return svd_of(G).s;
+  return svd_of(TaskMap(G)).s;
 }
 
 template <class Vector>
@@ -311,7 +316,7 @@ Conditioning conditioning_of(const Vector& s) {
 Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
   if (G.rows() > 3 || G.cols() > kMaxJoints)
     throw std::invalid_argument("ellipsoid: expected at most 3 rows and " + std::to_string(kMaxJoints) + " columns");
-  return ellipsoid_of_svd(svd_of(G));
+  return ellipsoid_of_svd(svd_of(TaskMap(G)));
 }
 
 Eigen::VectorXd sampled_semi_axes(const Eigen::MatrixXd& G, int samples) {
@@ -395,8 +400,10 @@ double dci_of(const Matrix& M, const Eigen::VectorXd& weights) {
 }
 
 /// J, M and g at q cut to the selected rows and joints. The kernels write into stack buffers.
-void reduced_model(const Kernels& kernels, const double* q, const Selection& selection, TaskMap& J,
-                   JointMatrix& M, JointVector& g) {
+/// Matrices are TaskMap/JointMatrix/JointVector or fixed-size ones of the selection's sizes.
+template <class TaskMatrix, class MassMatrix, class TorqueVector>
+void reduced_model(const Kernels& kernels, const double* q, const Selection& selection, TaskMatrix& J,
+                   MassMatrix& M, TorqueVector& g) {
   const int n = kernels.dof(), m = kernels.task_rows();
   double j_full[3 * kMaxJoints], m_full[kMaxJoints * kMaxJoints], g_full[kMaxJoints];
   kernels.jacobian(q, j_full);
@@ -412,6 +419,55 @@ void reduced_model(const Kernels& kernels, const double* q, const Selection& sel
     for (int a = 0; a < rows; ++a) J(a, b) = j_full[jb * m + selection.rows[a]];
     for (int a = 0; a < k; ++a) M(a, b) = m_full[jb * n + selection.joints[a]];
   }
+}
+
+/// The eigen procedure of manipulability_values with `Rows` task rows and `K` joints fixed at
+/// compile time (Eigen::Dynamic: any, up to 3 and kMaxJoints): the same code for every size,
+/// unrolled for the small square ones a map meets (2 x 2, 3 x 3).
+template <int Rows, int K>
+void report(const Kernels& kernels, const double* q, const Selection& selection,
+            const ManipulabilityOptions& options, ManipulabilityValues& r) {
+  constexpr int max_rows = Rows == Eigen::Dynamic ? 3 : Rows, max_k = K == Eigen::Dynamic ? kMaxJoints : K;
+  using Task = Eigen::Matrix<double, Rows, K, 0, max_rows, max_k>;
+  using Mass = Eigen::Matrix<double, K, K, 0, max_k, max_k>;
+  Task J;
+  Mass M;
+  Eigen::Matrix<double, K, 1, 0, max_k, 1> g;
+  reduced_model(kernels, q, selection, J, M, g);
+  // M^-1 and det M: for a fixed 2 x 2 or 3 x 3 M, Sylvester's criterion (leading minors > 0)
+  // and Eigen's cofactor inverse; otherwise a Cholesky factor. M is symmetric, so
+  // J M^-1 = (M^-1 Jᵀ)ᵀ.
+  Task G;
+  bool positive = false;
+  if constexpr (K != Eigen::Dynamic) {
+    r.det_M = M.determinant();
+    positive = M(0, 0) > 0 && (K < 2 || M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) > 0) && r.det_M > 0;
+    if (positive) G.noalias() = J * M.inverse();
+  } else {
+    const Eigen::LLT<Mass> llt(M);
+    positive = llt.info() == Eigen::Success;
+    const double det_L = llt.matrixLLT().diagonal().prod();
+    r.det_M = det_L * det_L;
+    if (positive) G = llt.solve(J.transpose()).transpose();
+  }
+  if (!positive) {
+    std::string joints;
+    for (int j : selection.joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
+    throw std::domain_error("the mass matrix of joints " + joints + " at q = " +
+                            vector_text(Eigen::Map<const Eigen::VectorXd>(q, kernels.dof())) +
+                            " is not positive definite (a massless or degenerate model?): no "
+                            "acceleration ellipse exists there");
+  }
+  const MapSvd velocity = svd_of(J), acceleration = svd_of(G);
+
+  r.kinematic = conditioning_of(velocity.s);
+  r.near_singular = r.kinematic.singular || r.kinematic.kappa_r < options.near_singular_kappa_r;
+  ellipsoid_of_svd(velocity, r.velocity);
+  ellipsoid_of_svd(acceleration, r.acceleration);
+  r.acceleration_center.noalias() = -G * g;
+  r.static_torque = g;
+  r.det_J = J.rows() == J.cols() ? J.determinant() : 0.0;
+  r.dci = dci_of(M, options.dci_weights);
 }
 
 }  // namespace
@@ -432,33 +488,10 @@ void manipulability_values(const Kernels& kernels, const double* q, const Select
 
   if (n > kMaxJoints) throw std::invalid_argument("manipulability: at most " + std::to_string(kMaxJoints) + " joints");
 
-  TaskMap J;
-  JointMatrix M;
-  JointVector& g = r.static_torque;
-  reduced_model(kernels, q, selection, J, M, g);
-  const int rows = static_cast<int>(J.rows()), k = static_cast<int>(J.cols());
-  const Eigen::LLT<JointMatrix> llt(M);
-  if (llt.info() != Eigen::Success) {
-    std::string joints;
-    for (int j : selection.joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
-    throw std::domain_error("the mass matrix of joints " + joints + " at q = " +
-                            vector_text(Eigen::Map<const Eigen::VectorXd>(q, n)) +
-                            " is not positive definite (a massless or degenerate model?): no "
-                            "acceleration ellipse exists there");
-  }
-  // M is symmetric, so J M^-1 = (M^-1 Jᵀ)ᵀ.
-  TaskMap G(rows, k);
-  for (int a = 0; a < rows; ++a) G.row(a) = llt.solve(J.row(a).transpose()).transpose();
-  const MapSvd velocity = svd_of(J), acceleration = svd_of(G);
-
-  r.kinematic = conditioning_of(velocity.s);
-  r.near_singular = r.kinematic.singular || r.kinematic.kappa_r < options.near_singular_kappa_r;
-  ellipsoid_of_svd(velocity, r.velocity);
-  ellipsoid_of_svd(acceleration, r.acceleration);
-  r.acceleration_center.noalias() = -G * g;
-  const double det_L = llt.matrixLLT().diagonal().prod();
-  r.det_M = det_L * det_L;
-  r.dci = dci_of(M, options.dci_weights);
+  const std::size_t rows = selection.rows.size(), k = selection.joints.size();
+  if (rows == 2 && k == 2) return report<2, 2>(kernels, q, selection, options, r);
+  if (rows == 3 && k == 3) return report<3, 3>(kernels, q, selection, options, r);
+  report<Eigen::Dynamic, Eigen::Dynamic>(kernels, q, selection, options, r);
 }
 
 Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,

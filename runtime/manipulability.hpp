@@ -173,6 +173,9 @@ struct ManipulabilityValues {
   TaskValues acceleration_center;
   double det_M = 0, dci = 0;
   JointValues static_torque;
+  /// det of the reduced J when it is square (as many rows as joints), else 0: its sign tells
+  /// the two sides of a singular curve apart (workspace maps).
+  double det_J = 0;
 };
 
 /// The eigen procedure of manipulability() into `out`, allocation-free (options.sample is

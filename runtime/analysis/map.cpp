@@ -150,9 +150,11 @@ struct Layout {
   std::vector<std::string> names, units;
   std::vector<ColumnKind> kinds;
   std::size_t first_report = 0;  // index of vel_major
+  std::vector<std::size_t> plane_angles;  // indices of the plane_angle columns
   int m = 0, k = 0, n = 0;
 
   void add(const std::string& name, const std::string& unit, ColumnKind kind = ColumnKind::value) {
+    if (kind == ColumnKind::plane_angle) plane_angles.push_back(names.size());
     names.push_back(name);
     units.push_back(unit);
     kinds.push_back(kind);
@@ -233,17 +235,29 @@ void fill_report(const Layout& L, const ManipulabilityValues& v, int plane_a, in
   for (int j = 0; j < L.k; ++j) *out++ = v.static_torque(j) + 0.0;
 }
 
-/// Running min/max of the report columns around one circle.
+/// Running min/max of the report columns around one circle; plane-angle columns apart, as
+/// Ψ - Φ (their entries of low and high go unused).
 struct CircleStats {
-  std::vector<double> low, high, reference;  // per column; reference: first Ψ - Φ seen
+  std::vector<double> low, high;
+  std::vector<double> angle_low, angle_high, reference;  // per plane angle; reference: first Ψ - Φ
   long reachable = 0, singular = 0;
   double kappa_sum = 0;
 };
 
-/// The value whose spread is taken: the column itself, or Ψ - Φ within π/2 of the first one.
-double spread_value(ColumnKind kind, double value, double phi, double& reference, bool first) {
-  if (kind != ColumnKind::plane_angle) return value;
-  const double d = value - phi;
+CircleStats circle_stats(const Layout& L) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  CircleStats c;
+  c.low.assign(L.names.size(), inf);
+  c.high.assign(L.names.size(), -inf);
+  c.angle_low.assign(L.plane_angles.size(), inf);
+  c.angle_high.assign(L.plane_angles.size(), -inf);
+  c.reference.assign(L.plane_angles.size(), 0.0);
+  return c;
+}
+
+/// Ψ - Φ within π/2 of `reference`, the first one seen (`first`: this one).
+double relative_angle(double psi, double phi, double& reference, bool first) {
+  const double d = psi - phi;
   if (first) reference = d;
   const double x = d - reference;
   return reference + (x - pi * std::nearbyint(x / pi));
@@ -255,10 +269,21 @@ void accumulate(const Layout& L, const double* row, double phi, std::size_t kapp
   c.singular += row[6] != 0;
   c.kappa_sum += row[kappa_column];
   for (std::size_t i = L.first_report; i < L.names.size(); ++i) {
-    const double x = spread_value(L.kinds[i], row[i], phi, c.reference[i], first);
-    c.low[i] = first ? x : std::min(c.low[i], x);
-    c.high[i] = first ? x : std::max(c.high[i], x);
+    c.low[i] = std::min(c.low[i], row[i]);
+    c.high[i] = std::max(c.high[i], row[i]);
   }
+  for (std::size_t a = 0; a < L.plane_angles.size(); ++a) {
+    const double x = relative_angle(row[L.plane_angles[a]], phi, c.reference[a], first);
+    c.angle_low[a] = std::min(c.angle_low[a], x);
+    c.angle_high[a] = std::max(c.angle_high[a], x);
+  }
+}
+
+/// The spread of column k around circle c (max - min; Ψ - Φ for plane angles).
+double circle_spread(const Layout& L, const CircleStats& c, std::size_t k) {
+  const auto a = std::find(L.plane_angles.begin(), L.plane_angles.end(), k);
+  if (a == L.plane_angles.end()) return c.high[k] - c.low[k];
+  return c.angle_high[a - L.plane_angles.begin()] - c.angle_low[a - L.plane_angles.begin()];
 }
 
 /// Binomial expansion of Σ a_j ((r - c)/h)^j into powers of r.
@@ -329,6 +354,70 @@ double reach_bound(const Model& model, const Eigen::Vector3d& origin) {
   return 1.05 * reach + 1e-3;  // beyond the farthest point, so that the outer boundary is crossed
 }
 
+/// The singular crossings of every circle (MapResult::interior): neighbouring angles whose
+/// sides differ (`sides`: per grid point, 0 unreachable, 2 singular, else the sign of det J),
+/// bisected in Φ. side_at(r, phi, report, &sigma_min) solves one point: 0 when unreachable,
+/// else 1 without `report`, or with it the point's side and σ_min. Runs on `threads` threads;
+/// the result does not depend on their number.
+template <class SideAt>
+std::vector<SingularCrossing> singular_crossings(const MapGrid& grid, const std::vector<signed char>& sides,
+                                                 const SideAt& side_at, int threads) {
+  struct Edge {
+    int i, j;
+    signed char from;  // the side at angle j
+    bool reach;        // reachability ends (else det J changes sign)
+  };
+  std::vector<Edge> edges;
+  const int A = grid.angles, last = grid.full_circle ? A : A - 1;
+  for (int i = 0; i < grid.radii; ++i) {
+    if (grid.radius(i) == 0) continue;  // one point, not a circle
+    for (int j = 0; j < last; ++j) {
+      const signed char a = sides[static_cast<std::size_t>(i) * A + j], b = sides[static_cast<std::size_t>(i) * A + (j + 1) % A];
+      if ((a == 0) != (b == 0) || a * b == -1) edges.push_back({i, j, a, (a == 0) != (b == 0)});
+    }
+  }
+  const auto [plane_a, plane_b] = plane_axes(grid.plane);
+  std::vector<SingularCrossing> crossings(edges.size());
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  long failure_index = std::numeric_limits<long>::max();
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+  for (long e = 0; e < static_cast<long>(edges.size()); ++e) {
+    const Edge& edge = edges[e];
+    try {
+      const double r = grid.radius(edge.i), start = grid.angle(edge.j);
+      const double step = grid.full_circle ? 2 * pi / A : grid.angle(edge.j + 1) - start;
+      double sigma_min = 0;
+      const auto same = [&](double phi) {
+        const signed char side = side_at(r, phi, !edge.reach, &sigma_min);
+        return edge.reach ? (side != 0) == (edge.from != 0) : side == edge.from;
+      };
+      double in = start, out = start + step;  // in: on the side of angle j
+      for (int b = 0; b < 40; ++b) {
+        const double mid = (in + out) / 2;
+        (same(mid) ? in : out) = mid;
+      }
+      double phi = edge.reach && edge.from == 0 ? out : in;  // reach: the reachable side
+      side_at(r, phi, true, &sigma_min);
+      if (grid.full_circle && phi >= 2 * pi) phi -= 2 * pi;
+      SingularCrossing& c = crossings[e];
+      c.kind = edge.reach ? "reach" : "det_sign";
+      c.radius = r;
+      c.phi = phi;
+      c.point = grid.origin;
+      c.point[plane_a] += r * std::cos(phi);
+      c.point[plane_b] += r * std::sin(phi);
+      c.point.array() += 0.0;
+      c.sigma_min = sigma_min;
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (e < failure_index) failure_index = e, failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  return crossings;
+}
+
 }  // namespace
 
 MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOptions& options) {
@@ -370,19 +459,38 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
 
   // One point: IK, then the report; the row is zero but for r, Φ, x, y, z when unreachable.
   const int n = kernels.dof();
-  std::vector<double> cos_phi(grid.angles), sin_phi(grid.angles);  // as MapGrid::point has them
-  for (int j = 0; j < grid.angles; ++j) cos_phi[j] = std::cos(grid.angle(j)), sin_phi[j] = std::sin(grid.angle(j));
-  const auto evaluate = [&](int i, int j, double* row) {
-    Eigen::Vector3d p = grid.origin;
-    p[plane_a] += grid.radius(i) * cos_phi[j];
-    p[plane_b] += grid.radius(i) * sin_phi[j];
-    double target[3], q[max_report_joints];
+  const bool square = selection.rows.size() == selection.joints.size();
+  // The IK target of the point at radius r and angle (cos, sin) into p and target.
+  const auto place = [&](double r, double cos_phi, double sin_phi, Eigen::Vector3d& p, double* target) {
+    p = grid.origin;
+    p[plane_a] += r * cos_phi;
+    p[plane_b] += r * sin_phi;
     for (std::size_t t = 0; t < model.task.size(); ++t) target[t] = p[model.task[t]];
+  };
+  const auto solve_at = [&](double r, double phi, double* q) {
+    Eigen::Vector3d p;
+    double target[3];
+    place(r, std::cos(phi), std::sin(phi), p, target);
+    return solver.solve(target, q);
+  };
+  // Which side of a singular curve a point is on: 0 unreachable, 2 singular, else the sign
+  // of det J (1 when J is not square).
+  const auto side_of = [&](const ManipulabilityValues& v) -> signed char {
+    if (v.kinematic.singular) return 2;
+    return square && v.det_J < 0 ? -1 : 1;
+  };
+  std::vector<double> angles(grid.angles), cos_phi(grid.angles), sin_phi(grid.angles);  // as MapGrid::point has them
+  for (int j = 0; j < grid.angles; ++j)
+    angles[j] = grid.angle(j), cos_phi[j] = std::cos(angles[j]), sin_phi[j] = std::sin(angles[j]);
+  const auto evaluate = [&](double r, int j, double* row) -> signed char {
+    Eigen::Vector3d p;
+    double target[3], q[max_report_joints];
+    place(r, cos_phi[j], sin_phi[j], p, target);
     std::fill(row, row + ncol, 0.0);
-    row[0] = grid.radius(i);
-    row[1] = grid.angle(j);
+    row[0] = r;
+    row[1] = angles[j];
     for (int c = 0; c < 3; ++c) row[2 + c] = p[c] + 0.0;
-    if (!solver.solve(target, q)) return false;
+    if (!solver.solve(target, q)) return 0;
     ManipulabilityValues v;
     manipulability_values(kernels, q, selection, report_options, v);
     row[5] = 1;
@@ -390,12 +498,13 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     row[7] = v.near_singular;
     for (int c = 0; c < n; ++c) row[8 + c] = q[c] + 0.0;
     fill_report(L, v, plane_a, plane_b, row);
-    return true;
+    return side_of(v);
   };
 
   std::vector<CircleStats> circles(grid.radii);
   std::vector<double> ray_rows(static_cast<std::size_t>(grid.radii) * ncol, 0.0);
   std::vector<char> ray_reached(grid.radii, 0);
+  std::vector<signed char> sides(static_cast<std::size_t>(grid.points()), 0);
   std::atomic<long> done{0};
   std::mutex failure_mutex;
   std::exception_ptr failure;
@@ -409,16 +518,15 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
   const auto started = std::chrono::steady_clock::now();
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int i = 0; i < grid.radii; ++i) {
-    CircleStats& c = circles[i];
-    c.low.assign(ncol, 0.0);
-    c.high.assign(ncol, 0.0);
-    c.reference.assign(ncol, 0.0);
+    CircleStats& c = circles[i] = circle_stats(L);
     std::vector<double> scratch(ncol);
+    const double r = grid.radius(i);
     for (int j = 0; j < grid.angles; ++j) {
       const long index = static_cast<long>(i) * grid.angles + j;
       double* row = options.keep_points ? &result.values[index * ncol] : scratch.data();
       try {
-        if (evaluate(i, j, row)) accumulate(L, row, grid.angle(j), kappa_column, c);
+        sides[index] = evaluate(r, j, row);
+        if (sides[index] != 0) accumulate(L, row, angles[j], kappa_column, c);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(failure_mutex);
         if (index < failure_index) failure_index = index, failure = std::current_exception();
@@ -447,7 +555,7 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     result.reachable += c.reachable;
     result.singular += c.singular;
     if (c.reachable == 0) continue;
-    for (std::size_t k = L.first_report; k < ncol; ++k) spread[k] = std::max(spread[k], c.high[k] - c.low[k]);
+    for (std::size_t k = L.first_report; k < ncol; ++k) spread[k] = std::max(spread[k], circle_spread(L, c, k));
     const double mean = c.kappa_sum / c.reachable;
     if (mean > best_mean) {
       best_mean = mean;
@@ -478,13 +586,7 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
   // Singular boundaries along the ray: ends of the reachable intervals, found by bisection on
   // IK success, with σ_min there; r = 0 counts as an inner boundary when J is singular there.
   const double reach = reach_bound(model, grid.origin), phi = grid.angle(result.ray);
-  const auto reachable_at = [&](double r, double* q) {
-    const Eigen::Vector3d p = grid.origin + r * (std::cos(phi) * Eigen::Vector3d::Unit(plane_a) +
-                                                 std::sin(phi) * Eigen::Vector3d::Unit(plane_b));
-    double target[3];
-    for (std::size_t t = 0; t < model.task.size(); ++t) target[t] = p[model.task[t]];
-    return solver.solve(target, q);
-  };
+  const auto reachable_at = [&](double r, double* q) { return solve_at(r, phi, q); };
   const auto sigma_min_at = [&](const double* q) {
     ManipulabilityValues v;
     manipulability_values(kernels, q, selection, report_options, v);
@@ -511,6 +613,16 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     result.boundaries.push_back({now ? "inner" : "outer", in, sigma_min_at(q).first});
     previous = now;
   }
+
+  result.interior = singular_crossings(grid, sides, [&](double r, double angle, bool report, double* sigma_min) -> signed char {
+    double q[max_report_joints];
+    if (!solve_at(r, angle, q)) return 0;
+    if (!report) return 1;
+    ManipulabilityValues v;
+    manipulability_values(kernels, q, selection, report_options, v);
+    *sigma_min = v.kinematic.sigma_min;
+    return side_of(v);
+  }, threads);
 
   // The drawn arm: --q, else the IK solution at the ray's middle radius (or its nearest
   // reachable point).

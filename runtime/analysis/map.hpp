@@ -93,6 +93,19 @@ struct Boundary {
   double sigma_min = 0;    // σ_min of the reduced J at the boundary (m/rad), ~0 when singular
 };
 
+/// Where a circle of the grid crosses a singular curve between two neighbouring angles: the
+/// branch's reachable region ends there (kind "reach", a workspace boundary), or the reduced
+/// J's determinant changes sign between two reachable points (kind "det_sign": the IK solution
+/// passes through a singularity, which only a numeric branch does). Found by bisection in Φ on
+/// the circle. Singular circles concentric with the grid cross none of its circles: those are
+/// the Boundary entries found along Φ = 0.
+struct SingularCrossing {
+  std::string kind;            // "reach" or "det_sign"
+  double radius = 0, phi = 0;  // m, rad
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // base frame (m)
+  double sigma_min = 0;  // σ_min of the reduced J there (m/rad; reach: on the reachable side)
+};
+
 struct MapResult {
   MapGrid grid;
   std::string robot, branch, backend;
@@ -106,6 +119,7 @@ struct MapResult {
 
   long reachable = 0, singular = 0;  // counts of points
   std::vector<Boundary> boundaries;  // along Φ = 0, ascending radius
+  std::vector<SingularCrossing> interior;  // on every circle, by radius then angle
   int ray = 0;                       // angle index used as "Φ = 0" (the one nearest 0 mod 2π)
   std::vector<Fit> fits;             // along the ray, of the semi-axes, κ_r, κ^a_r, angles
   /// Per column, max over circles of (max - min over the reachable points of the circle);

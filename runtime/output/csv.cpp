@@ -7,9 +7,18 @@
 
 namespace dhgen {
 
+char* format_number(double x, char* out) {
+  if (x == 0) {
+    *out = '0';
+    return out + 1;
+  }
+  // fmt prints the shortest round-trip representation (at most 24 characters).
+  return fmt::format_to_n(out, format_number_room, "{}", x).out;
+}
+
 std::string format_number(double x) {
-  if (x == 0) return "0";
-  return fmt::format("{}", x);  // fmt prints the shortest round-trip representation
+  char text[format_number_room];
+  return std::string(text, format_number(x, text));
 }
 
 CsvTable::CsvTable(std::vector<std::string> columns) : columns_(std::move(columns)) {
@@ -37,7 +46,8 @@ void CsvTable::separate() {
 
 CsvTable& CsvTable::add(double x) {
   separate();
-  body_ += format_number(x);
+  char text[format_number_room];
+  body_.append(text, format_number(x, text));
   return *this;
 }
 

@@ -12,6 +12,11 @@ namespace dhgen {
 /// promise finite output must check before.
 std::string format_number(double x);
 
+/// The same text written at `out`, which has room for format_number_room characters; returns
+/// the end of the text. Allocates nothing (for writers of millions of numbers).
+constexpr int format_number_room = 32;
+char* format_number(double x, char* out);
+
 /// A CSV table built row by row. Cells are numbers or short words (no quoting is needed:
 /// a cell with a comma, quote or newline is an error).
 class CsvTable {

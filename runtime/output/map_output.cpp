@@ -57,6 +57,8 @@ std::string overlays(const MapResult& map, bool splot) {
   for (const Boundary& b : map.boundaries) circles |= b.radius > 0;
   if (circles)
     s += ", 'fig_boundaries.csv' using 1:2" + z + " with lines lw 2 dt 2 lc rgb '#d62728' title 'singular boundaries (on phi = 0)'";
+  if (!map.interior.empty())
+    s += ", 'fig_singular.csv' using 1:2" + z + " with points pt 7 ps 0.4 lc rgb '#9467bd' title 'singular curves crossing the circles'";
   if (!map.arm.empty())
     s += ", 'fig_arm.csv' using 1:2" + z + " with linespoints lw 3 pt 7 ps 0.8 lc rgb 'black' title " +
          gnuplot_string("arm at q = (" + numbers(map.arm_q) + ")");
@@ -78,13 +80,30 @@ std::string shape_column(const MapResult& map, const std::string& e, const std::
 }  // namespace
 
 std::string map_csv(const MapResult& map) {
-  CsvTable table(map.columns);
+  // CsvTable's format, written by row blocks on every core (a 1000 x 1000 map has 3e7 cells):
+  // the blocks of one round are formatted in parallel, then appended in order.
+  std::string text = CsvTable(map.columns).text();
   const std::size_t ncol = map.columns.size();
-  for (long p = 0; p < map.grid.points(); ++p) {
-    table.row();
-    for (std::size_t c = 0; c < ncol; ++c) table.add(map.value(p, c));
+  const long points = map.grid.points(), block = 8192;
+  const long blocks = (points + block - 1) / block;
+  std::vector<std::string> round(8);
+  for (long first = 0; first < blocks; first += static_cast<long>(round.size())) {
+    const long count = std::min<long>(static_cast<long>(round.size()), blocks - first);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long b = 0; b < count; ++b) {
+      std::string& out = round[b];
+      out.clear();
+      const long begin = (first + b) * block, end = std::min(points, begin + block);
+      char cell[format_number_room];
+      for (long p = begin; p < end; ++p)
+        for (std::size_t c = 0; c < ncol; ++c) {
+          out.append(cell, format_number(map.value(p, c), cell));
+          out += c + 1 < ncol ? ',' : '\n';
+        }
+    }
+    for (long b = 0; b < count; ++b) text += round[b];
   }
-  return table.text();
+  return text;
 }
 
 json map_json(const MapResult& map, const MapOutputOptions& options) {
@@ -94,6 +113,10 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
   json boundaries = json::array();
   for (const Boundary& b : map.boundaries)
     boundaries.push_back({{"kind", b.kind}, {"radius", b.radius}, {"sigma_min", b.sigma_min}});
+  json interior = json::array();
+  for (const SingularCrossing& c : map.interior)
+    interior.push_back({{"kind", c.kind}, {"radius", c.radius}, {"phi", c.phi},
+                        {"point", {c.point.x(), c.point.y(), c.point.z()}}, {"sigma_min", c.sigma_min}});
   json fits = json::object();
   for (const Fit& f : map.fits)
     fits[f.column] = {{"degree", f.degree},
@@ -125,7 +148,7 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
                                                     {"full_circle", false}}},
                     {"points", g.points()}}},
           {"points", {{"total", g.points()}, {"reachable", map.reachable}, {"singular", map.singular}}},
-          {"boundaries", {{"phi", g.angle(map.ray) + 0.0}, {"found", boundaries}}},
+          {"boundaries", {{"phi", g.angle(map.ray) + 0.0}, {"found", boundaries}, {"interior", interior}}},
           {"units", columns},
           {"columns", map.columns},
           {"fits", fits},
@@ -205,6 +228,7 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
   }
   files.emplace_back(dir / "fig_heat.csv", heat);
   const std::string legend = (map.boundaries.empty() ? std::string() : "dashed red: singular boundaries on phi = 0; ") +
+                             (map.interior.empty() ? std::string() : "purple: singular curves crossing the circles; ") +
                              (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
   const auto heat_plot = [&](std::size_t column, const std::string& label) {
     return "set title " + gnuplot_string(label) + "\nset label 99 " + gnuplot_string(legend) +
@@ -241,6 +265,11 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     circles += "\n\n";  // a data block of its own (splot would join scans into a surface)
   }
   files.emplace_back(dir / "fig_boundaries.csv", circles);
+  if (!map.interior.empty()) {
+    std::string crossings;
+    for (const SingularCrossing& c : map.interior) crossings += plane_xy(map, c.point) + "\n";
+    files.emplace_back(dir / "fig_singular.csv", crossings);
+  }
   std::string arm;
   for (const Eigen::Vector3d& p : map.arm) arm += plane_xy(map, p) + "\n";
   files.emplace_back(dir / "fig_arm.csv", arm);
@@ -307,6 +336,11 @@ std::string map_summary(const MapResult& map) {
   if (map.boundaries.empty()) s += "  none found\n";
   for (const Boundary& b : map.boundaries)
     s += fmt::format("  {:<6} r = {:.9g} m   (sigma_min = {:.3g} m/rad)\n", b.kind, b.radius, b.sigma_min);
+  std::size_t reach = 0;
+  for (const SingularCrossing& c : map.interior) reach += c.kind == "reach";
+  s += fmt::format("singular curves crossing the grid's circles: {} points ({} where the reachable region ends, "
+                   "{} where det J changes sign; map.json boundaries.interior)\n",
+                   map.interior.size(), reach, map.interior.size() - reach);
   if (map.best_kappa_r_radius)
     s += fmt::format("best kappa_r circle: r = {:.6g} m (mean kappa_r {:.6g})\n", *map.best_kappa_r_radius, *map.best_kappa_r);
   for (const Fit& f : map.fits) s += fmt::format("  fit {:<16} degree {}  R^2 = {:.8f}  ({} points)\n", f.column, f.degree, f.r2, f.samples);
