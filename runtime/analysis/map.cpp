@@ -14,6 +14,7 @@
 #include <omp.h>
 #endif
 
+#include "huge_pages.hpp"
 #include "ik.hpp"
 #include "manipulability.hpp"
 #include "output/csv.hpp"
@@ -451,7 +452,12 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
   result.units = L.units;
   for (int r : selection.rows) result.rows.push_back(model.task[r]);
   result.joints = selection.joints;
-  if (options.keep_points) result.values.assign(static_cast<std::size_t>(grid.points()) * ncol, 0.0);
+  if (options.keep_points) {
+    const std::size_t size = static_cast<std::size_t>(grid.points()) * ncol;
+    result.values.reserve(size);
+    advise_huge_pages(result.values.data(), static_cast<std::ptrdiff_t>(size));
+    result.values.assign(size, 0.0);
+  }
   // "Φ = 0": the angle nearest 0 modulo 2π.
   for (int j = 1; j < grid.angles; ++j)
     if (std::abs(std::remainder(grid.angle(j), 2 * pi)) < std::abs(std::remainder(grid.angle(result.ray), 2 * pi)))

@@ -5,14 +5,9 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <sstream>
-#include <cstdint>
 #include <type_traits>
 
-#ifdef __linux__
-#include <sys/mman.h>
-#include <unistd.h>
-#endif
-
+#include "huge_pages.hpp"
 #include "ik.hpp"
 
 namespace dhgen {
@@ -302,21 +297,6 @@ PathPoint evaluate(const Path& p, double s) {
     }
   }
   return out;
-}
-
-
-/// Asks Linux for transparent huge pages under a large result array before it is first
-/// written: on a long trajectory the 4 kB page faults of the ~40 MB result took about as long
-/// as the computation. A hint only; nothing changes where it is not honoured.
-void advise_huge_pages(double* data, Eigen::Index count) {
-#ifdef __linux__
-  const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE)), huge = std::uintptr_t(2) << 20;
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) / page * page;
-  const std::uintptr_t end = reinterpret_cast<std::uintptr_t>(data + count) / page * page;
-  if (end >= begin + huge) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#else
-  (void)data, (void)count;
-#endif
 }
 
 bool is_full(const Model& model, const Selection& s) {

@@ -1,5 +1,6 @@
 #include "csv.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <sstream>
@@ -13,7 +14,7 @@ char* format_number(double x, char* out) {
     return out + 1;
   }
   // fmt prints the shortest round-trip representation (at most 24 characters).
-  return fmt::format_to_n(out, format_number_room, "{}", x).out;
+  return fmt::format_to(out, FMT_COMPILE("{}"), x);
 }
 
 std::string format_number(double x) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "huge_pages.hpp"
 #include "manipulability.hpp"
 #include "output/csv.hpp"
 
@@ -86,22 +87,29 @@ std::string map_csv(const MapResult& map) {
   const std::size_t ncol = map.columns.size();
   const long points = map.grid.points(), block = 8192;
   const long blocks = (points + block - 1) / block;
-  std::vector<std::string> round(8);
+  // A bound on the length (a cell takes at most format_number_room characters): reserved
+  // address space, touched only as far as it is written, so the text is never copied.
+  text.reserve(text.size() + static_cast<std::size_t>(points) * ncol * (format_number_room + 1));
+  advise_huge_pages(text.data(), static_cast<std::ptrdiff_t>(text.capacity()));
+  const std::size_t room = static_cast<std::size_t>(block) * ncol * (format_number_room + 1);
+  std::vector<std::vector<char>> round(8);  // one block's text each, reused
+  std::vector<std::size_t> length(round.size());
   for (long first = 0; first < blocks; first += static_cast<long>(round.size())) {
     const long count = std::min<long>(static_cast<long>(round.size()), blocks - first);
 #pragma omp parallel for schedule(dynamic, 1)
     for (long b = 0; b < count; ++b) {
-      std::string& out = round[b];
-      out.clear();
       const long begin = (first + b) * block, end = std::min(points, begin + block);
-      char cell[format_number_room];
+      round[b].resize(room);
+      char* const start = round[b].data();
+      char* at = start;
       for (long p = begin; p < end; ++p)
         for (std::size_t c = 0; c < ncol; ++c) {
-          out.append(cell, format_number(map.value(p, c), cell));
-          out += c + 1 < ncol ? ',' : '\n';
+          at = format_number(map.value(p, c), at);
+          *at++ = c + 1 < ncol ? ',' : '\n';
         }
+      length[b] = static_cast<std::size_t>(at - start);
     }
-    for (long b = 0; b < count; ++b) text += round[b];
+    for (long b = 0; b < count; ++b) text.append(round[b].data(), length[b]);
   }
   return text;
 }
