@@ -132,6 +132,46 @@ TEST(Map, BestKappaRCircleAtTheThesisRadius) {
   EXPECT_NEAR(*m.best_kappa_r, 0.618034, 1e-5);
 }
 
+TEST(Map, SingularCurvesCrossingTheCirclesAreFoundWhereTheyAre) {
+  const Robot robot("planar2r");
+  // Circles about (0.3, 0): those of radius r > 0.2 cross the outer boundary |p| = 0.5 at
+  // cos Φ = (0.5² - 0.3² - r²) / (2 · 0.3 r), twice each (above and below the x axis).
+  MapOptions o = planar_options("0.05:0.5:20", "36");
+  o.grid.origin = Eigen::Vector3d(0.3, 0, 0);
+  const MapResult m = workspace_map(robot.model, *robot.kernels, o);
+  int crossing_circles = 0;
+  for (int i = 0; i < o.grid.radii; ++i) crossing_circles += o.grid.radius(i) > 0.2;
+  ASSERT_EQ(m.interior.size(), 2u * crossing_circles);
+  for (const SingularCrossing& c : m.interior) {
+    EXPECT_EQ(c.kind, "reach");
+    EXPECT_NEAR(c.point.head<2>().norm(), 0.5, 2e-9) << c.radius << " " << c.phi;
+    const double expected = std::acos((0.25 - 0.09 - c.radius * c.radius) / (0.6 * c.radius));
+    EXPECT_NEAR(std::min(c.phi, 2 * pi - c.phi), expected, 1e-7) << c.radius;
+    EXPECT_LT(c.sigma_min, 1e-3);  // the arm is stretched there
+  }
+  // About the base the boundaries are concentric circles: no circle crosses them (they are
+  // the boundaries found along Φ = 0).
+  EXPECT_TRUE(workspace_map(robot.model, *robot.kernels, planar_options("0:0.6:13", "12")).interior.empty());
+}
+
+TEST(Map, IkJumpsBetweenBranchesAreToldApartFromSingularities) {
+  const Robot robot("planar2r");
+  // Numeric IK from one start everywhere: its elbow sign (and so det J) may flip between two
+  // neighbouring points with no singularity between them. J of the 2R is singular only at
+  // |p| = 0.5 (q2 = 0) and |p| = 0 (q2 = π), so a "det_sign" entry must lie there and a
+  // "branch_switch" must be regular.
+  MapOptions o = planar_options("0.1:0.45:8", "24");
+  o.grid.origin = Eigen::Vector3d(0.1, 0, 0);
+  o.branch = "numeric";
+  o.start = Eigen::Vector2d(0, 0.3);
+  const MapResult m = workspace_map(robot.model, *robot.kernels, o);
+  for (const SingularCrossing& c : m.interior) {
+    const double reach = c.point.head<2>().norm();
+    if (c.kind == "branch_switch") EXPECT_GT(c.sigma_min, 1e-3) << c.radius << " " << c.phi;
+    else EXPECT_TRUE(std::abs(reach - 0.5) < 1e-6 || reach < 1e-6) << c.kind << " at |p| = " << reach;
+  }
+}
+
 /// The one-point report as `dhgen ellipse --point` computes it.
 Manipulability report_at(const Robot& robot, const Eigen::VectorXd& point, const std::string& branch,
                          const Selection& s) {

@@ -152,7 +152,13 @@ TEST(Figures, MissingGnuplotIsOneWarning) {
   ::setenv("PATH", saved.c_str(), 1);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings.front().find("gnuplot is not installed"), std::string::npos);
+  EXPECT_NE(warnings.front().find("gnuplot figures.gp"), std::string::npos) << warnings.front();
   EXPECT_FALSE(fs::exists(dir / "f.svg"));
+  // The script is kept for later: it holds the figure's commands and its output names.
+  std::ifstream in(dir / "figures.gp");
+  const std::string script((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(script.find("plot x"), std::string::npos);
+  EXPECT_NE(script.find("set output 'f.svg'"), std::string::npos);
 }
 
 }  // namespace

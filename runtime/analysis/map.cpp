@@ -357,12 +357,14 @@ double reach_bound(const Model& model, const Eigen::Vector3d& origin) {
 
 /// The singular crossings of every circle (MapResult::interior): neighbouring angles whose
 /// sides differ (`sides`: per grid point, 0 unreachable, 2 singular, else the sign of det J),
-/// bisected in Φ. side_at(r, phi, report, &sigma_min) solves one point: 0 when unreachable,
-/// else 1 without `report`, or with it the point's side and σ_min. Runs on `threads` threads;
-/// the result does not depend on their number.
+/// bisected in Φ. side_at(r, phi, report, &kappa_r, &sigma_min) solves one point: 0 when
+/// unreachable, else 1 without `report`, or with it the point's side, κ_r and σ_min. A sign
+/// change whose limit is not near-singular (κ_r >= `near_singular`) is a jump of the IK
+/// solution between branches. Runs on `threads` threads; the result does not depend on
+/// their number.
 template <class SideAt>
 std::vector<SingularCrossing> singular_crossings(const MapGrid& grid, const std::vector<signed char>& sides,
-                                                 const SideAt& side_at, int threads) {
+                                                 const SideAt& side_at, double near_singular, int threads) {
   struct Edge {
     int i, j;
     signed char from;  // the side at angle j
@@ -388,9 +390,9 @@ std::vector<SingularCrossing> singular_crossings(const MapGrid& grid, const std:
     try {
       const double r = grid.radius(edge.i), start = grid.angle(edge.j);
       const double step = grid.full_circle ? 2 * pi / A : grid.angle(edge.j + 1) - start;
-      double sigma_min = 0;
+      double kappa_r = 0, sigma_min = 0;
       const auto same = [&](double phi) {
-        const signed char side = side_at(r, phi, !edge.reach, &sigma_min);
+        const signed char side = side_at(r, phi, !edge.reach, &kappa_r, &sigma_min);
         return edge.reach ? (side != 0) == (edge.from != 0) : side == edge.from;
       };
       double in = start, out = start + step;  // in: on the side of angle j
@@ -399,10 +401,10 @@ std::vector<SingularCrossing> singular_crossings(const MapGrid& grid, const std:
         (same(mid) ? in : out) = mid;
       }
       double phi = edge.reach && edge.from == 0 ? out : in;  // reach: the reachable side
-      side_at(r, phi, true, &sigma_min);
+      side_at(r, phi, true, &kappa_r, &sigma_min);
       if (grid.full_circle && phi >= 2 * pi) phi -= 2 * pi;
       SingularCrossing& c = crossings[e];
-      c.kind = edge.reach ? "reach" : "det_sign";
+      c.kind = edge.reach ? "reach" : kappa_r < near_singular ? "det_sign" : "branch_switch";
       c.radius = r;
       c.phi = phi;
       c.point = grid.origin;
@@ -620,15 +622,17 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     previous = now;
   }
 
-  result.interior = singular_crossings(grid, sides, [&](double r, double angle, bool report, double* sigma_min) -> signed char {
+  const auto side_at = [&](double r, double angle, bool report, double* kappa_r, double* sigma_min) -> signed char {
     double q[max_report_joints];
     if (!solve_at(r, angle, q)) return 0;
     if (!report) return 1;
     ManipulabilityValues v;
     manipulability_values(kernels, q, selection, report_options, v);
+    *kappa_r = v.kinematic.kappa_r;
     *sigma_min = v.kinematic.sigma_min;
     return side_of(v);
-  }, threads);
+  };
+  result.interior = singular_crossings(grid, sides, side_at, report_options.near_singular_kappa_r, threads);
 
   // The drawn arm: --q, else the IK solution at the ray's middle radius (or its nearest
   // reachable point).

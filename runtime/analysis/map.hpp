@@ -95,12 +95,14 @@ struct Boundary {
 
 /// Where a circle of the grid crosses a singular curve between two neighbouring angles: the
 /// branch's reachable region ends there (kind "reach", a workspace boundary), or the reduced
-/// J's determinant changes sign between two reachable points (kind "det_sign": the IK solution
-/// passes through a singularity, which only a numeric branch does). Found by bisection in Φ on
-/// the circle. Singular circles concentric with the grid cross none of its circles: those are
-/// the Boundary entries found along Φ = 0.
+/// J's determinant changes sign between two reachable points and is near-singular in the limit
+/// (kind "det_sign": the IK solution passes through a singularity, which only a numeric branch
+/// does). A sign change whose limit is regular is a jump of the IK solution from one branch to
+/// another (kind "branch_switch", numeric branch only; not singular, but the map's columns jump
+/// there). Found by bisection in Φ on the circle. Singular circles concentric with the grid
+/// cross none of its circles: those are the Boundary entries found along Φ = 0.
 struct SingularCrossing {
-  std::string kind;            // "reach" or "det_sign"
+  std::string kind;            // "reach", "det_sign" or "branch_switch"
   double radius = 0, phi = 0;  // m, rad
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // base frame (m)
   double sigma_min = 0;  // σ_min of the reduced J there (m/rad; reach: on the reachable side)

@@ -35,10 +35,6 @@ std::vector<std::string> render_figures(const std::vector<Figure>& figures, cons
                                                    "0123456789_-") != std::string::npos)
       throw std::invalid_argument("render_figures: bad figure name '" + f.name + "'");
   if (figures.empty()) return {};
-  const std::optional<fs::path> gnuplot = find_gnuplot();
-  if (!gnuplot)
-    return {"gnuplot is not installed: figures were not drawn (the CSV and JSON files were "
-            "written; `apt-get install gnuplot-nox` adds the figures)"};
   std::string script = "set encoding utf8\n";
   for (const Figure& f : figures) {
     for (const char* terminal : {"svg", "png"}) {
@@ -53,9 +49,15 @@ std::vector<std::string> render_figures(const std::vector<Figure>& figures, cons
       script += "\nunset output\n";
     }
   }
+  // The script is written either way: with the data files beside it, it draws the figures
+  // later where gnuplot is missing now.
   const fs::path script_file = dir / "figures.gp";
   const fs::path log = dir / ".gnuplot.log";
   write_file(script_file, script);
+  const std::optional<fs::path> gnuplot = find_gnuplot();
+  if (!gnuplot)
+    return {"gnuplot is not installed: figures were not drawn. Their data files and script are in " +
+            dir.string() + " (run `gnuplot figures.gp` there once gnuplot is installed: apt-get install gnuplot-nox)"};
   ProcessOptions options;
   options.directory = dir;
   options.log = log;

@@ -25,9 +25,11 @@ std::optional<std::filesystem::path> find_gnuplot();
 /// spaces (so a title can neither end the string nor the command).
 std::string gnuplot_string(const std::string& text);
 
-/// Renders every figure into `dir` (NAME.svg, NAME.png) with one gnuplot run. Returns the
-/// warnings for the user: one line when gnuplot is missing (nothing is drawn then), or what
-/// gnuplot said when it failed. Throws std::invalid_argument on a bad figure name.
+/// Renders every figure into `dir` (NAME.svg, NAME.png) with one gnuplot run of the script
+/// `dir`/figures.gp, which is written even when gnuplot is missing (run in `dir`, it draws the
+/// figures later). Returns the warnings for the user: one line when gnuplot is missing
+/// (nothing is drawn then; the line says where the script is), or what gnuplot said when it
+/// failed. Throws std::invalid_argument on a bad figure name.
 std::vector<std::string> render_figures(const std::vector<Figure>& figures,
                                         const std::filesystem::path& dir,
                                         double timeout_seconds = 300);

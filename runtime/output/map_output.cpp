@@ -50,6 +50,8 @@ std::string title(const MapResult& map, const std::string& what) {
                      to_string(map.grid.plane), o.x() + 0.0, o.y() + 0.0, o.z() + 0.0, map.branch);
 }
 
+bool singular_crossing(const SingularCrossing& c) { return c.kind != "branch_switch"; }
+
 /// Boundary circles and the arm, as extra plot clauses (`with` a 3-D z of 0 for splot).
 std::string overlays(const MapResult& map, bool splot) {
   const std::string z = splot ? ":(0)" : "";
@@ -58,7 +60,7 @@ std::string overlays(const MapResult& map, bool splot) {
   for (const Boundary& b : map.boundaries) circles |= b.radius > 0;
   if (circles)
     s += ", 'fig_boundaries.csv' using 1:2" + z + " with lines lw 2 dt 2 lc rgb '#d62728' title 'singular boundaries (on phi = 0)'";
-  if (!map.interior.empty())
+  if (std::any_of(map.interior.begin(), map.interior.end(), singular_crossing))
     s += ", 'fig_singular.csv' using 1:2" + z + " with points pt 7 ps 0.4 lc rgb '#9467bd' title 'singular curves crossing the circles'";
   if (!map.arm.empty())
     s += ", 'fig_arm.csv' using 1:2" + z + " with linespoints lw 3 pt 7 ps 0.8 lc rgb 'black' title " +
@@ -236,7 +238,8 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
   }
   files.emplace_back(dir / "fig_heat.csv", heat);
   const std::string legend = (map.boundaries.empty() ? std::string() : "dashed red: singular boundaries on phi = 0; ") +
-                             (map.interior.empty() ? std::string() : "purple: singular curves crossing the circles; ") +
+                             (std::any_of(map.interior.begin(), map.interior.end(), singular_crossing)
+                                  ? "purple: singular curves crossing the circles; " : "") +
                              (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
   const auto heat_plot = [&](std::size_t column, const std::string& label) {
     return "set title " + gnuplot_string(label) + "\nset label 99 " + gnuplot_string(legend) +
@@ -273,9 +276,10 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     circles += "\n\n";  // a data block of its own (splot would join scans into a surface)
   }
   files.emplace_back(dir / "fig_boundaries.csv", circles);
-  if (!map.interior.empty()) {
+  if (std::any_of(map.interior.begin(), map.interior.end(), singular_crossing)) {
     std::string crossings;
-    for (const SingularCrossing& c : map.interior) crossings += plane_xy(map, c.point) + "\n";
+    for (const SingularCrossing& c : map.interior)
+      if (singular_crossing(c)) crossings += plane_xy(map, c.point) + "\n";
     files.emplace_back(dir / "fig_singular.csv", crossings);
   }
   std::string arm;
@@ -344,11 +348,12 @@ std::string map_summary(const MapResult& map) {
   if (map.boundaries.empty()) s += "  none found\n";
   for (const Boundary& b : map.boundaries)
     s += fmt::format("  {:<6} r = {:.9g} m   (sigma_min = {:.3g} m/rad)\n", b.kind, b.radius, b.sigma_min);
-  std::size_t reach = 0;
-  for (const SingularCrossing& c : map.interior) reach += c.kind == "reach";
-  s += fmt::format("singular curves crossing the grid's circles: {} points ({} where the reachable region ends, "
-                   "{} where det J changes sign; map.json boundaries.interior)\n",
-                   map.interior.size(), reach, map.interior.size() - reach);
+  std::size_t reach = 0, det = 0;
+  for (const SingularCrossing& c : map.interior) reach += c.kind == "reach", det += c.kind == "det_sign";
+  s += fmt::format("singular curves crossing the grid's circles: {} points where the reachable region ends, {} where "
+                   "det J changes sign through a singularity; {} jumps of the IK between branches (map.json "
+                   "boundaries.interior)\n",
+                   reach, det, map.interior.size() - reach - det);
   if (map.best_kappa_r_radius)
     s += fmt::format("best kappa_r circle: r = {:.6g} m (mean kappa_r {:.6g})\n", *map.best_kappa_r_radius, *map.best_kappa_r);
   for (const Fit& f : map.fits) s += fmt::format("  fit {:<16} degree {}  R^2 = {:.8f}  ({} points)\n", f.column, f.degree, f.r2, f.samples);
