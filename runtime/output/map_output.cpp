@@ -52,6 +52,12 @@ std::string title(const MapResult& map, const std::string& what) {
 
 bool singular_crossing(const SingularCrossing& c) { return c.kind != "branch_switch"; }
 
+/// Whether the singular curves are circles about the grid's centre: none crosses a circle of
+/// the grid. Then the boundaries found on Φ = 0 are drawn as circles, otherwise as points.
+bool concentric(const MapResult& map) {
+  return std::none_of(map.interior.begin(), map.interior.end(), singular_crossing);
+}
+
 /// Boundary circles and the arm, as extra plot clauses (`with` a 3-D z of 0 for splot).
 std::string overlays(const MapResult& map, bool splot) {
   const std::string z = splot ? ":(0)" : "";
@@ -59,8 +65,10 @@ std::string overlays(const MapResult& map, bool splot) {
   bool circles = false;
   for (const Boundary& b : map.boundaries) circles |= b.radius > 0;
   if (circles)
-    s += ", 'fig_boundaries.csv' using 1:2" + z + " with lines lw 2 dt 2 lc rgb '#d62728' title 'singular boundaries (on phi = 0)'";
-  if (std::any_of(map.interior.begin(), map.interior.end(), singular_crossing))
+    s += ", 'fig_boundaries.csv' using 1:2" + z +
+         (concentric(map) ? " with lines lw 2 dt 2 lc rgb '#d62728' title 'singular boundaries (on phi = 0)'"
+                          : " with points pt 6 ps 2 lw 2 lc rgb '#d62728' title 'singular boundaries found on phi = 0'");
+  if (!concentric(map))
     s += ", 'fig_singular.csv' using 1:2" + z + " with points pt 7 ps 0.4 lc rgb '#9467bd' title 'singular curves crossing the circles'";
   if (!map.arm.empty())
     s += ", 'fig_arm.csv' using 1:2" + z + " with linespoints lw 3 pt 7 ps 0.8 lc rgb 'black' title " +
@@ -237,9 +245,10 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     heat += "\n";
   }
   files.emplace_back(dir / "fig_heat.csv", heat);
-  const std::string legend = (map.boundaries.empty() ? std::string() : "dashed red: singular boundaries on phi = 0; ") +
-                             (std::any_of(map.interior.begin(), map.interior.end(), singular_crossing)
-                                  ? "purple: singular curves crossing the circles; " : "") +
+  const std::string legend = (map.boundaries.empty() ? std::string()
+                              : concentric(map) ? "dashed red: singular boundaries on phi = 0; "
+                                                : "red rings: singular boundaries found on phi = 0; ") +
+                             (concentric(map) ? "" : "purple: singular curves crossing the circles; ") +
                              (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
   const auto heat_plot = [&](std::size_t column, const std::string& label) {
     return "set title " + gnuplot_string(label) + "\nset label 99 " + gnuplot_string(legend) +
@@ -265,8 +274,8 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
   std::string circles;
   for (const Boundary& b : map.boundaries) {
     if (b.radius <= 0) continue;
-    for (int t = 0; t <= 180; ++t) {
-      const double a = 2 * pi * t / 180;
+    for (int t = 0; t <= (concentric(map) ? 180 : 0); ++t) {
+      const double a = concentric(map) ? 2 * pi * t / 180 : g.angle(map.ray);
       const auto [ia, ib] = plane_axes(g.plane);
       Eigen::Vector3d p = g.origin;
       p[ia] += b.radius * std::cos(a);
@@ -276,7 +285,7 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     circles += "\n\n";  // a data block of its own (splot would join scans into a surface)
   }
   files.emplace_back(dir / "fig_boundaries.csv", circles);
-  if (std::any_of(map.interior.begin(), map.interior.end(), singular_crossing)) {
+  if (!concentric(map)) {
     std::string crossings;
     for (const SingularCrossing& c : map.interior)
       if (singular_crossing(c)) crossings += plane_xy(map, c.point) + "\n";
