@@ -37,6 +37,11 @@ Action add_thesis(CLI::App& app);
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate), otherwise as one line that says how many there are.
 Model load(const std::string& robot, bool all_warnings = false);
+/// load(robot) with --param name=value assignments applied (with_parameters): the analyses and
+/// every backend then use those values.
+Model load(const std::string& robot, const std::vector<std::string>& params);
+/// Adds the repeatable option --param name=value to `cmd`, collected in `params`.
+void add_param_option(CLI::App& cmd, std::vector<std::string>& params);
 /// "a, b,c" -> {"a", "b", "c"}, each item trimmed; empty items are kept (and "a," has two).
 std::vector<std::string> split_list(const std::string& text);
 /// "0.1, 0.2,0.3" -> {0.1, 0.2, 0.3}; `option` names the option in errors.
@@ -47,15 +52,16 @@ std::vector<int> parse_axes(const std::string& text);
 std::vector<int> parse_joints(const std::string& text);
 /// The IK branch that --branch and --start select: --branch if given, "numeric" when only
 /// --start is, else the model's first (ik_branch_names). A --start with a closed-form branch is
-/// an error.
+/// an error, and so is a closed-form branch the model's structure does not fit.
 std::string resolve_branch(const Model& model, const std::string& branch, const std::string& start);
-// to_json and to_json_rows (matrices as JSON) are in runtime/output/json.hpp.
+// to_json, to_json_rows and energy_json are in runtime/output/json.hpp.
 
 /// Options that `energy` and `place` share (apps/energy.cpp): robot, timing, IK branch and
 /// selection, backend, power model.
 struct MotionOptions {
   std::string robot, profile = "cycloidal", branch, start, rows, joints, q, backend = "generated";
   std::string power = "abs", quadrature = "simpson", plane;
+  std::vector<std::string> params;  // --param name=value
   double time = 0, accel_time = 0;
   int samples = 0;
 };
@@ -77,8 +83,5 @@ MotionSetup resolve_motion(const MotionOptions& o);
 /// Writes `files` (names relative to `dir`) all or nothing, then renders `figures` in `dir`;
 /// warnings and what was written go to stderr.
 void write_results(const std::filesystem::path& dir, const FileSet& files, const std::vector<Figure>& figures);
-
-/// The keys of `dhgen energy --json` (an EnergyReport; joints 1-based).
-nlohmann::json energy_json(const EnergyReport& e, const Trajectory& trajectory);
 
 }  // namespace dhgen::cli

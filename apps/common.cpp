@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -17,6 +18,29 @@ Model load(const std::string& robot, bool all_warnings) {
     std::cerr << "note: " << model.source << " has " << warnings.size()
               << " warning(s); `dhgen generate " << robot << "` lists them\n";
   return model;
+}
+
+Model load(const std::string& robot, const std::vector<std::string>& params) {
+  std::vector<std::pair<std::string, double>> values;
+  for (const std::string& assignment : params) {
+    const std::size_t equals = assignment.find('=');
+    if (equals == std::string::npos || equals == 0)
+      throw std::runtime_error("--param: expected name=value, got '" + assignment + "'");
+    const std::string name = assignment.substr(0, equals);
+    values.emplace_back(name, parse_vector(assignment.substr(equals + 1), 1, "--param " + name)[0]);
+  }
+  try {
+    return with_parameters(load(robot), values);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("--param: ") + e.what());
+  }
+}
+
+void add_param_option(CLI::App& cmd, std::vector<std::string>& params) {
+  cmd.add_option("--param", params,
+                 "set a named parameter of the model file, name=value (repeatable: --param m1=2 --param l1=0.3)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
 std::vector<std::string> split_list(const std::string& text) {
@@ -89,7 +113,18 @@ std::string resolve_branch(const Model& model, const std::string& branch, const 
   if (!start.empty() && chosen != "numeric")
     throw std::runtime_error("--start: the start configuration selects the numeric branch; branch '" +
                              chosen + "' is a closed form and takes none (use --branch numeric)");
-  return chosen;
+  const std::vector<std::string> fit = ik_branch_names(model);
+  if (std::find(fit.begin(), fit.end(), chosen) != fit.end()) return chosen;
+  const std::string arm = parse_branch2r(chosen) ? "a planar 2R arm (two revolute rows in the xy plane)"
+                          : parse_puma3_branch(chosen) ? "the PUMA's first three joints (robots/puma3.yaml's structure)"
+                                                       : "";
+  if (arm.empty()) {
+    std::string valid;
+    for (const std::string& name : fit) valid += (valid.empty() ? "" : ", ") + name;
+    throw std::runtime_error("--branch: unknown IK branch '" + chosen + "' for " + model.name + "; expected one of: " + valid);
+  }
+  throw std::runtime_error("--branch " + chosen + " needs " + arm + "; " + model.name + " has " +
+                           std::to_string(model.dof()) + " joints: use --start or --branch numeric");
 }
 
 }  // namespace dhgen::cli

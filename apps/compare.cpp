@@ -19,10 +19,10 @@ int verdict(const std::vector<std::string>& failures, double tolerance) {
   return 1;
 }
 
-int run_compare(const std::string& robot, int samples, unsigned seed, double tolerance, bool as_json) {
+int run_compare(const std::string& robot, const std::vector<std::string>& params, int samples, unsigned seed, double tolerance, bool as_json) {
   if (samples < 1) throw std::runtime_error("--samples: expected at least 1, got " + std::to_string(samples));
   if (!(tolerance > 0)) throw std::runtime_error("--tolerance: expected a positive number");
-  const Comparison c = compare_backends(load(robot), samples, seed);
+  const Comparison c = compare_backends(load(robot, params), samples, seed);
   const std::vector<std::string> failures = check_comparison(c, tolerance);
   if (as_json) {
     nlohmann::json kernels = nlohmann::json::object();
@@ -65,6 +65,7 @@ int run_compare(const std::string& robot, int samples, unsigned seed, double tol
 Action add_compare(CLI::App& app) {
   struct Options {
     std::string robot;
+    std::vector<std::string> params;
     int samples = 200;
     unsigned seed = 1;
     double tolerance = default_compare_tolerance;
@@ -73,12 +74,13 @@ Action add_compare(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("compare", "generated vs numeric vs KDL: errors, identities, ns per call");
   cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
+  add_param_option(*cmd, o->params);
   cmd->add_option("--samples", o->samples, "random states (default 200)");
   cmd->add_option("--seed", o->seed, "random seed (default 1)");
   cmd->add_option("--tolerance", o->tolerance,
                   "relative tolerance of the checks (default 1e-9); exit status 1 when one fails");
   cmd->add_flag("--json", o->json, "print one JSON object");
-  return [o] { return run_compare(o->robot, o->samples, o->seed, o->tolerance, o->json); };
+  return [o] { return run_compare(o->robot, o->params, o->samples, o->seed, o->tolerance, o->json); };
 }
 
 }  // namespace dhgen::cli

@@ -98,12 +98,13 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
 
 struct Options {
   std::string robot, q, point, branch, start, rows, joints, backend = "generated";
+  std::vector<std::string> params;  // --param name=value
   int samples = 0;
   bool json = false;
 };
 
 int run_ellipse(const Options& o) {
-  const Model model = load(o.robot);
+  const Model model = load(o.robot, o.params);
   const auto kernels = make_kernels(model, o.backend);
   const Selection selection = make_selection(model, o.rows.empty() ? std::vector<int>{} : parse_axes(o.rows),
                                              o.joints.empty() ? std::vector<int>{} : parse_joints(o.joints));
@@ -173,6 +174,7 @@ Action add_ellipse(CLI::App& app) {
       ->needs(point);
   cmd->add_option("--backend", o->backend, "generated, numeric or kdl")
       ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
+  add_param_option(*cmd, o->params);
   cmd->add_option("--rows", o->rows, "task rows to keep, e.g. x,z (default: the model's task rows)");
   cmd->add_option("--joints", o->joints,
                   "joints that move, 1-based, e.g. 2,3 (default: all; the others stay where --q or --point puts them)");

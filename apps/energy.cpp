@@ -5,6 +5,7 @@
 // `dhgen place` shares (MotionOptions).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -45,6 +46,7 @@ void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples) {
       ->check(CLI::IsMember({"xy", "xz", "yz"}));
   cmd.add_option("--backend", o.backend, "generated, numeric or kdl")
       ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
+  add_param_option(cmd, o.params);
   cmd.add_option("--power", o.power,
                  "power model: abs = sum |tau_j qd_j| (the thesis's, default), signed (full regeneration), "
                  "positive (no regeneration)")
@@ -55,7 +57,7 @@ void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples) {
 
 MotionSetup resolve_motion(const MotionOptions& o) {
   MotionSetup s;
-  s.model = load(o.robot);
+  s.model = load(o.robot, o.params);
   s.kernels = make_kernels(s.model, o.backend);
   const int n = s.kernels->dof();
   TrajectoryOptions& t = s.trajectory;
@@ -90,39 +92,6 @@ MotionSetup resolve_motion(const MotionOptions& o) {
   return s;
 }
 
-nlohmann::json energy_json(const EnergyReport& e, const Trajectory& tr) {
-  std::vector<int> joints;
-  for (int j : tr.selection.joints) joints.push_back(j + 1);
-  return {{"E_joint", to_json(e.E_joint)},
-          {"E", e.E},
-          {"kappa_r_mean", e.kappa_r_mean},
-          {"omega_mean", e.omega_mean},
-          {"kappa_a_r_mean", e.kappa_a_r_mean},
-          {"alpha_mean", e.alpha_mean},
-          {"kappa_mean", e.kappa_mean},
-          {"kappa_a_mean", e.kappa_a_mean},
-          {"peak_power", e.peak_power},
-          {"peak_power_joint", to_json(e.peak_power_joint)},
-          {"peak_torque", to_json(e.peak_torque)},
-          {"peak_static_torque", to_json(e.peak_static_torque)},
-          {"peak_inertial_torque", to_json(e.peak_inertial_torque)},
-          {"rms_static_torque", to_json(e.rms_static_torque)},
-          {"rms_inertial_torque", to_json(e.rms_inertial_torque)},
-          {"E_static_joint", to_json(e.E_static_joint)},
-          {"E_inertial_joint", to_json(e.E_inertial_joint)},
-          {"samples", e.samples},
-          {"power", to_string(e.power)},
-          {"quadrature", to_string(e.quadrature)},
-          {"E_signed", e.E_signed},
-          {"delta_T", e.delta_T},
-          {"delta_V", e.delta_V},
-          {"energy_balance_residual", e.energy_balance_residual},
-          {"branch", tr.branch},
-          {"joints", joints},
-          {"q_start", to_json(tr.q.col(0))},
-          {"q_end", to_json(tr.q.col(tr.samples()))}};
-}
-
 void write_results(const std::filesystem::path& dir, const FileSet& files, const std::vector<Figure>& figures) {
   FileSet placed;
   std::string names;
@@ -154,27 +123,34 @@ std::string numbers(const Eigen::VectorXd& v) {
   return "[" + s + "]";
 }
 
+bool all_revolute(const Model& model) {
+  return std::all_of(model.links.begin(), model.links.end(),
+                     [](const Link& l) { return l.joint != JointType::prismatic; });
+}
+
 void print_report(const MotionSetup& s, const Trajectory& tr, const EnergyReport& e) {
   std::string rows, joints;
   for (const std::string& r : s.row_names) rows += (rows.empty() ? "" : ", ") + r;
   for (int j : tr.selection.joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
   std::cout << fmt::format("{} ({} backend); task rows {}; moving joints {}; IK branch {}\n", s.model.name,
                            s.kernels->backend(), rows, joints, tr.branch);
-  std::cout << fmt::format("{} from {} to {}, {} profile, tf = {:.6g} s, N = {} (docs/methods.md §7)\n",
+  std::cout << fmt::format("{} from {} m to {} m, {} profile, tf = {:.6g} s, N = {} (docs/methods.md §7)\n",
                            to_string(tr.motion.path.kind), numbers(tr.u.col(0)), numbers(tr.u.col(tr.samples())),
                            to_string(tr.motion.profile.kind), tr.motion.duration, tr.samples());
-  std::cout << fmt::format("  q from {} to {}\n", numbers(tr.q.col(0)), numbers(tr.q.col(tr.samples())));
+  std::cout << fmt::format("  q from {} to {} {}\n", numbers(tr.q.col(0)), numbers(tr.q.col(tr.samples())),
+                           all_revolute(s.model) ? "rad" : "(rad or m)");
   std::cout << fmt::format("energy, power model {} ({} rule)\n", to_string(e.power), to_string(e.quadrature));
   std::cout << fmt::format("  {:<30}{} J\n", "E per joint", numbers(e.E_joint));
   std::cout << fmt::format("  {:<30}{:.6g} J\n", "E", e.E);
   std::cout << fmt::format("  {:<30}{} J  /  {} J\n", "static / inertial part alone", numbers(e.E_static_joint),
                            numbers(e.E_inertial_joint));
   std::cout << fmt::format("  {:<30}{:.6g} W   (per joint {})\n", "peak power", e.peak_power, numbers(e.peak_power_joint));
-  std::cout << fmt::format("  {:<30}{}\n", "peak |tau|", numbers(e.peak_torque));
-  std::cout << fmt::format("  {:<30}{}  /  {}\n", "rms static / inertial tau", numbers(e.rms_static_torque),
-                           numbers(e.rms_inertial_torque));
+  const std::string torque = all_revolute(s.model) ? "N m" : "N m or N";
+  std::cout << fmt::format("  {:<30}{} {}\n", "peak |tau|", numbers(e.peak_torque), torque);
+  std::cout << fmt::format("  {:<30}{} {}  /  {} {}\n", "rms static / inertial tau", numbers(e.rms_static_torque),
+                           torque, numbers(e.rms_inertial_torque), torque);
   std::cout << "averages over the motion\n";
-  std::cout << fmt::format("  {:<30}{:.6g}   (1/mean = {:.6g})\n", "kappa_r mean", e.kappa_r_mean, e.kappa_mean);
+  std::cout << fmt::format("  {:<30}{:.6g}   (1/mean = {:.6g}; dimensionless)\n", "kappa_r mean", e.kappa_r_mean, e.kappa_mean);
   std::cout << fmt::format("  {:<30}{:.6g}   (1/mean = {:.6g})\n", "kappa^a_r mean", e.kappa_a_r_mean, e.kappa_a_mean);
   std::cout << fmt::format("  {:<30}{:.6g} rad/s\n", "omega mean |qd|", e.omega_mean);
   std::cout << fmt::format("  {:<30}{:.6g} rad/s^2\n", "alpha mean |qdd|", e.alpha_mean);

@@ -1,5 +1,8 @@
-// dhgen eval ROBOT --q ... [--qd ...] [--qdd ...] [--backend ...] [--json]: every kernel at
-// one state.
+// dhgen eval ROBOT --q ... [--qd ...] [--qdd ...] [--param name=value] [--only M,g] [--frames]
+// [--backend ...] [--json]: every kernel (or the chosen ones) at one state, with units.
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <iostream>
 
 #include "backends.hpp"
@@ -11,14 +14,117 @@ namespace {
 
 using nlohmann::json;
 
-int run_eval(const std::string& robot, const std::string& q_text, const std::string& qd_text,
-             const std::string& qdd_text, const std::string& backend, bool as_json) {
-  const Model model = load(robot);
-  const auto kernels = make_kernels(model, backend);
+/// One quantity of the output: its JSON key, its text label (with units) and its value.
+struct Quantity {
+  std::string key, label;
+  Eigen::MatrixXd value;  // a vector as one row
+  enum Shape { vector, matrix, scalar } shape = vector;
+};
+
+/// `revolute` when every joint is revolute, `prismatic` when every one is prismatic, else both,
+/// naming the prismatic joints (1-based).
+std::string unit(const Model& model, const std::string& revolute, const std::string& prismatic) {
+  std::string joints;
+  int j = 0, count = 0;
+  for (const Link& l : model.links) {
+    if (l.joint == JointType::fixed) continue;
+    ++j;
+    if (l.joint == JointType::prismatic) joints += fmt::format("{}{}", count++ ? ", " : "", j);
+  }
+  if (count == 0) return revolute;
+  if (count == model.dof()) return prismatic;
+  return fmt::format("{}; {} for prismatic joint{} {}", revolute, prismatic, count == 1 ? "" : "s", joints);
+}
+
+/// Keys of the quantities in output order; "frames" only when asked for.
+const std::vector<std::string>& quantity_keys() {
+  static const std::vector<std::string> keys = {"q", "qd", "qdd", "fk", "R", "J", "Jgeo", "Jdot", "M",
+                                                "C", "g", "tau", "T", "V", "frames"};
+  return keys;
+}
+
+/// --only "M,g" -> {"M", "g"}; empty text: every quantity but the frames, which `frames` adds.
+std::vector<std::string> chosen_keys(const std::string& only, bool frames) {
+  std::vector<std::string> keys;
+  if (only.empty()) {
+    keys.assign(quantity_keys().begin(), quantity_keys().end() - 1);
+  } else {
+    for (const std::string& key : split_list(only)) {
+      if (std::find(quantity_keys().begin(), quantity_keys().end(), key) == quantity_keys().end()) {
+        std::string valid;
+        for (const std::string& k : quantity_keys()) valid += (valid.empty() ? "" : ", ") + k;
+        throw std::runtime_error("--only: unknown quantity '" + key + "'; expected some of " + valid);
+      }
+      keys.push_back(key);
+    }
+  }
+  if (frames && std::find(keys.begin(), keys.end(), "frames") == keys.end()) keys.push_back("frames");
+  return keys;
+}
+
+/// Every DH frame after row i: position (m) and rotation, one JSON object each.
+json frames_json(const Kernels& kernels, const Eigen::VectorXd& q) {
+  Eigen::VectorXd out(12 * kernels.frame_count());
+  kernels.frames(q.data(), out.data());
+  json frames = json::array();
+  for (int i = 0; i < kernels.frame_count(); ++i)
+    frames.push_back({{"position", to_json(out.segment(12 * i, 3))},
+                      {"R", to_json_rows(Eigen::Map<const Eigen::Matrix3d>(out.data() + 12 * i + 3))}});
+  return frames;
+}
+
+std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eigen::VectorXd& q,
+                                 const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) {
+  const auto u = [&](const std::string& revolute, const std::string& prismatic) {
+    return unit(model, revolute, prismatic);
+  };
+  const auto scalar = [](double x) { return Eigen::MatrixXd::Constant(1, 1, x); };
+  const std::string mass = u("kg m^2", "kg");
+  const std::string mass_unit =
+      mass == "kg m^2" || mass == "kg" ? mass : mass + "; kg m between a revolute and a prismatic joint";
+  return {{"q", "q (" + u("rad", "m") + ")", q.transpose()},
+          {"qd", "qd (" + u("rad/s", "m/s") + ")", qd.transpose()},
+          {"qdd", "qdd (" + u("rad/s^2", "m/s^2") + ")", qdd.transpose()},
+          {"fk", "fk: end point (m)", k.position(q).transpose()},
+          {"R", "R: end orientation (rotation matrix, dimensionless)", k.orientation(q), Quantity::matrix},
+          {"J", "J: task-row Jacobian (" + u("m/rad", "m/m") + ")", k.J(q), Quantity::matrix},
+          {"Jgeo", "Jgeo: geometric Jacobian [v; w] (" + u("v m/rad, w rad/rad", "v m/m, w rad/m") + ")",
+           k.Jgeo(q), Quantity::matrix},
+          {"Jdot", "Jdot (" + u("m/(rad s)", "1/s") + ")", k.Jdot(q, qd), Quantity::matrix},
+          {"M", "M: mass matrix (" + mass_unit + ")", k.M(q), Quantity::matrix},
+          {"C", "C: Coriolis matrix, Christoffel form (" + u("kg m^2/s", "kg/s") + ")", k.C(q, qd), Quantity::matrix},
+          {"g", "g: gravity torque (" + u("N m", "N") + ")", k.g(q).transpose()},
+          {"tau", "tau = M qdd + C qd + g (" + u("N m", "N") + ")", k.tau(q, qd, qdd).transpose()},
+          {"T", "T: kinetic energy (J)", scalar(k.T(q, qd)), Quantity::scalar},
+          {"V", "V: potential energy (J)", scalar(k.V(q)), Quantity::scalar}};
+}
+
+void print_frames(const Model& model, const json& frames) {
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const json& f = frames[i];
+    std::cout << fmt::format("frame {} (after row {}, {}): origin ({:.6g}, {:.6g}, {:.6g}) m\n", i + 1, i + 1,
+                             model.links[i].name, f["position"][0].get<double>(), f["position"][1].get<double>(),
+                             f["position"][2].get<double>());
+    for (const json& row : f["R"])
+      std::cout << fmt::format("    [{:>11.6g}  {:>11.6g}  {:>11.6g}]\n", row[0].get<double>(), row[1].get<double>(),
+                               row[2].get<double>());
+  }
+}
+
+struct Options {
+  std::string robot, q, qd, qdd, only, backend = "generated";
+  std::vector<std::string> params;
+  bool json = false, frames = false;
+};
+
+int run_eval(const Options& o) {
+  const Model model = load(o.robot, o.params);
+  const std::vector<std::string> keys = chosen_keys(o.only, o.frames);
+  const auto kernels = make_kernels(model, o.backend);
   const int n = kernels->dof();
-  const Eigen::VectorXd q = parse_vector(q_text, n, "--q");
-  const Eigen::VectorXd qd = qd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(qd_text, n, "--qd");
-  const Eigen::VectorXd qdd = qdd_text.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(qdd_text, n, "--qdd");
+  const Eigen::VectorXd q = parse_vector(o.q, n, "--q");
+  const Eigen::VectorXd qd = o.qd.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(o.qd, n, "--qd");
+  const Eigen::VectorXd qdd = o.qdd.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(o.qdd, n, "--qdd");
   // The generated code evaluates the model's constants exactly, the numeric reference in
   // double precision: they must agree, or what is printed would depend on the backend.
   if (kernels->backend() == "generated") {
@@ -28,67 +134,55 @@ int run_eval(const std::string& robot, const std::string& q_text, const std::str
                                "q (" + differs + "); the model means different things in exact "
                                "and in double-precision arithmetic");
   }
+  const std::vector<Quantity> all = quantities(model, *kernels, q, qd, qdd);
+  const auto chosen = [&](const std::string& key) { return std::find(keys.begin(), keys.end(), key) != keys.end(); };
+  const json frames = chosen("frames") ? frames_json(*kernels, q) : json();
 
-  const json C = to_json_rows(kernels->C(q, qd));
-  const json out = {{"robot", model.name},
-                    {"backend", kernels->backend()},
-                    {"q", to_json(q)},
-                    {"qd", to_json(qd)},
-                    {"qdd", to_json(qdd)},
-                    {"fk", to_json(kernels->position(q))},
-                    {"R", to_json_rows(kernels->orientation(q))},
-                    {"J", to_json_rows(kernels->J(q))},
-                    {"Jgeo", to_json_rows(kernels->Jgeo(q))},
-                    {"Jdot", to_json_rows(kernels->Jdot(q, qd))},
-                    {"M", to_json_rows(kernels->M(q))},
-                    {"C", C},
-                    {"g", to_json(kernels->g(q))},
-                    {"tau", to_json(kernels->tau(q, qd, qdd))},
-                    {"T", kernels->T(q, qd)},
-                    {"V", kernels->V(q)}};
-  if (as_json) {
+  if (o.json) {
+    json out = {{"robot", model.name}, {"backend", kernels->backend()}};
+    for (const Quantity& x : all)
+      if (chosen(x.key))
+        out[x.key] = x.shape == Quantity::scalar ? json(x.value(0, 0))
+                     : x.shape == Quantity::matrix ? to_json_rows(x.value)
+                                                   : to_json(x.value.transpose());
+    if (chosen("frames")) out["frames"] = frames;
     std::cout << out.dump(2) << "\n";
     return 0;
   }
   const Eigen::IOFormat fmt(6, 0, "  ", "\n", "    [", "]");
-  const auto show = [&](const std::string& name, const Eigen::MatrixXd& m) {
-    // Adding 0.0 turns -0.0 into 0.0, which is what a reader expects to see.
-    std::cout << name << " =\n" << (m.array() + 0.0).matrix().format(fmt) << "\n";
-  };
   std::cout << model.name << " (" << kernels->backend() << " backend)\n";
-  show("q", q.transpose());
-  show("qd", qd.transpose());
-  show("qdd", qdd.transpose());
-  show("fk: end point (m)", kernels->position(q).transpose());
-  show("R: end orientation", kernels->orientation(q));
-  show("J: task-row Jacobian", kernels->J(q));
-  show("Jgeo: geometric Jacobian [v; w]", kernels->Jgeo(q));
-  show("Jdot", kernels->Jdot(q, qd));
-  show("M: mass matrix", kernels->M(q));
-  show("C: Coriolis matrix (Christoffel)", kernels->C(q, qd));
-  show("g: gravity torque", kernels->g(q).transpose());
-  show("tau = M qdd + C qd + g", kernels->tau(q, qd, qdd).transpose());
-  std::cout << "T = " << kernels->T(q, qd) << " J\nV = " << kernels->V(q) << " J\n";
+  for (const std::string& key : keys) {
+    if (key == "frames") {
+      print_frames(model, frames);
+      continue;
+    }
+    const Quantity& x = *std::find_if(all.begin(), all.end(), [&](const Quantity& y) { return y.key == key; });
+    // Adding 0.0 turns -0.0 into 0.0, which is what a reader expects to see.
+    if (x.shape == Quantity::scalar)
+      std::cout << fmt::format("{} = {:.6g}\n", x.label, x.value(0, 0) + 0.0);
+    else
+      std::cout << x.label << " =\n" << (x.value.array() + 0.0).matrix().format(fmt) << "\n";
+  }
   return 0;
 }
 
 }  // namespace
 
 Action add_eval(CLI::App& app) {
-  struct Options {
-    std::string robot, q, qd, qdd, backend = "generated";
-    bool json = false;
-  };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("eval", "evaluate every kernel at one state");
   cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
-  cmd->add_option("--q", o->q, "joint positions, comma-separated")->required();
+  cmd->add_option("--q", o->q, "joint positions, comma-separated (rad or m)")->required();
   cmd->add_option("--qd", o->qd, "joint rates (default 0)");
   cmd->add_option("--qdd", o->qdd, "joint accelerations (default 0)");
+  add_param_option(*cmd, o->params);
+  cmd->add_option("--only", o->only,
+                  "print only these, comma-separated: q, qd, qdd, fk, R, J, Jgeo, Jdot, M, C, g, tau, T, V, frames");
+  cmd->add_flag("--frames", o->frames, "also print every DH frame (origin and rotation in the base frame)");
   cmd->add_option("--backend", o->backend, "generated, numeric or kdl")
       ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
   cmd->add_flag("--json", o->json, "print one JSON object");
-  return [o] { return run_eval(o->robot, o->q, o->qd, o->qdd, o->backend, o->json); };
+  return [o] { return run_eval(*o); };
 }
 
 }  // namespace dhgen::cli

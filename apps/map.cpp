@@ -22,6 +22,7 @@ namespace {
 struct Options {
   std::string robot, radii, angles, plane = "xy", origin, branch, start, rows, joints, q, out;
   std::string backend = "generated";
+  std::vector<std::string> params;  // --param name=value
   int threads = 0, fit_degree = 6;
   bool no_figures = false, no_csv = false;
 };
@@ -35,6 +36,7 @@ std::string command_line(const Options& o) {
       {"--joints", &o.joints}, {"--q", &o.q}};
   for (const auto& [name, value] : optional)
     if (!value->empty()) s += std::string(" ") + name + " " + *value;
+  for (const std::string& p : o.params) s += " --param " + p;
   s += " --backend " + o.backend + " --fit-degree " + std::to_string(o.fit_degree);
   if (o.no_figures) s += " --no-figures";
   if (o.no_csv) s += " --no-csv";
@@ -43,7 +45,7 @@ std::string command_line(const Options& o) {
 
 int run_map(const Options& o) {
   const auto started = std::chrono::steady_clock::now();
-  const Model model = load(o.robot);
+  const Model model = load(o.robot, o.params);
   const auto kernels = make_kernels(model, o.backend);
   MapOptions options;
   parse_radii(o.radii, options.grid);
@@ -115,6 +117,7 @@ Action add_map(CLI::App& app) {
                   "joints that move, 1-based, e.g. 2,3 (default: all; the others stay where IK puts them)");
   cmd->add_option("--q", o->q, "joint positions of the arm drawn in the figures, comma-separated (every joint; "
                                "default: the IK solution at the middle radius on phi = 0)");
+  add_param_option(*cmd, o->params);
   cmd->add_option("--threads", o->threads, "threads (default 0: every core); the output does not depend on it")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--fit-degree", o->fit_degree, "degree of the polynomial fits against r (default 6)")

@@ -101,6 +101,10 @@ Expr Expr::number(double value) {
 
 Expr Expr::parameter(const std::string& name) { return Expr(Kind::parameter, name, {}); }
 
+Expr Expr::from_degrees(const Expr& degrees) {
+  return Expr(Kind::div, "", {Expr(Kind::mul, "", {degrees, Expr(Kind::pi, "", {})}), number("180")});
+}
+
 double Expr::evaluate(const std::map<std::string, double>& parameters) const {
   const auto arg = [&](std::size_t i) { return args()[i].evaluate(parameters); };
   switch (kind()) {
@@ -350,6 +354,11 @@ class ExprParser {
       const Expr::Kind kind =
           id == "sqrt" ? Expr::Kind::sqrt : id == "sin" ? Expr::Kind::sin : Expr::Kind::cos;
       return Expr(kind, "", {arg});
+    }
+    skip_space();
+    if (pos_ < text_.size() && text_[pos_] == '(') {
+      pos_ = start;
+      fail("unknown function '" + id + "'; the functions an expression may use are sqrt, sin and cos");
     }
     if (!is_identifier(id)) {
       pos_ = start;

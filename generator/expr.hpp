@@ -35,6 +35,8 @@ class Expr {
   static Expr number(const std::string& decimal_text);
   static Expr number(double value);
   static Expr parameter(const std::string& name);
+  /// degrees * pi / 180: an angle a model file gives in degrees (`angles: degrees`), in radians.
+  static Expr from_degrees(const Expr& degrees);
 
   Kind kind() const { return node_->kind; }
   /// Decimal text of a number, name of a parameter; empty otherwise.

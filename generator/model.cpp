@@ -31,9 +31,15 @@ static std::string locate(const std::string& file, int line) {
   return line > 0 ? file + ":" + std::to_string(line) : file;
 }
 
+/// "field 'links[2].mass' (lists count from 1): ", or nothing for the file as a whole.
+static std::string describe_field(const std::string& field) {
+  if (field.empty()) return "";
+  return "field '" + field + "'" + (field.find('[') != std::string::npos ? " (lists count from 1)" : "") + ": ";
+}
+
 ModelError::ModelError(const std::string& file, int line, const std::string& field,
                        const std::string& message)
-    : std::runtime_error(locate(file, line) + ": field '" + field + "': " + message),
+    : std::runtime_error(locate(file, line) + ": " + describe_field(field) + message),
       file(file),
       line(line),
       field(field),

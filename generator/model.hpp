@@ -41,7 +41,8 @@ struct Link {
 
 struct Parameter {
   std::string name;  // identifier; becomes a field of the generated Params struct
-  double value;      // the file's value: the Params default
+  double value;       // the value in use: the file's, unless with_parameters changed it
+  double file_value;  // the file's value: the generated Params default
 };
 
 struct Model {
@@ -55,14 +56,17 @@ struct Model {
   std::vector<Parameter> parameters;
   std::vector<Link> links;
   std::map<std::string, int> lines;  // line of every expression field, by path ("links[2].a")
+  bool allow_nonphysical_inertia = false;  // the file accepts inertias that break I1 + I2 >= I3
 
   /// Number of joint variables (revolute and prismatic rows).
   int dof() const;
-  /// Parameter values in declaration order, as the file gives them.
+  /// Parameter values in declaration order (Parameter::value).
   std::vector<double> default_parameters() const;
 };
 
-/// Thrown for any invalid model file. what() reads "FILE:LINE: field 'F': message".
+/// Thrown for any invalid model file. what() reads "FILE:LINE: field 'F': message", with
+/// "(lists count from 1)" after a field path with an index (links[2].a is the second row), and
+/// without the field part for errors of the file as a whole.
 class ModelError : public std::runtime_error {
  public:
   ModelError(const std::string& file, int line, const std::string& field,
@@ -79,6 +83,13 @@ Model load_model(const std::string& path, std::vector<std::string>* warnings = n
 /// The same from text in memory; `source` names it in messages.
 Model load_model_text(const std::string& text, const std::string& source,
                       std::vector<std::string>* warnings = nullptr);
+
+/// `model` with the named parameters set to new values (e.g. from `--param m_load=2`), checked
+/// as the loader checks the file's values: every value finite, masses >= 0, inertias those of
+/// a rigid body. The analyses and backends then use these values (they are the new defaults).
+/// An unknown name throws std::invalid_argument listing the model's parameters; a value the
+/// checks refuse throws ModelError naming the field and the changed parameters.
+Model with_parameters(Model model, const std::vector<std::pair<std::string, double>>& values);
 
 /// A link with every value evaluated.
 struct NumericLink {
@@ -100,7 +111,7 @@ struct NumericModel {
 };
 
 /// Evaluates every expression of `model` with `parameters` (in Model::parameters order;
-/// empty means the file's values). Throws std::invalid_argument on a size mismatch.
+/// empty means Parameter::value, the file's unless with_parameters changed them). Throws std::invalid_argument on a size mismatch.
 NumericModel evaluate_model(const Model& model, const std::vector<double>& parameters = {});
 
 }  // namespace dhgen

@@ -40,7 +40,7 @@ constexpr std::size_t max_description = 500;
 constexpr double inertia_rtol = 1e-9;
 
 const std::vector<std::string> top_level_keys = {
-    "name", "description", "convention", "gravity", "task", "parameters", "links",
+    "name", "description", "convention", "angles", "gravity", "task", "parameters", "links",
     "allow_nonphysical_inertia"};
 const std::vector<std::string> link_keys = {"name", "joint", "a",   "alpha",   "d",
                                             "theta", "mass", "com", "inertia", "limits"};
@@ -101,6 +101,46 @@ bool is_valid_name(const std::string& name) {
   return is_identifier(name) && !reserved;
 }
 
+/// Masses must be non-negative and inertias about the COM those of a rigid body: positive
+/// semidefinite, with principal moments obeying the triangle inequality I1 + I2 >= I3
+/// (each moment is a sum of two second moments of the mass distribution). Published tables
+/// that break the triangle inequality, e.g. an inertia only meaningful about the joint
+/// axis, are accepted with a warning when the file sets allow_nonphysical_inertia.
+/// Checked at Parameter::value; model.lines locates the fields.
+void check_physics(const Model& model, std::vector<std::string>* warnings) {
+  const NumericModel numeric = evaluate_model(model);
+  const auto fail = [&](const std::string& path, const std::string& message) {
+    const auto line = model.lines.find(path);
+    throw ModelError(model.source, line == model.lines.end() ? 0 : line->second, path, message);
+  };
+  bool any_nonphysical = false;
+  for (std::size_t i = 0; i < numeric.links.size(); ++i) {
+    const NumericLink& n = numeric.links[i];
+    const std::string prefix = "links[" + std::to_string(i + 1) + "].";
+    if (n.mass < 0) fail(prefix + "mass", "negative mass " + number_text(n.mass) + " kg; expected a mass >= 0");
+    const Eigen::Vector3d moments =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(n.inertia, Eigen::EigenvaluesOnly)
+            .eigenvalues();  // ascending
+    const double tol = inertia_rtol * moments.cwiseAbs().maxCoeff();
+    const std::string shown = "principal moments (" + number_text(moments[0]) + ", " +
+                              number_text(moments[1]) + ", " + number_text(moments[2]) + ")";
+    if (moments[0] < -tol) fail(prefix + "inertia", "inertia is not positive semidefinite: " + shown);
+    if (moments[0] + moments[1] >= moments[2] - tol) continue;
+    const std::string broken = shown + " break the triangle inequality I1 + I2 >= I3";
+    if (!model.allow_nonphysical_inertia)
+      fail(prefix + "inertia", broken + " that every rigid body satisfies (set "
+                               "allow_nonphysical_inertia: true to accept published data that does not)");
+    if (warnings)
+      warnings->push_back(model.source + ": " + prefix + "inertia: " + broken +
+                          "; accepted because allow_nonphysical_inertia is set");
+    any_nonphysical = true;
+  }
+  if (model.allow_nonphysical_inertia && !any_nonphysical && warnings)
+    warnings->push_back(model.source + ": allow_nonphysical_inertia is set (line " +
+                        std::to_string(model.lines.at("allow_nonphysical_inertia")) +
+                        ") but every inertia is physical");
+}
+
 [[noreturn]] void throw_too_large(const std::string& source) {
   throw ModelError(source, 0, "", "file is larger than 1 MiB; a model file is a few kilobytes");
 }
@@ -111,11 +151,6 @@ struct Field {
   YAML::Node node;
   std::string path;
   int line;
-};
-
-/// Lines of the values checked after the Model is assembled.
-struct LinkLines {
-  int mass, inertia;
 };
 
 class Loader {
@@ -137,22 +172,24 @@ class Loader {
     model.name = name(required(root, "name"));
     if (const auto f = member(root, "description")) model.description = description(*f);
     if (const auto f = member(root, "convention")) model.convention = convention(*f);
+    if (const auto f = member(root, "angles")) degrees_ = angle_unit(*f);
     if (const auto f = member(root, "parameters")) model.parameters = parameters(*f);
     model.gravity = vector3(required(root, "gravity"));
     model.task = {0, 1, 2};
     if (const auto f = member(root, "task")) model.task = task(*f);
-    const auto allow = member(root, "allow_nonphysical_inertia");
-    const bool allow_nonphysical = allow && boolean(*allow);
+    if (const auto allow = member(root, "allow_nonphysical_inertia")) {
+      model.allow_nonphysical_inertia = boolean(*allow);
+      field_lines_[allow->path] = allow->line;
+    }
 
     const Field links_field = required(root, "links");
-    std::vector<LinkLines> lines;
-    model.links = links(links_field, lines);
+    model.links = links(links_field);
     if (model.dof() == 0)
       fail(links_field, "the model has no joint: every row is fixed; expected at least one "
                         "revolute or prismatic row");
-    check_physics(model, lines, allow_nonphysical, allow);
-    warn_unused_parameters(model);
     model.lines = field_lines_;
+    check_physics(model, warnings_);
+    warn_unused_parameters(model);
     return model;
   }
 
@@ -178,6 +215,12 @@ class Loader {
         fail({{}, "", starts.line}, "a second YAML document; a model file holds exactly one");
       return root;
     } catch (const YAML::Exception& e) {
+      // yaml-cpp's messages about tabs do not always say so, nor point at the tab's line.
+      std::istringstream lines(text);
+      std::string line;
+      for (int number = 1; std::getline(lines, line); ++number)
+        if (line.substr(0, line.find_first_not_of(" \t")).find('\t') != std::string::npos)
+          throw ModelError(source_, number, "", "a tab in the indentation; YAML indents with spaces only");
       throw ModelError(source_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                        "YAML syntax error: " + e.msg);
     }
@@ -323,6 +366,26 @@ class Loader {
     fail(f, "unknown convention " + quote(text) + "; expected standard or modified");
   }
 
+  /// `angles: radians` (the default) or `degrees`: the unit of alpha, theta and revolute limits.
+  bool angle_unit(const Field& f) const {
+    const std::string text = scalar(f, "radians or degrees");
+    if (text != "radians" && text != "degrees")
+      fail(f, "unknown angle unit " + quote(text) + "; expected radians or degrees");
+    return text == "degrees";
+  }
+
+  /// A twist or offset: in degrees when the file says so, else in radians, where a value beyond
+  /// 2 pi in magnitude is most likely in degrees.
+  Expr angle(const Field& f) {
+    const Expr e = expression(f);
+    if (degrees_) return Expr::from_degrees(e);
+    const double value = e.evaluate(values_);
+    if (std::abs(value) > 2 * M_PI)
+      warn(f.path + " (line " + std::to_string(f.line) + ") is " + number_text(value) +
+           " rad, more than 2 pi in magnitude: did you mean degrees? (set angles: degrees)");
+    return e;
+  }
+
   JointType joint(const Field& f) const {
     const std::string text = scalar(f, "revolute, prismatic or fixed");
     if (text == "revolute") return JointType::revolute;
@@ -421,12 +484,12 @@ class Loader {
       const double value = constant({it->second, key_field.path, line});
       values_[param] = value;
       declared_.push_back(param);
-      out.push_back({param, value});
+      out.push_back({param, value, value});
     }
     return out;
   }
 
-  std::vector<Link> links(const Field& f, std::vector<LinkLines>& lines) {
+  std::vector<Link> links(const Field& f) {
     if (f.node.IsSequence() && f.node.size() > max_links)
       fail(f, "a list of " + std::to_string(f.node.size()) + " DH rows; dhgen takes at most " +
                   std::to_string(max_links) + ", because its exact derivation grows about 1.7x "
@@ -435,7 +498,7 @@ class Loader {
         list(f, "a list of 1 to " + std::to_string(max_links) + " DH rows", 1, max_links);
     std::vector<Link> out;
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      out.push_back(link(rows[i], i + 1, lines));
+      out.push_back(link(rows[i], i + 1));
       for (std::size_t j = 0; j < i; ++j)
         if (out[j].name == out[i].name)
           fail(rows[i], "duplicate link name " + quote(out[i].name) + " (also links[" +
@@ -445,7 +508,7 @@ class Loader {
     return out;
   }
 
-  Link link(const Field& f, std::size_t number, std::vector<LinkLines>& lines) {
+  Link link(const Field& f, std::size_t number) {
     if (!f.node.IsMap())
       fail(f, "expected a mapping (joint, a, alpha, d, theta, ...), got " + kind_of(f.node));
     check_keys(f, link_keys);
@@ -455,18 +518,16 @@ class Loader {
     l.name = name_field ? name(*name_field) : "link" + std::to_string(number);
     l.joint = joint(required(f, "joint"));
     l.a = expression(required(f, "a"));
-    l.alpha = expression(required(f, "alpha"));
+    l.alpha = angle(required(f, "alpha"));
     l.d = expression(required(f, "d"));
-    l.theta = expression(required(f, "theta"));
+    l.theta = angle(required(f, "theta"));
     // Mass, centre of mass and inertia are required on every row (a massless row says so
     // with mass: 0): a forgotten line must not load as a massless link.
     const Field mass = required(f, "mass"), com = required(f, "com"), in = required(f, "inertia");
     l.mass = expression(mass);
     l.com = vector3(com);
     l.inertia = inertia(in);
-    LinkLines at{mass.line, in.line};
     if (const auto lim = member(f, "limits")) limits(*lim, l);
-    lines.push_back(at);
     return l;
   }
 
@@ -478,53 +539,19 @@ class Loader {
                   " items");
     std::array<Expr, 6> out;
     for (std::size_t i = 0; i < items.size(); ++i) out[i] = expression(items[i]);
+    field_lines_[f.path] = f.line;
     return out;
   }
 
   void limits(const Field& f, Link& l) const {
     if (l.joint == JointType::fixed) fail(f, "a fixed row has no joint variable to limit");
     const std::vector<Field> items = list(f, "[min, max]", 2, 2);
-    l.q_min = constant(items[0]);
-    l.q_max = constant(items[1]);
+    const double unit = degrees_ && l.joint == JointType::revolute ? M_PI / 180 : 1;
+    l.q_min = unit * constant(items[0]);
+    l.q_max = unit * constant(items[1]);
     if (!(*l.q_min < *l.q_max))
       fail(f, "expected min < max, got [" + number_text(*l.q_min) + ", " +
                   number_text(*l.q_max) + "]");
-  }
-
-  /// Masses must be non-negative and inertias about the COM those of a rigid body: positive
-  /// semidefinite, with principal moments obeying the triangle inequality I1 + I2 >= I3
-  /// (each moment is a sum of two second moments of the mass distribution). Published tables
-  /// that break the triangle inequality, e.g. an inertia only meaningful about the joint
-  /// axis, are accepted with a warning when the file sets allow_nonphysical_inertia.
-  void check_physics(const Model& model, const std::vector<LinkLines>& lines,
-                     bool allow_nonphysical, const std::optional<Field>& allow) const {
-    const NumericModel numeric = evaluate_model(model);
-    bool any_nonphysical = false;
-    for (std::size_t i = 0; i < numeric.links.size(); ++i) {
-      const NumericLink& n = numeric.links[i];
-      const std::string prefix = "links[" + std::to_string(i + 1) + "].";
-      if (n.mass < 0)
-        fail({{}, prefix + "mass", lines[i].mass},
-             "negative mass " + number_text(n.mass) + " kg; expected a mass >= 0");
-      const Eigen::Vector3d moments =
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(n.inertia, Eigen::EigenvaluesOnly)
-              .eigenvalues();  // ascending
-      const double tol = inertia_rtol * moments.cwiseAbs().maxCoeff();
-      const Field f{{}, prefix + "inertia", lines[i].inertia};
-      const std::string shown = "principal moments (" + number_text(moments[0]) + ", " +
-                                number_text(moments[1]) + ", " + number_text(moments[2]) + ")";
-      if (moments[0] < -tol) fail(f, "inertia is not positive semidefinite: " + shown);
-      if (moments[0] + moments[1] >= moments[2] - tol) continue;
-      const std::string broken = shown + " break the triangle inequality I1 + I2 >= I3";
-      if (!allow_nonphysical)
-        fail(f, broken + " that every rigid body satisfies (set allow_nonphysical_inertia: "
-                         "true to accept published data that does not)");
-      warn(prefix + "inertia: " + broken + "; accepted because allow_nonphysical_inertia is set");
-      any_nonphysical = true;
-    }
-    if (allow_nonphysical && !any_nonphysical)
-      warn("allow_nonphysical_inertia is set (line " + std::to_string(allow->line) +
-           ") but every inertia is physical");
   }
 
   void warn_unused_parameters(const Model& model) const {
@@ -534,6 +561,7 @@ class Loader {
 
   std::string source_;
   std::vector<std::string>* warnings_;
+  bool degrees_ = false;                  // angles: degrees
   std::map<std::string, double> values_;  // parameter defaults, for evaluation
   std::vector<std::string> declared_;     // parameter names in file order, for messages
   std::set<std::string> used_;
@@ -546,6 +574,46 @@ Model load_model_text(const std::string& text, const std::string& source,
                       std::vector<std::string>* warnings) {
   if (text.size() > max_file_bytes) throw_too_large(source);
   return Loader(source, warnings).load(text);
+}
+
+Model with_parameters(Model model, const std::vector<std::pair<std::string, double>>& values) {
+  if (values.empty()) return model;
+  std::map<std::string, double> env;
+  std::string changed, names;
+  for (const Parameter& p : model.parameters) names += (names.empty() ? "" : ", ") + p.name;
+  for (const auto& [name, value] : values) {
+    const auto p = std::find_if(model.parameters.begin(), model.parameters.end(),
+                                [&](const Parameter& q) { return q.name == name; });
+    if (p == model.parameters.end())
+      throw std::invalid_argument("unknown parameter " + quote(name) + "; " + model.name + " has " +
+                                  (names.empty() ? std::string("no named parameters") : names));
+    p->value = value;
+    changed += (changed.empty() ? "" : ", ") + name + " = " + number_text(value);
+  }
+  for (const Parameter& p : model.parameters) env[p.name] = p.value;
+  try {
+    const auto finite = [&](const std::string& path, const Expr& e) {
+      const double v = e.evaluate(env);
+      if (!std::isfinite(v))
+        throw ModelError(model.source, model.lines.count(path) ? model.lines.at(path) : 0, path,
+                         quote(e.str()) + " evaluates to " + number_text(v) + "; expected a finite number");
+    };
+    const char* axes[] = {"[1]", "[2]", "[3]"};
+    for (int i = 0; i < 3; ++i) finite(std::string("gravity") + axes[i], model.gravity[i]);
+    for (std::size_t i = 0; i < model.links.size(); ++i) {
+      const Link& l = model.links[i];
+      const std::string row = "links[" + std::to_string(i + 1) + "].";
+      for (const auto& [key, e] : {std::pair{"a", &l.a}, {"alpha", &l.alpha}, {"d", &l.d}, {"theta", &l.theta},
+                                   {"mass", &l.mass}})
+        finite(row + key, *e);
+      for (int k = 0; k < 3; ++k) finite(row + "com" + axes[k], l.com[k]);
+      for (int k = 0; k < 6; ++k) finite(row + "inertia[" + std::to_string(k + 1) + "]", l.inertia[k]);
+    }
+    check_physics(model, nullptr);
+  } catch (const ModelError& e) {
+    throw ModelError(e.file, e.line, e.field, e.message + " (with " + changed + ")");
+  }
+  return model;
 }
 
 Model load_model(const std::string& path, std::vector<std::string>* warnings) {

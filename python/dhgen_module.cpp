@@ -22,7 +22,10 @@
 #include "ik.hpp"
 #include "manipulability.hpp"
 #include "model.hpp"
+#include "analysis/map.hpp"
+#include "analysis/trajectory.hpp"
 #include "output/json.hpp"
+#include "output/map_output.hpp"
 
 namespace py = pybind11;
 
@@ -31,16 +34,14 @@ namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-/// A model's kernels on one backend, at one set of parameter values.
+/// A model's kernels on one backend, at the model's parameter values (Parameter::value).
 struct Arm {
   std::shared_ptr<const Model> model;
   std::string backend;
-  std::vector<double> params;  // in Model::parameters order
   std::shared_ptr<const Kernels> kernels;
 
-  Arm(std::shared_ptr<const Model> m, std::string b, std::vector<double> p)
-      : model(std::move(m)), backend(std::move(b)), params(std::move(p)),
-        kernels(make_kernels(*model, backend, params)) {}
+  Arm(std::shared_ptr<const Model> m, std::string b)
+      : model(std::move(m)), backend(std::move(b)), kernels(make_kernels(*model, backend)) {}
   int n() const { return kernels->dof(); }
 };
 
@@ -135,25 +136,32 @@ std::vector<int> axes(const std::vector<std::string>& rows) {
   return out;
 }
 
+/// 1-based joint numbers -> 0-based indices.
+std::vector<int> zero_based(const std::vector<int>& joints) {
+  std::vector<int> out;
+  for (int j : joints) {
+    if (j < 1) throw std::invalid_argument("joints: " + std::to_string(j) + " is not a joint number (1-based)");
+    out.push_back(j - 1);
+  }
+  return out;
+}
+
+/// Task rows and 1-based joints -> a Selection of `model`.
+Selection selection_of(const Model& model, const std::vector<std::string>& rows, const std::vector<int>& joints) {
+  return make_selection(model, axes(rows), zero_based(joints));
+}
+
 py::dict ellipse(const Arm& arm, std::optional<Array> q, std::optional<Array> point,
                  const std::string& branch, std::optional<Array> start,
                  const std::vector<std::string>& rows, const std::vector<int>& joints,
                  int samples, bool sample) {
   if (q.has_value() == point.has_value())
     throw std::invalid_argument("ellipse: give exactly one of q and point");
-  std::vector<int> zero_based;
-  for (int j : joints) {
-    if (j < 1) throw std::invalid_argument("joints: " + std::to_string(j) + " is not a joint number (1-based)");
-    zero_based.push_back(j - 1);
-  }
   const Model& model = *arm.model;
-  const Selection selection = make_selection(model, axes(rows), zero_based);
+  const Selection selection = selection_of(model, rows, joints);
   std::optional<IkSolution> ik;
   Eigen::VectorXd target;
   if (point) {
-    if (arm.params != model.default_parameters())
-      throw std::invalid_argument("ellipse(point=...): inverse kinematics uses the model file's "
-                                  "parameter values; give q for an arm with changed parameters");
     target = vector(*point, static_cast<int>(model.task.size()), "point");
     const Eigen::VectorXd q0 = start ? vector(*start, arm.n(), "start") : Eigen::VectorXd();
     const std::string chosen = !branch.empty() ? branch
@@ -170,28 +178,101 @@ py::dict ellipse(const Arm& arm, std::optional<Array> q, std::optional<Array> po
   return to_python(report);
 }
 
-/// `values` (Model::parameters order) with the named `changes` applied; an unknown name is an
-/// error that lists the model's parameters.
-std::vector<double> with_changes(const Model& model, std::vector<double> values,
-                                 const py::dict& changes) {
-  for (auto [key, value] : changes) {
-    const std::string name = py::cast<std::string>(key);
-    std::size_t i = 0;
-    while (i < model.parameters.size() && model.parameters[i].name != name) ++i;
-    if (i == model.parameters.size()) {
-      std::string names;
-      for (const Parameter& p : model.parameters) names += (names.empty() ? "" : ", ") + p.name;
-      throw std::invalid_argument("unknown parameter '" + name + "'; " + model.name + " has " +
-                                  (names.empty() ? std::string("none") : names));
-    }
-    values[i] = py::cast<double>(value);
-  }
-  return values;
+/// `model` with the named `changes` applied and checked (with_parameters).
+std::shared_ptr<const Model> with_changes(const Model& model, const py::dict& changes) {
+  std::vector<std::pair<std::string, double>> values;
+  for (auto [key, value] : changes) values.emplace_back(py::cast<std::string>(key), py::cast<double>(value));
+  return std::make_shared<const Model>(with_parameters(model, values));
 }
 
 Arm load(const std::string& robot, const std::string& backend, const py::dict& params) {
-  auto model = std::make_shared<const Model>(load_model(resolve_model_path(robot)));
-  return Arm(model, backend, with_changes(*model, model->default_parameters(), params));
+  return Arm(with_changes(load_model(resolve_model_path(robot)), params), backend);
+}
+
+/// `dhgen map` over the grid radii = (r0, rf, n), angles = n (over [0, 2 pi)) or (phi0, phif, n):
+/// the dict map.json holds, plus "values", the (points, columns) array of map.csv.
+py::dict workspace(const Arm& arm, const std::vector<double>& radii, const std::vector<double>& angles,
+                   const std::string& plane, std::optional<Array> origin, const std::string& branch,
+                   std::optional<Array> start, const std::vector<std::string>& rows,
+                   const std::vector<int>& joints, int fit_degree, int threads) {
+  const Model& model = *arm.model;
+  MapOptions options;
+  MapGrid& grid = options.grid;
+  if (radii.size() != 3) throw std::invalid_argument("radii: expected (r0, rf, n)");
+  grid.r0 = radii[0], grid.rf = radii[1], grid.radii = static_cast<int>(radii[2]);
+  if (angles.size() == 1) {
+    grid.angles = static_cast<int>(angles[0]);
+  } else if (angles.size() == 3) {
+    grid.full_circle = false;
+    grid.phi0 = angles[0], grid.phif = angles[1], grid.angles = static_cast<int>(angles[2]);
+  } else {
+    throw std::invalid_argument("angles: expected n or (phi0, phif, n)");
+  }
+  grid.plane = parse_plane(plane);
+  if (origin) grid.origin = vector(*origin, 3, "origin");
+  validate_grid(grid);
+  options.branch = !branch.empty() ? branch : start ? std::string("numeric") : ik_branch_names(model).front();
+  if (start) options.start = vector(*start, arm.n(), "start");
+  options.axes = axes(rows);
+  options.joints = zero_based(joints);
+  options.fit_degree = fit_degree;
+  options.threads = threads;
+  const MapResult result = workspace_map(model, *arm.kernels, options);
+  MapOutputOptions out;
+  out.sha256 = model.sha256;
+  py::dict d = to_python(map_json(result, out));
+  const py::ssize_t columns = static_cast<py::ssize_t>(result.columns.size());
+  py::array_t<double> values({static_cast<py::ssize_t>(result.grid.points()), columns});
+  std::copy(result.values.begin(), result.values.end(), values.mutable_data());
+  d["values"] = values;
+  return d;
+}
+
+/// `dhgen energy`: the motion along a path, its torques, power and energy; the dict
+/// `dhgen energy --json` prints.
+py::dict motion_energy(const Arm& arm, Array from, std::optional<Array> to, const std::string& path,
+                       std::optional<Array> centre, double angle, double amplitude, double time,
+                       const std::string& profile, double accel_time, int samples, const std::string& branch,
+                       std::optional<Array> q, const std::vector<std::string>& rows, const std::vector<int>& joints,
+                       const std::string& power, const std::string& quadrature, std::optional<Array> normal) {
+  const Model& model = *arm.model;
+  TrajectoryOptions t;
+  t.selection = selection_of(model, rows, joints);
+  t.branch = branch;
+  const int m = static_cast<int>(t.selection.rows.size());
+  if (q) t.q = vector(*q, arm.n(), "q");
+  Motion motion;
+  motion.path.kind = path == "arc" ? PathKind::arc : path == "halfsine" ? PathKind::halfsine : PathKind::line;
+  if (path != "line" && path != "arc" && path != "halfsine")
+    throw std::invalid_argument("path: '" + path + "'; expected line, arc or halfsine");
+  motion.path.from = vector(from, m, "from");
+  if (motion.path.kind == PathKind::arc) {
+    if (!centre) throw std::invalid_argument("path 'arc' needs centre and angle");
+    motion.path.centre = vector(*centre, m, "centre");
+  } else {
+    if (!to) throw std::invalid_argument("path '" + path + "' needs to");
+    motion.path.to = vector(*to, m, "to");
+  }
+  motion.path.angle = angle;
+  motion.path.amplitude = amplitude;
+  if (normal) motion.path.normal = vector(*normal, 3, "normal");
+  motion.profile.kind = profile == "quintic" ? ProfileKind::quintic
+                        : profile == "trapezoid" ? ProfileKind::trapezoid
+                                                 : ProfileKind::cycloidal;
+  if (profile != "cycloidal" && profile != "quintic" && profile != "trapezoid")
+    throw std::invalid_argument("profile: '" + profile + "'; expected cycloidal, quintic or trapezoid");
+  motion.profile.accel_time = accel_time;
+  motion.duration = time;
+  motion.samples = samples;
+  EnergyOptions e;
+  const auto model_of_power = parse_power_model(power);
+  if (!model_of_power) throw std::invalid_argument("power: '" + power + "'; expected abs, signed or positive");
+  e.power = *model_of_power;
+  if (quadrature != "simpson" && quadrature != "trapezoid")
+    throw std::invalid_argument("quadrature: '" + quadrature + "'; expected simpson or trapezoid");
+  e.quadrature = quadrature == "trapezoid" ? Quadrature::trapezoid : Quadrature::simpson;
+  const Trajectory tr = trajectory(model, *arm.kernels, motion, t);
+  return to_python(energy_json(energy(tr, e), tr));
 }
 
 }  // namespace
@@ -218,14 +299,11 @@ PYBIND11_MODULE(dhgen, m) {
       .def_property_readonly("params",
                              [](const Arm& a) {
                                py::dict d;
-                               for (std::size_t i = 0; i < a.params.size(); ++i)
-                                 d[py::str(a.model->parameters[i].name)] = a.params[i];
+                               for (const Parameter& p : a.model->parameters) d[py::str(p.name)] = p.value;
                                return d;
                              })
       .def("with_params",
-           [](const Arm& a, const py::kwargs& changes) {
-             return Arm(a.model, a.backend, with_changes(*a.model, a.params, changes));
-           },
+           [](const Arm& a, const py::kwargs& changes) { return Arm(with_changes(*a.model, changes), a.backend); },
            "The same model with named parameters changed: arm.with_params(m_load=2.0).")
       .def("fk",
            [](const Arm& a, Array q) {
@@ -306,6 +384,21 @@ PYBIND11_MODULE(dhgen, m) {
            py::arg("samples") = 0, py::arg("sample") = true,
            "The ellipse report at q, or at the IK solution for point (branch, start as in "
            "`dhgen ellipse`), as the dict `dhgen ellipse --json` prints.")
+      .def("map", &workspace, py::arg("radii"), py::arg("angles"), py::arg("plane") = "xy",
+           py::arg("origin") = py::none(), py::arg("branch") = "", py::arg("start") = py::none(),
+           py::arg("rows") = std::vector<std::string>{}, py::arg("joints") = std::vector<int>{},
+           py::arg("fit_degree") = 6, py::arg("threads") = 0,
+           "`dhgen map` over a polar grid: radii=(r0, rf, n), angles=n or (phi0, phif, n); the dict "
+           "map.json holds, plus 'values', the (points, columns) array of map.csv.")
+      .def("energy", &motion_energy, py::arg("from_"), py::arg("to") = py::none(), py::arg("path") = "line",
+           py::arg("centre") = py::none(), py::arg("angle") = 0.0, py::arg("amplitude") = 0.0,
+           py::arg("time"), py::arg("profile") = "cycloidal", py::arg("accel_time") = 0.0,
+           py::arg("samples") = 2000, py::arg("branch") = "", py::arg("q") = py::none(),
+           py::arg("rows") = std::vector<std::string>{}, py::arg("joints") = std::vector<int>{},
+           py::arg("power") = "abs", py::arg("quadrature") = "simpson",
+           py::arg("normal") = py::none(),
+           "`dhgen energy`: a task-space motion (path line/arc/halfsine, profile, time in s), its "
+           "torques, power and energy; the dict `dhgen energy --json` prints.")
       .def("__repr__", [](const Arm& a) {
         return "<dhgen.Arm " + a.model->name + ", " + std::to_string(a.n()) + " joints, " +
                a.kernels->backend() + " backend>";

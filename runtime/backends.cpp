@@ -18,9 +18,12 @@ namespace fs = std::filesystem;
 std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& backend,
                                       const std::vector<double>& params) {
   if (backend == "generated") {
+    // The table's defaults are the file's values; the model's may have been changed
+    // (with_parameters), so they are always passed.
+    const std::vector<double> values = params.empty() ? model.default_parameters() : params;
     const dhgen_kernel_table* bundled = find_bundled(model.name);
-    if (bundled && model.sha256 == bundled->model_sha256) return bundled_kernels(model, params);
-    return cached_kernels(model, params);
+    if (bundled && model.sha256 == bundled->model_sha256) return bundled_kernels(model, values);
+    return cached_kernels(model, values);
   }
   const NumericModel numeric = evaluate_model(model, params);
   if (backend == "numeric") return std::make_unique<NumericReference>(numeric);

@@ -12,7 +12,8 @@ namespace dhgen {
 
 /// "generated": the compiled-in kernels when the model file is the one they were generated
 /// from, otherwise kernels generated, compiled and loaded on demand (kernel_cache.hpp);
-/// "numeric": the reference model; "kdl": Orocos KDL.
+/// "numeric": the reference model; "kdl": Orocos KDL. `params` in Model::parameters order;
+/// empty means the model's values (Parameter::value).
 /// Throws std::runtime_error naming the backend and why it cannot serve this model.
 std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& backend,
                                       const std::vector<double>& params = {});

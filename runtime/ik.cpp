@@ -108,11 +108,11 @@ std::string puma3_mismatch(const NumericModel& m) {
   return "";
 }
 
-void require_fit(const std::string& mismatch, const char* solver, const NumericModel& m) {
+/// `closed_form` names the arm in messages ("planar 2R").
+void require_fit(const std::string& mismatch, const char* closed_form, const NumericModel& m) {
   if (!mismatch.empty())
-    throw std::invalid_argument(std::string(solver) + ": model '" + m.name +
-                                "' does not have the structure this closed form solves: " +
-                                mismatch);
+    throw std::invalid_argument(std::string("the ") + closed_form + " closed form does not fit model '" +
+                                m.name + "' (" + mismatch + "); use the numeric branch");
 }
 
 double min_singular_value(const MatrixXd& J) {
@@ -445,7 +445,7 @@ JointLimits joint_limits(const Model& model) {
 
 IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target, Branch2R branch,
                        const IkOptions& options) {
-  require_fit(planar2r_mismatch(model), "ik_planar2r", model);
+  require_fit(planar2r_mismatch(model), "planar 2R", model);
   validate(options);
   require_finite(target, "target");
   const double a1 = model.links[0].a, a2 = model.links[1].a;
@@ -466,7 +466,7 @@ IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target,
 
 IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Puma3Branch branch,
                     const IkOptions& options) {
-  require_fit(puma3_mismatch(model), "ik_puma3", model);
+  require_fit(puma3_mismatch(model), "PUMA first-three-joint", model);
   validate(options);
   require_finite(target, "target");
   const Puma3Geometry p(model);
@@ -514,7 +514,7 @@ IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
                                                     limits.upper.array().isFinite().any());
   const VectorXd start = project(q0, limits);
   if (!std::isfinite((target - task_position(kernels, task, start)).norm()))
-    throw std::runtime_error("ik_numeric: the end point is not finite at q0 = " + vec(start));
+    throw std::runtime_error("inverse kinematics: the end point is not finite at the start q0 = " + vec(start));
 
   // Starts: q0, then the restart points. From each, a descent within the limits; when that
   // stalls, an unconstrained descent from the same start, whose solution is accepted if it
@@ -589,7 +589,7 @@ std::vector<std::string> ik_branch_names(const Model& model) {
 IkSolution ik_solve(const Model& model, const Kernels& kernels, const VectorXd& target,
                     const std::string& branch, const VectorXd& q0, IkOptions options) {
   if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
-    throw std::invalid_argument("ik_solve: kernels (" + kernels.backend() + ") do not match model '" +
+    throw std::invalid_argument("inverse kinematics: the kernels (" + kernels.backend() + ") do not match model '" +
                                 model.name + "'");
   if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
     options.limits = joint_limits(model);
@@ -648,7 +648,7 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
                    const VectorXd& q0, IkOptions options)
     : branch_(branch) {
   if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
-    throw std::invalid_argument("IkSolver: kernels (" + kernels.backend() + ") do not match model '" +
+    throw std::invalid_argument("inverse kinematics: the kernels (" + kernels.backend() + ") do not match model '" +
                                 model.name + "'");
   validate(options);
   if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
@@ -667,11 +667,11 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
         start[i] = (options.limits.lower[i] + options.limits.upper[i]) / 2;
     impl_->q0 = project(start, options.limits);
   } else if ((impl_->planar = parse_branch2r(branch))) {
-    require_fit(planar2r_mismatch(numeric), "ik_planar2r", numeric);
+    require_fit(planar2r_mismatch(numeric), "planar 2R", numeric);
     impl_->a1 = numeric.links[0].a;
     impl_->a2 = numeric.links[1].a;
   } else if ((impl_->puma = parse_puma3_branch(branch))) {
-    require_fit(puma3_mismatch(numeric), "ik_puma3", numeric);
+    require_fit(puma3_mismatch(numeric), "PUMA first-three-joint", numeric);
     impl_->geometry.emplace(numeric);
   } else {
     std::string valid;

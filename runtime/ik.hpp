@@ -158,8 +158,8 @@ IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
 /// Dispatcher. `branch` is a closed-form branch name — "elbow-down"/"elbow-up" (ik_planar2r),
 /// "left-up"/"left-down"/"right-up"/"right-down" (ik_puma3) — or "numeric" (ik_numeric from
 /// q0; q0 empty means the middle of each joint's range, 0 where a limit is infinite). The
-/// model is evaluated at the file's parameter values, so `kernels` must be built with those
-/// too. options.limits, when empty, become the file's joint limits; a closed-form solution
+/// model is evaluated at its parameter values (Parameter::value; with_parameters changes
+/// them), so `kernels` must be built with those too. options.limits, when empty, become the file's joint limits; a closed-form solution
 /// outside them throws std::out_of_range naming the joint (use "numeric" there). Unknown
 /// branch names throw std::invalid_argument listing the valid ones (ik_branch_names).
 IkSolution ik_solve(const Model& model, const Kernels& kernels, const Eigen::VectorXd& target,

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <iostream>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -453,7 +454,12 @@ std::unique_ptr<Kernels> cached_kernels(const Model& model, std::vector<double> 
     if (is_entry_directory(entry) && !(loaded = load_entry(entry, model, why))) discard(entry);
   }
   if (!loaded) {
-    build_entry(model, root, entry);
+    std::cerr << "compiling kernels for " << model.name << " (first use)...\n";
+    // The sources in the entry are generated with the file's parameter values as defaults;
+    // the values in use are passed at run time.
+    Model file_model = model;
+    for (Parameter& p : file_model.parameters) p.value = p.file_value;
+    build_entry(file_model, root, entry);
     if (is_entry_directory(entry)) loaded = load_entry(entry, model, why);
   }
   if (!loaded)

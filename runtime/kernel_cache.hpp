@@ -47,8 +47,9 @@ std::filesystem::path kernel_cache_root();
 std::filesystem::path kernel_cache_entry(const Model& model);
 
 /// The generated kernels of `model`, loaded from its cache entry, which is generated and
-/// compiled first when it is missing, stale or corrupt. `params` in Model::parameters order;
-/// empty means the model file's values.
+/// compiled first when it is missing, stale or corrupt; before compiling it writes one line on
+/// stderr ("compiling kernels for ur5 (first use)..."), a cache hit writes nothing. `params` in
+/// Model::parameters order; empty means the model file's values.
 ///
 /// The compiler is $CXX if set (one program: a name on PATH or a path, no arguments), else the
 /// first of c++, g++, clang++ on PATH; it runs without a shell, on files in the entry's build

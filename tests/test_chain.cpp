@@ -40,7 +40,7 @@ void expect_chain_rejects(const std::string& a, const std::string& message) {
     build_chain(model);
     ADD_FAILURE() << "accepted";
   } catch (const ModelError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("bad.yaml:8: field 'links[1].a': ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("bad.yaml:8: field 'links[1].a' (lists count from 1): ", 0), 0u) << e.what();
     EXPECT_NE(e.message.find(message), std::string::npos) << e.what();
   }
 }

@@ -198,3 +198,154 @@ TEST(Cli, PlaceChordsWritesTheMap) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- CLI ergonomics (issue 10 §5)
+
+namespace {
+
+/// What dhgen writes on stderr alone (stdout discarded), and its exit status.
+Outcome dhgen_stderr(const std::string& args) { return dhgen(args + " 2>&1 >/dev/null", true); }
+
+/// robots/planar2r.yaml with `from` replaced by `to`, written into `dir`.
+std::filesystem::path edited_planar2r(const std::filesystem::path& dir, const std::string& from, const std::string& to) {
+  std::string text = dhgen::test::read_text(dhgen::test::robot_path("planar2r"));
+  if (!from.empty()) text.replace(text.find(from), from.size(), to);
+  const auto path = dir / "planar2r.yaml";
+  dhgen::test::write_text(path, text);
+  return path;
+}
+
+// --param and --only: M and g of the planar 2R with m1 = 2, m2 = 3 against its closed form
+// (docs/methods.md §2, written out here), and nothing else in the JSON.
+TEST(Cli, EvalParamAndOnly) {
+  const double q1 = 0.4, q2 = -1.3, m1 = 2, m2 = 3, a = 0.25, lc = a / 2, g0 = 9.81, I = m2 * a * a / 12;
+  const nlohmann::json j = json_of("eval planar2r --q 0.4,-1.3 --param m2=3 --param m1=2 --only M,g --json");
+  EXPECT_EQ(j.size(), 4u) << j.dump();  // robot, backend, M, g
+  const double g2 = m2 * lc * g0 * std::cos(q1 + q2), g1 = (m1 * lc + m2 * a) * g0 * std::cos(q1) + g2;
+  EXPECT_NEAR(j["g"][0].get<double>(), g1, 1e-12);
+  EXPECT_NEAR(j["g"][1].get<double>(), g2, 1e-12);
+  EXPECT_NEAR(j["M"][1][1].get<double>(), I + m2 * lc * lc, 1e-14);
+  EXPECT_NEAR(j["M"][0][1].get<double>(), I + m2 * (lc * lc + a * lc * std::cos(q2)), 1e-14);
+  // The same from every backend, and the numeric one agrees with a file that says m2 = 3 itself.
+  const auto dir = fresh_dir("dhgen_test_cli_param");
+  const std::string file = edited_planar2r(dir, "m2: 1.0", "m2: 3.0").string();
+  const nlohmann::json kdl = json_of("eval planar2r --q 0.4,-1.3 --param m2=3 --param m1=2 --only g --json --backend kdl");
+  EXPECT_NEAR(kdl["g"][0].get<double>(), g1, 1e-12);
+  const nlohmann::json edited = json_of("eval " + file + " --q 0.4,-1.3 --param m1=2 --only g --backend numeric --json");
+  EXPECT_NEAR(edited["g"][0].get<double>(), g1, 1e-12);
+
+  Outcome r = dhgen("eval planar2r --q 0,0 --param m3=1");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("--param: unknown parameter 'm3'; planar2r has l1, l2, m1, m2"), std::string::npos) << r.out;
+  r = dhgen("eval planar2r --q 0,0 --param m1");
+  EXPECT_NE(r.out.find("--param: expected name=value, got 'm1'"), std::string::npos) << r.out;
+  r = dhgen("eval planar2r --q 0,0 --param m1=heavy");
+  EXPECT_NE(r.out.find("--param m1: 'heavy' is not a number"), std::string::npos) << r.out;
+  r = dhgen("eval planar2r --q 0,0 --param m1=-1");
+  EXPECT_NE(r.out.find("negative mass -1 kg; expected a mass >= 0 (with m1 = -1)"), std::string::npos) << r.out;
+  r = dhgen("eval planar2r --q 0,0 --only M,Q");
+  EXPECT_NE(r.out.find("--only: unknown quantity 'Q'; expected some of q, qd, qdd"), std::string::npos) << r.out;
+}
+
+TEST(Cli, EvalTextHasUnitsAndFrames) {
+  const Outcome all = dhgen("eval planar2r --q 0.3,0.4", true);
+  for (const char* label : {"q (rad) =", "qd (rad/s) =", "fk: end point (m) =", "J: task-row Jacobian (m/rad) =",
+                            "M: mass matrix (kg m^2", "g: gravity torque (N m) =", "tau = M qdd + C qd + g (N m) =",
+                            "T: kinetic energy (J) = 0", "V: potential energy (J) = "})
+    EXPECT_NE(all.out.find(label), std::string::npos) << label << "\n" << all.out;
+  EXPECT_EQ(all.out.find("frame 1"), std::string::npos);
+  const Outcome g = dhgen("eval planar2r --q 0.3,0.4 --only g", true);
+  EXPECT_NE(g.out.find("g: gravity torque (N m)"), std::string::npos) << g.out;
+  EXPECT_EQ(g.out.find("M:"), std::string::npos) << g.out;
+  // A prismatic joint's units: the Stanford arm's third joint.
+  const Outcome stanford = dhgen("eval stanford --q 0,0,0.5,0,0,0 --only q,g", true);
+  EXPECT_NE(stanford.out.find("q (rad; m for prismatic joint 3)"), std::string::npos) << stanford.out;
+  EXPECT_NE(stanford.out.find("g: gravity torque (N m; N for prismatic joint 3)"), std::string::npos) << stanford.out;
+  // Frames: the 2R's elbow at a1 (cos q1, sin q1), the end point at the elbow + a2 (cos q12, sin q12).
+  const nlohmann::json j = json_of("eval planar2r --q 0.3,0.4 --only fk --frames --json");
+  ASSERT_EQ(j["frames"].size(), 2u);
+  EXPECT_NEAR(j["frames"][0]["position"][0].get<double>(), 0.25 * std::cos(0.3), 1e-15);
+  EXPECT_NEAR(j["frames"][0]["position"][1].get<double>(), 0.25 * std::sin(0.3), 1e-15);
+  EXPECT_NEAR(j["frames"][1]["position"][0].get<double>(), 0.25 * (std::cos(0.3) + std::cos(0.7)), 1e-15);
+  EXPECT_NEAR(j["frames"][1]["R"][0][1].get<double>(), -std::sin(0.7), 1e-15);
+  EXPECT_EQ(j["frames"][1]["position"], j["fk"]);
+  const Outcome text = dhgen("eval planar2r --q 0.3,0.4 --only frames", true);
+  EXPECT_NE(text.out.find("frame 2 (after row 2, elbow): origin ("), std::string::npos) << text.out;
+}
+
+// The analyses take --param too: the result equals that of a file with the value written in.
+TEST(Cli, AnalysesTakeParam) {
+  const auto dir = fresh_dir("dhgen_test_cli_param_analyses");
+  const std::string file = edited_planar2r(dir, "m2: 1.0", "m2: 2.5").string();
+  const std::string motion = " --from 0.3,0.1 --to 0.1,0.3 --time 2 --samples 200 --backend numeric --json";
+  const nlohmann::json by_param = json_of("energy planar2r --param m2=2.5" + motion);
+  const nlohmann::json by_file = json_of("energy " + file + motion);
+  const nlohmann::json unchanged = json_of("energy planar2r" + motion);
+  EXPECT_EQ(by_param["E"], by_file["E"]);
+  EXPECT_NE(by_param["E"], unchanged["E"]);
+  const std::string grid = " --radii 0.1:0.4:4 --angles 8 --backend numeric --no-figures --out ";
+  ASSERT_EQ(dhgen("map planar2r --param m2=2.5" + grid + (dir / "a").string(), true).status, 0);
+  ASSERT_EQ(dhgen("map " + file + grid + (dir / "b").string(), true).status, 0);
+  EXPECT_EQ(dhgen::test::read_text(dir / "a" / "map.csv"), dhgen::test::read_text(dir / "b" / "map.csv"));
+  EXPECT_NE(dhgen::test::read_text(dir / "a" / "map.json").find("--param m2=2.5"), std::string::npos);
+  // ellipse --point solves IK on the changed arm: l1 = 0.5, l2 = 0.25, elbow-down (q2 > 0).
+  const nlohmann::json e = json_of("ellipse planar2r --param l1=0.5 --point 0.6,0.1 --branch elbow-down --json");
+  const double x = 0.6, y = 0.1, a1 = 0.5, a2 = 0.25;
+  const double q2 = std::acos((x * x + y * y - a1 * a1 - a2 * a2) / (2 * a1 * a2));
+  const double q1 = std::atan2(y, x) - std::atan2(a2 * std::sin(q2), a1 + a2 * std::cos(q2));
+  EXPECT_NEAR(e["q"][0].get<double>(), q1, 1e-12);
+  EXPECT_NEAR(e["q"][1].get<double>(), q2, 1e-12);
+  const nlohmann::json place = json_of("place planar2r --param m2=2.5 --time 2 --samples 100 --radii 0.3 --angles 0,1 "
+                                       "--backend numeric --no-figures --json --out " + (dir / "p").string());
+  EXPECT_EQ(place["failed"], 0);
+}
+
+TEST(Cli, MessagesNameNoInternalFunction) {
+  Outcome r = dhgen("ellipse puma560 --point 0.5,0.1,0.4 --branch elbow-up");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("--branch elbow-up needs a planar 2R arm (two revolute rows in the xy plane); puma560 has 6 "
+                       "joints: use --start or --branch numeric"), std::string::npos) << r.out;
+  r = dhgen("energy planar2r --from 0.3,0.1 --to 0.1,0.3 --time 1 --branch left-up");
+  EXPECT_NE(r.out.find("--branch left-up needs the PUMA's first three joints"), std::string::npos) << r.out;
+  r = dhgen("map planar2r --radii 0.1:0.4:4 --angles 8 --branch sideways --out /nonexistent");
+  EXPECT_NE(r.out.find("--branch: unknown IK branch 'sideways' for planar2r; expected one of: elbow-down, elbow-up, "
+                       "numeric"), std::string::npos) << r.out;
+  for (const Outcome& o : {dhgen("ellipse puma560 --point 0.5,0.1,0.4 --branch elbow-up"), r})
+    for (const char* internal : {"ik_", "IkSolver", "_solve", "require_"})
+      EXPECT_EQ(o.out.find(internal), std::string::npos) << o.out;
+}
+
+// A model that is not bundled is compiled on first use, with one line on stderr; a cache hit
+// says nothing.
+TEST(Cli, FirstUseOfAModelSaysItCompiles) {
+  const auto dir = fresh_dir("dhgen_test_cli_first_use");
+  const std::string file = (dir / "planar2r.yaml").string();
+  dhgen::test::write_text(file, dhgen::test::read_text(dhgen::test::robot_path("planar2r")) +
+                                    "# a copy, so that its sha256 is new\n");
+  ::setenv("DHGEN_CACHE", (dir / "cache").c_str(), 1);
+  const Outcome first = dhgen_stderr("eval " + file + " --q 0.1,0.2");
+  const Outcome again = dhgen_stderr("eval " + file + " --q 0.1,0.2");
+  ::unsetenv("DHGEN_CACHE");
+  EXPECT_EQ(first.status, 0) << first.out;
+  EXPECT_EQ(first.out, "compiling kernels for planar2r (first use)...\n");
+  EXPECT_EQ(again.status, 0) << again.out;
+  EXPECT_EQ(again.out, "");
+}
+
+TEST(Cli, GenerateWithoutOutSaysWhereItWrites) {
+  const auto dir = fresh_dir("dhgen_test_cli_default_out");
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  const Outcome r = dhgen("generate planar2r", true);
+  std::filesystem::current_path(cwd);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string folder = (dir / "generated" / "planar2r").string();
+  EXPECT_NE(r.out.find("wrote planar2r.hpp, planar2r.cpp in " + folder +
+                       " (the default without -o: generated/<robot>/ in the current folder)"), std::string::npos)
+      << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "generated" / "planar2r" / "planar2r.hpp"));
+  const Outcome help = dhgen("generate --help");
+  EXPECT_NE(help.out.find("default: ./generated"), std::string::npos) << help.out;
+}
+
+}  // namespace

@@ -549,6 +549,114 @@ TEST(Expressions, RejectsEverythingElse) {
   EXPECT_TRUE(is_identifier("l1"));
 }
 
+// ---------------------------------------------------------------- messages, angles, --param
+
+TEST(Messages, ListIndicesSayTheyCountFromOne) {
+  expect_rejected(with_link_value("a", "1+"), 8, "links[1].a", "field 'links[1].a' (lists count from 1): ");
+}
+
+TEST(Messages, AnUnknownFunctionListsTheAcceptedOnes) {
+  expect_rejected(with_link_value("a", "tan(0.5)"), 8, "links[1].a",
+                  "unknown function 'tan'; the functions an expression may use are sqrt, sin and cos at column 1");
+  expect_rejected(with_link_value("a", "2 * exp (1)"), 8, "links[1].a", "unknown function 'exp'");
+}
+
+TEST(Messages, ATabInTheIndentationNamesItsLine) {
+  for (const std::string& text : {"name: arm\ngravity: [0, 0, -9.81]\nlinks:\n\t- joint: revolute\n",
+                                  base.substr(0, base.find("    a: 0.5")) + "\ta: 0.5\n"}) {
+    try {
+      load_model_text(text, "bad.yaml");
+      ADD_FAILURE() << "accepted:\n" << text;
+    } catch (const ModelError& e) {
+      EXPECT_EQ(e.line, text.find("\t- ") != std::string::npos ? 4 : 8) << e.what();
+      EXPECT_NE(std::string(e.what()).find("a tab in the indentation; YAML indents with spaces only"),
+                std::string::npos) << e.what();
+    }
+  }
+}
+
+// `angles: degrees` gives the same arm as radians (docs/methods.md §1): alpha, theta and revolute limits
+// are converted, lengths and prismatic limits are not.
+TEST(Angles, DegreesAreTheSameArmAsRadians) {
+  const std::string rows =
+      "links:\n"
+      "  - {joint: revolute, a: 0.3, alpha: ALPHA1, d: 0.1, theta: THETA1, mass: 1, com: [0, 0, 0],"
+      " inertia: [0.1, 0.1, 0.1], limits: [LOW, HIGH]}\n"
+      "  - {joint: prismatic, a: 0, alpha: ALPHA2, d: 0.2, theta: 0, mass: 1, com: [0, 0, 0],"
+      " inertia: [0.1, 0.1, 0.1], limits: [0, 0.5]}\n";
+  const auto text = [&](const std::vector<std::pair<std::string, std::string>>& values, const std::string& head) {
+    std::string t = "name: arm\ngravity: [0, 0, -9.81]\n" + head + rows;
+    for (const auto& [key, value] : values) t.replace(t.find(key), key.size(), value);
+    return t;
+  };
+  std::vector<std::string> warnings;
+  const Model degrees = load_model_text(
+      text({{"ALPHA1", "90"}, {"THETA1", "30"}, {"LOW", "-90"}, {"HIGH", "120"}, {"ALPHA2", "-45"}}, "angles: degrees\n"),
+      "deg.yaml", &warnings);
+  EXPECT_TRUE(warnings.empty());
+  const Model radians = load_model_text(
+      text({{"ALPHA1", "pi/2"}, {"THETA1", "pi/6"}, {"LOW", "-pi/2"}, {"HIGH", "2*pi/3"}, {"ALPHA2", "-pi/4"}}, ""),
+      "rad.yaml");
+  const NumericModel d = evaluate_model(degrees), r = evaluate_model(radians);
+  EXPECT_NEAR(d.links[0].alpha, M_PI / 2, 1e-15);
+  EXPECT_NEAR(d.links[0].theta, M_PI / 6, 1e-15);
+  EXPECT_NEAR(d.links[1].alpha, -M_PI / 4, 1e-15);
+  EXPECT_EQ(d.links[0].a, 0.3);
+  EXPECT_NEAR(*degrees.links[0].q_min, -M_PI / 2, 1e-15);
+  EXPECT_NEAR(*degrees.links[0].q_max, 2 * M_PI / 3, 1e-15);
+  EXPECT_EQ(*degrees.links[1].q_max, 0.5);  // prismatic: metres either way
+  test::RandomStates states;
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::VectorXd q = states.vector(2, 1.0);
+    EXPECT_LT((end_point(d, q) - end_point(r, q)).norm(), 1e-15);
+  }
+  expect_rejected(base + "angles: grads\n", 12, "angles", "unknown angle unit 'grads'; expected radians or degrees");
+}
+
+TEST(Angles, ARadianAngleBeyondTwoPiAsksWhetherItIsDegrees) {
+  std::vector<std::string> warnings;
+  load_model_text(with_link_value("alpha", "90"), "bad.yaml", &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], "bad.yaml: links[1].alpha (line 9) is 90 rad, more than 2 pi in magnitude: did you "
+                         "mean degrees? (set angles: degrees)");
+  warnings.clear();
+  load_model_text(with_link_value("theta", "-2*pi") + "angles: radians\n", "bad.yaml", &warnings);
+  EXPECT_TRUE(warnings.empty());  // exactly 2 pi is a whole turn, not a mistake
+  load_model_text(with_link_value("theta", "-6.3"), "bad.yaml", &warnings);
+  EXPECT_EQ(warnings.size(), 1u);
+}
+
+TEST(Parameters, WithParametersChangesTheValuesInUseAndChecksThem) {
+  const Model file = load_model(robot_path("planar2r"));
+  const Model longer = with_parameters(file, {{"l1", 0.5}, {"m2", 3}});
+  const NumericModel n = evaluate_model(longer);
+  EXPECT_EQ(n.links[0].a, 0.5);
+  EXPECT_EQ(n.links[0].com.x(), -0.25);
+  EXPECT_EQ(n.links[1].mass, 3);
+  EXPECT_NEAR(n.links[0].inertia(2, 2), 1.0 * 0.5 * 0.5 / 12, 1e-16);
+  EXPECT_EQ(longer.parameters[0].value, 0.5);
+  EXPECT_EQ(longer.parameters[0].file_value, 0.25);  // the generated Params default stays the file's
+  EXPECT_EQ(longer.sha256, file.sha256);
+  EXPECT_EQ(evaluate_model(file).links[0].a, 0.25);
+  try {
+    with_parameters(file, {{"l3", 1}});
+    ADD_FAILURE() << "accepted l3";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "unknown parameter 'l3'; planar2r has l1, l2, m1, m2");
+  }
+  try {
+    with_parameters(file, {{"m1", -1}});
+    ADD_FAILURE() << "accepted m1 = -1";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(e.field, "links[1].mass");
+    EXPECT_GT(e.line, 0);
+    EXPECT_NE(std::string(e.what()).find("negative mass -1 kg; expected a mass >= 0 (with m1 = -1)"),
+              std::string::npos) << e.what();
+  }
+  const Model root = load_model_text(with_link_value("a", "sqrt(l1)") + "parameters: {l1: 1}\n", "p.yaml");
+  EXPECT_THROW(with_parameters(root, {{"l1", -1}}), ModelError);  // sqrt(-1): not finite
+}
+
 // ---------------------------------------------------------------- SHA-256
 
 TEST(Sha256, Fips180Vectors) {

@@ -76,4 +76,37 @@ json ik_json(const IkSolution& ik, const Eigen::VectorXd& point) {
           {"min_singular_value", ik.min_singular_value}};
 }
 
+nlohmann::json energy_json(const EnergyReport& e, const Trajectory& tr) {
+  std::vector<int> joints;
+  for (int j : tr.selection.joints) joints.push_back(j + 1);
+  return {{"E_joint", to_json(e.E_joint)},
+          {"E", e.E},
+          {"kappa_r_mean", e.kappa_r_mean},
+          {"omega_mean", e.omega_mean},
+          {"kappa_a_r_mean", e.kappa_a_r_mean},
+          {"alpha_mean", e.alpha_mean},
+          {"kappa_mean", e.kappa_mean},
+          {"kappa_a_mean", e.kappa_a_mean},
+          {"peak_power", e.peak_power},
+          {"peak_power_joint", to_json(e.peak_power_joint)},
+          {"peak_torque", to_json(e.peak_torque)},
+          {"peak_static_torque", to_json(e.peak_static_torque)},
+          {"peak_inertial_torque", to_json(e.peak_inertial_torque)},
+          {"rms_static_torque", to_json(e.rms_static_torque)},
+          {"rms_inertial_torque", to_json(e.rms_inertial_torque)},
+          {"E_static_joint", to_json(e.E_static_joint)},
+          {"E_inertial_joint", to_json(e.E_inertial_joint)},
+          {"samples", e.samples},
+          {"power", to_string(e.power)},
+          {"quadrature", to_string(e.quadrature)},
+          {"E_signed", e.E_signed},
+          {"delta_T", e.delta_T},
+          {"delta_V", e.delta_V},
+          {"energy_balance_residual", e.energy_balance_residual},
+          {"branch", tr.branch},
+          {"joints", joints},
+          {"q_start", to_json(tr.q.col(0))},
+          {"q_end", to_json(tr.q.col(tr.samples()))}};
+}
+
 }  // namespace dhgen

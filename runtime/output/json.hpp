@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "analysis/energy.hpp"
+#include "analysis/trajectory.hpp"
 #include "ik.hpp"
 #include "manipulability.hpp"
 
@@ -25,5 +27,8 @@ nlohmann::json manipulability_json(const Manipulability& r);
 /// An inverse-kinematics solution for `point`: point, branch, residual, iterations,
 /// on_boundary, near_singular, min_singular_value.
 nlohmann::json ik_json(const IkSolution& ik, const Eigen::VectorXd& point);
+
+/// The keys of `dhgen energy --json` (an EnergyReport of `trajectory`; joints 1-based).
+nlohmann::json energy_json(const EnergyReport& e, const Trajectory& trajectory);
 
 }  // namespace dhgen

@@ -92,7 +92,7 @@ std::string urdf(const Model& model, const std::vector<double>& params) {
     const Link& link = model.links[i];
     const NumericLink& n = numeric.links[i];
     if (link.joint == JointType::prismatic && !link.q_min)
-      throw std::invalid_argument("urdf: links[" + std::to_string(i + 1) + "] ('" + link.name +
+      throw std::invalid_argument("urdf: row " + std::to_string(i + 1) + " ('" + link.name +
                                   "') is prismatic without limits, which URDF requires: add "
                                   "limits: [min, max] to the model file");
     const auto [pre, post] = split_row(n, model.convention);

@@ -158,3 +158,64 @@ def test_a_bad_model_file_raises_model_error(tmp_path):
     printed = cli("eval", str(bad), "--q", "0,0")
     assert printed.stderr.strip() == "dhgen: " + str(error.value)
     assert "bad.yaml:" in str(error.value) and "links[1].mass" in str(error.value)
+
+
+def two_r_ik(x, y, a1, a2, sign=1):
+    """The planar 2R's closed-form IK (docs/methods.md section 3), elbow-down for sign = 1."""
+    q2 = sign * np.arccos((x * x + y * y - a1 * a1 - a2 * a2) / (2 * a1 * a2))
+    return np.array([np.arctan2(y, x) - np.arctan2(a2 * np.sin(q2), a1 + a2 * np.cos(q2)), q2])
+
+
+def test_ellipse_at_a_point_with_changed_parameters():
+    arm = dhgen.load("planar2r").with_params(l1=0.5)
+    report = arm.ellipse(point=[0.6, 0.1], branch="elbow-down")
+    assert np.allclose(report["q"], two_r_ik(0.6, 0.1, 0.5, 0.25), atol=1e-12, rtol=0)
+    assert np.allclose(arm.fk(report["q"])[:2, 3], [0.6, 0.1], atol=1e-12, rtol=0)
+    # w = a1 a2 |sin q2| (docs/methods.md section 5) for the changed a1.
+    assert np.isclose(report["w"], 0.5 * 0.25 * abs(np.sin(report["q"][1])), rtol=1e-12)
+    printed = cli("ellipse", "planar2r", "--param", "l1=0.5", "--point", "0.6,0.1", "--branch", "elbow-down",
+                  "--json")
+    assert printed.returncode == 0, printed.stderr
+    assert report == json.loads(printed.stdout)
+    with pytest.raises(dhgen.ModelError, match=r"negative mass -1 kg; expected a mass >= 0 \(with m1 = -1\)"):
+        arm.with_params(m1=-1)
+
+
+def test_map_values_and_the_map_json_of_the_command_line(tmp_path):
+    arm = dhgen.load("planar2r")
+    result = arm.map(radii=(0.1, 0.4, 4), angles=8)
+    values, columns = result["values"], result["columns"]
+    assert values.shape == (32, len(columns))
+    w, r = values[:, columns.index("w")], np.repeat(np.linspace(0.1, 0.4, 4), 8)
+    c2 = (r**2 - 2 * 0.25**2) / (2 * 0.25**2)
+    assert np.allclose(w, 0.25 * 0.25 * np.sqrt(1 - c2**2), rtol=1e-12, atol=0)
+    printed = cli("map", "planar2r", "--radii", "0.1:0.4:4", "--angles", "8", "--no-figures", "--out",
+                  str(tmp_path))
+    assert printed.returncode == 0, printed.stderr
+    written = json.loads((tmp_path / "map.json").read_text())
+    for key in ["fits", "boundaries", "invariance", "columns", "units", "points", "best_kappa_r_circle"]:
+        assert result[key] == written[key], key
+    part = arm.map(radii=(0.05, 0.45, 3), angles=(0.0, 1.0, 3), rows=["x", "y"], branch="elbow-up")
+    assert part["values"].shape[0] == 9 and part["branch"] == "elbow-up"
+
+
+def test_energy_of_a_motion_and_the_command_line():
+    arm = dhgen.load("planar2r")
+    args = dict(from_=[0.3, 0.1], to=[0.1, 0.3], time=2.0, samples=200)
+    report = arm.energy(**args)
+    printed = cli("energy", "planar2r", "--from", "0.3,0.1", "--to", "0.1,0.3", "--time", "2", "--samples", "200",
+                  "--json")
+    assert printed.returncode == 0, printed.stderr
+    assert report == json.loads(printed.stdout)
+    # Rest to rest: the signed energy is the change of potential energy (docs/methods.md section 7).
+    delta_V = arm.V(report["q_end"]) - arm.V(report["q_start"])
+    assert np.isclose(report["E_signed"], delta_V, rtol=1e-6, atol=1e-9)
+    assert np.allclose(arm.fk(report["q_end"])[:2, 3], [0.1, 0.3], atol=1e-9, rtol=0)
+    heavy = arm.with_params(m2=2.5).energy(**args)
+    by_param = cli("energy", "planar2r", "--param", "m2=2.5", "--from", "0.3,0.1", "--to", "0.1,0.3", "--time",
+                   "2", "--samples", "200", "--json")
+    assert heavy == json.loads(by_param.stdout) and heavy["E"] != report["E"]
+    arc = arm.energy(from_=[0.3, 0.0], path="arc", centre=[0.0, 0.0], angle=1.0, time=1.0, samples=100)
+    assert np.isclose(np.linalg.norm(arm.fk(arc["q_end"])[:2, 3]), 0.3, atol=1e-9)
+    with pytest.raises(ValueError, match="profile: 'jerky'"):
+        arm.energy(**args, profile="jerky")
