@@ -1,11 +1,13 @@
-// The Python module `dhgen`: a model's kernels (any backend) and the ellipse report, with
-// numpy arrays in and out.
+// The Python module `dhgen`: a model's kernels (any backend), the ellipse report, workspace maps
+// and the energy of a motion, with numpy arrays in and out.
 //
 //   arm = dhgen.load("puma560", backend="generated")   # a model file or a bundled name
 //   arm.M(q), arm.g(q), arm.tau(q, qd, qdd), arm.C(q, qd), arm.J(q), arm.fk(q)   # 4x4
 //   arm.M(Q)                        # Q: (N, n) states -> (N, n, n), one C++ loop
 //   arm.with_params(m_load=2.0)     # the same model with named parameters changed
 //   arm.ellipse(q=...) / arm.ellipse(point=..., branch=...)   # dict: `dhgen ellipse --json`
+//   arm.map(radii=(r0, rf, n), angles=n)   # dict: map.json, plus "values" (points, columns)
+//   arm.energy(from_=..., to=..., time=T)  # dict: `dhgen energy --json`
 //
 // Errors are Python exceptions carrying the command line's messages: dhgen.ModelError (a
 // ValueError) for model files, dhgen.UnreachableTarget (a RuntimeError) for IK targets,
@@ -14,6 +16,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -191,7 +194,7 @@ Arm load(const std::string& robot, const std::string& backend, const py::dict& p
 
 /// `dhgen map` over the grid radii = (r0, rf, n), angles = n (over [0, 2 pi)) or (phi0, phif, n):
 /// the dict map.json holds, plus "values", the (points, columns) array of map.csv.
-py::dict workspace(const Arm& arm, const std::vector<double>& radii, const std::vector<double>& angles,
+py::dict workspace(const Arm& arm, const std::vector<double>& radii, const py::object& angles_arg,
                    const std::string& plane, std::optional<Array> origin, const std::string& branch,
                    std::optional<Array> start, const std::vector<std::string>& rows,
                    const std::vector<int>& joints, int fit_degree, int threads) {
@@ -199,12 +202,20 @@ py::dict workspace(const Arm& arm, const std::vector<double>& radii, const std::
   MapOptions options;
   MapGrid& grid = options.grid;
   if (radii.size() != 3) throw std::invalid_argument("radii: expected (r0, rf, n)");
-  grid.r0 = radii[0], grid.rf = radii[1], grid.radii = static_cast<int>(radii[2]);
+  const auto count = [](double n, const char* name) {
+    if (!(n == std::floor(n) && n >= 2 && n <= 1e8))
+      throw std::invalid_argument(std::string(name) + ": the count must be a whole number from 2 to 1e8");
+    return static_cast<int>(n);
+  };
+  grid.r0 = radii[0], grid.rf = radii[1], grid.radii = count(radii[2], "radii");
+  const std::vector<double> angles = py::isinstance<py::sequence>(angles_arg)
+                                         ? py::cast<std::vector<double>>(angles_arg)
+                                         : std::vector<double>{py::cast<double>(angles_arg)};
   if (angles.size() == 1) {
-    grid.angles = static_cast<int>(angles[0]);
+    grid.angles = count(angles[0], "angles");
   } else if (angles.size() == 3) {
     grid.full_circle = false;
-    grid.phi0 = angles[0], grid.phif = angles[1], grid.angles = static_cast<int>(angles[2]);
+    grid.phi0 = angles[0], grid.phif = angles[1], grid.angles = count(angles[2], "angles");
   } else {
     throw std::invalid_argument("angles: expected n or (phi0, phif, n)");
   }

@@ -55,7 +55,7 @@ std::string ProcessResult::describe(const ProcessOptions& options) const {
 }
 
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options) {
-  if (argv.empty()) throw std::invalid_argument("run_process: no program");
+  if (argv.empty()) throw std::invalid_argument("running a program: no program given");
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);

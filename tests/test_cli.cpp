@@ -20,9 +20,10 @@ struct Outcome {
 };
 
 /// Runs dhgen with `args` (a fixed string from this file), capturing stdout and, unless
-/// `quiet_stderr`, stderr too.
-Outcome dhgen(const std::string& args, bool quiet_stderr = false) {
-  const std::string command = std::string(DHGEN_BINARY) + " " + args + (quiet_stderr ? " 2>/dev/null" : " 2>&1");
+/// `quiet_stderr`, stderr too; `redirect`, when given, replaces that choice.
+Outcome dhgen(const std::string& args, bool quiet_stderr = false, const char* redirect = nullptr) {
+  const std::string command = std::string(DHGEN_BINARY) + " " + args +
+                              (redirect ? redirect : quiet_stderr ? " 2>/dev/null" : " 2>&1");
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   std::array<char, 4096> buffer;
@@ -204,7 +205,7 @@ TEST(Cli, PlaceChordsWritesTheMap) {
 namespace {
 
 /// What dhgen writes on stderr alone (stdout discarded), and its exit status.
-Outcome dhgen_stderr(const std::string& args) { return dhgen(args + " 2>&1 >/dev/null", true); }
+Outcome dhgen_stderr(const std::string& args) { return dhgen(args, false, " 2>&1 >/dev/null"); }
 
 /// robots/planar2r.yaml with `from` replaced by `to`, written into `dir`.
 std::filesystem::path edited_planar2r(const std::filesystem::path& dir, const std::string& from, const std::string& to) {

@@ -210,7 +210,10 @@ void expect_rejected(const std::string& text, int line, const std::string& field
     const std::string what = e.what();
     const std::string where = line > 0 ? "bad.yaml:" + std::to_string(line) + ":" : "bad.yaml:";
     EXPECT_EQ(what.rfind(where, 0), 0u) << what;
-    EXPECT_NE(what.find("field '" + field + "'"), std::string::npos) << what;
+    if (field.empty())  // an error of the file as a whole names no field
+      EXPECT_EQ(what.find("field '"), std::string::npos) << what;
+    else
+      EXPECT_NE(what.find("field '" + field + "'"), std::string::npos) << what;
     EXPECT_NE(what.find(message), std::string::npos) << what;
     EXPECT_EQ(e.line, line) << what;
   }
@@ -562,7 +565,7 @@ TEST(Messages, AnUnknownFunctionListsTheAcceptedOnes) {
 }
 
 TEST(Messages, ATabInTheIndentationNamesItsLine) {
-  for (const std::string& text : {"name: arm\ngravity: [0, 0, -9.81]\nlinks:\n\t- joint: revolute\n",
+  for (const std::string& text : {std::string("name: arm\ngravity: [0, 0, -9.81]\nlinks:\n\t- joint: revolute\n"),
                                   base.substr(0, base.find("    a: 0.5")) + "\ta: 0.5\n"}) {
     try {
       load_model_text(text, "bad.yaml");

@@ -45,7 +45,7 @@ double integrate(const Eigen::Ref<const Eigen::VectorXd>& f, double h, Quadratur
 
 Eigen::MatrixXd joint_power(const Eigen::MatrixXd& tau, const Eigen::MatrixXd& qd, PowerModel model) {
   if (tau.rows() != qd.rows() || tau.cols() != qd.cols())
-    throw std::invalid_argument("joint_power: tau and qd differ in size");
+    throw std::invalid_argument("power per joint: tau and qd differ in size");
   const Eigen::ArrayXXd p = tau.array() * qd.array();
   switch (model) {
     case PowerModel::abs: return p.abs().matrix();

@@ -33,7 +33,7 @@ std::vector<std::string> render_figures(const std::vector<Figure>& figures, cons
   for (const Figure& f : figures)
     if (f.name.empty() || f.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
                                                    "0123456789_-") != std::string::npos)
-      throw std::invalid_argument("render_figures: bad figure name '" + f.name + "'");
+      throw std::invalid_argument("figures: bad figure name '" + f.name + "'");
   if (figures.empty()) return {};
   const std::optional<fs::path> gnuplot = find_gnuplot();
   if (!gnuplot)

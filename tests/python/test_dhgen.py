@@ -197,6 +197,8 @@ def test_map_values_and_the_map_json_of_the_command_line(tmp_path):
         assert result[key] == written[key], key
     part = arm.map(radii=(0.05, 0.45, 3), angles=(0.0, 1.0, 3), rows=["x", "y"], branch="elbow-up")
     assert part["values"].shape[0] == 9 and part["branch"] == "elbow-up"
+    with pytest.raises(ValueError, match="radii: the count must be a whole number"):
+        arm.map(radii=(0.1, 0.4, 4.5), angles=8)
 
 
 def test_energy_of_a_motion_and_the_command_line():
