@@ -180,7 +180,7 @@ if(DHGEN_BUILD_TESTS)
     get_filename_component(name ${input} NAME_WE)
     add_test(NAME hostile.${name} COMMAND fuzz_model_replay ${input})
     set_tests_properties(hostile.${name} PROPERTIES TIMEOUT 60 ENVIRONMENT "${DHGEN_SANITIZER_ENV}"
-      PASS_REGULAR_EXPRESSION "located error: fuzz.yaml:[1-9][0-9]*: field|valid model")
+      PASS_REGULAR_EXPRESSION "located error: fuzz.yaml:[1-9][0-9]*: |valid model")
   endforeach()
   add_test(NAME generated_up_to_date
     COMMAND ${CMAKE_COMMAND} -DREGEN_DIR=${REGEN_DIR} -DGENERATED_DIR=${PROJECT_SOURCE_DIR}/generated

@@ -15,6 +15,13 @@
 namespace dhgen::cli {
 namespace {
 
+/// The type of joint `j` (0-based, counting joint variables).
+JointType joint_type(const Model& model, int j) {
+  for (const Link& l : model.links)
+    if (l.joint != JointType::fixed && j-- == 0) return l.joint;
+  return JointType::fixed;
+}
+
 using nlohmann::json;
 
 
@@ -40,11 +47,18 @@ std::string optional_number(const std::optional<double>& x) {
   return x ? fmt::format("{:.6g}", *x) : std::string("inf (singular)");
 }
 
+/// Units of the text report: SI for revolute joints; with a prismatic joint among the selected
+/// ones a unit per joint type does not fit in one word, so the report says so once.
+struct Units {
+  std::string length_per_joint = "m/rad", torque = "N m", velocity_axes = "m/s per rad/s",
+              acceleration_axes = "m/s^2 per N m", inertia = "kg m^2";
+};
+
 void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd& sampled,
-                   int samples, const std::vector<std::string>& rows) {
+                   int samples, const std::vector<std::string>& rows, const std::string& unit) {
   const int m = static_cast<int>(e.semi_axes.size());
   std::cout << title << "\n";
-  std::cout << fmt::format("  {:<28}{}\n", "semi-axes (major first)", numbers(e.semi_axes));
+  std::cout << fmt::format("  {:<28}{} {}\n", "semi-axes (major first)", numbers(e.semi_axes), unit);
   if (sampled.size())
     std::cout << fmt::format("  {:<28}{}   (sampled - eigen: {})\n",
                              fmt::format("sampled ({} points)", samples), numbers(sampled),
@@ -65,7 +79,7 @@ void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd&
 /// `origin` says where q came from (a line, or empty).
 void print_report(const std::string& robot, const std::string& backend, const Manipulability& r,
                   const std::vector<std::string>& rows, const std::vector<std::string>& joints,
-                  int samples, const std::string& origin) {
+                  int samples, const std::string& origin, const Units& u) {
   const Conditioning& c = r.kinematic;
   std::cout << fmt::format("{} ({} backend); task rows {}; joints {}\n", robot, backend, list(rows),
                            list(joints));
@@ -77,23 +91,24 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
     std::cout << fmt::format("near-singular: kappa_r = {:.3g} (sigma_min = {:.3g}, w = {:.3g})\n",
                              c.kappa_r, c.sigma_min, c.w);
   std::cout << "kinematic manipulability (docs/methods.md §5)\n";
-  std::cout << fmt::format("  {:<28}{:.6g}\n", "w = sqrt(det J J^T)", c.w);
-  std::cout << fmt::format("  {:<28}{:.6g}  {:.6g}\n", "sigma_max, sigma_min of J", c.sigma_max, c.sigma_min);
+  std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "w = sqrt(det J J^T)", c.w, u.length_per_joint, rows.size());
+  std::cout << fmt::format("  {:<28}{:.6g}  {:.6g} {}\n", "sigma_max, sigma_min of J", c.sigma_max, c.sigma_min,
+                           u.length_per_joint);
   std::cout << fmt::format("  {:<28}{}  {}\n", "kappa_2, kappa_F of A", optional_number(c.kappa_2),
                            optional_number(c.kappa_F));
   std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r = s_min/s_max", c.kappa_r);
   print_ellipse("velocity ellipse, per unit |qd| (docs/methods.md §5)", r.velocity, r.velocity_sampled,
-                samples, rows);
+                samples, rows, u.velocity_axes);
   print_ellipse("acceleration ellipse, per unit |tau~| (Yoshikawa, docs/methods.md §6)", r.acceleration,
-                r.acceleration_sampled, samples, rows);
+                r.acceleration_sampled, samples, rows, u.acceleration_axes);
   std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r^a", r.acceleration.kappa_r);
-  std::cout << fmt::format("  {:<28}{}   (at rest with gravity, Chiacchio 1992)\n",
+  std::cout << fmt::format("  {:<28}{} m/s^2   (at rest with gravity, Chiacchio 1992)\n",
                            "centre -J M^-1 g", bracketed(r.acceleration_center));
   std::cout << "inertia and gravity (docs/methods.md §6)\n";
-  std::cout << fmt::format("  {:<28}{:.6g}\n", "det M", r.det_M);
-  std::cout << fmt::format("  {:<28}{:.6g}\n", "DCI mu (W = 1)", r.dci);
-  std::cout << fmt::format("  {:<28}{}   (joints {})\n", "static torque g(q)", bracketed(r.static_torque),
-                           list(joints));
+  std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "det M", r.det_M, u.inertia, joints.size());
+  std::cout << fmt::format("  {:<28}{:.6g} (dimensionless)\n", "DCI mu (W = 1)", r.dci);
+  std::cout << fmt::format("  {:<28}{} {}   (joints {})\n", "static torque g(q)", bracketed(r.static_torque),
+                           u.torque, list(joints));
 }
 
 struct Options {
@@ -149,7 +164,11 @@ int run_ellipse(const Options& o) {
       origin += fmt::format("IK: near-singular solution (sigma_min of the task J = {:.3g} m/rad)\n",
                             ik->min_singular_value);
   }
-  print_report(model.name, kernels->backend(), r, rows, joints, samples, origin);
+  Units units;
+  for (int j : selection.joints)
+    if (joint_type(model, j) == JointType::prismatic)
+      units = {"m/rad or m/m", "N m or N", "m/s per rad/s or per m/s", "m/s^2 per N m or per N", "kg m^2 or kg"};
+  print_report(model.name, kernels->backend(), r, rows, joints, samples, origin, units);
   return 0;
 }
 

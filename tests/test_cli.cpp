@@ -350,3 +350,17 @@ TEST(Cli, GenerateWithoutOutSaysWhereItWrites) {
 }
 
 }  // namespace
+
+namespace {
+
+// The ellipse report's units (docs/methods.md §5, §6), for the 2R at the point of §5's check.
+TEST(Cli, EllipseTextHasUnits) {
+  const Outcome r = dhgen("ellipse planar2r --point 0.25,0 --branch elbow-down", true);
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* line : {"w = sqrt(det J J^T)         0.0541266 (m/rad)^2", "0.306186  0.176777 m/rad",
+                           "semi-axes (major first)     0.306186  0.176777 m/s per rad/s", " m/s^2 per N m",
+                           " m/s^2   (at rest with gravity", "(kg m^2)^2", "N m   (joints 1, 2)"})
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+}
+
+}  // namespace

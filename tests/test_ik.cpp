@@ -545,7 +545,8 @@ TEST(IkSolve, MalformedInputGivesTheDocumentedErrors) {
   EXPECT_PRED2(contains, message([&] {
                  ik_solve(panda.model, *panda.kernels, Vector3d(0.4, 0.2, 0.5), "left-up");
                }),
-               "ik_puma3: model 'panda' does not have the structure");
+               "the PUMA first-three-joint closed form does not fit model 'panda' (expected standard DH); use "
+               "the numeric branch");
   EXPECT_PRED2(contains, message([&] {
                  ik_solve(robot.model, *robot.kernels, Vector2d(0.1, 0.2), "numeric",
                           Vector3d(0, 0, 0));

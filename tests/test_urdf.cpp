@@ -180,7 +180,7 @@ links:
     urdf(model);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "urdf: links[1] ('link1') is prismatic without limits, which URDF "
+    EXPECT_STREQ(e.what(), "urdf: row 1 ('link1') is prismatic without limits, which URDF "
                            "requires: add limits: [min, max] to the model file");
   }
 }
