@@ -35,7 +35,8 @@ Action add_place(CLI::App& app);
 Action add_thesis(CLI::App& app);
 
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
-/// `all_warnings` (dhgen generate), otherwise as one line that says how many there are.
+/// `all_warnings` (dhgen generate) or `robot` is a file path, otherwise (a bundled robot's known
+/// warnings) as one line that says how many there are.
 Model load(const std::string& robot, bool all_warnings = false);
 /// load(robot) with --param name=value assignments applied (with_parameters): the analyses and
 /// every backend then use those values.

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -12,7 +13,8 @@ namespace dhgen::cli {
 Model load(const std::string& robot, bool all_warnings) {
   std::vector<std::string> warnings;
   Model model = load_model(resolve_model_path(robot), &warnings);
-  if (all_warnings)
+  // A bundled model's warnings are known and explained in its file; a user's own are news.
+  if (all_warnings || std::filesystem::is_regular_file(robot))
     for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
   else if (!warnings.empty())
     std::cerr << "note: " << model.source << " has " << warnings.size()

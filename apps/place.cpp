@@ -126,7 +126,7 @@ int run_place(const Options& o) {
       if (index) {
         const PlacementResult& r = sweep.results[*index];
         std::cout << fmt::format("  {:<9} E = {:.6g} J at chord midpoint ({:.6g}, {:.6g}), heading {:.6g} rad; "
-                                 "kappa_r mean {:.4g}, |g| at the middle {:.4g}\n",
+                                 "kappa_r mean {:.4g}, |g| at the middle {:.4g} N m\n",
                                  name, r.energy.E, r.placement.anchor.x(), r.placement.anchor.y(), r.placement.heading,
                                  r.energy.kappa_r_mean, r.static_torque_middle);
       }

@@ -364,3 +364,23 @@ TEST(Cli, EllipseTextHasUnits) {
 }
 
 }  // namespace
+
+namespace {
+
+// A model file's own warnings are printed in full by every command: alpha = 90 "rad".
+TEST(Cli, ARadianTwistBeyondTwoPiIsWarnedAbout) {
+  const auto dir = fresh_dir("dhgen_test_cli_degrees");
+  std::string text = dhgen::test::read_text(dhgen::test::robot_path("planar2r"));
+  text.replace(text.find("alpha: 0"), 8, "alpha: 90");
+  dhgen::test::write_text(dir / "arm.yaml", text);
+  const Outcome r = dhgen_stderr("eval " + (dir / "arm.yaml").string() + " --q 0,0 --backend numeric");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: " + (dir / "arm.yaml").string() + ": links[1].alpha (line 25) is 90 rad, more than 2 pi "
+                       "in magnitude: did you mean degrees? (set angles: degrees)"), std::string::npos) << r.out;
+  // With angles: degrees the same file is the arm folded up by 90 degrees about x: no warning.
+  dhgen::test::write_text(dir / "arm.yaml", "angles: degrees\n" + text);
+  const Outcome degrees = dhgen_stderr("eval " + (dir / "arm.yaml").string() + " --q 0,0 --backend numeric");
+  EXPECT_EQ(degrees.out, "") << degrees.out;
+}
+
+}  // namespace
