@@ -42,6 +42,7 @@ void add_param_option(CLI::App& cmd, std::vector<std::string>& params) {
   cmd.add_option("--param", params,
                  "set a named parameter of the model file, name=value (repeatable: --param m1=2 --param l1=0.3)")
       ->expected(1)
+      ->allow_extra_args(false)  // one value per --param, so a positional after it stays one
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
@@ -118,7 +119,7 @@ std::string resolve_branch(const Model& model, const std::string& branch, const 
   const std::vector<std::string> fit = ik_branch_names(model);
   if (std::find(fit.begin(), fit.end(), chosen) != fit.end()) return chosen;
   const std::string arm = parse_branch2r(chosen) ? "a planar 2R arm (two revolute rows in the xy plane)"
-                          : parse_puma3_branch(chosen) ? "the PUMA's first three joints (robots/puma3.yaml's structure)"
+                          : parse_puma3_branch(chosen) ? "the PUMA's first three joints (the bundled puma3's structure)"
                                                        : "";
   if (arm.empty()) {
     std::string valid;

@@ -8,12 +8,12 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <iostream>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <optional>
 #include <sstream>
 #include <stdexcept>

@@ -234,6 +234,9 @@ TEST(Cli, EvalParamAndOnly) {
   EXPECT_NEAR(kdl["g"][0].get<double>(), g1, 1e-12);
   const nlohmann::json edited = json_of("eval " + file + " --q 0.4,-1.3 --param m1=2 --only g --backend numeric --json");
   EXPECT_NEAR(edited["g"][0].get<double>(), g1, 1e-12);
+  // One value per --param: the robot may follow it.
+  const nlohmann::json first = json_of("eval --param m1=2 planar2r --param m2=3 --q 0.4,-1.3 --only g --json");
+  EXPECT_NEAR(first["g"][0].get<double>(), g1, 1e-12);
 
   Outcome r = dhgen("eval planar2r --q 0,0 --param m3=1");
   EXPECT_EQ(r.status, 1);
