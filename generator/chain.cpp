@@ -37,9 +37,13 @@ GiNaC::numeric decimal(const std::string& text) {
 
 /// Expanded, exact: irrational constants such as sqrt(2) or cos(1/10) stay symbolic and
 /// become numbers only when printed, so that results do not depend on summation order.
-ex fold(const ex& e) { return e.expand(); }
+Algebra& exact() {
+  thread_local Policy policy = Policy::identity();
+  thread_local Algebra algebra(policy);
+  return algebra;
+}
 
-Vec3 fold(const Vec3& v) { return {fold(v[0]), fold(v[1]), fold(v[2])}; }
+ex fold(const ex& e) { return exact().reduce(e); }
 
 Transform rot_x(const ex& angle) {
   const auto [c0, s0] = cos_sin(angle);
@@ -59,33 +63,12 @@ Transform trans(const ex& x, const ex& y, const ex& z) {
   return t;
 }
 
-Mat3 transpose(const Mat3& m) {
-  Mat3 t;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) t[i][j] = m[j][i];
-  return t;
-}
-
-Mat3 mul(const Mat3& a, const Mat3& b) {
-  Mat3 out;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) out[i][j] = fold(a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j]);
-  return out;
-}
-
-Vec3 mul(const Mat3& a, const Vec3& v) {
-  return {fold(a[0][0] * v[0] + a[0][1] * v[1] + a[0][2] * v[2]),
-          fold(a[1][0] * v[0] + a[1][1] * v[1] + a[1][2] * v[2]),
-          fold(a[2][0] * v[0] + a[2][1] * v[1] + a[2][2] * v[2])};
-}
-
 /// The link of one DH row (given in its own frame) as seen from a frame `t` maps it into:
 /// COM c' = R c + p, inertia about the new origin R I_c R^T + m (|c'|^2 1 - c' c'^T).
 BodyInertia move_inertia(const ex& mass, const Vec3& com, const Mat3& inertia_com,
                          const Transform& t) {
-  const Vec3 rc = mul(t.R, com);
-  const Vec3 c = fold(Vec3{rc[0] + t.p[0], rc[1] + t.p[1], rc[2] + t.p[2]});
-  const Mat3 rotated = mul(mul(t.R, inertia_com), transpose(t.R));
+  const Vec3 c = exact().add(exact().mul(t.R, com), t.p);
+  const Mat3 rotated = exact().mul(exact().mul(t.R, inertia_com), transpose(t.R));
   BodyInertia b;
   b.mass = mass;
   const ex cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
@@ -192,13 +175,10 @@ std::pair<ex, ex> cos_sin(const ex& angle) {
   }
 }
 
-Transform identity_transform() {
-  return {{Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}, Vec3{0, 0, 0}};
-}
+Transform identity_transform() { return {identity3(), Vec3{0, 0, 0}}; }
 
 Transform compose(const Transform& a, const Transform& b) {
-  const Vec3 rp = mul(a.R, b.p);
-  return {mul(a.R, b.R), fold(Vec3{rp[0] + a.p[0], rp[1] + a.p[1], rp[2] + a.p[2]})};
+  return {exact().mul(a.R, b.R), exact().add(exact().mul(a.R, b.p), a.p)};
 }
 
 ex to_ginac(const Expr& e, const std::map<std::string, GiNaC::symbol>& params) {

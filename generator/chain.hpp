@@ -1,5 +1,5 @@
 // A Model as a chain of joint frames with exact symbolic constants: the form every
-// derivation in derive.cpp works on.
+// algorithm of algorithms.hpp works on.
 //
 // Both DH conventions reduce to one chain. Body k (one per joint variable) has a joint
 // frame whose z axis is the joint axis and whose origin lies on it; it is reached from the
@@ -15,15 +15,12 @@
 
 #include <ginac/ginac.h>
 
-#include <array>
 #include <vector>
 
 #include "model.hpp"
+#include "symbolic.hpp"
 
 namespace dhgen {
-
-using Vec3 = std::array<GiNaC::ex, 3>;
-using Mat3 = std::array<Vec3, 3>;  // rows
 
 /// A rigid transform: x_parent = R x_child + p.
 struct Transform {

@@ -24,6 +24,12 @@ bool is_trig(const ex& e) {
 
 }  // namespace
 
+SymbolSet symbols_of(const ex& e) {
+  SymbolSet out;
+  collect_symbols(e, out);
+  return out;
+}
+
 bool is_trivial(const ex& e) {
   if (GiNaC::is_a<GiNaC::numeric>(e) || GiNaC::is_a<GiNaC::symbol>(e) || is_trig(e)) return true;
   if (GiNaC::is_a<GiNaC::mul>(e) && e.nops() == 2) {
@@ -57,30 +63,6 @@ Program eliminate_dead_code(const Program& p) {
     kept.push_back(*it);
   }
   return Program{std::vector<Temp>(kept.rbegin(), kept.rend()), p.outputs};
-}
-
-std::vector<ex> differentiate(const Program& p, const GiNaC::exmap& seeds, Recorder& rec) {
-  std::map<ex, ex, GiNaC::ex_is_less> derivative(seeds.begin(), seeds.end());
-  // d/dx f(s_1, ..., s_k) = sum_j (df/ds_j) (ds_j/dx) over the symbols f uses; trig calls
-  // of joint angles are differentiated by GiNaC's chain rule through their argument.
-  const auto total = [&](const ex& value) {
-    SymbolSet used;
-    collect_symbols(value, used);
-    ex sum = 0;
-    for (const ex& s : used) {
-      auto it = derivative.find(s);
-      if (it == derivative.end() || it->second.is_zero()) continue;
-      sum += value.diff(GiNaC::ex_to<GiNaC::symbol>(s)) * it->second;
-    }
-    return sum.expand();
-  };
-  for (const Temp& t : p.temps) {
-    const ex d = rec.intern(total(t.value));
-    if (!d.is_zero()) derivative[t.name] = d;
-  }
-  std::vector<ex> out;
-  for (const ex& o : p.outputs) out.push_back(rec.intern(total(o)));
-  return out;
 }
 
 }  // namespace dhgen

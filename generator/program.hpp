@@ -1,14 +1,15 @@
 // A kernel as straight-line code: a list of temporaries and the outputs that use them.
 //
 // Derivation records every non-trivial intermediate quantity as a temporary while it
-// derives (as SymPyBotics does), so expressions stay small: a temporary's definition uses
-// only earlier temporaries, the kernel's input symbols and sin/cos of joint angles. The
-// stages after derivation (simplification, CSE, printing) work on this plain data.
+// derives (as SymPyBotics does, through a CSE policy: policy.hpp), so expressions stay small:
+// a temporary's definition uses only earlier temporaries, the kernel's input symbols and
+// sin/cos of joint angles. Printing (printer.hpp) works on this plain data.
 #pragma once
 
 #include <ginac/ginac.h>
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -47,9 +48,7 @@ bool is_trivial(const GiNaC::ex& e);
 /// Keeps only the temporaries the outputs need, in their order.
 Program eliminate_dead_code(const Program& p);
 
-/// Forward-mode derivative of the outputs: `seeds` maps each input symbol to its
-/// derivative (e.g. q_i -> qd_i for a time derivative, q_j -> 1 for d/dq_j). Temporaries of
-/// the derivative are recorded in `rec` after those of `p`, which `rec` must already hold.
-std::vector<GiNaC::ex> differentiate(const Program& p, const GiNaC::exmap& seeds, Recorder& rec);
+/// The symbols `e` uses (inputs and temporaries), in GiNaC's canonical order.
+std::set<GiNaC::ex, GiNaC::ex_is_less> symbols_of(const GiNaC::ex& e);
 
 }  // namespace dhgen

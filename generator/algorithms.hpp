@@ -1,0 +1,100 @@
+// The algorithms of the derivation, one per file, over exact symbolic values:
+//   kinematics.cpp            poses of the joint frames, DH frames, Jacobians
+//   newton_euler.cpp          recursive Newton-Euler inverse dynamics
+//   composite_rigid_body.cpp  mass matrix (composite-rigid-body algorithm)
+//   christoffel.cpp           Coriolis matrix from the derivatives of M
+//   energy.cpp                kinetic and potential energy, gravity torque
+// Every algorithm takes a Derivation: the chain (chain.hpp) and the algebra through whose
+// policy (policy.hpp) every formed quantity goes. With the CSE policy of the generated code
+// each non-trivial vector component becomes a temporary as soon as it is formed, which keeps
+// the PUMA 560's mass matrix at a few hundred operations instead of ~17,000 expanded terms.
+//
+// Dynamics run link by link in the joint frames of chain.hpp (Craig's Newton-Euler, the
+// composite-rigid-body algorithm); base-frame kinematics accumulate the angles of
+// consecutive parallel joints, so that cos(q2 + q3) appears instead of products of sines.
+#pragma once
+
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "chain.hpp"
+#include "policy.hpp"
+#include "symbolic.hpp"
+
+namespace dhgen {
+
+/// One derivation: a chain, the algebra (and so the policy) it derives with, and the frame
+/// changes between consecutive joint frames that every algorithm uses.
+class Derivation {
+ public:
+  Derivation(const Chain& chain, Policy& policy) : chain(chain), alg(policy) {}
+
+  const Chain& chain;
+  Algebra alg;
+
+  int n() const { return static_cast<int>(chain.bodies.size()); }
+  const Body& body(int k) const { return chain.bodies[k]; }
+  bool revolute(int k) const { return body(k).joint == JointType::revolute; }
+  const Inputs& in() const { return chain.in; }
+  /// -g, the base acceleration that stands for gravity.
+  Vec3 minus_gravity() const { return {-chain.gravity[0], -chain.gravity[1], -chain.gravity[2]}; }
+
+  /// Origin of joint frame k in its parent joint frame (pre.p, plus q_k along the axis for a
+  /// prismatic joint).
+  Vec3 offset(int k);
+  /// Parent joint-frame coordinates -> joint frame k: Rot_z(angle)^T pre.R^T v.
+  Vec3 to_child(int k, const Vec3& v);
+  /// Joint frame k -> parent joint-frame coordinates: pre.R Rot_z(angle) v.
+  Vec3 to_parent(int k, const Vec3& v);
+};
+
+// ---- kinematics.cpp ---------------------------------------------------------------------
+
+/// Pose of every joint frame in the base: origin o_k, axis z_k, rotation R_k.
+struct Poses {
+  std::vector<Vec3> origin, axis;
+  std::vector<Vec3> step;  // origin[k] - origin[k-1] (origin[-1] = base origin)
+  std::vector<Mat3> rotation;
+};
+Poses joint_poses(Derivation& d);
+/// Pose (position, rotation) of DH frame `f` in the base.
+std::pair<Vec3, Mat3> frame_pose(Derivation& d, const Poses& poses, int f);
+/// Geometric Jacobian of the end point, one column [v; w] (6) per joint.
+std::vector<std::array<GiNaC::ex, 6>> geometric_jacobian(Derivation& d, const Poses& poses);
+/// The task rows of the geometric Jacobian, column-major m x n.
+std::vector<GiNaC::ex> task_jacobian(Derivation& d, const Poses& poses);
+
+// ---- newton_euler.cpp -------------------------------------------------------------------
+
+/// Which terms a Newton-Euler pass includes (all of them: inverse dynamics; none but
+/// `velocity`: the Coriolis and centrifugal torques C qd; none but `gravity`: g).
+struct NewtonEulerTerms {
+  bool velocity = true;      // qd
+  bool acceleration = true;  // qdd
+  bool gravity = true;       // the base acceleration -g
+};
+/// Joint torques tau (n) of the recursive Newton-Euler algorithm with the given terms.
+std::vector<GiNaC::ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms);
+
+// ---- composite_rigid_body.cpp -----------------------------------------------------------
+
+/// Joint-space inertia matrix M(q), column-major n x n.
+std::vector<GiNaC::ex> mass_matrix(Derivation& d);
+
+// ---- christoffel.cpp --------------------------------------------------------------------
+
+/// Coriolis matrix C(q, qd) in Christoffel form from the program of M (computed with the
+/// same derivation's policy), column-major n x n.
+std::vector<GiNaC::ex> coriolis_matrix(Derivation& d, const Program& mass_matrix);
+
+// ---- energy.cpp -------------------------------------------------------------------------
+
+/// Kinetic energy T(q, qd).
+GiNaC::ex kinetic_energy(Derivation& d);
+/// Potential energy V(q) of gravity.
+GiNaC::ex potential_energy(Derivation& d, const Poses& poses);
+/// Gravity torque g = dV/dq (n), from composite first moments.
+std::vector<GiNaC::ex> gravity_torque(Derivation& d);
+
+}  // namespace dhgen

@@ -1,0 +1,47 @@
+#include "policy.hpp"
+
+#include <string>
+
+#include "simplify.hpp"
+
+namespace dhgen {
+
+using GiNaC::ex;
+
+ex Policy::keep(const ex& e) {
+  if (cse_) return recorder_.intern(e);
+  if (max_size_ > 0 && expression_size(e) > max_size_)
+    throw ClosedFormTooLarge("a closed form exceeds " + std::to_string(max_size_) + " nodes");
+  return e;
+}
+
+ex Policy::reduce(const ex& e) {
+  const ex expanded = e.expand();
+  return keep(trig_ ? simplify_trig(expanded) : expanded);
+}
+
+ex Policy::record(const ex& e) { return keep(e.expand()); }
+
+std::vector<ex> differentiate(const Program& p, const GiNaC::exmap& seeds, Policy& policy) {
+  std::map<ex, ex, GiNaC::ex_is_less> derivative(seeds.begin(), seeds.end());
+  // d/dx f(s_1, ..., s_k) = sum_j (df/ds_j) (ds_j/dx) over the symbols f uses; trig calls
+  // of joint angles are differentiated by GiNaC's chain rule through their argument.
+  const auto total = [&](const ex& value) {
+    ex sum = 0;
+    for (const ex& s : symbols_of(value)) {
+      auto it = derivative.find(s);
+      if (it == derivative.end() || it->second.is_zero()) continue;
+      sum += value.diff(GiNaC::ex_to<GiNaC::symbol>(s)) * it->second;
+    }
+    return sum;
+  };
+  for (const Temp& t : p.temps) {
+    const ex d = policy.record(total(t.value));
+    if (!d.is_zero()) derivative[t.name] = d;
+  }
+  std::vector<ex> out;
+  for (const ex& o : p.outputs) out.push_back(policy.record(total(o)));
+  return out;
+}
+
+}  // namespace dhgen

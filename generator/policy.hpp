@@ -1,0 +1,60 @@
+// The reduction policy: what happens to every expression an algorithm forms.
+//
+// The derivation (algorithms.hpp) never decides by itself whether an intermediate quantity is
+// expanded, simplified or shared: it hands each one to the Policy it was given, as SymPyBotics
+// passes its subexpression collector into its Newton-Euler generator. The same derivation
+// then gives the straight-line programs of the generated code (cse_trig), plain expanded
+// values (identity, as the chain builder uses) or per-entry closed forms for LaTeX
+// (closed_form), docs/design.md (Stages).
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <cstddef>
+#include <stdexcept>
+#include <vector>
+
+#include "program.hpp"
+
+namespace dhgen {
+
+/// Thrown by a closed_form policy when an expression grows past its size limit.
+struct ClosedFormTooLarge : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Policy {
+ public:
+  /// Expanded, nothing else (exact constants, the chain builder).
+  static Policy identity() { return Policy(false, false, 0); }
+  /// Expanded and recorded as temporaries (common subexpressions shared as they appear).
+  static Policy cse() { return Policy(true, false, 0); }
+  /// Expanded, trigonometrically simplified (simplify.hpp) and recorded: the generated code.
+  static Policy cse_trig() { return Policy(true, true, 0); }
+  /// Expanded and trigonometrically simplified, never recorded: every value is a closed form
+  /// in the inputs. Throws ClosedFormTooLarge once a value has more than `max_size` nodes.
+  static Policy closed_form(std::size_t max_size) { return Policy(false, true, max_size); }
+
+  /// An intermediate quantity as the policy keeps it.
+  GiNaC::ex reduce(const GiNaC::ex& e);
+  /// An expanded derivative (differentiate): recorded, but not simplified again.
+  GiNaC::ex record(const GiNaC::ex& e);
+  /// The program computing `outputs` from the temporaries recorded so far (none without CSE).
+  Program program(const std::vector<GiNaC::ex>& outputs) const { return recorder_.program(outputs); }
+
+ private:
+  Policy(bool cse, bool trig, std::size_t max_size) : cse_(cse), trig_(trig), max_size_(max_size) {}
+  GiNaC::ex keep(const GiNaC::ex& e);
+
+  bool cse_, trig_;
+  std::size_t max_size_;  // 0: unbounded
+  Recorder recorder_;
+};
+
+/// Forward-mode derivative of the outputs: `seeds` maps each input symbol to its derivative
+/// (e.g. q_i -> qd_i for a time derivative, q_j -> 1 for d/dq_j). Each derivative of a
+/// temporary goes through policy.record, so with CSE the temporaries of the derivative are
+/// recorded after those of `p`, which the policy must already hold.
+std::vector<GiNaC::ex> differentiate(const Program& p, const GiNaC::exmap& seeds, Policy& policy);
+
+}  // namespace dhgen
