@@ -14,8 +14,10 @@ using nlohmann::json;
 int run_generate(const std::string& robot, const std::string& out_dir, bool latex, bool as_json,
                  bool quiet) {
   const Model model = load(robot, true);
-  const Generated g = generate(model);
+  const Generated g = generate(model, {latex});
   write_generated(g, out_dir, latex);
+  if (!quiet)
+    for (const std::string& note : g.notes) std::cerr << "note: " << note << "\n";
   if (as_json) {
     json kernels = json::object();
     for (const auto& k : g.kernels)

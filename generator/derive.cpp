@@ -60,6 +60,8 @@ std::vector<ex> inverse_dynamics(Derivation& d) { return newton_euler(d, NewtonE
 struct Recipe {
   const char* name;
   const char* summary;
+  const char* symbol;  // in comments of the generated code (as Kernels' wrappers: M, C, J)
+  const char* tex;     // in LaTeX
   bool uses_qd, uses_qdd;
   std::function<std::pair<int, int>(const Chain&)> shape;  // rows, cols
   std::function<std::vector<ex>(Derivation&)> outputs;
@@ -75,38 +77,52 @@ const std::vector<Recipe>& recipes() {
   const auto square = [](const Chain& c) { return Shape{dof(c), dof(c)}; };
   const auto task_by_dof = [](const Chain& c) { return Shape{task(c), dof(c)}; };
   static const std::vector<Recipe> list = {
-      {"fk", "end point position (3) and orientation (3x3)", false, false,
+      {"fk", "end point position (3) and orientation (3x3)", "fk", "\\mathrm{fk}", false, false,
        [](const Chain&) { return Shape{12, 1}; }, fk},
-      {"frames", "every DH frame: position (3) and rotation (3x3)", false, false,
+      {"frames", "every DH frame: position (3) and rotation (3x3)", "frames", "F", false, false,
        [](const Chain& c) { return Shape{12, static_cast<int>(c.frames.size())}; }, frames},
-      {"jacobian", "task-row position Jacobian du/dq", false, false, task_by_dof, jacobian},
-      {"jacobian_geometric", "geometric Jacobian [v; w] of the end point", false, false,
+      {"jacobian", "task-row position Jacobian du/dq", "J", "J", false, false, task_by_dof, jacobian},
+      {"jacobian_geometric", "geometric Jacobian [v; w] of the end point",
+       "Jgeo", "J^{\\mathrm{geo}}", false, false,
        [](const Chain& c) { return Shape{6, dof(c)}; }, jacobian_geometric},
-      {"jacobian_dot", "time derivative of the task-row Jacobian", true, false, task_by_dof,
+      {"jacobian_dot", "time derivative of the task-row Jacobian", "Jdot", "\\dot J", true, false, task_by_dof,
        jacobian_dot},
-      {"mass_matrix", "joint-space inertia matrix M(q)", false, false, square, mass_matrix},
-      {"coriolis", "Coriolis matrix C(q, qd), Christoffel form", true, false, square, coriolis},
-      {"gravity", "gravity torque g(q) = dV/dq", false, false, vector, gravity_torque},
-      {"inverse_dynamics", "tau = M qdd + C qd + g (Newton-Euler)", true, true, vector,
+      {"mass_matrix", "joint-space inertia matrix M(q)", "M", "M", false, false, square, mass_matrix},
+      {"coriolis", "Coriolis matrix C(q, qd), Christoffel form", "C", "C", true, false, square, coriolis},
+      {"gravity", "gravity torque g(q) = dV/dq", "g", "g", false, false, vector, gravity_torque},
+      {"inverse_dynamics", "tau = M qdd + C qd + g (Newton-Euler)", "tau", "\\tau", true, true, vector,
        inverse_dynamics},
-      {"kinetic_energy", "kinetic energy T", true, false, scalar,
+      {"kinetic_energy", "kinetic energy T", "T", "T", true, false, scalar,
        [](Derivation& d) { return std::vector<ex>{kinetic_energy(d)}; }},
-      {"potential_energy", "potential energy V", false, false, scalar,
+      {"potential_energy", "potential energy V", "V", "V", false, false, scalar,
        [](Derivation& d) { return std::vector<ex>{potential_energy(d, joint_poses(d))}; }},
   };
   return list;
+}
+
+KernelProgram derive(const Chain& chain, const Recipe& r, Policy policy) {
+  Derivation d(chain, policy);
+  const std::vector<ex> outputs = r.outputs(d);
+  const auto [rows, cols] = r.shape(chain);
+  return {r.name, r.summary, r.symbol, r.tex, r.uses_qd, r.uses_qdd, rows, cols, policy.program(outputs)};
 }
 
 }  // namespace
 
 std::vector<KernelProgram> derive_kernels(const Chain& chain) {
   std::vector<KernelProgram> out;
+  for (const Recipe& r : recipes()) out.push_back(derive(chain, r, Policy::cse_trig()));
+  return out;
+}
+
+ClosedForms derive_closed_forms(const Chain& chain, std::size_t max_size) {
+  ClosedForms out;
   for (const Recipe& r : recipes()) {
-    Policy policy = Policy::cse_trig();
-    Derivation d(chain, policy);
-    const std::vector<ex> outputs = r.outputs(d);
-    const auto [rows, cols] = r.shape(chain);
-    out.push_back({r.name, r.summary, r.uses_qd, r.uses_qdd, rows, cols, policy.program(outputs)});
+    try {
+      out.kernels.push_back(derive(chain, r, Policy::closed_form(max_size)));
+    } catch (const ClosedFormTooLarge&) {
+      out.too_large.push_back(r.name);
+    }
   }
   return out;
 }

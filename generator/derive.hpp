@@ -14,12 +14,24 @@ namespace dhgen {
 struct KernelProgram {
   std::string name;                 // as in kernel_names()
   std::string summary;              // one line: what it computes
+  std::string symbol;               // name of the output in comments (M, g, tau, ...)
+  std::string tex;                  // and in LaTeX (M, g, \tau, ...)
   bool uses_qd = false, uses_qdd = false;
   int rows = 0, cols = 0;
   Program program;
 };
 
-/// Every kernel of kernel_names(), in that order.
+/// Every kernel of kernel_names(), in that order, derived with the generated code's policy
+/// (CSE + trigonometric simplification, policy.hpp).
 std::vector<KernelProgram> derive_kernels(const Chain& chain);
+
+/// The same derivation without CSE: programs without temporaries whose outputs are closed
+/// forms in the inputs. A kernel one of whose values outgrows `max_size` expression nodes
+/// is left out and named in `too_large`.
+struct ClosedForms {
+  std::vector<KernelProgram> kernels;
+  std::vector<std::string> too_large;
+};
+ClosedForms derive_closed_forms(const Chain& chain, std::size_t max_size);
 
 }  // namespace dhgen

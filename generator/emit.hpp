@@ -19,14 +19,22 @@ struct Generated {
   std::string robot;
   std::string header;  // <robot>.hpp
   std::string source;  // <robot>.cpp
-  std::string latex;   // <robot>.tex
+  std::string latex;   // <robot>.tex (when GenerateOptions::latex)
+  std::vector<std::string> notes;  // what the user should know (a LaTeX fallback)
   std::vector<KernelSummary> kernels;
   double seconds = 0;  // wall time of derivation, simplification and printing
 };
 
+struct GenerateOptions {
+  bool latex = false;  // also the LaTeX document
+  /// Largest closed form (expression nodes of one value) the LaTeX document writes out; a
+  /// kernel with larger ones is written as its program of intermediate quantities.
+  std::size_t closed_form_limit = 400;
+};
+
 /// Derives, simplifies and prints every kernel of `model`. Deterministic: the same model
 /// file gives byte-identical output.
-Generated generate(const Model& model);
+Generated generate(const Model& model, const GenerateOptions& options = {});
 
 /// How many times generate() has run in this process: the kernel cache's tests check with it
 /// that a cache hit generates nothing.

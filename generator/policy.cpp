@@ -20,7 +20,7 @@ ex Policy::reduce(const ex& e) {
   return keep(trig_ ? simplify_trig(expanded) : expanded);
 }
 
-ex Policy::record(const ex& e) { return keep(e.expand()); }
+ex Policy::record(const ex& e) { return cse_ ? keep(e.expand()) : reduce(e); }
 
 std::vector<ex> differentiate(const Program& p, const GiNaC::exmap& seeds, Policy& policy) {
   std::map<ex, ex, GiNaC::ex_is_less> derivative(seeds.begin(), seeds.end());

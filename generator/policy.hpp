@@ -37,7 +37,8 @@ class Policy {
 
   /// An intermediate quantity as the policy keeps it.
   GiNaC::ex reduce(const GiNaC::ex& e);
-  /// An expanded derivative (differentiate): recorded, but not simplified again.
+  /// A derivative (differentiate): with CSE expanded and recorded but not simplified again
+  /// (it is formed from simplified values); without, reduced.
   GiNaC::ex record(const GiNaC::ex& e);
   /// The program computing `outputs` from the temporaries recorded so far (none without CSE).
   Program program(const std::vector<GiNaC::ex>& outputs) const { return recorder_.program(outputs); }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <set>
+#include <sstream>
 
 namespace dhgen {
 
@@ -46,20 +47,41 @@ bool is_constant(const ex& e) {
   return true;
 }
 
+bool is_trig(const ex& e) {
+  return GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
+}
+
 bool is_negative_number(const ex& e) {
   return GiNaC::is_a<GiNaC::numeric>(e) && to_double(e) < 0;
 }
 
-/// A product's numeric coefficient and its other factors.
-std::pair<double, std::vector<ex>> split_product(const ex& e) {
+/// A product's constant coefficient (exact, and as the product of its factors' doubles) and
+/// its other factors.
+struct Product {
+  ex exact = 1;
   double coeff = 1.0;
   std::vector<ex> factors;
-  if (!GiNaC::is_a<GiNaC::mul>(e)) return {coeff, {e}};
+};
+Product split_product(const ex& e) {
+  if (!GiNaC::is_a<GiNaC::mul>(e)) return {1, 1.0, {e}};
+  Product out;
   for (std::size_t i = 0; i < e.nops(); ++i) {
-    if (is_constant(e.op(i))) coeff *= to_double(e.op(i));
-    else factors.push_back(e.op(i));
+    if (is_constant(e.op(i))) {
+      out.exact *= e.op(i);
+      out.coeff *= to_double(e.op(i));
+    } else {
+      out.factors.push_back(e.op(i));
+    }
   }
-  return {coeff, factors};
+  return out;
+}
+
+/// Whether the exact rational `r` has a finite decimal expansion (its denominator is 2^a 5^b).
+bool is_decimal(const GiNaC::numeric& r) {
+  GiNaC::numeric d = r.denom();
+  for (const int p : {2, 5})
+    while (GiNaC::irem(d, p).is_zero()) d = d / p;
+  return d.is_equal(1);
 }
 
 /// s23/c23 name sin/cos(q[1] + q[2]) (1-based joints); other angles are numbered n0, n1, ...
@@ -83,42 +105,76 @@ std::string angle_suffix(const ex& angle, const std::vector<GiNaC::symbol>& join
 
 }  // namespace
 
-std::string Printer::print(const ex& e) {
-  if (is_constant(e)) return double_literal(to_double(e));
-  if (auto it = names_.find(e); it != names_.end()) return it->second;
+Printer::Text Printer::node(const ex& e) {
+  if (is_constant(e)) {
+    const std::string text = number(e);
+    return {text, text[0] == '-' ? sum : atom};
+  }
+  if (auto it = names_.find(e); it != names_.end()) return {it->second, atom};
   if (GiNaC::is_a<GiNaC::add>(e)) return print_add(e);
   if (GiNaC::is_a<GiNaC::mul>(e)) return print_mul(e);
   if (GiNaC::is_a<GiNaC::power>(e)) return print_power(e);
+  if (syntax_ == Syntax::latex && is_trig(e)) return print_call(e);
   throw std::logic_error(std::string("cannot print ") + GiNaC::ex_to<GiNaC::basic>(e).class_name() +
                          " in generated code");
 }
 
-std::string Printer::print_add(const ex& e) {
-  // Each term as (negative?, text of its magnitude), sorted by text for a stable order.
-  std::vector<std::pair<std::string, bool>> terms;
-  for (std::size_t i = 0; i < e.nops(); ++i) {
-    const ex& t = e.op(i);
-    const auto [coeff, factors] = split_product(t);
-    const bool negative = coeff < 0;
-    terms.emplace_back(print(negative ? ex(-t) : t), negative);
+std::string Printer::number(const ex& value) const {
+  const std::string text = double_literal(to_double(value));
+  if (syntax_ == Syntax::cpp) return text;
+  // In LaTeX: a rational exactly (1/3 as \frac{1}{3}), other constants as decimals without
+  // a trailing .0 and with a power of ten (2.5e-05 as 2.5 \cdot 10^{-5}).
+  if (GiNaC::is_a<GiNaC::numeric>(value) && GiNaC::ex_to<GiNaC::numeric>(value).is_rational() &&
+      !is_decimal(GiNaC::ex_to<GiNaC::numeric>(value))) {
+    const GiNaC::numeric r = GiNaC::ex_to<GiNaC::numeric>(value);
+    const std::string sign = r.is_negative() ? "-" : "";
+    std::ostringstream os;
+    os << sign << "\\frac{" << GiNaC::abs(r.numer()) << "}{" << r.denom() << "}";
+    return os.str();
   }
-  std::sort(terms.begin(), terms.end(), [](const auto& a, const auto& b) {
-    if (a.second != b.second) return !a.second;  // positive terms first
-    return a.first < b.first;
-  });
-  ops_.add += static_cast<int>(terms.size()) - 1;
-  std::string out = terms[0].second ? "-" + terms[0].first : terms[0].first;
-  for (std::size_t i = 1; i < terms.size(); ++i)
-    out += (terms[i].second ? " - " : " + ") + terms[i].first;
-  return "(" + out + ")";
+  const std::size_t e = text.find('e');
+  const std::string mantissa = text.substr(0, e);
+  const std::string digits = mantissa.size() > 2 && mantissa.compare(mantissa.size() - 2, 2, ".0") == 0
+                                 ? mantissa.substr(0, mantissa.size() - 2)
+                                 : mantissa;
+  if (e == std::string::npos) return digits;
+  return digits + " \\cdot 10^{" + std::to_string(std::stoi(text.substr(e + 1))) + "}";
 }
 
-std::string Printer::print_mul(const ex& e) {
-  const auto [coeff, factors] = split_product(e);
+Printer::Text Printer::print_add(const ex& e) {
+  // Each term as (sort key, text of its magnitude, negative?), positive terms first, then by
+  // key: the text, with a grouped product in its parentheses (as it reads inside a product).
+  struct Term {
+    std::string key, text;
+    bool negative;
+  };
+  std::vector<Term> terms;
+  for (std::size_t i = 0; i < e.nops(); ++i) {
+    const ex& t = e.op(i);
+    const bool negative = split_product(t).coeff < 0;
+    const Text magnitude = node(negative ? ex(-t) : t);
+    const bool wrap = magnitude.precedence == grouped;
+    terms.push_back({wrap ? "(" + magnitude.text + ")" : magnitude.text, magnitude.text, negative});
+  }
+  std::sort(terms.begin(), terms.end(), [](const Term& a, const Term& b) {
+    if (a.negative != b.negative) return !a.negative;
+    return a.key < b.key;
+  });
+  ops_.add += static_cast<int>(terms.size()) - 1;
+  std::string out = terms[0].negative ? "-" + terms[0].text : terms[0].text;
+  for (std::size_t i = 1; i < terms.size(); ++i)
+    out += (terms[i].negative ? " - " : " + ") + terms[i].text;
+  return {out, sum};
+}
+
+Printer::Text Printer::print_mul(const ex& e) {
+  const Product split = split_product(e);
+  const double coeff = split.coeff;
   std::vector<std::string> numerators, denominators;
-  for (const ex& f : factors) {
+  for (const ex& f : split.factors) {
     if (GiNaC::is_a<GiNaC::power>(f) && is_negative_number(f.op(1))) {
-      denominators.push_back(factor(GiNaC::pow(f.op(0), -f.op(1))));
+      const ex inverse = GiNaC::pow(f.op(0), -f.op(1));
+      denominators.push_back(syntax_ == Syntax::cpp ? factor(inverse) : print(inverse));
     } else {
       numerators.push_back(factor(f));
     }
@@ -126,58 +182,63 @@ std::string Printer::print_mul(const ex& e) {
   std::sort(numerators.begin(), numerators.end());
   std::sort(denominators.begin(), denominators.end());
   const double magnitude = std::abs(coeff);
-  if (magnitude != 1.0 || numerators.empty()) numerators.insert(numerators.begin(), double_literal(magnitude));
-  std::string out;
-  for (std::size_t i = 0; i < numerators.size(); ++i) out += (i ? "*" : "") + numerators[i];
-  for (const std::string& d : denominators) out += "/" + d;
+  if (magnitude != 1.0 || numerators.empty())
+    numerators.insert(numerators.begin(), syntax_ == Syntax::cpp ? double_literal(magnitude)
+                                                                 : number(GiNaC::abs(split.exact)));
   ops_.mul += static_cast<int>(numerators.size() + denominators.size()) - 1;
-  return coeff < 0 ? "(-" + out + ")" : out;
+  const char* times = syntax_ == Syntax::cpp ? "*" : " ";
+  std::string out;
+  for (std::size_t i = 0; i < numerators.size(); ++i) out += (i ? times : "") + numerators[i];
+  if (syntax_ == Syntax::cpp) {
+    for (const std::string& d : denominators) out += "/" + d;
+  } else if (!denominators.empty()) {
+    std::string below;
+    for (std::size_t i = 0; i < denominators.size(); ++i) below += (i ? " " : "") + denominators[i];
+    out = "\\frac{" + out + "}{" + below + "}";
+  }
+  return coeff < 0 ? Text{"-" + out, sum} : Text{out, product};
 }
 
-std::string Printer::print_power(const ex& e) {
+Printer::Text Printer::print_power(const ex& e) {
   const ex& base = e.op(0);
   const ex& exponent = e.op(1);
+  const bool cpp = syntax_ == Syntax::cpp;
   if (exponent.is_equal(GiNaC::numeric(1, 2))) {
     ops_.calls += 1;
-    return "std::sqrt(" + print(base) + ")";
+    return {cpp ? "std::sqrt(" + print(base) + ")" : "\\sqrt{" + print(base) + "}", atom};
   }
   if (GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::ex_to<GiNaC::numeric>(exponent).is_integer()) {
     const int n = GiNaC::ex_to<GiNaC::numeric>(exponent).to_int();
     if (n > 0) {
       const std::string b = factor(base);
+      ops_.mul += n - 1;
+      if (!cpp) return {b + "^{" + std::to_string(n) + "}", atom};
       std::string out = b;
       for (int i = 1; i < n; ++i) out += "*" + b;
-      ops_.mul += n - 1;
-      return "(" + out + ")";
+      return {out, grouped};
     }
-    const std::string inverse = factor(GiNaC::pow(base, -n));
     ops_.mul += 1;
-    return "(1.0/" + inverse + ")";
+    if (!cpp) return {"\\frac{1}{" + print(GiNaC::pow(base, -n)) + "}", atom};
+    return {"1.0/" + factor(GiNaC::pow(base, -n)), grouped};
   }
   ops_.calls += 1;
-  return "std::pow(" + print(base) + ", " + print(exponent) + ")";
+  if (!cpp) return {"{" + factor(base) + "}^{" + print(exponent) + "}", atom};
+  return {"std::pow(" + print(base) + ", " + print(exponent) + ")", atom};
+}
+
+Printer::Text Printer::print_call(const ex& e) {
+  const bool sine = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
+  return {std::string(sine ? "\\sin" : "\\cos") + "(" + print(e.op(0)) + ")", atom};
 }
 
 std::string Printer::factor(const ex& e) {
-  const std::string text = print(e);
-  const bool product = GiNaC::is_a<GiNaC::mul>(e) && names_.count(e) == 0;
-  return product && text[0] != '(' ? "(" + text + ")" : text;
-}
-
-std::string Printer::statement(const ex& e) {
-  const std::string text = print(e);
-  if (text.front() != '(') return text;
-  // Drop the outer parentheses only if they enclose the whole text.
-  int depth = 0;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    depth += text[i] == '(' ? 1 : text[i] == ')' ? -1 : 0;
-    if (depth == 0 && i + 1 < text.size()) return text;
-  }
-  return text.substr(1, text.size() - 2);
+  const Text t = node(e);
+  return t.precedence == atom ? t.text : "(" + t.text + ")";
 }
 
 PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
-                           const std::vector<GiNaC::symbol>& joint_angles) {
+                           const std::vector<GiNaC::symbol>& joint_angles, int rows,
+                           const std::string& matrix_name) {
   NameMap names = inputs;
   PrintedKernel out;
 
@@ -187,7 +248,7 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   std::set<ex, GiNaC::ex_is_less> seen, used;
   const auto find_trig = [&](const ex& e) {
     for (GiNaC::const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
-      if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(*it) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(*it)) {
+      if (is_trig(*it)) {
         if (is_constant(it->op(0))) continue;
         used.insert(*it);
         if (seen.insert(it->op(0)).second) angles.push_back(it->op(0));
@@ -198,7 +259,7 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   // GiNaC orders terms by hash values that change from build to build: sort by text.
   Printer angle_printer(names);
   std::vector<std::pair<std::string, ex>> by_text;
-  for (const ex& angle : angles) by_text.emplace_back(Printer(names).statement(angle), angle);
+  for (const ex& angle : angles) by_text.emplace_back(Printer(names).print(angle), angle);
   std::sort(by_text.begin(), by_text.end(), [](const auto& a, const auto& b) {
     return a.first.size() != b.first.size() ? a.first.size() < b.first.size() : a.first < b.first;
   });
@@ -207,7 +268,7 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   int generic = 0;
   for (const ex& angle : angles) {
     const std::string suffix = angle_suffix(angle, joint_angles, generic);
-    const std::string arg = angle_printer.statement(angle);
+    const std::string arg = angle_printer.print(angle);
     const std::pair<ex, std::string> functions[] = {{GiNaC::sin(angle), "sin"}, {GiNaC::cos(angle), "cos"}};
     for (const auto& [fn, call] : functions) {
       if (used.count(fn) == 0) continue;
@@ -222,11 +283,18 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   Printer printer(names);
   for (std::size_t i = 0; i < program.temps.size(); ++i) {
     const std::string name = "t" + std::to_string(i);
-    out.lines.push_back("const double " + name + " = " + printer.statement(program.temps[i].value) + ";");
+    out.lines.push_back("const double " + name + " = " + printer.print(program.temps[i].value) + ";");
     names[program.temps[i].name] = name;
   }
-  for (std::size_t i = 0; i < program.outputs.size(); ++i)
-    out.lines.push_back("out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) + ";");
+  const std::size_t size = program.outputs.size();
+  const bool matrix = rows > 1 && size > static_cast<std::size_t>(rows);
+  for (std::size_t i = 0; i < size; ++i) {
+    const std::string entry = matrix ? "  // " + matrix_name + "(" + std::to_string(i % rows) + ", " +
+                                           std::to_string(i / rows) + ")"
+                                     : "";
+    out.lines.push_back("out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) + ";" +
+                        entry);
+  }
   out.ops += printer.ops();
   return out;
 }

@@ -1,9 +1,13 @@
-// Printing: straight-line programs as C++ statements, with their operation counts.
+// Printing: expressions as C++ or LaTeX, straight-line programs as C++ statements with
+// their operation counts.
 //
-// The printed text and the counts come from one walk over each expression, so the counts in
-// the generated comments are exactly what the compiler is given. Operands are printed in a
-// fixed order (sorted by their text), so the output does not depend on GiNaC's internal
-// ordering of terms.
+// Parentheses come from operator precedence, not from scanning text: a sum inside a product
+// is parenthesised, a power written out as a product (x*x) or a reciprocal keeps its own
+// parentheses inside a product (they decide the order of evaluation), nothing else is. The
+// printed text and the counts come from one walk over each expression, so the counts in the
+// generated comments are exactly what the compiler is given. Operands are printed in a
+// fixed order (sorted by their text), because GiNaC orders them by hash values that change
+// from run to run (they mix in the address of each class's type name).
 #pragma once
 
 #include <ginac/ginac.h>
@@ -27,23 +31,36 @@ struct OpCount {
 
 using NameMap = std::map<GiNaC::ex, std::string, GiNaC::ex_is_less>;
 
-/// Prints GiNaC expressions as C++; symbols and sin/cos calls must be named in `names`.
+enum class Syntax { cpp, latex };
+
+/// Prints GiNaC expressions. In C++, symbols and sin/cos calls must be named in `names`; in
+/// LaTeX, symbols must be named and sin/cos are printed as \sin(...), \cos(...).
 class Printer {
  public:
-  explicit Printer(const NameMap& names) : names_(names) {}
-  /// C++ text of `e`; its operations are added to ops().
-  std::string print(const GiNaC::ex& e);
-  /// The same without the parentheses around a top-level sum.
-  std::string statement(const GiNaC::ex& e);
+  explicit Printer(const NameMap& names, Syntax syntax = Syntax::cpp)
+      : names_(names), syntax_(syntax) {}
+  /// Text of `e` as a whole expression; its operations are added to ops().
+  std::string print(const GiNaC::ex& e) { return node(e).text; }
   const OpCount& ops() const { return ops_; }
 
  private:
-  std::string print_add(const GiNaC::ex& e);
-  std::string print_mul(const GiNaC::ex& e);
-  std::string print_power(const GiNaC::ex& e);
-  std::string factor(const GiNaC::ex& e);  // parenthesised where a product needs it
+  // How tightly a printed node binds: a sum (or a negated term), a product, a grouped
+  // product (x*x, 1.0/x: a unit of evaluation), an atom (name, number, call).
+  enum Precedence { sum, product, grouped, atom };
+  struct Text {
+    std::string text;
+    Precedence precedence;
+  };
+  Text node(const GiNaC::ex& e);
+  Text print_add(const GiNaC::ex& e);
+  Text print_mul(const GiNaC::ex& e);
+  Text print_power(const GiNaC::ex& e);
+  Text print_call(const GiNaC::ex& e);
+  std::string number(const GiNaC::ex& value) const;
+  std::string factor(const GiNaC::ex& e);  // parenthesised unless an atom
 
   const NameMap& names_;
+  Syntax syntax_;
   OpCount ops_;
 };
 
@@ -51,12 +68,14 @@ class Printer {
 std::string double_literal(double value);
 
 /// A kernel's program as C++ statements: the sin/cos preamble, the temporaries, the
-/// assignments to out[0..]. `inputs` names the input symbols ("q[0]", "p[1]", ...).
+/// assignments to out[0..]; of a matrix (`rows` and the number of columns both above 1)
+/// each commented with the entry it is, as `matrix_name(row, col)` (0-based, as Eigen indexes). `inputs` names the input symbols ("q[0]", "p[1]", ...).
 struct PrintedKernel {
   std::vector<std::string> lines;
   OpCount ops;
 };
 PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
-                           const std::vector<GiNaC::symbol>& joint_angles);
+                           const std::vector<GiNaC::symbol>& joint_angles, int rows = 1,
+                           const std::string& matrix_name = "out");
 
 }  // namespace dhgen

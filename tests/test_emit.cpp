@@ -65,7 +65,7 @@ std::size_t first_unprintable(const std::string& text) {
 
 TEST(Emit, HostileFileNamesAndDescriptionsReachEveryFileAsPrintableAscii) {
   const std::string text = unbundled_model_text();
-  const Generated plain = generate(load_model_text(text, "/models/armx.yaml"));
+  const Generated plain = generate(load_model_text(text, "/models/armx.yaml"), {true});
   for (const Hostile& h : hostile_characters()) {
     SCOPED_TRACE("character shown as " + h.shown);
     // The character in the file's name and, where the loader lets it through, its description.
@@ -77,7 +77,7 @@ TEST(Emit, HostileFileNamesAndDescriptionsReachEveryFileAsPrintableAscii) {
       model = load_model_text(described, "/models/" + name);
     } catch (const ModelError&) {  // the loader rejects it in a description: fine too
     }
-    const Generated g = generate(model);
+    const Generated g = generate(model, {true});
     for (const auto& [file, content, reference] :
          {std::tuple{"hpp", &g.header, &plain.header}, std::tuple{"cpp", &g.source, &plain.source},
           std::tuple{"tex", &g.latex, &plain.latex}}) {
@@ -94,6 +94,35 @@ TEST(Emit, HostileFileNamesAndDescriptionsReachEveryFileAsPrintableAscii) {
       EXPECT_NE(g.header.find("// Bad" + h.shown + "Arm "), std::string::npos);
     }
   }
+}
+
+TEST(Emit, LatexGivesPerEntryClosedFormsWhereTheyStayReadable) {
+  // planar2r (uniform rods about their joints, docs/methods.md §2): M_22 = m2 l2^2 / 3,
+  // M_12 = M_21, g_2 = m2 g0 l2/2 cos(q1 + q2), here as the cos/sin products of the expansion.
+  const Generated planar = generate(load_model_text(test::read_text(test::robot_path("planar2r")),
+                                                    "planar2r.yaml"),
+                                    {true});
+  EXPECT_NE(planar.latex.find("M_{2,2} &= \\frac{1}{3} \\mathrm{l2}^{2} \\mathrm{m2}"), std::string::npos);
+  EXPECT_NE(planar.latex.find("M_{1,2} &= M_{2,1}"), std::string::npos);
+  EXPECT_NE(planar.latex.find("g_{2} &= 4.905 \\cos(q_{1}) \\cos(q_{2}) \\mathrm{l2} \\mathrm{m2} - "
+                              "4.905 \\mathrm{l2} \\mathrm{m2} \\sin(q_{1}) \\sin(q_{2})"),
+            std::string::npos);
+  EXPECT_EQ(planar.latex.find("t_{"), std::string::npos);  // no intermediate quantities at all
+  EXPECT_TRUE(planar.notes.empty());
+
+  // The PUMA 560's mass matrix is too large to read entry by entry: its program instead, said so.
+  const Generated puma = generate(load_model_text(test::read_text(test::robot_path("puma560")),
+                                                  "puma560.yaml"),
+                                  {true});
+  const std::size_t section = puma.latex.find("\\subsection*{mass\\_matrix");
+  ASSERT_NE(section, std::string::npos);
+  EXPECT_EQ(puma.latex.find("\\emph{The closed forms exceed 400 expression nodes", section),
+            puma.latex.find('\n', section) + 1);
+  EXPECT_NE(puma.latex.find("t_{0} &= ", section), std::string::npos);
+  EXPECT_NE(std::find_if(puma.notes.begin(), puma.notes.end(),
+                         [](const std::string& n) { return n.find("mass_matrix") != std::string::npos; }),
+            puma.notes.end());
+  EXPECT_NE(puma.latex.find("g_{1} &= 0"), std::string::npos);  // gravity stays a closed form
 }
 
 TEST(Emit, GenerateDoesNotFollowAPlantedTemporaryFile) {
@@ -121,11 +150,9 @@ TEST(Emit, GenerateDoesNotFollowAPlantedTemporaryFile) {
     const std::string reference = test::read_text(dir / "reference" / "armx" / file);
     EXPECT_FALSE(fs::is_symlink(dir / "out" / "armx" / file)) << file;
     EXPECT_GT(out.size(), 1000u) << file;
-    // The .tex's term order differs from run to run; its banner and size do not.
-    if (file == "armx.tex")
-      EXPECT_EQ(out.substr(0, out.find('\n')), reference.substr(0, reference.find('\n')));
-    else
-      EXPECT_EQ(out, reference) << file;
+    // Every file, the .tex too, is the same from run to run (each run a process of its own,
+    // so GiNaC's hash values, and its order of terms, differ between them).
+    EXPECT_EQ(out, reference) << file;
   }
   fs::remove_all(dir);
 }

@@ -29,7 +29,7 @@ void fk(const double* q, const double* p, double* out) {
   out[3] = c12;
   out[4] = s12;
   out[5] = 0.0;
-  out[6] = (-s12);
+  out[6] = -s12;
   out[7] = c12;
   out[8] = 0.0;
   out[9] = 0.0;
@@ -50,30 +50,30 @@ void frames(const double* q, const double* p, double* out) {
   const double t3 = p[1]*s12;
   const double t4 = t0 + t2;
   const double t5 = t1 + t3;
-  out[0] = t0;
-  out[1] = t1;
-  out[2] = 0.0;
-  out[3] = c1;
-  out[4] = s1;
-  out[5] = 0.0;
-  out[6] = (-s1);
-  out[7] = c1;
-  out[8] = 0.0;
-  out[9] = 0.0;
-  out[10] = 0.0;
-  out[11] = 1.0;
-  out[12] = t4;
-  out[13] = t5;
-  out[14] = 0.0;
-  out[15] = c12;
-  out[16] = s12;
-  out[17] = 0.0;
-  out[18] = (-s12);
-  out[19] = c12;
-  out[20] = 0.0;
-  out[21] = 0.0;
-  out[22] = 0.0;
-  out[23] = 1.0;
+  out[0] = t0;  // frames(0, 0)
+  out[1] = t1;  // frames(1, 0)
+  out[2] = 0.0;  // frames(2, 0)
+  out[3] = c1;  // frames(3, 0)
+  out[4] = s1;  // frames(4, 0)
+  out[5] = 0.0;  // frames(5, 0)
+  out[6] = -s1;  // frames(6, 0)
+  out[7] = c1;  // frames(7, 0)
+  out[8] = 0.0;  // frames(8, 0)
+  out[9] = 0.0;  // frames(9, 0)
+  out[10] = 0.0;  // frames(10, 0)
+  out[11] = 1.0;  // frames(11, 0)
+  out[12] = t4;  // frames(0, 1)
+  out[13] = t5;  // frames(1, 1)
+  out[14] = 0.0;  // frames(2, 1)
+  out[15] = c12;  // frames(3, 1)
+  out[16] = s12;  // frames(4, 1)
+  out[17] = 0.0;  // frames(5, 1)
+  out[18] = -s12;  // frames(6, 1)
+  out[19] = c12;  // frames(7, 1)
+  out[20] = 0.0;  // frames(8, 1)
+  out[21] = 0.0;  // frames(9, 1)
+  out[22] = 0.0;  // frames(10, 1)
+  out[23] = 1.0;  // frames(11, 1)
 }
 
 // task-row position Jacobian du/dq: 4 mul, 3 add, 4 calls.
@@ -89,10 +89,10 @@ void jacobian(const double* q, const double* p, double* out) {
   const double t3 = p[1]*s12;
   const double t4 = t0 + t2;
   const double t5 = t1 + t3;
-  out[0] = (-t5);
-  out[1] = t4;
-  out[2] = (-t3);
-  out[3] = t2;
+  out[0] = -t5;  // J(0, 0)
+  out[1] = t4;  // J(1, 0)
+  out[2] = -t3;  // J(0, 1)
+  out[3] = t2;  // J(1, 1)
 }
 
 // geometric Jacobian [v; w] of the end point: 4 mul, 3 add, 4 calls.
@@ -108,18 +108,18 @@ void jacobian_geometric(const double* q, const double* p, double* out) {
   const double t3 = p[1]*s12;
   const double t4 = t0 + t2;
   const double t5 = t1 + t3;
-  out[0] = (-t5);
-  out[1] = t4;
-  out[2] = 0.0;
-  out[3] = 0.0;
-  out[4] = 0.0;
-  out[5] = 1.0;
-  out[6] = (-t3);
-  out[7] = t2;
-  out[8] = 0.0;
-  out[9] = 0.0;
-  out[10] = 0.0;
-  out[11] = 1.0;
+  out[0] = -t5;  // Jgeo(0, 0)
+  out[1] = t4;  // Jgeo(1, 0)
+  out[2] = 0.0;  // Jgeo(2, 0)
+  out[3] = 0.0;  // Jgeo(3, 0)
+  out[4] = 0.0;  // Jgeo(4, 0)
+  out[5] = 1.0;  // Jgeo(5, 0)
+  out[6] = -t3;  // Jgeo(0, 1)
+  out[7] = t2;  // Jgeo(1, 1)
+  out[8] = 0.0;  // Jgeo(2, 1)
+  out[9] = 0.0;  // Jgeo(3, 1)
+  out[10] = 0.0;  // Jgeo(4, 1)
+  out[11] = 1.0;  // Jgeo(5, 1)
 }
 
 // time derivative of the task-row Jacobian: 12 mul, 5 add, 4 calls.
@@ -135,10 +135,10 @@ void jacobian_dot(const double* q, const double* qd, const double* p, double* ou
   const double t3 = c12*p[1]*qd[0] + c12*p[1]*qd[1];
   const double t4 = t0 + t2;
   const double t5 = t1 + t3;
-  out[0] = (-t5);
-  out[1] = t4;
-  out[2] = (-t3);
-  out[3] = t2;
+  out[0] = -t5;  // Jdot(0, 0)
+  out[1] = t4;  // Jdot(1, 0)
+  out[2] = -t3;  // Jdot(0, 1)
+  out[3] = t2;  // Jdot(1, 1)
 }
 
 // joint-space inertia matrix M(q): 17 mul, 4 add, 1 calls.
@@ -151,10 +151,10 @@ void mass_matrix(const double* q, const double* p, double* out) {
   const double t3 = 0.3333333333333333*(p[0]*p[0])*p[2] + t2;
   const double t4 = p[0]*t0;
   const double t5 = t1 + t4;
-  out[0] = t3;
-  out[1] = t5;
-  out[2] = t5;
-  out[3] = 0.3333333333333333*(p[1]*p[1])*p[3];
+  out[0] = t3;  // M(0, 0)
+  out[1] = t5;  // M(1, 0)
+  out[2] = t5;  // M(0, 1)
+  out[3] = 0.3333333333333333*(p[1]*p[1])*p[3];  // M(1, 1)
 }
 
 // Coriolis matrix C(q, qd), Christoffel form: 16 mul, 3 add, 1 calls.
@@ -168,10 +168,10 @@ void coriolis(const double* q, const double* qd, const double* p, double* out) {
   const double t4 = 0.5*qd[1]*t1;
   const double t5 = 0.5*qd[1]*t2 - 0.5*t3;
   const double t6 = 0.5*qd[1]*t2 + 0.5*t3;
-  out[0] = t4;
-  out[1] = t5;
-  out[2] = t6;
-  out[3] = 0.0;
+  out[0] = t4;  // C(0, 0)
+  out[1] = t5;  // C(1, 0)
+  out[2] = t6;  // C(0, 1)
+  out[3] = 0.0;  // C(1, 1)
 }
 
 // gravity torque g(q) = dV/dq: 18 mul, 4 add, 4 calls.
@@ -250,7 +250,7 @@ void kinetic_energy(const double* q, const double* qd, const double* p, double* 
   const double t8 = t6*t7;
   const double t9 = 0.5*p[1]*p[3]*t6;
   const double t10 = t5*t9;
-  const double t11 = (t4*t4) + (t5*t5);
+  const double t11 = t4*t4 + t5*t5;
   const double t12 = 0.5*p[3]*t11 + 0.5*t8 + t10;
   const double t13 = t12 + t2;
   out[0] = t13;
@@ -268,7 +268,7 @@ void potential_energy(const double* q, const double* p, double* out) {
   const double t4 = t2 + t3;
   const double t5 = t1 + t4;
   const double t6 = -9.81*t5;
-  out[0] = (-t6);
+  out[0] = -t6;
 }
 
 }  // namespace dhgen::generated::planar2r

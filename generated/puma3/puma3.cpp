@@ -47,8 +47,8 @@ void fk(const double* q, const double* /*p*/, double* out) {
   out[5] = c23;
   out[6] = t11;
   out[7] = t13;
-  out[8] = (-s23);
-  out[9] = (-s1);
+  out[8] = -s23;
+  out[9] = -s1;
   out[10] = c1;
   out[11] = 0.0;
 }
@@ -90,54 +90,54 @@ void frames(const double* q, const double* /*p*/, double* out) {
   const double t25 = t22 + t9;
   const double t26 = t10 + t23;
   const double t27 = t11 + t24;
-  out[0] = 0.0;
-  out[1] = 0.0;
-  out[2] = 0.6604;
-  out[3] = (-c1);
-  out[4] = (-s1);
-  out[5] = 0.0;
-  out[6] = 0.0;
-  out[7] = 0.0;
-  out[8] = 1.0;
-  out[9] = (-s1);
-  out[10] = c1;
-  out[11] = 0.0;
-  out[12] = t9;
-  out[13] = t10;
-  out[14] = t11;
-  out[15] = t2;
-  out[16] = t4;
-  out[17] = (-s2);
-  out[18] = t3;
-  out[19] = t5;
-  out[20] = (-c2);
-  out[21] = (-s1);
-  out[22] = c1;
-  out[23] = 0.0;
-  out[24] = t19;
-  out[25] = t20;
-  out[26] = t21;
-  out[27] = t12;
-  out[28] = t14;
-  out[29] = c23;
-  out[30] = s1;
-  out[31] = (-c1);
-  out[32] = 0.0;
-  out[33] = t13;
-  out[34] = t15;
-  out[35] = (-s23);
-  out[36] = t25;
-  out[37] = t26;
-  out[38] = t27;
-  out[39] = t12;
-  out[40] = t14;
-  out[41] = c23;
-  out[42] = t13;
-  out[43] = t15;
-  out[44] = (-s23);
-  out[45] = (-s1);
-  out[46] = c1;
-  out[47] = 0.0;
+  out[0] = 0.0;  // frames(0, 0)
+  out[1] = 0.0;  // frames(1, 0)
+  out[2] = 0.6604;  // frames(2, 0)
+  out[3] = -c1;  // frames(3, 0)
+  out[4] = -s1;  // frames(4, 0)
+  out[5] = 0.0;  // frames(5, 0)
+  out[6] = 0.0;  // frames(6, 0)
+  out[7] = 0.0;  // frames(7, 0)
+  out[8] = 1.0;  // frames(8, 0)
+  out[9] = -s1;  // frames(9, 0)
+  out[10] = c1;  // frames(10, 0)
+  out[11] = 0.0;  // frames(11, 0)
+  out[12] = t9;  // frames(0, 1)
+  out[13] = t10;  // frames(1, 1)
+  out[14] = t11;  // frames(2, 1)
+  out[15] = t2;  // frames(3, 1)
+  out[16] = t4;  // frames(4, 1)
+  out[17] = -s2;  // frames(5, 1)
+  out[18] = t3;  // frames(6, 1)
+  out[19] = t5;  // frames(7, 1)
+  out[20] = -c2;  // frames(8, 1)
+  out[21] = -s1;  // frames(9, 1)
+  out[22] = c1;  // frames(10, 1)
+  out[23] = 0.0;  // frames(11, 1)
+  out[24] = t19;  // frames(0, 2)
+  out[25] = t20;  // frames(1, 2)
+  out[26] = t21;  // frames(2, 2)
+  out[27] = t12;  // frames(3, 2)
+  out[28] = t14;  // frames(4, 2)
+  out[29] = c23;  // frames(5, 2)
+  out[30] = s1;  // frames(6, 2)
+  out[31] = -c1;  // frames(7, 2)
+  out[32] = 0.0;  // frames(8, 2)
+  out[33] = t13;  // frames(9, 2)
+  out[34] = t15;  // frames(10, 2)
+  out[35] = -s23;  // frames(11, 2)
+  out[36] = t25;  // frames(0, 3)
+  out[37] = t26;  // frames(1, 3)
+  out[38] = t27;  // frames(2, 3)
+  out[39] = t12;  // frames(3, 3)
+  out[40] = t14;  // frames(4, 3)
+  out[41] = c23;  // frames(5, 3)
+  out[42] = t13;  // frames(6, 3)
+  out[43] = t15;  // frames(7, 3)
+  out[44] = -s23;  // frames(8, 3)
+  out[45] = -s1;  // frames(9, 3)
+  out[46] = c1;  // frames(10, 3)
+  out[47] = 0.0;  // frames(11, 3)
 }
 
 // task-row position Jacobian du/dq: 25 mul, 11 add, 6 calls.
@@ -174,15 +174,15 @@ void jacobian(const double* q, const double* /*p*/, double* out) {
   const double t22 = -c1*t17 - s1*t18;
   const double t23 = t0 + t17;
   const double t24 = t1 + t18;
-  out[0] = (-t24);
-  out[1] = t23;
-  out[2] = 0.0;
-  out[3] = t20;
-  out[4] = t21;
-  out[5] = t22;
-  out[6] = t14;
-  out[7] = t15;
-  out[8] = t16;
+  out[0] = -t24;  // J(0, 0)
+  out[1] = t23;  // J(1, 0)
+  out[2] = 0.0;  // J(2, 0)
+  out[3] = t20;  // J(0, 1)
+  out[4] = t21;  // J(1, 1)
+  out[5] = t22;  // J(2, 1)
+  out[6] = t14;  // J(0, 2)
+  out[7] = t15;  // J(1, 2)
+  out[8] = t16;  // J(2, 2)
 }
 
 // geometric Jacobian [v; w] of the end point: 25 mul, 11 add, 6 calls.
@@ -219,24 +219,24 @@ void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
   const double t22 = -c1*t17 - s1*t18;
   const double t23 = t0 + t17;
   const double t24 = t1 + t18;
-  out[0] = (-t24);
-  out[1] = t23;
-  out[2] = 0.0;
-  out[3] = 0.0;
-  out[4] = 0.0;
-  out[5] = 1.0;
-  out[6] = t20;
-  out[7] = t21;
-  out[8] = t22;
-  out[9] = (-s1);
-  out[10] = c1;
-  out[11] = 0.0;
-  out[12] = t14;
-  out[13] = t15;
-  out[14] = t16;
-  out[15] = (-s1);
-  out[16] = c1;
-  out[17] = 0.0;
+  out[0] = -t24;  // Jgeo(0, 0)
+  out[1] = t23;  // Jgeo(1, 0)
+  out[2] = 0.0;  // Jgeo(2, 0)
+  out[3] = 0.0;  // Jgeo(3, 0)
+  out[4] = 0.0;  // Jgeo(4, 0)
+  out[5] = 1.0;  // Jgeo(5, 0)
+  out[6] = t20;  // Jgeo(0, 1)
+  out[7] = t21;  // Jgeo(1, 1)
+  out[8] = t22;  // Jgeo(2, 1)
+  out[9] = -s1;  // Jgeo(3, 1)
+  out[10] = c1;  // Jgeo(4, 1)
+  out[11] = 0.0;  // Jgeo(5, 1)
+  out[12] = t14;  // Jgeo(0, 2)
+  out[13] = t15;  // Jgeo(1, 2)
+  out[14] = t16;  // Jgeo(2, 2)
+  out[15] = -s1;  // Jgeo(3, 2)
+  out[16] = c1;  // Jgeo(4, 2)
+  out[17] = 0.0;  // Jgeo(5, 2)
 }
 
 // time derivative of the task-row Jacobian: 91 mul, 37 add, 6 calls.
@@ -288,15 +288,15 @@ void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double
   const double t37 = qd[0]*s1*t12 - c1*qd[0]*t13 - c1*t32 - s1*t33;
   const double t38 = t15 + t32;
   const double t39 = t16 + t33;
-  out[0] = (-t39);
-  out[1] = t38;
-  out[2] = 0.0;
-  out[3] = t35;
-  out[4] = t36;
-  out[5] = t37;
-  out[6] = t29;
-  out[7] = t30;
-  out[8] = t31;
+  out[0] = -t39;  // Jdot(0, 0)
+  out[1] = t38;  // Jdot(1, 0)
+  out[2] = 0.0;  // Jdot(2, 0)
+  out[3] = t35;  // Jdot(0, 1)
+  out[4] = t36;  // Jdot(1, 1)
+  out[5] = t37;  // Jdot(2, 1)
+  out[6] = t29;  // Jdot(0, 2)
+  out[7] = t30;  // Jdot(1, 2)
+  out[8] = t31;  // Jdot(2, 2)
 }
 
 // joint-space inertia matrix M(q): 32 mul, 26 add, 4 calls.
@@ -336,15 +336,15 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   const double t27 = 1.241402731264 + t26;
   const double t28 = c2*t1 + s2*t0;
   const double t29 = 0.14909*t28;
-  out[0] = t25;
-  out[1] = (-t23);
-  out[2] = t29;
-  out[3] = (-t23);
-  out[4] = t15;
-  out[5] = t27;
-  out[6] = t29;
-  out[7] = t27;
-  out[8] = 1.241402731264;
+  out[0] = t25;  // M(0, 0)
+  out[1] = -t23;  // M(1, 0)
+  out[2] = t29;  // M(2, 0)
+  out[3] = -t23;  // M(0, 1)
+  out[4] = t15;  // M(1, 1)
+  out[5] = t27;  // M(2, 1)
+  out[6] = t29;  // M(0, 2)
+  out[7] = t27;  // M(1, 2)
+  out[8] = 1.241402731264;  // M(2, 2)
 }
 
 // Coriolis matrix C(q, qd), Christoffel form: 98 mul, 48 add, 4 calls.
@@ -402,15 +402,15 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t45 = 0.5*qd[2]*t35 + 0.5*t37 - 0.5*t39;
   const double t46 = 0.5*qd[1]*t20 + 0.5*qd[2]*t20 + 0.5*t38;
   const double t47 = 0.5*qd[2]*t35 + 0.5*t39 - 0.5*t37;
-  out[0] = t40;
-  out[1] = t41;
-  out[2] = t42;
-  out[3] = t43;
-  out[4] = t44;
-  out[5] = t45;
-  out[6] = t46;
-  out[7] = t47;
-  out[8] = 0.0;
+  out[0] = t40;  // C(0, 0)
+  out[1] = t41;  // C(1, 0)
+  out[2] = t42;  // C(2, 0)
+  out[3] = t43;  // C(0, 1)
+  out[4] = t44;  // C(1, 1)
+  out[5] = t45;  // C(2, 1)
+  out[6] = t46;  // C(0, 2)
+  out[7] = t47;  // C(1, 2)
+  out[8] = 0.0;  // C(2, 2)
 }
 
 // gravity torque g(q) = dV/dq: 14 mul, 8 add, 4 calls.
@@ -574,7 +574,7 @@ void kinetic_energy(const double* q, const double* qd, const double* /*p*/, doub
   const double t11 = qd[1]*t10 + t4*t8 + t5*t9;
   const double t12 = 3.43656*qd[1];
   const double t13 = t12*t7;
-  const double t14 = (t6*t6) + (t7*t7);
+  const double t14 = t6*t6 + t7*t7;
   const double t15 = 0.5*t11 + 7.955*t14 + t13;
   const double t16 = 0.432*qd[1];
   const double t17 = -0.432*t5;
@@ -592,7 +592,7 @@ void kinetic_energy(const double* q, const double* qd, const double* /*p*/, doub
   const double t29 = 0.2308352*t23;
   const double t30 = 2.45376*t19 - 0.2308352*t20;
   const double t31 = t17*t30 + t21*t28 + t22*t29;
-  const double t32 = (t17*t17) + (t21*t21) + (t22*t22);
+  const double t32 = t17*t17 + t21*t21 + t22*t22;
   const double t33 = 0.5*t27 + 5.68*t32 + t31;
   const double t34 = t15 + t2 + t33;
   out[0] = t34;
@@ -614,7 +614,7 @@ void potential_energy(const double* q, const double* /*p*/, double* out) {
   const double t7 = t5 + t6;
   const double t8 = t4 + t7;
   const double t9 = -9.81*t8;
-  out[0] = (-t9);
+  out[0] = -t9;
 }
 
 }  // namespace dhgen::generated::puma3

@@ -1,0 +1,104 @@
+// The printer (generator/printer.hpp): parentheses from precedence, operands in a fixed
+// order, operation counts of exactly the printed text, LaTeX with exact rationals, and
+// matrix outputs labelled with their entry.
+#include <gtest/gtest.h>
+
+#include "printer.hpp"
+
+namespace dhgen {
+namespace {
+
+using GiNaC::ex;
+using GiNaC::pow;
+using GiNaC::symbol;
+
+const symbol a("a"), b("b"), c("c"), x("x");
+
+NameMap names() { return {{a, "a"}, {b, "b"}, {c, "c"}, {x, "x"}}; }
+
+std::string cpp(const ex& e) {
+  const NameMap n = names();
+  return Printer(n).print(e);
+}
+
+std::string tex(const ex& e) {
+  const NameMap n = names();
+  return Printer(n, Syntax::latex).print(e);
+}
+
+TEST(Printer, ParenthesesComeFromPrecedence) {
+  EXPECT_EQ(cpp(a + b), "a + b");                     // no parentheses around a whole sum
+  EXPECT_EQ(cpp(-a), "-a");                           // nor around a whole negation
+  EXPECT_EQ(cpp(-2 * a * b), "-2.0*a*b");
+  EXPECT_EQ(cpp(c * (a + b)), "(a + b)*c");           // a sum inside a product
+  EXPECT_EQ(cpp(a - b * c), "a - b*c");               // a product inside a sum
+  EXPECT_EQ(cpp(pow(x, 2)), "x*x");
+  EXPECT_EQ(cpp(a * pow(x, 2)), "(x*x)*a");           // x*x evaluated first, as before
+  EXPECT_EQ(cpp(pow(x, 2) + pow(a, 2)), "a*a + x*x");
+  EXPECT_EQ(cpp(a / b), "a/b");
+  EXPECT_EQ(cpp(a / (b * c)), "a/b/c");
+  EXPECT_EQ(cpp(1 / (a + b)), "1.0/(a + b)");
+  EXPECT_EQ(cpp(GiNaC::sqrt(a + b)), "std::sqrt(a + b)");
+  EXPECT_EQ(cpp(ex(GiNaC::numeric(1, 4))), "0.25");
+}
+
+TEST(Printer, OrderDoesNotDependOnGinacsTermOrder) {
+  // Positive terms first, each group by text; factors by text ('(' before letters).
+  EXPECT_EQ(cpp(c - a + b), "b + c - a");
+  EXPECT_EQ(cpp(c * b * a), "a*b*c");
+}
+
+TEST(Printer, CountsTheOperationsItPrints) {
+  const NameMap n = names();
+  Printer p(n);
+  EXPECT_EQ(p.print(a * b + c * pow(x, 3) - GiNaC::sqrt(a)), "(x*x*x)*c + a*b - std::sqrt(a)");
+  EXPECT_EQ(p.ops().mul, 4);  // a*b, x*x*x (2), (..)*c
+  EXPECT_EQ(p.ops().add, 2);
+  EXPECT_EQ(p.ops().calls, 1);
+}
+
+TEST(Printer, Latex) {
+  EXPECT_EQ(tex(a * x / 3), "\\frac{1}{3} a x");
+  EXPECT_EQ(tex(a * pow(x, 2) - b), "a x^{2} - b");
+  EXPECT_EQ(tex(a / (b + c)), "\\frac{a}{b + c}");
+  EXPECT_EQ(tex(GiNaC::sin(x) * ex(GiNaC::numeric(5, 2))), "2.5 \\sin(x)");
+  EXPECT_EQ(tex(ex(GiNaC::numeric(1, 40000))), "2.5 \\cdot 10^{-5}");
+  EXPECT_EQ(tex(GiNaC::sqrt(a)), "\\sqrt{a}");
+}
+
+TEST(PrintKernel, MatrixOutputsCarryTheirEntry) {
+  const symbol q("q0");
+  Program p;
+  p.outputs = {a, b, -c, ex(0)};  // 2 x 2, column-major
+  const PrintedKernel k = print_kernel(p, names(), {q}, 2, "M");
+  ASSERT_EQ(k.lines.size(), 4u);
+  EXPECT_EQ(k.lines[0], "out[0] = a;  // M(0, 0)");
+  EXPECT_EQ(k.lines[1], "out[1] = b;  // M(1, 0)");
+  EXPECT_EQ(k.lines[2], "out[2] = -c;  // M(0, 1)");
+  EXPECT_EQ(k.lines[3], "out[3] = 0.0;  // M(1, 1)");
+  // A vector's outputs need no label.
+  EXPECT_EQ(print_kernel(p, names(), {q}, 4, "g").lines[2], "out[2] = -c;");
+}
+
+TEST(PrintKernel, SinesAndCosinesOnceEachInAFixedOrder) {
+  const symbol q0("q0"), q1("q1");
+  NameMap n = names();
+  n[q0] = "q[0]";
+  n[q1] = "q[1]";
+  Program p;
+  const symbol t("t");
+  p.temps = {{t, a * GiNaC::cos(q0 + q1) + GiNaC::sin(q0)}};
+  p.outputs = {t * GiNaC::cos(q0 + q1)};
+  const PrintedKernel k = print_kernel(p, n, {q0, q1});
+  const std::vector<std::string> expected = {"const double s1 = std::sin(q[0]);",
+                                             "const double c12 = std::cos(q[0] + q[1]);",
+                                             "const double t0 = a*c12 + s1;",
+                                             "out[0] = c12*t0;"};
+  EXPECT_EQ(k.lines, expected);
+  EXPECT_EQ(k.ops.calls, 2);
+  EXPECT_EQ(k.ops.mul, 2);
+  EXPECT_EQ(k.ops.add, 2);  // q[0] + q[1] and a*c12 + s1
+}
+
+}  // namespace
+}  // namespace dhgen
