@@ -2,10 +2,13 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"dhgen: closed-form kinematics and dynamics kernels from a DH table"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("dhgen ") + dhgen::generator_version() + " (build " +
+                                        std::string(dhgen::generator_build_id()).substr(0, 12) + ")");
   const std::vector<dhgen::cli::Action> actions = {
       dhgen::cli::add_generate(app),
       dhgen::cli::add_eval(app),

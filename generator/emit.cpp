@@ -281,7 +281,6 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     kd.set("abi_definition", s.abi_definition);
     kd.set("abi_call", s.abi_call);
     kd.set("uses_params", s.uses_params);
-    kd.set("last", i + 1 == kernels.size());
     mu::data lines{mu::data::type::list};
     for (const std::string& line : printed.lines) lines.push_back(mu::data(line));
     kd.set("lines", lines);

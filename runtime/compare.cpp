@@ -98,20 +98,13 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
   const int n = gen.dof(), m = gen.task_rows(), L = gen.frame_count();
   const Samples s = draw(n, samples, seed);
 
-  const std::vector<std::pair<std::string, std::pair<int, Call>>> calls = {
-      {"fk", {12, [&](const Kernels& k, std::size_t i, double* o) { k.fk(s.q[i].data(), o); }}},
-      {"frames", {12 * L, [&](const Kernels& k, std::size_t i, double* o) { k.frames(s.q[i].data(), o); }}},
-      {"jacobian", {m * n, [&](const Kernels& k, std::size_t i, double* o) { k.jacobian(s.q[i].data(), o); }}},
-      {"jacobian_geometric", {6 * n, [&](const Kernels& k, std::size_t i, double* o) { k.jacobian_geometric(s.q[i].data(), o); }}},
-      {"jacobian_dot", {m * n, [&](const Kernels& k, std::size_t i, double* o) { k.jacobian_dot(s.q[i].data(), s.qd[i].data(), o); }}},
-      {"mass_matrix", {n * n, [&](const Kernels& k, std::size_t i, double* o) { k.mass_matrix(s.q[i].data(), o); }}},
-      {"coriolis", {n * n, [&](const Kernels& k, std::size_t i, double* o) { k.coriolis(s.q[i].data(), s.qd[i].data(), o); }}},
-      {"gravity", {n, [&](const Kernels& k, std::size_t i, double* o) { k.gravity(s.q[i].data(), o); }}},
-      {"inverse_dynamics", {n, [&](const Kernels& k, std::size_t i, double* o) {
-         k.inverse_dynamics(s.q[i].data(), s.qd[i].data(), s.qdd[i].data(), o); }}},
-      {"kinetic_energy", {1, [&](const Kernels& k, std::size_t i, double* o) { k.kinetic_energy(s.q[i].data(), s.qd[i].data(), o); }}},
-      {"potential_energy", {1, [&](const Kernels& k, std::size_t i, double* o) { k.potential_energy(s.q[i].data(), o); }}},
-  };
+  std::vector<std::pair<std::string, std::pair<int, Call>>> calls;
+  for (std::size_t k = 0; k < kernel_table().size(); ++k) {
+    const Call call = [&s, k](const Kernels& kernels, std::size_t i, double* o) {
+      kernels.call(k, s.q[i].data(), s.qd[i].data(), s.qdd[i].data(), o);
+    };
+    calls.push_back({kernel_table()[k].name, {kernel_table()[k].size(n, m, L), call}});
+  }
   for (const auto& [name, sized] : calls) {
     const auto& [size, call] = sized;
     KernelComparison kc;

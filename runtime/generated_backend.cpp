@@ -20,40 +20,16 @@ GeneratedKernels::GeneratedKernels(const dhgen_kernel_table* table, std::vector<
                                 std::to_string(params_.size()));
 }
 
-void GeneratedKernels::fk(const double* q, double* out) const {
-  table_->fk(q, nullptr, nullptr, params_.data(), out);
-}
-void GeneratedKernels::frames(const double* q, double* out) const {
-  table_->frames(q, nullptr, nullptr, params_.data(), out);
-}
-void GeneratedKernels::jacobian(const double* q, double* out) const {
-  table_->jacobian(q, nullptr, nullptr, params_.data(), out);
-}
-void GeneratedKernels::jacobian_geometric(const double* q, double* out) const {
-  table_->jacobian_geometric(q, nullptr, nullptr, params_.data(), out);
-}
-void GeneratedKernels::jacobian_dot(const double* q, const double* qd, double* out) const {
-  table_->jacobian_dot(q, qd, nullptr, params_.data(), out);
-}
-void GeneratedKernels::mass_matrix(const double* q, double* out) const {
-  table_->mass_matrix(q, nullptr, nullptr, params_.data(), out);
-}
-void GeneratedKernels::coriolis(const double* q, const double* qd, double* out) const {
-  table_->coriolis(q, qd, nullptr, params_.data(), out);
-}
-void GeneratedKernels::gravity(const double* q, double* out) const {
-  table_->gravity(q, nullptr, nullptr, params_.data(), out);
-}
-void GeneratedKernels::inverse_dynamics(const double* q, const double* qd, const double* qdd,
-                                        double* out) const {
-  table_->inverse_dynamics(q, qd, qdd, params_.data(), out);
-}
-void GeneratedKernels::kinetic_energy(const double* q, const double* qd, double* out) const {
-  table_->kinetic_energy(q, qd, nullptr, params_.data(), out);
-}
-void GeneratedKernels::potential_energy(const double* q, double* out) const {
-  table_->potential_energy(q, nullptr, nullptr, params_.data(), out);
-}
+// Each kernel calls its entry of the table with the inputs it takes and null for the others.
+#define DHGEN_TABLE_ARGS_Q q, nullptr, nullptr
+#define DHGEN_TABLE_ARGS_QD q, qd, nullptr
+#define DHGEN_TABLE_ARGS_QDD q, qd, qdd
+#define DHGEN_FORWARD_KERNEL(name, inputs, ...)                           \
+  void GeneratedKernels::name(DHGEN_ARGS_##inputs) const {                \
+    table_->name(DHGEN_TABLE_ARGS_##inputs, params_.data(), out);         \
+  }
+DHGEN_KERNELS(DHGEN_FORWARD_KERNEL)
+#undef DHGEN_FORWARD_KERNEL
 
 std::unique_ptr<Kernels> bundled_kernels(const Model& model, std::vector<double> params) {
   const dhgen_kernel_table* table = find_bundled(model.name);

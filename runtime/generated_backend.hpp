@@ -25,18 +25,9 @@ class GeneratedKernels : public Kernels {
   int frame_count() const override { return table_->frame_count; }
   const dhgen_kernel_table& table() const { return *table_; }
 
-  void fk(const double* q, double* out) const override;
-  void frames(const double* q, double* out) const override;
-  void jacobian(const double* q, double* out) const override;
-  void jacobian_geometric(const double* q, double* out) const override;
-  void jacobian_dot(const double* q, const double* qd, double* out) const override;
-  void mass_matrix(const double* q, double* out) const override;
-  void coriolis(const double* q, const double* qd, double* out) const override;
-  void gravity(const double* q, double* out) const override;
-  void inverse_dynamics(const double* q, const double* qd, const double* qdd,
-                        double* out) const override;
-  void kinetic_energy(const double* q, const double* qd, double* out) const override;
-  void potential_energy(const double* q, double* out) const override;
+#define DHGEN_OVERRIDE_KERNEL(name, inputs, ...) void name(DHGEN_ARGS_##inputs) const override;
+  DHGEN_KERNELS(DHGEN_OVERRIDE_KERNEL)
+#undef DHGEN_OVERRIDE_KERNEL
 
  private:
   const dhgen_kernel_table* table_;

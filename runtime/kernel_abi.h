@@ -18,6 +18,30 @@ extern "C" {
 
 #define DHGEN_KERNEL_ABI_VERSION 1
 
+/* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
+ * the Kernels interface (runtime/kernels.hpp), the generator's derivations
+ * (generator/derive.cpp), `dhgen compare` and the tests are all made from it, so that a
+ * kernel is added here (and derived there) and a kernel missing anywhere fails the build
+ * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
+ *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
+ *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows) or FRAMES
+ *               (DH rows)
+ *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
+ *   summary     one line: what it computes */
+#define DHGEN_KERNELS(X)                                                                       \
+  X(fk, Q, 12, 1, "fk", "\\mathrm{fk}", "end point position (3) and orientation (3x3)")        \
+  X(frames, Q, 12, FRAMES, "frames", "F", "every DH frame: position (3) and rotation (3x3)")    \
+  X(jacobian, Q, TASK, DOF, "J", "J", "task-row position Jacobian du/dq")                      \
+  X(jacobian_geometric, Q, 6, DOF, "Jgeo", "J^{\\mathrm{geo}}",                                \
+    "geometric Jacobian [v; w] of the end point")                                              \
+  X(jacobian_dot, QD, TASK, DOF, "Jdot", "\\dot J", "time derivative of the task-row Jacobian") \
+  X(mass_matrix, Q, DOF, DOF, "M", "M", "joint-space inertia matrix M(q)")                      \
+  X(coriolis, QD, DOF, DOF, "C", "C", "Coriolis matrix C(q, qd), Christoffel form")             \
+  X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
+  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
+  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
+  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")
+
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
 
@@ -29,8 +53,9 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
-  dhgen_kernel_fn fk, frames, jacobian, jacobian_geometric, jacobian_dot, mass_matrix,
-      coriolis, gravity, inverse_dynamics, kinetic_energy, potential_energy;
+#define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
+  DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
+#undef DHGEN_KERNEL_FIELD
 } dhgen_kernel_table;
 
 typedef const dhgen_kernel_table* (*dhgen_table_fn)(void);

@@ -1,50 +1,117 @@
 #include "kernels.hpp"
 
+#include <stdexcept>
+
 namespace dhgen {
 
+namespace {
+
+constexpr int Q = 1, QD = 2, QDD = 3;
+
+/// The wrappers' argument check: an Eigen vector of the wrong size is an error, never an
+/// out-of-bounds read.
+void check_size(const char* wrapper, const char* argument, const Eigen::VectorXd& v, int expected) {
+  if (v.size() != expected)
+    throw std::invalid_argument(std::string(wrapper) + ": " + argument + " has " +
+                                std::to_string(v.size()) + " entries, expected " +
+                                std::to_string(expected));
+}
+
+}  // namespace
+
+const std::vector<KernelInfo>& kernel_table() {
+  using namespace kernel_dim;
+#define DHGEN_KERNEL_INFO(name, inputs, rows, cols, symbol, tex, summary) \
+  KernelInfo{#name, inputs, rows, cols, symbol, tex, summary},
+  static const std::vector<KernelInfo> table = {DHGEN_KERNELS(DHGEN_KERNEL_INFO)};
+#undef DHGEN_KERNEL_INFO
+  return table;
+}
+
+const std::vector<std::string>& kernel_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const KernelInfo& k : kernel_table()) out.push_back(k.name);
+    return out;
+  }();
+  return names;
+}
+
+int KernelInfo::size(int n, int m, int L) const {
+  const auto dim = [&](int d) {
+    return d == kernel_dim::DOF ? n : d == kernel_dim::TASK ? m : d == kernel_dim::FRAMES ? L : d;
+  };
+  return dim(rows) * dim(cols);
+}
+
+void Kernels::call(std::size_t index, const double* q, const double* qd, const double* qdd,
+                   double* out) const {
+#define DHGEN_PASS_Q q, out
+#define DHGEN_PASS_QD q, qd, out
+#define DHGEN_PASS_QDD q, qd, qdd, out
+#define DHGEN_CALL_KERNEL(name, inputs, ...) \
+  if (index-- == 0) return name(DHGEN_PASS_##inputs);
+  DHGEN_KERNELS(DHGEN_CALL_KERNEL)
+#undef DHGEN_CALL_KERNEL
+#undef DHGEN_PASS_Q
+#undef DHGEN_PASS_QD
+#undef DHGEN_PASS_QDD
+  throw std::out_of_range("no kernel " + std::to_string(index + kernel_table().size()));
+}
+
 Eigen::VectorXd Kernels::position(const Eigen::VectorXd& q) const {
+  check_size("position", "q", q, dof());
   double out[12];
   fk(q.data(), out);
   return Eigen::Vector3d(out[0], out[1], out[2]);
 }
 
 Eigen::Matrix3d Kernels::orientation(const Eigen::VectorXd& q) const {
+  check_size("orientation", "q", q, dof());
   double out[12];
   fk(q.data(), out);
   return Eigen::Map<const Eigen::Matrix3d>(out + 3);
 }
 
 Eigen::MatrixXd Kernels::J(const Eigen::VectorXd& q) const {
+  check_size("J", "q", q, dof());
   Eigen::MatrixXd out(task_rows(), dof());
   jacobian(q.data(), out.data());
   return out;
 }
 
 Eigen::MatrixXd Kernels::Jgeo(const Eigen::VectorXd& q) const {
+  check_size("Jgeo", "q", q, dof());
   Eigen::MatrixXd out(6, dof());
   jacobian_geometric(q.data(), out.data());
   return out;
 }
 
 Eigen::MatrixXd Kernels::Jdot(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  check_size("Jdot", "q", q, dof());
+  check_size("Jdot", "qd", qd, dof());
   Eigen::MatrixXd out(task_rows(), dof());
   jacobian_dot(q.data(), qd.data(), out.data());
   return out;
 }
 
 Eigen::MatrixXd Kernels::M(const Eigen::VectorXd& q) const {
+  check_size("M", "q", q, dof());
   Eigen::MatrixXd out(dof(), dof());
   mass_matrix(q.data(), out.data());
   return out;
 }
 
 Eigen::MatrixXd Kernels::C(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  check_size("C", "q", q, dof());
+  check_size("C", "qd", qd, dof());
   Eigen::MatrixXd out(dof(), dof());
   coriolis(q.data(), qd.data(), out.data());
   return out;
 }
 
 Eigen::VectorXd Kernels::g(const Eigen::VectorXd& q) const {
+  check_size("g", "q", q, dof());
   Eigen::VectorXd out(dof());
   gravity(q.data(), out.data());
   return out;
@@ -52,18 +119,24 @@ Eigen::VectorXd Kernels::g(const Eigen::VectorXd& q) const {
 
 Eigen::VectorXd Kernels::tau(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                              const Eigen::VectorXd& qdd) const {
+  check_size("tau", "q", q, dof());
+  check_size("tau", "qd", qd, dof());
+  check_size("tau", "qdd", qdd, dof());
   Eigen::VectorXd out(dof());
   inverse_dynamics(q.data(), qd.data(), qdd.data(), out.data());
   return out;
 }
 
 double Kernels::T(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  check_size("T", "q", q, dof());
+  check_size("T", "qd", qd, dof());
   double out = 0.0;
   kinetic_energy(q.data(), qd.data(), &out);
   return out;
 }
 
 double Kernels::V(const Eigen::VectorXd& q) const {
+  check_size("V", "q", q, dof());
   double out = 0.0;
   potential_energy(q.data(), &out);
   return out;

@@ -13,19 +13,41 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <vector>
 
+#include "kernel_abi.h"
+
 namespace dhgen {
 
-/// Names of the kernels, as in the emitted C++ and in `dhgen generate --json`.
-inline const std::vector<std::string>& kernel_names() {
-  static const std::vector<std::string> names = {
-      "fk",       "frames",  "jacobian",         "jacobian_geometric", "jacobian_dot",
-      "mass_matrix", "coriolis", "gravity", "inverse_dynamics", "kinetic_energy",
-      "potential_energy"};
-  return names;
+/// One row of the kernel table (kernel_abi.h, DHGEN_KERNELS): what every list of kernels
+/// is made from.
+struct KernelInfo {
+  const char* name;     // as in the emitted C++ and in `dhgen generate --json`
+  int inputs;           // 1: q; 2: q, qd; 3: q, qd, qdd
+  int rows, cols;       // the output's shape; dof, task_rows, frame_count as kernel_dim
+  const char* symbol;   // in comments and wrappers (M)
+  const char* tex;      // in LaTeX
+  const char* summary;  // one line
+  /// The output's number of entries for an arm of n joints, m task rows and L DH rows.
+  int size(int n, int m, int L) const;
+};
+/// Codes of KernelInfo::rows and cols that stand for the arm's sizes.
+namespace kernel_dim {
+constexpr int DOF = -1, TASK = -2, FRAMES = -3;
 }
+
+/// Every kernel, in table order.
+const std::vector<KernelInfo>& kernel_table();
+
+/// Names of the kernels, in table order.
+const std::vector<std::string>& kernel_names();
+
+// The arguments of each kind of kernel (KernelInfo::inputs).
+#define DHGEN_ARGS_Q const double *q, double *out
+#define DHGEN_ARGS_QD const double *q, const double *qd, double *out
+#define DHGEN_ARGS_QDD const double *q, const double *qd, const double *qdd, double *out
 
 class Kernels {
  public:
@@ -36,33 +58,31 @@ class Kernels {
   virtual int task_rows() const = 0;
   virtual int frame_count() const = 0;
 
-  /// End point (origin of the last DH frame): out[0..2] = position (m),
-  /// out[3..11] = orientation P_n, 3x3 column-major.
-  virtual void fk(const double* q, double* out) const = 0;
-  /// Every DH frame after row i (i = 1..L): out[12 (i-1) ...] = position (3) then
-  /// rotation (9, column-major). Size 12 L.
-  virtual void frames(const double* q, double* out) const = 0;
-  /// Task-row position Jacobian du/dq, m x n.
-  virtual void jacobian(const double* q, double* out) const = 0;
-  /// Geometric Jacobian of the end point, 6 x n: rows 0..2 linear velocity, 3..5 angular.
-  virtual void jacobian_geometric(const double* q, double* out) const = 0;
-  /// Time derivative of the task-row Jacobian, sum_j dJ/dq_j qd_j, m x n.
-  virtual void jacobian_dot(const double* q, const double* qd, double* out) const = 0;
-  /// Joint-space inertia matrix M(q), n x n (kg m^2, kg m, kg).
-  virtual void mass_matrix(const double* q, double* out) const = 0;
-  /// Coriolis/centrifugal matrix C(q, qd) in Christoffel form (docs/methods.md §4), n x n.
-  virtual void coriolis(const double* q, const double* qd, double* out) const = 0;
-  /// Gravity torque g(q) = dV/dq, n (N m or N).
-  virtual void gravity(const double* q, double* out) const = 0;
-  /// tau = M qdd + C qd + g, n.
-  virtual void inverse_dynamics(const double* q, const double* qd, const double* qdd,
-                                double* out) const = 0;
-  /// Kinetic energy T (J), 1.
-  virtual void kinetic_energy(const double* q, const double* qd, double* out) const = 0;
-  /// Potential energy V = -sum m_i g^T r_i (J), 1.
-  virtual void potential_energy(const double* q, double* out) const = 0;
+  // The kernels of the table (kernel_abi.h), each `void name(inputs..., double* out) const`:
+  //  fk(q, out)                  end point (origin of the last DH frame): out[0..2] position
+  //                              (m), out[3..11] orientation P_n, 3x3 column-major
+  //  frames(q, out)              every DH frame after row i (i = 1..L): out[12 (i-1) ...] =
+  //                              position (3) then rotation (9, column-major); 12 L
+  //  jacobian(q, out)            task-row position Jacobian du/dq, m x n
+  //  jacobian_geometric(q, out)  6 x n: rows 0..2 linear velocity, 3..5 angular
+  //  jacobian_dot(q, qd, out)    sum_j dJ/dq_j qd_j, m x n
+  //  mass_matrix(q, out)         M(q), n x n (kg m^2, kg m, kg)
+  //  coriolis(q, qd, out)        C(q, qd) in Christoffel form (docs/methods.md §4), n x n
+  //  gravity(q, out)             g(q) = dV/dq, n (N m or N)
+  //  inverse_dynamics(q, qd, qdd, out)  tau = M qdd + C qd + g, n
+  //  kinetic_energy(q, qd, out)  T (J), 1
+  //  potential_energy(q, out)    V = -sum m_i g^T r_i (J), 1
+#define DHGEN_PURE_KERNEL(name, inputs, ...) virtual void name(DHGEN_ARGS_##inputs) const = 0;
+  DHGEN_KERNELS(DHGEN_PURE_KERNEL)
+#undef DHGEN_PURE_KERNEL
+
+  /// Kernel `index` of kernel_table() with its inputs (those it does not take may be null).
+  void call(std::size_t index, const double* q, const double* qd, const double* qdd,
+            double* out) const;
 
   // Convenience wrappers for analyses (these allocate their results; the kernels do not).
+  // Each checks the sizes of its arguments: std::invalid_argument "M: q has 5 entries,
+  // expected 6".
   Eigen::VectorXd position(const Eigen::VectorXd& q) const;
   Eigen::Matrix3d orientation(const Eigen::VectorXd& q) const;
   Eigen::MatrixXd J(const Eigen::VectorXd& q) const;

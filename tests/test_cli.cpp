@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "kernels.hpp"
 #include "support.hpp"
 
 namespace {
@@ -50,9 +51,8 @@ TEST(Cli, GenerateJsonNamesEveryKernel) {
   const nlohmann::json j = json_of("generate puma560 --json -o " + out_dir.string());
   EXPECT_EQ(j["robot"], "puma560");
   EXPECT_GT(j["seconds"].get<double>(), 0.0);
-  for (const char* name : {"fk", "frames", "jacobian", "jacobian_geometric", "jacobian_dot",
-                           "mass_matrix", "coriolis", "gravity", "inverse_dynamics",
-                           "kinetic_energy", "potential_energy"}) {
+  EXPECT_EQ(j["kernels"].size(), dhgen::kernel_names().size());
+  for (const std::string& name : dhgen::kernel_names()) {
     ASSERT_TRUE(j["kernels"].contains(name)) << name;
     for (const char* key : {"mul", "add", "calls"}) EXPECT_TRUE(j["kernels"][name].contains(key));
   }

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <cstdio>
+#include <sstream>
 
 #include "emit.hpp"
 #include "process.hpp"
@@ -123,6 +124,32 @@ TEST(Emit, LatexGivesPerEntryClosedFormsWhereTheyStayReadable) {
                          [](const std::string& n) { return n.find("mass_matrix") != std::string::npos; }),
             puma.notes.end());
   EXPECT_NE(puma.latex.find("g_{1} &= 0"), std::string::npos);  // gravity stays a closed form
+}
+
+TEST(Emit, TheBannersRegenerateCommandWorks) {
+  const fs::path dir = fs::temp_directory_path() / ("dhgen-test-banner-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "models");
+  test::write_text(dir / "models" / "armx.yaml", unbundled_model_text());
+  const ProcessResult first = run_process(
+      {DHGEN_BINARY, "generate", (dir / "models" / "armx.yaml").string(), "-o", (dir / "first").string(), "--quiet"});
+  ASSERT_TRUE(first.ok()) << first.describe({});
+  const std::string source = test::read_text(dir / "first" / "armx" / "armx.cpp");
+  // The command between the backticks of the banner, with OUT a folder of our choosing.
+  const std::size_t open = source.find("Regenerate with `"), close = source.find('`', open + 17);
+  ASSERT_NE(open, std::string::npos);
+  std::vector<std::string> argv = {DHGEN_BINARY};
+  std::istringstream words(source.substr(open + 17, close - open - 17));
+  for (std::string w; words >> w;) argv.push_back(w == "OUT" ? (dir / "again").string() : w);
+  ASSERT_EQ(argv[1], "dhgen");
+  argv.erase(argv.begin() + 1);
+  ProcessOptions in_model_folder;
+  in_model_folder.directory = (dir / "models").string();
+  const ProcessResult again = run_process(argv, in_model_folder);
+  ASSERT_TRUE(again.ok()) << again.describe(in_model_folder);
+  for (const char* file : {"armx/armx.hpp", "armx/armx.cpp"})
+    EXPECT_EQ(test::read_text(dir / "again" / file), test::read_text(dir / "first" / file)) << file;
+  fs::remove_all(dir);
 }
 
 TEST(Emit, GenerateDoesNotFollowAPlantedTemporaryFile) {

@@ -42,12 +42,9 @@ TEST(GeneratedStandalone, NullParameterPointerMeansTheFileDefaults) {
     EXPECT_MATRIX_NEAR(tau, exact.M * qdd + exact.Cqd + exact.g, 1e-12);
 
     // Every kernel of the C table, with null and with explicit defaults, bit for bit.
-    const dhgen_kernel_fn kernels[] = {table->fk,           table->frames,
-                                       table->jacobian,     table->jacobian_geometric,
-                                       table->jacobian_dot, table->mass_matrix,
-                                       table->coriolis,     table->gravity,
-                                       table->inverse_dynamics, table->kinetic_energy,
-                                       table->potential_energy};
+#define DHGEN_TABLE_FIELD(name, ...) table->name,
+    const dhgen_kernel_fn kernels[] = {DHGEN_KERNELS(DHGEN_TABLE_FIELD)};
+#undef DHGEN_TABLE_FIELD
     for (dhgen_kernel_fn kernel : kernels) {
       double with_null[64] = {}, with_defaults[64] = {};
       kernel(q.data(), qd.data(), qdd.data(), nullptr, with_null);

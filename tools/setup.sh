@@ -18,6 +18,7 @@ packages=(
   gnuplot-nox                      # figures
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (python/)
   liburdfdom-dev                   # tests of the URDF export
+  clang-format                     # tools/format.sh
 )
 
 missing=()
