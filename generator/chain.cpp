@@ -143,9 +143,13 @@ ex field_value(const Model& model, const Expr& e, const std::string& path,
       fail("with the parameters' default values it is " + shown(exact) +
            " in exact arithmetic, not a real number");
     const double x = GiNaC::ex_to<GiNaC::numeric>(exact).to_double();
-    if (!(std::abs(x - rounded) <= agreement_rtol * std::max({1.0, std::abs(x), std::abs(rounded)})))
-      fail("it is " + double_literal(x) + " in exact arithmetic (as the generated code computes "
-           "it) but " + double_literal(rounded) + " in double precision (as the numeric backends "
+    if (!(std::abs(x - rounded) <=
+          agreement_rtol * std::max({1.0, std::abs(x), std::abs(rounded)})))
+      fail("it is " + double_literal(x) +
+           " in exact arithmetic (as the generated code computes "
+           "it) but " +
+           double_literal(rounded) +
+           " in double precision (as the numeric backends "
            "do), a cancellation that rounding decides; write the intended value directly");
     return value;
   } catch (const ModelError&) {

@@ -41,11 +41,11 @@ struct BodyInertia {
 };
 
 struct Body {
-  JointType joint;         // revolute or prismatic
-  Transform pre;           // constant: previous joint frame (base for k = 0) to the axis frame
-  GiNaC::ex angle;         // revolute: q_k + offset; prismatic: 0
-  GiNaC::ex c, s;          // cos and sin of `angle`
-  BodyInertia inertia;     // everything rigidly attached to body k, in its joint frame
+  JointType joint;      // revolute or prismatic
+  Transform pre;        // constant: previous joint frame (base for k = 0) to the axis frame
+  GiNaC::ex angle;      // revolute: q_k + offset; prismatic: 0
+  GiNaC::ex c, s;       // cos and sin of `angle`
+  BodyInertia inertia;  // everything rigidly attached to body k, in its joint frame
 };
 
 /// Where a DH frame sits: `owner` is the body it moves with (-1: the base), `offset` the

@@ -12,10 +12,10 @@ namespace dhgen {
 /// One kernel's program. Outputs are laid out as runtime/kernels.hpp documents (matrices
 /// column-major, `rows` x `cols`).
 struct KernelProgram {
-  std::string name;                 // as in kernel_names()
-  std::string summary;              // one line: what it computes
-  std::string symbol;               // name of the output in comments (M, g, tau, ...)
-  std::string tex;                  // and in LaTeX (M, g, \tau, ...)
+  std::string name;     // as in kernel_names()
+  std::string summary;  // one line: what it computes
+  std::string symbol;   // name of the output in comments (M, g, tau, ...)
+  std::string tex;      // and in LaTeX (M, g, \tau, ...)
   bool uses_qd = false, uses_qdd = false;
   int rows = 0, cols = 0;
   Program program;

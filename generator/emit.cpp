@@ -97,11 +97,11 @@ NameMap input_names(const Chain& chain) {
 std::optional<char32_t> next_code_point(const std::string& text, std::size_t& i) {
   const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
   const unsigned char lead = byte(i);
-  const int length = lead < 0x80          ? 1
-                     : lead >> 5 == 0x6   ? 2
-                     : lead >> 4 == 0xE   ? 3
-                     : lead >> 3 == 0x1E  ? 4
-                                          : 0;
+  const int length = lead < 0x80         ? 1
+                     : lead >> 5 == 0x6  ? 2
+                     : lead >> 4 == 0xE  ? 3
+                     : lead >> 3 == 0x1E ? 4
+                                         : 0;
   if (length == 0 || i + length > text.size()) return ++i, std::nullopt;
   char32_t c = length == 1 ? lead : lead & (0x7F >> length);
   for (int k = 1; k < length; ++k) {
@@ -140,7 +140,9 @@ std::string source_name(const Model& model) {
   return comment_text(std::filesystem::path(model.source).filename().string());
 }
 
-std::string tex_escape(const std::string& text) { return std::regex_replace(text, std::regex("_"), "\\_"); }
+std::string tex_escape(const std::string& text) {
+  return std::regex_replace(text, std::regex("_"), "\\_");
+}
 
 /// LaTeX names of the inputs: q_{1}, \dot q_{1}, \ddot q_{1}, \mathrm{l1}.
 NameMap tex_names(const Chain& chain) {
@@ -170,7 +172,8 @@ void latex_kernel(std::ostream& os, const KernelProgram& k, NameMap names) {
   std::vector<std::string> lines;
   for (std::size_t i = 0; i < k.program.temps.size(); ++i) {
     const Temp& t = k.program.temps[i];
-    lines.push_back("t_{" + std::to_string(i) + "} &= " + Printer(names, Syntax::latex).print(t.value));
+    lines.push_back("t_{" + std::to_string(i) +
+                    "} &= " + Printer(names, Syntax::latex).print(t.value));
     names[t.name] = "t_{" + std::to_string(i) + "}";
   }
   const auto& outputs = k.program.outputs;
@@ -242,8 +245,7 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   data.set("version", generator_version());
   data.set("source", source_name(model));
   data.set("sha256", model.sha256);
-  data.set("description",
-           comment_text(model.description.empty() ? model.name : model.description));
+  data.set("description", comment_text(model.description.empty() ? model.name : model.description));
   data.set("dof", std::to_string(model.dof()));
   data.set("task_rows", std::to_string(model.task.size()));
   data.set("frame_count", std::to_string(model.links.size()));

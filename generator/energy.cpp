@@ -34,7 +34,8 @@ ex potential_energy(Derivation& d, const Poses& poses) {
   Vec3 moment = d.chain.base_inertia.h;
   for (int k = 0; k < d.n(); ++k) {
     const BodyInertia& b = d.body(k).inertia;
-    moment = alg.add(moment, alg.add(alg.scale(b.mass, poses.origin[k]), alg.mul(poses.rotation[k], b.h)));
+    moment = alg.add(moment,
+                     alg.add(alg.scale(b.mass, poses.origin[k]), alg.mul(poses.rotation[k], b.h)));
   }
   return alg.reduce(-alg.dot(d.chain.gravity, moment));
 }
@@ -60,7 +61,8 @@ std::vector<ex> gravity_torque(Derivation& d) {
       h = d.body(k).inertia.h;
     }
     mass = alg.reduce(mass + d.body(k).inertia.mass);
-    tau[k] = d.revolute(k) ? alg.reduce(h[0] * a[k][1] - h[1] * a[k][0]) : alg.reduce(mass * a[k][2]);
+    tau[k] =
+        d.revolute(k) ? alg.reduce(h[0] * a[k][1] - h[1] * a[k][0]) : alg.reduce(mass * a[k][2]);
   }
   return tau;
 }

@@ -39,8 +39,10 @@ Poses joint_poses(Derivation& d) {
       theta = 0;
     }
     const Vec3 z = column(B, 2);
-    if (d.revolute(k)) theta = (theta + b.angle).expand();
-    else step = alg.add(step, alg.scale(d.in().q[k], z));
+    if (d.revolute(k))
+      theta = (theta + b.angle).expand();
+    else
+      step = alg.add(step, alg.scale(d.in().q[k], z));
     p = alg.add(p, step);
     out.step.push_back(step);
     out.origin.push_back(p);
@@ -54,7 +56,8 @@ std::pair<Vec3, Mat3> frame_pose(Derivation& d, const Poses& poses, int f) {
   const FrameRef& ref = d.chain.frames[f];
   if (ref.owner < 0) return {ref.offset.p, ref.offset.R};
   const Mat3& R = poses.rotation[ref.owner];
-  return {d.alg.add(poses.origin[ref.owner], d.alg.mul(R, ref.offset.p)), d.alg.mul(R, ref.offset.R)};
+  return {d.alg.add(poses.origin[ref.owner], d.alg.mul(R, ref.offset.p)),
+          d.alg.mul(R, ref.offset.R)};
 }
 
 /// Columns [z_k x (p_e - o_k); z_k] (revolute) or [z_k; 0] (prismatic). p_e - o_k is summed

@@ -41,7 +41,9 @@ class Policy {
   /// (it is formed from simplified values); without, reduced.
   GiNaC::ex record(const GiNaC::ex& e);
   /// The program computing `outputs` from the temporaries recorded so far (none without CSE).
-  Program program(const std::vector<GiNaC::ex>& outputs) const { return recorder_.program(outputs); }
+  Program program(const std::vector<GiNaC::ex>& outputs) const {
+    return recorder_.program(outputs);
+  }
 
  private:
   Policy(bool cse, bool trig, std::size_t max_size) : cse_(cse), trig_(trig), max_size_(max_size) {}

@@ -21,7 +21,8 @@ OpCount& OpCount::operator+=(const OpCount& o) {
 std::string double_literal(double value) {
   // Never an inf or nan token in C++: build_chain bounds the model's constants, so this is
   // an internal error.
-  if (!std::isfinite(value)) throw std::domain_error("a constant of the generated code is not finite");
+  if (!std::isfinite(value))
+    throw std::domain_error("a constant of the generated code is not finite");
   char buffer[40];
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
@@ -48,12 +49,11 @@ bool is_constant(const ex& e) {
 }
 
 bool is_trig(const ex& e) {
-  return GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
+  return GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) ||
+         GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
 }
 
-bool is_negative_number(const ex& e) {
-  return GiNaC::is_a<GiNaC::numeric>(e) && to_double(e) < 0;
-}
+bool is_negative_number(const ex& e) { return GiNaC::is_a<GiNaC::numeric>(e) && to_double(e) < 0; }
 
 /// A product's constant coefficient (exact, and as the product of its factors' doubles) and
 /// its other factors.
@@ -85,7 +85,8 @@ bool is_decimal(const GiNaC::numeric& r) {
 }
 
 /// s23/c23 name sin/cos(q[1] + q[2]) (1-based joints); other angles are numbered n0, n1, ...
-std::string angle_suffix(const ex& angle, const std::vector<GiNaC::symbol>& joint_angles, int& generic) {
+std::string angle_suffix(const ex& angle, const std::vector<GiNaC::symbol>& joint_angles,
+                         int& generic) {
   std::string suffix;
   bool plain_sum = true;
   ex rest = angle.expand();
@@ -134,9 +135,10 @@ std::string Printer::number(const ex& value) const {
   }
   const std::size_t e = text.find('e');
   const std::string mantissa = text.substr(0, e);
-  const std::string digits = mantissa.size() > 2 && mantissa.compare(mantissa.size() - 2, 2, ".0") == 0
-                                 ? mantissa.substr(0, mantissa.size() - 2)
-                                 : mantissa;
+  const std::string digits =
+      mantissa.size() > 2 && mantissa.compare(mantissa.size() - 2, 2, ".0") == 0
+          ? mantissa.substr(0, mantissa.size() - 2)
+          : mantissa;
   if (e == std::string::npos) return digits;
   return digits + " \\cdot 10^{" + std::to_string(std::stoi(text.substr(e + 1))) + "}";
 }
@@ -207,7 +209,8 @@ Printer::Text Printer::print_power(const ex& e) {
     ops_.calls += 1;
     return {cpp ? "std::sqrt(" + print(base) + ")" : "\\sqrt{" + print(base) + "}", atom};
   }
-  if (GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::ex_to<GiNaC::numeric>(exponent).is_integer()) {
+  if (GiNaC::is_a<GiNaC::numeric>(exponent) &&
+      GiNaC::ex_to<GiNaC::numeric>(exponent).is_integer()) {
     const int n = GiNaC::ex_to<GiNaC::numeric>(exponent).to_int();
     if (n > 0) {
       const std::string b = factor(base);
@@ -269,7 +272,8 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   for (const ex& angle : angles) {
     const std::string suffix = angle_suffix(angle, joint_angles, generic);
     const std::string arg = angle_printer.print(angle);
-    const std::pair<ex, std::string> functions[] = {{GiNaC::sin(angle), "sin"}, {GiNaC::cos(angle), "cos"}};
+    const std::pair<ex, std::string> functions[] = {{GiNaC::sin(angle), "sin"},
+                                                    {GiNaC::cos(angle), "cos"}};
     for (const auto& [fn, call] : functions) {
       if (used.count(fn) == 0) continue;
       const std::string name = call.substr(0, 1) + suffix;
@@ -283,17 +287,18 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   Printer printer(names);
   for (std::size_t i = 0; i < program.temps.size(); ++i) {
     const std::string name = "t" + std::to_string(i);
-    out.lines.push_back("const double " + name + " = " + printer.print(program.temps[i].value) + ";");
+    out.lines.push_back("const double " + name + " = " + printer.print(program.temps[i].value) +
+                        ";");
     names[program.temps[i].name] = name;
   }
   const std::size_t size = program.outputs.size();
   const bool matrix = rows > 1 && size > static_cast<std::size_t>(rows);
   for (std::size_t i = 0; i < size; ++i) {
-    const std::string entry = matrix ? "  // " + matrix_name + "(" + std::to_string(i % rows) + ", " +
-                                           std::to_string(i / rows) + ")"
+    const std::string entry = matrix ? "  // " + matrix_name + "(" + std::to_string(i % rows) +
+                                           ", " + std::to_string(i / rows) + ")"
                                      : "";
-    out.lines.push_back("out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) + ";" +
-                        entry);
+    out.lines.push_back("out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) +
+                        ";" + entry);
   }
   out.ops += printer.ops();
   return out;

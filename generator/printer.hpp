@@ -69,7 +69,8 @@ std::string double_literal(double value);
 
 /// A kernel's program as C++ statements: the sin/cos preamble, the temporaries, the
 /// assignments to out[0..]; of a matrix (`rows` and the number of columns both above 1)
-/// each commented with the entry it is, as `matrix_name(row, col)` (0-based, as Eigen indexes). `inputs` names the input symbols ("q[0]", "p[1]", ...).
+/// each commented with the entry it is, as `matrix_name(row, col)` (0-based, as Eigen indexes).
+/// `inputs` names the input symbols ("q[0]", "p[1]", ...).
 struct PrintedKernel {
   std::vector<std::string> lines;
   OpCount ops;

@@ -19,7 +19,8 @@ void collect_symbols(const ex& e, SymbolSet& out) {
 }
 
 bool is_trig(const ex& e) {
-  return GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) || GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
+  return GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) ||
+         GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
 }
 
 }  // namespace

@@ -20,7 +20,9 @@ Mat3 transpose(const Mat3& m) {
   return t;
 }
 
-Mat3 skew(const Vec3& v) { return {Vec3{0, -v[2], v[1]}, Vec3{v[2], 0, -v[0]}, Vec3{-v[1], v[0], 0}}; }
+Mat3 skew(const Vec3& v) {
+  return {Vec3{0, -v[2], v[1]}, Vec3{v[2], 0, -v[0]}, Vec3{-v[1], v[0], 0}};
+}
 
 Vec3 column(const Mat3& m, int j) { return {m[0][j], m[1][j], m[2][j]}; }
 
@@ -28,14 +30,18 @@ Vec3 Algebra::add(const Vec3& a, const Vec3& b) {
   return reduce(Vec3{a[0] + b[0], a[1] + b[1], a[2] + b[2]});
 }
 
-Vec3 Algebra::scale(const ex& k, const Vec3& a) { return reduce(Vec3{k * a[0], k * a[1], k * a[2]}); }
+Vec3 Algebra::scale(const ex& k, const Vec3& a) {
+  return reduce(Vec3{k * a[0], k * a[1], k * a[2]});
+}
 
 Vec3 Algebra::cross(const Vec3& a, const Vec3& b) {
   return reduce(
       Vec3{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]});
 }
 
-ex Algebra::dot(const Vec3& a, const Vec3& b) { return reduce(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]); }
+ex Algebra::dot(const Vec3& a, const Vec3& b) {
+  return reduce(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+}
 
 Vec3 Algebra::mul(const Mat3& m, const Vec3& v) {
   return reduce(Vec3{m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
