@@ -15,9 +15,11 @@ using nlohmann::json;
 int run_generate(const std::string& robot, const std::string& out_dir, bool latex, bool as_json,
                  bool quiet, bool out_given) {
   const Model model = load(robot, true);
-  const Generated g = generate(model);
+  const Generated g = generate(model, {latex});
   write_generated(g, out_dir, latex);
   const std::string folder = (std::filesystem::absolute(out_dir) / g.robot).lexically_normal().string();
+  if (!quiet)
+    for (const std::string& note : g.notes) std::cerr << "note: " << note << "\n";
   if (as_json) {
     json kernels = json::object();
     for (const auto& k : g.kernels)

@@ -1,5 +1,5 @@
 // A Model as a chain of joint frames with exact symbolic constants: the form every
-// derivation in derive.cpp works on.
+// algorithm of algorithms.hpp works on.
 //
 // Both DH conventions reduce to one chain. Body k (one per joint variable) has a joint
 // frame whose z axis is the joint axis and whose origin lies on it; it is reached from the
@@ -15,15 +15,12 @@
 
 #include <ginac/ginac.h>
 
-#include <array>
 #include <vector>
 
 #include "model.hpp"
+#include "symbolic.hpp"
 
 namespace dhgen {
-
-using Vec3 = std::array<GiNaC::ex, 3>;
-using Mat3 = std::array<Vec3, 3>;  // rows
 
 /// A rigid transform: x_parent = R x_child + p.
 struct Transform {
@@ -44,11 +41,11 @@ struct BodyInertia {
 };
 
 struct Body {
-  JointType joint;         // revolute or prismatic
-  Transform pre;           // constant: previous joint frame (base for k = 0) to the axis frame
-  GiNaC::ex angle;         // revolute: q_k + offset; prismatic: 0
-  GiNaC::ex c, s;          // cos and sin of `angle`
-  BodyInertia inertia;     // everything rigidly attached to body k, in its joint frame
+  JointType joint;      // revolute or prismatic
+  Transform pre;        // constant: previous joint frame (base for k = 0) to the axis frame
+  GiNaC::ex angle;      // revolute: q_k + offset; prismatic: 0
+  GiNaC::ex c, s;       // cos and sin of `angle`
+  BodyInertia inertia;  // everything rigidly attached to body k, in its joint frame
 };
 
 /// Where a DH frame sits: `owner` is the body it moves with (-1: the base), `offset` the

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -96,11 +97,11 @@ NameMap input_names(const Chain& chain) {
 std::optional<char32_t> next_code_point(const std::string& text, std::size_t& i) {
   const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
   const unsigned char lead = byte(i);
-  const int length = lead < 0x80          ? 1
-                     : lead >> 5 == 0x6   ? 2
-                     : lead >> 4 == 0xE   ? 3
-                     : lead >> 3 == 0x1E  ? 4
-                                          : 0;
+  const int length = lead < 0x80         ? 1
+                     : lead >> 5 == 0x6  ? 2
+                     : lead >> 4 == 0xE  ? 3
+                     : lead >> 3 == 0x1E ? 4
+                                         : 0;
   if (length == 0 || i + length > text.size()) return ++i, std::nullopt;
   char32_t c = length == 1 ? lead : lead & (0x7F >> length);
   for (int k = 1; k < length; ++k) {
@@ -139,42 +140,86 @@ std::string source_name(const Model& model) {
   return comment_text(std::filesystem::path(model.source).filename().string());
 }
 
-/// The closed forms as LaTeX: each kernel's temporaries and outputs as aligned equations.
-std::string latex(const Model& model, const Chain& chain, const std::vector<KernelProgram>& kernels) {
-  GiNaC::exmap tex_inputs;
-  const auto rename = [&](const std::vector<GiNaC::symbol>& symbols, const std::string& tex) {
-    for (std::size_t i = 0; i < symbols.size(); ++i)
-      tex_inputs[symbols[i]] = GiNaC::symbol(symbols[i].get_name(),
-                                             tex + "_{" + std::to_string(i + 1) + "}");
-  };
-  rename(chain.in.q, "q");
-  rename(chain.in.qd, "\\dot q");
-  rename(chain.in.qdd, "\\ddot q");
-  for (const auto& p : chain.in.params)
-    tex_inputs[p] = GiNaC::symbol(p.get_name(), "\\mathrm{" + std::regex_replace(p.get_name(), std::regex("_"), "\\_") + "}");
+std::string tex_escape(const std::string& text) {
+  return std::regex_replace(text, std::regex("_"), "\\_");
+}
 
+/// LaTeX names of the inputs: q_{1}, \dot q_{1}, \ddot q_{1}, \mathrm{l1}.
+NameMap tex_names(const Chain& chain) {
+  NameMap names;
+  const auto name_all = [&](const std::vector<GiNaC::symbol>& symbols, const std::string& tex) {
+    for (std::size_t i = 0; i < symbols.size(); ++i)
+      names[symbols[i]] = tex + "_{" + std::to_string(i + 1) + "}";
+  };
+  name_all(chain.in.q, "q");
+  name_all(chain.in.qd, "\\dot q");
+  name_all(chain.in.qdd, "\\ddot q");
+  for (const auto& p : chain.in.params) names[p] = "\\mathrm{" + tex_escape(p.get_name()) + "}";
+  return names;
+}
+
+/// The name of output i of `k` (column-major, 1-based): M_{2,1}, g_{2}, T.
+std::string entry_name(const KernelProgram& k, std::size_t i) {
+  if (k.rows * k.cols == 1) return k.tex;
+  if (k.cols == 1) return k.tex + "_{" + std::to_string(i + 1) + "}";
+  return k.tex + "_{" + std::to_string(i % k.rows + 1) + "," + std::to_string(i / k.rows + 1) + "}";
+}
+
+/// One kernel's equations: temporaries t_k (none for a closed form), then every output; an
+/// output equal to an earlier one (M_{2,1} = M_{1,2}) is written as that one.
+void latex_kernel(std::ostream& os, const KernelProgram& k, NameMap names) {
+  os << "\\begin{align*}\n";
+  std::vector<std::string> lines;
+  for (std::size_t i = 0; i < k.program.temps.size(); ++i) {
+    const Temp& t = k.program.temps[i];
+    lines.push_back("t_{" + std::to_string(i) +
+                    "} &= " + Printer(names, Syntax::latex).print(t.value));
+    names[t.name] = "t_{" + std::to_string(i) + "}";
+  }
+  const auto& outputs = k.program.outputs;
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const bool number = GiNaC::is_a<GiNaC::numeric>(outputs[i]);
+    const auto same = std::find_if(outputs.begin(), outputs.begin() + i,
+                                   [&](const GiNaC::ex& o) { return o.is_equal(outputs[i]); });
+    const std::string value = !number && same != outputs.begin() + i
+                                  ? entry_name(k, same - outputs.begin())
+                                  : Printer(names, Syntax::latex).print(outputs[i]);
+    lines.push_back(entry_name(k, i) + " &= " + value);
+  }
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    os << lines[i] << (i + 1 < lines.size() ? " \\\\\n" : "\n");
+  os << "\\end{align*}\n";
+}
+
+/// The kernels as LaTeX: per-entry closed forms in the joint variables where every value
+/// stays within `closed_form_limit` nodes, otherwise (with a note saying so) the program of
+/// intermediate quantities t_k of the generated code.
+std::string latex(const Model& model, const Chain& chain, const std::vector<KernelProgram>& kernels,
+                  std::size_t closed_form_limit, std::vector<std::string>& notes) {
+  const ClosedForms closed = derive_closed_forms(chain, closed_form_limit);
+  const NameMap names = tex_names(chain);
   std::ostringstream os;
   os << "% " << model.name << ": closed forms generated by dhgen " << generator_version()
      << " from " << source_name(model) << " (sha256 " << model.sha256 << "). Do not edit.\n"
      << "\\documentclass{article}\n\\usepackage{amsmath}\n\\usepackage[margin=2cm]{geometry}\n"
-     << "\\allowdisplaybreaks\n\\begin{document}\n\\section*{"
-     << std::regex_replace(model.name, std::regex("_"), "\\_") << "}\n"
-     << "$q_i$: joint variables, $\\dot q_i$ and $\\ddot q_i$ their rates; $t_k$: "
-        "intermediate quantities; outputs are numbered in column-major order.\n";
+     << "\\allowdisplaybreaks\n\\begin{document}\n\\section*{" << tex_escape(model.name) << "}\n"
+     << "$q_i$: joint variables, $\\dot q_i$ and $\\ddot q_i$ their rates (joints numbered from "
+        "1); $t_k$: intermediate quantities. Matrix entries are indexed (row, column) from 1.\n";
   for (const KernelProgram& k : kernels) {
-    os << "\\subsection*{" << std::regex_replace(k.name, std::regex("_"), "\\_") << ": "
-       << k.summary << "}\n\\begin{align*}\n";
-    GiNaC::exmap names = tex_inputs;
-    for (std::size_t i = 0; i < k.program.temps.size(); ++i) {
-      const Temp& t = k.program.temps[i];
-      const GiNaC::symbol tex("t" + std::to_string(i), "t_{" + std::to_string(i) + "}");
-      os << "t_{" << i << "} &= " << GiNaC::latex << t.value.subs(names) << " \\\\\n";
-      names[t.name] = tex;
+    os << "\\subsection*{" << tex_escape(k.name) << ": " << k.summary << "}\n";
+    const auto found = std::find_if(closed.kernels.begin(), closed.kernels.end(),
+                                    [&](const KernelProgram& c) { return c.name == k.name; });
+    if (found != closed.kernels.end()) {
+      latex_kernel(os, *found, names);
+      continue;
     }
-    for (std::size_t i = 0; i < k.program.outputs.size(); ++i)
-      os << "\\mathrm{out}_{" << i << "} &= " << GiNaC::latex << k.program.outputs[i].subs(names)
-         << (i + 1 < k.program.outputs.size() ? " \\\\\n" : "\n");
-    os << GiNaC::dflt << "\\end{align*}\n";
+    const std::string note = "the closed forms of " + k.name + " exceed " +
+                             std::to_string(closed_form_limit) +
+                             " expression nodes; written as the program of intermediate quantities";
+    notes.push_back(note);
+    os << "\\emph{The closed forms exceed " << closed_form_limit
+       << " expression nodes: the program of intermediate quantities $t_k$ follows.}\n";
+    latex_kernel(os, k, names);
   }
   os << "\\end{document}\n";
   return os.str();
@@ -186,7 +231,7 @@ std::atomic<long> calls_of_generate{0};
 
 long generate_calls() { return calls_of_generate; }
 
-Generated generate(const Model& model) {
+Generated generate(const Model& model, const GenerateOptions& options) {
   ++calls_of_generate;
   const auto start = std::chrono::steady_clock::now();
   const Chain chain = build_chain(model);
@@ -200,8 +245,7 @@ Generated generate(const Model& model) {
   data.set("version", generator_version());
   data.set("source", source_name(model));
   data.set("sha256", model.sha256);
-  data.set("description",
-           comment_text(model.description.empty() ? model.name : model.description));
+  data.set("description", comment_text(model.description.empty() ? model.name : model.description));
   data.set("dof", std::to_string(model.dof()));
   data.set("task_rows", std::to_string(model.task.size()));
   data.set("frame_count", std::to_string(model.links.size()));
@@ -220,7 +264,7 @@ Generated generate(const Model& model) {
   mu::data list{mu::data::type::list};
   for (std::size_t i = 0; i < kernels.size(); ++i) {
     const KernelProgram& k = kernels[i];
-    const PrintedKernel printed = print_kernel(k.program, inputs, chain.in.q);
+    const PrintedKernel printed = print_kernel(k.program, inputs, chain.in.q, k.rows, k.symbol);
     g.kernels.push_back({k.name, printed.ops});
     const Signature s = signature(k, chain);
     mu::data kd;
@@ -239,7 +283,6 @@ Generated generate(const Model& model) {
     kd.set("abi_definition", s.abi_definition);
     kd.set("abi_call", s.abi_call);
     kd.set("uses_params", s.uses_params);
-    kd.set("last", i + 1 == kernels.size());
     mu::data lines{mu::data::type::list};
     for (const std::string& line : printed.lines) lines.push_back(mu::data(line));
     kd.set("lines", lines);
@@ -254,7 +297,7 @@ Generated generate(const Model& model) {
   };
   g.header = render("kernels.hpp.mustache");
   g.source = render("kernels.cpp.mustache");
-  g.latex = latex(model, chain, kernels);
+  if (options.latex) g.latex = latex(model, chain, kernels, options.closed_form_limit, g.notes);
   g.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return g;
 }
