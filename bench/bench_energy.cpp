@@ -21,6 +21,7 @@ void puma560_trajectory(benchmark::State& state) {
   motion.samples = 100000;
   dhgen::TrajectoryOptions options;
   options.q = (Eigen::VectorXd(6) << 0, 0.5, -0.5, 0, 0.3, 0).finished();
+  options.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
     const dhgen::Trajectory tr = dhgen::trajectory(model, *kernels, motion, options);
     const dhgen::EnergyReport e = dhgen::energy(tr);
@@ -48,6 +49,7 @@ void planar2r_placement(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(puma560_trajectory)->Unit(benchmark::kMillisecond);
-BENCHMARK(planar2r_placement)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Argument: threads (1, and 0 = all cores).
+BENCHMARK(puma560_trajectory)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(planar2r_placement)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK_MAIN();

@@ -1,13 +1,19 @@
 #include "analysis/trajectory.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <cstdint>
+#include <limits>
+#include <sstream>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #ifdef __linux__
 #include <sys/mman.h>
 #include <unistd.h>
@@ -22,12 +28,32 @@ constexpr double pi = 3.14159265358979323846;
 constexpr int kMaxJoints = 16;
 constexpr int kNewtonIterations = 20;  // per tracked sample
 constexpr double kNewtonTolerance = 1e-12;  // m, as ik_numeric's
+// Fewer samples than this are filled on one thread: starting the others would cost more.
+constexpr Eigen::Index kParallelSamples = 8192;
+constexpr int kParallelChunk = 1024;  // samples a thread takes at a time
 
 using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
 using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxJoints>;
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
 using JointMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
-using Gram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+
+/// The per-sample types for R task rows and K moving joints: fixed sizes when both are known at
+/// compile time (Eigen unrolls the small products, the loops below unroll too), bounded dynamic
+/// sizes (no allocation either) for R = K = Eigen::Dynamic.
+template <int R, int K>
+struct Shapes {
+  static constexpr bool fixed = R != Eigen::Dynamic;
+  static constexpr bool may_be_square = !fixed || R == K;
+  using Task = std::conditional_t<fixed, Eigen::Matrix<double, R, 1>, TaskVector>;
+  using Joints = std::conditional_t<fixed, Eigen::Matrix<double, K, 1>, JointVector>;
+  using Map = std::conditional_t<fixed, Eigen::Matrix<double, R, K>, TaskMap>;  // J, J̇: R x K
+  using MapT = std::conditional_t<fixed, Eigen::Matrix<double, K, R>,
+                                  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, 3>>;
+  using Square = std::conditional_t<fixed, Eigen::Matrix<double, K, K>, JointMatrix>;  // M: K x K
+  using Gram = std::conditional_t<fixed, Eigen::Matrix<double, R, R>,
+                                  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>>;  // R x R
+  using Lu = Eigen::PartialPivLU<std::conditional_t<fixed, Eigen::Matrix<double, R, R>, JointMatrix>>;
+};
 
 std::string num(double x) {
   std::ostringstream out;
@@ -62,14 +88,85 @@ void require_points(const Path& p, const Eigen::VectorXd& v, const char* name) {
   if (!v.allFinite()) throw std::invalid_argument(std::string("path: ") + name + " is not finite");
 }
 
-/// σ_min and σ_max of an m x k map G (m <= 3 <= k... any k >= m) from its Gram matrix G Gᵀ.
+/// u(s), u'(s) and u''(s) of a validated path (path_point), its constant vectors computed once.
+template <class Task>
+class PathCurve {
+ public:
+  explicit PathCurve(const Path& p) : kind_(p.kind), from_(p.from), angle_(p.angle), amplitude_(p.amplitude) {
+    switch (p.kind) {
+      case PathKind::line: d_ = p.to - p.from; break;
+      case PathKind::arc: centre_ = p.centre, v_ = p.from - p.centre, w_ = perpendicular(p.from - p.centre, p.normal); break;
+      case PathKind::halfsine: d_ = p.to - p.from, w_ = lateral(p); break;
+    }
+  }
+
+  void at(double s, Task& u, Task& du, Task& ddu) const {
+    if (kind_ == PathKind::line) {
+      u = from_ + d_ * s, du = d_, ddu.setZero(from_.size());
+    } else if (kind_ == PathKind::arc) {
+      const double phi = angle_ * s, c = std::cos(phi), sn = std::sin(phi);
+      u = centre_ + v_ * c + w_ * sn;
+      du = angle_ * (w_ * c - v_ * sn);
+      ddu = -angle_ * angle_ * (v_ * c + w_ * sn);
+    } else {  // halfsine
+      const double sn = std::sin(pi * s), c = std::cos(pi * s);
+      u = from_ + d_ * s + amplitude_ * sn * w_;
+      du = d_ + amplitude_ * pi * c * w_;
+      ddu = -amplitude_ * pi * pi * sn * w_;
+    }
+  }
+
+ private:
+  PathKind kind_;
+  Task from_, d_, centre_, v_, w_;  // d = pf − p0; arc: v = p0 − c, w = v turned by +90°; halfsine: w = n̂
+  double angle_, amplitude_;
+};
+
+/// Cholesky factorisation A = L Lᵀ in place: L below the diagonal, 1 / L_jj on it (the solves
+/// then multiply instead of divide); the upper triangle is not read. False when A is not
+/// positive definite. No allocation; small fixed sizes unroll.
+template <class Matrix>
+bool cholesky(Matrix& A) {
+  for (Eigen::Index j = 0; j < A.rows(); ++j) {
+    double d = A(j, j);
+    for (Eigen::Index p = 0; p < j; ++p) d -= A(j, p) * A(j, p);
+    if (!(d > 0)) return false;
+    const double inverse = 1 / std::sqrt(d);
+    A(j, j) = inverse;
+    for (Eigen::Index i = j + 1; i < A.rows(); ++i) {
+      double x = A(i, j);
+      for (Eigen::Index p = 0; p < j; ++p) x -= A(i, p) * A(j, p);
+      A(i, j) = x * inverse;
+    }
+  }
+  return true;
+}
+
+/// B := (L Lᵀ)⁻¹ B, column by column, with L from cholesky.
+template <class Matrix, class Rhs>
+void cholesky_solve(const Matrix& L, Rhs& B) {
+  const Eigen::Index n = L.rows();
+  for (Eigen::Index c = 0; c < B.cols(); ++c) {
+    for (Eigen::Index i = 0; i < n; ++i) {  // L y = b
+      double x = B(i, c);
+      for (Eigen::Index p = 0; p < i; ++p) x -= L(i, p) * B(p, c);
+      B(i, c) = x * L(i, i);
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {  // Lᵀ x = y
+      double x = B(i, c);
+      for (Eigen::Index p = i + 1; p < n; ++p) x -= L(p, i) * B(p, c);
+      B(i, c) = x * L(i, i);
+    }
+  }
+}
+
+/// σ_min and σ_max of an R x k map G (R <= 3 <= k... any k >= R) from its Gram matrix A = G Gᵀ,
+/// whose eigenvalues are the σ².
 struct Extremes {
   double min = 0, max = 0;
 };
-template <class Map>
-Extremes singular_extremes(const Map& G) {
-  constexpr int R = Map::RowsAtCompileTime, MR = Map::MaxRowsAtCompileTime;
-  const Eigen::Matrix<double, R, R, 0, MR, MR> A = G * G.transpose();
+template <class Gram>
+Extremes singular_extremes(const Gram& A) {
   if (A.rows() == 1) return {std::sqrt(A(0, 0)), std::sqrt(A(0, 0))};
   if (A.rows() == 2) {
     const double mean = (A(0, 0) + A(1, 1)) / 2, det = A(0, 0) * A(1, 1) - A(0, 1) * A(0, 1);
@@ -86,237 +183,391 @@ Extremes singular_extremes(const Map& G) {
 
 double ratio(const Extremes& e) { return e.max > 0 ? e.min / e.max : 0.0; }
 
-/// The selected rows and joints of the kernels, with the other joints held at q_fixed.
+/// The selected rows and joints of the kernels, with the other joints held at q_fixed. Each
+/// thread needs its own (it holds the kernels' work arrays); outputs are caller-owned.
 class Reduced {
  public:
-  Reduced(const Kernels& kernels, const Selection& s, const Eigen::VectorXd& q_fixed)
-      : k_(kernels), s_(s), n_(kernels.dof()), m_(kernels.task_rows()), q_(q_fixed),
+  Reduced(const Kernels& kernels, const Selection& s, const Eigen::VectorXd& q_fixed, const std::vector<int>& task_axes)
+      : k_(kernels), s_(s), task_axes_(task_axes), n_(kernels.dof()), m_(kernels.task_rows()), q_(q_fixed),
         rates_(n_), accelerations_(n_) {}
 
   int joints() const { return static_cast<int>(s_.joints.size()); }
   int rows() const { return static_cast<int>(s_.rows.size()); }
 
-  const Eigen::VectorXd& full(const JointVector& q) {
+  template <class V>
+  const Eigen::VectorXd& full(const V& q) {
     for (int b = 0; b < joints(); ++b) q_[s_.joints[b]] = q[b];
     return q_;
   }
-  /// The rates of every joint (0 for the fixed ones) in `out`.
-  const Eigen::VectorXd& full_rates(const JointVector& qd, Eigen::VectorXd& out) const {
-    out.setZero();
-    for (int b = 0; b < joints(); ++b) out[s_.joints[b]] = qd[b];
-    return out;
-  }
-  TaskVector position(const JointVector& q) {
+  template <class V, class Task>
+  void position(const V& q, Task& u) {
     double out[12];
     k_.fk(full(q).data(), out);
-    TaskVector u(rows());
-    for (int a = 0; a < rows(); ++a) u[a] = out[k_task(a)];
-    return u;
+    u.resize(rows());
+    for (int a = 0; a < rows(); ++a) u[a] = out[task_axes_[s_.rows[a]]];
   }
-  TaskMap jacobian(const JointVector& q) {
+  template <class V, class Map>
+  void jacobian(const V& q, Map& J) {
     k_.jacobian(full(q).data(), buffer_);
-    return task_map();
+    task_map(J);
   }
-  TaskMap jacobian_dot(const JointVector& q, const JointVector& qd) {
+  template <class V, class Map>
+  void jacobian_dot(const V& q, const V& qd, Map& Jd) {
     k_.jacobian_dot(full(q).data(), full_rates(qd, rates_).data(), buffer_);
-    return task_map();
+    task_map(Jd);
   }
-  JointMatrix mass_matrix(const JointVector& q) {
+  template <class V, class Square>
+  void mass_matrix(const V& q, Square& M) {
     k_.mass_matrix(full(q).data(), buffer_);
-    JointMatrix M(joints(), joints());
+    M.resize(joints(), joints());
     for (int b = 0; b < joints(); ++b)
       for (int a = 0; a < joints(); ++a) M(a, b) = buffer_[s_.joints[b] * n_ + s_.joints[a]];
-    return M;
   }
-  JointVector gravity(const JointVector& q) {
+  template <class V>
+  void gravity(const V& q, V& g) {
     k_.gravity(full(q).data(), buffer_);
-    return joint_vector();
+    joint_vector(g);
   }
-  JointVector torque(const JointVector& q, const JointVector& qd, const JointVector& qdd) {
+  template <class V>
+  void torque(const V& q, const V& qd, const V& qdd, V& tau) {
     k_.inverse_dynamics(full(q).data(), full_rates(qd, rates_).data(), full_rates(qdd, accelerations_).data(),
                         buffer_);
-    return joint_vector();
+    joint_vector(tau);
   }
-  double kinetic(const JointVector& q, const JointVector& qd) {
+  template <class V>
+  double kinetic(const V& q, const V& qd) {
     double T = 0;
     k_.kinetic_energy(full(q).data(), full_rates(qd, rates_).data(), &T);
     return T;
   }
-  double potential(const JointVector& q) {
-    double V = 0;
-    k_.potential_energy(full(q).data(), &V);
-    return V;
+  template <class V>
+  double potential(const V& q) {
+    double V_ = 0;
+    k_.potential_energy(full(q).data(), &V_);
+    return V_;
   }
 
  private:
-  // Index into fk's output of selected row a: the kernels' task row s_.rows[a] is an axis.
-  int k_task(int a) const { return task_axes_[s_.rows[a]]; }
-  TaskMap task_map() const {
-    TaskMap J(rows(), joints());
+  /// The rates of every joint (0 for the fixed ones) in `out`.
+  template <class V>
+  const Eigen::VectorXd& full_rates(const V& qd, Eigen::VectorXd& out) const {
+    out.setZero();
+    for (int b = 0; b < joints(); ++b) out[s_.joints[b]] = qd[b];
+    return out;
+  }
+  template <class Map>
+  void task_map(Map& J) const {
+    J.resize(rows(), joints());
     for (int b = 0; b < joints(); ++b)
       for (int a = 0; a < rows(); ++a) J(a, b) = buffer_[s_.joints[b] * m_ + s_.rows[a]];
-    return J;
   }
-  JointVector joint_vector() const {
-    JointVector v(joints());
+  template <class V>
+  void joint_vector(V& v) const {
+    v.resize(joints());
     for (int b = 0; b < joints(); ++b) v[b] = buffer_[s_.joints[b]];
-    return v;
   }
 
- public:
-  std::vector<int> task_axes_;  // the model's task: axis of each kernel task row
-
- private:
   const Kernels& k_;
   const Selection& s_;
+  const std::vector<int>& task_axes_;  // the model's task: axis of each kernel task row
   int n_, m_;
   Eigen::VectorXd q_, rates_, accelerations_;
   double buffer_[kMaxJoints * kMaxJoints];
 };
 
-/// J⁺ rhs (docs/methods.md §3): the inverse for a square J, Jᵀ (J Jᵀ)⁻¹ rhs for more joints
-/// than rows. The same q̇ as ik.hpp's inverse_velocity away from singularities, where the
-/// trajectory rejects a sample anyway; here without allocation.
-template <int Rows>
-JointVector solve_fixed(const TaskMap& J, const TaskVector& rhs) {
-  const Eigen::Matrix<double, Rows, 1> b = rhs;
-  if (J.cols() == Rows) return Eigen::Matrix<double, Rows, Rows>(J).partialPivLu().solve(b);
-  const Eigen::Matrix<double, Rows, Rows> A = J * J.transpose();
-  return J.transpose() * A.llt().solve(b);
-}
-
-JointVector solve(const TaskMap& J, const TaskVector& rhs) {
-  // Fixed sizes for the usual two and three rows: Eigen unrolls them.
-  if (J.rows() == 2) return solve_fixed<2>(J, rhs);
-  if (J.rows() == 3) return solve_fixed<3>(J, rhs);
-  if (J.rows() == J.cols()) return Eigen::PartialPivLU<JointMatrix>(JointMatrix(J)).solve(rhs);
-  const Gram A = J * J.transpose();
-  return J.transpose() * Eigen::LLT<Gram>(A).solve(rhs);
-}
-
-template <int R, int K>
-Eigen::Matrix<double, K, 1> solve(const Eigen::Matrix<double, R, K>& J, const Eigen::Matrix<double, R, 1>& rhs) {
-  if constexpr (R == K) {
-    return J.partialPivLu().solve(rhs);
-  } else {
-    const Eigen::Matrix<double, R, R> A = J * J.transpose();
-    return J.transpose() * A.llt().solve(rhs);
+/// J⁺ of one sample, factorised once for all its right-hand sides (docs/methods.md §3): J⁻¹ by
+/// LU for a square J, Jᵀ (J Jᵀ)⁻¹ by Cholesky of the Gram matrix for more joints than rows. The
+/// same q̇ as ik.hpp's inverse_velocity away from singularities, where the trajectory rejects a
+/// sample anyway; here without allocation.
+template <class S>
+class PseudoInverse {
+ public:
+  PseudoInverse(const typename S::Map& J, const typename S::Gram& gram) : J_(J), L_(gram), square_(J.rows() == J.cols()) {
+    if constexpr (S::may_be_square) {
+      if (square_) {
+        lu_.compute(J);
+        det_sign_ = lu_.determinant() > 0 ? 1 : -1;
+        return;
+      }
+    }
+    factored_ = cholesky(L_);
   }
-}
+  /// J⁺ b; not finite when J Jᵀ is not positive definite (J singular).
+  typename S::Joints solve(const typename S::Task& b) const {
+    if constexpr (S::may_be_square)
+      if (square_) return lu_.solve(b);
+    if (!factored_) return S::Joints::Constant(J_.cols(), std::numeric_limits<double>::quiet_NaN());
+    typename S::Task y = b;
+    cholesky_solve(L_, y);
+    return J_.transpose() * y;
+  }
+  /// The sign of det J, 0 unless J is square.
+  signed char det_sign() const { return det_sign_; }
 
-/// A sample's kinematics and dynamics once q is known: σ extremes of J and of J M⁻¹, the sign
-/// of det J (0 unless J is square), q̇, q̈, g, τ; `spd` is false when M is not positive definite.
-struct SampleDynamics {
-  Extremes sv, sv_mobility;
-  double det_sign = 0;
-  JointVector qd, qdd, g, tau;
-  bool spd = true;
+ private:
+  const typename S::Map& J_;
+  typename S::Gram L_;
+  typename S::Lu lu_;
+  bool square_, factored_ = true;
+  signed char det_sign_ = 0;
 };
 
-/// With R rows and K joints known at compile time (R, K != Dynamic) Eigen unrolls the small
-/// products and factorisations and needs no dynamic-size kernels; Dynamic, Dynamic is the
-/// general case.
-template <int R, int K>
-SampleDynamics sample_dynamics(Reduced& system, const JointVector& q, const TaskVector& ud, const TaskVector& udd) {
-  constexpr bool fixed = R != Eigen::Dynamic;
-  using Map = std::conditional_t<fixed, Eigen::Matrix<double, R, K>, TaskMap>;
-  using Square = std::conditional_t<fixed, Eigen::Matrix<double, K, K>, JointMatrix>;
-  using Vector = std::conditional_t<fixed, Eigen::Matrix<double, K, 1>, JointVector>;
-  using Task = std::conditional_t<fixed, Eigen::Matrix<double, R, 1>, TaskVector>;
-  SampleDynamics out;
-  const Map J = system.jacobian(q);
-  out.sv = singular_extremes(J);
-  if constexpr (fixed) {
-    if constexpr (R == K) out.det_sign = J.determinant() > 0 ? 1 : -1;
-  } else if (J.rows() == J.cols()) {
-    out.det_sign = JointMatrix(J).determinant() > 0 ? 1 : -1;
-  }
-  const Vector qd = solve(J, Task(ud));
-  out.qd = qd;
-  const Map Jd = system.jacobian_dot(q, out.qd);
-  const Vector qdd = solve(J, Task(Task(udd) - Jd * qd));
-  out.qdd = qdd;
-  out.g = system.gravity(q), out.tau = system.torque(q, out.qd, out.qdd);
-  const Square M = system.mass_matrix(q);
-  const Eigen::LLT<Square> llt(M);
-  out.spd = llt.info() == Eigen::Success;
-  Map G(J.rows(), J.cols());  // J M⁻¹ row by row, M symmetric (vector solves: no matrix kernels)
-  for (Eigen::Index a = 0; a < J.rows(); ++a) G.row(a) = llt.solve(Vector(J.row(a).transpose())).transpose();
-  out.sv_mobility = singular_extremes(G);
-  return out;
-}
+/// Why a motion cannot be followed, at sample `index`. Of two failures the earlier sample wins,
+/// and at the same sample the check that comes first (Rank): the order a sample-by-sample run
+/// would meet them in.
+struct Failure {
+  enum Rank { ik, singular, flip, dynamics };  // IK and joint limits, σ_min, det J, M and finiteness
+  Eigen::Index index = std::numeric_limits<Eigen::Index>::max();
+  Rank rank = ik;
+  std::string message;
 
-struct Newton {
-  JointVector q;
-  bool converged = false;
+  bool failed() const { return index != std::numeric_limits<Eigen::Index>::max(); }
+  bool operator<(const Failure& o) const { return index != o.index ? index < o.index : rank < o.rank; }
 };
+
+template <class V>
+std::string at(double t, const V& u) { return "t = " + num(t) + " s, point " + vec(u) + ": "; }
 
 /// Newton steps q += J⁺ (target − u(q)) from `q`, each capped at 0.5 (rad or m) and halved
-/// until it reduces the residual.
-Newton newton(Reduced& system, const TaskVector& target, JointVector q, int iterations) {
-  TaskVector e = target - system.position(q);
+/// until it reduces the residual. True when the residual is within kNewtonTolerance.
+template <class S>
+bool newton(Reduced& system, const typename S::Task& target, typename S::Joints& q, int iterations) {
+  typename S::Task u, e;
+  system.position(q, u);
+  e = target - u;
   double error = e.norm();
+  typename S::Map J;
   for (int it = 0; it < iterations && error > kNewtonTolerance; ++it) {
-    JointVector dq = solve(system.jacobian(q), e);
+    system.jacobian(q, J);
+    typename S::Joints dq = PseudoInverse<S>(J, J * J.transpose()).solve(e);
     if (!dq.allFinite()) break;
     if (dq.norm() > 0.5) dq *= 0.5 / dq.norm();
     bool reduced = false;
     for (int halving = 0; halving < 30 && !reduced; ++halving, dq /= 2) {
-      const JointVector next = q + dq;
-      const TaskVector e_next = target - system.position(next);
-      if (e_next.norm() < error) {
-        q = next, e = e_next, error = e_next.norm(), reduced = true;
-      }
+      const typename S::Joints next = q + dq;
+      system.position(next, u);
+      const typename S::Task e_next = target - u;
+      if (e_next.norm() < error) q = next, e = e_next, error = e_next.norm(), reduced = true;
     }
     if (!reduced) break;
   }
-  return {q, error <= kNewtonTolerance};
+  return error <= kNewtonTolerance;
 }
 
-std::string at(double t, const TaskVector& u) { return "t = " + num(t) + " s, point " + vec(u) + ": "; }
+/// Column i of a result array as a vector of type V (fixed-size where V is: the copies unroll).
+template <class V, class Array>
+auto column(Array& m, Eigen::Index i) {
+  using Target = std::conditional_t<std::is_const_v<Array>, const V, V>;
+  return Eigen::Map<Target>(m.col(i).data(), m.rows());
+}
 
-/// u(s) of an already validated path (path_point).
-PathPoint evaluate(const Path& p, double s) {
-  PathPoint out;
-  switch (p.kind) {
-    case PathKind::line: {
-      out.du = p.to - p.from;
-      out.u = p.from + out.du * s;
-      out.ddu = Eigen::VectorXd::Zero(p.from.size());
-      break;
+/// What the inverse kinematics along a motion needs besides the system.
+struct MarchSetup {
+  const Model& model;
+  const Kernels& kernels;
+  const TrajectoryOptions& options;
+  bool full;  // every row and joint selected: the closed forms apply
+};
+
+/// Inverse kinematics sample by sample into tr (t, u, u̇, ü and q of samples 0..N): the first on
+/// the chosen branch (closed form or numeric from options.q; numeric on the reduced rows and
+/// joints from q_fixed when the selection is reduced), every later one by Newton steps from the
+/// quadratic extrapolation of the previous three, falling back to ik_solve. Sequential, as each
+/// sample starts from the ones before it; returns how many samples it solved, and sets `failure`
+/// at the sample that stopped it.
+template <class S>
+Eigen::Index march(const MarchSetup& setup, Reduced& system, Trajectory& tr, Failure& failure) {
+  using Joints = typename S::Joints;
+  using Task = typename S::Task;
+  const Motion& motion = tr.motion;
+  const Selection& sel = tr.selection;
+  const int N = motion.samples, k = system.joints();
+  const double h = motion.duration / N;
+  const PathCurve<Task> curve(motion.path);
+  const JointLimits limits = joint_limits(setup.model);
+  std::vector<bool> revolute;
+  for (const Link& l : setup.model.links)
+    if (l.joint != JointType::fixed) revolute.push_back(l.joint == JointType::revolute);
+  Task u, du, ddu;
+  Joints q(k);
+  const auto fail = [&](Eigen::Index i, std::string message) {
+    failure = {i, Failure::ik, std::move(message)};
+    return i;
+  };
+  for (int i = 0; i <= N; ++i) {
+    const double t = i == N ? motion.duration : i * h;
+    const ProfilePoint s = profile_point(motion.profile, t, motion.duration);
+    curve.at(s.s, u, du, ddu);
+    tr.t[i] = t;
+    column<Task>(tr.u, i) = u, column<Task>(tr.ud, i) = du * s.sd, column<Task>(tr.udd, i) = ddu * (s.sd * s.sd) + du * s.sdd;
+    try {
+      if (i == 0 && setup.full) {
+        const std::string branch = setup.options.branch.empty() ? ik_branch_names(setup.model).front() : setup.options.branch;
+        const IkSolution ik = ik_solve(setup.model, setup.kernels, u, branch, setup.options.q);
+        tr.branch = ik.branch;
+        q = ik.q;
+      } else if (i == 0) {
+        for (int b = 0; b < k; ++b) q[b] = tr.q_fixed[sel.joints[b]];
+        if (!newton<S>(system, u, q, 200))
+          return fail(i, at(t, u) + "not reached from the start configuration q = " + vec(tr.q_fixed) +
+                             " by Newton steps on the selected rows and joints (unreachable, or start too far from it)");
+        tr.branch = "numeric";
+      } else {
+        // The previous samples' quadratic (first samples: constant, linear) extrapolation: an
+        // O(h³) guess, as good as a Taylor step from q̇ and q̈, which come later.
+        const auto past = [&](int back) { return column<Joints>(std::as_const(tr.q), i - back); };
+        const Joints predicted = i == 1   ? Joints(past(1))
+                                 : i == 2 ? Joints(2 * past(1) - past(2))
+                                          : Joints(3 * (past(1) - past(2)) + past(3));
+        q = predicted;
+        if (!newton<S>(system, u, q, kNewtonIterations)) {
+          if (!setup.full)
+            return fail(i, at(t, u) + "unreachable: Newton steps from the previous samples do not reach it (residual above " +
+                               num(kNewtonTolerance) + " m)");
+          const IkSolution ik = ik_solve(setup.model, setup.kernels, u, tr.branch == "numeric" ? "numeric" : tr.branch,
+                                         system.full(predicted));
+          q = ik.q;
+          for (int b = 0; b < k; ++b)  // the closed forms wrap angles: continue them instead
+            if (revolute[sel.joints[b]]) q[b] -= 2 * pi * std::round((q[b] - predicted[b]) / (2 * pi));
+        }
+      }
+    } catch (const UnreachableTarget& e) {
+      return fail(i, at(t, u) + "unreachable: " + e.what());
+    } catch (const std::out_of_range& e) {
+      return fail(i, at(t, u) + e.what());
     }
-    case PathKind::arc: {
-      const Eigen::VectorXd v = p.from - p.centre, w = perpendicular(v, p.normal);
-      const double phi = p.angle * s, c = std::cos(phi), sn = std::sin(phi);
-      out.u = p.centre + v * c + w * sn;
-      out.du = p.angle * (w * c - v * sn);
-      out.ddu = -p.angle * p.angle * (v * c + w * sn);
-      break;
+    for (int b = 0; b < k; ++b) {
+      const int j = sel.joints[b];
+      if (q[b] < limits.lower[j] || q[b] > limits.upper[j])
+        return fail(i, at(t, u) + "q" + std::to_string(j + 1) + " = " + num(q[b]) + " is outside its joint limits [" +
+                           num(limits.lower[j]) + ", " + num(limits.upper[j]) + "]");
     }
-    case PathKind::halfsine: {
-      const Eigen::VectorXd d = p.to - p.from, n = lateral(p);
-      out.u = p.from + d * s + p.amplitude * std::sin(pi * s) * n;
-      out.du = d + p.amplitude * pi * std::cos(pi * s) * n;
-      out.ddu = -p.amplitude * pi * pi * std::sin(pi * s) * n;
-      break;
-    }
+    column<Joints>(tr.q, i) = q;
   }
-  return out;
+  return N + 1;
 }
 
+/// Sample i's kinematics and dynamics once its q is known: q̇ = J⁺ u̇, q̈ = J⁺ (ü − J̇ q̇),
+/// τ_static = g, τ and τ_inertial = τ − g, κ_r from J Jᵀ, κ^a_r from J M⁻² Jᵀ (the Gram matrix
+/// of J M⁻¹, M symmetric), and the sign of det J in `det_sign`. False, with `failure` set, for a
+/// singular sample, an M that is not positive definite, or rates or torques that are not finite.
+template <class S>
+bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double threshold, signed char& det_sign,
+                 Failure& failure) {
+  using Joints = typename S::Joints;
+  using Task = typename S::Task;
+  const Joints q = column<Joints>(std::as_const(tr.q), i);
+  typename S::Map J, Jd;
+  system.jacobian(q, J);
+  const typename S::Gram gram = J * J.transpose();
+  const Extremes sv = singular_extremes(gram);
+  const auto fail = [&](Failure::Rank rank, const std::string& what) {
+    failure = {i, rank, at(tr.t[i], Task(tr.u.col(i))) + what};
+    return false;
+  };
+  if (!(sv.min >= threshold))
+    return fail(Failure::singular, "singular: sigma_min of J = " + num(sv.min) + " m/rad is below " + num(threshold) +
+                                       " (q = " + vec(q) + ")");
+  const PseudoInverse<S> pinv(J, gram);
+  det_sign = pinv.det_sign();
+  const Joints qd = pinv.solve(column<Task>(std::as_const(tr.ud), i));
+  system.jacobian_dot(q, qd, Jd);
+  const Joints qdd = pinv.solve(column<Task>(std::as_const(tr.udd), i) - Jd * qd);
+  Joints g, tau;
+  system.gravity(q, g);
+  system.torque(q, qd, qdd, tau);
+  typename S::Square L;
+  system.mass_matrix(q, L);
+  if (!cholesky(L)) return fail(Failure::dynamics, "the mass matrix of the moving joints is not positive definite");
+  typename S::MapT Y = J.transpose();
+  cholesky_solve(L, Y);  // M⁻¹ Jᵀ = (J M⁻¹)ᵀ
+  if (!qd.allFinite() || !qdd.allFinite() || !tau.allFinite())
+    return fail(Failure::dynamics, "joint rates or torques are not finite");
+  column<Joints>(tr.qd, i) = qd, column<Joints>(tr.qdd, i) = qdd;
+  column<Joints>(tr.tau, i) = tau, column<Joints>(tr.tau_static, i) = g, column<Joints>(tr.tau_inertial, i) = tau - g;
+  tr.kappa_r[i] = ratio(sv);
+  tr.kappa_a_r[i] = ratio(singular_extremes(typename S::Gram(Y.transpose() * Y)));
+  return true;
+}
 
-/// Asks Linux for transparent huge pages under a large result array before it is first
-/// written: on a long trajectory the 4 kB page faults of the ~40 MB result took about as long
-/// as the computation. A hint only; nothing changes where it is not honoured.
-void advise_huge_pages(double* data, Eigen::Index count) {
+/// fill_sample on samples 0..count−1, on `threads` threads (0: all) when there are many. Each
+/// sample depends on its own q only, so the results are the same whatever the thread count; the
+/// failure returned is the earliest.
+template <class S>
+Failure fill(const Kernels& kernels, const std::vector<int>& task_axes, Trajectory& tr, Eigen::Index count,
+             const TrajectoryOptions& options, std::vector<signed char>& det_signs) {
+  Failure first;
+  int threads = 1;
+#ifdef _OPENMP
+  // KDL's solvers keep work data (kdl_backend.hpp), and a sweep already runs trajectories in parallel.
+  if (count >= kParallelSamples && kernels.backend() != "kdl" && !omp_in_parallel())
+    threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+#endif
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    Reduced system(kernels, tr.selection, tr.q_fixed, task_axes);
+    Failure mine;  // this thread's first: it takes its chunks in increasing order
+#pragma omp for schedule(dynamic, kParallelChunk) nowait
+    for (Eigen::Index i = 0; i < count; ++i)
+      if (!mine.failed()) fill_sample<S>(system, tr, i, options.singular_threshold, det_signs[i], mine);
+#pragma omp critical(dhgen_trajectory_failure)
+    if (mine < first) first = std::move(mine);
+  }
+  return first;
+}
+
+/// The first branch flip (det J changing sign between two samples) before sample `end`.
+Failure branch_flip(const Trajectory& tr, const std::vector<signed char>& det_signs, Eigen::Index end) {
+  signed char previous = 0;
+  for (Eigen::Index i = 0; i < end; ++i) {
+    if (det_signs[i] == 0) continue;
+    if (previous != 0 && det_signs[i] != previous)
+      return {i, Failure::flip,
+              "branch flip between t = " + num(tr.t[i - 1]) + " s and t = " + num(tr.t[i]) + " s at point " +
+                  vec(tr.u.col(i)) +
+                  ": det J changed sign, the IK solution crossed a singularity onto another branch (more samples, "
+                  "or a path further from the singular configurations)"};
+    previous = det_signs[i];
+  }
+  return {};
+}
+
+/// Asks Linux to map the pages of a large result array before it is written, on transparent
+/// huge pages where it can: on a long trajectory the page faults of the ~40 MB result, one per
+/// 4 kB page when first written, took about as long as the computation. Hints only; nothing
+/// changes where they are not honoured.
+void prepare_pages(double* data, Eigen::Index count) {
 #ifdef __linux__
   const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE)), huge = std::uintptr_t(2) << 20;
   const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) / page * page;
   const std::uintptr_t end = reinterpret_cast<std::uintptr_t>(data + count) / page * page;
-  if (end >= begin + huge) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  if (end < begin + huge) return;
+  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#ifndef MADV_POPULATE_WRITE
+  constexpr int MADV_POPULATE_WRITE = 23;  // Linux 5.14; older kernels answer EINVAL
+#endif
+  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
 #else
   (void)data, (void)count;
 #endif
+}
+
+/// The whole run for R rows and K joints (Shapes): the sequential inverse kinematics, then every
+/// sample's kinematics and dynamics (in parallel for long motions), then the earliest failure if
+/// there is one, and the energies at both ends.
+template <class S>
+void run(const MarchSetup& setup, Trajectory& tr) {
+  const std::vector<int>& task_axes = setup.model.task;
+  Reduced system(setup.kernels, tr.selection, tr.q_fixed, task_axes);
+  Failure failure;
+  const Eigen::Index solved = march<S>(setup, system, tr, failure);
+  std::vector<signed char> det_signs(solved, 0);
+  failure = std::min(failure, fill<S>(setup.kernels, task_axes, tr, solved, setup.options, det_signs));
+  failure = std::min(failure, branch_flip(tr, det_signs, failure.failed() ? failure.index + 1 : solved));
+  if (failure.failed()) throw TrajectoryError(failure.message, tr.t[failure.index]);
+  const typename S::Joints q0 = tr.q.col(0), qd0 = tr.qd.col(0), q1 = tr.q.col(solved - 1), qd1 = tr.qd.col(solved - 1);
+  tr.kinetic_start = system.kinetic(q0, qd0), tr.potential_start = system.potential(q0);
+  tr.kinetic_end = system.kinetic(q1, qd1), tr.potential_end = system.potential(q1);
 }
 
 bool is_full(const Model& model, const Selection& s) {
@@ -375,7 +626,9 @@ void validate(const Path& p) {
 
 PathPoint path_point(const Path& p, double s) {
   validate(p);
-  return evaluate(p, s);
+  PathPoint out;
+  PathCurve<Eigen::VectorXd>(p).at(s, out.u, out.du, out.ddu);
+  return out;
 }
 
 Path chord_on_circle(double r, double length, double end_angle) {
@@ -455,112 +708,19 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
                                 "selected by the start configuration q (numeric IK)");
   tr.q_fixed = options.q.size() ? options.q : Eigen::VectorXd::Zero(n);
 
-  Reduced system(kernels, sel, tr.q_fixed);
-  system.task_axes_ = model.task;
-  const JointLimits limits = joint_limits(model);
-  std::vector<bool> revolute;
-  for (const Link& l : model.links)
-    if (l.joint != JointType::fixed) revolute.push_back(l.joint == JointType::revolute);
-
   tr.t.resize(N + 1);
   tr.u.resize(rows, N + 1), tr.ud.resize(rows, N + 1), tr.udd.resize(rows, N + 1);
   for (Eigen::MatrixXd* m : {&tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau}) m->resize(k, N + 1);
   tr.kappa_r.resize(N + 1), tr.kappa_a_r.resize(N + 1);
   for (Eigen::MatrixXd* m : {&tr.u, &tr.ud, &tr.udd, &tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau})
-    advise_huge_pages(m->data(), m->size());
-  for (Eigen::VectorXd* v : {&tr.t, &tr.kappa_r, &tr.kappa_a_r}) advise_huge_pages(v->data(), v->size());
+    prepare_pages(m->data(), m->size());
+  for (Eigen::VectorXd* v : {&tr.t, &tr.kappa_r, &tr.kappa_a_r}) prepare_pages(v->data(), v->size());
 
-  using Step = SampleDynamics (*)(Reduced&, const JointVector&, const TaskVector&, const TaskVector&);
-  const Step step = rows == 3 && k == 6   ? &sample_dynamics<3, 6>
-                    : rows == 3 && k == 3 ? &sample_dynamics<3, 3>
-                    : rows == 2 && k == 2 ? &sample_dynamics<2, 2>
-                                          : &sample_dynamics<Eigen::Dynamic, Eigen::Dynamic>;
-  const double h = motion.duration / N;
-  double det_sign = 0;
-  JointVector q(k), qd(k), qdd(k);
-  for (int i = 0; i <= N; ++i) {
-    const double t = i == N ? motion.duration : i * h;
-    const ProfilePoint s = profile_point(motion.profile, t, motion.duration);
-    const PathPoint p = evaluate(motion.path, s.s);
-    const TaskVector u = p.u, ud = p.du * s.sd, udd = p.ddu * s.sd * s.sd + p.du * s.sdd;
-    if (i == 0) {
-      // The first sample: the chosen branch (closed form or numeric from q), or numeric on the
-      // reduced system from q.
-      if (full) {
-        try {
-          const std::string branch = options.branch.empty() ? ik_branch_names(model).front() : options.branch;
-          const IkSolution ik = ik_solve(model, kernels, u, branch, options.q);
-          tr.branch = ik.branch;
-          q = ik.q;
-        } catch (const UnreachableTarget& e) {
-          throw TrajectoryError(at(t, u) + "unreachable: " + e.what(), t);
-        } catch (const std::out_of_range& e) {
-          throw TrajectoryError(at(t, u) + e.what(), t);
-        }
-      } else {
-        JointVector start(k);
-        for (int b = 0; b < k; ++b) start[b] = tr.q_fixed[sel.joints[b]];
-        const Newton solved = newton(system, u, start, 200);
-        if (!solved.converged)
-          throw TrajectoryError(at(t, u) + "not reached from the start configuration q = " + vec(tr.q_fixed) +
-                                    " by Newton steps on the selected rows and joints (unreachable, or start "
-                                    "too far from it)", t);
-        q = solved.q;
-        tr.branch = "numeric";
-      }
-    } else {
-      const JointVector predicted = q + qd * h + qdd * (h * h / 2);
-      Newton solved = newton(system, u, predicted, kNewtonIterations);
-      if (!solved.converged) {
-        if (!full)
-          throw TrajectoryError(at(t, u) + "unreachable: Newton steps from the previous sample do not reach it "
-                                    "(residual above " + num(kNewtonTolerance) + " m)", t);
-        try {
-          const IkSolution ik = ik_solve(model, kernels, u, tr.branch == "numeric" ? "numeric" : tr.branch,
-                                         system.full(predicted));
-          solved.q = ik.q;
-          for (int b = 0; b < k; ++b)  // the closed forms wrap angles: continue them instead
-            if (revolute[sel.joints[b]]) solved.q[b] -= 2 * pi * std::round((solved.q[b] - predicted[b]) / (2 * pi));
-        } catch (const UnreachableTarget& e) {
-          throw TrajectoryError(at(t, u) + "unreachable: " + e.what(), t);
-        } catch (const std::out_of_range& e) {
-          throw TrajectoryError(at(t, u) + e.what(), t);
-        }
-      }
-      q = solved.q;
-    }
-    for (int b = 0; b < k; ++b) {
-      const int j = sel.joints[b];
-      if (q[b] < limits.lower[j] || q[b] > limits.upper[j])
-        throw TrajectoryError(at(t, u) + "q" + std::to_string(j + 1) + " = " + num(q[b]) + " is outside its joint limits [" +
-                                  num(limits.lower[j]) + ", " + num(limits.upper[j]) + "]", t);
-    }
-    const SampleDynamics d = step(system, q, ud, udd);
-    if (!(d.sv.min >= options.singular_threshold))
-      throw TrajectoryError(at(t, u) + "singular: sigma_min of J = " + num(d.sv.min) + " m/rad is below " +
-                                num(options.singular_threshold) + " (q = " + vec(q) + ")", t);
-    if (d.det_sign != 0) {
-      if (det_sign != 0 && d.det_sign != det_sign)
-        throw TrajectoryError("branch flip between t = " + num(t - h) + " s and t = " + num(t) + " s at point " + vec(u) +
-                                  ": det J changed sign, the IK solution crossed a singularity onto another branch "
-                                  "(more samples, or a path further from the singular configurations)", t);
-      det_sign = d.det_sign;
-    }
-    qd = d.qd, qdd = d.qdd;
-    const JointVector& g = d.g;
-    const JointVector& tau = d.tau;
-    if (!d.spd) throw TrajectoryError(at(t, u) + "the mass matrix of the moving joints is not positive definite", t);
-    if (!qd.allFinite() || !qdd.allFinite() || !tau.allFinite())
-      throw TrajectoryError(at(t, u) + "joint rates or torques are not finite", t);
-    tr.t[i] = t;
-    tr.u.col(i) = u, tr.ud.col(i) = ud, tr.udd.col(i) = udd;
-    tr.q.col(i) = q, tr.qd.col(i) = qd, tr.qdd.col(i) = qdd;
-    tr.tau.col(i) = tau, tr.tau_static.col(i) = g, tr.tau_inertial.col(i) = tau - g;
-    tr.kappa_r[i] = ratio(d.sv);
-    tr.kappa_a_r[i] = ratio(d.sv_mobility);
-    if (i == 0) tr.kinetic_start = system.kinetic(q, qd), tr.potential_start = system.potential(q);
-    if (i == N) tr.kinetic_end = system.kinetic(q, qd), tr.potential_end = system.potential(q);
-  }
+  const MarchSetup setup{model, kernels, options, full};
+  if (rows == 3 && k == 6) run<Shapes<3, 6>>(setup, tr);
+  else if (rows == 3 && k == 3) run<Shapes<3, 3>>(setup, tr);
+  else if (rows == 2 && k == 2) run<Shapes<2, 2>>(setup, tr);
+  else run<Shapes<Eigen::Dynamic, Eigen::Dynamic>>(setup, tr);
   return tr;
 }
 

@@ -102,6 +102,8 @@ struct TrajectoryOptions {
                          // start of numeric IK for the ones that do; empty = zeros (numeric
                          // IK then starts as ik_solve's default)
   double singular_threshold = 1e-4;  // a sample with σ_min(J) below this (m/rad) is an error
+  int threads = 0;  // for a long motion: threads that fill the samples (0 = all cores); the
+                    // results are the same whatever the count
 };
 
 /// Thrown for a motion that cannot be followed; `time` (s) is where.
@@ -132,11 +134,14 @@ struct Trajectory {
 };
 
 /// Runs `motion` on `kernels` (built from `model` at the file's parameter values). The first
-/// sample is solved by ik_solve on options.branch (by ik_numeric on the reduced rows and joints,
-/// from options.q, when the selection is reduced); every later one by Newton steps on the
-/// selected rows and joints from the previous sample's Taylor prediction, falling back to
-/// ik_solve / ik_numeric when those do not converge. Throws std::invalid_argument on bad
-/// input (odd or non-positive N, tf <= 0, sizes), TrajectoryError as described above.
+/// sample is solved by ik_solve on options.branch (by Newton steps on the reduced rows and
+/// joints, from options.q, when the selection is reduced); every later one by Newton steps on
+/// the selected rows and joints from the quadratic extrapolation of the previous three samples,
+/// falling back to ik_solve when those do not converge. That inverse kinematics runs sample
+/// after sample; the rest of each sample (q̇, q̈, τ, κ_r, κ^a_r) depends on its q only and runs
+/// on options.threads threads for long motions, with the same results for any count. Of several
+/// problems the earliest in time is reported. Throws std::invalid_argument on bad input (odd or
+/// non-positive N, tf <= 0, sizes), TrajectoryError as described above.
 Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& motion,
                       const TrajectoryOptions& options = {});
 
