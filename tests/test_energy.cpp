@@ -6,7 +6,9 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <vector>
 
+#include "allocation_counter.hpp"
 #include "analysis/energy.hpp"
 #include "analysis/trajectory.hpp"
 #include "backends.hpp"
@@ -151,6 +153,31 @@ TEST(Chords, EnergyBalanceAtN2000) {
   }
 }
 
+TEST(Chords, FastFamilyReproducesTheThesisAndScalesWithTheDuration) {
+  // The same six chords in tf = 0.1 s (thesis table 6.4). With s(t) a function of t/tf only,
+  // every sample of the fast motion is a sample of the slow one: κ_r is unchanged, q̇ scales
+  // with 9/0.1 = 90, q̈ and the inertial torque with 90² = 8100, g(q) not at all. So κ̄_r is the
+  // slow value (printed 0.615 ... 0.046 in both tables), ω̄ and ᾱ scale by 90 and 8100, the
+  // static energy (abs) is the slow one and the inertial energy scales by 8100 joint by joint.
+  const double radii[] = {0.209307, 0.267426, 0.325544, 0.383663, 0.441781, 0.4999};
+  const double kappa[] = {0.615, 0.562, 0.449, 0.335, 0.219, 0.046};
+  for (int c = 0; c < 6; ++c) {
+    const EnergyReport slow = energy(chord(radii[c], 9.0, 2000)), fast = energy(chord(radii[c], 0.1, 2000));
+    EXPECT_NEAR(fast.kappa_r_mean, kappa[c], 5e-4) << "r = " << radii[c];
+    EXPECT_NEAR(fast.kappa_r_mean, slow.kappa_r_mean, 1e-12) << "r = " << radii[c];
+    EXPECT_NEAR(fast.kappa_a_r_mean, slow.kappa_a_r_mean, 1e-12) << "r = " << radii[c];
+    EXPECT_NEAR(fast.omega_mean, 90 * slow.omega_mean, 1e-10 * fast.omega_mean) << "r = " << radii[c];
+    EXPECT_NEAR(fast.alpha_mean, 8100 * slow.alpha_mean, 1e-9 * fast.alpha_mean) << "r = " << radii[c];
+    EXPECT_MATRIX_NEAR(fast.E_static_joint, slow.E_static_joint, 1e-9);
+    EXPECT_MATRIX_NEAR(fast.E_inertial_joint, 8100 * slow.E_inertial_joint, 1e-9);
+    // Rest to rest: the signed work is ΔV, the same at both speeds (ΔT = 0).
+    EXPECT_NEAR(fast.delta_V, slow.delta_V, 1e-12);
+    EXPECT_LT(std::abs(fast.energy_balance_residual), 1e-6) << "r = " << radii[c];
+    // Fast is inertia-dominated.
+    EXPECT_GT(fast.E_inertial_joint.sum(), fast.E_static_joint.sum()) << "r = " << radii[c];
+  }
+}
+
 TEST(Chords, BranchesAreNamedBySignOfQ2) {
   const Trajectory up = chord(0.325544, 9.0, 200, "elbow-up");
   EXPECT_LT(up.q.row(1).maxCoeff(), 0);
@@ -253,6 +280,131 @@ TEST(Trajectory, BranchFlipIsAnError) {
   options.branch = "numeric";
   options.q = Eigen::Vector2d(3.0, -2.5);
   expect_error([&] { trajectory(model, *kernels, motion, options); }, "branch flip");
+}
+
+/// Central differences of the rows of `x` sampled with step h, against `dx`, at the interior
+/// samples except those within one sample of an index in `kinks` (where the second derivative
+/// jumps and the difference is only first-order accurate).
+void expect_rates_match_differences(const Eigen::MatrixXd& x, const Eigen::MatrixXd& dx, double h, double tolerance,
+                                    const std::vector<int>& kinks, const std::string& what) {
+  double worst = 0;
+  for (Eigen::Index i = 1; i + 1 < x.cols(); ++i) {
+    bool near_kink = false;
+    for (int k : kinks) near_kink = near_kink || std::abs(i - k) <= 1;
+    if (near_kink) continue;
+    worst = std::max(worst, ((x.col(i + 1) - x.col(i - 1)) / (2 * h) - dx.col(i)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, tolerance) << what;
+}
+
+struct ProfiledPath {
+  std::string name;
+  Path path;
+  Profile profile;
+};
+
+TEST(Trajectory, EveryPathAndProfileAgreesWithFiniteDifferencesAndTheWorkEnergyBalance) {
+  // Real motions of planar2r (elbow-down) along a line, an arc and Diken's half-sine, timed by
+  // each profile: q̇ and q̈ against central differences of q and q̇ (error about h² q'''/6),
+  // u = fk(q), and the work–energy split ∫ g·q̇ dt = ΔV, ∫ (M q̈ + C q̇)·q̇ dt = ΔT = 0 (rest to rest).
+  const Model model = robot("planar2r");
+  const auto kernels = make_kernels(model, "generated");
+  Path sine = segment(Eigen::Vector2d(0.35, 0.05), Eigen::Vector2d(0.15, 0.3));
+  sine.kind = PathKind::halfsine;
+  sine.amplitude = 0.04;
+  const Path line = segment(Eigen::Vector2d(0.35, 0.05), Eigen::Vector2d(0.15, 0.3));
+  const Path arc = arc_path(Eigen::Vector2d(0.35, 0.05), Eigen::Vector2d(0.25, 0.1), 1.5);
+  const Profile cycloidal{ProfileKind::cycloidal}, quintic{ProfileKind::quintic}, trapezoidal{ProfileKind::trapezoid, 0.25};
+  const int N = 2000;
+  const double tf = 1.0, h = tf / N;
+  TrajectoryOptions options;
+  options.branch = "elbow-down";
+  for (const ProfiledPath& c : {ProfiledPath{"line, trapezoid", line, trapezoidal}, ProfiledPath{"arc, quintic", arc, quintic},
+                                ProfiledPath{"halfsine, trapezoid", sine, trapezoidal},
+                                ProfiledPath{"halfsine, cycloidal", sine, cycloidal}}) {
+    Motion motion;
+    motion.path = c.path, motion.profile = c.profile, motion.duration = tf, motion.samples = N;
+    const Trajectory tr = trajectory(model, *kernels, motion, options);
+    // The trapezoid's acceleration jumps at ta = 0.25 s and tf − ta (samples 500 and 1500).
+    const std::vector<int> kinks =
+        c.profile.kind == ProfileKind::trapezoid ? std::vector<int>{500, 1500} : std::vector<int>{};
+    expect_rates_match_differences(tr.q, tr.qd, h, 1e-5, kinks, c.name + ": qd");
+    expect_rates_match_differences(tr.qd, tr.qdd, h, 1e-3, kinks, c.name + ": qdd");
+    expect_rates_match_differences(tr.u, tr.ud, h, 1e-6, kinks, c.name + ": ud");
+    for (int i = 0; i <= N; i += 100) EXPECT_MATRIX_NEAR(kernels->position(tr.q.col(i)).head(2), tr.u.col(i), 1e-12);
+    const Eigen::VectorXd end = c.path.kind == PathKind::arc ? path_point(c.path, 1).u : c.path.to;
+    EXPECT_MATRIX_NEAR(tr.u.col(N), end, 1e-12);
+    // Work of each torque part, by the trapezoid rule on g·q̇ (continuous) and τ_inertial·q̇.
+    Eigen::VectorXd static_power(N + 1), inertial_power(N + 1);
+    for (int i = 0; i <= N; ++i) {
+      static_power[i] = tr.tau_static.col(i).dot(tr.qd.col(i));
+      inertial_power[i] = tr.tau_inertial.col(i).dot(tr.qd.col(i));
+    }
+    const double dV = kernels->V(tr.q.col(N)) - kernels->V(tr.q.col(0));
+    EXPECT_NEAR(trapezoid(static_power, h), dV, 1e-5 * std::abs(dV)) << c.name;
+    // The inertial power jumps with q̈ at the trapezoid's kinks, where the rule errs by about
+    // h/2 times the jump; elsewhere it is smooth.
+    double jumps = 0;
+    for (int k : kinks) jumps += std::abs(inertial_power[k + 1] - inertial_power[k - 1]);
+    EXPECT_NEAR(trapezoid(inertial_power, h), 0, 1e-5 * trapezoid(inertial_power.cwiseAbs(), h) + h * jumps) << c.name;
+    EXPECT_NEAR(tr.kinetic_start, 0, 1e-20) << c.name;
+    EXPECT_NEAR(tr.kinetic_end, 0, 1e-20) << c.name;
+  }
+  // The trapezoid cruises at ṡ = 1/(tf − ta): along the line, u̇ = (pf − p0)/(tf − ta), ü = 0.
+  Motion cruise;
+  cruise.path = line, cruise.profile = trapezoidal, cruise.duration = tf, cruise.samples = N;
+  const Trajectory tr = trajectory(model, *kernels, cruise, options);
+  for (int i : {600, 1000, 1400}) {
+    EXPECT_MATRIX_NEAR(tr.ud.col(i), (line.to - line.from) / (tf - 0.25), 1e-14);
+    EXPECT_MATRIX_NEAR(tr.udd.col(i), Eigen::Vector2d::Zero(), 1e-14);
+  }
+  // The half-sine's midpoint (s = 1/2 at t = tf/2 for a symmetric profile) is A off the chord.
+  Motion arch = cruise;
+  arch.path = sine;
+  const Trajectory ta = trajectory(model, *kernels, arch, options);
+  const Eigen::Vector2d chord = sine.to - sine.from, middle = (sine.from + sine.to) / 2;
+  EXPECT_MATRIX_NEAR(ta.u.col(N / 2), middle + 0.04 * Eigen::Vector2d(-chord[1], chord[0]) / chord.norm(), 1e-14);
+}
+
+TEST(Trajectory, ResultsDoNotDependOnTheThreadCount) {
+  // A long PUMA 560 line (filled in parallel): bit for bit the same on 1, 2 and 3 threads.
+  const Model model = robot("puma560");
+  const auto kernels = make_kernels(model, "generated");
+  Motion motion;
+  motion.path = segment(Eigen::Vector3d(0.5, -0.15, 0.3), Eigen::Vector3d(0.4, 0.2, 0.5));
+  motion.samples = 30000;
+  TrajectoryOptions options;
+  options.q = (Eigen::VectorXd(6) << 0, 0.5, -0.5, 0, 0.3, 0).finished();
+  options.threads = 1;
+  const Trajectory one = trajectory(model, *kernels, motion, options);
+  const auto same = [](const auto& a, const auto& b) { return (a.array() == b.array()).all(); };
+  for (int threads : {2, 3}) {
+    options.threads = threads;
+    const Trajectory many = trajectory(model, *kernels, motion, options);
+    EXPECT_TRUE(same(one.q, many.q) && same(one.qd, many.qd) && same(one.qdd, many.qdd)) << threads << " threads";
+    EXPECT_TRUE(same(one.tau, many.tau) && same(one.tau_static, many.tau_static)) << threads << " threads";
+    EXPECT_TRUE(same(one.kappa_r, many.kappa_r) && same(one.kappa_a_r, many.kappa_a_r)) << threads << " threads";
+  }
+}
+
+TEST(Trajectory, AllocatesNothingPerSample) {
+#if DHGEN_COUNTS_ALLOCATIONS
+  // The same motion at 200 and at 4000 samples makes the same number of heap allocations (the
+  // result arrays and the set-up): none per sample.
+  const auto count = [](int N) {
+    chord(0.3, 1.0, N);  // loads the model and kernels once
+    test::allocations = 0;
+    test::counting_allocations = true;
+    const Trajectory tr = chord(0.3, 1.0, N);
+    test::counting_allocations = false;
+    return test::allocations;
+  };
+  const long few = count(200), many = count(4000);
+  EXPECT_GT(few, 0);
+  EXPECT_EQ(few, many);
+#else
+  GTEST_SKIP() << "allocations are not counted here";
+#endif
 }
 
 TEST(Puma560, LineAndArcEndToEnd) {

@@ -142,21 +142,17 @@ bool cholesky(Matrix& A) {
   return true;
 }
 
-/// B := (L Lᵀ)⁻¹ B, column by column, with L from cholesky.
+/// B := (L Lᵀ)⁻¹ B with L from cholesky; the columns of B side by side (independent chains).
 template <class Matrix, class Rhs>
 void cholesky_solve(const Matrix& L, Rhs& B) {
   const Eigen::Index n = L.rows();
-  for (Eigen::Index c = 0; c < B.cols(); ++c) {
-    for (Eigen::Index i = 0; i < n; ++i) {  // L y = b
-      double x = B(i, c);
-      for (Eigen::Index p = 0; p < i; ++p) x -= L(i, p) * B(p, c);
-      B(i, c) = x * L(i, i);
-    }
-    for (Eigen::Index i = n - 1; i >= 0; --i) {  // Lᵀ x = y
-      double x = B(i, c);
-      for (Eigen::Index p = i + 1; p < n; ++p) x -= L(p, i) * B(p, c);
-      B(i, c) = x * L(i, i);
-    }
+  for (Eigen::Index i = 0; i < n; ++i) {  // L Y = B
+    for (Eigen::Index p = 0; p < i; ++p) B.row(i) -= L(i, p) * B.row(p);
+    B.row(i) *= L(i, i);
+  }
+  for (Eigen::Index i = n - 1; i >= 0; --i) {  // Lᵀ X = Y
+    for (Eigen::Index p = i + 1; p < n; ++p) B.row(i) -= L(p, i) * B.row(p);
+    B.row(i) *= L(i, i);
   }
 }
 
