@@ -260,6 +260,9 @@ TEST(Trajectory, Errors) {
   // Leaves the outer circle r = 0.5 at y = 0.4: unreachable, the time and point named.
   expect_error([&] { trajectory(model, *kernels, motion); }, "unreachable");
   expect_error([&] { trajectory(model, *kernels, motion); }, "t = ");
+  // Starting outside the outer circle: unreachable at the first sample.
+  motion.path = segment(Eigen::Vector2d(0.6, 0.0), Eigen::Vector2d(0.3, 0.1));
+  expect_error([&] { trajectory(model, *kernels, motion); }, "t = 0 s, point (0.6, 0): unreachable");
   // Through the base (r = 0, q2 = pi): singular.
   motion.path = segment(Eigen::Vector2d(-0.2, 0.0), Eigen::Vector2d(0.2, 0.0));
   expect_error([&] { trajectory(model, *kernels, motion); }, "singular");

@@ -410,7 +410,7 @@ Eigen::Index march(const MarchSetup& setup, Reduced& system, Trajectory& tr, Fai
         tr.branch = "numeric";
       } else {
         // The previous samples' quadratic (first samples: constant, linear) extrapolation: an
-        // O(h³) guess, as good as a Taylor step from q̇ and q̈, which come later.
+        // O(h³) guess like a Taylor step from q̇ and q̈, which are only computed later.
         const auto past = [&](int back) { return column<Joints>(std::as_const(tr.q), i - back); };
         const Joints predicted = i == 1   ? Joints(past(1))
                                  : i == 2 ? Joints(2 * past(1) - past(2))
@@ -559,7 +559,8 @@ void run(const MarchSetup& setup, Trajectory& tr) {
   const Eigen::Index solved = march<S>(setup, system, tr, failure);
   std::vector<signed char> det_signs(solved, 0);
   failure = std::min(failure, fill<S>(setup.kernels, task_axes, tr, solved, setup.options, det_signs));
-  failure = std::min(failure, branch_flip(tr, det_signs, failure.failed() ? failure.index + 1 : solved));
+  // Flips up to the failing sample (inclusive: a flip there comes before its dynamics).
+  failure = std::min(failure, branch_flip(tr, det_signs, std::min(solved, failure.failed() ? failure.index + 1 : solved)));
   if (failure.failed()) throw TrajectoryError(failure.message, tr.t[failure.index]);
   const typename S::Joints q0 = tr.q.col(0), qd0 = tr.qd.col(0), q1 = tr.q.col(solved - 1), qd1 = tr.qd.col(solved - 1);
   tr.kinetic_start = system.kinetic(q0, qd0), tr.potential_start = system.potential(q0);
