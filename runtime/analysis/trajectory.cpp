@@ -4,7 +4,6 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <type_traits>
@@ -14,11 +13,7 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
-#ifdef __linux__
-#include <sys/mman.h>
-#include <unistd.h>
-#endif
-
+#include "huge_pages.hpp"
 #include "ik.hpp"
 
 namespace dhgen {
@@ -528,24 +523,12 @@ Failure branch_flip(const Trajectory& tr, const std::vector<signed char>& det_si
   return {};
 }
 
-/// Asks Linux to map the pages of a large result array before it is written, on transparent
-/// huge pages where it can: on a long trajectory the page faults of the ~40 MB result, one per
-/// 4 kB page when first written, took about as long as the computation. Hints only; nothing
-/// changes where they are not honoured.
+/// Huge pages under a large result array, mapped before it is written: on a long trajectory
+/// the 4 kB page faults of the ~40 MB result took about as long as the computation, and
+/// mapping it up front beat both those faults and mapping it chunk by chunk beside the writes.
 void prepare_pages(double* data, Eigen::Index count) {
-#ifdef __linux__
-  const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE)), huge = std::uintptr_t(2) << 20;
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) / page * page;
-  const std::uintptr_t end = reinterpret_cast<std::uintptr_t>(data + count) / page * page;
-  if (end < begin + huge) return;
-  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#ifndef MADV_POPULATE_WRITE
-  constexpr int MADV_POPULATE_WRITE = 23;  // Linux 5.14; older kernels answer EINVAL
-#endif
-  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);
-#else
-  (void)data, (void)count;
-#endif
+  advise_huge_pages(data, count);
+  map_pages_now(data, count);
 }
 
 /// The whole run for R rows and K joints (Shapes): the sequential inverse kinematics, then every

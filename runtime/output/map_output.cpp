@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "huge_pages.hpp"
 #include "manipulability.hpp"
 #include "output/csv.hpp"
 
@@ -49,6 +50,14 @@ std::string title(const MapResult& map, const std::string& what) {
                      to_string(map.grid.plane), o.x() + 0.0, o.y() + 0.0, o.z() + 0.0, map.branch);
 }
 
+bool singular_crossing(const SingularCrossing& c) { return c.kind != "branch_switch"; }
+
+/// Whether the singular curves are circles about the grid's centre: none crosses a circle of
+/// the grid. Then the boundaries found on Φ = 0 are drawn as circles, otherwise as points.
+bool concentric(const MapResult& map) {
+  return std::none_of(map.interior.begin(), map.interior.end(), singular_crossing);
+}
+
 /// Boundary circles and the arm, as extra plot clauses (`with` a 3-D z of 0 for splot).
 std::string overlays(const MapResult& map, bool splot) {
   const std::string z = splot ? ":(0)" : "";
@@ -56,7 +65,11 @@ std::string overlays(const MapResult& map, bool splot) {
   bool circles = false;
   for (const Boundary& b : map.boundaries) circles |= b.radius > 0;
   if (circles)
-    s += ", 'fig_boundaries.csv' using 1:2" + z + " with lines lw 2 dt 2 lc rgb '#d62728' title 'singular boundaries (on phi = 0)'";
+    s += ", 'fig_boundaries.csv' using 1:2" + z +
+         (concentric(map) ? " with lines lw 2 dt 2 lc rgb '#d62728' title 'singular boundaries (on phi = 0)'"
+                          : " with points pt 6 ps 2 lw 2 lc rgb '#d62728' title 'singular boundaries found on phi = 0'");
+  if (!concentric(map))
+    s += ", 'fig_singular.csv' using 1:2" + z + " with points pt 7 ps 0.4 lc rgb '#9467bd' title 'singular curves crossing the circles'";
   if (!map.arm.empty())
     s += ", 'fig_arm.csv' using 1:2" + z + " with linespoints lw 3 pt 7 ps 0.8 lc rgb 'black' title " +
          gnuplot_string("arm at q = (" + numbers(map.arm_q) + ")");
@@ -78,13 +91,37 @@ std::string shape_column(const MapResult& map, const std::string& e, const std::
 }  // namespace
 
 std::string map_csv(const MapResult& map) {
-  CsvTable table(map.columns);
+  // CsvTable's format, written by row blocks on every core (a 1000 x 1000 map has 3e7 cells):
+  // the blocks of one round are formatted in parallel, then appended in order.
+  std::string text = CsvTable(map.columns).text();
   const std::size_t ncol = map.columns.size();
-  for (long p = 0; p < map.grid.points(); ++p) {
-    table.row();
-    for (std::size_t c = 0; c < ncol; ++c) table.add(map.value(p, c));
+  const long points = map.grid.points(), block = 8192;
+  const long blocks = (points + block - 1) / block;
+  // A bound on the length (a cell takes at most format_number_room characters): reserved
+  // address space, touched only as far as it is written, so the text is never copied.
+  text.reserve(text.size() + static_cast<std::size_t>(points) * ncol * (format_number_room + 1));
+  advise_huge_pages(text.data(), static_cast<std::ptrdiff_t>(text.capacity()));
+  const std::size_t room = static_cast<std::size_t>(block) * ncol * (format_number_room + 1);
+  std::vector<std::vector<char>> round(8);  // one block's text each, reused
+  std::vector<std::size_t> length(round.size());
+  for (long first = 0; first < blocks; first += static_cast<long>(round.size())) {
+    const long count = std::min<long>(static_cast<long>(round.size()), blocks - first);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long b = 0; b < count; ++b) {
+      const long begin = (first + b) * block, end = std::min(points, begin + block);
+      round[b].resize(room);
+      char* const start = round[b].data();
+      char* at = start;
+      for (long p = begin; p < end; ++p)
+        for (std::size_t c = 0; c < ncol; ++c) {
+          at = format_number(map.value(p, c), at);
+          *at++ = c + 1 < ncol ? ',' : '\n';
+        }
+      length[b] = static_cast<std::size_t>(at - start);
+    }
+    for (long b = 0; b < count; ++b) text.append(round[b].data(), length[b]);
   }
-  return table.text();
+  return text;
 }
 
 json map_json(const MapResult& map, const MapOutputOptions& options) {
@@ -94,6 +131,10 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
   json boundaries = json::array();
   for (const Boundary& b : map.boundaries)
     boundaries.push_back({{"kind", b.kind}, {"radius", b.radius}, {"sigma_min", b.sigma_min}});
+  json interior = json::array();
+  for (const SingularCrossing& c : map.interior)
+    interior.push_back({{"kind", c.kind}, {"radius", c.radius}, {"phi", c.phi},
+                        {"point", {c.point.x(), c.point.y(), c.point.z()}}, {"sigma_min", c.sigma_min}});
   json fits = json::object();
   for (const Fit& f : map.fits)
     fits[f.column] = {{"degree", f.degree},
@@ -125,7 +166,7 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
                                                     {"full_circle", false}}},
                     {"points", g.points()}}},
           {"points", {{"total", g.points()}, {"reachable", map.reachable}, {"singular", map.singular}}},
-          {"boundaries", {{"phi", g.angle(map.ray) + 0.0}, {"found", boundaries}}},
+          {"boundaries", {{"phi", g.angle(map.ray) + 0.0}, {"found", boundaries}, {"interior", interior}}},
           {"units", columns},
           {"columns", map.columns},
           {"fits", fits},
@@ -204,7 +245,10 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     heat += "\n";
   }
   files.emplace_back(dir / "fig_heat.csv", heat);
-  const std::string legend = (map.boundaries.empty() ? std::string() : "dashed red: singular boundaries on phi = 0; ") +
+  const std::string legend = (map.boundaries.empty() ? std::string()
+                              : concentric(map) ? "dashed red: singular boundaries on phi = 0; "
+                                                : "red rings: singular boundaries found on phi = 0; ") +
+                             (concentric(map) ? "" : "purple: singular curves crossing the circles; ") +
                              (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
   const auto heat_plot = [&](std::size_t column, const std::string& label) {
     return "set title " + gnuplot_string(label) + "\nset label 99 " + gnuplot_string(legend) +
@@ -230,8 +274,8 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
   std::string circles;
   for (const Boundary& b : map.boundaries) {
     if (b.radius <= 0) continue;
-    for (int t = 0; t <= 180; ++t) {
-      const double a = 2 * pi * t / 180;
+    for (int t = 0; t <= (concentric(map) ? 180 : 0); ++t) {
+      const double a = concentric(map) ? 2 * pi * t / 180 : g.angle(map.ray);
       const auto [ia, ib] = plane_axes(g.plane);
       Eigen::Vector3d p = g.origin;
       p[ia] += b.radius * std::cos(a);
@@ -241,6 +285,12 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     circles += "\n\n";  // a data block of its own (splot would join scans into a surface)
   }
   files.emplace_back(dir / "fig_boundaries.csv", circles);
+  if (!concentric(map)) {
+    std::string crossings;
+    for (const SingularCrossing& c : map.interior)
+      if (singular_crossing(c)) crossings += plane_xy(map, c.point) + "\n";
+    files.emplace_back(dir / "fig_singular.csv", crossings);
+  }
   std::string arm;
   for (const Eigen::Vector3d& p : map.arm) arm += plane_xy(map, p) + "\n";
   files.emplace_back(dir / "fig_arm.csv", arm);
@@ -307,6 +357,12 @@ std::string map_summary(const MapResult& map) {
   if (map.boundaries.empty()) s += "  none found\n";
   for (const Boundary& b : map.boundaries)
     s += fmt::format("  {:<6} r = {:.9g} m   (sigma_min = {:.3g} m/rad)\n", b.kind, b.radius, b.sigma_min);
+  std::size_t reach = 0, det = 0;
+  for (const SingularCrossing& c : map.interior) reach += c.kind == "reach", det += c.kind == "det_sign";
+  s += fmt::format("singular curves crossing the grid's circles: {} points where the reachable region ends, {} where "
+                   "det J changes sign through a singularity; {} jumps of the IK between branches (map.json "
+                   "boundaries.interior)\n",
+                   reach, det, map.interior.size() - reach - det);
   if (map.best_kappa_r_radius)
     s += fmt::format("best kappa_r circle: r = {:.6g} m (mean kappa_r {:.6g})\n", *map.best_kappa_r_radius, *map.best_kappa_r);
   for (const Fit& f : map.fits) s += fmt::format("  fit {:<16} degree {}  R^2 = {:.8f}  ({} points)\n", f.column, f.degree, f.r2, f.samples);
