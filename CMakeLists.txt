@@ -5,6 +5,7 @@ option(DHGEN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DHGEN_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" OFF)
 option(DHGEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DHGEN_BUILD_FUZZERS "Build the libFuzzer harness tests/fuzz/ (needs CXX=clang++)" OFF)
+option(DHGEN_BUILD_PYTHON "Build the Python module python/ (and run its tests)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -258,7 +259,9 @@ set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
     "cmake, pkg-config, libginac-dev, libyaml-cpp-dev, libfmt-dev, liborocos-kdl-dev, python3-numpy")
 include(CPack)
 
-add_subdirectory(python)
+if(DHGEN_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(DHGEN_BUILD_TESTS)
   # A consumer project (tests/consumer/) configured and built against a fresh install prefix.

@@ -201,27 +201,30 @@ class Loader {
 
   /// Rejects every explicit tag (`!!python/object:...`, `!!str`, `!x`): a model file's values
   /// are plain scalars, lists and mappings. Aliases are followed, within a budget of nodes,
-  /// so that nested aliases cannot make the walk exponential.
+  /// so that nested aliases cannot make the walk exponential, and within a depth, so that an
+  /// alias inside its own anchor (`&a [*a]`, a cycle) cannot overflow the stack.
   void check_tags(const Field& f) const {
     std::size_t budget = 100000;
-    check_tags(f, budget);
+    check_tags(f, budget, 0);
   }
-  void check_tags(const Field& f, std::size_t& budget) const {
+  void check_tags(const Field& f, std::size_t& budget, int depth) const {
     if (budget-- == 0)
       fail(f, "the document's aliases expand to more than 100000 nodes");
+    if (depth > 64)
+      fail(f, "the document nests more than 64 levels deep (an alias inside its own anchor?)");
     const std::string& tag = f.node.Tag();
     if (!tag.empty() && tag != "?" && tag != "!")
       fail(f, "unsupported YAML tag " + quote(tag) + "; a model file uses no tags");
     if (f.node.IsSequence())
       for (std::size_t i = 0; i < f.node.size(); ++i)
         check_tags({f.node[i], f.path + "[" + std::to_string(i + 1) + "]", line_of(f.node[i], f.line)},
-                   budget);
+                   budget, depth + 1);
     if (f.node.IsMap())
       for (auto it = f.node.begin(); it != f.node.end(); ++it) {
         const int line = line_of(it->first, f.line);
         const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
-        check_tags({it->first, f.path, line}, budget);
-        check_tags({it->second, child_path(f.path, key), line}, budget);
+        check_tags({it->first, f.path, line}, budget, depth + 1);
+        check_tags({it->second, child_path(f.path, key), line}, budget, depth + 1);
       }
   }
 
