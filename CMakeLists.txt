@@ -69,6 +69,9 @@ add_library(dhgen_model STATIC generator/expr.cpp generator/model.cpp generator/
                                ${PROJECT_BINARY_DIR}/reserved_macros.cpp)
 target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator)
 target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+if(DHGEN_SANITIZE)  # whatever links a sanitized library needs the sanitizers' runtimes (tests/consumer)
+  target_link_options(dhgen_model INTERFACE -fsanitize=address,undefined)
+endif()
 
 # The generator: GiNaC derivation, simplification/CSE, emission through templates/.
 file(GLOB GENERATOR_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp)
@@ -269,7 +272,7 @@ if(DHGEN_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
             -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/consumer
             -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)
-  set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600)
+  set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600 ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
   if(TARGET test_urdf)
     find_package(urdfdom REQUIRED)
     target_link_libraries(test_urdf PRIVATE urdfdom::urdfdom_model)

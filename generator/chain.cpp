@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 
 #include "printer.hpp"
@@ -212,7 +213,14 @@ ex to_ginac(const Expr& e, const std::map<std::string, GiNaC::symbol>& params) {
     case Expr::Kind::sub: return arg(0) - arg(1);
     case Expr::Kind::mul: return arg(0) * arg(1);
     case Expr::Kind::div: return arg(0) / arg(1);
-    case Expr::Kind::pow: return GiNaC::pow(arg(0), arg(1));
+    case Expr::Kind::pow: {
+      // GiNaC loses the power it allocates when evaluating it throws (0^0, 0^-1): refuse first.
+      const ex base = arg(0), exponent = arg(1);
+      if (base.is_zero() && GiNaC::is_a<GiNaC::numeric>(exponent) &&
+          !GiNaC::ex_to<GiNaC::numeric>(exponent).is_positive())
+        throw std::domain_error("0^" + shown(exponent) + " is undefined");
+      return GiNaC::pow(base, exponent);
+    }
     case Expr::Kind::sqrt: return GiNaC::sqrt(arg(0));
     case Expr::Kind::sin: return GiNaC::sin(arg(0));
     case Expr::Kind::cos: return GiNaC::cos(arg(0));

@@ -48,7 +48,8 @@ void expect_chain_rejects(const std::string& a, const std::string& message) {
 TEST(ChainExactArithmetic, GinacErrorsAreLocatedModelErrors) {
   // 0.1 + 0.2 - 0.3 is 5.6e-17 in double precision and exactly 0 for the generator.
   expect_chain_rejects("1/(0.1+0.2-0.3)", "cannot be evaluated exactly: power::eval(): division by zero");
-  expect_chain_rejects("0^0", "cannot be evaluated exactly: power::eval(): pow(0,0) is undefined");
+  expect_chain_rejects("0^0", "cannot be evaluated exactly: 0^0 is undefined");
+  expect_chain_rejects("(0.1+0.2-0.3)^(-2)", "cannot be evaluated exactly: 0^-2 is undefined");
 }
 
 TEST(ChainExactArithmetic, ConstantsAreRealInExactArithmetic) {
