@@ -6,6 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#if defined(__SANITIZE_ADDRESS__)
+// LeakSanitizer's suppressions also when a test runs outside ctest's environment (as
+// gtest_discover_tests does at build time, listing the tests): CLN's block kept until exit.
+extern "C" const char* __lsan_default_options() {
+  return "suppressions=" DHGEN_SOURCE_DIR "/tests/lsan.supp:print_suppressions=0";
+}
+#endif
+
 namespace dhgen::test {
 
 std::string robot_path(const std::string& name) {
