@@ -586,7 +586,7 @@ Model with_parameters(Model model, const std::vector<std::pair<std::string, doub
   for (const Parameter& p : model.parameters) names += (names.empty() ? "" : ", ") + p.name;
   for (const auto& [name, value] : values) {
     const auto p = std::find_if(model.parameters.begin(), model.parameters.end(),
-                                [&](const Parameter& q) { return q.name == name; });
+                                [&n = name](const Parameter& q) { return q.name == n; });
     if (p == model.parameters.end())
       throw std::invalid_argument("unknown parameter " + quote(name) + "; " + model.name + " has " +
                                   (names.empty() ? std::string("no named parameters") : names));
