@@ -12,11 +12,11 @@
 
 #include "analysis/energy.hpp"
 #include "analysis/trajectory.hpp"
+#include "files.hpp"
 #include "kernels.hpp"
 #include "model.hpp"
-#include "output/json.hpp"
 #include "output/figures.hpp"
-#include "files.hpp"
+#include "output/json.hpp"
 
 namespace dhgen::cli {
 
@@ -75,14 +75,15 @@ struct MotionSetup {
   TrajectoryOptions trajectory;
   EnergyOptions energy;
   Profile profile;
-  std::vector<std::string> row_names;  // the selected task rows' axes, "x", "y", "z"
+  std::vector<std::string> row_names;                 // the selected task rows' axes, "x", "y", "z"
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // --plane of three rows: e_first x e_second
-  int plane_first = 0, plane_second = 1;             // --plane: indices into the selected rows
+  int plane_first = 0, plane_second = 1;              // --plane: indices into the selected rows
 };
 MotionSetup resolve_motion(const MotionOptions& o);
 
 /// Writes `files` (names relative to `dir`) all or nothing, then renders `figures` in `dir`;
 /// warnings and what was written go to stderr.
-void write_results(const std::filesystem::path& dir, const FileSet& files, const std::vector<Figure>& figures);
+void write_results(const std::filesystem::path& dir, const FileSet& files,
+                   const std::vector<Figure>& figures);
 
 }  // namespace dhgen::cli

@@ -40,7 +40,8 @@ Model load(const std::string& robot, const std::vector<std::string>& params) {
 
 void add_param_option(CLI::App& cmd, std::vector<std::string>& params) {
   cmd.add_option("--param", params,
-                 "set a named parameter of the model file, name=value (repeatable: --param m1=2 --param l1=0.3)")
+                 "set a named parameter of the model file, name=value (repeatable: --param m1=2 "
+                 "--param l1=0.3)")
       ->expected(1)
       ->allow_extra_args(false)  // one value per --param, so a positional after it stays one
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -108,26 +109,31 @@ std::vector<int> parse_joints(const std::string& text) {
   return joints;
 }
 
-std::string resolve_branch(const Model& model, const std::string& branch, const std::string& start) {
+std::string resolve_branch(const Model& model, const std::string& branch,
+                           const std::string& start) {
   // A start configuration is the numeric branch's: it implies that branch when none is named.
-  const std::string chosen = !branch.empty() ? branch
+  const std::string chosen = !branch.empty()  ? branch
                              : !start.empty() ? std::string("numeric")
                                               : ik_branch_names(model).front();
   if (!start.empty() && chosen != "numeric")
-    throw std::runtime_error("--start: the start configuration selects the numeric branch; branch '" +
-                             chosen + "' is a closed form and takes none (use --branch numeric)");
+    throw std::runtime_error(
+        "--start: the start configuration selects the numeric branch; branch '" + chosen +
+        "' is a closed form and takes none (use --branch numeric)");
   const std::vector<std::string> fit = ik_branch_names(model);
   if (std::find(fit.begin(), fit.end(), chosen) != fit.end()) return chosen;
-  const std::string arm = parse_branch2r(chosen) ? "a planar 2R arm (two revolute rows in the xy plane)"
-                          : parse_puma3_branch(chosen) ? "the PUMA's first three joints (the bundled puma3's structure)"
-                                                       : "";
+  const std::string arm =
+      parse_branch2r(chosen)       ? "a planar 2R arm (two revolute rows in the xy plane)"
+      : parse_puma3_branch(chosen) ? "the PUMA's first three joints (the bundled puma3's structure)"
+                                   : "";
   if (arm.empty()) {
     std::string valid;
     for (const std::string& name : fit) valid += (valid.empty() ? "" : ", ") + name;
-    throw std::runtime_error("--branch: unknown IK branch '" + chosen + "' for " + model.name + "; expected one of: " + valid);
+    throw std::runtime_error("--branch: unknown IK branch '" + chosen + "' for " + model.name +
+                             "; expected one of: " + valid);
   }
   throw std::runtime_error("--branch " + chosen + " needs " + arm + "; " + model.name + " has " +
-                           std::to_string(model.dof()) + " joints: use --start or --branch numeric");
+                           std::to_string(model.dof()) +
+                           " joints: use --start or --branch numeric");
 }
 
 }  // namespace dhgen::cli

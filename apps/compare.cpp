@@ -1,11 +1,12 @@
 // dhgen compare ROBOT [--samples N] [--seed S] [--tolerance T] [--json]: generated vs numeric vs
 // KDL; exits 1 when a difference or identity exceeds the tolerance, so it can serve as a check.
+#include "compare.hpp"
+
 #include <fmt/format.h>
 
 #include <iostream>
 
 #include "cli.hpp"
-#include "compare.hpp"
 
 namespace dhgen::cli {
 namespace {
@@ -19,42 +20,55 @@ int verdict(const std::vector<std::string>& failures, double tolerance) {
   return 1;
 }
 
-int run_compare(const std::string& robot, const std::vector<std::string>& params, int samples, unsigned seed, double tolerance, bool as_json) {
-  if (samples < 1) throw std::runtime_error("--samples: expected at least 1, got " + std::to_string(samples));
+int run_compare(const std::string& robot, const std::vector<std::string>& params, int samples,
+                unsigned seed, double tolerance, bool as_json) {
+  if (samples < 1)
+    throw std::runtime_error("--samples: expected at least 1, got " + std::to_string(samples));
   if (!(tolerance > 0)) throw std::runtime_error("--tolerance: expected a positive number");
   const Comparison c = compare_backends(load(robot, params), samples, seed);
   const std::vector<std::string> failures = check_comparison(c, tolerance);
   if (as_json) {
     nlohmann::json kernels = nlohmann::json::object();
-    for (const KernelComparison& k : c.kernels) kernels[k.kernel] = {{"error", k.error}, {"ns", k.ns}};
+    for (const KernelComparison& k : c.kernels)
+      kernels[k.kernel] = {{"error", k.error}, {"ns", k.ns}};
     const nlohmann::json out = {
-        {"robot", c.robot}, {"samples", c.samples}, {"backends", c.backends}, {"kernels", kernels},
-        {"identities", {{"mass_matrix_symmetry", c.symmetry_error},
-                        {"mass_matrix_min_eigenvalue", c.min_mass_eigenvalue},
-                        {"mdot_minus_2c_skew", c.skew_error},
-                        {"tau_minus_lagrange_form", c.lagrange_error}}},
-        {"check", {{"tolerance", tolerance}, {"passed", failures.empty()}, {"failures", failures}}}};
+        {"robot", c.robot},
+        {"samples", c.samples},
+        {"backends", c.backends},
+        {"kernels", kernels},
+        {"identities",
+         {{"mass_matrix_symmetry", c.symmetry_error},
+          {"mass_matrix_min_eigenvalue", c.min_mass_eigenvalue},
+          {"mdot_minus_2c_skew", c.skew_error},
+          {"tau_minus_lagrange_form", c.lagrange_error}}},
+        {"check",
+         {{"tolerance", tolerance}, {"passed", failures.empty()}, {"failures", failures}}}};
     std::cout << out.dump(2) << "\n";
     return verdict(failures, tolerance);
   }
-  std::cout << fmt::format("{}: {} random states; errors relative to the generated kernels, "
-                           "time per call as the median of 5 rounds\n\n", c.robot, c.samples);
+  std::cout << fmt::format(
+      "{}: {} random states; errors relative to the generated kernels, "
+      "time per call as the median of 5 rounds\n\n",
+      c.robot, c.samples);
   std::string header = fmt::format("{:<20}", "kernel");
-  for (std::size_t b = 1; b < c.backends.size(); ++b) header += fmt::format(" {:>12}", c.backends[b] + " err");
+  for (std::size_t b = 1; b < c.backends.size(); ++b)
+    header += fmt::format(" {:>12}", c.backends[b] + " err");
   for (const std::string& b : c.backends) header += fmt::format(" {:>10}", b + " ns");
   std::cout << header << "\n";
   for (const KernelComparison& k : c.kernels) {
     std::string line = fmt::format("{:<20}", k.kernel);
-    for (std::size_t b = 1; b < c.backends.size(); ++b) line += fmt::format(" {:>12.1e}", k.error.at(c.backends[b]));
+    for (std::size_t b = 1; b < c.backends.size(); ++b)
+      line += fmt::format(" {:>12.1e}", k.error.at(c.backends[b]));
     for (const std::string& b : c.backends) line += fmt::format(" {:>10.0f}", k.ns.at(b));
     std::cout << line << "\n";
   }
-  std::cout << fmt::format("\nidentities of the generated kernels (worst over the states):\n"
-                           "  M symmetric               {:.1e}\n"
-                           "  M positive definite       smallest eigenvalue {:.4g}\n"
-                           "  Mdot - 2C skew-symmetric  {:.1e} (Mdot by central differences)\n"
-                           "  tau = M qdd + C qd + g    {:.1e}\n",
-                           c.symmetry_error, c.min_mass_eigenvalue, c.skew_error, c.lagrange_error);
+  std::cout << fmt::format(
+      "\nidentities of the generated kernels (worst over the states):\n"
+      "  M symmetric               {:.1e}\n"
+      "  M positive definite       smallest eigenvalue {:.4g}\n"
+      "  Mdot - 2C skew-symmetric  {:.1e} (Mdot by central differences)\n"
+      "  tau = M qdd + C qd + g    {:.1e}\n",
+      c.symmetry_error, c.min_mass_eigenvalue, c.skew_error, c.lagrange_error);
   if (failures.empty())
     std::cout << fmt::format("\nall checks pass at relative tolerance {:.3g}\n", tolerance);
   return verdict(failures, tolerance);
@@ -72,7 +86,8 @@ Action add_compare(CLI::App& app) {
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("compare", "generated vs numeric vs KDL: errors, identities, ns per call");
+  auto* cmd =
+      app.add_subcommand("compare", "generated vs numeric vs KDL: errors, identities, ns per call");
   cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
   add_param_option(*cmd, o->params);
   cmd->add_option("--samples", o->samples, "random states (default 200)");
@@ -80,7 +95,8 @@ Action add_compare(CLI::App& app) {
   cmd->add_option("--tolerance", o->tolerance,
                   "relative tolerance of the checks (default 1e-9); exit status 1 when one fails");
   cmd->add_flag("--json", o->json, "print one JSON object");
-  return [o] { return run_compare(o->robot, o->params, o->samples, o->seed, o->tolerance, o->json); };
+  return
+      [o] { return run_compare(o->robot, o->params, o->samples, o->seed, o->tolerance, o->json); };
 }
 
 }  // namespace dhgen::cli

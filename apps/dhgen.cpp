@@ -7,18 +7,13 @@
 int main(int argc, char** argv) {
   CLI::App app{"dhgen: closed-form kinematics and dynamics kernels from a DH table"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("dhgen ") + dhgen::generator_version() + " (build " +
-                                        std::string(dhgen::generator_build_id()).substr(0, 12) + ")");
+  app.set_version_flag("--version",
+                       std::string("dhgen ") + dhgen::generator_version() + " (build " +
+                           std::string(dhgen::generator_build_id()).substr(0, 12) + ")");
   const std::vector<dhgen::cli::Action> actions = {
-      dhgen::cli::add_generate(app),
-      dhgen::cli::add_eval(app),
-      dhgen::cli::add_compare(app),
-      dhgen::cli::add_ellipse(app),
-      dhgen::cli::add_urdf(app),
-      dhgen::cli::add_map(app),
-      dhgen::cli::add_energy(app),
-      dhgen::cli::add_place(app),
-      dhgen::cli::add_thesis(app),
+      dhgen::cli::add_generate(app), dhgen::cli::add_eval(app),  dhgen::cli::add_compare(app),
+      dhgen::cli::add_ellipse(app),  dhgen::cli::add_urdf(app),  dhgen::cli::add_map(app),
+      dhgen::cli::add_energy(app),   dhgen::cli::add_place(app), dhgen::cli::add_thesis(app),
   };
   CLI11_PARSE(app, argc, argv);
   const auto chosen = app.get_subcommands();

@@ -24,7 +24,6 @@ JointType joint_type(const Model& model, int j) {
 
 using nlohmann::json;
 
-
 std::string list(const std::vector<std::string>& items) {
   std::string s;
   for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
@@ -58,7 +57,8 @@ void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd&
                    int samples, const std::vector<std::string>& rows, const std::string& unit) {
   const int m = static_cast<int>(e.semi_axes.size());
   std::cout << title << "\n";
-  std::cout << fmt::format("  {:<28}{} {}\n", "semi-axes (major first)", numbers(e.semi_axes), unit);
+  std::cout << fmt::format("  {:<28}{} {}\n", "semi-axes (major first)", numbers(e.semi_axes),
+                           unit);
   if (sampled.size())
     std::cout << fmt::format("  {:<28}{}   (sampled - eigen: {})\n",
                              fmt::format("sampled ({} points)", samples), numbers(sampled),
@@ -69,8 +69,9 @@ void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd&
   for (int i = 0; i < m; ++i) axes += (i ? "  " : "") + bracketed(e.axes.col(i));
   std::cout << fmt::format("  {:<28}{}   (components along {})\n", "axes", axes, list(rows));
   if (m == 2)
-    std::cout << fmt::format("  {:<28}{:.6g} rad   (line angle of the major axis from {} towards {})\n",
-                             "psi", e.angles(0), rows[0], rows[1]);
+    std::cout << fmt::format(
+        "  {:<28}{:.6g} rad   (line angle of the major axis from {} towards {})\n", "psi",
+        e.angles(0), rows[0], rows[1]);
   else if (m == 3)
     std::cout << fmt::format("  {:<28}{} rad   (acos of the major axis's components)\n",
                              "Psi_x, Psi_y, Psi_z", numbers(e.angles));
@@ -85,30 +86,33 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
                            list(joints));
   std::cout << origin << fmt::format("q = {}\n", bracketed(r.q));
   if (c.singular)
-    std::cout << fmt::format("SINGULAR: J is rank-deficient (sigma_min = {:.3g}, w = {:.3g}); "
-                             "kappa is infinite, the minor semi-axes are 0\n", c.sigma_min, c.w);
+    std::cout << fmt::format(
+        "SINGULAR: J is rank-deficient (sigma_min = {:.3g}, w = {:.3g}); "
+        "kappa is infinite, the minor semi-axes are 0\n",
+        c.sigma_min, c.w);
   else if (r.near_singular)
     std::cout << fmt::format("near-singular: kappa_r = {:.3g} (sigma_min = {:.3g}, w = {:.3g})\n",
                              c.kappa_r, c.sigma_min, c.w);
   std::cout << "kinematic manipulability (docs/methods.md §5)\n";
-  std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "w = sqrt(det J J^T)", c.w, u.length_per_joint, rows.size());
-  std::cout << fmt::format("  {:<28}{:.6g}  {:.6g} {}\n", "sigma_max, sigma_min of J", c.sigma_max, c.sigma_min,
-                           u.length_per_joint);
+  std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "w = sqrt(det J J^T)", c.w,
+                           u.length_per_joint, rows.size());
+  std::cout << fmt::format("  {:<28}{:.6g}  {:.6g} {}\n", "sigma_max, sigma_min of J", c.sigma_max,
+                           c.sigma_min, u.length_per_joint);
   std::cout << fmt::format("  {:<28}{}  {}\n", "kappa_2, kappa_F of A", optional_number(c.kappa_2),
                            optional_number(c.kappa_F));
   std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r = s_min/s_max", c.kappa_r);
-  print_ellipse("velocity ellipse, per unit |qd| (docs/methods.md §5)", r.velocity, r.velocity_sampled,
-                samples, rows, u.velocity_axes);
-  print_ellipse("acceleration ellipse, per unit |tau~| (Yoshikawa, docs/methods.md §6)", r.acceleration,
-                r.acceleration_sampled, samples, rows, u.acceleration_axes);
+  print_ellipse("velocity ellipse, per unit |qd| (docs/methods.md §5)", r.velocity,
+                r.velocity_sampled, samples, rows, u.velocity_axes);
+  print_ellipse("acceleration ellipse, per unit |tau~| (Yoshikawa, docs/methods.md §6)",
+                r.acceleration, r.acceleration_sampled, samples, rows, u.acceleration_axes);
   std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r^a", r.acceleration.kappa_r);
   std::cout << fmt::format("  {:<28}{} m/s^2   (at rest with gravity, Chiacchio 1992)\n",
                            "centre -J M^-1 g", bracketed(r.acceleration_center));
   std::cout << "inertia and gravity (docs/methods.md §6)\n";
   std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "det M", r.det_M, u.inertia, joints.size());
   std::cout << fmt::format("  {:<28}{:.6g} (dimensionless)\n", "DCI mu (W = 1)", r.dci);
-  std::cout << fmt::format("  {:<28}{} {}   (joints {})\n", "static torque g(q)", bracketed(r.static_torque),
-                           u.torque, list(joints));
+  std::cout << fmt::format("  {:<28}{} {}   (joints {})\n", "static torque g(q)",
+                           bracketed(r.static_torque), u.torque, list(joints));
 }
 
 struct Options {
@@ -121,8 +125,9 @@ struct Options {
 int run_ellipse(const Options& o) {
   const Model model = load(o.robot, o.params);
   const auto kernels = make_kernels(model, o.backend);
-  const Selection selection = make_selection(model, o.rows.empty() ? std::vector<int>{} : parse_axes(o.rows),
-                                             o.joints.empty() ? std::vector<int>{} : parse_joints(o.joints));
+  const Selection selection =
+      make_selection(model, o.rows.empty() ? std::vector<int>{} : parse_axes(o.rows),
+                     o.joints.empty() ? std::vector<int>{} : parse_joints(o.joints));
   // The configuration: given, or by inverse kinematics on the chosen branch (the first closed
   // form the model has when none is named).
   std::optional<IkSolution> ik;
@@ -132,7 +137,7 @@ int run_ellipse(const Options& o) {
   if (!o.point.empty()) {
     const std::string branch = resolve_branch(model, o.branch, o.start);
     point = parse_vector(o.point, static_cast<int>(task.size()),
-                                               "--point (task rows " + list(task) + ")");
+                         "--point (task rows " + list(task) + ")");
     const Eigen::VectorXd start =
         o.start.empty() ? Eigen::VectorXd() : parse_vector(o.start, kernels->dof(), "--start");
     ik = ik_solve(model, *kernels, point, branch, start);
@@ -150,16 +155,16 @@ int run_ellipse(const Options& o) {
   std::vector<std::string> rows, joints;
   for (int i : selection.rows) rows.push_back(task[i]);
   for (int j : selection.joints) joints.push_back(std::to_string(j + 1));
-  const int samples = o.samples > 0 ? o.samples
+  const int samples = o.samples > 0      ? o.samples
                       : rows.size() == 2 ? default_circle_samples
                                          : default_sphere_samples;
   std::string origin;
   if (ik) {
-    origin = fmt::format("point ({}) = {}: inverse kinematics, branch {}, residual {:.2g} m, {} iterations{}\n",
-                         list(task), bracketed(point), ik->branch, ik->residual, ik->iterations,
-                         o.start.empty() ? "" : ", from --start");
-    if (ik->on_boundary)
-      origin += "IK: the point is on a singular boundary of the workspace\n";
+    origin = fmt::format(
+        "point ({}) = {}: inverse kinematics, branch {}, residual {:.2g} m, {} iterations{}\n",
+        list(task), bracketed(point), ik->branch, ik->residual, ik->iterations,
+        o.start.empty() ? "" : ", from --start");
+    if (ik->on_boundary) origin += "IK: the point is on a singular boundary of the workspace\n";
     if (ik->near_singular)
       origin += fmt::format("IK: near-singular solution (sigma_min of the task J = {:.3g} m/rad)\n",
                             ik->min_singular_value);
@@ -167,7 +172,8 @@ int run_ellipse(const Options& o) {
   Units units;
   for (int j : selection.joints)
     if (joint_type(model, j) == JointType::prismatic)
-      units = {"m/rad or m/m", "N m or N", "m/s per rad/s or per m/s", "m/s^2 per N m or per N", "kg m^2 or kg"};
+      units = {"m/rad or m/m", "N m or N", "m/s per rad/s or per m/s", "m/s^2 per N m or per N",
+               "kg m^2 or kg"};
   print_report(model.name, kernels->backend(), r, rows, joints, samples, origin, units);
   return 0;
 }
@@ -176,11 +182,12 @@ int run_ellipse(const Options& o) {
 
 Action add_ellipse(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("ellipse", "velocity and acceleration ellipses, conditioning, DCI at one configuration");
+  auto* cmd = app.add_subcommand(
+      "ellipse", "velocity and acceleration ellipses, conditioning, DCI at one configuration");
   cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
   auto* q = cmd->add_option("--q", o->q, "joint positions, comma-separated (every joint)");
-  auto* point = cmd->add_option("--point", o->point,
-                                "end point on the model's task rows, comma-separated; solved by IK");
+  auto* point = cmd->add_option(
+      "--point", o->point, "end point on the model's task rows, comma-separated; solved by IK");
   q->excludes(point);
   point->excludes(q);
   cmd->add_option("--branch", o->branch,
@@ -194,11 +201,14 @@ Action add_ellipse(CLI::App& app) {
   cmd->add_option("--backend", o->backend, "generated, numeric or kdl")
       ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
   add_param_option(*cmd, o->params);
-  cmd->add_option("--rows", o->rows, "task rows to keep, e.g. x,z (default: the model's task rows)");
+  cmd->add_option("--rows", o->rows,
+                  "task rows to keep, e.g. x,z (default: the model's task rows)");
   cmd->add_option("--joints", o->joints,
-                  "joints that move, 1-based, e.g. 2,3 (default: all; the others stay where --q or --point puts them)");
-  cmd->add_option("--samples", o->samples, "points of the sampling procedure (default 3600 on a "
-                                           "circle, 40000 on a sphere)")
+                  "joints that move, 1-based, e.g. 2,3 (default: all; the others stay where --q or "
+                  "--point puts them)");
+  cmd->add_option("--samples", o->samples,
+                  "points of the sampling procedure (default 3600 on a "
+                  "circle, 40000 on a sphere)")
       ->check(CLI::Range(1, 10000000));
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->callback([cmd] {

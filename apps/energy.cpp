@@ -1,19 +1,21 @@
 // dhgen energy ROBOT --from ... --to ... --time T [--path line|arc|halfsine ...]
-// [--profile cycloidal|quintic|trapezoid] [--samples N] [--branch ...] [--power abs|signed|positive]
+// [--profile cycloidal|quintic|trapezoid] [--samples N] [--branch ...] [--power
+// abs|signed|positive]
 // [--json] [--out DIR]: a task-space motion, its joint motion and torques, power and energy
 // (docs/methods.md §7; runtime/analysis/trajectory.hpp, energy.hpp). Also the options that
 // `dhgen place` shares (MotionOptions).
+#include "analysis/energy.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
 
-#include "analysis/energy.hpp"
 #include "backends.hpp"
 #include "cli.hpp"
-#include "ik.hpp"
 #include "files.hpp"
+#include "ik.hpp"
 #include "output/trajectory_files.hpp"
 
 namespace dhgen::cli {
@@ -21,35 +23,48 @@ namespace dhgen::cli {
 void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples) {
   o.samples = default_samples;
   cmd.add_option("robot", o.robot, "model file, or a bundled robot's name")->required();
-  cmd.add_option("--time", o.time, "duration tf of the motion (s)")->required()->check(CLI::PositiveNumber);
-  cmd.add_option("--profile", o.profile, "timing s(t): cycloidal (the thesis's), quintic or trapezoid")
+  cmd.add_option("--time", o.time, "duration tf of the motion (s)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  cmd.add_option("--profile", o.profile,
+                 "timing s(t): cycloidal (the thesis's), quintic or trapezoid")
       ->check(CLI::IsMember({"cycloidal", "quintic", "trapezoid"}));
-  cmd.add_option("--accel-time", o.accel_time, "trapezoid: acceleration (and deceleration) time (s), at most tf/2");
-  cmd.add_option("--samples", o.samples,
-                 fmt::format("intervals N, even: the motion is sampled at N + 1 instants (default {})", default_samples));
-  cmd.add_option("--branch", o.branch,
-                 "IK branch of the first path point: elbow-down/elbow-up (planar2r), left-up/left-down/"
-                 "right-up/right-down (puma3), numeric (default: the first the model has); later points "
-                 "continue it");
-  cmd.add_option("--start", o.start,
-                 "start configuration of numeric IK, comma-separated (every joint); it selects the branch "
-                 "(implies --branch numeric)");
-  cmd.add_option("--q", o.q,
-                 "joint positions, comma-separated (every joint): the joints outside --joints stay there; "
-                 "with --rows/--joints also the start of numeric IK");
-  cmd.add_option("--rows", o.rows, "task rows the path is given in, e.g. x,z (default: the model's task rows)");
-  cmd.add_option("--joints", o.joints,
-                 "joints that move, 1-based, e.g. 2,3 (default: all; the others stay where --q puts them, "
-                 "and only the moving joints' energy counts)");
-  cmd.add_option("--plane", o.plane,
-                 "three task rows: the plane of an arc, half-sine or placement, xy, xz or yz (default xy)")
+  cmd.add_option("--accel-time", o.accel_time,
+                 "trapezoid: acceleration (and deceleration) time (s), at most tf/2");
+  cmd.add_option(
+      "--samples", o.samples,
+      fmt::format("intervals N, even: the motion is sampled at N + 1 instants (default {})",
+                  default_samples));
+  cmd.add_option(
+      "--branch", o.branch,
+      "IK branch of the first path point: elbow-down/elbow-up (planar2r), left-up/left-down/"
+      "right-up/right-down (puma3), numeric (default: the first the model has); later points "
+      "continue it");
+  cmd.add_option(
+      "--start", o.start,
+      "start configuration of numeric IK, comma-separated (every joint); it selects the branch "
+      "(implies --branch numeric)");
+  cmd.add_option(
+      "--q", o.q,
+      "joint positions, comma-separated (every joint): the joints outside --joints stay there; "
+      "with --rows/--joints also the start of numeric IK");
+  cmd.add_option("--rows", o.rows,
+                 "task rows the path is given in, e.g. x,z (default: the model's task rows)");
+  cmd.add_option(
+      "--joints", o.joints,
+      "joints that move, 1-based, e.g. 2,3 (default: all; the others stay where --q puts them, "
+      "and only the moving joints' energy counts)");
+  cmd.add_option(
+         "--plane", o.plane,
+         "three task rows: the plane of an arc, half-sine or placement, xy, xz or yz (default xy)")
       ->check(CLI::IsMember({"xy", "xz", "yz"}));
   cmd.add_option("--backend", o.backend, "generated, numeric or kdl")
       ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
   add_param_option(cmd, o.params);
-  cmd.add_option("--power", o.power,
-                 "power model: abs = sum |tau_j qd_j| (the thesis's, default), signed (full regeneration), "
-                 "positive (no regeneration)")
+  cmd.add_option(
+         "--power", o.power,
+         "power model: abs = sum |tau_j qd_j| (the thesis's, default), signed (full regeneration), "
+         "positive (no regeneration)")
       ->check(CLI::IsMember({"abs", "signed", "positive"}));
   cmd.add_option("--quadrature", o.quadrature, "simpson (default) or trapezoid")
       ->check(CLI::IsMember({"simpson", "trapezoid"}));
@@ -64,7 +79,8 @@ MotionSetup resolve_motion(const MotionOptions& o) {
   t.selection = make_selection(s.model, o.rows.empty() ? std::vector<int>{} : parse_axes(o.rows),
                                o.joints.empty() ? std::vector<int>{} : parse_joints(o.joints));
   for (int row : t.selection.rows) s.row_names.push_back(axis_name(s.model.task[row]));
-  const bool full = static_cast<int>(t.selection.joints.size()) == n && t.selection.rows.size() == s.model.task.size();
+  const bool full = static_cast<int>(t.selection.joints.size()) == n &&
+                    t.selection.rows.size() == s.model.task.size();
   t.branch = full ? resolve_branch(s.model, o.branch, o.start) : o.branch;
   if (!o.q.empty()) t.q = parse_vector(o.q, n, "--q");
   if (!o.start.empty()) {
@@ -72,7 +88,7 @@ MotionSetup resolve_motion(const MotionOptions& o) {
     if (t.q.size() == 0) t.q = start;
     for (int j : t.selection.joints) t.q[j] = start[j];
   }
-  s.profile.kind = o.profile == "quintic" ? ProfileKind::quintic
+  s.profile.kind = o.profile == "quintic"     ? ProfileKind::quintic
                    : o.profile == "trapezoid" ? ProfileKind::trapezoid
                                               : ProfileKind::cycloidal;
   s.profile.accel_time = o.accel_time;
@@ -87,12 +103,14 @@ MotionSetup resolve_motion(const MotionOptions& o) {
     s.normal.setZero();
     s.normal[3 - s.plane_first - s.plane_second] = s.plane_second - s.plane_first == 1 ? 1 : -1;
   } else if (!o.plane.empty()) {
-    throw std::runtime_error("--plane: only for three task rows; with two the plane is the rows' own");
+    throw std::runtime_error(
+        "--plane: only for three task rows; with two the plane is the rows' own");
   }
   return s;
 }
 
-void write_results(const std::filesystem::path& dir, const FileSet& files, const std::vector<Figure>& figures) {
+void write_results(const std::filesystem::path& dir, const FileSet& files,
+                   const std::vector<Figure>& figures) {
   FileSet placed;
   std::string names;
   for (const auto& [name, text] : files) {
@@ -104,8 +122,9 @@ void write_results(const std::filesystem::path& dir, const FileSet& files, const
   for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
   std::string drawn;
   for (const Figure& f : figures) drawn += (drawn.empty() ? "" : ", ") + f.name;
-  std::cerr << "wrote " << names << (warnings.empty() && !drawn.empty() ? " and figures (" + drawn + ")" : "")
-            << " in " << dir.string() << "\n";
+  std::cerr << "wrote " << names
+            << (warnings.empty() && !drawn.empty() ? " and figures (" + drawn + ")" : "") << " in "
+            << dir.string() << "\n";
 }
 
 namespace {
@@ -132,30 +151,38 @@ void print_report(const MotionSetup& s, const Trajectory& tr, const EnergyReport
   std::string rows, joints;
   for (const std::string& r : s.row_names) rows += (rows.empty() ? "" : ", ") + r;
   for (int j : tr.selection.joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
-  std::cout << fmt::format("{} ({} backend); task rows {}; moving joints {}; IK branch {}\n", s.model.name,
-                           s.kernels->backend(), rows, joints, tr.branch);
-  std::cout << fmt::format("{} from {} m to {} m, {} profile, tf = {:.6g} s, N = {} (docs/methods.md §7)\n",
-                           to_string(tr.motion.path.kind), numbers(tr.u.col(0)), numbers(tr.u.col(tr.samples())),
-                           to_string(tr.motion.profile.kind), tr.motion.duration, tr.samples());
-  std::cout << fmt::format("  q from {} to {} {}\n", numbers(tr.q.col(0)), numbers(tr.q.col(tr.samples())),
+  std::cout << fmt::format("{} ({} backend); task rows {}; moving joints {}; IK branch {}\n",
+                           s.model.name, s.kernels->backend(), rows, joints, tr.branch);
+  std::cout << fmt::format(
+      "{} from {} m to {} m, {} profile, tf = {:.6g} s, N = {} (docs/methods.md §7)\n",
+      to_string(tr.motion.path.kind), numbers(tr.u.col(0)), numbers(tr.u.col(tr.samples())),
+      to_string(tr.motion.profile.kind), tr.motion.duration, tr.samples());
+  std::cout << fmt::format("  q from {} to {} {}\n", numbers(tr.q.col(0)),
+                           numbers(tr.q.col(tr.samples())),
                            all_revolute(s.model) ? "rad" : "(rad or m)");
-  std::cout << fmt::format("energy, power model {} ({} rule)\n", to_string(e.power), to_string(e.quadrature));
+  std::cout << fmt::format("energy, power model {} ({} rule)\n", to_string(e.power),
+                           to_string(e.quadrature));
   std::cout << fmt::format("  {:<30}{} J\n", "E per joint", numbers(e.E_joint));
   std::cout << fmt::format("  {:<30}{:.6g} J\n", "E", e.E);
-  std::cout << fmt::format("  {:<30}{} J  /  {} J\n", "static / inertial part alone", numbers(e.E_static_joint),
-                           numbers(e.E_inertial_joint));
-  std::cout << fmt::format("  {:<30}{:.6g} W   (per joint {})\n", "peak power", e.peak_power, numbers(e.peak_power_joint));
+  std::cout << fmt::format("  {:<30}{} J  /  {} J\n", "static / inertial part alone",
+                           numbers(e.E_static_joint), numbers(e.E_inertial_joint));
+  std::cout << fmt::format("  {:<30}{:.6g} W   (per joint {})\n", "peak power", e.peak_power,
+                           numbers(e.peak_power_joint));
   const std::string torque = all_revolute(s.model) ? "N m" : "N m or N";
   std::cout << fmt::format("  {:<30}{} {}\n", "peak |tau|", numbers(e.peak_torque), torque);
-  std::cout << fmt::format("  {:<30}{} {}  /  {} {}\n", "rms static / inertial tau", numbers(e.rms_static_torque),
-                           torque, numbers(e.rms_inertial_torque), torque);
+  std::cout << fmt::format("  {:<30}{} {}  /  {} {}\n", "rms static / inertial tau",
+                           numbers(e.rms_static_torque), torque, numbers(e.rms_inertial_torque),
+                           torque);
   std::cout << "averages over the motion\n";
-  std::cout << fmt::format("  {:<30}{:.6g}   (1/mean = {:.6g}; dimensionless)\n", "kappa_r mean", e.kappa_r_mean, e.kappa_mean);
-  std::cout << fmt::format("  {:<30}{:.6g}   (1/mean = {:.6g})\n", "kappa^a_r mean", e.kappa_a_r_mean, e.kappa_a_mean);
+  std::cout << fmt::format("  {:<30}{:.6g}   (1/mean = {:.6g}; dimensionless)\n", "kappa_r mean",
+                           e.kappa_r_mean, e.kappa_mean);
+  std::cout << fmt::format("  {:<30}{:.6g}   (1/mean = {:.6g})\n", "kappa^a_r mean",
+                           e.kappa_a_r_mean, e.kappa_a_mean);
   std::cout << fmt::format("  {:<30}{:.6g} rad/s\n", "omega mean |qd|", e.omega_mean);
   std::cout << fmt::format("  {:<30}{:.6g} rad/s^2\n", "alpha mean |qdd|", e.alpha_mean);
-  std::cout << fmt::format("energy balance: signed E = {:.9g} J, dT + dV = {:.9g} J, residual {:.3g} J\n", e.E_signed,
-                           e.delta_T + e.delta_V, e.energy_balance_residual);
+  std::cout << fmt::format(
+      "energy balance: signed E = {:.9g} J, dT + dV = {:.9g} J, residual {:.3g} J\n", e.E_signed,
+      e.delta_T + e.delta_V, e.energy_balance_residual);
 }
 
 int run_energy(const Options& o) {
@@ -163,11 +190,15 @@ int run_energy(const Options& o) {
   const int rows = static_cast<int>(s.row_names.size());
   const std::string row_text = "task rows " + std::to_string(rows);
   Motion motion;
-  motion.path.kind = o.path == "arc" ? PathKind::arc : o.path == "halfsine" ? PathKind::halfsine : PathKind::line;
+  motion.path.kind = o.path == "arc"        ? PathKind::arc
+                     : o.path == "halfsine" ? PathKind::halfsine
+                                            : PathKind::line;
   motion.path.from = parse_vector(o.from, rows, "--from (" + row_text + ")");
   if (motion.path.kind == PathKind::arc) {
     if (o.centre.empty()) throw std::runtime_error("--path arc needs --centre and --angle");
-    if (!o.to.empty()) throw std::runtime_error("--to: an arc ends where --angle takes it; give --centre and --angle");
+    if (!o.to.empty())
+      throw std::runtime_error(
+          "--to: an arc ends where --angle takes it; give --centre and --angle");
     motion.path.centre = parse_vector(o.centre, rows, "--centre (" + row_text + ")");
     motion.path.angle = o.angle;
   } else {
@@ -187,9 +218,13 @@ int run_energy(const Options& o) {
   else
     print_report(s, tr, e);
   if (o.out.empty()) return 0;
-  write_results(o.out, {{"trajectory.csv", trajectory_table(tr, s.energy.power).text()}, {"energy.json", json.dump(2) + "\n"}},
-                o.no_figures ? std::vector<Figure>{}
-                             : trajectory_figures(tr, "trajectory.csv", s.model.name + " " + to_string(motion.path.kind)));
+  write_results(o.out,
+                {{"trajectory.csv", trajectory_table(tr, s.energy.power).text()},
+                 {"energy.json", json.dump(2) + "\n"}},
+                o.no_figures
+                    ? std::vector<Figure>{}
+                    : trajectory_figures(tr, "trajectory.csv",
+                                         s.model.name + " " + to_string(motion.path.kind)));
   return 0;
 }
 
@@ -197,15 +232,18 @@ int run_energy(const Options& o) {
 
 Action add_energy(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("energy", "a task-space motion: joint motion, torque split, power and energy");
+  auto* cmd = app.add_subcommand(
+      "energy", "a task-space motion: joint motion, torque split, power and energy");
   add_motion_options(*cmd, o->motion, 2000);
   cmd->add_option("--path", o->path, "line (default), arc or halfsine (Diken's half-sine)")
       ->check(CLI::IsMember({"line", "arc", "halfsine"}));
   cmd->add_option("--from", o->from, "start point on the task rows, comma-separated")->required();
   cmd->add_option("--to", o->to, "end point (line, halfsine)");
   cmd->add_option("--centre", o->centre, "arc: centre of rotation, comma-separated");
-  cmd->add_option("--angle", o->angle, "arc: swept angle (rad), positive counter-clockwise in the plane");
-  cmd->add_option("--amplitude", o->amplitude, "halfsine: peak offset from the chord (m), positive to its left");
+  cmd->add_option("--angle", o->angle,
+                  "arc: swept angle (rad), positive counter-clockwise in the plane");
+  cmd->add_option("--amplitude", o->amplitude,
+                  "halfsine: peak offset from the chord (m), positive to its left");
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--out", o->out, "folder for trajectory.csv, energy.json and the figures");
   cmd->add_flag("--no-figures", o->no_figures, "with --out: write the CSV and JSON only");

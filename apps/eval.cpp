@@ -6,8 +6,8 @@
 #include <iostream>
 
 #include "backends.hpp"
-#include "compare.hpp"
 #include "cli.hpp"
+#include "compare.hpp"
 
 namespace dhgen::cli {
 namespace {
@@ -33,13 +33,14 @@ std::string unit(const Model& model, const std::string& revolute, const std::str
   }
   if (count == 0) return revolute;
   if (count == model.dof()) return prismatic;
-  return fmt::format("{}; {} for prismatic joint{} {}", revolute, prismatic, count == 1 ? "" : "s", joints);
+  return fmt::format("{}; {} for prismatic joint{} {}", revolute, prismatic, count == 1 ? "" : "s",
+                     joints);
 }
 
 /// Keys of the quantities in output order; "frames" only when asked for.
 const std::vector<std::string>& quantity_keys() {
-  static const std::vector<std::string> keys = {"q", "qd", "qdd", "fk", "R", "J", "Jgeo", "Jdot", "M",
-                                                "C", "g", "tau", "T", "V", "frames"};
+  static const std::vector<std::string> keys = {"q", "qd", "qdd", "fk",  "R", "J", "Jgeo",  "Jdot",
+                                                "M", "C",  "g",   "tau", "T", "V", "frames"};
   return keys;
 }
 
@@ -53,12 +54,14 @@ std::vector<std::string> chosen_keys(const std::string& only, bool frames) {
       if (std::find(quantity_keys().begin(), quantity_keys().end(), key) == quantity_keys().end()) {
         std::string valid;
         for (const std::string& k : quantity_keys()) valid += (valid.empty() ? "" : ", ") + k;
-        throw std::runtime_error("--only: unknown quantity '" + key + "'; expected some of " + valid);
+        throw std::runtime_error("--only: unknown quantity '" + key + "'; expected some of " +
+                                 valid);
       }
       keys.push_back(key);
     }
   }
-  if (frames && std::find(keys.begin(), keys.end(), "frames") == keys.end()) keys.push_back("frames");
+  if (frames && std::find(keys.begin(), keys.end(), "frames") == keys.end())
+    keys.push_back("frames");
   return keys;
 }
 
@@ -68,8 +71,9 @@ json frames_json(const Kernels& kernels, const Eigen::VectorXd& q) {
   kernels.frames(q.data(), out.data());
   json frames = json::array();
   for (int i = 0; i < kernels.frame_count(); ++i)
-    frames.push_back({{"position", to_json(out.segment(12 * i, 3))},
-                      {"R", to_json_rows(Eigen::Map<const Eigen::Matrix3d>(out.data() + 12 * i + 3))}});
+    frames.push_back(
+        {{"position", to_json(out.segment(12 * i, 3))},
+         {"R", to_json_rows(Eigen::Map<const Eigen::Matrix3d>(out.data() + 12 * i + 3))}});
   return frames;
 }
 
@@ -80,19 +84,23 @@ std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eig
   };
   const auto scalar = [](double x) { return Eigen::MatrixXd::Constant(1, 1, x); };
   const std::string mass = u("kg m^2", "kg");
-  const std::string mass_unit =
-      mass == "kg m^2" || mass == "kg" ? mass : mass + "; kg m between a revolute and a prismatic joint";
+  const std::string mass_unit = mass == "kg m^2" || mass == "kg"
+                                    ? mass
+                                    : mass + "; kg m between a revolute and a prismatic joint";
   return {{"q", "q (" + u("rad", "m") + ")", q.transpose()},
           {"qd", "qd (" + u("rad/s", "m/s") + ")", qd.transpose()},
           {"qdd", "qdd (" + u("rad/s^2", "m/s^2") + ")", qdd.transpose()},
           {"fk", "fk: end point (m)", k.position(q).transpose()},
-          {"R", "R: end orientation (rotation matrix, dimensionless)", k.orientation(q), Quantity::matrix},
+          {"R", "R: end orientation (rotation matrix, dimensionless)", k.orientation(q),
+           Quantity::matrix},
           {"J", "J: task-row Jacobian (" + u("m/rad", "m/m") + ")", k.J(q), Quantity::matrix},
-          {"Jgeo", "Jgeo: geometric Jacobian [v; w] (" + u("v m/rad, w rad/rad", "v m/m, w rad/m") + ")",
+          {"Jgeo",
+           "Jgeo: geometric Jacobian [v; w] (" + u("v m/rad, w rad/rad", "v m/m, w rad/m") + ")",
            k.Jgeo(q), Quantity::matrix},
           {"Jdot", "Jdot (" + u("m/(rad s)", "1/s") + ")", k.Jdot(q, qd), Quantity::matrix},
           {"M", "M: mass matrix (" + mass_unit + ")", k.M(q), Quantity::matrix},
-          {"C", "C: Coriolis matrix, Christoffel form (" + u("kg m^2/s", "kg/s") + ")", k.C(q, qd), Quantity::matrix},
+          {"C", "C: Coriolis matrix, Christoffel form (" + u("kg m^2/s", "kg/s") + ")", k.C(q, qd),
+           Quantity::matrix},
           {"g", "g: gravity torque (" + u("N m", "N") + ")", k.g(q).transpose()},
           {"tau", "tau = M qdd + C qd + g (" + u("N m", "N") + ")", k.tau(q, qd, qdd).transpose()},
           {"T", "T: kinetic energy (J)", scalar(k.T(q, qd)), Quantity::scalar},
@@ -102,12 +110,12 @@ std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eig
 void print_frames(const Model& model, const json& frames) {
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const json& f = frames[i];
-    std::cout << fmt::format("frame {} (after row {}, {}): origin ({:.6g}, {:.6g}, {:.6g}) m\n", i + 1, i + 1,
-                             model.links[i].name, f["position"][0].get<double>(), f["position"][1].get<double>(),
-                             f["position"][2].get<double>());
+    std::cout << fmt::format("frame {} (after row {}, {}): origin ({:.6g}, {:.6g}, {:.6g}) m\n",
+                             i + 1, i + 1, model.links[i].name, f["position"][0].get<double>(),
+                             f["position"][1].get<double>(), f["position"][2].get<double>());
     for (const json& row : f["R"])
-      std::cout << fmt::format("    [{:>11.6g}  {:>11.6g}  {:>11.6g}]\n", row[0].get<double>(), row[1].get<double>(),
-                               row[2].get<double>());
+      std::cout << fmt::format("    [{:>11.6g}  {:>11.6g}  {:>11.6g}]\n", row[0].get<double>(),
+                               row[1].get<double>(), row[2].get<double>());
   }
 }
 
@@ -123,26 +131,33 @@ int run_eval(const Options& o) {
   const auto kernels = make_kernels(model, o.backend);
   const int n = kernels->dof();
   const Eigen::VectorXd q = parse_vector(o.q, n, "--q");
-  const Eigen::VectorXd qd = o.qd.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(o.qd, n, "--qd");
-  const Eigen::VectorXd qdd = o.qdd.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(o.qdd, n, "--qdd");
+  const Eigen::VectorXd qd =
+      o.qd.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(o.qd, n, "--qd");
+  const Eigen::VectorXd qdd =
+      o.qdd.empty() ? Eigen::VectorXd::Zero(n) : parse_vector(o.qdd, n, "--qdd");
   // The generated code evaluates the model's constants exactly, the numeric reference in
   // double precision: they must agree, or what is printed would depend on the backend.
   if (kernels->backend() == "generated") {
     const std::string differs = disagreement(*kernels, *make_kernels(model, "numeric"), q);
     if (!differs.empty())
-      throw std::runtime_error("the generated kernels and the numeric reference disagree at this "
-                               "q (" + differs + "); the model means different things in exact "
-                               "and in double-precision arithmetic");
+      throw std::runtime_error(
+          "the generated kernels and the numeric reference disagree at this "
+          "q (" +
+          differs +
+          "); the model means different things in exact "
+          "and in double-precision arithmetic");
   }
   const std::vector<Quantity> all = quantities(model, *kernels, q, qd, qdd);
-  const auto chosen = [&](const std::string& key) { return std::find(keys.begin(), keys.end(), key) != keys.end(); };
+  const auto chosen = [&](const std::string& key) {
+    return std::find(keys.begin(), keys.end(), key) != keys.end();
+  };
   const json frames = chosen("frames") ? frames_json(*kernels, q) : json();
 
   if (o.json) {
     json out = {{"robot", model.name}, {"backend", kernels->backend()}};
     for (const Quantity& x : all)
       if (chosen(x.key))
-        out[x.key] = x.shape == Quantity::scalar ? json(x.value(0, 0))
+        out[x.key] = x.shape == Quantity::scalar   ? json(x.value(0, 0))
                      : x.shape == Quantity::matrix ? to_json_rows(x.value)
                                                    : to_json(x.value.transpose());
     if (chosen("frames")) out["frames"] = frames;
@@ -156,7 +171,8 @@ int run_eval(const Options& o) {
       print_frames(model, frames);
       continue;
     }
-    const Quantity& x = *std::find_if(all.begin(), all.end(), [&](const Quantity& y) { return y.key == key; });
+    const Quantity& x =
+        *std::find_if(all.begin(), all.end(), [&](const Quantity& y) { return y.key == key; });
     // Adding 0.0 turns -0.0 into 0.0, which is what a reader expects to see.
     if (x.shape == Quantity::scalar)
       std::cout << fmt::format("{} = {:.6g}\n", x.label, x.value(0, 0) + 0.0);
@@ -177,8 +193,10 @@ Action add_eval(CLI::App& app) {
   cmd->add_option("--qdd", o->qdd, "joint accelerations (default 0)");
   add_param_option(*cmd, o->params);
   cmd->add_option("--only", o->only,
-                  "print only these, comma-separated: q, qd, qdd, fk, R, J, Jgeo, Jdot, M, C, g, tau, T, V, frames");
-  cmd->add_flag("--frames", o->frames, "also print every DH frame (origin and rotation in the base frame)");
+                  "print only these, comma-separated: q, qd, qdd, fk, R, J, Jgeo, Jdot, M, C, g, "
+                  "tau, T, V, frames");
+  cmd->add_flag("--frames", o->frames,
+                "also print every DH frame (origin and rotation in the base frame)");
   cmd->add_option("--backend", o->backend, "generated, numeric or kdl")
       ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
   cmd->add_flag("--json", o->json, "print one JSON object");

@@ -17,24 +17,32 @@ int run_generate(const std::string& robot, const std::string& out_dir, bool late
   const Model model = load(robot, true);
   const Generated g = generate(model, {latex});
   write_generated(g, out_dir, latex);
-  const std::string folder = (std::filesystem::absolute(out_dir) / g.robot).lexically_normal().string();
+  const std::string folder =
+      (std::filesystem::absolute(out_dir) / g.robot).lexically_normal().string();
   if (!quiet)
     for (const std::string& note : g.notes) std::cerr << "note: " << note << "\n";
   if (as_json) {
     json kernels = json::object();
     for (const auto& k : g.kernels)
       kernels[k.name] = {{"mul", k.ops.mul}, {"add", k.ops.add}, {"calls", k.ops.calls}};
-    std::cout << json{{"robot", g.robot}, {"folder", folder}, {"seconds", g.seconds}, {"kernels", kernels}}.dump(2)
+    std::cout << json{{"robot", g.robot},
+                      {"folder", folder},
+                      {"seconds", g.seconds},
+                      {"kernels", kernels}}
+                     .dump(2)
               << "\n";
     return 0;
   }
   if (quiet) return 0;
-  std::cout << fmt::format("{}: {} joints, {} DH rows; derived, simplified and printed in {:.2f} s\n",
-                           g.robot, model.dof(), model.links.size(), g.seconds);
-  std::cout << fmt::format("wrote {}.hpp, {}.cpp{} in {}{}\n\n", g.robot, g.robot,
-                           latex ? ", " + g.robot + ".tex" : "", folder,
-                           out_given ? "" : " (the default without -o: generated/<robot>/ in the current folder)");
-  std::cout << fmt::format("{:<20} {:>7} {:>7} {:>7} {:>7}\n", "kernel", "mul", "add", "flops", "calls");
+  std::cout << fmt::format(
+      "{}: {} joints, {} DH rows; derived, simplified and printed in {:.2f} s\n", g.robot,
+      model.dof(), model.links.size(), g.seconds);
+  std::cout << fmt::format(
+      "wrote {}.hpp, {}.cpp{} in {}{}\n\n", g.robot, g.robot, latex ? ", " + g.robot + ".tex" : "",
+      folder,
+      out_given ? "" : " (the default without -o: generated/<robot>/ in the current folder)");
+  std::cout << fmt::format("{:<20} {:>7} {:>7} {:>7} {:>7}\n", "kernel", "mul", "add", "flops",
+                           "calls");
   for (const auto& k : g.kernels)
     std::cout << fmt::format("{:<20} {:>7} {:>7} {:>7} {:>7}\n", k.name, k.ops.mul, k.ops.add,
                              k.ops.flops(), k.ops.calls);
@@ -51,13 +59,16 @@ Action add_generate(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("generate", "derive and emit the kernels of a model");
   cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
-  auto* out = cmd->add_option("-o,--out", o->out_dir,
-                              "output folder; the kernels go to DIR/<robot>/ (default: ./generated, so "
-                              "generated/<robot>/ in the current folder)");
+  auto* out =
+      cmd->add_option("-o,--out", o->out_dir,
+                      "output folder; the kernels go to DIR/<robot>/ (default: ./generated, so "
+                      "generated/<robot>/ in the current folder)");
   cmd->add_flag("--latex", o->latex, "also write the closed forms as <robot>.tex");
   cmd->add_flag("--json", o->json, "print the summary as JSON");
   cmd->add_flag("--quiet", o->quiet, "print nothing on success");
-  return [o, out] { return run_generate(o->robot, o->out_dir, o->latex, o->json, o->quiet, out->count() > 0); };
+  return [o, out] {
+    return run_generate(o->robot, o->out_dir, o->latex, o->json, o->quiet, out->count() > 0);
+  };
 }
 
 }  // namespace dhgen::cli

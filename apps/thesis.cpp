@@ -1,11 +1,12 @@
 // dhgen thesis [--out DIR] [--no-figures]: the thesis's case studies end to end, as a report
 // (report.html, report.md), CSV files and figures in DIR (runtime/analysis/thesis.hpp).
+#include "analysis/thesis.hpp"
+
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <iostream>
 
-#include "analysis/thesis.hpp"
 #include "cli.hpp"
 #include "output/thesis_report.hpp"
 
@@ -39,17 +40,20 @@ int run_thesis_report(const std::string& out, bool no_figures) {
     }
   }
   const report::Document doc = thesis_document(result, figures, data_names, figure_names);
-  write_files({{dir / "report.md", report::to_markdown(doc)}, {dir / "report.html", report::to_html(doc)}});
+  write_files(
+      {{dir / "report.md", report::to_markdown(doc)}, {dir / "report.html", report::to_html(doc)}});
   int numbers = 0, differ = 0;
   for (const ThesisTable* t : thesis_tables(result)) {
     numbers += t->comparisons();
     differ += t->disagreements();
   }
-  std::cout << fmt::format("the thesis's case studies: {} published numbers recomputed, {} agree to the "
-                           "printed digits, {} differ (each explained in the report)\n",
-                           numbers, numbers - differ, differ);
-  std::cout << fmt::format("report: {} (and report.md, {} CSV files{})\n", (dir / "report.html").string(),
-                           data_names.size(), figures ? fmt::format(", {} figures", figure_names.size() / 2) : "");
+  std::cout << fmt::format(
+      "the thesis's case studies: {} published numbers recomputed, {} agree to the "
+      "printed digits, {} differ (each explained in the report)\n",
+      numbers, numbers - differ, differ);
+  std::cout << fmt::format("report: {} (and report.md, {} CSV files{})\n",
+                           (dir / "report.html").string(), data_names.size(),
+                           figures ? fmt::format(", {} figures", figure_names.size() / 2) : "");
   return 0;
 }
 
@@ -61,9 +65,11 @@ Action add_thesis(CLI::App& app) {
     bool no_figures = false;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("thesis", "the thesis's case studies end to end: a report beside its published numbers");
-  cmd->add_option("--out", o->out, "folder of the report (default: thesis-report); report.html, report.md, "
-                                   "CSV files and figures go there");
+  auto* cmd = app.add_subcommand(
+      "thesis", "the thesis's case studies end to end: a report beside its published numbers");
+  cmd->add_option("--out", o->out,
+                  "folder of the report (default: thesis-report); report.html, report.md, "
+                  "CSV files and figures go there");
   cmd->add_flag("--no-figures", o->no_figures, "do not draw the figures (no gnuplot run)");
   return [o] { return run_thesis_report(o->out, o->no_figures); };
 }

@@ -1,9 +1,10 @@
 // dhgen urdf ROBOT [-o FILE]: the model as URDF (runtime/output/urdf.hpp), on stdout or in FILE.
+#include "output/urdf.hpp"
+
 #include <iostream>
 
 #include "cli.hpp"
 #include "files.hpp"
-#include "output/urdf.hpp"
 
 namespace dhgen::cli {
 
@@ -13,7 +14,8 @@ Action add_urdf(CLI::App& app) {
     std::vector<std::string> params;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("urdf", "write the model as URDF (links, inertias, joints, limits)");
+  auto* cmd =
+      app.add_subcommand("urdf", "write the model as URDF (links, inertias, joints, limits)");
   cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
   cmd->add_option("-o,--out", o->out, "file to write (default: standard output)");
   add_param_option(*cmd, o->params);

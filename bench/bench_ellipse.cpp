@@ -27,7 +27,8 @@ void report(benchmark::State& state, const std::string& robot, const std::string
   }
   std::size_t i = 0;
   for (auto _ : state) {
-    const dhgen::Manipulability m = dhgen::manipulability(*kernels, qs[i++ & 63], selection, options);
+    const dhgen::Manipulability m =
+        dhgen::manipulability(*kernels, qs[i++ & 63], selection, options);
     benchmark::DoNotOptimize(m.dci);
   }
 }

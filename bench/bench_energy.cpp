@@ -42,7 +42,8 @@ void planar2r_placement(benchmark::State& state) {
   dhgen::TrajectoryOptions options;
   options.branch = "elbow-down";
   for (auto _ : state) {
-    const dhgen::PlacementSweep sweep = dhgen::place(model, *kernels, task, placements, {}, options);
+    const dhgen::PlacementSweep sweep =
+        dhgen::place(model, *kernels, task, placements, {}, options);
     benchmark::DoNotOptimize(sweep.cheapest);
   }
 }
@@ -50,6 +51,14 @@ void planar2r_placement(benchmark::State& state) {
 }  // namespace
 
 // Argument: threads (1, and 0 = all cores).
-BENCHMARK(puma560_trajectory)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
-BENCHMARK(planar2r_placement)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(puma560_trajectory)
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(planar2r_placement)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 BENCHMARK_MAIN();

@@ -45,7 +45,8 @@ const dhgen::Kernels& kernels(const std::string& robot, const std::string& backe
 
 enum class Quantity { fk, J, Jdot, M, C, g, tau };
 
-void run(benchmark::State& state, const std::string& robot, const std::string& backend, Quantity what) {
+void run(benchmark::State& state, const std::string& robot, const std::string& backend,
+         Quantity what) {
   const dhgen::Kernels& k = kernels(robot, backend);
   const int n = k.dof();
   const States s = random_states(n, 64);
@@ -58,7 +59,9 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
       case Quantity::Jdot: k.jacobian_dot(s.q[j].data(), s.qd[j].data(), out.data()); break;
       case Quantity::M: k.mass_matrix(s.q[j].data(), out.data()); break;
       case Quantity::g: k.gravity(s.q[j].data(), out.data()); break;
-      case Quantity::tau: k.inverse_dynamics(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data()); break;
+      case Quantity::tau:
+        k.inverse_dynamics(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data());
+        break;
       case Quantity::C: k.coriolis(s.q[j].data(), s.qd[j].data(), out.data()); break;
       case Quantity::J: k.jacobian_geometric(s.q[j].data(), out.data()); break;
     }
@@ -75,8 +78,9 @@ void register_all() {
     for (const auto& [name, what] : quantities)
       for (const char* backend : {"generated", "numeric", "kdl"}) {
         const std::string label = std::string(robot) + "/" + name + "/" + backend;
-        benchmark::RegisterBenchmark(label.c_str(), [robot = std::string(robot), backend = std::string(backend),
-                                                     what = what](benchmark::State& s) { run(s, robot, backend, what); });
+        benchmark::RegisterBenchmark(
+            label.c_str(), [robot = std::string(robot), backend = std::string(backend),
+                            what = what](benchmark::State& s) { run(s, robot, backend, what); });
       }
 }
 

@@ -17,9 +17,9 @@ struct KernelSummary {
 /// Everything `dhgen generate` writes for one model.
 struct Generated {
   std::string robot;
-  std::string header;  // <robot>.hpp
-  std::string source;  // <robot>.cpp
-  std::string latex;   // <robot>.tex (when GenerateOptions::latex)
+  std::string header;              // <robot>.hpp
+  std::string source;              // <robot>.cpp
+  std::string latex;               // <robot>.tex (when GenerateOptions::latex)
   std::vector<std::string> notes;  // what the user should know (a LaTeX fallback)
   std::vector<KernelSummary> kernels;
   double seconds = 0;  // wall time of derivation, simplification and printing

@@ -88,8 +88,7 @@ Expr::Size Expr::size_of(Kind kind, const std::string& text, const std::vector<E
 }
 
 Expr::Expr(Kind kind, std::string text, std::vector<Expr> args)
-    : node_(std::make_shared<const Node>(
-          Node{kind, text, args, size_of(kind, text, args)})) {}
+    : node_(std::make_shared<const Node>(Node{kind, text, args, size_of(kind, text, args)})) {}
 
 Expr Expr::number(const std::string& decimal_text) { return Expr(Kind::number, decimal_text, {}); }
 
@@ -102,7 +101,8 @@ Expr Expr::number(double value) {
 Expr Expr::parameter(const std::string& name) { return Expr(Kind::parameter, name, {}); }
 
 Expr Expr::from_degrees(const Expr& degrees) {
-  return Expr(Kind::div, "", {Expr(Kind::mul, "", {degrees, Expr(Kind::pi, "", {})}), number("180")});
+  return Expr(Kind::div, "",
+              {Expr(Kind::mul, "", {degrees, Expr(Kind::pi, "", {})}), number("180")});
 }
 
 double Expr::evaluate(const std::map<std::string, double>& parameters) const {
@@ -125,8 +125,7 @@ double Expr::evaluate(const std::map<std::string, double>& parameters) const {
 }
 
 void Expr::collect_parameters(std::vector<std::string>& names) const {
-  if (kind() == Kind::parameter &&
-      std::find(names.begin(), names.end(), text()) == names.end())
+  if (kind() == Kind::parameter && std::find(names.begin(), names.end(), text()) == names.end())
     names.push_back(text());
   for (const Expr& a : args()) a.collect_parameters(names);
 }
@@ -158,22 +157,129 @@ const std::set<std::string>& reserved_words() {
   // The expression language's own names; C++ keywords and alternative tokens; the
   // namespaces, declarations and local names of the generated code (templates/,
   // printer.cpp); macros that compilers predefine in GNU mode.
-  static const std::set<std::string> words = {
-      "pi", "sqrt", "sin", "cos", "alignas", "alignof", "and", "and_eq", "asm", "auto",
-      "bitand", "bitor", "bool", "break", "case", "catch", "char", "char8_t", "char16_t",
-      "char32_t", "class", "compl", "concept", "const", "consteval", "constexpr", "constinit",
-      "const_cast", "continue", "co_await", "co_return", "co_yield", "decltype", "default",
-      "delete", "do", "double", "dynamic_cast", "else", "enum", "explicit", "export", "extern",
-      "false", "final", "float", "for", "friend", "goto", "if", "import", "inline", "int",
-      "long", "module", "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr",
-      "operator", "or", "or_eq", "override", "private", "protected", "public", "register",
-      "reinterpret_cast", "requires", "return", "short", "signed", "sizeof", "static",
-      "static_assert", "static_cast", "struct", "switch", "template", "this", "thread_local",
-      "throw", "true", "try", "typedef", "typeid", "typename", "union", "unsigned", "using",
-      "virtual", "void", "volatile", "wchar_t", "while", "xor", "xor_eq",
-      "std", "Eigen", "dhgen", "generated", "Params", "to_array", "params", "dof", "task_rows",
-      "frame_count", "param_count", "k", "table", "param_names", "param_defaults", "p", "q",
-      "qd", "qdd", "out", "linux", "unix", "i386"};
+  static const std::set<std::string> words = {"pi",
+                                              "sqrt",
+                                              "sin",
+                                              "cos",
+                                              "alignas",
+                                              "alignof",
+                                              "and",
+                                              "and_eq",
+                                              "asm",
+                                              "auto",
+                                              "bitand",
+                                              "bitor",
+                                              "bool",
+                                              "break",
+                                              "case",
+                                              "catch",
+                                              "char",
+                                              "char8_t",
+                                              "char16_t",
+                                              "char32_t",
+                                              "class",
+                                              "compl",
+                                              "concept",
+                                              "const",
+                                              "consteval",
+                                              "constexpr",
+                                              "constinit",
+                                              "const_cast",
+                                              "continue",
+                                              "co_await",
+                                              "co_return",
+                                              "co_yield",
+                                              "decltype",
+                                              "default",
+                                              "delete",
+                                              "do",
+                                              "double",
+                                              "dynamic_cast",
+                                              "else",
+                                              "enum",
+                                              "explicit",
+                                              "export",
+                                              "extern",
+                                              "false",
+                                              "final",
+                                              "float",
+                                              "for",
+                                              "friend",
+                                              "goto",
+                                              "if",
+                                              "import",
+                                              "inline",
+                                              "int",
+                                              "long",
+                                              "module",
+                                              "mutable",
+                                              "namespace",
+                                              "new",
+                                              "noexcept",
+                                              "not",
+                                              "not_eq",
+                                              "nullptr",
+                                              "operator",
+                                              "or",
+                                              "or_eq",
+                                              "override",
+                                              "private",
+                                              "protected",
+                                              "public",
+                                              "register",
+                                              "reinterpret_cast",
+                                              "requires",
+                                              "return",
+                                              "short",
+                                              "signed",
+                                              "sizeof",
+                                              "static",
+                                              "static_assert",
+                                              "static_cast",
+                                              "struct",
+                                              "switch",
+                                              "template",
+                                              "this",
+                                              "thread_local",
+                                              "throw",
+                                              "true",
+                                              "try",
+                                              "typedef",
+                                              "typeid",
+                                              "typename",
+                                              "union",
+                                              "unsigned",
+                                              "using",
+                                              "virtual",
+                                              "void",
+                                              "volatile",
+                                              "wchar_t",
+                                              "while",
+                                              "xor",
+                                              "xor_eq",
+                                              "std",
+                                              "Eigen",
+                                              "dhgen",
+                                              "generated",
+                                              "Params",
+                                              "to_array",
+                                              "params",
+                                              "dof",
+                                              "task_rows",
+                                              "frame_count",
+                                              "param_count",
+                                              "k",
+                                              "table",
+                                              "param_names",
+                                              "param_defaults",
+                                              "p",
+                                              "q",
+                                              "qd",
+                                              "qdd",
+                                              "out",
+                                              "linux",
+                                              "unix",
+                                              "i386"};
   return words;
 }
 
@@ -186,7 +292,8 @@ bool is_generated_local(const std::string& name) {
   };
   if (name[0] == 't') return number_from(1, "0123456789");
   if (name[0] != 's' && name[0] != 'c') return false;
-  return number_from(1, "0123456789_") || (name.size() > 1 && name[1] == 'n' && number_from(2, "0123456789"));
+  return number_from(1, "0123456789_") ||
+         (name.size() > 1 && name[1] == 'n' && number_from(2, "0123456789"));
 }
 
 }  // namespace
@@ -259,18 +366,24 @@ class ExprParser {
     Expr e = term();
     for (;;) {
       const std::size_t at = pos_;
-      if (accept('+')) e = make(Expr::Kind::add, {e, term()}, at);
-      else if (accept('-')) e = make(Expr::Kind::sub, {e, term()}, at);
-      else return e;
+      if (accept('+'))
+        e = make(Expr::Kind::add, {e, term()}, at);
+      else if (accept('-'))
+        e = make(Expr::Kind::sub, {e, term()}, at);
+      else
+        return e;
     }
   }
   Expr term() {
     Expr e = unary();
     for (;;) {
       const std::size_t at = pos_;
-      if (accept('*')) e = make(Expr::Kind::mul, {e, unary()}, at);
-      else if (accept('/')) e = make(Expr::Kind::div, {e, unary()}, at);
-      else return e;
+      if (accept('*'))
+        e = make(Expr::Kind::mul, {e, unary()}, at);
+      else if (accept('/'))
+        e = make(Expr::Kind::div, {e, unary()}, at);
+      else
+        return e;
     }
   }
   Expr unary() {
@@ -327,10 +440,12 @@ class ExprParser {
       if (digits() == 0) fail("malformed exponent");
       const std::string exponent = text_.substr(exponent_start, pos_ - exponent_start);
       const std::size_t first = std::min(exponent.find_first_not_of('0'), exponent.size());
-      if (exponent.size() - first > 3 || std::stoi("0" + exponent.substr(first)) > max_decimal_exponent) {
+      if (exponent.size() - first > 3 ||
+          std::stoi("0" + exponent.substr(first)) > max_decimal_exponent) {
         pos_ = start;
-        fail("the decimal exponent of a number must lie within +-400 (a double's range is "
-             "about 1e-324 to 1e308)");
+        fail(
+            "the decimal exponent of a number must lie within +-400 (a double's range is "
+            "about 1e-324 to 1e308)");
       }
     }
     const Expr e = Expr::number(text_.substr(start, pos_ - start));
@@ -351,14 +466,16 @@ class ExprParser {
       if (!accept('(')) fail("expected '(' after " + id);
       Expr arg = sum();
       if (!accept(')')) fail("expected ')'");
-      const Expr::Kind kind =
-          id == "sqrt" ? Expr::Kind::sqrt : id == "sin" ? Expr::Kind::sin : Expr::Kind::cos;
+      const Expr::Kind kind = id == "sqrt"  ? Expr::Kind::sqrt
+                              : id == "sin" ? Expr::Kind::sin
+                                            : Expr::Kind::cos;
       return Expr(kind, "", {arg});
     }
     skip_space();
     if (pos_ < text_.size() && text_[pos_] == '(') {
       pos_ = start;
-      fail("unknown function '" + id + "'; the functions an expression may use are sqrt, sin and cos");
+      fail("unknown function '" + id +
+           "'; the functions an expression may use are sqrt, sin and cos");
     }
     if (!is_identifier(id)) {
       pos_ = start;

@@ -22,7 +22,8 @@ fs::path write_temporary(const fs::path& target, const std::string& contents) {
                          std::to_string(random() % 1000000000);
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd < 0 && errno == EEXIST) continue;
-    if (fd < 0) throw std::runtime_error("cannot write " + target.string() + ": " + std::strerror(errno));
+    if (fd < 0)
+      throw std::runtime_error("cannot write " + target.string() + ": " + std::strerror(errno));
     const char* data = contents.data();
     std::size_t left = contents.size();
     while (left > 0) {
@@ -62,7 +63,8 @@ void write_files(const FileSet& files) {
     for (const fs::path& tmp : temporaries) ::unlink(tmp.c_str());
   };
   try {
-    for (const auto& [path, contents] : files) temporaries.push_back(write_temporary(path, contents));
+    for (const auto& [path, contents] : files)
+      temporaries.push_back(write_temporary(path, contents));
   } catch (...) {
     discard();
     throw;
@@ -76,6 +78,8 @@ void write_files(const FileSet& files) {
   }
 }
 
-void write_file(const fs::path& path, const std::string& contents) { write_files({{path, contents}}); }
+void write_file(const fs::path& path, const std::string& contents) {
+  write_files({{path, contents}});
+}
 
 }  // namespace dhgen

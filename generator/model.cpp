@@ -34,7 +34,8 @@ static std::string locate(const std::string& file, int line) {
 /// "field 'links[2].mass' (lists count from 1): ", or nothing for the file as a whole.
 static std::string describe_field(const std::string& field) {
   if (field.empty()) return "";
-  return "field '" + field + "'" + (field.find('[') != std::string::npos ? " (lists count from 1)" : "") + ": ";
+  return "field '" + field + "'" +
+         (field.find('[') != std::string::npos ? " (lists count from 1)" : "") + ": ";
 }
 
 ModelError::ModelError(const std::string& file, int line, const std::string& field,

@@ -29,33 +29,33 @@ const char* to_string(JointType j);
 /// T = Rot_x(alpha) Trans_x(a) Rot_z(theta) Trans_z(d).
 /// Revolute: theta = q + theta; prismatic: d = q + d; fixed: no joint variable.
 struct Link {
-  std::string name;                // identifier; "link<i>" (1-based) when the file gives none
+  std::string name;  // identifier; "link<i>" (1-based) when the file gives none
   JointType joint = JointType::revolute;
-  Expr a, alpha, d, theta;         // m, rad, m, rad
-  Expr mass;                       // kg
-  std::array<Expr, 3> com;         // centre of mass in this link's own frame, m
-  std::array<Expr, 6> inertia;     // about the COM in link axes: Ixx Iyy Izz Ixy Iyz Ixz, kg m^2
+  Expr a, alpha, d, theta;      // m, rad, m, rad
+  Expr mass;                    // kg
+  std::array<Expr, 3> com;      // centre of mass in this link's own frame, m
+  std::array<Expr, 6> inertia;  // about the COM in link axes: Ixx Iyy Izz Ixy Iyz Ixz, kg m^2
   std::optional<double> q_min, q_max;  // joint limits (rad or m), when the file gives them
-  int line = 0;                    // line of the row in the model file (1-based)
+  int line = 0;                        // line of the row in the model file (1-based)
 };
 
 struct Parameter {
-  std::string name;  // identifier; becomes a field of the generated Params struct
+  std::string name;   // identifier; becomes a field of the generated Params struct
   double value;       // the value in use: the file's, unless with_parameters changed it
   double file_value;  // the file's value: the generated Params default
 };
 
 struct Model {
-  std::string name;         // identifier: namespace and file names of the generated kernels
+  std::string name;  // identifier: namespace and file names of the generated kernels
   std::string description;
-  std::string source;       // path the model was read from ("<text>" for in-memory input)
-  std::string sha256;       // of the file's bytes, hex
+  std::string source;  // path the model was read from ("<text>" for in-memory input)
+  std::string sha256;  // of the file's bytes, hex
   Convention convention = Convention::standard;
   std::array<Expr, 3> gravity;  // gravitational acceleration in the base frame, m/s^2
   std::vector<int> task;        // rows of the end-point position used by analyses: 0=x 1=y 2=z
   std::vector<Parameter> parameters;
   std::vector<Link> links;
-  std::map<std::string, int> lines;  // line of every expression field, by path ("links[2].a")
+  std::map<std::string, int> lines;        // line of every expression field, by path ("links[2].a")
   bool allow_nonphysical_inertia = false;  // the file accepts inertias that break I1 + I2 >= I3
 
   /// Number of joint variables (revolute and prismatic rows).
@@ -111,7 +111,8 @@ struct NumericModel {
 };
 
 /// Evaluates every expression of `model` with `parameters` (in Model::parameters order;
-/// empty means Parameter::value, the file's unless with_parameters changed them). Throws std::invalid_argument on a size mismatch.
+/// empty means Parameter::value, the file's unless with_parameters changed them). Throws
+/// std::invalid_argument on a size mismatch.
 NumericModel evaluate_model(const Model& model, const std::vector<double>& parameters = {});
 
 }  // namespace dhgen

@@ -40,10 +40,11 @@ constexpr std::size_t max_description = 500;
 constexpr double inertia_rtol = 1e-9;
 
 const std::vector<std::string> top_level_keys = {
-    "name", "description", "convention", "angles", "gravity", "task", "parameters", "links",
-    "allow_nonphysical_inertia"};
-const std::vector<std::string> link_keys = {"name", "joint", "a",   "alpha",   "d",
-                                            "theta", "mass", "com", "inertia", "limits"};
+    "name",       "description", "convention",
+    "angles",     "gravity",     "task",
+    "parameters", "links",       "allow_nonphysical_inertia"};
+const std::vector<std::string> link_keys = {"name",  "joint", "a",   "alpha",   "d",
+                                            "theta", "mass",  "com", "inertia", "limits"};
 
 std::string join(const std::vector<std::string>& words) {
   std::string out;
@@ -95,9 +96,9 @@ bool is_yaml_non_finite(std::string text) {
 /// A name that becomes a C++ identifier or a file name. Beyond is_identifier, names the
 /// C++ standard reserves for the implementation (`__x`, `_X`) are refused.
 bool is_valid_name(const std::string& name) {
-  const bool reserved = name.find("__") != std::string::npos ||
-                        (name.size() > 1 && name[0] == '_' &&
-                         std::isupper(static_cast<unsigned char>(name[1])));
+  const bool reserved =
+      name.find("__") != std::string::npos ||
+      (name.size() > 1 && name[0] == '_' && std::isupper(static_cast<unsigned char>(name[1])));
   return is_identifier(name) && !reserved;
 }
 
@@ -117,19 +118,23 @@ void check_physics(const Model& model, std::vector<std::string>* warnings) {
   for (std::size_t i = 0; i < numeric.links.size(); ++i) {
     const NumericLink& n = numeric.links[i];
     const std::string prefix = "links[" + std::to_string(i + 1) + "].";
-    if (n.mass < 0) fail(prefix + "mass", "negative mass " + number_text(n.mass) + " kg; expected a mass >= 0");
+    if (n.mass < 0)
+      fail(prefix + "mass", "negative mass " + number_text(n.mass) + " kg; expected a mass >= 0");
     const Eigen::Vector3d moments =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(n.inertia, Eigen::EigenvaluesOnly)
             .eigenvalues();  // ascending
     const double tol = inertia_rtol * moments.cwiseAbs().maxCoeff();
     const std::string shown = "principal moments (" + number_text(moments[0]) + ", " +
                               number_text(moments[1]) + ", " + number_text(moments[2]) + ")";
-    if (moments[0] < -tol) fail(prefix + "inertia", "inertia is not positive semidefinite: " + shown);
+    if (moments[0] < -tol)
+      fail(prefix + "inertia", "inertia is not positive semidefinite: " + shown);
     if (moments[0] + moments[1] >= moments[2] - tol) continue;
     const std::string broken = shown + " break the triangle inequality I1 + I2 >= I3";
     if (!model.allow_nonphysical_inertia)
-      fail(prefix + "inertia", broken + " that every rigid body satisfies (set "
-                               "allow_nonphysical_inertia: true to accept published data that does not)");
+      fail(prefix + "inertia",
+           broken +
+               " that every rigid body satisfies (set "
+               "allow_nonphysical_inertia: true to accept published data that does not)");
     if (warnings)
       warnings->push_back(model.source + ": " + prefix + "inertia: " + broken +
                           "; accepted because allow_nonphysical_inertia is set");
@@ -162,8 +167,10 @@ class Loader {
     const Field root{parse_yaml(text), "", 1};
     check_tags(root);
     if (!root.node.IsMap())
-      fail(root, "expected a mapping of model keys (name, gravity, links, ...) at the top "
-                 "level, got " + kind_of(root.node));
+      fail(root,
+           "expected a mapping of model keys (name, gravity, links, ...) at the top "
+           "level, got " +
+               kind_of(root.node));
     check_keys(root, top_level_keys);
 
     Model model;
@@ -185,8 +192,9 @@ class Loader {
     const Field links_field = required(root, "links");
     model.links = links(links_field);
     if (model.dof() == 0)
-      fail(links_field, "the model has no joint: every row is fixed; expected at least one "
-                        "revolute or prismatic row");
+      fail(links_field,
+           "the model has no joint: every row is fixed; expected at least one "
+           "revolute or prismatic row");
     model.lines = field_lines_;
     check_physics(model, warnings_);
     warn_unused_parameters(model);
@@ -220,7 +228,8 @@ class Loader {
       std::string line;
       for (int number = 1; std::getline(lines, line); ++number)
         if (line.substr(0, line.find_first_not_of(" \t")).find('\t') != std::string::npos)
-          throw ModelError(source_, number, "", "a tab in the indentation; YAML indents with spaces only");
+          throw ModelError(source_, number, "",
+                           "a tab in the indentation; YAML indents with spaces only");
       throw ModelError(source_, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
                        "YAML syntax error: " + e.msg);
     }
@@ -233,7 +242,8 @@ class Loader {
     void OnDocumentEnd() override {}
     void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
     void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  const std::string&) override {}
     void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
                          YAML::EmitterStyle::value) override {}
     void OnSequenceEnd() override {}
@@ -251,8 +261,7 @@ class Loader {
     check_tags(f, budget, 0);
   }
   void check_tags(const Field& f, std::size_t& budget, int depth) const {
-    if (budget-- == 0)
-      fail(f, "the document's aliases expand to more than 100000 nodes");
+    if (budget-- == 0) fail(f, "the document's aliases expand to more than 100000 nodes");
     if (depth > 64)
       fail(f, "the document nests more than 64 levels deep (an alias inside its own anchor?)");
     const std::string& tag = f.node.Tag();
@@ -260,8 +269,9 @@ class Loader {
       fail(f, "unsupported YAML tag " + quote(tag) + "; a model file uses no tags");
     if (f.node.IsSequence())
       for (std::size_t i = 0; i < f.node.size(); ++i)
-        check_tags({f.node[i], f.path + "[" + std::to_string(i + 1) + "]", line_of(f.node[i], f.line)},
-                   budget, depth + 1);
+        check_tags(
+            {f.node[i], f.path + "[" + std::to_string(i + 1) + "]", line_of(f.node[i], f.line)},
+            budget, depth + 1);
     if (f.node.IsMap())
       for (auto it = f.node.begin(); it != f.node.end(); ++it) {
         const int line = line_of(it->first, f.line);
@@ -319,8 +329,8 @@ class Loader {
                   " item(s)");
     std::vector<Field> items;
     for (std::size_t i = 0; i < f.node.size(); ++i)
-      items.push_back({f.node[i], f.path + "[" + std::to_string(i + 1) + "]",
-                       line_of(f.node[i], f.line)});
+      items.push_back(
+          {f.node[i], f.path + "[" + std::to_string(i + 1) + "]", line_of(f.node[i], f.line)});
     return items;
   }
 
@@ -332,11 +342,12 @@ class Loader {
   std::string name(const Field& f) const {
     const std::string text = scalar(f, "a name");
     if (!is_valid_name(text))
-      fail(f, quote(text) + " is not a valid name: expected [A-Za-z_][A-Za-z0-9_]*, at most 64 "
-                            "characters, without '__', not '_' followed by a capital, and not a "
-                            "C++ keyword, a macro of the headers generated code includes (errno, "
-                            "M_PI, EIGEN_...) or a name the generated code uses (q, p, out, t0, "
-                            "s1, c12, Params, Eigen, ...)");
+      fail(f, quote(text) +
+                  " is not a valid name: expected [A-Za-z_][A-Za-z0-9_]*, at most 64 "
+                  "characters, without '__', not '_' followed by a capital, and not a "
+                  "C++ keyword, a macro of the headers generated code includes (errno, "
+                  "M_PI, EIGEN_...) or a name the generated code uses (q, p, out, t0, "
+                  "s1, c12, Params, Eigen, ...)");
     return text;
   }
 
@@ -357,8 +368,7 @@ class Loader {
     if (!out.empty() && out.back() == ' ') out.pop_back();
     if (out.find("*/") != std::string::npos) fail(f, "the description must not contain '*/'");
     if (out.size() > max_description)
-      fail(f, "the description is longer than " + std::to_string(max_description) +
-                  " characters");
+      fail(f, "the description is longer than " + std::to_string(max_description) + " characters");
     return out;
   }
 
@@ -405,8 +415,7 @@ class Loader {
 
   /// Parses a scalar as an expression; references to parameters are not checked yet.
   Expr parse_field(const Field& f) const {
-    const std::string text =
-        scalar(f, "a number or an expression such as pi/2 or l1/2");
+    const std::string text = scalar(f, "a number or an expression such as pi/2 or l1/2");
     if (is_yaml_non_finite(text))
       fail(f, "non-finite number " + quote(text) + "; expected a finite number");
     try {
@@ -495,7 +504,8 @@ class Loader {
   std::vector<Link> links(const Field& f) {
     if (f.node.IsSequence() && f.node.size() > max_links)
       fail(f, "a list of " + std::to_string(f.node.size()) + " DH rows; dhgen takes at most " +
-                  std::to_string(max_links) + ", because its exact derivation grows about 1.7x "
+                  std::to_string(max_links) +
+                  ", because its exact derivation grows about 1.7x "
                   "per joint (15 joints take about a minute on a 2-core machine)");
     const std::vector<Field> rows =
         list(f, "a list of 1 to " + std::to_string(max_links) + " DH rows", 1, max_links);
@@ -505,8 +515,7 @@ class Loader {
       for (std::size_t j = 0; j < i; ++j)
         if (out[j].name == out[i].name)
           fail(rows[i], "duplicate link name " + quote(out[i].name) + " (also links[" +
-                            std::to_string(j + 1) + "], line " + std::to_string(out[j].line) +
-                            ")");
+                            std::to_string(j + 1) + "], line " + std::to_string(out[j].line) + ")");
     }
     return out;
   }
@@ -538,8 +547,8 @@ class Loader {
     const std::string expected = "[Ixx, Iyy, Izz] or [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]";
     const std::vector<Field> items = list(f, expected, 3, 6);
     if (items.size() != 3 && items.size() != 6)
-      fail(f, "expected " + expected + ", got a list of " + std::to_string(items.size()) +
-                  " items");
+      fail(f,
+           "expected " + expected + ", got a list of " + std::to_string(items.size()) + " items");
     std::array<Expr, 6> out;
     for (std::size_t i = 0; i < items.size(); ++i) out[i] = expression(items[i]);
     field_lines_[f.path] = f.line;
@@ -553,8 +562,8 @@ class Loader {
     l.q_min = unit * constant(items[0]);
     l.q_max = unit * constant(items[1]);
     if (!(*l.q_min < *l.q_max))
-      fail(f, "expected min < max, got [" + number_text(*l.q_min) + ", " +
-                  number_text(*l.q_max) + "]");
+      fail(f, "expected min < max, got [" + number_text(*l.q_min) + ", " + number_text(*l.q_max) +
+                  "]");
   }
 
   void warn_unused_parameters(const Model& model) const {
@@ -598,19 +607,24 @@ Model with_parameters(Model model, const std::vector<std::pair<std::string, doub
     const auto finite = [&](const std::string& path, const Expr& e) {
       const double v = e.evaluate(env);
       if (!std::isfinite(v))
-        throw ModelError(model.source, model.lines.count(path) ? model.lines.at(path) : 0, path,
-                         quote(e.str()) + " evaluates to " + number_text(v) + "; expected a finite number");
+        throw ModelError(
+            model.source, model.lines.count(path) ? model.lines.at(path) : 0, path,
+            quote(e.str()) + " evaluates to " + number_text(v) + "; expected a finite number");
     };
     const char* axes[] = {"[1]", "[2]", "[3]"};
     for (int i = 0; i < 3; ++i) finite(std::string("gravity") + axes[i], model.gravity[i]);
     for (std::size_t i = 0; i < model.links.size(); ++i) {
       const Link& l = model.links[i];
       const std::string row = "links[" + std::to_string(i + 1) + "].";
-      for (const auto& [key, e] : {std::pair{"a", &l.a}, {"alpha", &l.alpha}, {"d", &l.d}, {"theta", &l.theta},
+      for (const auto& [key, e] : {std::pair{"a", &l.a},
+                                   {"alpha", &l.alpha},
+                                   {"d", &l.d},
+                                   {"theta", &l.theta},
                                    {"mass", &l.mass}})
         finite(row + key, *e);
       for (int k = 0; k < 3; ++k) finite(row + "com" + axes[k], l.com[k]);
-      for (int k = 0; k < 6; ++k) finite(row + "inertia[" + std::to_string(k + 1) + "]", l.inertia[k]);
+      for (int k = 0; k < 6; ++k)
+        finite(row + "inertia[" + std::to_string(k + 1) + "]", l.inertia[k]);
     }
     check_physics(model, nullptr);
   } catch (const ModelError& e) {

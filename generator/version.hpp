@@ -7,4 +7,4 @@ const char* generator_version();
 /// Unlike the version it changes with every change of the generator's output, so the kernel
 /// cache keys its entries by it.
 const char* generator_build_id();
-}
+}  // namespace dhgen

@@ -21,12 +21,12 @@
 #include <memory>
 #include <optional>
 
+#include "analysis/map.hpp"
+#include "analysis/trajectory.hpp"
 #include "backends.hpp"
 #include "ik.hpp"
 #include "manipulability.hpp"
 #include "model.hpp"
-#include "analysis/map.hpp"
-#include "analysis/trajectory.hpp"
 #include "output/json.hpp"
 #include "output/map_output.hpp"
 
@@ -143,21 +143,24 @@ std::vector<int> axes(const std::vector<std::string>& rows) {
 std::vector<int> zero_based(const std::vector<int>& joints) {
   std::vector<int> out;
   for (int j : joints) {
-    if (j < 1) throw std::invalid_argument("joints: " + std::to_string(j) + " is not a joint number (1-based)");
+    if (j < 1)
+      throw std::invalid_argument("joints: " + std::to_string(j) +
+                                  " is not a joint number (1-based)");
     out.push_back(j - 1);
   }
   return out;
 }
 
 /// Task rows and 1-based joints -> a Selection of `model`.
-Selection selection_of(const Model& model, const std::vector<std::string>& rows, const std::vector<int>& joints) {
+Selection selection_of(const Model& model, const std::vector<std::string>& rows,
+                       const std::vector<int>& joints) {
   return make_selection(model, axes(rows), zero_based(joints));
 }
 
 py::dict ellipse(const Arm& arm, std::optional<Array> q, std::optional<Array> point,
                  const std::string& branch, std::optional<Array> start,
-                 const std::vector<std::string>& rows, const std::vector<int>& joints,
-                 int samples, bool sample) {
+                 const std::vector<std::string>& rows, const std::vector<int>& joints, int samples,
+                 bool sample) {
   if (q.has_value() == point.has_value())
     throw std::invalid_argument("ellipse: give exactly one of q and point");
   const Model& model = *arm.model;
@@ -184,7 +187,8 @@ py::dict ellipse(const Arm& arm, std::optional<Array> q, std::optional<Array> po
 /// `model` with the named `changes` applied and checked (with_parameters).
 std::shared_ptr<const Model> with_changes(const Model& model, const py::dict& changes) {
   std::vector<std::pair<std::string, double>> values;
-  for (auto [key, value] : changes) values.emplace_back(py::cast<std::string>(key), py::cast<double>(value));
+  for (auto [key, value] : changes)
+    values.emplace_back(py::cast<std::string>(key), py::cast<double>(value));
   return std::make_shared<const Model>(with_parameters(model, values));
 }
 
@@ -204,7 +208,8 @@ py::dict workspace(const Arm& arm, const std::vector<double>& radii, const py::o
   if (radii.size() != 3) throw std::invalid_argument("radii: expected (r0, rf, n)");
   const auto count = [](double n, const char* name) {
     if (!(n == std::floor(n) && n >= 2 && n <= 1e8))
-      throw std::invalid_argument(std::string(name) + ": the count must be a whole number from 2 to 1e8");
+      throw std::invalid_argument(std::string(name) +
+                                  ": the count must be a whole number from 2 to 1e8");
     return static_cast<int>(n);
   };
   grid.r0 = radii[0], grid.rf = radii[1], grid.radii = count(radii[2], "radii");
@@ -222,7 +227,9 @@ py::dict workspace(const Arm& arm, const std::vector<double>& radii, const py::o
   grid.plane = parse_plane(plane);
   if (origin) grid.origin = vector(*origin, 3, "origin");
   validate_grid(grid);
-  options.branch = !branch.empty() ? branch : start ? std::string("numeric") : ik_branch_names(model).front();
+  options.branch = !branch.empty() ? branch
+                   : start         ? std::string("numeric")
+                                   : ik_branch_names(model).front();
   if (start) options.start = vector(*start, arm.n(), "start");
   options.axes = axes(rows);
   options.joints = zero_based(joints);
@@ -243,9 +250,11 @@ py::dict workspace(const Arm& arm, const std::vector<double>& radii, const py::o
 /// `dhgen energy --json` prints.
 py::dict motion_energy(const Arm& arm, Array from, std::optional<Array> to, const std::string& path,
                        std::optional<Array> centre, double angle, double amplitude, double time,
-                       const std::string& profile, double accel_time, int samples, const std::string& branch,
-                       std::optional<Array> q, const std::vector<std::string>& rows, const std::vector<int>& joints,
-                       const std::string& power, const std::string& quadrature, std::optional<Array> normal) {
+                       const std::string& profile, double accel_time, int samples,
+                       const std::string& branch, std::optional<Array> q,
+                       const std::vector<std::string>& rows, const std::vector<int>& joints,
+                       const std::string& power, const std::string& quadrature,
+                       std::optional<Array> normal) {
   const Model& model = *arm.model;
   TrajectoryOptions t;
   t.selection = selection_of(model, rows, joints);
@@ -253,7 +262,9 @@ py::dict motion_energy(const Arm& arm, Array from, std::optional<Array> to, cons
   const int m = static_cast<int>(t.selection.rows.size());
   if (q) t.q = vector(*q, arm.n(), "q");
   Motion motion;
-  motion.path.kind = path == "arc" ? PathKind::arc : path == "halfsine" ? PathKind::halfsine : PathKind::line;
+  motion.path.kind = path == "arc"        ? PathKind::arc
+                     : path == "halfsine" ? PathKind::halfsine
+                                          : PathKind::line;
   if (path != "line" && path != "arc" && path != "halfsine")
     throw std::invalid_argument("path: '" + path + "'; expected line, arc or halfsine");
   motion.path.from = vector(from, m, "from");
@@ -267,17 +278,19 @@ py::dict motion_energy(const Arm& arm, Array from, std::optional<Array> to, cons
   motion.path.angle = angle;
   motion.path.amplitude = amplitude;
   if (normal) motion.path.normal = vector(*normal, 3, "normal");
-  motion.profile.kind = profile == "quintic" ? ProfileKind::quintic
+  motion.profile.kind = profile == "quintic"     ? ProfileKind::quintic
                         : profile == "trapezoid" ? ProfileKind::trapezoid
                                                  : ProfileKind::cycloidal;
   if (profile != "cycloidal" && profile != "quintic" && profile != "trapezoid")
-    throw std::invalid_argument("profile: '" + profile + "'; expected cycloidal, quintic or trapezoid");
+    throw std::invalid_argument("profile: '" + profile +
+                                "'; expected cycloidal, quintic or trapezoid");
   motion.profile.accel_time = accel_time;
   motion.duration = time;
   motion.samples = samples;
   EnergyOptions e;
   const auto model_of_power = parse_power_model(power);
-  if (!model_of_power) throw std::invalid_argument("power: '" + power + "'; expected abs, signed or positive");
+  if (!model_of_power)
+    throw std::invalid_argument("power: '" + power + "'; expected abs, signed or positive");
   e.power = *model_of_power;
   if (quadrature != "simpson" && quadrature != "trapezoid")
     throw std::invalid_argument("quadrature: '" + quadrature + "'; expected simpson or trapezoid");
@@ -310,104 +323,123 @@ PYBIND11_MODULE(dhgen, m) {
       .def_property_readonly("params",
                              [](const Arm& a) {
                                py::dict d;
-                               for (const Parameter& p : a.model->parameters) d[py::str(p.name)] = p.value;
+                               for (const Parameter& p : a.model->parameters)
+                                 d[py::str(p.name)] = p.value;
                                return d;
                              })
-      .def("with_params",
-           [](const Arm& a, const py::kwargs& changes) { return Arm(with_changes(*a.model, changes), a.backend); },
-           "The same model with named parameters changed: arm.with_params(m_load=2.0).")
-      .def("fk",
-           [](const Arm& a, Array q) {
-             return evaluate(a, Inputs{{q, "q"}}, 4, 4, [&](const double* const* in, double* out) {
-               double fk[12];
-               a.kernels->fk(in[0], fk);
-               homogeneous(fk, out);
-             });
-           },
-           py::arg("q"), "End frame as a 4x4 homogeneous transform (base frame, m).")
-      .def("J",
-           [](const Arm& a, Array q) {
-             return evaluate(a, Inputs{{q, "q"}}, a.kernels->task_rows(), a.n(),
-                             [&](const double* const* in, double* out) { a.kernels->jacobian(in[0], out); });
-           },
-           py::arg("q"), "Task-row position Jacobian du/dq, m x n.")
-      .def("Jgeo",
-           [](const Arm& a, Array q) {
-             return evaluate(a, Inputs{{q, "q"}}, 6, a.n(), [&](const double* const* in, double* out) {
-               a.kernels->jacobian_geometric(in[0], out);
-             });
-           },
-           py::arg("q"), "Geometric Jacobian [v; w] of the end point, 6 x n.")
-      .def("Jdot",
-           [](const Arm& a, Array q, Array qd) {
-             return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}}, a.kernels->task_rows(), a.n(),
-                             [&](const double* const* in, double* out) {
-                               a.kernels->jacobian_dot(in[0], in[1], out);
-                             });
-           },
-           py::arg("q"), py::arg("qd"), "Time derivative of the task-row Jacobian, m x n.")
-      .def("M",
-           [](const Arm& a, Array q) {
-             return evaluate(a, Inputs{{q, "q"}}, a.n(), a.n(),
-                             [&](const double* const* in, double* out) { a.kernels->mass_matrix(in[0], out); });
-           },
-           py::arg("q"), "Mass matrix M(q), n x n.")
-      .def("C",
-           [](const Arm& a, Array q, Array qd) {
-             return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}}, a.n(), a.n(),
-                             [&](const double* const* in, double* out) {
-                               a.kernels->coriolis(in[0], in[1], out);
-                             });
-           },
-           py::arg("q"), py::arg("qd"), "Coriolis matrix C(q, qd), Christoffel form, n x n.")
-      .def("g",
-           [](const Arm& a, Array q) {
-             return evaluate(a, Inputs{{q, "q"}}, a.n(), 0,
-                             [&](const double* const* in, double* out) { a.kernels->gravity(in[0], out); });
-           },
-           py::arg("q"), "Gravity torque g(q), n.")
-      .def("tau",
-           [](const Arm& a, Array q, Array qd, Array qdd) {
-             return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}}, a.n(), 0,
-                             [&](const double* const* in, double* out) {
-                               a.kernels->inverse_dynamics(in[0], in[1], in[2], out);
-                             });
-           },
-           py::arg("q"), py::arg("qd"), py::arg("qdd"), "Inverse dynamics M qdd + C qd + g, n.")
-      .def("T",
-           [](const Arm& a, Array q, Array qd) {
-             return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}}, 0, 0,
-                             [&](const double* const* in, double* out) {
-                               a.kernels->kinetic_energy(in[0], in[1], out);
-                             });
-           },
-           py::arg("q"), py::arg("qd"), "Kinetic energy (J).")
-      .def("V",
-           [](const Arm& a, Array q) {
-             return evaluate(a, Inputs{{q, "q"}}, 0, 0, [&](const double* const* in, double* out) {
-               a.kernels->potential_energy(in[0], out);
-             });
-           },
-           py::arg("q"), "Potential energy (J).")
+      .def(
+          "with_params",
+          [](const Arm& a, const py::kwargs& changes) {
+            return Arm(with_changes(*a.model, changes), a.backend);
+          },
+          "The same model with named parameters changed: arm.with_params(m_load=2.0).")
+      .def(
+          "fk",
+          [](const Arm& a, Array q) {
+            return evaluate(a, Inputs{{q, "q"}}, 4, 4, [&](const double* const* in, double* out) {
+              double fk[12];
+              a.kernels->fk(in[0], fk);
+              homogeneous(fk, out);
+            });
+          },
+          py::arg("q"), "End frame as a 4x4 homogeneous transform (base frame, m).")
+      .def(
+          "J",
+          [](const Arm& a, Array q) {
+            return evaluate(
+                a, Inputs{{q, "q"}}, a.kernels->task_rows(), a.n(),
+                [&](const double* const* in, double* out) { a.kernels->jacobian(in[0], out); });
+          },
+          py::arg("q"), "Task-row position Jacobian du/dq, m x n.")
+      .def(
+          "Jgeo",
+          [](const Arm& a, Array q) {
+            return evaluate(a, Inputs{{q, "q"}}, 6, a.n(),
+                            [&](const double* const* in, double* out) {
+                              a.kernels->jacobian_geometric(in[0], out);
+                            });
+          },
+          py::arg("q"), "Geometric Jacobian [v; w] of the end point, 6 x n.")
+      .def(
+          "Jdot",
+          [](const Arm& a, Array q, Array qd) {
+            return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}}, a.kernels->task_rows(), a.n(),
+                            [&](const double* const* in, double* out) {
+                              a.kernels->jacobian_dot(in[0], in[1], out);
+                            });
+          },
+          py::arg("q"), py::arg("qd"), "Time derivative of the task-row Jacobian, m x n.")
+      .def(
+          "M",
+          [](const Arm& a, Array q) {
+            return evaluate(
+                a, Inputs{{q, "q"}}, a.n(), a.n(),
+                [&](const double* const* in, double* out) { a.kernels->mass_matrix(in[0], out); });
+          },
+          py::arg("q"), "Mass matrix M(q), n x n.")
+      .def(
+          "C",
+          [](const Arm& a, Array q, Array qd) {
+            return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}}, a.n(), a.n(),
+                            [&](const double* const* in, double* out) {
+                              a.kernels->coriolis(in[0], in[1], out);
+                            });
+          },
+          py::arg("q"), py::arg("qd"), "Coriolis matrix C(q, qd), Christoffel form, n x n.")
+      .def(
+          "g",
+          [](const Arm& a, Array q) {
+            return evaluate(
+                a, Inputs{{q, "q"}}, a.n(), 0,
+                [&](const double* const* in, double* out) { a.kernels->gravity(in[0], out); });
+          },
+          py::arg("q"), "Gravity torque g(q), n.")
+      .def(
+          "tau",
+          [](const Arm& a, Array q, Array qd, Array qdd) {
+            return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}}, a.n(), 0,
+                            [&](const double* const* in, double* out) {
+                              a.kernels->inverse_dynamics(in[0], in[1], in[2], out);
+                            });
+          },
+          py::arg("q"), py::arg("qd"), py::arg("qdd"), "Inverse dynamics M qdd + C qd + g, n.")
+      .def(
+          "T",
+          [](const Arm& a, Array q, Array qd) {
+            return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}}, 0, 0,
+                            [&](const double* const* in, double* out) {
+                              a.kernels->kinetic_energy(in[0], in[1], out);
+                            });
+          },
+          py::arg("q"), py::arg("qd"), "Kinetic energy (J).")
+      .def(
+          "V",
+          [](const Arm& a, Array q) {
+            return evaluate(a, Inputs{{q, "q"}}, 0, 0, [&](const double* const* in, double* out) {
+              a.kernels->potential_energy(in[0], out);
+            });
+          },
+          py::arg("q"), "Potential energy (J).")
       .def("ellipse", &ellipse, py::arg("q") = py::none(), py::arg("point") = py::none(),
            py::arg("branch") = "", py::arg("start") = py::none(),
            py::arg("rows") = std::vector<std::string>{}, py::arg("joints") = std::vector<int>{},
            py::arg("samples") = 0, py::arg("sample") = true,
            "The ellipse report at q, or at the IK solution for point (branch, start as in "
            "`dhgen ellipse`), as the dict `dhgen ellipse --json` prints.")
-      .def("map", &workspace, py::arg("radii"), py::arg("angles"), py::arg("plane") = "xy",
-           py::arg("origin") = py::none(), py::arg("branch") = "", py::arg("start") = py::none(),
-           py::arg("rows") = std::vector<std::string>{}, py::arg("joints") = std::vector<int>{},
-           py::arg("fit_degree") = 6, py::arg("threads") = 0,
-           "`dhgen map` over a polar grid: radii=(r0, rf, n), angles=n or (phi0, phif, n); the dict "
-           "map.json holds, plus 'values', the (points, columns) array of map.csv.")
-      .def("energy", &motion_energy, py::arg("from_"), py::arg("to") = py::none(), py::arg("path") = "line",
-           py::arg("centre") = py::none(), py::arg("angle") = 0.0, py::arg("amplitude") = 0.0,
-           py::arg("time"), py::arg("profile") = "cycloidal", py::arg("accel_time") = 0.0,
-           py::arg("samples") = 2000, py::arg("branch") = "", py::arg("q") = py::none(),
-           py::arg("rows") = std::vector<std::string>{}, py::arg("joints") = std::vector<int>{},
-           py::arg("power") = "abs", py::arg("quadrature") = "simpson",
-           py::arg("normal") = py::none(),
+      .def(
+          "map", &workspace, py::arg("radii"), py::arg("angles"), py::arg("plane") = "xy",
+          py::arg("origin") = py::none(), py::arg("branch") = "", py::arg("start") = py::none(),
+          py::arg("rows") = std::vector<std::string>{}, py::arg("joints") = std::vector<int>{},
+          py::arg("fit_degree") = 6, py::arg("threads") = 0,
+          "`dhgen map` over a polar grid: radii=(r0, rf, n), angles=n or (phi0, phif, n); the dict "
+          "map.json holds, plus 'values', the (points, columns) array of map.csv.")
+      .def("energy", &motion_energy, py::arg("from_"), py::arg("to") = py::none(),
+           py::arg("path") = "line", py::arg("centre") = py::none(), py::arg("angle") = 0.0,
+           py::arg("amplitude") = 0.0, py::arg("time"), py::arg("profile") = "cycloidal",
+           py::arg("accel_time") = 0.0, py::arg("samples") = 2000, py::arg("branch") = "",
+           py::arg("q") = py::none(), py::arg("rows") = std::vector<std::string>{},
+           py::arg("joints") = std::vector<int>{}, py::arg("power") = "abs",
+           py::arg("quadrature") = "simpson", py::arg("normal") = py::none(),
            "`dhgen energy`: a task-space motion (path line/arc/halfsine, profile, time in s), its "
            "torques, power and energy; the dict `dhgen energy --json` prints.")
       .def("__repr__", [](const Arm& a) {

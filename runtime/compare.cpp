@@ -1,13 +1,13 @@
 #include "compare.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
 #include <random>
-
-#include <fmt/format.h>
 
 #include "backends.hpp"
 #include "kdl_backend.hpp"
@@ -128,10 +128,14 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
   for (int i = 0; i < samples; ++i) {
     const Eigen::VectorXd &q = s.q[i], &qd = s.qd[i], &qdd = s.qdd[i];
     const Eigen::MatrixXd M = gen.M(q), C = gen.C(q, qd);
-    out.symmetry_error = std::max(out.symmetry_error, (M - M.transpose()).cwiseAbs().maxCoeff() / M.cwiseAbs().maxCoeff());
-    out.min_mass_eigenvalue = std::min(out.min_mass_eigenvalue, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues()[0]);
+    out.symmetry_error = std::max(
+        out.symmetry_error, (M - M.transpose()).cwiseAbs().maxCoeff() / M.cwiseAbs().maxCoeff());
+    out.min_mass_eigenvalue =
+        std::min(out.min_mass_eigenvalue,
+                 Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues()[0]);
     const Eigen::MatrixXd S = (gen.M(q + h * qd) - gen.M(q - h * qd)) / (2 * h) - 2 * C;
-    out.skew_error = std::max(out.skew_error, (S + S.transpose()).cwiseAbs().maxCoeff() / std::max(S.cwiseAbs().maxCoeff(), 1e-300));
+    out.skew_error = std::max(out.skew_error, (S + S.transpose()).cwiseAbs().maxCoeff() /
+                                                  std::max(S.cwiseAbs().maxCoeff(), 1e-300));
     const Eigen::VectorXd tau = gen.tau(q, qd, qdd);
     out.lagrange_error = std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q), tau));
   }
@@ -145,7 +149,8 @@ std::vector<std::string> check_comparison(const Comparison& c, double tolerance)
       failures.push_back(fmt::format("{}: {:.3g} exceeds {:.3g}", what, value, bound));
   };
   for (const KernelComparison& k : c.kernels)
-    for (const auto& [backend, error] : k.error) exceeds(k.kernel + " vs " + backend, error, tolerance);
+    for (const auto& [backend, error] : k.error)
+      exceeds(k.kernel + " vs " + backend, error, tolerance);
   exceeds("M symmetry", c.symmetry_error, tolerance);
   exceeds("tau - (M qdd + C qd + g)", c.lagrange_error, tolerance);
   exceeds("Mdot - 2C skew-symmetry", c.skew_error, skew_check_tolerance);

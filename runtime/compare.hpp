@@ -12,7 +12,7 @@
 namespace dhgen {
 
 struct KernelComparison {
-  std::string kernel;                  // as in kernel_names()
+  std::string kernel;                   // as in kernel_names()
   std::map<std::string, double> error;  // backend -> max relative error vs generated
   std::map<std::string, double> ns;     // backend -> median time per call, ns
 };
@@ -23,10 +23,10 @@ struct Comparison {
   std::vector<std::string> backends;  // "generated" first
   std::vector<KernelComparison> kernels;
   // Identities on the generated kernels, worst over the samples (relative).
-  double symmetry_error = 0;           // |M - M^T| / |M|
-  double min_mass_eigenvalue = 0;      // > 0: M positive definite
-  double skew_error = 0;               // |S + S^T| / |S|, S = Mdot - 2C (Mdot by differences)
-  double lagrange_error = 0;           // |tau - (M qdd + C qd + g)| / |tau|
+  double symmetry_error = 0;       // |M - M^T| / |M|
+  double min_mass_eigenvalue = 0;  // > 0: M positive definite
+  double skew_error = 0;           // |S + S^T| / |S|, S = Mdot - 2C (Mdot by differences)
+  double lagrange_error = 0;       // |tau - (M qdd + C qd + g)| / |tau|
 };
 
 /// Default relative tolerance of check_comparison (`dhgen compare --tolerance`).
@@ -39,7 +39,8 @@ constexpr double skew_check_tolerance = 1e-5;
 /// from the generated one by more than `tolerance` (relative), M not symmetric or
 /// τ ≠ M q̈ + C q̇ + g beyond it, M not positive definite, Ṁ − 2C not skew-symmetric beyond
 /// skew_check_tolerance.
-std::vector<std::string> check_comparison(const Comparison& c, double tolerance = default_compare_tolerance);
+std::vector<std::string> check_comparison(const Comparison& c,
+                                          double tolerance = default_compare_tolerance);
 
 class Kernels;
 

@@ -14,7 +14,8 @@ fs::path own_file() {
   Dl_info info;
   link_map* map = nullptr;
   if (!::dladdr1(reinterpret_cast<void*>(&own_file), &info, reinterpret_cast<void**>(&map),
-                 RTLD_DL_LINKMAP) || !map)
+                 RTLD_DL_LINKMAP) ||
+      !map)
     return {};
   // The main program's link map has an empty name; its file is /proc/self/exe.
   const fs::path file = map->l_name[0] ? fs::path(map->l_name) : fs::path("/proc/self/exe");
@@ -38,7 +39,8 @@ fs::path data_dir() {
     // A program that links the installed runtime library from elsewhere: the configured
     // prefix, or the source tree for the build tree's own programs.
     std::error_code ec;
-    if (fs::is_directory(fs::path(DHGEN_SOURCE_DIR) / "robots", ec)) return fs::path(DHGEN_SOURCE_DIR);
+    if (fs::is_directory(fs::path(DHGEN_SOURCE_DIR) / "robots", ec))
+      return fs::path(DHGEN_SOURCE_DIR);
     return fs::path(DHGEN_INSTALL_DATADIR);
   }();
   return dir;

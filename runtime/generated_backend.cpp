@@ -13,7 +13,8 @@ GeneratedKernels::GeneratedKernels(const dhgen_kernel_table* table, std::vector<
     throw std::runtime_error(std::string("kernels of ") + table_->robot + " have ABI version " +
                              std::to_string(table_->abi_version) + ", expected " +
                              std::to_string(DHGEN_KERNEL_ABI_VERSION));
-  if (params_.empty()) params_.assign(table_->param_defaults, table_->param_defaults + table_->param_count);
+  if (params_.empty())
+    params_.assign(table_->param_defaults, table_->param_defaults + table_->param_count);
   if (static_cast<int>(params_.size()) != table_->param_count)
     throw std::invalid_argument(std::string(table_->robot) + " has " +
                                 std::to_string(table_->param_count) + " parameters, got " +
@@ -24,9 +25,9 @@ GeneratedKernels::GeneratedKernels(const dhgen_kernel_table* table, std::vector<
 #define DHGEN_TABLE_ARGS_Q q, nullptr, nullptr
 #define DHGEN_TABLE_ARGS_QD q, qd, nullptr
 #define DHGEN_TABLE_ARGS_QDD q, qd, qdd
-#define DHGEN_FORWARD_KERNEL(name, inputs, ...)                           \
-  void GeneratedKernels::name(DHGEN_ARGS_##inputs) const {                \
-    table_->name(DHGEN_TABLE_ARGS_##inputs, params_.data(), out);         \
+#define DHGEN_FORWARD_KERNEL(name, inputs, ...)                   \
+  void GeneratedKernels::name(DHGEN_ARGS_##inputs) const {        \
+    table_->name(DHGEN_TABLE_ARGS_##inputs, params_.data(), out); \
   }
 DHGEN_KERNELS(DHGEN_FORWARD_KERNEL)
 #undef DHGEN_FORWARD_KERNEL
@@ -37,9 +38,10 @@ std::unique_ptr<Kernels> bundled_kernels(const Model& model, std::vector<double>
     throw std::runtime_error("no generated kernels for '" + model.name +
                              "' are compiled in (bundled: run `dhgen generate` for others)");
   if (model.sha256 != table->model_sha256)
-    throw std::runtime_error("the compiled-in kernels of '" + model.name + "' were generated from " +
-                             "a different model file (sha256 " + table->model_sha256 + ", " +
-                             model.source + " has " + model.sha256 + ")");
+    throw std::runtime_error("the compiled-in kernels of '" + model.name +
+                             "' were generated from " + "a different model file (sha256 " +
+                             table->model_sha256 + ", " + model.source + " has " + model.sha256 +
+                             ")");
   return std::make_unique<GeneratedKernels>(table, std::move(params));
 }
 

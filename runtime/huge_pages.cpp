@@ -11,9 +11,11 @@ namespace dhgen {
 
 void advise_huge_pages(void* data, std::size_t bytes) {
 #ifdef __linux__
-  const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE)), huge = std::uintptr_t(2) << 20;
+  const std::uintptr_t page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE)),
+                       huge = std::uintptr_t(2) << 20;
   const std::uintptr_t start = reinterpret_cast<std::uintptr_t>(data);
-  const std::uintptr_t begin = (start + page - 1) / page * page, end = (start + bytes) / page * page;
+  const std::uintptr_t begin = (start + page - 1) / page * page,
+                       end = (start + bytes) / page * page;
   if (end >= begin + huge) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 #else
   (void)data, (void)bytes;

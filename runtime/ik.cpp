@@ -80,7 +80,8 @@ std::string planar2r_mismatch(const NumericModel& m) {
     if (!near(l.theta, 0)) return row + "theta offset 0, got " + num(l.theta);
     if (!(l.a > 0)) return row + "a > 0, got " + num(l.a);
   }
-  if (m.task != std::vector<int>{0, 1}) return "expected task rows [x, y], got [" + task_names(m.task) + "]";
+  if (m.task != std::vector<int>{0, 1})
+    return "expected task rows [x, y], got [" + task_names(m.task) + "]";
   return "";
 }
 
@@ -111,8 +112,9 @@ std::string puma3_mismatch(const NumericModel& m) {
 /// `closed_form` names the arm in messages ("planar 2R").
 void require_fit(const std::string& mismatch, const char* closed_form, const NumericModel& m) {
   if (!mismatch.empty())
-    throw std::invalid_argument(std::string("the ") + closed_form + " closed form does not fit model '" +
-                                m.name + "' (" + mismatch + "); use the numeric branch");
+    throw std::invalid_argument(std::string("the ") + closed_form +
+                                " closed form does not fit model '" + m.name + "' (" + mismatch +
+                                "); use the numeric branch");
 }
 
 double min_singular_value(const MatrixXd& J) {
@@ -157,9 +159,11 @@ double arc_distance(double r, double w, double radius, double c) {
 /// The 2R closed form (ik_planar2r) for a target within reach (c2 is clamped), with
 /// sin q2 = ±sqrt((1 − c2)(1 + c2)) and the difference of the two atan2 of ik.hpp taken as one
 /// atan2 of the target rotated by −atan2(a2 sin q2, a1 + a2 cos q2): q1 in (−π, π].
-Eigen::Vector2d planar2r_angles(double a1, double a2, const Eigen::Vector2d& target, Branch2R branch) {
+Eigen::Vector2d planar2r_angles(double a1, double a2, const Eigen::Vector2d& target,
+                                Branch2R branch) {
   const double sign = branch == Branch2R::elbow_down ? 1 : -1;
-  const double c2 = std::clamp((target.squaredNorm() - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
+  const double c2 =
+      std::clamp((target.squaredNorm() - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
   const double q2 = sign * std::acos(c2), s2 = sign * std::sqrt((1 - c2) * (1 + c2));
   const double u = a1 + a2 * c2, v = a2 * s2;
   const double q1 = std::atan2(target.y() * u - target.x() * v, target.x() * u + target.y() * v);
@@ -176,8 +180,13 @@ struct Puma3Place {
 struct Puma3Geometry {
   double h, g, k, l, f, L, beta, offset[3];
   explicit Puma3Geometry(const NumericModel& model)
-      : h(model.links[0].d), g(model.links[1].d), k(model.links[1].a), l(model.links[2].a),
-        f(model.links[3].d), L(std::hypot(l, f)), beta(std::atan2(f, l)),
+      : h(model.links[0].d),
+        g(model.links[1].d),
+        k(model.links[1].a),
+        l(model.links[2].a),
+        f(model.links[3].d),
+        L(std::hypot(l, f)),
+        beta(std::atan2(f, l)),
         offset{model.links[0].theta, model.links[1].theta, model.links[2].theta} {}
 
   // Workspace in the meridian half-plane (r, w) = (|p_xy|, z − h): the shell
@@ -202,7 +211,8 @@ struct Puma3Geometry {
     const double arm = right ? 1.0 : -1.0;
     const double r = std::hypot(target.x(), target.y()), w = target.z() - h;
     const double rho2 = std::max(0.0, r * r - g * g), rho = arm * std::sqrt(rho2);
-    const double th1 = std::atan2(g * target.x() + rho * target.y(), rho * target.x() - g * target.y());
+    const double th1 =
+        std::atan2(g * target.x() + rho * target.y(), rho * target.x() - g * target.y());
     // Planar 2R (k, L) in the arm plane; elbow-up <=> rho sin(phi) < 0 (see ik.hpp).
     const double cos_phi = std::clamp((rho2 + w * w - k * k - L * L) / (2 * k * L), -1.0, 1.0);
     const double sin_phi = (up ? -arm : arm) * std::sqrt(1 - cos_phi * cos_phi);
@@ -323,8 +333,10 @@ Descent descend(const Kernels& kernels, const std::vector<int>& task, const Vect
 VectorXd by_turns_into(VectorXd q, const JointLimits& limits) {
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     double turns = 0;
-    if (q[i] < limits.lower[i]) turns = std::ceil((limits.lower[i] - q[i]) / (2 * pi));
-    else if (q[i] > limits.upper[i]) turns = -std::ceil((q[i] - limits.upper[i]) / (2 * pi));
+    if (q[i] < limits.lower[i])
+      turns = std::ceil((limits.lower[i] - q[i]) / (2 * pi));
+    else if (q[i] > limits.upper[i])
+      turns = -std::ceil((q[i] - limits.upper[i]) / (2 * pi));
     const double shifted = q[i] + 2 * pi * turns;
     if (turns != 0 && shifted >= limits.lower[i] - 1e-12 && shifted <= limits.upper[i] + 1e-12)
       q[i] = shifted;
@@ -350,9 +362,12 @@ std::vector<VectorXd> restart_points(const Kernels& kernels, const std::vector<i
       double lo = -pi, hi = pi;
       if (limits.lower.size() != 0) {
         const double l = limits.lower[i], h = limits.upper[i];
-        if (std::isfinite(l) && std::isfinite(h)) lo = l, hi = h;
-        else if (std::isfinite(l)) lo = l, hi = l + 2 * pi;
-        else if (std::isfinite(h)) lo = h - 2 * pi, hi = h;
+        if (std::isfinite(l) && std::isfinite(h))
+          lo = l, hi = h;
+        else if (std::isfinite(l))
+          lo = l, hi = l + 2 * pi;
+        else if (std::isfinite(h))
+          lo = h - 2 * pi, hi = h;
       }
       q[i] = lo + u * (hi - lo);
     }
@@ -483,8 +498,8 @@ IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Pu
       nearest = "beyond the outer boundary (sphere of radius " + num(outer) + sphere +
                 ", elbow stretched)";
     else if (boundary == to_inner)
-      nearest = "inside the inner boundary (sphere of radius " + num(inner) + sphere +
-                ", elbow folded)";
+      nearest =
+          "inside the inner boundary (sphere of radius " + num(inner) + sphere + ", elbow folded)";
     else
       nearest = "inside the cylinder of radius |g| = " + num(c) +
                 " m about the z0 axis, which the shoulder offset keeps the wrist centre out of";
@@ -497,8 +512,8 @@ IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Pu
                             options);
 }
 
-IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
-                      const VectorXd& target, const VectorXd& q0, const IkOptions& options) {
+IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task, const VectorXd& target,
+                      const VectorXd& q0, const IkOptions& options) {
   validate(options);
   const int n = kernels.dof(), m = kernels.task_rows();
   if (static_cast<int>(task.size()) != m)
@@ -516,7 +531,8 @@ IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
                                                     limits.upper.array().isFinite().any());
   const VectorXd start = project(q0, limits);
   if (!std::isfinite((target - task_position(kernels, task, start)).norm()))
-    throw std::runtime_error("inverse kinematics: the end point is not finite at the start q0 = " + vec(start));
+    throw std::runtime_error("inverse kinematics: the end point is not finite at the start q0 = " +
+                             vec(start));
 
   // Starts: q0, then the restart points. From each, a descent within the limits; when that
   // stalls, an unconstrained descent from the same start, whose solution is accepted if it
@@ -563,15 +579,14 @@ IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
   s.branch = "numeric";
   s.q = std::move(q);
   if (!s.converged && options.require_convergence)
-    throw UnreachableTarget(
-        "target " + vec(target) + " not reached by damped least squares from " +
-            std::to_string(starts) + " starts (q0 = " + vec(q0) + ", then " +
-            std::to_string(starts - 1) + " fixed-seed random configurations" +
-            (limited ? " within the joint limits" : "") + "); best residual " +
-            num(error) + " m after " + std::to_string(iterations) +
-            " iterations in all (the target may be outside the workspace" +
-            (limited ? " or beyond the joint limits)" : ")"),
-        error);
+    throw UnreachableTarget("target " + vec(target) + " not reached by damped least squares from " +
+                                std::to_string(starts) + " starts (q0 = " + vec(q0) + ", then " +
+                                std::to_string(starts - 1) + " fixed-seed random configurations" +
+                                (limited ? " within the joint limits" : "") + "); best residual " +
+                                num(error) + " m after " + std::to_string(iterations) +
+                                " iterations in all (the target may be outside the workspace" +
+                                (limited ? " or beyond the joint limits)" : ")"),
+                            error);
   return s;
 }
 
@@ -591,8 +606,8 @@ std::vector<std::string> ik_branch_names(const Model& model) {
 IkSolution ik_solve(const Model& model, const Kernels& kernels, const VectorXd& target,
                     const std::string& branch, const VectorXd& q0, IkOptions options) {
   if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
-    throw std::invalid_argument("inverse kinematics: the kernels (" + kernels.backend() + ") do not match model '" +
-                                model.name + "'");
+    throw std::invalid_argument("inverse kinematics: the kernels (" + kernels.backend() +
+                                ") do not match model '" + model.name + "'");
   if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
     options.limits = joint_limits(model);
   require_size(target, static_cast<Eigen::Index>(model.task.size()), "target",
@@ -615,7 +630,8 @@ IkSolution ik_solve(const Model& model, const Kernels& kernels, const VectorXd& 
     solution = ik_puma3(evaluate_model(model), target, *b, options);
   else {
     std::string valid;
-    for (const std::string& name : ik_branch_names(model)) valid += (valid.empty() ? "" : ", ") + name;
+    for (const std::string& name : ik_branch_names(model))
+      valid += (valid.empty() ? "" : ", ") + name;
     throw std::invalid_argument("unknown IK branch '" + branch + "' for model '" + model.name +
                                 "'; expected one of: " + valid);
   }
@@ -633,8 +649,8 @@ struct IkSolver::Impl {
   const Kernels& kernels;
   std::vector<int> task;
   IkOptions options;
-  VectorXd q0;                        // numeric branch: the start of every solve
-  std::optional<Branch2R> planar;     // closed forms: the branch and the model's lengths
+  VectorXd q0;                     // numeric branch: the start of every solve
+  std::optional<Branch2R> planar;  // closed forms: the branch and the model's lengths
   std::optional<Puma3Branch> puma;
   double a1 = 0, a2 = 0;
   std::optional<Puma3Geometry> geometry;
@@ -650,8 +666,8 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
                    const VectorXd& q0, IkOptions options)
     : branch_(branch) {
   if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
-    throw std::invalid_argument("inverse kinematics: the kernels (" + kernels.backend() + ") do not match model '" +
-                                model.name + "'");
+    throw std::invalid_argument("inverse kinematics: the kernels (" + kernels.backend() +
+                                ") do not match model '" + model.name + "'");
   validate(options);
   if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
     options.limits = joint_limits(model);
@@ -677,7 +693,8 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
     impl_->geometry.emplace(numeric);
   } else {
     std::string valid;
-    for (const std::string& name : ik_branch_names(model)) valid += (valid.empty() ? "" : ", ") + name;
+    for (const std::string& name : ik_branch_names(model))
+      valid += (valid.empty() ? "" : ", ") + name;
     throw std::invalid_argument("unknown IK branch '" + branch + "' for model '" + model.name +
                                 "'; expected one of: " + valid);
   }
@@ -707,8 +724,8 @@ bool IkSolver::solve(const double* target, double* q) const {
   options.require_convergence = false;
   const int n = s.kernels.dof();
   const IkSolution solution = ik_numeric(
-      s.kernels, s.task, Eigen::Map<const VectorXd>(target, static_cast<Eigen::Index>(s.task.size())),
-      s.q0, options);
+      s.kernels, s.task,
+      Eigen::Map<const VectorXd>(target, static_cast<Eigen::Index>(s.task.size())), s.q0, options);
   Eigen::Map<VectorXd>{q, n} = solution.q;
   return solution.converged;
 }

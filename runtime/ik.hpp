@@ -72,18 +72,18 @@ struct IkOptions {
 
 /// Report of an inverse-position solve.
 struct IkSolution {
-  Eigen::VectorXd q;          // joint variables, n (closed forms: angles in [-pi, pi])
-  int iterations = 0;         // Jacobian evaluations, summed over every descent ik_numeric
-                              // ran (0 for a closed form)
-  double residual = 0;        // |target - u(q)| over the task rows (m)
-  bool converged = false;     // residual <= tolerance (closed forms: <= boundary_tolerance)
+  Eigen::VectorXd q;              // joint variables, n (closed forms: angles in [-pi, pi])
+  int iterations = 0;             // Jacobian evaluations, summed over every descent ik_numeric
+                                  // ran (0 for a closed form)
+  double residual = 0;            // |target - u(q)| over the task rows (m)
+  bool converged = false;         // residual <= tolerance (closed forms: <= boundary_tolerance)
   double min_singular_value = 0;  // smallest singular value of the task Jacobian at q (m/rad)
   bool near_singular = false;     // min_singular_value < IkOptions::singular_threshold
   bool on_boundary = false;       // closed forms: target within boundary_tolerance of a
                                   // singular boundary of the workspace
   std::optional<double> boundary_distance;  // closed forms: distance (m) from the target to
                                             // the nearest singular boundary; none for ik_numeric
-  std::string branch;         // branch name (to_string), or "numeric"
+  std::string branch;                       // branch name (to_string), or "numeric"
 };
 
 /// Closed form of the planar 2R (docs/methods.md §3): with c2 = (x² + y² − a1² − a2²)/(2 a1 a2),
@@ -93,8 +93,8 @@ struct IkSolution {
 /// q2 = ±pi). Link lengths are read from the model, which must be two revolute standard-DH
 /// rows with alpha = 0 and theta offsets 0, a1, a2 > 0, and task rows [x, y]; otherwise
 /// std::invalid_argument.
-IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target,
-                       Branch2R branch, const IkOptions& options = {});
+IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target, Branch2R branch,
+                       const IkOptions& options = {});
 
 /// Closed form of the PUMA's first three joints: the wrist centre (the end point) at `target`
 /// (base frame, m). The model must be four standard-DH rows — revolute, revolute, revolute,
@@ -121,8 +121,8 @@ IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target,
 /// about the shoulder, minus the cylinder x² + y² < g² about z0. All three surfaces are
 /// singular: the two spheres have the elbow stretched or folded (sin phi = 0, elbow branches
 /// meet), the cylinder has rho = 0 (arm branches meet).
-IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target,
-                    Puma3Branch branch, const IkOptions& options = {});
+IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Puma3Branch branch,
+                    const IkOptions& options = {});
 
 /// Damped least squares (Levenberg–Marquardt) on the task rows `task` (0 = x, 1 = y, 2 = z;
 /// Model::task) of the end point: from q0, steps dq = Jᵀ (J Jᵀ + mu 1)⁻¹ (target − u(q)),
@@ -159,9 +159,10 @@ IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
 /// "left-up"/"left-down"/"right-up"/"right-down" (ik_puma3) — or "numeric" (ik_numeric from
 /// q0; q0 empty means the middle of each joint's range, 0 where a limit is infinite). The
 /// model is evaluated at its parameter values (Parameter::value; with_parameters changes
-/// them), so `kernels` must be built with those too. options.limits, when empty, become the file's joint limits; a closed-form solution
-/// outside them throws std::out_of_range naming the joint (use "numeric" there). Unknown
-/// branch names throw std::invalid_argument listing the valid ones (ik_branch_names).
+/// them), so `kernels` must be built with those too. options.limits, when empty, become the file's
+/// joint limits; a closed-form solution outside them throws std::out_of_range naming the joint (use
+/// "numeric" there). Unknown branch names throw std::invalid_argument listing the valid ones
+/// (ik_branch_names).
 IkSolution ik_solve(const Model& model, const Kernels& kernels, const Eigen::VectorXd& target,
                     const std::string& branch, const Eigen::VectorXd& q0 = {},
                     IkOptions options = {});
@@ -206,8 +207,8 @@ struct JointRates {
   double damping = 0;             // lambda of the damped inverse; 0 when J is well conditioned
 };
 
-/// q̇ = J⁺ u̇ (docs/methods.md §3), J the m x n task Jacobian at q, ud m task rates (m/s). Through the
-/// SVD J = U S Vᵀ, J⁺ = V diag(s / (s² + lambda²)) Uᵀ: the inverse (square J) or the
+/// q̇ = J⁺ u̇ (docs/methods.md §3), J the m x n task Jacobian at q, ud m task rates (m/s). Through
+/// the SVD J = U S Vᵀ, J⁺ = V diag(s / (s² + lambda²)) Uᵀ: the inverse (square J) or the
 /// minimum-norm pseudo-inverse (non-square) when sigma_min >= singular_threshold, and the
 /// damped one with lambda² = max_damping² (1 − (sigma_min / threshold)²) below it
 /// (Nakamura & Hanafusa 1986), which stays finite at a singularity.

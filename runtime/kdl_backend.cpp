@@ -35,14 +35,13 @@ std::string unrepresentable_reason(const NumericModel& model) {
   if (model.links.empty()) return "the model has no DH rows";
   int joints = 0;
   for (std::size_t i = 0; i < model.links.size(); ++i) {
-    if (!finite(model.links[i]))
-      return "row " + std::to_string(i + 1) + " has a non-finite value";
+    if (!finite(model.links[i])) return "row " + std::to_string(i + 1) + " has a non-finite value";
     if (model.links[i].joint != JointType::fixed) ++joints;
   }
   if (joints == 0) return "the model has no joint variable";
   if (model.dof != joints)
-    return "dof is " + std::to_string(model.dof) + " but the rows have " +
-           std::to_string(joints) + " joint variables";
+    return "dof is " + std::to_string(model.dof) + " but the rows have " + std::to_string(joints) +
+           " joint variables";
   if (!model.gravity.allFinite()) return "gravity has a non-finite component";
   for (int row : model.task)
     if (row < 0 || row > 2)
@@ -78,17 +77,16 @@ KDL::Segment modified_segment(const NumericLink& link) {
     return KDL::Segment(KDL::Joint(KDL::Joint::Fixed), at_zero, link_inertia(link));
   const KDL::Vector origin(link.a, 0.0, 0.0);
   const KDL::Vector axis(0.0, -std::sin(link.alpha), std::cos(link.alpha));
-  const KDL::Joint joint(origin, axis,
-                         link.joint == JointType::revolute ? KDL::Joint::RotAxis
-                                                           : KDL::Joint::TransAxis);
+  const KDL::Joint joint(
+      origin, axis,
+      link.joint == JointType::revolute ? KDL::Joint::RotAxis : KDL::Joint::TransAxis);
   return KDL::Segment(joint, at_zero, link_inertia(link));
 }
 
 KDL::Chain build_chain(const NumericModel& model) {
   const std::string reason = unrepresentable_reason(model);
   if (!reason.empty())
-    throw std::runtime_error("kdl backend cannot represent model '" + model.name + "': " +
-                             reason);
+    throw std::runtime_error("kdl backend cannot represent model '" + model.name + "': " + reason);
   KDL::Chain chain;
   for (const NumericLink& link : model.links)
     chain.addSegment(model.convention == Convention::standard ? standard_segment(link)
@@ -185,8 +183,7 @@ void KdlKernels::mass_matrix(const double* q, double* out) const {
 void KdlKernels::coriolis_vector(const double* q, const double* qd, double* out) const {
   set_q(q);
   set_qd(qd);
-  check(dyn_param_.JntToCoriolis(state_.q, state_.qdot, torque_),
-        "ChainDynParam::JntToCoriolis");
+  check(dyn_param_.JntToCoriolis(state_.q, state_.qdot, torque_), "ChainDynParam::JntToCoriolis");
   Eigen::Map<Eigen::VectorXd>(out, dof_) = torque_.data;
 }
 

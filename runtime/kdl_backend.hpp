@@ -91,7 +91,7 @@ class KdlKernels : public Kernels {
   int dof_;
   std::vector<int> task_;
   KDL::Vector gravity_;  // gravitational acceleration, base frame, m/s^2
-  KDL::Chain chain_;  // declared before the solvers, which keep a reference to it
+  KDL::Chain chain_;     // declared before the solvers, which keep a reference to it
 
   mutable KDL::ChainFkSolverPos_recursive fk_solver_;
   mutable KDL::ChainFkSolverVel_recursive fk_vel_solver_;

@@ -38,7 +38,7 @@ constexpr const char* kManifest = "manifest";
 constexpr const char* kLog = "compile.log";
 constexpr const char* kBuildId = "build_id.cpp";
 constexpr int kLogTailLines = 20;
-constexpr std::size_t kLogTailBytes = 4096;   // of the compiler's log, at most, in a message
+constexpr std::size_t kLogTailBytes = 4096;     // of the compiler's log, at most, in a message
 constexpr double kDefaultCompileTimeout = 300;  // s
 constexpr double kMinStaleAge = 3600;           // s: a build folder younger than this is kept
 
@@ -65,12 +65,12 @@ void require_private(const fs::path& path, const struct stat& st) {
   const uid_t me = ::geteuid();
   const std::string risk = "; whoever can write the kernel cache can make dhgen run their code";
   if (st.st_uid != me)
-    throw std::runtime_error(
-        "refusing the kernel cache: " + path.string() + " is owned by uid " +
-        std::to_string(st.st_uid) + ", not by you (uid " + std::to_string(me) + ")" + risk +
-        ". Remove it (rm -r " + shell_quoted(path) + "), take it over (sudo chown -R " +
-        std::to_string(me) + " " + shell_quoted(path) +
-        ") or set DHGEN_CACHE to a directory of your own");
+    throw std::runtime_error("refusing the kernel cache: " + path.string() + " is owned by uid " +
+                             std::to_string(st.st_uid) + ", not by you (uid " + std::to_string(me) +
+                             ")" + risk + ". Remove it (rm -r " + shell_quoted(path) +
+                             "), take it over (sudo chown -R " + std::to_string(me) + " " +
+                             shell_quoted(path) +
+                             ") or set DHGEN_CACHE to a directory of your own");
   if (st.st_mode & (S_IWGRP | S_IWOTH))
     throw std::runtime_error(fmt::format(
         "refusing the kernel cache: {} is writable by group or others (mode {:04o}){}. Run: "
@@ -115,8 +115,8 @@ struct Manifest {
 
 std::string to_text(const Manifest& m) {
   return "robot " + m.robot + "\nmodel_sha256 " + m.model_sha256 + "\ngenerator " + m.generator +
-         "\nbuild_id " + m.build_id + "\nabi_version " + m.abi_version + "\nlibrary " +
-         m.library + "\nlibrary_sha256 " + m.library_sha256 + "\n";
+         "\nbuild_id " + m.build_id + "\nabi_version " + m.abi_version + "\nlibrary " + m.library +
+         "\nlibrary_sha256 " + m.library_sha256 + "\n";
 }
 
 /// The manifest of `text`, or nullopt when any line is unknown or any field is missing.
@@ -139,8 +139,8 @@ std::optional<Manifest> parse_manifest(const std::string& text) {
     if (!field || !field->empty() || value.empty()) return std::nullopt;
     *field = value;
   }
-  for (const std::string* f : {&m.robot, &m.model_sha256, &m.generator, &m.build_id,
-                               &m.abi_version, &m.library, &m.library_sha256})
+  for (const std::string* f : {&m.robot, &m.model_sha256, &m.generator, &m.build_id, &m.abi_version,
+                               &m.library, &m.library_sha256})
     if (f->empty()) return std::nullopt;
   return m;
 }
@@ -154,9 +154,8 @@ std::string library_name(const std::string& robot, const std::string& library_sh
 std::string build_id_symbol(const Model& model) { return "dhgen_" + model.name + "_build_id"; }
 
 fs::path entry_path(const fs::path& root, const Model& model) {
-  return root / (model.name + "-" + model.sha256.substr(0, kKeyDigits) + "-" +
-                 generator_version() + "-" +
-                 std::string(generator_build_id()).substr(0, kKeyDigits));
+  return root / (model.name + "-" + model.sha256.substr(0, kKeyDigits) + "-" + generator_version() +
+                 "-" + std::string(generator_build_id()).substr(0, kKeyDigits));
 }
 
 /// The manifest an entry of `model` built by this generator into a library with hash
@@ -178,7 +177,8 @@ fs::path find_compiler() {
   if (cxx && *cxx) {
     const std::string name = cxx;
     if (name.find_first_of(" \t\n") != std::string::npos || name[0] == '-')
-      throw std::runtime_error("CXX='" + name + "': expected one program (a name on PATH or a "
+      throw std::runtime_error("CXX='" + name +
+                               "': expected one program (a name on PATH or a "
                                "path), without arguments");
     if (auto found = find_on_path(name)) return *found;
     throw std::runtime_error("no C++ compiler found: install g++ or set CXX (CXX='" + name +
@@ -208,9 +208,10 @@ double compile_timeout() {
 fs::path eigen_include_dir() {
   for (const char* dir : {"/usr/include/eigen3", "/usr/local/include/eigen3"})
     if (fs::is_regular_file(fs::path(dir) / "Eigen" / "Core")) return dir;
-  throw std::runtime_error("the Eigen headers were not found (looked for Eigen/Core in "
-                           "/usr/include/eigen3 and /usr/local/include/eigen3): install "
-                           "libeigen3-dev");
+  throw std::runtime_error(
+      "the Eigen headers were not found (looked for Eigen/Core in "
+      "/usr/include/eigen3 and /usr/local/include/eigen3): install "
+      "libeigen3-dev");
 }
 
 /// The end of the compiler's log at `path` for an error message: its last kLogTailLines lines,
@@ -229,8 +230,8 @@ std::string log_tail(const fs::path& path) {
     if (text[start - 1] == '\n' && ++n == kLogTailLines) break;
   const bool cut = from + static_cast<std::streamoff>(start) > 0;
   return "the compiler's last lines" +
-         (cut ? " (the end of a " + std::to_string(size) + "-byte log)" : std::string()) +
-         ":\n" + (start == 0 && from > 0 ? "..." : "") + text.substr(start);
+         (cut ? " (the end of a " + std::to_string(size) + "-byte log)" : std::string()) + ":\n" +
+         (start == 0 && from > 0 ? "..." : "") + text.substr(start);
 }
 
 /// A fresh, empty directory `<root>/<prefix>XXXXXX` (mode 0700), on the same file system as
@@ -394,17 +395,25 @@ void build_entry(const Model& model, const fs::path& root, const fs::path& entry
   const fs::path build_id = build.dir / kBuildId;
   write_files({{build.dir / (model.name + ".hpp"), generated.header},
                {source, generated.source},
-               {build_id, "// The build of the generator that emitted the sources compiled with "
-                          "this file (runtime/kernel_cache.hpp).\n"
-                          "extern \"C\" __attribute__((visibility(\"default\"))) const char " +
-                              build_id_symbol(model) + "[] = \"" + generator_build_id() +
-                              "\";\n"}});
+               {build_id,
+                "// The build of the generator that emitted the sources compiled with "
+                "this file (runtime/kernel_cache.hpp).\n"
+                "extern \"C\" __attribute__((visibility(\"default\"))) const char " +
+                    build_id_symbol(model) + "[] = \"" + generator_build_id() + "\";\n"}});
   // -Bsymbolic: the library's references to its own kernels bind inside it, even when the
   // loading program exports functions of the same name (a bundled robot of that name).
-  const std::vector<std::string> argv = {compiler.string(), "-std=c++17", "-O2", "-fPIC",
-                                         "-shared", "-Wl,-Bsymbolic", "-I" + build.dir.string(),
-                                         "-I" + eigen.string(), "-o", object.string(),
-                                         source.string(), build_id.string()};
+  const std::vector<std::string> argv = {compiler.string(),
+                                         "-std=c++17",
+                                         "-O2",
+                                         "-fPIC",
+                                         "-shared",
+                                         "-Wl,-Bsymbolic",
+                                         "-I" + build.dir.string(),
+                                         "-I" + eigen.string(),
+                                         "-o",
+                                         object.string(),
+                                         source.string(),
+                                         build_id.string()};
   ProcessOptions run_options;
   run_options.log = build.dir / kLog;
   run_options.timeout_seconds = timeout;
@@ -463,9 +472,8 @@ std::unique_ptr<Kernels> cached_kernels(const Model& model, std::vector<double> 
     if (is_entry_directory(entry)) loaded = load_entry(entry, model, why);
   }
   if (!loaded)
-    throw std::runtime_error("the kernels compiled for '" + model.name + "' in " +
-                             entry.string() + " cannot be used: " + why + "; " +
-                             log_tail(entry / kLog));
+    throw std::runtime_error("the kernels compiled for '" + model.name + "' in " + entry.string() +
+                             " cannot be used: " + why + "; " + log_tail(entry / kLog));
   return std::make_unique<GeneratedKernels>(loaded->table, std::move(params), loaded->handle);
 }
 

@@ -1,8 +1,8 @@
 // Generated kernels for any model file: the generator's output, compiled with the system
-// compiler into a shared library, loaded with dlopen and cached on disk, keyed by the model's sha256, the generator version and the generator's build id
-// (version.hpp: the sha256 of the generator's sources and templates, computed when dhgen is
-// built). A cache hit therefore generates nothing; an entry built by any other build of the
-// generator is never used.
+// compiler into a shared library, loaded with dlopen and cached on disk, keyed by the model's
+// sha256, the generator version and the generator's build id (version.hpp: the sha256 of the
+// generator's sources and templates, computed when dhgen is built). A cache hit therefore generates
+// nothing; an entry built by any other build of the generator is never used.
 //
 // Cache layout, one directory per entry, built in a temporary directory and renamed into place
 // so that no process ever sees half an entry:

@@ -1,9 +1,9 @@
 #include "manipulability.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -22,7 +22,8 @@ constexpr double zero_component = 1e-12;
 // Fixed maximum sizes keep a whole report on the stack (bench/bench_ellipse.cpp).
 constexpr int kMaxJoints = max_report_joints;
 using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxJoints>;
-using JointMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
+using JointMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
 
 /// Singular values of G (m of them, zero-padded when G has fewer columns than rows,
@@ -112,8 +113,9 @@ bool is_singular(const Vector& s) {
 Eigen::LLT<Eigen::MatrixXd> factor_mass_matrix(const Eigen::MatrixXd& M) {
   Eigen::LLT<Eigen::MatrixXd> llt(M);
   if (M.rows() != M.cols() || llt.info() != Eigen::Success)
-    throw std::domain_error("the mass matrix is not positive definite (a massless or degenerate "
-                            "model?): no acceleration ellipse exists");
+    throw std::domain_error(
+        "the mass matrix is not positive definite (a massless or degenerate "
+        "model?): no acceleration ellipse exists");
   return llt;
 }
 
@@ -195,15 +197,18 @@ Selection make_selection(const Model& model, const std::vector<int>& axes,
   Selection s;
   for (std::size_t i = 0; i < wanted.size(); ++i) {
     if (wanted[i] < 0 || wanted[i] > 2)
-      throw std::invalid_argument("task axis " + std::to_string(wanted[i]) + ": expected 0 (x), 1 (y) or 2 (z)");
+      throw std::invalid_argument("task axis " + std::to_string(wanted[i]) +
+                                  ": expected 0 (x), 1 (y) or 2 (z)");
     if (i > 0 && wanted[i] == wanted[i - 1])
-      throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) + " is given twice");
+      throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) +
+                                  " is given twice");
     const auto row = std::find(model.task.begin(), model.task.end(), wanted[i]);
     if (row == model.task.end()) {
       std::string rows;
       for (int t : model.task) rows += std::string(rows.empty() ? "" : ", ") + axis_name(t);
-      throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) + " is not a task row of " +
-                                  model.name + " (its task rows: " + rows + ")");
+      throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) +
+                                  " is not a task row of " + model.name +
+                                  " (its task rows: " + rows + ")");
     }
     s.rows.push_back(static_cast<int>(row - model.task.begin()));
   }
@@ -273,7 +278,8 @@ void ellipsoid_of_svd(const MapSvd& svd, EllipsoidValues& e) {
     e.axes.col(0).array() += 0.0;
     e.angles.setConstant(1, psi + 0.0);
   } else if (m == 3) {
-    e.angles = e.axes.col(0).unaryExpr([](double c) { return std::acos(std::clamp(c, -1.0, 1.0)); });
+    e.angles =
+        e.axes.col(0).unaryExpr([](double c) { return std::acos(std::clamp(c, -1.0, 1.0)); });
   } else {
     e.angles.resize(0);
   }
@@ -315,7 +321,8 @@ Conditioning conditioning_of(const Vector& s) {
 
 Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
   if (G.rows() > 3 || G.cols() > kMaxJoints)
-    throw std::invalid_argument("ellipsoid: expected at most 3 rows and " + std::to_string(kMaxJoints) + " columns");
+    throw std::invalid_argument("ellipsoid: expected at most 3 rows and " +
+                                std::to_string(kMaxJoints) + " columns");
   return ellipsoid_of_svd(svd_of(TaskMap(G)));
 }
 
@@ -356,8 +363,9 @@ Eigen::MatrixXd acceleration_shape(const Eigen::MatrixXd& J, const Eigen::Matrix
 
 Eigen::MatrixXd acceleration_shape_square(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M) {
   if (J.rows() != J.cols())
-    throw std::invalid_argument("acceleration shape (square form): J is " + std::to_string(J.rows()) +
-                                " x " + std::to_string(J.cols()) + ", expected square");
+    throw std::invalid_argument("acceleration shape (square form): J is " +
+                                std::to_string(J.rows()) + " x " + std::to_string(J.cols()) +
+                                ", expected square");
   if (M.rows() != J.rows() || M.cols() != J.cols())
     throw std::invalid_argument("acceleration shape (square form): M must be " +
                                 std::to_string(J.rows()) + " x " + std::to_string(J.rows()));
@@ -387,12 +395,16 @@ double dci_of(const Matrix& M, const Eigen::VectorXd& weights) {
   if (M.rows() != M.cols() || n == 0)
     throw std::invalid_argument("dynamic conditioning index: M must be square and non-empty");
   if (weights.size() != 0 && weights.size() != n * (n + 1) / 2)
-    throw std::invalid_argument("dynamic conditioning index: expected " + std::to_string(n * (n + 1) / 2) +
-                                " weights, got " + std::to_string(weights.size()));
+    throw std::invalid_argument("dynamic conditioning index: expected " +
+                                std::to_string(n * (n + 1) / 2) + " weights, got " +
+                                std::to_string(weights.size()));
   const double sigma = M.trace() / n;
   double sum = 0;
   int k = 0;
-  const auto term = [&](double e) { sum += (weights.size() ? weights(k) : 1.0) * e * e; ++k; };
+  const auto term = [&](double e) {
+    sum += (weights.size() ? weights(k) : 1.0) * e * e;
+    ++k;
+  };
   for (int i = 0; i < n; ++i) term(M(i, i) - sigma);
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) term(M(i, j));
@@ -402,14 +414,15 @@ double dci_of(const Matrix& M, const Eigen::VectorXd& weights) {
 /// J, M and g at q cut to the selected rows and joints. The kernels write into stack buffers.
 /// Matrices are TaskMap/JointMatrix/JointVector or fixed-size ones of the selection's sizes.
 template <class TaskMatrix, class MassMatrix, class TorqueVector>
-void reduced_model(const Kernels& kernels, const double* q, const Selection& selection, TaskMatrix& J,
-                   MassMatrix& M, TorqueVector& g) {
+void reduced_model(const Kernels& kernels, const double* q, const Selection& selection,
+                   TaskMatrix& J, MassMatrix& M, TorqueVector& g) {
   const int n = kernels.dof(), m = kernels.task_rows();
   double j_full[3 * kMaxJoints], m_full[kMaxJoints * kMaxJoints], g_full[kMaxJoints];
   kernels.jacobian(q, j_full);
   kernels.mass_matrix(q, m_full);
   kernels.gravity(q, g_full);
-  const int rows = static_cast<int>(selection.rows.size()), k = static_cast<int>(selection.joints.size());
+  const int rows = static_cast<int>(selection.rows.size()),
+            k = static_cast<int>(selection.joints.size());
   J.resize(rows, k);
   M.resize(k, k);
   g.resize(k);
@@ -427,7 +440,8 @@ void reduced_model(const Kernels& kernels, const double* q, const Selection& sel
 template <int Rows, int K>
 void report(const Kernels& kernels, const double* q, const Selection& selection,
             const ManipulabilityOptions& options, ManipulabilityValues& r) {
-  constexpr int max_rows = Rows == Eigen::Dynamic ? 3 : Rows, max_k = K == Eigen::Dynamic ? kMaxJoints : K;
+  constexpr int max_rows = Rows == Eigen::Dynamic ? 3 : Rows,
+                max_k = K == Eigen::Dynamic ? kMaxJoints : K;
   using Task = Eigen::Matrix<double, Rows, K, 0, max_rows, max_k>;
   using Mass = Eigen::Matrix<double, K, K, 0, max_k, max_k>;
   Task J;
@@ -480,13 +494,20 @@ void manipulability_values(const Kernels& kernels, const double* q, const Select
                            const ManipulabilityOptions& options, ManipulabilityValues& r) {
   const int n = kernels.dof(), m = kernels.task_rows();
   if (selection.rows.empty() || selection.joints.empty())
-    throw std::invalid_argument("manipulability: the selection needs at least one task row and one joint");
+    throw std::invalid_argument(
+        "manipulability: the selection needs at least one task row and one joint");
   for (int row : selection.rows)
-    if (row < 0 || row >= m) throw std::invalid_argument("manipulability: task row index " + std::to_string(row) + " out of range");
+    if (row < 0 || row >= m)
+      throw std::invalid_argument("manipulability: task row index " + std::to_string(row) +
+                                  " out of range");
   for (int j : selection.joints)
-    if (j < 0 || j >= n) throw std::invalid_argument("manipulability: joint index " + std::to_string(j) + " out of range");
+    if (j < 0 || j >= n)
+      throw std::invalid_argument("manipulability: joint index " + std::to_string(j) +
+                                  " out of range");
 
-  if (n > kMaxJoints) throw std::invalid_argument("manipulability: at most " + std::to_string(kMaxJoints) + " joints");
+  if (n > kMaxJoints)
+    throw std::invalid_argument("manipulability: at most " + std::to_string(kMaxJoints) +
+                                " joints");
 
   const std::size_t rows = selection.rows.size(), k = selection.joints.size();
   if (rows == 2 && k == 2) return report<2, 2>(kernels, q, selection, options, r);

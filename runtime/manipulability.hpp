@@ -56,8 +56,8 @@ struct Ellipsoid {
   double kappa_r = 0;  // minor / major semi-axis (σ_min/σ_max of G); 0 when G = 0
 };
 
-/// Eigen procedure (docs/methods.md §5): semi-axes, axes and angles of the image of ‖x‖ = 1 under G.
-/// Rows of G are task rows in x, y, z order (Selection::rows).
+/// Eigen procedure (docs/methods.md §5): semi-axes, axes and angles of the image of ‖x‖ = 1 under
+/// G. Rows of G are task rows in x, y, z order (Selection::rows).
 Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G);
 
 /// The deterministic sign of an axis (docs/methods.md §5): flips `v` so that its first non-zero
@@ -88,11 +88,11 @@ constexpr int default_sphere_samples = 40000;
 /// Condition numbers of the velocity shape matrix A = (J Jᵀ)^-1 (docs/methods.md §5).
 struct Conditioning {
   double sigma_max = 0, sigma_min = 0;  // extreme singular values of J (m of them, zero-padded)
-  double w = 0;                          // Yoshikawa: sqrt(det(J Jᵀ)) = product of singular values
+  double w = 0;                         // Yoshikawa: sqrt(det(J Jᵀ)) = product of singular values
   /// κ = ‖A‖‖A^-1‖ in the 2-norm, (σ_max/σ_min)², and Frobenius, sqrt(Σσ⁴ Σσ^-4); absent when
   /// J is singular (they are infinite). Note κ_2 is the square of J's own condition number.
   std::optional<double> kappa_2, kappa_F;
-  double kappa_r = 0;  // the thesis's κ_r = σ_min/σ_max of J, in [0, 1]
+  double kappa_r = 0;     // the thesis's κ_r = σ_min/σ_max of J, in [0, 1]
   bool singular = false;  // σ_min <= singular_ratio σ_max: rank-deficient to rounding
 };
 
@@ -127,22 +127,22 @@ double dynamic_conditioning_index(const Eigen::MatrixXd& M, const Eigen::VectorX
 Eigen::VectorXd dci_deviation(const Eigen::MatrixXd& M);
 
 struct ManipulabilityOptions {
-  bool sample = true;           // run the sampling procedure too (it costs ~1000x the rest)
-  int samples = 0;              // sampled_semi_axes' count; <= 0: its defaults
-  Eigen::VectorXd dci_weights;  // diagonal of W; empty: identity
+  bool sample = true;                   // run the sampling procedure too (it costs ~1000x the rest)
+  int samples = 0;                      // sampled_semi_axes' count; <= 0: its defaults
+  Eigen::VectorXd dci_weights;          // diagonal of W; empty: identity
   double near_singular_kappa_r = 1e-2;  // κ_r below this is reported as near-singular
 };
 
 /// Everything docs/methods.md §5–6 reports at one configuration, for the selected rows and joints.
 struct Manipulability {
-  Eigen::VectorXd q;  // the full configuration (every joint)
-  Conditioning kinematic;  // of the reduced J
-  bool near_singular = false;  // κ_r < near_singular_kappa_r (true as well when singular)
-  Ellipsoid velocity;                  // of J, semi-axes per unit ‖q̇‖ (m/s per rad/s)
-  Eigen::VectorXd velocity_sampled;    // sampled_semi_axes (joint-space samples when the
-                                       // reduced J is square, task directions otherwise);
-                                       // empty unless 2 or 3 rows, or options.sample is false
-  Ellipsoid acceleration;              // of J M^-1, semi-axes per unit ‖τ̃‖ (m/s² per N m)
+  Eigen::VectorXd q;                 // the full configuration (every joint)
+  Conditioning kinematic;            // of the reduced J
+  bool near_singular = false;        // κ_r < near_singular_kappa_r (true as well when singular)
+  Ellipsoid velocity;                // of J, semi-axes per unit ‖q̇‖ (m/s per rad/s)
+  Eigen::VectorXd velocity_sampled;  // sampled_semi_axes (joint-space samples when the
+                                     // reduced J is square, task directions otherwise);
+                                     // empty unless 2 or 3 rows, or options.sample is false
+  Ellipsoid acceleration;            // of J M^-1, semi-axes per unit ‖τ̃‖ (m/s² per N m)
   Eigen::VectorXd acceleration_sampled;
   Eigen::VectorXd acceleration_center;  // -J M^-1 g: centre of the ellipse at rest with gravity
   double det_M = 0;                     // of the reduced M

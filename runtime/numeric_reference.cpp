@@ -1,9 +1,9 @@
 #include "numeric_reference.hpp"
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <stdexcept>
-#include <Eigen/Geometry>
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
 
@@ -43,7 +43,8 @@ struct Force {
 };
 
 /// Plücker transform from frame i-1 to frame i of one DH row: E takes frame i-1 coordinates to
-/// frame i coordinates (E = Q_i^T), r is the origin of frame i in frame i-1 (p_i, docs/methods.md §1).
+/// frame i coordinates (E = Q_i^T), r is the origin of frame i in frame i-1 (p_i, docs/methods.md
+/// §1).
 template <class S>
 struct Transform {
   Mat3<S> E;
@@ -166,14 +167,10 @@ Transform<S> row_transform(const Row& row, Convention convention, const S* q) {
   Mat3<S> Q;
   Transform<S> X;
   if (convention == Convention::standard) {
-    Q << ct, -st * ca, st * sa,
-         st, ct * ca, -ct * sa,
-         S(0), S(sa), S(ca);
+    Q << ct, -st * ca, st * sa, st, ct * ca, -ct * sa, S(0), S(sa), S(ca);
     X.r << a * ct, a * st, d;
   } else {
-    Q << ct, -st, S(0),
-         ca * st, ca * ct, S(-sa),
-         sa * st, sa * ct, S(ca);
+    Q << ct, -st, S(0), ca * st, ca * ct, S(-sa), sa * st, sa * ct, S(ca);
     X.r << S(a), -sa * d, ca * d;
   }
   X.E = Q.transpose();
@@ -314,8 +311,8 @@ NumericReference::NumericReference(NumericModel model) : model_(std::move(model)
                                 std::to_string(model_.dof));
   for (int t : model_.task)
     if (t < 0 || t > 2)
-      throw std::invalid_argument("model '" + model_.name +
-                                  "': task row expected 0, 1 or 2, got " + std::to_string(t));
+      throw std::invalid_argument("model '" + model_.name + "': task row expected 0, 1 or 2, got " +
+                                  std::to_string(t));
 
   int index = 0;
   for (const NumericLink& link : model_.links) {
@@ -405,10 +402,10 @@ void NumericReference::mass_matrix(const double* q, double* out) const {
   Eigen::Map<Eigen::MatrixXd>(out, dof(), dof()) = M;
 }
 
-/// Christoffel form (docs/methods.md §4): C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qd_i.
-/// With Ṁ = sum_i dM/dq_i qd_i and D the matrix whose column j is (dM/dq_j) qd, and M symmetric,
-/// this is C = 1/2 (Ṁ + D - D^T). Each dM/dq_j is the composite-rigid-body algorithm run on
-/// dual numbers seeded along q_j.
+/// Christoffel form (docs/methods.md §4): C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)
+/// qd_i. With Ṁ = sum_i dM/dq_i qd_i and D the matrix whose column j is (dM/dq_j) qd, and M
+/// symmetric, this is C = 1/2 (Ṁ + D - D^T). Each dM/dq_j is the composite-rigid-body algorithm run
+/// on dual numbers seeded along q_j.
 void NumericReference::coriolis(const double* q, const double* qd, double* out) const {
   const int n = dof();
   const Eigen::Map<const Eigen::VectorXd> rate(qd, n);
@@ -436,8 +433,8 @@ void NumericReference::inverse_dynamics(const double* q, const double* qd, const
   recursive_newton_euler(*this, q, qd, qdd, out);
 }
 
-/// T = 1/2 sum_i (m_i v_ci . v_ci + w_i . I_ci w_i) (docs/methods.md §4), each term in link axes with
-/// v_ci = v_i + w_i x c_i the velocity of the centre of mass.
+/// T = 1/2 sum_i (m_i v_ci . v_ci + w_i . I_ci w_i) (docs/methods.md §4), each term in link axes
+/// with v_ci = v_i + w_i x c_i the velocity of the centre of mass.
 void NumericReference::kinetic_energy(const double* q, const double* qd, double* out) const {
   std::array<Transform<double>, max_rows> X;
   row_transforms(*this, q, X);

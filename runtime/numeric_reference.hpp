@@ -29,8 +29,8 @@ class NumericReference : public Kernels {
   /// Constants of one DH row, derived once from its NumericLink.
   struct Row {
     JointType joint;
-    int index;                 // joint variable of the row, -1 for a fixed row
-    double a, d, theta;        // m, m, rad (offsets; the joint variable is added per call)
+    int index;           // joint variable of the row, -1 for a fixed row
+    double a, d, theta;  // m, m, rad (offsets; the joint variable is added per call)
     double cos_alpha, sin_alpha;
     // Motion subspace S of the joint in the frame the row ends in, [angular; linear]
     // (Featherstone 2008). Constant in that frame for both DH conventions.

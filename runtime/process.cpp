@@ -39,7 +39,9 @@ std::optional<fs::path> find_on_path(const std::string& program) {
   return std::nullopt;
 }
 
-bool ProcessResult::ok() const { return !timed_out && WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+bool ProcessResult::ok() const {
+  return !timed_out && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
 
 std::string ProcessResult::describe(const ProcessOptions& options) const {
   std::ostringstream s;
@@ -79,8 +81,8 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
   if (error != 0) throw std::runtime_error("cannot run " + argv[0] + ": " + std::strerror(error));
 
   ProcessResult result;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double>(options.timeout_seconds);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options.timeout_seconds);
   auto pause = std::chrono::milliseconds(1);
   for (;;) {
     const pid_t done = ::waitpid(pid, &result.status, options.timeout_seconds > 0 ? WNOHANG : 0);

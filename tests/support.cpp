@@ -22,7 +22,8 @@ std::string robot_path(const std::string& name) {
 
 std::vector<std::string> bundled_model_names() {
   std::vector<std::string> names;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(DHGEN_SOURCE_DIR) + "/robots"))
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(DHGEN_SOURCE_DIR) + "/robots"))
     if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;

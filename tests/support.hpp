@@ -50,13 +50,16 @@ double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
 
 /// Asserts relative_error(a, b) <= rtol, printing both matrices when it fails. An absolute
 /// floor of 1e-14 covers quantities that are zero in exact arithmetic.
-#define EXPECT_MATRIX_NEAR(a, b, rtol)                                                     \
-  do {                                                                                     \
-    const Eigen::MatrixXd dhgen_a_ = (a), dhgen_b_ = (b);                                   \
-    ASSERT_EQ(dhgen_a_.rows(), dhgen_b_.rows());                                           \
-    ASSERT_EQ(dhgen_a_.cols(), dhgen_b_.cols());                                           \
-    const double dhgen_abs_ = (dhgen_a_ - dhgen_b_).cwiseAbs().maxCoeff();                  \
-    EXPECT_TRUE(dhgen_abs_ <= 1e-14 || ::dhgen::test::relative_error(dhgen_a_, dhgen_b_) <= (rtol)) \
+#define EXPECT_MATRIX_NEAR(a, b, rtol)                                                           \
+  do {                                                                                           \
+    const Eigen::MatrixXd dhgen_a_ = (a), dhgen_b_ = (b);                                        \
+    ASSERT_EQ(dhgen_a_.rows(), dhgen_b_.rows());                                                 \
+    ASSERT_EQ(dhgen_a_.cols(), dhgen_b_.cols());                                                 \
+    const double dhgen_abs_ = (dhgen_a_ - dhgen_b_).cwiseAbs().maxCoeff();                       \
+    EXPECT_TRUE(dhgen_abs_ <= 1e-14 ||                                                           \
+                ::dhgen::test::relative_error(dhgen_a_, dhgen_b_) <= (rtol))                     \
         << #a " vs " #b ": relative error " << ::dhgen::test::relative_error(dhgen_a_, dhgen_b_) \
-        << "\n" #a " =\n" << dhgen_a_ << "\n" #b " =\n" << dhgen_b_;                        \
+        << "\n" #a " =\n"                                                                        \
+        << dhgen_a_ << "\n" #b " =\n"                                                            \
+        << dhgen_b_;                                                                             \
   } while (0)

@@ -40,14 +40,17 @@ void expect_chain_rejects(const std::string& a, const std::string& message) {
     build_chain(model);
     ADD_FAILURE() << "accepted";
   } catch (const ModelError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("bad.yaml:8: field 'links[1].a' (lists count from 1): ", 0), 0u) << e.what();
+    EXPECT_EQ(
+        std::string(e.what()).rfind("bad.yaml:8: field 'links[1].a' (lists count from 1): ", 0), 0u)
+        << e.what();
     EXPECT_NE(e.message.find(message), std::string::npos) << e.what();
   }
 }
 
 TEST(ChainExactArithmetic, GinacErrorsAreLocatedModelErrors) {
   // 0.1 + 0.2 - 0.3 is 5.6e-17 in double precision and exactly 0 for the generator.
-  expect_chain_rejects("1/(0.1+0.2-0.3)", "cannot be evaluated exactly: power::eval(): division by zero");
+  expect_chain_rejects("1/(0.1+0.2-0.3)",
+                       "cannot be evaluated exactly: power::eval(): division by zero");
   expect_chain_rejects("0^0", "cannot be evaluated exactly: 0^0 is undefined");
   expect_chain_rejects("(0.1+0.2-0.3)^(-2)", "cannot be evaluated exactly: 0^-2 is undefined");
 }

@@ -24,7 +24,9 @@ struct Outcome {
 /// `quiet_stderr`, stderr too; `redirect`, when given, replaces that choice.
 Outcome dhgen(const std::string& args, bool quiet_stderr = false, const char* redirect = nullptr) {
   const std::string command = std::string(DHGEN_BINARY) + " " + args +
-                              (redirect ? redirect : quiet_stderr ? " 2>/dev/null" : " 2>&1");
+                              (redirect       ? redirect
+                               : quiet_stderr ? " 2>/dev/null"
+                                              : " 2>&1");
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   std::array<char, 4096> buffer;
@@ -35,7 +37,8 @@ Outcome dhgen(const std::string& args, bool quiet_stderr = false, const char* re
 
 /// An empty folder of this test process's own.
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -58,14 +61,17 @@ TEST(Cli, GenerateJsonNamesEveryKernel) {
     for (const char* key : {"mul", "add", "calls"}) EXPECT_TRUE(j["kernels"][name].contains(key));
   }
   // The issue's operation budgets for the PUMA 560 (counts are exact, not timings).
-  const auto flops = [&](const char* k) { return j["kernels"][k]["mul"].get<int>() + j["kernels"][k]["add"].get<int>(); };
+  const auto flops = [&](const char* k) {
+    return j["kernels"][k]["mul"].get<int>() + j["kernels"][k]["add"].get<int>();
+  };
   EXPECT_LE(flops("inverse_dynamics"), 450);
   EXPECT_LE(flops("mass_matrix"), 300);
   // What it wrote is what is committed.
   for (const char* ext : {".hpp", ".cpp"}) {
     std::ifstream a(out_dir / "puma560" / (std::string("puma560") + ext)),
         b(std::string(DHGEN_SOURCE_DIR) + "/generated/puma560/puma560" + ext);
-    const std::string ta((std::istreambuf_iterator<char>(a)), {}), tb((std::istreambuf_iterator<char>(b)), {});
+    const std::string ta((std::istreambuf_iterator<char>(a)), {}),
+        tb((std::istreambuf_iterator<char>(b)), {});
     EXPECT_FALSE(ta.empty());
     EXPECT_EQ(ta, tb) << ext;
   }
@@ -83,11 +89,14 @@ TEST(Cli, GenerateLatex) {
 }
 
 TEST(Cli, EvalJsonKeysAndBackendsAgree) {
-  const std::string state = "puma560 --q 0.1,0.2,0.3,0.4,0.5,0.6 --qd 1,-1,0.5,0.2,0.1,-0.3 --qdd 0.3,0.2,0.1,0,-0.1,-0.2 --json";
+  const std::string state =
+      "puma560 --q 0.1,0.2,0.3,0.4,0.5,0.6 --qd 1,-1,0.5,0.2,0.1,-0.3 --qdd "
+      "0.3,0.2,0.1,0,-0.1,-0.2 --json";
   const nlohmann::json gen = json_of("eval " + state);
   const nlohmann::json num = json_of("eval " + state + " --backend numeric");
   const nlohmann::json kdl = json_of("eval " + state + " --backend kdl");
-  for (const char* key : {"q", "qd", "qdd", "fk", "R", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "T", "V"})
+  for (const char* key :
+       {"q", "qd", "qdd", "fk", "R", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "T", "V"})
     ASSERT_TRUE(gen.contains(key)) << key;
   EXPECT_EQ(gen["backend"], "generated");
   for (std::size_t i = 0; i < 6; ++i) {
@@ -123,12 +132,15 @@ TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
   EXPECT_NE(r.out.find("no model file 'nosuchrobot'"), std::string::npos) << r.out;
   r = dhgen("eval planar2r --q 0.1");
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.out.find("--q: expected 2 comma-separated values, got 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--q: expected 2 comma-separated values, got 1"), std::string::npos)
+      << r.out;
   r = dhgen("eval planar2r --q 0.1,abc");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("'abc' is not a number"), std::string::npos) << r.out;
   const auto bad = fresh_dir("dhgen_test_cli_bad") / "dhgen_bad_model.yaml";
-  std::ofstream(bad) << "name: bad\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n    a: 1\n    alpha: 0\n    d: 0\n    theta: 0\n    mass: -1\n    com: [0, 0, 0]\n    inertia: [0, 0, 0]\n";
+  std::ofstream(bad)
+      << "name: bad\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n    a: 1\n    alpha: 0\n "
+         "   d: 0\n    theta: 0\n    mass: -1\n    com: [0, 0, 0]\n    inertia: [0, 0, 0]\n";
   r = dhgen("generate " + bad.string() + " -o " + bad.parent_path().string());
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("dhgen_bad_model.yaml:9"), std::string::npos) << r.out;
@@ -169,13 +181,16 @@ TEST(Cli, CompareIsACheckWithATolerance) {
 
 // dhgen energy: the issue's JSON keys, for the thesis's first chord (docs/methods.md §7).
 TEST(Cli, EnergyJson) {
-  const nlohmann::json j =
-      json_of("energy planar2r --from 0.175697,0.113754 --to 0,0.209307 --time 9 --branch elbow-down --json");
-  for (const char* key : {"E_joint", "E", "kappa_r_mean", "omega_mean", "kappa_a_r_mean", "alpha_mean", "peak_power",
-                          "peak_torque", "samples", "energy_balance_residual"})
+  const nlohmann::json j = json_of(
+      "energy planar2r --from 0.175697,0.113754 --to 0,0.209307 --time 9 --branch elbow-down "
+      "--json");
+  for (const char* key :
+       {"E_joint", "E", "kappa_r_mean", "omega_mean", "kappa_a_r_mean", "alpha_mean", "peak_power",
+        "peak_torque", "samples", "energy_balance_residual"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["samples"], 2000);
-  EXPECT_NEAR(j["E"].get<double>(), j["E_joint"][0].get<double>() + j["E_joint"][1].get<double>(), 1e-12);
+  EXPECT_NEAR(j["E"].get<double>(), j["E_joint"][0].get<double>() + j["E_joint"][1].get<double>(),
+              1e-12);
   EXPECT_NEAR(j["kappa_r_mean"].get<double>(), 0.615, 5e-4);
   EXPECT_LT(std::abs(j["energy_balance_residual"].get<double>()), 1e-6);
   const Outcome odd = dhgen("energy planar2r --from 0.3,0.1 --to 0.3,0.2 --time 1 --samples 11");
@@ -186,9 +201,12 @@ TEST(Cli, EnergyJson) {
 // dhgen place: the thesis's chord family as a placement sweep writes its files.
 TEST(Cli, PlaceChordsWritesTheMap) {
   const auto dir = fresh_dir("dhgen_test_cli_place");
-  const Outcome r = dhgen("place planar2r --time 9 --chords --radii 0.209307,0.267426,0.325544,0.383663,0.441781,0.4999 "
-                          "--angles 1.5707963267948966 --branch elbow-down --json --no-figures --out " + dir.string(),
-                          true);
+  const Outcome r = dhgen(
+      "place planar2r --time 9 --chords --radii "
+      "0.209307,0.267426,0.325544,0.383663,0.441781,0.4999 "
+      "--angles 1.5707963267948966 --branch elbow-down --json --no-figures --out " +
+          dir.string(),
+      true);
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["placements"], 6);
@@ -208,7 +226,8 @@ namespace {
 Outcome dhgen_stderr(const std::string& args) { return dhgen(args, false, " 2>&1 >/dev/null"); }
 
 /// robots/planar2r.yaml with `from` replaced by `to`, written into `dir`.
-std::filesystem::path edited_planar2r(const std::filesystem::path& dir, const std::string& from, const std::string& to) {
+std::filesystem::path edited_planar2r(const std::filesystem::path& dir, const std::string& from,
+                                      const std::string& to) {
   std::string text = dhgen::test::read_text(dhgen::test::robot_path("planar2r"));
   if (!from.empty()) text.replace(text.find(from), from.size(), to);
   const auto path = dir / "planar2r.yaml";
@@ -219,10 +238,13 @@ std::filesystem::path edited_planar2r(const std::filesystem::path& dir, const st
 // --param and --only: M and g of the planar 2R with m1 = 2, m2 = 3 against its closed form
 // (docs/methods.md §2, written out here), and nothing else in the JSON.
 TEST(Cli, EvalParamAndOnly) {
-  const double q1 = 0.4, q2 = -1.3, m1 = 2, m2 = 3, a = 0.25, lc = a / 2, g0 = 9.81, I = m2 * a * a / 12;
-  const nlohmann::json j = json_of("eval planar2r --q 0.4,-1.3 --param m2=3 --param m1=2 --only M,g --json");
+  const double q1 = 0.4, q2 = -1.3, m1 = 2, m2 = 3, a = 0.25, lc = a / 2, g0 = 9.81,
+               I = m2 * a * a / 12;
+  const nlohmann::json j =
+      json_of("eval planar2r --q 0.4,-1.3 --param m2=3 --param m1=2 --only M,g --json");
   EXPECT_EQ(j.size(), 4u) << j.dump();  // robot, backend, M, g
-  const double g2 = m2 * lc * g0 * std::cos(q1 + q2), g1 = (m1 * lc + m2 * a) * g0 * std::cos(q1) + g2;
+  const double g2 = m2 * lc * g0 * std::cos(q1 + q2),
+               g1 = (m1 * lc + m2 * a) * g0 * std::cos(q1) + g2;
   EXPECT_NEAR(j["g"][0].get<double>(), g1, 1e-12);
   EXPECT_NEAR(j["g"][1].get<double>(), g2, 1e-12);
   EXPECT_NEAR(j["M"][1][1].get<double>(), I + m2 * lc * lc, 1e-14);
@@ -230,32 +252,42 @@ TEST(Cli, EvalParamAndOnly) {
   // The same from every backend, and the numeric one agrees with a file that says m2 = 3 itself.
   const auto dir = fresh_dir("dhgen_test_cli_param");
   const std::string file = edited_planar2r(dir, "m2: 1.0", "m2: 3.0").string();
-  const nlohmann::json kdl = json_of("eval planar2r --q 0.4,-1.3 --param m2=3 --param m1=2 --only g --json --backend kdl");
+  const nlohmann::json kdl =
+      json_of("eval planar2r --q 0.4,-1.3 --param m2=3 --param m1=2 --only g --json --backend kdl");
   EXPECT_NEAR(kdl["g"][0].get<double>(), g1, 1e-12);
-  const nlohmann::json edited = json_of("eval " + file + " --q 0.4,-1.3 --param m1=2 --only g --backend numeric --json");
+  const nlohmann::json edited =
+      json_of("eval " + file + " --q 0.4,-1.3 --param m1=2 --only g --backend numeric --json");
   EXPECT_NEAR(edited["g"][0].get<double>(), g1, 1e-12);
   // One value per --param: the robot may follow it.
-  const nlohmann::json first = json_of("eval --param m1=2 planar2r --param m2=3 --q 0.4,-1.3 --only g --json");
+  const nlohmann::json first =
+      json_of("eval --param m1=2 planar2r --param m2=3 --q 0.4,-1.3 --only g --json");
   EXPECT_NEAR(first["g"][0].get<double>(), g1, 1e-12);
 
   Outcome r = dhgen("eval planar2r --q 0,0 --param m3=1");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("--param: unknown parameter 'm3'; planar2r has l1, l2, m1, m2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--param: unknown parameter 'm3'; planar2r has l1, l2, m1, m2"),
+            std::string::npos)
+      << r.out;
   r = dhgen("eval planar2r --q 0,0 --param m1");
   EXPECT_NE(r.out.find("--param: expected name=value, got 'm1'"), std::string::npos) << r.out;
   r = dhgen("eval planar2r --q 0,0 --param m1=heavy");
   EXPECT_NE(r.out.find("--param m1: 'heavy' is not a number"), std::string::npos) << r.out;
   r = dhgen("eval planar2r --q 0,0 --param m1=-1");
-  EXPECT_NE(r.out.find("negative mass -1 kg; expected a mass >= 0 (with m1 = -1)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("negative mass -1 kg; expected a mass >= 0 (with m1 = -1)"),
+            std::string::npos)
+      << r.out;
   r = dhgen("eval planar2r --q 0,0 --only M,Q");
-  EXPECT_NE(r.out.find("--only: unknown quantity 'Q'; expected some of q, qd, qdd"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--only: unknown quantity 'Q'; expected some of q, qd, qdd"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(Cli, EvalTextHasUnitsAndFrames) {
   const Outcome all = dhgen("eval planar2r --q 0.3,0.4", true);
-  for (const char* label : {"q (rad) =", "qd (rad/s) =", "fk: end point (m) =", "J: task-row Jacobian (m/rad) =",
-                            "M: mass matrix (kg m^2", "g: gravity torque (N m) =", "tau = M qdd + C qd + g (N m) =",
-                            "T: kinetic energy (J) = 0", "V: potential energy (J) = "})
+  for (const char* label :
+       {"q (rad) =", "qd (rad/s) =", "fk: end point (m) =", "J: task-row Jacobian (m/rad) =",
+        "M: mass matrix (kg m^2", "g: gravity torque (N m) =", "tau = M qdd + C qd + g (N m) =",
+        "T: kinetic energy (J) = 0", "V: potential energy (J) = "})
     EXPECT_NE(all.out.find(label), std::string::npos) << label << "\n" << all.out;
   EXPECT_EQ(all.out.find("frame 1"), std::string::npos);
   const Outcome g = dhgen("eval planar2r --q 0.3,0.4 --only g", true);
@@ -263,14 +295,19 @@ TEST(Cli, EvalTextHasUnitsAndFrames) {
   EXPECT_EQ(g.out.find("M:"), std::string::npos) << g.out;
   // A prismatic joint's units: the Stanford arm's third joint.
   const Outcome stanford = dhgen("eval stanford --q 0,0,0.5,0,0,0 --only q,g", true);
-  EXPECT_NE(stanford.out.find("q (rad; m for prismatic joint 3)"), std::string::npos) << stanford.out;
-  EXPECT_NE(stanford.out.find("g: gravity torque (N m; N for prismatic joint 3)"), std::string::npos) << stanford.out;
-  // Frames: the 2R's elbow at a1 (cos q1, sin q1), the end point at the elbow + a2 (cos q12, sin q12).
+  EXPECT_NE(stanford.out.find("q (rad; m for prismatic joint 3)"), std::string::npos)
+      << stanford.out;
+  EXPECT_NE(stanford.out.find("g: gravity torque (N m; N for prismatic joint 3)"),
+            std::string::npos)
+      << stanford.out;
+  // Frames: the 2R's elbow at a1 (cos q1, sin q1), the end point at the elbow + a2 (cos q12, sin
+  // q12).
   const nlohmann::json j = json_of("eval planar2r --q 0.3,0.4 --only fk --frames --json");
   ASSERT_EQ(j["frames"].size(), 2u);
   EXPECT_NEAR(j["frames"][0]["position"][0].get<double>(), 0.25 * std::cos(0.3), 1e-15);
   EXPECT_NEAR(j["frames"][0]["position"][1].get<double>(), 0.25 * std::sin(0.3), 1e-15);
-  EXPECT_NEAR(j["frames"][1]["position"][0].get<double>(), 0.25 * (std::cos(0.3) + std::cos(0.7)), 1e-15);
+  EXPECT_NEAR(j["frames"][1]["position"][0].get<double>(), 0.25 * (std::cos(0.3) + std::cos(0.7)),
+              1e-15);
   EXPECT_NEAR(j["frames"][1]["R"][0][1].get<double>(), -std::sin(0.7), 1e-15);
   EXPECT_EQ(j["frames"][1]["position"], j["fk"]);
   const Outcome text = dhgen("eval planar2r --q 0.3,0.4 --only frames", true);
@@ -281,7 +318,8 @@ TEST(Cli, EvalTextHasUnitsAndFrames) {
 TEST(Cli, AnalysesTakeParam) {
   const auto dir = fresh_dir("dhgen_test_cli_param_analyses");
   const std::string file = edited_planar2r(dir, "m2: 1.0", "m2: 2.5").string();
-  const std::string motion = " --from 0.3,0.1 --to 0.1,0.3 --time 2 --samples 200 --backend numeric --json";
+  const std::string motion =
+      " --from 0.3,0.1 --to 0.1,0.3 --time 2 --samples 200 --backend numeric --json";
   const nlohmann::json by_param = json_of("energy planar2r --param m2=2.5" + motion);
   const nlohmann::json by_file = json_of("energy " + file + motion);
   const nlohmann::json unchanged = json_of("energy planar2r" + motion);
@@ -290,30 +328,42 @@ TEST(Cli, AnalysesTakeParam) {
   const std::string grid = " --radii 0.1:0.4:4 --angles 8 --backend numeric --no-figures --out ";
   ASSERT_EQ(dhgen("map planar2r --param m2=2.5" + grid + (dir / "a").string(), true).status, 0);
   ASSERT_EQ(dhgen("map " + file + grid + (dir / "b").string(), true).status, 0);
-  EXPECT_EQ(dhgen::test::read_text(dir / "a" / "map.csv"), dhgen::test::read_text(dir / "b" / "map.csv"));
-  EXPECT_NE(dhgen::test::read_text(dir / "a" / "map.json").find("--param m2=2.5"), std::string::npos);
+  EXPECT_EQ(dhgen::test::read_text(dir / "a" / "map.csv"),
+            dhgen::test::read_text(dir / "b" / "map.csv"));
+  EXPECT_NE(dhgen::test::read_text(dir / "a" / "map.json").find("--param m2=2.5"),
+            std::string::npos);
   // ellipse --point solves IK on the changed arm: l1 = 0.5, l2 = 0.25, elbow-down (q2 > 0).
-  const nlohmann::json e = json_of("ellipse planar2r --param l1=0.5 --point 0.6,0.1 --branch elbow-down --json");
+  const nlohmann::json e =
+      json_of("ellipse planar2r --param l1=0.5 --point 0.6,0.1 --branch elbow-down --json");
   const double x = 0.6, y = 0.1, a1 = 0.5, a2 = 0.25;
   const double q2 = std::acos((x * x + y * y - a1 * a1 - a2 * a2) / (2 * a1 * a2));
   const double q1 = std::atan2(y, x) - std::atan2(a2 * std::sin(q2), a1 + a2 * std::cos(q2));
   EXPECT_NEAR(e["q"][0].get<double>(), q1, 1e-12);
   EXPECT_NEAR(e["q"][1].get<double>(), q2, 1e-12);
-  const nlohmann::json place = json_of("place planar2r --param m2=2.5 --time 2 --samples 100 --radii 0.3 --angles 0,1 "
-                                       "--backend numeric --no-figures --json --out " + (dir / "p").string());
+  const nlohmann::json place = json_of(
+      "place planar2r --param m2=2.5 --time 2 --samples 100 --radii 0.3 --angles 0,1 "
+      "--backend numeric --no-figures --json --out " +
+      (dir / "p").string());
   EXPECT_EQ(place["failed"], 0);
 }
 
 TEST(Cli, MessagesNameNoInternalFunction) {
   Outcome r = dhgen("ellipse puma560 --point 0.5,0.1,0.4 --branch elbow-up");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("--branch elbow-up needs a planar 2R arm (two revolute rows in the xy plane); puma560 has 6 "
-                       "joints: use --start or --branch numeric"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--branch elbow-up needs a planar 2R arm (two revolute rows in the xy "
+                       "plane); puma560 has 6 "
+                       "joints: use --start or --branch numeric"),
+            std::string::npos)
+      << r.out;
   r = dhgen("energy planar2r --from 0.3,0.1 --to 0.1,0.3 --time 1 --branch left-up");
-  EXPECT_NE(r.out.find("--branch left-up needs the PUMA's first three joints"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--branch left-up needs the PUMA's first three joints"), std::string::npos)
+      << r.out;
   r = dhgen("map planar2r --radii 0.1:0.4:4 --angles 8 --branch sideways --out /nonexistent");
-  EXPECT_NE(r.out.find("--branch: unknown IK branch 'sideways' for planar2r; expected one of: elbow-down, elbow-up, "
-                       "numeric"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--branch: unknown IK branch 'sideways' for planar2r; expected one of: "
+                       "elbow-down, elbow-up, "
+                       "numeric"),
+            std::string::npos)
+      << r.out;
   for (const Outcome& o : {dhgen("ellipse puma560 --point 0.5,0.1,0.4 --branch elbow-up"), r})
     for (const char* internal : {"ik_", "IkSolver", "_solve", "require_"})
       EXPECT_EQ(o.out.find(internal), std::string::npos) << o.out;
@@ -345,7 +395,8 @@ TEST(Cli, GenerateWithoutOutSaysWhereItWrites) {
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string folder = (dir / "generated" / "planar2r").string();
   EXPECT_NE(r.out.find("wrote planar2r.hpp, planar2r.cpp in " + folder +
-                       " (the default without -o: generated/<robot>/ in the current folder)"), std::string::npos)
+                       " (the default without -o: generated/<robot>/ in the current folder)"),
+            std::string::npos)
       << r.out;
   EXPECT_TRUE(std::filesystem::exists(dir / "generated" / "planar2r" / "planar2r.hpp"));
   const Outcome help = dhgen("generate --help");
@@ -360,9 +411,10 @@ namespace {
 TEST(Cli, EllipseTextHasUnits) {
   const Outcome r = dhgen("ellipse planar2r --point 0.25,0 --branch elbow-down", true);
   ASSERT_EQ(r.status, 0) << r.out;
-  for (const char* line : {"w = sqrt(det J J^T)         0.0541266 (m/rad)^2", "0.306186  0.176777 m/rad",
-                           "semi-axes (major first)     0.306186  0.176777 m/s per rad/s", " m/s^2 per N m",
-                           " m/s^2   (at rest with gravity", "(kg m^2)^2", "N m   (joints 1, 2)"})
+  for (const char* line :
+       {"w = sqrt(det J J^T)         0.0541266 (m/rad)^2", "0.306186  0.176777 m/rad",
+        "semi-axes (major first)     0.306186  0.176777 m/s per rad/s", " m/s^2 per N m",
+        " m/s^2   (at rest with gravity", "(kg m^2)^2", "N m   (joints 1, 2)"})
     EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
 }
 
@@ -376,13 +428,18 @@ TEST(Cli, ARadianTwistBeyondTwoPiIsWarnedAbout) {
   std::string text = dhgen::test::read_text(dhgen::test::robot_path("planar2r"));
   text.replace(text.find("alpha: 0"), 8, "alpha: 90");
   dhgen::test::write_text(dir / "arm.yaml", text);
-  const Outcome r = dhgen_stderr("eval " + (dir / "arm.yaml").string() + " --q 0,0 --backend numeric");
+  const Outcome r =
+      dhgen_stderr("eval " + (dir / "arm.yaml").string() + " --q 0,0 --backend numeric");
   EXPECT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("warning: " + (dir / "arm.yaml").string() + ": links[1].alpha (line 25) is 90 rad, more than 2 pi "
-                       "in magnitude: did you mean degrees? (set angles: degrees)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("warning: " + (dir / "arm.yaml").string() +
+                       ": links[1].alpha (line 25) is 90 rad, more than 2 pi "
+                       "in magnitude: did you mean degrees? (set angles: degrees)"),
+            std::string::npos)
+      << r.out;
   // With angles: degrees the same file is the arm folded up by 90 degrees about x: no warning.
   dhgen::test::write_text(dir / "arm.yaml", "angles: degrees\n" + text);
-  const Outcome degrees = dhgen_stderr("eval " + (dir / "arm.yaml").string() + " --q 0,0 --backend numeric");
+  const Outcome degrees =
+      dhgen_stderr("eval " + (dir / "arm.yaml").string() + " --q 0,0 --backend numeric");
   EXPECT_EQ(degrees.out, "") << degrees.out;
 }
 

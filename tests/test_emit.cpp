@@ -6,9 +6,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <cstdio>
 #include <sstream>
 
 #include "emit.hpp"
@@ -37,11 +37,16 @@ struct Hostile {
 /// U+2066-2069), other non-printables (TAB, ESC, DEL, U+200B), '\' (a line splice at the end
 /// of a `//` comment) and a byte that is not UTF-8.
 std::vector<Hostile> hostile_characters() {
-  std::vector<Hostile> out = {{"\n", "<U+000A>"},         {"\r", "<U+000D>"},
-                              {"\t", "<U+0009>"},         {"\x1b", "<U+001B>"},
-                              {"\x7f", "<U+007F>"},       {"\\", "<U+005C>"},
-                              {"\xc2\x85", "<U+0085>"},   {"\xe2\x80\x8b", "<U+200B>"},
-                              {"\xe2\x80\xa8", "<U+2028>"}, {"\xe2\x80\xa9", "<U+2029>"},
+  std::vector<Hostile> out = {{"\n", "<U+000A>"},
+                              {"\r", "<U+000D>"},
+                              {"\t", "<U+0009>"},
+                              {"\x1b", "<U+001B>"},
+                              {"\x7f", "<U+007F>"},
+                              {"\\", "<U+005C>"},
+                              {"\xc2\x85", "<U+0085>"},
+                              {"\xe2\x80\x8b", "<U+200B>"},
+                              {"\xe2\x80\xa8", "<U+2028>"},
+                              {"\xe2\x80\xa9", "<U+2029>"},
                               {"\xff", "<0xFF>"}};
   const auto add = [&](unsigned first, unsigned last) {
     for (unsigned c = first; c <= last; ++c) {
@@ -100,39 +105,42 @@ TEST(Emit, HostileFileNamesAndDescriptionsReachEveryFileAsPrintableAscii) {
 TEST(Emit, LatexGivesPerEntryClosedFormsWhereTheyStayReadable) {
   // planar2r (uniform rods about their joints, docs/methods.md §2): M_22 = m2 l2^2 / 3,
   // M_12 = M_21, g_2 = m2 g0 l2/2 cos(q1 + q2), here as the cos/sin products of the expansion.
-  const Generated planar = generate(load_model_text(test::read_text(test::robot_path("planar2r")),
-                                                    "planar2r.yaml"),
-                                    {true});
-  EXPECT_NE(planar.latex.find("M_{2,2} &= \\frac{1}{3} \\mathrm{l2}^{2} \\mathrm{m2}"), std::string::npos);
-  EXPECT_NE(planar.latex.find("M_{1,2} &= M_{2,1}"), std::string::npos);
-  EXPECT_NE(planar.latex.find("g_{2} &= 4.905 \\cos(q_{1}) \\cos(q_{2}) \\mathrm{l2} \\mathrm{m2} - "
-                              "4.905 \\mathrm{l2} \\mathrm{m2} \\sin(q_{1}) \\sin(q_{2})"),
+  const Generated planar = generate(
+      load_model_text(test::read_text(test::robot_path("planar2r")), "planar2r.yaml"), {true});
+  EXPECT_NE(planar.latex.find("M_{2,2} &= \\frac{1}{3} \\mathrm{l2}^{2} \\mathrm{m2}"),
             std::string::npos);
+  EXPECT_NE(planar.latex.find("M_{1,2} &= M_{2,1}"), std::string::npos);
+  EXPECT_NE(
+      planar.latex.find("g_{2} &= 4.905 \\cos(q_{1}) \\cos(q_{2}) \\mathrm{l2} \\mathrm{m2} - "
+                        "4.905 \\mathrm{l2} \\mathrm{m2} \\sin(q_{1}) \\sin(q_{2})"),
+      std::string::npos);
   EXPECT_EQ(planar.latex.find("t_{"), std::string::npos);  // no intermediate quantities at all
   EXPECT_TRUE(planar.notes.empty());
 
   // The PUMA 560's mass matrix is too large to read entry by entry: its program instead, said so.
-  const Generated puma = generate(load_model_text(test::read_text(test::robot_path("puma560")),
-                                                  "puma560.yaml"),
-                                  {true});
+  const Generated puma = generate(
+      load_model_text(test::read_text(test::robot_path("puma560")), "puma560.yaml"), {true});
   const std::size_t section = puma.latex.find("\\subsection*{mass\\_matrix");
   ASSERT_NE(section, std::string::npos);
   EXPECT_EQ(puma.latex.find("\\emph{The closed forms exceed 400 expression nodes", section),
             puma.latex.find('\n', section) + 1);
   EXPECT_NE(puma.latex.find("t_{0} &= ", section), std::string::npos);
-  EXPECT_NE(std::find_if(puma.notes.begin(), puma.notes.end(),
-                         [](const std::string& n) { return n.find("mass_matrix") != std::string::npos; }),
-            puma.notes.end());
+  EXPECT_NE(
+      std::find_if(puma.notes.begin(), puma.notes.end(),
+                   [](const std::string& n) { return n.find("mass_matrix") != std::string::npos; }),
+      puma.notes.end());
   EXPECT_NE(puma.latex.find("g_{1} &= 0"), std::string::npos);  // gravity stays a closed form
 }
 
 TEST(Emit, TheBannersRegenerateCommandWorks) {
-  const fs::path dir = fs::temp_directory_path() / ("dhgen-test-banner-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("dhgen-test-banner-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "models");
   test::write_text(dir / "models" / "armx.yaml", unbundled_model_text());
-  const ProcessResult first = run_process(
-      {DHGEN_BINARY, "generate", (dir / "models" / "armx.yaml").string(), "-o", (dir / "first").string(), "--quiet"});
+  const ProcessResult first =
+      run_process({DHGEN_BINARY, "generate", (dir / "models" / "armx.yaml").string(), "-o",
+                   (dir / "first").string(), "--quiet"});
   ASSERT_TRUE(first.ok()) << first.describe({});
   const std::string source = test::read_text(dir / "first" / "armx" / "armx.cpp");
   // The command between the backticks of the banner, with OUT a folder of our choosing.

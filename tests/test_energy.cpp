@@ -54,7 +54,8 @@ TEST(Quadrature, SimpsonIsFourthOrderTrapezoidSecond) {
   for (int N = 8; N <= 128; N *= 2) {
     Eigen::VectorXd f(N + 1);
     for (int i = 0; i <= N; ++i) f[i] = std::exp(double(i) / N) * std::sin(3.0 * i / N);
-    const double es = std::abs(simpson(f, 1.0 / N) - exact), et = std::abs(trapezoid(f, 1.0 / N) - exact);
+    const double es = std::abs(simpson(f, 1.0 / N) - exact),
+                 et = std::abs(trapezoid(f, 1.0 / N) - exact);
     if (N > 8) {
       EXPECT_NEAR(previous_s / es, 16, 1.0) << "N = " << N;
       EXPECT_NEAR(previous_t / et, 4, 0.1) << "N = " << N;
@@ -76,13 +77,14 @@ TEST(Profiles, DerivativesMatchFiniteDifferences) {
     EXPECT_NEAR(profile_point(profile, 0, tf).sd, 0, 1e-15);
     EXPECT_NEAR(profile_point(profile, tf, tf).sd, 0, 1e-15);
     for (double t : {0.1, 0.37, 0.8, 1.0, 1.3, 1.77}) {
-      const ProfilePoint a = profile_point(profile, t - d, tf), b = profile_point(profile, t + d, tf),
-                         c = profile_point(profile, t, tf);
+      const ProfilePoint a = profile_point(profile, t - d, tf),
+                         b = profile_point(profile, t + d, tf), c = profile_point(profile, t, tf);
       EXPECT_NEAR((b.s - a.s) / (2 * d), c.sd, 1e-8) << to_string(profile.kind) << " t = " << t;
       EXPECT_NEAR((b.sd - a.sd) / (2 * d), c.sdd, 1e-6) << to_string(profile.kind) << " t = " << t;
     }
   }
-  EXPECT_THROW(profile_point(Profile{ProfileKind::trapezoid, 1.5}, 0.1, 2.0), std::invalid_argument);
+  EXPECT_THROW(profile_point(Profile{ProfileKind::trapezoid, 1.5}, 0.1, 2.0),
+               std::invalid_argument);
 }
 
 TEST(Paths, DerivativesMatchFiniteDifferences) {
@@ -162,12 +164,15 @@ TEST(Chords, FastFamilyReproducesTheThesisAndScalesWithTheDuration) {
   const double radii[] = {0.209307, 0.267426, 0.325544, 0.383663, 0.441781, 0.4999};
   const double kappa[] = {0.615, 0.562, 0.449, 0.335, 0.219, 0.046};
   for (int c = 0; c < 6; ++c) {
-    const EnergyReport slow = energy(chord(radii[c], 9.0, 2000)), fast = energy(chord(radii[c], 0.1, 2000));
+    const EnergyReport slow = energy(chord(radii[c], 9.0, 2000)),
+                       fast = energy(chord(radii[c], 0.1, 2000));
     EXPECT_NEAR(fast.kappa_r_mean, kappa[c], 5e-4) << "r = " << radii[c];
     EXPECT_NEAR(fast.kappa_r_mean, slow.kappa_r_mean, 1e-12) << "r = " << radii[c];
     EXPECT_NEAR(fast.kappa_a_r_mean, slow.kappa_a_r_mean, 1e-12) << "r = " << radii[c];
-    EXPECT_NEAR(fast.omega_mean, 90 * slow.omega_mean, 1e-10 * fast.omega_mean) << "r = " << radii[c];
-    EXPECT_NEAR(fast.alpha_mean, 8100 * slow.alpha_mean, 1e-9 * fast.alpha_mean) << "r = " << radii[c];
+    EXPECT_NEAR(fast.omega_mean, 90 * slow.omega_mean, 1e-10 * fast.omega_mean)
+        << "r = " << radii[c];
+    EXPECT_NEAR(fast.alpha_mean, 8100 * slow.alpha_mean, 1e-9 * fast.alpha_mean)
+        << "r = " << radii[c];
     EXPECT_MATRIX_NEAR(fast.E_static_joint, slow.E_static_joint, 1e-9);
     EXPECT_MATRIX_NEAR(fast.E_inertial_joint, 8100 * slow.E_inertial_joint, 1e-9);
     // Rest to rest: the signed work is ΔV, the same at both speeds (ΔT = 0).
@@ -208,7 +213,8 @@ TEST(Energy, PowerModelsAgreeWherePowerIsNonNegative) {
   EXPECT_MATRIX_NEAR(a.E_joint, p.E_joint, 1e-15);
   // And in general abs >= positive >= signed, abs = 2 positive - signed.
   const Trajectory real = chord(0.3, 1.0, 100);
-  const EnergyReport ra = energy(real, {PowerModel::abs}), rs = energy(real, {PowerModel::signed_power}),
+  const EnergyReport ra = energy(real, {PowerModel::abs}),
+                     rs = energy(real, {PowerModel::signed_power}),
                      rp = energy(real, {PowerModel::positive});
   EXPECT_GE(ra.E, rp.E);
   EXPECT_GE(rp.E, rs.E);
@@ -216,7 +222,8 @@ TEST(Energy, PowerModelsAgreeWherePowerIsNonNegative) {
 }
 
 TEST(Energy, SlowMotionIsGravityDominatedFastInertiaDominated) {
-  const EnergyReport slow = energy(chord(0.325544, 9.0, 2000)), fast = energy(chord(0.325544, 0.1, 2000));
+  const EnergyReport slow = energy(chord(0.325544, 9.0, 2000)),
+                     fast = energy(chord(0.325544, 0.1, 2000));
   EXPECT_GT(slow.rms_static_torque.norm(), 10 * slow.rms_inertial_torque.norm());
   EXPECT_GT(fast.rms_inertial_torque.norm(), fast.rms_static_torque.norm());
   // ω̄ scales with 1/tf, ᾱ with 1/tf² for the same path and profile.
@@ -262,7 +269,8 @@ TEST(Trajectory, Errors) {
   expect_error([&] { trajectory(model, *kernels, motion); }, "t = ");
   // Starting outside the outer circle: unreachable at the first sample.
   motion.path = segment(Eigen::Vector2d(0.6, 0.0), Eigen::Vector2d(0.3, 0.1));
-  expect_error([&] { trajectory(model, *kernels, motion); }, "t = 0 s, point (0.6, 0): unreachable");
+  expect_error([&] { trajectory(model, *kernels, motion); },
+               "t = 0 s, point (0.6, 0): unreachable");
   // Through the base (r = 0, q2 = pi): singular.
   motion.path = segment(Eigen::Vector2d(-0.2, 0.0), Eigen::Vector2d(0.2, 0.0));
   expect_error([&] { trajectory(model, *kernels, motion); }, "singular");
@@ -288,14 +296,16 @@ TEST(Trajectory, BranchFlipIsAnError) {
 /// Central differences of the rows of `x` sampled with step h, against `dx`, at the interior
 /// samples except those within one sample of an index in `kinks` (where the second derivative
 /// jumps and the difference is only first-order accurate).
-void expect_rates_match_differences(const Eigen::MatrixXd& x, const Eigen::MatrixXd& dx, double h, double tolerance,
-                                    const std::vector<int>& kinks, const std::string& what) {
+void expect_rates_match_differences(const Eigen::MatrixXd& x, const Eigen::MatrixXd& dx, double h,
+                                    double tolerance, const std::vector<int>& kinks,
+                                    const std::string& what) {
   double worst = 0;
   for (Eigen::Index i = 1; i + 1 < x.cols(); ++i) {
     bool near_kink = false;
     for (int k : kinks) near_kink = near_kink || std::abs(i - k) <= 1;
     if (near_kink) continue;
-    worst = std::max(worst, ((x.col(i + 1) - x.col(i - 1)) / (2 * h) - dx.col(i)).cwiseAbs().maxCoeff());
+    worst = std::max(worst,
+                     ((x.col(i + 1) - x.col(i - 1)) / (2 * h) - dx.col(i)).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, tolerance) << what;
 }
@@ -317,12 +327,14 @@ TEST(Trajectory, EveryPathAndProfileAgreesWithFiniteDifferencesAndTheWorkEnergyB
   sine.amplitude = 0.04;
   const Path line = segment(Eigen::Vector2d(0.35, 0.05), Eigen::Vector2d(0.15, 0.3));
   const Path arc = arc_path(Eigen::Vector2d(0.35, 0.05), Eigen::Vector2d(0.25, 0.1), 1.5);
-  const Profile cycloidal{ProfileKind::cycloidal}, quintic{ProfileKind::quintic}, trapezoidal{ProfileKind::trapezoid, 0.25};
+  const Profile cycloidal{ProfileKind::cycloidal}, quintic{ProfileKind::quintic},
+      trapezoidal{ProfileKind::trapezoid, 0.25};
   const int N = 2000;
   const double tf = 1.0, h = tf / N;
   TrajectoryOptions options;
   options.branch = "elbow-down";
-  for (const ProfiledPath& c : {ProfiledPath{"line, trapezoid", line, trapezoidal}, ProfiledPath{"arc, quintic", arc, quintic},
+  for (const ProfiledPath& c : {ProfiledPath{"line, trapezoid", line, trapezoidal},
+                                ProfiledPath{"arc, quintic", arc, quintic},
                                 ProfiledPath{"halfsine, trapezoid", sine, trapezoidal},
                                 ProfiledPath{"halfsine, cycloidal", sine, cycloidal}}) {
     Motion motion;
@@ -334,7 +346,8 @@ TEST(Trajectory, EveryPathAndProfileAgreesWithFiniteDifferencesAndTheWorkEnergyB
     expect_rates_match_differences(tr.q, tr.qd, h, 1e-5, kinks, c.name + ": qd");
     expect_rates_match_differences(tr.qd, tr.qdd, h, 1e-3, kinks, c.name + ": qdd");
     expect_rates_match_differences(tr.u, tr.ud, h, 1e-6, kinks, c.name + ": ud");
-    for (int i = 0; i <= N; i += 100) EXPECT_MATRIX_NEAR(kernels->position(tr.q.col(i)).head(2), tr.u.col(i), 1e-12);
+    for (int i = 0; i <= N; i += 100)
+      EXPECT_MATRIX_NEAR(kernels->position(tr.q.col(i)).head(2), tr.u.col(i), 1e-12);
     const Eigen::VectorXd end = c.path.kind == PathKind::arc ? path_point(c.path, 1).u : c.path.to;
     EXPECT_MATRIX_NEAR(tr.u.col(N), end, 1e-12);
     // Work of each torque part, by the trapezoid rule on g·q̇ (continuous) and τ_inertial·q̇.
@@ -349,7 +362,9 @@ TEST(Trajectory, EveryPathAndProfileAgreesWithFiniteDifferencesAndTheWorkEnergyB
     // h/2 times the jump; elsewhere it is smooth.
     double jumps = 0;
     for (int k : kinks) jumps += std::abs(inertial_power[k + 1] - inertial_power[k - 1]);
-    EXPECT_NEAR(trapezoid(inertial_power, h), 0, 1e-5 * trapezoid(inertial_power.cwiseAbs(), h) + h * jumps) << c.name;
+    EXPECT_NEAR(trapezoid(inertial_power, h), 0,
+                1e-5 * trapezoid(inertial_power.cwiseAbs(), h) + h * jumps)
+        << c.name;
     EXPECT_NEAR(tr.kinetic_start, 0, 1e-20) << c.name;
     EXPECT_NEAR(tr.kinetic_end, 0, 1e-20) << c.name;
   }
@@ -366,7 +381,8 @@ TEST(Trajectory, EveryPathAndProfileAgreesWithFiniteDifferencesAndTheWorkEnergyB
   arch.path = sine;
   const Trajectory ta = trajectory(model, *kernels, arch, options);
   const Eigen::Vector2d chord = sine.to - sine.from, middle = (sine.from + sine.to) / 2;
-  EXPECT_MATRIX_NEAR(ta.u.col(N / 2), middle + 0.04 * Eigen::Vector2d(-chord[1], chord[0]) / chord.norm(), 1e-14);
+  EXPECT_MATRIX_NEAR(ta.u.col(N / 2),
+                     middle + 0.04 * Eigen::Vector2d(-chord[1], chord[0]) / chord.norm(), 1e-14);
 }
 
 TEST(Trajectory, ResultsDoNotDependOnTheThreadCount) {
@@ -384,9 +400,12 @@ TEST(Trajectory, ResultsDoNotDependOnTheThreadCount) {
   for (int threads : {2, 3}) {
     options.threads = threads;
     const Trajectory many = trajectory(model, *kernels, motion, options);
-    EXPECT_TRUE(same(one.q, many.q) && same(one.qd, many.qd) && same(one.qdd, many.qdd)) << threads << " threads";
-    EXPECT_TRUE(same(one.tau, many.tau) && same(one.tau_static, many.tau_static)) << threads << " threads";
-    EXPECT_TRUE(same(one.kappa_r, many.kappa_r) && same(one.kappa_a_r, many.kappa_a_r)) << threads << " threads";
+    EXPECT_TRUE(same(one.q, many.q) && same(one.qd, many.qd) && same(one.qdd, many.qdd))
+        << threads << " threads";
+    EXPECT_TRUE(same(one.tau, many.tau) && same(one.tau_static, many.tau_static))
+        << threads << " threads";
+    EXPECT_TRUE(same(one.kappa_r, many.kappa_r) && same(one.kappa_a_r, many.kappa_a_r))
+        << threads << " threads";
   }
 }
 
@@ -445,7 +464,8 @@ TEST(Puma3, VerticalPlaneWithReducedJoints) {
   options.q = Eigen::Vector3d(0, 0.3, 0.4);
   const Eigen::VectorXd start = kernels->position(options.q);
   Motion motion;
-  motion.path = segment(Eigen::Vector2d(start[0], start[2]), Eigen::Vector2d(start[0] - 0.1, start[2] + 0.1));
+  motion.path =
+      segment(Eigen::Vector2d(start[0], start[2]), Eigen::Vector2d(start[0] - 0.1, start[2] + 0.1));
   motion.samples = 100;
   const Trajectory tr = trajectory(model, *kernels, motion, options);
   EXPECT_EQ(tr.q.rows(), 2);

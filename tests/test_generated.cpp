@@ -50,7 +50,8 @@ TEST_P(Generated, MatchesNumericReferenceAtRandomStates) {
     EXPECT_MATRIX_NEAR(generated->C(q, qd), numeric->C(q, qd), kTol);
     EXPECT_MATRIX_NEAR(generated->g(q), numeric->g(q), kTol);
     EXPECT_MATRIX_NEAR(generated->tau(q, qd, qdd), numeric->tau(q, qd, qdd), kTol);
-    EXPECT_NEAR(generated->T(q, qd), numeric->T(q, qd), kTol * std::max(1.0, std::abs(numeric->T(q, qd))));
+    EXPECT_NEAR(generated->T(q, qd), numeric->T(q, qd),
+                kTol * std::max(1.0, std::abs(numeric->T(q, qd))));
     EXPECT_NEAR(generated->V(q), numeric->V(q), kTol * std::max(1.0, std::abs(numeric->V(q))));
     if (HasFailure()) return;
   }
@@ -150,7 +151,8 @@ TEST(GeneratedPuma560, KnownValues) {
 // docs/methods.md §2: the thesis's PUMA (first three joints).
 TEST(GeneratedPuma3, EndPointAndJacobianDeterminant) {
   const auto k = make_kernels(load_model(test::robot_path("puma3")), "generated");
-  EXPECT_MATRIX_NEAR(k->position(Eigen::Vector3d::Zero()), Eigen::Vector3d(0.864, 0.14909, 0.68072), 1e-12);
+  EXPECT_MATRIX_NEAR(k->position(Eigen::Vector3d::Zero()), Eigen::Vector3d(0.864, 0.14909, 0.68072),
+                     1e-12);
   test::RandomStates rs(11);
   for (int s = 0; s < kStates; ++s) {
     const Eigen::VectorXd q = rs.vector(3);

@@ -73,8 +73,9 @@ std::string read(const fs::path& path) {
 // (raw entry points with p = nullptr, and the Eigen wrappers).
 TEST(GeneratedStandalone, GenerateOutputCompilesWithOnlyEigen) {
   const fs::path dir = temp_dir("dhgen-standalone-");
-  const ProcessResult generated = run_process(
-      {DHGEN_BINARY, "generate", test::robot_path("planar2r"), "-o", (dir / "out").string(), "--quiet"});
+  const ProcessResult generated =
+      run_process({DHGEN_BINARY, "generate", test::robot_path("planar2r"), "-o",
+                   (dir / "out").string(), "--quiet"});
   ASSERT_TRUE(generated.ok());
   EXPECT_FALSE(fs::exists(dir / "out" / "planar2r" / "kernel_abi.h"));  // not needed
   std::ofstream(dir / "main.cpp") << R"(#include <cstdio>
@@ -97,11 +98,11 @@ int main() {
   ProcessOptions options;
   options.log = dir / "compile.log";
   options.timeout_seconds = 300;
-  const ProcessResult compiled =
-      run_process({compiler->string(), "-std=c++17", "-O1", "-I/usr/include/eigen3",
-                   "-I" + (dir / "out").string(), (dir / "main.cpp").string(),
-                   (dir / "out" / "planar2r" / "planar2r.cpp").string(), "-o", (dir / "a.out").string()},
-                  options);
+  const ProcessResult compiled = run_process(
+      {compiler->string(), "-std=c++17", "-O1", "-I/usr/include/eigen3",
+       "-I" + (dir / "out").string(), (dir / "main.cpp").string(),
+       (dir / "out" / "planar2r" / "planar2r.cpp").string(), "-o", (dir / "a.out").string()},
+      options);
   ASSERT_TRUE(compiled.ok()) << read(dir / "compile.log");
   options.log = dir / "run.log";
   ASSERT_TRUE(run_process({(dir / "a.out").string()}, options).ok());

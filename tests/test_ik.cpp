@@ -52,8 +52,8 @@ VectorXd random_within(RandomStates& rs, const JointLimits& limits) {
   VectorXd q(v.size());
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     const bool finite = std::isfinite(limits.lower[i]) && std::isfinite(limits.upper[i]);
-    q[i] = finite ? limits.lower[i] + (v[i] + 1) / 2 * (limits.upper[i] - limits.lower[i])
-                  : pi * v[i];
+    q[i] =
+        finite ? limits.lower[i] + (v[i] + 1) / 2 * (limits.upper[i] - limits.lower[i]) : pi * v[i];
   }
   return q;
 }
@@ -203,9 +203,10 @@ Puma3Branch puma3_branch_of(const Kernels& k, const VectorXd& q) {
 
 TEST(IkPuma3, TheThesisPoseIsLeftArm) {
   const Robot robot("puma3");
-  EXPECT_EQ(to_string(puma3_branch_of(*robot.kernels, VectorXd::Zero(3))), std::string("left-down"));
-  const IkSolution sol = ik_puma3(robot.numeric, Vector3d(0.864, 0.14909, 0.68072),
-                                  Puma3Branch::left_down);
+  EXPECT_EQ(to_string(puma3_branch_of(*robot.kernels, VectorXd::Zero(3))),
+            std::string("left-down"));
+  const IkSolution sol =
+      ik_puma3(robot.numeric, Vector3d(0.864, 0.14909, 0.68072), Puma3Branch::left_down);
   EXPECT_LE(angle_distance(sol.q, VectorXd::Zero(3)), 1e-9) << sol.q.transpose();
 }
 
@@ -362,14 +363,14 @@ TEST(IkNumeric, AgreesWithTheClosedFormsFromANearbyStart) {
     // one finds it. (Close to a boundary the branches meet, and a start 0.01 rad away may be
     // nearer the other one.)
     if (closed2.min_singular_value > 5e-3) {
-      const IkSolution dls = ik_numeric(*planar.kernels, planar.model.task, x2,
-                                        closed2.q + rs.vector(2, 0.01));
+      const IkSolution dls =
+          ik_numeric(*planar.kernels, planar.model.task, x2, closed2.q + rs.vector(2, 0.01));
       EXPECT_LE(angle_distance(dls.q, closed2.q), 1e-9) << dls.q.transpose();
       ++checked2;
     }
     if (closed3.min_singular_value > 5e-3) {
-      const IkSolution dls = ik_numeric(*puma.kernels, puma.model.task, x3,
-                                        closed3.q + rs.vector(3, 0.01));
+      const IkSolution dls =
+          ik_numeric(*puma.kernels, puma.model.task, x3, closed3.q + rs.vector(3, 0.01));
       EXPECT_LE(angle_distance(dls.q, closed3.q), 1e-9) << dls.q.transpose();
       ++checked3;
     }
@@ -436,8 +437,8 @@ TEST(IkNumeric, UnreachableTargetsReportTheBestResidual) {
 TEST(IkNumeric, ReachesPuma560TargetsThatUsedToStallAtAJointLimit) {
   const Robot robot("puma560");
   const JointLimits limits = joint_limits(robot.model);
-  const Vector3d points[] = {{0.5, 0.1, 0.3}, {0.4, 0.1, 0.5}, {0.3, 0.3, 0.3},
-                             {0.4, 0.2, 0.2}, {0.6, -0.15, 0.1}};
+  const Vector3d points[] = {
+      {0.5, 0.1, 0.3}, {0.4, 0.1, 0.5}, {0.3, 0.3, 0.3}, {0.4, 0.2, 0.2}, {0.6, -0.15, 0.1}};
   for (const Vector3d& x : points) {
     SCOPED_TRACE("target " + std::to_string(x.x()) + ", " + std::to_string(x.y()) + ", " +
                  std::to_string(x.z()));
@@ -545,7 +546,8 @@ TEST(IkSolve, MalformedInputGivesTheDocumentedErrors) {
   EXPECT_PRED2(contains, message([&] {
                  ik_solve(panda.model, *panda.kernels, Vector3d(0.4, 0.2, 0.5), "left-up");
                }),
-               "the PUMA first-three-joint closed form does not fit model 'panda' (expected standard DH); use "
+               "the PUMA first-three-joint closed form does not fit model 'panda' (expected "
+               "standard DH); use "
                "the numeric branch");
   EXPECT_PRED2(contains, message([&] {
                  ik_solve(robot.model, *robot.kernels, Vector2d(0.1, 0.2), "numeric",

@@ -148,8 +148,8 @@ std::string error_of(F f) {
 template <class F>
 void expect_error(F f, const std::string& text) {
   const std::string message = error_of(f);
-  EXPECT_NE(message.find(text), std::string::npos) << "expected an error saying '" << text
-                                                   << "', got: " << message;
+  EXPECT_NE(message.find(text), std::string::npos)
+      << "expected an error saying '" << text << "', got: " << message;
 }
 
 /// Writes an executable shell script to `path`: a stand-in for the compiler.
@@ -238,8 +238,7 @@ TEST_F(Jit, UnbundledModelIsCompiledAndMatchesTheNumericReference) {
   ASSERT_EQ(build_id.size(), 64u);
   EXPECT_EQ(entry.filename(), "arm3-" + arm3.sha256.substr(0, 16) + "-" + generator_version() +
                                   "-" + build_id.substr(0, 16));
-  for (const char* file : {"arm3.hpp", "arm3.cpp", "build_id.cpp", "manifest",
-                           "compile.log"})
+  for (const char* file : {"arm3.hpp", "arm3.cpp", "build_id.cpp", "manifest", "compile.log"})
     EXPECT_TRUE(fs::is_regular_file(entry / file)) << file;
   // The entry holds what this generator emits for the model, and records this build.
   const Generated g = generate(arm3);
@@ -497,8 +496,9 @@ TEST_F(Jit, CompilerLogInAnErrorIsCapped) {
   EXPECT_NE(loud.find("xxxxxxxx"), std::string::npos);
 
   // Many short lines: the last 20.
-  write_script(root / "chatty-c++", "i=1\nwhile [ $i -le 100 ]; do echo \"line $i\"; i=$((i+1)); "
-                                    "done\nexit 1\n");
+  write_script(root / "chatty-c++",
+               "i=1\nwhile [ $i -le 100 ]; do echo \"line $i\"; i=$((i+1)); "
+               "done\nexit 1\n");
   ::setenv("CXX", (root / "chatty-c++").c_str(), 1);
   const std::string chatty = error_of([] { make_kernels(arm3, "generated"); });
   EXPECT_NE(chatty.find("\nline 81\n"), std::string::npos) << chatty;

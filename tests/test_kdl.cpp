@@ -4,17 +4,15 @@
 // J̇ = dJ/dt, g = dV/dq, Ṁ = C + Cᵀ), tau = M qdd + C qd + g, and a standard-DH arm
 // against the same arm written in modified DH. Last, KDL against the numeric reference on
 // every bundled model.
-#include "kdl_backend.hpp"
-
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
 
+#include "allocation_counter.hpp"
+#include "kdl_backend.hpp"
 #include "numeric_reference.hpp"
 #include "support.hpp"
-
-#include "allocation_counter.hpp"
 
 namespace dhgen {
 namespace {
@@ -33,8 +31,8 @@ NumericModel planar2r() {
   const double a = 0.25, m = 1.0;
   const Eigen::Matrix3d I = Eigen::Vector3d(0.0, m * a * a / 12, m * a * a / 12).asDiagonal();
   const Eigen::Vector3d com(-a / 2, 0.0, 0.0);
-  NumericModel model{"planar2r", Convention::standard, Eigen::Vector3d(0.0, -9.81, 0.0),
-                     {0, 1}, {}, 2};
+  NumericModel model{"planar2r", Convention::standard, Eigen::Vector3d(0.0, -9.81, 0.0), {0, 1}, {},
+                     2};
   model.links = {revolute_link(a, 0, 0, 0, m, com, I), revolute_link(a, 0, 0, 0, m, com, I)};
   return model;
 }
@@ -45,13 +43,17 @@ NumericModel puma560() {
   const double d[] = {0, 0, 0.15005, 0.4318, 0, 0};
   const double alpha[] = {pi / 2, 0, -pi / 2, pi / 2, -pi / 2, 0};
   const double mass[] = {0, 17.4, 4.8, 0.82, 0.34, 0.09};
-  const double com[][3] = {{0, 0, 0},          {-0.3638, 0.006, 0.2275}, {-0.0203, -0.0141, 0.070},
-                           {0, 0.019, 0},      {0, 0, 0},                {0, 0, 0.032}};
-  const double inertia[][3] = {{0, 0.35, 0},         {0.13, 0.524, 0.539},
-                               {0.066, 0.086, 0.0125}, {1.8e-3, 1.3e-3, 1.8e-3},
-                               {0.3e-3, 0.4e-3, 0.3e-3}, {0.15e-3, 0.15e-3, 0.04e-3}};
-  NumericModel model{"puma560", Convention::standard, Eigen::Vector3d(0, 0, -9.81),
-                     {0, 1, 2}, {}, 6};
+  const double com[][3] = {
+      {0, 0, 0},    {-0.3638, 0.006, 0.2275}, {-0.0203, -0.0141, 0.070}, {0, 0.019, 0}, {0, 0, 0},
+      {0, 0, 0.032}};
+  const double inertia[][3] = {{0, 0.35, 0},
+                               {0.13, 0.524, 0.539},
+                               {0.066, 0.086, 0.0125},
+                               {1.8e-3, 1.3e-3, 1.8e-3},
+                               {0.3e-3, 0.4e-3, 0.3e-3},
+                               {0.15e-3, 0.15e-3, 0.04e-3}};
+  NumericModel model{"puma560", Convention::standard, Eigen::Vector3d(0, 0, -9.81), {0, 1, 2}, {},
+                     6};
   for (int i = 0; i < 6; ++i)
     model.links.push_back(revolute_link(
         a[i], alpha[i], d[i], 0.0, mass[i], Eigen::Vector3d(com[i][0], com[i][1], com[i][2]),
@@ -71,11 +73,18 @@ Eigen::Matrix3d full_inertia(double scale) {
 /// Every row kind: joint offsets, a prismatic row, a fixed row with mass, general twists,
 /// a gravity off the axes and a two-row task.
 NumericModel mixed_arm() {
-  NumericModel model{"mixed", Convention::standard, Eigen::Vector3d(0.3, -1.2, -9.7),
-                     {0, 2}, {}, 4};
+  NumericModel model{"mixed", Convention::standard, Eigen::Vector3d(0.3, -1.2, -9.7), {0, 2}, {},
+                     4};
   model.links = {
       {JointType::revolute, 0.1, pi / 2, 0.3, 0.2, 2.0, {0.02, -0.1, 0.03}, full_inertia(0.01)},
-      {JointType::prismatic, 0.05, -pi / 2, 0.4, pi / 2, 1.5, {0.0, 0.05, -0.2}, full_inertia(0.02)},
+      {JointType::prismatic,
+       0.05,
+       -pi / 2,
+       0.4,
+       pi / 2,
+       1.5,
+       {0.0, 0.05, -0.2},
+       full_inertia(0.02)},
       {JointType::revolute, 0.3, 0.3, 0.05, -0.1, 1.2, {-0.15, 0.01, 0.02}, full_inertia(0.005)},
       {JointType::fixed, 0.02, pi / 2, 0.1, 0.3, 0.5, {0.01, 0.0, -0.03}, full_inertia(0.001)},
       {JointType::revolute, 0.0, -pi / 2, 0.12, 0.0, 0.3, {0.0, 0.02, 0.04}, full_inertia(0.0005)},
@@ -249,9 +258,7 @@ TEST(KdlBackend, DynamicsIdentities) {
     const KdlKernels kdl(model);
     const int n = model.dof;
     const auto M = [&](const Eigen::VectorXd& q) { return kdl.M(q); };
-    const auto V = [&](const Eigen::VectorXd& q) {
-      return Eigen::VectorXd::Constant(1, kdl.V(q));
-    };
+    const auto V = [&](const Eigen::VectorXd& q) { return Eigen::VectorXd::Constant(1, kdl.V(q)); };
     for (int s = 0; s < 20; ++s) {
       const Eigen::VectorXd q = states.vector(n), qd = states.vector(n), qdd = states.vector(n);
       const Eigen::MatrixXd Mq = kdl.M(q), C = kdl.C(q, qd);

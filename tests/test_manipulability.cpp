@@ -6,8 +6,6 @@
 //
 // Configurations for the thesis's points come from the closed forms written out here (the 2R
 // of docs/methods.md §3, and the PUMA wrist centre as a 2R in the arm's vertical plane).
-#include "manipulability.hpp"
-
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -22,6 +20,7 @@
 
 #include "backends.hpp"
 #include "ik.hpp"
+#include "manipulability.hpp"
 #include "model.hpp"
 #include "support.hpp"
 
@@ -103,7 +102,9 @@ TEST(Manipulability, Planar2rCheckPointBothBranches) {
 TEST(Manipulability, DciExtremesOfPlanar2r) {
   const Model model = robot("planar2r");
   const auto kernels = make_kernels(model, "generated");
-  const auto dci = [&](double q2) { return dynamic_conditioning_index(kernels->M(Eigen::Vector2d(0.4, q2))); };
+  const auto dci = [&](double q2) {
+    return dynamic_conditioning_index(kernels->M(Eigen::Vector2d(0.4, q2)));
+  };
   expect_printed(dci(0.0), "0.00667318", "mu at q2 = 0");
   expect_printed(dci(pi), "0.00016276", "mu at q2 = pi");
   for (int i = 1; i < 100; ++i) {
@@ -116,7 +117,9 @@ TEST(Manipulability, DciExtremesOfPlanar2r) {
 /// The q2 in (0, pi) of the largest κ_r of the 2R at q1, and that κ_r: a scan, then
 /// golden-section refinement.
 std::pair<double, double> best_kappa_r(const Kernels& kernels, double q1) {
-  const auto kappa_r = [&](double q2) { return conditioning(kernels.J(Eigen::Vector2d(q1, q2))).kappa_r; };
+  const auto kappa_r = [&](double q2) {
+    return conditioning(kernels.J(Eigen::Vector2d(q1, q2))).kappa_r;
+  };
   double best = 0.01;
   for (double q2 = 0.01; q2 < pi; q2 += 0.01)
     if (kappa_r(q2) > kappa_r(best)) best = q2;
@@ -153,7 +156,8 @@ double num(const std::string& s) { return std::stod(s); }
 /// rounded (0.093648 for 0.0936477), so the grid is rebuilt from its printed ends.
 double grid(const std::vector<Row>& rows, std::size_t i) {
   const double first = num(rows.front()[0]), last = num(rows.back()[0]);
-  const double x = first + (last - first) * static_cast<double>(i) / static_cast<double>(rows.size() - 1);
+  const double x =
+      first + (last - first) * static_cast<double>(i) / static_cast<double>(rows.size() - 1);
   expect_printed(x, rows[i][0], "grid point");
   return x;
 }
@@ -226,7 +230,8 @@ TEST(ThesisTables, Planar2rVelocityAndAccelerationEllipses) {
   expect_printed(pi - 1.8088, "1.33279", "thesis psi_car at r = 0.34996");
   expect_printed(pi - 1.5748, "1.56679", "thesis psi_car at r = 0.4999");
   EXPECT_NEAR(manipulability(*kernels, q_of(0.25, false), s).velocity.angles(0), pi / 3, 1e-12);
-  expect_planar_rows(*kernels, s, planar2r_velocity_rows, q_of, velocity_of, {"0.2500", "0.34996", "0.4999"});
+  expect_planar_rows(*kernels, s, planar2r_velocity_rows, q_of, velocity_of,
+                     {"0.2500", "0.34996", "0.4999"});
   expect_planar_rows(*kernels, s, planar2r_acceleration_rows, q_of, acceleration_of);
 }
 
@@ -289,10 +294,12 @@ TEST(ThesisTables, Puma3HorizontalPlaneEllipsoids) {
       ASSERT_LT((kernels->position(q) - p).norm(), 1e-12);
       const Manipulability r = manipulability(*kernels, q, s);
       const std::string where = "x = " + row[0] + (down ? " left-down" : " left-up");
-      for (int i = 0; i < 3; ++i) expect_printed(r.velocity.semi_axes(i), row[1 + i], where + " semi-axis");
+      for (int i = 0; i < 3; ++i)
+        expect_printed(r.velocity.semi_axes(i), row[1 + i], where + " semi-axis");
       expect_printed(r.velocity.angles(0), row[4], where + " psi_x");
       expect_printed(r.velocity.angles(1), row[5], where + " psi_y");
-      expect_printed(down ? r.velocity.angles(2) : pi - r.velocity.angles(2), row[6], where + " psi_z");
+      expect_printed(down ? r.velocity.angles(2) : pi - r.velocity.angles(2), row[6],
+                     where + " psi_z");
     }
   }
 }
@@ -305,8 +312,9 @@ TEST(ThesisTables, RowsAreTheNamedIkBranches) {
   for (std::size_t i = 0; i < planar2r_velocity_rows.size(); ++i) {
     const double r = grid(planar2r_velocity_rows, i);
     for (bool cab : {true, false})
-      EXPECT_MATRIX_NEAR(ik_solve(planar, *k2, Eigen::Vector2d(r, 0), cab ? "elbow-down" : "elbow-up").q,
-                         planar2r_q(r, 0, cab), 1e-9);
+      EXPECT_MATRIX_NEAR(
+          ik_solve(planar, *k2, Eigen::Vector2d(r, 0), cab ? "elbow-down" : "elbow-up").q,
+          planar2r_q(r, 0, cab), 1e-9);
   }
   for (std::size_t i = 0; i < puma3_horizontal_rows.size(); ++i) {
     const Eigen::Vector3d horizontal(grid(puma3_horizontal_rows, i), 0, 0.6604),
@@ -351,7 +359,9 @@ TEST(Procedures, EigenAndSamplingAgreeToTheSamplingResolution) {
     const auto kernels = make_kernels(model, "generated");
     const Selection s = make_selection(model);
     const int n = static_cast<int>(s.rows.size());
-    const int used = samples > 0 ? samples : n == 2 ? default_circle_samples : default_sphere_samples;
+    const int used = samples > 0 ? samples
+                     : n == 2    ? default_circle_samples
+                                 : default_sphere_samples;
     ManipulabilityOptions options;
     options.samples = samples;
     for (int t = 0; t < 20; ++t) {
@@ -363,9 +373,13 @@ TEST(Procedures, EigenAndSamplingAgreeToTheSamplingResolution) {
   // At the thesis's resolution the planar 2R agrees to better than its 2e-5 (docs/methods.md §6).
   const Model model = robot("planar2r");
   const auto kernels = make_kernels(model, "generated");
-  const Manipulability r = manipulability(*kernels, planar2r_q(0.25, 0, true), make_selection(model));
-  EXPECT_LT(((r.acceleration_sampled - r.acceleration.semi_axes).array() / r.acceleration.semi_axes.array())
-                .abs().maxCoeff(), 2e-5);
+  const Manipulability r =
+      manipulability(*kernels, planar2r_q(0.25, 0, true), make_selection(model));
+  EXPECT_LT(((r.acceleration_sampled - r.acceleration.semi_axes).array() /
+             r.acceleration.semi_axes.array())
+                .abs()
+                .maxCoeff(),
+            2e-5);
 }
 
 TEST(Procedures, SamplingCoversNonSquareMapsThroughTaskDirections) {
@@ -405,7 +419,8 @@ TEST(Procedures, SamplingCoversNonSquareMapsThroughTaskDirections) {
       for (const auto& [e, sampled] : {std::pair{r.velocity, r.velocity_sampled},
                                        std::pair{r.acceleration, r.acceleration_sampled}}) {
         const VectorXd relative = ((sampled - e.semi_axes).array() / e.semi_axes.array()).abs();
-        EXPECT_LT(relative(0), 2e-4) << "major: eigen " << e.semi_axes(0) << ", sampled " << sampled(0);
+        EXPECT_LT(relative(0), 2e-4)
+            << "major: eigen " << e.semi_axes(0) << ", sampled " << sampled(0);
         if (e.kappa_r < 0.15) continue;
         ++well_conditioned;
         EXPECT_LT(relative.maxCoeff(), 1e-3)
@@ -439,8 +454,10 @@ TEST(Procedures, SemiAxesAreSingularValuesAndSolveTheShapeEquations) {
       // Semi-axes: the square roots of the eigenvalues of J Jᵀ, largest first.
       const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(J * J.transpose());
       EXPECT_MATRIX_NEAR(r.velocity.semi_axes, eig.eigenvalues().reverse().cwiseSqrt(), 1e-10);
-      EXPECT_MATRIX_NEAR(r.velocity.semi_axes, Eigen::JacobiSVD<MatrixXd>(J).singularValues(), 1e-12);
-      EXPECT_NEAR(r.kinematic.w, std::sqrt((J * J.transpose()).determinant()), 1e-10 * r.kinematic.w + 1e-14);
+      EXPECT_MATRIX_NEAR(r.velocity.semi_axes, Eigen::JacobiSVD<MatrixXd>(J).singularValues(),
+                         1e-12);
+      EXPECT_NEAR(r.kinematic.w, std::sqrt((J * J.transpose()).determinant()),
+                  1e-10 * r.kinematic.w + 1e-14);
       // The tips s_i e_i lie on u̇ᵀ A u̇ = 1 and ũᵀ B ũ = 1; the axes are orthonormal.
       const MatrixXd A = velocity_shape(J), B = acceleration_shape(J, M);
       for (int i = 0; i < J.rows(); ++i) {
@@ -449,24 +466,29 @@ TEST(Procedures, SemiAxesAreSingularValuesAndSolveTheShapeEquations) {
         EXPECT_NEAR(u.dot(A * u), 1.0, 1e-8) << name;
         EXPECT_NEAR(a.dot(B * a), 1.0, 1e-8) << name;
       }
-      EXPECT_MATRIX_NEAR(r.velocity.axes.transpose() * r.velocity.axes, MatrixXd::Identity(J.rows(), J.rows()), 1e-12);
+      EXPECT_MATRIX_NEAR(r.velocity.axes.transpose() * r.velocity.axes,
+                         MatrixXd::Identity(J.rows(), J.rows()), 1e-12);
       if (J.rows() == J.cols()) EXPECT_MATRIX_NEAR(acceleration_shape_square(J, M), B, 1e-8);
       // κ of A = (J Jᵀ)^-1 by its definition ‖A‖‖A^-1‖.
       const Eigen::JacobiSVD<MatrixXd> svdA(A);
       ASSERT_TRUE(r.kinematic.kappa_2 && r.kinematic.kappa_F);
-      EXPECT_NEAR(*r.kinematic.kappa_2, svdA.singularValues()(0) / svdA.singularValues().tail(1)(0), 1e-7 * *r.kinematic.kappa_2);
+      EXPECT_NEAR(*r.kinematic.kappa_2, svdA.singularValues()(0) / svdA.singularValues().tail(1)(0),
+                  1e-7 * *r.kinematic.kappa_2);
       EXPECT_NEAR(*r.kinematic.kappa_F, A.norm() * A.inverse().norm(), 1e-7 * *r.kinematic.kappa_F);
       EXPECT_NEAR(r.kinematic.kappa_r, r.velocity.kappa_r, 1e-15);
       // At rest with gravity: M q̈ + g = 0, and the task acceleration J q̈ is the centre.
-      const VectorXd qdd = M.ldlt().solve(-kernels->tau(q, VectorXd::Zero(q.size()), VectorXd::Zero(q.size())));
+      const VectorXd qdd =
+          M.ldlt().solve(-kernels->tau(q, VectorXd::Zero(q.size()), VectorXd::Zero(q.size())));
       EXPECT_MATRIX_NEAR(r.acceleration_center, J * qdd, 1e-9);
     }
   }
 }
 
 TEST(Procedures, AxesFollowTheSignRule) {
-  EXPECT_MATRIX_NEAR(canonical_axis(Eigen::Vector3d(0.6, -0.8, 0)), Eigen::Vector3d(-0.6, 0.8, 0), 0);
-  EXPECT_MATRIX_NEAR(canonical_axis(Eigen::Vector3d(-0.6, 0, 0.8)), Eigen::Vector3d(0.6, 0, -0.8), 0);
+  EXPECT_MATRIX_NEAR(canonical_axis(Eigen::Vector3d(0.6, -0.8, 0)), Eigen::Vector3d(-0.6, 0.8, 0),
+                     0);
+  EXPECT_MATRIX_NEAR(canonical_axis(Eigen::Vector3d(-0.6, 0, 0.8)), Eigen::Vector3d(0.6, 0, -0.8),
+                     0);
   EXPECT_MATRIX_NEAR(canonical_axis(Eigen::Vector3d(0, 0, -1)), Eigen::Vector3d(0, 0, 1), 0);
   EXPECT_MATRIX_NEAR(canonical_axis(Eigen::Vector2d(0.6, -0.8)), Eigen::Vector2d(-0.6, 0.8), 0);
   EXPECT_MATRIX_NEAR(canonical_axis(Eigen::Vector2d(-1, 0)), Eigen::Vector2d(1, 0), 0);
@@ -498,7 +520,8 @@ TEST(Procedures, PsiIsInItsRangeAndAgreesWithTheAxisSign) {
   const Model model = robot("planar2r");
   for (const char* backend : {"generated", "numeric", "kdl"}) {
     const auto kernels = make_kernels(model, backend);
-    const VectorXd q = ik_solve(model, *kernels, Eigen::Vector2d(0.125, 0.2165063509462), "elbow-down").q;
+    const VectorXd q =
+        ik_solve(model, *kernels, Eigen::Vector2d(0.125, 0.2165063509462), "elbow-down").q;
     const Manipulability r = manipulability(*kernels, q, make_selection(model));
     expect_psi_agrees_with_axis(r.velocity, std::string(backend) + " velocity");
     expect_psi_agrees_with_axis(r.acceleration, std::string(backend) + " acceleration");
@@ -511,10 +534,12 @@ TEST(Procedures, PsiIsInItsRangeAndAgreesWithTheAxisSign) {
       MatrixXd G(2, 2);
       G.col(0) = 3 * Eigen::Vector2d(x, y).normalized();
       G.col(1) = Eigen::Vector2d(-y, x).normalized();
-      expect_psi_agrees_with_axis(ellipsoid_of_map(G), "x = " + std::to_string(x) + ", y = " + std::to_string(y));
+      expect_psi_agrees_with_axis(ellipsoid_of_map(G),
+                                  "x = " + std::to_string(x) + ", y = " + std::to_string(y));
     }
   int status = 0;
-  const auto j = nlohmann::json::parse(run("ellipse planar2r --point 0.125,0.2165063509462 --json", &status));
+  const auto j =
+      nlohmann::json::parse(run("ellipse planar2r --point 0.125,0.2165063509462 --json", &status));
   ASSERT_EQ(status, 0);
   for (const char* ellipse : {"velocity", "acceleration"}) {
     const double psi = j[ellipse]["angles"][0].get<double>();
@@ -573,7 +598,8 @@ TEST(Backends, GeneratedNumericAndKdlGiveTheSameEllipses) {
     const Model model = robot(name);
     const Selection s = make_selection(model);
     std::vector<std::unique_ptr<Kernels>> backends;
-    for (const char* b : {"generated", "numeric", "kdl"}) backends.push_back(make_kernels(model, b));
+    for (const char* b : {"generated", "numeric", "kdl"})
+      backends.push_back(make_kernels(model, b));
     for (int t = 0; t < 10; ++t) {
       const VectorXd q = random.vector(model.dof(), 2.5);
       const Manipulability ref = manipulability(*backends[1], q, s);
@@ -610,7 +636,7 @@ TEST(Reduction, VerticalPlaneSelectsRowsAndColumns) {
   EXPECT_NEAR(r.det_M, M.determinant(), 1e-12 * M.determinant());
   EXPECT_EQ(r.velocity.angles.size(), 1);
 
-  EXPECT_THROW(make_selection(robot("planar2r"), {2}), std::invalid_argument);   // no z row
+  EXPECT_THROW(make_selection(robot("planar2r"), {2}), std::invalid_argument);  // no z row
   EXPECT_THROW(make_selection(model, {0, 0}), std::invalid_argument);
   EXPECT_THROW(make_selection(model, {}, {3}), std::invalid_argument);
   EXPECT_THROW(manipulability(*kernels, VectorXd::Zero(2), s), std::invalid_argument);
@@ -630,10 +656,10 @@ TEST(Singular, Planar2rStretchedAndFoldedAreFlaggedAndFinite) {
       EXPECT_NEAR(r.kinematic.w, 0, 1e-15);
       EXPECT_NEAR(r.velocity.semi_axes(1), 0, 1e-15);
       EXPECT_NEAR(r.acceleration.semi_axes(1), 0, 1e-12);
-      for (const VectorXd& v : {r.velocity.semi_axes, r.velocity.angles, r.velocity_sampled,
-                                r.acceleration.semi_axes, r.acceleration.angles, r.acceleration_sampled,
-                                r.acceleration_center, r.static_torque, VectorXd(r.velocity.axes.reshaped()),
-                                VectorXd(r.acceleration.axes.reshaped())})
+      for (const VectorXd& v :
+           {r.velocity.semi_axes, r.velocity.angles, r.velocity_sampled, r.acceleration.semi_axes,
+            r.acceleration.angles, r.acceleration_sampled, r.acceleration_center, r.static_torque,
+            VectorXd(r.velocity.axes.reshaped()), VectorXd(r.acceleration.axes.reshaped())})
         EXPECT_TRUE(v.allFinite());
       EXPECT_TRUE(std::isfinite(r.kinematic.kappa_r) && std::isfinite(r.acceleration.kappa_r));
       EXPECT_THROW(velocity_shape(kernels->J(r.q)), std::domain_error);
@@ -666,12 +692,12 @@ std::string run(const std::string& args, int* status, bool merge_stderr) {
 TEST(Cli, EllipseJsonHasTheContractKeys) {
   int status = 0;
   const VectorXd q = planar2r_q(0.25, 0, true);
-  const std::string out =
-      run("ellipse planar2r --json --q " + std::to_string(q(0)) + "," + std::to_string(q(1)), &status);
+  const std::string out = run(
+      "ellipse planar2r --json --q " + std::to_string(q(0)) + "," + std::to_string(q(1)), &status);
   ASSERT_EQ(status, 0) << out;
   const auto j = nlohmann::json::parse(out);
-  for (const char* key : {"q", "w", "kappa_2", "kappa_F", "kappa_r", "velocity", "acceleration", "dci",
-                          "det_M", "static_torque"})
+  for (const char* key : {"q", "w", "kappa_2", "kappa_F", "kappa_r", "velocity", "acceleration",
+                          "dci", "det_M", "static_torque"})
     EXPECT_TRUE(j.contains(key)) << key;
   for (const char* key : {"semi_axes", "axes", "angles", "sampled_semi_axes"})
     EXPECT_TRUE(j["velocity"].contains(key)) << key;
@@ -695,7 +721,8 @@ TEST(Cli, EllipseReportsSingularAndReducedPlane) {
   EXPECT_NE(out.find("SINGULAR"), std::string::npos) << out;
   EXPECT_EQ(out.find("nan"), std::string::npos) << out;
 
-  out = run("ellipse puma3 --json --q 0,1.36448,-2.67675 --rows x,z --joints 2,3 --backend kdl", &status);
+  out = run("ellipse puma3 --json --q 0,1.36448,-2.67675 --rows x,z --joints 2,3 --backend kdl",
+            &status);
   ASSERT_EQ(status, 0) << out;
   j = nlohmann::json::parse(out);
   EXPECT_NEAR(j["velocity"]["semi_axes"][0].get<double>(), 0.43443, 1e-4);
@@ -721,7 +748,8 @@ TEST(Cli, EllipseReportsSingularAndReducedPlane) {
     ASSERT_TRUE(j[ellipse]["sampling_difference"].is_array()) << ellipse;
     for (int i = 0; i < 3; ++i)
       EXPECT_LT(std::abs(j[ellipse]["sampling_difference"][i].get<double>()),
-                2e-2 * j[ellipse]["semi_axes"][i].get<double>()) << ellipse << " " << i;
+                2e-2 * j[ellipse]["semi_axes"][i].get<double>())
+          << ellipse << " " << i;
   }
   out = run("ellipse puma3 --q 0,1.36448,-2.67675 --rows x,z", &status);
   EXPECT_EQ(status, 0);

@@ -45,7 +45,8 @@ long point_at(const MapResult& m, int i, int j) { return static_cast<long>(i) * 
 
 TEST(Map, Planar2RCheckValuesOnPhiZero) {
   const Robot robot("planar2r");
-  // Radii 0, 0.05, ..., 0.5: r = 0.25 is index 5, r = 0 (q2 = π) index 0, r = 0.5 (q2 = 0) index 10.
+  // Radii 0, 0.05, ..., 0.5: r = 0.25 is index 5, r = 0 (q2 = π) index 0, r = 0.5 (q2 = 0)
+  // index 10.
   const MapResult m = workspace_map(robot.model, *robot.kernels, planar_options("0:0.5:11", "12"));
   ASSERT_EQ(m.ray, 0);
   const long p = point_at(m, 5, 0);
@@ -78,7 +79,8 @@ TEST(Map, Planar2RCheckValuesOnPhiZero) {
 
 TEST(Map, Planar2RInvarianceAndFits) {
   const Robot robot("planar2r");
-  const MapResult m = workspace_map(robot.model, *robot.kernels, planar_options("0.05:0.45:41", "72"));
+  const MapResult m =
+      workspace_map(robot.model, *robot.kernels, planar_options("0.05:0.45:41", "72"));
   EXPECT_EQ(m.reachable, 41 * 72);
   // The thesis's theorem: semi-axes, conditioning, w, DCI, det M depend on r only and
   // Ψ = ψ(r) + Φ. The gravity-dependent columns do depend on Φ, and are reported so.
@@ -118,7 +120,8 @@ TEST(Map, YoshikawaMeasureIsTheClosedForm) {
   const MapResult m = workspace_map(robot.model, *robot.kernels, o);
   for (int i = 0; i < 30; ++i) {
     const double r = m.grid.radius(i), s = r * r - 0.125;
-    EXPECT_NEAR(m.value(point_at(m, i, 0), m.column("w")), std::sqrt(4 * 0.0625 * 0.0625 - s * s) / 2, 1e-14);
+    EXPECT_NEAR(m.value(point_at(m, i, 0), m.column("w")),
+                std::sqrt(4 * 0.0625 * 0.0625 - s * s) / 2, 1e-14);
   }
 }
 
@@ -126,7 +129,8 @@ TEST(Map, BestKappaRCircleAtTheThesisRadius) {
   const Robot robot("planar2r");
   // κ_r is best at q2 = 2.30052 rad (0.618034): r = sqrt(a1² + a2² + 2 a1 a2 cos q2).
   const double expected = 0.25 * std::sqrt(2 + 2 * std::cos(2.30052));
-  const MapResult m = workspace_map(robot.model, *robot.kernels, planar_options("0.01:0.49:481", "8"));
+  const MapResult m =
+      workspace_map(robot.model, *robot.kernels, planar_options("0.01:0.49:481", "8"));
   ASSERT_TRUE(m.best_kappa_r_radius.has_value());
   EXPECT_NEAR(*m.best_kappa_r_radius, expected, 0.001);  // the grid step
   EXPECT_NEAR(*m.best_kappa_r, 0.618034, 1e-5);
@@ -151,7 +155,8 @@ TEST(Map, SingularCurvesCrossingTheCirclesAreFoundWhereTheyAre) {
   }
   // About the base the boundaries are concentric circles: no circle crosses them (they are
   // the boundaries found along Φ = 0).
-  EXPECT_TRUE(workspace_map(robot.model, *robot.kernels, planar_options("0:0.6:13", "12")).interior.empty());
+  EXPECT_TRUE(workspace_map(robot.model, *robot.kernels, planar_options("0:0.6:13", "12"))
+                  .interior.empty());
 }
 
 TEST(Map, IkJumpsBetweenBranchesAreToldApartFromSingularities) {
@@ -167,14 +172,16 @@ TEST(Map, IkJumpsBetweenBranchesAreToldApartFromSingularities) {
   const MapResult m = workspace_map(robot.model, *robot.kernels, o);
   for (const SingularCrossing& c : m.interior) {
     const double reach = c.point.head<2>().norm();
-    if (c.kind == "branch_switch") EXPECT_GT(c.sigma_min, 1e-3) << c.radius << " " << c.phi;
-    else EXPECT_TRUE(std::abs(reach - 0.5) < 1e-6 || reach < 1e-6) << c.kind << " at |p| = " << reach;
+    if (c.kind == "branch_switch")
+      EXPECT_GT(c.sigma_min, 1e-3) << c.radius << " " << c.phi;
+    else
+      EXPECT_TRUE(std::abs(reach - 0.5) < 1e-6 || reach < 1e-6) << c.kind << " at |p| = " << reach;
   }
 }
 
 /// The one-point report as `dhgen ellipse --point` computes it.
-Manipulability report_at(const Robot& robot, const Eigen::VectorXd& point, const std::string& branch,
-                         const Selection& s) {
+Manipulability report_at(const Robot& robot, const Eigen::VectorXd& point,
+                         const std::string& branch, const Selection& s) {
   ManipulabilityOptions options;
   options.sample = false;
   const IkSolution ik = ik_solve(robot.model, *robot.kernels, point, branch);
@@ -266,7 +273,8 @@ Outcome dhgen(const std::string& args) {
 }
 
 std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   return dir;
 }
@@ -281,21 +289,28 @@ std::string read(const std::filesystem::path& path) {
 TEST(MapCli, CsvAndJsonAsDeclaredAndUnreachablePointsKept) {
   const auto dir = fresh_dir("dhgen_map_csv");
   // Radii to 0.7 m: the points beyond 0.5 m are outside the workspace.
-  const Outcome r = dhgen("map planar2r --radii 0.1:0.7:25 --angles 10 --no-figures --out " + dir.string());
+  const Outcome r =
+      dhgen("map planar2r --radii 0.1:0.7:25 --angles 10 --no-figures --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("outer  r = 0.5"), std::string::npos) << r.out;
   const CsvData csv = parse_csv(read(dir / "map.csv"));
   const auto json = nlohmann::json::parse(read(dir / "map.json"));
-  for (const char* c : {"r", "phi", "x", "y", "z", "reachable", "singular", "q1", "q2", "vel_major", "vel_minor",
-                        "vel_angle", "acc_major", "acc_minor", "acc_angle", "kappa_r", "kappa_a_r", "w", "dci",
-                        "det_M", "tau_static_1", "tau_static_2"})
+  for (const char* c : {"r",           "phi",       "x",
+                        "y",           "z",         "reachable",
+                        "singular",    "q1",        "q2",
+                        "vel_major",   "vel_minor", "vel_angle",
+                        "acc_major",   "acc_minor", "acc_angle",
+                        "kappa_r",     "kappa_a_r", "w",
+                        "dci",         "det_M",     "tau_static_1",
+                        "tau_static_2"})
     EXPECT_NO_THROW(csv.index(c)) << c;
   ASSERT_EQ(csv.columns, json["columns"].get<std::vector<std::string>>());
   for (const std::string& c : csv.columns) EXPECT_TRUE(json["units"].contains(c)) << c;
   EXPECT_EQ(json["units"]["vel_angle"], "rad");
   EXPECT_EQ(json["units"]["tau_static_1"], "N m");
   EXPECT_EQ(json["sha256"].get<std::string>().size(), 64u);
-  for (const char* key : {"degree", "coefficients", "r2"}) EXPECT_TRUE(json["fits"]["vel_major"].contains(key)) << key;
+  for (const char* key : {"degree", "coefficients", "r2"})
+    EXPECT_TRUE(json["fits"]["vel_major"].contains(key)) << key;
   EXPECT_TRUE(json["invariance"]["kappa_r"].is_number());
   // Every point is a row, unreachable ones marked; every cell reads back as a finite number,
   // and the same number as the analysis gives.
@@ -321,8 +336,9 @@ TEST(MapCli, CsvAndJsonAsDeclaredAndUnreachablePointsKept) {
 
 TEST(MapCli, ThreadCountDoesNotChangeTheFiles) {
   const auto one = fresh_dir("dhgen_map_t1"), two = fresh_dir("dhgen_map_t2");
-  const std::string args = "map puma3 --radii 0.1:0.9:40 --angles 60 --plane xz --origin 0,0.14909,0.6604 "
-                           "--rows x,z --joints 2,3 --no-figures --out ";
+  const std::string args =
+      "map puma3 --radii 0.1:0.9:40 --angles 60 --plane xz --origin 0,0.14909,0.6604 "
+      "--rows x,z --joints 2,3 --no-figures --out ";
   ASSERT_EQ(dhgen(args + one.string() + " --threads 1").status, 0);
   ASSERT_EQ(dhgen(args + two.string() + " --threads 2").status, 0);
   EXPECT_EQ(read(one / "map.csv"), read(two / "map.csv"));
@@ -340,9 +356,10 @@ TEST(MapCli, FiguresAreValidSvgAndPng) {
   const Outcome r = dhgen("map planar2r --radii 0.05:0.45:9 --angles 24 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
-  for (const char* name : {"velocity_ellipses", "acceleration_ellipses", "heat_kappa_r", "heat_kappa_a_r", "heat_dci",
-                           "heat_w", "static_torque", "fits"}) {
-    const std::string svg = read(dir / (std::string(name) + ".svg")), png = read(dir / (std::string(name) + ".png"));
+  for (const char* name : {"velocity_ellipses", "acceleration_ellipses", "heat_kappa_r",
+                           "heat_kappa_a_r", "heat_dci", "heat_w", "static_torque", "fits"}) {
+    const std::string svg = read(dir / (std::string(name) + ".svg")),
+                      png = read(dir / (std::string(name) + ".png"));
     EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
     EXPECT_NE(svg.find("</svg>"), std::string::npos) << name;
     ASSERT_GT(png.size(), 8u) << name;
@@ -354,10 +371,14 @@ TEST(MapCli, FiguresAreValidSvgAndPng) {
 TEST(MapCli, BadGridsAreRejectedByName) {
   const auto dir = fresh_dir("dhgen_map_bad");
   const std::pair<std::string, std::string> cases[] = {
-      {"--radii 0.1:0.4:1 --angles 8", "--radii"},   {"--radii 0.1:0.4:5 --angles 1", "--angles"},
-      {"--radii 0.4:0.1:5 --angles 8", "r0 < rf"},   {"--radii -0.1:0.4:5 --angles 8", "negative"},
-      {"--radii 0.1:0.4:5 --angles 8 --plane xw", "--plane"}, {"--radii 0.1:0.4 --angles 8", "--radii"},
-      {"--radii 0.1:0.4:5 --angles 2:1:5", "--angles"},       {"--radii 0.1:0.4:5 --angles 8 --plane xz", "task row"}};
+      {"--radii 0.1:0.4:1 --angles 8", "--radii"},
+      {"--radii 0.1:0.4:5 --angles 1", "--angles"},
+      {"--radii 0.4:0.1:5 --angles 8", "r0 < rf"},
+      {"--radii -0.1:0.4:5 --angles 8", "negative"},
+      {"--radii 0.1:0.4:5 --angles 8 --plane xw", "--plane"},
+      {"--radii 0.1:0.4 --angles 8", "--radii"},
+      {"--radii 0.1:0.4:5 --angles 2:1:5", "--angles"},
+      {"--radii 0.1:0.4:5 --angles 8 --plane xz", "task row"}};
   for (const auto& [args, message] : cases) {
     const Outcome r = dhgen("map planar2r " + args + " --out " + dir.string());
     EXPECT_NE(r.status, 0) << args;

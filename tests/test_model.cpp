@@ -34,7 +34,8 @@ Eigen::Vector3d end_point(const NumericModel& m, const Eigen::VectorXd& q) {
     double theta = l.theta, d = l.d;
     if (l.joint == JointType::revolute) theta += q[j++];
     if (l.joint == JointType::prismatic) d += q[j++];
-    const Eigen::AngleAxisd rz(theta, Eigen::Vector3d::UnitZ()), rx(l.alpha, Eigen::Vector3d::UnitX());
+    const Eigen::AngleAxisd rz(theta, Eigen::Vector3d::UnitZ()),
+        rx(l.alpha, Eigen::Vector3d::UnitX());
     const Eigen::Translation3d tz(0, 0, d), tx(l.a, 0, 0);
     T = m.convention == Convention::standard ? T * rz * tz * tx * rx : T * rx * tx * rz * tz;
   }
@@ -97,9 +98,8 @@ TEST(BundledModels, Puma3MatchesMethodsSection2) {
                              {0.02032, -M_PI / 2, 0, -M_PI / 2},
                              {0, M_PI / 2, 0.432, 0}};
   const double masses[3] = {2.27, 15.91, 11.36};
-  const double moments[3][3] = {{0.00376, 0.0169, 0.00376},
-                                {0.1237, 0.9897, 0.9897},
-                                {0.7067, 0.7067, 0.0074}};
+  const double moments[3][3] = {
+      {0.00376, 0.0169, 0.00376}, {0.1237, 0.9897, 0.9897}, {0.7067, 0.7067, 0.0074}};
   for (int i = 0; i < 4; ++i) {
     SCOPED_TRACE(i + 1);
     const NumericLink& l = m.links[i];
@@ -110,11 +110,13 @@ TEST(BundledModels, Puma3MatchesMethodsSection2) {
     EXPECT_EQ(l.joint, i < 3 ? JointType::revolute : JointType::fixed);
     EXPECT_DOUBLE_EQ(l.mass, i < 3 ? masses[i] : 0.0);
     if (i < 3)
-      EXPECT_MATRIX_NEAR(l.inertia, Eigen::Vector3d(moments[i][0], moments[i][1], moments[i][2])
-                                        .asDiagonal().toDenseMatrix(), 1e-15);
+      EXPECT_MATRIX_NEAR(
+          l.inertia,
+          Eigen::Vector3d(moments[i][0], moments[i][1], moments[i][2]).asDiagonal().toDenseMatrix(),
+          1e-15);
   }
-  EXPECT_MATRIX_NEAR(end_point(m, Eigen::Vector3d::Zero()), Eigen::Vector3d(0.864, 0.14909, 0.68072),
-                     1e-12);
+  EXPECT_MATRIX_NEAR(end_point(m, Eigen::Vector3d::Zero()),
+                     Eigen::Vector3d(0.864, 0.14909, 0.68072), 1e-12);
   // The twists stay exact expressions, not rounded numbers (docs/methods.md §1).
   EXPECT_EQ(model.links[0].alpha.str(), "(pi / 2)");
 }
@@ -235,21 +237,24 @@ TEST(RejectedInput, UnknownKeys) {
                   "unknown key 'colour'; expected one of name, description, convention");
   expect_rejected(base + "    mas: 1\n", 12, "links[1].mas",
                   "unknown key 'mas'; expected one of name, joint, a, alpha");
-  expect_rejected(base + "    a: 2\n", 12, "links[1].a", "duplicate key 'a' (first given on line 8)");
+  expect_rejected(base + "    a: 2\n", 12, "links[1].a",
+                  "duplicate key 'a' (first given on line 8)");
   expect_rejected(base + "<<: {x: 1}\n", 12, "<<", "unknown key '<<'");
 }
 
 TEST(RejectedInput, MissingFields) {
   expect_rejected(base.substr(base.find('\n') + 1), 1, "name", "missing required key 'name'");
   expect_rejected("name: arm\nlinks: []\n", 1, "gravity", "missing required key 'gravity'");
-  expect_rejected("name: arm\ngravity: [0, 0, -9.81]\n", 1, "links", "missing required key 'links'");
+  expect_rejected("name: arm\ngravity: [0, 0, -9.81]\n", 1, "links",
+                  "missing required key 'links'");
   for (const char* key : {"joint", "a", "alpha", "d", "theta", "com", "inertia"})
     expect_rejected(with_link_value(key, ""), 4, std::string("links[1].") + key,
                     std::string("missing required key '") + key + "'");
   // A forgotten mass line must not load as a massless link.
-  const std::string no_mass = "name: arm\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n"
-                              "    a: 0.5\n    alpha: 0\n    d: 0\n    theta: 0\n"
-                              "    com: [0, 0, 0]\n    inertia: [0, 0, 0]\n";
+  const std::string no_mass =
+      "name: arm\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n"
+      "    a: 0.5\n    alpha: 0\n    d: 0\n    theta: 0\n"
+      "    com: [0, 0, 0]\n    inertia: [0, 0, 0]\n";
   expect_rejected(no_mass, 4, "links[1].mass", "missing required key 'mass'");
 }
 
@@ -262,10 +267,13 @@ TEST(RejectedInput, MistypedFields) {
   expect_rejected(with_link_value("mass", "~"), 4, "links[1].mass", "got nothing");
   expect_rejected("name: arm\ngravity: 9.81\nlinks: []\n", 2, "gravity",
                   "expected a list of 3 values [x, y, z], got the scalar '9.81'");
-  expect_rejected("name: arm\ngravity: [0, -9.81]\nlinks: []\n", 2, "gravity", "got a list of 2 item(s)");
-  expect_rejected(with_link_value("com", "[0, 0]"), 5, "links[1].com", "expected a list of 3 values");
-  expect_rejected(with_link_value("inertia", "[1, 1, 1, 0]"), 6, "links[1].inertia",
-                  "expected [Ixx, Iyy, Izz] or [Ixx, Iyy, Izz, Ixy, Iyz, Ixz], got a list of 4 items");
+  expect_rejected("name: arm\ngravity: [0, -9.81]\nlinks: []\n", 2, "gravity",
+                  "got a list of 2 item(s)");
+  expect_rejected(with_link_value("com", "[0, 0]"), 5, "links[1].com",
+                  "expected a list of 3 values");
+  expect_rejected(
+      with_link_value("inertia", "[1, 1, 1, 0]"), 6, "links[1].inertia",
+      "expected [Ixx, Iyy, Izz] or [Ixx, Iyy, Izz, Ixy, Iyz, Ixz], got a list of 4 items");
   expect_rejected("- 1\n- 2\n", 1, "", "expected a mapping of model keys");
   expect_rejected("", 1, "", "got nothing");
   expect_rejected("name: [arm]\n", 1, "name", "expected a name, got a list");
@@ -294,7 +302,8 @@ TEST(RejectedInput, NegativeMass) {
 TEST(RejectedInput, NonphysicalInertia) {
   expect_rejected(with_link_value("inertia", "[1, 1, 1, 2, 0, 0]"), 6, "links[1].inertia",
                   "inertia is not positive semidefinite");
-  expect_rejected(with_link_value("inertia", "[-1, 1, 1]"), 6, "links[1].inertia", "not positive semidefinite");
+  expect_rejected(with_link_value("inertia", "[-1, 1, 1]"), 6, "links[1].inertia",
+                  "not positive semidefinite");
   expect_rejected(with_link_value("inertia", "[1, 1, 3]"), 6, "links[1].inertia",
                   "principal moments (1, 1, 3) break the triangle inequality I1 + I2 >= I3");
   // Off-diagonal terms count: the diagonal (1, 2, 2) is fine, the principal moments
@@ -302,7 +311,8 @@ TEST(RejectedInput, NonphysicalInertia) {
   expect_rejected(with_link_value("inertia", "[1, 2, 2, 0, 1, 0]"), 6, "links[1].inertia",
                   "principal moments (1, 1, 3) break the triangle inequality");
   // A thin rod sits on the boundary, up to rounding of the published digits.
-  EXPECT_NO_THROW(load_model_text(with_link_value("inertia", "[0, 0.0052083333, 0.0052083333]"), "bad.yaml"));
+  EXPECT_NO_THROW(
+      load_model_text(with_link_value("inertia", "[0, 0.0052083333, 0.0052083333]"), "bad.yaml"));
   EXPECT_NO_THROW(load_model_text(with_link_value("inertia", "[0.002, 0.001, 0.001]"), "bad.yaml"));
 }
 
@@ -310,7 +320,8 @@ TEST(RejectedInput, NonphysicalInertiaOptOut) {
   const std::string rod = with_link_value("inertia", "[0, 0.35, 0]");
   expect_rejected(rod, 6, "links[1].inertia", "set allow_nonphysical_inertia: true");
   std::vector<std::string> warnings;
-  EXPECT_NO_THROW(load_model_text(rod + "allow_nonphysical_inertia: true\n", "bad.yaml", &warnings));
+  EXPECT_NO_THROW(
+      load_model_text(rod + "allow_nonphysical_inertia: true\n", "bad.yaml", &warnings));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_EQ(warnings[0].rfind("bad.yaml: links[1].inertia: principal moments (0, 0, 0.35)", 0), 0u)
       << warnings[0];
@@ -343,8 +354,10 @@ TEST(RejectedInput, UnknownParameters) {
   expect_rejected(with_link_value("a", "2*l9") + "parameters: {l1: 1, l2: 2}\n", 8, "links[1].a",
                   "unknown parameter 'l9' in '2*l9'; declared parameters: l1, l2");
   // A Python-style injection is just an unknown name, then a syntax error.
-  expect_rejected(with_link_value("a", "__import__"), 8, "links[1].a", "unknown parameter '__import__'");
-  expect_rejected(with_link_value("a", "__import__('os')"), 8, "links[1].a", "malformed expression");
+  expect_rejected(with_link_value("a", "__import__"), 8, "links[1].a",
+                  "unknown parameter '__import__'");
+  expect_rejected(with_link_value("a", "__import__('os')"), 8, "links[1].a",
+                  "malformed expression");
 }
 
 TEST(RejectedInput, MalformedExpressions) {
@@ -363,14 +376,17 @@ TEST(RejectedInput, ParametersAndLimitsAreConstants) {
   expect_rejected(base + "parameters: {l1: [1]}\n", 12, "parameters.l1", "expected a number");
   expect_rejected(base + "parameters: {l1: 1, l2: l1}\n", 12, "parameters.l2",
                   "expected a constant, found the name 'l1'");
-  expect_rejected(base + "parameters: [l1]\n", 12, "parameters", "expected a mapping of parameter names");
-  expect_rejected(base + "parameters: {l1: 1, l1: 2}\n", 12, "parameters.l1", "duplicate parameter 'l1'");
-  expect_rejected(base + "    limits: [1, 0]\n", 12, "links[1].limits", "expected min < max, got [1, 0]");
+  expect_rejected(base + "parameters: [l1]\n", 12, "parameters",
+                  "expected a mapping of parameter names");
+  expect_rejected(base + "parameters: {l1: 1, l1: 2}\n", 12, "parameters.l1",
+                  "duplicate parameter 'l1'");
+  expect_rejected(base + "    limits: [1, 0]\n", 12, "links[1].limits",
+                  "expected min < max, got [1, 0]");
   expect_rejected(base + "    limits: [-1]\n", 12, "links[1].limits", "expected [min, max]");
   expect_rejected(base + "    limits: [-lim, 1]\nparameters: {lim: 1}\n", 12, "links[1].limits[1]",
                   "parameters cannot be used here");
-  expect_rejected(with_link_value("joint", "fixed") + "    limits: [-1, 1]\n", 12, "links[1].limits",
-                  "a fixed row has no joint variable to limit");
+  expect_rejected(with_link_value("joint", "fixed") + "    limits: [-1, 1]\n", 12,
+                  "links[1].limits", "a fixed row has no joint variable to limit");
   const Model m = load_model_text(base + "    limits: [-pi/2, pi/2]\n", "bad.yaml");
   EXPECT_DOUBLE_EQ(*m.links[0].q_max, M_PI / 2);
 }
@@ -380,9 +396,12 @@ TEST(RejectedInput, Names) {
     expect_rejected(std::string("name: ") + name + base.substr(base.find('\n')), 1, "name",
                     "is not a valid name");
   expect_rejected(base + "    name: a.b\n", 12, "links[1].name", "'a.b' is not a valid name");
-  expect_rejected(base + "parameters: {__import__: 1}\n", 12, "parameters.__import__", "not a valid name");
-  expect_rejected(base + "parameters: {two words: 1}\n", 12, "parameters.two words", "not a valid name");
-  const std::string two = base + "    name: arm1\n" + base.substr(base.find("  - mass")) + "    name: arm1\n";
+  expect_rejected(base + "parameters: {__import__: 1}\n", 12, "parameters.__import__",
+                  "not a valid name");
+  expect_rejected(base + "parameters: {two words: 1}\n", 12, "parameters.two words",
+                  "not a valid name");
+  const std::string two =
+      base + "    name: arm1\n" + base.substr(base.find("  - mass")) + "    name: arm1\n";
   expect_rejected(two, 13, "links[2]", "duplicate link name 'arm1' (also links[1], line 4)");
 }
 
@@ -394,7 +413,8 @@ TEST(RejectedInput, NoJoint) {
 }
 
 TEST(RejectedInput, Task) {
-  expect_rejected(base + "task: [y, x]\n", 12, "task", "expected a non-empty subset of [x, y, z] in that order");
+  expect_rejected(base + "task: [y, x]\n", 12, "task",
+                  "expected a non-empty subset of [x, y, z] in that order");
   expect_rejected(base + "task: [x, x]\n", 12, "task", "without repeats");
   expect_rejected(base + "task: [x, w]\n", 12, "task[2]", "unknown task coordinate 'w'");
   expect_rejected(base + "task: []\n", 12, "task", "got a list of 0 item(s)");
@@ -404,8 +424,10 @@ TEST(RejectedInput, Task) {
 TEST(RejectedInput, Description) {
   const Model m = load_model_text(base + "description: >\n  two\n  lines\n", "bad.yaml");
   EXPECT_EQ(m.description, "two lines");
-  expect_rejected(base + "description: ends */ a comment\n", 12, "description", "must not contain '*/'");
-  expect_rejected(base + "description: \"a\\\\b\"\n", 12, "description", "control characters or '\\'");
+  expect_rejected(base + "description: ends */ a comment\n", 12, "description",
+                  "must not contain '*/'");
+  expect_rejected(base + "description: \"a\\\\b\"\n", 12, "description",
+                  "control characters or '\\'");
   expect_rejected(base + "description: \"bell \\a\"\n", 12, "description", "control characters");
 }
 
@@ -423,8 +445,9 @@ TEST(RejectedInput, Sizes) {
   expect_rejected(base + "# " + std::string(1 << 20, 'x') + "\n", 0, "", "larger than 1 MiB");
   std::string many = base;
   for (int i = 0; i < 12; ++i) many += base.substr(base.find("  - mass"));
-  expect_rejected(many, 3, "links", "a list of 13 DH rows; dhgen takes at most 12, because its exact "
-                                    "derivation grows about 1.7x per joint");
+  expect_rejected(many, 3, "links",
+                  "a list of 13 DH rows; dhgen takes at most 12, because its exact "
+                  "derivation grows about 1.7x per joint");
   // Twelve rows are accepted and build their chain.
   EXPECT_NO_THROW(load_model_text(many.substr(0, many.rfind("  - mass")), "bad.yaml"));
 }
@@ -460,7 +483,8 @@ TEST(HostileInput, NumbersHaveBoundedExponentsAndDigits) {
   expect_rejected(with_link_value("a", "0.12345678901234567890123456789012345678901"), 8,
                   "links[1].a", "a number has at most 40 significant digits");
   // Leading zeros are not significant; the bounds themselves are accepted.
-  EXPECT_NO_THROW(load_model_text(with_link_value("a", "0.000000000000000000000000000000000000000005"), "bad.yaml"));
+  EXPECT_NO_THROW(load_model_text(
+      with_link_value("a", "0.000000000000000000000000000000000000000005"), "bad.yaml"));
   EXPECT_NO_THROW(load_model_text(with_link_value("a", "1e-400"), "bad.yaml"));
   EXPECT_NO_THROW(load_model_text(with_link_value("a", "5e-0000000000000000001"), "bad.yaml"));
 }
@@ -471,7 +495,8 @@ TEST(HostileInput, PowersAndExpansionsAreBounded) {
   const std::string l1 = "parameters: {l1: 0.5, l2: 0.2, l3: 0.1}\n";
   expect_rejected(with_link_value("a", "(l1/2+0.5)^2000") + l1, 8, "links[1].a",
                   "the exponent of '^' is 2000");
-  expect_rejected(with_link_value("a", "l1^-65") + l1, 8, "links[1].a", "the exponent of '^' is -65");
+  expect_rejected(with_link_value("a", "l1^-65") + l1, 8, "links[1].a",
+                  "the exponent of '^' is -65");
   expect_rejected(with_link_value("a", "((l1+1)^64)^2") + l1, 8, "links[1].a",
                   "expanding this exactly gives a polynomial of degree above 64");
   expect_rejected(with_link_value("a", "(l1+l2+l3+1)^40") + l1, 8, "links[1].a",
@@ -479,17 +504,46 @@ TEST(HostileInput, PowersAndExpansionsAreBounded) {
   expect_rejected(with_link_value("a", "(1.2345678901234567890123456789e-300)^64"), 8, "links[1].a",
                   "expanding this exactly gives numbers of more than 65536 bits");
   // Up to the bounds: degree 64, (15 choose 3) = 455 terms.
-  EXPECT_NO_THROW(load_model_text(with_link_value("a", "(l1+l2+l3+1)^2*l1^61/(1+l2)") + l1, "bad.yaml"));
+  EXPECT_NO_THROW(
+      load_model_text(with_link_value("a", "(l1+l2+l3+1)^2*l1^61/(1+l2)") + l1, "bad.yaml"));
   EXPECT_NO_THROW(load_model_text(with_link_value("a", "(l1+l2+l3+1)^12") + l1, "bad.yaml"));
 }
 
 TEST(HostileInput, NamesThatAreMacrosOrUsedByTheGeneratedCode) {
   // Macros of the headers generated kernels include, C++ keywords, reserved identifiers and
   // the generated code's own names: each would break or change the emitted code.
-  for (const char* name : {"errno", "EOF", "M_PI", "INFINITY", "NAN", "HUGE_VAL", "assert", "stdin",
-                           "EIGEN_DEVICE_FUNC", "DHGEN_KERNEL_ABI_VERSION", "Eigen", "std", "dhgen",
-                           "char16_t", "co_await", "linux", "q", "qd", "qdd", "p", "out", "params",
-                           "Params", "t0", "t12", "s1", "c12", "s1_2_10", "sn0", "cn3", "x__y", "_Q"}) {
+  for (const char* name : {"errno",
+                           "EOF",
+                           "M_PI",
+                           "INFINITY",
+                           "NAN",
+                           "HUGE_VAL",
+                           "assert",
+                           "stdin",
+                           "EIGEN_DEVICE_FUNC",
+                           "DHGEN_KERNEL_ABI_VERSION",
+                           "Eigen",
+                           "std",
+                           "dhgen",
+                           "char16_t",
+                           "co_await",
+                           "linux",
+                           "q",
+                           "qd",
+                           "qdd",
+                           "p",
+                           "out",
+                           "params",
+                           "Params",
+                           "t0",
+                           "t12",
+                           "s1",
+                           "c12",
+                           "s1_2_10",
+                           "sn0",
+                           "cn3",
+                           "x__y",
+                           "_Q"}) {
     SCOPED_TRACE(name);
     expect_rejected(std::string("name: ") + name + base.substr(base.find('\n')), 1, "name",
                     "is not a valid name");
@@ -497,13 +551,16 @@ TEST(HostileInput, NamesThatAreMacrosOrUsedByTheGeneratedCode) {
                     "not a valid name");
   }
   // Names near those stay valid.
-  for (const char* name : {"l1", "errno_", "m_pi", "t", "s", "c", "t_1", "cost", "s1x", "Params2", "qq"})
-    EXPECT_NO_THROW(load_model_text(base + "parameters: {" + std::string(name) + ": 1}\n", "bad.yaml"))
+  for (const char* name :
+       {"l1", "errno_", "m_pi", "t", "s", "c", "t_1", "cost", "s1x", "Params2", "qq"})
+    EXPECT_NO_THROW(
+        load_model_text(base + "parameters: {" + std::string(name) + ": 1}\n", "bad.yaml"))
         << name;
 }
 
 TEST(HostileInput, OneDocumentWithoutTags) {
-  expect_rejected(base + "---\nname: other\n", 12, "", "a second YAML document; a model file holds exactly one");
+  expect_rejected(base + "---\nname: other\n", 12, "",
+                  "a second YAML document; a model file holds exactly one");
   for (const char* tagged : {"!!python/object/apply:os.system ['ls']", "!!str 0.5", "!x 0.5",
                              "!<tag:yaml.org,2002:float> 0.5"})
     expect_rejected(with_link_value("a", tagged), 8, "links[1].a", "unsupported YAML tag");
@@ -555,31 +612,36 @@ TEST(Expressions, RejectsEverythingElse) {
 // ---------------------------------------------------------------- messages, angles, --param
 
 TEST(Messages, ListIndicesSayTheyCountFromOne) {
-  expect_rejected(with_link_value("a", "1+"), 8, "links[1].a", "field 'links[1].a' (lists count from 1): ");
+  expect_rejected(with_link_value("a", "1+"), 8, "links[1].a",
+                  "field 'links[1].a' (lists count from 1): ");
 }
 
 TEST(Messages, AnUnknownFunctionListsTheAcceptedOnes) {
   expect_rejected(with_link_value("a", "tan(0.5)"), 8, "links[1].a",
-                  "unknown function 'tan'; the functions an expression may use are sqrt, sin and cos at column 1");
+                  "unknown function 'tan'; the functions an expression may use are sqrt, sin and "
+                  "cos at column 1");
   expect_rejected(with_link_value("a", "2 * exp (1)"), 8, "links[1].a", "unknown function 'exp'");
 }
 
 TEST(Messages, ATabInTheIndentationNamesItsLine) {
-  for (const std::string& text : {std::string("name: arm\ngravity: [0, 0, -9.81]\nlinks:\n\t- joint: revolute\n"),
-                                  base.substr(0, base.find("    a: 0.5")) + "\ta: 0.5\n"}) {
+  for (const std::string& text :
+       {std::string("name: arm\ngravity: [0, 0, -9.81]\nlinks:\n\t- joint: revolute\n"),
+        base.substr(0, base.find("    a: 0.5")) + "\ta: 0.5\n"}) {
     try {
       load_model_text(text, "bad.yaml");
       ADD_FAILURE() << "accepted:\n" << text;
     } catch (const ModelError& e) {
       EXPECT_EQ(e.line, text.find("\t- ") != std::string::npos ? 4 : 8) << e.what();
-      EXPECT_NE(std::string(e.what()).find("a tab in the indentation; YAML indents with spaces only"),
-                std::string::npos) << e.what();
+      EXPECT_NE(
+          std::string(e.what()).find("a tab in the indentation; YAML indents with spaces only"),
+          std::string::npos)
+          << e.what();
     }
   }
 }
 
-// `angles: degrees` gives the same arm as radians (docs/methods.md §1): alpha, theta and revolute limits
-// are converted, lengths and prismatic limits are not.
+// `angles: degrees` gives the same arm as radians (docs/methods.md §1): alpha, theta and revolute
+// limits are converted, lengths and prismatic limits are not.
 TEST(Angles, DegreesAreTheSameArmAsRadians) {
   const std::string rows =
       "links:\n"
@@ -587,19 +649,25 @@ TEST(Angles, DegreesAreTheSameArmAsRadians) {
       " inertia: [0.1, 0.1, 0.1], limits: [LOW, HIGH]}\n"
       "  - {joint: prismatic, a: 0, alpha: ALPHA2, d: 0.2, theta: 0, mass: 1, com: [0, 0, 0],"
       " inertia: [0.1, 0.1, 0.1], limits: [0, 0.5]}\n";
-  const auto text = [&](const std::vector<std::pair<std::string, std::string>>& values, const std::string& head) {
+  const auto text = [&](const std::vector<std::pair<std::string, std::string>>& values,
+                        const std::string& head) {
     std::string t = "name: arm\ngravity: [0, 0, -9.81]\n" + head + rows;
     for (const auto& [key, value] : values) t.replace(t.find(key), key.size(), value);
     return t;
   };
   std::vector<std::string> warnings;
   const Model degrees = load_model_text(
-      text({{"ALPHA1", "90"}, {"THETA1", "30"}, {"LOW", "-90"}, {"HIGH", "120"}, {"ALPHA2", "-45"}}, "angles: degrees\n"),
+      text({{"ALPHA1", "90"}, {"THETA1", "30"}, {"LOW", "-90"}, {"HIGH", "120"}, {"ALPHA2", "-45"}},
+           "angles: degrees\n"),
       "deg.yaml", &warnings);
   EXPECT_TRUE(warnings.empty());
-  const Model radians = load_model_text(
-      text({{"ALPHA1", "pi/2"}, {"THETA1", "pi/6"}, {"LOW", "-pi/2"}, {"HIGH", "2*pi/3"}, {"ALPHA2", "-pi/4"}}, ""),
-      "rad.yaml");
+  const Model radians = load_model_text(text({{"ALPHA1", "pi/2"},
+                                              {"THETA1", "pi/6"},
+                                              {"LOW", "-pi/2"},
+                                              {"HIGH", "2*pi/3"},
+                                              {"ALPHA2", "-pi/4"}},
+                                             ""),
+                                        "rad.yaml");
   const NumericModel d = evaluate_model(degrees), r = evaluate_model(radians);
   EXPECT_NEAR(d.links[0].alpha, M_PI / 2, 1e-15);
   EXPECT_NEAR(d.links[0].theta, M_PI / 6, 1e-15);
@@ -613,15 +681,17 @@ TEST(Angles, DegreesAreTheSameArmAsRadians) {
     const Eigen::VectorXd q = states.vector(2, 1.0);
     EXPECT_LT((end_point(d, q) - end_point(r, q)).norm(), 1e-15);
   }
-  expect_rejected(base + "angles: grads\n", 12, "angles", "unknown angle unit 'grads'; expected radians or degrees");
+  expect_rejected(base + "angles: grads\n", 12, "angles",
+                  "unknown angle unit 'grads'; expected radians or degrees");
 }
 
 TEST(Angles, ARadianAngleBeyondTwoPiAsksWhetherItIsDegrees) {
   std::vector<std::string> warnings;
   load_model_text(with_link_value("alpha", "90"), "bad.yaml", &warnings);
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_EQ(warnings[0], "bad.yaml: links[1].alpha (line 9) is 90 rad, more than 2 pi in magnitude: did you "
-                         "mean degrees? (set angles: degrees)");
+  EXPECT_EQ(warnings[0],
+            "bad.yaml: links[1].alpha (line 9) is 90 rad, more than 2 pi in magnitude: did you "
+            "mean degrees? (set angles: degrees)");
   warnings.clear();
   load_model_text(with_link_value("theta", "-2*pi") + "angles: radians\n", "bad.yaml", &warnings);
   EXPECT_TRUE(warnings.empty());  // exactly 2 pi is a whole turn, not a mistake
@@ -638,7 +708,8 @@ TEST(Parameters, WithParametersChangesTheValuesInUseAndChecksThem) {
   EXPECT_EQ(n.links[1].mass, 3);
   EXPECT_NEAR(n.links[0].inertia(2, 2), 1.0 * 0.5 * 0.5 / 12, 1e-16);
   EXPECT_EQ(longer.parameters[0].value, 0.5);
-  EXPECT_EQ(longer.parameters[0].file_value, 0.25);  // the generated Params default stays the file's
+  EXPECT_EQ(longer.parameters[0].file_value,
+            0.25);  // the generated Params default stays the file's
   EXPECT_EQ(longer.sha256, file.sha256);
   EXPECT_EQ(evaluate_model(file).links[0].a, 0.25);
   try {
@@ -653,10 +724,13 @@ TEST(Parameters, WithParametersChangesTheValuesInUseAndChecksThem) {
   } catch (const ModelError& e) {
     EXPECT_EQ(e.field, "links[1].mass");
     EXPECT_GT(e.line, 0);
-    EXPECT_NE(std::string(e.what()).find("negative mass -1 kg; expected a mass >= 0 (with m1 = -1)"),
-              std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find("negative mass -1 kg; expected a mass >= 0 (with m1 = -1)"),
+        std::string::npos)
+        << e.what();
   }
-  const Model root = load_model_text(with_link_value("a", "sqrt(l1)") + "parameters: {l1: 1}\n", "p.yaml");
+  const Model root =
+      load_model_text(with_link_value("a", "sqrt(l1)") + "parameters: {l1: 1}\n", "p.yaml");
   EXPECT_THROW(with_parameters(root, {{"l1", -1}}), ModelError);  // sqrt(-1): not finite
 }
 
@@ -683,7 +757,8 @@ TEST(Sha256, PaddingBoundaries) {
   for (const auto& [n, digest] : cases) EXPECT_EQ(sha256_hex(std::string(n, 'a')), digest) << n;
   std::string all_bytes;
   for (int b = 0; b < 256; ++b) all_bytes += static_cast<char>(b);
-  EXPECT_EQ(sha256_hex(all_bytes), "40aff2e9d2d8922e47afd4648e6967497158785fbd1da870e7110266bf944880");
+  EXPECT_EQ(sha256_hex(all_bytes),
+            "40aff2e9d2d8922e47afd4648e6967497158785fbd1da870e7110266bf944880");
 }
 
 }  // namespace

@@ -12,11 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "allocation_counter.hpp"
 #include "model.hpp"
 #include "numeric_reference.hpp"
 #include "support.hpp"
-
-#include "allocation_counter.hpp"
 
 namespace dhgen {
 namespace {
@@ -27,8 +26,8 @@ using test::RandomStates;
 
 constexpr int samples = 200;
 constexpr double pi = 3.14159265358979323846;
-constexpr double fd_tol = 1e-6;     // finite-difference comparisons
-constexpr double exact_tol = 1e-10; // identities that hold to rounding
+constexpr double fd_tol = 1e-6;      // finite-difference comparisons
+constexpr double exact_tol = 1e-10;  // identities that hold to rounding
 
 NumericLink link(JointType joint, double a, double alpha, double d, double theta, double mass,
                  Eigen::Vector3d com, Eigen::Matrix3d inertia) {
@@ -51,8 +50,8 @@ NumericModel planar2r() {
   model.task = {0, 1};
   model.dof = 2;
   for (int i = 0; i < 2; ++i)
-    model.links.push_back(link(JointType::revolute, a, 0, 0, 0, m, {-a / 2, 0, 0},
-                               inertia(0, I, I, 0, 0, 0)));
+    model.links.push_back(
+        link(JointType::revolute, a, 0, 0, 0, m, {-a / 2, 0, 0}, inertia(0, I, I, 0, 0, 0)));
   return model;
 }
 
@@ -65,15 +64,14 @@ NumericModel spatial_standard() {
   model.gravity = {0.4, -0.7, -9.7};
   model.task = {0, 1, 2};
   model.dof = 3;
-  model.links = {
-      link(JointType::revolute, 0.12, pi / 2, 0.35, 0.1, 3.0, {0.02, -0.05, 0.03},
-           inertia(0.05, 0.04, 0.03, 0.004, 0.002, -0.003)),
-      link(JointType::prismatic, 0.08, -pi / 2, 0.2, 0.4, 2.0, {-0.03, 0.01, -0.1},
-           inertia(0.03, 0.025, 0.02, -0.002, 0.001, 0.003)),
-      link(JointType::revolute, 0.3, 0.7, -0.05, -0.3, 1.5, {-0.15, 0.02, 0.01},
-           inertia(0.004, 0.02, 0.021, 0.001, -0.0015, 0.0005)),
-      link(JointType::fixed, 0.05, pi / 2, 0.1, 0.6, 0.4, {0.01, 0.0, -0.02},
-           inertia(0.001, 0.0012, 0.0008, 0.0001, 0.0, -0.0002))};
+  model.links = {link(JointType::revolute, 0.12, pi / 2, 0.35, 0.1, 3.0, {0.02, -0.05, 0.03},
+                      inertia(0.05, 0.04, 0.03, 0.004, 0.002, -0.003)),
+                 link(JointType::prismatic, 0.08, -pi / 2, 0.2, 0.4, 2.0, {-0.03, 0.01, -0.1},
+                      inertia(0.03, 0.025, 0.02, -0.002, 0.001, 0.003)),
+                 link(JointType::revolute, 0.3, 0.7, -0.05, -0.3, 1.5, {-0.15, 0.02, 0.01},
+                      inertia(0.004, 0.02, 0.021, 0.001, -0.0015, 0.0005)),
+                 link(JointType::fixed, 0.05, pi / 2, 0.1, 0.6, 0.4, {0.01, 0.0, -0.02},
+                      inertia(0.001, 0.0012, 0.0008, 0.0001, 0.0, -0.0002))};
   return model;
 }
 
@@ -95,8 +93,8 @@ NumericModel to_modified(const NumericModel& standard) {
     a = l.a;
     alpha = l.alpha;
   }
-  model.links.push_back(link(JointType::fixed, a, alpha, 0, 0, 0, Eigen::Vector3d::Zero(),
-                             Eigen::Matrix3d::Zero()));
+  model.links.push_back(
+      link(JointType::fixed, a, alpha, 0, 0, 0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero()));
   return model;
 }
 
@@ -110,14 +108,13 @@ NumericModel puma3() {
   model.gravity = {0, 0, -9.81};
   model.task = {0, 1, 2};
   model.dof = 3;
-  model.links = {
-      link(JointType::revolute, 0, pi / 2, h, pi, 2.27, {0, -h / 2, 0},
-           inertia(0.00376, 0.0169, 0.00376, 0, 0, 0)),
-      link(JointType::revolute, k, 0, g, pi, 15.91, {-k / 2, 0, 0},
-           inertia(0.1237, 0.9897, 0.9897, 0, 0, 0)),
-      link(JointType::revolute, l, -pi / 2, 0, -pi / 2, 11.36, {0, 0, 0.1},
-           inertia(0.7067, 0.7067, 0.0074, 0, 0, 0)),
-      link(JointType::fixed, 0, pi / 2, f, 0, 0, {0, 0, 0}, Eigen::Matrix3d::Zero())};
+  model.links = {link(JointType::revolute, 0, pi / 2, h, pi, 2.27, {0, -h / 2, 0},
+                      inertia(0.00376, 0.0169, 0.00376, 0, 0, 0)),
+                 link(JointType::revolute, k, 0, g, pi, 15.91, {-k / 2, 0, 0},
+                      inertia(0.1237, 0.9897, 0.9897, 0, 0, 0)),
+                 link(JointType::revolute, l, -pi / 2, 0, -pi / 2, 11.36, {0, 0, 0.1},
+                      inertia(0.7067, 0.7067, 0.0074, 0, 0, 0)),
+                 link(JointType::fixed, 0, pi / 2, f, 0, 0, {0, 0, 0}, Eigen::Matrix3d::Zero())};
   return model;
 }
 
@@ -211,9 +208,8 @@ TEST_P(NumericProperties, JacobianIsDerivativeOfFk) {
     const MatrixXd J = k.Jgeo(q);
     MatrixXd expected(6, n());
     for (int j = 0; j < n(); ++j) {
-      expected.col(j).head<3>() =
-          central_difference([&](const VectorXd& x) { return MatrixXd(k.position(x)); }, q,
-                             unit(n(), j));
+      expected.col(j).head<3>() = central_difference(
+          [&](const VectorXd& x) { return MatrixXd(k.position(x)); }, q, unit(n(), j));
       const MatrixXd Pdot = central_difference(
           [&](const VectorXd& x) { return MatrixXd(k.orientation(x)); }, q, unit(n(), j));
       expected.col(j).tail<3>() = angular_velocity(Pdot, k.orientation(q));
@@ -241,9 +237,9 @@ TEST_P(NumericProperties, GravityIsGradientOfPotential) {
     const VectorXd q = random_.vector(n());
     VectorXd expected(n());
     for (int j = 0; j < n(); ++j)
-      expected[j] = central_difference(
-          [&](const VectorXd& x) { return MatrixXd::Constant(1, 1, k.V(x)); }, q,
-          unit(n(), j))(0, 0);
+      expected[j] =
+          central_difference([&](const VectorXd& x) { return MatrixXd::Constant(1, 1, k.V(x)); }, q,
+                             unit(n(), j))(0, 0);
     EXPECT_MATRIX_NEAR(k.g(q), expected, fd_tol);
   }
 }
@@ -257,7 +253,8 @@ TEST_P(NumericProperties, MassMatrixIsHessianOfKineticEnergy) {
     MatrixXd expected(n(), n());
     for (int i = 0; i < n(); ++i)
       for (int j = 0; j < n(); ++j)
-        expected(i, j) = (k.T(q, unit(n(), i) + unit(n(), j)) - k.T(q, unit(n(), i) - unit(n(), j))) / 2;
+        expected(i, j) =
+            (k.T(q, unit(n(), i) + unit(n(), j)) - k.T(q, unit(n(), i) - unit(n(), j))) / 2;
     EXPECT_MATRIX_NEAR(k.M(q), expected, exact_tol);
   }
 }
@@ -338,7 +335,8 @@ TEST_P(NumericProperties, PowerIsRateOfEnergy) {
 }
 
 TEST_P(NumericProperties, KernelsDoNotAllocate) {
-  if (!DHGEN_COUNTS_ALLOCATIONS) GTEST_SKIP() << "malloc is not glibc's or belongs to the sanitizer";
+  if (!DHGEN_COUNTS_ALLOCATIONS)
+    GTEST_SKIP() << "malloc is not glibc's or belongs to the sanitizer";
   const NumericReference k = ref();
   const VectorXd q = random_.vector(n()), qd = random_.vector(n()), qdd = random_.vector(n());
   std::vector<double> out(12 * k.frame_count() + 6 * n() + n() * n());
@@ -381,7 +379,8 @@ TEST(NumericReference, Planar2RClosedForm) {
   }
 }
 
-// docs/methods.md §2: the PUMA's end point at q = 0 and det J = k (f s3 - l c3)(k c2 + f c23 + l s23).
+// docs/methods.md §2: the PUMA's end point at q = 0 and det J = k (f s3 - l c3)(k c2 + f c23 + l
+// s23).
 TEST(NumericReference, Puma3EndPointAndJacobianDeterminant) {
   const NumericReference k(puma3());
   EXPECT_MATRIX_NEAR(k.position(VectorXd::Zero(3)), Eigen::Vector3d(0.864, 0.14909, 0.68072),

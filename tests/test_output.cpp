@@ -11,9 +11,9 @@
 #include <random>
 #include <sstream>
 
+#include "files.hpp"
 #include "output/csv.hpp"
 #include "output/figures.hpp"
-#include "files.hpp"
 #include "process.hpp"
 
 namespace dhgen {
@@ -22,7 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("dhgen_output_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("dhgen_output_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -109,7 +110,8 @@ TEST(Process, TimeOutKillsTheWholeGroup) {
   // The child starts a grandchild that would write a file after 2 s; killing the group stops it.
   const ProcessResult r =
       run_process({sh->string(), "-c", "(sleep 2; touch late) & sleep 30"}, options);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_TRUE(r.timed_out);
   EXPECT_FALSE(r.ok());
   EXPECT_LT(seconds, 5);
@@ -127,9 +129,11 @@ TEST(Figures, RendersSvgAndPng) {
   if (!find_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
   const fs::path dir = scratch("figures");
   write_file(dir / "data.csv", "x,y\n0,0\n1,1\n2,4\n");
-  const auto warnings = render_figures(
-      {{"square", "set datafile separator ','\nset key autotitle columnhead\nplot 'data.csv' using 1:2 with lines", 400, 300}},
-      dir);
+  const auto warnings = render_figures({{"square",
+                                         "set datafile separator ','\nset key autotitle "
+                                         "columnhead\nplot 'data.csv' using 1:2 with lines",
+                                         400, 300}},
+                                       dir);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   const std::string svg = slurp(dir / "square.svg"), png = slurp(dir / "square.png");
   EXPECT_NE(svg.find("<svg"), std::string::npos);

@@ -28,7 +28,8 @@ std::vector<ex> inline_program(const Program& p) {
 
 TEST(Recorder, TrivialValuesAreNotRecorded) {
   Recorder rec;
-  for (const ex& e : {ex(3), ex(q), ex(-q), ex(sin(q)), ex(-cos(q + r))}) EXPECT_TRUE(rec.intern(e).is_equal(e));
+  for (const ex& e : {ex(3), ex(q), ex(-q), ex(sin(q)), ex(-cos(q + r))})
+    EXPECT_TRUE(rec.intern(e).is_equal(e));
   EXPECT_TRUE(rec.temps().empty());
 }
 

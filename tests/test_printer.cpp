@@ -27,13 +27,13 @@ std::string tex(const ex& e) {
 }
 
 TEST(Printer, ParenthesesComeFromPrecedence) {
-  EXPECT_EQ(cpp(a + b), "a + b");                     // no parentheses around a whole sum
-  EXPECT_EQ(cpp(-a), "-a");                           // nor around a whole negation
+  EXPECT_EQ(cpp(a + b), "a + b");  // no parentheses around a whole sum
+  EXPECT_EQ(cpp(-a), "-a");        // nor around a whole negation
   EXPECT_EQ(cpp(-2 * a * b), "-2.0*a*b");
-  EXPECT_EQ(cpp(c * (a + b)), "(a + b)*c");           // a sum inside a product
-  EXPECT_EQ(cpp(a - b * c), "a - b*c");               // a product inside a sum
+  EXPECT_EQ(cpp(c * (a + b)), "(a + b)*c");  // a sum inside a product
+  EXPECT_EQ(cpp(a - b * c), "a - b*c");      // a product inside a sum
   EXPECT_EQ(cpp(pow(x, 2)), "x*x");
-  EXPECT_EQ(cpp(a * pow(x, 2)), "(x*x)*a");           // x*x evaluated first, as before
+  EXPECT_EQ(cpp(a * pow(x, 2)), "(x*x)*a");  // x*x evaluated first, as before
   EXPECT_EQ(cpp(pow(x, 2) + pow(a, 2)), "a*a + x*x");
   EXPECT_EQ(cpp(a / b), "a/b");
   EXPECT_EQ(cpp(a / (b * c)), "a/b/c");
@@ -92,8 +92,7 @@ TEST(PrintKernel, SinesAndCosinesOnceEachInAFixedOrder) {
   const PrintedKernel k = print_kernel(p, n, {q0, q1});
   const std::vector<std::string> expected = {"const double s1 = std::sin(q[0]);",
                                              "const double c12 = std::cos(q[0] + q[1]);",
-                                             "const double t0 = a*c12 + s1;",
-                                             "out[0] = c12*t0;"};
+                                             "const double t0 = a*c12 + s1;", "out[0] = c12*t0;"};
   EXPECT_EQ(k.lines, expected);
   EXPECT_EQ(k.ops.calls, 2);
   EXPECT_EQ(k.ops.mul, 2);

@@ -24,7 +24,8 @@ double at(const ex& e, double vx, double vy, double va, double vb) {
 
 TEST(SimplifyTrig, PythagoreanIdentityCollapses) {
   EXPECT_TRUE(simplify_trig((pow(sin(x), 2) + pow(cos(x), 2)).expand()).is_equal(1));
-  EXPECT_TRUE(simplify_trig((a * pow(sin(x), 2) + a * pow(cos(x), 2) + b).expand()).is_equal(a + b));
+  EXPECT_TRUE(
+      simplify_trig((a * pow(sin(x), 2) + a * pow(cos(x), 2) + b).expand()).is_equal(a + b));
   // Each angle on its own: x's squares cancel, y's only appear once.
   const ex mixed = (pow(sin(x), 2) + pow(cos(x), 2) + pow(sin(y), 2)).expand();
   EXPECT_TRUE(simplify_trig(mixed).is_equal(1 + pow(sin(y), 2)));
@@ -36,13 +37,12 @@ TEST(SimplifyTrig, ChoosesTheSmallerSubstitution) {
   const ex e = (3 * pow(sin(x), 2) + pow(cos(x), 2) + a * pow(cos(x), 2)).expand();
   const ex s = simplify_trig(e);
   EXPECT_LT(expression_size(s), expression_size(e));
-  for (double vx : {-2.0, 0.3, 1.7})
-    EXPECT_NEAR(at(s, vx, 0, 0.7, 0), at(e, vx, 0, 0.7, 0), 1e-14);
+  for (double vx : {-2.0, 0.3, 1.7}) EXPECT_NEAR(at(s, vx, 0, 0.7, 0), at(e, vx, 0, 0.7, 0), 1e-14);
 }
 
 TEST(SimplifyTrig, LeavesWhatItCannotShrink) {
-  for (const ex& e : {ex(pow(sin(x), 2) + a), ex(sin(x) * cos(x)), ex(pow(sin(x), 2) * pow(cos(y), 2)),
-                      ex(a * b + x)})
+  for (const ex& e : {ex(pow(sin(x), 2) + a), ex(sin(x) * cos(x)),
+                      ex(pow(sin(x), 2) * pow(cos(y), 2)), ex(a * b + x)})
     EXPECT_TRUE(simplify_trig(e).is_equal(e)) << e;
 }
 
@@ -59,9 +59,9 @@ TEST(SimplifyTrig, KeepsTheValue) {
 
 TEST(ExpressionSize, CountsNodes) {
   EXPECT_EQ(expression_size(x), 1u);
-  EXPECT_EQ(expression_size(x + y), 3u);         // add(x, y)
-  EXPECT_EQ(expression_size(sin(x)), 2u);        // sin(x)
-  EXPECT_EQ(expression_size(pow(x, 2)), 3u);     // power(x, 2)
+  EXPECT_EQ(expression_size(x + y), 3u);      // add(x, y)
+  EXPECT_EQ(expression_size(sin(x)), 2u);     // sin(x)
+  EXPECT_EQ(expression_size(pow(x, 2)), 3u);  // power(x, 2)
 }
 
 }  // namespace

@@ -4,8 +4,6 @@
 // differ from dhgen's correct energies and are reproduced by applying the thesis's two errata;
 // the erroneous rules are what docs/methods.md §4 says; the report escapes its text; and the
 // command writes every file it lists.
-#include "analysis/thesis.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/thesis.hpp"
 #include "output/report.hpp"
 #include "process.hpp"
 #include "support.hpp"
@@ -29,7 +28,8 @@ const ThesisResult& result() {
   return r;
 }
 
-const ThesisComparison& find(const ThesisTable& t, const std::string& key, const std::string& column) {
+const ThesisComparison& find(const ThesisTable& t, const std::string& key,
+                             const std::string& column) {
   for (const ThesisRow& row : t.rows)
     if (row.key == key)
       for (const ThesisComparison& c : row.values)
@@ -48,8 +48,8 @@ TEST(ThesisReport, PrintedToleranceIsHalfTheLastDigit) {
 
 TEST(ThesisReport, SoundEllipseTablesAgreeToThePrintedDigits) {
   const ThesisResult& r = result();
-  for (const ThesisTable* t : {&r.velocity_puma_vertical, &r.velocity_puma_horizontal, &r.acceleration_2r,
-                               &r.conditioning_2r}) {
+  for (const ThesisTable* t : {&r.velocity_puma_vertical, &r.velocity_puma_horizontal,
+                               &r.acceleration_2r, &r.conditioning_2r}) {
     EXPECT_GT(t->comparisons(), 5) << t->id;
     EXPECT_EQ(t->disagreements(), 0) << t->id;
   }
@@ -91,7 +91,9 @@ TEST(ThesisReport, TrajectoryAveragesOfMethodsSection7) {
   const double omega[6] = {0.115, 0.088, 0.073, 0.062, 0.056, 0.1075};
   for (int i = 0; i < 6; ++i) {
     EXPECT_NEAR(find(r.averages_slow, ids[i], "kappa_r_mean").dhgen, kappa[i], 0.5e-3) << ids[i];
-    EXPECT_NEAR(find(r.averages_slow, ids[i], "omega_mean").dhgen, omega[i], i < 5 ? 0.5e-3 : 0.5e-4) << ids[i];
+    EXPECT_NEAR(find(r.averages_slow, ids[i], "omega_mean").dhgen, omega[i],
+                i < 5 ? 0.5e-3 : 0.5e-4)
+        << ids[i];
     EXPECT_TRUE(find(r.averages_slow, ids[i], "kappa_r_mean").agrees());
     EXPECT_TRUE(find(r.averages_fast, ids[i], "kappa_r_mean").agrees());
   }
@@ -100,7 +102,8 @@ TEST(ThesisReport, TrajectoryAveragesOfMethodsSection7) {
     for (const ThesisRow& row : t->rows)
       for (const ThesisComparison& c : row.values)
         if (!c.agrees()) {
-          EXPECT_EQ(c.note.find("unexplained"), std::string::npos) << row.key << " " << c.column << ": " << c.note;
+          EXPECT_EQ(c.note.find("unexplained"), std::string::npos)
+              << row.key << " " << c.column << ": " << c.note;
           EXPECT_FALSE(c.note.empty());
         }
 }
@@ -125,15 +128,19 @@ TEST(ThesisReport, ErrataRowsDifferFromTheCorrectEnergiesAndTheErrataReproduceTh
         if (c.erratum) {
           ++errata;
           // dhgen's correct energy is not the thesis's: by more than 10 printed units.
-          EXPECT_GT(std::abs(c.difference()), 10 * c.thesis->tolerance()) << t->id << " " << row.key << " " << c.column;
+          EXPECT_GT(std::abs(c.difference()), 10 * c.thesis->tolerance())
+              << t->id << " " << row.key << " " << c.column;
         } else {
           // The same motion with case b, the tau2 sign and N = 20 gives the thesis's number.
-          EXPECT_LT(std::abs(c.difference()), 2e-5 * std::abs(c.thesis->value)) << t->id << " " << row.key << " " << c.column;
+          EXPECT_LT(std::abs(c.difference()), 2e-5 * std::abs(c.thesis->value))
+              << t->id << " " << row.key << " " << c.column;
         }
       }
   EXPECT_EQ(errata, 36);  // E1, E2, E of six chords at two durations
   // At tf = 9 s the case-b rule raises the slow chords' E1 by about half (docs/methods.md §4).
-  EXPECT_GT(find(r.energies_slow, "T5", "E1").thesis->value / find(r.energies_slow, "T5", "E1").dhgen, 1.4);
+  EXPECT_GT(
+      find(r.energies_slow, "T5", "E1").thesis->value / find(r.energies_slow, "T5", "E1").dhgen,
+      1.4);
 }
 
 TEST(ThesisReport, CaseBFlipsLinkTwosWeightInJointOneWhereItPointsLeft) {
@@ -156,8 +163,9 @@ TEST(ThesisReport, CaseBFlipsLinkTwosWeightInJointOneWhereItPointsLeft) {
   EXPECT_GT(in_case_b, 10);
   EXPECT_LT(in_case_b, static_cast<int>(r.static_torque.size()) - 10);
   // The tau2 sign: tau2 - 2 h qd1^2.
-  EXPECT_NEAR(thesis_tau2(1.0, Eigen::Vector2d(0.3, pi / 2), Eigen::Vector2d(10, 0), 1, 0.25, 0.125),
-              1.0 - 2 * 0.25 * 0.125 * 100, 1e-12);
+  EXPECT_NEAR(
+      thesis_tau2(1.0, Eigen::Vector2d(0.3, pi / 2), Eigen::Vector2d(10, 0), 1, 0.25, 0.125),
+      1.0 - 2 * 0.25 * 0.125 * 100, 1e-12);
 }
 
 TEST(ThesisReport, FitsMatchTheExactValuesAndAreComparedByValue) {
@@ -189,7 +197,8 @@ TEST(ReportWriter, EscapesTextForHtmlAndMarkdown) {
   doc.blocks.push_back(t);
   const std::string html = report::to_html(doc), md = report::to_markdown(doc);
   EXPECT_EQ(html.find("<script>"), std::string::npos);
-  EXPECT_NE(html.find("&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; &amp; co"), std::string::npos);
+  EXPECT_NE(html.find("&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; &amp; co"),
+            std::string::npos);
   EXPECT_NE(html.find("<code>x|y&lt;z&gt;</code>"), std::string::npos);
   EXPECT_EQ(html.find("<td><td>"), std::string::npos);
   EXPECT_NE(md.find("| a\\|b | c |"), std::string::npos);
@@ -216,7 +225,8 @@ std::vector<std::string> listed_files(const fs::path& md) {
   std::vector<std::string> files;
   bool in_files = false;
   while (std::getline(in, line)) {
-    if (line.rfind("## ", 0) == 0) in_files = line == "## Files";
+    if (line.rfind("## ", 0) == 0)
+      in_files = line == "## Files";
     else if (in_files && line.rfind("- ", 0) == 0) {
       std::string name = line.substr(2);
       std::string plain;
@@ -228,7 +238,8 @@ std::vector<std::string> listed_files(const fs::path& md) {
 }
 
 void expect_writes_every_listed_file(bool figures) {
-  const fs::path dir = fs::temp_directory_path() / ("dhgen_thesis_" + std::to_string(::getpid()) + (figures ? "_f" : "_n"));
+  const fs::path dir = fs::temp_directory_path() /
+                       ("dhgen_thesis_" + std::to_string(::getpid()) + (figures ? "_f" : "_n"));
   fs::remove_all(dir);
   std::vector<std::string> argv = {DHGEN_BINARY, "thesis", "--out", dir.string()};
   if (!figures) argv.push_back("--no-figures");
@@ -261,7 +272,9 @@ void expect_writes_every_listed_file(bool figures) {
   fs::remove(options.log);
 }
 
-TEST(ThesisCommand, WritesEveryFileItListsWithoutFigures) { expect_writes_every_listed_file(false); }
+TEST(ThesisCommand, WritesEveryFileItListsWithoutFigures) {
+  expect_writes_every_listed_file(false);
+}
 
 TEST(ThesisCommand, WritesEveryFileItListsWithFigures) {
   if (!find_on_path("gnuplot")) GTEST_SKIP() << "gnuplot is not installed";

@@ -27,8 +27,9 @@ using Eigen::VectorXd;
 
 Affine3d to_affine(const urdf::Pose& pose) {
   Affine3d T = Affine3d::Identity();
-  T.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-                   .toRotationMatrix();
+  T.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .toRotationMatrix();
   T.translation() = Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return T;
 }
@@ -58,8 +59,10 @@ struct UrdfChain {
     for (const auto& joint : joints) {
       T = T * to_affine(joint->parent_to_joint_origin_transform);
       const Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-      if (joint->type == urdf::Joint::PRISMATIC) T = T * Eigen::Translation3d(q(k++) * axis);
-      else if (joint->type != urdf::Joint::FIXED) T = T * Eigen::AngleAxisd(q(k++), axis);
+      if (joint->type == urdf::Joint::PRISMATIC)
+        T = T * Eigen::Translation3d(q(k++) * axis);
+      else if (joint->type != urdf::Joint::FIXED)
+        T = T * Eigen::AngleAxisd(q(k++), axis);
       out.push_back(T);
     }
     return out;
@@ -83,7 +86,8 @@ struct UrdfChain {
       MatrixXd Jv = MatrixXd::Zero(3, dof), Jw = MatrixXd::Zero(3, dof);
       for (std::size_t j = 0, k = 0; j <= i; ++j) {
         if (joints[j]->type == urdf::Joint::FIXED) continue;
-        const Vector3d axis = T[j].linear() * Vector3d(joints[j]->axis.x, joints[j]->axis.y, joints[j]->axis.z);
+        const Vector3d axis =
+            T[j].linear() * Vector3d(joints[j]->axis.x, joints[j]->axis.y, joints[j]->axis.z);
         if (joints[j]->type == urdf::Joint::PRISMATIC) {
           Jv.col(k) = axis;
         } else {
@@ -158,7 +162,8 @@ TEST(Urdf, NamedParametersAreEvaluated) {
   const auto elbow = parsed->getLink("elbow");
   EXPECT_EQ(elbow->inertial->mass, 3.0);
   EXPECT_DOUBLE_EQ(elbow->inertial->origin.position.x, 0.15);  // mid-link
-  EXPECT_DOUBLE_EQ(parsed->getJoint("elbow_joint")->parent_to_joint_origin_transform.position.x, 0.4);
+  EXPECT_DOUBLE_EQ(parsed->getJoint("elbow_joint")->parent_to_joint_origin_transform.position.x,
+                   0.4);
 }
 
 TEST(Urdf, PrismaticJointWithoutLimitsIsAnError) {
@@ -175,18 +180,21 @@ links:
     mass: 1
     com: [0, 0, 0]
     inertia: [0.01, 0.01, 0.01]
-)", "slider.yaml");
+)",
+                                      "slider.yaml");
   try {
     urdf(model);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "urdf: row 1 ('link1') is prismatic without limits, which URDF "
-                           "requires: add limits: [min, max] to the model file");
+    EXPECT_STREQ(e.what(),
+                 "urdf: row 1 ('link1') is prismatic without limits, which URDF "
+                 "requires: add limits: [min, max] to the model file");
   }
 }
 
 TEST(Urdf, CommandWritesTheFile) {
-  const fs::path file = fs::temp_directory_path() / ("dhgen-urdf-" + std::to_string(::getpid()) + ".urdf");
+  const fs::path file =
+      fs::temp_directory_path() / ("dhgen-urdf-" + std::to_string(::getpid()) + ".urdf");
   fs::remove(file);
   ASSERT_TRUE(run_process({DHGEN_BINARY, "urdf", "puma560", "-o", file.string()}).ok());
   std::ifstream in(file);

@@ -21,12 +21,15 @@ std::optional<PowerModel> parse_power_model(const std::string& name) {
   return std::nullopt;
 }
 
-const char* to_string(Quadrature rule) { return rule == Quadrature::simpson ? "simpson" : "trapezoid"; }
+const char* to_string(Quadrature rule) {
+  return rule == Quadrature::simpson ? "simpson" : "trapezoid";
+}
 
 double simpson(const Eigen::Ref<const Eigen::VectorXd>& f, double h) {
   const Eigen::Index N = f.size() - 1;
   if (N < 2 || N % 2 != 0)
-    throw std::invalid_argument("Simpson's rule needs an even number N >= 2 of intervals, got " + std::to_string(N));
+    throw std::invalid_argument("Simpson's rule needs an even number N >= 2 of intervals, got " +
+                                std::to_string(N));
   double odd = 0, even = 0;
   for (Eigen::Index i = 1; i < N; i += 2) odd += f[i];
   for (Eigen::Index i = 2; i < N; i += 2) even += f[i];
@@ -43,7 +46,8 @@ double integrate(const Eigen::Ref<const Eigen::VectorXd>& f, double h, Quadratur
   return rule == Quadrature::simpson ? simpson(f, h) : trapezoid(f, h);
 }
 
-Eigen::MatrixXd joint_power(const Eigen::MatrixXd& tau, const Eigen::MatrixXd& qd, PowerModel model) {
+Eigen::MatrixXd joint_power(const Eigen::MatrixXd& tau, const Eigen::MatrixXd& qd,
+                            PowerModel model) {
   if (tau.rows() != qd.rows() || tau.cols() != qd.cols())
     throw std::invalid_argument("power per joint: tau and qd differ in size");
   const Eigen::ArrayXXd p = tau.array() * qd.array();
@@ -85,21 +89,23 @@ double drawn(double p, PowerModel model) {
 EnergyReport energy(const Trajectory& tr, const EnergyOptions& options) {
   const int N = tr.samples(), k = static_cast<int>(tr.q.rows());
   const double h = tr.step(), tf = tr.motion.duration;
-  if (options.quadrature == Quadrature::simpson) simpson(Eigen::VectorXd::Zero(N + 1), h);  // checks N
+  if (options.quadrature == Quadrature::simpson)
+    simpson(Eigen::VectorXd::Zero(N + 1), h);  // checks N
   EnergyReport r;
   r.power = options.power;
   r.quadrature = options.quadrature;
   r.samples = N;
-  for (Eigen::VectorXd* v : {&r.E_joint, &r.E_static_joint, &r.E_inertial_joint, &r.peak_power_joint, &r.peak_torque,
-                             &r.peak_static_torque, &r.peak_inertial_torque, &r.rms_static_torque,
-                             &r.rms_inertial_torque})
+  for (Eigen::VectorXd* v : {&r.E_joint, &r.E_static_joint, &r.E_inertial_joint,
+                             &r.peak_power_joint, &r.peak_torque, &r.peak_static_torque,
+                             &r.peak_inertial_torque, &r.rms_static_torque, &r.rms_inertial_torque})
     v->setZero(k);
   // One pass over the samples: every integral is Σ_i w_i f_i.
   for (int i = 0; i <= N; ++i) {
     const double w = weight(i, N, h, options.quadrature);
     double P = 0;
     for (int j = 0; j < k; ++j) {
-      const double qd = tr.qd(j, i), tau = tr.tau(j, i), gs = tr.tau_static(j, i), gi = tr.tau_inertial(j, i);
+      const double qd = tr.qd(j, i), tau = tr.tau(j, i), gs = tr.tau_static(j, i),
+                   gi = tr.tau_inertial(j, i);
       const double p = drawn(tau * qd, options.power);
       P += p;
       r.E_joint[j] += w * p;
@@ -120,7 +126,8 @@ EnergyReport energy(const Trajectory& tr, const EnergyOptions& options) {
     r.alpha_mean += w * tr.qdd.col(i).norm();
   }
   r.E = r.E_joint.sum();
-  for (double* mean : {&r.kappa_r_mean, &r.kappa_a_r_mean, &r.omega_mean, &r.alpha_mean}) *mean /= tf;
+  for (double* mean : {&r.kappa_r_mean, &r.kappa_a_r_mean, &r.omega_mean, &r.alpha_mean})
+    *mean /= tf;
   r.rms_static_torque = (r.rms_static_torque / tf).cwiseSqrt();
   r.rms_inertial_torque = (r.rms_inertial_torque / tf).cwiseSqrt();
   r.kappa_mean = r.kappa_r_mean > 0 ? 1 / r.kappa_r_mean : 0;

@@ -33,7 +33,8 @@ double trapezoid(const Eigen::Ref<const Eigen::VectorXd>& f, double h);
 double integrate(const Eigen::Ref<const Eigen::VectorXd>& f, double h, Quadrature rule);
 
 /// model(τ_j q̇_j) per joint and sample: k x (N + 1).
-Eigen::MatrixXd joint_power(const Eigen::MatrixXd& tau, const Eigen::MatrixXd& qd, PowerModel model);
+Eigen::MatrixXd joint_power(const Eigen::MatrixXd& tau, const Eigen::MatrixXd& qd,
+                            PowerModel model);
 /// Running trapezoid integral of f, 0 at the first sample (for plots; its last value differs
 /// from simpson(f, h) by the rules' difference).
 Eigen::VectorXd cumulative_integral(const Eigen::Ref<const Eigen::VectorXd>& f, double h);
@@ -46,25 +47,25 @@ struct EnergyOptions {
 struct EnergyReport {
   PowerModel power = PowerModel::abs;
   Quadrature quadrature = Quadrature::simpson;
-  int samples = 0;             // N
-  Eigen::VectorXd E_joint;     // per moving joint (J)
-  double E = 0;                // Σ E_joint
+  int samples = 0;          // N
+  Eigen::VectorXd E_joint;  // per moving joint (J)
+  double E = 0;             // Σ E_joint
   // The same power model applied to the two parts of τ alone (with abs they do not add up to E).
   Eigen::VectorXd E_static_joint, E_inertial_joint;
   // Averages over the motion, (1/tf) ∫ ... dt (docs/methods.md §7).
-  double kappa_r_mean = 0;     // κ̄_r
-  double kappa_a_r_mean = 0;   // κ̄^a_r
-  double omega_mean = 0;       // ω̄ = mean ‖q̇‖ (rad/s)
-  double alpha_mean = 0;       // ᾱ = mean ‖q̈‖ (rad/s²)
+  double kappa_r_mean = 0;    // κ̄_r
+  double kappa_a_r_mean = 0;  // κ̄^a_r
+  double omega_mean = 0;      // ω̄ = mean ‖q̇‖ (rad/s)
+  double alpha_mean = 0;      // ᾱ = mean ‖q̈‖ (rad/s²)
   // The thesis's tables 6.2/6.4 print κ̄ = 1/κ̄_r and κ̄^a = 1/κ̄^a_r beside them (0 when the
   // mean is 0).
   double kappa_mean = 0, kappa_a_mean = 0;
   // Peaks over the samples.
-  double peak_power = 0;                  // max_t Σ_j model(p_j) (W)
-  Eigen::VectorXd peak_power_joint;       // max_t model(p_j) (W)
-  Eigen::VectorXd peak_torque;            // max_t |τ_j|
-  Eigen::VectorXd peak_static_torque;     // max_t |g_j(q)|
-  Eigen::VectorXd peak_inertial_torque;   // max_t |(M q̈ + C q̇)_j|
+  double peak_power = 0;                                   // max_t Σ_j model(p_j) (W)
+  Eigen::VectorXd peak_power_joint;                        // max_t model(p_j) (W)
+  Eigen::VectorXd peak_torque;                             // max_t |τ_j|
+  Eigen::VectorXd peak_static_torque;                      // max_t |g_j(q)|
+  Eigen::VectorXd peak_inertial_torque;                    // max_t |(M q̈ + C q̇)_j|
   Eigen::VectorXd rms_static_torque, rms_inertial_torque;  // sqrt((1/tf) ∫ τ² dt)
   // Work–energy balance: E_signed (the signed model's E, by the same rule) vs ΔT + ΔV.
   double E_signed = 0, delta_T = 0, delta_V = 0;

@@ -42,13 +42,15 @@ void parse_range(const std::string& text, const std::string& option, double& fir
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size() || !std::isfinite(v)) throw bad("'" + item + "' is not a number");
+    if (used == 0 || used != item.size() || !std::isfinite(v))
+      throw bad("'" + item + "' is not a number");
     return v;
   };
   first = number(text.substr(0, c1));
   last = number(text.substr(c1 + 1, c2 - c1 - 1));
   const double n = number(text.substr(c2 + 1));
-  if (n != std::floor(n) || n < 2 || n > 1e8) throw bad("the count must be a whole number from 2 to 1e8");
+  if (n != std::floor(n) || n < 2 || n > 1e8)
+    throw bad("the count must be a whole number from 2 to 1e8");
   count = static_cast<int>(n);
 }
 
@@ -114,11 +116,15 @@ void validate_grid(const MapGrid& g) {
   const auto fail = [](const std::string& why) { throw std::invalid_argument(why); };
   if (!std::isfinite(g.r0) || !std::isfinite(g.rf)) fail("--radii: the radii must be finite");
   if (g.radii < 2) fail("--radii: expected at least 2 radii, got " + std::to_string(g.radii));
-  if (g.r0 < 0) fail("--radii: radii are distances from --origin, got a negative first radius " + format_number(g.r0));
-  if (!(g.r0 < g.rf)) fail("--radii: expected r0 < rf, got " + format_number(g.r0) + " and " + format_number(g.rf));
+  if (g.r0 < 0)
+    fail("--radii: radii are distances from --origin, got a negative first radius " +
+         format_number(g.r0));
+  if (!(g.r0 < g.rf))
+    fail("--radii: expected r0 < rf, got " + format_number(g.r0) + " and " + format_number(g.rf));
   if (g.angles < 2) fail("--angles: expected at least 2 angles, got " + std::to_string(g.angles));
   if (!g.full_circle && (!std::isfinite(g.phi0) || !std::isfinite(g.phif) || !(g.phi0 < g.phif)))
-    fail("--angles: expected phi0 < phif (rad), got " + format_number(g.phi0) + " and " + format_number(g.phif));
+    fail("--angles: expected phi0 < phif (rad), got " + format_number(g.phi0) + " and " +
+         format_number(g.phif));
   if (!g.origin.allFinite()) fail("--origin: expected finite coordinates");
 }
 
@@ -150,7 +156,7 @@ enum class ColumnKind { other, value, plane_angle };
 struct Layout {
   std::vector<std::string> names, units;
   std::vector<ColumnKind> kinds;
-  std::size_t first_report = 0;  // index of vel_major
+  std::size_t first_report = 0;           // index of vel_major
   std::vector<std::size_t> plane_angles;  // indices of the plane_angle columns
   int m = 0, k = 0, n = 0;
 
@@ -169,11 +175,14 @@ Layout make_layout(const Model& model, const Selection& s) {
   L.n = model.dof();
   std::vector<std::string> joint_unit;
   for (const Link& link : model.links)
-    if (link.joint != JointType::fixed) joint_unit.push_back(link.joint == JointType::prismatic ? "m" : "rad");
+    if (link.joint != JointType::fixed)
+      joint_unit.push_back(link.joint == JointType::prismatic ? "m" : "rad");
   for (const char* c : {"r", "phi", "x", "y", "z"})
     L.add(c, c == std::string("phi") ? "rad" : "m", ColumnKind::other);
-  for (const char* c : {"reachable", "singular", "near_singular"}) L.add(c, "1 (0 or 1)", ColumnKind::other);
-  for (int j = 0; j < L.n; ++j) L.add("q" + std::to_string(j + 1), joint_unit[j], ColumnKind::other);
+  for (const char* c : {"reachable", "singular", "near_singular"})
+    L.add(c, "1 (0 or 1)", ColumnKind::other);
+  for (int j = 0; j < L.n; ++j)
+    L.add("q" + std::to_string(j + 1), joint_unit[j], ColumnKind::other);
   L.first_report = L.names.size();
   for (const std::string e : {"vel", "acc"}) {
     const std::string per = e == "vel" ? "m/s per unit |qd|" : "m/s^2 per unit |tau~|";
@@ -216,7 +225,8 @@ void plane_shadow(const EllipsoidValues& e, int a, int b, double* out) {
 }
 
 /// Fills the report columns of one row (from first_report on).
-void fill_report(const Layout& L, const ManipulabilityValues& v, int plane_a, int plane_b, double* row) {
+void fill_report(const Layout& L, const ManipulabilityValues& v, int plane_a, int plane_b,
+                 double* row) {
   double* out = row + L.first_report;
   for (const EllipsoidValues* e : {&v.velocity, &v.acceleration}) {
     for (int i = 0; i < L.m; ++i) *out++ = e->semi_axes(i);
@@ -264,7 +274,8 @@ double relative_angle(double psi, double phi, double& reference, bool first) {
   return reference + (x - pi * std::nearbyint(x / pi));
 }
 
-void accumulate(const Layout& L, const double* row, double phi, std::size_t kappa_column, CircleStats& c) {
+void accumulate(const Layout& L, const double* row, double phi, std::size_t kappa_column,
+                CircleStats& c) {
   const bool first = c.reachable == 0;
   ++c.reachable;
   c.singular += row[6] != 0;
@@ -349,7 +360,8 @@ double reach_bound(const Model& model, const Eigen::Vector3d& origin) {
     reach += std::hypot(l.a, l.d);
     if (l.joint == JointType::prismatic) {
       const Link& link = model.links[i];
-      reach += link.q_min && link.q_max ? std::max(std::abs(*link.q_min), std::abs(*link.q_max)) : 10.0;
+      reach +=
+          link.q_min && link.q_max ? std::max(std::abs(*link.q_min), std::abs(*link.q_max)) : 10.0;
     }
   }
   return 1.05 * reach + 1e-3;  // beyond the farthest point, so that the outer boundary is crossed
@@ -363,8 +375,10 @@ double reach_bound(const Model& model, const Eigen::Vector3d& origin) {
 /// solution between branches. Runs on `threads` threads; the result does not depend on
 /// their number.
 template <class SideAt>
-std::vector<SingularCrossing> singular_crossings(const MapGrid& grid, const std::vector<signed char>& sides,
-                                                 const SideAt& side_at, double near_singular, int threads) {
+std::vector<SingularCrossing> singular_crossings(const MapGrid& grid,
+                                                 const std::vector<signed char>& sides,
+                                                 const SideAt& side_at, double near_singular,
+                                                 int threads) {
   struct Edge {
     int i, j;
     signed char from;  // the side at angle j
@@ -375,7 +389,8 @@ std::vector<SingularCrossing> singular_crossings(const MapGrid& grid, const std:
   for (int i = 0; i < grid.radii; ++i) {
     if (grid.radius(i) == 0) continue;  // one point, not a circle
     for (int j = 0; j < last; ++j) {
-      const signed char a = sides[static_cast<std::size_t>(i) * A + j], b = sides[static_cast<std::size_t>(i) * A + (j + 1) % A];
+      const signed char a = sides[static_cast<std::size_t>(i) * A + j],
+                        b = sides[static_cast<std::size_t>(i) * A + (j + 1) % A];
       if ((a == 0) != (b == 0) || a * b == -1) edges.push_back({i, j, a, (a == 0) != (b == 0)});
     }
   }
@@ -427,21 +442,25 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
   const MapGrid& grid = options.grid;
   validate_grid(grid);
   if (options.fit_degree < 0 || options.fit_degree > 20)
-    throw std::invalid_argument("--fit-degree: expected 0 to 20, got " + std::to_string(options.fit_degree));
+    throw std::invalid_argument("--fit-degree: expected 0 to 20, got " +
+                                std::to_string(options.fit_degree));
   if (options.threads < 0) throw std::invalid_argument("--threads: expected 0 (all cores) or more");
   const int plane_a = plane_axes(grid.plane).first, plane_b = plane_axes(grid.plane).second;
   for (int axis : {plane_a, plane_b})
     if (std::find(model.task.begin(), model.task.end(), axis) == model.task.end())
-      throw std::invalid_argument(std::string("--plane ") + to_string(grid.plane) + ": " + axis_name(axis) +
-                                  " is not a task row of " + model.name + ", so its points cannot be reached by IK");
+      throw std::invalid_argument(std::string("--plane ") + to_string(grid.plane) + ": " +
+                                  axis_name(axis) + " is not a task row of " + model.name +
+                                  ", so its points cannot be reached by IK");
   const Selection selection = make_selection(model, options.axes, options.joints);
   if (selection.rows.size() < 2)
     throw std::invalid_argument("--rows: a map needs at least 2 task rows (an ellipse), got 1");
-  const std::string branch = options.branch.empty() ? ik_branch_names(model).front() : options.branch;
+  const std::string branch =
+      options.branch.empty() ? ik_branch_names(model).front() : options.branch;
   const IkSolver solver(model, kernels, branch, options.start);
   const Layout L = make_layout(model, selection);
   const std::size_t ncol = L.names.size();
-  const std::size_t kappa_column = std::find(L.names.begin(), L.names.end(), "kappa_r") - L.names.begin();
+  const std::size_t kappa_column =
+      std::find(L.names.begin(), L.names.end(), "kappa_r") - L.names.begin();
   ManipulabilityOptions report_options;
   report_options.sample = false;
 
@@ -462,14 +481,16 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
   }
   // "Φ = 0": the angle nearest 0 modulo 2π.
   for (int j = 1; j < grid.angles; ++j)
-    if (std::abs(std::remainder(grid.angle(j), 2 * pi)) < std::abs(std::remainder(grid.angle(result.ray), 2 * pi)))
+    if (std::abs(std::remainder(grid.angle(j), 2 * pi)) <
+        std::abs(std::remainder(grid.angle(result.ray), 2 * pi)))
       result.ray = j;
 
   // One point: IK, then the report; the row is zero but for r, Φ, x, y, z when unreachable.
   const int n = kernels.dof();
   const bool square = selection.rows.size() == selection.joints.size();
   // The IK target of the point at radius r and angle (cos, sin) into p and target.
-  const auto place = [&](double r, double cos_phi, double sin_phi, Eigen::Vector3d& p, double* target) {
+  const auto place = [&](double r, double cos_phi, double sin_phi, Eigen::Vector3d& p,
+                         double* target) {
     p = grid.origin;
     p[plane_a] += r * cos_phi;
     p[plane_b] += r * sin_phi;
@@ -487,7 +508,8 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     if (v.kinematic.singular) return 2;
     return square && v.det_J < 0 ? -1 : 1;
   };
-  std::vector<double> angles(grid.angles), cos_phi(grid.angles), sin_phi(grid.angles);  // as MapGrid::point has them
+  std::vector<double> angles(grid.angles), cos_phi(grid.angles),
+      sin_phi(grid.angles);  // as MapGrid::point has them
   for (int j = 0; j < grid.angles; ++j)
     angles[j] = grid.angle(j), cos_phi[j] = std::cos(angles[j]), sin_phi[j] = std::sin(angles[j]);
   const auto evaluate = [&](double r, int j, double* row) -> signed char {
@@ -520,7 +542,9 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
   int threads = 1;
 #ifdef _OPENMP
   // KDL's solvers keep mutable work data (kdl_backend.hpp): one thread for it.
-  threads = kernels.backend() == "kdl" ? 1 : options.threads > 0 ? options.threads : omp_get_max_threads();
+  threads = kernels.backend() == "kdl" ? 1
+            : options.threads > 0      ? options.threads
+                                       : omp_get_max_threads();
 #endif
   result.threads = threads;
   const auto started = std::chrono::steady_clock::now();
@@ -552,7 +576,8 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     if (options.progress) options.progress(done, grid.points());
 #endif
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (failure) std::rethrow_exception(failure);
 
   // Invariance spreads, counts and the best κ_r circle.
@@ -563,7 +588,8 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     result.reachable += c.reachable;
     result.singular += c.singular;
     if (c.reachable == 0) continue;
-    for (std::size_t k = L.first_report; k < ncol; ++k) spread[k] = std::max(spread[k], circle_spread(L, c, k));
+    for (std::size_t k = L.first_report; k < ncol; ++k)
+      spread[k] = std::max(spread[k], circle_spread(L, c, k));
     const double mean = c.kappa_sum / c.reachable;
     if (mean > best_mean) {
       best_mean = mean;
@@ -572,7 +598,8 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     }
   }
   if (result.reachable > 0)
-    for (std::size_t k = L.first_report; k < ncol; ++k) result.invariance.emplace_back(L.names[k], spread[k]);
+    for (std::size_t k = L.first_report; k < ncol; ++k)
+      result.invariance.emplace_back(L.names[k], spread[k]);
 
   // Fits along the ray, over its reachable, non-singular points; plane angles unwrapped by π.
   for (std::size_t k = L.first_report; k < ncol; ++k) {
@@ -622,7 +649,8 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     previous = now;
   }
 
-  const auto side_at = [&](double r, double angle, bool report, double* kappa_r, double* sigma_min) -> signed char {
+  const auto side_at = [&](double r, double angle, bool report, double* kappa_r,
+                           double* sigma_min) -> signed char {
     double q[max_report_joints];
     if (!solve_at(r, angle, q)) return 0;
     if (!report) return 1;
@@ -632,7 +660,8 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     *sigma_min = v.kinematic.sigma_min;
     return side_of(v);
   };
-  result.interior = singular_crossings(grid, sides, side_at, report_options.near_singular_kappa_r, threads);
+  result.interior =
+      singular_crossings(grid, sides, side_at, report_options.near_singular_kappa_r, threads);
 
   // The drawn arm: --q, else the IK solution at the ray's middle radius (or its nearest
   // reachable point).
@@ -647,7 +676,8 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     std::vector<double> frames(12 * kernels.frame_count());
     kernels.frames(result.arm_q.data(), frames.data());
     result.arm.push_back(Eigen::Vector3d::Zero());
-    for (int f = 0; f < kernels.frame_count(); ++f) result.arm.emplace_back(frames[12 * f], frames[12 * f + 1], frames[12 * f + 2]);
+    for (int f = 0; f < kernels.frame_count(); ++f)
+      result.arm.emplace_back(frames[12 * f], frames[12 * f + 1], frames[12 * f + 2]);
   }
   return result;
 }

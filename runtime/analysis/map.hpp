@@ -35,8 +35,8 @@ Plane parse_plane(const std::string& text);
 std::pair<int, int> plane_axes(Plane plane);
 
 struct MapGrid {
-  double r0 = 0, rf = 0;  // radii (m), both included; 0 <= r0 < rf
-  int radii = 0;          // >= 2
+  double r0 = 0, rf = 0;      // radii (m), both included; 0 <= r0 < rf
+  int radii = 0;              // >= 2
   double phi0 = 0, phif = 0;  // angles (rad) when !full_circle, both included; phi0 < phif
   int angles = 0;             // >= 2
   bool full_circle = true;    // angles spread over [0, 2π): phi_j = 2π j / angles
@@ -82,15 +82,15 @@ struct Fit {
   double r2 = 0;  // 1 - SS_res / SS_tot (1 when both vanish)
   int samples = 0;
   std::vector<double> sample_r, sample_values;  // the points fitted (angles unwrapped by π)
-  double operator()(double r) const;  // evaluated through the scaled form
+  double operator()(double r) const;            // evaluated through the scaled form
 };
 
 /// A singular boundary found along Φ = 0: the radius where reachability ends and σ_min of the
 /// reduced J vanishes (inner: reachable outside it, outer: inside it).
 struct Boundary {
-  std::string kind;        // "inner" or "outer"
-  double radius = 0;       // m from the origin
-  double sigma_min = 0;    // σ_min of the reduced J at the boundary (m/rad), ~0 when singular
+  std::string kind;      // "inner" or "outer"
+  double radius = 0;     // m from the origin
+  double sigma_min = 0;  // σ_min of the reduced J at the boundary (m/rad), ~0 when singular
 };
 
 /// Where a circle of the grid crosses a singular curve between two neighbouring angles: the
@@ -102,8 +102,8 @@ struct Boundary {
 /// there). Found by bisection in Φ on the circle. Singular circles concentric with the grid
 /// cross none of its circles: those are the Boundary entries found along Φ = 0.
 struct SingularCrossing {
-  std::string kind;            // "reach", "det_sign" or "branch_switch"
-  double radius = 0, phi = 0;  // m, rad
+  std::string kind;                                 // "reach", "det_sign" or "branch_switch"
+  double radius = 0, phi = 0;                       // m, rad
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // base frame (m)
   double sigma_min = 0;  // σ_min of the reduced J there (m/rad; reach: on the reachable side)
 };
@@ -111,19 +111,21 @@ struct SingularCrossing {
 struct MapResult {
   MapGrid grid;
   std::string robot, branch, backend;
-  std::vector<int> rows, joints;  // task axes (0..2) and 0-based joints of the report
+  std::vector<int> rows, joints;            // task axes (0..2) and 0-based joints of the report
   std::vector<std::string> columns, units;  // one entry per value column (map.csv)
   /// grid.points() rows of columns.size() values, radius-major (empty unless keep_points).
   std::vector<double> values;
-  double value(long point, std::size_t column) const { return values[point * columns.size() + column]; }
+  double value(long point, std::size_t column) const {
+    return values[point * columns.size() + column];
+  }
   /// Index of a column; throws std::out_of_range naming it.
   std::size_t column(const std::string& name) const;
 
-  long reachable = 0, singular = 0;  // counts of points
-  std::vector<Boundary> boundaries;  // along Φ = 0, ascending radius
+  long reachable = 0, singular = 0;        // counts of points
+  std::vector<Boundary> boundaries;        // along Φ = 0, ascending radius
   std::vector<SingularCrossing> interior;  // on every circle, by radius then angle
-  int ray = 0;                       // angle index used as "Φ = 0" (the one nearest 0 mod 2π)
-  std::vector<Fit> fits;             // along the ray, of the semi-axes, κ_r, κ^a_r, angles
+  int ray = 0;            // angle index used as "Φ = 0" (the one nearest 0 mod 2π)
+  std::vector<Fit> fits;  // along the ray, of the semi-axes, κ_r, κ^a_r, angles
   /// Per column, max over circles of (max - min over the reachable points of the circle);
   /// angle columns use Ψ - Φ (mod π in the plane). Only columns of the ellipse report.
   std::vector<std::pair<std::string, double>> invariance;

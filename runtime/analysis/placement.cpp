@@ -30,8 +30,8 @@ Eigen::Vector2d rotated(const Eigen::Vector2d& v, double angle) {
 
 PlacementResult run_one(const Model& model, const Kernels& kernels, const PlacementTask& task,
                         const Placement& placement, const PlacementPlane& plane, int rows,
-                        const TrajectoryOptions& trajectory_options, const EnergyOptions& energy_options,
-                        char* invalid) {
+                        const TrajectoryOptions& trajectory_options,
+                        const EnergyOptions& energy_options, char* invalid) {
   PlacementResult r;
   r.placement = placement;
   try {
@@ -55,16 +55,20 @@ PlacementResult run_one(const Model& model, const Kernels& kernels, const Placem
 
 }  // namespace
 
-Path placed_path(const PlacementTask& task, const Placement& placement, const PlacementPlane& plane, int rows) {
-  if (!(task.length > 0)) throw std::invalid_argument("placement: the chord length must be positive");
+Path placed_path(const PlacementTask& task, const Placement& placement, const PlacementPlane& plane,
+                 int rows) {
+  if (!(task.length > 0))
+    throw std::invalid_argument("placement: the chord length must be positive");
   // The task in its own frame: chord from (−L/2, 0) to (L/2, 0).
   const double half = task.length / 2;
   const Eigen::Vector2d a = placement.anchor + rotated({-half, 0}, placement.heading);
   const Eigen::Vector2d b = placement.anchor + rotated({half, 0}, placement.heading);
   const Eigen::VectorXd origin = plane.origin.size() ? plane.origin : Eigen::VectorXd::Zero(rows);
-  if (origin.size() != rows || plane.first < 0 || plane.second >= rows || plane.first >= plane.second)
-    throw std::invalid_argument("placement: the plane needs an origin with one value per task row and two "
-                                "distinct axes among them");
+  if (origin.size() != rows || plane.first < 0 || plane.second >= rows ||
+      plane.first >= plane.second)
+    throw std::invalid_argument(
+        "placement: the plane needs an origin with one value per task row and two "
+        "distinct axes among them");
   const auto embed = [&](const Eigen::Vector2d& p) {
     Eigen::VectorXd u = origin;
     u[plane.first] += p.x();
@@ -76,27 +80,33 @@ Path placed_path(const PlacementTask& task, const Placement& placement, const Pl
   path.from = embed(a);
   path.to = embed(b);
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-  if (rows == 3) normal[3 - plane.first - plane.second] = plane.second - plane.first == 1 ? 1 : -1;
-  else normal = Eigen::Vector3d::UnitZ();
-  path.normal = normal;  // e_first × e_second: positive angles turn from the first axis to the second
+  if (rows == 3)
+    normal[3 - plane.first - plane.second] = plane.second - plane.first == 1 ? 1 : -1;
+  else
+    normal = Eigen::Vector3d::UnitZ();
+  path.normal =
+      normal;  // e_first × e_second: positive angles turn from the first axis to the second
   path.amplitude = task.amplitude;
   if (task.kind == PathKind::arc) {
     const double angle = task.arc_angle;
     if (!(std::abs(angle) > 0 && std::abs(angle) < 2 * 3.14159265358979323846))
       throw std::invalid_argument("placement: the arc angle must be in (-2 pi, 2 pi), non-zero");
     // Centre on the chord's perpendicular bisector, (L/2)/tan(θ/2) to its left.
-    path.centre = embed(placement.anchor + rotated({0, half / std::tan(angle / 2)}, placement.heading));
+    path.centre =
+        embed(placement.anchor + rotated({0, half / std::tan(angle / 2)}, placement.heading));
     path.angle = angle;
   }
   return path;
 }
 
-std::vector<Placement> polar_placements(const std::vector<double>& radii, const std::vector<double>& angles,
+std::vector<Placement> polar_placements(const std::vector<double>& radii,
+                                        const std::vector<double>& angles,
                                         const std::vector<double>& orientations) {
   std::vector<Placement> out;
   for (double r : radii)
     for (double phi : angles)
-      for (double o : orientations) out.push_back({Eigen::Vector2d(r * std::cos(phi), r * std::sin(phi)), phi + o});
+      for (double o : orientations)
+        out.push_back({Eigen::Vector2d(r * std::cos(phi), r * std::sin(phi)), phi + o});
   return out;
 }
 
@@ -109,8 +119,8 @@ std::vector<Placement> grid_placements(const std::vector<double>& xs, const std:
   return out;
 }
 
-std::vector<Placement> chord_placements(const std::vector<double>& radii, const std::vector<double>& end_angles,
-                                        double length) {
+std::vector<Placement> chord_placements(const std::vector<double>& radii,
+                                        const std::vector<double>& end_angles, double length) {
   std::vector<Placement> out;
   for (double r : radii)
     for (double phi : end_angles) {
@@ -123,11 +133,13 @@ std::vector<Placement> chord_placements(const std::vector<double>& radii, const 
 
 PlacementSweep place(const Model& model, const Kernels& kernels, const PlacementTask& task,
                      const std::vector<Placement>& placements, const PlacementPlane& plane,
-                     const TrajectoryOptions& trajectory_options, const EnergyOptions& energy_options,
-                     const Progress& progress) {
-  const int rows = trajectory_options.selection.rows.empty() ? static_cast<int>(model.task.size())
-                                                              : static_cast<int>(trajectory_options.selection.rows.size());
-  if (!placements.empty()) placed_path(task, placements.front(), plane, rows);  // checks the task and plane
+                     const TrajectoryOptions& trajectory_options,
+                     const EnergyOptions& energy_options, const Progress& progress) {
+  const int rows = trajectory_options.selection.rows.empty()
+                       ? static_cast<int>(model.task.size())
+                       : static_cast<int>(trajectory_options.selection.rows.size());
+  if (!placements.empty())
+    placed_path(task, placements.front(), plane, rows);  // checks the task and plane
   PlacementSweep sweep;
   const std::size_t total = placements.size();
   sweep.results.resize(total);
@@ -138,8 +150,8 @@ PlacementSweep place(const Model& model, const Kernels& kernels, const Placement
   const long count = static_cast<long>(total);
 #pragma omp parallel for schedule(dynamic, 8) if (parallel)
   for (long i = 0; i < count; ++i) {
-    sweep.results[i] = run_one(model, kernels, task, placements[i], plane, rows, trajectory_options, energy_options,
-                               &invalid[i]);
+    sweep.results[i] = run_one(model, kernels, task, placements[i], plane, rows, trajectory_options,
+                               energy_options, &invalid[i]);
     if (progress) {
 #pragma omp critical(dhgen_place_progress)
       {
@@ -164,7 +176,8 @@ PlacementSweep place(const Model& model, const Kernels& kernels, const Placement
     torque_middle.push_back(r.static_torque_middle);
     kappa_mean.push_back(r.energy.kappa_r_mean);
   }
-  sweep.correlations = {pearson(E, kappa_middle), pearson(E, torque_middle), pearson(E, kappa_mean)};
+  sweep.correlations = {pearson(E, kappa_middle), pearson(E, torque_middle),
+                        pearson(E, kappa_mean)};
   return sweep;
 }
 

@@ -22,12 +22,12 @@ namespace dhgen {
 
 struct PlacementTask {
   PathKind kind = PathKind::line;
-  double length = 0.2;     // chord length L (m)
-  double amplitude = 0;    // halfsine (m)
-  double arc_angle = 0;    // arc: swept angle (rad), signed, 0 < |angle| < 2π
+  double length = 0.2;   // chord length L (m)
+  double amplitude = 0;  // halfsine (m)
+  double arc_angle = 0;  // arc: swept angle (rad), signed, 0 < |angle| < 2π
   Profile profile;
-  double duration = 1;     // tf (s)
-  int samples = 200;       // N (even)
+  double duration = 1;  // tf (s)
+  int samples = 200;    // N (even)
 };
 
 /// Where the task goes: chord midpoint and chord direction, in plane coordinates (m, rad).
@@ -44,14 +44,15 @@ struct PlacementPlane {
 };
 
 /// The path of `task` at `placement` (in the selected task rows, `rows` of them).
-Path placed_path(const PlacementTask& task, const Placement& placement,
-                 const PlacementPlane& plane, int rows);
+Path placed_path(const PlacementTask& task, const Placement& placement, const PlacementPlane& plane,
+                 int rows);
 
 /// Polar grid: chord midpoints at radius r, polar angle φ for every (r, φ), with heading
 /// φ + o for every relative orientation o (o = π/2: tangential, counter-clockwise).
 std::vector<Placement> polar_placements(const std::vector<double>& radii,
                                         const std::vector<double>& angles,
-                                        const std::vector<double>& orientations = {1.5707963267948966});
+                                        const std::vector<double>& orientations = {
+                                            1.5707963267948966});
 /// Cartesian grid: midpoints at every (x, y), absolute headings.
 std::vector<Placement> grid_placements(const std::vector<double>& xs, const std::vector<double>& ys,
                                        const std::vector<double>& headings = {0.0});
@@ -64,8 +65,8 @@ std::vector<Placement> chord_placements(const std::vector<double>& radii,
 struct PlacementResult {
   Placement placement;
   bool ok = false;
-  std::string error;        // why not, when !ok (the TrajectoryError or IK message)
-  EnergyReport energy;      // when ok
+  std::string error;                // why not, when !ok (the TrajectoryError or IK message)
+  EnergyReport energy;              // when ok
   double kappa_r_middle = 0;        // κ_r at the middle sample (t = tf/2)
   double static_torque_middle = 0;  // ‖g(q)‖ at the middle sample (moving joints)
 };
@@ -77,7 +78,7 @@ struct Correlations {
 };
 
 struct PlacementSweep {
-  std::vector<PlacementResult> results;  // in the order of the placements
+  std::vector<PlacementResult> results;          // in the order of the placements
   std::optional<std::size_t> cheapest, dearest;  // indices of least and largest E (first wins)
   std::size_t failed = 0;
   Correlations correlations;

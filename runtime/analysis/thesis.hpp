@@ -34,8 +34,8 @@ Printed printed(const std::string& text);
 
 /// One of dhgen's numbers beside the thesis's.
 struct ThesisComparison {
-  std::string quantity;           // as shown, e.g. "s_a (m/s)", "psi elbow-up = car (rad)"
-  std::string column;             // as a CSV column, e.g. "s_a", "psi_car"
+  std::string quantity;  // as shown, e.g. "s_a (m/s)", "psi elbow-up = car (rad)"
+  std::string column;    // as a CSV column, e.g. "s_a", "psi_car"
   double dhgen = 0;
   std::optional<Printed> thesis;  // none: the thesis printed no such number
   std::string note;               // why the two differ (or what the row shows), may be empty
@@ -43,7 +43,9 @@ struct ThesisComparison {
                                   // dhgen's is the correct one, and they are not meant to agree
   double difference() const { return thesis ? dhgen - thesis->value : 0; }
   /// The thesis's number is printed and dhgen's rounds to it (|difference| <= tolerance).
-  bool agrees() const { return thesis && std::abs(difference()) <= thesis->tolerance() * (1 + 1e-9); }
+  bool agrees() const {
+    return thesis && std::abs(difference()) <= thesis->tolerance() * (1 + 1e-9);
+  }
 };
 
 struct ThesisRow {
@@ -53,11 +55,11 @@ struct ThesisRow {
 
 /// A thesis table reproduced by dhgen.
 struct ThesisTable {
-  std::string id;      // short file-friendly name, e.g. "table_4_3"
-  std::string title;   // e.g. "Table 4.3 — planar 2R velocity ellipses at (r, 0)"
-  std::string key;     // the key column, e.g. "r (m)"
-  bool errata = false; // the thesis's values are known to be wrong (docs/methods.md §4)
-  std::string notes;   // how the points and branches were chosen
+  std::string id;       // short file-friendly name, e.g. "table_4_3"
+  std::string title;    // e.g. "Table 4.3 — planar 2R velocity ellipses at (r, 0)"
+  std::string key;      // the key column, e.g. "r (m)"
+  bool errata = false;  // the thesis's values are known to be wrong (docs/methods.md §4)
+  std::string notes;    // how the points and branches were chosen
   std::vector<ThesisRow> rows;
   /// Comparisons with a printed value.
   int comparisons() const;
@@ -68,12 +70,12 @@ struct ThesisTable {
 /// The planar 2R's static torque (docs/methods.md §2, §4) at one configuration, correct and as
 /// the thesis's erroneous quadrant rule gives it.
 struct StaticTorqueCase {
-  double phi = 0;                // polar angle of the end point (rad)
-  double r = 0;                  // its radius (m)
-  Eigen::Vector2d q;             // elbow-down configuration
-  Eigen::Vector2d g;             // g(q) = dV/dq from the kernels (N m)
-  bool case_b = false;           // the erroneous rule's half: cos(q1 + q2) < 0
-  Eigen::Vector2d g_case_b;      // what the thesis's rule gives (equal to g outside case b)
+  double phi = 0;            // polar angle of the end point (rad)
+  double r = 0;              // its radius (m)
+  Eigen::Vector2d q;         // elbow-down configuration
+  Eigen::Vector2d g;         // g(q) = dV/dq from the kernels (N m)
+  bool case_b = false;       // the erroneous rule's half: cos(q1 + q2) < 0
+  Eigen::Vector2d g_case_b;  // what the thesis's rule gives (equal to g outside case b)
 };
 
 /// The thesis's static-torque "case b" (its section 5.3.2), implemented only to display the
@@ -93,14 +95,15 @@ double thesis_tau2(double tau2, const Eigen::Vector2d& q, const Eigen::Vector2d&
 
 /// One chord of the thesis's family (its table 6.1) on one branch at one duration.
 struct ChordRun {
-  std::string id;               // "T5" ... "T10"
-  double r = 0;                 // radius of the circle both ends lie on (m)
-  double duration = 0;          // tf (s)
-  std::string branch;           // "elbow-down" or "elbow-up"
-  std::string error;            // why the motion could not be followed; empty when it was
-  EnergyReport energy;          // correct physics, |τ_j q̇_j| power (the thesis's), converged N
-  EnergyReport energy_coarse;   // the same at the thesis's N = 20 intervals
-  Eigen::Vector2d E_errata = Eigen::Vector2d::Zero();  // E1, E2 at N = 20 with the thesis's
+  std::string id;              // "T5" ... "T10"
+  double r = 0;                // radius of the circle both ends lie on (m)
+  double duration = 0;         // tf (s)
+  std::string branch;          // "elbow-down" or "elbow-up"
+  std::string error;           // why the motion could not be followed; empty when it was
+  EnergyReport energy;         // correct physics, |τ_j q̇_j| power (the thesis's), converged N
+  EnergyReport energy_coarse;  // the same at the thesis's N = 20 intervals
+  Eigen::Vector2d E_errata =
+      Eigen::Vector2d::Zero();  // E1, E2 at N = 20 with the thesis's
                                 // case-b static torque and τ2 sign (its two errata)
 };
 
@@ -118,14 +121,14 @@ struct PlacementStudy {
 /// ill-conditioned (nearby data give very different coefficients), so theirs differing says
 /// nothing by itself.
 struct FitComparison {
-  std::string arm, quantity, equation;  // "planar 2R", "s_a", "4.26"
-  Fit fit;                              // dhgen's (workspace_map), on the table's radii
+  std::string arm, quantity, equation;       // "planar 2R", "s_a", "4.26"
+  Fit fit;                                   // dhgen's (workspace_map), on the table's radii
   std::vector<Printed> thesis_coefficients;  // a0..a6 as printed
-  std::vector<double> radii;            // the table's points
-  std::vector<double> exact;            // dhgen's value at each (the ellipse report)
-  std::vector<double> published;        // the thesis's table value at each
-  std::vector<double> thesis_curve;     // the thesis's polynomial at each
-  std::vector<double> dhgen_curve;      // dhgen's fit at each
+  std::vector<double> radii;                 // the table's points
+  std::vector<double> exact;                 // dhgen's value at each (the ellipse report)
+  std::vector<double> published;             // the thesis's table value at each
+  std::vector<double> thesis_curve;          // the thesis's polynomial at each
+  std::vector<double> dhgen_curve;           // dhgen's fit at each
   double thesis_polynomial(double r) const;
   double max_thesis_error() const;      // max |thesis_curve - exact|
   double max_dhgen_error() const;       // max |dhgen_curve - exact|
@@ -133,27 +136,28 @@ struct FitComparison {
 };
 
 struct ThesisOptions {
-  std::string tables;              // path of thesis-tables.yaml; empty: docs/ of the source tree
+  std::string tables;  // path of thesis-tables.yaml; empty: docs/ of the source tree
   std::string backend = "generated";
 };
 
 struct ThesisResult {
-  std::string tables_path;  // the file the published numbers came from
+  std::string tables_path;                 // the file the published numbers came from
   double m2 = 0, lc2 = 0, a1 = 0, g0 = 0;  // the planar 2R's parameters the errata use
-  ThesisTable velocity_2r;          // table 4.3
-  ThesisTable velocity_puma_vertical;    // table 4.5
-  ThesisTable velocity_puma_horizontal;  // tables 4.7–4.8
-  ThesisTable acceleration_2r;      // table 5.2
-  ThesisTable conditioning_2r;      // best κ_r and DCI extremes (sections 4 and 5 of the thesis)
-  double best_kappa_r_radius = 0;       // radius of the circle where κ_r is best (m)
-  std::vector<StaticTorqueCase> static_torque;  // the circle r = 0.35 m, elbow-down, every 5 degrees
-  std::vector<FitComparison> fits;      // eqs. 4.26–4.28 (planar 2R), 4.43–4.45 (PUMA vertical)
+  ThesisTable velocity_2r;                 // table 4.3
+  ThesisTable velocity_puma_vertical;      // table 4.5
+  ThesisTable velocity_puma_horizontal;    // tables 4.7–4.8
+  ThesisTable acceleration_2r;             // table 5.2
+  ThesisTable conditioning_2r;     // best κ_r and DCI extremes (sections 4 and 5 of the thesis)
+  double best_kappa_r_radius = 0;  // radius of the circle where κ_r is best (m)
+  std::vector<StaticTorqueCase>
+      static_torque;                // the circle r = 0.35 m, elbow-down, every 5 degrees
+  std::vector<FitComparison> fits;  // eqs. 4.26–4.28 (planar 2R), 4.43–4.45 (PUMA vertical)
   std::vector<std::pair<std::string, double>> invariance_2r, invariance_puma;  // spreads over Φ
-  MapResult torque_map;                 // planar 2R, elbow-down: static torque over the workspace
-  int chord_samples = 0;                // N of every chord run (the thesis's: thesis_samples)
+  MapResult torque_map;   // planar 2R, elbow-down: static torque over the workspace
+  int chord_samples = 0;  // N of every chord run (the thesis's: thesis_samples)
   static constexpr int thesis_samples = 20;  // the N that reproduces its chapter-6 integrals
-  std::vector<ChordRun> chords;         // T5..T10 at tf = 9 s and 0.1 s, elbow-down and elbow-up
-  ThesisTable chord_family;             // table 6.1: the chords' ends
+  std::vector<ChordRun> chords;  // T5..T10 at tf = 9 s and 0.1 s, elbow-down and elbow-up
+  ThesisTable chord_family;      // table 6.1: the chords' ends
   ThesisTable averages_slow, averages_fast;  // tables 6.2 (tf = 9 s), 6.4 (0.1 s), elbow-down
   ThesisTable energies_slow, energies_fast;  // tables 6.3, 6.5: errata, beside dhgen's
   std::vector<PlacementStudy> placement;     // tf = 9 s and 0.1 s, both branches

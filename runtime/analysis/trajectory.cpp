@@ -21,7 +21,7 @@ namespace {
 
 constexpr double pi = 3.14159265358979323846;
 constexpr int kMaxJoints = 16;
-constexpr int kNewtonIterations = 20;  // per tracked sample
+constexpr int kNewtonIterations = 20;       // per tracked sample
 constexpr double kNewtonTolerance = 1e-12;  // m, as ik_numeric's
 // Fewer samples than this are filled on one thread: starting the others would cost more.
 constexpr Eigen::Index kParallelSamples = 8192;
@@ -30,7 +30,8 @@ constexpr int kParallelChunk = 1024;  // samples a thread takes at a time
 using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
 using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxJoints>;
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
-using JointMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
+using JointMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
 
 /// The per-sample types for R task rows and K moving joints: fixed sizes when both are known at
 /// compile time (Eigen unrolls the small products, the loops below unroll too), bounded dynamic
@@ -42,12 +43,15 @@ struct Shapes {
   using Task = std::conditional_t<fixed, Eigen::Matrix<double, R, 1>, TaskVector>;
   using Joints = std::conditional_t<fixed, Eigen::Matrix<double, K, 1>, JointVector>;
   using Map = std::conditional_t<fixed, Eigen::Matrix<double, R, K>, TaskMap>;  // J, J̇: R x K
-  using MapT = std::conditional_t<fixed, Eigen::Matrix<double, K, R>,
-                                  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, 3>>;
+  using MapT =
+      std::conditional_t<fixed, Eigen::Matrix<double, K, R>,
+                         Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, 3>>;
   using Square = std::conditional_t<fixed, Eigen::Matrix<double, K, K>, JointMatrix>;  // M: K x K
-  using Gram = std::conditional_t<fixed, Eigen::Matrix<double, R, R>,
-                                  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>>;  // R x R
-  using Lu = Eigen::PartialPivLU<std::conditional_t<fixed, Eigen::Matrix<double, R, R>, JointMatrix>>;
+  using Gram =
+      std::conditional_t<fixed, Eigen::Matrix<double, R, R>,
+                         Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>>;  // R x R
+  using Lu =
+      Eigen::PartialPivLU<std::conditional_t<fixed, Eigen::Matrix<double, R, R>, JointMatrix>>;
 };
 
 std::string num(double x) {
@@ -79,7 +83,8 @@ Eigen::VectorXd lateral(const Path& p) {
 void require_points(const Path& p, const Eigen::VectorXd& v, const char* name) {
   if (v.size() != p.from.size())
     throw std::invalid_argument(std::string("path: ") + name + " has " + std::to_string(v.size()) +
-                                " entries, expected " + std::to_string(p.from.size()) + " (one per task row)");
+                                " entries, expected " + std::to_string(p.from.size()) +
+                                " (one per task row)");
   if (!v.allFinite()) throw std::invalid_argument(std::string("path: ") + name + " is not finite");
 }
 
@@ -87,10 +92,13 @@ void require_points(const Path& p, const Eigen::VectorXd& v, const char* name) {
 template <class Task>
 class PathCurve {
  public:
-  explicit PathCurve(const Path& p) : kind_(p.kind), from_(p.from), angle_(p.angle), amplitude_(p.amplitude) {
+  explicit PathCurve(const Path& p)
+      : kind_(p.kind), from_(p.from), angle_(p.angle), amplitude_(p.amplitude) {
     switch (p.kind) {
       case PathKind::line: d_ = p.to - p.from; break;
-      case PathKind::arc: centre_ = p.centre, v_ = p.from - p.centre, w_ = perpendicular(p.from - p.centre, p.normal); break;
+      case PathKind::arc:
+        centre_ = p.centre, v_ = p.from - p.centre, w_ = perpendicular(p.from - p.centre, p.normal);
+        break;
       case PathKind::halfsine: d_ = p.to - p.from, w_ = lateral(p); break;
     }
   }
@@ -113,7 +121,8 @@ class PathCurve {
 
  private:
   PathKind kind_;
-  Task from_, d_, centre_, v_, w_;  // d = pf − p0; arc: v = p0 − c, w = v turned by +90°; halfsine: w = n̂
+  Task from_, d_, centre_, v_,
+      w_;  // d = pf − p0; arc: v = p0 − c, w = v turned by +90°; halfsine: w = n̂
   double angle_, amplitude_;
 };
 
@@ -169,7 +178,8 @@ Extremes singular_extremes(const Gram& A) {
     for (int a = 0; a < 3; ++a) A3(a, b) = A(a, b);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(A3, Eigen::EigenvaluesOnly);
-  return {std::sqrt(std::max(0.0, eig.eigenvalues()(0))), std::sqrt(std::max(0.0, eig.eigenvalues()(2)))};
+  return {std::sqrt(std::max(0.0, eig.eigenvalues()(0))),
+          std::sqrt(std::max(0.0, eig.eigenvalues()(2)))};
 }
 
 double ratio(const Extremes& e) { return e.max > 0 ? e.min / e.max : 0.0; }
@@ -178,9 +188,16 @@ double ratio(const Extremes& e) { return e.max > 0 ? e.min / e.max : 0.0; }
 /// thread needs its own (it holds the kernels' work arrays); outputs are caller-owned.
 class Reduced {
  public:
-  Reduced(const Kernels& kernels, const Selection& s, const Eigen::VectorXd& q_fixed, const std::vector<int>& task_axes)
-      : k_(kernels), s_(s), task_axes_(task_axes), n_(kernels.dof()), m_(kernels.task_rows()), q_(q_fixed),
-        rates_(n_), accelerations_(n_) {}
+  Reduced(const Kernels& kernels, const Selection& s, const Eigen::VectorXd& q_fixed,
+          const std::vector<int>& task_axes)
+      : k_(kernels),
+        s_(s),
+        task_axes_(task_axes),
+        n_(kernels.dof()),
+        m_(kernels.task_rows()),
+        q_(q_fixed),
+        rates_(n_),
+        accelerations_(n_) {}
 
   int joints() const { return static_cast<int>(s_.joints.size()); }
   int rows() const { return static_cast<int>(s_.rows.size()); }
@@ -221,8 +238,8 @@ class Reduced {
   }
   template <class V>
   void torque(const V& q, const V& qd, const V& qdd, V& tau) {
-    k_.inverse_dynamics(full(q).data(), full_rates(qd, rates_).data(), full_rates(qdd, accelerations_).data(),
-                        buffer_);
+    k_.inverse_dynamics(full(q).data(), full_rates(qd, rates_).data(),
+                        full_rates(qdd, accelerations_).data(), buffer_);
     joint_vector(tau);
   }
   template <class V>
@@ -273,7 +290,8 @@ class Reduced {
 template <class S>
 class PseudoInverse {
  public:
-  PseudoInverse(const typename S::Map& J, const typename S::Gram& gram) : J_(J), L_(gram), square_(J.rows() == J.cols()) {
+  PseudoInverse(const typename S::Map& J, const typename S::Gram& gram)
+      : J_(J), L_(gram), square_(J.rows() == J.cols()) {
     if constexpr (S::may_be_square) {
       if (square_) {
         lu_.compute(J);
@@ -307,22 +325,32 @@ class PseudoInverse {
 /// and at the same sample the check that comes first (Rank): the order a sample-by-sample run
 /// would meet them in.
 struct Failure {
-  enum Rank { ik, singular, flip, dynamics };  // IK and joint limits, σ_min, det J, M and finiteness
+  enum Rank {
+    ik,
+    singular,
+    flip,
+    dynamics
+  };  // IK and joint limits, σ_min, det J, M and finiteness
   Eigen::Index index = std::numeric_limits<Eigen::Index>::max();
   Rank rank = ik;
   std::string message;
 
   bool failed() const { return index != std::numeric_limits<Eigen::Index>::max(); }
-  bool operator<(const Failure& o) const { return index != o.index ? index < o.index : rank < o.rank; }
+  bool operator<(const Failure& o) const {
+    return index != o.index ? index < o.index : rank < o.rank;
+  }
 };
 
 template <class V>
-std::string at(double t, const V& u) { return "t = " + num(t) + " s, point " + vec(u) + ": "; }
+std::string at(double t, const V& u) {
+  return "t = " + num(t) + " s, point " + vec(u) + ": ";
+}
 
 /// Newton steps q += J⁺ (target − u(q)) from `q`, each capped at 0.5 (rad or m) and halved
 /// until it reduces the residual. True when the residual is within kNewtonTolerance.
 template <class S>
-bool newton(Reduced& system, const typename S::Task& target, typename S::Joints& q, int iterations) {
+bool newton(Reduced& system, const typename S::Task& target, typename S::Joints& q,
+            int iterations) {
   typename S::Task u, e;
   system.position(q, u);
   e = target - u;
@@ -390,18 +418,23 @@ Eigen::Index march(const MarchSetup& setup, Reduced& system, Trajectory& tr, Fai
     const ProfilePoint s = profile_point(motion.profile, t, motion.duration);
     curve.at(s.s, u, du, ddu);
     tr.t[i] = t;
-    column<Task>(tr.u, i) = u, column<Task>(tr.ud, i) = du * s.sd, column<Task>(tr.udd, i) = ddu * (s.sd * s.sd) + du * s.sdd;
+    column<Task>(tr.u, i) = u, column<Task>(tr.ud, i) = du * s.sd,
+                       column<Task>(tr.udd, i) = ddu * (s.sd * s.sd) + du * s.sdd;
     try {
       if (i == 0 && setup.full) {
-        const std::string branch = setup.options.branch.empty() ? ik_branch_names(setup.model).front() : setup.options.branch;
+        const std::string branch = setup.options.branch.empty()
+                                       ? ik_branch_names(setup.model).front()
+                                       : setup.options.branch;
         const IkSolution ik = ik_solve(setup.model, setup.kernels, u, branch, setup.options.q);
         tr.branch = ik.branch;
         q = ik.q;
       } else if (i == 0) {
         for (int b = 0; b < k; ++b) q[b] = tr.q_fixed[sel.joints[b]];
         if (!newton<S>(system, u, q, 200))
-          return fail(i, at(t, u) + "not reached from the start configuration q = " + vec(tr.q_fixed) +
-                             " by Newton steps on the selected rows and joints (unreachable, or start too far from it)");
+          return fail(i, at(t, u) +
+                             "not reached from the start configuration q = " + vec(tr.q_fixed) +
+                             " by Newton steps on the selected rows and joints (unreachable, or "
+                             "start too far from it)");
         tr.branch = "numeric";
       } else {
         // The previous samples' quadratic (first samples: constant, linear) extrapolation: an
@@ -413,13 +446,17 @@ Eigen::Index march(const MarchSetup& setup, Reduced& system, Trajectory& tr, Fai
         q = predicted;
         if (!newton<S>(system, u, q, kNewtonIterations)) {
           if (!setup.full)
-            return fail(i, at(t, u) + "unreachable: Newton steps from the previous samples do not reach it (residual above " +
+            return fail(i, at(t, u) +
+                               "unreachable: Newton steps from the previous samples do not reach "
+                               "it (residual above " +
                                num(kNewtonTolerance) + " m)");
-          const IkSolution ik = ik_solve(setup.model, setup.kernels, u, tr.branch == "numeric" ? "numeric" : tr.branch,
-                                         system.full(predicted));
+          const IkSolution ik =
+              ik_solve(setup.model, setup.kernels, u,
+                       tr.branch == "numeric" ? "numeric" : tr.branch, system.full(predicted));
           q = ik.q;
           for (int b = 0; b < k; ++b)  // the closed forms wrap angles: continue them instead
-            if (revolute[sel.joints[b]]) q[b] -= 2 * pi * std::round((q[b] - predicted[b]) / (2 * pi));
+            if (revolute[sel.joints[b]])
+              q[b] -= 2 * pi * std::round((q[b] - predicted[b]) / (2 * pi));
         }
       }
     } catch (const UnreachableTarget& e) {
@@ -430,8 +467,9 @@ Eigen::Index march(const MarchSetup& setup, Reduced& system, Trajectory& tr, Fai
     for (int b = 0; b < k; ++b) {
       const int j = sel.joints[b];
       if (q[b] < limits.lower[j] || q[b] > limits.upper[j])
-        return fail(i, at(t, u) + "q" + std::to_string(j + 1) + " = " + num(q[b]) + " is outside its joint limits [" +
-                           num(limits.lower[j]) + ", " + num(limits.upper[j]) + "]");
+        return fail(i, at(t, u) + "q" + std::to_string(j + 1) + " = " + num(q[b]) +
+                           " is outside its joint limits [" + num(limits.lower[j]) + ", " +
+                           num(limits.upper[j]) + "]");
     }
     column<Joints>(tr.q, i) = q;
   }
@@ -443,8 +481,8 @@ Eigen::Index march(const MarchSetup& setup, Reduced& system, Trajectory& tr, Fai
 /// of J M⁻¹, M symmetric), and the sign of det J in `det_sign`. False, with `failure` set, for a
 /// singular sample, an M that is not positive definite, or rates or torques that are not finite.
 template <class S>
-bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double threshold, signed char& det_sign,
-                 Failure& failure) {
+bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double threshold,
+                 signed char& det_sign, Failure& failure) {
   using Joints = typename S::Joints;
   using Task = typename S::Task;
   const Joints q = column<Joints>(std::as_const(tr.q), i);
@@ -457,8 +495,9 @@ bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double thresho
     return false;
   };
   if (!(sv.min >= threshold))
-    return fail(Failure::singular, "singular: sigma_min of J = " + num(sv.min) + " m/rad is below " + num(threshold) +
-                                       " (q = " + vec(q) + ")");
+    return fail(Failure::singular, "singular: sigma_min of J = " + num(sv.min) +
+                                       " m/rad is below " + num(threshold) + " (q = " + vec(q) +
+                                       ")");
   const PseudoInverse<S> pinv(J, gram);
   det_sign = pinv.det_sign();
   const Joints qd = pinv.solve(column<Task>(std::as_const(tr.ud), i));
@@ -469,13 +508,15 @@ bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double thresho
   system.torque(q, qd, qdd, tau);
   typename S::Square L;
   system.mass_matrix(q, L);
-  if (!cholesky(L)) return fail(Failure::dynamics, "the mass matrix of the moving joints is not positive definite");
+  if (!cholesky(L))
+    return fail(Failure::dynamics, "the mass matrix of the moving joints is not positive definite");
   typename S::MapT Y = J.transpose();
   cholesky_solve(L, Y);  // M⁻¹ Jᵀ = (J M⁻¹)ᵀ
   if (!qd.allFinite() || !qdd.allFinite() || !tau.allFinite())
     return fail(Failure::dynamics, "joint rates or torques are not finite");
   column<Joints>(tr.qd, i) = qd, column<Joints>(tr.qdd, i) = qdd;
-  column<Joints>(tr.tau, i) = tau, column<Joints>(tr.tau_static, i) = g, column<Joints>(tr.tau_inertial, i) = tau - g;
+  column<Joints>(tr.tau, i) = tau, column<Joints>(tr.tau_static, i) = g,
+                         column<Joints>(tr.tau_inertial, i) = tau - g;
   tr.kappa_r[i] = ratio(sv);
   tr.kappa_a_r[i] = ratio(singular_extremes(typename S::Gram(Y.transpose() * Y)));
   return true;
@@ -485,12 +526,14 @@ bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double thresho
 /// sample depends on its own q only, so the results are the same whatever the thread count; the
 /// failure returned is the earliest.
 template <class S>
-Failure fill(const Kernels& kernels, const std::vector<int>& task_axes, Trajectory& tr, Eigen::Index count,
-             const TrajectoryOptions& options, std::vector<signed char>& det_signs) {
+Failure fill(const Kernels& kernels, const std::vector<int>& task_axes, Trajectory& tr,
+             Eigen::Index count, const TrajectoryOptions& options,
+             std::vector<signed char>& det_signs) {
   Failure first;
   int threads = 1;
 #ifdef _OPENMP
-  // KDL's solvers keep work data (kdl_backend.hpp), and a sweep already runs trajectories in parallel.
+  // KDL's solvers keep work data (kdl_backend.hpp), and a sweep already runs trajectories in
+  // parallel.
   if (count >= kParallelSamples && kernels.backend() != "kdl" && !omp_in_parallel())
     threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 #endif
@@ -500,7 +543,8 @@ Failure fill(const Kernels& kernels, const std::vector<int>& task_axes, Trajecto
     Failure mine;  // this thread's first: it takes its chunks in increasing order
 #pragma omp for schedule(dynamic, kParallelChunk) nowait
     for (Eigen::Index i = 0; i < count; ++i)
-      if (!mine.failed()) fill_sample<S>(system, tr, i, options.singular_threshold, det_signs[i], mine);
+      if (!mine.failed())
+        fill_sample<S>(system, tr, i, options.singular_threshold, det_signs[i], mine);
 #pragma omp critical(dhgen_trajectory_failure)
     if (mine < first) first = std::move(mine);
   }
@@ -508,15 +552,17 @@ Failure fill(const Kernels& kernels, const std::vector<int>& task_axes, Trajecto
 }
 
 /// The first branch flip (det J changing sign between two samples) before sample `end`.
-Failure branch_flip(const Trajectory& tr, const std::vector<signed char>& det_signs, Eigen::Index end) {
+Failure branch_flip(const Trajectory& tr, const std::vector<signed char>& det_signs,
+                    Eigen::Index end) {
   signed char previous = 0;
   for (Eigen::Index i = 0; i < end; ++i) {
     if (det_signs[i] == 0) continue;
     if (previous != 0 && det_signs[i] != previous)
       return {i, Failure::flip,
-              "branch flip between t = " + num(tr.t[i - 1]) + " s and t = " + num(tr.t[i]) + " s at point " +
-                  vec(tr.u.col(i)) +
-                  ": det J changed sign, the IK solution crossed a singularity onto another branch (more samples, "
+              "branch flip between t = " + num(tr.t[i - 1]) + " s and t = " + num(tr.t[i]) +
+                  " s at point " + vec(tr.u.col(i)) +
+                  ": det J changed sign, the IK solution crossed a singularity onto another branch "
+                  "(more samples, "
                   "or a path further from the singular configurations)"};
     previous = det_signs[i];
   }
@@ -541,11 +587,15 @@ void run(const MarchSetup& setup, Trajectory& tr) {
   Failure failure;
   const Eigen::Index solved = march<S>(setup, system, tr, failure);
   std::vector<signed char> det_signs(solved, 0);
-  failure = std::min(failure, fill<S>(setup.kernels, task_axes, tr, solved, setup.options, det_signs));
+  failure =
+      std::min(failure, fill<S>(setup.kernels, task_axes, tr, solved, setup.options, det_signs));
   // Flips up to the failing sample (inclusive: a flip there comes before its dynamics).
-  failure = std::min(failure, branch_flip(tr, det_signs, std::min(solved, failure.failed() ? failure.index + 1 : solved)));
+  failure = std::min(
+      failure,
+      branch_flip(tr, det_signs, std::min(solved, failure.failed() ? failure.index + 1 : solved)));
   if (failure.failed()) throw TrajectoryError(failure.message, tr.t[failure.index]);
-  const typename S::Joints q0 = tr.q.col(0), qd0 = tr.qd.col(0), q1 = tr.q.col(solved - 1), qd1 = tr.qd.col(solved - 1);
+  const typename S::Joints q0 = tr.q.col(0), qd0 = tr.qd.col(0), q1 = tr.q.col(solved - 1),
+                           qd1 = tr.qd.col(solved - 1);
   tr.kinetic_start = system.kinetic(q0, qd0), tr.potential_start = system.potential(q0);
   tr.kinetic_end = system.kinetic(q1, qd1), tr.potential_end = system.potential(q1);
 }
@@ -579,16 +629,21 @@ TrajectoryError::TrajectoryError(const std::string& message, double time)
 
 void validate(const Path& p) {
   const auto m = p.from.size();
-  if (m < 1 || m > 3) throw std::invalid_argument("path: the start point needs 1 to 3 task rows, got " + std::to_string(m));
+  if (m < 1 || m > 3)
+    throw std::invalid_argument("path: the start point needs 1 to 3 task rows, got " +
+                                std::to_string(m));
   require_points(p, p.from, "the start point");
-  if (!p.normal.allFinite() || p.normal.norm() == 0) throw std::invalid_argument("path: the plane normal is zero or not finite");
+  if (!p.normal.allFinite() || p.normal.norm() == 0)
+    throw std::invalid_argument("path: the plane normal is zero or not finite");
   if (p.kind != PathKind::arc) {
     require_points(p, p.to, "the end point");
-    if ((p.to - p.from).norm() == 0) throw std::invalid_argument("path: the start and end points coincide");
+    if ((p.to - p.from).norm() == 0)
+      throw std::invalid_argument("path: the start and end points coincide");
   }
   if (p.kind == PathKind::halfsine) {
     if (m < 2) throw std::invalid_argument("path: a half-sine needs two or three task rows");
-    if (!std::isfinite(p.amplitude)) throw std::invalid_argument("path: the half-sine amplitude is not finite");
+    if (!std::isfinite(p.amplitude))
+      throw std::invalid_argument("path: the half-sine amplitude is not finite");
     if (perpendicular(p.to - p.from, p.normal).norm() <= 1e-12 * (p.to - p.from).norm())
       throw std::invalid_argument("path: the half-sine's chord is parallel to the plane normal");
   }
@@ -596,11 +651,15 @@ void validate(const Path& p) {
     if (m < 2) throw std::invalid_argument("path: an arc needs two or three task rows");
     require_points(p, p.centre, "the arc centre");
     const Eigen::VectorXd v = p.from - p.centre;
-    if (v.norm() == 0) throw std::invalid_argument("path: the arc's start is its centre (radius 0)");
-    if (!std::isfinite(p.angle) || p.angle == 0) throw std::invalid_argument("path: the arc angle must be finite and non-zero");
+    if (v.norm() == 0)
+      throw std::invalid_argument("path: the arc's start is its centre (radius 0)");
+    if (!std::isfinite(p.angle) || p.angle == 0)
+      throw std::invalid_argument("path: the arc angle must be finite and non-zero");
     if (m == 3 && std::abs(v.dot(p.normal.normalized())) > 1e-9 * v.norm())
-      throw std::invalid_argument("path: the arc's start must lie in the plane through the centre perpendicular to the normal " +
-                                  vec(p.normal));
+      throw std::invalid_argument(
+          "path: the arc's start must lie in the plane through the centre perpendicular to the "
+          "normal " +
+          vec(p.normal));
   }
 }
 
@@ -613,7 +672,8 @@ PathPoint path_point(const Path& p, double s) {
 
 Path chord_on_circle(double r, double length, double end_angle) {
   if (!(r > 0) || !(length > 0) || length > 2 * r)
-    throw std::invalid_argument("chord: expected 0 < L <= 2 r, got L = " + num(length) + " m, r = " + num(r) + " m");
+    throw std::invalid_argument("chord: expected 0 < L <= 2 r, got L = " + num(length) +
+                                " m, r = " + num(r) + " m");
   const double alpha = std::acos((length * length - 2 * r * r) / (-2 * r * r));
   Path p;
   p.from = Eigen::Vector2d(r * std::cos(end_angle - alpha), r * std::sin(end_angle - alpha));
@@ -622,13 +682,16 @@ Path chord_on_circle(double r, double length, double end_angle) {
 }
 
 ProfilePoint profile_point(const Profile& profile, double t, double tf) {
-  if (!(tf > 0) || !std::isfinite(tf)) throw std::invalid_argument("profile: the duration must be positive, got " + num(tf) + " s");
-  if (!(t >= 0 && t <= tf)) throw std::invalid_argument("profile: t = " + num(t) + " s is outside [0, " + num(tf) + "] s");
+  if (!(tf > 0) || !std::isfinite(tf))
+    throw std::invalid_argument("profile: the duration must be positive, got " + num(tf) + " s");
+  if (!(t >= 0 && t <= tf))
+    throw std::invalid_argument("profile: t = " + num(t) + " s is outside [0, " + num(tf) + "] s");
   const double tau = t / tf;
   switch (profile.kind) {
     case ProfileKind::cycloidal: {
       const double w = 2 * pi / tf;
-      return {tau - std::sin(w * t) / (2 * pi), (1 - std::cos(w * t)) / tf, w * std::sin(w * t) / tf};
+      return {tau - std::sin(w * t) / (2 * pi), (1 - std::cos(w * t)) / tf,
+              w * std::sin(w * t) / tf};
     }
     case ProfileKind::quintic: {
       const double t2 = tau * tau, t3 = t2 * tau;
@@ -638,8 +701,9 @@ ProfilePoint profile_point(const Profile& profile, double t, double tf) {
     case ProfileKind::trapezoid: {
       const double ta = profile.accel_time;
       if (!(ta > 0 && ta <= tf / 2))
-        throw std::invalid_argument("profile: the trapezoid's acceleration time must be in (0, tf/2] = (0, " +
-                                    num(tf / 2) + "] s, got " + num(ta) + " s");
+        throw std::invalid_argument(
+            "profile: the trapezoid's acceleration time must be in (0, tf/2] = (0, " + num(tf / 2) +
+            "] s, got " + num(ta) + " s");
       const double v = 1 / (tf - ta), a = v / ta;
       if (t < ta) return {a * t * t / 2, a * t, a};
       if (t <= tf - ta) return {a * ta * ta / 2 + v * (t - ta), v, 0};
@@ -654,13 +718,17 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
                       const TrajectoryOptions& options) {
   const int n = kernels.dof(), N = motion.samples;
   if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
-    throw std::invalid_argument("trajectory: kernels (" + kernels.backend() + ") do not match model '" + model.name + "'");
-  if (n > kMaxJoints) throw std::invalid_argument("trajectory: at most " + std::to_string(kMaxJoints) + " joints");
+    throw std::invalid_argument("trajectory: kernels (" + kernels.backend() +
+                                ") do not match model '" + model.name + "'");
+  if (n > kMaxJoints)
+    throw std::invalid_argument("trajectory: at most " + std::to_string(kMaxJoints) + " joints");
   if (N < 2 || N % 2 != 0)
-    throw std::invalid_argument("trajectory: the number of samples N must be even and >= 2 (Simpson's rule), got " +
-                                std::to_string(N));
+    throw std::invalid_argument(
+        "trajectory: the number of samples N must be even and >= 2 (Simpson's rule), got " +
+        std::to_string(N));
   if (!(motion.duration > 0) || !std::isfinite(motion.duration))
-    throw std::invalid_argument("trajectory: the duration must be positive, got " + num(motion.duration) + " s");
+    throw std::invalid_argument("trajectory: the duration must be positive, got " +
+                                num(motion.duration) + " s");
   Trajectory tr;
   tr.motion = motion;
   tr.selection = make_selection(model, {}, {});
@@ -670,37 +738,48 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
   for (int row : sel.rows) tr.axes.push_back(model.task[row]);
   const int rows = static_cast<int>(sel.rows.size()), k = static_cast<int>(sel.joints.size());
   if (rows > k)
-    throw std::invalid_argument("trajectory: " + std::to_string(rows) + " task rows but only " + std::to_string(k) +
-                                " moving joints; a path cannot be followed with fewer joints than rows");
+    throw std::invalid_argument(
+        "trajectory: " + std::to_string(rows) + " task rows but only " + std::to_string(k) +
+        " moving joints; a path cannot be followed with fewer joints than rows");
   if (motion.path.from.size() != rows)
-    throw std::invalid_argument("trajectory: the path has " + std::to_string(motion.path.from.size()) +
-                                " coordinates, expected " + std::to_string(rows) + " (one per selected task row)");
+    throw std::invalid_argument(
+        "trajectory: the path has " + std::to_string(motion.path.from.size()) +
+        " coordinates, expected " + std::to_string(rows) + " (one per selected task row)");
   validate(motion.path);
   profile_point(motion.profile, 0, motion.duration);  // checks the profile's parameters
   if (options.q.size() != 0 && options.q.size() != n)
-    throw std::invalid_argument("trajectory: q has " + std::to_string(options.q.size()) + " entries, expected " +
-                                std::to_string(n) + " (every joint)");
-  if (options.q.size() && !options.q.allFinite()) throw std::invalid_argument("trajectory: q is not finite");
+    throw std::invalid_argument("trajectory: q has " + std::to_string(options.q.size()) +
+                                " entries, expected " + std::to_string(n) + " (every joint)");
+  if (options.q.size() && !options.q.allFinite())
+    throw std::invalid_argument("trajectory: q is not finite");
   const bool full = is_full(model, sel);
   if (!full && !options.branch.empty() && options.branch != "numeric")
-    throw std::invalid_argument("trajectory: branch '" + options.branch +
-                                "' is a closed form of the whole task; with reduced rows or joints the branch is "
-                                "selected by the start configuration q (numeric IK)");
+    throw std::invalid_argument(
+        "trajectory: branch '" + options.branch +
+        "' is a closed form of the whole task; with reduced rows or joints the branch is "
+        "selected by the start configuration q (numeric IK)");
   tr.q_fixed = options.q.size() ? options.q : Eigen::VectorXd::Zero(n);
 
   tr.t.resize(N + 1);
   tr.u.resize(rows, N + 1), tr.ud.resize(rows, N + 1), tr.udd.resize(rows, N + 1);
-  for (Eigen::MatrixXd* m : {&tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau}) m->resize(k, N + 1);
+  for (Eigen::MatrixXd* m : {&tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau})
+    m->resize(k, N + 1);
   tr.kappa_r.resize(N + 1), tr.kappa_a_r.resize(N + 1);
-  for (Eigen::MatrixXd* m : {&tr.u, &tr.ud, &tr.udd, &tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau})
+  for (Eigen::MatrixXd* m :
+       {&tr.u, &tr.ud, &tr.udd, &tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau})
     prepare_pages(m->data(), m->size());
-  for (Eigen::VectorXd* v : {&tr.t, &tr.kappa_r, &tr.kappa_a_r}) prepare_pages(v->data(), v->size());
+  for (Eigen::VectorXd* v : {&tr.t, &tr.kappa_r, &tr.kappa_a_r})
+    prepare_pages(v->data(), v->size());
 
   const MarchSetup setup{model, kernels, options, full};
-  if (rows == 3 && k == 6) run<Shapes<3, 6>>(setup, tr);
-  else if (rows == 3 && k == 3) run<Shapes<3, 3>>(setup, tr);
-  else if (rows == 2 && k == 2) run<Shapes<2, 2>>(setup, tr);
-  else run<Shapes<Eigen::Dynamic, Eigen::Dynamic>>(setup, tr);
+  if (rows == 3 && k == 6)
+    run<Shapes<3, 6>>(setup, tr);
+  else if (rows == 3 && k == 3)
+    run<Shapes<3, 3>>(setup, tr);
+  else if (rows == 2 && k == 2)
+    run<Shapes<2, 2>>(setup, tr);
+  else
+    run<Shapes<Eigen::Dynamic, Eigen::Dynamic>>(setup, tr);
   return tr;
 }
 

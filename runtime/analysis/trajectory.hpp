@@ -37,8 +37,8 @@ struct Path {
   Eigen::VectorXd from;    // start point
   Eigen::VectorXd to;      // end point (line, halfsine)
   Eigen::VectorXd centre;  // arc: centre of rotation
-  double angle = 0;        // arc: swept angle (rad), signed (positive: counter-clockwise about normal)
-  double amplitude = 0;    // halfsine: peak lateral offset (m), signed
+  double angle = 0;  // arc: swept angle (rad), signed (positive: counter-clockwise about normal)
+  double amplitude = 0;  // halfsine: peak lateral offset (m), signed
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
 };
 
@@ -95,12 +95,12 @@ struct Motion {
 };
 
 struct TrajectoryOptions {
-  Selection selection;   // rows and joints (make_selection); empty vectors: all of them
-  std::string branch;    // ik_branch_names(model); "" = the model's first. With a reduced
-                         // selection only "numeric" (or "") is accepted
-  Eigen::VectorXd q;     // every joint: the values of the joints that do not move, and the
-                         // start of numeric IK for the ones that do; empty = zeros (numeric
-                         // IK then starts as ik_solve's default)
+  Selection selection;  // rows and joints (make_selection); empty vectors: all of them
+  std::string branch;   // ik_branch_names(model); "" = the model's first. With a reduced
+                        // selection only "numeric" (or "") is accepted
+  Eigen::VectorXd q;    // every joint: the values of the joints that do not move, and the
+                        // start of numeric IK for the ones that do; empty = zeros (numeric
+                        // IK then starts as ik_solve's default)
   double singular_threshold = 1e-4;  // a sample with σ_min(J) below this (m/rad) is an error
   int threads = 0;  // for a long motion: threads that fill the samples (0 = all cores); the
                     // results are the same whatever the count
@@ -117,20 +117,20 @@ class TrajectoryError : public std::runtime_error {
 /// or the selected joints (q ... tau), in Selection order.
 struct Trajectory {
   Motion motion;
-  Selection selection;      // as resolved (never empty)
-  std::vector<int> axes;    // task axis (0 = x, 1 = y, 2 = z) of each selected row
-  std::string branch;       // the IK branch of the first sample
-  Eigen::VectorXd q_fixed;  // every joint; the unselected ones keep these values throughout
-  Eigen::VectorXd t;        // N + 1 instants (s)
-  Eigen::MatrixXd u, ud, udd;                  // task position (m), velocity, acceleration
-  Eigen::MatrixXd q, qd, qdd;                  // joint positions, rates, accelerations
+  Selection selection;         // as resolved (never empty)
+  std::vector<int> axes;       // task axis (0 = x, 1 = y, 2 = z) of each selected row
+  std::string branch;          // the IK branch of the first sample
+  Eigen::VectorXd q_fixed;     // every joint; the unselected ones keep these values throughout
+  Eigen::VectorXd t;           // N + 1 instants (s)
+  Eigen::MatrixXd u, ud, udd;  // task position (m), velocity, acceleration
+  Eigen::MatrixXd q, qd, qdd;  // joint positions, rates, accelerations
   Eigen::MatrixXd tau_static, tau_inertial, tau;  // g(q), M q̈ + C q̇, their sum (N m or N)
-  Eigen::VectorXd kappa_r, kappa_a_r;          // σ_min/σ_max of J and of J M⁻¹ per sample
+  Eigen::VectorXd kappa_r, kappa_a_r;             // σ_min/σ_max of J and of J M⁻¹ per sample
   double kinetic_start = 0, kinetic_end = 0;      // T at t = 0 and t = tf (J)
   double potential_start = 0, potential_end = 0;  // V at t = 0 and t = tf (J)
 
   int samples() const { return static_cast<int>(t.size()) - 1; }  // N
-  double step() const { return motion.duration / samples(); }      // h = tf / N
+  double step() const { return motion.duration / samples(); }     // h = tf / N
 };
 
 /// Runs `motion` on `kernels` (built from `model` at the file's parameter values). The first

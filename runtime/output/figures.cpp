@@ -31,8 +31,9 @@ std::string gnuplot_string(const std::string& text) {
 std::vector<std::string> render_figures(const std::vector<Figure>& figures, const fs::path& dir,
                                         double timeout_seconds) {
   for (const Figure& f : figures)
-    if (f.name.empty() || f.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                   "0123456789_-") != std::string::npos)
+    if (f.name.empty() ||
+        f.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                 "0123456789_-") != std::string::npos)
       throw std::invalid_argument("figures: bad figure name '" + f.name + "'");
   if (figures.empty()) return {};
   std::string script = "set encoding utf8\n";
@@ -40,8 +41,10 @@ std::vector<std::string> render_figures(const std::vector<Figure>& figures, cons
     for (const char* terminal : {"svg", "png"}) {
       const bool svg = terminal == std::string("svg");
       script += "reset\n";
-      script += svg ? fmt::format("set terminal svg size {},{} dynamic enhanced font 'Sans,13' background rgb 'white'\n",
-                                  f.width, f.height)
+      script += svg ? fmt::format(
+                          "set terminal svg size {},{} dynamic enhanced font 'Sans,13' background "
+                          "rgb 'white'\n",
+                          f.width, f.height)
                     : fmt::format("set terminal pngcairo size {},{} enhanced font 'Sans,11'\n",
                                   f.width, f.height);
       script += fmt::format("set output '{}.{}'\n", f.name, terminal);
@@ -56,8 +59,10 @@ std::vector<std::string> render_figures(const std::vector<Figure>& figures, cons
   write_file(script_file, script);
   const std::optional<fs::path> gnuplot = find_gnuplot();
   if (!gnuplot)
-    return {"gnuplot is not installed: figures were not drawn. Their data files and script are in " +
-            dir.string() + " (run `gnuplot figures.gp` there once gnuplot is installed: apt-get install gnuplot-nox)"};
+    return {
+        "gnuplot is not installed: figures were not drawn. Their data files and script are in " +
+        dir.string() +
+        " (run `gnuplot figures.gp` there once gnuplot is installed: apt-get install gnuplot-nox)"};
   ProcessOptions options;
   options.directory = dir;
   options.log = log;

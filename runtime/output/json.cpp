@@ -70,9 +70,12 @@ json manipulability_json(const Manipulability& r) {
 }
 
 json ik_json(const IkSolution& ik, const Eigen::VectorXd& point) {
-  return {{"point", to_json(point)},           {"branch", ik.branch},
-          {"residual", ik.residual},          {"iterations", ik.iterations},
-          {"on_boundary", ik.on_boundary},    {"near_singular", ik.near_singular},
+  return {{"point", to_json(point)},
+          {"branch", ik.branch},
+          {"residual", ik.residual},
+          {"iterations", ik.iterations},
+          {"on_boundary", ik.on_boundary},
+          {"near_singular", ik.near_singular},
           {"min_singular_value", ik.min_singular_value}};
 }
 

@@ -23,7 +23,8 @@ std::vector<int> subsample(int n, int count) {
     for (int i = 0; i < n; ++i) out.push_back(i);
     return out;
   }
-  for (int k = 0; k < count; ++k) out.push_back(static_cast<int>(std::lround(static_cast<double>(k) * (n - 1) / (count - 1))));
+  for (int k = 0; k < count; ++k)
+    out.push_back(static_cast<int>(std::lround(static_cast<double>(k) * (n - 1) / (count - 1))));
   return out;
 }
 
@@ -46,8 +47,9 @@ std::string numbers(const Eigen::VectorXd& v) {
 
 std::string title(const MapResult& map, const std::string& what) {
   const Eigen::Vector3d& o = map.grid.origin;
-  return fmt::format("{}: {} - plane {} through ({:.4g}, {:.4g}, {:.4g}), branch {}", map.robot, what,
-                     to_string(map.grid.plane), o.x() + 0.0, o.y() + 0.0, o.z() + 0.0, map.branch);
+  return fmt::format("{}: {} - plane {} through ({:.4g}, {:.4g}, {:.4g}), branch {}", map.robot,
+                     what, to_string(map.grid.plane), o.x() + 0.0, o.y() + 0.0, o.z() + 0.0,
+                     map.branch);
 }
 
 bool singular_crossing(const SingularCrossing& c) { return c.kind != "branch_switch"; }
@@ -66,20 +68,26 @@ std::string overlays(const MapResult& map, bool splot) {
   for (const Boundary& b : map.boundaries) circles |= b.radius > 0;
   if (circles)
     s += ", 'fig_boundaries.csv' using 1:2" + z +
-         (concentric(map) ? " with lines lw 2 dt 2 lc rgb '#d62728' title 'singular boundaries (on phi = 0)'"
-                          : " with points pt 6 ps 2 lw 2 lc rgb '#d62728' title 'singular boundaries found on phi = 0'");
+         (concentric(map)
+              ? " with lines lw 2 dt 2 lc rgb '#d62728' title 'singular boundaries (on phi = 0)'"
+              : " with points pt 6 ps 2 lw 2 lc rgb '#d62728' title 'singular boundaries found on "
+                "phi = 0'");
   if (!concentric(map))
-    s += ", 'fig_singular.csv' using 1:2" + z + " with points pt 7 ps 0.4 lc rgb '#9467bd' title 'singular curves crossing the circles'";
+    s += ", 'fig_singular.csv' using 1:2" + z +
+         " with points pt 7 ps 0.4 lc rgb '#9467bd' title 'singular curves crossing the circles'";
   if (!map.arm.empty())
-    s += ", 'fig_arm.csv' using 1:2" + z + " with linespoints lw 3 pt 7 ps 0.8 lc rgb 'black' title " +
+    s += ", 'fig_arm.csv' using 1:2" + z +
+         " with linespoints lw 3 pt 7 ps 0.8 lc rgb 'black' title " +
          gnuplot_string("arm at q = (" + numbers(map.arm_q) + ")");
   return s;
 }
 
 std::string axes_setup(const MapResult& map) {
-  return fmt::format("set termoption noenhanced\nset datafile separator ','\nset datafile missing '?'\nset xlabel '{} (m)'\nset ylabel '{} (m)'\n"
-                     "set key below\nset grid\n",
-                     plane_name(map, 0), plane_name(map, 1));
+  return fmt::format(
+      "set termoption noenhanced\nset datafile separator ','\nset datafile missing '?'\nset xlabel "
+      "'{} (m)'\nset ylabel '{} (m)'\n"
+      "set key below\nset grid\n",
+      plane_name(map, 0), plane_name(map, 1));
 }
 
 /// Column of the shape to draw: the ellipse itself on 2 rows, its shadow on the plane on 3.
@@ -133,16 +141,21 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
     boundaries.push_back({{"kind", b.kind}, {"radius", b.radius}, {"sigma_min", b.sigma_min}});
   json interior = json::array();
   for (const SingularCrossing& c : map.interior)
-    interior.push_back({{"kind", c.kind}, {"radius", c.radius}, {"phi", c.phi},
-                        {"point", {c.point.x(), c.point.y(), c.point.z()}}, {"sigma_min", c.sigma_min}});
+    interior.push_back({{"kind", c.kind},
+                        {"radius", c.radius},
+                        {"phi", c.phi},
+                        {"point", {c.point.x(), c.point.y(), c.point.z()}},
+                        {"sigma_min", c.sigma_min}});
   json fits = json::object();
   for (const Fit& f : map.fits)
     fits[f.column] = {{"degree", f.degree},
                       {"coefficients", f.coefficients},
                       {"r2", f.r2},
                       {"samples", f.samples},
-                      {"scaled", {{"center", f.center}, {"half_width", f.half_width},
-                                  {"coefficients", f.scaled_coefficients}}}};
+                      {"scaled",
+                       {{"center", f.center},
+                        {"half_width", f.half_width},
+                        {"coefficients", f.scaled_coefficients}}}};
   json invariance = json::object();
   for (const auto& [column, spread] : map.invariance) invariance[column] = spread;
   std::vector<std::string> rows;
@@ -150,33 +163,39 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
   std::vector<int> joints;
   for (int j : map.joints) joints.push_back(j + 1);
   json best = nullptr;
-  if (map.best_kappa_r_radius) best = {{"radius", *map.best_kappa_r_radius}, {"mean_kappa_r", *map.best_kappa_r}};
-  return {{"command", options.command_line},
-          {"robot", map.robot},
-          {"sha256", options.sha256},
-          {"backend", map.backend},
-          {"branch", map.branch},
-          {"rows", rows},
-          {"joints", joints},
-          {"grid", {{"plane", to_string(g.plane)},
-                    {"origin", {g.origin.x() + 0.0, g.origin.y() + 0.0, g.origin.z() + 0.0}},
-                    {"radii", {{"first", g.r0}, {"last", g.rf}, {"count", g.radii}}},
-                    {"angles", g.full_circle ? json{{"count", g.angles}, {"full_circle", true}}
-                                             : json{{"first", g.phi0}, {"last", g.phif}, {"count", g.angles},
-                                                    {"full_circle", false}}},
-                    {"points", g.points()}}},
-          {"points", {{"total", g.points()}, {"reachable", map.reachable}, {"singular", map.singular}}},
-          {"boundaries", {{"phi", g.angle(map.ray) + 0.0}, {"found", boundaries}, {"interior", interior}}},
-          {"units", columns},
-          {"columns", map.columns},
-          {"fits", fits},
-          {"fits_along_phi", g.angle(map.ray) + 0.0},
-          {"invariance", invariance},
-          {"best_kappa_r_circle", best}};
+  if (map.best_kappa_r_radius)
+    best = {{"radius", *map.best_kappa_r_radius}, {"mean_kappa_r", *map.best_kappa_r}};
+  return {
+      {"command", options.command_line},
+      {"robot", map.robot},
+      {"sha256", options.sha256},
+      {"backend", map.backend},
+      {"branch", map.branch},
+      {"rows", rows},
+      {"joints", joints},
+      {"grid",
+       {{"plane", to_string(g.plane)},
+        {"origin", {g.origin.x() + 0.0, g.origin.y() + 0.0, g.origin.z() + 0.0}},
+        {"radii", {{"first", g.r0}, {"last", g.rf}, {"count", g.radii}}},
+        {"angles", g.full_circle ? json{{"count", g.angles}, {"full_circle", true}}
+                                 : json{{"first", g.phi0},
+                                        {"last", g.phif},
+                                        {"count", g.angles},
+                                        {"full_circle", false}}},
+        {"points", g.points()}}},
+      {"points", {{"total", g.points()}, {"reachable", map.reachable}, {"singular", map.singular}}},
+      {"boundaries",
+       {{"phi", g.angle(map.ray) + 0.0}, {"found", boundaries}, {"interior", interior}}},
+      {"units", columns},
+      {"columns", map.columns},
+      {"fits", fits},
+      {"fits_along_phi", g.angle(map.ray) + 0.0},
+      {"invariance", invariance},
+      {"best_kappa_r_circle", best}};
 }
 
-FileSet map_files(const MapResult& map, const MapOutputOptions& options, const std::filesystem::path& dir,
-                  std::vector<Figure>& figures) {
+FileSet map_files(const MapResult& map, const MapOutputOptions& options,
+                  const std::filesystem::path& dir, std::vector<Figure>& figures) {
   FileSet files;
   files.emplace_back(dir / "map.json", map_json(map, options).dump(2) + "\n");
   if (options.csv) files.emplace_back(dir / "map.csv", map_csv(map));
@@ -186,12 +205,15 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
   const std::size_t reachable = map.column("reachable");
 
   // Ellipses at a subsample of the points, scaled so that the largest fits between neighbours.
-  const std::vector<int> radii = subsample(g.radii, 9), angles = subsample(g.angles, g.full_circle ? 24 : 13);
+  const std::vector<int> radii = subsample(g.radii, 9),
+                         angles = subsample(g.angles, g.full_circle ? 24 : 13);
   const double dr = (g.rf - g.r0) / std::max<std::size_t>(1, radii.size() - 1);
-  const double dphi = (g.full_circle ? 2 * pi : g.phif - g.phi0) / std::max<std::size_t>(1, angles.size() - (g.full_circle ? 0 : 1));
+  const double dphi = (g.full_circle ? 2 * pi : g.phif - g.phi0) /
+                      std::max<std::size_t>(1, angles.size() - (g.full_circle ? 0 : 1));
   const double spacing = std::min(dr, std::max((g.r0 + g.rf) / 2, dr) * dphi);
   for (const std::string e : {"vel", "acc"}) {
-    const std::size_t major = map.column(shape_column(map, e, "major")), minor = map.column(shape_column(map, e, "minor")),
+    const std::size_t major = map.column(shape_column(map, e, "major")),
+                      minor = map.column(shape_column(map, e, "minor")),
                       angle = map.column(shape_column(map, e, "angle"));
     double largest = 0;
     for (int i : radii)
@@ -205,28 +227,33 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
       for (int j : angles) {
         const long p = static_cast<long>(i) * g.angles + j;
         if (map.value(p, reachable) == 0) continue;
-        data += plane_xy(map, g.point(i, j)) + "," + format_number(2 * scale * map.value(p, major)) + "," +
+        data += plane_xy(map, g.point(i, j)) + "," +
+                format_number(2 * scale * map.value(p, major)) + "," +
                 format_number(2 * scale * map.value(p, minor)) + "," +
                 format_number(map.value(p, angle) * 180 / pi) + "\n";
       }
     const bool velocity = e == "vel";
     const std::string file = "fig_" + e + "_ellipses.csv";
     files.emplace_back(dir / file, data);
-    const std::string what = velocity ? "velocity ellipses (per unit |qd|)" : "acceleration ellipses (per unit |tau~|, centred)";
+    const std::string what = velocity ? "velocity ellipses (per unit |qd|)"
+                                      : "acceleration ellipses (per unit |tau~|, centred)";
     const std::string unit = velocity ? "m/s per unit |qd|" : "m/s^2 per unit |tau~|";
-    figures.push_back({velocity ? "velocity_ellipses" : "acceleration_ellipses",
-                       axes_setup(map) + "set size ratio -1\nset title " + gnuplot_string(title(map, what)) + "\n" +
-                           "plot '" + file + "' using 1:2:3:4:5 skip 1 with ellipses lc rgb '" +
-                           (velocity ? "#1f77b4" : "#2ca02c") + "' title " +
-                           gnuplot_string(fmt::format("{}{} (1 {} drawn as {:.3g} m)",
-                                                      map.rows.size() == 3 ? "shadows of the ellipsoids on the plane, " : "",
-                                                      velocity ? "velocity" : "acceleration", unit, scale)) +
-                           overlays(map, false) + "\n"});
+    figures.push_back(
+        {velocity ? "velocity_ellipses" : "acceleration_ellipses",
+         axes_setup(map) + "set size ratio -1\nset title " + gnuplot_string(title(map, what)) +
+             "\n" + "plot '" + file + "' using 1:2:3:4:5 skip 1 with ellipses lc rgb '" +
+             (velocity ? "#1f77b4" : "#2ca02c") + "' title " +
+             gnuplot_string(
+                 fmt::format("{}{} (1 {} drawn as {:.3g} m)",
+                             map.rows.size() == 3 ? "shadows of the ellipsoids on the plane, " : "",
+                             velocity ? "velocity" : "acceleration", unit, scale)) +
+             overlays(map, false) + "\n"});
   }
 
   // Heat maps on a subsampled polar mesh: one scan per radius, the first angle repeated to
   // close a full circle; unreachable points missing.
-  const std::vector<int> heat_radii = subsample(g.radii, 120), heat_angles = subsample(g.angles, 180);
+  const std::vector<int> heat_radii = subsample(g.radii, 120),
+                         heat_angles = subsample(g.angles, 180);
   std::vector<std::string> heat_columns = {"kappa_r", "kappa_a_r", "dci", "w"};
   for (int j : map.joints) heat_columns.push_back("tau_static_" + std::to_string(j + 1));
   std::string heat = "x,y";
@@ -239,25 +266,29 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
       const long p = static_cast<long>(i) * g.angles + js[k];
       heat += plane_xy(map, g.point(i, js[k]));
       for (const std::string& c : heat_columns)
-        heat += "," + (map.value(p, reachable) != 0 ? format_number(map.value(p, map.column(c))) : std::string("?"));
+        heat += "," + (map.value(p, reachable) != 0 ? format_number(map.value(p, map.column(c)))
+                                                    : std::string("?"));
       heat += "\n";
     }
     heat += "\n";
   }
   files.emplace_back(dir / "fig_heat.csv", heat);
-  const std::string legend = (map.boundaries.empty() ? std::string()
-                              : concentric(map) ? "dashed red: singular boundaries on phi = 0; "
-                                                : "red rings: singular boundaries found on phi = 0; ") +
-                             (concentric(map) ? "" : "purple: singular curves crossing the circles; ") +
-                             (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
+  const std::string legend =
+      (map.boundaries.empty() ? std::string()
+       : concentric(map)      ? "dashed red: singular boundaries on phi = 0; "
+                              : "red rings: singular boundaries found on phi = 0; ") +
+      (concentric(map) ? "" : "purple: singular curves crossing the circles; ") +
+      (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
   const auto heat_plot = [&](std::size_t column, const std::string& label) {
     return "set title " + gnuplot_string(label) + "\nset label 99 " + gnuplot_string(legend) +
-           " at screen 0.01,0.02 left font ',9'\nsplot 'fig_heat.csv' using 1:2:" + std::to_string(column + 3) +
-           " skip 1 with pm3d notitle" + overlays(map, true) + "\n";
+           " at screen 0.01,0.02 left font ',9'\nsplot 'fig_heat.csv' using 1:2:" +
+           std::to_string(column + 3) + " skip 1 with pm3d notitle" + overlays(map, true) + "\n";
   };
-  const std::string heat_setup = axes_setup(map) + "set pm3d map\nset size ratio -1\nset palette rgb 33,13,10\nunset key\n";
-  const char* heat_labels[] = {"kappa_r = sigma_min/sigma_max of J", "kappa^a_r of the acceleration ellipse",
-                               "DCI mu (kg^2 m^4)", "Yoshikawa's w = sqrt(det J J^T)"};
+  const std::string heat_setup =
+      axes_setup(map) + "set pm3d map\nset size ratio -1\nset palette rgb 33,13,10\nunset key\n";
+  const char* heat_labels[] = {"kappa_r = sigma_min/sigma_max of J",
+                               "kappa^a_r of the acceleration ellipse", "DCI mu (kg^2 m^4)",
+                               "Yoshikawa's w = sqrt(det J J^T)"};
   const char* heat_names[] = {"heat_kappa_r", "heat_kappa_a_r", "heat_dci", "heat_w"};
   for (int h = 0; h < 4; ++h)
     figures.push_back({heat_names[h], heat_setup + heat_plot(h, title(map, heat_labels[h]))});
@@ -267,9 +298,12 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     std::string script = heat_setup + fmt::format("set multiplot layout 1,{} title {}\n", k,
                                                   gnuplot_string(title(map, "static torque g(q)")));
     for (int b = 0; b < k; ++b)
-      script += heat_plot(4 + b, fmt::format("joint {} ({})", map.joints[b] + 1,
-                                             map.units[map.column("tau_static_" + std::to_string(map.joints[b] + 1))]));
-    figures.push_back({"static_torque", script + "unset multiplot\n", 600 * std::max(1, k) + 100, 650});
+      script += heat_plot(
+          4 + b,
+          fmt::format("joint {} ({})", map.joints[b] + 1,
+                      map.units[map.column("tau_static_" + std::to_string(map.joints[b] + 1))]));
+    figures.push_back(
+        {"static_torque", script + "unset multiplot\n", 600 * std::max(1, k) + 100, 650});
   }
   std::string circles;
   for (const Boundary& b : map.boundaries) {
@@ -304,7 +338,8 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
     const Fit& first = map.fits.front();
     for (std::size_t s = 0; s < first.sample_r.size(); ++s) {
       samples += format_number(first.sample_r[s]);
-      for (const Fit& f : map.fits) samples += "," + format_number(s < f.sample_values.size() ? f.sample_values[s] : 0.0);
+      for (const Fit& f : map.fits)
+        samples += "," + format_number(s < f.sample_values.size() ? f.sample_values[s] : 0.0);
       samples += "\n";
     }
     const double lo = first.center - first.half_width, hi = first.center + first.half_width;
@@ -321,27 +356,36 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
       for (std::size_t c = 0; c < map.fits.size(); ++c) {
         const Fit& f = map.fits[c];
         if (!wanted(f.column)) continue;
-        plot += std::string(plot.empty() ? "plot " : ", ") + "'fig_fit_samples.csv' using 1:" + std::to_string(c + 2) +
+        plot += std::string(plot.empty() ? "plot " : ", ") +
+                "'fig_fit_samples.csv' using 1:" + std::to_string(c + 2) +
                 " skip 1 with points pt 7 ps 0.5 title " + gnuplot_string(f.column) +
-                ", 'fig_fit_curves.csv' using 1:" + std::to_string(c + 2) + " skip 1 with lines lw 2 title " +
+                ", 'fig_fit_curves.csv' using 1:" + std::to_string(c + 2) +
+                " skip 1 with lines lw 2 title " +
                 gnuplot_string(fmt::format("degree {} fit, R^2 = {:.6f}", f.degree, f.r2));
       }
       if (plot.empty()) return std::string();
-      return "set title " + gnuplot_string(label) + "\nset xlabel 'r (m)'\nset ylabel " + gnuplot_string(unit) +
-             "\n" + plot + "\n";
+      return "set title " + gnuplot_string(label) + "\nset xlabel 'r (m)'\nset ylabel " +
+             gnuplot_string(unit) + "\n" + plot + "\n";
     };
-    const auto has = [](const std::string& name, const char* part) { return name.find(part) != std::string::npos; };
-    std::string script = "set termoption noenhanced\nset datafile separator ','\nset key top left font ',9'\nset grid\n";
+    const auto has = [](const std::string& name, const char* part) {
+      return name.find(part) != std::string::npos;
+    };
+    std::string script =
+        "set termoption noenhanced\nset datafile separator ','\nset key top left font ',9'\nset "
+        "grid\n";
     script += fmt::format("set multiplot layout 2,2 title {}\n",
-                          gnuplot_string(title(map, fmt::format("fits against r along phi = {:.4g}", g.angle(map.ray)))));
+                          gnuplot_string(title(map, fmt::format("fits against r along phi = {:.4g}",
+                                                                g.angle(map.ray)))));
     script += panel("velocity semi-axes", "m/s per unit |qd|", [&](const std::string& n) {
       return n.rfind("vel_", 0) == 0 && !has(n, "angle");
     });
     script += panel("acceleration semi-axes", "m/s^2 per unit |tau~|", [&](const std::string& n) {
       return n.rfind("acc_", 0) == 0 && !has(n, "angle");
     });
-    script += panel("conditioning", "1", [&](const std::string& n) { return n.rfind("kappa", 0) == 0; });
-    script += panel("major-axis angles (unwrapped)", "rad", [&](const std::string& n) { return has(n, "angle"); });
+    script +=
+        panel("conditioning", "1", [&](const std::string& n) { return n.rfind("kappa", 0) == 0; });
+    script += panel("major-axis angles (unwrapped)", "rad",
+                    [&](const std::string& n) { return has(n, "angle"); });
     figures.push_back({"fits", script + "unset multiplot\n", 1200, 900});
   }
   return files;
@@ -349,25 +393,37 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options, const s
 
 std::string map_summary(const MapResult& map) {
   const MapGrid& g = map.grid;
-  std::string s = fmt::format("{} ({} backend), branch {}: {} x {} polar grid in plane {}, {} of {} points reachable, {} singular\n",
-                              map.robot, map.backend, map.branch, g.radii, g.angles, to_string(g.plane), map.reachable,
-                              g.points(), map.singular);
-  s += fmt::format("singular boundaries along phi = {:.4g} (sigma_min of J vanishes there; pick r0, rf just inside):\n",
-                   g.angle(map.ray));
+  std::string s = fmt::format(
+      "{} ({} backend), branch {}: {} x {} polar grid in plane {}, {} of {} points reachable, {} "
+      "singular\n",
+      map.robot, map.backend, map.branch, g.radii, g.angles, to_string(g.plane), map.reachable,
+      g.points(), map.singular);
+  s += fmt::format(
+      "singular boundaries along phi = {:.4g} (sigma_min of J vanishes there; pick r0, rf just "
+      "inside):\n",
+      g.angle(map.ray));
   if (map.boundaries.empty()) s += "  none found\n";
   for (const Boundary& b : map.boundaries)
-    s += fmt::format("  {:<6} r = {:.9g} m   (sigma_min = {:.3g} m/rad)\n", b.kind, b.radius, b.sigma_min);
+    s += fmt::format("  {:<6} r = {:.9g} m   (sigma_min = {:.3g} m/rad)\n", b.kind, b.radius,
+                     b.sigma_min);
   std::size_t reach = 0, det = 0;
-  for (const SingularCrossing& c : map.interior) reach += c.kind == "reach", det += c.kind == "det_sign";
-  s += fmt::format("singular curves crossing the grid's circles: {} points where the reachable region ends, {} where "
-                   "det J changes sign through a singularity; {} jumps of the IK between branches (map.json "
-                   "boundaries.interior)\n",
-                   reach, det, map.interior.size() - reach - det);
+  for (const SingularCrossing& c : map.interior)
+    reach += c.kind == "reach", det += c.kind == "det_sign";
+  s += fmt::format(
+      "singular curves crossing the grid's circles: {} points where the reachable region ends, {} "
+      "where "
+      "det J changes sign through a singularity; {} jumps of the IK between branches (map.json "
+      "boundaries.interior)\n",
+      reach, det, map.interior.size() - reach - det);
   if (map.best_kappa_r_radius)
-    s += fmt::format("best kappa_r circle: r = {:.6g} m (mean kappa_r {:.6g})\n", *map.best_kappa_r_radius, *map.best_kappa_r);
-  for (const Fit& f : map.fits) s += fmt::format("  fit {:<16} degree {}  R^2 = {:.8f}  ({} points)\n", f.column, f.degree, f.r2, f.samples);
+    s += fmt::format("best kappa_r circle: r = {:.6g} m (mean kappa_r {:.6g})\n",
+                     *map.best_kappa_r_radius, *map.best_kappa_r);
+  for (const Fit& f : map.fits)
+    s += fmt::format("  fit {:<16} degree {}  R^2 = {:.8f}  ({} points)\n", f.column, f.degree,
+                     f.r2, f.samples);
   s += "invariance (max over circles of max - min over phi; angles as Psi - Phi):\n";
-  for (const auto& [column, spread] : map.invariance) s += fmt::format("  {:<18} {:.3g}\n", column, spread);
+  for (const auto& [column, spread] : map.invariance)
+    s += fmt::format("  {:<18} {:.3g}\n", column, spread);
   return s;
 }
 

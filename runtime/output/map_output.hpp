@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "analysis/map.hpp"
-#include "output/figures.hpp"
 #include "files.hpp"
+#include "output/figures.hpp"
 
 namespace dhgen {
 

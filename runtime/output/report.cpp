@@ -47,7 +47,8 @@ std::string markdown_inline(const std::string& text) {
       continue;
     }
     std::string code;
-    for (const char c : pieces[i]) code += c == '|' ? std::string("\\|") : std::string(1, c == '\n' ? ' ' : c);
+    for (const char c : pieces[i])
+      code += c == '|' ? std::string("\\|") : std::string(1, c == '\n' ? ' ' : c);
     out += "`" + code + "`";
   }
   return out;
@@ -68,9 +69,11 @@ void check_table(const Table& t) {
                                   std::to_string(row.size()) + " cells, expected " +
                                   std::to_string(t.columns.size()));
   if (!t.row_classes.empty() && t.row_classes.size() != t.rows.size())
-    throw std::invalid_argument("report table '" + t.caption + "': row_classes do not match the rows");
+    throw std::invalid_argument("report table '" + t.caption +
+                                "': row_classes do not match the rows");
   if (!t.numeric.empty() && t.numeric.size() != t.columns.size())
-    throw std::invalid_argument("report table '" + t.caption + "': numeric does not match the columns");
+    throw std::invalid_argument("report table '" + t.caption +
+                                "': numeric does not match the columns");
 }
 
 std::string markdown_row(const std::vector<std::string>& cells) {
@@ -107,8 +110,9 @@ struct MarkdownBlock {
     out += "\n";
   }
   void operator()(const Callout& c) const {
-    out += "> **" + std::string(callout_label(c.kind)) + (c.title.empty() ? "" : ": " + markdown_inline(c.title)) +
-           ".** " + markdown_inline(c.text) + "\n\n";
+    out += "> **" + std::string(callout_label(c.kind)) +
+           (c.title.empty() ? "" : ": " + markdown_inline(c.title)) + ".** " +
+           markdown_inline(c.text) + "\n\n";
   }
   void operator()(const Table& t) const {
     check_table(t);
@@ -122,7 +126,8 @@ struct MarkdownBlock {
     out += "\n";
   }
   void operator()(const Figure& f) const {
-    out += "![" + markdown_escape(f.caption) + "](" + f.file + ")\n\n*" + markdown_inline(f.caption) + "*\n\n";
+    out += "![" + markdown_escape(f.caption) + "](" + f.file + ")\n\n*" +
+           markdown_inline(f.caption) + "*\n\n";
   }
 };
 
@@ -153,7 +158,8 @@ struct HtmlBlock {
   std::size_t& heading;
   void operator()(const Heading& h) const {
     const std::string level = std::to_string(std::clamp(h.level, 1, 4));
-    out += "<h" + level + " id=\"" + anchors[heading++] + "\">" + html_inline(h.text) + "</h" + level + ">\n";
+    out += "<h" + level + " id=\"" + anchors[heading++] + "\">" + html_inline(h.text) + "</h" +
+           level + ">\n";
   }
   void operator()(const Paragraph& p) const { out += "<p>" + html_inline(p.text) + "</p>\n"; }
   void operator()(const List& l) const {
@@ -163,8 +169,8 @@ struct HtmlBlock {
   }
   void operator()(const Callout& c) const {
     out += "<div class=\"callout " + std::string(callout_class(c.kind)) + "\"><strong>" +
-           callout_label(c.kind) + (c.title.empty() ? "" : ": " + html_inline(c.title)) + ".</strong> " +
-           html_inline(c.text) + "</div>\n";
+           callout_label(c.kind) + (c.title.empty() ? "" : ": " + html_inline(c.title)) +
+           ".</strong> " + html_inline(c.text) + "</div>\n";
   }
   void operator()(const Table& t) const {
     check_table(t);
@@ -188,8 +194,9 @@ struct HtmlBlock {
   }
   void operator()(const Figure& f) const {
     const std::string file = html_escape(f.file);
-    out += "<figure><a href=\"" + file + "\"><img src=\"" + file + "\" alt=\"" + html_escape(f.caption) +
-           "\"></a><figcaption>" + html_inline(f.caption) + "</figcaption></figure>\n";
+    out += "<figure><a href=\"" + file + "\"><img src=\"" + file + "\" alt=\"" +
+           html_escape(f.caption) + "\"></a><figcaption>" + html_inline(f.caption) +
+           "</figcaption></figure>\n";
   }
 };
 
@@ -253,13 +260,16 @@ std::string to_html(const Document& document) {
     if (const auto* h = std::get_if<Heading>(&b)) {
       anchors.push_back(anchor(h->text));
       if (h->level == 2)
-        contents += "<li><a href=\"#" + anchors.back() + "\">" + html_inline(h->text) + "</a></li>\n";
+        contents +=
+            "<li><a href=\"#" + anchors.back() + "\">" + html_inline(h->text) + "</a></li>\n";
     }
-  std::string out = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-                    "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
-                    html_escape(document.title) + "</title>\n<style>" + style_sheet +
-                    "</style>\n</head>\n<body>\n<h1>" + html_inline(document.title) + "</h1>\n";
-  if (!contents.empty()) out += "<nav><strong>Contents</strong>\n<ol>\n" + contents + "</ol></nav>\n";
+  std::string out =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
+      html_escape(document.title) + "</title>\n<style>" + style_sheet +
+      "</style>\n</head>\n<body>\n<h1>" + html_inline(document.title) + "</h1>\n";
+  if (!contents.empty())
+    out += "<nav><strong>Contents</strong>\n<ol>\n" + contents + "</ol></nav>\n";
   std::size_t heading = 0;
   for (const Block& b : document.blocks) std::visit(HtmlBlock{out, anchors, heading}, b);
   return out + "</body>\n</html>\n";

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "analysis/thesis.hpp"
-#include "output/figures.hpp"
 #include "files.hpp"
+#include "output/figures.hpp"
 #include "output/report.hpp"
 
 namespace dhgen {

@@ -37,7 +37,8 @@ Vector3d rpy(const Matrix3d& R) {
 }
 
 std::string numbers(const Vector3d& v) {
-  return format_number(v(0) + 0.0) + " " + format_number(v(1) + 0.0) + " " + format_number(v(2) + 0.0);
+  return format_number(v(0) + 0.0) + " " + format_number(v(1) + 0.0) + " " +
+         format_number(v(2) + 0.0);
 }
 
 std::string origin(const Affine3d& T) {
@@ -81,8 +82,8 @@ std::string urdf(const Model& model, const std::vector<double>& params) {
   std::ostringstream os;
   os << "<?xml version=\"1.0\"?>\n"
      << "<!-- " << model.name << " as URDF, written by dhgen " << generator_version() << ".\n"
-     << "     Joint values are dhgen's q (rad, m). Gravity in the base frame ("
-     << model.name << "_base): (" << numbers(numeric.gravity) << ") m/s^2; URDF cannot hold it.\n"
+     << "     Joint values are dhgen's q (rad, m). Gravity in the base frame (" << model.name
+     << "_base): (" << numbers(numeric.gravity) << ") m/s^2; URDF cannot hold it.\n"
      << "     Effort and velocity limits are not part of the model file: written as 0. -->\n"
      << "<robot name=\"" << model.name << "\">\n";
   write_link(os, base, nullptr, Affine3d::Identity());
@@ -109,7 +110,8 @@ std::string urdf(const Model& model, const std::vector<double>& params) {
     previous_post = post;
   }
   os << "  <joint name=\"" << end << "_joint\" type=\"fixed\">\n    <parent link=\"" << parent
-     << "\"/>\n    <child link=\"" << end << "\"/>\n    " << origin(previous_post) << "\n  </joint>\n";
+     << "\"/>\n    <child link=\"" << end << "\"/>\n    " << origin(previous_post)
+     << "\n  </joint>\n";
   write_link(os, end, nullptr, Affine3d::Identity());
   os << "</robot>\n";
   return os.str();

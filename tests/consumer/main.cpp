@@ -13,7 +13,8 @@ int main() {
   robot::mass_matrix(q.data(), nullptr, M);  // the file's parameter values
   const Eigen::Vector2d g = robot::gravity(q);
   const auto numeric = dhgen::make_kernels(dhgen::load_model(MODEL_FILE), "numeric");
-  const double error = (numeric->M(q) - Eigen::Map<Eigen::Matrix2d>(M)).norm() + (numeric->g(q) - g).norm();
+  const double error =
+      (numeric->M(q) - Eigen::Map<Eigen::Matrix2d>(M)).norm() + (numeric->g(q) - g).norm();
   std::printf("M22 %.17g error %.3g\n", M[3], error);
   return error <= 1e-12 ? 0 : 1;
 }
