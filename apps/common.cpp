@@ -7,6 +7,7 @@
 #include "backends.hpp"
 #include "cli.hpp"
 #include "ik.hpp"
+#include "output/csv.hpp"
 
 namespace dhgen::cli {
 
@@ -61,18 +62,11 @@ std::vector<std::string> split_list(const std::string& text) {
 Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::string& option) {
   std::vector<double> values;
   for (const std::string& item : split_list(text)) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::out_of_range&) {
-      throw std::runtime_error(option + ": '" + item + "' is out of the range of a double");
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v))
-      throw std::runtime_error(option + ": '" + item + "' is not a number");
-    values.push_back(v);
+    const std::optional<double> v = parse_number(item);
+    if (!v)
+      throw std::runtime_error(option + ": '" + item +
+                               "' is not a number (a finite double is expected)");
+    values.push_back(*v);
   }
   if (static_cast<int>(values.size()) != expected)
     throw std::runtime_error(option + ": expected " + std::to_string(expected) +

@@ -35,16 +35,9 @@ void parse_range(const std::string& text, const std::string& option, double& fir
   if (c2 == std::string::npos || text.find(':', c2 + 1) != std::string::npos)
     throw bad("expected first:last:count");
   const auto number = [&](const std::string& item) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v))
-      throw bad("'" + item + "' is not a number");
-    return v;
+    const std::optional<double> v = parse_number(item);
+    if (!v) throw bad("'" + item + "' is not a number");
+    return *v;
   };
   first = number(text.substr(0, c1));
   last = number(text.substr(c1 + 1, c2 - c1 - 1));

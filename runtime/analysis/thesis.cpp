@@ -13,6 +13,7 @@
 #include "ik.hpp"
 #include "manipulability.hpp"
 #include "model.hpp"
+#include "output/csv.hpp"
 
 namespace dhgen {
 
@@ -519,16 +520,9 @@ double Printed::tolerance() const {
 }
 
 Printed printed(const std::string& text) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(value))
-    throw std::invalid_argument("'" + text + "' is not a printed number");
-  return {text, value};
+  const std::optional<double> value = parse_number(text);
+  if (!value) throw std::invalid_argument("'" + text + "' is not a printed number");
+  return {text, *value};
 }
 
 int ThesisTable::comparisons() const {

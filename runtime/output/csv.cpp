@@ -3,6 +3,7 @@
 #include <fmt/compile.h>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -76,6 +77,18 @@ std::size_t CsvData::index(const std::string& column) const {
   for (std::size_t i = 0; i < columns.size(); ++i)
     if (columns[i] == column) return i;
   throw std::out_of_range("no column '" + column + "'");
+}
+
+std::optional<double> parse_number(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
 }
 
 CsvData parse_csv(const std::string& text) {

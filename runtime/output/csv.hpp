@@ -2,6 +2,7 @@
 // exactly (shortest round-trip form, so strtod of the text gives the same double).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,5 +49,9 @@ struct CsvData {
   std::size_t index(const std::string& column) const;
 };
 CsvData parse_csv(const std::string& text);
+
+/// The finite double that all of `text` spells; nullopt for anything else (empty text,
+/// trailing characters, inf, nan, or a value outside a double's range).
+std::optional<double> parse_number(const std::string& text);
 
 }  // namespace dhgen
