@@ -544,4 +544,24 @@ Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
   return r;
 }
 
+std::pair<double, double> best_kappa_r(const Kernels& kernels, double q1) {
+  const auto kappa_r = [&](double q2) {
+    return conditioning(kernels.J(Eigen::Vector2d(q1, q2))).kappa_r;
+  };
+  double best = 0.01;
+  for (double q2 = 0.01; q2 < pi; q2 += 0.01)
+    if (kappa_r(q2) > kappa_r(best)) best = q2;
+  const double golden = (std::sqrt(5.0) - 1) / 2;
+  double lo = best - 0.01, hi = best + 0.01;
+  while (hi - lo > 1e-10) {
+    const double a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
+    if (kappa_r(a) < kappa_r(b))
+      lo = a;
+    else
+      hi = b;
+  }
+  const double q2 = (lo + hi) / 2;
+  return {q2, kappa_r(q2)};
+}
+
 }  // namespace dhgen

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "kernels.hpp"
@@ -100,6 +101,10 @@ struct Conditioning {
 constexpr double singular_ratio = 1e-10;
 
 Conditioning conditioning(const Eigen::MatrixXd& J);
+
+/// A planar 2R arm's elbow angle q2 in (0, π) where κ_r of J(q1, q2) is largest, and that
+/// κ_r (independent of q1): a scan in steps of 0.01 rad, then golden-section refinement to 1e-10.
+std::pair<double, double> best_kappa_r(const Kernels& kernels, double q1);
 
 /// Velocity shape matrix A = (J Jᵀ)^-1: the ellipse is u̇ᵀ A u̇ = 1. Throws std::domain_error
 /// when J is singular.

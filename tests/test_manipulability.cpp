@@ -114,28 +114,6 @@ TEST(Manipulability, DciExtremesOfPlanar2r) {
   }
 }
 
-/// The q2 in (0, pi) of the largest κ_r of the 2R at q1, and that κ_r: a scan, then
-/// golden-section refinement.
-std::pair<double, double> best_kappa_r(const Kernels& kernels, double q1) {
-  const auto kappa_r = [&](double q2) {
-    return conditioning(kernels.J(Eigen::Vector2d(q1, q2))).kappa_r;
-  };
-  double best = 0.01;
-  for (double q2 = 0.01; q2 < pi; q2 += 0.01)
-    if (kappa_r(q2) > kappa_r(best)) best = q2;
-  const double phi = (std::sqrt(5.0) - 1) / 2;
-  double lo = best - 0.01, hi = best + 0.01;
-  while (hi - lo > 1e-10) {
-    const double a = hi - phi * (hi - lo), b = lo + phi * (hi - lo);
-    if (kappa_r(a) < kappa_r(b))
-      lo = a;
-    else
-      hi = b;
-  }
-  const double q2 = (lo + hi) / 2;
-  return {q2, kappa_r(q2)};
-}
-
 TEST(Manipulability, BestKappaROfPlanar2rIsIndependentOfQ1) {
   const Model model = robot("planar2r");
   const auto kernels = make_kernels(model, "generated");

@@ -168,28 +168,6 @@ ThesisTable horizontal_table(const Arm& arm, const Rows& rows) {
   return table;
 }
 
-/// The q2 in (0, pi) of the planar 2R's best κ_r (independent of q1) and that κ_r: a scan,
-/// then golden-section refinement.
-std::pair<double, double> best_kappa_r(const Kernels& kernels) {
-  const auto kappa_r = [&](double q2) {
-    return conditioning(kernels.J(Eigen::Vector2d(0, q2))).kappa_r;
-  };
-  double best = 0.01;
-  for (double q2 = 0.01; q2 < pi; q2 += 0.01)
-    if (kappa_r(q2) > kappa_r(best)) best = q2;
-  const double golden = (std::sqrt(5.0) - 1) / 2;
-  double lo = best - 0.01, hi = best + 0.01;
-  while (hi - lo > 1e-10) {
-    const double a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
-    if (kappa_r(a) < kappa_r(b))
-      lo = a;
-    else
-      hi = b;
-  }
-  const double q2 = (lo + hi) / 2;
-  return {q2, kappa_r(q2)};
-}
-
 ThesisTable conditioning_table(const Arm& arm, const Tables& tables, double* best_radius) {
   ThesisTable table;
   table.id = "conditioning";
@@ -197,7 +175,7 @@ ThesisTable conditioning_table(const Arm& arm, const Tables& tables, double* bes
   table.key = "quantity";
   const NumericModel nm = evaluate_model(arm.model);
   const double a1 = nm.links[0].a, a2 = nm.links[1].a;
-  const auto [q2, kappa] = best_kappa_r(*arm.kernels);
+  const auto [q2, kappa] = best_kappa_r(*arm.kernels, 0);
   *best_radius = std::sqrt(a1 * a1 + a2 * a2 + 2 * a1 * a2 * std::cos(q2));
   const std::string kr = "planar2r_velocity_ellipses";
   table.rows.push_back({"best kappa_r",
