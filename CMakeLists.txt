@@ -59,6 +59,7 @@ add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/reserved_macros.cpp
           -DOUT=${PROJECT_BINARY_DIR}/reserved_macros.cpp
           -P ${PROJECT_SOURCE_DIR}/generator/reserved_macros.cmake
   DEPENDS ${PROJECT_SOURCE_DIR}/generator/kernel_headers.hpp ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
+          ${PROJECT_SOURCE_DIR}/runtime/kernel_sincos.h
           ${PROJECT_SOURCE_DIR}/generator/reserved_macros.cmake
   COMMAND_EXPAND_LISTS)
 
@@ -77,10 +78,13 @@ endif()
 file(GLOB GENERATOR_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp)
 list(FILTER GENERATOR_SOURCES EXCLUDE REGEX "/(expr|model|model_loader|sha256|files)\\.cpp$")
 file(GLOB TEMPLATE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*.mustache)
-list(APPEND TEMPLATE_FILES ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h)  # embedded in every header
+# Embedded in every generated header (kernel_abi.h) and source (kernel_sincos.h).
+list(APPEND TEMPLATE_FILES ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
+     ${PROJECT_SOURCE_DIR}/runtime/kernel_sincos.h)
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/embedded_templates.cpp
   COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/templates
           -DOUT=${PROJECT_BINARY_DIR}/embedded_templates.cpp -DABI=${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
+          -DSINCOS=${PROJECT_SOURCE_DIR}/runtime/kernel_sincos.h
           -P ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake
   DEPENDS ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake)
 # The build id (version.hpp): the sha256 of everything that decides what a kernel library
@@ -205,6 +209,33 @@ if(DHGEN_BUILD_BENCHMARKS)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE dhgen_runtime benchmark::benchmark)
   endforeach()
+  # bench_sincos's candidates, each with the flags it needs (bench/sincos/candidates.hpp).
+  foreach(isa sse avx2)
+    add_library(bench_libmvec_${isa} OBJECT bench/sincos/libmvec.cpp)
+    target_compile_options(bench_libmvec_${isa} PRIVATE -O3 -ffast-math -fopenmp-simd
+                           $<$<STREQUAL:${isa},avx2>:-mavx2>)
+    target_compile_definitions(bench_libmvec_${isa} PRIVATE DHGEN_LIBMVEC_NAME=libmvec_${isa}_sincos)
+  endforeach()
+  add_library(bench_dhgen_avx2 OBJECT bench/sincos/dhgen_avx2.cpp)
+  target_include_directories(bench_dhgen_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/runtime)
+  target_compile_options(bench_dhgen_avx2 PRIVATE -mavx2)
+  target_link_libraries(bench_sincos PRIVATE bench_libmvec_sse bench_libmvec_avx2 bench_dhgen_avx2 mvec)
+  # The bundled kernels built again, loaded by bench_kernels beside the compiled-in ones:
+  # with libm's sin and cos one angle at a time, as before the vectorised sines and cosines
+  # (generated-libm), and with -mavx2 (generated-avx2).
+  foreach(variant libm avx2)
+    add_library(bench_generated_${variant} MODULE ${GENERATED_SOURCES})
+    target_include_directories(bench_generated_${variant} PRIVATE ${PROJECT_SOURCE_DIR}/generated
+                                                          ${PROJECT_SOURCE_DIR}/runtime)
+    target_link_libraries(bench_generated_${variant} PRIVATE Eigen3::Eigen)
+    target_link_options(bench_generated_${variant} PRIVATE -Wl,-Bsymbolic)
+    add_dependencies(bench_kernels bench_generated_${variant})
+  endforeach()
+  target_compile_definitions(bench_generated_libm PRIVATE DHGEN_SINCOS_LIBM)
+  target_compile_options(bench_generated_avx2 PRIVATE -mavx2)
+  target_compile_definitions(bench_kernels PRIVATE
+    DHGEN_BENCH_LIBM="$<TARGET_FILE:bench_generated_libm>"
+    DHGEN_BENCH_AVX2="$<TARGET_FILE:bench_generated_avx2>")
 endif()
 
 # --- Installing, the CMake package, the Debian package, the Python module, URDF tests ---

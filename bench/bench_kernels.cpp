@@ -1,21 +1,29 @@
 // Kernels side by side in one run: generated vs numeric reference vs KDL, for FK, J, J̇, M, C,
-// g and τ on every bundled arm (states drawn in set-up). Run:
+// g and τ on every bundled arm (states drawn in set-up). Beside the compiled-in generated
+// kernels: the same through their entry points from precomputed sines and cosines
+// (generated-sincos), and built again with libm's sin and cos one angle at a time as before
+// the vectorised sines and cosines (generated-libm, DHGEN_SINCOS_LIBM) and with -mavx2
+// (generated-avx2), both loaded from modules the build makes beside this program. Run:
 //   ./build/bench_kernels --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 // and compare medians (the machine is shared and noisy); tools/benchmarks.py runs it and
 // writes docs/benchmarks.md with the ratios.
 #include <benchmark/benchmark.h>
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <map>
 #include <memory>
 #include <random>
+#include <stdexcept>
 
 #include "backends.hpp"
+#include "generated_backend.hpp"
 
 namespace {
 
 struct States {
-  std::vector<Eigen::VectorXd> q, qd, qdd;
+  std::vector<Eigen::VectorXd> q, qd, qdd, sin_q, cos_q;
 };
 
 States random_states(int n, int count) {
@@ -32,14 +40,36 @@ States random_states(int n, int count) {
     s.q.push_back(q);
     s.qd.push_back(qd);
     s.qdd.push_back(qdd);
+    s.sin_q.push_back(q.array().sin());
+    s.cos_q.push_back(q.array().cos());
   }
   return s;
+}
+
+/// The generated kernels of `robot` in the module `library` (bench_generated_libm, _avx2).
+std::unique_ptr<dhgen::Kernels> load_module(const char* library, const std::string& robot) {
+  std::shared_ptr<void> handle(::dlopen(library, RTLD_NOW | RTLD_LOCAL), [](void* h) {
+    if (h) ::dlclose(h);
+  });
+  if (!handle) throw std::runtime_error(std::string("dlopen: ") + ::dlerror());
+  const std::string symbol = "dhgen_" + robot + "_kernels";
+  auto* table = reinterpret_cast<dhgen_table_fn>(::dlsym(handle.get(), symbol.c_str()));
+  if (!table) throw std::runtime_error(std::string(library) + " has no " + symbol);
+  return std::make_unique<dhgen::GeneratedKernels>(table(), std::vector<double>{}, handle);
 }
 
 const dhgen::Kernels& kernels(const std::string& robot, const std::string& backend) {
   static std::map<std::string, std::unique_ptr<dhgen::Kernels>> cache;
   auto& k = cache[robot + "/" + backend];
-  if (!k) k = dhgen::make_kernels(dhgen::load_model(dhgen::resolve_model_path(robot)), backend);
+  if (k) return *k;
+  if (backend == "generated-libm") {
+    k = load_module(DHGEN_BENCH_LIBM, robot);
+  } else if (backend == "generated-avx2") {
+    k = load_module(DHGEN_BENCH_AVX2, robot);
+  } else {
+    const std::string name = backend == "generated-sincos" ? "generated" : backend;
+    k = dhgen::make_kernels(dhgen::load_model(dhgen::resolve_model_path(robot)), name);
+  }
   return *k;
 }
 
@@ -52,6 +82,26 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
   const States s = random_states(n, 64);
   std::vector<double> out(static_cast<std::size_t>(std::max({n * n, 6 * n, 12})));
   std::size_t i = 0;
+  if (backend == "generated-sincos") {
+    for (auto _ : state) {
+      const std::size_t j = i++ & 63;
+      const double *q = s.q[j].data(), *sq = s.sin_q[j].data(), *cq = s.cos_q[j].data();
+      switch (what) {
+        case Quantity::fk: k.fk_sincos(q, sq, cq, out.data()); break;
+        case Quantity::Jdot: k.jacobian_dot_sincos(q, sq, cq, s.qd[j].data(), out.data()); break;
+        case Quantity::M: k.mass_matrix_sincos(q, sq, cq, out.data()); break;
+        case Quantity::g: k.gravity_sincos(q, sq, cq, out.data()); break;
+        case Quantity::tau:
+          k.inverse_dynamics_sincos(q, sq, cq, s.qd[j].data(), s.qdd[j].data(), out.data());
+          break;
+        case Quantity::C: k.coriolis_sincos(q, sq, cq, s.qd[j].data(), out.data()); break;
+        case Quantity::J: k.jacobian_geometric_sincos(q, sq, cq, out.data()); break;
+      }
+      benchmark::DoNotOptimize(out.data());
+      benchmark::ClobberMemory();
+    }
+    return;
+  }
   for (auto _ : state) {
     const std::size_t j = i++ & 63;
     switch (what) {
@@ -76,7 +126,9 @@ void register_all() {
       {"C", Quantity::C},   {"g", Quantity::g},    {"tau", Quantity::tau}};
   for (const char* robot : {"planar2r", "puma3", "puma560", "stanford", "panda"})
     for (const auto& [name, what] : quantities)
-      for (const char* backend : {"generated", "numeric", "kdl"}) {
+      for (const char* backend : {"generated", "generated-sincos", "generated-libm",
+                                  "generated-avx2", "numeric", "kdl"}) {
+        if (std::string(backend) == "generated-avx2" && !__builtin_cpu_supports("avx2")) continue;
         const std::string label = std::string(robot) + "/" + name + "/" + backend;
         benchmark::RegisterBenchmark(
             label.c_str(), [robot = std::string(robot), backend = std::string(backend),

@@ -41,41 +41,65 @@ bool uses_any(const Program& p, const std::vector<GiNaC::symbol>& symbols) {
   return false;
 }
 
-/// Argument lists of one kernel: the raw declaration, its definition (unused inputs unnamed),
-/// the Eigen wrapper's and the ABI wrapper's.
+/// Argument lists of one kernel's functions: the raw entry point's declaration and definition
+/// (unused inputs unnamed), the same of the entry point from sines and cosines, of the body
+/// the two share (when the kernel has angles) and the calls of the body; the Eigen wrapper's;
+/// the ABI wrappers'.
 struct Signature {
-  std::string raw, definition, eigen, eigen_call, abi_definition, abi_call;
-  bool uses_params = false;  // the definition reads p (and so substitutes the defaults for null)
+  std::string raw, definition, sincos_raw, sincos_definition, body_definition, body_call, call;
+  std::string eigen, eigen_call, abi_definition, abi_call, abi_sincos_definition, abi_sincos_call;
+  bool uses_params = false;  // the body reads p (and so the entry points substitute the defaults)
 };
 
-Signature signature(const KernelProgram& k, const Chain& chain) {
+Signature signature(const KernelProgram& k, const Chain& chain, bool has_angles) {
   const Program& p = k.program;
   struct Arg {
     std::string name;
     bool present, used;
   };
-  const Arg args[] = {{"q", true, uses_any(p, chain.in.q)},
-                      {"qd", k.uses_qd, uses_any(p, chain.in.qd)},
-                      {"qdd", k.uses_qdd, uses_any(p, chain.in.qdd)},
-                      {"p", true, uses_any(p, chain.in.params)}};
+  const Arg q = {"q", true, uses_any(p, chain.in.q)}, qd = {"qd", k.uses_qd, uses_any(p, chain.in.qd)},
+            qdd = {"qdd", k.uses_qdd, uses_any(p, chain.in.qdd)},
+            params = {"p", true, uses_any(p, chain.in.params)};
+  // A function's parameters, the unused ones unnamed (`used` false: only passed on).
+  const auto list = [](const std::vector<Arg>& args, bool named, bool unused_named) {
+    std::string out;
+    for (const Arg& a : args)
+      if (a.present)
+        out += !named ? a.name + ", "
+                      : "const double* " +
+                            (a.used || unused_named ? a.name : "/*" + a.name + "*/") + ", ";
+    return out;
+  };
+  const Arg sin_q = {"sin_q", true, has_angles}, cos_q = {"cos_q", true, has_angles};
+  const Arg sin_a = {"sin_a", true, true}, cos_a = {"cos_a", true, true};
+  const std::vector<Arg> plain = {q, qd, qdd, params}, from_sincos = {q, sin_q, cos_q, qd, qdd, params},
+                         body = {q, sin_a, cos_a, qd, qdd, params};
   Signature s;
-  s.uses_params = args[3].used;
-  for (const Arg& a : args) {
-    if (a.present) {
-      s.raw += "const double* " + a.name + ", ";
-      s.definition += "const double* " + (a.used ? a.name : "/*" + a.name + "*/") + ", ";
-      s.abi_call += a.name + ", ";
-      if (a.name != "p") {
-        s.eigen += "const Eigen::Matrix<double, dof, 1>& " + a.name + ", ";
-        s.eigen_call += a.name + ".data(), ";
-      }
-    }
-    s.abi_definition += "const double* " + (a.present ? a.name : "") + ", ";
+  s.uses_params = params.used;
+  s.raw = list(plain, true, true) + "double* out";
+  s.definition = list(plain, true, has_angles) + "double* out";
+  s.sincos_raw = list(from_sincos, true, true) + "double* out";
+  // The entry point from sines and cosines passes every input on; without angles it forwards.
+  std::vector<Arg> passed = from_sincos;
+  for (Arg& a : passed) a.used = a.used || (a.name != "sin_q" && a.name != "cos_q");
+  s.sincos_definition = list(passed, true, false) + "double* out";
+  s.body_definition = list(body, true, false) + "double* out";
+  s.body_call = list(body, false, true) + "out";
+  s.call = list(plain, false, true) + "out";
+  s.abi_call = s.call;
+  s.abi_sincos_call = list(from_sincos, false, true) + "out";
+  for (const Arg& a : {q, qd, qdd}) {
+    if (!a.present) continue;
+    s.eigen += "const Eigen::Matrix<double, dof, 1>& " + a.name + ", ";
+    s.eigen_call += a.name + ".data(), ";
   }
-  s.raw += "double* out";
-  s.definition += "double* out";
-  s.abi_call += "out";
+  for (const Arg& a : from_sincos) {
+    const std::string arg = "const double* " + (a.present ? a.name : "") + ", ";
+    s.abi_sincos_definition += arg;
+    if (a.name != "sin_q" && a.name != "cos_q") s.abi_definition += arg;
+  }
   s.abi_definition += "double* out";
+  s.abi_sincos_definition += "double* out";
   return s;
 }
 
@@ -260,13 +284,15 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   }
   data.set("params", params);
   data.set("kernel_abi", embedded_template("kernel_abi.h"));
+  data.set("kernel_sincos", embedded_template("kernel_sincos.h"));
 
   mu::data list{mu::data::type::list};
   for (std::size_t i = 0; i < kernels.size(); ++i) {
     const KernelProgram& k = kernels[i];
     const PrintedKernel printed = print_kernel(k.program, inputs, chain.in.q, k.rows, k.symbol);
     g.kernels.push_back({k.name, printed.ops});
-    const Signature s = signature(k, chain);
+    const bool has_angles = !printed.angles.empty();
+    const Signature s = signature(k, chain, has_angles);
     mu::data kd;
     kd.set("name", k.name);
     kd.set("summary", k.summary);
@@ -278,11 +304,26 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     kd.set("calls", std::to_string(printed.ops.calls));
     kd.set("raw_signature", s.raw);
     kd.set("raw_definition", s.definition);
+    kd.set("sincos_signature", s.sincos_raw);
+    kd.set("sincos_definition", s.sincos_definition);
+    kd.set("body_definition", s.body_definition);
+    kd.set("body_call", s.body_call);
+    kd.set("call", s.call);
     kd.set("eigen_signature", s.eigen);
     kd.set("eigen_call", s.eigen_call);
     kd.set("abi_definition", s.abi_definition);
     kd.set("abi_call", s.abi_call);
+    kd.set("abi_sincos_definition", s.abi_sincos_definition);
+    kd.set("abi_sincos_call", s.abi_sincos_call);
     kd.set("uses_params", s.uses_params);
+    kd.set("has_angles", has_angles);
+    kd.set("angle_count", std::to_string(printed.angles.size()));
+    std::string angle_list;
+    for (const std::string& a : printed.angles) angle_list += (angle_list.empty() ? "" : ", ") + a;
+    kd.set("angles", angle_list);
+    mu::data from_sincos{mu::data::type::list};
+    for (const std::string& line : printed.from_sincos) from_sincos.push_back(mu::data(line));
+    kd.set("from_sincos", from_sincos);
     mu::data lines{mu::data::type::list};
     for (const std::string& line : printed.lines) lines.push_back(mu::data(line));
     kd.set("lines", lines);

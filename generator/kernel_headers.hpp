@@ -7,3 +7,4 @@
 #include <cmath>
 
 #include "kernel_abi.h"
+#include "kernel_sincos.h"

@@ -84,24 +84,79 @@ bool is_decimal(const GiNaC::numeric& r) {
   return d.is_equal(1);
 }
 
-/// s23/c23 name sin/cos(q[1] + q[2]) (1-based joints); other angles are numbered n0, n1, ...
-std::string angle_suffix(const ex& angle, const std::vector<GiNaC::symbol>& joint_angles,
-                         int& generic) {
-  std::string suffix;
-  bool plain_sum = true;
-  ex rest = angle.expand();
+/// An angle as a sum of joint angles, each with sign +1 or -1, plus a rest free of them.
+struct AngleTerms {
+  std::vector<std::pair<int, int>> joints;  // (joint index, sign)
+  ex rest = 0;
+  bool linear = true;  // false: some joint angle with another coefficient (or not linearly)
+};
+AngleTerms angle_terms(const ex& angle, const std::vector<GiNaC::symbol>& joint_angles) {
+  AngleTerms out;
+  const ex expanded = angle.expand();
+  ex rest = expanded, sum = 0;
   for (std::size_t k = 0; k < joint_angles.size(); ++k) {
     const ex c = rest.coeff(joint_angles[k], 1);
-    if (c.is_equal(1)) {
-      if (joint_angles.size() > 9 && !suffix.empty()) suffix += "_";
-      suffix += std::to_string(k + 1);
+    if (c.is_equal(1) || c.is_equal(-1)) {
+      out.joints.emplace_back(static_cast<int>(k), c.is_equal(1) ? 1 : -1);
     } else if (!c.is_zero()) {
-      plain_sum = false;
+      out.linear = false;
     }
+    sum += c * joint_angles[k];
     rest = rest.coeff(joint_angles[k], 0);
   }
-  if (!plain_sum || suffix.empty() || !rest.is_zero()) suffix = "n" + std::to_string(generic++);
+  for (const GiNaC::symbol& q : joint_angles) out.linear = out.linear && !rest.has(q);
+  out.linear = out.linear && (expanded - sum - rest).expand().is_zero();
+  out.rest = rest;
+  return out;
+}
+
+/// s23/c23 name sin/cos(q[1] + q[2]) (1-based joints); other angles are numbered n0, n1, ...
+std::string angle_suffix(const AngleTerms& terms, std::size_t joint_count, int& generic) {
+  std::string suffix;
+  bool plain_sum = terms.linear && terms.rest.is_zero();
+  for (const auto& [k, sign] : terms.joints) {
+    if (joint_count > 9 && !suffix.empty()) suffix += "_";
+    suffix += std::to_string(k + 1);
+    plain_sum = plain_sum && sign == 1;
+  }
+  if (!plain_sum || suffix.empty()) suffix = "n" + std::to_string(generic++);
   return suffix;
+}
+
+/// Statements setting sin_a[i] and cos_a[i] to the sine and cosine of `angle` from those of the
+/// joint angles (sin_q, cos_q) by the angle-sum identities; an angle that is not a signed
+/// sum of joint angles (plus a rest) from q itself.
+std::vector<std::string> angle_from_sincos(std::size_t i, const ex& angle, const AngleTerms& terms,
+                                           const NameMap& names) {
+  const std::string at = "[" + std::to_string(i) + "]";
+  const std::string sn = "sin_a" + at, cs = "cos_a" + at;
+  if (!terms.linear || terms.joints.empty()) {
+    Printer p(names);
+    const std::string arg = p.print(angle);
+    return {sn + " = std::sin(" + arg + ");", cs + " = std::cos(" + arg + ");"};
+  }
+  const auto joint = [](const std::pair<int, int>& j) {
+    const std::string k = "[" + std::to_string(j.first) + "]";
+    return std::pair{(j.second < 0 ? "-sin_q" : "sin_q") + k, "cos_q" + k};
+  };
+  const auto [s0, c0] = joint(terms.joints[0]);
+  std::vector<std::string> lines = {sn + " = " + s0 + ";", cs + " = " + c0 + ";"};
+  const auto add = [&](const std::string& s, const std::string& c) {
+    lines.push_back("dhgen::trig::add_angle(" + sn + ", " + cs + ", " + s + ", " + c + ");");
+  };
+  for (std::size_t j = 1; j < terms.joints.size(); ++j) {
+    const auto [s, c] = joint(terms.joints[j]);
+    add(s, c);
+  }
+  if (!terms.rest.is_zero()) {  // an offset: a number, or of named parameters
+    Printer p(names);
+    const bool number = is_constant(terms.rest);
+    const auto call = [&](const ex& fn, const char* name) {
+      return number ? p.print(fn) : std::string("std::") + name + "(" + p.print(terms.rest) + ")";
+    };
+    add(call(GiNaC::sin(terms.rest), "sin"), call(GiNaC::cos(terms.rest), "cos"));
+  }
+  return lines;
 }
 
 }  // namespace
@@ -246,7 +301,7 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   PrintedKernel out;
 
   // sin/cos of each distinct angle, computed once, in order of first use; each function
-  // is emitted only where the kernel uses it.
+  // is named only where the kernel uses it.
   std::vector<ex> angles;
   std::set<ex, GiNaC::ex_is_less> seen, used;
   const auto find_trig = [&](const ex& e) {
@@ -266,19 +321,21 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   std::sort(by_text.begin(), by_text.end(), [](const auto& a, const auto& b) {
     return a.first.size() != b.first.size() ? a.first.size() < b.first.size() : a.first < b.first;
   });
-  angles.clear();
-  for (const auto& [text, angle] : by_text) angles.push_back(angle);
   int generic = 0;
-  for (const ex& angle : angles) {
-    const std::string suffix = angle_suffix(angle, joint_angles, generic);
-    const std::string arg = angle_printer.print(angle);
-    const std::pair<ex, std::string> functions[] = {{GiNaC::sin(angle), "sin"},
-                                                    {GiNaC::cos(angle), "cos"}};
-    for (const auto& [fn, call] : functions) {
+  for (std::size_t i = 0; i < by_text.size(); ++i) {
+    const ex& angle = by_text[i].second;
+    const AngleTerms terms = angle_terms(angle, joint_angles);
+    const std::string suffix = angle_suffix(terms, joint_angles.size(), generic);
+    out.angles.push_back(angle_printer.print(angle));
+    const std::vector<std::string> lines = angle_from_sincos(i, angle, terms, inputs);
+    out.from_sincos.insert(out.from_sincos.end(), lines.begin(), lines.end());
+    const std::pair<ex, std::string> functions[] = {{GiNaC::sin(angle), "sin_a"},
+                                                    {GiNaC::cos(angle), "cos_a"}};
+    for (const auto& [fn, array] : functions) {
       if (used.count(fn) == 0) continue;
-      const std::string name = call.substr(0, 1) + suffix;
+      const std::string name = array.substr(0, 1) + suffix;
       names[fn] = name;
-      out.lines.push_back("const double " + name + " = std::" + call + "(" + arg + ");");
+      out.lines.push_back("const double " + name + " = " + array + "[" + std::to_string(i) + "];");
       out.ops.calls += 1;
     }
   }

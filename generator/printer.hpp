@@ -67,12 +67,19 @@ class Printer {
 /// Shortest decimal text that reads back as the same double ("0.4318", "1.0", "-2.5e-05").
 std::string double_literal(double value);
 
-/// A kernel's program as C++ statements: the sin/cos preamble, the temporaries, the
-/// assignments to out[0..]; of a matrix (`rows` and the number of columns both above 1)
-/// each commented with the entry it is, as `matrix_name(row, col)` (0-based, as Eigen indexes).
-/// `inputs` names the input symbols ("q[0]", "p[1]", ...).
+/// A kernel's program as C++ statements. Its sines and cosines come in two arrays, sin_a
+/// and cos_a, one entry per distinct angle (a joint angle, a sum of them, with its offset) in a fixed
+/// order; the entry points fill them, from q (all at once: runtime/kernel_sincos.h) or from
+/// the caller's sines and cosines of the joint angles (`from_sincos`). The body names the
+/// entries it uses, then holds the temporaries and the assignments to out[0..]; of a matrix
+/// (`rows` and the number of columns both above 1) each commented with the entry it is, as
+/// `matrix_name(row, col)` (0-based, as Eigen indexes). `inputs` names the input symbols
+/// ("q[0]", "p[1]", ...). The counts are those of the body and of the angles from q, a sine
+/// or cosine the body uses counting as one call.
 struct PrintedKernel {
-  std::vector<std::string> lines;
+  std::vector<std::string> angles;       // each angle from q ("q[1] + q[2]")
+  std::vector<std::string> from_sincos;  // statements setting sin_a[i], cos_a[i] from sin_q, cos_q
+  std::vector<std::string> lines;        // the body
   OpCount ops;
 };
 PrintedKernel print_kernel(const Program& program, const NameMap& inputs,

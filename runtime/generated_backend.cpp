@@ -25,9 +25,15 @@ GeneratedKernels::GeneratedKernels(const dhgen_kernel_table* table, std::vector<
 #define DHGEN_TABLE_ARGS_Q q, nullptr, nullptr
 #define DHGEN_TABLE_ARGS_QD q, qd, nullptr
 #define DHGEN_TABLE_ARGS_QDD q, qd, qdd
-#define DHGEN_FORWARD_KERNEL(name, inputs, ...)                   \
-  void GeneratedKernels::name(DHGEN_ARGS_##inputs) const {        \
-    table_->name(DHGEN_TABLE_ARGS_##inputs, params_.data(), out); \
+#define DHGEN_TABLE_RATES_Q nullptr, nullptr
+#define DHGEN_TABLE_RATES_QD qd, nullptr
+#define DHGEN_TABLE_RATES_QDD qd, qdd
+#define DHGEN_FORWARD_KERNEL(name, inputs, ...)                                        \
+  void GeneratedKernels::name(DHGEN_ARGS_##inputs) const {                             \
+    table_->name(DHGEN_TABLE_ARGS_##inputs, params_.data(), out);                      \
+  }                                                                                    \
+  void GeneratedKernels::name##_sincos(DHGEN_SINCOS_ARGS_##inputs) const {             \
+    table_->name##_sincos(q, sin_q, cos_q, DHGEN_TABLE_RATES_##inputs, params_.data(), out); \
   }
 DHGEN_KERNELS(DHGEN_FORWARD_KERNEL)
 #undef DHGEN_FORWARD_KERNEL

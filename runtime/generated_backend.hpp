@@ -25,7 +25,9 @@ class GeneratedKernels : public Kernels {
   int frame_count() const override { return table_->frame_count; }
   const dhgen_kernel_table& table() const { return *table_; }
 
-#define DHGEN_OVERRIDE_KERNEL(name, inputs, ...) void name(DHGEN_ARGS_##inputs) const override;
+#define DHGEN_OVERRIDE_KERNEL(name, inputs, ...)              \
+  void name(DHGEN_ARGS_##inputs) const override;              \
+  void name##_sincos(DHGEN_SINCOS_ARGS_##inputs) const override;
   DHGEN_KERNELS(DHGEN_OVERRIDE_KERNEL)
 #undef DHGEN_OVERRIDE_KERNEL
 

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "kernel_sincos.h"
 #include "numeric_reference.hpp"
 
 namespace dhgen {
@@ -159,14 +160,25 @@ double arc_distance(double r, double w, double radius, double c) {
 /// The 2R closed form (ik_planar2r) for a target within reach (c2 is clamped), with
 /// sin q2 = ±sqrt((1 − c2)(1 + c2)) and the difference of the two atan2 of ik.hpp taken as one
 /// atan2 of the target rotated by −atan2(a2 sin q2, a1 + a2 cos q2): q1 in (−π, π].
+/// With sin_q and cos_q, their sines and cosines too: (s2, c2) as computed, (s1, c1) the
+/// rotated target (X, Y) over its length ((0, 1) at the origin, where atan2 gives q1 = 0).
 Eigen::Vector2d planar2r_angles(double a1, double a2, const Eigen::Vector2d& target,
-                                Branch2R branch) {
+                                Branch2R branch, double* sin_q = nullptr,
+                                double* cos_q = nullptr) {
   const double sign = branch == Branch2R::elbow_down ? 1 : -1;
   const double c2 =
       std::clamp((target.squaredNorm() - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
   const double q2 = sign * std::acos(c2), s2 = sign * std::sqrt((1 - c2) * (1 + c2));
   const double u = a1 + a2 * c2, v = a2 * s2;
-  const double q1 = std::atan2(target.y() * u - target.x() * v, target.x() * u + target.y() * v);
+  const double y = target.y() * u - target.x() * v, x = target.x() * u + target.y() * v;
+  const double q1 = std::atan2(y, x);
+  if (sin_q) {
+    const double length = std::sqrt(x * x + y * y);
+    sin_q[0] = length > 0 ? y / length : 0.0;
+    cos_q[0] = length > 0 ? x / length : 1.0;
+    sin_q[1] = s2;
+    cos_q[1] = c2;
+  }
   return Eigen::Vector2d(q1 <= -pi ? q1 + 2 * pi : q1, q2);
 }
 
@@ -704,14 +716,23 @@ IkSolver::~IkSolver() = default;
 IkSolver::IkSolver(IkSolver&&) noexcept = default;
 
 bool IkSolver::solve(const double* target, double* q) const {
+  return solve(target, q, nullptr, nullptr);
+}
+
+bool IkSolver::solve(const double* target, double* q, double* sin_q, double* cos_q) const {
   const Impl& s = *impl_;
   const double tolerance = s.options.boundary_tolerance;
   if (s.planar) {
     const Eigen::Vector2d t(target[0], target[1]);
     const double r = t.norm();
     if (r - (s.a1 + s.a2) > tolerance || std::abs(s.a1 - s.a2) - r > tolerance) return false;
-    Eigen::Map<Eigen::Vector2d>{q} = planar2r_angles(s.a1, s.a2, t, *s.planar);
+    Eigen::Map<Eigen::Vector2d>{q} = planar2r_angles(s.a1, s.a2, t, *s.planar, sin_q, cos_q);
     return s.within_limits(q);
+  }
+  if (sin_q) {
+    const bool reached = solve(target, q, nullptr, nullptr);
+    trig::sincos(s.kernels.dof(), q, sin_q, cos_q);
+    return reached;
   }
   if (s.puma) {
     const Eigen::Vector3d t(target[0], target[1], target[2]);

@@ -4,7 +4,11 @@
  * on demand can be loaded with dlopen and used through plain pointers (docs/design.md). Every
  * kernel has the same signature; inputs it does not use may be null. Every generated header
  * holds a copy of this file, so that the generated sources compile with nothing but Eigen.
+ * Each kernel has a second entry point, <name>_sincos, which takes the sines and cosines of
+ * the joint angles as well (a controller often has them) and computes none itself.
  *   q, qd, qdd: joint positions, rates, accelerations (dof each)
+ *   sin_q, cos_q: sin(q[i]) and cos(q[i]) (dof each; entries of prismatic joints are not
+ *               read); q is still read (prismatic joints, parameter-dependent offsets)
  *   params:     values of the model's named parameters, in declaration order (param_count);
  *               null means the model file's values (param_defaults)
  *   out:        caller-owned output, sized and laid out as runtime/kernels.hpp documents
@@ -16,7 +20,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 1
+#define DHGEN_KERNEL_ABI_VERSION 2
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -44,6 +48,9 @@ extern "C" {
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
+typedef void (*dhgen_kernel_sincos_fn)(const double* q, const double* sin_q, const double* cos_q,
+                                       const double* qd, const double* qdd, const double* params,
+                                       double* out);
 
 typedef struct dhgen_kernel_table {
   int abi_version;           /* DHGEN_KERNEL_ABI_VERSION */
@@ -53,7 +60,9 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
-#define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
+#define DHGEN_KERNEL_FIELD(name, ...) \
+  dhgen_kernel_fn name;               \
+  dhgen_kernel_sincos_fn name##_sincos;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
 } dhgen_kernel_table;

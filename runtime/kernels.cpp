@@ -44,20 +44,41 @@ int KernelInfo::size(int n, int m, int L) const {
   return dim(rows) * dim(cols);
 }
 
-void Kernels::call(std::size_t index, const double* q, const double* qd, const double* qdd,
-                   double* out) const {
+// The arguments each kind of kernel is called with.
 #define DHGEN_PASS_Q q, out
 #define DHGEN_PASS_QD q, qd, out
 #define DHGEN_PASS_QDD q, qd, qdd, out
+#define DHGEN_PASS_SINCOS_Q q, sin_q, cos_q, out
+#define DHGEN_PASS_SINCOS_QD q, sin_q, cos_q, qd, out
+#define DHGEN_PASS_SINCOS_QDD q, sin_q, cos_q, qd, qdd, out
+
+void Kernels::call(std::size_t index, const double* q, const double* qd, const double* qdd,
+                   double* out) const {
 #define DHGEN_CALL_KERNEL(name, inputs, ...) \
   if (index-- == 0) return name(DHGEN_PASS_##inputs);
   DHGEN_KERNELS(DHGEN_CALL_KERNEL)
 #undef DHGEN_CALL_KERNEL
-#undef DHGEN_PASS_Q
-#undef DHGEN_PASS_QD
-#undef DHGEN_PASS_QDD
   throw std::out_of_range("no kernel " + std::to_string(index + kernel_table().size()));
 }
+
+void Kernels::call_sincos(std::size_t index, const double* q, const double* sin_q,
+                          const double* cos_q, const double* qd, const double* qdd,
+                          double* out) const {
+#define DHGEN_CALL_KERNEL(name, inputs, ...) \
+  if (index-- == 0) return name##_sincos(DHGEN_PASS_SINCOS_##inputs);
+  DHGEN_KERNELS(DHGEN_CALL_KERNEL)
+#undef DHGEN_CALL_KERNEL
+  throw std::out_of_range("no kernel " + std::to_string(index + kernel_table().size()));
+}
+
+// Backends without an entry point of their own from sines and cosines compute from q.
+#define DHGEN_FROM_Q(name, inputs, ...)                              \
+  void Kernels::name##_sincos(DHGEN_SINCOS_ARGS_##inputs) const {    \
+    static_cast<void>(sin_q), static_cast<void>(cos_q);              \
+    name(DHGEN_PASS_##inputs);                                       \
+  }
+DHGEN_KERNELS(DHGEN_FROM_Q)
+#undef DHGEN_FROM_Q
 
 Eigen::VectorXd Kernels::position(const Eigen::VectorXd& q) const {
   check_size("position", "q", q, dof());

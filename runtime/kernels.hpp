@@ -48,6 +48,13 @@ const std::vector<std::string>& kernel_names();
 #define DHGEN_ARGS_Q const double *q, double *out
 #define DHGEN_ARGS_QD const double *q, const double *qd, double *out
 #define DHGEN_ARGS_QDD const double *q, const double *qd, const double *qdd, double *out
+// The same with the sines and cosines of the joint angles after q (the `_sincos` kernels).
+#define DHGEN_SINCOS_ARGS_Q const double *q, const double *sin_q, const double *cos_q, double *out
+#define DHGEN_SINCOS_ARGS_QD \
+  const double *q, const double *sin_q, const double *cos_q, const double *qd, double *out
+#define DHGEN_SINCOS_ARGS_QDD                                                             \
+  const double *q, const double *sin_q, const double *cos_q, const double *qd, const double *qdd, \
+      double *out
 
 class Kernels {
  public:
@@ -76,9 +83,24 @@ class Kernels {
   DHGEN_KERNELS(DHGEN_PURE_KERNEL)
 #undef DHGEN_PURE_KERNEL
 
+  // Every kernel again from the sines and cosines of the joint angles as well,
+  // `name_sincos(q, sin_q, cos_q, inputs..., out)` (sin_q[i] = sin q[i], cos_q[i] = cos q[i];
+  // n each, the entries of prismatic joints unread), as a controller or an analysis that has
+  // them calls it: the generated kernels then evaluate no sine or cosine (angle sums by the
+  // sum identities, so results differ from the plain kernel's by rounding only, a few 1e-16
+  // relative to the entries' scale); the numeric and KDL backends compute from q as their
+  // plain kernels do.
+#define DHGEN_SINCOS_KERNEL(name, inputs, ...) \
+  virtual void name##_sincos(DHGEN_SINCOS_ARGS_##inputs) const;
+  DHGEN_KERNELS(DHGEN_SINCOS_KERNEL)
+#undef DHGEN_SINCOS_KERNEL
+
   /// Kernel `index` of kernel_table() with its inputs (those it does not take may be null).
   void call(std::size_t index, const double* q, const double* qd, const double* qdd,
             double* out) const;
+  /// The same through its `_sincos` entry point.
+  void call_sincos(std::size_t index, const double* q, const double* sin_q, const double* cos_q,
+                   const double* qd, const double* qdd, double* out) const;
 
   // Convenience wrappers for analyses (these allocate their results; the kernels do not).
   // Each checks the sizes of its arguments: std::invalid_argument "M: q has 5 entries,

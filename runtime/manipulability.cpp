@@ -411,16 +411,27 @@ double dci_of(const Matrix& M, const Eigen::VectorXd& weights) {
   return 0.5 * sum;
 }
 
+/// The joint angles' sines and cosines when the caller has them (null: the kernels evaluate them).
+struct Trig {
+  const double *sin_q = nullptr, *cos_q = nullptr;
+};
+
 /// J, M and g at q cut to the selected rows and joints. The kernels write into stack buffers.
 /// Matrices are TaskMap/JointMatrix/JointVector or fixed-size ones of the selection's sizes.
 template <class TaskMatrix, class MassMatrix, class TorqueVector>
 void reduced_model(const Kernels& kernels, const double* q, const Selection& selection,
-                   TaskMatrix& J, MassMatrix& M, TorqueVector& g) {
+                   TaskMatrix& J, MassMatrix& M, TorqueVector& g, Trig trig = {}) {
   const int n = kernels.dof(), m = kernels.task_rows();
   double j_full[3 * kMaxJoints], m_full[kMaxJoints * kMaxJoints], g_full[kMaxJoints];
-  kernels.jacobian(q, j_full);
-  kernels.mass_matrix(q, m_full);
-  kernels.gravity(q, g_full);
+  if (trig.sin_q) {
+    kernels.jacobian_sincos(q, trig.sin_q, trig.cos_q, j_full);
+    kernels.mass_matrix_sincos(q, trig.sin_q, trig.cos_q, m_full);
+    kernels.gravity_sincos(q, trig.sin_q, trig.cos_q, g_full);
+  } else {
+    kernels.jacobian(q, j_full);
+    kernels.mass_matrix(q, m_full);
+    kernels.gravity(q, g_full);
+  }
   const int rows = static_cast<int>(selection.rows.size()),
             k = static_cast<int>(selection.joints.size());
   J.resize(rows, k);
@@ -438,7 +449,7 @@ void reduced_model(const Kernels& kernels, const double* q, const Selection& sel
 /// compile time (Eigen::Dynamic: any, up to 3 and kMaxJoints): the same code for every size,
 /// unrolled for the small square ones a map meets (2 x 2, 3 x 3).
 template <int Rows, int K>
-void report(const Kernels& kernels, const double* q, const Selection& selection,
+void report(const Kernels& kernels, const double* q, Trig trig, const Selection& selection,
             const ManipulabilityOptions& options, ManipulabilityValues& r) {
   constexpr int max_rows = Rows == Eigen::Dynamic ? 3 : Rows,
                 max_k = K == Eigen::Dynamic ? kMaxJoints : K;
@@ -447,7 +458,7 @@ void report(const Kernels& kernels, const double* q, const Selection& selection,
   Task J;
   Mass M;
   Eigen::Matrix<double, K, 1, 0, max_k, 1> g;
-  reduced_model(kernels, q, selection, J, M, g);
+  reduced_model(kernels, q, selection, J, M, g, trig);
   // M^-1 and det M: for a fixed 2 x 2 or 3 x 3 M, Sylvester's criterion (leading minors > 0)
   // and Eigen's cofactor inverse; otherwise a Cholesky factor. M is symmetric, so
   // J M^-1 = (M^-1 Jᵀ)ᵀ.
@@ -490,7 +501,8 @@ double dynamic_conditioning_index(const Eigen::MatrixXd& M, const Eigen::VectorX
   return dci_of(M, weights);
 }
 
-void manipulability_values(const Kernels& kernels, const double* q, const Selection& selection,
+void manipulability_values(const Kernels& kernels, const double* q, const double* sin_q,
+                           const double* cos_q, const Selection& selection,
                            const ManipulabilityOptions& options, ManipulabilityValues& r) {
   const int n = kernels.dof(), m = kernels.task_rows();
   if (selection.rows.empty() || selection.joints.empty())
@@ -510,9 +522,15 @@ void manipulability_values(const Kernels& kernels, const double* q, const Select
                                 " joints");
 
   const std::size_t rows = selection.rows.size(), k = selection.joints.size();
-  if (rows == 2 && k == 2) return report<2, 2>(kernels, q, selection, options, r);
-  if (rows == 3 && k == 3) return report<3, 3>(kernels, q, selection, options, r);
-  report<Eigen::Dynamic, Eigen::Dynamic>(kernels, q, selection, options, r);
+  const Trig trig{sin_q, cos_q};
+  if (rows == 2 && k == 2) return report<2, 2>(kernels, q, trig, selection, options, r);
+  if (rows == 3 && k == 3) return report<3, 3>(kernels, q, trig, selection, options, r);
+  report<Eigen::Dynamic, Eigen::Dynamic>(kernels, q, trig, selection, options, r);
+}
+
+void manipulability_values(const Kernels& kernels, const double* q, const Selection& selection,
+                           const ManipulabilityOptions& options, ManipulabilityValues& r) {
+  manipulability_values(kernels, q, nullptr, nullptr, selection, options, r);
 }
 
 Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,

@@ -188,6 +188,11 @@ struct ManipulabilityValues {
 /// values. Throws as manipulability() does.
 void manipulability_values(const Kernels& kernels, const double* q, const Selection& selection,
                            const ManipulabilityOptions& options, ManipulabilityValues& out);
+/// The same given sin q and cos q as well (dof() values each, as IkSolver::solve gives them):
+/// J, M and g come from the kernels' `_sincos` entry points, which evaluate no sine or cosine.
+void manipulability_values(const Kernels& kernels, const double* q, const double* sin_q,
+                           const double* cos_q, const Selection& selection,
+                           const ManipulabilityOptions& options, ManipulabilityValues& out);
 
 /// Manipulability of `kernels` at `q` (dof() values) for `selection`. Uses the J, M and g
 /// kernels only (so the kdl backend, which has no Christoffel C, serves too). Throws

@@ -115,6 +115,46 @@ TEST_P(Generated, MatchesKdl) {
   }
 }
 
+// The entry points from sines and cosines (kernel_abi.h): every kernel of the table gives the
+// plain kernel's values to rounding; it reads sin_q and cos_q, not q, for the revolute joints
+// (given those of q' = q + 0.3 there it gives the plain kernel's values at q'); the numeric
+// backend's fallback is the plain kernel itself.
+TEST_P(Generated, SincosEntryPointsAgreeWithThePlainOnes) {
+  test::RandomStates rs(77);
+  const int n = generated->dof(), m = generated->task_rows(), L = generated->frame_count();
+  std::vector<bool> revolute;
+  for (const Link& link : model.links)
+    if (link.joint != JointType::fixed) revolute.push_back(link.joint == JointType::revolute);
+  ASSERT_EQ(static_cast<int>(revolute.size()), n);
+  for (int s = 0; s < 20; ++s) {
+    const Eigen::VectorXd q = rs.vector(n), qd = rs.vector(n, 2.0), qdd = rs.vector(n, 5.0);
+    Eigen::VectorXd shifted = q;
+    for (int i = 0; i < n; ++i) shifted[i] += revolute[i] ? 0.3 : 0.0;
+    const Eigen::VectorXd sin_q = q.array().sin(), cos_q = q.array().cos();
+    const Eigen::VectorXd sin_s = shifted.array().sin(), cos_s = shifted.array().cos();
+    for (std::size_t k = 0; k < kernel_table().size(); ++k) {
+      SCOPED_TRACE(std::string(kernel_table()[k].name) + ", state " + std::to_string(s));
+      const int size = kernel_table()[k].size(n, m, L);
+      Eigen::VectorXd plain(size), from_sincos(size), at_shifted(size), from_shifted(size);
+      generated->call(k, q.data(), qd.data(), qdd.data(), plain.data());
+      generated->call_sincos(k, q.data(), sin_q.data(), cos_q.data(), qd.data(), qdd.data(),
+                             from_sincos.data());
+      const double scale = std::max(1.0, plain.lpNorm<Eigen::Infinity>());
+      EXPECT_MATRIX_NEAR(from_sincos, plain, 1e-14 * scale);
+      generated->call(k, shifted.data(), qd.data(), qdd.data(), at_shifted.data());
+      generated->call_sincos(k, q.data(), sin_s.data(), cos_s.data(), qd.data(), qdd.data(),
+                             from_shifted.data());
+      EXPECT_MATRIX_NEAR(from_shifted, at_shifted,
+                         1e-14 * std::max(1.0, at_shifted.lpNorm<Eigen::Infinity>()));
+      numeric->call(k, q.data(), qd.data(), qdd.data(), plain.data());
+      numeric->call_sincos(k, q.data(), sin_s.data(), cos_s.data(), qd.data(), qdd.data(),
+                           from_sincos.data());
+      EXPECT_MATRIX_NEAR(from_sincos, plain, 0.0);
+    }
+    if (HasFailure()) return;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Bundled, Generated, ::testing::ValuesIn(test::bundled_model_names()),
                          [](const auto& info) { return info.param; });
 

@@ -21,6 +21,11 @@ std::string cpp(const ex& e) {
   return Printer(n).print(e);
 }
 
+/// The text of an exact constant in C++ (its nearest double).
+std::string number(const ex& e) {
+  return double_literal(GiNaC::ex_to<GiNaC::numeric>(e.evalf()).to_double());
+}
+
 std::string tex(const ex& e) {
   const NameMap n = names();
   return Printer(n, Syntax::latex).print(e);
@@ -90,13 +95,49 @@ TEST(PrintKernel, SinesAndCosinesOnceEachInAFixedOrder) {
   p.temps = {{t, a * GiNaC::cos(q0 + q1) + GiNaC::sin(q0)}};
   p.outputs = {t * GiNaC::cos(q0 + q1)};
   const PrintedKernel k = print_kernel(p, n, {q0, q1});
-  const std::vector<std::string> expected = {"const double s1 = std::sin(q[0]);",
-                                             "const double c12 = std::cos(q[0] + q[1]);",
+  const std::vector<std::string> angles = {"q[0]", "q[0] + q[1]"};
+  EXPECT_EQ(k.angles, angles);
+  const std::vector<std::string> expected = {"const double s1 = sin_a[0];",
+                                             "const double c12 = cos_a[1];",
                                              "const double t0 = a*c12 + s1;", "out[0] = c12*t0;"};
   EXPECT_EQ(k.lines, expected);
+  // From the joint angles' sines and cosines: a sum by the angle-sum identities.
+  const std::vector<std::string> from_sincos = {
+      "sin_a[0] = sin_q[0];", "cos_a[0] = cos_q[0];", "sin_a[1] = sin_q[0];", "cos_a[1] = cos_q[0];",
+      "dhgen::trig::add_angle(sin_a[1], cos_a[1], sin_q[1], cos_q[1]);"};
+  EXPECT_EQ(k.from_sincos, from_sincos);
   EXPECT_EQ(k.ops.calls, 2);
   EXPECT_EQ(k.ops.mul, 2);
   EXPECT_EQ(k.ops.add, 2);  // q[0] + q[1] and a*c12 + s1
+}
+
+TEST(PrintKernel, DifferencesOffsetsAndOtherAnglesFromSinesAndCosines) {
+  const symbol q0("q0"), q1("q1");
+  NameMap n = names();
+  n[q0] = "q[0]";
+  n[q1] = "q[1]";
+  Program p;
+  const ex offset = GiNaC::numeric(1, 2);
+  p.outputs = {GiNaC::sin(q0 - q1 + offset), GiNaC::cos(2 * q1), GiNaC::sin(q1 + a)};
+  const PrintedKernel k = print_kernel(p, n, {q0, q1});
+  const std::vector<std::string> angles = {"2.0*q[1]", "a + q[1]", "0.5 + q[0] - q[1]"};
+  ASSERT_EQ(k.angles, angles);
+  const std::vector<std::string> from_sincos = {
+      // 2 q1 is no sum of joint angles: from q
+      "sin_a[0] = std::sin(2.0*q[1]);", "cos_a[0] = std::cos(2.0*q[1]);",
+      // an offset of named parameters: their sine and cosine
+      "sin_a[1] = sin_q[1];", "cos_a[1] = cos_q[1];",
+      "dhgen::trig::add_angle(sin_a[1], cos_a[1], std::sin(a), std::cos(a));",
+      // a difference, and a numeric offset as the numbers sin 0.5 and cos 0.5
+      "sin_a[2] = sin_q[0];", "cos_a[2] = cos_q[0];",
+      "dhgen::trig::add_angle(sin_a[2], cos_a[2], -sin_q[1], cos_q[1]);",
+      "dhgen::trig::add_angle(sin_a[2], cos_a[2], " + number(GiNaC::sin(offset)) + ", " +
+          number(GiNaC::cos(offset)) + ");"};
+  EXPECT_EQ(k.from_sincos, from_sincos);
+  // Only plain sums of joint angles are named by their joints.
+  EXPECT_EQ(k.lines[0], "const double cn0 = cos_a[0];");
+  EXPECT_EQ(k.lines[1], "const double sn1 = sin_a[1];");
+  EXPECT_EQ(k.lines[2], "const double sn2 = sin_a[2];");
 }
 
 }  // namespace

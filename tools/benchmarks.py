@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
-"""Runs build/bench_kernels once and writes docs/benchmarks.md: time per call of every kernel
-on every bundled arm, generated vs numeric reference vs KDL, medians of the repetitions, with
-the ratios against the generated kernels. Usage: tools/benchmarks.py [--repetitions N] [--out FILE]
+"""Runs build/bench_kernels and build/bench_sincos once each and writes docs/benchmarks.md:
+time per call of every kernel on every bundled arm, generated vs numeric reference vs KDL, the
+generated kernels also from precomputed sines and cosines and as they were with libm's sin and
+cos one angle at a time, medians of the repetitions, with the ratios against the generated
+kernels; then the candidates for the kernels' sines and cosines.
+Usage: tools/benchmarks.py [--repetitions N] [--min-time S] [--out FILE]
 """
 import argparse
 import datetime
@@ -27,56 +30,99 @@ def cpu_model():
     return platform.processor() or "unknown"
 
 
+def run_medians(command, counters=False):
+    """{(a, b, c): median CPU ns} of a benchmark run whose names are a/b/c (with counters:
+    {(a, b, c): (ns, max_ulp)})."""
+    run = subprocess.run(command, check=True, capture_output=True, text=True)
+    medians = {}
+    for b in json.loads(run.stdout)["benchmarks"]:
+        if b.get("aggregate_name") != "median":
+            continue
+        key = tuple(b["run_name"].split("/"))
+        scale = {"ns": 1, "us": 1e3, "ms": 1e6}[b["time_unit"]]
+        medians[key] = (b["cpu_time"] * scale, b.get("max_ulp")) if counters else b["cpu_time"] * scale
+    return medians
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repetitions", type=int, default=9)
+    parser.add_argument("--min-time", type=float, default=0.5)
     parser.add_argument("--binary", default=os.path.join(ROOT, "build", "bench_kernels"))
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "benchmarks.md"))
     args = parser.parse_args()
     command = [args.binary, f"--benchmark_repetitions={args.repetitions}",
+               f"--benchmark_min_time={args.min_time}",
                "--benchmark_report_aggregates_only=true", "--benchmark_format=json"]
-    run = subprocess.run(command, check=True, capture_output=True, text=True)
-    report = json.loads(run.stdout)
-    medians = {}
-    for b in report["benchmarks"]:
-        if b.get("aggregate_name") != "median":
-            continue
-        robot, kernel, backend = b["run_name"].split("/")
-        scale = {"ns": 1, "us": 1e3, "ms": 1e6}[b["time_unit"]]
-        medians[(robot, kernel, backend)] = b["cpu_time"] * scale
+    medians = run_medians(command)
     robots = []
     for robot, _, _ in medians:
         if robot not in robots:
             robots.append(robot)
+    sincos_binary = os.path.join(os.path.dirname(args.binary), "bench_sincos")
+    sincos = run_medians([sincos_binary] + command[1:], counters=True) if os.path.exists(sincos_binary) else {}
 
-    shown = " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in command[:3])
+    shown = " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in command[:4])
     lines = [
         "# Benchmarks",
         "",
         "Time per call of each kernel, generated vs the numeric reference vs Orocos KDL, measured",
         "side by side in one run of `bench/bench_kernels.cpp` (Google Benchmark; random states",
         "drawn in set-up; CPU time per call, the median of the repetitions). Written by",
-        "`tools/benchmarks.py`.",
+        "`tools/benchmarks.py`. *generated*: the kernels as compiled in (sines and cosines of all",
+        "a kernel's angles at once, runtime/kernel_sincos.h); *from sin/cos*: their `_sincos`",
+        "entry points given sin q and cos q (computed in set-up); *libm sin/cos*: the same",
+        "sources built with `DHGEN_SINCOS_LIBM`, libm's sin and cos one angle at a time, as the",
+        "kernels were before (a module loaded beside the others, the same run).",
         "",
-        f"- command: `{shown}` (run by `tools/benchmarks.py --repetitions {args.repetitions}`)",
+        f"- command: `{shown}` (run by `tools/benchmarks.py --repetitions {args.repetitions} "
+        f"--min-time {args.min_time}`; `build/bench_sincos` the same way)",
         f"- machine: {cpu_model()}, {os.cpu_count()} cores; shared, so only ratios measured in",
         "  one run mean much",
         f"- date: {datetime.date.today().isoformat()}",
         "",
     ]
+    cell = lambda x: f"{x:.0f}" if x is not None else "—"
     for robot in robots:
         lines += [f"## {robot}", "",
-                  "| kernel | generated (ns) | numeric (ns) | KDL (ns) | numeric / generated | KDL / generated |",
-                  "|---|---|---|---|---|---|"]
+                  "| kernel | generated (ns) | from sin/cos (ns) | libm sin/cos (ns) | numeric (ns) | KDL (ns) "
+                  "| libm / generated | numeric / generated | KDL / generated |",
+                  "|---|---|---|---|---|---|---|---|---|"]
         for kernel in KERNELS:
             gen = medians.get((robot, kernel, "generated"))
             if gen is None:
                 continue
-            num = medians.get((robot, kernel, "numeric"))
-            kdl = medians.get((robot, kernel, "kdl"))
-            cell = lambda x: f"{x:.0f}" if x is not None else "—"
             ratio = lambda x: f"{x / gen:.1f}×" if x is not None and gen > 0 else "—"
-            lines.append(f"| {LABELS[kernel]} | {cell(gen)} | {cell(num)} | {cell(kdl)} | {ratio(num)} | {ratio(kdl)} |")
+            other = [medians.get((robot, kernel, b)) for b in
+                     ("generated-sincos", "generated-libm", "numeric", "kdl")]
+            lines.append(f"| {LABELS[kernel]} | {cell(gen)} | " + " | ".join(cell(x) for x in other) +
+                         f" | {ratio(other[1])} | {ratio(other[2])} | {ratio(other[3])} |")
+        lines.append("")
+    avx2 = [(r, k) for r in robots for k in KERNELS if (r, k, "generated-avx2") in medians]
+    if avx2:
+        lines += ["## The generated kernels built with -mavx2", "",
+                  "The same sources compiled with `-mavx2` (4 lanes of sines and cosines instead of 2, "
+                  "no FMA, so the same results bit for bit).", "",
+                  "| arm | " + " | ".join(LABELS[k] for k in KERNELS) + " |",
+                  "|---|" + "---|" * len(KERNELS)]
+        for robot in robots:
+            row = [medians.get((robot, k, "generated-avx2")) for k in KERNELS]
+            lines.append(f"| {robot} | " + " | ".join(cell(x) for x in row) + " |")
+        lines.append("")
+    if sincos:
+        lines += ["## Sines and cosines: the candidates", "",
+                  "`bench/bench_sincos.cpp` in the same way: sin and cos of n angles in [−3, 3] rad "
+                  "(n = 5: the PUMA 560's τ), and each candidate's largest distance from libm over "
+                  "10⁶ angles in [−10⁴, 10⁴] rad.", "",
+                  "| candidate | n = 5 (ns) | n = 1000 (ns per angle) | max ulp from libm |",
+                  "|---|---|---|---|"]
+        for (_, n, name), (ns, ulp) in sincos.items():
+            if n != "5":
+                continue
+            big = sincos.get(("sincos", "1000", name))
+            ulp_text = f"{ulp:.0f}" if ulp is not None else "—"
+            lines.append(f"| {name} | {ns:.1f} | {big[0] / 1000:.2f} | {ulp_text} |" if big else
+                         f"| {name} | {ns:.1f} | — | {ulp_text} |")
         lines.append("")
     with open(args.out, "w") as f:
         f.write("\n".join(lines))

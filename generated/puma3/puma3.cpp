@@ -6,20 +6,147 @@
 
 #include <cmath>
 
+/* Sines and cosines of several angles at once, for the generated kernels.
+ *
+ * Every generated source holds a copy of this file (as it holds kernel_abi.h), so that it
+ * compiles with nothing but Eigen. sincos(n, x, s, c) sets s[i] = sin(x[i]) and c[i] =
+ * cos(x[i]) for the n angles a kernel needs, a few lanes at a time with the compiler's vector
+ * extensions (SSE2: 2 lanes; AVX: 4), all lanes through the same straight-line code:
+ *   - argument reduction x = k pi/2 + y by Cody and Waite's method with pi/2 in three parts
+ *     (33 + 33 + 53 bits, as fdlibm's __ieee754_rem_pio2 holds it; k pi/2 for k < 2^20 is
+ *     then exact in its first two parts), y kept as a double-double y0 + y1;
+ *   - fdlibm's minimax polynomials __kernel_sin and __kernel_cos on [-pi/4, pi/4] (relative
+ *     error below 2^-57), which take the tail y1 into account;
+ *   - the quadrant k mod 4 chooses and signs the two results.
+ * Accuracy (tests/test_kernel_sincos.cpp): within 1 ulp of glibc's libm over 10^7 angles in
+ * [-1e4, 1e4], identical to it at 0, -0 and at the doubles nearest k pi/2. Over [-1e5, 1e5]
+ * the double nearest a multiple of pi/2 comes within 2^-60.5 of it (k = 29): the three parts
+ * give y to about 2^-56 relative even there. Angles beyond 1e5 in magnitude, infinities and
+ * NaN are passed to libm (std::sin, std::cos), as is every angle when the compiler has no
+ * vector extensions, when it is told that floating-point arithmetic may be reassociated
+ * (-ffast-math), or when DHGEN_SINCOS_LIBM is defined.
+ * Costs (docs/benchmarks.md): about 2.5 ns for each sine-cosine pair on the benchmark machine
+ * at 2 lanes, against about 12 ns for libm's sincos. */
+#ifndef DHGEN_KERNEL_SINCOS_H
+#define DHGEN_KERNEL_SINCOS_H
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace dhgen {
+namespace trig {
+namespace {
+
+/// The largest magnitude the vectorised reduction is used for; larger angles go to libm.
+constexpr double vector_limit = 1e5;
+
+#if defined(__GNUC__) && !defined(__FAST_MATH__) && !defined(DHGEN_SINCOS_LIBM)
+
+#ifdef __AVX__
+constexpr int lanes = 4;
+#else
+constexpr int lanes = 2;
+#endif
+typedef double vdouble __attribute__((vector_size(8 * lanes)));
+typedef std::uint64_t vbits __attribute__((vector_size(8 * lanes)));
+
+/// sin and cos of `lanes` angles of magnitude at most vector_limit.
+inline void sincos_lanes(const double* angle, double* sine, double* cosine) {
+  vdouble x;
+  std::memcpy(&x, angle, sizeof x);
+  // k = round(x 2/pi): adding 1.5 2^52 rounds to an integer, whose low bits are k's.
+  const double shifter = 0x1.8p52;
+  const vdouble shifted = x * 0x1.45f306dc9c883p-1 + shifter;
+  const vbits quadrant = (vbits)shifted;
+  const vdouble k = shifted - shifter;
+  // y = x - k (p1 + p2 + p3 + p3t): the products by p1, p2 and p3 are exact, x - k p1 too;
+  // two TwoSums keep y0 + y1 exact up to the rounding of k p3t (and of k p3 - e, which only
+  // matters when y is not small). Each step subtracts, so that -0 stays -0.
+  const vdouble r = x - k * 0x1.921fb54400000p+0;
+  const vdouble a = k * 0x1.0b4611a600000p-34;
+  const vdouble s = r - a, sb = s - r;
+  const vdouble e = (r - (s - sb)) - (a + sb);  // s + e = r - a
+  const vdouble w = k * 0x1.3198a2e000000p-69 - e;
+  const vdouble h = s - w, hb = h - s;
+  const vdouble t = k * 0x1.b839a252049c1p-104 - ((s - (h - hb)) - (w + hb));  // h - t = s - w
+  const vdouble y0 = h - t;
+  const vdouble y1 = (h - y0) - t;
+  // fdlibm's __kernel_sin(y0, y1) and __kernel_cos(y0, y1).
+  const vdouble z = y0 * y0, z2 = z * z, v = z * y0;
+  const vdouble rs = 0x1.111111110f8a6p-7 + z * (-0x1.a01a019c161d5p-13 + z * 0x1.71de357b1fe7dp-19) +
+                     z * z2 * (-0x1.ae5e68a2b9cebp-26 + z * 0x1.5d93a5acfd57cp-33);
+  const vdouble sin_y = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * -0x1.5555555555549p-3);
+  const vdouble rc = z * (0x1.555555555554cp-5 + z * (-0x1.6c16c16c15177p-10 + z * 0x1.a01a019cb1590p-16)) +
+                     z2 * z2 * (-0x1.27e4f809c52adp-22 + z * (0x1.1ee9ebdb4b1c4p-29 + z * -0x1.8fae9be8838d4p-37));
+  const vdouble hz = 0.5 * z, one_hz = 1.0 - hz;
+  const vdouble cos_y = one_hz + (((1.0 - one_hz) - hz) + (z * rc - y0 * y1));
+  // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s).
+  const vbits odd = -(quadrant & 1);
+  const vbits sv = (vbits)sin_y, cv = (vbits)cos_y;
+  const vbits sin_bits = ((cv & odd) | (sv & ~odd)) ^ ((quadrant & 2) << 62);
+  const vbits cos_bits = ((sv & odd) | (cv & ~odd)) ^ (((quadrant + 1) & 2) << 62);
+  std::memcpy(sine, &sin_bits, sizeof sin_bits);
+  std::memcpy(cosine, &cos_bits, sizeof cos_bits);
+}
+
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
+inline void sincos(int n, const double* x, double* s, double* c) {
+  int i = 0;
+  for (; i + lanes <= n; i += lanes) sincos_lanes(x + i, s + i, c + i);
+  if (i < n) {
+    double xs[lanes] = {}, ss[lanes], cs[lanes];
+    std::memcpy(xs, x + i, sizeof(double) * (n - i));
+    sincos_lanes(xs, ss, cs);
+    std::memcpy(s + i, ss, sizeof(double) * (n - i));
+    std::memcpy(c + i, cs, sizeof(double) * (n - i));
+  }
+  for (i = 0; i < n; ++i)
+    if (!(std::fabs(x[i]) <= vector_limit)) {
+      s[i] = std::sin(x[i]);
+      c[i] = std::cos(x[i]);
+    }
+}
+
+#else
+
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
+inline void sincos(int n, const double* x, double* s, double* c) {
+  for (int i = 0; i < n; ++i) {
+    s[i] = std::sin(x[i]);
+    c[i] = std::cos(x[i]);
+  }
+}
+
+#endif
+
+/// (s, c) = (sin, cos)(a + b) from (s, c) = (sin, cos)(a) and (sin, cos)(b).
+inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
+  const double sin_a = s;
+  s = sin_a * cos_b + c * sin_b;
+  c = c * cos_b - sin_a * sin_b;
+}
+
+}  // namespace
+}  // namespace trig
+}  // namespace dhgen
+
+#endif
+
 namespace dhgen::generated::puma3 {
 
 // The model file's parameter values, used when a kernel is called with p == nullptr.
 const double param_defaults[] = {0.0};
 
 // end point position (3) and orientation (3x3): 17 mul, 10 add, 6 calls.
-void fk(const double* q, const double* /*p*/, double* out) {
-
-  const double s1 = std::sin(q[0]);
-  const double c1 = std::cos(q[0]);
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s23 = std::sin(q[1] + q[2]);
-  const double c23 = std::cos(q[1] + q[2]);
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
+static void fk_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s23 = sin_a[2];
+  const double c23 = cos_a[2];
   const double t0 = -0.14909*s1;
   const double t1 = 0.14909*c1;
   const double t2 = c1*c2;
@@ -54,15 +181,37 @@ void fk(const double* q, const double* /*p*/, double* out) {
   out[11] = 0.0;
 }
 
-// every DH frame: position (3) and rotation (3x3): 22 mul, 13 add, 6 calls.
-void frames(const double* q, const double* /*p*/, double* out) {
+void fk(const double* q, const double* p, double* out) {
 
-  const double s1 = std::sin(q[0]);
-  const double c1 = std::cos(q[0]);
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s23 = std::sin(q[1] + q[2]);
-  const double c23 = std::cos(q[1] + q[2]);
+  const double angle[3] = {q[0], q[1], q[1] + q[2]};
+  double sin_a[3], cos_a[3];
+  dhgen::trig::sincos(3, angle, sin_a, cos_a);
+  fk_body(q, sin_a, cos_a, p, out);
+}
+
+void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+
+  double sin_a[3], cos_a[3];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[1];
+  cos_a[2] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[2], cos_a[2], sin_q[2], cos_q[2]);
+  fk_body(q, sin_a, cos_a, p, out);
+}
+
+
+// every DH frame: position (3) and rotation (3x3): 22 mul, 13 add, 6 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
+static void frames_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s23 = sin_a[2];
+  const double c23 = cos_a[2];
   const double t0 = -0.14909*s1;
   const double t1 = 0.14909*c1;
   const double t2 = c1*c2;
@@ -141,15 +290,37 @@ void frames(const double* q, const double* /*p*/, double* out) {
   out[47] = 0.0;  // frames(11, 3)
 }
 
-// task-row position Jacobian du/dq: 25 mul, 11 add, 6 calls.
-void jacobian(const double* q, const double* /*p*/, double* out) {
+void frames(const double* q, const double* p, double* out) {
 
-  const double s1 = std::sin(q[0]);
-  const double c1 = std::cos(q[0]);
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s23 = std::sin(q[1] + q[2]);
-  const double c23 = std::cos(q[1] + q[2]);
+  const double angle[3] = {q[0], q[1], q[1] + q[2]};
+  double sin_a[3], cos_a[3];
+  dhgen::trig::sincos(3, angle, sin_a, cos_a);
+  frames_body(q, sin_a, cos_a, p, out);
+}
+
+void frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+
+  double sin_a[3], cos_a[3];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[1];
+  cos_a[2] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[2], cos_a[2], sin_q[2], cos_q[2]);
+  frames_body(q, sin_a, cos_a, p, out);
+}
+
+
+// task-row position Jacobian du/dq: 25 mul, 11 add, 6 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
+static void jacobian_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s23 = sin_a[2];
+  const double c23 = cos_a[2];
   const double t0 = -0.14909*s1;
   const double t1 = 0.14909*c1;
   const double t2 = c1*c2;
@@ -186,15 +357,37 @@ void jacobian(const double* q, const double* /*p*/, double* out) {
   out[8] = t16;  // J(2, 2)
 }
 
-// geometric Jacobian [v; w] of the end point: 25 mul, 11 add, 6 calls.
-void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
+void jacobian(const double* q, const double* p, double* out) {
 
-  const double s1 = std::sin(q[0]);
-  const double c1 = std::cos(q[0]);
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s23 = std::sin(q[1] + q[2]);
-  const double c23 = std::cos(q[1] + q[2]);
+  const double angle[3] = {q[0], q[1], q[1] + q[2]};
+  double sin_a[3], cos_a[3];
+  dhgen::trig::sincos(3, angle, sin_a, cos_a);
+  jacobian_body(q, sin_a, cos_a, p, out);
+}
+
+void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+
+  double sin_a[3], cos_a[3];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[1];
+  cos_a[2] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[2], cos_a[2], sin_q[2], cos_q[2]);
+  jacobian_body(q, sin_a, cos_a, p, out);
+}
+
+
+// geometric Jacobian [v; w] of the end point: 25 mul, 11 add, 6 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
+static void jacobian_geometric_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s23 = sin_a[2];
+  const double c23 = cos_a[2];
   const double t0 = -0.14909*s1;
   const double t1 = 0.14909*c1;
   const double t2 = c1*c2;
@@ -240,15 +433,37 @@ void jacobian_geometric(const double* q, const double* /*p*/, double* out) {
   out[17] = 0.0;  // Jgeo(5, 2)
 }
 
-// time derivative of the task-row Jacobian: 91 mul, 37 add, 6 calls.
-void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double* out) {
+void jacobian_geometric(const double* q, const double* p, double* out) {
 
-  const double s1 = std::sin(q[0]);
-  const double c1 = std::cos(q[0]);
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s23 = std::sin(q[1] + q[2]);
-  const double c23 = std::cos(q[1] + q[2]);
+  const double angle[3] = {q[0], q[1], q[1] + q[2]};
+  double sin_a[3], cos_a[3];
+  dhgen::trig::sincos(3, angle, sin_a, cos_a);
+  jacobian_geometric_body(q, sin_a, cos_a, p, out);
+}
+
+void jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+
+  double sin_a[3], cos_a[3];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[1];
+  cos_a[2] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[2], cos_a[2], sin_q[2], cos_q[2]);
+  jacobian_geometric_body(q, sin_a, cos_a, p, out);
+}
+
+
+// time derivative of the task-row Jacobian: 91 mul, 37 add, 6 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
+static void jacobian_dot_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s23 = sin_a[2];
+  const double c23 = cos_a[2];
   const double t0 = c1*c2;
   const double t1 = c2*s1;
   const double t2 = 0.432*t0;
@@ -300,13 +515,35 @@ void jacobian_dot(const double* q, const double* qd, const double* /*p*/, double
   out[8] = t31;  // Jdot(2, 2)
 }
 
-// joint-space inertia matrix M(q): 32 mul, 26 add, 4 calls.
-void mass_matrix(const double* q, const double* /*p*/, double* out) {
+void jacobian_dot(const double* q, const double* qd, const double* p, double* out) {
 
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s3 = std::sin(q[2]);
-  const double c3 = std::cos(q[2]);
+  const double angle[3] = {q[0], q[1], q[1] + q[2]};
+  double sin_a[3], cos_a[3];
+  dhgen::trig::sincos(3, angle, sin_a, cos_a);
+  jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
+}
+
+void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
+
+  double sin_a[3], cos_a[3];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[1];
+  cos_a[2] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[2], cos_a[2], sin_q[2], cos_q[2]);
+  jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
+}
+
+
+// joint-space inertia matrix M(q): 32 mul, 26 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void mass_matrix_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
   const double t0 = 0.2308352*s3 + 2.45376*c3;
   const double t1 = 2.45376*s3 - 0.2308352*c3;
   const double t2 = 1.0 - 2.0*(c3*c3);
@@ -348,13 +585,32 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   out[8] = 1.241402731264;  // M(2, 2)
 }
 
-// Coriolis matrix C(q, qd), Christoffel form: 98 mul, 48 add, 4 calls.
-void coriolis(const double* q, const double* qd, const double* /*p*/, double* out) {
+void mass_matrix(const double* q, const double* p, double* out) {
 
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s3 = std::sin(q[2]);
-  const double c3 = std::cos(q[2]);
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  mass_matrix_body(q, sin_a, cos_a, p, out);
+}
+
+void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  mass_matrix_body(q, sin_a, cos_a, p, out);
+}
+
+
+// Coriolis matrix C(q, qd), Christoffel form: 98 mul, 48 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void coriolis_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
   const double t0 = 0.2308352*s3 + 2.45376*c3;
   const double t1 = 2.45376*s3 - 0.2308352*c3;
   const double t2 = 1.0 - 2.0*(c3*c3);
@@ -414,13 +670,32 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   out[8] = 0.0;  // C(2, 2)
 }
 
-// gravity torque g(q) = dV/dq: 14 mul, 8 add, 4 calls.
-void gravity(const double* q, const double* /*p*/, double* out) {
+void coriolis(const double* q, const double* qd, const double* p, double* out) {
 
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s3 = std::sin(q[2]);
-  const double c3 = std::cos(q[2]);
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  coriolis_body(q, sin_a, cos_a, qd, p, out);
+}
+
+void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  coriolis_body(q, sin_a, cos_a, qd, p, out);
+}
+
+
+// gravity torque g(q) = dV/dq: 14 mul, 8 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void gravity_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
   const double t0 = -9.81*s2;
   const double t1 = -9.81*c2;
   const double t2 = s3*t0 - c3*t1;
@@ -436,13 +711,32 @@ void gravity(const double* q, const double* /*p*/, double* out) {
   out[2] = t4;
 }
 
-// tau = M qdd + C qd + g (Newton-Euler): 92 mul, 66 add, 4 calls.
-void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+void gravity(const double* q, const double* p, double* out) {
 
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s3 = std::sin(q[2]);
-  const double c3 = std::cos(q[2]);
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  gravity_body(q, sin_a, cos_a, p, out);
+}
+
+void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  gravity_body(q, sin_a, cos_a, p, out);
+}
+
+
+// tau = M qdd + C qd + g (Newton-Euler): 92 mul, 66 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void inverse_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
   const double t0 = qd[0]*qd[0];
   const double t1 = 0.0169*qdd[0];
   const double t2 = 0.14909*qdd[0];
@@ -554,13 +848,32 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
   out[2] = t87;
 }
 
-// kinetic energy T: 50 mul, 24 add, 4 calls.
-void kinetic_energy(const double* q, const double* qd, const double* /*p*/, double* out) {
+void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
 
-  const double s2 = std::sin(q[1]);
-  const double c2 = std::cos(q[1]);
-  const double s3 = std::sin(q[2]);
-  const double c3 = std::cos(q[2]);
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+void inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+
+// kinetic energy T: 50 mul, 24 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void kinetic_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
   const double t0 = 0.0169*qd[0];
   const double t1 = qd[0]*t0;
   const double t2 = 0.5*t1;
@@ -599,12 +912,31 @@ void kinetic_energy(const double* q, const double* qd, const double* /*p*/, doub
   out[0] = t34;
 }
 
-// potential energy V: 6 mul, 7 add, 3 calls.
-void potential_energy(const double* q, const double* /*p*/, double* out) {
+void kinetic_energy(const double* q, const double* qd, const double* p, double* out) {
 
-  const double s2 = std::sin(q[1]);
-  const double s23 = std::sin(q[1] + q[2]);
-  const double c23 = std::cos(q[1] + q[2]);
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
+}
+
+void kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
+}
+
+
+// potential energy V: 6 mul, 7 add, 3 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[1] + q[2].
+static void potential_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double s23 = sin_a[1];
+  const double c23 = cos_a[1];
   const double t0 = -0.432*s2;
   const double t1 = 0.6604 + t0;
   const double t2 = -3.43656*s2;
@@ -618,6 +950,26 @@ void potential_energy(const double* q, const double* /*p*/, double* out) {
   out[0] = -t9;
 }
 
+void potential_energy(const double* q, const double* p, double* out) {
+
+  const double angle[2] = {q[1], q[1] + q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  potential_energy_body(q, sin_a, cos_a, p, out);
+}
+
+void potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[1], cos_a[1], sin_q[2], cos_q[2]);
+  potential_energy_body(q, sin_a, cos_a, p, out);
+}
+
+
 }  // namespace dhgen::generated::puma3
 
 namespace {
@@ -625,21 +977,32 @@ namespace {
 namespace k = dhgen::generated::puma3;
 
 void abi_fk(const double* q, const double* , const double* , const double* p, double* out) { k::fk(q, p, out); }
+void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
 void abi_frames(const double* q, const double* , const double* , const double* p, double* out) { k::frames(q, p, out); }
+void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
 void abi_jacobian(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian(q, p, out); }
+void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
 void abi_jacobian_geometric(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric(q, p, out); }
+void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
 void abi_jacobian_dot(const double* q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
+void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
 void abi_mass_matrix(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix(q, p, out); }
+void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
 void abi_coriolis(const double* q, const double* qd, const double* , const double* p, double* out) { k::coriolis(q, qd, p, out); }
+void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
 void abi_gravity(const double* q, const double* , const double* , const double* p, double* out) { k::gravity(q, p, out); }
+void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
+void abi_inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
+void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
 
 const char* const param_names[] = {nullptr};
 
 // The entry points by name, in the order of the kernel table (kernel_abi.h).
-#define DHGEN_TABLE_ENTRY(name, ...) &abi_##name,
+#define DHGEN_TABLE_ENTRY(name, ...) &abi_##name, &abi_##name##_sincos,
 const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "puma3", "0.1.0", "b8a378c31f56039a3a712c85f4fb7f042b4e0eb4b033e314843f848f74f60450",
     k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,

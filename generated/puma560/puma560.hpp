@@ -20,7 +20,11 @@
  * on demand can be loaded with dlopen and used through plain pointers (docs/design.md). Every
  * kernel has the same signature; inputs it does not use may be null. Every generated header
  * holds a copy of this file, so that the generated sources compile with nothing but Eigen.
+ * Each kernel has a second entry point, <name>_sincos, which takes the sines and cosines of
+ * the joint angles as well (a controller often has them) and computes none itself.
  *   q, qd, qdd: joint positions, rates, accelerations (dof each)
+ *   sin_q, cos_q: sin(q[i]) and cos(q[i]) (dof each; entries of prismatic joints are not
+ *               read); q is still read (prismatic joints, parameter-dependent offsets)
  *   params:     values of the model's named parameters, in declaration order (param_count);
  *               null means the model file's values (param_defaults)
  *   out:        caller-owned output, sized and laid out as runtime/kernels.hpp documents
@@ -32,7 +36,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 1
+#define DHGEN_KERNEL_ABI_VERSION 2
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -60,6 +64,9 @@ extern "C" {
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
+typedef void (*dhgen_kernel_sincos_fn)(const double* q, const double* sin_q, const double* cos_q,
+                                       const double* qd, const double* qdd, const double* params,
+                                       double* out);
 
 typedef struct dhgen_kernel_table {
   int abi_version;           /* DHGEN_KERNEL_ABI_VERSION */
@@ -69,7 +76,9 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
-#define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
+#define DHGEN_KERNEL_FIELD(name, ...) \
+  dhgen_kernel_fn name;               \
+  dhgen_kernel_sincos_fn name##_sincos;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
 } dhgen_kernel_table;
@@ -101,6 +110,9 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 51 mul, 25 add, 12 calls.
 void fk(const double* q, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 1> out;
   const auto p = to_array(params);
@@ -111,6 +123,9 @@ inline Eigen::Matrix<double, 12, 1> fk(const Eigen::Matrix<double, dof, 1>& q, c
 /// every DH frame: position (3) and rotation (3x3). Output: 12 x 6, 72 values.
 /// Operations: 58 mul, 28 add, 12 calls.
 void frames(const double* q, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out);
 inline Eigen::Matrix<double, 12, 6> frames(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 12, 6> out;
   const auto p = to_array(params);
@@ -121,6 +136,9 @@ inline Eigen::Matrix<double, 12, 6> frames(const Eigen::Matrix<double, dof, 1>& 
 /// task-row position Jacobian du/dq. Output: 3 x 6, 18 values.
 /// Operations: 25 mul, 11 add, 6 calls.
 void jacobian(const double* q, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 6> jacobian(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 6> out;
   const auto p = to_array(params);
@@ -131,6 +149,9 @@ inline Eigen::Matrix<double, 3, 6> jacobian(const Eigen::Matrix<double, dof, 1>&
 /// geometric Jacobian [v; w] of the end point. Output: 6 x 6, 36 values.
 /// Operations: 41 mul, 18 add, 10 calls.
 void jacobian_geometric(const double* q, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> jacobian_geometric(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
   const auto p = to_array(params);
@@ -141,6 +162,9 @@ inline Eigen::Matrix<double, 6, 6> jacobian_geometric(const Eigen::Matrix<double
 /// time derivative of the task-row Jacobian. Output: 3 x 6, 18 values.
 /// Operations: 93 mul, 39 add, 6 calls.
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 6> jacobian_dot(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 6> out;
   const auto p = to_array(params);
@@ -151,6 +175,9 @@ inline Eigen::Matrix<double, 3, 6> jacobian_dot(const Eigen::Matrix<double, dof,
 /// joint-space inertia matrix M(q). Output: 6 x 6, 36 values.
 /// Operations: 120 mul, 96 add, 8 calls.
 void mass_matrix(const double* q, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> mass_matrix(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
   const auto p = to_array(params);
@@ -161,6 +188,9 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix(const Eigen::Matrix<double, dof, 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 6 x 6, 36 values.
 /// Operations: 568 mul, 340 add, 8 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
   const auto p = to_array(params);
@@ -171,6 +201,9 @@ inline Eigen::Matrix<double, 6, 6> coriolis(const Eigen::Matrix<double, dof, 1>&
 /// gravity torque g(q) = dV/dq. Output: 6 x 1, 6 values.
 /// Operations: 23 mul, 14 add, 8 calls.
 void gravity(const double* q, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 1> out;
   const auto p = to_array(params);
@@ -181,6 +214,9 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 /// tau = M qdd + C qd + g (Newton-Euler). Output: 6 x 1, 6 values.
 /// Operations: 228 mul, 178 add, 10 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 1> out;
   const auto p = to_array(params);
@@ -191,6 +227,9 @@ inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, 
 /// kinetic energy T. Output: 1 x 1, 1 values.
 /// Operations: 119 mul, 68 add, 10 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;
   const auto p = to_array(params);
@@ -201,6 +240,9 @@ inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, do
 /// potential energy V. Output: 1 x 1, 1 values.
 /// Operations: 16 mul, 12 add, 7 calls.
 void potential_energy(const double* q, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
   Eigen::Matrix<double, 1, 1> out;
   const auto p = to_array(params);

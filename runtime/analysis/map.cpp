@@ -507,15 +507,15 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     angles[j] = grid.angle(j), cos_phi[j] = std::cos(angles[j]), sin_phi[j] = std::sin(angles[j]);
   const auto evaluate = [&](double r, int j, double* row) -> signed char {
     Eigen::Vector3d p;
-    double target[3], q[max_report_joints];
+    double target[3], q[max_report_joints], sin_q[max_report_joints], cos_q[max_report_joints];
     place(r, cos_phi[j], sin_phi[j], p, target);
     std::fill(row, row + ncol, 0.0);
     row[0] = r;
     row[1] = angles[j];
     for (int c = 0; c < 3; ++c) row[2 + c] = p[c] + 0.0;
-    if (!solver.solve(target, q)) return 0;
+    if (!solver.solve(target, q, sin_q, cos_q)) return 0;
     ManipulabilityValues v;
-    manipulability_values(kernels, q, selection, report_options, v);
+    manipulability_values(kernels, q, sin_q, cos_q, selection, report_options, v);
     row[5] = 1;
     row[6] = v.kinematic.singular;
     row[7] = v.near_singular;
