@@ -159,7 +159,7 @@ inline Eigen::Matrix<double, 7, 7> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 7 x 7, 49 values.
-/// Operations: 1425 mul, 914 add, 12 calls.
+/// Operations: 1031 mul, 829 add, 12 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 7, 7> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 7, 7> out;

@@ -158,20 +158,23 @@ void mass_matrix(const double* q, const double* p, double* out) {
   out[3] = 0.3333333333333333*(p[1]*p[1])*p[3];  // M(1, 1)
 }
 
-// Coriolis matrix C(q, qd), Christoffel form: 16 mul, 3 add, 1 calls.
+// Coriolis matrix C(q, qd), Christoffel form: 12 mul, 3 add, 1 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double s2 = std::sin(q[1]);
   const double t0 = 0.5*p[1]*p[3]*s2;
   const double t1 = -2.0*p[0]*t0;
   const double t2 = -p[0]*t0;
-  const double t3 = qd[0]*t1 + qd[1]*t2;
-  const double t4 = 0.5*qd[1]*t1;
-  const double t5 = 0.5*qd[1]*t2 - 0.5*t3;
-  const double t6 = 0.5*qd[1]*t2 + 0.5*t3;
-  out[0] = t4;  // C(0, 0)
-  out[1] = t5;  // C(1, 0)
-  out[2] = t6;  // C(0, 1)
+  const double t3 = 0.5*qd[0];
+  const double t4 = 0.5*qd[1];
+  const double t5 = t1*t4;
+  const double t6 = t2*t4;
+  const double t7 = t1*t3 + t2*t4;
+  const double t8 = t6 + t7;
+  const double t9 = t6 - t7;
+  out[0] = t5;  // C(0, 0)
+  out[1] = t9;  // C(1, 0)
+  out[2] = t8;  // C(0, 1)
   out[3] = 0.0;  // C(1, 1)
 }
 

@@ -162,7 +162,7 @@ inline Eigen::Matrix<double, 2, 2> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 2 x 2, 4 values.
-/// Operations: 16 mul, 3 add, 1 calls.
+/// Operations: 12 mul, 3 add, 1 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 2, 2> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 2, 2> out;

@@ -348,7 +348,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   out[8] = 1.241402731264;  // M(2, 2)
 }
 
-// Coriolis matrix C(q, qd), Christoffel form: 98 mul, 48 add, 4 calls.
+// Coriolis matrix C(q, qd), Christoffel form: 73 mul, 43 add, 4 calls.
 void coriolis(const double* q, const double* qd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -391,26 +391,31 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t33 = t15*t32 - t16*t28;
   const double t34 = t31 - t33;
   const double t35 = -0.432*t1;
-  const double t36 = qd[2]*t20 - qd[0]*t23 - qd[1]*t18;
-  const double t37 = qd[0]*t20;
-  const double t38 = qd[0]*t34 + qd[1]*t20 + qd[2]*t20;
-  const double t39 = qd[0]*t20 + qd[1]*t30 + qd[2]*t35;
-  const double t40 = 0.5*qd[2]*t34 - 0.5*qd[1]*t23;
-  const double t41 = 0.5*qd[2]*t20 - 0.5*qd[1]*t18 - 0.5*t36;
-  const double t42 = 0.5*qd[1]*t20 + 0.5*qd[2]*t20 - 0.5*t38;
-  const double t43 = 0.5*qd[2]*t20 + 0.5*t36 - 0.5*qd[1]*t18;
-  const double t44 = 0.5*qd[2]*t30;
-  const double t45 = 0.5*qd[2]*t35 + 0.5*t37 - 0.5*t39;
-  const double t46 = 0.5*qd[1]*t20 + 0.5*qd[2]*t20 + 0.5*t38;
-  const double t47 = 0.5*qd[2]*t35 + 0.5*t39 - 0.5*t37;
-  out[0] = t40;  // C(0, 0)
-  out[1] = t41;  // C(1, 0)
-  out[2] = t42;  // C(2, 0)
-  out[3] = t43;  // C(0, 1)
-  out[4] = t44;  // C(1, 1)
-  out[5] = t45;  // C(2, 1)
+  const double t36 = 0.5*qd[0];
+  const double t37 = 0.5*qd[1];
+  const double t38 = 0.5*qd[2];
+  const double t39 = t34*t38 - t23*t37;
+  const double t40 = t20*t38 - t18*t37;
+  const double t41 = t20*t38 - t18*t37 - t23*t36;
+  const double t42 = t40 + t41;
+  const double t43 = t40 - t41;
+  const double t44 = t20*t37 + t20*t38;
+  const double t45 = t20*t37 + t20*t38 + t34*t36;
+  const double t46 = t44 + t45;
+  const double t47 = t44 - t45;
+  const double t48 = t30*t38;
+  const double t49 = t35*t38;
+  const double t50 = t30*t37 + t35*t38;
+  const double t51 = t49 + t50;
+  const double t52 = t49 - t50;
+  out[0] = t39;  // C(0, 0)
+  out[1] = t43;  // C(1, 0)
+  out[2] = t47;  // C(2, 0)
+  out[3] = t42;  // C(0, 1)
+  out[4] = t48;  // C(1, 1)
+  out[5] = t52;  // C(2, 1)
   out[6] = t46;  // C(0, 2)
-  out[7] = t47;  // C(1, 2)
+  out[7] = t51;  // C(1, 2)
   out[8] = 0.0;  // C(2, 2)
 }
 

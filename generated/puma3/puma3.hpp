@@ -159,7 +159,7 @@ inline Eigen::Matrix<double, 3, 3> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 3 x 3, 9 values.
-/// Operations: 98 mul, 48 add, 4 calls.
+/// Operations: 73 mul, 43 add, 4 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 3> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 3> out;

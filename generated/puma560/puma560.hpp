@@ -159,7 +159,7 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 6 x 6, 36 values.
-/// Operations: 568 mul, 340 add, 8 calls.
+/// Operations: 419 mul, 314 add, 8 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
