@@ -84,8 +84,9 @@ std::vector<GiNaC::ex> mass_matrix(Derivation& d);
 
 // ---- christoffel.cpp --------------------------------------------------------------------
 
-/// Coriolis matrix C(q, qd) in Christoffel form from the program of M (computed with the
-/// same derivation's policy), column-major n x n.
+/// Coriolis matrix C(q, qd) in Christoffel form, 1/2 Mdot + 1/2 (P - P^T) with
+/// P = d(M qd)/dq (docs/methods.md §4), from the program of M (computed with the same
+/// derivation's policy), column-major n x n.
 std::vector<GiNaC::ex> coriolis_matrix(Derivation& d, const Program& mass_matrix);
 
 // ---- energy.cpp -------------------------------------------------------------------------

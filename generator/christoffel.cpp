@@ -1,11 +1,9 @@
-// The Coriolis matrix in Christoffel form (docs/methods.md §4) from the derivatives of M.
-// With D_i = dM/dq_i and P = d(M qd)/dq (P_kj = sum_i (D_j)_ki qd_i),
-//   C_kj = sum_i 1/2 ((D_i)_kj + (D_j)_ki - (D_k)_ij) qd_i = S_kj + A_kj,
-//   S = 1/2 Mdot (symmetric),  A = 1/2 (P - P^T) (skew),
-// so each of S and A is formed once, for the upper triangle, and C_jk = S_kj - A_kj. Then
-// Mdot - 2C = -2A is skew-symmetric by construction. Before, every entry of C summed its own
-// n derivatives of Mdot, P and P^T; sharing S and A between C_kj and C_jk and folding the 1/2
-// into qd/2 (n multiplications, not n^2) takes the PUMA 560's C from 908 to 733 operations.
+// The Coriolis matrix in Christoffel form (docs/methods.md §4) from the derivatives of M,
+// regrouped as a symmetric plus a skew part: with P = d(M qd)/dq, P_kj = sum_i dM_ki/dq_j qd_i,
+//   C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qd_i = 1/2 Mdot_kj + W_kj,
+//   W = 1/2 (P - P^T).
+// 1/2 Mdot_kj and W_kj are formed once, for k <= j, and serve both C_kj and C_jk =
+// 1/2 Mdot_kj - W_kj; the 1/2 multiplies qd once. Mdot - 2 C = -2 W is skew-symmetric.
 #include "algorithms.hpp"
 
 namespace dhgen {
@@ -18,20 +16,20 @@ std::vector<ex> coriolis_matrix(Derivation& d, const Program& M) {
   std::vector<std::vector<ex>> D(n);
   for (int i = 0; i < n; ++i) D[i] = differentiate(M, {{in.q[i], 1}}, d.alg.policy());
   const auto dM = [&](int i, int row, int col) { return D[i][col * n + row]; };  // dM_rc/dq_i
-  std::vector<ex> half(n);
-  for (int i = 0; i < n; ++i) half[i] = d.alg.reduce(in.qd[i] / 2);
+  std::vector<ex> half_qd(n);
+  for (int i = 0; i < n; ++i) half_qd[i] = d.alg.reduce(in.qd[i] / 2);
   std::vector<ex> C(n * n);
   for (int k = 0; k < n; ++k)
     for (int j = k; j < n; ++j) {
-      ex S = 0, A = 0;
+      ex half_mdot = 0, W = 0;
       for (int i = 0; i < n; ++i) {
-        S += dM(i, k, j) * half[i];
-        if (j != k) A += d.alg.reduce(dM(j, k, i) - dM(k, j, i)) * half[i];
+        half_mdot += dM(i, k, j) * half_qd[i];
+        if (j != k) W += d.alg.reduce(dM(j, k, i) - dM(k, j, i)) * half_qd[i];
       }
-      S = d.alg.reduce(S);
-      A = d.alg.reduce(A);
-      C[j * n + k] = d.alg.reduce(S + A);
-      C[k * n + j] = d.alg.reduce(S - A);
+      half_mdot = d.alg.reduce(half_mdot);
+      W = d.alg.reduce(W);
+      C[j * n + k] = d.alg.reduce(half_mdot + W);
+      C[k * n + j] = d.alg.reduce(half_mdot - W);
     }
   return C;
 }

@@ -8,6 +8,7 @@ import datetime
 import json
 import os
 import platform
+import re
 import subprocess
 import sys
 
@@ -25,6 +26,27 @@ def cpu_model():
     except OSError:
         pass
     return platform.processor() or "unknown"
+
+
+def operation_counts(robots):
+    """Markdown lines: the operations (mul + add) of every kernel on every robot, as the
+    comments of the generated sources under generated/ state them."""
+    pattern = re.compile(r"^// .*: (\d+) mul, (\d+) add, \d+ calls\.\nvoid (\w+)\(", re.M)
+    counts, kernels = {}, []
+    for robot in robots:
+        with open(os.path.join(ROOT, "generated", robot, robot + ".cpp")) as f:
+            for mul, add, kernel in pattern.findall(f.read()):
+                counts[(robot, kernel)] = (int(mul), int(add))
+                if kernel not in kernels:
+                    kernels.append(kernel)
+    lines = ["## Operation counts", "",
+             "Multiplications + additions of each generated kernel (from the comments of",
+             "`generated/<robot>/<robot>.cpp`).", "",
+             "| kernel | " + " | ".join(robots) + " |", "|---|" + "---|" * len(robots)]
+    for kernel in kernels:
+        cells = [f"{sum(counts[(r, kernel)])}" if (r, kernel) in counts else "—" for r in robots]
+        lines.append(f"| {kernel} | " + " | ".join(cells) + " |")
+    return lines + [""]
 
 
 def main():
@@ -78,6 +100,7 @@ def main():
             ratio = lambda x: f"{x / gen:.1f}×" if x is not None and gen > 0 else "—"
             lines.append(f"| {LABELS[kernel]} | {cell(gen)} | {cell(num)} | {cell(kdl)} | {ratio(num)} | {ratio(kdl)} |")
         lines.append("")
+    lines += operation_counts(robots)
     with open(args.out, "w") as f:
         f.write("\n".join(lines))
     print(f"wrote {args.out}")
