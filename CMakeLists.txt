@@ -69,8 +69,14 @@ add_library(dhgen_model STATIC generator/expr.cpp generator/model.cpp generator/
                                ${PROJECT_BINARY_DIR}/reserved_macros.cpp)
 target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator)
 target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
-if(DHGEN_SANITIZE)  # whatever links a sanitized library needs the sanitizers' runtimes (tests/consumer)
+if(DHGEN_SANITIZE)
+  # Whatever links a sanitized library needs the sanitizers' runtimes, and an installed one's
+  # users (tests/consumer) must be compiled with them too: Eigen's heap allocator depends on
+  # __SANITIZE_ADDRESS__ (malloc plus an offset under ASan, plain malloc without), so a matrix
+  # allocated in the library and freed in unsanitized code was "not malloc()-ed".
   target_link_options(dhgen_model INTERFACE -fsanitize=address,undefined)
+  target_compile_options(dhgen_model INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>
+                                               $<INSTALL_INTERFACE:-fno-omit-frame-pointer>)
 endif()
 
 # The generator: GiNaC derivation, simplification/CSE, emission through templates/.
