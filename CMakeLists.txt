@@ -24,6 +24,9 @@ add_compile_options(-Wall -Wextra)
 if(DHGEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # The test programs and the command line only drive the libraries under test: at -O0 they
+  # compile in half the time (test_ik: 59 -> 28 CPU s) and are checked all the same.
+  set(DHGEN_DRIVER_OPTIONS -O0)
 endif()
 if(DHGEN_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -141,6 +144,7 @@ target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_generated ${orocos_
 # The command-line program.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(dhgen ${APP_SOURCES})
+target_compile_options(dhgen PRIVATE ${DHGEN_DRIVER_OPTIONS})
 target_compile_definitions(dhgen PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dhgen PRIVATE dhgen_runtime dhgen_generator CLI11::CLI11
                                     nlohmann_json::nlohmann_json fmt::fmt)
@@ -174,6 +178,7 @@ if(DHGEN_BUILD_TESTS)
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/tests/support.cpp)
+    target_compile_options(${name} PRIVATE ${DHGEN_DRIVER_OPTIONS})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(${name} PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       DHGEN_BINARY="$<TARGET_FILE:dhgen>" DHGEN_REGEN_DIR="${REGEN_DIR}")
