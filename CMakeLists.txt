@@ -187,15 +187,21 @@ if(DHGEN_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
   endforeach()
   # The hostile inputs of tests/hostile/ through the fuzz entry point, each in its own
-  # process that ctest kills after TIMEOUT: a located error or a valid model, never a hang.
+  # process that ctest kills after TIMEOUT: an error naming its line (valid_*.yaml: a valid
+  # model), never a hang. With a pass pattern ctest ignores the exit status, so a sanitizer's
+  # report (a leak is reported at exit) is matched as a failure.
   add_executable(fuzz_model_replay tests/fuzz/model_fuzzer.cpp tests/fuzz/replay_main.cpp)
   target_link_libraries(fuzz_model_replay PRIVATE dhgen_generator)
   file(GLOB HOSTILE_INPUTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/hostile/*.yaml)
   foreach(input ${HOSTILE_INPUTS})
     get_filename_component(name ${input} NAME_WE)
+    set(outcome "located error: fuzz.yaml:[1-9][0-9]*: ")
+    if(name MATCHES "^valid_")
+      set(outcome "valid model")
+    endif()
     add_test(NAME hostile.${name} COMMAND fuzz_model_replay ${input})
     set_tests_properties(hostile.${name} PROPERTIES TIMEOUT 60 ENVIRONMENT "${DHGEN_SANITIZER_ENV}"
-      PASS_REGULAR_EXPRESSION "located error: fuzz.yaml:[1-9][0-9]*: |valid model")
+      PASS_REGULAR_EXPRESSION "${outcome}" FAIL_REGULAR_EXPRESSION "Sanitizer|runtime error")
   endforeach()
   add_test(NAME generated_up_to_date
     COMMAND ${CMAKE_COMMAND} -DREGEN_DIR=${REGEN_DIR} -DGENERATED_DIR=${PROJECT_SOURCE_DIR}/generated
