@@ -24,6 +24,9 @@ add_compile_options(-Wall -Wextra)
 if(DHGEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # The test programs and the command line only drive the libraries under test: at -O0 they
+  # compile in half the time (test_ik: 59 -> 28 CPU s) and are checked all the same.
+  set(DHGEN_DRIVER_OPTIONS -O0)
 endif()
 if(DHGEN_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -69,8 +72,14 @@ add_library(dhgen_model STATIC generator/expr.cpp generator/model.cpp generator/
                                ${PROJECT_BINARY_DIR}/reserved_macros.cpp)
 target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator)
 target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
-if(DHGEN_SANITIZE)  # whatever links a sanitized library needs the sanitizers' runtimes (tests/consumer)
+if(DHGEN_SANITIZE)
+  # Whatever links a sanitized library needs the sanitizers' runtimes, and an installed one's
+  # users (tests/consumer) must be compiled with them too: Eigen's heap allocator depends on
+  # __SANITIZE_ADDRESS__ (malloc plus an offset under ASan, plain malloc without), so a matrix
+  # allocated in the library and freed in unsanitized code was "not malloc()-ed".
   target_link_options(dhgen_model INTERFACE -fsanitize=address,undefined)
+  target_compile_options(dhgen_model INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>
+                                               $<INSTALL_INTERFACE:-fno-omit-frame-pointer>)
 endif()
 
 # The generator: GiNaC derivation, simplification/CSE, emission through templates/.
@@ -135,6 +144,7 @@ target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_generated ${orocos_
 # The command-line program.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(dhgen ${APP_SOURCES})
+target_compile_options(dhgen PRIVATE ${DHGEN_DRIVER_OPTIONS})
 target_compile_definitions(dhgen PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dhgen PRIVATE dhgen_runtime dhgen_generator CLI11::CLI11
                                     nlohmann_json::nlohmann_json fmt::fmt)
@@ -168,6 +178,7 @@ if(DHGEN_BUILD_TESTS)
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/tests/support.cpp)
+    target_compile_options(${name} PRIVATE ${DHGEN_DRIVER_OPTIONS})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
     target_compile_definitions(${name} PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       DHGEN_BINARY="$<TARGET_FILE:dhgen>" DHGEN_REGEN_DIR="${REGEN_DIR}")
@@ -176,15 +187,21 @@ if(DHGEN_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
   endforeach()
   # The hostile inputs of tests/hostile/ through the fuzz entry point, each in its own
-  # process that ctest kills after TIMEOUT: a located error or a valid model, never a hang.
+  # process that ctest kills after TIMEOUT: an error naming its line (valid_*.yaml: a valid
+  # model), never a hang. With a pass pattern ctest ignores the exit status, so a sanitizer's
+  # report (a leak is reported at exit) is matched as a failure.
   add_executable(fuzz_model_replay tests/fuzz/model_fuzzer.cpp tests/fuzz/replay_main.cpp)
   target_link_libraries(fuzz_model_replay PRIVATE dhgen_generator)
   file(GLOB HOSTILE_INPUTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/hostile/*.yaml)
   foreach(input ${HOSTILE_INPUTS})
     get_filename_component(name ${input} NAME_WE)
+    set(outcome "located error: fuzz.yaml:[1-9][0-9]*: ")
+    if(name MATCHES "^valid_")
+      set(outcome "valid model")
+    endif()
     add_test(NAME hostile.${name} COMMAND fuzz_model_replay ${input})
     set_tests_properties(hostile.${name} PROPERTIES TIMEOUT 60 ENVIRONMENT "${DHGEN_SANITIZER_ENV}"
-      PASS_REGULAR_EXPRESSION "located error: fuzz.yaml:[1-9][0-9]*: |valid model")
+      PASS_REGULAR_EXPRESSION "${outcome}" FAIL_REGULAR_EXPRESSION "Sanitizer|runtime error")
   endforeach()
   add_test(NAME generated_up_to_date
     COMMAND ${CMAKE_COMMAND} -DREGEN_DIR=${REGEN_DIR} -DGENERATED_DIR=${PROJECT_SOURCE_DIR}/generated
