@@ -32,7 +32,7 @@ constexpr std::size_t max_file_bytes = 1 << 20;
 // The exact derivation grows about 1.7x per joint: on this project's 2-core machine (loaded)
 // a 10-joint arm takes 4-8 s and a 15-joint one 53-157 s, so longer chains are refused
 // rather than left to run for minutes.
-constexpr std::size_t max_links = 12;
+constexpr std::size_t max_links = 64;
 constexpr std::size_t max_parameters = 256;
 constexpr std::size_t max_description = 500;
 // Relative tolerance of the inertia checks: published tables are rounded, and a thin rod's
