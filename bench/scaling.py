@@ -3,13 +3,12 @@
 
 Builds synthetic serial chains of 2 to 16 and 20 joints (random DH rows and inertias, both DH
 conventions, about one prismatic joint in five), and for each one measures
-  - generation: `dhgen generate --json` (the generator's own seconds, the process's wall time and
-    its peak resident memory from getrusage), medians of --repeats runs,
+  - generation: `dhgen generate --json`, CPU and wall time and peak resident memory of the
+    process (getrusage), medians of --repeats runs,
   - compilation: the generated .cpp built as a shared library at -O2 (as the kernel cache does),
-    median of --compile-repeats runs,
+    CPU and wall time and peak memory of the compiler, median of --compile-repeats runs,
   - the op count of every kernel (as `dhgen generate` reports it),
-  - time per call of every kernel and its error against the numeric reference
-    (`dhgen compare --json`, which compiles the kernels itself).
+  - time per call of every kernel of that library (bench/scaling_calls.cpp).
 Writes CSV, gnuplot figures (SVG and PNG) and the Scaling section of docs/benchmarks.md, with
 the growth exponent of each quantity fitted on log-log axes.
 
@@ -78,20 +77,23 @@ def median(values):
     return values[m] if len(values) % 2 else (values[m - 1] + values[m]) / 2
 
 
-def child_peak(argv, env=None, cwd=None):
-    """(stdout, wall seconds, peak RSS MB) of argv, measured in a helper process of its own."""
+def child_peak(argv):
+    """(stdout, wall s, CPU s, peak RSS MB) of argv, measured in a helper process of its own:
+    getrusage of its only child. CPU time (user + system) is the measure that the load of a
+    shared machine disturbs least."""
     helper = ("import json, resource, subprocess, sys, time\n"
               "t = time.perf_counter()\n"
               "r = subprocess.run(sys.argv[1:], capture_output=True, text=True)\n"
               "w = time.perf_counter() - t\n"
-              "print(json.dumps({'rc': r.returncode, 'out': r.stdout, 'err': r.stderr[-2000:], 'wall': w,"
-              " 'rss': resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0}))\n")
+              "u = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
+              "print(json.dumps({'rc': r.returncode, 'out': r.stdout, 'err': r.stderr[-2000:],"
+              " 'wall': w, 'cpu': u.ru_utime + u.ru_stime, 'rss': u.ru_maxrss / 1024.0}))\n")
     run = subprocess.run([sys.executable, "-c", helper] + argv, capture_output=True, text=True,
-                         env=env, cwd=cwd, check=True)
+                         check=True)
     r = json.loads(run.stdout)
     if r["rc"] != 0:
         raise RuntimeError(f"{' '.join(argv)} failed ({r['rc']}):\n{r['err']}")
-    return r["out"], r["wall"], r["rss"]
+    return r["out"], r["wall"], r["cpu"], r["rss"]
 
 
 def eigen_include():
@@ -108,46 +110,41 @@ def measure(n, convention, args, work):
         f.write(chain_yaml(n, convention, args.seed))
     row = {"joints": n, "convention": convention,
            "prismatic": chain_yaml(n, convention, args.seed).count("prismatic")}
-    gen, wall, rss = [], [], []
+    wall, cpu, rss = [], [], []
     for _ in range(args.repeats):
-        out, w, m = child_peak([args.dhgen, "generate", model, "-o", work, "--json"])
+        out, w, c, m = child_peak([args.dhgen, "generate", model, "-o", work, "--json"])
         report = json.loads(out)
-        gen.append(report["seconds"])
         wall.append(w)
+        cpu.append(c)
         rss.append(m)
-    row.update(generate_s=median(gen), generate_wall_s=median(wall), peak_mb=median(rss))
+    row.update(generate_s=median(cpu), generate_wall_s=median(wall), peak_mb=median(rss))
     for kernel, short in KERNELS:
         ops = report["kernels"][kernel]
         row[f"{short}_flops"] = ops["mul"] + ops["add"]
     folder = os.path.join(work, name)
     source = os.path.join(folder, name + ".cpp")
+    library = os.path.join(folder, name + ".so")
     row["source_kb"] = os.path.getsize(source) / 1024.0
-    compile_s = []
+    wall, cpu, rss = [], [], []
     for _ in range(args.compile_repeats):
-        _, w, m = child_peak([args.compiler, "-std=c++17", "-O2", "-fPIC", "-shared", "-I", folder,
-                              "-I", eigen_include(), "-o", os.path.join(folder, name + ".so"),
-                              source])
-        compile_s.append(w)
-    row.update(compile_s=median(compile_s), compile_peak_mb=m)
+        _, w, c, m = child_peak([args.compiler, "-std=c++17", "-O2", "-fPIC", "-shared", "-I", folder,
+                                 "-I", eigen_include(), "-o", library, source])
+        wall.append(w)
+        cpu.append(c)
+        rss.append(m)
+    row.update(compile_s=median(cpu), compile_wall_s=median(wall), compile_peak_mb=median(rss))
     if args.calls:
-        env = dict(os.environ, DHGEN_CACHE=os.path.join(work, "cache"))
-        os.makedirs(env["DHGEN_CACHE"], mode=0o700, exist_ok=True)
-        run = subprocess.run([args.dhgen, "compare", model, "--json", "--samples", "20"],
-                             capture_output=True, text=True, env=env)
-        report = json.loads(run.stdout)
+        run = subprocess.run([args.driver, library, name], capture_output=True, text=True, check=True)
+        ns = json.loads(run.stdout)
         for kernel, short in KERNELS:
-            k = report["kernels"][kernel]
-            row[f"{short}_ns"] = k["ns"][0]
-            errors = [e for e in k["error"] if e is not None]
-            row[f"{short}_err"] = max(errors) if errors else ""
-        row["compare_passed"] = report["check"]["passed"]
+            row[f"{short}_ns"] = ns[kernel]
     return row
 
 
 def fit_exponent(ns, values, n_min):
     """Slope of log(value) against log(n) by least squares over n >= n_min."""
     pts = [(math.log(n), math.log(v)) for n, v in zip(ns, values) if n >= n_min and v and v > 0]
-    if len(pts) < 2:
+    if len({x for x, _ in pts}) < 2:
         return float("nan")
     mx = sum(x for x, _ in pts) / len(pts)
     my = sum(y for _, y in pts) / len(pts)
@@ -176,16 +173,15 @@ def figures(csv_name, columns, out, have_calls):
     """gnuplot scripts reading the CSV by its relative name, run in `out`."""
     col = {c: i + 1 for i, c in enumerate(columns)}
     head = ("set datafile separator ','\nset key top left\nset logscale xy\n"
-            "set xlabel 'joints n'\nset grid\nset xtics (2,3,4,6,8,10,12,16,20)\n")
+            "set xlabel 'joints n (lines: standard DH; points alone: modified DH)'\nset grid\nset xtics (2,3,4,6,8,10,12,16,20)\n")
     std = f"(strcol({col['convention']}) eq 'standard' ? ${{}} : 1/0)"
     mod = f"(strcol({col['convention']}) eq 'modified' ? ${{}} : 1/0)"
 
     def series(column, title, style):
         c = col[column]
         return (f"'{csv_name}' every ::1 using 1:{std.format(c)} with linespoints {style} "
-                f"title '{title} (standard)', "
-                f"'{csv_name}' every ::1 using 1:{mod.format(c)} with points {style} "
-                f"title '{title} (modified)'")
+                f"title '{title}', "
+                f"'{csv_name}' every ::1 using 1:{mod.format(c)} with points {style} notitle")
 
     plots = {
         "scaling_build": ("set ylabel 'seconds'\nset title 'Generation and -O2 compilation'\n",
@@ -194,12 +190,12 @@ def figures(csv_name, columns, out, have_calls):
                            [("peak_mb", "generator", "lt 1 pt 7"),
                             ("compile_peak_mb", "compiler", "lt 2 pt 5")]),
         "scaling_ops": ("set ylabel 'flops (mul + add)'\nset title 'Operation count per kernel'\n"
-                        "set key top left columns 2\n",
+                        "set key top left maxrows 4\n",
                         [(f"{s}_flops", s, f"lt {i + 1} pt {i + 4}") for i, (_, s) in enumerate(KERNELS)]),
     }
     if have_calls:
         plots["scaling_calls"] = ("set ylabel 'ns per call'\nset title 'Time per call (generated)'\n"
-                                  "set key top left columns 2\n",
+                                  "set key top left maxrows 4\n",
                                   [(f"{s}_ns", s, f"lt {i + 1} pt {i + 4}") for i, (_, s) in enumerate(KERNELS)])
     script = ""
     for name, (setup, lines) in plots.items():
@@ -224,11 +220,12 @@ def markdown(rows, exponents, args, figure_names, command):
              "Synthetic chains with random DH rows and inertias (`bench/scaling.py`: lengths "
              "0.05–0.5 m, twists mostly ±π/2 or 0 and one in seven generic, about one prismatic "
              "joint in five, physical inertias with products of inertia on half the links), one "
-             "chain per convention and size. Generation is `dhgen generate` (its own timing; "
-             "peak memory is the process's maximum resident set), compilation builds the "
-             "generated source as a shared library at -O2 with the system compiler as the "
-             "kernel cache does, time per call is `dhgen compare`'s median of 5 rounds over "
-             "random states. Medians of "
+             "chain per convention and size. Generation is the CPU time (user + system) of "
+             "`dhgen generate` and its peak resident memory; compilation is the CPU time of "
+             "the system compiler building the generated source as a shared library at -O2, "
+             "as the kernel cache does (CPU time, because wall time on this shared machine "
+             "is mostly waiting for a core; the CSV has both); time per call is "
+             "`bench/scaling_calls.cpp`'s median of 5 rounds over 64 random states. Medians of "
              f"{args.repeats} generation runs and {args.compile_repeats} compilation(s).", "",
              f"- command: `{command}`",
              f"- date: {datetime.date.today().isoformat()}; machine: 2 shared cores, so the "
@@ -244,14 +241,11 @@ def markdown(rows, exponents, args, figure_names, command):
     lines += ["", "Standard-convention chains; the modified ones (in the CSV and the figures) "
               "differ by a few per cent.", ""]
     if "M_ns" in rows[0]:
-        lines += ["Time per call of the generated kernels (ns) and the largest error against the "
-                  "numeric reference (relative):", "",
-                  "| n | " + " | ".join(f"{s} ns" for _, s in KERNELS) + " | largest error |",
-                  "|" + "---|" * (2 + len(KERNELS))]
+        lines += ["Time per call of the generated kernels (ns):", "",
+                  "| n | " + " | ".join(f"{s}" for _, s in KERNELS) + " |",
+                  "|" + "---|" * (1 + len(KERNELS))]
         for r in std:
-            errs = [r[f"{s}_err"] for _, s in KERNELS if r.get(f"{s}_err") != ""]
-            lines.append(f"| {r['joints']} | " + " | ".join(f"{r[f'{s}_ns']:.0f}" for _, s in KERNELS)
-                         + f" | {max(errs):.1e} |")
+            lines.append(f"| {r['joints']} | " + " | ".join(f"{r[f'{s}_ns']:.0f}" for _, s in KERNELS) + " |")
         lines.append("")
     lines += [f"Growth exponents p of value ∝ n^p, least squares on log-log axes over n ≥ "
               f"{args.fit_from}, both conventions:", "",
@@ -285,7 +279,7 @@ def main():
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--compile-repeats", type=int, default=1)
     parser.add_argument("--no-calls", dest="calls", action="store_false",
-                        help="skip the time per call (dhgen compare)")
+                        help="skip the time per call (bench/scaling_calls.cpp)")
     parser.add_argument("--fit-from", type=int, default=6)
     parser.add_argument("--dhgen", default=os.path.join(ROOT, "build", "dhgen"))
     parser.add_argument("--compiler", default=os.environ.get("CXX", "c++"))
@@ -298,6 +292,10 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     rows = []
     with tempfile.TemporaryDirectory(prefix="dhgen-scaling-") as work:
+        if args.calls:
+            args.driver = os.path.join(work, "scaling_calls")
+            subprocess.run([args.compiler, "-std=c++17", "-O2", "-o", args.driver,
+                            os.path.join(ROOT, "bench", "scaling_calls.cpp"), "-ldl"], check=True)
         for n in [int(x) for x in args.joints.split(",")]:
             for convention in args.conventions.split(","):
                 row = measure(n, convention, args, work)

@@ -27,17 +27,18 @@ namespace mu = kainjow::mustache;
 
 namespace {
 
-bool uses(const Program& p, const GiNaC::symbol& s) {
-  for (const Temp& t : p.temps)
-    if (t.value.has(s)) return true;
-  for (const ex& o : p.outputs)
-    if (o.has(s)) return true;
-  return false;
+/// The symbols a program reads, collected once (a kernel of n joints has O(n^3) temporaries).
+std::set<ex, GiNaC::ex_is_less> symbols_used(const Program& p) {
+  std::set<ex, GiNaC::ex_is_less> used;
+  for (const Temp& t : p.temps) used.merge(symbols_of(t.value));
+  for (const ex& o : p.outputs) used.merge(symbols_of(o));
+  return used;
 }
 
-bool uses_any(const Program& p, const std::vector<GiNaC::symbol>& symbols) {
+bool uses_any(const std::set<ex, GiNaC::ex_is_less>& used,
+              const std::vector<GiNaC::symbol>& symbols) {
   for (const auto& s : symbols)
-    if (uses(p, s)) return true;
+    if (used.count(s)) return true;
   return false;
 }
 
@@ -49,7 +50,7 @@ struct Signature {
 };
 
 Signature signature(const KernelProgram& k, const Chain& chain) {
-  const Program& p = k.program;
+  const std::set<ex, GiNaC::ex_is_less> p = symbols_used(k.program);
   struct Arg {
     std::string name;
     bool present, used;
@@ -77,6 +78,49 @@ Signature signature(const KernelProgram& k, const Chain& chain) {
   s.abi_call += "out";
   s.abi_definition += "double* out";
   return s;
+}
+
+std::string render(const char* name, const mu::data& data) {
+  mu::mustache tmpl{std::string(embedded_template(name))};
+  if (!tmpl.is_valid()) throw std::logic_error(std::string(name) + ": " + tmpl.error_message());
+  return tmpl.render(data);
+}
+
+/// The functions of a split kernel (printer.hpp, PrintedKernel), each taking the inputs the
+/// kernel reads (unnamed where the part does not), v and out; appends their calls to the
+/// kernel's lines.
+mu::data parts(const KernelProgram& k, const Chain& chain, const Signature& s,
+               PrintedKernel& printed) {
+  mu::data list{mu::data::type::list};
+  const std::pair<const char*, const std::vector<GiNaC::symbol>*> inputs[] = {
+      {"q", &chain.in.q}, {"qd", &chain.in.qd}, {"qdd", &chain.in.qdd}, {"p", &chain.in.params}};
+  for (std::size_t i = 0; i < printed.parts.size(); ++i) {
+    const PrintedPart& part = printed.parts[i];
+    const std::string name = k.name + "_part" + std::to_string(i);
+    std::string definition, call;
+    for (const auto& [input, symbols] : inputs) {
+      if (s.definition.find("const double* " + std::string(input) + ",") == std::string::npos)
+        continue;
+      const bool used = uses_any(part.symbols, *symbols);
+      definition += "const double* " + (used ? std::string(input) : "/*" + std::string(input) + "*/") + ", ";
+      call += std::string(input) + ", ";
+    }
+    const bool last = i + 1 == printed.parts.size();  // the one that writes the outputs
+    definition += last ? "double* v, double* out" : "double* v, double* /*out*/";
+    call += "v, out";
+    mu::data pd;
+    pd.set("name", name);
+    pd.set("kernel", k.name);
+    pd.set("definition", definition);
+    pd.set("index", std::to_string(i + 1));
+    pd.set("count", std::to_string(printed.parts.size()));
+    mu::data lines{mu::data::type::list};
+    for (const std::string& line : part.lines) lines.push_back(mu::data(line));
+    pd.set("lines", lines);
+    list.push_back(mu::data(render("kernel_part.cpp.mustache", pd)));
+    printed.lines.push_back(name + "(" + call + ");");
+  }
+  return list;
 }
 
 NameMap input_names(const Chain& chain) {
@@ -264,7 +308,7 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   mu::data list{mu::data::type::list};
   for (std::size_t i = 0; i < kernels.size(); ++i) {
     const KernelProgram& k = kernels[i];
-    const PrintedKernel printed = print_kernel(k.program, inputs, chain.in.q, k.rows, k.symbol);
+    PrintedKernel printed = print_kernel(k.program, inputs, chain.in.q, k.rows, k.symbol);
     g.kernels.push_back({k.name, printed.ops});
     const Signature s = signature(k, chain);
     mu::data kd;
@@ -283,6 +327,7 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     kd.set("abi_definition", s.abi_definition);
     kd.set("abi_call", s.abi_call);
     kd.set("uses_params", s.uses_params);
+    kd.set("parts", parts(k, chain, s, printed));
     mu::data lines{mu::data::type::list};
     for (const std::string& line : printed.lines) lines.push_back(mu::data(line));
     kd.set("lines", lines);
@@ -290,13 +335,8 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   }
   data.set("kernels", list);
 
-  const auto render = [&](const char* name) {
-    mu::mustache tmpl{std::string(embedded_template(name))};
-    if (!tmpl.is_valid()) throw std::logic_error(std::string(name) + ": " + tmpl.error_message());
-    return tmpl.render(data);
-  };
-  g.header = render("kernels.hpp.mustache");
-  g.source = render("kernels.cpp.mustache");
+  g.header = render("kernels.hpp.mustache", data);
+  g.source = render("kernels.cpp.mustache", data);
   if (options.latex) g.latex = latex(model, chain, kernels, options.closed_form_limit, g.notes);
   g.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return g;

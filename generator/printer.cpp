@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -239,11 +240,32 @@ std::string Printer::factor(const ex& e) {
   return t.precedence == atom ? t.text : "(" + t.text + ")";
 }
 
+namespace {
+
+/// The temporaries of parts of `size` and the outputs (in the last part), as statements of
+/// the parts; `names` maps the sines and cosines to their slots of v.
+void print_parts(const Program& program, NameMap& names, std::size_t size, int rows,
+                 const std::string& matrix_name, PrintedKernel& out);
+
+/// "out[i] = ...;", commented with the matrix entry it is.
+std::string output_line(Printer& printer, const Program& program, std::size_t i, int rows,
+                        const std::string& matrix_name) {
+  const std::size_t size = program.outputs.size();
+  const bool matrix = rows > 1 && size > static_cast<std::size_t>(rows);
+  const std::string entry = matrix ? "  // " + matrix_name + "(" + std::to_string(i % rows) +
+                                         ", " + std::to_string(i / rows) + ")"
+                                   : "";
+  return "out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) + ";" + entry;
+}
+
+}  // namespace
+
 PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
                            const std::vector<GiNaC::symbol>& joint_angles, int rows,
-                           const std::string& matrix_name) {
+                           const std::string& matrix_name, PartSizes sizes) {
   NameMap names = inputs;
   PrintedKernel out;
+  const bool split = program.temps.size() > sizes.max_part_temps;
 
   // sin/cos of each distinct angle, computed once, in order of first use; each function
   // is emitted only where the kernel uses it.
@@ -268,6 +290,7 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   });
   angles.clear();
   for (const auto& [text, angle] : by_text) angles.push_back(angle);
+  if (split) out.lines.push_back("");  // the declaration of v, once its size is known
   int generic = 0;
   for (const ex& angle : angles) {
     const std::string suffix = angle_suffix(angle, joint_angles, generic);
@@ -276,14 +299,22 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
                                                     {GiNaC::cos(angle), "cos"}};
     for (const auto& [fn, call] : functions) {
       if (used.count(fn) == 0) continue;
-      const std::string name = call.substr(0, 1) + suffix;
+      const std::string name =
+          split ? "v[" + std::to_string(out.shared++) + "]" : call.substr(0, 1) + suffix;
       names[fn] = name;
-      out.lines.push_back("const double " + name + " = std::" + call + "(" + arg + ");");
+      out.lines.push_back((split ? "" : "const double ") + name + " = std::" + call + "(" + arg +
+                          ");");
       out.ops.calls += 1;
     }
   }
   out.ops += angle_printer.ops();
 
+  if (split) {
+    print_parts(program, names, sizes.part_temps, rows, matrix_name, out);
+    out.lines[0] = "double v[" + std::to_string(out.shared) +
+                   "];  // sines, cosines and temporaries that the parts share";
+    return out;
+  }
   Printer printer(names);
   for (std::size_t i = 0; i < program.temps.size(); ++i) {
     const std::string name = "t" + std::to_string(i);
@@ -291,17 +322,73 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
                         ";");
     names[program.temps[i].name] = name;
   }
-  const std::size_t size = program.outputs.size();
-  const bool matrix = rows > 1 && size > static_cast<std::size_t>(rows);
-  for (std::size_t i = 0; i < size; ++i) {
-    const std::string entry = matrix ? "  // " + matrix_name + "(" + std::to_string(i % rows) +
-                                           ", " + std::to_string(i / rows) + ")"
-                                     : "";
-    out.lines.push_back("out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) +
-                        ";" + entry);
-  }
+  for (std::size_t i = 0; i < program.outputs.size(); ++i)
+    out.lines.push_back(output_line(printer, program, i, rows, matrix_name));
   out.ops += printer.ops();
   return out;
 }
+
+namespace {
+
+void print_parts(const Program& program, NameMap& names, std::size_t size, int rows,
+                 const std::string& matrix_name, PrintedKernel& out) {
+  const std::size_t n = program.temps.size(), count = (n + size - 1) / size;
+  std::map<ex, std::size_t, GiNaC::ex_is_less> index;
+  for (std::size_t i = 0; i < n; ++i) index.emplace(program.temps[i].name, i);
+  // The last part that reads each temporary (the outputs are in the last part).
+  std::vector<std::size_t> last(n, 0);
+  // Symbols outside sin/cos calls (those come from v).
+  const std::function<void(const ex&, std::size_t, PrintedPart&)> note_reads =
+      [&](const ex& e, std::size_t part, PrintedPart& into) {
+        if (is_trig(e)) return;
+        if (GiNaC::is_a<GiNaC::symbol>(e)) {
+          const auto it = index.find(e);
+          if (it == index.end())
+            into.symbols.insert(e);
+          else
+            last[it->second] = std::max(last[it->second], part);
+          return;
+        }
+        for (std::size_t k = 0; k < e.nops(); ++k) note_reads(e.op(k), part, into);
+      };
+  out.parts.resize(count);
+  for (std::size_t i = 0; i < n; ++i) note_reads(program.temps[i].value, i / size, out.parts[i / size]);
+  for (const ex& o : program.outputs) note_reads(o, count - 1, out.parts.back());
+
+  std::vector<std::vector<std::size_t>> released(count + 1);  // slots free from part k on
+  std::vector<std::size_t> free_slots;
+  Printer printer(names);
+  for (std::size_t part = 0; part < count; ++part) {
+    free_slots.insert(free_slots.end(), released[part].begin(), released[part].end());
+    std::vector<std::string>& lines = out.parts[part].lines;
+    const std::size_t end = std::min(n, (part + 1) * size);
+    for (std::size_t i = part * size; i < end; ++i) {
+      const std::string name = "t" + std::to_string(i);
+      lines.push_back("const double " + name + " = " + printer.print(program.temps[i].value) +
+                      ";");
+      names[program.temps[i].name] = name;
+    }
+    // Temporaries that later parts read move to v once this part has formed them.
+    for (std::size_t i = part * size; i < end; ++i) {
+      if (last[i] == part) continue;
+      std::size_t slot = out.shared;
+      if (free_slots.empty()) {
+        ++out.shared;
+      } else {
+        slot = free_slots.back();
+        free_slots.pop_back();
+      }
+      const std::string name = "v[" + std::to_string(slot) + "]";
+      lines.push_back(name + " = t" + std::to_string(i) + ";");
+      names[program.temps[i].name] = name;
+      released[last[i] + 1].push_back(slot);
+    }
+  }
+  for (std::size_t i = 0; i < program.outputs.size(); ++i)
+    out.parts.back().lines.push_back(output_line(printer, program, i, rows, matrix_name));
+  out.ops += printer.ops();
+}
+
+}  // namespace
 
 }  // namespace dhgen

@@ -13,6 +13,7 @@
 #include <ginac/ginac.h>
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -71,12 +72,32 @@ std::string double_literal(double value);
 /// assignments to out[0..]; of a matrix (`rows` and the number of columns both above 1)
 /// each commented with the entry it is, as `matrix_name(row, col)` (0-based, as Eigen indexes).
 /// `inputs` names the input symbols ("q[0]", "p[1]", ...).
+///
+/// A program of more than `max_part_temps` temporaries is split into parts of `part_temps`
+/// (docs/benchmarks.md, Scaling): a compiler's register allocation grows faster than linearly
+/// with the length of one straight-line function (a 20-joint Coriolis matrix, ~30,000
+/// temporaries in one function, took GCC minutes at -O2), and with parts of a bounded size it
+/// grows linearly. The kernel's `lines` then declare `double v[shared]`, the values the parts
+/// share (the sines and cosines, and each temporary that a later part reads, in slots reused
+/// once their last reader is done), and fill in the sines and cosines; each part is a function
+/// of the inputs, v and out that computes its temporaries (the last one also the outputs), and
+/// the caller emits the calls. The arithmetic, and so every value, is the same either way.
+struct PrintedPart {
+  std::vector<std::string> lines;
+  std::set<GiNaC::ex, GiNaC::ex_is_less> symbols;  // the inputs its statements read
+};
 struct PrintedKernel {
   std::vector<std::string> lines;
   OpCount ops;
+  std::vector<PrintedPart> parts;  // empty unless split
+  std::size_t shared = 0;          // size of v when split
+};
+struct PartSizes {
+  std::size_t max_part_temps = 4000;  // above this many temporaries a kernel is split
+  std::size_t part_temps = 1000;      // temporaries per part
 };
 PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
                            const std::vector<GiNaC::symbol>& joint_angles, int rows = 1,
-                           const std::string& matrix_name = "out");
+                           const std::string& matrix_name = "out", PartSizes sizes = {});
 
 }  // namespace dhgen
