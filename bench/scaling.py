@@ -153,6 +153,9 @@ def fit_exponent(ns, values, n_min):
 
 
 def write_csv(rows, path):
+    """One row per chain, the standard chains first (gnuplot draws each convention's line
+    through consecutive rows)."""
+    rows = sorted(rows, key=lambda r: (r["convention"] != "standard", r["joints"]))
     columns = list(rows[0].keys())
     for r in rows:
         columns += [c for c in r if c not in columns]
@@ -173,7 +176,8 @@ def figures(csv_name, columns, out, have_calls):
     """gnuplot scripts reading the CSV by its relative name, run in `out`."""
     col = {c: i + 1 for i, c in enumerate(columns)}
     head = ("set datafile separator ','\nset key top left\nset logscale xy\n"
-            "set xlabel 'joints n (lines: standard DH; points alone: modified DH)'\nset grid\nset xtics (2,3,4,6,8,10,12,16,20)\n")
+            "set xlabel 'joints n (lines: standard DH; points alone: modified DH)'\nset grid\n"
+            "set xrange [1.8:26]\nset xtics (2,3,4,6,8,10,12,16,20,24)\n")
     std = f"(strcol({col['convention']}) eq 'standard' ? ${{}} : 1/0)"
     mod = f"(strcol({col['convention']}) eq 'modified' ? ${{}} : 1/0)"
 
@@ -280,6 +284,7 @@ def main():
     parser.add_argument("--compile-repeats", type=int, default=1)
     parser.add_argument("--no-calls", dest="calls", action="store_false",
                         help="skip the time per call (bench/scaling_calls.cpp)")
+    parser.add_argument("--from-log", help="report the rows a previous run printed on stderr")
     parser.add_argument("--fit-from", type=int, default=6)
     parser.add_argument("--dhgen", default=os.path.join(ROOT, "build", "dhgen"))
     parser.add_argument("--compiler", default=os.environ.get("CXX", "c++"))
@@ -291,6 +296,17 @@ def main():
         return
     os.makedirs(args.out, exist_ok=True)
     rows = []
+    if args.from_log:
+        with open(args.from_log) as f:
+            rows = [json.loads(line) for line in f if line.startswith("{")]
+    else:
+        rows = measure_all(args)
+    report(rows, args)
+
+
+def measure_all(args):
+    """One row per chain; each is also printed on stderr as JSON (what --from-log reads)."""
+    rows = []
     with tempfile.TemporaryDirectory(prefix="dhgen-scaling-") as work:
         if args.calls:
             args.driver = os.path.join(work, "scaling_calls")
@@ -301,10 +317,20 @@ def main():
                 row = measure(n, convention, args, work)
                 rows.append(row)
                 print(json.dumps(row), file=sys.stderr, flush=True)
+    return rows
+
+
+def report(rows, args):
+    """The CSV, the fitted exponents, the figures and the section of docs/benchmarks.md."""
     columns = write_csv(rows, os.path.join(args.out, "scaling.csv"))
     ns = [r["joints"] for r in rows]
     quantities = [("generation time", "generate_s"), ("generator peak memory", "peak_mb"),
                   ("compile time -O2", "compile_s"), ("source size", "source_kb")]
+    # The compiler's fixed cost (the headers, ~2.5 s) hides the growth of the rest.
+    base = min(r["compile_s"] for r in rows if r["joints"] == min(ns))
+    for r in rows:
+        r["compile_beyond_headers_s"] = max(r["compile_s"] - base, 1e-3)
+    quantities.insert(3, (f"compile time -O2 beyond the {min(ns)}-joint one", "compile_beyond_headers_s"))
     quantities += [(f"{s} flops", f"{s}_flops") for _, s in KERNELS]
     if args.calls:
         quantities += [(f"{s} ns per call", f"{s}_ns") for _, s in KERNELS]
@@ -313,7 +339,7 @@ def main():
         print(f"{q:28s} n^{p:.2f}")
     names = figures("scaling.csv", columns, args.out, args.calls)
     command = "bench/scaling.py " + " ".join(
-        a for a in sys.argv[1:] if not a.startswith("--dhgen") and not a.startswith("--out"))
+        a for a in sys.argv[1:] if not a.startswith(("--dhgen", "--out", "--doc", "--from-log", "/")))
     replace_section(args.doc, markdown(rows, exponents, args, names, command.strip()))
 
 

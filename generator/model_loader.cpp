@@ -29,10 +29,11 @@ namespace dhgen {
 namespace {
 
 constexpr std::size_t max_file_bytes = 1 << 20;
-// The exact derivation grows about 1.7x per joint: on this project's 2-core machine (loaded)
-// a 10-joint arm takes 4-8 s and a 15-joint one 53-157 s, so longer chains are refused
-// rather than left to run for minutes.
-constexpr std::size_t max_links = 64;
+// The generated code grows as n^3 (the Coriolis matrix) and so does generating and compiling
+// it: docs/benchmarks.md (Scaling) measures a 24-joint arm at a few seconds to generate and
+// about a minute to compile at -O2 on a 2-core machine. Longer chains would still complete,
+// but slowly and into kernels of 100,000+ operations, and every arm in use has far fewer.
+constexpr std::size_t max_links = 24;
 constexpr std::size_t max_parameters = 256;
 constexpr std::size_t max_description = 500;
 // Relative tolerance of the inertia checks: published tables are rounded, and a thin rod's
@@ -505,8 +506,9 @@ class Loader {
     if (f.node.IsSequence() && f.node.size() > max_links)
       fail(f, "a list of " + std::to_string(f.node.size()) + " DH rows; dhgen takes at most " +
                   std::to_string(max_links) +
-                  ", because its exact derivation grows about 1.7x "
-                  "per joint (15 joints take about a minute on a 2-core machine)");
+                  ", because the size of its kernels, and the time to generate and compile them, "
+                  "grow as the cube of the number of joints (24 joints: a Coriolis matrix of "
+                  "about 100,000 operations, a minute to compile)");
     const std::vector<Field> rows =
         list(f, "a list of 1 to " + std::to_string(max_links) + " DH rows", 1, max_links);
     std::vector<Link> out;

@@ -355,11 +355,10 @@ void print_parts(const Program& program, NameMap& names, std::size_t size, int r
   for (std::size_t i = 0; i < n; ++i) note_reads(program.temps[i].value, i / size, out.parts[i / size]);
   for (const ex& o : program.outputs) note_reads(o, count - 1, out.parts.back());
 
-  std::vector<std::vector<std::size_t>> released(count + 1);  // slots free from part k on
+  std::vector<std::vector<std::size_t>> released(count + 1);  // slots part k - 1 reads last
   std::vector<std::size_t> free_slots;
   Printer printer(names);
   for (std::size_t part = 0; part < count; ++part) {
-    free_slots.insert(free_slots.end(), released[part].begin(), released[part].end());
     std::vector<std::string>& lines = out.parts[part].lines;
     const std::size_t end = std::min(n, (part + 1) * size);
     for (std::size_t i = part * size; i < end; ++i) {
@@ -368,7 +367,9 @@ void print_parts(const Program& program, NameMap& names, std::size_t size, int r
                       ";");
       names[program.temps[i].name] = name;
     }
-    // Temporaries that later parts read move to v once this part has formed them.
+    // Temporaries that later parts read move to v once this part has formed them, into the
+    // slots of values that no later part reads.
+    free_slots.insert(free_slots.end(), released[part + 1].begin(), released[part + 1].end());
     for (std::size_t i = part * size; i < end; ++i) {
       if (last[i] == part) continue;
       std::size_t slot = out.shared;

@@ -278,7 +278,7 @@ TEST(RejectedInput, MistypedFields) {
   expect_rejected("", 1, "", "got nothing");
   expect_rejected("name: [arm]\n", 1, "name", "expected a name, got a list");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks: {joint: revolute}\n", 3, "links",
-                  "expected a list of 1 to 12 DH rows, got a mapping");
+                  "expected a list of 1 to 24 DH rows, got a mapping");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks:\n  - 5\n", 4, "links[1]",
                   "expected a mapping (joint, a, alpha, d, theta, ...)");
   expect_rejected(base + "allow_nonphysical_inertia: yes\n", 12, "allow_nonphysical_inertia",
@@ -409,7 +409,7 @@ TEST(RejectedInput, NoJoint) {
   expect_rejected(with_link_value("joint", "fixed"), 3, "links",
                   "the model has no joint: every row is fixed");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks: []\n", 3, "links",
-                  "expected a list of 1 to 12 DH rows, got a list of 0 item(s)");
+                  "expected a list of 1 to 24 DH rows, got a list of 0 item(s)");
 }
 
 TEST(RejectedInput, Task) {
@@ -444,11 +444,12 @@ TEST(RejectedInput, YamlSyntaxError) {
 TEST(RejectedInput, Sizes) {
   expect_rejected(base + "# " + std::string(1 << 20, 'x') + "\n", 0, "", "larger than 1 MiB");
   std::string many = base;
-  for (int i = 0; i < 12; ++i) many += base.substr(base.find("  - mass"));
+  for (int i = 0; i < 24; ++i) many += base.substr(base.find("  - mass"));
   expect_rejected(many, 3, "links",
-                  "a list of 13 DH rows; dhgen takes at most 12, because its exact "
-                  "derivation grows about 1.7x per joint");
-  // Twelve rows are accepted and build their chain.
+                  "a list of 25 DH rows; dhgen takes at most 24, because the size of its "
+                  "kernels, and the time to generate and compile them, grow as the cube of the "
+                  "number of joints");
+  // 24 rows are accepted.
   EXPECT_NO_THROW(load_model_text(many.substr(0, many.rfind("  - mass")), "bad.yaml"));
 }
 

@@ -99,5 +99,50 @@ TEST(PrintKernel, SinesAndCosinesOnceEachInAFixedOrder) {
   EXPECT_EQ(k.ops.add, 2);  // q[0] + q[1] and a*c12 + s1
 }
 
+
+TEST(PrintKernel, ALongProgramIsSplitIntoPartsSharingSlots) {
+  // Five temporaries in parts of two: t0 and t1 are last read by part 2, t2 by the outputs
+  // (part 3), t3 by part 3, t4 is part 3's own. A part stores what later parts read after
+  // its own reads, so t2 and t3 take the slots of t1 and t0.
+  const symbol q0("q0");
+  NameMap n = names();
+  n[q0] = "q[0]";
+  const symbol t0("t0"), t1("t1"), t2("t2"), t3("t3"), t4("t4");
+  Program p;
+  p.temps = {{t0, a * GiNaC::sin(q0) + b},
+             {t1, 2 * t0 + c},
+             {t2, t0 * x + a},
+             {t3, t1 * b + c},
+             {t4, t3 * t3 + a}};
+  p.outputs = {t4 + t2, x};
+  const PrintedKernel k = print_kernel(p, n, {q0}, 1, "out", {4, 2});
+  const std::vector<std::string> preamble = {
+      "double v[3];  // sines, cosines and temporaries that the parts share",
+      "v[0] = std::sin(q[0]);"};
+  EXPECT_EQ(k.lines, preamble);
+  EXPECT_EQ(k.shared, 3u);
+  ASSERT_EQ(k.parts.size(), 3u);
+  const std::vector<std::string> part1 = {"const double t0 = a*v[0] + b;",
+                                          "const double t1 = 2.0*t0 + c;", "v[1] = t0;",
+                                          "v[2] = t1;"};
+  const std::vector<std::string> part2 = {"const double t2 = a + v[1]*x;",
+                                          "const double t3 = b*v[2] + c;", "v[2] = t2;",
+                                          "v[1] = t3;"};
+  const std::vector<std::string> part3 = {"const double t4 = v[1]*v[1] + a;",
+                                          "out[0] = t4 + v[2];", "out[1] = x;"};
+  EXPECT_EQ(k.parts[0].lines, part1);
+  EXPECT_EQ(k.parts[1].lines, part2);
+  EXPECT_EQ(k.parts[2].lines, part3);
+  // The inputs each part reads (sin(q0) comes from v).
+  EXPECT_EQ(k.parts[0].symbols, (std::set<ex, GiNaC::ex_is_less>{a, b, c}));
+  EXPECT_EQ(k.parts[2].symbols, (std::set<ex, GiNaC::ex_is_less>{a, x}));
+  // The same operations as unsplit.
+  const PrintedKernel whole = print_kernel(p, n, {q0});
+  EXPECT_TRUE(whole.parts.empty());
+  EXPECT_EQ(k.ops.mul, whole.ops.mul);
+  EXPECT_EQ(k.ops.add, whole.ops.add);
+  EXPECT_EQ(k.ops.calls, whole.ops.calls);
+}
+
 }  // namespace
 }  // namespace dhgen

@@ -13,6 +13,7 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 KERNELS = ["fk", "Jgeo", "Jdot", "M", "C", "g", "tau"]
+SCALING_MARK = "<!-- scaling:"
 LABELS = {"fk": "FK", "Jgeo": "J (geometric)", "Jdot": "J̇", "M": "M", "C": "C", "g": "g", "tau": "τ"}
 
 
@@ -78,8 +79,15 @@ def main():
             ratio = lambda x: f"{x / gen:.1f}×" if x is not None and gen > 0 else "—"
             lines.append(f"| {LABELS[kernel]} | {cell(gen)} | {cell(num)} | {cell(kdl)} | {ratio(num)} | {ratio(kdl)} |")
         lines.append("")
+    # The Scaling section, which bench/scaling.py writes, is kept as it is.
+    kept = ""
+    if os.path.exists(args.out):
+        with open(args.out) as f:
+            old = f.read()
+        if SCALING_MARK in old:
+            kept = "\n" + old[old.index(SCALING_MARK):]
     with open(args.out, "w") as f:
-        f.write("\n".join(lines))
+        f.write("\n".join(lines) + kept)
     print(f"wrote {args.out}")
 
 
