@@ -58,7 +58,8 @@ int run_compare(const std::string& robot, const std::vector<std::string>& params
   for (const KernelComparison& k : c.kernels) {
     std::string line = fmt::format("{:<20}", k.kernel);
     for (std::size_t b = 1; b < c.backends.size(); ++b)
-      line += fmt::format(" {:>12.1e}", k.error.at(c.backends[b]));
+      line += k.error.count(c.backends[b]) ? fmt::format(" {:>12.1e}", k.error.at(c.backends[b]))
+                                            : fmt::format(" {:>12}", "n/a");
     for (const std::string& b : c.backends) line += fmt::format(" {:>10.0f}", k.ns.at(b));
     std::cout << line << "\n";
   }
@@ -67,7 +68,7 @@ int run_compare(const std::string& robot, const std::vector<std::string>& params
       "  M symmetric               {:.1e}\n"
       "  M positive definite       smallest eigenvalue {:.4g}\n"
       "  Mdot - 2C skew-symmetric  {:.1e} (Mdot by central differences)\n"
-      "  tau = M qdd + C qd + g    {:.1e}\n",
+      "  tau = M qdd + C qd + g + tau_f  {:.1e}\n",
       c.symmetry_error, c.min_mass_eigenvalue, c.skew_error, c.lagrange_error);
   if (failures.empty())
     std::cout << fmt::format("\nall checks pass at relative tolerance {:.3g}\n", tolerance);

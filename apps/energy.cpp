@@ -180,9 +180,12 @@ void print_report(const MotionSetup& s, const Trajectory& tr, const EnergyReport
                            e.kappa_a_r_mean, e.kappa_a_mean);
   std::cout << fmt::format("  {:<30}{:.6g} rad/s\n", "omega mean |qd|", e.omega_mean);
   std::cout << fmt::format("  {:<30}{:.6g} rad/s^2\n", "alpha mean |qdd|", e.alpha_mean);
+  std::cout << fmt::format("friction loss (motors and gears): {:.9g} J  (per joint {} J)\n",
+                           e.friction_loss, numbers(e.friction_loss_joint));
   std::cout << fmt::format(
-      "energy balance: signed E = {:.9g} J, dT + dV = {:.9g} J, residual {:.3g} J\n", e.E_signed,
-      e.delta_T + e.delta_V, e.energy_balance_residual);
+      "energy balance: signed E = {:.9g} J, dT + dV + friction loss = {:.9g} J, residual {:.3g} "
+      "J\n",
+      e.E_signed, e.delta_T + e.delta_V + e.friction_loss, e.energy_balance_residual);
 }
 
 int run_energy(const Options& o) {

@@ -39,8 +39,9 @@ std::string unit(const Model& model, const std::string& revolute, const std::str
 
 /// Keys of the quantities in output order; "frames" only when asked for.
 const std::vector<std::string>& quantity_keys() {
-  static const std::vector<std::string> keys = {"q", "qd", "qdd", "fk",  "R", "J", "Jgeo",  "Jdot",
-                                                "M", "C",  "g",   "tau", "T", "V", "frames"};
+  static const std::vector<std::string> keys = {"q", "qd",  "qdd",   "fk", "R", "J",
+                                                "Jgeo", "Jdot", "M", "C", "g", "tau", "tau_f",
+                                                "T", "V", "frames"};
   return keys;
 }
 
@@ -102,7 +103,9 @@ std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eig
           {"C", "C: Coriolis matrix, Christoffel form (" + u("kg m^2/s", "kg/s") + ")", k.C(q, qd),
            Quantity::matrix},
           {"g", "g: gravity torque (" + u("N m", "N") + ")", k.g(q).transpose()},
-          {"tau", "tau = M qdd + C qd + g (" + u("N m", "N") + ")", k.tau(q, qd, qdd).transpose()},
+          {"tau", "tau = M qdd + C qd + g + tau_f (" + u("N m", "N") + ")",
+           k.tau(q, qd, qdd).transpose()},
+          {"tau_f", "tau_f: joint friction (" + u("N m", "N") + ")", k.tau_f(q, qd).transpose()},
           {"T", "T: kinetic energy (J)", scalar(k.T(q, qd)), Quantity::scalar},
           {"V", "V: potential energy (J)", scalar(k.V(q)), Quantity::scalar}};
 }

@@ -4,6 +4,7 @@
 //   composite_rigid_body.cpp  mass matrix (composite-rigid-body algorithm)
 //   christoffel.cpp           Coriolis matrix from the derivatives of M
 //   energy.cpp                kinetic and potential energy, gravity torque
+//   actuation.cpp             joint friction of the motors and gears
 // Every algorithm takes a Derivation: the chain (chain.hpp) and the algebra through whose
 // policy (policy.hpp) every formed quantity goes. With the CSE policy of the generated code
 // each non-trivial vector component becomes a temporary as soon as it is formed, which keeps
@@ -79,7 +80,8 @@ std::vector<GiNaC::ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms
 
 // ---- composite_rigid_body.cpp -----------------------------------------------------------
 
-/// Joint-space inertia matrix M(q), column-major n x n.
+/// Joint-space inertia matrix M(q), column-major n x n, with the rotor inertias G^2 Jm on
+/// its diagonal.
 std::vector<GiNaC::ex> mass_matrix(Derivation& d);
 
 // ---- christoffel.cpp --------------------------------------------------------------------
@@ -90,11 +92,16 @@ std::vector<GiNaC::ex> coriolis_matrix(Derivation& d, const Program& mass_matrix
 
 // ---- energy.cpp -------------------------------------------------------------------------
 
-/// Kinetic energy T(q, qd).
+/// Kinetic energy T(q, qd) of the links and the rotors (1/2 G^2 Jm qd^2 each).
 GiNaC::ex kinetic_energy(Derivation& d);
 /// Potential energy V(q) of gravity.
 GiNaC::ex potential_energy(Derivation& d, const Poses& poses);
 /// Gravity torque g = dV/dq (n), from composite first moments.
 std::vector<GiNaC::ex> gravity_torque(Derivation& d);
+
+// ---- actuation.cpp ----------------------------------------------------------------------
+
+/// Joint friction torque tau_f(qd) (n) of the motors and gears, referred to the joints.
+std::vector<GiNaC::ex> joint_friction(Derivation& d);
 
 }  // namespace dhgen

@@ -231,6 +231,8 @@ Chain build_chain(const Model& model) {
   for (int i = 0; i < 3; ++i)
     chain.gravity[i] = value(model.gravity[i], "gravity[" + std::to_string(i + 1) + "]");
   chain.task = model.task;
+  chain.coulomb = model.coulomb;
+  chain.coulomb_velocity = decimal(double_literal(model.coulomb_velocity));
 
   // `acc` is the constant transform from the owner's joint frame (or the base) to the
   // frame reached so far.
@@ -264,6 +266,10 @@ Chain build_chain(const Model& model) {
         body.c = 1;
         body.s = 0;
       }
+      const ex G = field(link.G, "G");
+      body.rotor = fold(G * G * field(link.Jm, "Jm"));
+      body.viscous = fold(G * G * field(link.B, "B"));
+      for (int i = 0; i < 2; ++i) body.coulomb[i] = fold(GiNaC::abs(G) * item(link.Tc[i], "Tc", i));
       chain.bodies.push_back(body);
       owner = k;
       acc = tail;

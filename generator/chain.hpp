@@ -15,6 +15,7 @@
 
 #include <ginac/ginac.h>
 
+#include <array>
 #include <vector>
 
 #include "model.hpp"
@@ -46,6 +47,10 @@ struct Body {
   GiNaC::ex angle;      // revolute: q_k + offset; prismatic: 0
   GiNaC::ex c, s;       // cos and sin of `angle`
   BodyInertia inertia;  // everything rigidly attached to body k, in its joint frame
+  // The joint's motor and gear, referred to the joint (docs/methods.md §4): rotor inertia
+  // G^2 Jm, viscous coefficient G^2 B, Coulomb levels |G| Tc+ (qd > 0) and |G| Tc- (qd < 0).
+  GiNaC::ex rotor = 0, viscous = 0;
+  std::array<GiNaC::ex, 2> coulomb{0, 0};
 };
 
 /// Where a DH frame sits: `owner` is the body it moves with (-1: the base), `offset` the
@@ -68,6 +73,8 @@ struct Chain {
   Vec3 gravity;                  // base frame
   BodyInertia base_inertia;      // links fixed to the base (they contribute only to V)
   std::vector<int> task;
+  Coulomb coulomb = Coulomb::sign;  // the sign of the Coulomb term: sign(qd) or tanh(qd / v)
+  GiNaC::ex coulomb_velocity = 0;   // v, exact
 };
 
 /// cos and sin of `angle`, exact for offsets that are multiples of pi/2

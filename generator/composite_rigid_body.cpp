@@ -87,7 +87,8 @@ std::vector<ex> mass_matrix(Derivation& d) {
       f = {0, 0, c.mass};
       m = {c.h[1], -c.h[0], 0};
     }
-    M[k * n + k] = d.revolute(k) ? m[2] : f[2];
+    const ex own = d.revolute(k) ? m[2] : f[2];
+    M[k * n + k] = d.body(k).rotor.is_zero() ? own : alg.reduce(own + d.body(k).rotor);
     for (int j = k; j > 0; --j) {
       f = d.to_parent(j, f);
       m = alg.add(d.to_parent(j, m), alg.cross(d.offset(j), f));

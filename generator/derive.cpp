@@ -56,8 +56,15 @@ std::vector<ex> outputs_coriolis(Derivation& d) {
   return coriolis_matrix(d, d.alg.policy().program(mass_matrix(d)));
 }
 
+/// Newton-Euler's rigid-body torques plus G^2 Jm qdd and the friction of each joint.
 std::vector<ex> outputs_inverse_dynamics(Derivation& d) {
-  return newton_euler(d, NewtonEulerTerms{});
+  std::vector<ex> tau = newton_euler(d, NewtonEulerTerms{});
+  const std::vector<ex> friction = joint_friction(d);
+  for (int k = 0; k < d.n(); ++k) {
+    const ex actuation = d.body(k).rotor * d.in().qdd[k] + friction[k];
+    if (!actuation.is_zero()) tau[k] = d.alg.reduce(tau[k] + actuation);
+  }
+  return tau;
 }
 
 std::vector<ex> outputs_mass_matrix(Derivation& d) { return mass_matrix(d); }
@@ -66,6 +73,7 @@ std::vector<ex> outputs_kinetic_energy(Derivation& d) { return {kinetic_energy(d
 std::vector<ex> outputs_potential_energy(Derivation& d) {
   return {potential_energy(d, joint_poses(d))};
 }
+std::vector<ex> outputs_friction(Derivation& d) { return joint_friction(d); }
 
 /// A row of the kernel table and the function that derives its outputs.
 struct Recipe {

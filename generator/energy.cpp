@@ -5,7 +5,8 @@ namespace dhgen {
 
 using GiNaC::ex;
 
-/// T = sum 1/2 m v.v + v.(w x h) + 1/2 w.I w, with v the velocity of each joint-frame origin.
+/// T = sum 1/2 m v.v + v.(w x h) + 1/2 w.I w + 1/2 G^2 Jm qd^2, with v the velocity of each
+/// joint-frame origin.
 ex kinetic_energy(Derivation& d) {
   Algebra& alg = d.alg;
   Vec3 w{0, 0, 0}, v{0, 0, 0};
@@ -23,7 +24,7 @@ ex kinetic_energy(Derivation& d) {
     }
     const BodyInertia& b = d.body(k).inertia;
     T += alg.reduce(b.mass * alg.dot(v, v) / 2 + alg.dot(v, alg.cross(w, b.h)) +
-                    alg.dot(w, alg.mul(b.I, w)) / 2);
+                    alg.dot(w, alg.mul(b.I, w)) / 2 + d.body(k).rotor * qd * qd / 2);
   }
   return alg.reduce(T);
 }

@@ -16,6 +16,8 @@ const char* to_string(JointType j) {
   return "?";
 }
 
+const char* to_string(Coulomb c) { return c == Coulomb::sign ? "sign" : "tanh"; }
+
 int Model::dof() const {
   return static_cast<int>(std::count_if(links.begin(), links.end(),
                                         [](const Link& l) { return l.joint != JointType::fixed; }));
@@ -62,6 +64,8 @@ NumericModel evaluate_model(const Model& model, const std::vector<double>& param
   out.gravity = {ev(model.gravity[0]), ev(model.gravity[1]), ev(model.gravity[2])};
   out.task = model.task;
   out.dof = model.dof();
+  out.coulomb = model.coulomb;
+  out.coulomb_velocity = model.coulomb_velocity;
   for (const Link& l : model.links) {
     NumericLink n;
     n.joint = l.joint;
@@ -74,6 +78,10 @@ NumericModel evaluate_model(const Model& model, const std::vector<double>& param
     const double ixx = ev(l.inertia[0]), iyy = ev(l.inertia[1]), izz = ev(l.inertia[2]);
     const double ixy = ev(l.inertia[3]), iyz = ev(l.inertia[4]), ixz = ev(l.inertia[5]);
     n.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+    n.Jm = ev(l.Jm);
+    n.G = ev(l.G);
+    n.B = ev(l.B);
+    n.Tc = {ev(l.Tc[0]), ev(l.Tc[1])};
     out.links.push_back(n);
   }
   return out;

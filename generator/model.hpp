@@ -36,8 +36,19 @@ struct Link {
   std::array<Expr, 3> com;      // centre of mass in this link's own frame, m
   std::array<Expr, 6> inertia;  // about the COM in link axes: Ixx Iyy Izz Ixy Iyz Ixz, kg m^2
   std::optional<double> q_min, q_max;  // joint limits (rad or m), when the file gives them
-  int line = 0;                        // line of the row in the model file (1-based)
+  // Actuation, Corke's Link properties referred to the motor (docs/methods.md §4, Actuation
+  // and friction): motor inertia Jm (kg m^2), gear ratio G (motor/joint velocity, non-zero),
+  // viscous friction B (N m s/rad) and Coulomb friction Tc (N m) for positive and negative
+  // joint velocity. The defaults (0, 1, 0, [0, 0]) are a rigid joint without friction.
+  Expr Jm, G = Expr::number("1"), B;
+  std::array<Expr, 2> Tc;
+  int line = 0;  // line of the row in the model file (1-based)
 };
+
+/// How the Coulomb term's sign is taken (docs/methods.md §4): sign(qd), discontinuous at rest as
+/// in Corke's toolbox, or tanh(qd / v), smooth, for a velocity scale v > 0.
+enum class Coulomb { sign, tanh };
+const char* to_string(Coulomb c);
 
 struct Parameter {
   std::string name;   // identifier; becomes a field of the generated Params struct
@@ -57,6 +68,8 @@ struct Model {
   std::vector<Link> links;
   std::map<std::string, int> lines;        // line of every expression field, by path ("links[2].a")
   bool allow_nonphysical_inertia = false;  // the file accepts inertias that break I1 + I2 >= I3
+  Coulomb coulomb = Coulomb::sign;          // `coulomb: sign | tanh`
+  double coulomb_velocity = 0;              // v of tanh(qd / v) (rad/s or m/s); 0 with sign
 
   /// Number of joint variables (revolute and prismatic rows).
   int dof() const;
@@ -98,6 +111,8 @@ struct NumericLink {
   double mass;
   Eigen::Vector3d com;
   Eigen::Matrix3d inertia;  // symmetric, about the COM, link axes
+  double Jm = 0, G = 1, B = 0;         // motor inertia, gear ratio, viscous friction (motor side)
+  Eigen::Vector2d Tc = {0, 0};         // Coulomb friction for qd > 0 and qd < 0 (motor side)
 };
 
 /// A Model evaluated at one set of parameter values, for the numeric backends.
@@ -108,6 +123,8 @@ struct NumericModel {
   std::vector<int> task;
   std::vector<NumericLink> links;
   int dof;
+  Coulomb coulomb = Coulomb::sign;
+  double coulomb_velocity = 0;
 };
 
 /// Evaluates every expression of `model` with `parameters` (in Model::parameters order;

@@ -42,9 +42,10 @@ constexpr double inertia_rtol = 1e-9;
 const std::vector<std::string> top_level_keys = {
     "name",       "description", "convention",
     "angles",     "gravity",     "task",
-    "parameters", "links",       "allow_nonphysical_inertia"};
-const std::vector<std::string> link_keys = {"name",  "joint", "a",   "alpha",   "d",
-                                            "theta", "mass",  "com", "inertia", "limits"};
+    "parameters", "links",       "allow_nonphysical_inertia",
+    "coulomb",    "coulomb_velocity"};
+const std::vector<std::string> link_keys = {"name", "joint",   "a",      "alpha", "d", "theta", "mass",
+                                            "com",  "inertia", "limits", "Jm",    "G", "B",     "Tc"};
 
 std::string join(const std::vector<std::string>& words) {
   std::string out;
@@ -102,6 +103,22 @@ bool is_valid_name(const std::string& name) {
   return is_identifier(name) && !reserved;
 }
 
+/// Actuation as Corke's toolbox states it (docs/methods.md §4): a gear ratio G != 0, a motor
+/// inertia Jm >= 0 and viscous friction B >= 0, and Coulomb friction that opposes the motion
+/// (Tc[1] >= 0 for qd > 0, Tc[2] <= 0 for qd < 0), so that friction never supplies energy.
+template <class Fail>
+void check_actuation(const NumericLink& n, const std::string& prefix, const Fail& fail) {
+  if (n.G == 0) fail(prefix + "G", "gear ratio 0; expected a non-zero ratio (motor/joint velocity)");
+  if (n.Jm < 0)
+    fail(prefix + "Jm", "negative motor inertia " + number_text(n.Jm) + " kg m^2; expected >= 0");
+  if (n.B < 0)
+    fail(prefix + "B", "negative viscous friction " + number_text(n.B) + " N m s/rad; expected >= 0");
+  if (n.Tc[0] < 0 || n.Tc[1] > 0)
+    fail(prefix + "Tc", "Coulomb friction [" + number_text(n.Tc[0]) + ", " + number_text(n.Tc[1]) +
+                            "] would drive the joint; expected [Tc+ >= 0, Tc- <= 0] (the values "
+                            "for positive and negative joint velocity)");
+}
+
 /// Masses must be non-negative and inertias about the COM those of a rigid body: positive
 /// semidefinite, with principal moments obeying the triangle inequality I1 + I2 >= I3
 /// (each moment is a sum of two second moments of the mass distribution). Published tables
@@ -120,6 +137,7 @@ void check_physics(const Model& model, std::vector<std::string>* warnings) {
     const std::string prefix = "links[" + std::to_string(i + 1) + "].";
     if (n.mass < 0)
       fail(prefix + "mass", "negative mass " + number_text(n.mass) + " kg; expected a mass >= 0");
+    check_actuation(n, prefix, fail);
     const Eigen::Vector3d moments =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(n.inertia, Eigen::EigenvaluesOnly)
             .eigenvalues();  // ascending
@@ -188,6 +206,8 @@ class Loader {
       model.allow_nonphysical_inertia = boolean(*allow);
       field_lines_[allow->path] = allow->line;
     }
+
+    coulomb(root, model);
 
     const Field links_field = required(root, "links");
     model.links = links(links_field);
@@ -540,7 +560,43 @@ class Loader {
     l.com = vector3(com);
     l.inertia = inertia(in);
     if (const auto lim = member(f, "limits")) limits(*lim, l);
+    actuation(f, l);
     return l;
+  }
+
+  /// Jm, G, B and Tc of a joint row; a fixed row has no motor.
+  void actuation(const Field& f, Link& l) {
+    for (const char* key : {"Jm", "G", "B", "Tc"}) {
+      const auto field = member(f, key);
+      if (!field) continue;
+      if (l.joint == JointType::fixed) fail(*field, "a fixed row has no joint to actuate");
+      if (std::string(key) == "Tc") {
+        const std::vector<Field> items = list(*field, "[Tc+, Tc-] (for qd > 0 and qd < 0)", 2, 2);
+        l.Tc = {expression(items[0]), expression(items[1])};
+        field_lines_[field->path] = field->line;
+      } else {
+        (key[0] == 'J' ? l.Jm : key[0] == 'G' ? l.G : l.B) = expression(*field);
+      }
+    }
+  }
+
+  /// `coulomb: sign` (the default) or `coulomb: tanh` with `coulomb_velocity: v` (> 0).
+  void coulomb(const Field& root, Model& model) const {
+    const auto kind = member(root, "coulomb");
+    const auto velocity = member(root, "coulomb_velocity");
+    const std::string text = kind ? scalar(*kind, "sign or tanh") : "sign";
+    if (text != "sign" && text != "tanh")
+      fail(*kind, "unknown Coulomb model " + quote(text) + "; expected sign or tanh");
+    model.coulomb = text == "sign" ? Coulomb::sign : Coulomb::tanh;
+    if (model.coulomb == Coulomb::sign) {
+      if (velocity) fail(*velocity, "coulomb_velocity is the scale of coulomb: tanh only");
+      return;
+    }
+    if (!velocity)
+      fail(*kind, "coulomb: tanh needs coulomb_velocity, the velocity scale v of tanh(qd / v)");
+    model.coulomb_velocity = constant(*velocity);
+    if (!(model.coulomb_velocity > 0))
+      fail(*velocity, "expected a velocity scale > 0, got " + number_text(model.coulomb_velocity));
   }
 
   std::array<Expr, 6> inertia(const Field& f) {
@@ -620,8 +676,12 @@ Model with_parameters(Model model, const std::vector<std::pair<std::string, doub
                                    {"alpha", &l.alpha},
                                    {"d", &l.d},
                                    {"theta", &l.theta},
-                                   {"mass", &l.mass}})
+                                   {"mass", &l.mass},
+                                   {"Jm", &l.Jm},
+                                   {"G", &l.G},
+                                   {"B", &l.B}})
         finite(row + key, *e);
+      for (int k = 0; k < 2; ++k) finite(row + "Tc" + axes[k], l.Tc[k]);
       for (int k = 0; k < 3; ++k) finite(row + "com" + axes[k], l.com[k]);
       for (int k = 0; k < 6; ++k)
         finite(row + "inertia[" + std::to_string(k + 1) + "]", l.inertia[k]);

@@ -53,6 +53,14 @@ bool is_trig(const ex& e) {
          GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
 }
 
+/// The functions of the Coulomb friction term (docs/methods.md §4): sign, tanh, and |G| of a
+/// named gear ratio.
+bool is_friction_call(const ex& e) {
+  return GiNaC::is_the_function<GiNaC::csgn_SERIAL>(e) ||
+         GiNaC::is_the_function<GiNaC::tanh_SERIAL>(e) ||
+         GiNaC::is_the_function<GiNaC::abs_SERIAL>(e);
+}
+
 bool is_negative_number(const ex& e) { return GiNaC::is_a<GiNaC::numeric>(e) && to_double(e) < 0; }
 
 /// A product's constant coefficient (exact, and as the product of its factors' doubles) and
@@ -115,7 +123,7 @@ Printer::Text Printer::node(const ex& e) {
   if (GiNaC::is_a<GiNaC::add>(e)) return print_add(e);
   if (GiNaC::is_a<GiNaC::mul>(e)) return print_mul(e);
   if (GiNaC::is_a<GiNaC::power>(e)) return print_power(e);
-  if (syntax_ == Syntax::latex && is_trig(e)) return print_call(e);
+  if ((syntax_ == Syntax::latex && is_trig(e)) || is_friction_call(e)) return print_call(e);
   throw std::logic_error(std::string("cannot print ") + GiNaC::ex_to<GiNaC::basic>(e).class_name() +
                          " in generated code");
 }
@@ -230,8 +238,21 @@ Printer::Text Printer::print_power(const ex& e) {
 }
 
 Printer::Text Printer::print_call(const ex& e) {
+  const std::string x = print(e.op(0));
+  const bool cpp = syntax_ == Syntax::cpp;
+  ops_.calls += cpp ? 1 : 0;
+  if (GiNaC::is_the_function<GiNaC::csgn_SERIAL>(e)) {
+    // sign(x), 0 at x = 0 (GiNaC's csgn of a real x).
+    if (!cpp) return {"\\operatorname{sgn}(" + x + ")", atom};
+    const std::string a = factor(e.op(0));
+    return {"(" + a + " > 0.0 ? 1.0 : " + a + " < 0.0 ? -1.0 : 0.0)", atom};
+  }
+  if (GiNaC::is_the_function<GiNaC::tanh_SERIAL>(e))
+    return {(cpp ? "std::tanh(" : "\\tanh(") + x + ")", atom};
+  if (GiNaC::is_the_function<GiNaC::abs_SERIAL>(e))
+    return {cpp ? "std::abs(" + x + ")" : "\\left|" + x + "\\right|", atom};
   const bool sine = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
-  return {std::string(sine ? "\\sin" : "\\cos") + "(" + print(e.op(0)) + ")", atom};
+  return {std::string(sine ? "\\sin" : "\\cos") + "(" + x + ")", atom};
 }
 
 std::string Printer::factor(const ex& e) {

@@ -117,7 +117,8 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
         call(*backends[b], i, theirs.data());
         worst = std::max(worst, relative(theirs, mine));
       }
-      if (b != "generated") kc.error[b] = worst;
+      // KDL's friction is the numeric reference's (kdl_backend.hpp): not an independent value.
+      if (b != "generated" && !(b == "kdl" && name == "friction")) kc.error[b] = worst;
       kc.ns[b] = time_per_call(*backends[b], call, samples, size);
     }
     out.kernels.push_back(kc);
@@ -137,7 +138,10 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
     out.skew_error = std::max(out.skew_error, (S + S.transpose()).cwiseAbs().maxCoeff() /
                                                   std::max(S.cwiseAbs().maxCoeff(), 1e-300));
     const Eigen::VectorXd tau = gen.tau(q, qd, qdd);
-    out.lagrange_error = std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q), tau));
+    Eigen::VectorXd tau_f(n);
+    gen.friction(q.data(), qd.data(), tau_f.data());
+    out.lagrange_error =
+        std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q) + tau_f, tau));
   }
   return out;
 }
@@ -152,7 +156,7 @@ std::vector<std::string> check_comparison(const Comparison& c, double tolerance)
     for (const auto& [backend, error] : k.error)
       exceeds(k.kernel + " vs " + backend, error, tolerance);
   exceeds("M symmetry", c.symmetry_error, tolerance);
-  exceeds("tau - (M qdd + C qd + g)", c.lagrange_error, tolerance);
+  exceeds("tau - (M qdd + C qd + g + tau_f)", c.lagrange_error, tolerance);
   exceeds("Mdot - 2C skew-symmetry", c.skew_error, skew_check_tolerance);
   if (!(c.min_mass_eigenvalue > 0))
     failures.push_back(fmt::format("M is not positive definite: smallest eigenvalue {:.3g}",

@@ -13,7 +13,8 @@ namespace dhgen {
 
 struct KernelComparison {
   std::string kernel;                   // as in kernel_names()
-  std::map<std::string, double> error;  // backend -> max relative error vs generated
+  std::map<std::string, double> error;  // backend -> max relative error vs generated (none for
+                                        // KDL's friction, which is not KDL's own)
   std::map<std::string, double> ns;     // backend -> median time per call, ns
 };
 
@@ -26,7 +27,7 @@ struct Comparison {
   double symmetry_error = 0;       // |M - M^T| / |M|
   double min_mass_eigenvalue = 0;  // > 0: M positive definite
   double skew_error = 0;           // |S + S^T| / |S|, S = Mdot - 2C (Mdot by differences)
-  double lagrange_error = 0;       // |tau - (M qdd + C qd + g)| / |tau|
+  double lagrange_error = 0;       // |tau - (M qdd + C qd + g + tau_f)| / |tau|
 };
 
 /// Default relative tolerance of check_comparison (`dhgen compare --tolerance`).
@@ -37,7 +38,7 @@ constexpr double skew_check_tolerance = 1e-5;
 
 /// What fails in `c`, one line each (empty: everything passes): a kernel whose backends differ
 /// from the generated one by more than `tolerance` (relative), M not symmetric or
-/// τ ≠ M q̈ + C q̇ + g beyond it, M not positive definite, Ṁ − 2C not skew-symmetric beyond
+/// τ ≠ M q̈ + C q̇ + g + τ_f beyond it, M not positive definite, Ṁ − 2C not skew-symmetric beyond
 /// skew_check_tolerance.
 std::vector<std::string> check_comparison(const Comparison& c,
                                           double tolerance = default_compare_tolerance);

@@ -57,12 +57,16 @@ KDL::RigidBodyInertia link_inertia(const NumericLink& link) {
       KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
 }
 
+/// The joint inertia KDL adds to M's diagonal: the motor's G^2 Jm.
+double rotor_inertia(const NumericLink& link) { return link.G * link.G * link.Jm; }
+
 /// Standard DH, T = Rz(theta) Tz(d) Tx(a) Rx(alpha) (docs/methods.md §1): the joint acts about
 /// or along the root z axis, first, as in a KDL segment. f_tip is the row at q = 0.
 KDL::Segment standard_segment(const NumericLink& link) {
   const KDL::Joint joint(link.joint == JointType::revolute    ? KDL::Joint::RotZ
                          : link.joint == JointType::prismatic ? KDL::Joint::TransZ
-                                                              : KDL::Joint::Fixed);
+                                                              : KDL::Joint::Fixed,
+                         1.0, 0.0, rotor_inertia(link));
   return KDL::Segment(joint, KDL::Frame::DH(link.a, link.alpha, link.d, link.theta),
                       link_inertia(link));
 }
@@ -79,7 +83,8 @@ KDL::Segment modified_segment(const NumericLink& link) {
   const KDL::Vector axis(0.0, -std::sin(link.alpha), std::cos(link.alpha));
   const KDL::Joint joint(
       origin, axis,
-      link.joint == JointType::revolute ? KDL::Joint::RotAxis : KDL::Joint::TransAxis);
+      link.joint == JointType::revolute ? KDL::Joint::RotAxis : KDL::Joint::TransAxis, 1.0, 0.0,
+      rotor_inertia(link));
   return KDL::Segment(joint, at_zero, link_inertia(link));
 }
 
@@ -103,7 +108,8 @@ bool KdlKernels::can_represent(const NumericModel& model, std::string* why) {
 }
 
 KdlKernels::KdlKernels(const NumericModel& model)
-    : dof_(model.dof),
+    : model_(model),
+      dof_(model.dof),
       task_(model.task),
       gravity_(to_kdl(model.gravity)),
       chain_(build_chain(model)),
@@ -220,7 +226,12 @@ void KdlKernels::inverse_dynamics(const double* q, const double* qd, const doubl
   qdd_.data = Eigen::Map<const Eigen::VectorXd>(qdd, dof_);
   check(id_solver_.CartToJnt(state_.q, state_.qdot, qdd_, no_external_wrenches_, torque_),
         "ChainIdSolver_RNE");
-  Eigen::Map<Eigen::VectorXd>(out, dof_) = torque_.data;
+  joint_friction(model_, qd, out);
+  Eigen::Map<Eigen::VectorXd>(out, dof_) += torque_.data;
+}
+
+void KdlKernels::friction(const double*, const double* qd, double* out) const {
+  joint_friction(model_, qd, out);
 }
 
 void KdlKernels::kinetic_energy(const double* q, const double* qd, double* out) const {
@@ -234,6 +245,12 @@ void KdlKernels::kinetic_energy(const double* q, const double* qd, double* out) 
     const KDL::Twist twist = frame_vels_[i].GetFrame().M.Inverse(frame_vels_[i].GetTwist());
     twice_t += KDL::dot(twist, chain_.getSegment(i).getInertia() * twist);
   }
+  // The rotors: KDL's joint inertia times qd^2.
+  for (unsigned int i = 0, j = 0; i < chain_.getNrOfSegments(); ++i)
+    if (chain_.getSegment(i).getJoint().getType() != KDL::Joint::Fixed) {
+      twice_t += chain_.getSegment(i).getJoint().getInertia() * qd[j] * qd[j];
+      ++j;
+    }
   *out = 0.5 * twice_t;
 }
 

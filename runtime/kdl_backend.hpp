@@ -16,6 +16,10 @@
 //  - The gravity vector given to ChainDynParam and ChainIdSolver_RNE is the gravitational
 //    acceleration, e.g. (0, 0, -9.81); JntToGravity returns g(q) = dV/dq.
 //
+//  - A joint's rotor inertia G^2 Jm (docs/methods.md §4) is KDL's joint inertia, which
+//    ChainDynParam::JntToMass adds to M's diagonal and ChainIdSolver_RNE (1.5.1) adds times qdd
+//    to the joint torque.
+//
 // Thread safety: none. KDL's solvers keep mutable work data (and RotAxis joints cache
 // their last pose), so a KdlKernels object, although its kernels are const, must not be
 // used from two threads at once. Give each thread its own object.
@@ -37,6 +41,7 @@
 
 #include "kernels.hpp"
 #include "model.hpp"
+#include "numeric_reference.hpp"
 
 namespace dhgen {
 
@@ -79,6 +84,10 @@ class KdlKernels : public Kernels {
   /// ChainFkSolverVel_recursive and the segment inertias.
   void kinetic_energy(const double* q, const double* qd, double* out) const override;
   void potential_energy(const double* q, double* out) const override;
+  /// KDL has no friction model: this is the numeric reference's joint_friction, which
+  /// inverse_dynamics adds to KDL's torques, so that KDL is held to the rigid-body part and
+  /// the rotor inertia only (`dhgen compare` leaves this kernel out of KDL's errors).
+  void friction(const double* q, const double* qd, double* out) const override;
 
   /// C(q, qd) qd as KDL computes it (ChainDynParam::JntToCoriolis), n. One RNE pass.
   void coriolis_vector(const double* q, const double* qd, double* out) const;
@@ -88,6 +97,7 @@ class KdlKernels : public Kernels {
   void set_qd(const double* qd) const;
   void update_frames(const double* q) const;
 
+  NumericModel model_;  // for the friction KDL does not model
   int dof_;
   std::vector<int> task_;
   KDL::Vector gravity_;  // gravitational acceleration, base frame, m/s^2

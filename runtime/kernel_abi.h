@@ -38,9 +38,11 @@ extern "C" {
   X(mass_matrix, Q, DOF, DOF, "M", "M", "joint-space inertia matrix M(q)")                      \
   X(coriolis, QD, DOF, DOF, "C", "C", "Coriolis matrix C(q, qd), Christoffel form")             \
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
-  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
-  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
-  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")
+  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau",                                             \
+    "tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction)")                  \
+  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T (links and rotors)")                  \
+  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                  \
+  X(friction, QD, DOF, 1, "tau_f", "\\tau_f", "joint friction G^2 B qd + |G| Tc(qd)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);

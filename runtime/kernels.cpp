@@ -142,4 +142,12 @@ double Kernels::V(const Eigen::VectorXd& q) const {
   return out;
 }
 
+Eigen::VectorXd Kernels::tau_f(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  check_size("tau_f", "q", q, dof());
+  check_size("tau_f", "qd", qd, dof());
+  Eigen::VectorXd out(dof());
+  friction(q.data(), qd.data(), out.data());
+  return out;
+}
+
 }  // namespace dhgen

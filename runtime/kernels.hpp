@@ -69,9 +69,11 @@ class Kernels {
   //  mass_matrix(q, out)         M(q), n x n (kg m^2, kg m, kg)
   //  coriolis(q, qd, out)        C(q, qd) in Christoffel form (docs/methods.md §4), n x n
   //  gravity(q, out)             g(q) = dV/dq, n (N m or N)
-  //  inverse_dynamics(q, qd, qdd, out)  tau = M qdd + C qd + g, n
-  //  kinetic_energy(q, qd, out)  T (J), 1
+  //  inverse_dynamics(q, qd, qdd, out)  tau = M qdd + C qd + g + tau_f, n
+  //  kinetic_energy(q, qd, out)  T (J), 1, the rotors' 1/2 G^2 Jm qd^2 included
   //  potential_energy(q, out)    V = -sum m_i g^T r_i (J), 1
+  //  friction(q, qd, out)        joint friction tau_f(qd) of the motors and gears, n (N m or N);
+  //                              M holds their rotor inertias G^2 Jm (docs/methods.md §4)
 #define DHGEN_PURE_KERNEL(name, inputs, ...) virtual void name(DHGEN_ARGS_##inputs) const = 0;
   DHGEN_KERNELS(DHGEN_PURE_KERNEL)
 #undef DHGEN_PURE_KERNEL
@@ -95,6 +97,7 @@ class Kernels {
                       const Eigen::VectorXd& qdd) const;
   double T(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
   double V(const Eigen::VectorXd& q) const;
+  Eigen::VectorXd tau_f(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
 };
 
 }  // namespace dhgen

@@ -239,7 +239,7 @@ void composite_rigid_body(const NumericReference& ref, const S* q, MatN<S>& M) {
     if (rows[i].joint == JointType::fixed) continue;
     const int j = rows[i].index;
     Force<S> F = apply_inertia(Ic[i], joint_axis<S>(rows[i]));
-    M(j, j) = joint_force(joint_axis<S>(rows[i]), F);
+    M(j, j) = joint_force(joint_axis<S>(rows[i]), F) + rows[i].rotor;
     for (int k = i; k > 0; --k) {
       F = force_to_parent(X[k], F);
       const Row& parent = rows[k - 1];
@@ -289,8 +289,10 @@ void recursive_newton_euler(const NumericReference& ref, const double* q, const 
     a_parent = a;
   }
   for (int i = L - 1; i >= 0; --i) {
-    if (rows[i].joint != JointType::fixed)
-      tau[rows[i].index] = joint_force(joint_axis<double>(rows[i]), f[i]);
+    if (rows[i].joint != JointType::fixed) {
+      const int j = rows[i].index;
+      tau[j] = joint_force(joint_axis<double>(rows[i]), f[i]) + rows[i].rotor * qdd[j];
+    }
     if (i == 0) break;
     const Force<double> up = force_to_parent(X[i], f[i]);
     f[i - 1].n += up.n;
@@ -343,6 +345,7 @@ NumericReference::NumericReference(NumericModel model) : model_(std::move(model)
     row.mass = link.mass;
     row.first_moment = link.mass * link.com;
     row.rotational_inertia = link.inertia + link.mass * point_inertia<double>(link.com);
+    row.rotor = link.G * link.G * link.Jm;
     rows_.push_back(row);
   }
   if (index != model_.dof)
@@ -431,6 +434,27 @@ void NumericReference::gravity(const double* q, double* out) const {
 void NumericReference::inverse_dynamics(const double* q, const double* qd, const double* qdd,
                                         double* out) const {
   recursive_newton_euler(*this, q, qd, qdd, out);
+  double tau_f[max_dof];
+  joint_friction(model_, qd, tau_f);
+  for (int j = 0; j < dof(); ++j) out[j] += tau_f[j];
+}
+
+void NumericReference::friction(const double*, const double* qd, double* out) const {
+  joint_friction(model_, qd, out);
+}
+
+void joint_friction(const NumericModel& model, const double* qd, double* out) {
+  int j = 0;
+  for (const NumericLink& link : model.links) {
+    if (link.joint == JointType::fixed) continue;
+    const double v = qd[j], gear = std::abs(link.G);
+    double coulomb = v > 0 ? link.Tc[0] : v < 0 ? link.Tc[1] : 0.0;
+    if (model.coulomb == Coulomb::tanh) {
+      const double s = std::tanh(v / model.coulomb_velocity);
+      coulomb = link.Tc[0] * s * (1 + s) / 2 + link.Tc[1] * s * (s - 1) / 2;
+    }
+    out[j++] = gear * (link.B * gear * v + coulomb);
+  }
 }
 
 /// T = 1/2 sum_i (m_i v_ci . v_ci + w_i . I_ci w_i) (docs/methods.md §4), each term in link axes
@@ -445,6 +469,7 @@ void NumericReference::kinetic_energy(const double* q, const double* qd, double*
     const NumericLink& link = model_.links[i];
     const Eigen::Vector3d vc = v[i].v + v[i].w.cross(link.com);
     T += link.mass * vc.squaredNorm() + v[i].w.dot(link.inertia * v[i].w);
+    if (rows_[i].joint != JointType::fixed) T += rows_[i].rotor * qd[rows_[i].index] * qd[rows_[i].index];
   }
   *out = 0.5 * T;
 }

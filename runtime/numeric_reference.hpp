@@ -40,6 +40,7 @@ class NumericReference : public Kernels {
     double mass;
     Eigen::Vector3d first_moment;
     Eigen::Matrix3d rotational_inertia;
+    double rotor = 0;  // G^2 Jm, the motor's inertia seen at the joint
   };
 
   /// Throws std::invalid_argument if the model exceeds max_dof or max_rows, if its dof does
@@ -68,10 +69,17 @@ class NumericReference : public Kernels {
                         double* out) const override;
   void kinetic_energy(const double* q, const double* qd, double* out) const override;
   void potential_energy(const double* q, double* out) const override;
+  void friction(const double* q, const double* qd, double* out) const override;
 
  private:
   NumericModel model_;
   std::vector<Row> rows_;
 };
+
+/// Joint friction torque (dof entries) as Corke's toolbox computes it (Link.friction, with the
+/// sign reversed: the torque the motors must supply), |G| (B |G| qd + Tc(qd)), with Tc(qd) = Tc+
+/// for qd > 0, Tc- for qd < 0 and 0 at rest; with `coulomb: tanh` the two levels are weighted
+/// by s (1 + s)/2 and s (s - 1)/2, s = tanh(qd / v) (docs/methods.md §4).
+void joint_friction(const NumericModel& model, const double* qd, double* out);
 
 }  // namespace dhgen

@@ -286,7 +286,7 @@ TEST(Cli, EvalTextHasUnitsAndFrames) {
   const Outcome all = dhgen("eval planar2r --q 0.3,0.4", true);
   for (const char* label :
        {"q (rad) =", "qd (rad/s) =", "fk: end point (m) =", "J: task-row Jacobian (m/rad) =",
-        "M: mass matrix (kg m^2", "g: gravity torque (N m) =", "tau = M qdd + C qd + g (N m) =",
+        "M: mass matrix (kg m^2", "g: gravity torque (N m) =", "tau = M qdd + C qd + g + tau_f (N m) =",
         "T: kinetic energy (J) = 0", "V: potential energy (J) = "})
     EXPECT_NE(all.out.find(label), std::string::npos) << label << "\n" << all.out;
   EXPECT_EQ(all.out.find("frame 1"), std::string::npos);

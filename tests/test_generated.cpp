@@ -50,6 +50,7 @@ TEST_P(Generated, MatchesNumericReferenceAtRandomStates) {
     EXPECT_MATRIX_NEAR(generated->C(q, qd), numeric->C(q, qd), kTol);
     EXPECT_MATRIX_NEAR(generated->g(q), numeric->g(q), kTol);
     EXPECT_MATRIX_NEAR(generated->tau(q, qd, qdd), numeric->tau(q, qd, qdd), kTol);
+    EXPECT_MATRIX_NEAR(generated->tau_f(q, qd), numeric->tau_f(q, qd), kTol);
     EXPECT_NEAR(generated->T(q, qd), numeric->T(q, qd),
                 kTol * std::max(1.0, std::abs(numeric->T(q, qd))));
     EXPECT_NEAR(generated->V(q), numeric->V(q), kTol * std::max(1.0, std::abs(numeric->V(q))));
@@ -65,8 +66,12 @@ TEST_P(Generated, DynamicsIdentities) {
     const Eigen::VectorXd q = rs.vector(n), qd = rs.vector(n, 2.0), qdd = rs.vector(n, 5.0);
     SCOPED_TRACE("state " + std::to_string(s));
     const Eigen::MatrixXd M = generated->M(q), C = generated->C(q, qd);
-    // tau = M qdd + C qd + g (Newton-Euler against the Lagrangian terms).
-    EXPECT_MATRIX_NEAR(generated->tau(q, qd, qdd), M * qdd + C * qd + generated->g(q), 1e-10);
+    // tau = M qdd + C qd + g + tau_f (Newton-Euler against the Lagrangian terms; M holds the
+    // rotor inertias, tau_f the motors' friction, docs/methods.md §4).
+    EXPECT_MATRIX_NEAR(generated->tau(q, qd, qdd),
+                       M * qdd + C * qd + generated->g(q) + generated->tau_f(q, qd), 1e-10);
+    // Friction dissipates: tau_f . qd >= 0.
+    EXPECT_GE(generated->tau_f(q, qd).dot(qd), 0.0);
     // M symmetric positive definite.
     EXPECT_MATRIX_NEAR(M, M.transpose(), 1e-14);
     EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(M).info(), Eigen::Success);

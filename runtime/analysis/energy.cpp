@@ -97,7 +97,8 @@ EnergyReport energy(const Trajectory& tr, const EnergyOptions& options) {
   r.samples = N;
   for (Eigen::VectorXd* v : {&r.E_joint, &r.E_static_joint, &r.E_inertial_joint,
                              &r.peak_power_joint, &r.peak_torque, &r.peak_static_torque,
-                             &r.peak_inertial_torque, &r.rms_static_torque, &r.rms_inertial_torque})
+                             &r.peak_inertial_torque, &r.rms_static_torque, &r.rms_inertial_torque,
+                             &r.friction_loss_joint})
     v->setZero(k);
   // One pass over the samples: every integral is Σ_i w_i f_i.
   for (int i = 0; i <= N; ++i) {
@@ -112,6 +113,7 @@ EnergyReport energy(const Trajectory& tr, const EnergyOptions& options) {
       r.E_static_joint[j] += w * drawn(gs * qd, options.power);
       r.E_inertial_joint[j] += w * drawn(gi * qd, options.power);
       r.E_signed += w * tau * qd;
+      r.friction_loss_joint[j] += w * tr.tau_friction(j, i) * qd;
       r.rms_static_torque[j] += w * gs * gs;
       r.rms_inertial_torque[j] += w * gi * gi;
       r.peak_power_joint[j] = std::max(r.peak_power_joint[j], p);
@@ -134,7 +136,8 @@ EnergyReport energy(const Trajectory& tr, const EnergyOptions& options) {
   r.kappa_a_mean = r.kappa_a_r_mean > 0 ? 1 / r.kappa_a_r_mean : 0;
   r.delta_T = tr.kinetic_end - tr.kinetic_start;
   r.delta_V = tr.potential_end - tr.potential_start;
-  r.energy_balance_residual = r.E_signed - (r.delta_T + r.delta_V);
+  r.friction_loss = r.friction_loss_joint.sum();
+  r.energy_balance_residual = r.E_signed - (r.delta_T + r.delta_V + r.friction_loss);
   return r;
 }
 

@@ -5,8 +5,9 @@
 //   signed   p_j          (full regeneration)
 //   positive max(p_j, 0)  (no regeneration)
 // E_j = ∫ model(p_j) dt by composite Simpson h/3 [f0 + 4 Σ_odd + 2 Σ_even + f_N] (trapezoid
-// for comparison), E = Σ E_j. The signed energy must equal ΔT + ΔV (work–energy theorem for
-// τ = M q̈ + C q̇ + g): the difference is reported as the energy balance residual. With a
+// for comparison), E = Σ E_j. The signed energy must equal ΔT + ΔV + W_f (work–energy theorem
+// for τ = M q̈ + C q̇ + g + τ_f, W_f = ∫ τ_f · q̇ dt >= 0 the energy the motors' friction
+// dissipates, docs/methods.md §7): the difference is reported as the energy balance residual. With a
 // reduced joint selection only the moving joints count (the fixed ones do no work).
 #pragma once
 
@@ -67,9 +68,12 @@ struct EnergyReport {
   Eigen::VectorXd peak_static_torque;                      // max_t |g_j(q)|
   Eigen::VectorXd peak_inertial_torque;                    // max_t |(M q̈ + C q̇)_j|
   Eigen::VectorXd rms_static_torque, rms_inertial_torque;  // sqrt((1/tf) ∫ τ² dt)
-  // Work–energy balance: E_signed (the signed model's E, by the same rule) vs ΔT + ΔV.
+  // Friction loss W_f = ∫ τ_f · q̇ dt (J), per moving joint and in all; part of E_signed.
+  Eigen::VectorXd friction_loss_joint;
+  double friction_loss = 0;
+  // Work–energy balance: E_signed (the signed model's E, by the same rule) vs ΔT + ΔV + W_f.
   double E_signed = 0, delta_T = 0, delta_V = 0;
-  double energy_balance_residual = 0;  // E_signed − (ΔT + ΔV) (J)
+  double energy_balance_residual = 0;  // E_signed − (ΔT + ΔV + W_f) (J)
 };
 
 /// Energy, averages, peaks and balance of `trajectory`.

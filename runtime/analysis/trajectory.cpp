@@ -243,6 +243,11 @@ class Reduced {
     joint_vector(tau);
   }
   template <class V>
+  void friction(const V& q, const V& qd, V& tau_f) {
+    k_.friction(full(q).data(), full_rates(qd, rates_).data(), buffer_);
+    joint_vector(tau_f);
+  }
+  template <class V>
   double kinetic(const V& q, const V& qd) {
     double T = 0;
     k_.kinetic_energy(full(q).data(), full_rates(qd, rates_).data(), &T);
@@ -503,9 +508,10 @@ bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double thresho
   const Joints qd = pinv.solve(column<Task>(std::as_const(tr.ud), i));
   system.jacobian_dot(q, qd, Jd);
   const Joints qdd = pinv.solve(column<Task>(std::as_const(tr.udd), i) - Jd * qd);
-  Joints g, tau;
+  Joints g, tau, tau_f;
   system.gravity(q, g);
   system.torque(q, qd, qdd, tau);
+  system.friction(q, qd, tau_f);
   typename S::Square L;
   system.mass_matrix(q, L);
   if (!cholesky(L))
@@ -516,7 +522,8 @@ bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double thresho
     return fail(Failure::dynamics, "joint rates or torques are not finite");
   column<Joints>(tr.qd, i) = qd, column<Joints>(tr.qdd, i) = qdd;
   column<Joints>(tr.tau, i) = tau, column<Joints>(tr.tau_static, i) = g,
-                         column<Joints>(tr.tau_inertial, i) = tau - g;
+                         column<Joints>(tr.tau_friction, i) = tau_f,
+                         column<Joints>(tr.tau_inertial, i) = tau - g - tau_f;
   tr.kappa_r[i] = ratio(sv);
   tr.kappa_a_r[i] = ratio(singular_extremes(typename S::Gram(Y.transpose() * Y)));
   return true;
@@ -762,11 +769,13 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
 
   tr.t.resize(N + 1);
   tr.u.resize(rows, N + 1), tr.ud.resize(rows, N + 1), tr.udd.resize(rows, N + 1);
-  for (Eigen::MatrixXd* m : {&tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau})
+  for (Eigen::MatrixXd* m :
+       {&tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau_friction, &tr.tau})
     m->resize(k, N + 1);
   tr.kappa_r.resize(N + 1), tr.kappa_a_r.resize(N + 1);
   for (Eigen::MatrixXd* m :
-       {&tr.u, &tr.ud, &tr.udd, &tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial, &tr.tau})
+       {&tr.u, &tr.ud, &tr.udd, &tr.q, &tr.qd, &tr.qdd, &tr.tau_static, &tr.tau_inertial,
+        &tr.tau_friction, &tr.tau})
     prepare_pages(m->data(), m->size());
   for (Eigen::VectorXd* v : {&tr.t, &tr.kappa_r, &tr.kappa_a_r})
     prepare_pages(v->data(), v->size());

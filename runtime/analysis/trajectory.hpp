@@ -5,7 +5,8 @@
 //   u, u̇ = u'(s) ṡ, ü = u''(s) ṡ² + u'(s) s̈            (path and profile)
 //   q by inverse kinematics on the chosen branch, continued from the previous sample
 //   q̇ = J⁺ u̇, q̈ = J⁺ (ü − J̇ q̇)                          (docs/methods.md §3)
-//   τ_static = g(q), τ_inertial = M q̈ + C q̇, τ = τ_static + τ_inertial   (§4)
+//   τ_static = g(q), τ_inertial = M q̈ + C q̇, τ_friction = τ_f(q̇),
+//   τ = τ_static + τ_inertial + τ_friction                   (§4)
 //   κ_r = σ_min/σ_max of J, κ^a_r = σ_min/σ_max of J M⁻¹      (§5, §6)
 // A path point that is unreachable, singular (σ_min(J) below a threshold) or outside the joint
 // limits, and a branch flip (det J changes sign between two samples: the solution crossed a
@@ -124,7 +125,8 @@ struct Trajectory {
   Eigen::VectorXd t;           // N + 1 instants (s)
   Eigen::MatrixXd u, ud, udd;  // task position (m), velocity, acceleration
   Eigen::MatrixXd q, qd, qdd;  // joint positions, rates, accelerations
-  Eigen::MatrixXd tau_static, tau_inertial, tau;  // g(q), M q̈ + C q̇, their sum (N m or N)
+  Eigen::MatrixXd tau_static, tau_inertial, tau;  // g(q), M q̈ + C q̇, τ (N m or N)
+  Eigen::MatrixXd tau_friction;                   // τ_f(q̇) of the motors (0 without friction)
   Eigen::VectorXd kappa_r, kappa_a_r;             // σ_min/σ_max of J and of J M⁻¹ per sample
   double kinetic_start = 0, kinetic_end = 0;      // T at t = 0 and t = tf (J)
   double potential_start = 0, potential_end = 0;  // V at t = 0 and t = tf (J)

@@ -105,6 +105,8 @@ nlohmann::json energy_json(const EnergyReport& e, const Trajectory& tr) {
           {"E_signed", e.E_signed},
           {"delta_T", e.delta_T},
           {"delta_V", e.delta_V},
+          {"friction_loss", e.friction_loss},
+          {"friction_loss_joint", to_json(e.friction_loss_joint)},
           {"energy_balance_residual", e.energy_balance_residual},
           {"branch", tr.branch},
           {"joints", joints},
