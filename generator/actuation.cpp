@@ -7,7 +7,7 @@ namespace dhgen {
 
 using GiNaC::ex;
 
-/// tau_f,k = G^2 B qd + |G| Tc(qd) with Tc(qd) = Tc_d s + Tc_o s^2, Tc_d = (Tc+ - Tc-)/2,
+/// tau_f,k = G^2 B qd + |G| Tc(qd) with Tc(qd) = s (Tc_d + Tc_o s), Tc_d = (Tc+ - Tc-)/2,
 /// Tc_o = (Tc+ + Tc-)/2 and s = sign(qd) or tanh(qd / v): Tc+ for qd > 0, Tc- for qd < 0 and 0
 /// at rest with the sign; a smooth blend of the two with tanh.
 std::vector<ex> joint_friction(Derivation& d) {
@@ -23,7 +23,7 @@ std::vector<ex> joint_friction(Derivation& d) {
       const ex s = alg.reduce(d.chain.coulomb == Coulomb::sign
                                   ? GiNaC::csgn(qd)
                                   : GiNaC::tanh(qd / d.chain.coulomb_velocity));
-      coulomb = half_difference * s + half_sum * s * s;
+      coulomb = s * alg.reduce(half_difference + half_sum * s);  // 2 mul, 2 add
     }
     tau[k] = alg.reduce(b.viscous * qd + coulomb);
   }

@@ -1845,7 +1845,7 @@ void gravity(const double* q, const double* /*p*/, double* out) {
   out[6] = t12;
 }
 
-// tau = M qdd + C qd + g (Newton-Euler): 414 mul, 354 add, 12 calls.
+// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 414 mul, 354 add, 12 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -2247,7 +2247,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
   out[6] = t311;
 }
 
-// kinetic energy T: 194 mul, 128 add, 12 calls.
+// kinetic energy T (links and rotors): 194 mul, 128 add, 12 calls.
 void kinetic_energy(const double* q, const double* qd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -2425,6 +2425,18 @@ void potential_energy(const double* q, const double* /*p*/, double* out) {
   out[0] = -t41;
 }
 
+// joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
+void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
+
+  out[0] = 0.0;
+  out[1] = 0.0;
+  out[2] = 0.0;
+  out[3] = 0.0;
+  out[4] = 0.0;
+  out[5] = 0.0;
+  out[6] = 0.0;
+}
+
 }  // namespace dhgen::generated::panda
 
 namespace {
@@ -2442,6 +2454,7 @@ void abi_gravity(const double* q, const double* , const double* , const double* 
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
 
 const char* const param_names[] = {nullptr};
 

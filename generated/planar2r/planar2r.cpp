@@ -196,7 +196,7 @@ void gravity(const double* q, const double* p, double* out) {
   out[1] = t3;
 }
 
-// tau = M qdd + C qd + g (Newton-Euler): 35 mul, 13 add, 4 calls.
+// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 35 mul, 13 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
@@ -235,7 +235,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
   out[1] = t23;
 }
 
-// kinetic energy T: 23 mul, 5 add, 2 calls.
+// kinetic energy T (links and rotors): 23 mul, 5 add, 2 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double s2 = std::sin(q[1]);
@@ -272,6 +272,13 @@ void potential_energy(const double* q, const double* p, double* out) {
   out[0] = -t6;
 }
 
+// joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
+void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
+
+  out[0] = 0.0;
+  out[1] = 0.0;
+}
+
 }  // namespace dhgen::generated::planar2r
 
 namespace {
@@ -289,6 +296,7 @@ void abi_gravity(const double* q, const double* , const double* , const double* 
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
 
 const char* const param_names[] = {"l1", "l2", "m1", "m2", nullptr};
 

@@ -436,7 +436,7 @@ void gravity(const double* q, const double* /*p*/, double* out) {
   out[2] = t4;
 }
 
-// tau = M qdd + C qd + g (Newton-Euler): 92 mul, 66 add, 4 calls.
+// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 92 mul, 66 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -554,7 +554,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
   out[2] = t87;
 }
 
-// kinetic energy T: 50 mul, 24 add, 4 calls.
+// kinetic energy T (links and rotors): 50 mul, 24 add, 4 calls.
 void kinetic_energy(const double* q, const double* qd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -618,6 +618,14 @@ void potential_energy(const double* q, const double* /*p*/, double* out) {
   out[0] = -t9;
 }
 
+// joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
+void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
+
+  out[0] = 0.0;
+  out[1] = 0.0;
+  out[2] = 0.0;
+}
+
 }  // namespace dhgen::generated::puma3
 
 namespace {
@@ -635,6 +643,7 @@ void abi_gravity(const double* q, const double* , const double* , const double* 
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
 
 const char* const param_names[] = {nullptr};
 

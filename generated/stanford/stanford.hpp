@@ -54,9 +54,11 @@ extern "C" {
   X(mass_matrix, Q, DOF, DOF, "M", "M", "joint-space inertia matrix M(q)")                      \
   X(coriolis, QD, DOF, DOF, "C", "C", "Coriolis matrix C(q, qd), Christoffel form")             \
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
-  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
-  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
-  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")
+  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau",                                             \
+    "tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction)")                  \
+  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T (links and rotors)")                  \
+  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                  \
+  X(friction, QD, DOF, 1, "tau_f", "\\tau_f", "joint friction G^2 B qd + |G| Tc(qd)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -178,7 +180,7 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
   return out;
 }
 
-/// tau = M qdd + C qd + g (Newton-Euler). Output: 6 x 1, 6 values.
+/// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 6 x 1, 6 values.
 /// Operations: 208 mul, 165 add, 8 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
@@ -188,7 +190,7 @@ inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, 
   return out;
 }
 
-/// kinetic energy T. Output: 1 x 1, 1 values.
+/// kinetic energy T (links and rotors). Output: 1 x 1, 1 values.
 /// Operations: 120 mul, 66 add, 8 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
@@ -205,6 +207,16 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   Eigen::Matrix<double, 1, 1> out;
   const auto p = to_array(params);
   potential_energy(q.data(), p.data(), out.data());
+  return out;
+}
+
+/// joint friction G^2 B qd + |G| Tc(qd). Output: 6 x 1, 6 values.
+/// Operations: 0 mul, 0 add, 0 calls.
+void friction(const double* q, const double* qd, const double* p, double* out);
+inline Eigen::Matrix<double, 6, 1> friction(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 6, 1> out;
+  const auto p = to_array(params);
+  friction(q.data(), qd.data(), p.data(), out.data());
   return out;
 }
 
