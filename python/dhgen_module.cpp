@@ -402,7 +402,17 @@ PYBIND11_MODULE(dhgen, m) {
                               a.kernels->inverse_dynamics(in[0], in[1], in[2], out);
                             });
           },
-          py::arg("q"), py::arg("qd"), py::arg("qdd"), "Inverse dynamics M qdd + C qd + g, n.")
+          py::arg("q"), py::arg("qd"), py::arg("qdd"),
+          "Inverse dynamics M qdd + C qd + g + tau_f, n.")
+      .def(
+          "tau_f",
+          [](const Arm& a, Array q, Array qd) {
+            return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}}, a.n(), 0,
+                            [&](const double* const* in, double* out) {
+                              a.kernels->friction(in[0], in[1], out);
+                            });
+          },
+          py::arg("q"), py::arg("qd"), "Joint friction of the motors and gears, n.")
       .def(
           "T",
           [](const Arm& a, Array q, Array qd) {

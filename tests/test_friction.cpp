@@ -1,5 +1,5 @@
-// Motors, gears and friction (docs/methods.md §4, Actuation and friction): the loader's fields and
-// checks, the rotor inertia and friction of the generated kernels against hand-computed values
+// Motors, gears and friction (docs/methods.md §4, Actuation and friction): the loader's fields
+// (its checks are in test_model.cpp, RejectedInput.ActuationBounds), the rotor inertia and friction of the generated kernels against hand-computed values
 // and the numeric reference, KDL's joint inertia, and the energy balance with friction (§7).
 #include <gtest/gtest.h>
 
@@ -86,57 +86,6 @@ TEST(Actuation, LoaderReadsTheFields) {
   EXPECT_DOUBLE_EQ(rigid.links[0].Jm, 0);
 }
 
-/// `text` is rejected with "bad.yaml:LINE: field 'FIELD'" and `message` in its text.
-void expect_rejected(const std::string& text, int line, const std::string& field,
-                     const std::string& message) {
-  try {
-    load_model_text(text, "bad.yaml");
-    ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const ModelError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind("bad.yaml:" + std::to_string(line) + ":", 0), 0u) << what;
-    EXPECT_NE(what.find("field '" + field + "'"), std::string::npos) << what;
-    EXPECT_NE(what.find(message), std::string::npos) << what;
-  }
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  return text.replace(text.find(from), from.size(), to);
-}
-
-TEST(Actuation, LoaderRejectsBadValues) {
-  const std::string base = with_coulomb("");
-  // Line numbers of the first link's fields in `base` (the COULOMB line removed).
-  expect_rejected(replaced(base, "G: -10", "G: 0"), 14, "links[1].G", "gear ratio 0");
-  expect_rejected(replaced(base, "Jm: 0.002", "Jm: -0.002"), 13, "links[1].Jm",
-                  "negative motor inertia");
-  expect_rejected(replaced(base, "B: 0.001", "B: -1e-3"), 15, "links[1].B",
-                  "negative viscous friction");
-  expect_rejected(replaced(base, "Tc: [0.2, -0.1]", "Tc: [-0.2, 0.1]"), 16, "links[1].Tc",
-                  "would drive the joint");
-  expect_rejected(replaced(base, "Tc: [0.2, -0.1]", "Tc: [0.2]"), 16, "links[1].Tc",
-                  "expected [Tc+, Tc-]");
-  expect_rejected(replaced(base, "Tc: [0.2, -0.1]", "Tc: [0.2, x]"), 16, "links[1].Tc[2]",
-                  "unknown parameter 'x'");
-  expect_rejected(replaced(base, "joint: revolute\n    a: 0.25\n    alpha: 0\n    d: 0\n",
-                           "joint: fixed\n    a: 0.25\n    alpha: 0\n    d: 0\n"),
-                  13, "links[1].Jm", "a fixed row has no joint to actuate");
-  expect_rejected(with_coulomb("coulomb: tanh\n"), 4, "coulomb", "needs coulomb_velocity");
-  expect_rejected(with_coulomb("coulomb: tanh\ncoulomb_velocity: 0\n"), 5, "coulomb_velocity",
-                  "expected a velocity scale > 0");
-  expect_rejected(with_coulomb("coulomb: smooth\n"), 4, "coulomb", "expected sign or tanh");
-  expect_rejected(with_coulomb("coulomb_velocity: 0.1\n"), 4, "coulomb_velocity",
-                  "coulomb: tanh only");
-}
-
-TEST(Actuation, ParameterChangesAreCheckedToo) {
-  const std::string text = replaced(replaced(with_coulomb(""), "G: -10", "G: ratio"), "links:",
-                                    "parameters:\n  ratio: -10\nlinks:");
-  const Model m = load_model_text(text, "p.yaml");
-  EXPECT_THROW(with_parameters(m, {{"ratio", 0.0}}), ModelError);
-  EXPECT_DOUBLE_EQ(evaluate_model(with_parameters(m, {{"ratio", 20.0}})).links[0].G, 20);
-}
-
 TEST(Actuation, RotorInertiaAndFrictionMatchHandValues) {
   const Model model = actuated();
   const auto generated = make_kernels(model, "generated");
@@ -175,7 +124,7 @@ TEST(Actuation, SmoothCoulombBlendsTheLevels) {
   const Eigen::Vector2d tiny(1e-9, -1e-9);
   EXPECT_LT(generated->tau_f(q, tiny).cwiseAbs().maxCoeff(), 1e-6);
   // Far from rest (|qd| = 100 v) the sign's values.
-  for (const Eigen::Vector2d qd : {Eigen::Vector2d(1, -1), Eigen::Vector2d(-1, 1)})
+  for (const Eigen::Vector2d& qd : {Eigen::Vector2d(1, -1), Eigen::Vector2d(-1, 1)})
     EXPECT_MATRIX_NEAR(generated->tau_f(q, qd), hand_friction(qd), 1e-12);
   // At qd = v: s = tanh(1), Tc = Tc_d s + Tc_o s^2 with Tc_d = 0.15, Tc_o = 0.05 (joint 1).
   const double s = std::tanh(1.0);

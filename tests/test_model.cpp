@@ -372,6 +372,34 @@ TEST(RejectedInput, MalformedExpressions) {
   expect_rejected(with_link_value("a", "''"), 8, "links[1].a", "malformed expression ''");
 }
 
+TEST(RejectedInput, ActuationBounds) {
+  // Motors and gears (docs/methods.md §4): G != 0, Jm >= 0, B >= 0, Tc+ >= 0 >= Tc-.
+  const Model m = load_model_text(base + "    Jm: 2e-4\n    G: -62.6\n    B: 1e-3\n    Tc: [0.4, -0.4]\n",
+                                  "bad.yaml");
+  EXPECT_DOUBLE_EQ(evaluate_model(m).links[0].G, -62.6);
+  expect_rejected(base + "    G: 0\n", 12, "links[1].G", "gear ratio 0");
+  expect_rejected(base + "    G: g\nparameters: {g: 0}\n", 12, "links[1].G", "gear ratio 0");
+  expect_rejected(base + "    Jm: -1e-4\n", 12, "links[1].Jm", "negative motor inertia");
+  expect_rejected(base + "    B: -1e-3\n", 12, "links[1].B", "negative viscous friction");
+  expect_rejected(base + "    Tc: [-0.2, 0.1]\n", 12, "links[1].Tc", "would drive the joint");
+  expect_rejected(base + "    Tc: [0.2, 0.1]\n", 12, "links[1].Tc", "would drive the joint");
+  expect_rejected(base + "    Tc: [0.2]\n", 12, "links[1].Tc", "expected [Tc+, Tc-]");
+  expect_rejected(base + "    Tc: [0.2, x]\n", 12, "links[1].Tc[2]", "unknown parameter 'x'");
+  expect_rejected(with_link_value("joint", "fixed") + "    Jm: 1e-4\n", 12, "links[1].Jm",
+                  "a fixed row has no joint to actuate");
+  expect_rejected(base + "coulomb: tanh\n", 12, "coulomb", "needs coulomb_velocity");
+  expect_rejected(base + "coulomb: tanh\ncoulomb_velocity: 0\n", 13, "coulomb_velocity",
+                  "expected a velocity scale > 0");
+  expect_rejected(base + "coulomb: tanh\ncoulomb_velocity: v\nparameters: {v: 1}\n", 13,
+                  "coulomb_velocity", "parameters cannot be used here");
+  expect_rejected(base + "coulomb: smooth\n", 12, "coulomb", "expected sign or tanh");
+  expect_rejected(base + "coulomb_velocity: 0.1\n", 12, "coulomb_velocity", "coulomb: tanh only");
+  // --param values are checked as the file's are.
+  const Model p = load_model_text(base + "    G: g\nparameters: {g: -10}\n", "p.yaml");
+  EXPECT_THROW(with_parameters(p, {{"g", 0.0}}), ModelError);
+  EXPECT_DOUBLE_EQ(evaluate_model(with_parameters(p, {{"g", 20.0}})).links[0].G, 20);
+}
+
 TEST(RejectedInput, ParametersAndLimitsAreConstants) {
   expect_rejected(base + "parameters: {l1: [1]}\n", 12, "parameters.l1", "expected a number");
   expect_rejected(base + "parameters: {l1: 1, l2: l1}\n", 12, "parameters.l2",
