@@ -6,8 +6,8 @@
 #include <dlfcn.h>
 
 #include <algorithm>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -30,7 +30,8 @@ double ns_per_call(dhgen_kernel_fn f, const std::vector<std::vector<double>>& st
     const double start = cpu_seconds();
     double seconds = 0;
     while (seconds < 0.02) {
-      for (const auto& s : states) f(s.data(), s.data() + dof, s.data() + 2 * dof, nullptr, out.data());
+      for (const auto& s : states)
+        f(s.data(), s.data() + dof, s.data() + 2 * dof, nullptr, out.data());
       calls += static_cast<long>(states.size());
       seconds = cpu_seconds() - start;
     }
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
     for (double& x : s) x = uniform(rng);
   std::printf("{");
   const char* separator = "";
-#define DHGEN_TIME(name, ...)                                                       \
+#define DHGEN_TIME(name, ...)                                                                    \
   std::printf("%s\"%s\": %.6g", separator, #name, ns_per_call(table->name, states, table->dof)); \
   separator = ", ";
   DHGEN_KERNELS(DHGEN_TIME)

@@ -102,7 +102,8 @@ mu::data parts(const KernelProgram& k, const Chain& chain, const Signature& s,
       if (s.definition.find("const double* " + std::string(input) + ",") == std::string::npos)
         continue;
       const bool used = uses_any(part.symbols, *symbols);
-      definition += "const double* " + (used ? std::string(input) : "/*" + std::string(input) + "*/") + ", ";
+      definition +=
+          "const double* " + (used ? std::string(input) : "/*" + std::string(input) + "*/") + ", ";
       call += std::string(input) + ", ";
     }
     const bool last = i + 1 == printed.parts.size();  // the one that writes the outputs

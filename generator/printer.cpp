@@ -252,8 +252,8 @@ std::string output_line(Printer& printer, const Program& program, std::size_t i,
                         const std::string& matrix_name) {
   const std::size_t size = program.outputs.size();
   const bool matrix = rows > 1 && size > static_cast<std::size_t>(rows);
-  const std::string entry = matrix ? "  // " + matrix_name + "(" + std::to_string(i % rows) +
-                                         ", " + std::to_string(i / rows) + ")"
+  const std::string entry = matrix ? "  // " + matrix_name + "(" + std::to_string(i % rows) + ", " +
+                                         std::to_string(i / rows) + ")"
                                    : "";
   return "out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) + ";" + entry;
 }
@@ -352,7 +352,8 @@ void print_parts(const Program& program, NameMap& names, std::size_t size, int r
         for (std::size_t k = 0; k < e.nops(); ++k) note_reads(e.op(k), part, into);
       };
   out.parts.resize(count);
-  for (std::size_t i = 0; i < n; ++i) note_reads(program.temps[i].value, i / size, out.parts[i / size]);
+  for (std::size_t i = 0; i < n; ++i)
+    note_reads(program.temps[i].value, i / size, out.parts[i / size]);
   for (const ex& o : program.outputs) note_reads(o, count - 1, out.parts.back());
 
   std::vector<std::vector<std::size_t>> released(count + 1);  // slots part k - 1 reads last
@@ -363,8 +364,7 @@ void print_parts(const Program& program, NameMap& names, std::size_t size, int r
     const std::size_t end = std::min(n, (part + 1) * size);
     for (std::size_t i = part * size; i < end; ++i) {
       const std::string name = "t" + std::to_string(i);
-      lines.push_back("const double " + name + " = " + printer.print(program.temps[i].value) +
-                      ";");
+      lines.push_back("const double " + name + " = " + printer.print(program.temps[i].value) + ";");
       names[program.temps[i].name] = name;
     }
     // Temporaries that later parts read move to v once this part has formed them, into the

@@ -99,7 +99,6 @@ TEST(PrintKernel, SinesAndCosinesOnceEachInAFixedOrder) {
   EXPECT_EQ(k.ops.add, 2);  // q[0] + q[1] and a*c12 + s1
 }
 
-
 TEST(PrintKernel, ALongProgramIsSplitIntoPartsSharingSlots) {
   // Five temporaries in parts of two: t0 and t1 are last read by part 2, t2 by the outputs
   // (part 3), t3 by part 3, t4 is part 3's own. A part stores what later parts read after
@@ -122,14 +121,12 @@ TEST(PrintKernel, ALongProgramIsSplitIntoPartsSharingSlots) {
   EXPECT_EQ(k.lines, preamble);
   EXPECT_EQ(k.shared, 3u);
   ASSERT_EQ(k.parts.size(), 3u);
-  const std::vector<std::string> part1 = {"const double t0 = a*v[0] + b;",
-                                          "const double t1 = 2.0*t0 + c;", "v[1] = t0;",
-                                          "v[2] = t1;"};
-  const std::vector<std::string> part2 = {"const double t2 = a + v[1]*x;",
-                                          "const double t3 = b*v[2] + c;", "v[2] = t2;",
-                                          "v[1] = t3;"};
-  const std::vector<std::string> part3 = {"const double t4 = v[1]*v[1] + a;",
-                                          "out[0] = t4 + v[2];", "out[1] = x;"};
+  const std::vector<std::string> part1 = {
+      "const double t0 = a*v[0] + b;", "const double t1 = 2.0*t0 + c;", "v[1] = t0;", "v[2] = t1;"};
+  const std::vector<std::string> part2 = {
+      "const double t2 = a + v[1]*x;", "const double t3 = b*v[2] + c;", "v[2] = t2;", "v[1] = t3;"};
+  const std::vector<std::string> part3 = {"const double t4 = v[1]*v[1] + a;", "out[0] = t4 + v[2];",
+                                          "out[1] = x;"};
   EXPECT_EQ(k.parts[0].lines, part1);
   EXPECT_EQ(k.parts[1].lines, part2);
   EXPECT_EQ(k.parts[2].lines, part3);
