@@ -50,16 +50,19 @@ int run_compare(const std::string& robot, const std::vector<std::string>& params
       "{}: {} random states; errors relative to the generated kernels, "
       "time per call as the median of 5 rounds\n\n",
       c.robot, c.samples);
-  std::string header = fmt::format("{:<20}", "kernel");
+  std::string header = fmt::format("{:<28}", "kernel");
   for (std::size_t b = 1; b < c.backends.size(); ++b)
     header += fmt::format(" {:>12}", c.backends[b] + " err");
   for (const std::string& b : c.backends) header += fmt::format(" {:>10}", b + " ns");
   std::cout << header << "\n";
   for (const KernelComparison& k : c.kernels) {
-    std::string line = fmt::format("{:<20}", k.kernel);
+    std::string line = fmt::format("{:<28}", k.kernel);
+    // A backend without the kernel (KDL: no derivatives of the dynamics) shows n/a.
     for (std::size_t b = 1; b < c.backends.size(); ++b)
-      line += fmt::format(" {:>12.1e}", k.error.at(c.backends[b]));
-    for (const std::string& b : c.backends) line += fmt::format(" {:>10.0f}", k.ns.at(b));
+      line += k.error.count(c.backends[b]) ? fmt::format(" {:>12.1e}", k.error.at(c.backends[b]))
+                                           : fmt::format(" {:>12}", "n/a");
+    for (const std::string& b : c.backends)
+      line += k.ns.count(b) ? fmt::format(" {:>10.0f}", k.ns.at(b)) : fmt::format(" {:>10}", "n/a");
     std::cout << line << "\n";
   }
   std::cout << fmt::format(

@@ -1,5 +1,6 @@
-// dhgen eval ROBOT --q ... [--qd ...] [--qdd ...] [--param name=value] [--only M,g] [--frames]
-// [--backend ...] [--json]: every kernel (or the chosen ones) at one state, with units.
+// dhgen eval ROBOT --q ... [--qd ...] [--qdd ...] [--tau ...] [--param name=value] [--only M,g]
+// [--frames] [--backend ...] [--json]: every kernel (or the chosen ones) at one state, with
+// units; with --tau also the forward dynamics qdd(q, qd, tau).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -39,8 +40,9 @@ std::string unit(const Model& model, const std::string& revolute, const std::str
 
 /// Keys of the quantities in output order; "frames" only when asked for.
 const std::vector<std::string>& quantity_keys() {
-  static const std::vector<std::string> keys = {"q", "qd", "qdd", "fk",  "R", "J", "Jgeo",  "Jdot",
-                                                "M", "C",  "g",   "tau", "T", "V", "frames"};
+  static const std::vector<std::string> keys = {
+      "q", "qd", "qdd", "fk", "R", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "T", "V",
+      "forward_dynamics", "frames"};
   return keys;
 }
 
@@ -78,7 +80,8 @@ json frames_json(const Kernels& kernels, const Eigen::VectorXd& q) {
 }
 
 std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eigen::VectorXd& q,
-                                 const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd) {
+                                 const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                                 const Eigen::VectorXd* tau) {
   const auto u = [&](const std::string& revolute, const std::string& prismatic) {
     return unit(model, revolute, prismatic);
   };
@@ -87,7 +90,8 @@ std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eig
   const std::string mass_unit = mass == "kg m^2" || mass == "kg"
                                     ? mass
                                     : mass + "; kg m between a revolute and a prismatic joint";
-  return {{"q", "q (" + u("rad", "m") + ")", q.transpose()},
+  std::vector<Quantity> out = {
+          {"q", "q (" + u("rad", "m") + ")", q.transpose()},
           {"qd", "qd (" + u("rad/s", "m/s") + ")", qd.transpose()},
           {"qdd", "qdd (" + u("rad/s^2", "m/s^2") + ")", qdd.transpose()},
           {"fk", "fk: end point (m)", k.position(q).transpose()},
@@ -105,6 +109,12 @@ std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eig
           {"tau", "tau = M qdd + C qd + g (" + u("N m", "N") + ")", k.tau(q, qd, qdd).transpose()},
           {"T", "T: kinetic energy (J)", scalar(k.T(q, qd)), Quantity::scalar},
           {"V", "V: potential energy (J)", scalar(k.V(q)), Quantity::scalar}};
+  if (tau)
+    out.push_back({"forward_dynamics",
+                   "forward_dynamics: qdd = M^-1 (tau - C qd - g) at --tau (" +
+                       u("rad/s^2", "m/s^2") + ")",
+                   k.acceleration(q, qd, *tau).transpose()});
+  return out;
 }
 
 void print_frames(const Model& model, const json& frames) {
@@ -120,14 +130,19 @@ void print_frames(const Model& model, const json& frames) {
 }
 
 struct Options {
-  std::string robot, q, qd, qdd, only, backend = "generated";
+  std::string robot, q, qd, qdd, tau, only, backend = "generated";
   std::vector<std::string> params;
   bool json = false, frames = false;
 };
 
 int run_eval(const Options& o) {
   const Model model = load(o.robot, o.params);
-  const std::vector<std::string> keys = chosen_keys(o.only, o.frames);
+  std::vector<std::string> keys = chosen_keys(o.only, o.frames);
+  const auto fd = std::find(keys.begin(), keys.end(), "forward_dynamics");
+  if (o.tau.empty() && fd != keys.end()) {
+    if (!o.only.empty()) throw std::runtime_error("--only forward_dynamics: needs --tau");
+    keys.erase(fd);
+  }
   const auto kernels = make_kernels(model, o.backend);
   const int n = kernels->dof();
   const Eigen::VectorXd q = parse_vector(o.q, n, "--q");
@@ -147,7 +162,9 @@ int run_eval(const Options& o) {
           "); the model means different things in exact "
           "and in double-precision arithmetic");
   }
-  const std::vector<Quantity> all = quantities(model, *kernels, q, qd, qdd);
+  const Eigen::VectorXd tau = o.tau.empty() ? Eigen::VectorXd() : parse_vector(o.tau, n, "--tau");
+  const std::vector<Quantity> all =
+      quantities(model, *kernels, q, qd, qdd, o.tau.empty() ? nullptr : &tau);
   const auto chosen = [&](const std::string& key) {
     return std::find(keys.begin(), keys.end(), key) != keys.end();
   };
@@ -191,10 +208,12 @@ Action add_eval(CLI::App& app) {
   cmd->add_option("--q", o->q, "joint positions, comma-separated (rad or m)")->required();
   cmd->add_option("--qd", o->qd, "joint rates (default 0)");
   cmd->add_option("--qdd", o->qdd, "joint accelerations (default 0)");
+  cmd->add_option("--tau", o->tau,
+                  "joint torques (N m or N): also print the forward dynamics qdd(q, qd, tau)");
   add_param_option(*cmd, o->params);
   cmd->add_option("--only", o->only,
                   "print only these, comma-separated: q, qd, qdd, fk, R, J, Jgeo, Jdot, M, C, g, "
-                  "tau, T, V, frames");
+                  "tau, T, V, forward_dynamics (with --tau), frames");
   cmd->add_flag("--frames", o->frames,
                 "also print every DH frame (origin and rotation in the base frame)");
   cmd->add_option("--backend", o->backend, "generated, numeric or kdl")

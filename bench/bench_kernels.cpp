@@ -1,5 +1,7 @@
 // Kernels side by side in one run: generated vs numeric reference vs KDL, for FK, J, J̇, M, C,
-// g and τ on every bundled arm (states drawn in set-up). Run:
+// g, τ, forward dynamics q̈(q, q̇, τ) ("qdd"; the numeric reference's is its M solve: CRBA,
+// Newton–Euler and Eigen's LDLᵀ), M⁻¹ and [∂τ/∂q, ∂τ/∂q̇] ("dtau", not in KDL) on every
+// bundled arm (states drawn in set-up). Run:
 //   ./build/bench_kernels --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 // and compare medians (the machine is shared and noisy); tools/benchmarks.py runs it and
 // writes docs/benchmarks.md with the ratios.
@@ -43,14 +45,14 @@ const dhgen::Kernels& kernels(const std::string& robot, const std::string& backe
   return *k;
 }
 
-enum class Quantity { fk, J, Jdot, M, C, g, tau };
+enum class Quantity { fk, J, Jdot, M, C, g, tau, qdd, Minv, dtau };
 
 void run(benchmark::State& state, const std::string& robot, const std::string& backend,
          Quantity what) {
   const dhgen::Kernels& k = kernels(robot, backend);
   const int n = k.dof();
   const States s = random_states(n, 64);
-  std::vector<double> out(static_cast<std::size_t>(std::max({n * n, 6 * n, 12})));
+  std::vector<double> out(static_cast<std::size_t>(std::max({2 * n * n, 6 * n, 12})));
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t j = i++ & 63;
@@ -64,6 +66,14 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
         break;
       case Quantity::C: k.coriolis(s.q[j].data(), s.qd[j].data(), out.data()); break;
       case Quantity::J: k.jacobian_geometric(s.q[j].data(), out.data()); break;
+      case Quantity::qdd:  // the random qdd stands for tau
+        k.forward_dynamics(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data());
+        break;
+      case Quantity::Minv: k.mass_matrix_inverse(s.q[j].data(), out.data()); break;
+      case Quantity::dtau:
+        k.inverse_dynamics_derivatives(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(),
+                                       out.data());
+        break;
     }
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
@@ -73,10 +83,12 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
 void register_all() {
   const std::pair<const char*, Quantity> quantities[] = {
       {"fk", Quantity::fk}, {"Jgeo", Quantity::J}, {"Jdot", Quantity::Jdot}, {"M", Quantity::M},
-      {"C", Quantity::C},   {"g", Quantity::g},    {"tau", Quantity::tau}};
+      {"C", Quantity::C},   {"g", Quantity::g},    {"tau", Quantity::tau},
+      {"qdd", Quantity::qdd}, {"Minv", Quantity::Minv}, {"dtau", Quantity::dtau}};
   for (const char* robot : {"planar2r", "puma3", "puma560", "stanford", "panda"})
     for (const auto& [name, what] : quantities)
       for (const char* backend : {"generated", "numeric", "kdl"}) {
+        if (what == Quantity::dtau && std::string(backend) == "kdl") continue;  // KDL has none
         const std::string label = std::string(robot) + "/" + name + "/" + backend;
         benchmark::RegisterBenchmark(
             label.c_str(), [robot = std::string(robot), backend = std::string(backend),

@@ -4,6 +4,7 @@
 //   composite_rigid_body.cpp  mass matrix (composite-rigid-body algorithm)
 //   christoffel.cpp           Coriolis matrix from the derivatives of M
 //   energy.cpp                kinetic and potential energy, gravity torque
+//   forward_dynamics.cpp      M = L^T D L (Featherstone's LTL), forward dynamics, M^-1
 // Every algorithm takes a Derivation: the chain (chain.hpp) and the algebra through whose
 // policy (policy.hpp) every formed quantity goes. With the CSE policy of the generated code
 // each non-trivial vector component becomes a temporary as soon as it is formed, which keeps
@@ -96,5 +97,22 @@ GiNaC::ex kinetic_energy(Derivation& d);
 GiNaC::ex potential_energy(Derivation& d, const Poses& poses);
 /// Gravity torque g = dV/dq (n), from composite first moments.
 std::vector<GiNaC::ex> gravity_torque(Derivation& d);
+
+// ---- forward_dynamics.cpp ---------------------------------------------------------------
+
+/// M = L^T D L (Featherstone, RBDA 6.5, the LTL factorisation for a chain): L unit lower
+/// triangular (column-major n x n, its strict lower part; zeros that M's structure keeps
+/// zero cost nothing), D's reciprocals as pivot_inverse (program.hpp), so that a singular M
+/// is flagged by the generated code.
+struct LtlFactors {
+  std::vector<GiNaC::ex> L;             // L(i, j) = L[j n + i], i > j
+  std::vector<GiNaC::ex> inverse_pivot;  // 1 / D_k
+};
+LtlFactors ltl_factorise(Derivation& d, const std::vector<GiNaC::ex>& M);
+/// qdd = M^-1 (tau - C qd - g) from the LTL factors of the closed-form M, with tau the
+/// kernel's third input (the qdd symbols).
+std::vector<GiNaC::ex> forward_dynamics(Derivation& d);
+/// M^-1 = L^-1 D^-1 L^-T, column-major n x n.
+std::vector<GiNaC::ex> mass_matrix_inverse(Derivation& d);
 
 }  // namespace dhgen

@@ -67,6 +67,22 @@ std::vector<ex> outputs_potential_energy(Derivation& d) {
   return {potential_energy(d, joint_poses(d))};
 }
 
+std::vector<ex> outputs_forward_dynamics(Derivation& d) { return forward_dynamics(d); }
+std::vector<ex> outputs_mass_matrix_inverse(Derivation& d) { return mass_matrix_inverse(d); }
+
+/// [dtau/dq, dtau/dqd] by forward differentiation of the Newton-Euler program, one input
+/// direction at a time (docs/methods.md §4).
+std::vector<ex> outputs_inverse_dynamics_derivatives(Derivation& d) {
+  const Program tau = d.alg.policy().program(outputs_inverse_dynamics(d));
+  std::vector<ex> all;
+  for (const auto* inputs : {&d.in().q, &d.in().qd})
+    for (const GiNaC::symbol& x : *inputs) {
+      const std::vector<ex> column = differentiate(tau, {{x, 1}}, d.alg.policy());
+      all.insert(all.end(), column.begin(), column.end());
+    }
+  return all;
+}
+
 /// A row of the kernel table and the function that derives its outputs.
 struct Recipe {
   const char* name;
@@ -80,7 +96,7 @@ struct Recipe {
 
 // The kernel table's codes (kernel_abi.h) in this file's terms.
 constexpr int Q = 1, QD = 2, QDD = 3;
-constexpr int DOF = -1, TASK = -2, FRAMES = -3;
+constexpr int DOF = -1, TASK = -2, FRAMES = -3, DOF2 = -4;
 
 /// Every kernel of the table, in its order; a kernel without an outputs_<name> above fails
 /// to compile.
@@ -97,6 +113,7 @@ int dimension(int code, const Chain& chain) {
     case DOF: return static_cast<int>(chain.bodies.size());
     case TASK: return static_cast<int>(chain.task.size());
     case FRAMES: return static_cast<int>(chain.frames.size());
+    case DOF2: return 2 * static_cast<int>(chain.bodies.size());
     default: return code;
   }
 }

@@ -107,6 +107,7 @@ std::string angle_suffix(const ex& angle, const std::vector<GiNaC::symbol>& join
 }  // namespace
 
 Printer::Text Printer::node(const ex& e) {
+  if (is_pivot_inverse(e)) return print_pivot_inverse(e);
   if (is_constant(e)) {
     const std::string text = number(e);
     return {text, text[0] == '-' ? sum : atom};
@@ -232,6 +233,12 @@ Printer::Text Printer::print_power(const ex& e) {
 Printer::Text Printer::print_call(const ex& e) {
   const bool sine = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
   return {std::string(sine ? "\\sin" : "\\cos") + "(" + print(e.op(0)) + ")", atom};
+}
+
+Printer::Text Printer::print_pivot_inverse(const ex& e) {
+  ops_.mul += 2;  // the division and the tolerance's product
+  if (syntax_ == Syntax::latex) return {"\\frac{1}{" + print(e.op(0)) + "}", atom};
+  return {"pivot_inverse(" + print(e.op(0)) + ", " + print(e.op(1)) + ")", atom};
 }
 
 std::string Printer::factor(const ex& e) {

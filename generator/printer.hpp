@@ -56,6 +56,7 @@ class Printer {
   Text print_mul(const GiNaC::ex& e);
   Text print_power(const GiNaC::ex& e);
   Text print_call(const GiNaC::ex& e);
+  Text print_pivot_inverse(const GiNaC::ex& e);
   std::string number(const GiNaC::ex& value) const;
   std::string factor(const GiNaC::ex& e);  // parenthesised unless an atom
 

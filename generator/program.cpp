@@ -23,7 +23,17 @@ bool is_trig(const ex& e) {
          GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
 }
 
+ex pivot_inverse_eval(const ex& d, const ex& m) {
+  if (GiNaC::is_a<GiNaC::numeric>(d) && GiNaC::ex_to<GiNaC::numeric>(d).is_positive())
+    return 1 / d;
+  return pivot_inverse(d, m).hold();
+}
+
 }  // namespace
+
+REGISTER_FUNCTION(pivot_inverse, eval_func(pivot_inverse_eval))
+
+bool is_pivot_inverse(const ex& e) { return GiNaC::is_the_function<pivot_inverse_SERIAL>(e); }
 
 SymbolSet symbols_of(const ex& e) {
   SymbolSet out;

@@ -42,6 +42,12 @@ class Recorder {
   std::map<GiNaC::ex, GiNaC::ex, GiNaC::ex_is_less> memo_;
 };
 
+/// pivot_inverse(d, m): 1/d for a pivot d of a factorisation of M whose diagonal entry was m.
+/// It stays a call unless d is a positive number; the generated code's pivot_inverse returns
+/// NaN when d is not above 1e-12 m, which flags a singular M (docs/methods.md §4).
+DECLARE_FUNCTION_2P(pivot_inverse)
+bool is_pivot_inverse(const GiNaC::ex& e);
+
 /// True for numbers, symbols, -symbol and sin/cos calls: values that cost nothing to reuse.
 bool is_trivial(const GiNaC::ex& e);
 

@@ -105,11 +105,12 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
     };
     calls.push_back({kernel_table()[k].name, {kernel_table()[k].size(n, m, L), call}});
   }
-  for (const auto& [name, sized] : calls) {
-    const auto& [size, call] = sized;
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    const auto& [size, call] = calls[k].second;
     KernelComparison kc;
-    kc.kernel = name;
+    kc.kernel = calls[k].first;
     for (const std::string& b : out.backends) {
+      if (!backends[b]->provides(k)) continue;  // KDL: no derivatives of the dynamics
       double worst = 0;
       Eigen::VectorXd mine(size), theirs(size);
       for (int i = 0; i < samples; ++i) {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mass_matrix_solve.hpp"
+
 namespace dhgen {
 
 namespace {
@@ -113,6 +115,7 @@ KdlKernels::KdlKernels(const NumericModel& model)
       jac_dot_solver_(chain_),
       dyn_param_(chain_, gravity_),
       id_solver_(chain_, gravity_),
+      fd_solver_(chain_, gravity_),
       state_(dof_),
       qdd_(dof_),
       torque_(dof_),
@@ -120,6 +123,7 @@ KdlKernels::KdlKernels(const NumericModel& model)
       velocity_(dof_),
       jac_(dof_),
       mass_(dof_),
+      identity_(Eigen::MatrixXd::Identity(dof_, dof_)),
       frames_(chain_.getNrOfSegments()),
       frame_vels_(chain_.getNrOfSegments()),
       no_external_wrenches_(chain_.getNrOfSegments(), KDL::Wrench::Zero()) {
@@ -245,6 +249,34 @@ void KdlKernels::potential_energy(const double* q, double* out) const {
     v -= inertia.getMass() * KDL::dot(gravity_, frames_[i] * inertia.getCOG());
   }
   *out = v;
+}
+
+void KdlKernels::forward_dynamics(const double* q, const double* qd, const double* tau,
+                                  double* out) const {
+  set_q(q);
+  set_qd(qd);
+  torque_.data = Eigen::Map<const Eigen::VectorXd>(tau, dof_);
+  const int status =
+      fd_solver_.CartToJnt(state_.q, state_.qdot, torque_, no_external_wrenches_, qdd_);
+  Eigen::Map<Eigen::VectorXd> result(out, dof_);
+  result = qdd_.data;
+  // KDL's LDL^T divides by a zero pivot without saying so: a singular M is flagged here.
+  if (status != 0 || !result.allFinite()) result.setConstant(std::nan(""));
+}
+
+void KdlKernels::mass_matrix_inverse(const double* q, double* out) const {
+  set_q(q);
+  check(dyn_param_.JntToMass(state_.q, mass_), "ChainDynParam::JntToMass");
+  solve_mass_matrix(mass_.data.data(), dof_, identity_.data(), dof_, out);
+}
+
+void KdlKernels::inverse_dynamics_derivatives(const double*, const double*, const double*,
+                                              double*) const {
+  throw std::logic_error("inverse_dynamics_derivatives: not available in KDL");
+}
+
+bool KdlKernels::provides(std::size_t index) const {
+  return kernel_names().at(index) != "inverse_dynamics_derivatives";
 }
 
 }  // namespace dhgen

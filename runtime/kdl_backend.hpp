@@ -23,6 +23,7 @@
 
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
+#include <kdl/chainfdsolver_recursive_newton_euler.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainfksolvervel_recursive.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
@@ -79,6 +80,16 @@ class KdlKernels : public Kernels {
   /// ChainFkSolverVel_recursive and the segment inertias.
   void kinetic_energy(const double* q, const double* qd, double* out) const override;
   void potential_energy(const double* q, double* out) const override;
+  /// ChainFdSolver_RNE (KDL's M from ChainDynParam, its bias from ChainIdSolver_RNE, its
+  /// own LDL^T); NaN entries where M is singular, as kernels.hpp documents.
+  void forward_dynamics(const double* q, const double* qd, const double* tau,
+                        double* out) const override;
+  /// KDL's M (ChainDynParam::JntToMass) inverted by solve_mass_matrix: KDL has no M^-1.
+  void mass_matrix_inverse(const double* q, double* out) const override;
+  /// Not available: KDL has no derivatives of the dynamics (throws std::logic_error).
+  void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd,
+                                    double* out) const override;
+  bool provides(std::size_t index) const override;
 
   /// C(q, qd) qd as KDL computes it (ChainDynParam::JntToCoriolis), n. One RNE pass.
   void coriolis_vector(const double* q, const double* qd, double* out) const;
@@ -99,12 +110,14 @@ class KdlKernels : public Kernels {
   mutable KDL::ChainJntToJacDotSolver jac_dot_solver_;
   mutable KDL::ChainDynParam dyn_param_;
   mutable KDL::ChainIdSolver_RNE id_solver_;
+  mutable KDL::ChainFdSolver_RNE fd_solver_;
 
   // Work data sized once, so the kernels do not allocate.
   mutable KDL::JntArrayVel state_;  // q and qd
   mutable KDL::JntArray qdd_, torque_, torque_minus_, velocity_;
   mutable KDL::Jacobian jac_;
   mutable KDL::JntSpaceInertiaMatrix mass_;
+  const Eigen::MatrixXd identity_;  // n x n, the right-hand side of M^-1
   mutable std::vector<KDL::Frame> frames_;
   mutable std::vector<KDL::FrameVel> frame_vels_;
   const KDL::Wrenches no_external_wrenches_;

@@ -24,8 +24,8 @@ extern "C" {
  * kernel is added here (and derived there) and a kernel missing anywhere fails the build
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
- *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows) or FRAMES
- *               (DH rows)
+ *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
+ *               (DH rows) or DOF2 (2 DOF)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -40,7 +40,12 @@ extern "C" {
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
   X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
   X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
-  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")
+  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                  \
+  X(forward_dynamics, QDD, DOF, 1, "qdd", "\\ddot q",                                           \
+    "qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument")                              \
+  X(mass_matrix_inverse, Q, DOF, DOF, "Minv", "M^{-1}", "inverse mass matrix M(q)^-1")          \
+  X(inverse_dynamics_derivatives, QDD, DOF, DOF2, "dtau", "\\partial \\tau",                    \
+    "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);

@@ -17,6 +17,13 @@ void check_size(const char* wrapper, const char* argument, const Eigen::VectorXd
                                 std::to_string(expected));
 }
 
+/// The singular-M flag of forward_dynamics and mass_matrix_inverse (NaN entries) as an error.
+void check_regular(const char* wrapper, const Eigen::MatrixXd& out) {
+  if (!out.allFinite())
+    throw std::domain_error(std::string(wrapper) +
+                            ": the mass matrix is singular at this q (a joint moves no mass)");
+}
+
 }  // namespace
 
 const std::vector<KernelInfo>& kernel_table() {
@@ -39,7 +46,11 @@ const std::vector<std::string>& kernel_names() {
 
 int KernelInfo::size(int n, int m, int L) const {
   const auto dim = [&](int d) {
-    return d == kernel_dim::DOF ? n : d == kernel_dim::TASK ? m : d == kernel_dim::FRAMES ? L : d;
+    return d == kernel_dim::DOF      ? n
+           : d == kernel_dim::TASK   ? m
+           : d == kernel_dim::FRAMES ? L
+           : d == kernel_dim::DOF2   ? 2 * n
+                                     : d;
   };
   return dim(rows) * dim(cols);
 }
@@ -139,6 +150,35 @@ double Kernels::V(const Eigen::VectorXd& q) const {
   check_size("V", "q", q, dof());
   double out = 0.0;
   potential_energy(q.data(), &out);
+  return out;
+}
+
+Eigen::VectorXd Kernels::acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                      const Eigen::VectorXd& torque) const {
+  check_size("acceleration", "q", q, dof());
+  check_size("acceleration", "qd", qd, dof());
+  check_size("acceleration", "tau", torque, dof());
+  Eigen::VectorXd out(dof());
+  forward_dynamics(q.data(), qd.data(), torque.data(), out.data());
+  check_regular("acceleration", out);
+  return out;
+}
+
+Eigen::MatrixXd Kernels::M_inverse(const Eigen::VectorXd& q) const {
+  check_size("M_inverse", "q", q, dof());
+  Eigen::MatrixXd out(dof(), dof());
+  mass_matrix_inverse(q.data(), out.data());
+  check_regular("M_inverse", out);
+  return out;
+}
+
+Eigen::MatrixXd Kernels::tau_derivatives(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                         const Eigen::VectorXd& qdd) const {
+  check_size("tau_derivatives", "q", q, dof());
+  check_size("tau_derivatives", "qd", qd, dof());
+  check_size("tau_derivatives", "qdd", qdd, dof());
+  Eigen::MatrixXd out(dof(), 2 * dof());
+  inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), out.data());
   return out;
 }
 

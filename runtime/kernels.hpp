@@ -35,7 +35,7 @@ struct KernelInfo {
 };
 /// Codes of KernelInfo::rows and cols that stand for the arm's sizes.
 namespace kernel_dim {
-constexpr int DOF = -1, TASK = -2, FRAMES = -3;
+constexpr int DOF = -1, TASK = -2, FRAMES = -3, DOF2 = -4;  // DOF2: 2 dof
 }
 
 /// Every kernel, in table order.
@@ -72,6 +72,14 @@ class Kernels {
   //  inverse_dynamics(q, qd, qdd, out)  tau = M qdd + C qd + g, n
   //  kinetic_energy(q, qd, out)  T (J), 1
   //  potential_energy(q, out)    V = -sum m_i g^T r_i (J), 1
+  //  forward_dynamics(q, qd, tau, out)  qdd = M^-1 (tau - C qd - g), n; tau (N m or N) comes
+  //                              in the third (qdd) argument. Where M(q) is singular (a chain
+  //                              without mass) every entry it leaves undetermined is NaN: the
+  //                              one case a kernel writes NaN; `acceleration` turns it into an
+  //                              error (docs/methods.md §4)
+  //  mass_matrix_inverse(q, out) M(q)^-1, n x n; NaN where M(q) is singular, as above
+  //  inverse_dynamics_derivatives(q, qd, qdd, out)  n x 2n: columns 0..n-1 dtau/dq (entry
+  //                              (i, j) = dtau_i/dq_j), columns n..2n-1 dtau/dqd; dtau/dqdd = M
 #define DHGEN_PURE_KERNEL(name, inputs, ...) virtual void name(DHGEN_ARGS_##inputs) const = 0;
   DHGEN_KERNELS(DHGEN_PURE_KERNEL)
 #undef DHGEN_PURE_KERNEL
@@ -79,6 +87,9 @@ class Kernels {
   /// Kernel `index` of kernel_table() with its inputs (those it does not take may be null).
   void call(std::size_t index, const double* q, const double* qd, const double* qdd,
             double* out) const;
+  /// Whether this backend computes kernel `index` (KDL has no derivatives of the dynamics);
+  /// one it does not throws std::logic_error when called.
+  virtual bool provides(std::size_t /*index*/) const { return true; }
 
   // Convenience wrappers for analyses (these allocate their results; the kernels do not).
   // Each checks the sizes of its arguments: std::invalid_argument "M: q has 5 entries,
@@ -95,6 +106,14 @@ class Kernels {
                       const Eigen::VectorXd& qdd) const;
   double T(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
   double V(const Eigen::VectorXd& q) const;
+  /// Forward dynamics qdd(q, qd, tau); std::domain_error when M(q) is singular.
+  Eigen::VectorXd acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                               const Eigen::VectorXd& torque) const;
+  /// M(q)^-1; std::domain_error when M(q) is singular.
+  Eigen::MatrixXd M_inverse(const Eigen::VectorXd& q) const;
+  /// [dtau/dq, dtau/dqd], n x 2n.
+  Eigen::MatrixXd tau_derivatives(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                  const Eigen::VectorXd& qdd) const;
 };
 
 }  // namespace dhgen

@@ -7,6 +7,8 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
 
+#include "mass_matrix_solve.hpp"
+
 namespace dhgen {
 namespace {
 
@@ -250,52 +252,69 @@ void composite_rigid_body(const NumericReference& ref, const S* q, MatN<S>& M) {
 }
 
 /// Body velocities v_i = X_i v_{i-1} + S_i qd_i, v_0 = 0 (the forward pass of Table 5.1).
-void body_velocities(const NumericReference& ref, const std::array<Transform<double>, max_rows>& X,
-                     const double* qd, std::array<Motion<double>, max_rows>& v) {
+template <class S>
+void body_velocities(const NumericReference& ref, const std::array<Transform<S>, max_rows>& X,
+                     const S* qd, std::array<Motion<S>, max_rows>& v) {
   const std::vector<Row>& rows = ref.rows();
-  Motion<double> parent{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Motion<S> parent{Vec3<S>::Zero(), Vec3<S>::Zero()};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     v[i] = transform_motion(X[i], parent);
     if (rows[i].joint != JointType::fixed)
-      v[i] = sum(v[i], scaled(joint_axis<double>(rows[i]), qd[rows[i].index]));
+      v[i] = sum(v[i], scaled(joint_axis<S>(rows[i]), qd[rows[i].index]));
     parent = v[i];
   }
 }
 
 /// Recursive Newton–Euler (Featherstone 2008, Table 5.1), gravity as a base acceleration
 /// a_0 = -g: tau = M qdd + C qd + g (docs/methods.md §4).
-void recursive_newton_euler(const NumericReference& ref, const double* q, const double* qd,
-                            const double* qdd, double* tau) {
+template <class S>
+void recursive_newton_euler(const NumericReference& ref, const S* q, const S* qd, const S* qdd,
+                            S* tau) {
   const std::vector<Row>& rows = ref.rows();
   const int L = static_cast<int>(rows.size());
-  std::array<Transform<double>, max_rows> X;
+  std::array<Transform<S>, max_rows> X;
   row_transforms(ref, q, X);
-  std::array<Motion<double>, max_rows> v;
+  std::array<Motion<S>, max_rows> v;
   body_velocities(ref, X, qd, v);
 
-  std::array<Force<double>, max_rows> f;
-  Motion<double> a_parent{Eigen::Vector3d::Zero(), -ref.model().gravity};
+  std::array<Force<S>, max_rows> f;
+  Motion<S> a_parent{Vec3<S>::Zero(), (-ref.model().gravity).cast<S>()};
   for (int i = 0; i < L; ++i) {
-    Motion<double> a = transform_motion(X[i], a_parent);
+    Motion<S> a = transform_motion(X[i], a_parent);
     if (rows[i].joint != JointType::fixed) {
-      const Motion<double> s = joint_axis<double>(rows[i]);
+      const Motion<S> s = joint_axis<S>(rows[i]);
       const int j = rows[i].index;
       a = sum(a, sum(scaled(s, qdd[j]), cross_motion(v[i], scaled(s, qd[j]))));
     }
-    const Inertia<double> I = body_inertia<double>(rows[i]);
-    const Force<double> fi = apply_inertia(I, a);
-    const Force<double> gyro = cross_force(v[i], apply_inertia(I, v[i]));
+    const Inertia<S> I = body_inertia<S>(rows[i]);
+    const Force<S> fi = apply_inertia(I, a);
+    const Force<S> gyro = cross_force(v[i], apply_inertia(I, v[i]));
     f[i] = {fi.n + gyro.n, fi.f + gyro.f};
     a_parent = a;
   }
   for (int i = L - 1; i >= 0; --i) {
     if (rows[i].joint != JointType::fixed)
-      tau[rows[i].index] = joint_force(joint_axis<double>(rows[i]), f[i]);
+      tau[rows[i].index] = joint_force(joint_axis<S>(rows[i]), f[i]);
     if (i == 0) break;
-    const Force<double> up = force_to_parent(X[i], f[i]);
+    const Force<S> up = force_to_parent(X[i], f[i]);
     f[i - 1].n += up.n;
     f[i - 1].f += up.f;
   }
+}
+
+/// qdd = M^-1 (tau - C qd - g): M by the composite-rigid-body algorithm, C qd + g by
+/// Newton–Euler at qdd = 0, solved by Eigen's LDL^T (docs/methods.md §4).
+void solve_forward_dynamics(const NumericReference& ref, const double* q, const double* qd,
+                            const double* tau, double* out) {
+  const int n = ref.dof();
+  MatN<double> M;
+  composite_rigid_body(ref, q, M);
+  const std::array<double, max_dof> zero{};
+  std::array<double, max_dof> bias;
+  recursive_newton_euler(ref, q, qd, zero.data(), bias.data());
+  Eigen::Map<const Eigen::VectorXd> torque(tau, n), b(bias.data(), n);
+  const Eigen::VectorXd rhs = torque - b;
+  solve_mass_matrix(M.data(), n, rhs.data(), 1, out);
 }
 
 }  // namespace
@@ -460,6 +479,38 @@ void NumericReference::potential_energy(const double* q, double* out) const {
     V -= link.mass * model_.gravity.dot(r);
   }
   *out = V;
+}
+
+void NumericReference::forward_dynamics(const double* q, const double* qd, const double* tau,
+                                        double* out) const {
+  solve_forward_dynamics(*this, q, qd, tau, out);
+}
+
+void NumericReference::mass_matrix_inverse(const double* q, double* out) const {
+  MatN<double> M;
+  composite_rigid_body(*this, q, M);
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(dof(), dof());
+  solve_mass_matrix(M.data(), dof(), identity.data(), dof(), out);
+}
+
+/// [dtau/dq, dtau/dqd]: Newton–Euler on dual numbers, one seeded input direction per column,
+/// exact to rounding (docs/methods.md §4).
+void NumericReference::inverse_dynamics_derivatives(const double* q, const double* qd,
+                                                    const double* qdd, double* out) const {
+  const int n = dof();
+  std::array<Dual, max_dof> qe, qde, qdde, taue;
+  for (int column = 0; column < 2 * n; ++column) {
+    const auto seeded = [&](const double* x, int offset, int k) {
+      return Dual(x[k], Eigen::Matrix<double, 1, 1>(column == offset + k ? 1.0 : 0.0));
+    };
+    for (int k = 0; k < n; ++k) {
+      qe[k] = seeded(q, 0, k);
+      qde[k] = seeded(qd, n, k);
+      qdde[k] = Dual(qdd[k], Eigen::Matrix<double, 1, 1>(0.0));
+    }
+    recursive_newton_euler(*this, qe.data(), qde.data(), qdde.data(), taue.data());
+    for (int i = 0; i < n; ++i) out[column * n + i] = taue[i].derivatives()[0];
+  }
 }
 
 }  // namespace dhgen

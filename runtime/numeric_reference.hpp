@@ -68,6 +68,11 @@ class NumericReference : public Kernels {
                         double* out) const override;
   void kinetic_energy(const double* q, const double* qd, double* out) const override;
   void potential_energy(const double* q, double* out) const override;
+  void forward_dynamics(const double* q, const double* qd, const double* tau,
+                        double* out) const override;
+  void mass_matrix_inverse(const double* q, double* out) const override;
+  void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd,
+                                    double* out) const override;
 
  private:
   NumericModel model_;
