@@ -41,10 +41,10 @@ int run_generate(const std::string& robot, const std::string& out_dir, bool late
       "wrote {}.hpp, {}.cpp{} in {}{}\n\n", g.robot, g.robot, latex ? ", " + g.robot + ".tex" : "",
       folder,
       out_given ? "" : " (the default without -o: generated/<robot>/ in the current folder)");
-  std::cout << fmt::format("{:<20} {:>7} {:>7} {:>7} {:>7}\n", "kernel", "mul", "add", "flops",
+  std::cout << fmt::format("{:<28} {:>7} {:>7} {:>7} {:>7}\n", "kernel", "mul", "add", "flops",
                            "calls");
   for (const auto& k : g.kernels)
-    std::cout << fmt::format("{:<20} {:>7} {:>7} {:>7} {:>7}\n", k.name, k.ops.mul, k.ops.add,
+    std::cout << fmt::format("{:<28} {:>7} {:>7} {:>7} {:>7}\n", k.name, k.ops.mul, k.ops.add,
                              k.ops.flops(), k.ops.calls);
   return 0;
 }

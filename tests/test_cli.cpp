@@ -444,3 +444,32 @@ TEST(Cli, ARadianTwistBeyondTwoPiIsWarnedAbout) {
 }
 
 }  // namespace
+
+namespace {
+
+// eval --tau: the forward dynamics under "forward_dynamics", and inverse dynamics at the
+// printed qdd gives the torque back; a singular M (m2 = 0) is an error, not NaN.
+TEST(Cli, EvalForwardDynamics) {
+  const nlohmann::json fd =
+      json_of("eval planar2r --q 0.3,1.2 --qd 0.1,-0.2 --tau 1,0.5 --only forward_dynamics --json");
+  ASSERT_TRUE(fd.contains("forward_dynamics")) << fd.dump();
+  const auto qdd = fd["forward_dynamics"].get<std::vector<double>>();
+  ASSERT_EQ(qdd.size(), 2u);
+  char args[256];
+  std::snprintf(args, sizeof args, "eval planar2r --q 0.3,1.2 --qd 0.1,-0.2 --qdd %.17g,%.17g --json",
+                qdd[0], qdd[1]);
+  const nlohmann::json tau = json_of(args);
+  EXPECT_NEAR(tau["tau"][0].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(tau["tau"][1].get<double>(), 0.5, 1e-12);
+  EXPECT_FALSE(tau.contains("forward_dynamics"));  // only with --tau
+
+  const Outcome singular = dhgen("eval planar2r --param m2=0 --q 0.3,1.2 --tau 1,0.5");
+  EXPECT_NE(singular.status, 0);
+  EXPECT_NE(singular.out.find("singular"), std::string::npos) << singular.out;
+  EXPECT_EQ(singular.out.find("nan"), std::string::npos) << singular.out;
+  const Outcome missing = dhgen("eval planar2r --q 0.3,1.2 --only forward_dynamics");
+  EXPECT_NE(missing.status, 0);
+  EXPECT_NE(missing.out.find("--tau"), std::string::npos) << missing.out;
+}
+
+}  // namespace

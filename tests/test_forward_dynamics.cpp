@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 #include "backends.hpp"
@@ -61,7 +62,11 @@ TEST_P(ForwardDynamics, AgreesWithKdl) {
     EXPECT_MATRIX_NEAR(kdl->M_inverse(q), generated->M_inverse(q), 1e-8);
     if (HasFailure()) return;
   }
-  EXPECT_FALSE(kdl->provides(kernel_names().size() - 1));
+  const auto& names = kernel_names();
+  const auto row = std::find(names.begin(), names.end(), "inverse_dynamics_derivatives");
+  ASSERT_NE(row, names.end());
+  EXPECT_FALSE(kdl->provides(row - names.begin()));
+  EXPECT_TRUE(kdl->provides(std::find(names.begin(), names.end(), "forward_dynamics") - names.begin()));
   double out[1];
   EXPECT_THROW(kdl->inverse_dynamics_derivatives(nullptr, nullptr, nullptr, out), std::logic_error);
 }

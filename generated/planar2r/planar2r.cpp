@@ -5,11 +5,22 @@
 #include "planar2r.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace dhgen::generated::planar2r {
 
 // The model file's parameter values, used when a kernel is called with p == nullptr.
 const double param_defaults[] = {0.25, 0.25, 1.0, 1.0, 0.0};
+
+namespace {
+
+// 1/d for a pivot d of M = L^T D L whose diagonal entry of M was m; NaN when d is not above
+// 1e-12 m, so that a singular M (a joint that moves no mass) gives NaN, never a number.
+[[maybe_unused]] inline double pivot_inverse(double d, double m) {
+  return d > 1e-12 * m ? 1.0 / d : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
 
 // end point position (3) and orientation (3x3): 4 mul, 3 add, 4 calls.
 void fk(const double* q, const double* p, double* out) {
@@ -272,6 +283,138 @@ void potential_energy(const double* q, const double* p, double* out) {
   out[0] = -t6;
 }
 
+// qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument: 53 mul, 17 add, 4 calls.
+void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  const double s1 = std::sin(q[0]);
+  const double c1 = std::cos(q[0]);
+  const double s2 = std::sin(q[1]);
+  const double c2 = std::cos(q[1]);
+  const double t0 = 0.5*c2*p[1]*p[3];
+  const double t1 = 0.3333333333333333*(p[1]*p[1])*p[3];
+  const double t2 = (p[0]*p[0])*p[3] + 2.0*p[0]*t0 + t1;
+  const double t3 = 0.3333333333333333*(p[0]*p[0])*p[2] + t2;
+  const double t4 = p[0]*t0;
+  const double t5 = t1 + t4;
+  const double t6 = 9.81*s1;
+  const double t7 = 9.81*c1;
+  const double t8 = qd[0]*qd[0];
+  const double t9 = 0.5*p[0]*p[2]*t7;
+  const double t10 = -p[0]*t8;
+  const double t11 = t10 + t6;
+  const double t12 = c2*t11 + s2*t7;
+  const double t13 = c2*t7 - s2*t11;
+  const double t14 = qd[0] + qd[1];
+  const double t15 = t14*t14;
+  const double t16 = -0.5*p[1]*p[3]*t15;
+  const double t17 = p[3]*t12;
+  const double t18 = p[3]*t13;
+  const double t19 = t16 + t17;
+  const double t20 = 0.5*p[1]*p[3]*t13;
+  const double t21 = c2*t18 + s2*t19;
+  const double t22 = p[0]*t21;
+  const double t23 = t20 + t22;
+  const double t24 = t23 + t9;
+  const double t25 = qdd[0] - t24;
+  const double t26 = qdd[1] - t20;
+  const double t27 = pivot_inverse(0.3333333333333333*(p[1]*p[1])*p[3], 0.3333333333333333*(p[1]*p[1])*p[3]);
+  const double t28 = t27*t5;
+  const double t29 = t3 - t28*t5;
+  const double t30 = pivot_inverse(t29, t3);
+  const double t31 = t25 - t26*t28;
+  const double t32 = t30*t31;
+  const double t33 = t26*t27;
+  const double t34 = t33 - t28*t32;
+  out[0] = t32;
+  out[1] = t34;
+}
+
+// inverse mass matrix M(q)^-1: 28 mul, 6 add, 1 calls.
+void mass_matrix_inverse(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  const double c2 = std::cos(q[1]);
+  const double t0 = 0.5*c2*p[1]*p[3];
+  const double t1 = 0.3333333333333333*(p[1]*p[1])*p[3];
+  const double t2 = (p[0]*p[0])*p[3] + 2.0*p[0]*t0 + t1;
+  const double t3 = 0.3333333333333333*(p[0]*p[0])*p[2] + t2;
+  const double t4 = p[0]*t0;
+  const double t5 = t1 + t4;
+  const double t6 = pivot_inverse(0.3333333333333333*(p[1]*p[1])*p[3], 0.3333333333333333*(p[1]*p[1])*p[3]);
+  const double t7 = t5*t6;
+  const double t8 = t3 - t5*t7;
+  const double t9 = pivot_inverse(t8, t3);
+  const double t10 = -t7*t9;
+  const double t11 = t6 - t10*t7;
+  out[0] = t9;  // Minv(0, 0)
+  out[1] = t10;  // Minv(1, 0)
+  out[2] = t10;  // Minv(0, 1)
+  out[3] = t11;  // Minv(1, 1)
+}
+
+// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 59 mul, 20 add, 4 calls.
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  const double s1 = std::sin(q[0]);
+  const double c1 = std::cos(q[0]);
+  const double s2 = std::sin(q[1]);
+  const double c2 = std::cos(q[1]);
+  const double t0 = 9.81*s1;
+  const double t1 = 9.81*c1;
+  const double t2 = qd[0]*qd[0];
+  const double t3 = -p[0]*t2;
+  const double t4 = p[0]*qdd[0];
+  const double t5 = t0 + t3;
+  const double t6 = t1 + t4;
+  const double t7 = c2*t5 + s2*t6;
+  const double t8 = c2*t6 - s2*t5;
+  const double t9 = qd[0] + qd[1];
+  const double t10 = qdd[0] + qdd[1];
+  const double t11 = t9*t9;
+  const double t12 = -0.5*p[1]*p[3]*t11;
+  const double t13 = 0.5*p[1]*p[3]*t10;
+  const double t14 = p[3]*t7;
+  const double t15 = p[3]*t8;
+  const double t16 = t12 + t14;
+  const double t17 = t13 + t15;
+  const double t18 = -0.5*p[0]*p[2]*t0;
+  const double t19 = c2*t1 - s2*t0;
+  const double t20 = -c2*t0 - s2*t1;
+  const double t21 = p[3]*t19;
+  const double t22 = p[3]*t20;
+  const double t23 = 0.5*p[1]*p[3]*t20;
+  const double t24 = c2*t22 + s2*t21;
+  const double t25 = p[0]*t24;
+  const double t26 = t23 + t25;
+  const double t27 = t18 + t26;
+  const double t28 = -0.5*p[1]*p[3]*t7;
+  const double t29 = c2*t16 + s2*t15 - c2*t14 - s2*t17;
+  const double t30 = p[0]*t29;
+  const double t31 = t28 + t30;
+  const double t32 = 2.0*qd[0];
+  const double t33 = -p[0]*t32;
+  const double t34 = c2*t33;
+  const double t35 = -s2*t33;
+  const double t36 = 2.0*t9;
+  const double t37 = -0.5*p[1]*p[3]*t36;
+  const double t38 = p[3]*t34;
+  const double t39 = p[3]*t35;
+  const double t40 = t37 + t38;
+  const double t41 = 0.5*p[1]*p[3]*t35;
+  const double t42 = c2*t39 + s2*t40;
+  const double t43 = p[0]*t42;
+  const double t44 = t41 + t43;
+  const double t45 = s2*t37;
+  const double t46 = p[0]*t45;
+  out[0] = t27;  // dtau(0, 0)
+  out[1] = t23;  // dtau(1, 0)
+  out[2] = t31;  // dtau(0, 1)
+  out[3] = t28;  // dtau(1, 1)
+  out[4] = t44;  // dtau(0, 2)
+  out[5] = t41;  // dtau(1, 2)
+  out[6] = t46;  // dtau(0, 3)
+  out[7] = 0.0;  // dtau(1, 3)
+}
+
 }  // namespace dhgen::generated::planar2r
 
 namespace {
@@ -289,6 +432,9 @@ void abi_gravity(const double* q, const double* , const double* , const double* 
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics(q, qd, qdd, p, out); }
+void abi_mass_matrix_inverse(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
+void abi_inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives(q, qd, qdd, p, out); }
 
 const char* const param_names[] = {"l1", "l2", "m1", "m2", nullptr};
 

@@ -40,8 +40,8 @@ extern "C" {
  * kernel is added here (and derived there) and a kernel missing anywhere fails the build
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
- *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows) or FRAMES
- *               (DH rows)
+ *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
+ *               (DH rows) or DOF2 (2 DOF)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -56,7 +56,12 @@ extern "C" {
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
   X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
   X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
-  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")
+  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                  \
+  X(forward_dynamics, QDD, DOF, 1, "qdd", "\\ddot q",                                           \
+    "qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument")                              \
+  X(mass_matrix_inverse, Q, DOF, DOF, "Minv", "M^{-1}", "inverse mass matrix M(q)^-1")          \
+  X(inverse_dynamics_derivatives, QDD, DOF, DOF2, "dtau", "\\partial \\tau",                    \
+    "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -205,6 +210,36 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   Eigen::Matrix<double, 1, 1> out;
   const auto p = to_array(params);
   potential_energy(q.data(), p.data(), out.data());
+  return out;
+}
+
+/// qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument. Output: 3 x 1, 3 values.
+/// Operations: 136 mul, 93 add, 4 calls.
+void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 3, 1> forward_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 3, 1> out;
+  const auto p = to_array(params);
+  forward_dynamics(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// inverse mass matrix M(q)^-1. Output: 3 x 3, 9 values.
+/// Operations: 52 mul, 35 add, 4 calls.
+void mass_matrix_inverse(const double* q, const double* p, double* out);
+inline Eigen::Matrix<double, 3, 3> mass_matrix_inverse(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
+  Eigen::Matrix<double, 3, 3> out;
+  const auto p = to_array(params);
+  mass_matrix_inverse(q.data(), p.data(), out.data());
+  return out;
+}
+
+/// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 3 x 6, 18 values.
+/// Operations: 308 mul, 201 add, 4 calls.
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 3, 6> inverse_dynamics_derivatives(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 3, 6> out;
+  const auto p = to_array(params);
+  inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), p.data(), out.data());
   return out;
 }
 
