@@ -40,9 +40,10 @@ std::string unit(const Model& model, const std::string& revolute, const std::str
 
 /// Keys of the quantities in output order; "frames" only when asked for.
 const std::vector<std::string>& quantity_keys() {
-  static const std::vector<std::string> keys = {
-      "q", "qd", "qdd", "fk", "R", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "T", "V",
-      "forward_dynamics", "frames"};
+  static const std::vector<std::string> keys = {"q",     "qd",   "qdd",  "fk", "R",
+                                                "J",     "Jgeo", "Jdot", "M",  "C",
+                                                "g",     "tau",  "T",    "V",  "forward_dynamics",
+                                                "frames"};
   return keys;
 }
 
@@ -91,29 +92,29 @@ std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eig
                                     ? mass
                                     : mass + "; kg m between a revolute and a prismatic joint";
   std::vector<Quantity> out = {
-          {"q", "q (" + u("rad", "m") + ")", q.transpose()},
-          {"qd", "qd (" + u("rad/s", "m/s") + ")", qd.transpose()},
-          {"qdd", "qdd (" + u("rad/s^2", "m/s^2") + ")", qdd.transpose()},
-          {"fk", "fk: end point (m)", k.position(q).transpose()},
-          {"R", "R: end orientation (rotation matrix, dimensionless)", k.orientation(q),
-           Quantity::matrix},
-          {"J", "J: task-row Jacobian (" + u("m/rad", "m/m") + ")", k.J(q), Quantity::matrix},
-          {"Jgeo",
-           "Jgeo: geometric Jacobian [v; w] (" + u("v m/rad, w rad/rad", "v m/m, w rad/m") + ")",
-           k.Jgeo(q), Quantity::matrix},
-          {"Jdot", "Jdot (" + u("m/(rad s)", "1/s") + ")", k.Jdot(q, qd), Quantity::matrix},
-          {"M", "M: mass matrix (" + mass_unit + ")", k.M(q), Quantity::matrix},
-          {"C", "C: Coriolis matrix, Christoffel form (" + u("kg m^2/s", "kg/s") + ")", k.C(q, qd),
-           Quantity::matrix},
-          {"g", "g: gravity torque (" + u("N m", "N") + ")", k.g(q).transpose()},
-          {"tau", "tau = M qdd + C qd + g (" + u("N m", "N") + ")", k.tau(q, qd, qdd).transpose()},
-          {"T", "T: kinetic energy (J)", scalar(k.T(q, qd)), Quantity::scalar},
-          {"V", "V: potential energy (J)", scalar(k.V(q)), Quantity::scalar}};
+      {"q", "q (" + u("rad", "m") + ")", q.transpose()},
+      {"qd", "qd (" + u("rad/s", "m/s") + ")", qd.transpose()},
+      {"qdd", "qdd (" + u("rad/s^2", "m/s^2") + ")", qdd.transpose()},
+      {"fk", "fk: end point (m)", k.position(q).transpose()},
+      {"R", "R: end orientation (rotation matrix, dimensionless)", k.orientation(q),
+       Quantity::matrix},
+      {"J", "J: task-row Jacobian (" + u("m/rad", "m/m") + ")", k.J(q), Quantity::matrix},
+      {"Jgeo",
+       "Jgeo: geometric Jacobian [v; w] (" + u("v m/rad, w rad/rad", "v m/m, w rad/m") + ")",
+       k.Jgeo(q), Quantity::matrix},
+      {"Jdot", "Jdot (" + u("m/(rad s)", "1/s") + ")", k.Jdot(q, qd), Quantity::matrix},
+      {"M", "M: mass matrix (" + mass_unit + ")", k.M(q), Quantity::matrix},
+      {"C", "C: Coriolis matrix, Christoffel form (" + u("kg m^2/s", "kg/s") + ")", k.C(q, qd),
+       Quantity::matrix},
+      {"g", "g: gravity torque (" + u("N m", "N") + ")", k.g(q).transpose()},
+      {"tau", "tau = M qdd + C qd + g (" + u("N m", "N") + ")", k.tau(q, qd, qdd).transpose()},
+      {"T", "T: kinetic energy (J)", scalar(k.T(q, qd)), Quantity::scalar},
+      {"V", "V: potential energy (J)", scalar(k.V(q)), Quantity::scalar}};
   if (tau)
-    out.push_back({"forward_dynamics",
-                   "forward_dynamics: qdd = M^-1 (tau - C qd - g) at --tau (" +
-                       u("rad/s^2", "m/s^2") + ")",
-                   k.acceleration(q, qd, *tau).transpose()});
+    out.push_back(
+        {"forward_dynamics",
+         "forward_dynamics: qdd = M^-1 (tau - C qd - g) at --tau (" + u("rad/s^2", "m/s^2") + ")",
+         k.acceleration(q, qd, *tau).transpose()});
   return out;
 }
 

@@ -71,8 +71,7 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
         break;
       case Quantity::Minv: k.mass_matrix_inverse(s.q[j].data(), out.data()); break;
       case Quantity::dtau:
-        k.inverse_dynamics_derivatives(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(),
-                                       out.data());
+        k.inverse_dynamics_derivatives(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data());
         break;
     }
     benchmark::DoNotOptimize(out.data());
@@ -82,9 +81,10 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
 
 void register_all() {
   const std::pair<const char*, Quantity> quantities[] = {
-      {"fk", Quantity::fk}, {"Jgeo", Quantity::J}, {"Jdot", Quantity::Jdot}, {"M", Quantity::M},
-      {"C", Quantity::C},   {"g", Quantity::g},    {"tau", Quantity::tau},
-      {"qdd", Quantity::qdd}, {"Minv", Quantity::Minv}, {"dtau", Quantity::dtau}};
+      {"fk", Quantity::fk},    {"Jgeo", Quantity::J},  {"Jdot", Quantity::Jdot},
+      {"M", Quantity::M},      {"C", Quantity::C},     {"g", Quantity::g},
+      {"tau", Quantity::tau},  {"qdd", Quantity::qdd}, {"Minv", Quantity::Minv},
+      {"dtau", Quantity::dtau}};
   for (const char* robot : {"planar2r", "puma3", "puma560", "stanford", "panda"})
     for (const auto& [name, what] : quantities)
       for (const char* backend : {"generated", "numeric", "kdl"}) {

@@ -105,7 +105,7 @@ std::vector<GiNaC::ex> gravity_torque(Derivation& d);
 /// zero cost nothing), D's reciprocals as pivot_inverse (program.hpp), so that a singular M
 /// is flagged by the generated code.
 struct LtlFactors {
-  std::vector<GiNaC::ex> L;             // L(i, j) = L[j n + i], i > j
+  std::vector<GiNaC::ex> L;              // L(i, j) = L[j n + i], i > j
   std::vector<GiNaC::ex> inverse_pivot;  // 1 / D_k
 };
 LtlFactors ltl_factorise(Derivation& d, const std::vector<GiNaC::ex>& M);

@@ -24,8 +24,7 @@ bool is_trig(const ex& e) {
 }
 
 ex pivot_inverse_eval(const ex& d, const ex& m) {
-  if (GiNaC::is_a<GiNaC::numeric>(d) && GiNaC::ex_to<GiNaC::numeric>(d).is_positive())
-    return 1 / d;
+  if (GiNaC::is_a<GiNaC::numeric>(d) && GiNaC::ex_to<GiNaC::numeric>(d).is_positive()) return 1 / d;
   return pivot_inverse(d, m).hold();
 }
 

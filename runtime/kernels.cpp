@@ -21,7 +21,7 @@ void check_size(const char* wrapper, const char* argument, const Eigen::VectorXd
 void check_regular(const char* wrapper, const Eigen::MatrixXd& out) {
   if (!out.allFinite())
     throw std::domain_error(std::string(wrapper) +
-                            ": the mass matrix is singular at this q (a joint moves no mass)");
+                            ": the mass matrix M(q) is singular at this q (a joint moves no mass)");
 }
 
 }  // namespace
@@ -160,7 +160,7 @@ Eigen::VectorXd Kernels::acceleration(const Eigen::VectorXd& q, const Eigen::Vec
   check_size("acceleration", "tau", torque, dof());
   Eigen::VectorXd out(dof());
   forward_dynamics(q.data(), qd.data(), torque.data(), out.data());
-  check_regular("acceleration", out);
+  check_regular("forward dynamics", out);
   return out;
 }
 
@@ -168,7 +168,7 @@ Eigen::MatrixXd Kernels::M_inverse(const Eigen::VectorXd& q) const {
   check_size("M_inverse", "q", q, dof());
   Eigen::MatrixXd out(dof(), dof());
   mass_matrix_inverse(q.data(), out.data());
-  check_regular("M_inverse", out);
+  check_regular("M inverse", out);
   return out;
 }
 

@@ -456,8 +456,8 @@ TEST(Cli, EvalForwardDynamics) {
   const auto qdd = fd["forward_dynamics"].get<std::vector<double>>();
   ASSERT_EQ(qdd.size(), 2u);
   char args[256];
-  std::snprintf(args, sizeof args, "eval planar2r --q 0.3,1.2 --qd 0.1,-0.2 --qdd %.17g,%.17g --json",
-                qdd[0], qdd[1]);
+  std::snprintf(args, sizeof args,
+                "eval planar2r --q 0.3,1.2 --qd 0.1,-0.2 --qdd %.17g,%.17g --json", qdd[0], qdd[1]);
   const nlohmann::json tau = json_of(args);
   EXPECT_NEAR(tau["tau"][0].get<double>(), 1.0, 1e-12);
   EXPECT_NEAR(tau["tau"][1].get<double>(), 0.5, 1e-12);

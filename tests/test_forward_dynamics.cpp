@@ -35,8 +35,7 @@ TEST_P(ForwardDynamics, SolvesTheEquationsOfMotion) {
     SCOPED_TRACE("state " + std::to_string(s));
     const Eigen::VectorXd q = rs.vector(n), qd = rs.vector(n, 2.0), tau = rs.vector(n, 20.0);
     const Eigen::MatrixXd M = numeric->M(q);
-    const Eigen::VectorXd expected =
-        M.ldlt().solve(tau - numeric->C(q, qd) * qd - numeric->g(q));
+    const Eigen::VectorXd expected = M.ldlt().solve(tau - numeric->C(q, qd) * qd - numeric->g(q));
     const Eigen::VectorXd qdd = generated->acceleration(q, qd, tau);
     EXPECT_MATRIX_NEAR(qdd, expected, 1e-9);
     EXPECT_MATRIX_NEAR(numeric->acceleration(q, qd, tau), expected, 1e-9);
@@ -66,7 +65,8 @@ TEST_P(ForwardDynamics, AgreesWithKdl) {
   const auto row = std::find(names.begin(), names.end(), "inverse_dynamics_derivatives");
   ASSERT_NE(row, names.end());
   EXPECT_FALSE(kdl->provides(row - names.begin()));
-  EXPECT_TRUE(kdl->provides(std::find(names.begin(), names.end(), "forward_dynamics") - names.begin()));
+  EXPECT_TRUE(
+      kdl->provides(std::find(names.begin(), names.end(), "forward_dynamics") - names.begin()));
   double out[1];
   EXPECT_THROW(kdl->inverse_dynamics_derivatives(nullptr, nullptr, nullptr, out), std::logic_error);
 }
@@ -103,8 +103,7 @@ INSTANTIATE_TEST_SUITE_P(Bundled, ForwardDynamics,
 /// A link without mass (planar2r with m2 = 0: the elbow moves nothing) makes M singular at
 /// every q: every backend flags it with NaN and the wrappers raise an error.
 TEST(ForwardDynamicsSingular, ZeroMassChainIsReported) {
-  const Model model =
-      with_parameters(load_model(test::robot_path("planar2r")), {{"m2", 0.0}});
+  const Model model = with_parameters(load_model(test::robot_path("planar2r")), {{"m2", 0.0}});
   const Eigen::VectorXd q = Eigen::Vector2d(0.3, 1.2), qd = Eigen::Vector2d(0.1, -0.2),
                         tau = Eigen::Vector2d(1.0, 0.5);
   for (const char* backend : {"generated", "numeric", "kdl"}) {

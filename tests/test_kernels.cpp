@@ -14,10 +14,10 @@ TEST(KernelTable, NamesAreTheTablesInOrder) {
   ASSERT_EQ(kernel_table().size(), 14u);
   EXPECT_EQ(kernel_names().front(), "fk");
   EXPECT_EQ(kernel_names()[5], "mass_matrix");
-  EXPECT_EQ(kernel_table()[5].size(6, 3, 6), 36);  // n x n
-  EXPECT_EQ(kernel_table()[1].size(6, 3, 7), 84);  // frames: 12 L
-  EXPECT_EQ(kernel_table()[2].size(6, 3, 6), 18);  // jacobian: m x n
-  EXPECT_EQ(kernel_table()[8].inputs, 3);          // inverse_dynamics takes q, qd, qdd
+  EXPECT_EQ(kernel_table()[5].size(6, 3, 6), 36);   // n x n
+  EXPECT_EQ(kernel_table()[1].size(6, 3, 7), 84);   // frames: 12 L
+  EXPECT_EQ(kernel_table()[2].size(6, 3, 6), 18);   // jacobian: m x n
+  EXPECT_EQ(kernel_table()[8].inputs, 3);           // inverse_dynamics takes q, qd, qdd
   EXPECT_EQ(kernel_table()[13].size(6, 3, 6), 72);  // inverse_dynamics_derivatives: n x 2n
 }
 
