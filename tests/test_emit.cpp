@@ -114,8 +114,14 @@ TEST(Emit, LatexGivesPerEntryClosedFormsWhereTheyStayReadable) {
       planar.latex.find("g_{2} &= 4.905 \\cos(q_{1}) \\cos(q_{2}) \\mathrm{l2} \\mathrm{m2} - "
                         "4.905 \\mathrm{l2} \\mathrm{m2} \\sin(q_{1}) \\sin(q_{2})"),
       std::string::npos);
-  EXPECT_EQ(planar.latex.find("t_{"), std::string::npos);  // no intermediate quantities at all
-  EXPECT_TRUE(planar.notes.empty());
+  // No intermediate quantities in the polynomial kernels; M^-1 and the forward dynamics, ratios
+  // of such polynomials, outgrow the limit even for the 2R and say so.
+  const std::size_t inverse = planar.latex.find("\\subsection*{forward\\_dynamics");
+  ASSERT_NE(inverse, std::string::npos);
+  EXPECT_GT(planar.latex.find("t_{"), inverse);
+  ASSERT_EQ(planar.notes.size(), 2u);
+  EXPECT_NE(planar.notes[0].find("forward_dynamics"), std::string::npos) << planar.notes[0];
+  EXPECT_NE(planar.notes[1].find("mass_matrix_inverse"), std::string::npos) << planar.notes[1];
 
   // The PUMA 560's mass matrix is too large to read entry by entry: its program instead, said so.
   const Generated puma = generate(
