@@ -40,8 +40,8 @@ extern "C" {
  * kernel is added here (and derived there) and a kernel missing anywhere fails the build
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
- *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows) or FRAMES
- *               (DH rows)
+ *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
+ *               (DH rows) or DOF2 (2 DOF)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -54,11 +54,14 @@ extern "C" {
   X(mass_matrix, Q, DOF, DOF, "M", "M", "joint-space inertia matrix M(q)")                      \
   X(coriolis, QD, DOF, DOF, "C", "C", "Coriolis matrix C(q, qd), Christoffel form")             \
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
-  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau",                                             \
-    "tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction)")                  \
-  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T (links and rotors)")                  \
+  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
+  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
   X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                  \
-  X(friction, QD, DOF, 1, "tau_f", "\\tau_f", "joint friction G^2 B qd + |G| Tc(qd)")
+  X(forward_dynamics, QDD, DOF, 1, "qdd", "\\ddot q",                                           \
+    "qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument")                              \
+  X(mass_matrix_inverse, Q, DOF, DOF, "Minv", "M^{-1}", "inverse mass matrix M(q)^-1")          \
+  X(inverse_dynamics_derivatives, QDD, DOF, DOF2, "dtau", "\\partial \\tau",                    \
+    "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -164,7 +167,7 @@ inline Eigen::Matrix<double, 2, 2> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 2 x 2, 4 values.
-/// Operations: 12 mul, 3 add, 1 calls.
+/// Operations: 16 mul, 3 add, 1 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 2, 2> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 2, 2> out;
@@ -183,7 +186,7 @@ inline Eigen::Matrix<double, 2, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
   return out;
 }
 
-/// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 2 x 1, 2 values.
+/// tau = M qdd + C qd + g (Newton-Euler). Output: 2 x 1, 2 values.
 /// Operations: 35 mul, 13 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 2, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
@@ -193,7 +196,7 @@ inline Eigen::Matrix<double, 2, 1> inverse_dynamics(const Eigen::Matrix<double, 
   return out;
 }
 
-/// kinetic energy T (links and rotors). Output: 1 x 1, 1 values.
+/// kinetic energy T. Output: 1 x 1, 1 values.
 /// Operations: 23 mul, 5 add, 2 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
@@ -213,13 +216,33 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   return out;
 }
 
-/// joint friction G^2 B qd + |G| Tc(qd). Output: 2 x 1, 2 values.
-/// Operations: 0 mul, 0 add, 0 calls.
-void friction(const double* q, const double* qd, const double* p, double* out);
-inline Eigen::Matrix<double, 2, 1> friction(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
+/// qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument. Output: 2 x 1, 2 values.
+/// Operations: 53 mul, 17 add, 4 calls.
+void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 2, 1> forward_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
   Eigen::Matrix<double, 2, 1> out;
   const auto p = to_array(params);
-  friction(q.data(), qd.data(), p.data(), out.data());
+  forward_dynamics(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// inverse mass matrix M(q)^-1. Output: 2 x 2, 4 values.
+/// Operations: 28 mul, 6 add, 1 calls.
+void mass_matrix_inverse(const double* q, const double* p, double* out);
+inline Eigen::Matrix<double, 2, 2> mass_matrix_inverse(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
+  Eigen::Matrix<double, 2, 2> out;
+  const auto p = to_array(params);
+  mass_matrix_inverse(q.data(), p.data(), out.data());
+  return out;
+}
+
+/// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 2 x 4, 8 values.
+/// Operations: 59 mul, 20 add, 4 calls.
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 2, 4> inverse_dynamics_derivatives(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 2, 4> out;
+  const auto p = to_array(params);
+  inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), p.data(), out.data());
   return out;
 }
 

@@ -5,11 +5,22 @@
 #include "puma3.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace dhgen::generated::puma3 {
 
 // The model file's parameter values, used when a kernel is called with p == nullptr.
 const double param_defaults[] = {0.0};
+
+namespace {
+
+// 1/d for a pivot d of M = L^T D L whose diagonal entry of M was m; NaN when d is not above
+// 1e-12 m, so that a singular M (a joint that moves no mass) gives NaN, never a number.
+[[maybe_unused]] inline double pivot_inverse(double d, double m) {
+  return d > 1e-12 * m ? 1.0 / d : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
 
 // end point position (3) and orientation (3x3): 17 mul, 10 add, 6 calls.
 void fk(const double* q, const double* /*p*/, double* out) {
@@ -348,7 +359,7 @@ void mass_matrix(const double* q, const double* /*p*/, double* out) {
   out[8] = 1.241402731264;  // M(2, 2)
 }
 
-// Coriolis matrix C(q, qd), Christoffel form: 73 mul, 43 add, 4 calls.
+// Coriolis matrix C(q, qd), Christoffel form: 98 mul, 48 add, 4 calls.
 void coriolis(const double* q, const double* qd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -391,31 +402,26 @@ void coriolis(const double* q, const double* qd, const double* /*p*/, double* ou
   const double t33 = t15*t32 - t16*t28;
   const double t34 = t31 - t33;
   const double t35 = -0.432*t1;
-  const double t36 = 0.5*qd[0];
-  const double t37 = 0.5*qd[1];
-  const double t38 = 0.5*qd[2];
-  const double t39 = t34*t38 - t23*t37;
-  const double t40 = t20*t38 - t18*t37;
-  const double t41 = t20*t38 - t18*t37 - t23*t36;
-  const double t42 = t40 + t41;
-  const double t43 = t40 - t41;
-  const double t44 = t20*t37 + t20*t38;
-  const double t45 = t20*t37 + t20*t38 + t34*t36;
-  const double t46 = t44 + t45;
-  const double t47 = t44 - t45;
-  const double t48 = t30*t38;
-  const double t49 = t35*t38;
-  const double t50 = t30*t37 + t35*t38;
-  const double t51 = t49 + t50;
-  const double t52 = t49 - t50;
-  out[0] = t39;  // C(0, 0)
-  out[1] = t43;  // C(1, 0)
-  out[2] = t47;  // C(2, 0)
-  out[3] = t42;  // C(0, 1)
-  out[4] = t48;  // C(1, 1)
-  out[5] = t52;  // C(2, 1)
+  const double t36 = qd[2]*t20 - qd[0]*t23 - qd[1]*t18;
+  const double t37 = qd[0]*t20;
+  const double t38 = qd[0]*t34 + qd[1]*t20 + qd[2]*t20;
+  const double t39 = qd[0]*t20 + qd[1]*t30 + qd[2]*t35;
+  const double t40 = 0.5*qd[2]*t34 - 0.5*qd[1]*t23;
+  const double t41 = 0.5*qd[2]*t20 - 0.5*qd[1]*t18 - 0.5*t36;
+  const double t42 = 0.5*qd[1]*t20 + 0.5*qd[2]*t20 - 0.5*t38;
+  const double t43 = 0.5*qd[2]*t20 + 0.5*t36 - 0.5*qd[1]*t18;
+  const double t44 = 0.5*qd[2]*t30;
+  const double t45 = 0.5*qd[2]*t35 + 0.5*t37 - 0.5*t39;
+  const double t46 = 0.5*qd[1]*t20 + 0.5*qd[2]*t20 + 0.5*t38;
+  const double t47 = 0.5*qd[2]*t35 + 0.5*t39 - 0.5*t37;
+  out[0] = t40;  // C(0, 0)
+  out[1] = t41;  // C(1, 0)
+  out[2] = t42;  // C(2, 0)
+  out[3] = t43;  // C(0, 1)
+  out[4] = t44;  // C(1, 1)
+  out[5] = t45;  // C(2, 1)
   out[6] = t46;  // C(0, 2)
-  out[7] = t51;  // C(1, 2)
+  out[7] = t47;  // C(1, 2)
   out[8] = 0.0;  // C(2, 2)
 }
 
@@ -441,7 +447,7 @@ void gravity(const double* q, const double* /*p*/, double* out) {
   out[2] = t4;
 }
 
-// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 92 mul, 66 add, 4 calls.
+// tau = M qdd + C qd + g (Newton-Euler): 92 mul, 66 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -559,7 +565,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
   out[2] = t87;
 }
 
-// kinetic energy T (links and rotors): 50 mul, 24 add, 4 calls.
+// kinetic energy T: 50 mul, 24 add, 4 calls.
 void kinetic_energy(const double* q, const double* qd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -623,12 +629,550 @@ void potential_energy(const double* q, const double* /*p*/, double* out) {
   out[0] = -t9;
 }
 
-// joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
-void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
+// qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument: 136 mul, 93 add, 4 calls.
+void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
-  out[0] = 0.0;
-  out[1] = 0.0;
-  out[2] = 0.0;
+  const double s2 = std::sin(q[1]);
+  const double c2 = std::cos(q[1]);
+  const double s3 = std::sin(q[2]);
+  const double c3 = std::cos(q[2]);
+  const double t0 = 0.2308352*s3 + 2.45376*c3;
+  const double t1 = 2.45376*s3 - 0.2308352*c3;
+  const double t2 = 1.0 - 2.0*(c3*c3);
+  const double t3 = -2.0*c3*s3;
+  const double t4 = 0.0498604032*t3 + 0.612310794368*t2;
+  const double t5 = 0.624401365632 + t4;
+  const double t6 = 0.624401365632 - t4;
+  const double t7 = 0.612310794368*t3 - 0.0498604032*t2;
+  const double t8 = 4.90752 + t0;
+  const double t9 = t7 - 0.432*t1;
+  const double t10 = 0.864*t0 + 2.12004864 + t6;
+  const double t11 = 0.864*t0 + 3.361451371264;
+  const double t12 = 3.43656 + t8;
+  const double t13 = 0.1237 + t5;
+  const double t14 = 1.73199696 + t10;
+  const double t15 = 1.73199696 + t11;
+  const double t16 = -c2*t1 - s2*t12;
+  const double t17 = -1.0 + 2.0*(c2*c2);
+  const double t18 = 2.0*c2*s2;
+  const double t19 = 0.5*t13 + 0.5*t14;
+  const double t20 = 0.5*t13 - 0.5*t14;
+  const double t21 = t17*t20 - t18*t9;
+  const double t22 = t19 - t21;
+  const double t23 = 0.14909*t16;
+  const double t24 = 0.606152872287 + t22;
+  const double t25 = 0.0169 + t24;
+  const double t26 = 0.432*t0;
+  const double t27 = 1.241402731264 + t26;
+  const double t28 = c2*t1 + s2*t0;
+  const double t29 = 0.14909*t28;
+  const double t30 = qd[0]*qd[0];
+  const double t31 = 0.14909*t30;
+  const double t32 = -qd[0]*s2;
+  const double t33 = -c2*qd[0];
+  const double t34 = -9.81*s2;
+  const double t35 = -9.81*c2;
+  const double t36 = qd[1]*t33;
+  const double t37 = -qd[1]*t32;
+  const double t38 = t33*t33;
+  const double t39 = qd[1]*qd[1];
+  const double t40 = t32*t33;
+  const double t41 = -t38 - t39;
+  const double t42 = -2.0*t37;
+  const double t43 = 3.43656*t41;
+  const double t44 = 3.43656*t40;
+  const double t45 = 15.91*t34;
+  const double t46 = 15.91*t35;
+  const double t47 = t43 + t45;
+  const double t48 = t44 + t46;
+  const double t49 = 1.60829696*t37;
+  const double t50 = 1.60829696*t40;
+  const double t51 = 3.43656*t31;
+  const double t52 = 3.43656*t35;
+  const double t53 = 0.1237*t36;
+  const double t54 = 1.73199696*t37;
+  const double t55 = t49 + t54;
+  const double t56 = t51 + t55;
+  const double t57 = t50 + t52;
+  const double t58 = 0.432*t41;
+  const double t59 = 0.432*t40;
+  const double t60 = 0.432*t42;
+  const double t61 = t34 + t58;
+  const double t62 = t35 + t59;
+  const double t63 = t60 - t31;
+  const double t64 = s3*t32 - c3*t33;
+  const double t65 = c3*t32 + s3*t33;
+  const double t66 = s3*t36 - c3*t37;
+  const double t67 = c3*t36 + s3*t37;
+  const double t68 = s3*t61 - c3*t62;
+  const double t69 = c3*t61 + s3*t62;
+  const double t70 = qd[1] + qd[2];
+  const double t71 = qd[2]*t65 + t66;
+  const double t72 = t67 - qd[2]*t64;
+  const double t73 = t64*t64;
+  const double t74 = t65*t65;
+  const double t75 = t70*t70;
+  const double t76 = t64*t65;
+  const double t77 = t65*t70;
+  const double t78 = t64*t70;
+  const double t79 = -t74 - t75;
+  const double t80 = -t73 - t75;
+  const double t81 = t78 - t72;
+  const double t82 = t71 + t77;
+  const double t83 = 0.2308352*t79 + 2.45376*t76;
+  const double t84 = 0.2308352*t76 + 2.45376*t80;
+  const double t85 = 0.2308352*t81 + 2.45376*t82;
+  const double t86 = 11.36*t68;
+  const double t87 = 11.36*t69;
+  const double t88 = 11.36*t63;
+  const double t89 = t83 + t86;
+  const double t90 = t84 + t87;
+  const double t91 = t85 + t88;
+  const double t92 = 0.0498604032*t78 + 1.22931216*t77;
+  const double t93 = -0.004690571264*t78 - 0.0498604032*t77;
+  const double t94 = 0.0498604032*t74 - 0.0498604032*t73 - 1.224621588736*t76;
+  const double t95 = 2.45376*t63;
+  const double t96 = -0.2308352*t63;
+  const double t97 = 0.2308352*t69 - 2.45376*t68;
+  const double t98 = 1.23671216*t71 - 0.0498604032*t72;
+  const double t99 = 0.012090571264*t72 - 0.0498604032*t71;
+  const double t100 = t92 + t98;
+  const double t101 = t93 + t99;
+  const double t102 = t100 + t95;
+  const double t103 = t101 + t96;
+  const double t104 = t94 + t97;
+  const double t105 = c3*t90 + s3*t89;
+  const double t106 = s3*t90 - c3*t89;
+  const double t107 = -0.432*t91;
+  const double t108 = 0.432*t106;
+  const double t109 = c3*t103 + s3*t102;
+  const double t110 = s3*t103 - c3*t102;
+  const double t111 = t107 + t110;
+  const double t112 = t104 + t108;
+  const double t113 = t109 + t53;
+  const double t114 = t111 + t56;
+  const double t115 = t112 + t57;
+  const double t116 = t105 + t47;
+  const double t117 = t106 + t48;
+  const double t118 = s2*t117 - c2*t116;
+  const double t119 = 0.14909*t118;
+  const double t120 = -c2*t114 - s2*t113;
+  const double t121 = t119 + t120;
+  const double t122 = qdd[0] - t121;
+  const double t123 = qdd[1] - t115;
+  const double t124 = qdd[2] - t104;
+  const double t125 = 0.8055403575452077*t27;
+  const double t126 = t15 - t125*t27;
+  const double t127 = -t125*t29 - t23;
+  const double t128 = 0.8055403575452077*t29;
+  const double t129 = t25 - t128*t29;
+  const double t130 = pivot_inverse(t126, t15);
+  const double t131 = t127*t130;
+  const double t132 = t129 - t127*t131;
+  const double t133 = pivot_inverse(t132, t25);
+  const double t134 = t123 - t124*t125;
+  const double t135 = t122 - t124*t128;
+  const double t136 = t135 - t131*t134;
+  const double t137 = t133*t136;
+  const double t138 = t130*t134;
+  const double t139 = 0.8055403575452077*t124;
+  const double t140 = t138 - t131*t137;
+  const double t141 = t139 - t128*t137;
+  const double t142 = t141 - t125*t140;
+  out[0] = t137;
+  out[1] = t140;
+  out[2] = t142;
+}
+
+// inverse mass matrix M(q)^-1: 52 mul, 35 add, 4 calls.
+void mass_matrix_inverse(const double* q, const double* /*p*/, double* out) {
+
+  const double s2 = std::sin(q[1]);
+  const double c2 = std::cos(q[1]);
+  const double s3 = std::sin(q[2]);
+  const double c3 = std::cos(q[2]);
+  const double t0 = 0.2308352*s3 + 2.45376*c3;
+  const double t1 = 2.45376*s3 - 0.2308352*c3;
+  const double t2 = 1.0 - 2.0*(c3*c3);
+  const double t3 = -2.0*c3*s3;
+  const double t4 = 0.0498604032*t3 + 0.612310794368*t2;
+  const double t5 = 0.624401365632 + t4;
+  const double t6 = 0.624401365632 - t4;
+  const double t7 = 0.612310794368*t3 - 0.0498604032*t2;
+  const double t8 = 4.90752 + t0;
+  const double t9 = t7 - 0.432*t1;
+  const double t10 = 0.864*t0 + 2.12004864 + t6;
+  const double t11 = 0.864*t0 + 3.361451371264;
+  const double t12 = 3.43656 + t8;
+  const double t13 = 0.1237 + t5;
+  const double t14 = 1.73199696 + t10;
+  const double t15 = 1.73199696 + t11;
+  const double t16 = -c2*t1 - s2*t12;
+  const double t17 = -1.0 + 2.0*(c2*c2);
+  const double t18 = 2.0*c2*s2;
+  const double t19 = 0.5*t13 + 0.5*t14;
+  const double t20 = 0.5*t13 - 0.5*t14;
+  const double t21 = t17*t20 - t18*t9;
+  const double t22 = t19 - t21;
+  const double t23 = 0.14909*t16;
+  const double t24 = 0.606152872287 + t22;
+  const double t25 = 0.0169 + t24;
+  const double t26 = 0.432*t0;
+  const double t27 = 1.241402731264 + t26;
+  const double t28 = c2*t1 + s2*t0;
+  const double t29 = 0.14909*t28;
+  const double t30 = 0.8055403575452077*t27;
+  const double t31 = t15 - t27*t30;
+  const double t32 = -t23 - t29*t30;
+  const double t33 = 0.8055403575452077*t29;
+  const double t34 = t25 - t29*t33;
+  const double t35 = pivot_inverse(t31, t15);
+  const double t36 = t32*t35;
+  const double t37 = t34 - t32*t36;
+  const double t38 = pivot_inverse(t37, t25);
+  const double t39 = t30*t36 - t33;
+  const double t40 = -t36*t38;
+  const double t41 = t38*t39;
+  const double t42 = -t30*t35;
+  const double t43 = t35 - t36*t40;
+  const double t44 = t39*t40 - t30*t35;
+  const double t45 = 0.8055403575452077 + t39*t41 - t30*t42;
+  out[0] = t38;  // Minv(0, 0)
+  out[1] = t40;  // Minv(1, 0)
+  out[2] = t41;  // Minv(2, 0)
+  out[3] = t40;  // Minv(0, 1)
+  out[4] = t43;  // Minv(1, 1)
+  out[5] = t44;  // Minv(2, 1)
+  out[6] = t41;  // Minv(0, 2)
+  out[7] = t44;  // Minv(1, 2)
+  out[8] = t45;  // Minv(2, 2)
+}
+
+// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 308 mul, 201 add, 4 calls.
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+
+  const double s2 = std::sin(q[1]);
+  const double c2 = std::cos(q[1]);
+  const double s3 = std::sin(q[2]);
+  const double c3 = std::cos(q[2]);
+  const double t0 = qd[0]*qd[0];
+  const double t1 = 0.14909*qdd[0];
+  const double t2 = 0.14909*t0;
+  const double t3 = -qd[0]*s2;
+  const double t4 = -c2*qd[0];
+  const double t5 = -qdd[0]*s2;
+  const double t6 = -c2*qdd[0];
+  const double t7 = -9.81*s2 - c2*t1;
+  const double t8 = s2*t1 - 9.81*c2;
+  const double t9 = qd[1]*t4 + t5;
+  const double t10 = t6 - qd[1]*t3;
+  const double t11 = t4*t4;
+  const double t12 = qd[1]*qd[1];
+  const double t13 = t3*t4;
+  const double t14 = qd[1]*t4;
+  const double t15 = qd[1]*t3;
+  const double t16 = -t11 - t12;
+  const double t17 = qdd[1] + t13;
+  const double t18 = t15 - t10;
+  const double t19 = t14 + t9;
+  const double t20 = 3.43656*t16;
+  const double t21 = 3.43656*t17;
+  const double t22 = 15.91*t7;
+  const double t23 = 15.91*t8;
+  const double t24 = t20 + t22;
+  const double t25 = t21 + t23;
+  const double t26 = -1.60829696*t15;
+  const double t27 = 3.43656*t2;
+  const double t28 = 0.1237*t9;
+  const double t29 = 1.73199696*t10;
+  const double t30 = t26 + t29;
+  const double t31 = t27 + t30;
+  const double t32 = 0.432*t16;
+  const double t33 = 0.432*t17;
+  const double t34 = 0.432*t18;
+  const double t35 = t32 + t7;
+  const double t36 = t33 + t8;
+  const double t37 = t34 - t2;
+  const double t38 = s3*t3 - c3*t4;
+  const double t39 = c3*t3 + s3*t4;
+  const double t40 = s3*t9 - c3*t10;
+  const double t41 = c3*t9 + s3*t10;
+  const double t42 = s3*t35 - c3*t36;
+  const double t43 = c3*t35 + s3*t36;
+  const double t44 = qd[1] + qd[2];
+  const double t45 = qd[2]*t39 + t40;
+  const double t46 = t41 - qd[2]*t38;
+  const double t47 = qdd[1] + qdd[2];
+  const double t48 = t38*t38;
+  const double t49 = t39*t39;
+  const double t50 = t44*t44;
+  const double t51 = t38*t39;
+  const double t52 = t39*t44;
+  const double t53 = t38*t44;
+  const double t54 = -t49 - t50;
+  const double t55 = t51 - t47;
+  const double t56 = t47 + t51;
+  const double t57 = -t48 - t50;
+  const double t58 = t53 - t46;
+  const double t59 = t45 + t52;
+  const double t60 = 0.2308352*t54 + 2.45376*t55;
+  const double t61 = 0.2308352*t56 + 2.45376*t57;
+  const double t62 = 0.2308352*t58 + 2.45376*t59;
+  const double t63 = 11.36*t42;
+  const double t64 = 11.36*t43;
+  const double t65 = 11.36*t37;
+  const double t66 = t60 + t63;
+  const double t67 = t61 + t64;
+  const double t68 = t62 + t65;
+  const double t69 = 0.0498604032*t53 + 1.22931216*t52;
+  const double t70 = -0.004690571264*t53 - 0.0498604032*t52;
+  const double t71 = 2.45376*t37;
+  const double t72 = -0.2308352*t37;
+  const double t73 = 1.23671216*t45 - 0.0498604032*t46;
+  const double t74 = 0.012090571264*t46 - 0.0498604032*t45;
+  const double t75 = t69 + t73;
+  const double t76 = t70 + t74;
+  const double t77 = t71 + t75;
+  const double t78 = t72 + t76;
+  const double t79 = c3*t67 + s3*t66;
+  const double t80 = s3*t67 - c3*t66;
+  const double t81 = -0.432*t68;
+  const double t82 = c3*t78 + s3*t77;
+  const double t83 = s3*t78 - c3*t77;
+  const double t84 = t81 + t83;
+  const double t85 = t28 + t82;
+  const double t86 = t31 + t84;
+  const double t87 = t24 + t79;
+  const double t88 = t25 + t80;
+  const double t89 = -2.0*t3*t4;
+  const double t90 = t4*t4 - t3*t3;
+  const double t91 = -3.43656*t89;
+  const double t92 = 3.43656*t90;
+  const double t93 = t23 + t91;
+  const double t94 = t92 - t22;
+  const double t95 = -1.60829696*t14;
+  const double t96 = 1.60829696*t90;
+  const double t97 = -3.43656*t7;
+  const double t98 = 0.1237*t10;
+  const double t99 = -1.73199696*t9;
+  const double t100 = t95 + t99;
+  const double t101 = t96 + t97;
+  const double t102 = -0.432*t89;
+  const double t103 = 0.432*t90;
+  const double t104 = 0.432*t19;
+  const double t105 = t102 + t8;
+  const double t106 = t103 - t7;
+  const double t107 = s3*t105 - c3*t106;
+  const double t108 = c3*t105 + s3*t106;
+  const double t109 = 2.0*t38*t39;
+  const double t110 = t39*t39 - t38*t38;
+  const double t111 = 0.2308352*t109 + 2.45376*t110;
+  const double t112 = 0.2308352*t110 - 2.45376*t109;
+  const double t113 = 0.2308352*t59 - 2.45376*t58;
+  const double t114 = 11.36*t107;
+  const double t115 = 11.36*t108;
+  const double t116 = 11.36*t104;
+  const double t117 = t111 + t114;
+  const double t118 = t112 + t115;
+  const double t119 = t113 + t116;
+  const double t120 = 0.0498604032*t52 - 1.22931216*t53;
+  const double t121 = 0.0498604032*t53 - 0.004690571264*t52;
+  const double t122 = -0.0997208064*t109 - 1.224621588736*t110;
+  const double t123 = 2.45376*t104;
+  const double t124 = -0.2308352*t104;
+  const double t125 = 0.2308352*t108 - 2.45376*t107;
+  const double t126 = 0.0498604032*t45 + 1.23671216*t46;
+  const double t127 = -0.012090571264*t45 - 0.0498604032*t46;
+  const double t128 = t120 + t126;
+  const double t129 = t121 + t127;
+  const double t130 = t123 + t128;
+  const double t131 = t124 + t129;
+  const double t132 = t122 + t125;
+  const double t133 = c3*t118 + s3*t117;
+  const double t134 = s3*t118 - c3*t117;
+  const double t135 = -0.432*t119;
+  const double t136 = 0.432*t134;
+  const double t137 = c3*t131 + s3*t130;
+  const double t138 = s3*t131 - c3*t130;
+  const double t139 = t135 + t138;
+  const double t140 = t132 + t136;
+  const double t141 = t137 + t98;
+  const double t142 = t100 + t139;
+  const double t143 = t101 + t140;
+  const double t144 = t133 + t93;
+  const double t145 = t134 + t94;
+  const double t146 = c2*t88 + s2*t145 + s2*t87 - c2*t144;
+  const double t147 = 0.14909*t146;
+  const double t148 = s2*t86 - c2*t142 - c2*t85 - s2*t141;
+  const double t149 = t147 + t148;
+  const double t150 = t111 + t64;
+  const double t151 = t112 - t63;
+  const double t152 = -0.2308352*t42 - 2.45376*t43;
+  const double t153 = t122 + t152;
+  const double t154 = c3*t151 + c3*t66 + s3*t150 - s3*t67;
+  const double t155 = c3*t67 + s3*t151 + s3*t66 - c3*t150;
+  const double t156 = -0.432*t113;
+  const double t157 = 0.432*t155;
+  const double t158 = c3*t129 + c3*t77 + s3*t128 - s3*t78;
+  const double t159 = c3*t78 + s3*t129 + s3*t77 - c3*t128;
+  const double t160 = t156 + t159;
+  const double t161 = t153 + t157;
+  const double t162 = s2*t155 - c2*t154;
+  const double t163 = 0.14909*t162;
+  const double t164 = -c2*t160 - s2*t158;
+  const double t165 = t163 + t164;
+  const double t166 = 2.0*qd[0];
+  const double t167 = 0.14909*t166;
+  const double t168 = -c2*qd[1];
+  const double t169 = qd[1]*s2;
+  const double t170 = -2.0*c2*t4;
+  const double t171 = -c2*t3 - s2*t4;
+  const double t172 = -2.0*t169;
+  const double t173 = -3.43656*t170;
+  const double t174 = 3.43656*t171;
+  const double t175 = 1.60829696*t169;
+  const double t176 = 1.60829696*t171;
+  const double t177 = 3.43656*t167;
+  const double t178 = 0.1237*t168;
+  const double t179 = 1.73199696*t169;
+  const double t180 = t175 + t179;
+  const double t181 = t177 + t180;
+  const double t182 = -0.432*t170;
+  const double t183 = 0.432*t171;
+  const double t184 = 0.432*t172;
+  const double t185 = t184 - t167;
+  const double t186 = c2*c3 - s2*s3;
+  const double t187 = -c2*s3 - c3*s2;
+  const double t188 = s3*t168 - c3*t169;
+  const double t189 = c3*t168 + s3*t169;
+  const double t190 = s3*t182 - c3*t183;
+  const double t191 = c3*t182 + s3*t183;
+  const double t192 = qd[2]*t187 + t188;
+  const double t193 = t189 - qd[2]*t186;
+  const double t194 = 2.0*t186*t38;
+  const double t195 = 2.0*t187*t39;
+  const double t196 = t186*t39 + t187*t38;
+  const double t197 = t187*t44;
+  const double t198 = t186*t44;
+  const double t199 = t198 - t193;
+  const double t200 = t192 + t197;
+  const double t201 = 2.45376*t196 - 0.2308352*t195;
+  const double t202 = 0.2308352*t196 - 2.45376*t194;
+  const double t203 = 0.2308352*t199 + 2.45376*t200;
+  const double t204 = 11.36*t190;
+  const double t205 = 11.36*t191;
+  const double t206 = 11.36*t185;
+  const double t207 = t201 + t204;
+  const double t208 = t202 + t205;
+  const double t209 = t203 + t206;
+  const double t210 = 0.0498604032*t198 + 1.22931216*t197;
+  const double t211 = -0.004690571264*t198 - 0.0498604032*t197;
+  const double t212 = 0.0498604032*t195 - 0.0498604032*t194 - 1.224621588736*t196;
+  const double t213 = 2.45376*t185;
+  const double t214 = -0.2308352*t185;
+  const double t215 = 0.2308352*t191 - 2.45376*t190;
+  const double t216 = 1.23671216*t192 - 0.0498604032*t193;
+  const double t217 = 0.012090571264*t193 - 0.0498604032*t192;
+  const double t218 = t210 + t216;
+  const double t219 = t211 + t217;
+  const double t220 = t213 + t218;
+  const double t221 = t214 + t219;
+  const double t222 = t212 + t215;
+  const double t223 = c3*t208 + s3*t207;
+  const double t224 = s3*t208 - c3*t207;
+  const double t225 = -0.432*t209;
+  const double t226 = 0.432*t224;
+  const double t227 = c3*t221 + s3*t220;
+  const double t228 = s3*t221 - c3*t220;
+  const double t229 = t225 + t228;
+  const double t230 = t222 + t226;
+  const double t231 = t178 + t227;
+  const double t232 = t181 + t229;
+  const double t233 = t176 + t230;
+  const double t234 = t173 + t223;
+  const double t235 = t174 + t224;
+  const double t236 = s2*t235 - c2*t234;
+  const double t237 = 0.14909*t236;
+  const double t238 = -c2*t232 - s2*t231;
+  const double t239 = t237 + t238;
+  const double t240 = 2.0*qd[1];
+  const double t241 = 2.0*t3;
+  const double t242 = -3.43656*t240;
+  const double t243 = -1.60829696*t3;
+  const double t244 = 0.1237*t4;
+  const double t245 = -1.73199696*t3;
+  const double t246 = t243 + t245;
+  const double t247 = -0.432*t240;
+  const double t248 = 0.432*t241;
+  const double t249 = s3*t247;
+  const double t250 = c3*t247;
+  const double t251 = 2.0*t44;
+  const double t252 = 2.0*t38;
+  const double t253 = 2.0*t39;
+  const double t254 = -0.2308352*t251;
+  const double t255 = -2.45376*t251;
+  const double t256 = 0.2308352*t252 + 2.45376*t253;
+  const double t257 = 11.36*t249;
+  const double t258 = 11.36*t250;
+  const double t259 = 11.36*t248;
+  const double t260 = t254 + t257;
+  const double t261 = t255 + t258;
+  const double t262 = t256 + t259;
+  const double t263 = 0.0498604032*t38 + 1.22931216*t39;
+  const double t264 = -0.004690571264*t38 - 0.0498604032*t39;
+  const double t265 = 2.45376*t248;
+  const double t266 = -0.2308352*t248;
+  const double t267 = 0.2308352*t250 - 2.45376*t249;
+  const double t268 = 0.0498604032*t38 + 1.23671216*t39;
+  const double t269 = -0.012090571264*t38 - 0.0498604032*t39;
+  const double t270 = t263 + t268;
+  const double t271 = t264 + t269;
+  const double t272 = t265 + t270;
+  const double t273 = t266 + t271;
+  const double t274 = c3*t261 + s3*t260;
+  const double t275 = s3*t261 - c3*t260;
+  const double t276 = -0.432*t262;
+  const double t277 = 0.432*t275;
+  const double t278 = c3*t273 + s3*t272;
+  const double t279 = s3*t273 - c3*t272;
+  const double t280 = t276 + t279;
+  const double t281 = t267 + t277;
+  const double t282 = t244 + t278;
+  const double t283 = t246 + t280;
+  const double t284 = t242 + t274;
+  const double t285 = s2*t275 - c2*t284;
+  const double t286 = 0.14909*t285;
+  const double t287 = -c2*t283 - s2*t282;
+  const double t288 = t286 + t287;
+  const double t289 = c3*t255 + s3*t254;
+  const double t290 = s3*t255 - c3*t254;
+  const double t291 = -0.432*t256;
+  const double t292 = 0.432*t290;
+  const double t293 = c3*t271 + s3*t270;
+  const double t294 = s3*t271 - c3*t270;
+  const double t295 = t291 + t294;
+  const double t296 = s2*t290 - c2*t289;
+  const double t297 = 0.14909*t296;
+  const double t298 = -c2*t295 - s2*t293;
+  const double t299 = t297 + t298;
+  out[0] = 0.0;  // dtau(0, 0)
+  out[1] = 0.0;  // dtau(1, 0)
+  out[2] = 0.0;  // dtau(2, 0)
+  out[3] = t149;  // dtau(0, 1)
+  out[4] = t143;  // dtau(1, 1)
+  out[5] = t132;  // dtau(2, 1)
+  out[6] = t165;  // dtau(0, 2)
+  out[7] = t161;  // dtau(1, 2)
+  out[8] = t153;  // dtau(2, 2)
+  out[9] = t239;  // dtau(0, 3)
+  out[10] = t233;  // dtau(1, 3)
+  out[11] = t222;  // dtau(2, 3)
+  out[12] = t288;  // dtau(0, 4)
+  out[13] = t281;  // dtau(1, 4)
+  out[14] = t267;  // dtau(2, 4)
+  out[15] = t299;  // dtau(0, 5)
+  out[16] = t292;  // dtau(1, 5)
+  out[17] = 0.0;  // dtau(2, 5)
 }
 
 }  // namespace dhgen::generated::puma3
@@ -648,7 +1192,9 @@ void abi_gravity(const double* q, const double* , const double* , const double* 
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
-void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
+void abi_forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics(q, qd, qdd, p, out); }
+void abi_mass_matrix_inverse(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
+void abi_inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives(q, qd, qdd, p, out); }
 
 const char* const param_names[] = {nullptr};
 
