@@ -52,8 +52,9 @@ std::vector<ex> forward_dynamics(Derivation& d) {
   NewtonEulerTerms bias;  // C qd + g
   bias.acceleration = false;
   const std::vector<ex> b = newton_euler(d, bias);
+  const std::vector<ex> friction = joint_friction(d);  // tau_f(qd); M holds the rotor inertias
   std::vector<ex> rhs(d.n());
-  for (int k = 0; k < d.n(); ++k) rhs[k] = d.alg.reduce(d.in().qdd[k] - b[k]);
+  for (int k = 0; k < d.n(); ++k) rhs[k] = d.alg.reduce(d.in().qdd[k] - b[k] - friction[k]);
   return ltl_solve(d, ltl_factorise(d, M), rhs);
 }
 

@@ -272,7 +272,9 @@ void KdlKernels::forward_dynamics(const double* q, const double* qd, const doubl
                                   double* out) const {
   set_q(q);
   set_qd(qd);
-  torque_.data = Eigen::Map<const Eigen::VectorXd>(tau, dof_);
+  // KDL has no friction: the motors' share tau_f (the numeric reference's) is taken off first.
+  joint_friction(model_, qd, qdd_.data.data());
+  torque_.data = Eigen::Map<const Eigen::VectorXd>(tau, dof_) - qdd_.data;
   const int status =
       fd_solver_.CartToJnt(state_.q, state_.qdot, torque_, no_external_wrenches_, qdd_);
   Eigen::Map<Eigen::VectorXd> result(out, dof_);

@@ -44,7 +44,7 @@ extern "C" {
   X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                  \
   X(friction, QD, DOF, 1, "tau_f", "\\tau_f", "joint friction G^2 B qd + |G| Tc(qd)")  \
   X(forward_dynamics, QDD, DOF, 1, "qdd", "\\ddot q",                                           \
-    "qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument")                              \
+    "qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument")                          \
   X(mass_matrix_inverse, Q, DOF, DOF, "Minv", "M^{-1}", "inverse mass matrix M(q)^-1")          \
   X(inverse_dynamics_derivatives, QDD, DOF, DOF2, "dtau", "\\partial \\tau",                    \
     "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")

@@ -304,8 +304,8 @@ void recursive_newton_euler(const NumericReference& ref, const S* q, const S* qd
   }
 }
 
-/// qdd = M^-1 (tau - C qd - g): M by the composite-rigid-body algorithm, C qd + g by
-/// Newton–Euler at qdd = 0, solved by Eigen's LDL^T (docs/methods.md §4).
+/// qdd = M^-1 (tau - C qd - g - tau_f): M by the composite-rigid-body algorithm, C qd + g by
+/// Newton–Euler at qdd = 0, tau_f by Corke's branches, solved by Eigen's LDL^T (docs/methods.md §4).
 void solve_forward_dynamics(const NumericReference& ref, const double* q, const double* qd,
                             const double* tau, double* out) {
   const int n = ref.dof();
@@ -314,8 +314,10 @@ void solve_forward_dynamics(const NumericReference& ref, const double* q, const 
   const std::array<double, max_dof> zero{};
   std::array<double, max_dof> bias;
   recursive_newton_euler(ref, q, qd, zero.data(), bias.data());
-  Eigen::Map<const Eigen::VectorXd> torque(tau, n), b(bias.data(), n);
-  const Eigen::VectorXd rhs = torque - b;
+  std::array<double, max_dof> friction;
+  joint_friction(ref.model(), qd, friction.data());
+  Eigen::Map<const Eigen::VectorXd> torque(tau, n), b(bias.data(), n), f(friction.data(), n);
+  const Eigen::VectorXd rhs = torque - b - f;
   solve_mass_matrix(M.data(), n, rhs.data(), 1, out);
 }
 
@@ -462,18 +464,32 @@ void NumericReference::friction(const double*, const double* qd, double* out) co
   joint_friction(model_, qd, out);
 }
 
-void joint_friction(const NumericModel& model, const double* qd, double* out) {
+namespace {
+
+/// tau_f by Corke's own branches (docs/methods.md §4), for doubles and for the dual numbers of
+/// the derivatives.
+template <typename S>
+void friction_torque(const NumericModel& model, const S* qd, S* out) {
+  using std::abs;
+  using std::tanh;
   int j = 0;
   for (const NumericLink& link : model.links) {
     if (link.joint == JointType::fixed) continue;
-    const double v = qd[j], gear = std::abs(link.G);
-    double coulomb = v > 0 ? link.Tc[0] : v < 0 ? link.Tc[1] : 0.0;
+    const S v = qd[j];
+    const double gear = abs(link.G);
+    S coulomb = S(v > 0 ? link.Tc[0] : v < 0 ? link.Tc[1] : 0.0);
     if (model.coulomb == Coulomb::tanh) {
-      const double s = std::tanh(v / model.coulomb_velocity);
+      const S s = tanh(v / model.coulomb_velocity);
       coulomb = link.Tc[0] * s * (1 + s) / 2 + link.Tc[1] * s * (s - 1) / 2;
     }
     out[j++] = gear * (link.B * gear * v + coulomb);
   }
+}
+
+}  // namespace
+
+void joint_friction(const NumericModel& model, const double* qd, double* out) {
+  friction_torque(model, qd, out);
 }
 
 /// T = 1/2 sum_i (m_i v_ci . v_ci + w_i . I_ci w_i) (docs/methods.md §4), each term in link axes
@@ -534,7 +550,10 @@ void NumericReference::inverse_dynamics_derivatives(const double* q, const doubl
       qdde[k] = Dual(qdd[k], Eigen::Matrix<double, 1, 1>(0.0));
     }
     recursive_newton_euler(*this, qe.data(), qde.data(), qdde.data(), taue.data());
-    for (int i = 0; i < n; ++i) out[column * n + i] = taue[i].derivatives()[0];
+    std::array<Dual, max_dof> frictione;
+    friction_torque(model_, qde.data(), frictione.data());
+    for (int i = 0; i < n; ++i)
+      out[column * n + i] = taue[i].derivatives()[0] + frictione[i].derivatives()[0];
   }
 }
 
