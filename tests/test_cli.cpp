@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "kernels.hpp"
@@ -64,8 +65,24 @@ TEST(Cli, GenerateJsonNamesEveryKernel) {
   const auto flops = [&](const char* k) {
     return j["kernels"][k]["mul"].get<int>() + j["kernels"][k]["add"].get<int>();
   };
-  EXPECT_LE(flops("inverse_dynamics"), 450);
   EXPECT_LE(flops("mass_matrix"), 300);
+  // The budget of tau is for the rigid-body dynamics: the motors add at most 8 operations a
+  // joint (G^2 Jm qdd, G^2 B qd, s (Tc_d + Tc_o s) and their sums, docs/methods.md §4).
+  EXPECT_LE(flops("inverse_dynamics"), 450 + 8 * 6);
+  std::string rigid;
+  std::istringstream lines(dhgen::test::read_text(dhgen::test::robot_path("puma560")));
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("    Jm:", 0) && line.rfind("    G:", 0) && line.rfind("    B:", 0) &&
+        line.rfind("    Tc:", 0))
+      rigid += line + "\n";
+  const auto rigid_file = out_dir / "puma560.yaml";
+  dhgen::test::write_text(rigid_file, rigid);
+  const nlohmann::json r =
+      json_of("generate " + rigid_file.string() + " --json -o " + (out_dir / "rigid").string());
+  EXPECT_LE(r["kernels"]["inverse_dynamics"]["mul"].get<int>() +
+                r["kernels"]["inverse_dynamics"]["add"].get<int>(),
+            450);
+  EXPECT_EQ(r["kernels"]["friction"]["mul"].get<int>(), 0);
   // What it wrote is what is committed.
   for (const char* ext : {".hpp", ".cpp"}) {
     std::ifstream a(out_dir / "puma560" / (std::string("puma560") + ext)),

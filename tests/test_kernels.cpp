@@ -11,7 +11,8 @@ namespace dhgen {
 namespace {
 
 TEST(KernelTable, NamesAreTheTablesInOrder) {
-  ASSERT_EQ(kernel_table().size(), 11u);
+  ASSERT_EQ(kernel_table().size(), 12u);
+  EXPECT_EQ(kernel_names().back(), "friction");
   EXPECT_EQ(kernel_names().front(), "fk");
   EXPECT_EQ(kernel_names()[5], "mass_matrix");
   EXPECT_EQ(kernel_table()[5].size(6, 3, 6), 36);  // n x n

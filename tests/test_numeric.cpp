@@ -273,7 +273,8 @@ TEST_P(NumericProperties, InverseDynamicsIsLagrangeForm) {
   for (int s = 0; s < samples; ++s) {
     const VectorXd q = random_.vector(n()), qd = random_.vector(n(), 2.0),
                    qdd = random_.vector(n(), 5.0);
-    EXPECT_MATRIX_NEAR(k.tau(q, qd, qdd), k.M(q) * qdd + k.C(q, qd) * qd + k.g(q), exact_tol);
+    EXPECT_MATRIX_NEAR(k.tau(q, qd, qdd),
+                       k.M(q) * qdd + k.C(q, qd) * qd + k.g(q) + k.tau_f(q, qd), exact_tol);
   }
 }
 
@@ -281,7 +282,8 @@ TEST_P(NumericProperties, CoriolisTimesRateIsVelocityProductOfNewtonEuler) {
   const NumericReference k = ref();
   for (int s = 0; s < samples; ++s) {
     const VectorXd q = random_.vector(n()), qd = random_.vector(n(), 2.0);
-    EXPECT_MATRIX_NEAR(k.C(q, qd) * qd, k.tau(q, qd, VectorXd::Zero(n())) - k.g(q), exact_tol);
+    EXPECT_MATRIX_NEAR(k.C(q, qd) * qd,
+                       k.tau(q, qd, VectorXd::Zero(n())) - k.g(q) - k.tau_f(q, qd), exact_tol);
   }
 }
 
@@ -315,7 +317,8 @@ TEST_P(NumericProperties, MdotMinusTwoCIsSkewSymmetric) {
   }
 }
 
-// d/dt (T + V) = qd . tau along q(t) = q + t qd + t^2/2 qdd.
+// d/dt (T + V) = qd . (tau - tau_f) along q(t) = q + t qd + t^2/2 qdd: friction dissipates the
+// rest (docs/methods.md §7).
 TEST_P(NumericProperties, PowerIsRateOfEnergy) {
   const NumericReference k = ref();
   for (int s = 0; s < samples; ++s) {
@@ -327,7 +330,7 @@ TEST_P(NumericProperties, PowerIsRateOfEnergy) {
     };
     const double h = 1e-5;
     const double rate = (energy(h) - energy(-h)) / (2 * h);
-    const VectorXd tau = k.tau(q, qd, qdd);
+    const VectorXd tau = k.tau(q, qd, qdd) - k.tau_f(q, qd);
     const double power = qd.dot(tau);
     const double scale = std::max(qd.cwiseProduct(tau).cwiseAbs().sum(), 1e-12);
     EXPECT_LE(std::abs(rate - power) / scale, fd_tol) << rate << " vs " << power;

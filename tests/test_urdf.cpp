@@ -147,7 +147,14 @@ TEST_P(UrdfRoundTrip, ParsedChainMatchesTheGeneratedKernels) {
     MatrixXd M;
     VectorXd g;
     chain.dynamics(q, numeric.gravity, M, g);
-    EXPECT_MATRIX_NEAR(M, kernels->M(q), 1e-10);
+    // URDF has no motors: the parsed chain's M lacks the rotor inertias G^2 Jm.
+    MatrixXd rotors = MatrixXd::Zero(model.dof(), model.dof());
+    for (int j = 0, i = 0; i < static_cast<int>(numeric.links.size()); ++i)
+      if (numeric.links[i].joint != JointType::fixed) {
+        rotors(j, j) = numeric.links[i].G * numeric.links[i].G * numeric.links[i].Jm;
+        ++j;
+      }
+    EXPECT_MATRIX_NEAR(M + rotors, kernels->M(q), 1e-10);
     EXPECT_MATRIX_NEAR(g, kernels->g(q), 1e-10);
   }
 }
