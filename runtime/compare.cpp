@@ -119,7 +119,7 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
         worst = std::max(worst, relative(theirs, mine));
       }
       // KDL's friction is the numeric reference's (kdl_backend.hpp): not an independent value.
-      if (b != "generated" && !(b == "kdl" && name == "friction")) kc.error[b] = worst;
+      if (b != "generated" && !(b == "kdl" && kc.kernel == "friction")) kc.error[b] = worst;
       kc.ns[b] = time_per_call(*backends[b], call, samples, size);
     }
     out.kernels.push_back(kc);
