@@ -12,6 +12,23 @@ namespace {
 
 using nlohmann::json;
 
+/// The base parameters: their count, each one's grouping and leading standard parameter, and
+/// the map pi_b = K pi as its non-zero terms [base, standard, coefficient].
+json base_json(const BaseParameters& base, int dof) {
+  const std::vector<std::string> names = standard_parameter_names(dof);
+  json groups = json::array(), terms = json::array();
+  for (int i = 0; i < base.count(); ++i) {
+    groups.push_back({{"leading", names[base.columns[i]]}, {"sum", base.grouping(i, names)}});
+    for (int j = 0; j < base.map.cols(); ++j)
+      if (base.map(i, j) != 0) terms.push_back({i, names[j], base.map(i, j)});
+  }
+  return {{"count", base.count()},
+          {"standard_count", names.size()},
+          {"standard_names", names},
+          {"groups", groups},
+          {"map", terms}};
+}
+
 int run_generate(const std::string& robot, const std::string& out_dir, bool latex, bool as_json,
                  bool quiet, bool out_given) {
   const Model model = load(robot, true);
@@ -28,7 +45,8 @@ int run_generate(const std::string& robot, const std::string& out_dir, bool late
     std::cout << json{{"robot", g.robot},
                       {"folder", folder},
                       {"seconds", g.seconds},
-                      {"kernels", kernels}}
+                      {"kernels", kernels},
+                      {"base_parameters", base_json(g.base, model.dof())}}
                      .dump(2)
               << "\n";
     return 0;
@@ -46,6 +64,14 @@ int run_generate(const std::string& robot, const std::string& out_dir, bool late
   for (const auto& k : g.kernels)
     std::cout << fmt::format("{:<20} {:>7} {:>7} {:>7} {:>7}\n", k.name, k.ops.mul, k.ops.add,
                              k.ops.flops(), k.ops.calls);
+  const std::vector<std::string> names = standard_parameter_names(model.dof());
+  std::cout << fmt::format(
+      "\nbase inertial parameters (docs/methods.md §8): {} of {} standard ones (regressor "
+      "stacked at {} random states, rank by QR with column pivoting); pi_b = K pi, the "
+      "header's base_map:\n",
+      g.base.count(), names.size(), g.base.states);
+  for (int i = 0; i < g.base.count(); ++i)
+    std::cout << fmt::format("  pi_b[{}] = {}\n", i, g.base.grouping(i, names));
   return 0;
 }
 

@@ -4,6 +4,7 @@
 //   composite_rigid_body.cpp  mass matrix (composite-rigid-body algorithm)
 //   christoffel.cpp           Coriolis matrix from the derivatives of M
 //   energy.cpp                kinetic and potential energy, gravity torque
+//   regressor.cpp             the inertial-parameter regressor (identification)
 // Every algorithm takes a Derivation: the chain (chain.hpp) and the algebra through whose
 // policy (policy.hpp) every formed quantity goes. With the CSE policy of the generated code
 // each non-trivial vector component becomes a temporary as soon as it is formed, which keeps
@@ -76,6 +77,24 @@ struct NewtonEulerTerms {
 };
 /// Joint torques tau (n) of the recursive Newton-Euler algorithm with the given terms.
 std::vector<GiNaC::ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms);
+/// Motion of joint frame k in its own axes: angular velocity w and acceleration wd,
+/// acceleration a of its origin (with -g when the terms include gravity), U = [wd x] + [w x]^2.
+struct BodyMotion {
+  Vec3 w, wd, a;
+  Mat3 U;
+};
+/// The forward pass of newton_euler: every body's motion.
+std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& terms);
+/// A wrench (force f, moment m about the origin) of joint frame k as force and moment about
+/// the origin of its parent joint frame, in the parent's axes.
+std::pair<Vec3, Vec3> wrench_to_parent(Derivation& d, int k, const Vec3& f, const Vec3& m);
+
+// ---- regressor.cpp ----------------------------------------------------------------------
+
+/// The inertial-parameter regressor Y (n x 10 n, column-major): tau = Y pi for the standard
+/// parameters of base_parameters.hpp (docs/methods.md §8), by Newton-Euler with each
+/// parameter's unit body in turn.
+std::vector<GiNaC::ex> regressor(Derivation& d);
 
 // ---- composite_rigid_body.cpp -----------------------------------------------------------
 

@@ -217,6 +217,7 @@ Chain build_chain(const Model& model) {
   std::map<std::string, GiNaC::symbol> params;
   for (const Parameter& p : model.parameters) {
     chain.in.params.emplace_back(p.name);
+    chain.in.param_values.push_back(p.value);
     params.emplace(p.name, chain.in.params.back());
   }
   const auto value = [&](const Expr& e, const std::string& path) {

@@ -59,6 +59,7 @@ struct FrameRef {
 struct Inputs {
   std::vector<GiNaC::symbol> q, qd, qdd;  // joint positions, rates, accelerations
   std::vector<GiNaC::symbol> params;      // named model parameters, declaration order
+  std::vector<double> param_values;       // their values in the model file
 };
 
 struct Chain {

@@ -5,6 +5,7 @@
 
 #include "../runtime/kernel_abi.h"
 #include "algorithms.hpp"
+#include "base_parameters.hpp"
 
 namespace dhgen {
 
@@ -67,6 +68,18 @@ std::vector<ex> outputs_potential_energy(Derivation& d) {
   return {potential_energy(d, joint_poses(d))};
 }
 
+std::vector<ex> outputs_regressor(Derivation& d) { return regressor(d); }
+
+/// The regressor's columns that lead the base parameters (chain_base_parameters).
+std::vector<ex> outputs_regressor_base(Derivation& d) {
+  const std::vector<ex> Y = regressor(d);
+  const auto n = static_cast<std::size_t>(d.n());
+  std::vector<ex> out;
+  for (int c : chain_base_parameters(d.chain).columns)
+    out.insert(out.end(), Y.begin() + c * n, Y.begin() + (c + 1) * n);
+  return out;
+}
+
 /// A row of the kernel table and the function that derives its outputs.
 struct Recipe {
   const char* name;
@@ -80,7 +93,7 @@ struct Recipe {
 
 // The kernel table's codes (kernel_abi.h) in this file's terms.
 constexpr int Q = 1, QD = 2, QDD = 3;
-constexpr int DOF = -1, TASK = -2, FRAMES = -3;
+constexpr int DOF = -1, TASK = -2, FRAMES = -3, STANDARD = -4, BASE = -5;
 
 /// Every kernel of the table, in its order; a kernel without an outputs_<name> above fails
 /// to compile.
@@ -92,9 +105,12 @@ const std::vector<Recipe>& recipes() {
   return list;
 }
 
-int dimension(int code, const Chain& chain) {
+/// A dimension code's value; BASE is the output's size over the other dimension.
+int dimension(int code, const Chain& chain, std::size_t size, int other) {
   switch (code) {
     case DOF: return static_cast<int>(chain.bodies.size());
+    case STANDARD: return parameters_per_body * static_cast<int>(chain.bodies.size());
+    case BASE: return static_cast<int>(size) / other;
     case TASK: return static_cast<int>(chain.task.size());
     case FRAMES: return static_cast<int>(chain.frames.size());
     default: return code;
@@ -111,13 +127,33 @@ KernelProgram derive(const Chain& chain, const Recipe& r, Policy policy) {
   k.tex = r.tex;
   k.uses_qd = r.inputs >= QD;
   k.uses_qdd = r.inputs == QDD;
-  k.rows = dimension(r.rows, chain);
-  k.cols = dimension(r.cols, chain);
+  k.rows = dimension(r.rows, chain, outputs.size(), 1);
+  k.cols = dimension(r.cols, chain, outputs.size(), k.rows);
   k.program = policy.program(outputs);
   return k;
 }
 
 }  // namespace
+
+BaseParameters chain_base_parameters(const Chain& chain) {
+  Policy policy = Policy::cse_trig();
+  Derivation d(chain, policy);
+  const Program Y = policy.program(regressor(d));
+  const int n = d.n();
+  SymbolValues values;
+  for (std::size_t i = 0; i < chain.in.params.size(); ++i)
+    values[chain.in.params[i]] = chain.in.param_values[i];
+  const auto sampled = [&](const double* q, const double* qd, const double* qdd, double* out) {
+    for (int i = 0; i < n; ++i) {
+      values[chain.in.q[i]] = q[i];
+      values[chain.in.qd[i]] = qd[i];
+      values[chain.in.qdd[i]] = qdd[i];
+    }
+    const std::vector<double> y = evaluate(Y, values);
+    std::copy(y.begin(), y.end(), out);
+  };
+  return find_base_parameters(sampled, n);
+}
 
 std::vector<KernelProgram> derive_kernels(const Chain& chain) {
   std::vector<KernelProgram> out;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "base_parameters.hpp"
 #include "chain.hpp"
 #include "program.hpp"
 
@@ -24,6 +25,10 @@ struct KernelProgram {
 /// Every kernel of kernel_names(), in that order, derived with the generated code's policy
 /// (CSE + trigonometric simplification, policy.hpp).
 std::vector<KernelProgram> derive_kernels(const Chain& chain);
+
+/// The base parameters of the chain's regressor (base_parameters.hpp) with its parameters at
+/// the model file's values; regressor_base holds the columns they lead.
+BaseParameters chain_base_parameters(const Chain& chain);
 
 /// The same derivation without CSE: programs without temporaries whose outputs are closed
 /// forms in the inputs. A kernel one of whose values outgrows `max_size` expression nodes

@@ -225,6 +225,27 @@ std::string latex(const Model& model, const Chain& chain, const std::vector<Kern
   return os.str();
 }
 
+/// The base parameters in the header: their count, the columns of the regressor they lead,
+/// the map pi_b = K pi as its non-zero terms, and each one's grouping as a comment.
+void set_base_parameters(mu::data& data, const BaseParameters& base, int dof) {
+  const std::vector<std::string> names = standard_parameter_names(dof);
+  data.set("standard_count", std::to_string(names.size()));
+  data.set("base_count", std::to_string(base.count()));
+  std::string columns, terms;
+  mu::data groups{mu::data::type::list};
+  for (int i = 0; i < base.count(); ++i) {
+    columns += (i ? ", " : "") + std::to_string(base.columns[i]);
+    groups.push_back(mu::data("pi_b[" + std::to_string(i) + "] = " + base.grouping(i, names)));
+    for (int j = 0; j < base.map.cols(); ++j)
+      if (base.map(i, j) != 0)
+        terms += fmt::format("{}{{{}, {}, {}}}", terms.empty() ? "" : ",\n    ", i, j,
+                             double_literal(base.map(i, j)));
+  }
+  data.set("base_columns", columns);
+  data.set("base_terms", terms);
+  data.set("base_groups", groups);
+}
+
 std::atomic<long> calls_of_generate{0};
 
 }  // namespace
@@ -260,6 +281,8 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   }
   data.set("params", params);
   data.set("kernel_abi", embedded_template("kernel_abi.h"));
+  g.base = chain_base_parameters(chain);
+  set_base_parameters(data, g.base, model.dof());
 
   mu::data list{mu::data::type::list};
   for (std::size_t i = 0; i < kernels.size(); ++i) {

@@ -35,17 +35,16 @@ Vec3 gyroscopic(Algebra& alg, const Vec3& w, const Mat3& In) {
 
 }  // namespace
 
-std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
+std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& terms) {
   Algebra& alg = d.alg;
-  const int n = d.n();
   const Vec3 zero{0, 0, 0};
-  std::vector<Vec3> F(n), N(n);
+  std::vector<BodyMotion> out;
   Vec3 w = zero, wd = zero;
   Vec3 a = terms.gravity ? d.minus_gravity() : zero;
   // U = [wd x] + [w x]^2 (Khalil's customised Newton-Euler): U r = wd x r + w x (w x r),
   // formed once per body and used for its own COM and for its child's origin.
   Mat3 U = spatial_rate(alg, w, wd);
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < d.n(); ++k) {
     const ex qd = terms.velocity ? ex(d.in().qd[k]) : ex(0);
     const ex qdd = terms.acceleration ? ex(d.in().qdd[k]) : ex(0);
     // Acceleration of the new origin as a point of the parent body.
@@ -61,6 +60,23 @@ std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
       a = alg.reduce(Vec3{a[0] + 2 * w[1] * qd, a[1] - 2 * w[0] * qd, a[2] + qdd});
     }
     U = spatial_rate(alg, w, wd);
+    out.push_back({w, wd, a, U});
+  }
+  return out;
+}
+
+std::pair<Vec3, Vec3> wrench_to_parent(Derivation& d, int k, const Vec3& f, const Vec3& m) {
+  const Vec3 fp = d.to_parent(k, f);
+  return {fp, d.alg.add(d.to_parent(k, m), d.alg.cross(d.offset(k), fp))};
+}
+
+std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
+  Algebra& alg = d.alg;
+  const int n = d.n();
+  const std::vector<BodyMotion> motion = body_motions(d, terms);
+  std::vector<Vec3> F(n), N(n);
+  for (int k = 0; k < n; ++k) {
+    const auto& [w, wd, a, U] = motion[k];
     const BodyInertia& b = d.body(k).inertia;
     // F = m a + wd x h + w x (w x h) = m a + U h;  N = I wd + w x (I w) + h x a.
     F[k] = alg.add(alg.scale(b.mass, a), alg.mul(U, b.h));
@@ -69,11 +85,11 @@ std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
     N[k] = alg.add(alg.add(alg.mul(b.I, wd), gyro), alg.cross(b.h, a));
   }
   std::vector<ex> tau(n);
-  Vec3 f = zero, m = zero;
+  Vec3 f{0, 0, 0}, m{0, 0, 0};
   for (int k = n - 1; k >= 0; --k) {
     if (k + 1 < n) {
-      const Vec3 fp = d.to_parent(k + 1, f);
-      m = alg.add(alg.add(d.to_parent(k + 1, m), alg.cross(d.offset(k + 1), fp)), N[k]);
+      const auto [fp, mp] = wrench_to_parent(d, k + 1, f, m);
+      m = alg.add(mp, N[k]);
       f = alg.add(fp, F[k]);
     } else {
       f = F[k];

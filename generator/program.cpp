@@ -1,6 +1,8 @@
 #include "program.hpp"
 
+#include <cmath>
 #include <set>
+#include <stdexcept>
 
 namespace dhgen {
 
@@ -23,7 +25,39 @@ bool is_trig(const ex& e) {
          GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
 }
 
+double value_of(const ex& e, const SymbolValues& values) {
+  if (GiNaC::is_a<GiNaC::numeric>(e)) return GiNaC::ex_to<GiNaC::numeric>(e).to_double();
+  if (GiNaC::is_a<GiNaC::symbol>(e)) {
+    const auto it = values.find(e);
+    if (it == values.end())
+      throw std::invalid_argument("evaluate: no value for " + GiNaC::ex_to<GiNaC::symbol>(e).get_name());
+    return it->second;
+  }
+  const auto arg = [&](std::size_t i) { return value_of(e.op(i), values); };
+  if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e)) {
+    const bool sum = GiNaC::is_a<GiNaC::add>(e);
+    double out = sum ? 0 : 1;
+    for (std::size_t i = 0; i < e.nops(); ++i) out = sum ? out + arg(i) : out * arg(i);
+    return out;
+  }
+  if (GiNaC::is_a<GiNaC::power>(e)) return std::pow(arg(0), arg(1));
+  if (GiNaC::is_the_function<GiNaC::sin_SERIAL>(e)) return std::sin(arg(0));
+  if (GiNaC::is_the_function<GiNaC::cos_SERIAL>(e)) return std::cos(arg(0));
+  const ex constant = e.evalf();  // pi and other exact constants
+  if (!GiNaC::is_a<GiNaC::numeric>(constant))
+    throw std::invalid_argument(std::string("evaluate: cannot evaluate ") + GiNaC::ex_to<GiNaC::basic>(e).class_name());
+  return GiNaC::ex_to<GiNaC::numeric>(constant).to_double();
+}
+
 }  // namespace
+
+std::vector<double> evaluate(const Program& p, const SymbolValues& inputs) {
+  SymbolValues values = inputs;
+  for (const Temp& t : p.temps) values[t.name] = value_of(t.value, values);
+  std::vector<double> out;
+  for (const ex& o : p.outputs) out.push_back(value_of(o, values));
+  return out;
+}
 
 SymbolSet symbols_of(const ex& e) {
   SymbolSet out;

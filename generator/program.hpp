@@ -48,6 +48,14 @@ bool is_trivial(const GiNaC::ex& e);
 /// Keeps only the temporaries the outputs need, in their order.
 Program eliminate_dead_code(const Program& p);
 
+/// Values of symbols in double precision (inputs and parameters).
+using SymbolValues = std::map<GiNaC::ex, double, GiNaC::ex_is_less>;
+
+/// The outputs of `p` in double precision, `inputs` holding the value of every input symbol
+/// it uses (throws std::invalid_argument naming a symbol without one): the generator's own
+/// numeric evaluation of a kernel, e.g. for the base parameters (base_parameters.hpp).
+std::vector<double> evaluate(const Program& p, const SymbolValues& inputs);
+
 /// The symbols `e` uses (inputs and temporaries), in GiNaC's canonical order.
 std::set<GiNaC::ex, GiNaC::ex_is_less> symbols_of(const GiNaC::ex& e);
 

@@ -96,6 +96,7 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
   }
   const Kernels& gen = *backends["generated"];
   const int n = gen.dof(), m = gen.task_rows(), L = gen.frame_count();
+  const int base = static_cast<int>(gen.base_columns().size());
   const Samples s = draw(n, samples, seed);
 
   std::vector<std::pair<std::string, std::pair<int, Call>>> calls;
@@ -103,13 +104,18 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
     const Call call = [&s, k](const Kernels& kernels, std::size_t i, double* o) {
       kernels.call(k, s.q[i].data(), s.qd[i].data(), s.qdd[i].data(), o);
     };
-    calls.push_back({kernel_table()[k].name, {kernel_table()[k].size(n, m, L), call}});
+    calls.push_back({kernel_table()[k].name, {kernel_table()[k].size(n, m, L, base), call}});
   }
-  for (const auto& [name, sized] : calls) {
-    const auto& [size, call] = sized;
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    const auto& [size, call] = calls[k].second;
     KernelComparison kc;
-    kc.kernel = name;
+    kc.kernel = calls[k].first;
     for (const std::string& b : out.backends) {
+      if (kernel_table()[k].cols == kernel_dim::BASE &&
+          backends[b]->base_columns() != gen.base_columns()) {
+        kc.error[b] = INFINITY;  // other base parameters: not comparable, and a failure
+        continue;
+      }
       double worst = 0;
       Eigen::VectorXd mine(size), theirs(size);
       for (int i = 0; i < samples; ++i) {

@@ -8,11 +8,14 @@ namespace dhgen {
 
 GeneratedKernels::GeneratedKernels(const dhgen_kernel_table* table, std::vector<double> params,
                                    std::shared_ptr<void> keep_alive)
-    : table_(table), params_(std::move(params)), keep_alive_(std::move(keep_alive)) {
+    : table_(table),
+      params_(std::move(params)),
+      keep_alive_(std::move(keep_alive)) {
   if (table_->abi_version != DHGEN_KERNEL_ABI_VERSION)
     throw std::runtime_error(std::string("kernels of ") + table_->robot + " have ABI version " +
                              std::to_string(table_->abi_version) + ", expected " +
                              std::to_string(DHGEN_KERNEL_ABI_VERSION));
+  base_columns_.assign(table_->base_columns, table_->base_columns + table_->base_count);
   if (params_.empty())
     params_.assign(table_->param_defaults, table_->param_defaults + table_->param_count);
   if (static_cast<int>(params_.size()) != table_->param_count)

@@ -23,6 +23,8 @@ class GeneratedKernels : public Kernels {
   int dof() const override { return table_->dof; }
   int task_rows() const override { return table_->task_rows; }
   int frame_count() const override { return table_->frame_count; }
+  /// As the generator found them, at the model file's parameter values (docs/methods.md §8).
+  const std::vector<int>& base_columns() const override { return base_columns_; }
   const dhgen_kernel_table& table() const { return *table_; }
 
 #define DHGEN_OVERRIDE_KERNEL(name, inputs, ...) void name(DHGEN_ARGS_##inputs) const override;
@@ -32,6 +34,7 @@ class GeneratedKernels : public Kernels {
  private:
   const dhgen_kernel_table* table_;
   std::vector<double> params_;
+  std::vector<int> base_columns_;
   std::shared_ptr<void> keep_alive_;
 };
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base_parameters.hpp"
+
 namespace dhgen {
 
 namespace {
@@ -94,6 +96,55 @@ KDL::Chain build_chain(const NumericModel& model) {
   return chain;
 }
 
+/// The chain with every inertia zero.
+KDL::Chain massless(KDL::Chain chain) {
+  for (KDL::Segment& s : chain.segments) s.setInertia(KDL::RigidBodyInertia::Zero());
+  return chain;
+}
+
+/// Standard parameter p (base_parameters.hpp) at unit value, the others zero, as a
+/// RigidBodyInertia about the joint frame's origin. RigidBodyInertia(m, c, Ic) has the first
+/// moment m c and the inertia Ic + m (|c|^2 1 - c c^T) about the origin, so a first moment
+/// alone is a unit mass at e_i less a unit mass at the origin and less e_i's point inertia.
+KDL::RigidBodyInertia unit_body(int p) {
+  using KDL::RigidBodyInertia;
+  using KDL::RotationalInertia;
+  if (p == 0) return RigidBodyInertia(1.0);
+  if (p <= 3) {
+    KDL::Vector e = KDL::Vector::Zero();
+    e(p - 1) = 1;
+    double d[3] = {1, 1, 1};
+    d[p - 1] = 0;
+    return RigidBodyInertia(1.0, e) + (-1.0) * RigidBodyInertia(1.0) +
+           (-1.0) * RigidBodyInertia(0.0, KDL::Vector::Zero(), RotationalInertia(d[0], d[1], d[2]));
+  }
+  static const int r[] = {0, 0, 0, 1, 1, 2}, c[] = {0, 1, 2, 1, 2, 2};
+  double I[3][3] = {};
+  I[r[p - 4]][c[p - 4]] = I[c[p - 4]][r[p - 4]] = 1;
+  return RigidBodyInertia(0.0, KDL::Vector::Zero(),
+                          RotationalInertia(I[0][0], I[1][1], I[2][2], I[0][1], I[0][2], I[1][2]));
+}
+
+/// For each joint row: its segment and the unit bodies of its body's ten standard parameters in
+/// the segment's (the row's) frame. The joint frame (docs/methods.md §8) is, in standard DH,
+/// Rot_x(-alpha) at (-a, 0, 0) of the row's frame, in modified DH the row's frame itself.
+std::vector<std::pair<int, std::vector<KDL::RigidBodyInertia>>> unit_bodies(
+    const NumericModel& model) {
+  std::vector<std::pair<int, std::vector<KDL::RigidBodyInertia>>> out;
+  for (std::size_t i = 0; i < model.links.size(); ++i) {
+    const NumericLink& link = model.links[i];
+    if (link.joint == JointType::fixed) continue;
+    const KDL::Frame joint = model.convention == Convention::standard
+                                 ? KDL::Frame(KDL::Rotation::RotX(-link.alpha),
+                                              KDL::Vector(-link.a, 0, 0))
+                                 : KDL::Frame::Identity();
+    std::vector<KDL::RigidBodyInertia> units;
+    for (int p = 0; p < parameters_per_body; ++p) units.push_back(joint * unit_body(p));
+    out.push_back({static_cast<int>(i), units});
+  }
+  return out;
+}
+
 }  // namespace
 
 bool KdlKernels::can_represent(const NumericModel& model, std::string* why) {
@@ -113,17 +164,25 @@ KdlKernels::KdlKernels(const NumericModel& model)
       jac_dot_solver_(chain_),
       dyn_param_(chain_, gravity_),
       id_solver_(chain_, gravity_),
+      unit_chain_(massless(chain_)),
+      unit_solver_(unit_chain_, gravity_),
+      unit_bodies_(unit_bodies(model)),
       state_(dof_),
       qdd_(dof_),
       torque_(dof_),
       torque_minus_(dof_),
       velocity_(dof_),
+      regressor_(dof_, parameters_per_body * dof_),
       jac_(dof_),
       mass_(dof_),
       frames_(chain_.getNrOfSegments()),
       frame_vels_(chain_.getNrOfSegments()),
       no_external_wrenches_(chain_.getNrOfSegments(), KDL::Wrench::Zero()) {
   jac_dot_solver_.setHybridRepresentation();
+  const auto regressor = [this](const double* q, const double* qd, const double* qdd, double* Y) {
+    KdlKernels::regressor(q, qd, qdd, Y);
+  };
+  base_columns_ = find_base_parameters(regressor, dof_).columns;
 }
 
 void KdlKernels::set_q(const double* q) const {
@@ -245,6 +304,30 @@ void KdlKernels::potential_energy(const double* q, double* out) const {
     v -= inertia.getMass() * KDL::dot(gravity_, frames_[i] * inertia.getCOG());
   }
   *out = v;
+}
+
+void KdlKernels::regressor(const double* q, const double* qd, const double* qdd,
+                           double* out) const {
+  set_q(q);
+  set_qd(qd);
+  qdd_.data = Eigen::Map<const Eigen::VectorXd>(qdd, dof_);
+  for (std::size_t k = 0; k < unit_bodies_.size(); ++k) {
+    KDL::Segment& segment = unit_chain_.segments[unit_bodies_[k].first];
+    for (int p = 0; p < parameters_per_body; ++p) {
+      segment.setInertia(unit_bodies_[k].second[p]);
+      check(unit_solver_.CartToJnt(state_.q, state_.qdot, qdd_, no_external_wrenches_, torque_),
+            "ChainIdSolver_RNE");
+      Eigen::Map<Eigen::VectorXd>(out + (parameters_per_body * k + p) * dof_, dof_) = torque_.data;
+    }
+    segment.setInertia(KDL::RigidBodyInertia::Zero());
+  }
+}
+
+void KdlKernels::regressor_base(const double* q, const double* qd, const double* qdd,
+                                double* out) const {
+  regressor(q, qd, qdd, regressor_.data());
+  for (std::size_t c = 0; c < base_columns_.size(); ++c)
+    Eigen::Map<Eigen::VectorXd>(out + c * dof_, dof_) = regressor_.col(base_columns_[c]);
 }
 
 }  // namespace dhgen

@@ -59,6 +59,8 @@ class KdlKernels : public Kernels {
   int dof() const override { return dof_; }
   int task_rows() const override { return static_cast<int>(task_.size()); }
   int frame_count() const override { return static_cast<int>(chain_.getNrOfSegments()); }
+  /// Found from this backend's own regressor at the model's values (base_parameters.hpp).
+  const std::vector<int>& base_columns() const override { return base_columns_; }
 
   void fk(const double* q, double* out) const override;
   void frames(const double* q, double* out) const override;
@@ -79,6 +81,12 @@ class KdlKernels : public Kernels {
   /// ChainFkSolverVel_recursive and the segment inertias.
   void kinetic_energy(const double* q, const double* qd, double* out) const override;
   void potential_energy(const double* q, double* out) const override;
+  /// Y (docs/methods.md §8) from KDL's RNE on a copy of the chain whose only inertia is, in
+  /// turn, the unit body of each standard parameter (KDL's RigidBodyInertia is linear in m, h
+  /// and I, and the RNE in the inertias): 10 n RNE passes.
+  void regressor(const double* q, const double* qd, const double* qdd, double* out) const override;
+  void regressor_base(const double* q, const double* qd, const double* qdd,
+                      double* out) const override;
 
   /// C(q, qd) qd as KDL computes it (ChainDynParam::JntToCoriolis), n. One RNE pass.
   void coriolis_vector(const double* q, const double* qd, double* out) const;
@@ -99,10 +107,17 @@ class KdlKernels : public Kernels {
   mutable KDL::ChainJntToJacDotSolver jac_dot_solver_;
   mutable KDL::ChainDynParam dyn_param_;
   mutable KDL::ChainIdSolver_RNE id_solver_;
+  // The regressor's chain (all inertias zero but one) and its solver; the segment and the
+  // unit bodies of the ten standard parameters, in the segment's frame, for each joint.
+  mutable KDL::Chain unit_chain_;
+  mutable KDL::ChainIdSolver_RNE unit_solver_;
+  std::vector<std::pair<int, std::vector<KDL::RigidBodyInertia>>> unit_bodies_;
+  std::vector<int> base_columns_;
 
   // Work data sized once, so the kernels do not allocate.
   mutable KDL::JntArrayVel state_;  // q and qd
   mutable KDL::JntArray qdd_, torque_, torque_minus_, velocity_;
+  mutable Eigen::MatrixXd regressor_;
   mutable KDL::Jacobian jac_;
   mutable KDL::JntSpaceInertiaMatrix mass_;
   mutable std::vector<KDL::Frame> frames_;

@@ -37,9 +37,11 @@ const std::vector<std::string>& kernel_names() {
   return names;
 }
 
-int KernelInfo::size(int n, int m, int L) const {
+int KernelInfo::size(int n, int m, int L, int b) const {
   const auto dim = [&](int d) {
-    return d == kernel_dim::DOF ? n : d == kernel_dim::TASK ? m : d == kernel_dim::FRAMES ? L : d;
+    using namespace kernel_dim;
+    if (d == BASE && b < 0) throw std::logic_error(std::string(name) + ": size needs the base count");
+    return d == DOF ? n : d == TASK ? m : d == FRAMES ? L : d == STANDARD ? 10 * n : d == BASE ? b : d;
   };
   return dim(rows) * dim(cols);
 }
@@ -133,6 +135,33 @@ double Kernels::T(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
   double out = 0.0;
   kinetic_energy(q.data(), qd.data(), &out);
   return out;
+}
+
+namespace {
+
+/// The wrappers of the QDD kernels with an n x cols output.
+Eigen::MatrixXd call_qdd(const Kernels& k, const char* wrapper, int cols, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                         void (Kernels::*kernel)(DHGEN_ARGS_QDD) const) {
+  check_size(wrapper, "q", q, k.dof());
+  check_size(wrapper, "qd", qd, k.dof());
+  check_size(wrapper, "qdd", qdd, k.dof());
+  Eigen::MatrixXd out(k.dof(), cols);
+  (k.*kernel)(q.data(), qd.data(), qdd.data(), out.data());
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd Kernels::Y(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                           const Eigen::VectorXd& qdd) const {
+  return call_qdd(*this, "Y", 10 * dof(), q, qd, qdd, &Kernels::regressor);
+}
+
+Eigen::MatrixXd Kernels::Yb(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                            const Eigen::VectorXd& qdd) const {
+  return call_qdd(*this, "Yb", static_cast<int>(base_columns().size()), q, qd, qdd,
+                  &Kernels::regressor_base);
 }
 
 double Kernels::V(const Eigen::VectorXd& q) const {

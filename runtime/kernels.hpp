@@ -26,16 +26,18 @@ namespace dhgen {
 struct KernelInfo {
   const char* name;     // as in the emitted C++ and in `dhgen generate --json`
   int inputs;           // 1: q; 2: q, qd; 3: q, qd, qdd
-  int rows, cols;       // the output's shape; dof, task_rows, frame_count as kernel_dim
+  int rows, cols;       // the output's shape; dof, task_rows, frame_count, ... as kernel_dim
   const char* symbol;   // in comments and wrappers (M)
   const char* tex;      // in LaTeX
   const char* summary;  // one line
-  /// The output's number of entries for an arm of n joints, m task rows and L DH rows.
-  int size(int n, int m, int L) const;
+  /// The output's number of entries for an arm of n joints, m task rows, L DH rows and b base
+  /// parameters (b < 0: not given; a kernel that needs it throws std::logic_error).
+  int size(int n, int m, int L, int b = -1) const;
 };
-/// Codes of KernelInfo::rows and cols that stand for the arm's sizes.
+/// Codes of KernelInfo::rows and cols that stand for the arm's sizes: STANDARD is 10 n (the
+/// standard inertial parameters), BASE the number of base parameters (docs/methods.md §8).
 namespace kernel_dim {
-constexpr int DOF = -1, TASK = -2, FRAMES = -3;
+constexpr int DOF = -1, TASK = -2, FRAMES = -3, STANDARD = -4, BASE = -5;
 }
 
 /// Every kernel, in table order.
@@ -57,6 +59,9 @@ class Kernels {
   virtual int dof() const = 0;
   virtual int task_rows() const = 0;
   virtual int frame_count() const = 0;
+  /// The standard parameters (base_parameters.hpp) whose regressor columns regressor_base
+  /// holds, ascending: one per base parameter (docs/methods.md §8).
+  virtual const std::vector<int>& base_columns() const = 0;
 
   // The kernels of the table (kernel_abi.h), each `void name(inputs..., double* out) const`:
   //  fk(q, out)                  end point (origin of the last DH frame): out[0..2] position
@@ -72,6 +77,9 @@ class Kernels {
   //  inverse_dynamics(q, qd, qdd, out)  tau = M qdd + C qd + g, n
   //  kinetic_energy(q, qd, out)  T (J), 1
   //  potential_energy(q, out)    V = -sum m_i g^T r_i (J), 1
+  //  regressor(q, qd, qdd, out)  Y, n x 10 n: tau = Y pi, pi the standard inertial parameters
+  //                              of base_parameters.hpp (docs/methods.md §8)
+  //  regressor_base(q, qd, qdd, out)  the columns base_columns() of Y, n x b
 #define DHGEN_PURE_KERNEL(name, inputs, ...) virtual void name(DHGEN_ARGS_##inputs) const = 0;
   DHGEN_KERNELS(DHGEN_PURE_KERNEL)
 #undef DHGEN_PURE_KERNEL
@@ -95,6 +103,10 @@ class Kernels {
                       const Eigen::VectorXd& qdd) const;
   double T(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
   double V(const Eigen::VectorXd& q) const;
+  Eigen::MatrixXd Y(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                    const Eigen::VectorXd& qdd) const;
+  Eigen::MatrixXd Yb(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                     const Eigen::VectorXd& qdd) const;
 };
 
 }  // namespace dhgen

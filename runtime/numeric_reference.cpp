@@ -1,5 +1,7 @@
 #include "numeric_reference.hpp"
 
+#include "base_parameters.hpp"
+
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
@@ -262,40 +264,79 @@ void body_velocities(const NumericReference& ref, const std::array<Transform<dou
   }
 }
 
-/// Recursive Newton–Euler (Featherstone 2008, Table 5.1), gravity as a base acceleration
-/// a_0 = -g: tau = M qdd + C qd + g (docs/methods.md §4).
+/// Body accelerations a_i = X_i a_{i-1} + S_i qdd_i + v_i x S_i qd_i with a_0 = -g: gravity as
+/// a base acceleration (the forward pass of Table 5.1).
+void body_accelerations(const NumericReference& ref,
+                        const std::array<Transform<double>, max_rows>& X,
+                        const std::array<Motion<double>, max_rows>& v, const double* qd,
+                        const double* qdd, std::array<Motion<double>, max_rows>& a) {
+  const std::vector<Row>& rows = ref.rows();
+  Motion<double> parent{Eigen::Vector3d::Zero(), -ref.model().gravity};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    a[i] = transform_motion(X[i], parent);
+    if (rows[i].joint != JointType::fixed) {
+      const Motion<double> s = joint_axis<double>(rows[i]);
+      const int j = rows[i].index;
+      a[i] = sum(a[i], sum(scaled(s, qdd[j]), cross_motion(v[i], scaled(s, qd[j]))));
+    }
+    parent = a[i];
+  }
+}
+
+/// X, v and a of every row at a state.
+struct RowMotion {
+  std::array<Transform<double>, max_rows> X;
+  std::array<Motion<double>, max_rows> v, a;
+};
+
+void row_motion(const NumericReference& ref, const double* q, const double* qd, const double* qdd,
+                RowMotion& m) {
+  row_transforms(ref, q, m.X);
+  body_velocities(ref, m.X, qd, m.v);
+  body_accelerations(ref, m.X, m.v, qd, qdd, m.a);
+}
+
+/// I a + v x* I v: the force a body of inertia I needs for motion (v, a).
+Force<double> body_force(const Inertia<double>& I, const Motion<double>& v,
+                         const Motion<double>& a) {
+  const Force<double> fi = apply_inertia(I, a);
+  const Force<double> gyro = cross_force(v, apply_inertia(I, v));
+  return {fi.n + gyro.n, fi.f + gyro.f};
+}
+
+/// Recursive Newton–Euler (Featherstone 2008, Table 5.1): tau = M qdd + C qd + g
+/// (docs/methods.md §4).
 void recursive_newton_euler(const NumericReference& ref, const double* q, const double* qd,
                             const double* qdd, double* tau) {
   const std::vector<Row>& rows = ref.rows();
   const int L = static_cast<int>(rows.size());
-  std::array<Transform<double>, max_rows> X;
-  row_transforms(ref, q, X);
-  std::array<Motion<double>, max_rows> v;
-  body_velocities(ref, X, qd, v);
-
+  RowMotion m;
+  row_motion(ref, q, qd, qdd, m);
   std::array<Force<double>, max_rows> f;
-  Motion<double> a_parent{Eigen::Vector3d::Zero(), -ref.model().gravity};
-  for (int i = 0; i < L; ++i) {
-    Motion<double> a = transform_motion(X[i], a_parent);
-    if (rows[i].joint != JointType::fixed) {
-      const Motion<double> s = joint_axis<double>(rows[i]);
-      const int j = rows[i].index;
-      a = sum(a, sum(scaled(s, qdd[j]), cross_motion(v[i], scaled(s, qd[j]))));
-    }
-    const Inertia<double> I = body_inertia<double>(rows[i]);
-    const Force<double> fi = apply_inertia(I, a);
-    const Force<double> gyro = cross_force(v[i], apply_inertia(I, v[i]));
-    f[i] = {fi.n + gyro.n, fi.f + gyro.f};
-    a_parent = a;
-  }
+  for (int i = 0; i < L; ++i) f[i] = body_force(body_inertia<double>(rows[i]), m.v[i], m.a[i]);
   for (int i = L - 1; i >= 0; --i) {
     if (rows[i].joint != JointType::fixed)
       tau[rows[i].index] = joint_force(joint_axis<double>(rows[i]), f[i]);
     if (i == 0) break;
-    const Force<double> up = force_to_parent(X[i], f[i]);
+    const Force<double> up = force_to_parent(m.X[i], f[i]);
     f[i - 1].n += up.n;
     f[i - 1].f += up.f;
   }
+}
+
+/// The joint frame of a row (docs/methods.md §8) seen from the row's frame: x_row = R x_joint + p.
+Transform<double> joint_frame_to_row(const Row& row) {
+  return {row.joint_axes.transpose(), row.joint_origin};
+}
+
+/// Standard parameter p (base_parameters.hpp) of the body a joint row moves, at unit value and
+/// the others zero, as an inertia about the row's frame origin in its axes.
+Inertia<double> unit_inertia(const Row& row, int p) {
+  Inertia<double> I{p == 0 ? 1.0 : 0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero()};
+  if (p >= 1 && p <= 3) I.h[p - 1] = 1;
+  static const int r[] = {0, 0, 0, 1, 1, 2}, c[] = {0, 1, 2, 1, 2, 2};
+  if (p >= 4) I.J(r[p - 4], c[p - 4]) = I.J(c[p - 4], r[p - 4]) = 1;
+  return inertia_to_parent(joint_frame_to_row(row), I);
 }
 
 }  // namespace
@@ -340,6 +381,15 @@ NumericReference::NumericReference(NumericModel model) : model_(std::move(model)
     } else if (link.joint == JointType::prismatic) {
       row.axis_linear = z;
     }
+    // The joint frame (docs/methods.md §8): standard DH Rot_z(theta) Trans_z(d) after frame i-1,
+    // which is Rot_x(-alpha) and the origin (-a, 0, 0) from the row's frame; modified DH the
+    // row's frame itself.
+    row.joint_axes = Eigen::Matrix3d::Identity();
+    row.joint_origin = Eigen::Vector3d::Zero();
+    if (model_.convention == Convention::standard) {
+      row.joint_axes << 1, 0, 0, 0, row.cos_alpha, row.sin_alpha, 0, -row.sin_alpha, row.cos_alpha;
+      row.joint_origin = through;
+    }
     row.mass = link.mass;
     row.first_moment = link.mass * link.com;
     row.rotational_inertia = link.inertia + link.mass * point_inertia<double>(link.com);
@@ -349,6 +399,10 @@ NumericReference::NumericReference(NumericModel model) : model_(std::move(model)
     throw std::invalid_argument("model '" + model_.name + "': expected dof " +
                                 std::to_string(index) + " (its joint rows), got " +
                                 std::to_string(model_.dof));
+  const auto regressor = [this](const double* q, const double* qd, const double* qdd, double* Y) {
+    NumericReference::regressor(q, qd, qdd, Y);
+  };
+  base_columns_ = find_base_parameters(regressor, model_.dof).columns;
 }
 
 NumericReference::NumericReference(const Model& model, const std::vector<double>& parameters)
@@ -460,6 +514,66 @@ void NumericReference::potential_energy(const double* q, double* out) const {
     V -= link.mass * model_.gravity.dot(r);
   }
   *out = V;
+}
+
+/// Y by Newton–Euler on each standard parameter's unit body in turn (docs/methods.md §8): column
+/// (k, p) holds the joint forces of the force body k needs with parameter p alone.
+void NumericReference::regressor(const double* q, const double* qd, const double* qdd,
+                                 double* out) const {
+  RowMotion m;
+  row_motion(*this, q, qd, qdd, m);
+  const int n = dof();
+  Eigen::Map<Eigen::MatrixXd> Y(out, n, parameters_per_body * n);
+  Y.setZero();
+  for (int i = 0; i < static_cast<int>(rows_.size()); ++i) {
+    if (rows_[i].joint == JointType::fixed) continue;
+    for (int p = 0; p < parameters_per_body; ++p) {
+      const int column = parameters_per_body * rows_[i].index + p;
+      Force<double> f = body_force(unit_inertia(rows_[i], p), m.v[i], m.a[i]);
+      for (int r = i;; --r) {
+        if (rows_[r].joint != JointType::fixed)
+          Y(rows_[r].index, column) = joint_force(joint_axis<double>(rows_[r]), f);
+        if (r == 0) break;
+        f = force_to_parent(m.X[r], f);
+      }
+    }
+  }
+}
+
+void NumericReference::regressor_base(const double* q, const double* qd, const double* qdd,
+                                      double* out) const {
+  const int n = dof();
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_dof, parameters_per_body * max_dof>
+      Y(n, parameters_per_body * n);
+  regressor(q, qd, qdd, Y.data());
+  Eigen::Map<Eigen::MatrixXd> Yb(out, n, static_cast<int>(base_columns_.size()));
+  for (std::size_t c = 0; c < base_columns_.size(); ++c) Yb.col(c) = Y.col(base_columns_[c]);
+}
+
+/// Each body's rows (its joint row and the fixed rows after it) summed about the joint row's
+/// frame, then moved to the joint frame (docs/methods.md §8).
+Eigen::VectorXd NumericReference::standard_parameters() const {
+  Eigen::VectorXd pi = Eigen::VectorXd::Zero(parameters_per_body * dof());
+  const std::array<double, max_dof> zero{};
+  std::array<Transform<double>, max_rows> X;
+  row_transforms(*this, zero.data(), X);  // the fixed rows' transforms do not depend on q
+  const int L = static_cast<int>(rows_.size());
+  for (int i = 0; i < L; ++i) {
+    if (rows_[i].joint == JointType::fixed) continue;
+    int last = i;
+    while (last + 1 < L && rows_[last + 1].joint == JointType::fixed) ++last;
+    Inertia<double> body = body_inertia<double>(rows_[last]);
+    for (int r = last; r > i; --r) {
+      body = inertia_to_parent(X[r], body);
+      add_to(body, body_inertia<double>(rows_[r - 1]));
+    }
+    const Transform<double> to_row = joint_frame_to_row(rows_[i]);
+    const Transform<double> to_joint{to_row.E.transpose(), -(to_row.E * to_row.r)};
+    const Inertia<double> I = inertia_to_parent(to_joint, body);
+    auto p = pi.segment(parameters_per_body * rows_[i].index, parameters_per_body);
+    p << I.m, I.h, I.J(0, 0), I.J(0, 1), I.J(0, 2), I.J(1, 1), I.J(1, 2), I.J(2, 2);
+  }
+  return pi;
 }
 
 }  // namespace dhgen

@@ -40,6 +40,10 @@ class NumericReference : public Kernels {
     double mass;
     Eigen::Vector3d first_moment;
     Eigen::Matrix3d rotational_inertia;
+    // The joint frame whose axes and origin the standard inertial parameters use
+    // (docs/methods.md §8), in this row's frame: x_row = joint_axes x_joint + joint_origin.
+    Eigen::Matrix3d joint_axes;
+    Eigen::Vector3d joint_origin;
   };
 
   /// Throws std::invalid_argument if the model exceeds max_dof or max_rows, if its dof does
@@ -55,6 +59,11 @@ class NumericReference : public Kernels {
   int dof() const override { return model_.dof; }
   int task_rows() const override { return static_cast<int>(model_.task.size()); }
   int frame_count() const override { return static_cast<int>(model_.links.size()); }
+  /// Found from this backend's own regressor at the model's values (base_parameters.hpp).
+  const std::vector<int>& base_columns() const override { return base_columns_; }
+
+  /// The model's standard inertial parameters pi (10 n, base_parameters.hpp): tau = Y pi.
+  Eigen::VectorXd standard_parameters() const;
 
   void fk(const double* q, double* out) const override;
   void frames(const double* q, double* out) const override;
@@ -68,10 +77,14 @@ class NumericReference : public Kernels {
                         double* out) const override;
   void kinetic_energy(const double* q, const double* qd, double* out) const override;
   void potential_energy(const double* q, double* out) const override;
+  void regressor(const double* q, const double* qd, const double* qdd, double* out) const override;
+  void regressor_base(const double* q, const double* qd, const double* qdd,
+                      double* out) const override;
 
  private:
   NumericModel model_;
   std::vector<Row> rows_;
+  std::vector<int> base_columns_;
 };
 
 }  // namespace dhgen

@@ -11,7 +11,7 @@ namespace dhgen {
 namespace {
 
 TEST(KernelTable, NamesAreTheTablesInOrder) {
-  ASSERT_EQ(kernel_table().size(), 11u);
+  ASSERT_EQ(kernel_table().size(), 13u);
   EXPECT_EQ(kernel_names().front(), "fk");
   EXPECT_EQ(kernel_names()[5], "mass_matrix");
   EXPECT_EQ(kernel_table()[5].size(6, 3, 6), 36);  // n x n
@@ -27,7 +27,7 @@ TEST(KernelTable, CallReachesEveryKernelWithTheTablesSize) {
   test::RandomStates random;
   const Eigen::VectorXd q = random.vector(n), qd = random.vector(n), qdd = random.vector(n);
   for (std::size_t i = 0; i < kernel_table().size(); ++i) {
-    const int size = kernel_table()[i].size(n, m, L);
+    const int size = kernel_table()[i].size(n, m, L, static_cast<int>(k->base_columns().size()));
     // One entry past the table's size stays untouched: the size is the kernel's own.
     std::vector<double> out(size + 1, -7.25);
     k->call(i, q.data(), qd.data(), qdd.data(), out.data());

@@ -1,0 +1,168 @@
+#include "analysis/identification.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "output/csv.hpp"
+
+namespace dhgen {
+
+namespace {
+
+constexpr double max_condition = 1e12;
+
+struct Field {
+  std::string text;
+  int column;  // 1-based character position
+};
+
+std::vector<Field> split_fields(const std::string& line) {
+  std::vector<Field> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = std::min(line.find(',', start), line.size());
+    std::size_t a = start, b = end;
+    while (a < b && (line[a] == ' ' || line[a] == '\t')) ++a;
+    while (b > a && (line[b - 1] == ' ' || line[b - 1] == '\t')) --b;
+    out.push_back({line.substr(a, b - a), static_cast<int>(a + 1)});
+    if (end == line.size()) return out;
+    start = end + 1;
+  }
+}
+
+/// The state of the kernels' own model at random states, and pi_b fitted to its torques:
+/// the model's base parameters, exact to rounding.
+Eigen::VectorXd model_base_parameters(const Kernels& k, int b) {
+  const int n = k.dof(), states = 3 * b / n + 3;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-2, 2);
+  Eigen::MatrixXd W(states * n, b);
+  Eigen::VectorXd tau(states * n);
+  for (int s = 0; s < states; ++s) {
+    Eigen::VectorXd q(n), qd(n), qdd(n);
+    for (int j = 0; j < n; ++j) q[j] = u(rng), qd[j] = u(rng), qdd[j] = u(rng);
+    W.middleRows(s * n, n) = k.Yb(q, qd, qdd);
+    tau.segment(s * n, n) = k.tau(q, qd, qdd);
+  }
+  return W.colPivHouseholderQr().solve(tau);
+}
+
+}  // namespace
+
+std::vector<std::string> sample_columns(int dof) {
+  std::vector<std::string> out;
+  for (const char* prefix : {"q", "qd", "qdd", "tau"})
+    for (int j = 1; j <= dof; ++j) out.push_back(prefix + std::to_string(j));
+  return out;
+}
+
+std::vector<MotionSample> read_samples(const std::string& path, int dof) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read the samples file");
+  const std::vector<std::string> expected = sample_columns(dof);
+  const auto fail = [&](int line, int column, const std::string& what) {
+    throw std::runtime_error(column > 0 ? fmt::format("{}:{}:{}: {}", path, line, column, what)
+                                        : fmt::format("{}:{}: {}", path, line, what));
+  };
+  std::vector<int> slot;  // file column -> index into expected
+  std::vector<MotionSample> out;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+    const std::vector<Field> fields = split_fields(line);
+    if (slot.empty()) {
+      std::map<std::string, int> seen;
+      for (const Field& f : fields) {
+        const auto it = std::find(expected.begin(), expected.end(), f.text);
+        if (it == expected.end())
+          fail(number, f.column,
+               fmt::format("unknown column '{}'; expected q1..q{n}, qd1..qd{n}, qdd1..qdd{n}, "
+                           "tau1..tau{n}",
+                           f.text, fmt::arg("n", dof)));
+        if (!seen.emplace(f.text, f.column).second)
+          fail(number, f.column, "column '" + f.text + "' appears twice");
+        slot.push_back(static_cast<int>(it - expected.begin()));
+      }
+      for (const std::string& name : expected)
+        if (!seen.count(name)) fail(number, 0, "missing column '" + name + "'");
+      continue;
+    }
+    if (fields.size() != slot.size())
+      fail(number, 0,
+           fmt::format("{} fields, expected {} (as in the header)", fields.size(), slot.size()));
+    MotionSample s{Eigen::VectorXd(dof), Eigen::VectorXd(dof), Eigen::VectorXd(dof),
+                   Eigen::VectorXd(dof)};
+    Eigen::VectorXd* parts[] = {&s.q, &s.qd, &s.qdd, &s.tau};
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      const std::optional<double> v = parse_number(fields[i].text);
+      if (!v)
+        fail(number, fields[i].column,
+             "'" + fields[i].text + "' (" + expected[slot[i]] + ") is not a finite number");
+      (*parts[slot[i] / dof])[slot[i] % dof] = *v;
+    }
+    out.push_back(s);
+  }
+  if (slot.empty()) throw std::runtime_error(path + ": no header line (and no samples)");
+  return out;
+}
+
+Identification identify(const Kernels& kernels, const std::vector<MotionSample>& samples) {
+  const int n = kernels.dof();
+  Identification id;
+  const auto regressor = [&](const double* q, const double* qd, const double* qdd, double* Y) {
+    kernels.regressor(q, qd, qdd, Y);
+  };
+  id.base = find_base_parameters(regressor, n);
+  if (id.base.columns != kernels.base_columns())
+    throw std::runtime_error(fmt::format(
+        "the base parameters at these parameter values ({}) are not those the {} kernels hold "
+        "({}): regenerate the kernels for these values",
+        id.base.count(), kernels.backend(), kernels.base_columns().size()));
+  const int b = id.base.count();
+  const std::vector<std::string> standard = standard_parameter_names(n);
+  for (int i = 0; i < b; ++i) id.names.push_back(id.base.grouping(i, standard));
+
+  id.equations = static_cast<int>(samples.size()) * n;
+  if (id.equations <= b)
+    throw std::runtime_error(fmt::format(
+        "{} samples give {} equations for {} base parameters: at least {} samples are needed",
+        samples.size(), id.equations, b, b / n + 1));
+  Eigen::MatrixXd W(id.equations, b);
+  Eigen::VectorXd tau(id.equations);
+  for (std::size_t s = 0; s < samples.size(); ++s) {
+    const MotionSample& m = samples[s];
+    W.middleRows(s * n, n) = kernels.Yb(m.q, m.qd, m.qdd);
+    tau.segment(s * n, n) = m.tau;
+  }
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(W).singularValues();
+  id.condition = sv[b - 1] > 0 ? sv[0] / sv[b - 1] : INFINITY;
+  if (!(id.condition <= max_condition))
+    throw std::runtime_error(fmt::format(
+        "the stacked regressor is numerically singular (condition number {:.3g}): the samples "
+        "do not excite every base parameter; use richer motions",
+        id.condition));
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(W);
+  id.estimate = qr.solve(tau);
+  const Eigen::VectorXd residual = tau - W * id.estimate;
+  id.residual_rms = std::sqrt(residual.squaredNorm() / id.equations);
+  // Covariance sigma^2 (W^T W)^-1 with sigma^2 = |r|^2 / (rows - b); (W^T W)^-1 from the QR's R.
+  const double variance = residual.squaredNorm() / (id.equations - b);
+  const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(b, b).triangularView<Eigen::Upper>();
+  const Eigen::MatrixXd Rinv = R.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(b, b));
+  const Eigen::MatrixXd P = qr.colsPermutation();
+  const Eigen::MatrixXd cov = variance * (P * Rinv * Rinv.transpose() * P.transpose());
+  id.sigma = cov.diagonal().cwiseSqrt();
+  id.model = model_base_parameters(kernels, b);
+  return id;
+}
+
+}  // namespace dhgen
