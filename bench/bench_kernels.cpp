@@ -1,5 +1,5 @@
 // Kernels side by side in one run: generated vs numeric reference vs KDL, for FK, J, J̇, M, C,
-// g and τ on every bundled arm (states drawn in set-up). Run:
+// g, τ and the regressor Y on every bundled arm (states drawn in set-up). Run:
 //   ./build/bench_kernels --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 // and compare medians (the machine is shared and noisy); tools/benchmarks.py runs it and
 // writes docs/benchmarks.md with the ratios.
@@ -43,14 +43,14 @@ const dhgen::Kernels& kernels(const std::string& robot, const std::string& backe
   return *k;
 }
 
-enum class Quantity { fk, J, Jdot, M, C, g, tau };
+enum class Quantity { fk, J, Jdot, M, C, g, tau, Y };
 
 void run(benchmark::State& state, const std::string& robot, const std::string& backend,
          Quantity what) {
   const dhgen::Kernels& k = kernels(robot, backend);
   const int n = k.dof();
   const States s = random_states(n, 64);
-  std::vector<double> out(static_cast<std::size_t>(std::max({n * n, 6 * n, 12})));
+  std::vector<double> out(static_cast<std::size_t>(std::max({10 * n * n, 6 * n, 12})));
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t j = i++ & 63;
@@ -64,6 +64,9 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
         break;
       case Quantity::C: k.coriolis(s.q[j].data(), s.qd[j].data(), out.data()); break;
       case Quantity::J: k.jacobian_geometric(s.q[j].data(), out.data()); break;
+      case Quantity::Y:
+        k.regressor(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data());
+        break;
     }
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
@@ -73,7 +76,8 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
 void register_all() {
   const std::pair<const char*, Quantity> quantities[] = {
       {"fk", Quantity::fk}, {"Jgeo", Quantity::J}, {"Jdot", Quantity::Jdot}, {"M", Quantity::M},
-      {"C", Quantity::C},   {"g", Quantity::g},    {"tau", Quantity::tau}};
+      {"C", Quantity::C},   {"g", Quantity::g},    {"tau", Quantity::tau},
+      {"Y", Quantity::Y}};
   for (const char* robot : {"planar2r", "puma3", "puma560", "stanford", "panda"})
     for (const auto& [name, what] : quantities)
       for (const char* backend : {"generated", "numeric", "kdl"}) {

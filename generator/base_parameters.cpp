@@ -75,12 +75,14 @@ std::string BaseParameters::grouping(int i, const std::vector<std::string>& name
   for (int j = 0; j < map.cols(); ++j) {
     const double c = map(i, j);
     if (j == columns[i] || c == 0) continue;
-    out += fmt::format(" {} {:.6g} {}", c < 0 ? '-' : '+', std::abs(c), names.at(j));
+    const std::string size = std::abs(c) == 1 ? "" : fmt::format("{:.6g} ", std::abs(c));
+    out += fmt::format(" {} {}{}", c < 0 ? '-' : '+', size, names.at(j));
   }
   return out;
 }
 
 BaseParameters find_base_parameters(const RegressorFunction& regressor, int dof) {
+  if (dof == 0) return {};
   const Eigen::MatrixXd W = stacked_regressor(regressor, dof);
   BaseParameters base;
   base.states = sampled_states;

@@ -6,6 +6,8 @@
 #include "algorithms.hpp"
 #include "base_parameters.hpp"
 
+#include <tuple>
+
 namespace dhgen {
 
 using GiNaC::ex;

@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 1
+#define DHGEN_KERNEL_ABI_VERSION 2
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -40,8 +40,9 @@ extern "C" {
  * kernel is added here (and derived there) and a kernel missing anywhere fails the build
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
- *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows) or FRAMES
- *               (DH rows)
+ *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
+ *               (DH rows), STANDARD (10 DOF standard inertial parameters) or BASE (the
+ *               model's base parameters, base_count)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -56,7 +57,11 @@ extern "C" {
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
   X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
   X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
-  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")
+  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                 \
+  X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
+    "inertial-parameter regressor: tau = Y pi (docs/methods.md §8)")              \
+  X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md §8)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -69,6 +74,10 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
+  /* Base parameters (docs/methods.md §8): regressor_base holds the regressor's
+   * columns base_columns[0..base_count-1] (indices into the 10 dof standard parameters). */
+  int base_count;
+  const int* base_columns;
 #define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
@@ -97,6 +106,180 @@ struct Params {
 inline std::array<double, param_count> to_array([[maybe_unused]] const Params& params) {
   return {};
 }
+
+// Base inertial parameters (docs/methods.md §8). pi: the 70 standard parameters, for
+// each body k = 1..dof (joint k and everything rigidly attached to it) m, mx, my, mz (m times
+// its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
+// its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
+// with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
+// holds the regressor's columns base_columns. K holds at the model file's parameter values:
+//   pi_b[0] = Izz1 + Iyy2
+//   pi_b[1] = mx2
+//   pi_b[2] = my2 - 0.316 m3 - 1 mz3 - 0.316 m4 - 0.316 m5 - 0.316 m6 - 0.316 m7
+//   pi_b[3] = Ixx2 - 1 Iyy2 + 0.099856 m3 + 0.632 mz3 + 1 Iyy3 + 0.106662 m4 + 0.106662 m5 + 0.106662 m6 + 0.106662 m7
+//   pi_b[4] = Ixy2
+//   pi_b[5] = Ixz2
+//   pi_b[6] = Iyz2
+//   pi_b[7] = Izz2 + 0.099856 m3 + 0.632 mz3 + 1 Iyy3 + 0.106662 m4 + 0.106662 m5 + 0.106662 m6 + 0.106662 m7
+//   pi_b[8] = mx3 + 0.0825 m4 + 0.0825 m5 + 0.0825 m6 + 0.0825 m7
+//   pi_b[9] = my3 - 1 mz4
+//   pi_b[10] = Ixx3 - 1 Iyy3 - 0.00680625 m4 + 1 Iyy4
+//   pi_b[11] = Ixy3 + 0.0825 mz4
+//   pi_b[12] = Ixz3
+//   pi_b[13] = Iyz3
+//   pi_b[14] = Izz3 + 0.00680625 m4 + 1 Iyy4 + 0.0136125 m5 + 0.0136125 m6 + 0.0136125 m7
+//   pi_b[15] = mx4 - 0.0825 m5 - 0.0825 m6 - 0.0825 m7
+//   pi_b[16] = my4 + 0.384 m5 + 1 mz5 + 0.384 m6 + 0.384 m7
+//   pi_b[17] = Ixx4 - 1 Iyy4 + 0.14065 m5 + 0.768 mz5 + 1 Iyy5 + 0.14065 m6 + 0.14065 m7
+//   pi_b[18] = Ixy4 + 0.03168 m5 + 0.0825 mz5 + 0.03168 m6 + 0.03168 m7
+//   pi_b[19] = Ixz4
+//   pi_b[20] = Iyz4
+//   pi_b[21] = Izz4 + 0.154262 m5 + 0.768 mz5 + 1 Iyy5 + 0.154262 m6 + 0.154262 m7
+//   pi_b[22] = mx5
+//   pi_b[23] = my5 - 1 mz6
+//   pi_b[24] = Ixx5 - 1 Iyy5 + 1 Iyy6 + 0.007744 m7
+//   pi_b[25] = Ixy5
+//   pi_b[26] = Ixz5
+//   pi_b[27] = Iyz5
+//   pi_b[28] = Izz5 + 1 Iyy6 + 0.007744 m7
+//   pi_b[29] = mx6 + 0.088 m7
+//   pi_b[30] = my6 - 1 mz7
+//   pi_b[31] = Ixx6 - 1 Iyy6 - 0.007744 m7 + 1 Iyy7
+//   pi_b[32] = Ixy6 + 0.088 mz7
+//   pi_b[33] = Ixz6
+//   pi_b[34] = Iyz6
+//   pi_b[35] = Izz6 + 0.007744 m7 + 1 Iyy7
+//   pi_b[36] = mx7
+//   pi_b[37] = my7
+//   pi_b[38] = Ixx7 - Iyy7
+//   pi_b[39] = Ixy7
+//   pi_b[40] = Ixz7
+//   pi_b[41] = Iyz7
+//   pi_b[42] = Izz7
+constexpr int standard_parameter_count = 70;
+constexpr int base_parameter_count = 43;
+inline constexpr int base_columns[base_parameter_count] = {9, 11, 12, 14, 15, 16, 18, 19, 21, 22, 24, 25, 26, 28, 29, 31, 32, 34, 35, 36, 38, 39, 41, 42, 44, 45, 46, 48, 49, 51, 52, 54, 55, 56, 58, 59, 61, 62, 64, 65, 66, 68, 69};
+struct BaseTerm {
+  int base, standard;
+  double coefficient;
+};
+inline constexpr BaseTerm base_map[] = {
+    {0, 9, 1.0},
+    {0, 17, 1.0},
+    {1, 11, 1.0},
+    {2, 12, 1.0},
+    {2, 20, -0.31599999999999995},
+    {2, 23, -1.0000000000000004},
+    {2, 30, -0.316},
+    {2, 40, -0.31599999999999984},
+    {2, 50, -0.3159999999999999},
+    {2, 60, -0.3159999999999999},
+    {3, 14, 1.0},
+    {3, 17, -0.9999999999999999},
+    {3, 20, 0.09985600000000001},
+    {3, 23, 0.6319999999999999},
+    {3, 27, 0.9999999999999997},
+    {3, 30, 0.10666224999999992},
+    {3, 40, 0.10666224999999988},
+    {3, 50, 0.10666225000000004},
+    {3, 60, 0.10666224999999989},
+    {4, 15, 1.0},
+    {5, 16, 1.0},
+    {6, 18, 1.0},
+    {7, 19, 1.0},
+    {7, 20, 0.09985599999999994},
+    {7, 23, 0.6319999999999997},
+    {7, 27, 0.9999999999999994},
+    {7, 30, 0.10666224999999993},
+    {7, 40, 0.10666225000000003},
+    {7, 50, 0.10666224999999999},
+    {7, 60, 0.1066622499999998},
+    {8, 21, 1.0},
+    {8, 30, 0.08250000000000002},
+    {8, 40, 0.0824999999999999},
+    {8, 50, 0.08249999999999993},
+    {8, 60, 0.08249999999999995},
+    {9, 22, 1.0},
+    {9, 33, -1.0000000000000002},
+    {10, 24, 1.0},
+    {10, 27, -0.9999999999999996},
+    {10, 30, -0.006806249999999894},
+    {10, 37, 1.0000000000000002},
+    {11, 25, 1.0},
+    {11, 33, 0.08249999999999999},
+    {12, 26, 1.0},
+    {13, 28, 1.0},
+    {14, 29, 1.0},
+    {14, 30, 0.006806249999999973},
+    {14, 37, 1.0000000000000002},
+    {14, 40, 0.013612499999999977},
+    {14, 50, 0.013612500000000001},
+    {14, 60, 0.013612500000000029},
+    {15, 31, 1.0},
+    {15, 40, -0.08249999999999998},
+    {15, 50, -0.0825},
+    {15, 60, -0.08250000000000011},
+    {16, 32, 1.0},
+    {16, 40, 0.3840000000000001},
+    {16, 43, 0.9999999999999998},
+    {16, 50, 0.384},
+    {16, 60, 0.3839999999999999},
+    {17, 34, 1.0},
+    {17, 37, -1.0000000000000004},
+    {17, 40, 0.14064975000000005},
+    {17, 43, 0.7680000000000005},
+    {17, 47, 1.0000000000000004},
+    {17, 50, 0.1406497500000001},
+    {17, 60, 0.1406497500000001},
+    {18, 35, 1.0},
+    {18, 40, 0.03167999999999997},
+    {18, 43, 0.0825},
+    {18, 50, 0.03167999999999991},
+    {18, 60, 0.03167999999999995},
+    {19, 36, 1.0},
+    {20, 38, 1.0},
+    {21, 39, 1.0},
+    {21, 40, 0.15426225000000007},
+    {21, 43, 0.7680000000000005},
+    {21, 47, 1.0000000000000004},
+    {21, 50, 0.1542622500000001},
+    {21, 60, 0.15426225000000013},
+    {22, 41, 1.0},
+    {23, 42, 1.0},
+    {23, 53, -1.0000000000000002},
+    {24, 44, 1.0},
+    {24, 47, -0.9999999999999999},
+    {24, 57, 0.9999999999999997},
+    {24, 60, 0.007743999999999919},
+    {25, 45, 1.0},
+    {26, 46, 1.0},
+    {27, 48, 1.0},
+    {28, 49, 1.0},
+    {28, 57, 0.9999999999999999},
+    {28, 60, 0.007743999999999956},
+    {29, 51, 1.0},
+    {29, 60, 0.08800000000000004},
+    {30, 52, 1.0},
+    {30, 63, -0.9999999999999999},
+    {31, 54, 1.0},
+    {31, 57, -0.9999999999999999},
+    {31, 60, -0.0077439999999999705},
+    {31, 67, 1.0000000000000002},
+    {32, 55, 1.0},
+    {32, 63, 0.088},
+    {33, 56, 1.0},
+    {34, 58, 1.0},
+    {35, 59, 1.0},
+    {35, 60, 0.0077439999999999905},
+    {35, 67, 1.0000000000000007},
+    {36, 61, 1.0},
+    {37, 62, 1.0},
+    {38, 64, 1.0},
+    {38, 67, -1.0},
+    {39, 65, 1.0},
+    {40, 66, 1.0},
+    {41, 68, 1.0},
+    {42, 69, 1.0}};
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 80 mul, 44 add, 14 calls.
@@ -205,6 +388,26 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   Eigen::Matrix<double, 1, 1> out;
   const auto p = to_array(params);
   potential_energy(q.data(), p.data(), out.data());
+  return out;
+}
+
+/// inertial-parameter regressor: tau = Y pi (docs/methods.md §8). Output: 7 x 70, 490 values.
+/// Operations: 1152 mul, 675 add, 12 calls.
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 7, 70> regressor(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 7, 70> out;
+  const auto p = to_array(params);
+  regressor(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8). Output: 7 x 43, 301 values.
+/// Operations: 812 mul, 485 add, 12 calls.
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 7, 43> regressor_base(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 7, 43> out;
+  const auto p = to_array(params);
+  regressor_base(q.data(), qd.data(), qdd.data(), p.data(), out.data());
   return out;
 }
 

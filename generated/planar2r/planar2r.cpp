@@ -206,31 +206,31 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
   const double t0 = 9.81*s1;
   const double t1 = 9.81*c1;
   const double t2 = qd[0]*qd[0];
-  const double t3 = 0.5*p[0]*p[2]*t1;
-  const double t4 = 0.3333333333333333*(p[0]*p[0])*p[2]*qdd[0];
-  const double t5 = t3 + t4;
-  const double t6 = -p[0]*t2;
-  const double t7 = p[0]*qdd[0];
-  const double t8 = t0 + t6;
-  const double t9 = t1 + t7;
-  const double t10 = c2*t8 + s2*t9;
-  const double t11 = c2*t9 - s2*t8;
-  const double t12 = qd[0] + qd[1];
-  const double t13 = qdd[0] + qdd[1];
-  const double t14 = t12*t12;
-  const double t15 = -0.5*p[1]*p[3]*t14;
-  const double t16 = 0.5*p[1]*p[3]*t13;
-  const double t17 = p[3]*t10;
-  const double t18 = p[3]*t11;
+  const double t3 = -p[0]*t2;
+  const double t4 = p[0]*qdd[0];
+  const double t5 = t0 + t3;
+  const double t6 = t1 + t4;
+  const double t7 = c2*t5 + s2*t6;
+  const double t8 = c2*t6 - s2*t5;
+  const double t9 = qd[0] + qd[1];
+  const double t10 = qdd[0] + qdd[1];
+  const double t11 = t9*t9;
+  const double t12 = 0.5*p[0]*p[2]*t1;
+  const double t13 = 0.3333333333333333*(p[0]*p[0])*p[2]*qdd[0];
+  const double t14 = t12 + t13;
+  const double t15 = -0.5*p[1]*p[3]*t11;
+  const double t16 = 0.5*p[1]*p[3]*t10;
+  const double t17 = p[3]*t7;
+  const double t18 = p[3]*t8;
   const double t19 = t15 + t17;
   const double t20 = t16 + t18;
-  const double t21 = 0.5*p[1]*p[3]*t11;
-  const double t22 = 0.3333333333333333*(p[1]*p[1])*p[3]*t13;
+  const double t21 = 0.5*p[1]*p[3]*t8;
+  const double t22 = 0.3333333333333333*(p[1]*p[1])*p[3]*t10;
   const double t23 = t21 + t22;
   const double t24 = c2*t20 + s2*t19;
   const double t25 = p[0]*t24;
   const double t26 = t23 + t25;
-  const double t27 = t26 + t5;
+  const double t27 = t14 + t26;
   out[0] = t27;
   out[1] = t23;
 }
@@ -272,6 +272,114 @@ void potential_energy(const double* q, const double* p, double* out) {
   out[0] = -t6;
 }
 
+// inertial-parameter regressor: tau = Y pi (docs/methods.md §8): 19 mul, 11 add, 4 calls.
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  const double s1 = std::sin(q[0]);
+  const double c1 = std::cos(q[0]);
+  const double s2 = std::sin(q[1]);
+  const double c2 = std::cos(q[1]);
+  const double t0 = 9.81*s1;
+  const double t1 = 9.81*c1;
+  const double t2 = qd[0]*qd[0];
+  const double t3 = -p[0]*t2;
+  const double t4 = p[0]*qdd[0];
+  const double t5 = t0 + t3;
+  const double t6 = t1 + t4;
+  const double t7 = c2*t5 + s2*t6;
+  const double t8 = c2*t6 - s2*t5;
+  const double t9 = qd[0] + qd[1];
+  const double t10 = qdd[0] + qdd[1];
+  const double t11 = t9*t9;
+  const double t12 = c2*t8 + s2*t7;
+  const double t13 = p[0]*t12;
+  const double t14 = -c2*t11 - s2*t10;
+  const double t15 = c2*t10 - s2*t11;
+  const double t16 = p[0]*t15;
+  const double t17 = t16 + t8;
+  const double t18 = p[0]*t14;
+  const double t19 = t18 - t7;
+  out[0] = 0.0;  // Y(0, 0)
+  out[1] = 0.0;  // Y(1, 0)
+  out[2] = t1;  // Y(0, 1)
+  out[3] = 0.0;  // Y(1, 1)
+  out[4] = -t0;  // Y(0, 2)
+  out[5] = 0.0;  // Y(1, 2)
+  out[6] = 0.0;  // Y(0, 3)
+  out[7] = 0.0;  // Y(1, 3)
+  out[8] = 0.0;  // Y(0, 4)
+  out[9] = 0.0;  // Y(1, 4)
+  out[10] = 0.0;  // Y(0, 5)
+  out[11] = 0.0;  // Y(1, 5)
+  out[12] = 0.0;  // Y(0, 6)
+  out[13] = 0.0;  // Y(1, 6)
+  out[14] = 0.0;  // Y(0, 7)
+  out[15] = 0.0;  // Y(1, 7)
+  out[16] = 0.0;  // Y(0, 8)
+  out[17] = 0.0;  // Y(1, 8)
+  out[18] = qdd[0];  // Y(0, 9)
+  out[19] = 0.0;  // Y(1, 9)
+  out[20] = t13;  // Y(0, 10)
+  out[21] = 0.0;  // Y(1, 10)
+  out[22] = t17;  // Y(0, 11)
+  out[23] = t8;  // Y(1, 11)
+  out[24] = t19;  // Y(0, 12)
+  out[25] = -t7;  // Y(1, 12)
+  out[26] = 0.0;  // Y(0, 13)
+  out[27] = 0.0;  // Y(1, 13)
+  out[28] = 0.0;  // Y(0, 14)
+  out[29] = 0.0;  // Y(1, 14)
+  out[30] = 0.0;  // Y(0, 15)
+  out[31] = 0.0;  // Y(1, 15)
+  out[32] = 0.0;  // Y(0, 16)
+  out[33] = 0.0;  // Y(1, 16)
+  out[34] = 0.0;  // Y(0, 17)
+  out[35] = 0.0;  // Y(1, 17)
+  out[36] = 0.0;  // Y(0, 18)
+  out[37] = 0.0;  // Y(1, 18)
+  out[38] = t10;  // Y(0, 19)
+  out[39] = t10;  // Y(1, 19)
+}
+
+// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8): 16 mul, 10 add, 4 calls.
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  const double s1 = std::sin(q[0]);
+  const double c1 = std::cos(q[0]);
+  const double s2 = std::sin(q[1]);
+  const double c2 = std::cos(q[1]);
+  const double t0 = 9.81*s1;
+  const double t1 = 9.81*c1;
+  const double t2 = qd[0]*qd[0];
+  const double t3 = -p[0]*t2;
+  const double t4 = p[0]*qdd[0];
+  const double t5 = t0 + t3;
+  const double t6 = t1 + t4;
+  const double t7 = c2*t5 + s2*t6;
+  const double t8 = c2*t6 - s2*t5;
+  const double t9 = qd[0] + qd[1];
+  const double t10 = qdd[0] + qdd[1];
+  const double t11 = t9*t9;
+  const double t12 = -c2*t11 - s2*t10;
+  const double t13 = c2*t10 - s2*t11;
+  const double t14 = p[0]*t13;
+  const double t15 = t14 + t8;
+  const double t16 = p[0]*t12;
+  const double t17 = t16 - t7;
+  out[0] = t1;  // Yb(0, 0)
+  out[1] = 0.0;  // Yb(1, 0)
+  out[2] = -t0;  // Yb(0, 1)
+  out[3] = 0.0;  // Yb(1, 1)
+  out[4] = qdd[0];  // Yb(0, 2)
+  out[5] = 0.0;  // Yb(1, 2)
+  out[6] = t15;  // Yb(0, 3)
+  out[7] = t8;  // Yb(1, 3)
+  out[8] = t17;  // Yb(0, 4)
+  out[9] = -t7;  // Yb(1, 4)
+  out[10] = t10;  // Yb(0, 5)
+  out[11] = t10;  // Yb(1, 5)
+}
+
 }  // namespace dhgen::generated::planar2r
 
 namespace {
@@ -289,6 +397,8 @@ void abi_gravity(const double* q, const double* , const double* , const double* 
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor(q, qd, qdd, p, out); }
+void abi_regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base(q, qd, qdd, p, out); }
 
 const char* const param_names[] = {"l1", "l2", "m1", "m2", nullptr};
 
@@ -297,6 +407,7 @@ const char* const param_names[] = {"l1", "l2", "m1", "m2", nullptr};
 const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "planar2r", "0.1.0", "aa07fe16430d1815ab9716862d180f32e10fbc61230c11d136bec9fd91402991",
     k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
+    k::base_parameter_count, k::base_columns,
     DHGEN_KERNELS(DHGEN_TABLE_ENTRY)};
 #undef DHGEN_TABLE_ENTRY
 

@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 1
+#define DHGEN_KERNEL_ABI_VERSION 2
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -40,8 +40,9 @@ extern "C" {
  * kernel is added here (and derived there) and a kernel missing anywhere fails the build
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
- *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows) or FRAMES
- *               (DH rows)
+ *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
+ *               (DH rows), STANDARD (10 DOF standard inertial parameters) or BASE (the
+ *               model's base parameters, base_count)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -56,7 +57,11 @@ extern "C" {
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
   X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
   X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
-  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")
+  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                 \
+  X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
+    "inertial-parameter regressor: tau = Y pi (docs/methods.md §8)")              \
+  X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md §8)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -69,6 +74,10 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
+  /* Base parameters (docs/methods.md §8): regressor_base holds the regressor's
+   * columns base_columns[0..base_count-1] (indices into the 10 dof standard parameters). */
+  int base_count;
+  const int* base_columns;
 #define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
@@ -100,6 +109,35 @@ struct Params {
 inline std::array<double, param_count> to_array([[maybe_unused]] const Params& params) {
   return {params.l1, params.l2, params.m1, params.m2};
 }
+
+// Base inertial parameters (docs/methods.md §8). pi: the 20 standard parameters, for
+// each body k = 1..dof (joint k and everything rigidly attached to it) m, mx, my, mz (m times
+// its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
+// its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
+// with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
+// holds the regressor's columns base_columns. K holds at the model file's parameter values:
+//   pi_b[0] = mx1 + 0.25 m2
+//   pi_b[1] = my1
+//   pi_b[2] = Izz1 + 0.0625 m2
+//   pi_b[3] = mx2
+//   pi_b[4] = my2
+//   pi_b[5] = Izz2
+constexpr int standard_parameter_count = 20;
+constexpr int base_parameter_count = 6;
+inline constexpr int base_columns[base_parameter_count] = {1, 2, 9, 11, 12, 19};
+struct BaseTerm {
+  int base, standard;
+  double coefficient;
+};
+inline constexpr BaseTerm base_map[] = {
+    {0, 1, 1.0},
+    {0, 10, 0.25000000000000006},
+    {1, 2, 1.0},
+    {2, 9, 1.0},
+    {2, 10, 0.06249999999999998},
+    {3, 11, 1.0},
+    {4, 12, 1.0},
+    {5, 19, 1.0}};
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 4 mul, 3 add, 4 calls.
@@ -208,6 +246,26 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   Eigen::Matrix<double, 1, 1> out;
   const auto p = to_array(params);
   potential_energy(q.data(), p.data(), out.data());
+  return out;
+}
+
+/// inertial-parameter regressor: tau = Y pi (docs/methods.md §8). Output: 2 x 20, 40 values.
+/// Operations: 19 mul, 11 add, 4 calls.
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 2, 20> regressor(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 2, 20> out;
+  const auto p = to_array(params);
+  regressor(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8). Output: 2 x 6, 12 values.
+/// Operations: 16 mul, 10 add, 4 calls.
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 2, 6> regressor_base(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 2, 6> out;
+  const auto p = to_array(params);
+  regressor_base(q.data(), qd.data(), qdd.data(), p.data(), out.data());
   return out;
 }
 

@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 1
+#define DHGEN_KERNEL_ABI_VERSION 2
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -40,8 +40,9 @@ extern "C" {
  * kernel is added here (and derived there) and a kernel missing anywhere fails the build
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
- *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows) or FRAMES
- *               (DH rows)
+ *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
+ *               (DH rows), STANDARD (10 DOF standard inertial parameters) or BASE (the
+ *               model's base parameters, base_count)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -56,7 +57,11 @@ extern "C" {
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
   X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
   X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
-  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")
+  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                 \
+  X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
+    "inertial-parameter regressor: tau = Y pi (docs/methods.md §8)")              \
+  X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md §8)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -69,6 +74,10 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
+  /* Base parameters (docs/methods.md §8): regressor_base holds the regressor's
+   * columns base_columns[0..base_count-1] (indices into the 10 dof standard parameters). */
+  int base_count;
+  const int* base_columns;
 #define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
@@ -97,6 +106,149 @@ struct Params {
 inline std::array<double, param_count> to_array([[maybe_unused]] const Params& params) {
   return {};
 }
+
+// Base inertial parameters (docs/methods.md §8). pi: the 60 standard parameters, for
+// each body k = 1..dof (joint k and everything rigidly attached to it) m, mx, my, mz (m times
+// its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
+// its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
+// with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
+// holds the regressor's columns base_columns. K holds at the model file's parameter values:
+//   pi_b[0] = Izz1 + 1 Iyy2 + 0.208966 m3 + 0.3001 mz3 + 1 Iyy3 + 0.209378 m4 + 0.209378 m5 + 0.209378 m6
+//   pi_b[1] = mx2 + 0.4318 m3 + 0.4318 m4 + 0.4318 m5 + 0.4318 m6
+//   pi_b[2] = my2
+//   pi_b[3] = Ixx2 - 1 Iyy2 - 0.186451 m3 - 0.186451 m4 - 0.186451 m5 - 0.186451 m6
+//   pi_b[4] = Ixy2
+//   pi_b[5] = Ixz2 - 0.0647916 m3 - 0.4318 mz3 - 0.0647916 m4 - 0.0647916 m5 - 0.0647916 m6
+//   pi_b[6] = Iyz2
+//   pi_b[7] = Izz2 + 0.186451 m3 + 0.186451 m4 + 0.186451 m5 + 0.186451 m6
+//   pi_b[8] = mx3 + 0.0203 m4 + 0.0203 m5 + 0.0203 m6
+//   pi_b[9] = my3 + 0.4318 m4 + 1 mz4 + 0.4318 m5 + 0.4318 m6
+//   pi_b[10] = Ixx3 - Iyy3 + 0.186039 m4 + 0.8636 mz4 + 1 Iyy4 + 0.186039 m5 + 0.186039 m6
+//   pi_b[11] = Ixy3 - 0.00876554 m4 - 0.0203 mz4 - 0.00876554 m5 - 0.00876554 m6
+//   pi_b[12] = Ixz3
+//   pi_b[13] = Iyz3
+//   pi_b[14] = Izz3 + 0.186863 m4 + 0.8636 mz4 + 1 Iyy4 + 0.186863 m5 + 0.186863 m6
+//   pi_b[15] = mx4
+//   pi_b[16] = my4 - 1 mz5
+//   pi_b[17] = Ixx4 - Iyy4 + Iyy5
+//   pi_b[18] = Ixy4
+//   pi_b[19] = Ixz4
+//   pi_b[20] = Iyz4
+//   pi_b[21] = Izz4 + Iyy5
+//   pi_b[22] = mx5
+//   pi_b[23] = my5 + 1 mz6
+//   pi_b[24] = Ixx5 - 1 Iyy5 + 1 Iyy6
+//   pi_b[25] = Ixy5
+//   pi_b[26] = Ixz5
+//   pi_b[27] = Iyz5
+//   pi_b[28] = Izz5 + Iyy6
+//   pi_b[29] = mx6
+//   pi_b[30] = my6
+//   pi_b[31] = Ixx6 - 1 Iyy6
+//   pi_b[32] = Ixy6
+//   pi_b[33] = Ixz6
+//   pi_b[34] = Iyz6
+//   pi_b[35] = Izz6
+constexpr int standard_parameter_count = 60;
+constexpr int base_parameter_count = 36;
+inline constexpr int base_columns[base_parameter_count] = {9, 11, 12, 14, 15, 16, 18, 19, 21, 22, 24, 25, 26, 28, 29, 31, 32, 34, 35, 36, 38, 39, 41, 42, 44, 45, 46, 48, 49, 51, 52, 54, 55, 56, 58, 59};
+struct BaseTerm {
+  int base, standard;
+  double coefficient;
+};
+inline constexpr BaseTerm base_map[] = {
+    {0, 9, 1.0},
+    {0, 17, 0.9999999999999999},
+    {0, 20, 0.20896624250000007},
+    {0, 23, 0.3001},
+    {0, 27, 1.0000000000000002},
+    {0, 30, 0.2093783325000001},
+    {0, 40, 0.2093783325000001},
+    {0, 50, 0.2093783325000002},
+    {1, 11, 1.0},
+    {1, 20, 0.43179999999999985},
+    {1, 30, 0.4317999999999998},
+    {1, 40, 0.4317999999999999},
+    {1, 50, 0.4317999999999998},
+    {2, 12, 1.0},
+    {3, 14, 1.0},
+    {3, 17, -0.9999999999999997},
+    {3, 20, -0.18645124000000005},
+    {3, 30, -0.1864512400000003},
+    {3, 40, -0.18645124000000013},
+    {3, 50, -0.1864512400000003},
+    {4, 15, 1.0},
+    {5, 16, 1.0},
+    {5, 20, -0.06479159000000002},
+    {5, 23, -0.43179999999999996},
+    {5, 30, -0.06479159000000013},
+    {5, 40, -0.06479159000000008},
+    {5, 50, -0.0647915900000001},
+    {6, 18, 1.0},
+    {7, 19, 1.0},
+    {7, 20, 0.18645124},
+    {7, 30, 0.18645124000000018},
+    {7, 40, 0.18645124000000013},
+    {7, 50, 0.18645124000000013},
+    {8, 21, 1.0},
+    {8, 30, 0.020299999999999988},
+    {8, 40, 0.02029999999999996},
+    {8, 50, 0.02029999999999997},
+    {9, 22, 1.0},
+    {9, 30, 0.4318000000000004},
+    {9, 33, 1.000000000000001},
+    {9, 40, 0.4318000000000005},
+    {9, 50, 0.4318000000000004},
+    {10, 24, 1.0},
+    {10, 27, -1.0},
+    {10, 30, 0.18603915000000015},
+    {10, 33, 0.8635999999999998},
+    {10, 37, 0.9999999999999996},
+    {10, 40, 0.18603914999999996},
+    {10, 50, 0.18603915},
+    {11, 25, 1.0},
+    {11, 30, -0.008765539999999794},
+    {11, 33, -0.020299999999999735},
+    {11, 40, -0.008765539999999796},
+    {11, 50, -0.00876553999999988},
+    {12, 26, 1.0},
+    {13, 28, 1.0},
+    {14, 29, 1.0},
+    {14, 30, 0.18686332999999997},
+    {14, 33, 0.8635999999999999},
+    {14, 37, 0.9999999999999999},
+    {14, 40, 0.18686333000000013},
+    {14, 50, 0.18686333000000002},
+    {15, 31, 1.0},
+    {16, 32, 1.0},
+    {16, 43, -0.9999999999999996},
+    {17, 34, 1.0},
+    {17, 37, -1.0},
+    {17, 47, 1.0},
+    {18, 35, 1.0},
+    {19, 36, 1.0},
+    {20, 38, 1.0},
+    {21, 39, 1.0},
+    {21, 47, 1.0},
+    {22, 41, 1.0},
+    {23, 42, 1.0},
+    {23, 53, 1.0000000000000002},
+    {24, 44, 1.0},
+    {24, 47, -1.0000000000000002},
+    {24, 57, 1.0000000000000002},
+    {25, 45, 1.0},
+    {26, 46, 1.0},
+    {27, 48, 1.0},
+    {28, 49, 1.0},
+    {28, 57, 1.0},
+    {29, 51, 1.0},
+    {30, 52, 1.0},
+    {31, 54, 1.0},
+    {31, 57, -0.9999999999999998},
+    {32, 55, 1.0},
+    {33, 56, 1.0},
+    {34, 58, 1.0},
+    {35, 59, 1.0}};
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 51 mul, 25 add, 12 calls.
@@ -205,6 +357,26 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   Eigen::Matrix<double, 1, 1> out;
   const auto p = to_array(params);
   potential_energy(q.data(), p.data(), out.data());
+  return out;
+}
+
+/// inertial-parameter regressor: tau = Y pi (docs/methods.md §8). Output: 6 x 60, 360 values.
+/// Operations: 830 mul, 495 add, 10 calls.
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 6, 60> regressor(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 6, 60> out;
+  const auto p = to_array(params);
+  regressor(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8). Output: 6 x 36, 216 values.
+/// Operations: 594 mul, 361 add, 10 calls.
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 6, 36> regressor_base(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 6, 36> out;
+  const auto p = to_array(params);
+  regressor_base(q.data(), qd.data(), qdd.data(), p.data(), out.data());
   return out;
 }
 

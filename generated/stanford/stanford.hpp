@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 1
+#define DHGEN_KERNEL_ABI_VERSION 2
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -40,8 +40,9 @@ extern "C" {
  * kernel is added here (and derived there) and a kernel missing anywhere fails the build
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
- *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows) or FRAMES
- *               (DH rows)
+ *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
+ *               (DH rows), STANDARD (10 DOF standard inertial parameters) or BASE (the
+ *               model's base parameters, base_count)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -56,7 +57,11 @@ extern "C" {
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
   X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
   X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
-  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")
+  X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                 \
+  X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
+    "inertial-parameter regressor: tau = Y pi (docs/methods.md §8)")              \
+  X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md §8)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -69,6 +74,10 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
+  /* Base parameters (docs/methods.md §8): regressor_base holds the regressor's
+   * columns base_columns[0..base_count-1] (indices into the 10 dof standard parameters). */
+  int base_count;
+  const int* base_columns;
 #define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
@@ -97,6 +106,118 @@ struct Params {
 inline std::array<double, param_count> to_array([[maybe_unused]] const Params& params) {
   return {};
 }
+
+// Base inertial parameters (docs/methods.md §8). pi: the 60 standard parameters, for
+// each body k = 1..dof (joint k and everything rigidly attached to it) m, mx, my, mz (m times
+// its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
+// its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
+// with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
+// holds the regressor's columns base_columns. K holds at the model file's parameter values:
+//   pi_b[0] = Izz1 + 0.023716 m2 + 0.308 mz2 + 1 Iyy2 + 1 Izz3
+//   pi_b[1] = mx2
+//   pi_b[2] = my2
+//   pi_b[3] = Ixx2 - 1 Iyy2 + 1 Iyy3 - 1 Izz3 + 1 Iyy4
+//   pi_b[4] = Ixy2 - 1 Iyz3
+//   pi_b[5] = Ixz2 - 1 Ixy3
+//   pi_b[6] = Iyz2 + 1 Ixz3
+//   pi_b[7] = Izz2 + 1 Ixx3 + 1 Iyy4
+//   pi_b[8] = m3 + 1 m4 + 1 m5 + m6
+//   pi_b[9] = mx3
+//   pi_b[10] = my3
+//   pi_b[11] = mz3 + mz4
+//   pi_b[12] = mx4
+//   pi_b[13] = my4 + mz5
+//   pi_b[14] = Ixx4 - Iyy4 + 1 Iyy5
+//   pi_b[15] = Ixy4
+//   pi_b[16] = Ixz4
+//   pi_b[17] = Iyz4
+//   pi_b[18] = Izz4 + Iyy5
+//   pi_b[19] = mx5
+//   pi_b[20] = my5 - 0.263 m6 - 1 mz6
+//   pi_b[21] = Ixx5 - 1 Iyy5 + 0.069169 m6 + 0.526 mz6 + 1 Iyy6
+//   pi_b[22] = Ixy5
+//   pi_b[23] = Ixz5
+//   pi_b[24] = Iyz5
+//   pi_b[25] = Izz5 + 0.069169 m6 + 0.526 mz6 + 1 Iyy6
+//   pi_b[26] = mx6
+//   pi_b[27] = my6
+//   pi_b[28] = Ixx6 - Iyy6
+//   pi_b[29] = Ixy6
+//   pi_b[30] = Ixz6
+//   pi_b[31] = Iyz6
+//   pi_b[32] = Izz6
+constexpr int standard_parameter_count = 60;
+constexpr int base_parameter_count = 33;
+inline constexpr int base_columns[base_parameter_count] = {9, 11, 12, 14, 15, 16, 18, 19, 20, 21, 22, 23, 31, 32, 34, 35, 36, 38, 39, 41, 42, 44, 45, 46, 48, 49, 51, 52, 54, 55, 56, 58, 59};
+struct BaseTerm {
+  int base, standard;
+  double coefficient;
+};
+inline constexpr BaseTerm base_map[] = {
+    {0, 9, 1.0},
+    {0, 10, 0.02371599999999999},
+    {0, 13, 0.3080000000000001},
+    {0, 17, 1.0000000000000002},
+    {0, 29, 1.0000000000000002},
+    {1, 11, 1.0},
+    {2, 12, 1.0},
+    {3, 14, 1.0},
+    {3, 17, -1.0000000000000002},
+    {3, 27, 0.9999999999999999},
+    {3, 29, -1.0000000000000002},
+    {3, 37, 0.9999999999999999},
+    {4, 15, 1.0},
+    {4, 28, -1.0000000000000002},
+    {5, 16, 1.0},
+    {5, 25, -0.9999999999999999},
+    {6, 18, 1.0},
+    {6, 26, 0.9999999999999998},
+    {7, 19, 1.0},
+    {7, 24, 0.9999999999999999},
+    {7, 37, 0.9999999999999998},
+    {8, 20, 1.0},
+    {8, 30, 1.0000000000000002},
+    {8, 40, 1.0000000000000002},
+    {8, 50, 1.0},
+    {9, 21, 1.0},
+    {10, 22, 1.0},
+    {11, 23, 1.0},
+    {11, 33, 1.0},
+    {12, 31, 1.0},
+    {13, 32, 1.0},
+    {13, 43, 1.0},
+    {14, 34, 1.0},
+    {14, 37, -1.0},
+    {14, 47, 1.0000000000000004},
+    {15, 35, 1.0},
+    {16, 36, 1.0},
+    {17, 38, 1.0},
+    {18, 39, 1.0},
+    {18, 47, 1.0},
+    {19, 41, 1.0},
+    {20, 42, 1.0},
+    {20, 50, -0.2630000000000001},
+    {20, 53, -0.9999999999999998},
+    {21, 44, 1.0},
+    {21, 47, -1.0000000000000004},
+    {21, 50, 0.06916900000000022},
+    {21, 53, 0.5260000000000005},
+    {21, 57, 1.0000000000000004},
+    {22, 45, 1.0},
+    {23, 46, 1.0},
+    {24, 48, 1.0},
+    {25, 49, 1.0},
+    {25, 50, 0.06916899999999987},
+    {25, 53, 0.5259999999999999},
+    {25, 57, 1.0000000000000002},
+    {26, 51, 1.0},
+    {27, 52, 1.0},
+    {28, 54, 1.0},
+    {28, 57, -1.0},
+    {29, 55, 1.0},
+    {30, 56, 1.0},
+    {31, 58, 1.0},
+    {32, 59, 1.0}};
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 46 mul, 22 add, 10 calls.
@@ -205,6 +326,26 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   Eigen::Matrix<double, 1, 1> out;
   const auto p = to_array(params);
   potential_energy(q.data(), p.data(), out.data());
+  return out;
+}
+
+/// inertial-parameter regressor: tau = Y pi (docs/methods.md §8). Output: 6 x 60, 360 values.
+/// Operations: 563 mul, 328 add, 8 calls.
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 6, 60> regressor(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 6, 60> out;
+  const auto p = to_array(params);
+  regressor(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8). Output: 6 x 33, 198 values.
+/// Operations: 423 mul, 254 add, 8 calls.
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 6, 33> regressor_base(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 6, 33> out;
+  const auto p = to_array(params);
+  regressor_base(q.data(), qd.data(), qdd.data(), p.data(), out.data());
   return out;
 }
 
