@@ -108,7 +108,11 @@ BaseParameters find_base_parameters(const RegressorFunction& regressor, int dof)
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> solver(kept);
   base.map = solver.solve(W);
   for (int i = 0; i < b; ++i) base.map.col(base.columns[i]) = Eigen::VectorXd::Unit(b, i);
-  base.map = base.map.unaryExpr([](double c) { return std::abs(c) < coefficient_tolerance ? 0 : c; });
+  // Rounding below the 12th significant digit is the least squares' own: dropped, so that
+  // exact coefficients (0.25 for a link length) print as such.
+  base.map = base.map.unaryExpr([](double c) {
+    return std::abs(c) < coefficient_tolerance ? 0.0 : std::stod(fmt::format("{:.12g}", c));
+  });
 
   const Eigen::MatrixXd unit = kept * kept.colwise().norm().cwiseInverse().asDiagonal();
   const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(unit).singularValues();

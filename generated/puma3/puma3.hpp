@@ -113,7 +113,7 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 // its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
 // with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
 // holds the regressor's columns base_columns. K holds at the model file's parameter values:
-//   pi_b[0] = Izz1 + 0.0222278 m2 + 0.29818 mz2 + 1 Iyy2 + 0.208852 m3 + 0.29818 mz3 + 1 Iyy3
+//   pi_b[0] = Izz1 + 0.0222278 m2 + 0.29818 mz2 + Iyy2 + 0.208852 m3 + 0.29818 mz3 + Iyy3
 //   pi_b[1] = mx2 + 0.432 m3
 //   pi_b[2] = my2
 //   pi_b[3] = Ixx2 - Iyy2 - 0.186624 m3
@@ -123,7 +123,7 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 //   pi_b[7] = Izz2 + 0.186624 m3
 //   pi_b[8] = mx3
 //   pi_b[9] = my3
-//   pi_b[10] = Ixx3 - 1 Iyy3
+//   pi_b[10] = Ixx3 - Iyy3
 //   pi_b[11] = Ixy3
 //   pi_b[12] = Ixz3
 //   pi_b[13] = Iyz3
@@ -138,27 +138,27 @@ struct BaseTerm {
 inline constexpr BaseTerm base_map[] = {
     {0, 9, 1.0},
     {0, 10, 0.0222278281},
-    {0, 13, 0.29818000000000017},
-    {0, 17, 1.0000000000000002},
-    {0, 20, 0.20885182810000003},
-    {0, 23, 0.29817999999999995},
-    {0, 27, 1.0000000000000004},
+    {0, 13, 0.29818},
+    {0, 17, 1.0},
+    {0, 20, 0.2088518281},
+    {0, 23, 0.29818},
+    {0, 27, 1.0},
     {1, 11, 1.0},
-    {1, 20, 0.4319999999999999},
+    {1, 20, 0.432},
     {2, 12, 1.0},
     {3, 14, 1.0},
     {3, 17, -1.0},
-    {3, 20, -0.18662400000000007},
+    {3, 20, -0.186624},
     {4, 15, 1.0},
     {5, 16, 1.0},
-    {5, 23, -0.43200000000000005},
+    {5, 23, -0.432},
     {6, 18, 1.0},
     {7, 19, 1.0},
-    {7, 20, 0.18662400000000015},
+    {7, 20, 0.186624},
     {8, 21, 1.0},
     {9, 22, 1.0},
     {10, 24, 1.0},
-    {10, 27, -1.0000000000000002},
+    {10, 27, -1.0},
     {11, 25, 1.0},
     {12, 26, 1.0},
     {13, 28, 1.0},
