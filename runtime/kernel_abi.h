@@ -43,9 +43,9 @@ extern "C" {
   X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
   X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                 \
   X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
-    "inertial-parameter regressor: tau = Y pi (docs/methods.md §8)")              \
+    "inertial-parameter regressor: tau = Y pi (docs/methods.md section 8)")              \
   X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
-    "base-parameter regressor: tau = Yb pi_b (docs/methods.md §8)")
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -58,7 +58,7 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
-  /* Base parameters (docs/methods.md §8): regressor_base holds the regressor's
+  /* Base parameters (docs/methods.md section 8): regressor_base holds the regressor's
    * columns base_columns[0..base_count-1] (indices into the 10 dof standard parameters). */
   int base_count;
   const int* base_columns;

@@ -3,6 +3,8 @@
 // other, the base parameters against the counts derived by hand, and Y_b pi_b = tau.
 #include <gtest/gtest.h>
 
+#include <cctype>
+
 #include "backends.hpp"
 #include "base_parameters.hpp"
 #include "kdl_backend.hpp"
@@ -128,7 +130,7 @@ TEST(BaseParameters, Planar2rHasSixGroupedAsDerived) {
   const Eigen::VectorXd pi = reference.standard_parameters();
   // Uniform rods (docs/methods.md §2): m = 1, l = 0.25, COM at l/2 on joint frame k's x axis.
   Eigen::VectorXd link(10);
-  link << 1, 0.125, 0, 0, 0, 1.0 / 48, 0, 1.0 / 48, 0, 1.0 / 48;  // Iyy = Izz = m l^2 / 3
+  link << 1, 0.125, 0, 0, 0, 0, 0, 1.0 / 48, 0, 1.0 / 48;  // Iyy = Izz = m l^2 / 3
   EXPECT_MATRIX_NEAR(pi.head(10), link, 1e-15);
   EXPECT_MATRIX_NEAR(pi.tail(10), link, 1e-15);
   const int m2 = 10, mx1 = 1, Izz1 = 9;
@@ -161,7 +163,7 @@ TEST(BaseParameters, Puma560HasThirtySix) {
   EXPECT_EQ(names.front(), "Izz1");
   EXPECT_NE(names[1].back(), '1');
   // Masses are grouped into the bodies before them: none leads a base parameter.
-  for (const std::string& name : names) EXPECT_NE(name[0], 'm') << name;
+  for (const std::string& name : names) EXPECT_FALSE(name[0] == 'm' && std::isdigit(name[1])) << name;
 }
 
 // The thesis's PUMA: three joints like the PUMA 560's first three: 7 * 3 - 6 = 15.

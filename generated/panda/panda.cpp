@@ -2425,7 +2425,7 @@ void potential_energy(const double* q, const double* /*p*/, double* out) {
   out[0] = -t41;
 }
 
-// inertial-parameter regressor: tau = Y pi (docs/methods.md §8): 1152 mul, 675 add, 12 calls.
+// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 1152 mul, 675 add, 12 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -3767,7 +3767,7 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
   out[489] = t151;  // Y(6, 69)
 }
 
-// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8): 812 mul, 485 add, 12 calls.
+// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 812 mul, 485 add, 12 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);

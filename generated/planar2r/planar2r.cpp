@@ -272,7 +272,7 @@ void potential_energy(const double* q, const double* p, double* out) {
   out[0] = -t6;
 }
 
-// inertial-parameter regressor: tau = Y pi (docs/methods.md §8): 19 mul, 11 add, 4 calls.
+// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 19 mul, 11 add, 4 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
@@ -341,7 +341,7 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
   out[39] = t10;  // Y(1, 19)
 }
 
-// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8): 16 mul, 10 add, 4 calls.
+// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 16 mul, 10 add, 4 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);

@@ -618,7 +618,7 @@ void potential_energy(const double* q, const double* /*p*/, double* out) {
   out[0] = -t9;
 }
 
-// inertial-parameter regressor: tau = Y pi (docs/methods.md §8): 161 mul, 95 add, 4 calls.
+// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 161 mul, 95 add, 4 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -855,7 +855,7 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
   out[89] = t40;  // Y(2, 29)
 }
 
-// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8): 126 mul, 77 add, 4 calls.
+// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 126 mul, 77 add, 4 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);

@@ -1354,7 +1354,7 @@ void potential_energy(const double* q, const double* /*p*/, double* out) {
   out[0] = -t20;
 }
 
-// inertial-parameter regressor: tau = Y pi (docs/methods.md §8): 830 mul, 495 add, 10 calls.
+// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 830 mul, 495 add, 10 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -2328,7 +2328,7 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
   out[359] = t117;  // Y(5, 59)
 }
 
-// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8): 594 mul, 361 add, 10 calls.
+// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 594 mul, 361 add, 10 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);

@@ -59,9 +59,9 @@ extern "C" {
   X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
   X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                 \
   X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
-    "inertial-parameter regressor: tau = Y pi (docs/methods.md §8)")              \
+    "inertial-parameter regressor: tau = Y pi (docs/methods.md section 8)")              \
   X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
-    "base-parameter regressor: tau = Yb pi_b (docs/methods.md §8)")
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -74,7 +74,7 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
-  /* Base parameters (docs/methods.md §8): regressor_base holds the regressor's
+  /* Base parameters (docs/methods.md section 8): regressor_base holds the regressor's
    * columns base_columns[0..base_count-1] (indices into the 10 dof standard parameters). */
   int base_count;
   const int* base_columns;
@@ -107,7 +107,7 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
   return {};
 }
 
-// Base inertial parameters (docs/methods.md §8). pi: the 60 standard parameters, for
+// Base inertial parameters (docs/methods.md section 8). pi: the 60 standard parameters, for
 // each body k = 1..dof (joint k and everything rigidly attached to it) m, mx, my, mz (m times
 // its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
 // its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
@@ -360,7 +360,7 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   return out;
 }
 
-/// inertial-parameter regressor: tau = Y pi (docs/methods.md §8). Output: 6 x 60, 360 values.
+/// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8). Output: 6 x 60, 360 values.
 /// Operations: 830 mul, 495 add, 10 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 60> regressor(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
@@ -370,7 +370,7 @@ inline Eigen::Matrix<double, 6, 60> regressor(const Eigen::Matrix<double, dof, 1
   return out;
 }
 
-/// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8). Output: 6 x 36, 216 values.
+/// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8). Output: 6 x 36, 216 values.
 /// Operations: 594 mul, 361 add, 10 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 36> regressor_base(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {

@@ -1230,7 +1230,7 @@ void potential_energy(const double* q, const double* /*p*/, double* out) {
   out[0] = -t23;
 }
 
-// inertial-parameter regressor: tau = Y pi (docs/methods.md §8): 563 mul, 328 add, 8 calls.
+// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 563 mul, 328 add, 8 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
@@ -2042,7 +2042,7 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
   out[359] = t100;  // Y(5, 59)
 }
 
-// base-parameter regressor: tau = Yb pi_b (docs/methods.md §8): 423 mul, 254 add, 8 calls.
+// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 423 mul, 254 add, 8 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* /*p*/, double* out) {
 
   const double s2 = std::sin(q[1]);
