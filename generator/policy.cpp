@@ -22,6 +22,21 @@ ex Policy::reduce(const ex& e) {
 
 ex Policy::record(const ex& e) { return cse_ ? keep(e.expand()) : reduce(e); }
 
+namespace {
+
+/// d/dx sign(x) = 0 (the Coulomb term's sign, docs/methods.md §4; at x = 0 too, as the sign
+/// itself is taken 0 there): GiNaC leaves it as the unevaluated D[0](csgn)(x).
+struct DropSignDerivative : GiNaC::map_function {
+  ex operator()(const ex& e) override {
+    if (GiNaC::is_a<GiNaC::fderivative>(e) &&
+        GiNaC::ex_to<GiNaC::function>(e).get_serial() == GiNaC::csgn_SERIAL::serial)
+      return 0;
+    return e.map(*this);
+  }
+};
+
+}  // namespace
+
 std::vector<ex> differentiate(const Program& p, const GiNaC::exmap& seeds, Policy& policy) {
   std::map<ex, ex, GiNaC::ex_is_less> derivative(seeds.begin(), seeds.end());
   // d/dx f(s_1, ..., s_k) = sum_j (df/ds_j) (ds_j/dx) over the symbols f uses; trig calls
@@ -31,7 +46,8 @@ std::vector<ex> differentiate(const Program& p, const GiNaC::exmap& seeds, Polic
     for (const ex& s : symbols_of(value)) {
       auto it = derivative.find(s);
       if (it == derivative.end() || it->second.is_zero()) continue;
-      sum += value.diff(GiNaC::ex_to<GiNaC::symbol>(s)) * it->second;
+      DropSignDerivative drop_sign_derivative;
+      sum += drop_sign_derivative(value.diff(GiNaC::ex_to<GiNaC::symbol>(s))) * it->second;
     }
     return sum;
   };

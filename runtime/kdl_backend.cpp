@@ -102,8 +102,11 @@ KDL::Chain build_chain(const NumericModel& model) {
   return chain;
 }
 
-/// The chain with every inertia zero.
-KDL::Chain massless(KDL::Chain chain) {
+/// The chain with every inertia zero, the motors' rotor inertias too (the regressor holds
+/// the links alone, docs/methods.md §8).
+KDL::Chain massless(NumericModel model) {
+  for (NumericLink& link : model.links) link.Jm = 0;
+  KDL::Chain chain = build_chain(model);
   for (KDL::Segment& s : chain.segments) s.setInertia(KDL::RigidBodyInertia::Zero());
   return chain;
 }
@@ -172,7 +175,7 @@ KdlKernels::KdlKernels(const NumericModel& model)
       dyn_param_(chain_, gravity_),
       id_solver_(chain_, gravity_),
       fd_solver_(chain_, gravity_),
-      unit_chain_(massless(chain_)),
+      unit_chain_(massless(model)),
       unit_solver_(unit_chain_, gravity_),
       unit_bodies_(unit_bodies(model)),
       state_(dof_),

@@ -79,7 +79,7 @@ class Kernels {
   //  potential_energy(q, out)    V = -sum m_i g^T r_i (J), 1
   //  friction(q, qd, out)        joint friction tau_f(qd) of the motors and gears, n (N m or N);
   //                              M holds their rotor inertias G^2 Jm (docs/methods.md §4)
-  //  forward_dynamics(q, qd, tau, out)  qdd = M^-1 (tau - C qd - g), n; tau (N m or N) comes
+  //  forward_dynamics(q, qd, tau, out)  qdd = M^-1 (tau - C qd - g - tau_f), n; tau (N m or N) comes
   //                              in the third (qdd) argument. Where M(q) is singular (a chain
   //                              without mass) every entry it leaves undetermined is NaN: the
   //                              one case a kernel writes NaN; `acceleration` turns it into an

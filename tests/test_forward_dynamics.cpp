@@ -35,7 +35,9 @@ TEST_P(ForwardDynamics, SolvesTheEquationsOfMotion) {
     SCOPED_TRACE("state " + std::to_string(s));
     const Eigen::VectorXd q = rs.vector(n), qd = rs.vector(n, 2.0), tau = rs.vector(n, 20.0);
     const Eigen::MatrixXd M = numeric->M(q);
-    const Eigen::VectorXd expected = M.ldlt().solve(tau - numeric->C(q, qd) * qd - numeric->g(q));
+    // The motors' friction tau_f (docs/methods.md §4) is part of tau; M holds their rotors.
+    const Eigen::VectorXd expected =
+        M.ldlt().solve(tau - numeric->C(q, qd) * qd - numeric->g(q) - numeric->tau_f(q, qd));
     const Eigen::VectorXd qdd = generated->acceleration(q, qd, tau);
     EXPECT_MATRIX_NEAR(qdd, expected, 1e-9);
     EXPECT_MATRIX_NEAR(numeric->acceleration(q, qd, tau), expected, 1e-9);

@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 1
+#define DHGEN_KERNEL_ABI_VERSION 2
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -41,7 +41,8 @@ extern "C" {
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
  *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
- *               (DH rows) or DOF2 (2 DOF)
+ *               (DH rows), DOF2 (2 DOF), STANDARD (10 DOF standard inertial parameters) or
+ *               BASE (the model's base parameters, base_count)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -54,14 +55,20 @@ extern "C" {
   X(mass_matrix, Q, DOF, DOF, "M", "M", "joint-space inertia matrix M(q)")                      \
   X(coriolis, QD, DOF, DOF, "C", "C", "Coriolis matrix C(q, qd), Christoffel form")             \
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
-  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
-  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
+  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau",                                             \
+    "tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction)")                  \
+  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T (links and rotors)")                  \
   X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                  \
+  X(friction, QD, DOF, 1, "tau_f", "\\tau_f", "joint friction G^2 B qd + |G| Tc(qd)")  \
   X(forward_dynamics, QDD, DOF, 1, "qdd", "\\ddot q",                                           \
-    "qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument")                              \
+    "qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument")                          \
   X(mass_matrix_inverse, Q, DOF, DOF, "Minv", "M^{-1}", "inverse mass matrix M(q)^-1")          \
   X(inverse_dynamics_derivatives, QDD, DOF, DOF2, "dtau", "\\partial \\tau",                    \
-    "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")
+    "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")  \
+  X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
+    "inertial-parameter regressor: tau = Y pi (docs/methods.md section 8)")              \
+  X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -74,6 +81,10 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
+  /* Base parameters (docs/methods.md section 8): regressor_base holds the regressor's
+   * columns base_columns[0..base_count-1] (indices into the 10 dof standard parameters). */
+  int base_count;
+  const int* base_columns;
 #define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
@@ -102,6 +113,180 @@ struct Params {
 inline std::array<double, param_count> to_array([[maybe_unused]] const Params& params) {
   return {};
 }
+
+// Base inertial parameters (docs/methods.md section 8). pi: the 70 standard parameters, for
+// each body k = 1..dof (joint k and everything rigidly attached to it) m, mx, my, mz (m times
+// its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
+// its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
+// with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
+// holds the regressor's columns base_columns. K holds at the model file's parameter values:
+//   pi_b[0] = Izz1 + Iyy2
+//   pi_b[1] = mx2
+//   pi_b[2] = my2 - 0.316 m3 - mz3 - 0.316 m4 - 0.316 m5 - 0.316 m6 - 0.316 m7
+//   pi_b[3] = Ixx2 - Iyy2 + 0.099856 m3 + 0.632 mz3 + Iyy3 + 0.106662 m4 + 0.106662 m5 + 0.106662 m6 + 0.106662 m7
+//   pi_b[4] = Ixy2
+//   pi_b[5] = Ixz2
+//   pi_b[6] = Iyz2
+//   pi_b[7] = Izz2 + 0.099856 m3 + 0.632 mz3 + Iyy3 + 0.106662 m4 + 0.106662 m5 + 0.106662 m6 + 0.106662 m7
+//   pi_b[8] = mx3 + 0.0825 m4 + 0.0825 m5 + 0.0825 m6 + 0.0825 m7
+//   pi_b[9] = my3 - mz4
+//   pi_b[10] = Ixx3 - Iyy3 - 0.00680625 m4 + Iyy4
+//   pi_b[11] = Ixy3 + 0.0825 mz4
+//   pi_b[12] = Ixz3
+//   pi_b[13] = Iyz3
+//   pi_b[14] = Izz3 + 0.00680625 m4 + Iyy4 + 0.0136125 m5 + 0.0136125 m6 + 0.0136125 m7
+//   pi_b[15] = mx4 - 0.0825 m5 - 0.0825 m6 - 0.0825 m7
+//   pi_b[16] = my4 + 0.384 m5 + mz5 + 0.384 m6 + 0.384 m7
+//   pi_b[17] = Ixx4 - Iyy4 + 0.14065 m5 + 0.768 mz5 + Iyy5 + 0.14065 m6 + 0.14065 m7
+//   pi_b[18] = Ixy4 + 0.03168 m5 + 0.0825 mz5 + 0.03168 m6 + 0.03168 m7
+//   pi_b[19] = Ixz4
+//   pi_b[20] = Iyz4
+//   pi_b[21] = Izz4 + 0.154262 m5 + 0.768 mz5 + Iyy5 + 0.154262 m6 + 0.154262 m7
+//   pi_b[22] = mx5
+//   pi_b[23] = my5 - mz6
+//   pi_b[24] = Ixx5 - Iyy5 + Iyy6 + 0.007744 m7
+//   pi_b[25] = Ixy5
+//   pi_b[26] = Ixz5
+//   pi_b[27] = Iyz5
+//   pi_b[28] = Izz5 + Iyy6 + 0.007744 m7
+//   pi_b[29] = mx6 + 0.088 m7
+//   pi_b[30] = my6 - mz7
+//   pi_b[31] = Ixx6 - Iyy6 - 0.007744 m7 + Iyy7
+//   pi_b[32] = Ixy6 + 0.088 mz7
+//   pi_b[33] = Ixz6
+//   pi_b[34] = Iyz6
+//   pi_b[35] = Izz6 + 0.007744 m7 + Iyy7
+//   pi_b[36] = mx7
+//   pi_b[37] = my7
+//   pi_b[38] = Ixx7 - Iyy7
+//   pi_b[39] = Ixy7
+//   pi_b[40] = Ixz7
+//   pi_b[41] = Iyz7
+//   pi_b[42] = Izz7
+constexpr int standard_parameter_count = 70;
+constexpr int base_parameter_count = 43;
+inline constexpr int base_columns[base_parameter_count] = {9, 11, 12, 14, 15, 16, 18, 19, 21, 22, 24, 25, 26, 28, 29, 31, 32, 34, 35, 36, 38, 39, 41, 42, 44, 45, 46, 48, 49, 51, 52, 54, 55, 56, 58, 59, 61, 62, 64, 65, 66, 68, 69};
+struct BaseTerm {
+  int base, standard;
+  double coefficient;
+};
+inline constexpr BaseTerm base_map[] = {
+    {0, 9, 1.0},
+    {0, 17, 1.0},
+    {1, 11, 1.0},
+    {2, 12, 1.0},
+    {2, 20, -0.316},
+    {2, 23, -1.0},
+    {2, 30, -0.316},
+    {2, 40, -0.316},
+    {2, 50, -0.316},
+    {2, 60, -0.316},
+    {3, 14, 1.0},
+    {3, 17, -1.0},
+    {3, 20, 0.099856},
+    {3, 23, 0.632},
+    {3, 27, 1.0},
+    {3, 30, 0.10666225},
+    {3, 40, 0.10666225},
+    {3, 50, 0.10666225},
+    {3, 60, 0.10666225},
+    {4, 15, 1.0},
+    {5, 16, 1.0},
+    {6, 18, 1.0},
+    {7, 19, 1.0},
+    {7, 20, 0.099856},
+    {7, 23, 0.632},
+    {7, 27, 1.0},
+    {7, 30, 0.10666225},
+    {7, 40, 0.10666225},
+    {7, 50, 0.10666225},
+    {7, 60, 0.10666225},
+    {8, 21, 1.0},
+    {8, 30, 0.0825},
+    {8, 40, 0.0825},
+    {8, 50, 0.0825},
+    {8, 60, 0.0825},
+    {9, 22, 1.0},
+    {9, 33, -1.0},
+    {10, 24, 1.0},
+    {10, 27, -1.0},
+    {10, 30, -0.00680625},
+    {10, 37, 1.0},
+    {11, 25, 1.0},
+    {11, 33, 0.0825},
+    {12, 26, 1.0},
+    {13, 28, 1.0},
+    {14, 29, 1.0},
+    {14, 30, 0.00680625},
+    {14, 37, 1.0},
+    {14, 40, 0.0136125},
+    {14, 50, 0.0136125},
+    {14, 60, 0.0136125},
+    {15, 31, 1.0},
+    {15, 40, -0.0825},
+    {15, 50, -0.0825},
+    {15, 60, -0.0825},
+    {16, 32, 1.0},
+    {16, 40, 0.384},
+    {16, 43, 1.0},
+    {16, 50, 0.384},
+    {16, 60, 0.384},
+    {17, 34, 1.0},
+    {17, 37, -1.0},
+    {17, 40, 0.14064975},
+    {17, 43, 0.768},
+    {17, 47, 1.0},
+    {17, 50, 0.14064975},
+    {17, 60, 0.14064975},
+    {18, 35, 1.0},
+    {18, 40, 0.03168},
+    {18, 43, 0.0825},
+    {18, 50, 0.03168},
+    {18, 60, 0.03168},
+    {19, 36, 1.0},
+    {20, 38, 1.0},
+    {21, 39, 1.0},
+    {21, 40, 0.15426225},
+    {21, 43, 0.768},
+    {21, 47, 1.0},
+    {21, 50, 0.15426225},
+    {21, 60, 0.15426225},
+    {22, 41, 1.0},
+    {23, 42, 1.0},
+    {23, 53, -1.0},
+    {24, 44, 1.0},
+    {24, 47, -1.0},
+    {24, 57, 1.0},
+    {24, 60, 0.007744},
+    {25, 45, 1.0},
+    {26, 46, 1.0},
+    {27, 48, 1.0},
+    {28, 49, 1.0},
+    {28, 57, 1.0},
+    {28, 60, 0.007744},
+    {29, 51, 1.0},
+    {29, 60, 0.088},
+    {30, 52, 1.0},
+    {30, 63, -1.0},
+    {31, 54, 1.0},
+    {31, 57, -1.0},
+    {31, 60, -0.007744},
+    {31, 67, 1.0},
+    {32, 55, 1.0},
+    {32, 63, 0.088},
+    {33, 56, 1.0},
+    {34, 58, 1.0},
+    {35, 59, 1.0},
+    {35, 60, 0.007744},
+    {35, 67, 1.0},
+    {36, 61, 1.0},
+    {37, 62, 1.0},
+    {38, 64, 1.0},
+    {38, 67, -1.0},
+    {39, 65, 1.0},
+    {40, 66, 1.0},
+    {41, 68, 1.0},
+    {42, 69, 1.0}};
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 80 mul, 44 add, 14 calls.
@@ -164,7 +349,7 @@ inline Eigen::Matrix<double, 7, 7> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 7 x 7, 49 values.
-/// Operations: 1425 mul, 914 add, 12 calls.
+/// Operations: 1031 mul, 829 add, 12 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 7, 7> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 7, 7> out;
@@ -183,7 +368,7 @@ inline Eigen::Matrix<double, 7, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
   return out;
 }
 
-/// tau = M qdd + C qd + g (Newton-Euler). Output: 7 x 1, 7 values.
+/// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 7 x 1, 7 values.
 /// Operations: 414 mul, 354 add, 12 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 7, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
@@ -193,7 +378,7 @@ inline Eigen::Matrix<double, 7, 1> inverse_dynamics(const Eigen::Matrix<double, 
   return out;
 }
 
-/// kinetic energy T. Output: 1 x 1, 1 values.
+/// kinetic energy T (links and rotors). Output: 1 x 1, 1 values.
 /// Operations: 194 mul, 128 add, 12 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
@@ -213,7 +398,17 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   return out;
 }
 
-/// qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument. Output: 7 x 1, 7 values.
+/// joint friction G^2 B qd + |G| Tc(qd). Output: 7 x 1, 7 values.
+/// Operations: 0 mul, 0 add, 0 calls.
+void friction(const double* q, const double* qd, const double* p, double* out);
+inline Eigen::Matrix<double, 7, 1> friction(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 7, 1> out;
+  const auto p = to_array(params);
+  friction(q.data(), qd.data(), p.data(), out.data());
+  return out;
+}
+
+/// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument. Output: 7 x 1, 7 values.
 /// Operations: 779 mul, 644 add, 12 calls.
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 7, 1> forward_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
@@ -240,6 +435,26 @@ inline Eigen::Matrix<double, 7, 14> inverse_dynamics_derivatives(const Eigen::Ma
   Eigen::Matrix<double, 7, 14> out;
   const auto p = to_array(params);
   inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8). Output: 7 x 70, 490 values.
+/// Operations: 1152 mul, 675 add, 12 calls.
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 7, 70> regressor(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 7, 70> out;
+  const auto p = to_array(params);
+  regressor(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8). Output: 7 x 43, 301 values.
+/// Operations: 812 mul, 485 add, 12 calls.
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 7, 43> regressor_base(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 7, 43> out;
+  const auto p = to_array(params);
+  regressor_base(q.data(), qd.data(), qdd.data(), p.data(), out.data());
   return out;
 }
 

@@ -169,20 +169,23 @@ void mass_matrix(const double* q, const double* p, double* out) {
   out[3] = 0.3333333333333333*(p[1]*p[1])*p[3];  // M(1, 1)
 }
 
-// Coriolis matrix C(q, qd), Christoffel form: 16 mul, 3 add, 1 calls.
+// Coriolis matrix C(q, qd), Christoffel form: 12 mul, 3 add, 1 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double s2 = std::sin(q[1]);
   const double t0 = 0.5*p[1]*p[3]*s2;
   const double t1 = -2.0*p[0]*t0;
   const double t2 = -p[0]*t0;
-  const double t3 = qd[0]*t1 + qd[1]*t2;
-  const double t4 = 0.5*qd[1]*t1;
-  const double t5 = 0.5*qd[1]*t2 - 0.5*t3;
-  const double t6 = 0.5*qd[1]*t2 + 0.5*t3;
-  out[0] = t4;  // C(0, 0)
-  out[1] = t5;  // C(1, 0)
-  out[2] = t6;  // C(0, 1)
+  const double t3 = 0.5*qd[0];
+  const double t4 = 0.5*qd[1];
+  const double t5 = t1*t4;
+  const double t6 = t2*t4;
+  const double t7 = t1*t3 + t2*t4;
+  const double t8 = t6 + t7;
+  const double t9 = t6 - t7;
+  out[0] = t5;  // C(0, 0)
+  out[1] = t9;  // C(1, 0)
+  out[2] = t8;  // C(0, 1)
   out[3] = 0.0;  // C(1, 1)
 }
 
@@ -207,7 +210,7 @@ void gravity(const double* q, const double* p, double* out) {
   out[1] = t3;
 }
 
-// tau = M qdd + C qd + g (Newton-Euler): 35 mul, 13 add, 4 calls.
+// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 35 mul, 13 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
@@ -217,36 +220,36 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
   const double t0 = 9.81*s1;
   const double t1 = 9.81*c1;
   const double t2 = qd[0]*qd[0];
-  const double t3 = 0.5*p[0]*p[2]*t1;
-  const double t4 = 0.3333333333333333*(p[0]*p[0])*p[2]*qdd[0];
-  const double t5 = t3 + t4;
-  const double t6 = -p[0]*t2;
-  const double t7 = p[0]*qdd[0];
-  const double t8 = t0 + t6;
-  const double t9 = t1 + t7;
-  const double t10 = c2*t8 + s2*t9;
-  const double t11 = c2*t9 - s2*t8;
-  const double t12 = qd[0] + qd[1];
-  const double t13 = qdd[0] + qdd[1];
-  const double t14 = t12*t12;
-  const double t15 = -0.5*p[1]*p[3]*t14;
-  const double t16 = 0.5*p[1]*p[3]*t13;
-  const double t17 = p[3]*t10;
-  const double t18 = p[3]*t11;
+  const double t3 = -p[0]*t2;
+  const double t4 = p[0]*qdd[0];
+  const double t5 = t0 + t3;
+  const double t6 = t1 + t4;
+  const double t7 = c2*t5 + s2*t6;
+  const double t8 = c2*t6 - s2*t5;
+  const double t9 = qd[0] + qd[1];
+  const double t10 = qdd[0] + qdd[1];
+  const double t11 = t9*t9;
+  const double t12 = 0.5*p[0]*p[2]*t1;
+  const double t13 = 0.3333333333333333*(p[0]*p[0])*p[2]*qdd[0];
+  const double t14 = t12 + t13;
+  const double t15 = -0.5*p[1]*p[3]*t11;
+  const double t16 = 0.5*p[1]*p[3]*t10;
+  const double t17 = p[3]*t7;
+  const double t18 = p[3]*t8;
   const double t19 = t15 + t17;
   const double t20 = t16 + t18;
-  const double t21 = 0.5*p[1]*p[3]*t11;
-  const double t22 = 0.3333333333333333*(p[1]*p[1])*p[3]*t13;
+  const double t21 = 0.5*p[1]*p[3]*t8;
+  const double t22 = 0.3333333333333333*(p[1]*p[1])*p[3]*t10;
   const double t23 = t21 + t22;
   const double t24 = c2*t20 + s2*t19;
   const double t25 = p[0]*t24;
   const double t26 = t23 + t25;
-  const double t27 = t26 + t5;
+  const double t27 = t14 + t26;
   out[0] = t27;
   out[1] = t23;
 }
 
-// kinetic energy T: 23 mul, 5 add, 2 calls.
+// kinetic energy T (links and rotors): 23 mul, 5 add, 2 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double s2 = std::sin(q[1]);
@@ -283,7 +286,14 @@ void potential_energy(const double* q, const double* p, double* out) {
   out[0] = -t6;
 }
 
-// qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument: 53 mul, 17 add, 4 calls.
+// joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
+void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
+
+  out[0] = 0.0;
+  out[1] = 0.0;
+}
+
+// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument: 53 mul, 17 add, 4 calls.
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double s1 = std::sin(q[0]);
@@ -299,22 +309,22 @@ void forward_dynamics(const double* q, const double* qd, const double* qdd, cons
   const double t6 = 9.81*s1;
   const double t7 = 9.81*c1;
   const double t8 = qd[0]*qd[0];
-  const double t9 = 0.5*p[0]*p[2]*t7;
-  const double t10 = -p[0]*t8;
-  const double t11 = t10 + t6;
-  const double t12 = c2*t11 + s2*t7;
-  const double t13 = c2*t7 - s2*t11;
-  const double t14 = qd[0] + qd[1];
-  const double t15 = t14*t14;
-  const double t16 = -0.5*p[1]*p[3]*t15;
-  const double t17 = p[3]*t12;
-  const double t18 = p[3]*t13;
+  const double t9 = -p[0]*t8;
+  const double t10 = t6 + t9;
+  const double t11 = c2*t10 + s2*t7;
+  const double t12 = c2*t7 - s2*t10;
+  const double t13 = qd[0] + qd[1];
+  const double t14 = t13*t13;
+  const double t15 = 0.5*p[0]*p[2]*t7;
+  const double t16 = -0.5*p[1]*p[3]*t14;
+  const double t17 = p[3]*t11;
+  const double t18 = p[3]*t12;
   const double t19 = t16 + t17;
-  const double t20 = 0.5*p[1]*p[3]*t13;
+  const double t20 = 0.5*p[1]*p[3]*t12;
   const double t21 = c2*t18 + s2*t19;
   const double t22 = p[0]*t21;
   const double t23 = t20 + t22;
-  const double t24 = t23 + t9;
+  const double t24 = t15 + t23;
   const double t25 = qdd[0] - t24;
   const double t26 = qdd[1] - t20;
   const double t27 = pivot_inverse(0.3333333333333333*(p[1]*p[1])*p[3], 0.3333333333333333*(p[1]*p[1])*p[3]);
@@ -376,16 +386,16 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   const double t15 = p[3]*t8;
   const double t16 = t12 + t14;
   const double t17 = t13 + t15;
-  const double t18 = -0.5*p[0]*p[2]*t0;
-  const double t19 = c2*t1 - s2*t0;
-  const double t20 = -c2*t0 - s2*t1;
-  const double t21 = p[3]*t19;
-  const double t22 = p[3]*t20;
-  const double t23 = 0.5*p[1]*p[3]*t20;
+  const double t18 = c2*t1 - s2*t0;
+  const double t19 = -c2*t0 - s2*t1;
+  const double t20 = -0.5*p[0]*p[2]*t0;
+  const double t21 = p[3]*t18;
+  const double t22 = p[3]*t19;
+  const double t23 = 0.5*p[1]*p[3]*t19;
   const double t24 = c2*t22 + s2*t21;
   const double t25 = p[0]*t24;
   const double t26 = t23 + t25;
-  const double t27 = t18 + t26;
+  const double t27 = t20 + t26;
   const double t28 = -0.5*p[1]*p[3]*t7;
   const double t29 = c2*t16 + s2*t15 - c2*t14 - s2*t17;
   const double t30 = p[0]*t29;
@@ -415,6 +425,114 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
   out[7] = 0.0;  // dtau(1, 3)
 }
 
+// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 19 mul, 11 add, 4 calls.
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  const double s1 = std::sin(q[0]);
+  const double c1 = std::cos(q[0]);
+  const double s2 = std::sin(q[1]);
+  const double c2 = std::cos(q[1]);
+  const double t0 = 9.81*s1;
+  const double t1 = 9.81*c1;
+  const double t2 = qd[0]*qd[0];
+  const double t3 = -p[0]*t2;
+  const double t4 = p[0]*qdd[0];
+  const double t5 = t0 + t3;
+  const double t6 = t1 + t4;
+  const double t7 = c2*t5 + s2*t6;
+  const double t8 = c2*t6 - s2*t5;
+  const double t9 = qd[0] + qd[1];
+  const double t10 = qdd[0] + qdd[1];
+  const double t11 = t9*t9;
+  const double t12 = c2*t8 + s2*t7;
+  const double t13 = p[0]*t12;
+  const double t14 = -c2*t11 - s2*t10;
+  const double t15 = c2*t10 - s2*t11;
+  const double t16 = p[0]*t15;
+  const double t17 = t16 + t8;
+  const double t18 = p[0]*t14;
+  const double t19 = t18 - t7;
+  out[0] = 0.0;  // Y(0, 0)
+  out[1] = 0.0;  // Y(1, 0)
+  out[2] = t1;  // Y(0, 1)
+  out[3] = 0.0;  // Y(1, 1)
+  out[4] = -t0;  // Y(0, 2)
+  out[5] = 0.0;  // Y(1, 2)
+  out[6] = 0.0;  // Y(0, 3)
+  out[7] = 0.0;  // Y(1, 3)
+  out[8] = 0.0;  // Y(0, 4)
+  out[9] = 0.0;  // Y(1, 4)
+  out[10] = 0.0;  // Y(0, 5)
+  out[11] = 0.0;  // Y(1, 5)
+  out[12] = 0.0;  // Y(0, 6)
+  out[13] = 0.0;  // Y(1, 6)
+  out[14] = 0.0;  // Y(0, 7)
+  out[15] = 0.0;  // Y(1, 7)
+  out[16] = 0.0;  // Y(0, 8)
+  out[17] = 0.0;  // Y(1, 8)
+  out[18] = qdd[0];  // Y(0, 9)
+  out[19] = 0.0;  // Y(1, 9)
+  out[20] = t13;  // Y(0, 10)
+  out[21] = 0.0;  // Y(1, 10)
+  out[22] = t17;  // Y(0, 11)
+  out[23] = t8;  // Y(1, 11)
+  out[24] = t19;  // Y(0, 12)
+  out[25] = -t7;  // Y(1, 12)
+  out[26] = 0.0;  // Y(0, 13)
+  out[27] = 0.0;  // Y(1, 13)
+  out[28] = 0.0;  // Y(0, 14)
+  out[29] = 0.0;  // Y(1, 14)
+  out[30] = 0.0;  // Y(0, 15)
+  out[31] = 0.0;  // Y(1, 15)
+  out[32] = 0.0;  // Y(0, 16)
+  out[33] = 0.0;  // Y(1, 16)
+  out[34] = 0.0;  // Y(0, 17)
+  out[35] = 0.0;  // Y(1, 17)
+  out[36] = 0.0;  // Y(0, 18)
+  out[37] = 0.0;  // Y(1, 18)
+  out[38] = t10;  // Y(0, 19)
+  out[39] = t10;  // Y(1, 19)
+}
+
+// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 16 mul, 10 add, 4 calls.
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  const double s1 = std::sin(q[0]);
+  const double c1 = std::cos(q[0]);
+  const double s2 = std::sin(q[1]);
+  const double c2 = std::cos(q[1]);
+  const double t0 = 9.81*s1;
+  const double t1 = 9.81*c1;
+  const double t2 = qd[0]*qd[0];
+  const double t3 = -p[0]*t2;
+  const double t4 = p[0]*qdd[0];
+  const double t5 = t0 + t3;
+  const double t6 = t1 + t4;
+  const double t7 = c2*t5 + s2*t6;
+  const double t8 = c2*t6 - s2*t5;
+  const double t9 = qd[0] + qd[1];
+  const double t10 = qdd[0] + qdd[1];
+  const double t11 = t9*t9;
+  const double t12 = -c2*t11 - s2*t10;
+  const double t13 = c2*t10 - s2*t11;
+  const double t14 = p[0]*t13;
+  const double t15 = t14 + t8;
+  const double t16 = p[0]*t12;
+  const double t17 = t16 - t7;
+  out[0] = t1;  // Yb(0, 0)
+  out[1] = 0.0;  // Yb(1, 0)
+  out[2] = -t0;  // Yb(0, 1)
+  out[3] = 0.0;  // Yb(1, 1)
+  out[4] = qdd[0];  // Yb(0, 2)
+  out[5] = 0.0;  // Yb(1, 2)
+  out[6] = t15;  // Yb(0, 3)
+  out[7] = t8;  // Yb(1, 3)
+  out[8] = t17;  // Yb(0, 4)
+  out[9] = -t7;  // Yb(1, 4)
+  out[10] = t10;  // Yb(0, 5)
+  out[11] = t10;  // Yb(1, 5)
+}
+
 }  // namespace dhgen::generated::planar2r
 
 namespace {
@@ -432,9 +550,12 @@ void abi_gravity(const double* q, const double* , const double* , const double* 
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
 void abi_forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics(q, qd, qdd, p, out); }
 void abi_mass_matrix_inverse(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
 void abi_inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives(q, qd, qdd, p, out); }
+void abi_regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor(q, qd, qdd, p, out); }
+void abi_regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base(q, qd, qdd, p, out); }
 
 const char* const param_names[] = {"l1", "l2", "m1", "m2", nullptr};
 
@@ -443,6 +564,7 @@ const char* const param_names[] = {"l1", "l2", "m1", "m2", nullptr};
 const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "planar2r", "0.1.0", "aa07fe16430d1815ab9716862d180f32e10fbc61230c11d136bec9fd91402991",
     k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
+    k::base_parameter_count, k::base_columns,
     DHGEN_KERNELS(DHGEN_TABLE_ENTRY)};
 #undef DHGEN_TABLE_ENTRY
 

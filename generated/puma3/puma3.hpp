@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 1
+#define DHGEN_KERNEL_ABI_VERSION 2
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -41,7 +41,8 @@ extern "C" {
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
  *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
- *               (DH rows) or DOF2 (2 DOF)
+ *               (DH rows), DOF2 (2 DOF), STANDARD (10 DOF standard inertial parameters) or
+ *               BASE (the model's base parameters, base_count)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -54,14 +55,20 @@ extern "C" {
   X(mass_matrix, Q, DOF, DOF, "M", "M", "joint-space inertia matrix M(q)")                      \
   X(coriolis, QD, DOF, DOF, "C", "C", "Coriolis matrix C(q, qd), Christoffel form")             \
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
-  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
-  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
+  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau",                                             \
+    "tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction)")                  \
+  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T (links and rotors)")                  \
   X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                  \
+  X(friction, QD, DOF, 1, "tau_f", "\\tau_f", "joint friction G^2 B qd + |G| Tc(qd)")  \
   X(forward_dynamics, QDD, DOF, 1, "qdd", "\\ddot q",                                           \
-    "qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument")                              \
+    "qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument")                          \
   X(mass_matrix_inverse, Q, DOF, DOF, "Minv", "M^{-1}", "inverse mass matrix M(q)^-1")          \
   X(inverse_dynamics_derivatives, QDD, DOF, DOF2, "dtau", "\\partial \\tau",                    \
-    "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")
+    "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")  \
+  X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
+    "inertial-parameter regressor: tau = Y pi (docs/methods.md section 8)")              \
+  X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -74,6 +81,10 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
+  /* Base parameters (docs/methods.md section 8): regressor_base holds the regressor's
+   * columns base_columns[0..base_count-1] (indices into the 10 dof standard parameters). */
+  int base_count;
+  const int* base_columns;
 #define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
@@ -102,6 +113,63 @@ struct Params {
 inline std::array<double, param_count> to_array([[maybe_unused]] const Params& params) {
   return {};
 }
+
+// Base inertial parameters (docs/methods.md section 8). pi: the 30 standard parameters, for
+// each body k = 1..dof (joint k and everything rigidly attached to it) m, mx, my, mz (m times
+// its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
+// its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
+// with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
+// holds the regressor's columns base_columns. K holds at the model file's parameter values:
+//   pi_b[0] = Izz1 + 0.0222278 m2 + 0.29818 mz2 + Iyy2 + 0.208852 m3 + 0.29818 mz3 + Iyy3
+//   pi_b[1] = mx2 + 0.432 m3
+//   pi_b[2] = my2
+//   pi_b[3] = Ixx2 - Iyy2 - 0.186624 m3
+//   pi_b[4] = Ixy2
+//   pi_b[5] = Ixz2 - 0.432 mz3
+//   pi_b[6] = Iyz2
+//   pi_b[7] = Izz2 + 0.186624 m3
+//   pi_b[8] = mx3
+//   pi_b[9] = my3
+//   pi_b[10] = Ixx3 - Iyy3
+//   pi_b[11] = Ixy3
+//   pi_b[12] = Ixz3
+//   pi_b[13] = Iyz3
+//   pi_b[14] = Izz3
+constexpr int standard_parameter_count = 30;
+constexpr int base_parameter_count = 15;
+inline constexpr int base_columns[base_parameter_count] = {9, 11, 12, 14, 15, 16, 18, 19, 21, 22, 24, 25, 26, 28, 29};
+struct BaseTerm {
+  int base, standard;
+  double coefficient;
+};
+inline constexpr BaseTerm base_map[] = {
+    {0, 9, 1.0},
+    {0, 10, 0.0222278281},
+    {0, 13, 0.29818},
+    {0, 17, 1.0},
+    {0, 20, 0.2088518281},
+    {0, 23, 0.29818},
+    {0, 27, 1.0},
+    {1, 11, 1.0},
+    {1, 20, 0.432},
+    {2, 12, 1.0},
+    {3, 14, 1.0},
+    {3, 17, -1.0},
+    {3, 20, -0.186624},
+    {4, 15, 1.0},
+    {5, 16, 1.0},
+    {5, 23, -0.432},
+    {6, 18, 1.0},
+    {7, 19, 1.0},
+    {7, 20, 0.186624},
+    {8, 21, 1.0},
+    {9, 22, 1.0},
+    {10, 24, 1.0},
+    {10, 27, -1.0},
+    {11, 25, 1.0},
+    {12, 26, 1.0},
+    {13, 28, 1.0},
+    {14, 29, 1.0}};
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 17 mul, 10 add, 6 calls.
@@ -164,7 +232,7 @@ inline Eigen::Matrix<double, 3, 3> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 3 x 3, 9 values.
-/// Operations: 98 mul, 48 add, 4 calls.
+/// Operations: 73 mul, 43 add, 4 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 3> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 3, 3> out;
@@ -183,7 +251,7 @@ inline Eigen::Matrix<double, 3, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
   return out;
 }
 
-/// tau = M qdd + C qd + g (Newton-Euler). Output: 3 x 1, 3 values.
+/// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 3 x 1, 3 values.
 /// Operations: 92 mul, 66 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
@@ -193,7 +261,7 @@ inline Eigen::Matrix<double, 3, 1> inverse_dynamics(const Eigen::Matrix<double, 
   return out;
 }
 
-/// kinetic energy T. Output: 1 x 1, 1 values.
+/// kinetic energy T (links and rotors). Output: 1 x 1, 1 values.
 /// Operations: 50 mul, 24 add, 4 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
@@ -213,7 +281,17 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   return out;
 }
 
-/// qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument. Output: 3 x 1, 3 values.
+/// joint friction G^2 B qd + |G| Tc(qd). Output: 3 x 1, 3 values.
+/// Operations: 0 mul, 0 add, 0 calls.
+void friction(const double* q, const double* qd, const double* p, double* out);
+inline Eigen::Matrix<double, 3, 1> friction(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 3, 1> out;
+  const auto p = to_array(params);
+  friction(q.data(), qd.data(), p.data(), out.data());
+  return out;
+}
+
+/// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument. Output: 3 x 1, 3 values.
 /// Operations: 136 mul, 93 add, 4 calls.
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 3, 1> forward_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
@@ -240,6 +318,26 @@ inline Eigen::Matrix<double, 3, 6> inverse_dynamics_derivatives(const Eigen::Mat
   Eigen::Matrix<double, 3, 6> out;
   const auto p = to_array(params);
   inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8). Output: 3 x 30, 90 values.
+/// Operations: 161 mul, 95 add, 4 calls.
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 3, 30> regressor(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 3, 30> out;
+  const auto p = to_array(params);
+  regressor(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8). Output: 3 x 15, 45 values.
+/// Operations: 126 mul, 77 add, 4 calls.
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 3, 15> regressor_base(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 3, 15> out;
+  const auto p = to_array(params);
+  regressor_base(q.data(), qd.data(), qdd.data(), p.data(), out.data());
   return out;
 }
 

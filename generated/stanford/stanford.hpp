@@ -32,7 +32,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 1
+#define DHGEN_KERNEL_ABI_VERSION 2
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -41,7 +41,8 @@ extern "C" {
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
  *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
- *               (DH rows) or DOF2 (2 DOF)
+ *               (DH rows), DOF2 (2 DOF), STANDARD (10 DOF standard inertial parameters) or
+ *               BASE (the model's base parameters, base_count)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -54,14 +55,20 @@ extern "C" {
   X(mass_matrix, Q, DOF, DOF, "M", "M", "joint-space inertia matrix M(q)")                      \
   X(coriolis, QD, DOF, DOF, "C", "C", "Coriolis matrix C(q, qd), Christoffel form")             \
   X(gravity, Q, DOF, 1, "g", "g", "gravity torque g(q) = dV/dq")                                \
-  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau", "tau = M qdd + C qd + g (Newton-Euler)")     \
-  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T")                                     \
+  X(inverse_dynamics, QDD, DOF, 1, "tau", "\\tau",                                             \
+    "tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction)")                  \
+  X(kinetic_energy, QD, 1, 1, "T", "T", "kinetic energy T (links and rotors)")                  \
   X(potential_energy, Q, 1, 1, "V", "V", "potential energy V")                                  \
+  X(friction, QD, DOF, 1, "tau_f", "\\tau_f", "joint friction G^2 B qd + |G| Tc(qd)")  \
   X(forward_dynamics, QDD, DOF, 1, "qdd", "\\ddot q",                                           \
-    "qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument")                              \
+    "qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument")                          \
   X(mass_matrix_inverse, Q, DOF, DOF, "Minv", "M^{-1}", "inverse mass matrix M(q)^-1")          \
   X(inverse_dynamics_derivatives, QDD, DOF, DOF2, "dtau", "\\partial \\tau",                    \
-    "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")
+    "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M)")  \
+  X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
+    "inertial-parameter regressor: tau = Y pi (docs/methods.md section 8)")              \
+  X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -74,6 +81,10 @@ typedef struct dhgen_kernel_table {
   int dof, task_rows, frame_count, param_count;
   const char* const* param_names;
   const double* param_defaults;
+  /* Base parameters (docs/methods.md section 8): regressor_base holds the regressor's
+   * columns base_columns[0..base_count-1] (indices into the 10 dof standard parameters). */
+  int base_count;
+  const int* base_columns;
 #define DHGEN_KERNEL_FIELD(name, ...) dhgen_kernel_fn name;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
@@ -102,6 +113,118 @@ struct Params {
 inline std::array<double, param_count> to_array([[maybe_unused]] const Params& params) {
   return {};
 }
+
+// Base inertial parameters (docs/methods.md section 8). pi: the 60 standard parameters, for
+// each body k = 1..dof (joint k and everything rigidly attached to it) m, mx, my, mz (m times
+// its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
+// its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
+// with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
+// holds the regressor's columns base_columns. K holds at the model file's parameter values:
+//   pi_b[0] = Izz1 + 0.023716 m2 + 0.308 mz2 + Iyy2 + Izz3
+//   pi_b[1] = mx2
+//   pi_b[2] = my2
+//   pi_b[3] = Ixx2 - Iyy2 + Iyy3 - Izz3 + Iyy4
+//   pi_b[4] = Ixy2 - Iyz3
+//   pi_b[5] = Ixz2 - Ixy3
+//   pi_b[6] = Iyz2 + Ixz3
+//   pi_b[7] = Izz2 + Ixx3 + Iyy4
+//   pi_b[8] = m3 + m4 + m5 + m6
+//   pi_b[9] = mx3
+//   pi_b[10] = my3
+//   pi_b[11] = mz3 + mz4
+//   pi_b[12] = mx4
+//   pi_b[13] = my4 + mz5
+//   pi_b[14] = Ixx4 - Iyy4 + Iyy5
+//   pi_b[15] = Ixy4
+//   pi_b[16] = Ixz4
+//   pi_b[17] = Iyz4
+//   pi_b[18] = Izz4 + Iyy5
+//   pi_b[19] = mx5
+//   pi_b[20] = my5 - 0.263 m6 - mz6
+//   pi_b[21] = Ixx5 - Iyy5 + 0.069169 m6 + 0.526 mz6 + Iyy6
+//   pi_b[22] = Ixy5
+//   pi_b[23] = Ixz5
+//   pi_b[24] = Iyz5
+//   pi_b[25] = Izz5 + 0.069169 m6 + 0.526 mz6 + Iyy6
+//   pi_b[26] = mx6
+//   pi_b[27] = my6
+//   pi_b[28] = Ixx6 - Iyy6
+//   pi_b[29] = Ixy6
+//   pi_b[30] = Ixz6
+//   pi_b[31] = Iyz6
+//   pi_b[32] = Izz6
+constexpr int standard_parameter_count = 60;
+constexpr int base_parameter_count = 33;
+inline constexpr int base_columns[base_parameter_count] = {9, 11, 12, 14, 15, 16, 18, 19, 20, 21, 22, 23, 31, 32, 34, 35, 36, 38, 39, 41, 42, 44, 45, 46, 48, 49, 51, 52, 54, 55, 56, 58, 59};
+struct BaseTerm {
+  int base, standard;
+  double coefficient;
+};
+inline constexpr BaseTerm base_map[] = {
+    {0, 9, 1.0},
+    {0, 10, 0.023716},
+    {0, 13, 0.308},
+    {0, 17, 1.0},
+    {0, 29, 1.0},
+    {1, 11, 1.0},
+    {2, 12, 1.0},
+    {3, 14, 1.0},
+    {3, 17, -1.0},
+    {3, 27, 1.0},
+    {3, 29, -1.0},
+    {3, 37, 1.0},
+    {4, 15, 1.0},
+    {4, 28, -1.0},
+    {5, 16, 1.0},
+    {5, 25, -1.0},
+    {6, 18, 1.0},
+    {6, 26, 1.0},
+    {7, 19, 1.0},
+    {7, 24, 1.0},
+    {7, 37, 1.0},
+    {8, 20, 1.0},
+    {8, 30, 1.0},
+    {8, 40, 1.0},
+    {8, 50, 1.0},
+    {9, 21, 1.0},
+    {10, 22, 1.0},
+    {11, 23, 1.0},
+    {11, 33, 1.0},
+    {12, 31, 1.0},
+    {13, 32, 1.0},
+    {13, 43, 1.0},
+    {14, 34, 1.0},
+    {14, 37, -1.0},
+    {14, 47, 1.0},
+    {15, 35, 1.0},
+    {16, 36, 1.0},
+    {17, 38, 1.0},
+    {18, 39, 1.0},
+    {18, 47, 1.0},
+    {19, 41, 1.0},
+    {20, 42, 1.0},
+    {20, 50, -0.263},
+    {20, 53, -1.0},
+    {21, 44, 1.0},
+    {21, 47, -1.0},
+    {21, 50, 0.069169},
+    {21, 53, 0.526},
+    {21, 57, 1.0},
+    {22, 45, 1.0},
+    {23, 46, 1.0},
+    {24, 48, 1.0},
+    {25, 49, 1.0},
+    {25, 50, 0.069169},
+    {25, 53, 0.526},
+    {25, 57, 1.0},
+    {26, 51, 1.0},
+    {27, 52, 1.0},
+    {28, 54, 1.0},
+    {28, 57, -1.0},
+    {29, 55, 1.0},
+    {30, 56, 1.0},
+    {31, 58, 1.0},
+    {32, 59, 1.0}};
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 46 mul, 22 add, 10 calls.
@@ -164,7 +287,7 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix(const Eigen::Matrix<double, dof, 
 }
 
 /// Coriolis matrix C(q, qd), Christoffel form. Output: 6 x 6, 36 values.
-/// Operations: 389 mul, 204 add, 6 calls.
+/// Operations: 263 mul, 178 add, 6 calls.
 void coriolis(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 6> coriolis(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
   Eigen::Matrix<double, 6, 6> out;
@@ -183,7 +306,7 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
   return out;
 }
 
-/// tau = M qdd + C qd + g (Newton-Euler). Output: 6 x 1, 6 values.
+/// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 6 x 1, 6 values.
 /// Operations: 208 mul, 165 add, 8 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
@@ -193,7 +316,7 @@ inline Eigen::Matrix<double, 6, 1> inverse_dynamics(const Eigen::Matrix<double, 
   return out;
 }
 
-/// kinetic energy T. Output: 1 x 1, 1 values.
+/// kinetic energy T (links and rotors). Output: 1 x 1, 1 values.
 /// Operations: 120 mul, 66 add, 8 calls.
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out);
 inline Eigen::Matrix<double, 1, 1> kinetic_energy(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
@@ -213,7 +336,17 @@ inline Eigen::Matrix<double, 1, 1> potential_energy(const Eigen::Matrix<double, 
   return out;
 }
 
-/// qdd = M^-1 (tau - C qd - g), tau passed in the qdd argument. Output: 6 x 1, 6 values.
+/// joint friction G^2 B qd + |G| Tc(qd). Output: 6 x 1, 6 values.
+/// Operations: 0 mul, 0 add, 0 calls.
+void friction(const double* q, const double* qd, const double* p, double* out);
+inline Eigen::Matrix<double, 6, 1> friction(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 6, 1> out;
+  const auto p = to_array(params);
+  friction(q.data(), qd.data(), p.data(), out.data());
+  return out;
+}
+
+/// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument. Output: 6 x 1, 6 values.
 /// Operations: 357 mul, 260 add, 8 calls.
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 inline Eigen::Matrix<double, 6, 1> forward_dynamics(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
@@ -240,6 +373,26 @@ inline Eigen::Matrix<double, 6, 12> inverse_dynamics_derivatives(const Eigen::Ma
   Eigen::Matrix<double, 6, 12> out;
   const auto p = to_array(params);
   inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8). Output: 6 x 60, 360 values.
+/// Operations: 563 mul, 328 add, 8 calls.
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 6, 60> regressor(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 6, 60> out;
+  const auto p = to_array(params);
+  regressor(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8). Output: 6 x 33, 198 values.
+/// Operations: 423 mul, 254 add, 8 calls.
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
+inline Eigen::Matrix<double, 6, 33> regressor_base(const Eigen::Matrix<double, dof, 1>& q, const Eigen::Matrix<double, dof, 1>& qd, const Eigen::Matrix<double, dof, 1>& qdd, const Params& params = Params{}) {
+  Eigen::Matrix<double, 6, 33> out;
+  const auto p = to_array(params);
+  regressor_base(q.data(), qd.data(), qdd.data(), p.data(), out.data());
   return out;
 }
 
