@@ -50,16 +50,19 @@ int run_compare(const std::string& robot, const std::vector<std::string>& params
       "{}: {} random states; errors relative to the generated kernels, "
       "time per call as the median of 5 rounds\n\n",
       c.robot, c.samples);
-  std::string header = fmt::format("{:<20}", "kernel");
+  std::string header = fmt::format("{:<28}", "kernel");
   for (std::size_t b = 1; b < c.backends.size(); ++b)
     header += fmt::format(" {:>12}", c.backends[b] + " err");
   for (const std::string& b : c.backends) header += fmt::format(" {:>10}", b + " ns");
   std::cout << header << "\n";
   for (const KernelComparison& k : c.kernels) {
-    std::string line = fmt::format("{:<20}", k.kernel);
+    std::string line = fmt::format("{:<28}", k.kernel);
+    // A backend without the kernel (KDL: no derivatives of the dynamics) shows n/a.
     for (std::size_t b = 1; b < c.backends.size(); ++b)
-      line += fmt::format(" {:>12.1e}", k.error.at(c.backends[b]));
-    for (const std::string& b : c.backends) line += fmt::format(" {:>10.0f}", k.ns.at(b));
+      line += k.error.count(c.backends[b]) ? fmt::format(" {:>12.1e}", k.error.at(c.backends[b]))
+                                           : fmt::format(" {:>12}", "n/a");
+    for (const std::string& b : c.backends)
+      line += k.ns.count(b) ? fmt::format(" {:>10.0f}", k.ns.at(b)) : fmt::format(" {:>10}", "n/a");
     std::cout << line << "\n";
   }
   std::cout << fmt::format(
@@ -67,7 +70,7 @@ int run_compare(const std::string& robot, const std::vector<std::string>& params
       "  M symmetric               {:.1e}\n"
       "  M positive definite       smallest eigenvalue {:.4g}\n"
       "  Mdot - 2C skew-symmetric  {:.1e} (Mdot by central differences)\n"
-      "  tau = M qdd + C qd + g    {:.1e}\n",
+      "  tau = M qdd + C qd + g + tau_f  {:.1e}\n",
       c.symmetry_error, c.min_mass_eigenvalue, c.skew_error, c.lagrange_error);
   if (failures.empty())
     std::cout << fmt::format("\nall checks pass at relative tolerance {:.3g}\n", tolerance);

@@ -1,9 +1,11 @@
 // Kernels side by side in one run: generated vs numeric reference vs KDL, for FK, J, J̇, M, C,
-// g and τ on every bundled arm (states drawn in set-up). Beside the compiled-in generated
-// kernels: the same through their entry points from precomputed sines and cosines
-// (generated-sincos), and built again with libm's sin and cos one angle at a time as before
-// the vectorised sines and cosines (generated-libm, DHGEN_SINCOS_LIBM) and with -mavx2
-// (generated-avx2), both loaded from modules the build makes beside this program. Run:
+// g, τ, forward dynamics q̈(q, q̇, τ) ("qdd"; the numeric reference's is its M solve: CRBA,
+// Newton–Euler and Eigen's LDLᵀ), M⁻¹, [∂τ/∂q, ∂τ/∂q̇] ("dtau", not in KDL) and the regressor
+// Y on every bundled arm (states drawn in set-up). Beside the compiled-in generated kernels:
+// the same through their entry points from precomputed sines and cosines (generated-sincos),
+// and built again with libm's sin and cos one angle at a time as before the vectorised sines
+// and cosines (generated-libm, DHGEN_SINCOS_LIBM) and with -mavx2 (generated-avx2), both
+// loaded from modules the build makes beside this program. Run:
 //   ./build/bench_kernels --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 // and compare medians (the machine is shared and noisy); tools/benchmarks.py runs it and
 // writes docs/benchmarks.md with the ratios.
@@ -73,14 +75,14 @@ const dhgen::Kernels& kernels(const std::string& robot, const std::string& backe
   return *k;
 }
 
-enum class Quantity { fk, J, Jdot, M, C, g, tau };
+enum class Quantity { fk, J, Jdot, M, C, g, tau, qdd, Minv, dtau, Y };
 
 void run(benchmark::State& state, const std::string& robot, const std::string& backend,
          Quantity what) {
   const dhgen::Kernels& k = kernels(robot, backend);
   const int n = k.dof();
   const States s = random_states(n, 64);
-  std::vector<double> out(static_cast<std::size_t>(std::max({n * n, 6 * n, 12})));
+  std::vector<double> out(static_cast<std::size_t>(std::max({10 * n * n, 6 * n, 12})));
   std::size_t i = 0;
   if (backend == "generated-sincos") {
     for (auto _ : state) {
@@ -96,6 +98,17 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
           break;
         case Quantity::C: k.coriolis_sincos(q, sq, cq, s.qd[j].data(), out.data()); break;
         case Quantity::J: k.jacobian_geometric_sincos(q, sq, cq, out.data()); break;
+        case Quantity::qdd:  // the random qdd stands for tau
+          k.forward_dynamics_sincos(q, sq, cq, s.qd[j].data(), s.qdd[j].data(), out.data());
+          break;
+        case Quantity::Minv: k.mass_matrix_inverse_sincos(q, sq, cq, out.data()); break;
+        case Quantity::dtau:
+          k.inverse_dynamics_derivatives_sincos(q, sq, cq, s.qd[j].data(), s.qdd[j].data(),
+                                                out.data());
+          break;
+        case Quantity::Y:
+          k.regressor_sincos(q, sq, cq, s.qd[j].data(), s.qdd[j].data(), out.data());
+          break;
       }
       benchmark::DoNotOptimize(out.data());
       benchmark::ClobberMemory();
@@ -114,6 +127,16 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
         break;
       case Quantity::C: k.coriolis(s.q[j].data(), s.qd[j].data(), out.data()); break;
       case Quantity::J: k.jacobian_geometric(s.q[j].data(), out.data()); break;
+      case Quantity::qdd:  // the random qdd stands for tau
+        k.forward_dynamics(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data());
+        break;
+      case Quantity::Minv: k.mass_matrix_inverse(s.q[j].data(), out.data()); break;
+      case Quantity::dtau:
+        k.inverse_dynamics_derivatives(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data());
+        break;
+      case Quantity::Y:
+        k.regressor(s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data());
+        break;
     }
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
@@ -122,13 +145,16 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
 
 void register_all() {
   const std::pair<const char*, Quantity> quantities[] = {
-      {"fk", Quantity::fk}, {"Jgeo", Quantity::J}, {"Jdot", Quantity::Jdot}, {"M", Quantity::M},
-      {"C", Quantity::C},   {"g", Quantity::g},    {"tau", Quantity::tau}};
+      {"fk", Quantity::fk},    {"Jgeo", Quantity::J},  {"Jdot", Quantity::Jdot},
+      {"M", Quantity::M},      {"C", Quantity::C},     {"g", Quantity::g},
+      {"tau", Quantity::tau},  {"qdd", Quantity::qdd}, {"Minv", Quantity::Minv},
+      {"dtau", Quantity::dtau}, {"Y", Quantity::Y}};
   for (const char* robot : {"planar2r", "puma3", "puma560", "stanford", "panda"})
     for (const auto& [name, what] : quantities)
       for (const char* backend : {"generated", "generated-sincos", "generated-libm",
                                   "generated-avx2", "numeric", "kdl"}) {
         if (std::string(backend) == "generated-avx2" && !__builtin_cpu_supports("avx2")) continue;
+        if (what == Quantity::dtau && std::string(backend) == "kdl") continue;  // KDL has none
         const std::string label = std::string(robot) + "/" + name + "/" + backend;
         benchmark::RegisterBenchmark(
             label.c_str(), [robot = std::string(robot), backend = std::string(backend),

@@ -4,6 +4,9 @@
 //   composite_rigid_body.cpp  mass matrix (composite-rigid-body algorithm)
 //   christoffel.cpp           Coriolis matrix from the derivatives of M
 //   energy.cpp                kinetic and potential energy, gravity torque
+//   actuation.cpp             joint friction of the motors and gears
+//   forward_dynamics.cpp      M = L^T D L (Featherstone's LTL), forward dynamics, M^-1
+//   regressor.cpp             the inertial-parameter regressor (identification)
 // Every algorithm takes a Derivation: the chain (chain.hpp) and the algebra through whose
 // policy (policy.hpp) every formed quantity goes. With the CSE policy of the generated code
 // each non-trivial vector component becomes a temporary as soon as it is formed, which keeps
@@ -76,25 +79,67 @@ struct NewtonEulerTerms {
 };
 /// Joint torques tau (n) of the recursive Newton-Euler algorithm with the given terms.
 std::vector<GiNaC::ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms);
+/// Motion of joint frame k in its own axes: angular velocity w and acceleration wd,
+/// acceleration a of its origin (with -g when the terms include gravity), U = [wd x] + [w x]^2.
+struct BodyMotion {
+  Vec3 w, wd, a;
+  Mat3 U;
+};
+/// The forward pass of newton_euler: every body's motion.
+std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& terms);
+/// A wrench (force f, moment m about the origin) of joint frame k as force and moment about
+/// the origin of its parent joint frame, in the parent's axes.
+std::pair<Vec3, Vec3> wrench_to_parent(Derivation& d, int k, const Vec3& f, const Vec3& m);
+
+// ---- regressor.cpp ----------------------------------------------------------------------
+
+/// The inertial-parameter regressor Y (n x 10 n, column-major): tau = Y pi for the standard
+/// parameters of base_parameters.hpp (docs/methods.md §8), by Newton-Euler with each
+/// parameter's unit body in turn.
+std::vector<GiNaC::ex> regressor(Derivation& d);
 
 // ---- composite_rigid_body.cpp -----------------------------------------------------------
 
-/// Joint-space inertia matrix M(q), column-major n x n.
+/// Joint-space inertia matrix M(q), column-major n x n, with the rotor inertias G^2 Jm on
+/// its diagonal.
 std::vector<GiNaC::ex> mass_matrix(Derivation& d);
 
 // ---- christoffel.cpp --------------------------------------------------------------------
 
-/// Coriolis matrix C(q, qd) in Christoffel form from the program of M (computed with the
-/// same derivation's policy), column-major n x n.
+/// Coriolis matrix C(q, qd) in Christoffel form, 1/2 Mdot + 1/2 (P - P^T) with
+/// P = d(M qd)/dq (docs/methods.md §4), from the program of M (computed with the same
+/// derivation's policy), column-major n x n.
 std::vector<GiNaC::ex> coriolis_matrix(Derivation& d, const Program& mass_matrix);
 
 // ---- energy.cpp -------------------------------------------------------------------------
 
-/// Kinetic energy T(q, qd).
+/// Kinetic energy T(q, qd) of the links and the rotors (1/2 G^2 Jm qd^2 each).
 GiNaC::ex kinetic_energy(Derivation& d);
 /// Potential energy V(q) of gravity.
 GiNaC::ex potential_energy(Derivation& d, const Poses& poses);
 /// Gravity torque g = dV/dq (n), from composite first moments.
 std::vector<GiNaC::ex> gravity_torque(Derivation& d);
+
+// ---- actuation.cpp ----------------------------------------------------------------------
+
+/// Joint friction torque tau_f(qd) (n) of the motors and gears, referred to the joints.
+std::vector<GiNaC::ex> joint_friction(Derivation& d);
+
+// ---- forward_dynamics.cpp ---------------------------------------------------------------
+
+/// M = L^T D L (Featherstone, RBDA 6.5, the LTL factorisation for a chain): L unit lower
+/// triangular (column-major n x n, its strict lower part; zeros that M's structure keeps
+/// zero cost nothing), D's reciprocals as pivot_inverse (program.hpp), so that a singular M
+/// is flagged by the generated code.
+struct LtlFactors {
+  std::vector<GiNaC::ex> L;              // L(i, j) = L[j n + i], i > j
+  std::vector<GiNaC::ex> inverse_pivot;  // 1 / D_k
+};
+LtlFactors ltl_factorise(Derivation& d, const std::vector<GiNaC::ex>& M);
+/// qdd = M^-1 (tau - C qd - g) from the LTL factors of the closed-form M, with tau the
+/// kernel's third input (the qdd symbols).
+std::vector<GiNaC::ex> forward_dynamics(Derivation& d);
+/// M^-1 = L^-1 D^-1 L^-T, column-major n x n.
+std::vector<GiNaC::ex> mass_matrix_inverse(Derivation& d);
 
 }  // namespace dhgen

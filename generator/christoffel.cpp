@@ -1,6 +1,9 @@
-// The Coriolis matrix in Christoffel form (docs/methods.md §4): with D_j = dM/dq_j and
-// u_j = D_j qd, C_kj = 1/2 (Mdot_kj + (u_j)_k - (u_k)_j), Mdot = sum_j D_j qd_j. C is then
-// the one matrix with Mdot - 2 C skew-symmetric that the Christoffel symbols define.
+// The Coriolis matrix in Christoffel form (docs/methods.md §4) from the derivatives of M,
+// regrouped as a symmetric plus a skew part: with P = d(M qd)/dq, P_kj = sum_i dM_ki/dq_j qd_i,
+//   C_kj = sum_i 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k) qd_i = 1/2 Mdot_kj + W_kj,
+//   W = 1/2 (P - P^T).
+// 1/2 Mdot_kj and W_kj are formed once, for k <= j, and serve both C_kj and C_jk =
+// 1/2 Mdot_kj - W_kj; the 1/2 multiplies qd once. Mdot - 2 C = -2 W is skew-symmetric.
 #include "algorithms.hpp"
 
 namespace dhgen {
@@ -11,22 +14,23 @@ std::vector<ex> coriolis_matrix(Derivation& d, const Program& M) {
   const int n = d.n();
   const Inputs& in = d.in();
   std::vector<std::vector<ex>> D(n);
-  for (int j = 0; j < n; ++j) D[j] = differentiate(M, {{in.q[j], 1}}, d.alg.policy());
-  std::vector<std::vector<ex>> u(n, std::vector<ex>(n));
-  std::vector<ex> Mdot(n * n, 0);
-  for (int j = 0; j < n; ++j)
-    for (int k = 0; k < n; ++k) {
-      ex sum = 0;
-      for (int i = 0; i < n; ++i) {
-        sum += D[j][i * n + k] * in.qd[i];
-        Mdot[i * n + k] += D[j][i * n + k] * in.qd[j];
-      }
-      u[j][k] = d.alg.reduce(sum);
-    }
+  for (int i = 0; i < n; ++i) D[i] = differentiate(M, {{in.q[i], 1}}, d.alg.policy());
+  const auto dM = [&](int i, int row, int col) { return D[i][col * n + row]; };  // dM_rc/dq_i
+  std::vector<ex> half_qd(n);
+  for (int i = 0; i < n; ++i) half_qd[i] = d.alg.reduce(in.qd[i] / 2);
   std::vector<ex> C(n * n);
-  for (int j = 0; j < n; ++j)
-    for (int k = 0; k < n; ++k)
-      C[j * n + k] = d.alg.reduce((Mdot[j * n + k] + u[j][k] - u[k][j]) / 2);
+  for (int k = 0; k < n; ++k)
+    for (int j = k; j < n; ++j) {
+      ex half_mdot = 0, W = 0;
+      for (int i = 0; i < n; ++i) {
+        half_mdot += dM(i, k, j) * half_qd[i];
+        if (j != k) W += d.alg.reduce(dM(j, k, i) - dM(k, j, i)) * half_qd[i];
+      }
+      half_mdot = d.alg.reduce(half_mdot);
+      W = d.alg.reduce(W);
+      C[j * n + k] = d.alg.reduce(half_mdot + W);
+      C[k * n + j] = d.alg.reduce(half_mdot - W);
+    }
   return C;
 }
 

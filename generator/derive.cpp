@@ -5,6 +5,7 @@
 
 #include "../runtime/kernel_abi.h"
 #include "algorithms.hpp"
+#include "base_parameters.hpp"
 
 namespace dhgen {
 
@@ -56,8 +57,15 @@ std::vector<ex> outputs_coriolis(Derivation& d) {
   return coriolis_matrix(d, d.alg.policy().program(mass_matrix(d)));
 }
 
+/// Newton-Euler's rigid-body torques plus G^2 Jm qdd and the friction of each joint.
 std::vector<ex> outputs_inverse_dynamics(Derivation& d) {
-  return newton_euler(d, NewtonEulerTerms{});
+  std::vector<ex> tau = newton_euler(d, NewtonEulerTerms{});
+  const std::vector<ex> friction = joint_friction(d);
+  for (int k = 0; k < d.n(); ++k) {
+    const ex actuation = d.body(k).rotor * d.in().qdd[k] + friction[k];
+    if (!actuation.is_zero()) tau[k] = d.alg.reduce(tau[k] + actuation);
+  }
+  return tau;
 }
 
 std::vector<ex> outputs_mass_matrix(Derivation& d) { return mass_matrix(d); }
@@ -65,6 +73,35 @@ std::vector<ex> outputs_gravity(Derivation& d) { return gravity_torque(d); }
 std::vector<ex> outputs_kinetic_energy(Derivation& d) { return {kinetic_energy(d)}; }
 std::vector<ex> outputs_potential_energy(Derivation& d) {
   return {potential_energy(d, joint_poses(d))};
+}
+std::vector<ex> outputs_friction(Derivation& d) { return joint_friction(d); }
+
+std::vector<ex> outputs_forward_dynamics(Derivation& d) { return forward_dynamics(d); }
+std::vector<ex> outputs_mass_matrix_inverse(Derivation& d) { return mass_matrix_inverse(d); }
+
+/// [dtau/dq, dtau/dqd] by forward differentiation of the Newton-Euler program, one input
+/// direction at a time (docs/methods.md §4).
+std::vector<ex> outputs_inverse_dynamics_derivatives(Derivation& d) {
+  const Program tau = d.alg.policy().program(outputs_inverse_dynamics(d));
+  std::vector<ex> all;
+  for (const auto* inputs : {&d.in().q, &d.in().qd})
+    for (const GiNaC::symbol& x : *inputs) {
+      const std::vector<ex> column = differentiate(tau, {{x, 1}}, d.alg.policy());
+      all.insert(all.end(), column.begin(), column.end());
+    }
+  return all;
+}
+
+std::vector<ex> outputs_regressor(Derivation& d) { return regressor(d); }
+
+/// The regressor's columns that lead the base parameters (chain_base_parameters).
+std::vector<ex> outputs_regressor_base(Derivation& d) {
+  const std::vector<ex> Y = regressor(d);
+  const auto n = static_cast<std::size_t>(d.n());
+  std::vector<ex> out;
+  for (int c : chain_base_parameters(d.chain).columns)
+    out.insert(out.end(), Y.begin() + c * n, Y.begin() + (c + 1) * n);
+  return out;
 }
 
 /// A row of the kernel table and the function that derives its outputs.
@@ -80,7 +117,7 @@ struct Recipe {
 
 // The kernel table's codes (kernel_abi.h) in this file's terms.
 constexpr int Q = 1, QD = 2, QDD = 3;
-constexpr int DOF = -1, TASK = -2, FRAMES = -3;
+constexpr int DOF = -1, TASK = -2, FRAMES = -3, DOF2 = -4, STANDARD = -5, BASE = -6;
 
 /// Every kernel of the table, in its order; a kernel without an outputs_<name> above fails
 /// to compile.
@@ -92,11 +129,15 @@ const std::vector<Recipe>& recipes() {
   return list;
 }
 
-int dimension(int code, const Chain& chain) {
+/// A dimension code's value; BASE is the output's size over the other dimension.
+int dimension(int code, const Chain& chain, std::size_t size, int other) {
   switch (code) {
     case DOF: return static_cast<int>(chain.bodies.size());
+    case STANDARD: return parameters_per_body * static_cast<int>(chain.bodies.size());
+    case BASE: return static_cast<int>(size) / other;
     case TASK: return static_cast<int>(chain.task.size());
     case FRAMES: return static_cast<int>(chain.frames.size());
+    case DOF2: return 2 * static_cast<int>(chain.bodies.size());
     default: return code;
   }
 }
@@ -111,13 +152,33 @@ KernelProgram derive(const Chain& chain, const Recipe& r, Policy policy) {
   k.tex = r.tex;
   k.uses_qd = r.inputs >= QD;
   k.uses_qdd = r.inputs == QDD;
-  k.rows = dimension(r.rows, chain);
-  k.cols = dimension(r.cols, chain);
+  k.rows = dimension(r.rows, chain, outputs.size(), 1);
+  k.cols = dimension(r.cols, chain, outputs.size(), k.rows);
   k.program = policy.program(outputs);
   return k;
 }
 
 }  // namespace
+
+BaseParameters chain_base_parameters(const Chain& chain) {
+  Policy policy = Policy::cse_trig();
+  Derivation d(chain, policy);
+  const Program Y = policy.program(regressor(d));
+  const int n = d.n();
+  SymbolValues values;
+  for (std::size_t i = 0; i < chain.in.params.size(); ++i)
+    values[chain.in.params[i]] = chain.in.param_values[i];
+  const auto sampled = [&](const double* q, const double* qd, const double* qdd, double* out) {
+    for (int i = 0; i < n; ++i) {
+      values[chain.in.q[i]] = q[i];
+      values[chain.in.qd[i]] = qd[i];
+      values[chain.in.qdd[i]] = qdd[i];
+    }
+    const std::vector<double> y = evaluate(Y, values);
+    std::copy(y.begin(), y.end(), out);
+  };
+  return find_base_parameters(sampled, n);
+}
 
 std::vector<KernelProgram> derive_kernels(const Chain& chain) {
   std::vector<KernelProgram> out;

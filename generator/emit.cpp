@@ -27,17 +27,18 @@ namespace mu = kainjow::mustache;
 
 namespace {
 
-bool uses(const Program& p, const GiNaC::symbol& s) {
-  for (const Temp& t : p.temps)
-    if (t.value.has(s)) return true;
-  for (const ex& o : p.outputs)
-    if (o.has(s)) return true;
-  return false;
+/// The symbols a program reads, collected once (a kernel of n joints has O(n^3) temporaries).
+std::set<ex, GiNaC::ex_is_less> symbols_used(const Program& p) {
+  std::set<ex, GiNaC::ex_is_less> used;
+  for (const Temp& t : p.temps) used.merge(symbols_of(t.value));
+  for (const ex& o : p.outputs) used.merge(symbols_of(o));
+  return used;
 }
 
-bool uses_any(const Program& p, const std::vector<GiNaC::symbol>& symbols) {
+bool uses_any(const std::set<ex, GiNaC::ex_is_less>& used,
+              const std::vector<GiNaC::symbol>& symbols) {
   for (const auto& s : symbols)
-    if (uses(p, s)) return true;
+    if (used.count(s)) return true;
   return false;
 }
 
@@ -52,7 +53,7 @@ struct Signature {
 };
 
 Signature signature(const KernelProgram& k, const Chain& chain, bool has_angles) {
-  const Program& p = k.program;
+  const std::set<ex, GiNaC::ex_is_less> p = symbols_used(k.program);
   struct Arg {
     std::string name;
     bool present, used;
@@ -101,6 +102,51 @@ Signature signature(const KernelProgram& k, const Chain& chain, bool has_angles)
   s.abi_definition += "double* out";
   s.abi_sincos_definition += "double* out";
   return s;
+}
+
+std::string render(const char* name, const mu::data& data) {
+  mu::mustache tmpl{std::string(embedded_template(name))};
+  if (!tmpl.is_valid()) throw std::logic_error(std::string(name) + ": " + tmpl.error_message());
+  return tmpl.render(data);
+}
+
+/// The functions of a split kernel (printer.hpp, PrintedKernel), each taking the inputs the
+/// kernel's lines read (unnamed where the part does not), v and out; appends their calls to the
+/// kernel's lines (the body's, when the kernel has angles).
+mu::data parts(const KernelProgram& k, const Chain& chain, const Signature& s,
+               PrintedKernel& printed) {
+  mu::data list{mu::data::type::list};
+  const std::string& enclosing = printed.angles.empty() ? s.definition : s.body_definition;
+  const std::pair<const char*, const std::vector<GiNaC::symbol>*> inputs[] = {
+      {"q", &chain.in.q}, {"qd", &chain.in.qd}, {"qdd", &chain.in.qdd}, {"p", &chain.in.params}};
+  for (std::size_t i = 0; i < printed.parts.size(); ++i) {
+    const PrintedPart& part = printed.parts[i];
+    const std::string name = k.name + "_part" + std::to_string(i);
+    std::string definition, call;
+    for (const auto& [input, symbols] : inputs) {
+      if (enclosing.find("const double* " + std::string(input) + ",") == std::string::npos)
+        continue;
+      const bool used = uses_any(part.symbols, *symbols);
+      definition +=
+          "const double* " + (used ? std::string(input) : "/*" + std::string(input) + "*/") + ", ";
+      call += std::string(input) + ", ";
+    }
+    const bool last = i + 1 == printed.parts.size();  // the one that writes the outputs
+    definition += last ? "double* v, double* out" : "double* v, double* /*out*/";
+    call += "v, out";
+    mu::data pd;
+    pd.set("name", name);
+    pd.set("kernel", k.name);
+    pd.set("definition", definition);
+    pd.set("index", std::to_string(i + 1));
+    pd.set("count", std::to_string(printed.parts.size()));
+    mu::data lines{mu::data::type::list};
+    for (const std::string& line : part.lines) lines.push_back(mu::data(line));
+    pd.set("lines", lines);
+    list.push_back(mu::data(render("kernel_part.cpp.mustache", pd)));
+    printed.lines.push_back(name + "(" + call + ");");
+  }
+  return list;
 }
 
 NameMap input_names(const Chain& chain) {
@@ -249,6 +295,27 @@ std::string latex(const Model& model, const Chain& chain, const std::vector<Kern
   return os.str();
 }
 
+/// The base parameters in the header: their count, the columns of the regressor they lead,
+/// the map pi_b = K pi as its non-zero terms, and each one's grouping as a comment.
+void set_base_parameters(mu::data& data, const BaseParameters& base, int dof) {
+  const std::vector<std::string> names = standard_parameter_names(dof);
+  data.set("standard_count", std::to_string(names.size()));
+  data.set("base_count", std::to_string(base.count()));
+  std::string columns, terms;
+  mu::data groups{mu::data::type::list};
+  for (int i = 0; i < base.count(); ++i) {
+    columns += (i ? ", " : "") + std::to_string(base.columns[i]);
+    groups.push_back(mu::data("pi_b[" + std::to_string(i) + "] = " + base.grouping(i, names)));
+    for (int j = 0; j < base.map.cols(); ++j)
+      if (base.map(i, j) != 0)
+        terms += fmt::format("{}{{{}, {}, {}}}", terms.empty() ? "" : ",\n    ", i, j,
+                             double_literal(base.map(i, j)));
+  }
+  data.set("base_columns", columns);
+  data.set("base_terms", terms);
+  data.set("base_groups", groups);
+}
+
 std::atomic<long> calls_of_generate{0};
 
 }  // namespace
@@ -285,11 +352,13 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   data.set("params", params);
   data.set("kernel_abi", embedded_template("kernel_abi.h"));
   data.set("kernel_sincos", embedded_template("kernel_sincos.h"));
+  g.base = chain_base_parameters(chain);
+  set_base_parameters(data, g.base, model.dof());
 
   mu::data list{mu::data::type::list};
   for (std::size_t i = 0; i < kernels.size(); ++i) {
     const KernelProgram& k = kernels[i];
-    const PrintedKernel printed = print_kernel(k.program, inputs, chain.in.q, k.rows, k.symbol);
+    PrintedKernel printed = print_kernel(k.program, inputs, chain.in.q, k.rows, k.symbol);
     g.kernels.push_back({k.name, printed.ops});
     const bool has_angles = !printed.angles.empty();
     const Signature s = signature(k, chain, has_angles);
@@ -324,6 +393,7 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     mu::data from_sincos{mu::data::type::list};
     for (const std::string& line : printed.from_sincos) from_sincos.push_back(mu::data(line));
     kd.set("from_sincos", from_sincos);
+    kd.set("parts", parts(k, chain, s, printed));
     mu::data lines{mu::data::type::list};
     for (const std::string& line : printed.lines) lines.push_back(mu::data(line));
     kd.set("lines", lines);
@@ -331,13 +401,8 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   }
   data.set("kernels", list);
 
-  const auto render = [&](const char* name) {
-    mu::mustache tmpl{std::string(embedded_template(name))};
-    if (!tmpl.is_valid()) throw std::logic_error(std::string(name) + ": " + tmpl.error_message());
-    return tmpl.render(data);
-  };
-  g.header = render("kernels.hpp.mustache");
-  g.source = render("kernels.cpp.mustache");
+  g.header = render("kernels.hpp.mustache", data);
+  g.source = render("kernels.cpp.mustache", data);
   if (options.latex) g.latex = latex(model, chain, kernels, options.closed_form_limit, g.notes);
   g.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return g;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -51,6 +52,14 @@ bool is_constant(const ex& e) {
 bool is_trig(const ex& e) {
   return GiNaC::is_the_function<GiNaC::sin_SERIAL>(e) ||
          GiNaC::is_the_function<GiNaC::cos_SERIAL>(e);
+}
+
+/// The functions of the Coulomb friction term (docs/methods.md §4): sign, tanh, and |G| of a
+/// named gear ratio.
+bool is_friction_call(const ex& e) {
+  return GiNaC::is_the_function<GiNaC::csgn_SERIAL>(e) ||
+         GiNaC::is_the_function<GiNaC::tanh_SERIAL>(e) ||
+         GiNaC::is_the_function<GiNaC::abs_SERIAL>(e);
 }
 
 bool is_negative_number(const ex& e) { return GiNaC::is_a<GiNaC::numeric>(e) && to_double(e) < 0; }
@@ -162,6 +171,7 @@ std::vector<std::string> angle_from_sincos(std::size_t i, const ex& angle, const
 }  // namespace
 
 Printer::Text Printer::node(const ex& e) {
+  if (is_pivot_inverse(e)) return print_pivot_inverse(e);
   if (is_constant(e)) {
     const std::string text = number(e);
     return {text, text[0] == '-' ? sum : atom};
@@ -170,7 +180,7 @@ Printer::Text Printer::node(const ex& e) {
   if (GiNaC::is_a<GiNaC::add>(e)) return print_add(e);
   if (GiNaC::is_a<GiNaC::mul>(e)) return print_mul(e);
   if (GiNaC::is_a<GiNaC::power>(e)) return print_power(e);
-  if (syntax_ == Syntax::latex && is_trig(e)) return print_call(e);
+  if ((syntax_ == Syntax::latex && is_trig(e)) || is_friction_call(e)) return print_call(e);
   throw std::logic_error(std::string("cannot print ") + GiNaC::ex_to<GiNaC::basic>(e).class_name() +
                          " in generated code");
 }
@@ -285,8 +295,27 @@ Printer::Text Printer::print_power(const ex& e) {
 }
 
 Printer::Text Printer::print_call(const ex& e) {
+  const std::string x = print(e.op(0));
+  const bool cpp = syntax_ == Syntax::cpp;
+  ops_.calls += cpp ? 1 : 0;
+  if (GiNaC::is_the_function<GiNaC::csgn_SERIAL>(e)) {
+    // sign(x), 0 at x = 0 (GiNaC's csgn of a real x).
+    if (!cpp) return {"\\operatorname{sgn}(" + x + ")", atom};
+    const std::string a = factor(e.op(0));
+    return {"(" + a + " > 0.0 ? 1.0 : " + a + " < 0.0 ? -1.0 : 0.0)", atom};
+  }
+  if (GiNaC::is_the_function<GiNaC::tanh_SERIAL>(e))
+    return {(cpp ? "std::tanh(" : "\\tanh(") + x + ")", atom};
+  if (GiNaC::is_the_function<GiNaC::abs_SERIAL>(e))
+    return {cpp ? "std::abs(" + x + ")" : "\\left|" + x + "\\right|", atom};
   const bool sine = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
-  return {std::string(sine ? "\\sin" : "\\cos") + "(" + print(e.op(0)) + ")", atom};
+  return {std::string(sine ? "\\sin" : "\\cos") + "(" + x + ")", atom};
+}
+
+Printer::Text Printer::print_pivot_inverse(const ex& e) {
+  ops_.mul += 2;  // the division and the tolerance's product
+  if (syntax_ == Syntax::latex) return {"\\frac{1}{" + print(e.op(0)) + "}", atom};
+  return {"pivot_inverse(" + print(e.op(0)) + ", " + print(e.op(1)) + ")", atom};
 }
 
 std::string Printer::factor(const ex& e) {
@@ -294,11 +323,32 @@ std::string Printer::factor(const ex& e) {
   return t.precedence == atom ? t.text : "(" + t.text + ")";
 }
 
+namespace {
+
+/// The temporaries of parts of `size` and the outputs (in the last part), as statements of
+/// the parts; `names` maps the sines and cosines to their slots of v.
+void print_parts(const Program& program, NameMap& names, std::size_t size, int rows,
+                 const std::string& matrix_name, PrintedKernel& out);
+
+/// "out[i] = ...;", commented with the matrix entry it is.
+std::string output_line(Printer& printer, const Program& program, std::size_t i, int rows,
+                        const std::string& matrix_name) {
+  const std::size_t size = program.outputs.size();
+  const bool matrix = rows > 1 && size > static_cast<std::size_t>(rows);
+  const std::string entry = matrix ? "  // " + matrix_name + "(" + std::to_string(i % rows) + ", " +
+                                         std::to_string(i / rows) + ")"
+                                   : "";
+  return "out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) + ";" + entry;
+}
+
+}  // namespace
+
 PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
                            const std::vector<GiNaC::symbol>& joint_angles, int rows,
-                           const std::string& matrix_name) {
+                           const std::string& matrix_name, PartSizes sizes) {
   NameMap names = inputs;
   PrintedKernel out;
+  const bool split = program.temps.size() > sizes.max_part_temps;
 
   // sin/cos of each distinct angle, computed once, in order of first use; each function
   // is named only where the kernel uses it.
@@ -321,6 +371,7 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   std::sort(by_text.begin(), by_text.end(), [](const auto& a, const auto& b) {
     return a.first.size() != b.first.size() ? a.first.size() < b.first.size() : a.first < b.first;
   });
+  if (split) out.lines.push_back("");  // the declaration of v, once its size is known
   int generic = 0;
   for (std::size_t i = 0; i < by_text.size(); ++i) {
     const ex& angle = by_text[i].second;
@@ -333,14 +384,22 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
                                                     {GiNaC::cos(angle), "cos_a"}};
     for (const auto& [fn, array] : functions) {
       if (used.count(fn) == 0) continue;
-      const std::string name = array.substr(0, 1) + suffix;
+      const std::string name =
+          split ? "v[" + std::to_string(out.shared++) + "]" : array.substr(0, 1) + suffix;
       names[fn] = name;
-      out.lines.push_back("const double " + name + " = " + array + "[" + std::to_string(i) + "];");
+      out.lines.push_back((split ? "" : "const double ") + name + " = " + array + "[" +
+                          std::to_string(i) + "];");
       out.ops.calls += 1;
     }
   }
   out.ops += angle_printer.ops();
 
+  if (split) {
+    print_parts(program, names, sizes.part_temps, rows, matrix_name, out);
+    out.lines[0] = "double v[" + std::to_string(out.shared) +
+                   "];  // sines, cosines and temporaries that the parts share";
+    return out;
+  }
   Printer printer(names);
   for (std::size_t i = 0; i < program.temps.size(); ++i) {
     const std::string name = "t" + std::to_string(i);
@@ -348,17 +407,74 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
                         ";");
     names[program.temps[i].name] = name;
   }
-  const std::size_t size = program.outputs.size();
-  const bool matrix = rows > 1 && size > static_cast<std::size_t>(rows);
-  for (std::size_t i = 0; i < size; ++i) {
-    const std::string entry = matrix ? "  // " + matrix_name + "(" + std::to_string(i % rows) +
-                                           ", " + std::to_string(i / rows) + ")"
-                                     : "";
-    out.lines.push_back("out[" + std::to_string(i) + "] = " + printer.print(program.outputs[i]) +
-                        ";" + entry);
-  }
+  for (std::size_t i = 0; i < program.outputs.size(); ++i)
+    out.lines.push_back(output_line(printer, program, i, rows, matrix_name));
   out.ops += printer.ops();
   return out;
 }
+
+namespace {
+
+void print_parts(const Program& program, NameMap& names, std::size_t size, int rows,
+                 const std::string& matrix_name, PrintedKernel& out) {
+  const std::size_t n = program.temps.size(), count = (n + size - 1) / size;
+  std::map<ex, std::size_t, GiNaC::ex_is_less> index;
+  for (std::size_t i = 0; i < n; ++i) index.emplace(program.temps[i].name, i);
+  // The last part that reads each temporary (the outputs are in the last part).
+  std::vector<std::size_t> last(n, 0);
+  // Symbols outside sin/cos calls (those come from v).
+  const std::function<void(const ex&, std::size_t, PrintedPart&)> note_reads =
+      [&](const ex& e, std::size_t part, PrintedPart& into) {
+        if (is_trig(e)) return;
+        if (GiNaC::is_a<GiNaC::symbol>(e)) {
+          const auto it = index.find(e);
+          if (it == index.end())
+            into.symbols.insert(e);
+          else
+            last[it->second] = std::max(last[it->second], part);
+          return;
+        }
+        for (std::size_t k = 0; k < e.nops(); ++k) note_reads(e.op(k), part, into);
+      };
+  out.parts.resize(count);
+  for (std::size_t i = 0; i < n; ++i)
+    note_reads(program.temps[i].value, i / size, out.parts[i / size]);
+  for (const ex& o : program.outputs) note_reads(o, count - 1, out.parts.back());
+
+  std::vector<std::vector<std::size_t>> released(count + 1);  // slots part k - 1 reads last
+  std::vector<std::size_t> free_slots;
+  Printer printer(names);
+  for (std::size_t part = 0; part < count; ++part) {
+    std::vector<std::string>& lines = out.parts[part].lines;
+    const std::size_t end = std::min(n, (part + 1) * size);
+    for (std::size_t i = part * size; i < end; ++i) {
+      const std::string name = "t" + std::to_string(i);
+      lines.push_back("const double " + name + " = " + printer.print(program.temps[i].value) + ";");
+      names[program.temps[i].name] = name;
+    }
+    // Temporaries that later parts read move to v once this part has formed them, into the
+    // slots of values that no later part reads.
+    free_slots.insert(free_slots.end(), released[part + 1].begin(), released[part + 1].end());
+    for (std::size_t i = part * size; i < end; ++i) {
+      if (last[i] == part) continue;
+      std::size_t slot = out.shared;
+      if (free_slots.empty()) {
+        ++out.shared;
+      } else {
+        slot = free_slots.back();
+        free_slots.pop_back();
+      }
+      const std::string name = "v[" + std::to_string(slot) + "]";
+      lines.push_back(name + " = t" + std::to_string(i) + ";");
+      names[program.temps[i].name] = name;
+      released[last[i] + 1].push_back(slot);
+    }
+  }
+  for (std::size_t i = 0; i < program.outputs.size(); ++i)
+    out.parts.back().lines.push_back(output_line(printer, program, i, rows, matrix_name));
+  out.ops += printer.ops();
+}
+
+}  // namespace
 
 }  // namespace dhgen

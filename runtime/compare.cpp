@@ -96,6 +96,7 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
   }
   const Kernels& gen = *backends["generated"];
   const int n = gen.dof(), m = gen.task_rows(), L = gen.frame_count();
+  const int base = static_cast<int>(gen.base_columns().size());
   const Samples s = draw(n, samples, seed);
 
   std::vector<std::pair<std::string, std::pair<int, Call>>> calls;
@@ -103,13 +104,19 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
     const Call call = [&s, k](const Kernels& kernels, std::size_t i, double* o) {
       kernels.call(k, s.q[i].data(), s.qd[i].data(), s.qdd[i].data(), o);
     };
-    calls.push_back({kernel_table()[k].name, {kernel_table()[k].size(n, m, L), call}});
+    calls.push_back({kernel_table()[k].name, {kernel_table()[k].size(n, m, L, base), call}});
   }
-  for (const auto& [name, sized] : calls) {
-    const auto& [size, call] = sized;
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    const auto& [size, call] = calls[k].second;
     KernelComparison kc;
-    kc.kernel = name;
+    kc.kernel = calls[k].first;
     for (const std::string& b : out.backends) {
+      if (!backends[b]->provides(k)) continue;  // KDL: no derivatives of the dynamics
+      if (kernel_table()[k].cols == kernel_dim::BASE &&
+          backends[b]->base_columns() != gen.base_columns()) {
+        kc.error[b] = INFINITY;  // other base parameters: not comparable, and a failure
+        continue;
+      }
       double worst = 0;
       Eigen::VectorXd mine(size), theirs(size);
       for (int i = 0; i < samples; ++i) {
@@ -117,7 +124,8 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
         call(*backends[b], i, theirs.data());
         worst = std::max(worst, relative(theirs, mine));
       }
-      if (b != "generated") kc.error[b] = worst;
+      // KDL's friction is the numeric reference's (kdl_backend.hpp): not an independent value.
+      if (b != "generated" && !(b == "kdl" && kc.kernel == "friction")) kc.error[b] = worst;
       kc.ns[b] = time_per_call(*backends[b], call, samples, size);
     }
     out.kernels.push_back(kc);
@@ -137,7 +145,10 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
     out.skew_error = std::max(out.skew_error, (S + S.transpose()).cwiseAbs().maxCoeff() /
                                                   std::max(S.cwiseAbs().maxCoeff(), 1e-300));
     const Eigen::VectorXd tau = gen.tau(q, qd, qdd);
-    out.lagrange_error = std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q), tau));
+    Eigen::VectorXd tau_f(n);
+    gen.friction(q.data(), qd.data(), tau_f.data());
+    out.lagrange_error =
+        std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q) + tau_f, tau));
   }
   return out;
 }
@@ -152,7 +163,7 @@ std::vector<std::string> check_comparison(const Comparison& c, double tolerance)
     for (const auto& [backend, error] : k.error)
       exceeds(k.kernel + " vs " + backend, error, tolerance);
   exceeds("M symmetry", c.symmetry_error, tolerance);
-  exceeds("tau - (M qdd + C qd + g)", c.lagrange_error, tolerance);
+  exceeds("tau - (M qdd + C qd + g + tau_f)", c.lagrange_error, tolerance);
   exceeds("Mdot - 2C skew-symmetry", c.skew_error, skew_check_tolerance);
   if (!(c.min_mass_eigenvalue > 0))
     failures.push_back(fmt::format("M is not positive definite: smallest eigenvalue {:.3g}",

@@ -16,6 +16,10 @@
 //  - The gravity vector given to ChainDynParam and ChainIdSolver_RNE is the gravitational
 //    acceleration, e.g. (0, 0, -9.81); JntToGravity returns g(q) = dV/dq.
 //
+//  - A joint's rotor inertia G^2 Jm (docs/methods.md §4) is KDL's joint inertia, which
+//    ChainDynParam::JntToMass adds to M's diagonal and ChainIdSolver_RNE (1.5.1) adds times qdd
+//    to the joint torque.
+//
 // Thread safety: none. KDL's solvers keep mutable work data (and RotAxis joints cache
 // their last pose), so a KdlKernels object, although its kernels are const, must not be
 // used from two threads at once. Give each thread its own object.
@@ -23,6 +27,7 @@
 
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
+#include <kdl/chainfdsolver_recursive_newton_euler.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainfksolvervel_recursive.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
@@ -37,6 +42,7 @@
 
 #include "kernels.hpp"
 #include "model.hpp"
+#include "numeric_reference.hpp"
 
 namespace dhgen {
 
@@ -59,6 +65,8 @@ class KdlKernels : public Kernels {
   int dof() const override { return dof_; }
   int task_rows() const override { return static_cast<int>(task_.size()); }
   int frame_count() const override { return static_cast<int>(chain_.getNrOfSegments()); }
+  /// Found from this backend's own regressor at the model's values (base_parameters.hpp).
+  const std::vector<int>& base_columns() const override { return base_columns_; }
 
   void fk(const double* q, double* out) const override;
   void frames(const double* q, double* out) const override;
@@ -79,6 +87,26 @@ class KdlKernels : public Kernels {
   /// ChainFkSolverVel_recursive and the segment inertias.
   void kinetic_energy(const double* q, const double* qd, double* out) const override;
   void potential_energy(const double* q, double* out) const override;
+  /// KDL has no friction model: this is the numeric reference's joint_friction, which
+  /// inverse_dynamics adds to KDL's torques, so that KDL is held to the rigid-body part and
+  /// the rotor inertia only (`dhgen compare` leaves this kernel out of KDL's errors).
+  void friction(const double* q, const double* qd, double* out) const override;
+  /// ChainFdSolver_RNE (KDL's M from ChainDynParam, its bias from ChainIdSolver_RNE, its
+  /// own LDL^T); NaN entries where M is singular, as kernels.hpp documents.
+  void forward_dynamics(const double* q, const double* qd, const double* tau,
+                        double* out) const override;
+  /// KDL's M (ChainDynParam::JntToMass) inverted by solve_mass_matrix: KDL has no M^-1.
+  void mass_matrix_inverse(const double* q, double* out) const override;
+  /// Not available: KDL has no derivatives of the dynamics (throws std::logic_error).
+  void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd,
+                                    double* out) const override;
+  bool provides(std::size_t index) const override;
+  /// Y (docs/methods.md §8) from KDL's RNE on a copy of the chain whose only inertia is, in
+  /// turn, the unit body of each standard parameter (KDL's RigidBodyInertia is linear in m, h
+  /// and I, and the RNE in the inertias): 10 n RNE passes.
+  void regressor(const double* q, const double* qd, const double* qdd, double* out) const override;
+  void regressor_base(const double* q, const double* qd, const double* qdd,
+                      double* out) const override;
 
   /// C(q, qd) qd as KDL computes it (ChainDynParam::JntToCoriolis), n. One RNE pass.
   void coriolis_vector(const double* q, const double* qd, double* out) const;
@@ -88,6 +116,7 @@ class KdlKernels : public Kernels {
   void set_qd(const double* qd) const;
   void update_frames(const double* q) const;
 
+  NumericModel model_;  // for the friction KDL does not model
   int dof_;
   std::vector<int> task_;
   KDL::Vector gravity_;  // gravitational acceleration, base frame, m/s^2
@@ -99,12 +128,21 @@ class KdlKernels : public Kernels {
   mutable KDL::ChainJntToJacDotSolver jac_dot_solver_;
   mutable KDL::ChainDynParam dyn_param_;
   mutable KDL::ChainIdSolver_RNE id_solver_;
+  mutable KDL::ChainFdSolver_RNE fd_solver_;
+  // The regressor's chain (all inertias zero but one) and its solver; the segment and the
+  // unit bodies of the ten standard parameters, in the segment's frame, for each joint.
+  mutable KDL::Chain unit_chain_;
+  mutable KDL::ChainIdSolver_RNE unit_solver_;
+  std::vector<std::pair<int, std::vector<KDL::RigidBodyInertia>>> unit_bodies_;
+  std::vector<int> base_columns_;
 
   // Work data sized once, so the kernels do not allocate.
   mutable KDL::JntArrayVel state_;  // q and qd
   mutable KDL::JntArray qdd_, torque_, torque_minus_, velocity_;
+  mutable Eigen::MatrixXd regressor_;
   mutable KDL::Jacobian jac_;
   mutable KDL::JntSpaceInertiaMatrix mass_;
+  const Eigen::MatrixXd identity_;  // n x n, the right-hand side of M^-1
   mutable std::vector<KDL::Frame> frames_;
   mutable std::vector<KDL::FrameVel> frame_vels_;
   const KDL::Wrenches no_external_wrenches_;

@@ -17,6 +17,13 @@ void check_size(const char* wrapper, const char* argument, const Eigen::VectorXd
                                 std::to_string(expected));
 }
 
+/// The singular-M flag of forward_dynamics and mass_matrix_inverse (NaN entries) as an error.
+void check_regular(const char* wrapper, const Eigen::MatrixXd& out) {
+  if (!out.allFinite())
+    throw std::domain_error(std::string(wrapper) +
+                            ": the mass matrix M(q) is singular at this q (a joint moves no mass)");
+}
+
 }  // namespace
 
 const std::vector<KernelInfo>& kernel_table() {
@@ -37,9 +44,17 @@ const std::vector<std::string>& kernel_names() {
   return names;
 }
 
-int KernelInfo::size(int n, int m, int L) const {
+int KernelInfo::size(int n, int m, int L, int b) const {
   const auto dim = [&](int d) {
-    return d == kernel_dim::DOF ? n : d == kernel_dim::TASK ? m : d == kernel_dim::FRAMES ? L : d;
+    using namespace kernel_dim;
+    if (d == BASE && b < 0) throw std::logic_error(std::string(name) + ": size needs the base count");
+    return d == DOF        ? n
+           : d == TASK     ? m
+           : d == FRAMES   ? L
+           : d == DOF2     ? 2 * n
+           : d == STANDARD ? 10 * n
+           : d == BASE     ? b
+                           : d;
   };
   return dim(rows) * dim(cols);
 }
@@ -156,10 +171,74 @@ double Kernels::T(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
   return out;
 }
 
+namespace {
+
+/// The wrappers of the QDD kernels with an n x cols output.
+Eigen::MatrixXd call_qdd(const Kernels& k, const char* wrapper, int cols, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
+                         void (Kernels::*kernel)(DHGEN_ARGS_QDD) const) {
+  check_size(wrapper, "q", q, k.dof());
+  check_size(wrapper, "qd", qd, k.dof());
+  check_size(wrapper, "qdd", qdd, k.dof());
+  Eigen::MatrixXd out(k.dof(), cols);
+  (k.*kernel)(q.data(), qd.data(), qdd.data(), out.data());
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd Kernels::Y(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                           const Eigen::VectorXd& qdd) const {
+  return call_qdd(*this, "Y", 10 * dof(), q, qd, qdd, &Kernels::regressor);
+}
+
+Eigen::MatrixXd Kernels::Yb(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                            const Eigen::VectorXd& qdd) const {
+  return call_qdd(*this, "Yb", static_cast<int>(base_columns().size()), q, qd, qdd,
+                  &Kernels::regressor_base);
+}
+
 double Kernels::V(const Eigen::VectorXd& q) const {
   check_size("V", "q", q, dof());
   double out = 0.0;
   potential_energy(q.data(), &out);
+  return out;
+}
+
+Eigen::VectorXd Kernels::tau_f(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  check_size("tau_f", "q", q, dof());
+  check_size("tau_f", "qd", qd, dof());
+  Eigen::VectorXd out(dof());
+  friction(q.data(), qd.data(), out.data());
+  return out;
+}
+
+Eigen::VectorXd Kernels::acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                      const Eigen::VectorXd& torque) const {
+  check_size("acceleration", "q", q, dof());
+  check_size("acceleration", "qd", qd, dof());
+  check_size("acceleration", "tau", torque, dof());
+  Eigen::VectorXd out(dof());
+  forward_dynamics(q.data(), qd.data(), torque.data(), out.data());
+  check_regular("forward dynamics", out);
+  return out;
+}
+
+Eigen::MatrixXd Kernels::M_inverse(const Eigen::VectorXd& q) const {
+  check_size("M_inverse", "q", q, dof());
+  Eigen::MatrixXd out(dof(), dof());
+  mass_matrix_inverse(q.data(), out.data());
+  check_regular("M inverse", out);
+  return out;
+}
+
+Eigen::MatrixXd Kernels::tau_derivatives(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                         const Eigen::VectorXd& qdd) const {
+  check_size("tau_derivatives", "q", q, dof());
+  check_size("tau_derivatives", "qd", qd, dof());
+  check_size("tau_derivatives", "qdd", qdd, dof());
+  Eigen::MatrixXd out(dof(), 2 * dof());
+  inverse_dynamics_derivatives(q.data(), qd.data(), qdd.data(), out.data());
   return out;
 }
 

@@ -26,16 +26,18 @@ namespace dhgen {
 struct KernelInfo {
   const char* name;     // as in the emitted C++ and in `dhgen generate --json`
   int inputs;           // 1: q; 2: q, qd; 3: q, qd, qdd
-  int rows, cols;       // the output's shape; dof, task_rows, frame_count as kernel_dim
+  int rows, cols;       // the output's shape; dof, task_rows, frame_count, ... as kernel_dim
   const char* symbol;   // in comments and wrappers (M)
   const char* tex;      // in LaTeX
   const char* summary;  // one line
-  /// The output's number of entries for an arm of n joints, m task rows and L DH rows.
-  int size(int n, int m, int L) const;
+  /// The output's number of entries for an arm of n joints, m task rows, L DH rows and b base
+  /// parameters (b < 0: not given; a kernel that needs it throws std::logic_error).
+  int size(int n, int m, int L, int b = -1) const;
 };
-/// Codes of KernelInfo::rows and cols that stand for the arm's sizes.
+/// Codes of KernelInfo::rows and cols that stand for the arm's sizes: STANDARD is 10 n (the
+/// standard inertial parameters), BASE the number of base parameters (docs/methods.md §8).
 namespace kernel_dim {
-constexpr int DOF = -1, TASK = -2, FRAMES = -3;
+constexpr int DOF = -1, TASK = -2, FRAMES = -3, DOF2 = -4, STANDARD = -5, BASE = -6;  // DOF2: 2 dof
 }
 
 /// Every kernel, in table order.
@@ -64,6 +66,9 @@ class Kernels {
   virtual int dof() const = 0;
   virtual int task_rows() const = 0;
   virtual int frame_count() const = 0;
+  /// The standard parameters (base_parameters.hpp) whose regressor columns regressor_base
+  /// holds, ascending: one per base parameter (docs/methods.md §8).
+  virtual const std::vector<int>& base_columns() const = 0;
 
   // The kernels of the table (kernel_abi.h), each `void name(inputs..., double* out) const`:
   //  fk(q, out)                  end point (origin of the last DH frame): out[0..2] position
@@ -76,9 +81,22 @@ class Kernels {
   //  mass_matrix(q, out)         M(q), n x n (kg m^2, kg m, kg)
   //  coriolis(q, qd, out)        C(q, qd) in Christoffel form (docs/methods.md §4), n x n
   //  gravity(q, out)             g(q) = dV/dq, n (N m or N)
-  //  inverse_dynamics(q, qd, qdd, out)  tau = M qdd + C qd + g, n
-  //  kinetic_energy(q, qd, out)  T (J), 1
+  //  inverse_dynamics(q, qd, qdd, out)  tau = M qdd + C qd + g + tau_f, n
+  //  kinetic_energy(q, qd, out)  T (J), 1, the rotors' 1/2 G^2 Jm qd^2 included
   //  potential_energy(q, out)    V = -sum m_i g^T r_i (J), 1
+  //  friction(q, qd, out)        joint friction tau_f(qd) of the motors and gears, n (N m or N);
+  //                              M holds their rotor inertias G^2 Jm (docs/methods.md §4)
+  //  forward_dynamics(q, qd, tau, out)  qdd = M^-1 (tau - C qd - g - tau_f), n; tau (N m or N) comes
+  //                              in the third (qdd) argument. Where M(q) is singular (a chain
+  //                              without mass) every entry it leaves undetermined is NaN: the
+  //                              one case a kernel writes NaN; `acceleration` turns it into an
+  //                              error (docs/methods.md §4)
+  //  mass_matrix_inverse(q, out) M(q)^-1, n x n; NaN where M(q) is singular, as above
+  //  inverse_dynamics_derivatives(q, qd, qdd, out)  n x 2n: columns 0..n-1 dtau/dq (entry
+  //                              (i, j) = dtau_i/dq_j), columns n..2n-1 dtau/dqd; dtau/dqdd = M
+  //  regressor(q, qd, qdd, out)  Y, n x 10 n: tau = Y pi, pi the standard inertial parameters
+  //                              of base_parameters.hpp (docs/methods.md §8)
+  //  regressor_base(q, qd, qdd, out)  the columns base_columns() of Y, n x b
 #define DHGEN_PURE_KERNEL(name, inputs, ...) virtual void name(DHGEN_ARGS_##inputs) const = 0;
   DHGEN_KERNELS(DHGEN_PURE_KERNEL)
 #undef DHGEN_PURE_KERNEL
@@ -101,6 +119,9 @@ class Kernels {
   /// The same through its `_sincos` entry point.
   void call_sincos(std::size_t index, const double* q, const double* sin_q, const double* cos_q,
                    const double* qd, const double* qdd, double* out) const;
+  /// Whether this backend computes kernel `index` (KDL has no derivatives of the dynamics);
+  /// one it does not throws std::logic_error when called.
+  virtual bool provides(std::size_t /*index*/) const { return true; }
 
   // Convenience wrappers for analyses (these allocate their results; the kernels do not).
   // Each checks the sizes of its arguments: std::invalid_argument "M: q has 5 entries,
@@ -117,6 +138,19 @@ class Kernels {
                       const Eigen::VectorXd& qdd) const;
   double T(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
   double V(const Eigen::VectorXd& q) const;
+  Eigen::VectorXd tau_f(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
+  /// Forward dynamics qdd(q, qd, tau); std::domain_error when M(q) is singular.
+  Eigen::VectorXd acceleration(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                               const Eigen::VectorXd& torque) const;
+  /// M(q)^-1; std::domain_error when M(q) is singular.
+  Eigen::MatrixXd M_inverse(const Eigen::VectorXd& q) const;
+  /// [dtau/dq, dtau/dqd], n x 2n.
+  Eigen::MatrixXd tau_derivatives(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                  const Eigen::VectorXd& qdd) const;
+  Eigen::MatrixXd Y(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                    const Eigen::VectorXd& qdd) const;
+  Eigen::MatrixXd Yb(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                     const Eigen::VectorXd& qdd) const;
 };
 
 }  // namespace dhgen

@@ -1,11 +1,15 @@
 #include "numeric_reference.hpp"
 
+#include "base_parameters.hpp"
+
 #include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
+
+#include "mass_matrix_solve.hpp"
 
 namespace dhgen {
 namespace {
@@ -239,7 +243,7 @@ void composite_rigid_body(const NumericReference& ref, const S* q, MatN<S>& M) {
     if (rows[i].joint == JointType::fixed) continue;
     const int j = rows[i].index;
     Force<S> F = apply_inertia(Ic[i], joint_axis<S>(rows[i]));
-    M(j, j) = joint_force(joint_axis<S>(rows[i]), F);
+    M(j, j) = joint_force(joint_axis<S>(rows[i]), F) + rows[i].rotor;
     for (int k = i; k > 0; --k) {
       F = force_to_parent(X[k], F);
       const Row& parent = rows[k - 1];
@@ -250,52 +254,128 @@ void composite_rigid_body(const NumericReference& ref, const S* q, MatN<S>& M) {
 }
 
 /// Body velocities v_i = X_i v_{i-1} + S_i qd_i, v_0 = 0 (the forward pass of Table 5.1).
-void body_velocities(const NumericReference& ref, const std::array<Transform<double>, max_rows>& X,
-                     const double* qd, std::array<Motion<double>, max_rows>& v) {
+template <class S>
+void body_velocities(const NumericReference& ref, const std::array<Transform<S>, max_rows>& X,
+                     const S* qd, std::array<Motion<S>, max_rows>& v) {
   const std::vector<Row>& rows = ref.rows();
-  Motion<double> parent{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Motion<S> parent{Vec3<S>::Zero(), Vec3<S>::Zero()};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     v[i] = transform_motion(X[i], parent);
     if (rows[i].joint != JointType::fixed)
-      v[i] = sum(v[i], scaled(joint_axis<double>(rows[i]), qd[rows[i].index]));
+      v[i] = sum(v[i], scaled(joint_axis<S>(rows[i]), qd[rows[i].index]));
     parent = v[i];
   }
 }
 
-/// Recursive Newton–Euler (Featherstone 2008, Table 5.1), gravity as a base acceleration
-/// a_0 = -g: tau = M qdd + C qd + g (docs/methods.md §4).
-void recursive_newton_euler(const NumericReference& ref, const double* q, const double* qd,
-                            const double* qdd, double* tau) {
+/// Body accelerations a_i = X_i a_{i-1} + S_i qdd_i + v_i x S_i qd_i with a_0 = -g: gravity as
+/// a base acceleration (the forward pass of Table 5.1).
+void body_accelerations(const NumericReference& ref,
+                        const std::array<Transform<double>, max_rows>& X,
+                        const std::array<Motion<double>, max_rows>& v, const double* qd,
+                        const double* qdd, std::array<Motion<double>, max_rows>& a) {
   const std::vector<Row>& rows = ref.rows();
-  const int L = static_cast<int>(rows.size());
-  std::array<Transform<double>, max_rows> X;
-  row_transforms(ref, q, X);
-  std::array<Motion<double>, max_rows> v;
-  body_velocities(ref, X, qd, v);
-
-  std::array<Force<double>, max_rows> f;
-  Motion<double> a_parent{Eigen::Vector3d::Zero(), -ref.model().gravity};
-  for (int i = 0; i < L; ++i) {
-    Motion<double> a = transform_motion(X[i], a_parent);
+  Motion<double> parent{Eigen::Vector3d::Zero(), -ref.model().gravity};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    a[i] = transform_motion(X[i], parent);
     if (rows[i].joint != JointType::fixed) {
       const Motion<double> s = joint_axis<double>(rows[i]);
       const int j = rows[i].index;
+      a[i] = sum(a[i], sum(scaled(s, qdd[j]), cross_motion(v[i], scaled(s, qd[j]))));
+    }
+    parent = a[i];
+  }
+}
+
+/// X, v and a of every row at a state.
+struct RowMotion {
+  std::array<Transform<double>, max_rows> X;
+  std::array<Motion<double>, max_rows> v, a;
+};
+
+void row_motion(const NumericReference& ref, const double* q, const double* qd, const double* qdd,
+                RowMotion& m) {
+  row_transforms(ref, q, m.X);
+  body_velocities(ref, m.X, qd, m.v);
+  body_accelerations(ref, m.X, m.v, qd, qdd, m.a);
+}
+
+/// I a + v x* I v: the force a body of inertia I needs for motion (v, a).
+Force<double> body_force(const Inertia<double>& I, const Motion<double>& v,
+                         const Motion<double>& a) {
+  const Force<double> fi = apply_inertia(I, a);
+  const Force<double> gyro = cross_force(v, apply_inertia(I, v));
+  return {fi.n + gyro.n, fi.f + gyro.f};
+}
+
+/// Recursive Newton–Euler (Featherstone 2008, Table 5.1), gravity as a base acceleration
+/// a_0 = -g: tau = M qdd + C qd + g (docs/methods.md §4).
+template <class S>
+void recursive_newton_euler(const NumericReference& ref, const S* q, const S* qd, const S* qdd,
+                            S* tau) {
+  const std::vector<Row>& rows = ref.rows();
+  const int L = static_cast<int>(rows.size());
+  std::array<Transform<S>, max_rows> X;
+  row_transforms(ref, q, X);
+  std::array<Motion<S>, max_rows> v;
+  body_velocities(ref, X, qd, v);
+
+  std::array<Force<S>, max_rows> f;
+  Motion<S> a_parent{Vec3<S>::Zero(), (-ref.model().gravity).cast<S>()};
+  for (int i = 0; i < L; ++i) {
+    Motion<S> a = transform_motion(X[i], a_parent);
+    if (rows[i].joint != JointType::fixed) {
+      const Motion<S> s = joint_axis<S>(rows[i]);
+      const int j = rows[i].index;
       a = sum(a, sum(scaled(s, qdd[j]), cross_motion(v[i], scaled(s, qd[j]))));
     }
-    const Inertia<double> I = body_inertia<double>(rows[i]);
-    const Force<double> fi = apply_inertia(I, a);
-    const Force<double> gyro = cross_force(v[i], apply_inertia(I, v[i]));
+    const Inertia<S> I = body_inertia<S>(rows[i]);
+    const Force<S> fi = apply_inertia(I, a);
+    const Force<S> gyro = cross_force(v[i], apply_inertia(I, v[i]));
     f[i] = {fi.n + gyro.n, fi.f + gyro.f};
     a_parent = a;
   }
   for (int i = L - 1; i >= 0; --i) {
-    if (rows[i].joint != JointType::fixed)
-      tau[rows[i].index] = joint_force(joint_axis<double>(rows[i]), f[i]);
+    if (rows[i].joint != JointType::fixed) {
+      const int j = rows[i].index;
+      tau[j] = joint_force(joint_axis<S>(rows[i]), f[i]) + rows[i].rotor * qdd[j];
+    }
     if (i == 0) break;
-    const Force<double> up = force_to_parent(X[i], f[i]);
+    const Force<S> up = force_to_parent(X[i], f[i]);
     f[i - 1].n += up.n;
     f[i - 1].f += up.f;
   }
+}
+
+/// qdd = M^-1 (tau - C qd - g - tau_f): M by the composite-rigid-body algorithm, C qd + g by
+/// Newton–Euler at qdd = 0, tau_f by Corke's branches, solved by Eigen's LDL^T (docs/methods.md §4).
+void solve_forward_dynamics(const NumericReference& ref, const double* q, const double* qd,
+                            const double* tau, double* out) {
+  const int n = ref.dof();
+  MatN<double> M;
+  composite_rigid_body(ref, q, M);
+  const std::array<double, max_dof> zero{};
+  std::array<double, max_dof> bias;
+  recursive_newton_euler(ref, q, qd, zero.data(), bias.data());
+  std::array<double, max_dof> friction;
+  joint_friction(ref.model(), qd, friction.data());
+  Eigen::Map<const Eigen::VectorXd> torque(tau, n), b(bias.data(), n), f(friction.data(), n);
+  const Eigen::VectorXd rhs = torque - b - f;
+  solve_mass_matrix(M.data(), n, rhs.data(), 1, out);
+}
+
+/// The joint frame of a row (docs/methods.md §8) seen from the row's frame: x_row = R x_joint + p.
+Transform<double> joint_frame_to_row(const Row& row) {
+  return {row.joint_axes.transpose(), row.joint_origin};
+}
+
+/// Standard parameter p (base_parameters.hpp) of the body a joint row moves, at unit value and
+/// the others zero, as an inertia about the row's frame origin in its axes.
+Inertia<double> unit_inertia(const Row& row, int p) {
+  Inertia<double> I{p == 0 ? 1.0 : 0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero()};
+  if (p >= 1 && p <= 3) I.h[p - 1] = 1;
+  static const int r[] = {0, 0, 0, 1, 1, 2}, c[] = {0, 1, 2, 1, 2, 2};
+  if (p >= 4) I.J(r[p - 4], c[p - 4]) = I.J(c[p - 4], r[p - 4]) = 1;
+  return inertia_to_parent(joint_frame_to_row(row), I);
 }
 
 }  // namespace
@@ -340,15 +420,29 @@ NumericReference::NumericReference(NumericModel model) : model_(std::move(model)
     } else if (link.joint == JointType::prismatic) {
       row.axis_linear = z;
     }
+    // The joint frame (docs/methods.md §8): standard DH Rot_z(theta) Trans_z(d) after frame i-1,
+    // which is Rot_x(-alpha) and the origin (-a, 0, 0) from the row's frame; modified DH the
+    // row's frame itself.
+    row.joint_axes = Eigen::Matrix3d::Identity();
+    row.joint_origin = Eigen::Vector3d::Zero();
+    if (model_.convention == Convention::standard) {
+      row.joint_axes << 1, 0, 0, 0, row.cos_alpha, row.sin_alpha, 0, -row.sin_alpha, row.cos_alpha;
+      row.joint_origin = through;
+    }
     row.mass = link.mass;
     row.first_moment = link.mass * link.com;
     row.rotational_inertia = link.inertia + link.mass * point_inertia<double>(link.com);
+    row.rotor = link.G * link.G * link.Jm;
     rows_.push_back(row);
   }
   if (index != model_.dof)
     throw std::invalid_argument("model '" + model_.name + "': expected dof " +
                                 std::to_string(index) + " (its joint rows), got " +
                                 std::to_string(model_.dof));
+  const auto regressor = [this](const double* q, const double* qd, const double* qdd, double* Y) {
+    NumericReference::regressor(q, qd, qdd, Y);
+  };
+  base_columns_ = find_base_parameters(regressor, model_.dof).columns;
 }
 
 NumericReference::NumericReference(const Model& model, const std::vector<double>& parameters)
@@ -431,6 +525,51 @@ void NumericReference::gravity(const double* q, double* out) const {
 void NumericReference::inverse_dynamics(const double* q, const double* qd, const double* qdd,
                                         double* out) const {
   recursive_newton_euler(*this, q, qd, qdd, out);
+  double tau_f[max_dof];
+  joint_friction(model_, qd, tau_f);
+  for (int j = 0; j < dof(); ++j) out[j] += tau_f[j];
+}
+
+void NumericReference::friction(const double*, const double* qd, double* out) const {
+  joint_friction(model_, qd, out);
+}
+
+namespace {
+
+/// tau_f by Corke's own branches (docs/methods.md §4), for doubles and for the dual numbers of
+/// the derivatives.
+template <typename S>
+void friction_torque(const NumericModel& model, const S* qd, S* out) {
+  using std::abs;
+  using std::tanh;
+  int j = 0;
+  for (const NumericLink& link : model.links) {
+    if (link.joint == JointType::fixed) continue;
+    const S v = qd[j];
+    const double gear = abs(link.G);
+    S coulomb = S(v > 0 ? link.Tc[0] : v < 0 ? link.Tc[1] : 0.0);
+    if (model.coulomb == Coulomb::tanh) {
+      const S s = tanh(v / model.coulomb_velocity);
+      coulomb = link.Tc[0] * s * (1 + s) / 2 + link.Tc[1] * s * (s - 1) / 2;
+    }
+    out[j++] = gear * (link.B * gear * v + coulomb);
+  }
+}
+
+}  // namespace
+
+void joint_friction(const NumericModel& model, const double* qd, double* out) {
+  friction_torque(model, qd, out);
+}
+
+Eigen::VectorXd motor_torque(const NumericModel& model, const Eigen::VectorXd& qd,
+                             const Eigen::VectorXd& qdd) {
+  Eigen::VectorXd out(qd.size());
+  joint_friction(model, qd.data(), out.data());
+  int j = 0;
+  for (const NumericLink& link : model.links)
+    if (link.joint != JointType::fixed) out[j] += link.G * link.G * link.Jm * qdd[j], ++j;
+  return out;
 }
 
 /// T = 1/2 sum_i (m_i v_ci . v_ci + w_i . I_ci w_i) (docs/methods.md §4), each term in link axes
@@ -445,6 +584,7 @@ void NumericReference::kinetic_energy(const double* q, const double* qd, double*
     const NumericLink& link = model_.links[i];
     const Eigen::Vector3d vc = v[i].v + v[i].w.cross(link.com);
     T += link.mass * vc.squaredNorm() + v[i].w.dot(link.inertia * v[i].w);
+    if (rows_[i].joint != JointType::fixed) T += rows_[i].rotor * qd[rows_[i].index] * qd[rows_[i].index];
   }
   *out = 0.5 * T;
 }
@@ -460,6 +600,101 @@ void NumericReference::potential_energy(const double* q, double* out) const {
     V -= link.mass * model_.gravity.dot(r);
   }
   *out = V;
+}
+
+void NumericReference::forward_dynamics(const double* q, const double* qd, const double* tau,
+                                        double* out) const {
+  solve_forward_dynamics(*this, q, qd, tau, out);
+}
+
+void NumericReference::mass_matrix_inverse(const double* q, double* out) const {
+  MatN<double> M;
+  composite_rigid_body(*this, q, M);
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(dof(), dof());
+  solve_mass_matrix(M.data(), dof(), identity.data(), dof(), out);
+}
+
+/// [dtau/dq, dtau/dqd]: Newton–Euler on dual numbers, one seeded input direction per column,
+/// exact to rounding (docs/methods.md §4).
+void NumericReference::inverse_dynamics_derivatives(const double* q, const double* qd,
+                                                    const double* qdd, double* out) const {
+  const int n = dof();
+  std::array<Dual, max_dof> qe, qde, qdde, taue;
+  for (int column = 0; column < 2 * n; ++column) {
+    const auto seeded = [&](const double* x, int offset, int k) {
+      return Dual(x[k], Eigen::Matrix<double, 1, 1>(column == offset + k ? 1.0 : 0.0));
+    };
+    for (int k = 0; k < n; ++k) {
+      qe[k] = seeded(q, 0, k);
+      qde[k] = seeded(qd, n, k);
+      qdde[k] = Dual(qdd[k], Eigen::Matrix<double, 1, 1>(0.0));
+    }
+    recursive_newton_euler(*this, qe.data(), qde.data(), qdde.data(), taue.data());
+    std::array<Dual, max_dof> frictione;
+    friction_torque(model_, qde.data(), frictione.data());
+    for (int i = 0; i < n; ++i)
+      out[column * n + i] = taue[i].derivatives()[0] + frictione[i].derivatives()[0];
+  }
+}
+
+/// Y by Newton–Euler on each standard parameter's unit body in turn (docs/methods.md §8): column
+/// (k, p) holds the joint forces of the force body k needs with parameter p alone.
+void NumericReference::regressor(const double* q, const double* qd, const double* qdd,
+                                 double* out) const {
+  RowMotion m;
+  row_motion(*this, q, qd, qdd, m);
+  const int n = dof();
+  Eigen::Map<Eigen::MatrixXd> Y(out, n, parameters_per_body * n);
+  Y.setZero();
+  for (int i = 0; i < static_cast<int>(rows_.size()); ++i) {
+    if (rows_[i].joint == JointType::fixed) continue;
+    for (int p = 0; p < parameters_per_body; ++p) {
+      const int column = parameters_per_body * rows_[i].index + p;
+      Force<double> f = body_force(unit_inertia(rows_[i], p), m.v[i], m.a[i]);
+      for (int r = i;; --r) {
+        if (rows_[r].joint != JointType::fixed)
+          Y(rows_[r].index, column) = joint_force(joint_axis<double>(rows_[r]), f);
+        if (r == 0) break;
+        f = force_to_parent(m.X[r], f);
+      }
+    }
+  }
+}
+
+void NumericReference::regressor_base(const double* q, const double* qd, const double* qdd,
+                                      double* out) const {
+  const int n = dof();
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_dof, parameters_per_body * max_dof>
+      Y(n, parameters_per_body * n);
+  regressor(q, qd, qdd, Y.data());
+  Eigen::Map<Eigen::MatrixXd> Yb(out, n, static_cast<int>(base_columns_.size()));
+  for (std::size_t c = 0; c < base_columns_.size(); ++c) Yb.col(c) = Y.col(base_columns_[c]);
+}
+
+/// Each body's rows (its joint row and the fixed rows after it) summed about the joint row's
+/// frame, then moved to the joint frame (docs/methods.md §8).
+Eigen::VectorXd NumericReference::standard_parameters() const {
+  Eigen::VectorXd pi = Eigen::VectorXd::Zero(parameters_per_body * dof());
+  const std::array<double, max_dof> zero{};
+  std::array<Transform<double>, max_rows> X;
+  row_transforms(*this, zero.data(), X);  // the fixed rows' transforms do not depend on q
+  const int L = static_cast<int>(rows_.size());
+  for (int i = 0; i < L; ++i) {
+    if (rows_[i].joint == JointType::fixed) continue;
+    int last = i;
+    while (last + 1 < L && rows_[last + 1].joint == JointType::fixed) ++last;
+    Inertia<double> body = body_inertia<double>(rows_[last]);
+    for (int r = last; r > i; --r) {
+      body = inertia_to_parent(X[r], body);
+      add_to(body, body_inertia<double>(rows_[r - 1]));
+    }
+    const Transform<double> to_row = joint_frame_to_row(rows_[i]);
+    const Transform<double> to_joint{to_row.E.transpose(), -(to_row.E * to_row.r)};
+    const Inertia<double> I = inertia_to_parent(to_joint, body);
+    auto p = pi.segment(parameters_per_body * rows_[i].index, parameters_per_body);
+    p << I.m, I.h, I.J(0, 0), I.J(0, 1), I.J(0, 2), I.J(1, 1), I.J(1, 2), I.J(2, 2);
+  }
+  return pi;
 }
 
 }  // namespace dhgen

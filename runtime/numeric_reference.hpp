@@ -40,6 +40,11 @@ class NumericReference : public Kernels {
     double mass;
     Eigen::Vector3d first_moment;
     Eigen::Matrix3d rotational_inertia;
+    double rotor = 0;  // G^2 Jm, the motor's inertia seen at the joint
+    // The joint frame whose axes and origin the standard inertial parameters use
+    // (docs/methods.md §8), in this row's frame: x_row = joint_axes x_joint + joint_origin.
+    Eigen::Matrix3d joint_axes;
+    Eigen::Vector3d joint_origin;
   };
 
   /// Throws std::invalid_argument if the model exceeds max_dof or max_rows, if its dof does
@@ -55,6 +60,11 @@ class NumericReference : public Kernels {
   int dof() const override { return model_.dof; }
   int task_rows() const override { return static_cast<int>(model_.task.size()); }
   int frame_count() const override { return static_cast<int>(model_.links.size()); }
+  /// Found from this backend's own regressor at the model's values (base_parameters.hpp).
+  const std::vector<int>& base_columns() const override { return base_columns_; }
+
+  /// The model's standard inertial parameters pi (10 n, base_parameters.hpp): tau = Y pi.
+  Eigen::VectorXd standard_parameters() const;
 
   void fk(const double* q, double* out) const override;
   void frames(const double* q, double* out) const override;
@@ -68,10 +78,31 @@ class NumericReference : public Kernels {
                         double* out) const override;
   void kinetic_energy(const double* q, const double* qd, double* out) const override;
   void potential_energy(const double* q, double* out) const override;
+  void friction(const double* q, const double* qd, double* out) const override;
+  void forward_dynamics(const double* q, const double* qd, const double* tau,
+                        double* out) const override;
+  void mass_matrix_inverse(const double* q, double* out) const override;
+  void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd,
+                                    double* out) const override;
+  void regressor(const double* q, const double* qd, const double* qdd, double* out) const override;
+  void regressor_base(const double* q, const double* qd, const double* qdd,
+                      double* out) const override;
 
  private:
   NumericModel model_;
   std::vector<Row> rows_;
+  std::vector<int> base_columns_;
 };
+
+/// Joint friction torque (dof entries) as Corke's toolbox computes it (Link.friction, with the
+/// sign reversed: the torque the motors must supply), |G| (B |G| qd + Tc(qd)), with Tc(qd) = Tc+
+/// for qd > 0, Tc- for qd < 0 and 0 at rest; with `coulomb: tanh` the two levels are weighted
+/// by s (1 + s)/2 and s (s - 1)/2, s = tanh(qd / v) (docs/methods.md §4).
+void joint_friction(const NumericModel& model, const double* qd, double* out);
+
+/// The motors' share of tau (docs/methods.md §4): tau_f(qd) + G^2 Jm qdd per joint, which the
+/// inertial-parameter regressor leaves out (docs/methods.md §8).
+Eigen::VectorXd motor_torque(const NumericModel& model, const Eigen::VectorXd& qd,
+                             const Eigen::VectorXd& qdd);
 
 }  // namespace dhgen

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "kernels.hpp"
@@ -64,8 +65,24 @@ TEST(Cli, GenerateJsonNamesEveryKernel) {
   const auto flops = [&](const char* k) {
     return j["kernels"][k]["mul"].get<int>() + j["kernels"][k]["add"].get<int>();
   };
-  EXPECT_LE(flops("inverse_dynamics"), 450);
   EXPECT_LE(flops("mass_matrix"), 300);
+  // The budget of tau is for the rigid-body dynamics: the motors add at most 8 operations a
+  // joint (G^2 Jm qdd, G^2 B qd, s (Tc_d + Tc_o s) and their sums, docs/methods.md §4).
+  EXPECT_LE(flops("inverse_dynamics"), 450 + 8 * 6);
+  std::string rigid;
+  std::istringstream lines(dhgen::test::read_text(dhgen::test::robot_path("puma560")));
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("    Jm:", 0) && line.rfind("    G:", 0) && line.rfind("    B:", 0) &&
+        line.rfind("    Tc:", 0))
+      rigid += line + "\n";
+  const auto rigid_file = out_dir / "puma560.yaml";
+  dhgen::test::write_text(rigid_file, rigid);
+  const nlohmann::json r =
+      json_of("generate " + rigid_file.string() + " --json -o " + (out_dir / "rigid").string());
+  EXPECT_LE(r["kernels"]["inverse_dynamics"]["mul"].get<int>() +
+                r["kernels"]["inverse_dynamics"]["add"].get<int>(),
+            450);
+  EXPECT_EQ(r["kernels"]["friction"]["mul"].get<int>(), 0);
   // What it wrote is what is committed.
   for (const char* ext : {".hpp", ".cpp"}) {
     std::ifstream a(out_dir / "puma560" / (std::string("puma560") + ext)),
@@ -286,7 +303,7 @@ TEST(Cli, EvalTextHasUnitsAndFrames) {
   const Outcome all = dhgen("eval planar2r --q 0.3,0.4", true);
   for (const char* label :
        {"q (rad) =", "qd (rad/s) =", "fk: end point (m) =", "J: task-row Jacobian (m/rad) =",
-        "M: mass matrix (kg m^2", "g: gravity torque (N m) =", "tau = M qdd + C qd + g (N m) =",
+        "M: mass matrix (kg m^2", "g: gravity torque (N m) =", "tau = M qdd + C qd + g + tau_f (N m) =",
         "T: kinetic energy (J) = 0", "V: potential energy (J) = "})
     EXPECT_NE(all.out.find(label), std::string::npos) << label << "\n" << all.out;
   EXPECT_EQ(all.out.find("frame 1"), std::string::npos);
@@ -441,6 +458,35 @@ TEST(Cli, ARadianTwistBeyondTwoPiIsWarnedAbout) {
   const Outcome degrees =
       dhgen_stderr("eval " + (dir / "arm.yaml").string() + " --q 0,0 --backend numeric");
   EXPECT_EQ(degrees.out, "") << degrees.out;
+}
+
+}  // namespace
+
+namespace {
+
+// eval --tau: the forward dynamics under "forward_dynamics", and inverse dynamics at the
+// printed qdd gives the torque back; a singular M (m2 = 0) is an error, not NaN.
+TEST(Cli, EvalForwardDynamics) {
+  const nlohmann::json fd =
+      json_of("eval planar2r --q 0.3,1.2 --qd 0.1,-0.2 --tau 1,0.5 --only forward_dynamics --json");
+  ASSERT_TRUE(fd.contains("forward_dynamics")) << fd.dump();
+  const auto qdd = fd["forward_dynamics"].get<std::vector<double>>();
+  ASSERT_EQ(qdd.size(), 2u);
+  char args[256];
+  std::snprintf(args, sizeof args,
+                "eval planar2r --q 0.3,1.2 --qd 0.1,-0.2 --qdd %.17g,%.17g --json", qdd[0], qdd[1]);
+  const nlohmann::json tau = json_of(args);
+  EXPECT_NEAR(tau["tau"][0].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(tau["tau"][1].get<double>(), 0.5, 1e-12);
+  EXPECT_FALSE(tau.contains("forward_dynamics"));  // only with --tau
+
+  const Outcome singular = dhgen("eval planar2r --param m2=0 --q 0.3,1.2 --tau 1,0.5");
+  EXPECT_NE(singular.status, 0);
+  EXPECT_NE(singular.out.find("singular"), std::string::npos) << singular.out;
+  EXPECT_EQ(singular.out.find("nan"), std::string::npos) << singular.out;
+  const Outcome missing = dhgen("eval planar2r --q 0.3,1.2 --only forward_dynamics");
+  EXPECT_NE(missing.status, 0);
+  EXPECT_NE(missing.out.find("--tau"), std::string::npos) << missing.out;
 }
 
 }  // namespace

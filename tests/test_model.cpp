@@ -278,7 +278,7 @@ TEST(RejectedInput, MistypedFields) {
   expect_rejected("", 1, "", "got nothing");
   expect_rejected("name: [arm]\n", 1, "name", "expected a name, got a list");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks: {joint: revolute}\n", 3, "links",
-                  "expected a list of 1 to 12 DH rows, got a mapping");
+                  "expected a list of 1 to 24 DH rows, got a mapping");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks:\n  - 5\n", 4, "links[1]",
                   "expected a mapping (joint, a, alpha, d, theta, ...)");
   expect_rejected(base + "allow_nonphysical_inertia: yes\n", 12, "allow_nonphysical_inertia",
@@ -372,6 +372,34 @@ TEST(RejectedInput, MalformedExpressions) {
   expect_rejected(with_link_value("a", "''"), 8, "links[1].a", "malformed expression ''");
 }
 
+TEST(RejectedInput, ActuationBounds) {
+  // Motors and gears (docs/methods.md §4): G != 0, Jm >= 0, B >= 0, Tc+ >= 0 >= Tc-.
+  const Model m = load_model_text(base + "    Jm: 2e-4\n    G: -62.6\n    B: 1e-3\n    Tc: [0.4, -0.4]\n",
+                                  "bad.yaml");
+  EXPECT_DOUBLE_EQ(evaluate_model(m).links[0].G, -62.6);
+  expect_rejected(base + "    G: 0\n", 12, "links[1].G", "gear ratio 0");
+  expect_rejected(base + "    G: g\nparameters: {g: 0}\n", 12, "links[1].G", "gear ratio 0");
+  expect_rejected(base + "    Jm: -1e-4\n", 12, "links[1].Jm", "negative motor inertia");
+  expect_rejected(base + "    B: -1e-3\n", 12, "links[1].B", "negative viscous friction");
+  expect_rejected(base + "    Tc: [-0.2, 0.1]\n", 12, "links[1].Tc", "would drive the joint");
+  expect_rejected(base + "    Tc: [0.2, 0.1]\n", 12, "links[1].Tc", "would drive the joint");
+  expect_rejected(base + "    Tc: [0.2]\n", 12, "links[1].Tc", "expected [Tc+, Tc-]");
+  expect_rejected(base + "    Tc: [0.2, x]\n", 12, "links[1].Tc[2]", "unknown parameter 'x'");
+  expect_rejected(with_link_value("joint", "fixed") + "    Jm: 1e-4\n", 12, "links[1].Jm",
+                  "a fixed row has no joint to actuate");
+  expect_rejected(base + "coulomb: tanh\n", 12, "coulomb", "needs coulomb_velocity");
+  expect_rejected(base + "coulomb: tanh\ncoulomb_velocity: 0\n", 13, "coulomb_velocity",
+                  "expected a velocity scale > 0");
+  expect_rejected(base + "coulomb: tanh\ncoulomb_velocity: v\nparameters: {v: 1}\n", 13,
+                  "coulomb_velocity", "parameters cannot be used here");
+  expect_rejected(base + "coulomb: smooth\n", 12, "coulomb", "expected sign or tanh");
+  expect_rejected(base + "coulomb_velocity: 0.1\n", 12, "coulomb_velocity", "coulomb: tanh only");
+  // --param values are checked as the file's are.
+  const Model p = load_model_text(base + "    G: g\nparameters: {g: -10}\n", "p.yaml");
+  EXPECT_THROW(with_parameters(p, {{"g", 0.0}}), ModelError);
+  EXPECT_DOUBLE_EQ(evaluate_model(with_parameters(p, {{"g", 20.0}})).links[0].G, 20);
+}
+
 TEST(RejectedInput, ParametersAndLimitsAreConstants) {
   expect_rejected(base + "parameters: {l1: [1]}\n", 12, "parameters.l1", "expected a number");
   expect_rejected(base + "parameters: {l1: 1, l2: l1}\n", 12, "parameters.l2",
@@ -409,7 +437,7 @@ TEST(RejectedInput, NoJoint) {
   expect_rejected(with_link_value("joint", "fixed"), 3, "links",
                   "the model has no joint: every row is fixed");
   expect_rejected("name: arm\ngravity: [0, 0, 0]\nlinks: []\n", 3, "links",
-                  "expected a list of 1 to 12 DH rows, got a list of 0 item(s)");
+                  "expected a list of 1 to 24 DH rows, got a list of 0 item(s)");
 }
 
 TEST(RejectedInput, Task) {
@@ -444,11 +472,12 @@ TEST(RejectedInput, YamlSyntaxError) {
 TEST(RejectedInput, Sizes) {
   expect_rejected(base + "# " + std::string(1 << 20, 'x') + "\n", 0, "", "larger than 1 MiB");
   std::string many = base;
-  for (int i = 0; i < 12; ++i) many += base.substr(base.find("  - mass"));
+  for (int i = 0; i < 24; ++i) many += base.substr(base.find("  - mass"));
   expect_rejected(many, 3, "links",
-                  "a list of 13 DH rows; dhgen takes at most 12, because its exact "
-                  "derivation grows about 1.7x per joint");
-  // Twelve rows are accepted and build their chain.
+                  "a list of 25 DH rows; dhgen takes at most 24, because the size of its "
+                  "kernels, and the time to generate and compile them, grow as the cube of the "
+                  "number of joints");
+  // 24 rows are accepted.
   EXPECT_NO_THROW(load_model_text(many.substr(0, many.rfind("  - mass")), "bad.yaml"));
 }
 

@@ -11,11 +11,13 @@ import datetime
 import json
 import os
 import platform
+import re
 import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 KERNELS = ["fk", "Jgeo", "Jdot", "M", "C", "g", "tau"]
+SCALING_MARK = "<!-- scaling:"
 LABELS = {"fk": "FK", "Jgeo": "J (geometric)", "Jdot": "J̇", "M": "M", "C": "C", "g": "g", "tau": "τ"}
 
 
@@ -42,6 +44,27 @@ def run_medians(command, counters=False):
         scale = {"ns": 1, "us": 1e3, "ms": 1e6}[b["time_unit"]]
         medians[key] = (b["cpu_time"] * scale, b.get("max_ulp")) if counters else b["cpu_time"] * scale
     return medians
+
+
+def operation_counts(robots):
+    """Markdown lines: the operations (mul + add) of every kernel on every robot, as the
+    comments of the generated sources under generated/ state them."""
+    pattern = re.compile(r"^// .*: (\d+) mul, (\d+) add, \d+ calls\.\n(?://.*\n)?(?:static )?void (\w+?)(?:_body)?\(", re.M)
+    counts, kernels = {}, []
+    for robot in robots:
+        with open(os.path.join(ROOT, "generated", robot, robot + ".cpp")) as f:
+            for mul, add, kernel in pattern.findall(f.read()):
+                counts[(robot, kernel)] = (int(mul), int(add))
+                if kernel not in kernels:
+                    kernels.append(kernel)
+    lines = ["## Operation counts", "",
+             "Multiplications + additions of each generated kernel (from the comments of",
+             "`generated/<robot>/<robot>.cpp`).", "",
+             "| kernel | " + " | ".join(robots) + " |", "|---|" + "---|" * len(robots)]
+    for kernel in kernels:
+        cells = [f"{sum(counts[(r, kernel)])}" if (r, kernel) in counts else "—" for r in robots]
+        lines.append(f"| {kernel} | " + " | ".join(cells) + " |")
+    return lines + [""]
 
 
 def main():
@@ -124,8 +147,16 @@ def main():
             lines.append(f"| {name} | {ns:.1f} | {big[0] / 1000:.2f} | {ulp_text} |" if big else
                          f"| {name} | {ns:.1f} | — | {ulp_text} |")
         lines.append("")
+    lines += operation_counts(robots)
+    # The Scaling section, which bench/scaling.py writes, is kept as it is.
+    kept = ""
+    if os.path.exists(args.out):
+        with open(args.out) as f:
+            old = f.read()
+        if SCALING_MARK in old:
+            kept = "\n" + old[old.index(SCALING_MARK):]
     with open(args.out, "w") as f:
-        f.write("\n".join(lines))
+        f.write("\n".join(lines) + kept)
     print(f"wrote {args.out}")
 
 

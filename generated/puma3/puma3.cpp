@@ -5,6 +5,7 @@
 #include "puma3.hpp"
 
 #include <cmath>
+#include <limits>
 
 /* Sines and cosines of several angles at once, for the generated kernels.
  *
@@ -137,6 +138,16 @@ namespace dhgen::generated::puma3 {
 
 // The model file's parameter values, used when a kernel is called with p == nullptr.
 const double param_defaults[] = {0.0};
+
+namespace {
+
+// 1/d for a pivot d of M = L^T D L whose diagonal entry of M was m; NaN when d is not above
+// 1e-12 m, so that a singular M (a joint that moves no mass) gives NaN, never a number.
+[[maybe_unused]] inline double pivot_inverse(double d, double m) {
+  return d > 1e-12 * m ? 1.0 / d : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
 
 // end point position (3) and orientation (3x3): 17 mul, 10 add, 6 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
@@ -604,7 +615,7 @@ void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_
 }
 
 
-// Coriolis matrix C(q, qd), Christoffel form: 98 mul, 48 add, 4 calls.
+// Coriolis matrix C(q, qd), Christoffel form: 73 mul, 43 add, 4 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
 static void coriolis_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
@@ -647,26 +658,31 @@ static void coriolis_body(const double* q, const double* sin_a, const double* co
   const double t33 = t15*t32 - t16*t28;
   const double t34 = t31 - t33;
   const double t35 = -0.432*t1;
-  const double t36 = qd[2]*t20 - qd[0]*t23 - qd[1]*t18;
-  const double t37 = qd[0]*t20;
-  const double t38 = qd[0]*t34 + qd[1]*t20 + qd[2]*t20;
-  const double t39 = qd[0]*t20 + qd[1]*t30 + qd[2]*t35;
-  const double t40 = 0.5*qd[2]*t34 - 0.5*qd[1]*t23;
-  const double t41 = 0.5*qd[2]*t20 - 0.5*qd[1]*t18 - 0.5*t36;
-  const double t42 = 0.5*qd[1]*t20 + 0.5*qd[2]*t20 - 0.5*t38;
-  const double t43 = 0.5*qd[2]*t20 + 0.5*t36 - 0.5*qd[1]*t18;
-  const double t44 = 0.5*qd[2]*t30;
-  const double t45 = 0.5*qd[2]*t35 + 0.5*t37 - 0.5*t39;
-  const double t46 = 0.5*qd[1]*t20 + 0.5*qd[2]*t20 + 0.5*t38;
-  const double t47 = 0.5*qd[2]*t35 + 0.5*t39 - 0.5*t37;
-  out[0] = t40;  // C(0, 0)
-  out[1] = t41;  // C(1, 0)
-  out[2] = t42;  // C(2, 0)
-  out[3] = t43;  // C(0, 1)
-  out[4] = t44;  // C(1, 1)
-  out[5] = t45;  // C(2, 1)
+  const double t36 = 0.5*qd[0];
+  const double t37 = 0.5*qd[1];
+  const double t38 = 0.5*qd[2];
+  const double t39 = t34*t38 - t23*t37;
+  const double t40 = t20*t38 - t18*t37;
+  const double t41 = t20*t38 - t18*t37 - t23*t36;
+  const double t42 = t40 + t41;
+  const double t43 = t40 - t41;
+  const double t44 = t20*t37 + t20*t38;
+  const double t45 = t20*t37 + t20*t38 + t34*t36;
+  const double t46 = t44 + t45;
+  const double t47 = t44 - t45;
+  const double t48 = t30*t38;
+  const double t49 = t35*t38;
+  const double t50 = t30*t37 + t35*t38;
+  const double t51 = t49 + t50;
+  const double t52 = t49 - t50;
+  out[0] = t39;  // C(0, 0)
+  out[1] = t43;  // C(1, 0)
+  out[2] = t47;  // C(2, 0)
+  out[3] = t42;  // C(0, 1)
+  out[4] = t48;  // C(1, 1)
+  out[5] = t52;  // C(2, 1)
   out[6] = t46;  // C(0, 2)
-  out[7] = t47;  // C(1, 2)
+  out[7] = t51;  // C(1, 2)
   out[8] = 0.0;  // C(2, 2)
 }
 
@@ -730,7 +746,7 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
 }
 
 
-// tau = M qdd + C qd + g (Newton-Euler): 92 mul, 66 add, 4 calls.
+// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 92 mul, 66 add, 4 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
 static void inverse_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
@@ -738,87 +754,87 @@ static void inverse_dynamics_body(const double* q, const double* sin_a, const do
   const double s3 = sin_a[1];
   const double c3 = cos_a[1];
   const double t0 = qd[0]*qd[0];
-  const double t1 = 0.0169*qdd[0];
-  const double t2 = 0.14909*qdd[0];
-  const double t3 = 0.14909*t0;
-  const double t4 = -qd[0]*s2;
-  const double t5 = -c2*qd[0];
-  const double t6 = -qdd[0]*s2;
-  const double t7 = -c2*qdd[0];
-  const double t8 = -9.81*s2 - c2*t2;
-  const double t9 = s2*t2 - 9.81*c2;
-  const double t10 = qd[1]*t5 + t6;
-  const double t11 = t7 - qd[1]*t4;
-  const double t12 = t5*t5;
-  const double t13 = qd[1]*qd[1];
-  const double t14 = t4*t5;
-  const double t15 = qd[1]*t4;
-  const double t16 = -t12 - t13;
-  const double t17 = qdd[1] + t14;
-  const double t18 = t15 - t11;
-  const double t19 = 3.43656*t16;
-  const double t20 = 3.43656*t17;
-  const double t21 = 15.91*t8;
-  const double t22 = 15.91*t9;
-  const double t23 = t19 + t21;
-  const double t24 = t20 + t22;
-  const double t25 = -1.60829696*t15;
-  const double t26 = 1.60829696*t14;
-  const double t27 = 3.43656*t3;
-  const double t28 = 3.43656*t9;
-  const double t29 = 0.1237*t10;
-  const double t30 = 1.73199696*t11;
-  const double t31 = 1.73199696*qdd[1];
-  const double t32 = t25 + t30;
-  const double t33 = t26 + t31;
-  const double t34 = t27 + t32;
-  const double t35 = t28 + t33;
-  const double t36 = 0.432*t16;
-  const double t37 = 0.432*t17;
-  const double t38 = 0.432*t18;
-  const double t39 = t36 + t8;
-  const double t40 = t37 + t9;
-  const double t41 = t38 - t3;
-  const double t42 = s3*t4 - c3*t5;
-  const double t43 = c3*t4 + s3*t5;
-  const double t44 = s3*t10 - c3*t11;
-  const double t45 = c3*t10 + s3*t11;
-  const double t46 = s3*t39 - c3*t40;
-  const double t47 = c3*t39 + s3*t40;
-  const double t48 = qd[1] + qd[2];
-  const double t49 = qd[2]*t43 + t44;
-  const double t50 = t45 - qd[2]*t42;
-  const double t51 = qdd[1] + qdd[2];
-  const double t52 = t42*t42;
-  const double t53 = t43*t43;
-  const double t54 = t48*t48;
-  const double t55 = t42*t43;
-  const double t56 = t43*t48;
-  const double t57 = t42*t48;
-  const double t58 = -t53 - t54;
-  const double t59 = t55 - t51;
-  const double t60 = t51 + t55;
-  const double t61 = -t52 - t54;
-  const double t62 = t57 - t50;
-  const double t63 = t49 + t56;
-  const double t64 = 0.2308352*t58 + 2.45376*t59;
-  const double t65 = 0.2308352*t60 + 2.45376*t61;
-  const double t66 = 0.2308352*t62 + 2.45376*t63;
-  const double t67 = 11.36*t46;
-  const double t68 = 11.36*t47;
-  const double t69 = 11.36*t41;
+  const double t1 = 0.14909*qdd[0];
+  const double t2 = 0.14909*t0;
+  const double t3 = -qd[0]*s2;
+  const double t4 = -c2*qd[0];
+  const double t5 = -qdd[0]*s2;
+  const double t6 = -c2*qdd[0];
+  const double t7 = -9.81*s2 - c2*t1;
+  const double t8 = s2*t1 - 9.81*c2;
+  const double t9 = qd[1]*t4 + t5;
+  const double t10 = t6 - qd[1]*t3;
+  const double t11 = t4*t4;
+  const double t12 = qd[1]*qd[1];
+  const double t13 = t3*t4;
+  const double t14 = qd[1]*t3;
+  const double t15 = -t11 - t12;
+  const double t16 = qdd[1] + t13;
+  const double t17 = t14 - t10;
+  const double t18 = 0.432*t15;
+  const double t19 = 0.432*t16;
+  const double t20 = 0.432*t17;
+  const double t21 = t18 + t7;
+  const double t22 = t19 + t8;
+  const double t23 = t20 - t2;
+  const double t24 = s3*t3 - c3*t4;
+  const double t25 = c3*t3 + s3*t4;
+  const double t26 = s3*t9 - c3*t10;
+  const double t27 = c3*t9 + s3*t10;
+  const double t28 = s3*t21 - c3*t22;
+  const double t29 = c3*t21 + s3*t22;
+  const double t30 = qd[1] + qd[2];
+  const double t31 = qd[2]*t25 + t26;
+  const double t32 = t27 - qd[2]*t24;
+  const double t33 = qdd[1] + qdd[2];
+  const double t34 = t24*t24;
+  const double t35 = t25*t25;
+  const double t36 = t30*t30;
+  const double t37 = t24*t25;
+  const double t38 = t25*t30;
+  const double t39 = t24*t30;
+  const double t40 = -t35 - t36;
+  const double t41 = t37 - t33;
+  const double t42 = t33 + t37;
+  const double t43 = -t34 - t36;
+  const double t44 = t39 - t32;
+  const double t45 = t31 + t38;
+  const double t46 = 0.0169*qdd[0];
+  const double t47 = 3.43656*t15;
+  const double t48 = 3.43656*t16;
+  const double t49 = 15.91*t7;
+  const double t50 = 15.91*t8;
+  const double t51 = t47 + t49;
+  const double t52 = t48 + t50;
+  const double t53 = -1.60829696*t14;
+  const double t54 = 1.60829696*t13;
+  const double t55 = 3.43656*t2;
+  const double t56 = 3.43656*t8;
+  const double t57 = 0.1237*t9;
+  const double t58 = 1.73199696*t10;
+  const double t59 = 1.73199696*qdd[1];
+  const double t60 = t53 + t58;
+  const double t61 = t54 + t59;
+  const double t62 = t55 + t60;
+  const double t63 = t56 + t61;
+  const double t64 = 0.2308352*t40 + 2.45376*t41;
+  const double t65 = 0.2308352*t42 + 2.45376*t43;
+  const double t66 = 0.2308352*t44 + 2.45376*t45;
+  const double t67 = 11.36*t28;
+  const double t68 = 11.36*t29;
+  const double t69 = 11.36*t23;
   const double t70 = t64 + t67;
   const double t71 = t65 + t68;
   const double t72 = t66 + t69;
-  const double t73 = 0.0498604032*t57 + 1.22931216*t56;
-  const double t74 = -0.004690571264*t57 - 0.0498604032*t56;
-  const double t75 = 0.0498604032*t53 - 0.0498604032*t52 - 1.224621588736*t55;
-  const double t76 = 2.45376*t41;
-  const double t77 = -0.2308352*t41;
-  const double t78 = 0.2308352*t47 - 2.45376*t46;
-  const double t79 = 1.23671216*t49 - 0.0498604032*t50;
-  const double t80 = 0.012090571264*t50 - 0.0498604032*t49;
-  const double t81 = 1.241402731264*t51;
+  const double t73 = 0.0498604032*t39 + 1.22931216*t38;
+  const double t74 = -0.004690571264*t39 - 0.0498604032*t38;
+  const double t75 = 0.0498604032*t35 - 0.0498604032*t34 - 1.224621588736*t37;
+  const double t76 = 2.45376*t23;
+  const double t77 = -0.2308352*t23;
+  const double t78 = 0.2308352*t29 - 2.45376*t28;
+  const double t79 = 1.23671216*t31 - 0.0498604032*t32;
+  const double t80 = 0.012090571264*t32 - 0.0498604032*t31;
+  const double t81 = 1.241402731264*t33;
   const double t82 = t73 + t79;
   const double t83 = t74 + t80;
   const double t84 = t75 + t81;
@@ -833,16 +849,16 @@ static void inverse_dynamics_body(const double* q, const double* sin_a, const do
   const double t93 = s3*t86 - c3*t85;
   const double t94 = t90 + t93;
   const double t95 = t87 + t91;
-  const double t96 = t29 + t92;
-  const double t97 = t34 + t94;
-  const double t98 = t35 + t95;
-  const double t99 = t23 + t88;
-  const double t100 = t24 + t89;
+  const double t96 = t57 + t92;
+  const double t97 = t62 + t94;
+  const double t98 = t63 + t95;
+  const double t99 = t51 + t88;
+  const double t100 = t52 + t89;
   const double t101 = s2*t100 - c2*t99;
   const double t102 = 0.14909*t101;
   const double t103 = -c2*t97 - s2*t96;
   const double t104 = t102 + t103;
-  const double t105 = t1 + t104;
+  const double t105 = t104 + t46;
   out[0] = t105;
   out[1] = t98;
   out[2] = t87;
@@ -867,7 +883,7 @@ void inverse_dynamics_sincos(const double* q, const double* sin_q, const double*
 }
 
 
-// kinetic energy T: 50 mul, 24 add, 4 calls.
+// kinetic energy T (links and rotors): 50 mul, 24 add, 4 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
 static void kinetic_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
@@ -970,6 +986,1060 @@ void potential_energy_sincos(const double* q, const double* sin_q, const double*
 }
 
 
+// joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
+
+void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
+
+  out[0] = 0.0;
+  out[1] = 0.0;
+  out[2] = 0.0;
+}
+
+void friction_sincos(const double* q, const double* /*sin_q*/, const double* /*cos_q*/, const double* qd, const double* p, double* out) { friction(q, qd, p, out); }
+
+// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument: 136 mul, 93 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void forward_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
+  const double t0 = 0.2308352*s3 + 2.45376*c3;
+  const double t1 = 2.45376*s3 - 0.2308352*c3;
+  const double t2 = 1.0 - 2.0*(c3*c3);
+  const double t3 = -2.0*c3*s3;
+  const double t4 = 0.0498604032*t3 + 0.612310794368*t2;
+  const double t5 = 0.624401365632 + t4;
+  const double t6 = 0.624401365632 - t4;
+  const double t7 = 0.612310794368*t3 - 0.0498604032*t2;
+  const double t8 = 4.90752 + t0;
+  const double t9 = t7 - 0.432*t1;
+  const double t10 = 0.864*t0 + 2.12004864 + t6;
+  const double t11 = 0.864*t0 + 3.361451371264;
+  const double t12 = 3.43656 + t8;
+  const double t13 = 0.1237 + t5;
+  const double t14 = 1.73199696 + t10;
+  const double t15 = 1.73199696 + t11;
+  const double t16 = -c2*t1 - s2*t12;
+  const double t17 = -1.0 + 2.0*(c2*c2);
+  const double t18 = 2.0*c2*s2;
+  const double t19 = 0.5*t13 + 0.5*t14;
+  const double t20 = 0.5*t13 - 0.5*t14;
+  const double t21 = t17*t20 - t18*t9;
+  const double t22 = t19 - t21;
+  const double t23 = 0.14909*t16;
+  const double t24 = 0.606152872287 + t22;
+  const double t25 = 0.0169 + t24;
+  const double t26 = 0.432*t0;
+  const double t27 = 1.241402731264 + t26;
+  const double t28 = c2*t1 + s2*t0;
+  const double t29 = 0.14909*t28;
+  const double t30 = qd[0]*qd[0];
+  const double t31 = 0.14909*t30;
+  const double t32 = -qd[0]*s2;
+  const double t33 = -c2*qd[0];
+  const double t34 = -9.81*s2;
+  const double t35 = -9.81*c2;
+  const double t36 = qd[1]*t33;
+  const double t37 = -qd[1]*t32;
+  const double t38 = t33*t33;
+  const double t39 = qd[1]*qd[1];
+  const double t40 = t32*t33;
+  const double t41 = -t38 - t39;
+  const double t42 = -2.0*t37;
+  const double t43 = 0.432*t41;
+  const double t44 = 0.432*t40;
+  const double t45 = 0.432*t42;
+  const double t46 = t34 + t43;
+  const double t47 = t35 + t44;
+  const double t48 = t45 - t31;
+  const double t49 = s3*t32 - c3*t33;
+  const double t50 = c3*t32 + s3*t33;
+  const double t51 = s3*t36 - c3*t37;
+  const double t52 = c3*t36 + s3*t37;
+  const double t53 = s3*t46 - c3*t47;
+  const double t54 = c3*t46 + s3*t47;
+  const double t55 = qd[1] + qd[2];
+  const double t56 = qd[2]*t50 + t51;
+  const double t57 = t52 - qd[2]*t49;
+  const double t58 = t49*t49;
+  const double t59 = t50*t50;
+  const double t60 = t55*t55;
+  const double t61 = t49*t50;
+  const double t62 = t50*t55;
+  const double t63 = t49*t55;
+  const double t64 = -t59 - t60;
+  const double t65 = -t58 - t60;
+  const double t66 = t63 - t57;
+  const double t67 = t56 + t62;
+  const double t68 = 3.43656*t41;
+  const double t69 = 3.43656*t40;
+  const double t70 = 15.91*t34;
+  const double t71 = 15.91*t35;
+  const double t72 = t68 + t70;
+  const double t73 = t69 + t71;
+  const double t74 = 1.60829696*t37;
+  const double t75 = 1.60829696*t40;
+  const double t76 = 3.43656*t31;
+  const double t77 = 3.43656*t35;
+  const double t78 = 0.1237*t36;
+  const double t79 = 1.73199696*t37;
+  const double t80 = t74 + t79;
+  const double t81 = t76 + t80;
+  const double t82 = t75 + t77;
+  const double t83 = 0.2308352*t64 + 2.45376*t61;
+  const double t84 = 0.2308352*t61 + 2.45376*t65;
+  const double t85 = 0.2308352*t66 + 2.45376*t67;
+  const double t86 = 11.36*t53;
+  const double t87 = 11.36*t54;
+  const double t88 = 11.36*t48;
+  const double t89 = t83 + t86;
+  const double t90 = t84 + t87;
+  const double t91 = t85 + t88;
+  const double t92 = 0.0498604032*t63 + 1.22931216*t62;
+  const double t93 = -0.004690571264*t63 - 0.0498604032*t62;
+  const double t94 = 0.0498604032*t59 - 0.0498604032*t58 - 1.224621588736*t61;
+  const double t95 = 2.45376*t48;
+  const double t96 = -0.2308352*t48;
+  const double t97 = 0.2308352*t54 - 2.45376*t53;
+  const double t98 = 1.23671216*t56 - 0.0498604032*t57;
+  const double t99 = 0.012090571264*t57 - 0.0498604032*t56;
+  const double t100 = t92 + t98;
+  const double t101 = t93 + t99;
+  const double t102 = t100 + t95;
+  const double t103 = t101 + t96;
+  const double t104 = t94 + t97;
+  const double t105 = c3*t90 + s3*t89;
+  const double t106 = s3*t90 - c3*t89;
+  const double t107 = -0.432*t91;
+  const double t108 = 0.432*t106;
+  const double t109 = c3*t103 + s3*t102;
+  const double t110 = s3*t103 - c3*t102;
+  const double t111 = t107 + t110;
+  const double t112 = t104 + t108;
+  const double t113 = t109 + t78;
+  const double t114 = t111 + t81;
+  const double t115 = t112 + t82;
+  const double t116 = t105 + t72;
+  const double t117 = t106 + t73;
+  const double t118 = s2*t117 - c2*t116;
+  const double t119 = 0.14909*t118;
+  const double t120 = -c2*t114 - s2*t113;
+  const double t121 = t119 + t120;
+  const double t122 = qdd[0] - t121;
+  const double t123 = qdd[1] - t115;
+  const double t124 = qdd[2] - t104;
+  const double t125 = 0.8055403575452077*t27;
+  const double t126 = t15 - t125*t27;
+  const double t127 = -t125*t29 - t23;
+  const double t128 = 0.8055403575452077*t29;
+  const double t129 = t25 - t128*t29;
+  const double t130 = pivot_inverse(t126, t15);
+  const double t131 = t127*t130;
+  const double t132 = t129 - t127*t131;
+  const double t133 = pivot_inverse(t132, t25);
+  const double t134 = t123 - t124*t125;
+  const double t135 = t122 - t124*t128;
+  const double t136 = t135 - t131*t134;
+  const double t137 = t133*t136;
+  const double t138 = t130*t134;
+  const double t139 = 0.8055403575452077*t124;
+  const double t140 = t138 - t131*t137;
+  const double t141 = t139 - t128*t137;
+  const double t142 = t141 - t125*t140;
+  out[0] = t137;
+  out[1] = t140;
+  out[2] = t142;
+}
+
+void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+void forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+
+// inverse mass matrix M(q)^-1: 52 mul, 35 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void mass_matrix_inverse_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
+  const double t0 = 0.2308352*s3 + 2.45376*c3;
+  const double t1 = 2.45376*s3 - 0.2308352*c3;
+  const double t2 = 1.0 - 2.0*(c3*c3);
+  const double t3 = -2.0*c3*s3;
+  const double t4 = 0.0498604032*t3 + 0.612310794368*t2;
+  const double t5 = 0.624401365632 + t4;
+  const double t6 = 0.624401365632 - t4;
+  const double t7 = 0.612310794368*t3 - 0.0498604032*t2;
+  const double t8 = 4.90752 + t0;
+  const double t9 = t7 - 0.432*t1;
+  const double t10 = 0.864*t0 + 2.12004864 + t6;
+  const double t11 = 0.864*t0 + 3.361451371264;
+  const double t12 = 3.43656 + t8;
+  const double t13 = 0.1237 + t5;
+  const double t14 = 1.73199696 + t10;
+  const double t15 = 1.73199696 + t11;
+  const double t16 = -c2*t1 - s2*t12;
+  const double t17 = -1.0 + 2.0*(c2*c2);
+  const double t18 = 2.0*c2*s2;
+  const double t19 = 0.5*t13 + 0.5*t14;
+  const double t20 = 0.5*t13 - 0.5*t14;
+  const double t21 = t17*t20 - t18*t9;
+  const double t22 = t19 - t21;
+  const double t23 = 0.14909*t16;
+  const double t24 = 0.606152872287 + t22;
+  const double t25 = 0.0169 + t24;
+  const double t26 = 0.432*t0;
+  const double t27 = 1.241402731264 + t26;
+  const double t28 = c2*t1 + s2*t0;
+  const double t29 = 0.14909*t28;
+  const double t30 = 0.8055403575452077*t27;
+  const double t31 = t15 - t27*t30;
+  const double t32 = -t23 - t29*t30;
+  const double t33 = 0.8055403575452077*t29;
+  const double t34 = t25 - t29*t33;
+  const double t35 = pivot_inverse(t31, t15);
+  const double t36 = t32*t35;
+  const double t37 = t34 - t32*t36;
+  const double t38 = pivot_inverse(t37, t25);
+  const double t39 = t30*t36 - t33;
+  const double t40 = -t36*t38;
+  const double t41 = t38*t39;
+  const double t42 = -t30*t35;
+  const double t43 = t35 - t36*t40;
+  const double t44 = t39*t40 - t30*t35;
+  const double t45 = 0.8055403575452077 + t39*t41 - t30*t42;
+  out[0] = t38;  // Minv(0, 0)
+  out[1] = t40;  // Minv(1, 0)
+  out[2] = t41;  // Minv(2, 0)
+  out[3] = t40;  // Minv(0, 1)
+  out[4] = t43;  // Minv(1, 1)
+  out[5] = t44;  // Minv(2, 1)
+  out[6] = t41;  // Minv(0, 2)
+  out[7] = t44;  // Minv(1, 2)
+  out[8] = t45;  // Minv(2, 2)
+}
+
+void mass_matrix_inverse(const double* q, const double* p, double* out) {
+
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
+}
+
+void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
+}
+
+
+// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 308 mul, 201 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void inverse_dynamics_derivatives_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
+  const double t0 = qd[0]*qd[0];
+  const double t1 = 0.14909*qdd[0];
+  const double t2 = 0.14909*t0;
+  const double t3 = -qd[0]*s2;
+  const double t4 = -c2*qd[0];
+  const double t5 = -qdd[0]*s2;
+  const double t6 = -c2*qdd[0];
+  const double t7 = -9.81*s2 - c2*t1;
+  const double t8 = s2*t1 - 9.81*c2;
+  const double t9 = qd[1]*t4 + t5;
+  const double t10 = t6 - qd[1]*t3;
+  const double t11 = t4*t4;
+  const double t12 = qd[1]*qd[1];
+  const double t13 = t3*t4;
+  const double t14 = qd[1]*t4;
+  const double t15 = qd[1]*t3;
+  const double t16 = -t11 - t12;
+  const double t17 = qdd[1] + t13;
+  const double t18 = t15 - t10;
+  const double t19 = t14 + t9;
+  const double t20 = 0.432*t16;
+  const double t21 = 0.432*t17;
+  const double t22 = 0.432*t18;
+  const double t23 = t20 + t7;
+  const double t24 = t21 + t8;
+  const double t25 = t22 - t2;
+  const double t26 = s3*t3 - c3*t4;
+  const double t27 = c3*t3 + s3*t4;
+  const double t28 = s3*t9 - c3*t10;
+  const double t29 = c3*t9 + s3*t10;
+  const double t30 = s3*t23 - c3*t24;
+  const double t31 = c3*t23 + s3*t24;
+  const double t32 = qd[1] + qd[2];
+  const double t33 = qd[2]*t27 + t28;
+  const double t34 = t29 - qd[2]*t26;
+  const double t35 = qdd[1] + qdd[2];
+  const double t36 = t26*t26;
+  const double t37 = t27*t27;
+  const double t38 = t32*t32;
+  const double t39 = t26*t27;
+  const double t40 = t27*t32;
+  const double t41 = t26*t32;
+  const double t42 = -t37 - t38;
+  const double t43 = t39 - t35;
+  const double t44 = t35 + t39;
+  const double t45 = -t36 - t38;
+  const double t46 = t41 - t34;
+  const double t47 = t33 + t40;
+  const double t48 = 3.43656*t16;
+  const double t49 = 3.43656*t17;
+  const double t50 = 15.91*t7;
+  const double t51 = 15.91*t8;
+  const double t52 = t48 + t50;
+  const double t53 = t49 + t51;
+  const double t54 = -1.60829696*t15;
+  const double t55 = 3.43656*t2;
+  const double t56 = 0.1237*t9;
+  const double t57 = 1.73199696*t10;
+  const double t58 = t54 + t57;
+  const double t59 = t55 + t58;
+  const double t60 = 0.2308352*t42 + 2.45376*t43;
+  const double t61 = 0.2308352*t44 + 2.45376*t45;
+  const double t62 = 0.2308352*t46 + 2.45376*t47;
+  const double t63 = 11.36*t30;
+  const double t64 = 11.36*t31;
+  const double t65 = 11.36*t25;
+  const double t66 = t60 + t63;
+  const double t67 = t61 + t64;
+  const double t68 = t62 + t65;
+  const double t69 = 0.0498604032*t41 + 1.22931216*t40;
+  const double t70 = -0.004690571264*t41 - 0.0498604032*t40;
+  const double t71 = 2.45376*t25;
+  const double t72 = -0.2308352*t25;
+  const double t73 = 1.23671216*t33 - 0.0498604032*t34;
+  const double t74 = 0.012090571264*t34 - 0.0498604032*t33;
+  const double t75 = t69 + t73;
+  const double t76 = t70 + t74;
+  const double t77 = t71 + t75;
+  const double t78 = t72 + t76;
+  const double t79 = c3*t67 + s3*t66;
+  const double t80 = s3*t67 - c3*t66;
+  const double t81 = -0.432*t68;
+  const double t82 = c3*t78 + s3*t77;
+  const double t83 = s3*t78 - c3*t77;
+  const double t84 = t81 + t83;
+  const double t85 = t56 + t82;
+  const double t86 = t59 + t84;
+  const double t87 = t52 + t79;
+  const double t88 = t53 + t80;
+  const double t89 = -2.0*t3*t4;
+  const double t90 = t4*t4 - t3*t3;
+  const double t91 = -0.432*t89;
+  const double t92 = 0.432*t90;
+  const double t93 = 0.432*t19;
+  const double t94 = t8 + t91;
+  const double t95 = t92 - t7;
+  const double t96 = s3*t94 - c3*t95;
+  const double t97 = c3*t94 + s3*t95;
+  const double t98 = 2.0*t26*t27;
+  const double t99 = t27*t27 - t26*t26;
+  const double t100 = -3.43656*t89;
+  const double t101 = 3.43656*t90;
+  const double t102 = t100 + t51;
+  const double t103 = t101 - t50;
+  const double t104 = -1.60829696*t14;
+  const double t105 = 1.60829696*t90;
+  const double t106 = -3.43656*t7;
+  const double t107 = 0.1237*t10;
+  const double t108 = -1.73199696*t9;
+  const double t109 = t104 + t108;
+  const double t110 = t105 + t106;
+  const double t111 = 0.2308352*t98 + 2.45376*t99;
+  const double t112 = 0.2308352*t99 - 2.45376*t98;
+  const double t113 = 0.2308352*t47 - 2.45376*t46;
+  const double t114 = 11.36*t96;
+  const double t115 = 11.36*t97;
+  const double t116 = 11.36*t93;
+  const double t117 = t111 + t114;
+  const double t118 = t112 + t115;
+  const double t119 = t113 + t116;
+  const double t120 = 0.0498604032*t40 - 1.22931216*t41;
+  const double t121 = 0.0498604032*t41 - 0.004690571264*t40;
+  const double t122 = -0.0997208064*t98 - 1.224621588736*t99;
+  const double t123 = 2.45376*t93;
+  const double t124 = -0.2308352*t93;
+  const double t125 = 0.2308352*t97 - 2.45376*t96;
+  const double t126 = 0.0498604032*t33 + 1.23671216*t34;
+  const double t127 = -0.012090571264*t33 - 0.0498604032*t34;
+  const double t128 = t120 + t126;
+  const double t129 = t121 + t127;
+  const double t130 = t123 + t128;
+  const double t131 = t124 + t129;
+  const double t132 = t122 + t125;
+  const double t133 = c3*t118 + s3*t117;
+  const double t134 = s3*t118 - c3*t117;
+  const double t135 = -0.432*t119;
+  const double t136 = 0.432*t134;
+  const double t137 = c3*t131 + s3*t130;
+  const double t138 = s3*t131 - c3*t130;
+  const double t139 = t135 + t138;
+  const double t140 = t132 + t136;
+  const double t141 = t107 + t137;
+  const double t142 = t109 + t139;
+  const double t143 = t110 + t140;
+  const double t144 = t102 + t133;
+  const double t145 = t103 + t134;
+  const double t146 = c2*t88 + s2*t145 + s2*t87 - c2*t144;
+  const double t147 = 0.14909*t146;
+  const double t148 = s2*t86 - c2*t142 - c2*t85 - s2*t141;
+  const double t149 = t147 + t148;
+  const double t150 = t111 + t64;
+  const double t151 = t112 - t63;
+  const double t152 = -0.2308352*t30 - 2.45376*t31;
+  const double t153 = t122 + t152;
+  const double t154 = c3*t151 + c3*t66 + s3*t150 - s3*t67;
+  const double t155 = c3*t67 + s3*t151 + s3*t66 - c3*t150;
+  const double t156 = -0.432*t113;
+  const double t157 = 0.432*t155;
+  const double t158 = c3*t129 + c3*t77 + s3*t128 - s3*t78;
+  const double t159 = c3*t78 + s3*t129 + s3*t77 - c3*t128;
+  const double t160 = t156 + t159;
+  const double t161 = t153 + t157;
+  const double t162 = s2*t155 - c2*t154;
+  const double t163 = 0.14909*t162;
+  const double t164 = -c2*t160 - s2*t158;
+  const double t165 = t163 + t164;
+  const double t166 = 2.0*qd[0];
+  const double t167 = 0.14909*t166;
+  const double t168 = -c2*qd[1];
+  const double t169 = qd[1]*s2;
+  const double t170 = -2.0*c2*t4;
+  const double t171 = -c2*t3 - s2*t4;
+  const double t172 = -2.0*t169;
+  const double t173 = -0.432*t170;
+  const double t174 = 0.432*t171;
+  const double t175 = 0.432*t172;
+  const double t176 = t175 - t167;
+  const double t177 = c2*c3 - s2*s3;
+  const double t178 = -c2*s3 - c3*s2;
+  const double t179 = s3*t168 - c3*t169;
+  const double t180 = c3*t168 + s3*t169;
+  const double t181 = s3*t173 - c3*t174;
+  const double t182 = c3*t173 + s3*t174;
+  const double t183 = qd[2]*t178 + t179;
+  const double t184 = t180 - qd[2]*t177;
+  const double t185 = 2.0*t177*t26;
+  const double t186 = 2.0*t178*t27;
+  const double t187 = t177*t27 + t178*t26;
+  const double t188 = t178*t32;
+  const double t189 = t177*t32;
+  const double t190 = t189 - t184;
+  const double t191 = t183 + t188;
+  const double t192 = -3.43656*t170;
+  const double t193 = 3.43656*t171;
+  const double t194 = 1.60829696*t169;
+  const double t195 = 1.60829696*t171;
+  const double t196 = 3.43656*t167;
+  const double t197 = 0.1237*t168;
+  const double t198 = 1.73199696*t169;
+  const double t199 = t194 + t198;
+  const double t200 = t196 + t199;
+  const double t201 = 2.45376*t187 - 0.2308352*t186;
+  const double t202 = 0.2308352*t187 - 2.45376*t185;
+  const double t203 = 0.2308352*t190 + 2.45376*t191;
+  const double t204 = 11.36*t181;
+  const double t205 = 11.36*t182;
+  const double t206 = 11.36*t176;
+  const double t207 = t201 + t204;
+  const double t208 = t202 + t205;
+  const double t209 = t203 + t206;
+  const double t210 = 0.0498604032*t189 + 1.22931216*t188;
+  const double t211 = -0.004690571264*t189 - 0.0498604032*t188;
+  const double t212 = 0.0498604032*t186 - 0.0498604032*t185 - 1.224621588736*t187;
+  const double t213 = 2.45376*t176;
+  const double t214 = -0.2308352*t176;
+  const double t215 = 0.2308352*t182 - 2.45376*t181;
+  const double t216 = 1.23671216*t183 - 0.0498604032*t184;
+  const double t217 = 0.012090571264*t184 - 0.0498604032*t183;
+  const double t218 = t210 + t216;
+  const double t219 = t211 + t217;
+  const double t220 = t213 + t218;
+  const double t221 = t214 + t219;
+  const double t222 = t212 + t215;
+  const double t223 = c3*t208 + s3*t207;
+  const double t224 = s3*t208 - c3*t207;
+  const double t225 = -0.432*t209;
+  const double t226 = 0.432*t224;
+  const double t227 = c3*t221 + s3*t220;
+  const double t228 = s3*t221 - c3*t220;
+  const double t229 = t225 + t228;
+  const double t230 = t222 + t226;
+  const double t231 = t197 + t227;
+  const double t232 = t200 + t229;
+  const double t233 = t195 + t230;
+  const double t234 = t192 + t223;
+  const double t235 = t193 + t224;
+  const double t236 = s2*t235 - c2*t234;
+  const double t237 = 0.14909*t236;
+  const double t238 = -c2*t232 - s2*t231;
+  const double t239 = t237 + t238;
+  const double t240 = 2.0*qd[1];
+  const double t241 = 2.0*t3;
+  const double t242 = -0.432*t240;
+  const double t243 = 0.432*t241;
+  const double t244 = s3*t242;
+  const double t245 = c3*t242;
+  const double t246 = 2.0*t32;
+  const double t247 = 2.0*t26;
+  const double t248 = 2.0*t27;
+  const double t249 = -3.43656*t240;
+  const double t250 = -1.60829696*t3;
+  const double t251 = 0.1237*t4;
+  const double t252 = -1.73199696*t3;
+  const double t253 = t250 + t252;
+  const double t254 = -0.2308352*t246;
+  const double t255 = -2.45376*t246;
+  const double t256 = 0.2308352*t247 + 2.45376*t248;
+  const double t257 = 11.36*t244;
+  const double t258 = 11.36*t245;
+  const double t259 = 11.36*t243;
+  const double t260 = t254 + t257;
+  const double t261 = t255 + t258;
+  const double t262 = t256 + t259;
+  const double t263 = 0.0498604032*t26 + 1.22931216*t27;
+  const double t264 = -0.004690571264*t26 - 0.0498604032*t27;
+  const double t265 = 2.45376*t243;
+  const double t266 = -0.2308352*t243;
+  const double t267 = 0.2308352*t245 - 2.45376*t244;
+  const double t268 = 0.0498604032*t26 + 1.23671216*t27;
+  const double t269 = -0.012090571264*t26 - 0.0498604032*t27;
+  const double t270 = t263 + t268;
+  const double t271 = t264 + t269;
+  const double t272 = t265 + t270;
+  const double t273 = t266 + t271;
+  const double t274 = c3*t261 + s3*t260;
+  const double t275 = s3*t261 - c3*t260;
+  const double t276 = -0.432*t262;
+  const double t277 = 0.432*t275;
+  const double t278 = c3*t273 + s3*t272;
+  const double t279 = s3*t273 - c3*t272;
+  const double t280 = t276 + t279;
+  const double t281 = t267 + t277;
+  const double t282 = t251 + t278;
+  const double t283 = t253 + t280;
+  const double t284 = t249 + t274;
+  const double t285 = s2*t275 - c2*t284;
+  const double t286 = 0.14909*t285;
+  const double t287 = -c2*t283 - s2*t282;
+  const double t288 = t286 + t287;
+  const double t289 = c3*t255 + s3*t254;
+  const double t290 = s3*t255 - c3*t254;
+  const double t291 = -0.432*t256;
+  const double t292 = 0.432*t290;
+  const double t293 = c3*t271 + s3*t270;
+  const double t294 = s3*t271 - c3*t270;
+  const double t295 = t291 + t294;
+  const double t296 = s2*t290 - c2*t289;
+  const double t297 = 0.14909*t296;
+  const double t298 = -c2*t295 - s2*t293;
+  const double t299 = t297 + t298;
+  out[0] = 0.0;  // dtau(0, 0)
+  out[1] = 0.0;  // dtau(1, 0)
+  out[2] = 0.0;  // dtau(2, 0)
+  out[3] = t149;  // dtau(0, 1)
+  out[4] = t143;  // dtau(1, 1)
+  out[5] = t132;  // dtau(2, 1)
+  out[6] = t165;  // dtau(0, 2)
+  out[7] = t161;  // dtau(1, 2)
+  out[8] = t153;  // dtau(2, 2)
+  out[9] = t239;  // dtau(0, 3)
+  out[10] = t233;  // dtau(1, 3)
+  out[11] = t222;  // dtau(2, 3)
+  out[12] = t288;  // dtau(0, 4)
+  out[13] = t281;  // dtau(1, 4)
+  out[14] = t267;  // dtau(2, 4)
+  out[15] = t299;  // dtau(0, 5)
+  out[16] = t292;  // dtau(1, 5)
+  out[17] = 0.0;  // dtau(2, 5)
+}
+
+void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+
+// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 161 mul, 95 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void regressor_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
+  const double t0 = qd[0]*qd[0];
+  const double t1 = 0.14909*qdd[0];
+  const double t2 = 0.14909*t0;
+  const double t3 = -qd[0]*s2;
+  const double t4 = -c2*qd[0];
+  const double t5 = -qdd[0]*s2;
+  const double t6 = -c2*qdd[0];
+  const double t7 = -9.81*s2 - c2*t1;
+  const double t8 = s2*t1 - 9.81*c2;
+  const double t9 = qd[1]*t4 + t5;
+  const double t10 = t6 - qd[1]*t3;
+  const double t11 = t3*t3;
+  const double t12 = t4*t4;
+  const double t13 = qd[1]*qd[1];
+  const double t14 = t3*t4;
+  const double t15 = qd[1]*t4;
+  const double t16 = qd[1]*t3;
+  const double t17 = -t12 - t13;
+  const double t18 = t14 - qdd[1];
+  const double t19 = t10 + t16;
+  const double t20 = qdd[1] + t14;
+  const double t21 = -t11 - t13;
+  const double t22 = t15 - t9;
+  const double t23 = t16 - t10;
+  const double t24 = t15 + t9;
+  const double t25 = 0.432*t17;
+  const double t26 = 0.432*t20;
+  const double t27 = 0.432*t23;
+  const double t28 = t25 + t7;
+  const double t29 = t26 + t8;
+  const double t30 = t27 - t2;
+  const double t31 = s3*t3 - c3*t4;
+  const double t32 = c3*t3 + s3*t4;
+  const double t33 = s3*t9 - c3*t10;
+  const double t34 = c3*t9 + s3*t10;
+  const double t35 = s3*t28 - c3*t29;
+  const double t36 = c3*t28 + s3*t29;
+  const double t37 = qd[1] + qd[2];
+  const double t38 = qd[2]*t32 + t33;
+  const double t39 = t34 - qd[2]*t31;
+  const double t40 = qdd[1] + qdd[2];
+  const double t41 = t31*t31;
+  const double t42 = t32*t32;
+  const double t43 = t37*t37;
+  const double t44 = t31*t32;
+  const double t45 = t32*t37;
+  const double t46 = t31*t37;
+  const double t47 = -t42 - t43;
+  const double t48 = t44 - t40;
+  const double t49 = t39 + t46;
+  const double t50 = t40 + t44;
+  const double t51 = -t41 - t43;
+  const double t52 = t45 - t38;
+  const double t53 = t46 - t39;
+  const double t54 = t38 + t45;
+  const double t55 = -t41 - t42;
+  const double t56 = s2*t8 - c2*t7;
+  const double t57 = 0.14909*t56;
+  const double t58 = s2*t20 - c2*t17;
+  const double t59 = 0.14909*t58;
+  const double t60 = s2*t2;
+  const double t61 = -c2*t2;
+  const double t62 = t59 + t61;
+  const double t63 = s2*t21 - c2*t18;
+  const double t64 = 0.14909*t63;
+  const double t65 = t60 + t64;
+  const double t66 = s2*t22 - c2*t19;
+  const double t67 = 0.14909*t66;
+  const double t68 = t56 + t67;
+  const double t69 = -c2*t16 - s2*t9;
+  const double t70 = t3*t3 - t4*t4;
+  const double t71 = s2*t23 - c2*t24;
+  const double t72 = qd[1]*qd[1] - t3*t3;
+  const double t73 = -c2*t72 - s2*t20;
+  const double t74 = s2*t15 - c2*t10;
+  const double t75 = t4*t4 - qd[1]*qd[1];
+  const double t76 = c2*t18 - s2*t75;
+  const double t77 = c2*t16 - s2*t15;
+  const double t78 = c3*t36 + s3*t35;
+  const double t79 = s3*t36 - c3*t35;
+  const double t80 = -0.432*t30;
+  const double t81 = 0.432*t79;
+  const double t82 = s2*t79 - c2*t78;
+  const double t83 = 0.14909*t82;
+  const double t84 = -c2*t80;
+  const double t85 = t83 + t84;
+  const double t86 = c3*t50 + s3*t47;
+  const double t87 = s3*t50 - c3*t47;
+  const double t88 = -0.432*t53;
+  const double t89 = 0.432*t87;
+  const double t90 = -c3*t30;
+  const double t91 = -s3*t30;
+  const double t92 = t88 + t91;
+  const double t93 = t36 + t89;
+  const double t94 = s2*t87 - c2*t86;
+  const double t95 = 0.14909*t94;
+  const double t96 = -c2*t92 - s2*t90;
+  const double t97 = t95 + t96;
+  const double t98 = c3*t51 + s3*t48;
+  const double t99 = s3*t51 - c3*t48;
+  const double t100 = -0.432*t54;
+  const double t101 = 0.432*t99;
+  const double t102 = t100 + t90;
+  const double t103 = t101 - t35;
+  const double t104 = s2*t99 - c2*t98;
+  const double t105 = 0.14909*t104;
+  const double t106 = s2*t91 - c2*t102;
+  const double t107 = t105 + t106;
+  const double t108 = c3*t52 + s3*t49;
+  const double t109 = s3*t52 - c3*t49;
+  const double t110 = -0.432*t55;
+  const double t111 = 0.432*t109;
+  const double t112 = t110 + t78;
+  const double t113 = s2*t109 - c2*t108;
+  const double t114 = 0.14909*t113;
+  const double t115 = s2*t79 - c2*t112;
+  const double t116 = t114 + t115;
+  const double t117 = c3*t46 + s3*t38;
+  const double t118 = s3*t46 - c3*t38;
+  const double t119 = -c2*t118 - s2*t117;
+  const double t120 = t31*t31 - t32*t32;
+  const double t121 = c3*t54 - s3*t53;
+  const double t122 = c3*t53 + s3*t54;
+  const double t123 = -c2*t122 - s2*t121;
+  const double t124 = t37*t37 - t31*t31;
+  const double t125 = c3*t124 + s3*t50;
+  const double t126 = s3*t124 - c3*t50;
+  const double t127 = -c2*t126 - s2*t125;
+  const double t128 = c3*t39 - s3*t45;
+  const double t129 = c3*t45 + s3*t39;
+  const double t130 = -c2*t129 - s2*t128;
+  const double t131 = t32*t32 - t37*t37;
+  const double t132 = s3*t131 - c3*t48;
+  const double t133 = -c3*t131 - s3*t48;
+  const double t134 = -c2*t133 - s2*t132;
+  const double t135 = s3*t45 - c3*t46;
+  const double t136 = -c3*t45 - s3*t46;
+  const double t137 = -c2*t136 - s2*t135;
+  out[0] = 0.0;  // Y(0, 0)
+  out[1] = 0.0;  // Y(1, 0)
+  out[2] = 0.0;  // Y(2, 0)
+  out[3] = 0.0;  // Y(0, 1)
+  out[4] = 0.0;  // Y(1, 1)
+  out[5] = 0.0;  // Y(2, 1)
+  out[6] = 0.0;  // Y(0, 2)
+  out[7] = 0.0;  // Y(1, 2)
+  out[8] = 0.0;  // Y(2, 2)
+  out[9] = 0.0;  // Y(0, 3)
+  out[10] = 0.0;  // Y(1, 3)
+  out[11] = 0.0;  // Y(2, 3)
+  out[12] = 0.0;  // Y(0, 4)
+  out[13] = 0.0;  // Y(1, 4)
+  out[14] = 0.0;  // Y(2, 4)
+  out[15] = 0.0;  // Y(0, 5)
+  out[16] = 0.0;  // Y(1, 5)
+  out[17] = 0.0;  // Y(2, 5)
+  out[18] = 0.0;  // Y(0, 6)
+  out[19] = 0.0;  // Y(1, 6)
+  out[20] = 0.0;  // Y(2, 6)
+  out[21] = 0.0;  // Y(0, 7)
+  out[22] = 0.0;  // Y(1, 7)
+  out[23] = 0.0;  // Y(2, 7)
+  out[24] = 0.0;  // Y(0, 8)
+  out[25] = 0.0;  // Y(1, 8)
+  out[26] = 0.0;  // Y(2, 8)
+  out[27] = qdd[0];  // Y(0, 9)
+  out[28] = 0.0;  // Y(1, 9)
+  out[29] = 0.0;  // Y(2, 9)
+  out[30] = t57;  // Y(0, 10)
+  out[31] = 0.0;  // Y(1, 10)
+  out[32] = 0.0;  // Y(2, 10)
+  out[33] = t62;  // Y(0, 11)
+  out[34] = t8;  // Y(1, 11)
+  out[35] = 0.0;  // Y(2, 11)
+  out[36] = t65;  // Y(0, 12)
+  out[37] = -t7;  // Y(1, 12)
+  out[38] = 0.0;  // Y(2, 12)
+  out[39] = t68;  // Y(0, 13)
+  out[40] = 0.0;  // Y(1, 13)
+  out[41] = 0.0;  // Y(2, 13)
+  out[42] = t69;  // Y(0, 14)
+  out[43] = -t14;  // Y(1, 14)
+  out[44] = 0.0;  // Y(2, 14)
+  out[45] = t71;  // Y(0, 15)
+  out[46] = t70;  // Y(1, 15)
+  out[47] = 0.0;  // Y(2, 15)
+  out[48] = t73;  // Y(0, 16)
+  out[49] = -t22;  // Y(1, 16)
+  out[50] = 0.0;  // Y(2, 16)
+  out[51] = t74;  // Y(0, 17)
+  out[52] = t14;  // Y(1, 17)
+  out[53] = 0.0;  // Y(2, 17)
+  out[54] = t76;  // Y(0, 18)
+  out[55] = t19;  // Y(1, 18)
+  out[56] = 0.0;  // Y(2, 18)
+  out[57] = t77;  // Y(0, 19)
+  out[58] = qdd[1];  // Y(1, 19)
+  out[59] = 0.0;  // Y(2, 19)
+  out[60] = t85;  // Y(0, 20)
+  out[61] = t81;  // Y(1, 20)
+  out[62] = 0.0;  // Y(2, 20)
+  out[63] = t97;  // Y(0, 21)
+  out[64] = t93;  // Y(1, 21)
+  out[65] = t36;  // Y(2, 21)
+  out[66] = t107;  // Y(0, 22)
+  out[67] = t103;  // Y(1, 22)
+  out[68] = -t35;  // Y(2, 22)
+  out[69] = t116;  // Y(0, 23)
+  out[70] = t111;  // Y(1, 23)
+  out[71] = 0.0;  // Y(2, 23)
+  out[72] = t119;  // Y(0, 24)
+  out[73] = -t44;  // Y(1, 24)
+  out[74] = -t44;  // Y(2, 24)
+  out[75] = t123;  // Y(0, 25)
+  out[76] = t120;  // Y(1, 25)
+  out[77] = t120;  // Y(2, 25)
+  out[78] = t127;  // Y(0, 26)
+  out[79] = -t52;  // Y(1, 26)
+  out[80] = -t52;  // Y(2, 26)
+  out[81] = t130;  // Y(0, 27)
+  out[82] = t44;  // Y(1, 27)
+  out[83] = t44;  // Y(2, 27)
+  out[84] = t134;  // Y(0, 28)
+  out[85] = t49;  // Y(1, 28)
+  out[86] = t49;  // Y(2, 28)
+  out[87] = t137;  // Y(0, 29)
+  out[88] = t40;  // Y(1, 29)
+  out[89] = t40;  // Y(2, 29)
+}
+
+void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+void regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+
+// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 126 mul, 77 add, 4 calls.
+// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
+static void regressor_base_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+  const double s2 = sin_a[0];
+  const double c2 = cos_a[0];
+  const double s3 = sin_a[1];
+  const double c3 = cos_a[1];
+  const double t0 = qd[0]*qd[0];
+  const double t1 = 0.14909*qdd[0];
+  const double t2 = 0.14909*t0;
+  const double t3 = -qd[0]*s2;
+  const double t4 = -c2*qd[0];
+  const double t5 = -qdd[0]*s2;
+  const double t6 = -c2*qdd[0];
+  const double t7 = -9.81*s2 - c2*t1;
+  const double t8 = s2*t1 - 9.81*c2;
+  const double t9 = qd[1]*t4 + t5;
+  const double t10 = t6 - qd[1]*t3;
+  const double t11 = t3*t3;
+  const double t12 = t4*t4;
+  const double t13 = qd[1]*qd[1];
+  const double t14 = t3*t4;
+  const double t15 = qd[1]*t4;
+  const double t16 = qd[1]*t3;
+  const double t17 = -t12 - t13;
+  const double t18 = t14 - qdd[1];
+  const double t19 = t10 + t16;
+  const double t20 = qdd[1] + t14;
+  const double t21 = -t11 - t13;
+  const double t22 = t15 - t9;
+  const double t23 = t16 - t10;
+  const double t24 = t15 + t9;
+  const double t25 = 0.432*t17;
+  const double t26 = 0.432*t20;
+  const double t27 = 0.432*t23;
+  const double t28 = t25 + t7;
+  const double t29 = t26 + t8;
+  const double t30 = t27 - t2;
+  const double t31 = s3*t3 - c3*t4;
+  const double t32 = c3*t3 + s3*t4;
+  const double t33 = s3*t9 - c3*t10;
+  const double t34 = c3*t9 + s3*t10;
+  const double t35 = s3*t28 - c3*t29;
+  const double t36 = c3*t28 + s3*t29;
+  const double t37 = qd[1] + qd[2];
+  const double t38 = qd[2]*t32 + t33;
+  const double t39 = t34 - qd[2]*t31;
+  const double t40 = qdd[1] + qdd[2];
+  const double t41 = t31*t31;
+  const double t42 = t32*t32;
+  const double t43 = t37*t37;
+  const double t44 = t31*t32;
+  const double t45 = t32*t37;
+  const double t46 = t31*t37;
+  const double t47 = -t42 - t43;
+  const double t48 = t44 - t40;
+  const double t49 = t39 + t46;
+  const double t50 = t40 + t44;
+  const double t51 = -t41 - t43;
+  const double t52 = t45 - t38;
+  const double t53 = t46 - t39;
+  const double t54 = t38 + t45;
+  const double t55 = s2*t20 - c2*t17;
+  const double t56 = 0.14909*t55;
+  const double t57 = s2*t2;
+  const double t58 = -c2*t2;
+  const double t59 = t56 + t58;
+  const double t60 = s2*t21 - c2*t18;
+  const double t61 = 0.14909*t60;
+  const double t62 = t57 + t61;
+  const double t63 = -c2*t16 - s2*t9;
+  const double t64 = t3*t3 - t4*t4;
+  const double t65 = s2*t23 - c2*t24;
+  const double t66 = qd[1]*qd[1] - t3*t3;
+  const double t67 = -c2*t66 - s2*t20;
+  const double t68 = t4*t4 - qd[1]*qd[1];
+  const double t69 = c2*t18 - s2*t68;
+  const double t70 = c2*t16 - s2*t15;
+  const double t71 = c3*t50 + s3*t47;
+  const double t72 = s3*t50 - c3*t47;
+  const double t73 = -0.432*t53;
+  const double t74 = 0.432*t72;
+  const double t75 = -c3*t30;
+  const double t76 = -s3*t30;
+  const double t77 = t73 + t76;
+  const double t78 = t36 + t74;
+  const double t79 = s2*t72 - c2*t71;
+  const double t80 = 0.14909*t79;
+  const double t81 = -c2*t77 - s2*t75;
+  const double t82 = t80 + t81;
+  const double t83 = c3*t51 + s3*t48;
+  const double t84 = s3*t51 - c3*t48;
+  const double t85 = -0.432*t54;
+  const double t86 = 0.432*t84;
+  const double t87 = t75 + t85;
+  const double t88 = t86 - t35;
+  const double t89 = s2*t84 - c2*t83;
+  const double t90 = 0.14909*t89;
+  const double t91 = s2*t76 - c2*t87;
+  const double t92 = t90 + t91;
+  const double t93 = c3*t46 + s3*t38;
+  const double t94 = s3*t46 - c3*t38;
+  const double t95 = -c2*t94 - s2*t93;
+  const double t96 = t31*t31 - t32*t32;
+  const double t97 = c3*t54 - s3*t53;
+  const double t98 = c3*t53 + s3*t54;
+  const double t99 = -c2*t98 - s2*t97;
+  const double t100 = t37*t37 - t31*t31;
+  const double t101 = c3*t100 + s3*t50;
+  const double t102 = s3*t100 - c3*t50;
+  const double t103 = -c2*t102 - s2*t101;
+  const double t104 = t32*t32 - t37*t37;
+  const double t105 = s3*t104 - c3*t48;
+  const double t106 = -c3*t104 - s3*t48;
+  const double t107 = -c2*t106 - s2*t105;
+  const double t108 = s3*t45 - c3*t46;
+  const double t109 = -c3*t45 - s3*t46;
+  const double t110 = -c2*t109 - s2*t108;
+  out[0] = qdd[0];  // Yb(0, 0)
+  out[1] = 0.0;  // Yb(1, 0)
+  out[2] = 0.0;  // Yb(2, 0)
+  out[3] = t59;  // Yb(0, 1)
+  out[4] = t8;  // Yb(1, 1)
+  out[5] = 0.0;  // Yb(2, 1)
+  out[6] = t62;  // Yb(0, 2)
+  out[7] = -t7;  // Yb(1, 2)
+  out[8] = 0.0;  // Yb(2, 2)
+  out[9] = t63;  // Yb(0, 3)
+  out[10] = -t14;  // Yb(1, 3)
+  out[11] = 0.0;  // Yb(2, 3)
+  out[12] = t65;  // Yb(0, 4)
+  out[13] = t64;  // Yb(1, 4)
+  out[14] = 0.0;  // Yb(2, 4)
+  out[15] = t67;  // Yb(0, 5)
+  out[16] = -t22;  // Yb(1, 5)
+  out[17] = 0.0;  // Yb(2, 5)
+  out[18] = t69;  // Yb(0, 6)
+  out[19] = t19;  // Yb(1, 6)
+  out[20] = 0.0;  // Yb(2, 6)
+  out[21] = t70;  // Yb(0, 7)
+  out[22] = qdd[1];  // Yb(1, 7)
+  out[23] = 0.0;  // Yb(2, 7)
+  out[24] = t82;  // Yb(0, 8)
+  out[25] = t78;  // Yb(1, 8)
+  out[26] = t36;  // Yb(2, 8)
+  out[27] = t92;  // Yb(0, 9)
+  out[28] = t88;  // Yb(1, 9)
+  out[29] = -t35;  // Yb(2, 9)
+  out[30] = t95;  // Yb(0, 10)
+  out[31] = -t44;  // Yb(1, 10)
+  out[32] = -t44;  // Yb(2, 10)
+  out[33] = t99;  // Yb(0, 11)
+  out[34] = t96;  // Yb(1, 11)
+  out[35] = t96;  // Yb(2, 11)
+  out[36] = t103;  // Yb(0, 12)
+  out[37] = -t52;  // Yb(1, 12)
+  out[38] = -t52;  // Yb(2, 12)
+  out[39] = t107;  // Yb(0, 13)
+  out[40] = t49;  // Yb(1, 13)
+  out[41] = t49;  // Yb(2, 13)
+  out[42] = t110;  // Yb(0, 14)
+  out[43] = t40;  // Yb(1, 14)
+  out[44] = t40;  // Yb(2, 14)
+}
+
+void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
+
+  const double angle[2] = {q[1], q[2]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos(2, angle, sin_a, cos_a);
+  regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+void regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
+
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[1];
+  cos_a[0] = cos_q[1];
+  sin_a[1] = sin_q[2];
+  cos_a[1] = cos_q[2];
+  regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
+}
+
+
 }  // namespace dhgen::generated::puma3
 
 namespace {
@@ -998,6 +2068,18 @@ void abi_kinetic_energy(const double* q, const double* qd, const double* , const
 void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
 void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
 void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
+void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics(q, qd, qdd, p, out); }
+void abi_forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
+void abi_mass_matrix_inverse(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
+void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
+void abi_inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives(q, qd, qdd, p, out); }
+void abi_inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
+void abi_regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor(q, qd, qdd, p, out); }
+void abi_regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
+void abi_regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base(q, qd, qdd, p, out); }
+void abi_regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 
 const char* const param_names[] = {nullptr};
 
@@ -1006,6 +2088,7 @@ const char* const param_names[] = {nullptr};
 const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "puma3", "0.1.0", "b8a378c31f56039a3a712c85f4fb7f042b4e0eb4b033e314843f848f74f60450",
     k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
+    k::base_parameter_count, k::base_columns,
     DHGEN_KERNELS(DHGEN_TABLE_ENTRY)};
 #undef DHGEN_TABLE_ENTRY
 
