@@ -139,7 +139,7 @@ TEST_P(Generated, SincosEntryPointsAgreeWithThePlainOnes) {
     const Eigen::VectorXd sin_s = shifted.array().sin(), cos_s = shifted.array().cos();
     for (std::size_t k = 0; k < kernel_table().size(); ++k) {
       SCOPED_TRACE(std::string(kernel_table()[k].name) + ", state " + std::to_string(s));
-      const int size = kernel_table()[k].size(n, m, L);
+      const int size = kernel_table()[k].size(n, m, L, static_cast<int>(generated->base_columns().size()));
       Eigen::VectorXd plain(size), from_sincos(size), at_shifted(size), from_shifted(size);
       generated->call(k, q.data(), qd.data(), qdd.data(), plain.data());
       generated->call_sincos(k, q.data(), sin_q.data(), cos_q.data(), qd.data(), qdd.data(),
