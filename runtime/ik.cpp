@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "fast_atan2.hpp"
 #include "kernel_sincos.h"
 #include "numeric_reference.hpp"
 
@@ -168,14 +169,14 @@ Eigen::Vector2d planar2r_angles(double a1, double a2, const Eigen::Vector2d& tar
   const double sign = branch == Branch2R::elbow_down ? 1 : -1;
   const double c2 =
       std::clamp((target.squaredNorm() - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
-  const double q2 = sign * std::acos(c2), s2 = sign * std::sqrt((1 - c2) * (1 + c2));
+  const double s2 = sign * std::sqrt((1 - c2) * (1 + c2)), q2 = fast_atan2(s2, c2);
   const double u = a1 + a2 * c2, v = a2 * s2;
   const double y = target.y() * u - target.x() * v, x = target.x() * u + target.y() * v;
-  const double q1 = std::atan2(y, x);
+  const double q1 = fast_atan2(y, x);
   if (sin_q) {
-    const double length = std::sqrt(x * x + y * y);
-    sin_q[0] = length > 0 ? y / length : 0.0;
-    cos_q[0] = length > 0 ? x / length : 1.0;
+    const double length = std::sqrt(x * x + y * y), inverse = 1 / length;
+    sin_q[0] = length > 0 ? y * inverse : 0.0;
+    cos_q[0] = length > 0 ? x * inverse : 1.0;
     sin_q[1] = s2;
     cos_q[1] = c2;
   }
@@ -668,7 +669,7 @@ struct IkSolver::Impl {
   std::optional<Puma3Geometry> geometry;
 
   bool within_limits(const double* q) const {
-    for (int i = 0; i < kernels.dof(); ++i)
+    for (int i = 0, n = kernels.dof(); i < n; ++i)
       if (q[i] < options.limits.lower[i] || q[i] > options.limits.upper[i]) return false;
     return true;
   }

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fast_atan2.hpp"
+
 namespace dhgen {
 namespace {
 
@@ -270,7 +272,7 @@ void ellipsoid_of_svd(const MapSvd& svd, EllipsoidValues& e) {
     // tie threshold did; the major axis is then oriented to agree with it exactly: second
     // component >= 0, and first > 0 when the second is 0. (The threshold rule leaves
     // (1, -1e-13) as it is, which would give ψ = -1e-13.)
-    double psi = std::atan2(e.axes(1, 0), e.axes(0, 0));
+    double psi = fast_atan2(e.axes(1, 0), e.axes(0, 0));
     if (psi < 0) psi += pi;
     if (psi >= pi) psi -= pi;
     const bool flip = e.axes(1, 0) < 0 || (e.axes(1, 0) == 0 && e.axes(0, 0) < 0);
@@ -283,6 +285,33 @@ void ellipsoid_of_svd(const MapSvd& svd, EllipsoidValues& e) {
   } else {
     e.angles.resize(0);
   }
+}
+
+/// The plane ellipse of a 2 x 2 map G in one pass, the closed form of gram_decomposition<2>
+/// and the orientation rules of ellipsoid_of_svd fused, with fixed sizes (the 2R's per-point
+/// report, twice per map point). False where those would not use the closed form (near a
+/// circle or near singular): the general path decides there.
+bool plane_ellipse(const Eigen::Matrix2d& G, EllipsoidValues& e) {
+  const double a = G.row(0).squaredNorm(), b = G.row(0).dot(G.row(1)), c = G.row(1).squaredNorm();
+  const double d = (a - c) / 2, h = std::sqrt(d * d + b * b), major = (a + c) / 2 + h;
+  if (!(major > 0)) return false;
+  const double minor = (a * c - b * b) / major;
+  if (!(minor > 1e-8 * major) || !(2 * h >= 1e-6 * major)) return false;
+  double x = d >= 0 ? d + h : b, y = d >= 0 ? b : h - d;  // the major axis, unnormalised
+  if (y < 0 || (y == 0 && x < 0)) x = -x, y = -y;  // ψ's rule: second >= 0, else first > 0
+  const double length = std::sqrt(x * x + y * y);
+  x = x / length + 0.0;
+  y = y / length + 0.0;
+  e.semi_axes.resize(2);
+  e.semi_axes << std::sqrt(major), std::sqrt(minor);
+  e.kappa_r = e.semi_axes(1) / e.semi_axes(0);
+  // The minor axis (-y, x) under the sign rule of canonical_axis: its second component decides.
+  const double flip = std::abs(x) > zero_component ? (x < 0 ? -1 : 1) : (y > 0 ? -1 : 1);
+  e.axes.resize(2, 2);
+  e.axes << x, -y * flip + 0.0, y, x * flip + 0.0;
+  const double psi = fast_atan2(y, x);  // [0, π]; π only by rounding a tiny y
+  e.angles.setConstant(1, (psi >= pi ? psi - pi : psi) + 0.0);
+  return true;
 }
 
 Ellipsoid to_ellipsoid(const EllipsoidValues& v) {
@@ -483,12 +512,18 @@ void report(const Kernels& kernels, const double* q, Trig trig, const Selection&
                             " is not positive definite (a massless or degenerate model?): no "
                             "acceleration ellipse exists there");
   }
-  const MapSvd velocity = svd_of(J), acceleration = svd_of(G);
-
-  r.kinematic = conditioning_of(velocity.s);
+  bool closed_form = false;
+  if constexpr (Rows == 2 && K == 2)
+    closed_form = plane_ellipse(J, r.velocity) && plane_ellipse(G, r.acceleration);
+  if (closed_form) {
+    r.kinematic = conditioning_of(Eigen::Vector2d(r.velocity.semi_axes));
+  } else {
+    const MapSvd velocity = svd_of(J), acceleration = svd_of(G);
+    r.kinematic = conditioning_of(velocity.s);
+    ellipsoid_of_svd(velocity, r.velocity);
+    ellipsoid_of_svd(acceleration, r.acceleration);
+  }
   r.near_singular = r.kinematic.singular || r.kinematic.kappa_r < options.near_singular_kappa_r;
-  ellipsoid_of_svd(velocity, r.velocity);
-  ellipsoid_of_svd(acceleration, r.acceleration);
   r.acceleration_center.noalias() = -G * g;
   r.static_torque = g;
   r.det_J = J.rows() == J.cols() ? J.determinant() : 0.0;

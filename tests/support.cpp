@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -75,6 +77,16 @@ double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   const double scale = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
   if (scale == 0.0) return 0.0;
   return (a - b).cwiseAbs().maxCoeff() / scale;
+}
+
+std::int64_t ulps(double a, double b) {
+  const auto ordered = [](double v) {
+    std::int64_t i;
+    std::memcpy(&i, &v, sizeof i);
+    return i < 0 ? std::numeric_limits<std::int64_t>::min() - i : i;
+  };
+  const std::int64_t d = ordered(a) - ordered(b);
+  return d < 0 ? -d : d;
 }
 
 }  // namespace dhgen::test

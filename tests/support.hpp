@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
@@ -45,6 +46,9 @@ double puma3_det_J(const Eigen::VectorXd& q);
 
 /// Max-norm of (a - b) relative to the larger max-norm of the two; 0 when both are 0.
 double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
+/// Distance of a and b in representable doubles (0: the same number; -0 and +0 are 0 apart).
+std::int64_t ulps(double a, double b);
 
 }  // namespace dhgen::test
 

@@ -264,7 +264,7 @@ double relative_angle(double psi, double phi, double& reference, bool first) {
   const double d = psi - phi;
   if (first) reference = d;
   const double x = d - reference;
-  return reference + (x - pi * std::nearbyint(x / pi));
+  return reference + (x - pi * std::nearbyint(x * (1 / pi)));
 }
 
 void accumulate(const Layout& L, const double* row, double phi, std::size_t kappa_column,
