@@ -299,9 +299,9 @@ bool plane_ellipse(const Eigen::Matrix2d& G, EllipsoidValues& e) {
   if (!(minor > 1e-8 * major) || !(2 * h >= 1e-6 * major)) return false;
   double x = d >= 0 ? d + h : b, y = d >= 0 ? b : h - d;  // the major axis, unnormalised
   if (y < 0 || (y == 0 && x < 0)) x = -x, y = -y;  // ψ's rule: second >= 0, else first > 0
-  const double length = std::sqrt(x * x + y * y);
-  x = x / length + 0.0;
-  y = y / length + 0.0;
+  const double inverse_length = 1 / std::sqrt(x * x + y * y);
+  x = x * inverse_length + 0.0;
+  y = y * inverse_length + 0.0;
   e.semi_axes.resize(2);
   e.semi_axes << std::sqrt(major), std::sqrt(minor);
   e.kappa_r = e.semi_axes(1) / e.semi_axes(0);
@@ -342,6 +342,10 @@ Conditioning conditioning_of(const Vector& s) {
   const double ratio = c.sigma_max / c.sigma_min;
   c.kappa_2 = ratio * ratio;
   const auto s4 = s.array().square().square();
+  if (s.size() == 2) {  // sqrt((a + b)(1/a + 1/b)) = (a + b)/sqrt(ab), with a b = (σ1 σ2)⁴
+    c.kappa_F = (s4(0) + s4(1)) / (c.w * c.w);
+    return c;
+  }
   c.kappa_F = std::sqrt(s4.sum() * s4.inverse().sum());
   return c;
 }
