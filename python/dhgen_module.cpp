@@ -88,6 +88,14 @@ py::array evaluate(const Arm& arm, const std::vector<std::pair<Array, const char
   return out;
 }
 
+/// The kernels write NaN where M(q) is singular (kernels.hpp); Python gets the wrappers' error.
+void require_regular(const double* out, int size, const char* kernel) {
+  for (int i = 0; i < size; ++i)
+    if (!std::isfinite(out[i]))
+      throw std::domain_error(std::string(kernel) +
+                              ": the mass matrix M(q) is singular at this q (a joint moves no mass)");
+}
+
 /// Position (out[0..2]) and rotation (out[3..11], column-major) as a 4x4 homogeneous transform,
 /// column-major.
 void homogeneous(const double* fk, double* T) {
@@ -413,6 +421,61 @@ PYBIND11_MODULE(dhgen, m) {
                             });
           },
           py::arg("q"), py::arg("qd"), "Joint friction of the motors and gears, n.")
+      .def(
+          "qdd",
+          [](const Arm& a, Array q, Array qd, Array tau) {
+            return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}, {tau, "tau"}}, a.n(), 0,
+                            [&](const double* const* in, double* out) {
+                              a.kernels->forward_dynamics(in[0], in[1], in[2], out);
+                              require_regular(out, a.n(), "qdd");
+                            });
+          },
+          py::arg("q"), py::arg("qd"), py::arg("tau"),
+          "Forward dynamics M^-1 (tau - C qd - g - tau_f), n; ValueError where M(q) is singular.")
+      .def(
+          "Minv",
+          [](const Arm& a, Array q) {
+            return evaluate(a, Inputs{{q, "q"}}, a.n(), a.n(),
+                            [&](const double* const* in, double* out) {
+                              a.kernels->mass_matrix_inverse(in[0], out);
+                              require_regular(out, a.n() * a.n(), "Minv");
+                            });
+          },
+          py::arg("q"), "Inverse mass matrix M(q)^-1, n x n; ValueError where M(q) is singular.")
+      .def(
+          "dtau",
+          [](const Arm& a, Array q, Array qd, Array qdd) {
+            return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}}, a.n(), 2 * a.n(),
+                            [&](const double* const* in, double* out) {
+                              a.kernels->inverse_dynamics_derivatives(in[0], in[1], in[2], out);
+                            });
+          },
+          py::arg("q"), py::arg("qd"), py::arg("qdd"),
+          "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd is M).")
+      .def(
+          "Y",
+          [](const Arm& a, Array q, Array qd, Array qdd) {
+            return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}}, a.n(), 10 * a.n(),
+                            [&](const double* const* in, double* out) {
+                              a.kernels->regressor(in[0], in[1], in[2], out);
+                            });
+          },
+          py::arg("q"), py::arg("qd"), py::arg("qdd"),
+          "Regressor Y, n x 10n: rigid-body tau = Y pi, pi the standard inertial parameters "
+          "(docs/methods.md section 8).")
+      .def(
+          "Yb",
+          [](const Arm& a, Array q, Array qd, Array qdd) {
+            const int b = static_cast<int>(a.kernels->base_columns().size());
+            return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}}, a.n(), b,
+                            [&](const double* const* in, double* out) {
+                              a.kernels->regressor_base(in[0], in[1], in[2], out);
+                            });
+          },
+          py::arg("q"), py::arg("qd"), py::arg("qdd"),
+          "The regressor's base columns (base_columns), n x b.")
+      .def_property_readonly("base_columns",
+                             [](const Arm& a) { return a.kernels->base_columns(); })
       .def(
           "T",
           [](const Arm& a, Array q, Array qd) {

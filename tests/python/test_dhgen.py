@@ -51,6 +51,42 @@ def test_generated_matches_numeric_at_random_states(robot):
             assert relative_error(a[k], b[k]) <= RTOL, (robot, name, k)
 
 
+@pytest.mark.parametrize("robot", dhgen.bundled())
+def test_dynamics_kernels_against_numeric_and_identities(robot):
+    generated, numeric = dhgen.load(robot), dhgen.load(robot, backend="numeric")
+    n = generated.dof
+    Q, QD, QDD = (rng.uniform(-np.pi, np.pi, (20, n)) for _ in range(3))
+    TAU = generated.tau(Q, QD, QDD)
+    for name, args in [("qdd", (Q, QD, TAU)), ("Minv", (Q,)), ("dtau", (Q, QD, QDD)),
+                       ("Y", (Q, QD, QDD)), ("Yb", (Q, QD, QDD))]:
+        a, b = getattr(generated, name)(*args), getattr(numeric, name)(*args)
+        assert a.shape == b.shape, (robot, name)
+        for k in range(len(Q)):
+            assert relative_error(a[k], b[k]) <= 1e-9, (robot, name, k)
+    qdd, Minv, Y, Yb = generated.qdd(Q, QD, TAU), generated.Minv(Q), generated.Y(Q, QD, QDD), generated.Yb(Q, QD, QDD)
+    assert Y.shape == (20, n, 10 * n) and Yb.shape == (20, n, len(generated.base_columns))
+    for k in range(len(Q)):
+        assert relative_error(qdd[k], QDD[k]) <= 1e-8, (robot, k)  # forward of inverse dynamics
+        assert relative_error(Minv[k] @ generated.M(Q[k]), np.eye(n)) <= 1e-9, (robot, k)
+        assert np.array_equal(Yb[k], Y[k][:, generated.base_columns])
+    # dtau against central differences of tau.
+    q, qd, qdd, h = Q[0], QD[0], QDD[0], 1e-6
+    D = generated.dtau(q, qd, qdd)
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = h
+        dq = (generated.tau(q + e, qd, qdd) - generated.tau(q - e, qd, qdd)) / (2 * h)
+        dqd = (generated.tau(q, qd + e, qdd) - generated.tau(q, qd - e, qdd)) / (2 * h)
+        assert np.allclose(D[:, j], dq, rtol=1e-5, atol=1e-6 * np.abs(D).max()), (robot, j)
+        assert np.allclose(D[:, n + j], dqd, rtol=1e-5, atol=1e-6 * np.abs(D).max()), (robot, j)
+
+
+def test_forward_dynamics_of_a_massless_joint_raises():
+    arm = dhgen.load("planar2r").with_params(m1=0.0, m2=0.0)
+    with pytest.raises(ValueError, match="singular"):
+        arm.qdd([0.1, 0.2], [0, 0], [1, 1])
+
+
 def test_batched_is_the_single_state_call_stacked():
     arm = dhgen.load("puma560")
     Q, QD, QDD = (rng.uniform(-1, 1, (20, 6)) for _ in range(3))
