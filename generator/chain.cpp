@@ -81,12 +81,31 @@ BodyInertia move_inertia(const ex& mass, const Vec3& com, const Mat3& inertia_co
   return b;
 }
 
-void accumulate(BodyInertia& into, const BodyInertia& b) {
-  into.mass = fold(into.mass + b.mass);
+/// into += sign b
+void accumulate(BodyInertia& into, const BodyInertia& b, int sign = 1) {
+  into.mass = fold(into.mass + sign * b.mass);
   for (int i = 0; i < 3; ++i) {
-    into.h[i] = fold(into.h[i] + b.h[i]);
-    for (int j = 0; j < 3; ++j) into.I[i][j] = fold(into.I[i][j] + b.I[i][j]);
+    into.h[i] = fold(into.h[i] + sign * b.h[i]);
+    for (int j = 0; j < 3; ++j) into.I[i][j] = fold(into.I[i][j] + sign * b.I[i][j]);
   }
+}
+
+/// Parameters (m, h, I about the origin) given in a frame as seen from a frame `t` maps it
+/// into: h' = R h + m p and, with c = R h, I' = R I R^T + 2 (c.p) 1 - c p^T - p c^T
+/// + m (|p|^2 1 - p p^T). Linear in the parameters, so valid for any values, physical or not.
+BodyInertia transform_parameters(const BodyInertia& b, const Transform& t) {
+  const Vec3 c = exact().mul(t.R, b.h);
+  const Mat3 rotated = exact().mul(exact().mul(t.R, b.I), transpose(t.R));
+  const ex cp = exact().dot(c, t.p), pp = exact().dot(t.p, t.p);
+  BodyInertia out;
+  out.mass = b.mass;
+  for (int i = 0; i < 3; ++i) {
+    out.h[i] = fold(c[i] + b.mass * t.p[i]);
+    for (int j = 0; j < 3; ++j)
+      out.I[i][j] = fold(rotated[i][j] + (i == j ? 2 * cp + b.mass * pp : ex(0)) -
+                         c[i] * t.p[j] - t.p[i] * c[j] - b.mass * t.p[i] * t.p[j]);
+  }
+  return out;
 }
 
 // Constants the generator folds are at most this large: every product the derivation forms
@@ -210,6 +229,39 @@ ex to_ginac(const Expr& e, const std::map<std::string, GiNaC::symbol>& params) {
     case Expr::Kind::cos: return GiNaC::cos(arg(0));
   }
   return 0;
+}
+
+Chain grouped_chain(const Chain& chain) {
+  Chain out = chain;
+  for (int k = static_cast<int>(out.bodies.size()) - 1; k >= 0; --k) {
+    Body& body = out.bodies[k];
+    const BodyInertia& b = body.inertia;
+    // The part of body k that moves as body k-1 does: for a revolute joint, the part
+    // symmetric about the axis, unchanged by Rot_z (mass, first moment along z, Iyy about x
+    // and y); for a prismatic one, the rotational inertia alone (no mass: the same about
+    // every point), since the body does not turn relative to its parent.
+    BodyInertia shared;
+    if (body.joint == JointType::revolute) {
+      shared.mass = b.mass;
+      shared.h[2] = b.h[2];
+      shared.I[0][0] = shared.I[1][1] = b.I[1][1];
+    } else {
+      shared.I = b.I;
+    }
+    accumulate(body.inertia, shared, -1);
+    // Rigidly attached to the base, it causes no joint torque.
+    if (k > 0) accumulate(out.bodies[k - 1].inertia, transform_parameters(shared, body.pre));
+  }
+  // The first revolute joint after prismatic ones only (or none) turns about its axis alone:
+  // w = qd z, wd = qdd z, so Izz's torque is Izz qdd at that joint and nothing elsewhere,
+  // as the rotor's is.
+  for (Body& body : out.bodies) {
+    if (body.joint != JointType::revolute) continue;
+    body.inertia.I[2][2] = fold(body.inertia.I[2][2] + body.rotor);
+    body.rotor = 0;
+    break;
+  }
+  return out;
 }
 
 Chain build_chain(const Model& model) {

@@ -85,6 +85,15 @@ std::pair<GiNaC::ex, GiNaC::ex> cos_sin(const GiNaC::ex& angle);
 /// Builds the chain of `model`. Numbers become exact rationals, named parameters symbols.
 Chain build_chain(const Model& model);
 
+/// The chain with its inertial parameters grouped (docs/methods.md §8), as Khalil & Bennis's
+/// rules do for a revolute joint (mass, first moment along the axis and Iyy move to the
+/// parent body) and a prismatic one (the inertia moves to the parent), from the tip to the
+/// base, where what arrives is dropped; the first revolute joint's rotor inertia joins its
+/// Izz. Exact, and valid for every value of the named parameters: the joint torques of
+/// Newton-Euler on it are those of `chain` at every state, with many parameters exactly zero.
+/// Not the same bodies: energies, frames and the regressor keep `chain`.
+Chain grouped_chain(const Chain& chain);
+
 /// The GiNaC value of a model expression; `params` maps parameter names to symbols.
 GiNaC::ex to_ginac(const Expr& e, const std::map<std::string, GiNaC::symbol>& params);
 

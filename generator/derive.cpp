@@ -57,12 +57,15 @@ std::vector<ex> outputs_coriolis(Derivation& d) {
   return coriolis_matrix(d, d.alg.policy().program(mass_matrix(d)));
 }
 
-/// Newton-Euler's rigid-body torques plus G^2 Jm qdd and the friction of each joint.
+/// Newton-Euler's rigid-body torques plus G^2 Jm qdd and the friction of each joint, on the
+/// grouped parameters (grouped_chain): the same torques, fewer operations (docs/methods.md §8).
 std::vector<ex> outputs_inverse_dynamics(Derivation& d) {
-  std::vector<ex> tau = newton_euler(d, NewtonEulerTerms{});
+  const Chain grouped = grouped_chain(d.chain);
+  Derivation g(grouped, d.alg.policy());
+  std::vector<ex> tau = newton_euler(g, NewtonEulerTerms{});
   const std::vector<ex> friction = joint_friction(d);
   for (int k = 0; k < d.n(); ++k) {
-    const ex actuation = d.body(k).rotor * d.in().qdd[k] + friction[k];
+    const ex actuation = g.body(k).rotor * d.in().qdd[k] + friction[k];
     if (!actuation.is_zero()) tau[k] = d.alg.reduce(tau[k] + actuation);
   }
   return tau;
