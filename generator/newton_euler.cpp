@@ -33,6 +33,23 @@ Vec3 gyroscopic(Algebra& alg, const Vec3& w, const Mat3& In) {
   return out;
 }
 
+/// sum_i m_i r_i x (U r_i) = vee(U J - J U^T) with J = sum_i m_i r_i r_i^T = tr(I)/2 1 - I:
+/// I wd + w x (I w) from the entries of U, which the body's motion has already formed.
+Vec3 inertia_moment(Algebra& alg, const Mat3& U, const Mat3& I) {
+  const ex half_trace = (I[0][0] + I[1][1] + I[2][2]) / 2;
+  Mat3 J;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) J[i][j] = alg.reduce((i == j ? half_trace : ex(0)) - I[i][j]);
+  Vec3 out;
+  for (int r = 0; r < 3; ++r) {
+    const int y = (r + 1) % 3, z = (r + 2) % 3;  // out_r = (U J)_zy - (U J)_yz
+    ex sum = 0;
+    for (int k = 0; k < 3; ++k) sum += U[z][k] * J[k][y] - U[y][k] * J[k][z];
+    out[r] = alg.reduce(sum);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& terms) {
@@ -81,8 +98,10 @@ std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
     // F = m a + wd x h + w x (w x h) = m a + U h;  N = I wd + w x (I w) + h x a.
     F[k] = alg.add(alg.scale(b.mass, a), alg.mul(U, b.h));
     const int off_diagonal = !b.I[0][1].is_zero() + !b.I[0][2].is_zero() + !b.I[1][2].is_zero();
-    const Vec3 gyro = off_diagonal <= 1 ? gyroscopic(alg, w, b.I) : alg.cross(w, alg.mul(b.I, w));
-    N[k] = alg.add(alg.add(alg.mul(b.I, wd), gyro), alg.cross(b.h, a));
+    const Vec3 inertial = off_diagonal <= 1
+                              ? alg.add(alg.mul(b.I, wd), gyroscopic(alg, w, b.I))
+                              : inertia_moment(alg, U, b.I);
+    N[k] = alg.add(inertial, alg.cross(b.h, a));
   }
   std::vector<ex> tau(n);
   Vec3 f{0, 0, 0}, m{0, 0, 0};

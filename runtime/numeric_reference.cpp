@@ -269,16 +269,16 @@ void body_velocities(const NumericReference& ref, const std::array<Transform<S>,
 
 /// Body accelerations a_i = X_i a_{i-1} + S_i qdd_i + v_i x S_i qd_i with a_0 = -g: gravity as
 /// a base acceleration (the forward pass of Table 5.1).
-void body_accelerations(const NumericReference& ref,
-                        const std::array<Transform<double>, max_rows>& X,
-                        const std::array<Motion<double>, max_rows>& v, const double* qd,
-                        const double* qdd, std::array<Motion<double>, max_rows>& a) {
+template <class S>
+void body_accelerations(const NumericReference& ref, const std::array<Transform<S>, max_rows>& X,
+                        const std::array<Motion<S>, max_rows>& v, const S* qd, const S* qdd,
+                        std::array<Motion<S>, max_rows>& a) {
   const std::vector<Row>& rows = ref.rows();
-  Motion<double> parent{Eigen::Vector3d::Zero(), -ref.model().gravity};
+  Motion<S> parent{Vec3<S>::Zero(), (-ref.model().gravity).cast<S>()};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     a[i] = transform_motion(X[i], parent);
     if (rows[i].joint != JointType::fixed) {
-      const Motion<double> s = joint_axis<double>(rows[i]);
+      const Motion<S> s = joint_axis<S>(rows[i]);
       const int j = rows[i].index;
       a[i] = sum(a[i], sum(scaled(s, qdd[j]), cross_motion(v[i], scaled(s, qd[j]))));
     }
@@ -287,23 +287,25 @@ void body_accelerations(const NumericReference& ref,
 }
 
 /// X, v and a of every row at a state.
+template <class S>
 struct RowMotion {
-  std::array<Transform<double>, max_rows> X;
-  std::array<Motion<double>, max_rows> v, a;
+  std::array<Transform<S>, max_rows> X;
+  std::array<Motion<S>, max_rows> v, a;
 };
 
-void row_motion(const NumericReference& ref, const double* q, const double* qd, const double* qdd,
-                RowMotion& m) {
+template <class S>
+void row_motion(const NumericReference& ref, const S* q, const S* qd, const S* qdd,
+                RowMotion<S>& m) {
   row_transforms(ref, q, m.X);
   body_velocities(ref, m.X, qd, m.v);
   body_accelerations(ref, m.X, m.v, qd, qdd, m.a);
 }
 
 /// I a + v x* I v: the force a body of inertia I needs for motion (v, a).
-Force<double> body_force(const Inertia<double>& I, const Motion<double>& v,
-                         const Motion<double>& a) {
-  const Force<double> fi = apply_inertia(I, a);
-  const Force<double> gyro = cross_force(v, apply_inertia(I, v));
+template <class S>
+Force<S> body_force(const Inertia<S>& I, const Motion<S>& v, const Motion<S>& a) {
+  const Force<S> fi = apply_inertia(I, a);
+  const Force<S> gyro = cross_force(v, apply_inertia(I, v));
   return {fi.n + gyro.n, fi.f + gyro.f};
 }
 
@@ -313,34 +315,18 @@ template <class S>
 void recursive_newton_euler(const NumericReference& ref, const S* q, const S* qd, const S* qdd,
                             S* tau) {
   const std::vector<Row>& rows = ref.rows();
-  const int L = static_cast<int>(rows.size());
-  std::array<Transform<S>, max_rows> X;
-  row_transforms(ref, q, X);
-  std::array<Motion<S>, max_rows> v;
-  body_velocities(ref, X, qd, v);
-
+  RowMotion<S> m;
+  row_motion(ref, q, qd, qdd, m);
   std::array<Force<S>, max_rows> f;
-  Motion<S> a_parent{Vec3<S>::Zero(), (-ref.model().gravity).cast<S>()};
-  for (int i = 0; i < L; ++i) {
-    Motion<S> a = transform_motion(X[i], a_parent);
-    if (rows[i].joint != JointType::fixed) {
-      const Motion<S> s = joint_axis<S>(rows[i]);
-      const int j = rows[i].index;
-      a = sum(a, sum(scaled(s, qdd[j]), cross_motion(v[i], scaled(s, qd[j]))));
-    }
-    const Inertia<S> I = body_inertia<S>(rows[i]);
-    const Force<S> fi = apply_inertia(I, a);
-    const Force<S> gyro = cross_force(v[i], apply_inertia(I, v[i]));
-    f[i] = {fi.n + gyro.n, fi.f + gyro.f};
-    a_parent = a;
-  }
-  for (int i = L - 1; i >= 0; --i) {
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    f[i] = body_force(body_inertia<S>(rows[i]), m.v[i], m.a[i]);
+  for (int i = static_cast<int>(rows.size()) - 1; i >= 0; --i) {
     if (rows[i].joint != JointType::fixed) {
       const int j = rows[i].index;
       tau[j] = joint_force(joint_axis<S>(rows[i]), f[i]) + rows[i].rotor * qdd[j];
     }
     if (i == 0) break;
-    const Force<S> up = force_to_parent(X[i], f[i]);
+    const Force<S> up = force_to_parent(m.X[i], f[i]);
     f[i - 1].n += up.n;
     f[i - 1].f += up.f;
   }
@@ -641,7 +627,7 @@ void NumericReference::inverse_dynamics_derivatives(const double* q, const doubl
 /// (k, p) holds the joint forces of the force body k needs with parameter p alone.
 void NumericReference::regressor(const double* q, const double* qd, const double* qdd,
                                  double* out) const {
-  RowMotion m;
+  RowMotion<double> m;
   row_motion(*this, q, qd, qdd, m);
   const int n = dof();
   Eigen::Map<Eigen::MatrixXd> Y(out, n, parameters_per_body * n);

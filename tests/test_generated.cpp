@@ -120,6 +120,42 @@ TEST_P(Generated, MatchesKdl) {
   }
 }
 
+/// max |a - b| over max |b|: the relative error of a vector of torques.
+double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).lpNorm<Eigen::Infinity>() / std::max(1e-300, b.lpNorm<Eigen::Infinity>());
+}
+
+/// tau from `generated` against the numeric reference's spatial Newton-Euler and KDL's RNE,
+/// both on the standard parameters, at random states (friction and rotors included).
+void expect_standard_torques(const Model& model, const Kernels& generated, unsigned seed) {
+  const auto numeric = make_kernels(model, "numeric");
+  const KdlKernels kdl(evaluate_model(model));
+  test::RandomStates rs(seed);
+  const int n = generated.dof();
+  for (int s = 0; s < kStates; ++s) {
+    const Eigen::VectorXd q = rs.vector(n), qd = rs.vector(n, 2.0), qdd = rs.vector(n, 5.0);
+    SCOPED_TRACE("state " + std::to_string(s));
+    const Eigen::VectorXd tau = generated.tau(q, qd, qdd);
+    EXPECT_LE(relative_error(tau, numeric->tau(q, qd, qdd)), 1e-12);
+    EXPECT_LE(relative_error(tau, kdl.tau(q, qd, qdd)), 1e-12);
+    if (::testing::Test::HasFailure()) return;
+  }
+}
+
+// The generated tau runs Newton-Euler on the grouped inertial parameters (docs/methods.md
+// §8), many of them zero: the torques of the standard ones to rounding.
+TEST_P(Generated, TorqueOnGroupedParametersIsTheStandardOne) {
+  expect_standard_torques(model, *generated, 314);
+}
+
+// The grouped values are computed from the named parameters the kernel is given, not folded
+// at the file's: the planar 2R with other lengths and masses still gives the standard torques.
+TEST(GeneratedPlanar2R, GroupedParametersFollowTheParams) {
+  const Model model = with_parameters(load_model(test::robot_path("planar2r")),
+                                      {{"l1", 0.4}, {"l2", 0.3}, {"m1", 2.5}, {"m2", 0.7}});
+  expect_standard_torques(model, *make_kernels(model, "generated"), 315);
+}
+
 // The entry points from sines and cosines (kernel_abi.h): every kernel of the table gives the
 // plain kernel's values to rounding; it reads sin_q and cos_q, not q, for the revolute joints
 // (given those of q' = q + 0.3 there it gives the plain kernel's values at q'); the numeric

@@ -490,7 +490,7 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
 }
 
 
-// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 35 mul, 13 add, 4 calls.
+// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 36 mul, 12 add, 4 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
 static void inverse_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
   const double s1 = sin_a[0];
@@ -504,29 +504,24 @@ static void inverse_dynamics_body(const double* q, const double* sin_a, const do
   const double t4 = p[0]*qdd[0];
   const double t5 = t0 + t3;
   const double t6 = t1 + t4;
-  const double t7 = c2*t5 + s2*t6;
-  const double t8 = c2*t6 - s2*t5;
-  const double t9 = qd[0] + qd[1];
-  const double t10 = qdd[0] + qdd[1];
-  const double t11 = t9*t9;
-  const double t12 = 0.5*p[0]*p[2]*t1;
-  const double t13 = 0.3333333333333333*(p[0]*p[0])*p[2]*qdd[0];
-  const double t14 = t12 + t13;
-  const double t15 = -0.5*p[1]*p[3]*t11;
-  const double t16 = 0.5*p[1]*p[3]*t10;
-  const double t17 = p[3]*t7;
-  const double t18 = p[3]*t8;
-  const double t19 = t15 + t17;
-  const double t20 = t16 + t18;
-  const double t21 = 0.5*p[1]*p[3]*t8;
-  const double t22 = 0.3333333333333333*(p[1]*p[1])*p[3]*t10;
-  const double t23 = t21 + t22;
-  const double t24 = c2*t20 + s2*t19;
-  const double t25 = p[0]*t24;
-  const double t26 = t23 + t25;
-  const double t27 = t14 + t26;
-  out[0] = t27;
-  out[1] = t23;
+  const double t7 = c2*t6 - s2*t5;
+  const double t8 = qd[0] + qd[1];
+  const double t9 = qdd[0] + qdd[1];
+  const double t10 = t8*t8;
+  const double t11 = (p[0]*p[0])*p[3]*qdd[0] + 0.3333333333333333*(p[0]*p[0])*p[2]*qdd[0];
+  const double t12 = 0.5*p[0]*p[2]*t1 + p[0]*p[3]*t1;
+  const double t13 = t11 + t12;
+  const double t14 = -0.5*p[1]*p[3]*t10;
+  const double t15 = 0.5*p[1]*p[3]*t9;
+  const double t16 = 0.3333333333333333*(p[1]*p[1])*p[3]*t9;
+  const double t17 = 0.5*p[1]*p[3]*t7;
+  const double t18 = t16 + t17;
+  const double t19 = c2*t15 + s2*t14;
+  const double t20 = p[0]*t19;
+  const double t21 = t18 + t20;
+  const double t22 = t13 + t21;
+  out[0] = t22;
+  out[1] = t18;
 }
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
@@ -736,7 +731,7 @@ void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const doub
 }
 
 
-// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 59 mul, 20 add, 4 calls.
+// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 42 mul, 11 add, 4 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
 static void inverse_dynamics_derivatives_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
   const double s1 = sin_a[0];
@@ -751,52 +746,35 @@ static void inverse_dynamics_derivatives_body(const double* q, const double* sin
   const double t5 = t0 + t3;
   const double t6 = t1 + t4;
   const double t7 = c2*t5 + s2*t6;
-  const double t8 = c2*t6 - s2*t5;
-  const double t9 = qd[0] + qd[1];
-  const double t10 = qdd[0] + qdd[1];
-  const double t11 = t9*t9;
-  const double t12 = -0.5*p[1]*p[3]*t11;
-  const double t13 = 0.5*p[1]*p[3]*t10;
-  const double t14 = p[3]*t7;
-  const double t15 = p[3]*t8;
-  const double t16 = t12 + t14;
-  const double t17 = t13 + t15;
-  const double t18 = c2*t1 - s2*t0;
-  const double t19 = -c2*t0 - s2*t1;
-  const double t20 = -0.5*p[0]*p[2]*t0;
-  const double t21 = p[3]*t18;
-  const double t22 = p[3]*t19;
-  const double t23 = 0.5*p[1]*p[3]*t19;
-  const double t24 = c2*t22 + s2*t21;
-  const double t25 = p[0]*t24;
-  const double t26 = t23 + t25;
-  const double t27 = t20 + t26;
-  const double t28 = -0.5*p[1]*p[3]*t7;
-  const double t29 = c2*t16 + s2*t15 - c2*t14 - s2*t17;
-  const double t30 = p[0]*t29;
-  const double t31 = t28 + t30;
-  const double t32 = 2.0*qd[0];
-  const double t33 = -p[0]*t32;
-  const double t34 = c2*t33;
-  const double t35 = -s2*t33;
-  const double t36 = 2.0*t9;
-  const double t37 = -0.5*p[1]*p[3]*t36;
-  const double t38 = p[3]*t34;
-  const double t39 = p[3]*t35;
-  const double t40 = t37 + t38;
-  const double t41 = 0.5*p[1]*p[3]*t35;
-  const double t42 = c2*t39 + s2*t40;
-  const double t43 = p[0]*t42;
-  const double t44 = t41 + t43;
-  const double t45 = s2*t37;
-  const double t46 = p[0]*t45;
-  out[0] = t27;  // dtau(0, 0)
-  out[1] = t23;  // dtau(1, 0)
-  out[2] = t31;  // dtau(0, 1)
-  out[3] = t28;  // dtau(1, 1)
-  out[4] = t44;  // dtau(0, 2)
-  out[5] = t41;  // dtau(1, 2)
-  out[6] = t46;  // dtau(0, 3)
+  const double t8 = qd[0] + qd[1];
+  const double t9 = qdd[0] + qdd[1];
+  const double t10 = t8*t8;
+  const double t11 = -0.5*p[1]*p[3]*t10;
+  const double t12 = 0.5*p[1]*p[3]*t9;
+  const double t13 = c2*t11 - s2*t12;
+  const double t14 = -c2*t0 - s2*t1;
+  const double t15 = -0.5*p[0]*p[2]*t0 - p[0]*p[3]*t0;
+  const double t16 = 0.5*p[1]*p[3]*t14;
+  const double t17 = t15 + t16;
+  const double t18 = -0.5*p[1]*p[3]*t7;
+  const double t19 = p[0]*t13;
+  const double t20 = t18 + t19;
+  const double t21 = 2.0*qd[0];
+  const double t22 = -p[0]*t21;
+  const double t23 = -s2*t22;
+  const double t24 = 2.0*t8;
+  const double t25 = -0.5*p[1]*p[3]*t24;
+  const double t26 = 0.5*p[1]*p[3]*t23;
+  const double t27 = s2*t25;
+  const double t28 = p[0]*t27;
+  const double t29 = t26 + t28;
+  out[0] = t17;  // dtau(0, 0)
+  out[1] = t16;  // dtau(1, 0)
+  out[2] = t20;  // dtau(0, 1)
+  out[3] = t18;  // dtau(1, 1)
+  out[4] = t29;  // dtau(0, 2)
+  out[5] = t26;  // dtau(1, 2)
+  out[6] = t28;  // dtau(0, 3)
   out[7] = 0.0;  // dtau(1, 3)
 }
 

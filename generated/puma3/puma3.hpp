@@ -285,7 +285,7 @@ inline Eigen::Matrix<double, 3, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 3 x 1, 3 values.
-/// Operations: 92 mul, 66 add, 4 calls.
+/// Operations: 87 mul, 60 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -363,7 +363,7 @@ inline Eigen::Matrix<double, 3, 3> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 3 x 6, 18 values.
-/// Operations: 308 mul, 201 add, 4 calls.
+/// Operations: 283 mul, 177 add, 4 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.

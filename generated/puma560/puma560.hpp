@@ -371,7 +371,7 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 6 x 1, 6 values.
-/// Operations: 252 mul, 202 add, 16 calls.
+/// Operations: 210 mul, 170 add, 16 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -423,7 +423,7 @@ inline Eigen::Matrix<double, 6, 1> friction(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument. Output: 6 x 1, 6 values.
-/// Operations: 431 mul, 332 add, 16 calls.
+/// Operations: 424 mul, 328 add, 16 calls.
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -449,7 +449,7 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 6 x 12, 72 values.
-/// Operations: 1277 mul, 908 add, 10 calls.
+/// Operations: 988 mul, 670 add, 10 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.

@@ -340,7 +340,7 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 6 x 1, 6 values.
-/// Operations: 208 mul, 165 add, 8 calls.
+/// Operations: 144 mul, 99 add, 8 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -418,7 +418,7 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 6 x 12, 72 values.
-/// Operations: 1326 mul, 946 add, 8 calls.
+/// Operations: 858 mul, 524 add, 8 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
