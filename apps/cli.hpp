@@ -34,6 +34,7 @@ Action add_energy(CLI::App& app);
 Action add_place(CLI::App& app);
 Action add_thesis(CLI::App& app);
 Action add_identify(CLI::App& app);
+Action add_ik(CLI::App& app);
 
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate) or `robot` is a file path, otherwise (a bundled robot's known
@@ -48,7 +49,7 @@ void add_param_option(CLI::App& cmd, std::vector<std::string>& params);
 std::vector<std::string> split_list(const std::string& text);
 /// "0.1, 0.2,0.3" -> {0.1, 0.2, 0.3}; `option` names the option in errors.
 Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::string& option);
-/// --rows "x,z" -> {0, 2} (task axes).
+/// --rows "x,z" -> {0, 2}, "x,y,z,wz" -> {0, 1, 2, 5} (task axes, Model::task).
 std::vector<int> parse_axes(const std::string& text);
 /// --joints "2,3" (1-based) -> {1, 2}.
 std::vector<int> parse_joints(const std::string& text);

@@ -77,11 +77,12 @@ Eigen::VectorXd parse_vector(const std::string& text, int expected, const std::s
 std::vector<int> parse_axes(const std::string& text) {
   std::vector<int> axes;
   for (const std::string& item : split_list(text)) {
-    if (item == "x" || item == "y" || item == "z") {
-      axes.push_back(item[0] - 'x');
-      continue;
-    }
-    throw std::runtime_error("--rows: '" + item + "' is not a task row; expected x, y or z");
+    int axis = 0;
+    while (axis < 6 && item != axis_name(axis)) ++axis;
+    if (axis == 6)
+      throw std::runtime_error("--rows: '" + item +
+                               "' is not a task row; expected x, y, z, wx, wy or wz");
+    axes.push_back(axis);
   }
   return axes;
 }

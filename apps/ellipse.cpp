@@ -77,6 +77,37 @@ void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd&
                              "Psi_x, Psi_y, Psi_z", numbers(e.angles));
 }
 
+/// Units of rows that are all position rows (m), all angular (rad), or mixed: the combined
+/// ellipsoid of a mixed selection weighs 1 m/s like 1 rad/s, so its shape depends on the units.
+Units task_units(const Units& position, int rows, int angular) {
+  if (angular == 0) return position;
+  Units u = position;
+  if (angular == rows) {
+    u.length_per_joint = "rad/rad";
+    u.velocity_axes = "rad/s per rad/s";
+    u.acceleration_axes = "rad/s^2 per N m";
+  } else {
+    u.length_per_joint = "m/rad and rad/rad, mixed";
+    u.velocity_axes = "m/s and rad/s per rad/s (mixed units)";
+    u.acceleration_axes = "m/s^2 and rad/s^2 per N m (mixed units)";
+  }
+  return u;
+}
+
+/// The translational or rotational part of a mixed selection (Manipulability::TaskPart).
+void print_part(const char* title, const Manipulability::TaskPart& p,
+                const std::vector<std::string>& rows, int samples, const Units& u) {
+  std::cout << fmt::format("{} part, rows {} (Corke's '{}')\n", title, list(rows),
+                           title[0] == 't' ? "trans" : "rot");
+  std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "w = sqrt(det J J^T)", p.kinematic.w,
+                           u.length_per_joint, rows.size());
+  std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r = s_min/s_max", p.kinematic.kappa_r);
+  print_ellipse("  velocity ellipsoid, per unit |qd|", p.velocity, p.velocity_sampled, samples,
+                rows, u.velocity_axes);
+  print_ellipse("  acceleration ellipsoid, per unit |tau~|", p.acceleration,
+                p.acceleration_sampled, samples, rows, u.acceleration_axes);
+}
+
 /// `origin` says where q came from (a line, or empty).
 void print_report(const std::string& robot, const std::string& backend, const Manipulability& r,
                   const std::vector<std::string>& rows, const std::vector<std::string>& joints,
@@ -113,6 +144,25 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
   std::cout << fmt::format("  {:<28}{:.6g} (dimensionless)\n", "DCI mu (W = 1)", r.dci);
   std::cout << fmt::format("  {:<28}{} {}   (joints {})\n", "static torque g(q)",
                            bracketed(r.static_torque), u.torque, list(joints));
+}
+
+/// The parts of a selection that mixes position and angular rows, after the combined report.
+void print_parts(const Manipulability& r, const std::vector<std::string>& rows, int angular,
+                 int requested_samples, const Units& position) {
+  if (!r.translational) return;
+  const std::vector<std::string> linear(rows.begin(), rows.end() - angular),
+      angles(rows.end() - angular, rows.end());
+  const auto samples = [requested_samples](std::size_t m) {
+    return requested_samples > 0 ? requested_samples
+           : m == 2              ? default_circle_samples
+                                 : default_sphere_samples;
+  };
+  std::cout << "The ellipsoids above combine position and angular rows: 1 m/s counts as much as\n"
+               "1 rad/s, so their shape depends on the units and the end point's reference; the\n"
+               "translational and rotational parts below do not mix units (docs/methods.md §5).\n";
+  print_part("translational", *r.translational, linear, samples(linear.size()), position);
+  print_part("rotational", *r.rotational, angles, samples(angles.size()),
+             task_units(position, angular, angular));
 }
 
 struct Options {
@@ -174,7 +224,9 @@ int run_ellipse(const Options& o) {
     if (joint_type(model, j) == JointType::prismatic)
       units = {"m/rad or m/m", "N m or N", "m/s per rad/s or per m/s", "m/s^2 per N m or per N",
                "kg m^2 or kg"};
-  print_report(model.name, kernels->backend(), r, rows, joints, samples, origin, units);
+  print_report(model.name, kernels->backend(), r, rows, joints, samples, origin,
+               task_units(units, static_cast<int>(rows.size()), selection.angular_rows));
+  print_parts(r, rows, selection.angular_rows, o.samples, units);
   return 0;
 }
 

@@ -186,6 +186,12 @@ std::vector<KernelProgram> derive_kernels(const Chain& chain) {
   return out;
 }
 
+KernelProgram derive_kernel(const Chain& chain, const std::string& name) {
+  for (const Recipe& r : recipes())
+    if (name == r.name) return derive(chain, r, Policy::cse_trig());
+  throw std::invalid_argument("derive_kernel: no kernel named '" + name + "'");
+}
+
 ClosedForms derive_closed_forms(const Chain& chain, std::size_t max_size) {
   ClosedForms out;
   for (const Recipe& r : recipes()) {

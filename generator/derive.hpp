@@ -25,6 +25,8 @@ struct KernelProgram {
 /// Every kernel of kernel_names(), in that order, derived with the generated code's policy
 /// (CSE + trigonometric simplification, policy.hpp).
 std::vector<KernelProgram> derive_kernels(const Chain& chain);
+/// One kernel of derive_kernels by name; std::invalid_argument for a name not in the table.
+KernelProgram derive_kernel(const Chain& chain, const std::string& name);
 
 /// The base parameters of the chain's regressor (base_parameters.hpp) with its parameters at
 /// the model file's values; regressor_base holds the columns they lead.

@@ -50,6 +50,15 @@ struct Link {
 enum class Coulomb { sign, tanh };
 const char* to_string(Coulomb c);
 
+/// "x", "y", "z", "wx", "wy" or "wz" for a task axis 0 to 5 (Model::task).
+inline const char* axis_name(int axis) {
+  static const char* const names[] = {"x", "y", "z", "wx", "wy", "wz"};
+  return names[axis];
+}
+
+/// True for a task row of the angular velocity (wx, wy, wz).
+inline bool is_angular_row(int row) { return row >= 3; }
+
 struct Parameter {
   std::string name;   // identifier; becomes a field of the generated Params struct
   double value;       // the value in use: the file's, unless with_parameters changed it
@@ -63,7 +72,8 @@ struct Model {
   std::string sha256;  // of the file's bytes, hex
   Convention convention = Convention::standard;
   std::array<Expr, 3> gravity;  // gravitational acceleration in the base frame, m/s^2
-  std::vector<int> task;        // rows of the end-point position used by analyses: 0=x 1=y 2=z
+  std::vector<int> task;  // task rows of the geometric Jacobian: 0-2 = x, y, z (position),
+                          // 3-5 = wx, wy, wz (angular velocity); ascending
   std::vector<Parameter> parameters;
   std::vector<Link> links;
   std::map<std::string, int> lines;        // line of every expression field, by path ("links[2].a")

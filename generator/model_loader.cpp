@@ -489,13 +489,18 @@ class Loader {
     return {expression(items[0]), expression(items[1]), expression(items[2])};
   }
 
+  /// Task rows (docs/methods.md §3): the end point's position x, y, z (rows 0-2 of the geometric
+  /// Jacobian) and its angular velocity wx, wy, wz (rows 3-5), a subset in that order.
   std::vector<int> task(const Field& f) const {
-    const std::string expected = "a non-empty subset of [x, y, z] in that order, without repeats";
+    const std::string expected =
+        "a non-empty subset of [x, y, z, wx, wy, wz] in that order, without repeats";
     std::vector<int> rows;
-    for (const Field& item : list(f, expected, 1, 3)) {
-      const std::string axis = scalar(item, "x, y or z");
-      const int row = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
-      if (row < 0) fail(item, "unknown task coordinate " + quote(axis) + "; expected x, y or z");
+    for (const Field& item : list(f, expected, 1, 6)) {
+      const std::string axis = scalar(item, "x, y, z, wx, wy or wz");
+      int row = 0;
+      while (row < 6 && axis != axis_name(row)) ++row;
+      if (row == 6)
+        fail(item, "unknown task coordinate " + quote(axis) + "; expected x, y, z, wx, wy or wz");
       if (!rows.empty() && row <= rows.back()) fail(f, "expected " + expected);
       rows.push_back(row);
     }

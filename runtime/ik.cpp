@@ -1,6 +1,7 @@
 #include "ik.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -19,6 +20,7 @@ constexpr double pi = 3.14159265358979323846;
 constexpr double structure_tol = 1e-12;  // exact-zero and exact-twist checks on model values
 constexpr double inf = std::numeric_limits<double>::infinity();
 
+using Eigen::Matrix3d;
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
@@ -65,9 +67,41 @@ bool near(double value, double expected) { return std::abs(value - expected) <= 
 
 std::string task_names(const std::vector<int>& task) {
   std::string s;
-  for (int row : task) s += std::string(s.empty() ? "" : ", ") + "xyz"[row];
+  for (int row : task) s += (s.empty() ? "" : ", ") + std::string(axis_name(row));
   return s;
 }
+
+/// IkGoal as the descents use it: `task_rows` when its rows are the kernels' task rows (all of
+/// them, positions only), so that the task Jacobian kernel serves; else rows of the geometric
+/// Jacobian.
+struct Goal {
+  const IkGoal& goal;
+  bool task_rows = false;
+
+  int size() const { return static_cast<int>(goal.rows.size()) + (goal.rotation ? 3 : 0); }
+
+  VectorXd error(const Kernels& kernels, const VectorXd& q) const {
+    double out[12];
+    kernels.fk(q.data(), out);
+    VectorXd e(size());
+    const int m = static_cast<int>(goal.rows.size());
+    for (int i = 0; i < m; ++i) e[i] = goal.position[i] - out[goal.rows[i]];
+    if (goal.rotation) e.tail<3>() = rotation_vector(*goal.rotation * Eigen::Map<const Matrix3d>(out + 3).transpose());
+    return e;
+  }
+
+  /// de/dq up to sign (de = -J dq): position rows of J, then the angular rows (the rotation
+  /// vector's derivative is the angular velocity to first order in the error).
+  MatrixXd jacobian(const Kernels& kernels, const VectorXd& q) const {
+    if (task_rows) return kernels.J(q);
+    const MatrixXd G = kernels.Jgeo(q);
+    MatrixXd J(size(), G.cols());
+    const int m = static_cast<int>(goal.rows.size());
+    for (int i = 0; i < m; ++i) J.row(i) = G.row(goal.rows[i]);
+    if (goal.rotation) J.bottomRows<3>() = G.bottomRows<3>();
+    return J;
+  }
+};
 
 /// Why the planar 2R closed form does not fit `m`, or "" when it does.
 std::string planar2r_mismatch(const NumericModel& m) {
@@ -281,16 +315,15 @@ constexpr int ik_stall_window = 10;  // a descent whose residual falls by less t
 /// turns towards steepest descent) and the step is retried. Stops when converged, after
 /// options.max_iterations Jacobian evaluations, when no step decreases the residual, or when
 /// the residual falls by less than 10 % in ik_stall_window iterations (`patient`: by nothing).
-Descent descend(const Kernels& kernels, const std::vector<int>& task, const VectorXd& target,
-                const VectorXd& start, const JointLimits& limits, const IkOptions& options,
-                bool patient = false) {
+Descent descend(const Kernels& kernels, const Goal& goal, const VectorXd& start,
+                const JointLimits& limits, const IkOptions& options, bool patient = false) {
   constexpr double mu_start = 1e-3, mu_min = 1e-12, mu_max = 1e8;
   const int n = kernels.dof();
   const bool limited = limits.lower.size() != 0;
   double mu = mu_start;
   Descent d;
   d.q = project(start, limits);
-  VectorXd e = target - task_position(kernels, task, d.q);
+  VectorXd e = goal.error(kernels, d.q);
   d.error = e.norm();
   if (!std::isfinite(d.error)) {
     d.error = inf;
@@ -303,7 +336,7 @@ Descent descend(const Kernels& kernels, const std::vector<int>& task, const Vect
       if (patient ? d.error >= checkpoint : d.error > 0.9 * checkpoint) break;
       checkpoint = d.error;
     }
-    MatrixXd J = kernels.J(d.q);
+    MatrixXd J = goal.jacobian(kernels, d.q);
     ++d.iterations;
     if (limited) {  // a joint at a limit that the descent direction Jᵀe pushes past is held
       const VectorXd descent = J.transpose() * e;
@@ -320,7 +353,7 @@ Descent descend(const Kernels& kernels, const std::vector<int>& task, const Vect
       const double length = dq.norm();
       if (length > ik_max_step) dq *= ik_max_step / length;
       const VectorXd q_next = project(d.q + dq, limits);
-      const VectorXd e_next = target - task_position(kernels, task, q_next);
+      const VectorXd e_next = goal.error(kernels, q_next);
       const double error_next = e_next.norm();
       if (error_next < d.error) {
         d.q = q_next;
@@ -356,18 +389,15 @@ VectorXd by_turns_into(VectorXd q, const JointLimits& limits) {
   return q;
 }
 
-/// Starts for ik_numeric after q0: ik_samples fixed-seed random configurations, uniform
-/// within the limits (a joint with an infinite limit draws from a 2 pi interval at its finite
-/// limit, or from [-pi, pi] when both are infinite), of which the ik_restarts whose end points
-/// lie nearest the target, nearest first. mt19937_64 and the conversion to [0, 1) are fully
-/// specified (std::uniform_real_distribution is not), so the samples are the same everywhere.
-std::vector<VectorXd> restart_points(const Kernels& kernels, const std::vector<int>& task,
-                                     const VectorXd& target, const JointLimits& limits) {
-  const int n = kernels.dof();
+/// `count` fixed-seed random configurations, uniform within the limits (a joint with an
+/// infinite limit draws from a 2 pi interval at its finite limit, or from [-pi, pi] when both
+/// are infinite). mt19937_64 and the conversion to [0, 1) are fully specified
+/// (std::uniform_real_distribution is not), so the samples are the same everywhere.
+std::vector<VectorXd> random_configurations(int n, const JointLimits& limits, int count) {
   std::mt19937_64 engine(0x5eed1c0ffee5eedULL);
-  std::vector<std::pair<double, VectorXd>> samples;
-  samples.reserve(ik_samples);
-  for (int k = 0; k < ik_samples; ++k) {
+  std::vector<VectorXd> out;
+  out.reserve(count);
+  for (int k = 0; k < count; ++k) {
     VectorXd q(n);
     for (int i = 0; i < n; ++i) {
       const double u = static_cast<double>(engine() >> 11) * 0x1.0p-53;
@@ -383,7 +413,18 @@ std::vector<VectorXd> restart_points(const Kernels& kernels, const std::vector<i
       }
       q[i] = lo + u * (hi - lo);
     }
-    const double error = (target - task_position(kernels, task, q)).norm();
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+/// Starts for ik_numeric after q0: of ik_samples random_configurations, the ik_restarts whose
+/// end points lie nearest the goal, nearest first.
+std::vector<VectorXd> restart_points(const Kernels& kernels, const Goal& goal,
+                                     const JointLimits& limits) {
+  std::vector<std::pair<double, VectorXd>> samples;
+  for (VectorXd& q : random_configurations(kernels.dof(), limits, ik_samples)) {
+    const double error = goal.error(kernels, q).norm();
     samples.emplace_back(std::isfinite(error) ? error : inf, std::move(q));
   }
   std::stable_sort(samples.begin(), samples.end(),
@@ -524,82 +565,264 @@ IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Pu
                             options);
 }
 
+namespace {
+
+bool has_limits(const JointLimits& limits) {
+  return limits.lower.size() != 0 &&
+         (limits.lower.array().isFinite().any() || limits.upper.array().isFinite().any());
+}
+
+/// The descents of ik_numeric from one start `s`: within the limits; when that stalls and the
+/// joints are limited, an unconstrained descent from the same start, whose solution is accepted
+/// if it lies within the limits (joints shifted by whole turns where that brings them in, the
+/// error re-checked), else projected into them and descended from once more. Returns the best
+/// point within the limits; `iterations` grows by every descent's.
+Descent descend_from(const Kernels& kernels, const Goal& goal, const VectorXd& s,
+                     const JointLimits& limits, const IkOptions& options, int& iterations) {
+  Descent best = descend(kernels, goal, s, limits, options);
+  iterations += best.iterations;
+  if (best.error <= options.tolerance || !has_limits(limits)) return best;
+  const Descent free = descend(kernels, goal, s, JointLimits{}, options);
+  iterations += free.iterations;
+  if (free.error > options.tolerance) return best;
+  Descent turned;
+  turned.q = project(by_turns_into(free.q, limits), limits);
+  turned.error = goal.error(kernels, turned.q).norm();
+  if (turned.error < best.error) best = turned;
+  if (best.error <= options.tolerance) return best;
+  Descent again = descend(kernels, goal, turned.q, limits, options);
+  iterations += again.iterations;
+  return again.error < best.error ? again : best;
+}
+
+/// The report of a numeric solution at q: residual and rotation error split (IkSolution).
+IkSolution numeric_report(const Kernels& kernels, const Goal& goal, VectorXd q, int iterations,
+                          bool converged, const IkOptions& options) {
+  ensure_finite(q, "ik_numeric q");
+  const VectorXd e = goal.error(kernels, q);
+  const auto m = static_cast<Eigen::Index>(goal.goal.rows.size());
+  IkSolution s;
+  s.iterations = iterations;
+  s.residual = e.head(m).norm();
+  if (goal.goal.rotation) s.rotation_error = e.tail<3>().norm();
+  s.converged = converged;
+  s.min_singular_value = min_singular_value(goal.jacobian(kernels, q));
+  s.near_singular = s.min_singular_value < options.singular_threshold;
+  s.branch = "numeric";
+  s.q = std::move(q);
+  return s;
+}
+
+void validate(const Kernels& kernels, const IkGoal& goal, const VectorXd& q0,
+              const IkOptions& options) {
+  validate(options);
+  for (std::size_t i = 0; i < goal.rows.size(); ++i)
+    if (goal.rows[i] < 0 || goal.rows[i] > 2 || (i > 0 && goal.rows[i] <= goal.rows[i - 1]))
+      throw std::invalid_argument("IK goal: position rows expected ascending among 0 (x), 1 (y), "
+                                  "2 (z), got [" + vec(Eigen::Map<const Eigen::VectorXi>(
+                                      goal.rows.data(), static_cast<Eigen::Index>(goal.rows.size()))
+                                                         .cast<double>()) + "]");
+  if (goal.rows.empty() && !goal.rotation)
+    throw std::invalid_argument("IK goal: expected position rows or an orientation");
+  require_size(goal.position, static_cast<Eigen::Index>(goal.rows.size()), "target",
+               "task rows " + task_names(goal.rows));
+  require_finite(goal.position, "target");
+  if (goal.rotation) {
+    const Matrix3d& R = *goal.rotation;
+    if (!R.allFinite() || (R.transpose() * R - Matrix3d::Identity()).norm() > 1e-9 ||
+        R.determinant() < 0)
+      throw std::invalid_argument("target orientation: expected a rotation matrix (orthonormal, "
+                                  "det +1)");
+  }
+  require_state(kernels, q0, "q0");
+  validate(options.limits, kernels.dof());
+}
+
+/// ik_numeric for any goal (see ik.hpp): q0, the restarts, a last patient descent.
+IkSolution solve_goal(const Kernels& kernels, const Goal& goal, const VectorXd& q0,
+                      const IkOptions& options) {
+  const JointLimits& limits = options.limits;
+  const VectorXd start = project(q0, limits);
+  if (!std::isfinite(goal.error(kernels, start).norm()))
+    throw std::runtime_error("inverse kinematics: the end point is not finite at the start q0 = " +
+                             vec(start));
+  Descent best;
+  int iterations = 0, starts = 0;
+  const auto consider = [&](Descent d) {
+    if (d.error < best.error) best = std::move(d);
+    return best.error <= options.tolerance;
+  };
+  const auto attempt = [&](const VectorXd& s) {
+    ++starts;
+    return consider(descend_from(kernels, goal, s, limits, options, iterations));
+  };
+  bool converged = attempt(start);
+  if (!converged)
+    for (const VectorXd& s : restart_points(kernels, goal, limits))
+      if ((converged = attempt(s))) break;
+  if (!converged) {  // the best descent may converge, if only linearly (near a singularity)
+    Descent last = descend(kernels, goal, best.q, limits, options, true);
+    iterations += last.iterations;
+    converged = consider(std::move(last));
+  }
+  const double error = best.error;
+  IkSolution s = numeric_report(kernels, goal, std::move(best.q), iterations, converged, options);
+  if (!s.converged && options.require_convergence) {
+    const bool limited = has_limits(limits);
+    throw UnreachableTarget(
+        std::string(goal.goal.rotation ? "pose" : "target") + " " + vec(goal.goal.position) +
+            (goal.goal.rotation ? " (with its orientation)" : "") +
+            " not reached by damped least squares from " + std::to_string(starts) +
+            " starts (q0 = " + vec(q0) + ", then " + std::to_string(starts - 1) +
+            " fixed-seed random configurations" + (limited ? " within the joint limits" : "") +
+            "); best residual " + num(s.residual) + " m" +
+            (goal.goal.rotation ? ", orientation error " + num(s.rotation_error) + " rad" : "") +
+            " after " + std::to_string(iterations) +
+            " iterations in all (the target may be outside the workspace" +
+            (limited ? " or beyond the joint limits)" : ")"),
+        error);
+  }
+  return s;
+}
+
+/// Revolute joints wrapped into (-pi, pi] where that stays within the limits.
+VectorXd wrapped(VectorXd q, const std::vector<JointType>& joints, const JointLimits& limits) {
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    if (joints[i] != JointType::revolute) continue;
+    const double w = wrap(q[i]);
+    if (limits.lower.size() == 0 || (w >= limits.lower[i] && w <= limits.upper[i])) q[i] = w;
+  }
+  return q;
+}
+
+/// Whether a and b are the same configuration: revolute joints modulo 2 pi.
+bool same_configuration(const VectorXd& a, const VectorXd& b, const std::vector<JointType>& joints,
+                        double tolerance) {
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    const double d = joints[i] == JointType::revolute ? std::remainder(a[i] - b[i], 2 * pi)
+                                                      : a[i] - b[i];
+    if (std::abs(d) > tolerance) return false;
+  }
+  return true;
+}
+
+std::vector<JointType> joint_types(const Model& model) {
+  std::vector<JointType> out;
+  for (const Link& l : model.links)
+    if (l.joint != JointType::fixed) out.push_back(l.joint);
+  return out;
+}
+
+/// The default start of the numeric branch: mid-range where both limits are finite, 0 elsewhere.
+VectorXd middle_start(int n, const JointLimits& limits) {
+  VectorXd start = VectorXd::Zero(n);
+  for (int i = 0; i < n; ++i)
+    if (std::isfinite(limits.lower[i]) && std::isfinite(limits.upper[i]))
+      start[i] = (limits.lower[i] + limits.upper[i]) / 2;
+  return project(start, limits);
+}
+
+/// The model's position task rows, or std::invalid_argument when it has angular ones (the
+/// target of ik_solve and IkSolver is a point on the task rows).
+void require_position_task(const Model& model) {
+  for (int row : model.task)
+    if (is_angular_row(row))
+      throw std::invalid_argument(
+          "model '" + model.name + "' has the angular task row " + axis_name(row) +
+          ": inverse kinematics to a point on the task rows (and so maps, paths and "
+          "--point) needs position rows only; use `dhgen ik --pose` for a full pose");
+}
+
+}  // namespace
+
+Eigen::Vector3d rotation_vector(const Matrix3d& R) {
+  const Eigen::AngleAxisd a(R);
+  return a.angle() * a.axis();
+}
+
+Matrix3d rpy_rotation(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d rpy_angles(const Matrix3d& R) {
+  const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
+  if (std::hypot(R(0, 0), R(1, 0)) < 1e-12)  // gimbal lock: roll and yaw share one axis
+    return {0.0, pitch, std::atan2(-R(0, 1), R(1, 1))};
+  return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+}
+
+IkGoal pose_goal(const Eigen::Vector3d& position, const Matrix3d& rotation) {
+  return {{0, 1, 2}, position, rotation};
+}
+
+IkGoal point_goal(const Model& model, const VectorXd& point) {
+  require_position_task(model);
+  return {model.task, point, std::nullopt};
+}
+
 IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task, const VectorXd& target,
                       const VectorXd& q0, const IkOptions& options) {
-  validate(options);
-  const int n = kernels.dof(), m = kernels.task_rows();
+  const int m = kernels.task_rows();
   if (static_cast<int>(task.size()) != m)
     throw std::invalid_argument("task has " + std::to_string(task.size()) +
                                 " rows, expected the kernels' " + std::to_string(m));
   for (int row : task)
     if (row < 0 || row > 2)
       throw std::invalid_argument("task row " + std::to_string(row) + ": expected 0, 1 or 2");
-  require_size(target, m, "target", "task rows " + task_names(task));
-  require_finite(target, "target");
-  require_state(kernels, q0, "q0");
-  validate(options.limits, n);
-  const JointLimits& limits = options.limits;
-  const bool limited = limits.lower.size() != 0 && (limits.lower.array().isFinite().any() ||
-                                                    limits.upper.array().isFinite().any());
-  const VectorXd start = project(q0, limits);
-  if (!std::isfinite((target - task_position(kernels, task, start)).norm()))
-    throw std::runtime_error("inverse kinematics: the end point is not finite at the start q0 = " +
-                             vec(start));
+  const IkGoal goal{task, target, std::nullopt};
+  validate(kernels, goal, q0, options);
+  return solve_goal(kernels, Goal{goal, true}, q0, options);
+}
 
-  // Starts: q0, then the restart points. From each, a descent within the limits; when that
-  // stalls, an unconstrained descent from the same start, whose solution is accepted if it
-  // lies within the limits (joints shifted by whole turns where that brings them in, the
-  // residual re-checked), else projected into them and descended from once more. Only points
-  // within the limits compete for `best`.
+IkSolution ik_goal(const Kernels& kernels, const IkGoal& goal, const VectorXd& q0,
+                   const IkOptions& options) {
+  validate(kernels, goal, q0, options);
+  return solve_goal(kernels, Goal{goal, false}, q0, options);
+}
+
+IkBranches ik_branches(const Model& model, const Kernels& kernels, const IkGoal& goal, int seeds,
+                       IkOptions options) {
+  if (kernels.dof() != model.dof())
+    throw std::invalid_argument("inverse kinematics: the kernels (" + kernels.backend() +
+                                ") do not match model '" + model.name + "'");
+  if (seeds < 1) throw std::invalid_argument("IK seeds: expected 1 or more, got " +
+                                             std::to_string(seeds));
+  if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
+    options.limits = joint_limits(model);
+  const int n = model.dof();
+  validate(kernels, goal, VectorXd::Zero(n), options);
+  const Goal g{goal, false};
+  const std::vector<JointType> joints = joint_types(model);
+  std::vector<VectorXd> starts = {middle_start(n, options.limits)};
+  for (VectorXd& q : random_configurations(n, options.limits, seeds - 1))
+    starts.push_back(std::move(q));
+  IkBranches out;
+  out.seeds = seeds;
   Descent best;
-  int iterations = 0, starts = 0;
-  const auto consider = [&](Descent d) {
-    iterations += d.iterations;
-    if (d.error < best.error) best = std::move(d);
-    return best.error <= options.tolerance;
-  };
-  const auto attempt = [&](const VectorXd& s) {
-    ++starts;
-    if (consider(descend(kernels, task, target, s, limits, options))) return true;
-    if (!limited) return false;
-    const Descent free = descend(kernels, task, target, s, JointLimits{}, options);
-    iterations += free.iterations;
-    if (free.error > options.tolerance) return false;
-    const VectorXd turned = project(by_turns_into(free.q, limits), limits);
-    Descent at_turned;
-    at_turned.q = turned;
-    at_turned.error = (target - task_position(kernels, task, turned)).norm();
-    return consider(std::move(at_turned)) ||
-           consider(descend(kernels, task, target, turned, limits, options));
-  };
-  bool converged = attempt(start);
-  if (!converged)
-    for (const VectorXd& s : restart_points(kernels, task, target, limits))
-      if ((converged = attempt(s))) break;
-  if (!converged) {  // the best descent may converge, if only linearly (near a singularity)
-    converged = consider(descend(kernels, task, target, best.q, limits, options, true));
+  for (const VectorXd& s : starts) {
+    int iterations = 0;
+    Descent d = descend_from(kernels, g, s, options.limits, options, iterations);
+    d.q = wrapped(d.q, joints, options.limits);
+    d.iterations = iterations;
+    if (d.error > options.tolerance) {
+      if (d.error < best.error) best = std::move(d);
+      continue;
+    }
+    const bool known = std::any_of(out.solutions.begin(), out.solutions.end(), [&](const auto& x) {
+      return same_configuration(x.q, d.q, joints, options.same_tolerance);
+    });
+    if (!known)
+      out.solutions.push_back(numeric_report(kernels, g, d.q, d.iterations, true, options));
   }
-  VectorXd q = std::move(best.q);
-  const double error = best.error;
-  ensure_finite(q, "ik_numeric q");
-  IkSolution s;
-  s.iterations = iterations;
-  s.residual = error;
-  s.converged = converged;
-  s.min_singular_value = min_singular_value(kernels.J(q));
-  s.near_singular = s.min_singular_value < options.singular_threshold;
-  s.branch = "numeric";
-  s.q = std::move(q);
-  if (!s.converged && options.require_convergence)
-    throw UnreachableTarget("target " + vec(target) + " not reached by damped least squares from " +
-                                std::to_string(starts) + " starts (q0 = " + vec(q0) + ", then " +
-                                std::to_string(starts - 1) + " fixed-seed random configurations" +
-                                (limited ? " within the joint limits" : "") + "); best residual " +
-                                num(error) + " m after " + std::to_string(iterations) +
-                                " iterations in all (the target may be outside the workspace" +
-                                (limited ? " or beyond the joint limits)" : ")"),
-                            error);
-  return s;
+  std::sort(out.solutions.begin(), out.solutions.end(), [](const auto& a, const auto& b) {
+    return std::lexicographical_compare(a.q.begin(), a.q.end(), b.q.begin(), b.q.end());
+  });
+  if (out.solutions.empty())
+    out.best = numeric_report(kernels, g, best.q, best.iterations, false, options);
+  return out;
 }
 
 std::vector<std::string> ik_branch_names(const Model& model) {
@@ -620,20 +843,15 @@ IkSolution ik_solve(const Model& model, const Kernels& kernels, const VectorXd& 
   if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
     throw std::invalid_argument("inverse kinematics: the kernels (" + kernels.backend() +
                                 ") do not match model '" + model.name + "'");
+  require_position_task(model);
   if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
     options.limits = joint_limits(model);
   require_size(target, static_cast<Eigen::Index>(model.task.size()), "target",
                "task rows " + task_names(model.task) + " of '" + model.name + "'");
 
   if (branch == "numeric") {
-    if (q0.size() != 0) return ik_numeric(kernels, model.task, target, q0, options);
-    // Default start: mid-range where both limits are finite, 0 elsewhere (projected).
-    const JointLimits& limits = options.limits;
-    VectorXd start = VectorXd::Zero(model.dof());
-    for (int i = 0; i < model.dof(); ++i)
-      if (std::isfinite(limits.lower[i]) && std::isfinite(limits.upper[i]))
-        start[i] = (limits.lower[i] + limits.upper[i]) / 2;
-    return ik_numeric(kernels, model.task, target, project(start, limits), options);
+    return ik_numeric(kernels, model.task, target,
+                      q0.size() != 0 ? q0 : middle_start(model.dof(), options.limits), options);
   }
   IkSolution solution;
   if (const auto b = parse_branch2r(branch))
@@ -680,6 +898,7 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
   if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
     throw std::invalid_argument("inverse kinematics: the kernels (" + kernels.backend() +
                                 ") do not match model '" + model.name + "'");
+  require_position_task(model);
   validate(options);
   if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
     options.limits = joint_limits(model);
@@ -691,11 +910,7 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
       require_state(kernels, q0, "q0");
       return;
     }
-    VectorXd start = VectorXd::Zero(model.dof());  // as ik_solve: mid-range, 0 elsewhere
-    for (int i = 0; i < model.dof(); ++i)
-      if (std::isfinite(options.limits.lower[i]) && std::isfinite(options.limits.upper[i]))
-        start[i] = (options.limits.lower[i] + options.limits.upper[i]) / 2;
-    impl_->q0 = project(start, options.limits);
+    impl_->q0 = middle_start(model.dof(), options.limits);  // as ik_solve
   } else if ((impl_->planar = parse_branch2r(branch))) {
     require_fit(planar2r_mismatch(numeric), "planar 2R", numeric);
     impl_->a1 = numeric.links[0].a;

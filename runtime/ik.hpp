@@ -6,8 +6,13 @@
 //                 branches, left/right arm x elbow up/down (definitions below);
 //  - ik_numeric:  damped least squares (Levenberg–Marquardt) on the task rows of any arm,
 //                 started from a configuration that selects the branch, within joint limits,
-//                 with deterministic restarts when the descent from that start stalls.
-// ik_solve dispatches among them by branch name. Inverse velocity and acceleration
+//                 with deterministic restarts when the descent from that start stalls;
+//  - ik_goal:     the same for a position on some rows and, optionally, a full orientation
+//                 (damped least squares on the SE(3) error: position error and the rotation
+//                 vector of R_target R(q)ᵀ; docs/methods.md §3);
+//  - ik_branches: every distinct solution that descents from a deterministic set of seeds find
+//                 (`dhgen ik`).
+// ik_solve dispatches among the first three by branch name. Inverse velocity and acceleration
 // (q̇ = J⁻¹ u̇, q̈ = J⁻¹ (ü − J̇ q̇)) run on any Kernels backend, with the damped
 // pseudo-inverse when J is not square or is near-singular.
 //
@@ -68,6 +73,8 @@ struct IkOptions {
                                      // false returns the best iterate with converged = false
   JointLimits limits;                // ik_numeric: q is projected into these after every step;
                                      // ik_solve: closed-form solutions are checked against them
+  double same_tolerance = 1e-6;      // ik_branches: two solutions whose joints all differ by
+                                     // at most this (rad modulo 2 pi, or m) are one branch
 };
 
 /// Report of an inverse-position solve.
@@ -75,7 +82,10 @@ struct IkSolution {
   Eigen::VectorXd q;              // joint variables, n (closed forms: angles in [-pi, pi])
   int iterations = 0;             // Jacobian evaluations, summed over every descent ik_numeric
                                   // ran (0 for a closed form)
-  double residual = 0;            // |target - u(q)| over the task rows (m)
+  double residual = 0;            // |target - u(q)| over the task rows (m); for a goal with an
+                                  // orientation, over its position rows
+  double rotation_error = 0;      // goal with an orientation: |rotation_vector(R_t R(q)ᵀ)|, the
+                                  // angle (rad) between the target and the reached orientation
   bool converged = false;         // residual <= tolerance (closed forms: <= boundary_tolerance)
   double min_singular_value = 0;  // smallest singular value of the task Jacobian at q (m/rad)
   bool near_singular = false;     // min_singular_value < IkOptions::singular_threshold
@@ -155,7 +165,61 @@ IkSolution ik_numeric(const Kernels& kernels, const std::vector<int>& task,
                       const Eigen::VectorXd& target, const Eigen::VectorXd& q0,
                       const IkOptions& options = {});
 
-/// Dispatcher. `branch` is a closed-form branch name — "elbow-down"/"elbow-up" (ik_planar2r),
+/// What ik_goal drives the end point to: its position on `rows` (0 = x, 1 = y, 2 = z, ascending;
+/// may be empty when an orientation is given) and, when `rotation` is set, its orientation, a
+/// rotation matrix in the base frame (fk's out[3..11]).
+struct IkGoal {
+  std::vector<int> rows;
+  Eigen::VectorXd position;                 // one value per row (m)
+  std::optional<Eigen::Matrix3d> rotation;  // orthonormal, det +1 (checked to 1e-9)
+};
+
+/// A full pose: rows x, y, z and the orientation.
+IkGoal pose_goal(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation);
+/// A point on the model's task rows (which must all be position rows, else
+/// std::invalid_argument naming the angular row).
+IkGoal point_goal(const Model& model, const Eigen::VectorXd& point);
+
+/// log(R)^∨: the rotation vector (unit axis times angle in [0, π], rad) of a rotation matrix.
+Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R);
+/// R = Rz(yaw) Ry(pitch) Rx(roll): roll about the base x axis first, then pitch about the base y,
+/// then yaw about the base z (fixed axes; URDF's rpy). Angles in rad.
+Eigen::Matrix3d rpy_rotation(double roll, double pitch, double yaw);
+/// (roll, pitch, yaw) of R, inverse of rpy_rotation with pitch in [-π/2, π/2] and roll, yaw in
+/// (-π, π]; at pitch = ±π/2 (gimbal lock) roll is 0.
+Eigen::Vector3d rpy_angles(const Eigen::Matrix3d& R);
+
+/// ik_numeric for an IkGoal: the same descents, restarts and report, on the error
+/// e(q) = [position rows: target − u(q);  orientation: rotation_vector(R_target R(q)ᵀ)]
+/// (m and rad in one vector; converged when |e| <= options.tolerance) with the matching rows of
+/// the geometric Jacobian (the angular rows are the rotation vector's rate to first order in the
+/// error). IkSolution::residual is the position part of |e|, rotation_error the orientation
+/// part. Needs the fk and jacobian_geometric kernels only, not the model's task rows.
+IkSolution ik_goal(const Kernels& kernels, const IkGoal& goal, const Eigen::VectorXd& q0,
+                   const IkOptions& options = {});
+
+/// The solution branches that ik_branches finds.
+struct IkBranches {
+  std::vector<IkSolution> solutions;  // converged, pairwise distinct (IkOptions::same_tolerance,
+                                      // revolute joints modulo 2 pi), sorted by q; revolute
+                                      // joints in (-pi, pi] where that is within the limits
+  IkSolution best;                    // when `solutions` is empty: the least-error point found
+                                      // (converged = false), within the limits
+  int seeds = 0;                      // starts tried
+};
+
+/// Multi-start numeric IK: from `seeds` deterministic starts — the numeric branch's default start
+/// (ik_solve), then seeds − 1 fixed-seed random configurations within the joint limits — the
+/// descents of ik_numeric (without its restarts); every converged end point that no earlier one
+/// matches is a branch. options.limits, when empty, become the file's joint limits. A goal
+/// that none of them reaches gives no solutions and the best point found, never a NaN. The
+/// PUMA 560 has up to 8 pose solutions (left/right arm, elbow up/down, wrist flipped or not);
+/// multi-start finds the branches whose basins the seeds hit, so more seeds find more.
+IkBranches ik_branches(const Model& model, const Kernels& kernels, const IkGoal& goal,
+                       int seeds = 64, IkOptions options = {});
+
+/// Dispatcher (for a model whose task rows are all position rows; an angular one throws
+/// std::invalid_argument, as it does for IkSolver). `branch` is a closed-form branch name — "elbow-down"/"elbow-up" (ik_planar2r),
 /// "left-up"/"left-down"/"right-up"/"right-down" (ik_puma3) — or "numeric" (ik_numeric from
 /// q0; q0 empty means the middle of each joint's range, 0 where a limit is infinite). The
 /// model is evaluated at its parameter values (Parameter::value; with_parameters changes

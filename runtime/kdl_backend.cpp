@@ -47,8 +47,8 @@ std::string unrepresentable_reason(const NumericModel& model) {
            " joint variables";
   if (!model.gravity.allFinite()) return "gravity has a non-finite component";
   for (int row : model.task)
-    if (row < 0 || row > 2)
-      return "task row " + std::to_string(row) + " is not 0 (x), 1 (y) or 2 (z)";
+    if (row < 0 || row > 5)
+      return "task row " + std::to_string(row) + " is not 0 to 5 (x, y, z, wx, wy, wz)";
   return "";
 }
 

@@ -18,10 +18,10 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 constexpr double zero_component = 1e-12;
 
-// Task maps have at most 3 rows; joint-space matrices at most kMaxJoints rows and columns.
+// Task maps have at most max_task_rows rows; joint-space matrices at most kMaxJoints rows and columns.
 // Fixed maximum sizes keep a whole report on the stack (bench/bench_ellipse.cpp).
 constexpr int kMaxJoints = max_report_joints;
-using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxJoints>;
+using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_task_rows, kMaxJoints>;
 using JointMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
@@ -29,8 +29,8 @@ using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
 /// Singular values of G (m of them, zero-padded when G has fewer columns than rows,
 /// descending) and its left singular vectors: one SVD serves every quantity of a map.
 struct MapSvd {
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> s;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3> U;
+  TaskValues s;
+  TaskAxes U;
 };
 
 /// Eigen-decomposition of the Gram matrix G G^T with the row count fixed at compile time
@@ -96,7 +96,7 @@ MapSvd svd_of(const Map& G) {
 }
 
 Eigen::VectorXd singular_values(const Eigen::MatrixXd& G) {
-  if (G.rows() > 3 || G.cols() > kMaxJoints) {
+  if (G.rows() > max_task_rows || G.cols() > kMaxJoints) {
     Eigen::VectorXd s = Eigen::VectorXd::Zero(G.rows());
     const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(G).singularValues();
     s.head(sv.size()) = sv;
@@ -196,9 +196,9 @@ Selection make_selection(const Model& model, const std::vector<int>& axes,
   std::sort(wanted.begin(), wanted.end());
   Selection s;
   for (std::size_t i = 0; i < wanted.size(); ++i) {
-    if (wanted[i] < 0 || wanted[i] > 2)
+    if (wanted[i] < 0 || wanted[i] > 5)
       throw std::invalid_argument("task axis " + std::to_string(wanted[i]) +
-                                  ": expected 0 (x), 1 (y) or 2 (z)");
+                                  ": expected 0 to 5 (x, y, z, wx, wy, wz)");
     if (i > 0 && wanted[i] == wanted[i - 1])
       throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) +
                                   " is given twice");
@@ -211,6 +211,7 @@ Selection make_selection(const Model& model, const std::vector<int>& axes,
                                   " (its task rows: " + rows + ")");
     }
     s.rows.push_back(static_cast<int>(row - model.task.begin()));
+    if (is_angular_row(wanted[i])) ++s.angular_rows;
   }
   const int n = model.dof();
   if (joints.empty()) {
@@ -320,8 +321,9 @@ Conditioning conditioning_of(const Vector& s) {
 }  // namespace
 
 Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
-  if (G.rows() > 3 || G.cols() > kMaxJoints)
-    throw std::invalid_argument("ellipsoid: expected at most 3 rows and " +
+  if (G.rows() > max_task_rows || G.cols() > kMaxJoints)
+    throw std::invalid_argument("ellipsoid: expected at most " + std::to_string(max_task_rows) +
+                                " rows and " +
                                 std::to_string(kMaxJoints) + " columns");
   return ellipsoid_of_svd(svd_of(TaskMap(G)));
 }
@@ -422,7 +424,7 @@ template <class TaskMatrix, class MassMatrix, class TorqueVector>
 void reduced_model(const Kernels& kernels, const double* q, const Selection& selection,
                    TaskMatrix& J, MassMatrix& M, TorqueVector& g, Trig trig = {}) {
   const int n = kernels.dof(), m = kernels.task_rows();
-  double j_full[3 * kMaxJoints], m_full[kMaxJoints * kMaxJoints], g_full[kMaxJoints];
+  double j_full[max_task_rows * kMaxJoints], m_full[kMaxJoints * kMaxJoints], g_full[kMaxJoints];
   if (trig.sin_q) {
     kernels.jacobian_sincos(q, trig.sin_q, trig.cos_q, j_full);
     kernels.mass_matrix_sincos(q, trig.sin_q, trig.cos_q, m_full);
@@ -451,7 +453,7 @@ void reduced_model(const Kernels& kernels, const double* q, const Selection& sel
 template <int Rows, int K>
 void report(const Kernels& kernels, const double* q, Trig trig, const Selection& selection,
             const ManipulabilityOptions& options, ManipulabilityValues& r) {
-  constexpr int max_rows = Rows == Eigen::Dynamic ? 3 : Rows,
+  constexpr int max_rows = Rows == Eigen::Dynamic ? max_task_rows : Rows,
                 max_k = K == Eigen::Dynamic ? kMaxJoints : K;
   using Task = Eigen::Matrix<double, Rows, K, 0, max_rows, max_k>;
   using Mass = Eigen::Matrix<double, K, K, 0, max_k, max_k>;
@@ -558,6 +560,19 @@ Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
     reduced_model(kernels, q.data(), selection, J, M, g);
     r.velocity_sampled = sampled_semi_axes(J, options.samples);
     r.acceleration_sampled = sampled_semi_axes(acceleration_map(J, M), options.samples);
+  }
+  const int angular = selection.angular_rows, rows = static_cast<int>(selection.rows.size());
+  if (angular > 0 && angular < rows) {  // the position rows and the angular rows alone
+    const auto part = [&](int first, int count, int angular_rows) {
+      const Selection s{{selection.rows.begin() + first, selection.rows.begin() + first + count},
+                        selection.joints, angular_rows};
+      const Manipulability p = manipulability(kernels, q, s, options);
+      return Manipulability::TaskPart{p.kinematic,        p.velocity,
+                                      p.acceleration,     p.velocity_sampled,
+                                      p.acceleration_sampled, p.acceleration_center};
+    };
+    r.translational = part(0, rows - angular, 0);
+    r.rotational = part(rows - angular, angular, angular);
   }
   return r;
 }

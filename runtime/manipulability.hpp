@@ -24,21 +24,18 @@
 
 namespace dhgen {
 
-/// "x", "y" or "z" for a task axis 0, 1 or 2.
-inline const char* axis_name(int axis) {
-  static const char* const names[] = {"x", "y", "z"};
-  return names[axis];
-}
-
 /// The task rows and joints an analysis looks at.
 struct Selection {
-  std::vector<int> rows;    // indices into the kernels' task rows, in ascending x, y, z order
+  std::vector<int> rows;    // indices into the kernels' task rows, in ascending x, y, z, wx, wy,
+                            // wz order
   std::vector<int> joints;  // 0-based joint indices, ascending
+  int angular_rows = 0;     // how many of `rows`, the last ones, are angular (wx, wy, wz)
 };
 
-/// Rows of `model.task` that hold `axes` (0 = x, 1 = y, 2 = z), and `joints` (0-based); empty
-/// means every task row resp. every joint. Rows come out ordered x, y, z whatever the order of
-/// `axes` or of the model's task, which is what the sign rule and the angles below assume.
+/// Rows of `model.task` that hold `axes` (0 = x, 1 = y, 2 = z, 3-5 = wx, wy, wz), and `joints`
+/// (0-based); empty means every task row resp. every joint. Rows come out ordered x, y, z, wx,
+/// wy, wz whatever the order of `axes` or of the model's task, which is what the sign rule and
+/// the angles below assume.
 /// Throws std::invalid_argument naming the axis or joint that the model does not have, or a
 /// repeated one.
 Selection make_selection(const Model& model, const std::vector<int>& axes = {},
@@ -153,13 +150,25 @@ struct Manipulability {
   double det_M = 0;                     // of the reduced M
   double dci = 0;                       // μ of the reduced M
   Eigen::VectorXd static_torque;        // g(q) of the selected joints (N m or N)
+  /// When the selection mixes position and angular rows (Selection::angular_rows), the same
+  /// report of the position rows alone and of the angular rows alone (Corke's 'trans' and
+  /// 'rot'); the fields above are then the combined ellipsoids, whose axes mix m/s and rad/s
+  /// (m/s² and rad/s²), so that their shape depends on the units and the reference point.
+  struct TaskPart {
+    Conditioning kinematic;
+    Ellipsoid velocity, acceleration;
+    Eigen::VectorXd velocity_sampled, acceleration_sampled, acceleration_center;
+  };
+  std::optional<TaskPart> translational, rotational;
 };
 
 /// Fixed-capacity forms of the report, for loops over many configurations (workspace maps):
-/// at most 3 task rows and max_report_joints joints, held on the stack, nothing allocated.
+/// at most max_task_rows task rows (x, y, z, wx, wy, wz) and max_report_joints joints, held on
+/// the stack, nothing allocated.
 constexpr int max_report_joints = 16;
-using TaskValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
-using TaskAxes = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+constexpr int max_task_rows = 6;
+using TaskValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_task_rows, 1>;
+using TaskAxes = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_task_rows, max_task_rows>;
 using JointValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_report_joints, 1>;
 
 /// Ellipsoid in fixed-capacity storage; the same fields and meaning.

@@ -390,8 +390,8 @@ NumericReference::NumericReference(NumericModel model) : model_(std::move(model)
                                 std::to_string(max_dof) + " joints, got " +
                                 std::to_string(model_.dof));
   for (int t : model_.task)
-    if (t < 0 || t > 2)
-      throw std::invalid_argument("model '" + model_.name + "': task row expected 0, 1 or 2, got " +
+    if (t < 0 || t > 5)
+      throw std::invalid_argument("model '" + model_.name + "': task row expected 0 to 5, got " +
                                   std::to_string(t));
 
   int index = 0;

@@ -490,3 +490,62 @@ TEST(Cli, EvalForwardDynamics) {
 }
 
 }  // namespace
+
+namespace {
+
+// dhgen ik: both elbows of a planar point; a PUMA 560 pose given by fk(q) is reached by every
+// branch printed; malformed and unreachable poses name the option or say "no solution".
+TEST(Cli, IkBranches) {
+  const nlohmann::json point = json_of("ik planar2r --point 0.3,0.2 --json");
+  ASSERT_EQ(point["solutions"].size(), 2u) << point.dump();
+  EXPECT_LT(point["solutions"][0]["q"][1].get<double>() * point["solutions"][1]["q"][1].get<double>(),
+            0.0);  // opposite signs of q2: elbow-down and elbow-up
+
+  const nlohmann::json pose = json_of("ik puma560 --pose 0.5,0.1,0.3,0,1.5707963,0 --json");
+  ASSERT_GT(pose["solutions"].size(), 1u) << pose.dump();
+  for (const auto& s : pose["solutions"]) {
+    EXPECT_TRUE(s["converged"].get<bool>());
+    EXPECT_LT(s["residual"].get<double>(), 1e-9);
+    EXPECT_LT(s["rotation_error"].get<double>(), 1e-9);
+  }
+
+  const Outcome short_pose = dhgen("ik puma560 --pose 0.5,0.1,0.3,0,0");
+  EXPECT_NE(short_pose.status, 0);
+  EXPECT_NE(short_pose.out.find("--pose"), std::string::npos) << short_pose.out;
+  EXPECT_NE(short_pose.out.find("expected 6"), std::string::npos) << short_pose.out;
+  const Outcome word = dhgen("ik puma560 --pose 0.5,0.1,abc,0,0,0");
+  EXPECT_NE(word.status, 0);
+  EXPECT_NE(word.out.find("--pose"), std::string::npos) << word.out;
+  EXPECT_NE(word.out.find("not a number"), std::string::npos) << word.out;
+  const Outcome far = dhgen("ik puma560 --pose 5,0,0,0,0,0 --seeds 8");
+  EXPECT_EQ(far.status, 1);
+  EXPECT_NE(far.out.find("no solution"), std::string::npos) << far.out;
+  EXPECT_EQ(far.out.find("nan"), std::string::npos) << far.out;
+  const Outcome neither = dhgen("ik puma560");
+  EXPECT_NE(neither.status, 0);
+  EXPECT_NE(neither.out.find("--pose"), std::string::npos) << neither.out;
+}
+
+// dhgen ellipse on a model with angular task rows: the combined report and its parts.
+TEST(Cli, EllipseWithAngularRows) {
+  std::string text = dhgen::test::read_text(dhgen::test::robot_path("puma560"));
+  text.replace(text.find("task: [x, y, z]"), 15, "task: [x, y, z, wx, wy, wz]");
+  const auto dir = fresh_dir("dhgen_test_cli_6d");
+  dhgen::test::write_text(dir / "puma6d.yaml", text);
+  const std::string file = (dir / "puma6d.yaml").string();
+  const nlohmann::json j =
+      json_of("ellipse " + file + " --q 0.1,0.5,-1,0.3,0.7,0.2 --backend numeric --json");
+  ASSERT_TRUE(j.contains("translational") && j.contains("rotational")) << j.dump();
+  EXPECT_EQ(j["velocity"]["semi_axes"].size(), 6u);
+  EXPECT_EQ(j["translational"]["velocity"]["semi_axes"].size(), 3u);
+  EXPECT_EQ(j["rotational"]["velocity"]["semi_axes"].size(), 3u);
+  const Outcome text_out = dhgen("ellipse " + file + " --q 0.1,0.5,-1,0.3,0.7,0.2 --backend numeric");
+  EXPECT_EQ(text_out.status, 0) << text_out.out;
+  EXPECT_NE(text_out.out.find("mixed units"), std::string::npos) << text_out.out;
+  EXPECT_NE(text_out.out.find("rotational part, rows wx, wy, wz"), std::string::npos) << text_out.out;
+  const Outcome point = dhgen("ellipse " + file + " --point 0.5,0.1,0.3,0,0,0 --backend numeric");
+  EXPECT_NE(point.status, 0);
+  EXPECT_NE(point.out.find("angular task row"), std::string::npos) << point.out;
+}
+
+}  // namespace

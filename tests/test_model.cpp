@@ -442,11 +442,17 @@ TEST(RejectedInput, NoJoint) {
 
 TEST(RejectedInput, Task) {
   expect_rejected(base + "task: [y, x]\n", 12, "task",
-                  "expected a non-empty subset of [x, y, z] in that order");
+                  "expected a non-empty subset of [x, y, z, wx, wy, wz] in that order");
+  expect_rejected(base + "task: [x, wz, wy]\n", 12, "task", "in that order, without repeats");
+  expect_rejected(base + "task: [x, y, z, wx, wy, wz, x]\n", 12, "task", "got a list of 7");
   expect_rejected(base + "task: [x, x]\n", 12, "task", "without repeats");
   expect_rejected(base + "task: [x, w]\n", 12, "task[2]", "unknown task coordinate 'w'");
   expect_rejected(base + "task: []\n", 12, "task", "got a list of 0 item(s)");
   EXPECT_EQ(load_model_text(base + "task: [x, z]\n", "bad.yaml").task, (std::vector<int>{0, 2}));
+  EXPECT_EQ(load_model_text(base + "task: [x, y, z, wz]\n", "bad.yaml").task,
+            (std::vector<int>{0, 1, 2, 5}));
+  EXPECT_EQ(load_model_text(base + "task: [x, y, z, wx, wy, wz]\n", "bad.yaml").task,
+            (std::vector<int>{0, 1, 2, 3, 4, 5}));
 }
 
 TEST(RejectedInput, Description) {

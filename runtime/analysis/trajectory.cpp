@@ -729,6 +729,10 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
                                 ") do not match model '" + model.name + "'");
   if (n > kMaxJoints)
     throw std::invalid_argument("trajectory: at most " + std::to_string(kMaxJoints) + " joints");
+  for (int row : model.task)
+    if (is_angular_row(row))
+      throw std::invalid_argument("trajectory: model '" + model.name + "' has the angular task row " +
+                                  axis_name(row) + "; a straight-line path needs position rows only");
   if (N < 2 || N % 2 != 0)
     throw std::invalid_argument(
         "trajectory: the number of samples N must be even and >= 2 (Simpson's rule), got " +

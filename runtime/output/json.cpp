@@ -47,14 +47,33 @@ json ellipse_json(const Ellipsoid& e, const Eigen::VectorXd& sampled) {
           {"sampling_difference", difference_json(sampled, e)}};
 }
 
+json acceleration_json(const Ellipsoid& e, const Eigen::VectorXd& sampled,
+                       const Eigen::VectorXd& center) {
+  json out = ellipse_json(e, sampled);
+  out["kappa_r"] = e.kappa_r;
+  out["center"] = to_json(center);
+  return out;
+}
+
+/// Manipulability::TaskPart: the position rows' or the angular rows' report.
+json part_json(const std::optional<Manipulability::TaskPart>& p) {
+  if (!p) return nullptr;
+  return {{"w", p->kinematic.w},
+          {"kappa_r", p->kinematic.kappa_r},
+          {"sigma_min", p->kinematic.sigma_min},
+          {"singular", p->kinematic.singular},
+          {"velocity", ellipse_json(p->velocity, p->velocity_sampled)},
+          {"acceleration",
+           acceleration_json(p->acceleration, p->acceleration_sampled, p->acceleration_center)}};
+}
+
 }  // namespace
 
 json manipulability_json(const Manipulability& r) {
   json velocity = ellipse_json(r.velocity, r.velocity_sampled);
-  json acceleration = ellipse_json(r.acceleration, r.acceleration_sampled);
-  acceleration["kappa_r"] = r.acceleration.kappa_r;
-  acceleration["center"] = to_json(r.acceleration_center);
-  return {{"q", to_json(r.q)},
+  json acceleration =
+      acceleration_json(r.acceleration, r.acceleration_sampled, r.acceleration_center);
+  json out = {{"q", to_json(r.q)},
           {"w", r.kinematic.w},
           {"kappa_2", optional_json(r.kinematic.kappa_2)},
           {"kappa_F", optional_json(r.kinematic.kappa_F)},
@@ -67,6 +86,12 @@ json manipulability_json(const Manipulability& r) {
           {"dci", r.dci},
           {"det_M", r.det_M},
           {"static_torque", to_json(r.static_torque)}};
+  // Selections that mix position and angular rows: the translational and rotational parts.
+  if (r.translational) {
+    out["translational"] = part_json(r.translational);
+    out["rotational"] = part_json(r.rotational);
+  }
+  return out;
 }
 
 json ik_json(const IkSolution& ik, const Eigen::VectorXd& point) {

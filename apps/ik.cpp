@@ -1,0 +1,150 @@
+// dhgen ik ROBOT (--pose x,y,z,roll,pitch,yaw | --point ...) [--seeds N] [--backend ...]
+// [--json]: every inverse-kinematics branch that multi-start damped least squares finds
+// (docs/methods.md §3; runtime/ik.hpp ik_branches).
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "backends.hpp"
+#include "cli.hpp"
+#include "ik.hpp"
+
+namespace dhgen::cli {
+namespace {
+
+using nlohmann::json;
+
+struct Options {
+  std::string robot, pose, point, backend = "generated";
+  std::vector<std::string> params;  // --param name=value
+  int seeds = 64;
+  bool json = false;
+};
+
+std::string bracketed(const Eigen::VectorXd& v) {
+  std::string s;
+  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.10g}", i ? ", " : "", v(i) + 0.0);
+  return "[" + s + "]";
+}
+
+json solution_json(const IkSolution& s, bool pose) {
+  json out = {{"q", to_json(s.q)},
+              {"converged", s.converged},
+              {"residual", s.residual},
+              {"iterations", s.iterations},
+              {"min_singular_value", s.min_singular_value},
+              {"near_singular", s.near_singular}};
+  if (pose) out["rotation_error"] = s.rotation_error;
+  return out;
+}
+
+std::string solution_text(const IkSolution& s, bool pose) {
+  std::string line = fmt::format("q = {}\n      position error {:.3g} m", bracketed(s.q), s.residual);
+  if (pose) line += fmt::format(", orientation error {:.3g} rad", s.rotation_error);
+  line += fmt::format(", {}, {} iterations", s.converged ? "converged" : "NOT converged",
+                      s.iterations);
+  if (s.near_singular)
+    line += fmt::format(", near-singular (sigma_min = {:.3g})", s.min_singular_value);
+  return line;
+}
+
+int run_ik(const Options& o) {
+  const Model model = load(o.robot, o.params);
+  const auto kernels = make_kernels(model, o.backend);
+  const bool pose = !o.pose.empty();
+  IkGoal goal;
+  Eigen::VectorXd given;
+  std::string rows;
+  if (pose) {
+    given = parse_vector(o.pose, 6, "--pose (x, y, z in m, roll, pitch, yaw in rad)");
+    goal = pose_goal(given.head<3>(), rpy_rotation(given[3], given[4], given[5]));
+  } else {
+    for (int t : model.task) rows += (rows.empty() ? "" : ", ") + std::string(axis_name(t));
+    try {
+      goal = point_goal(model, Eigen::VectorXd());
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("--point: ") + e.what());
+    }
+    goal.position = parse_vector(o.point, static_cast<int>(model.task.size()),
+                                 "--point (task rows " + rows + ")");
+    given = goal.position;
+  }
+  const IkBranches b = ik_branches(model, *kernels, goal, o.seeds);
+  if (o.json) {
+    json out = {{"robot", model.name}, {"backend", kernels->backend()}, {"seeds", b.seeds}};
+    if (pose) {
+      out["pose"] = {{"position", to_json(Eigen::VectorXd(given.head<3>()))},
+                     {"rpy", to_json(Eigen::VectorXd(given.tail<3>()))},
+                     {"rotation", to_json_rows(*goal.rotation)}};
+    } else {
+      out["point"] = to_json(given);
+      std::vector<std::string> names;
+      for (int t : model.task) names.push_back(axis_name(t));
+      out["rows"] = names;
+    }
+    json solutions = json::array();
+    for (const IkSolution& s : b.solutions) solutions.push_back(solution_json(s, pose));
+    out["solutions"] = solutions;
+    if (b.solutions.empty()) out["best"] = solution_json(b.best, pose);
+    std::cout << out.dump(2) << "\n";
+    return b.solutions.empty() ? 1 : 0;
+  }
+  std::cout << fmt::format("{} ({} backend): inverse kinematics to ", model.name,
+                           kernels->backend());
+  if (pose)
+    std::cout << fmt::format(
+        "the pose x, y, z = {} m, roll, pitch, yaw = {} rad\n"
+        "(R = Rz(yaw) Ry(pitch) Rx(roll), fixed base axes)\n",
+        bracketed(given.head<3>()), bracketed(given.tail<3>()));
+  else
+    std::cout << fmt::format("the point ({}) = {} m\n", rows, bracketed(given));
+  std::cout << fmt::format(
+      "{} deterministic seeds, damped least squares within the joint limits of the model\n",
+      b.seeds);
+  if (b.solutions.empty()) {
+    std::cout << "no solution: no descent converged (the target may be outside the workspace "
+                 "or beyond the joint limits); the best point found:\n  "
+              << solution_text(b.best, pose) << "\n";
+    return 1;
+  }
+  std::cout << fmt::format("{} distinct solution{} (revolute joints modulo 2 pi):\n",
+                           b.solutions.size(), b.solutions.size() == 1 ? "" : "s");
+  for (std::size_t i = 0; i < b.solutions.size(); ++i)
+    std::cout << fmt::format("  {}  {}\n", i + 1, solution_text(b.solutions[i], pose));
+  return 0;
+}
+
+}  // namespace
+
+Action add_ik(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "ik", "every inverse-kinematics solution branch found for a pose or a point "
+            "(exit code 1: no solution)");
+  cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
+  auto* pose = cmd->add_option(
+      "--pose", o->pose,
+      "end-point pose x,y,z,roll,pitch,yaw: position in m (base frame) and orientation "
+      "R = Rz(yaw) Ry(pitch) Rx(roll) in rad (roll about the base x axis, then pitch about y, "
+      "then yaw about z: fixed axes, as URDF's rpy)");
+  auto* point = cmd->add_option(
+      "--point", o->point,
+      "end point on the model's task rows, comma-separated (position rows only)");
+  pose->excludes(point);
+  point->excludes(pose);
+  cmd->add_option("--seeds", o->seeds,
+                  "starts of the multi-start search: the numeric branch's default start, then "
+                  "fixed-seed random configurations within the joint limits (default 64)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--backend", o->backend, "generated, numeric or kdl")
+      ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
+  add_param_option(*cmd, o->params);
+  cmd->add_flag("--json", o->json, "print one JSON object");
+  cmd->callback([cmd] {
+    if (cmd->count("--pose") + cmd->count("--point") == 0)
+      throw CLI::RequiredError("one of --pose and --point");
+  });
+  return [o] { return run_ik(*o); };
+}
+
+}  // namespace dhgen::cli
