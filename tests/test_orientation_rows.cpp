@@ -3,6 +3,7 @@
 // translational, rotational and combined ellipsoids of the ellipse report (docs/methods.md §3, §5).
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 
