@@ -50,7 +50,7 @@ std::string optional_number(const std::optional<double>& x) {
 /// ones a unit per joint type does not fit in one word, so the report says so once.
 struct Units {
   std::string length_per_joint = "m/rad", torque = "N m", velocity_axes = "m/s per rad/s",
-              acceleration_axes = "m/s^2 per N m", inertia = "kg m^2";
+              acceleration_axes = "m/s^2 per N m", inertia = "kg m^2", acceleration = "m/s^2";
 };
 
 void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd& sampled,
@@ -86,10 +86,12 @@ Units task_units(const Units& position, int rows, int angular) {
     u.length_per_joint = "rad/rad";
     u.velocity_axes = "rad/s per rad/s";
     u.acceleration_axes = "rad/s^2 per N m";
+    u.acceleration = "rad/s^2";
   } else {
     u.length_per_joint = "m/rad and rad/rad, mixed";
     u.velocity_axes = "m/s and rad/s per rad/s (mixed units)";
     u.acceleration_axes = "m/s^2 and rad/s^2 per N m (mixed units)";
+    u.acceleration = "m/s^2 (x, y, z), rad/s^2 (wx, wy, wz)";
   }
   return u;
 }
@@ -137,8 +139,8 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
   print_ellipse("acceleration ellipse, per unit |tau~| (Yoshikawa, docs/methods.md §6)",
                 r.acceleration, r.acceleration_sampled, samples, rows, u.acceleration_axes);
   std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r^a", r.acceleration.kappa_r);
-  std::cout << fmt::format("  {:<28}{} m/s^2   (at rest with gravity, Chiacchio 1992)\n",
-                           "centre -J M^-1 g", bracketed(r.acceleration_center));
+  std::cout << fmt::format("  {:<28}{} {}   (at rest with gravity, Chiacchio 1992)\n",
+                           "centre -J M^-1 g", bracketed(r.acceleration_center), u.acceleration);
   std::cout << "inertia and gravity (docs/methods.md §6)\n";
   std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "det M", r.det_M, u.inertia, joints.size());
   std::cout << fmt::format("  {:<28}{:.6g} (dimensionless)\n", "DCI mu (W = 1)", r.dci);

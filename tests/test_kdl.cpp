@@ -316,9 +316,9 @@ TEST(KdlBackend, RejectsWhatItCannotRepresent) {
   EXPECT_NE(why.find("dof is 5"), std::string::npos) << why;
 
   NumericModel bad_task = planar2r();
-  bad_task.task = {0, 3};
+  bad_task.task = {0, 6};  // rows 0-5 are x, y, z, wx, wy, wz
   EXPECT_FALSE(KdlKernels::can_represent(bad_task, &why));
-  EXPECT_NE(why.find("task row 3"), std::string::npos) << why;
+  EXPECT_NE(why.find("task row 6"), std::string::npos) << why;
 
   NumericModel nan_row = planar2r();
   nan_row.links[1].a = std::nan("");

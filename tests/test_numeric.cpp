@@ -440,7 +440,7 @@ TEST(NumericReference, RejectsModelsItCannotHold) {
   EXPECT_THROW(NumericReference{too_many}, std::invalid_argument);
 
   NumericModel bad_task = planar2r();
-  bad_task.task = {0, 3};
+  bad_task.task = {0, 6};  // rows 0-5 are x, y, z, wx, wy, wz
   EXPECT_THROW(NumericReference{bad_task}, std::invalid_argument);
 
   NumericModel bad_dof = planar2r();
