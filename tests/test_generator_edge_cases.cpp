@@ -6,6 +6,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+
+#include <unistd.h>
 
 #include "backends.hpp"
 #include "support.hpp"
@@ -35,7 +38,9 @@ class EdgeCases : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EdgeCases, GeneratedMatchesNumericReference) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("dhgen_edge_" + GetParam());
+  // Its own folder per process: suites running side by side must not remove each other's cache.
+  const fs::path dir =
+      fs::temp_directory_path() / ("dhgen_edge_" + GetParam() + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   ::setenv("DHGEN_CACHE", (dir / "cache").c_str(), 1);
