@@ -24,6 +24,12 @@ add_compile_options(-Wall -Wextra)
 if(DHGEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen frees with plain free() where glibc's malloc is aligned, but not under ASan (it
+  # stores an offset before the block then): a KDL solver allocated in the unsanitized
+  # liborocos-kdl and destroyed in dhgen (KdlKernels' ChainFdSolver_RNE) read 8 bytes before
+  # its block (heap-buffer-overflow in every test that destroys a KDL backend). The same
+  # allocator as the libraries dhgen links; ASan's malloc is 16-byte aligned as well.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   # The test programs and the command line only drive the libraries under test: at -O0 they
   # compile in half the time (test_ik: 59 -> 28 CPU s) and are checked all the same.
   set(DHGEN_DRIVER_OPTIONS -O0)
@@ -81,6 +87,8 @@ if(DHGEN_SANITIZE)
   target_link_options(dhgen_model INTERFACE -fsanitize=address,undefined)
   target_compile_options(dhgen_model INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>
                                                $<INSTALL_INTERFACE:-fno-omit-frame-pointer>)
+  target_compile_definitions(dhgen_model INTERFACE
+                             $<INSTALL_INTERFACE:EIGEN_MALLOC_ALREADY_ALIGNED=1>)
 endif()
 
 # The generator: GiNaC derivation, simplification/CSE, emission through templates/.
