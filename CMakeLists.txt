@@ -28,7 +28,8 @@ if(DHGEN_SANITIZE)
   # stores an offset before the block then): a KDL solver allocated in the unsanitized
   # liborocos-kdl and destroyed in dhgen (KdlKernels' ChainFdSolver_RNE) read 8 bytes before
   # its block (heap-buffer-overflow in every test that destroys a KDL backend). The same
-  # allocator as the libraries dhgen links; ASan's malloc is 16-byte aligned as well.
+  # allocator as the libraries dhgen links. ASan's malloc returns 16-byte-aligned blocks too,
+  # and Eigen's alignment assertion (on: these flags have no NDEBUG) would report one that is not.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   # The test programs and the command line only drive the libraries under test: at -O0 they
   # compile in half the time (test_ik: 59 -> 28 CPU s) and are checked all the same.
