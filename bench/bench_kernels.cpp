@@ -1,7 +1,8 @@
 // Kernels side by side in one run: generated vs numeric reference vs KDL, for FK, J, J̇, M, C,
 // g, τ, forward dynamics q̈(q, q̇, τ) ("qdd"; the numeric reference's is its M solve: CRBA,
 // Newton–Euler and Eigen's LDLᵀ), M⁻¹, [∂τ/∂q, ∂τ/∂q̇] ("dtau", not in KDL) and the regressor
-// Y on every bundled arm (states drawn in set-up). Beside the compiled-in generated kernels:
+// Y on every bundled arm (states drawn in set-up); every other kernel of the table (frames, the
+// task-row J, T, V, τ_f, Y_b) on the generated variants below only, through Kernels::call. Beside the compiled-in generated kernels:
 // the same through their entry points from precomputed sines and cosines (generated-sincos),
 // and built again with libm's sin and cos one angle at a time as before the vectorised sines
 // and cosines (generated-libm, DHGEN_SINCOS_LIBM) and with -mavx2 (generated-avx2), both
@@ -143,6 +144,27 @@ void run(benchmark::State& state, const std::string& robot, const std::string& b
   }
 }
 
+/// Kernel `index` of the table through Kernels::call (call_sincos for generated-sincos).
+void run_row(benchmark::State& state, const std::string& robot, const std::string& backend,
+             std::size_t index) {
+  const dhgen::Kernels& k = kernels(robot, backend);
+  const int n = k.dof();
+  const States s = random_states(n, 64);
+  std::vector<double> out(static_cast<std::size_t>(std::max({10 * n * n, 12 * k.frame_count(), 12})));
+  const bool from_sincos = backend == "generated-sincos";
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t j = i++ & 63;
+    if (from_sincos)
+      k.call_sincos(index, s.q[j].data(), s.sin_q[j].data(), s.cos_q[j].data(), s.qd[j].data(),
+                    s.qdd[j].data(), out.data());
+    else
+      k.call(index, s.q[j].data(), s.qd[j].data(), s.qdd[j].data(), out.data());
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 void register_all() {
   const std::pair<const char*, Quantity> quantities[] = {
       {"fk", Quantity::fk},    {"Jgeo", Quantity::J},  {"Jdot", Quantity::Jdot},
@@ -160,6 +182,22 @@ void register_all() {
             label.c_str(), [robot = std::string(robot), backend = std::string(backend),
                             what = what](benchmark::State& s) { run(s, robot, backend, what); });
       }
+  const std::vector<dhgen::KernelInfo>& table = dhgen::kernel_table();
+  for (const char* robot : {"planar2r", "puma3", "puma560", "stanford", "panda"})
+    for (std::size_t index = 0; index < table.size(); ++index) {
+      const std::string name = table[index].symbol;
+      if (std::any_of(std::begin(quantities), std::end(quantities),
+                      [&](const auto& q) { return name == q.first; }))
+        continue;
+      for (const char* backend :
+           {"generated", "generated-sincos", "generated-libm", "generated-avx2"}) {
+        if (std::string(backend) == "generated-avx2" && !__builtin_cpu_supports("avx2")) continue;
+        const std::string label = std::string(robot) + "/" + name + "/" + backend;
+        benchmark::RegisterBenchmark(
+            label.c_str(), [robot = std::string(robot), backend = std::string(backend),
+                            index](benchmark::State& s) { run_row(s, robot, backend, index); });
+      }
+    }
 }
 
 }  // namespace

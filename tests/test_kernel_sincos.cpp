@@ -1,6 +1,7 @@
 // The generated kernels' sines and cosines (runtime/kernel_sincos.h) against glibc's libm:
 // within 2 ulp over 10^7 angles in [-1e4, 1e4], bit for bit at 0, -0 and at multiples of pi/2,
-// libm itself beyond the vectorised range and for infinities and NaN.
+// libm itself beyond the vectorised range and for infinities and NaN; the same bits from every
+// width of vectors.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -82,7 +83,8 @@ TEST(KernelSincos, LibmBeyondTheVectorisedRange) {
 }
 
 TEST(KernelSincos, AnyCountGivesTheSameValues) {
-  // Counts that are not a multiple of the lanes are padded: the values do not depend on it.
+  // Counts that are not a multiple of the lanes are padded, and the counts take vectors of 2,
+  // 4 or 8 lanes (by the processor): the values depend on neither.
   const double x[] = {0.3, -1.2, 2.5, 100.25, -7.0, 3.14159, 1e-300, -0.75, 9999.5};
   double s_all[9], c_all[9];
   trig::sincos(9, x, s_all, c_all);
@@ -95,6 +97,37 @@ TEST(KernelSincos, AnyCountGivesTheSameValues) {
   }
   EXPECT_TRUE(same_bits(s_all[6], 1e-300));  // sin x = x below 2^-27
 }
+
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__) && \
+    !defined(DHGEN_SINCOS_LIBM)
+TEST(KernelSincos, WideLanesGiveTheBitsOfSse2) {
+  // AVX2's 4 lanes and AVX-512's 8 (where this processor has them) compute what SSE2's 2 do,
+  // bit for bit, near multiples of pi/2 (the second reduction) and beyond 1e5 (libm) too.
+  const int n = 100'000;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-1e4, 1e4);
+  std::vector<double> x(n);
+  for (int i = 0; i < n; ++i) x[i] = i % 97 == 0 ? (i / 97 - 500) * M_PI_2 : angle(rng);
+  x[5] = 2e5;
+  x[13] = -0.0;
+  std::vector<double> s2(n), c2(n), s(n), c(n);
+  for (int i = 0; i + 8 <= n; i += 8) trig::sincos_block<2, 8>(&x[i], &s2[i], &c2[i]);
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this processor has no AVX2";
+  for (const bool wide : {false, true}) {
+    if (wide && !__builtin_cpu_supports("avx512f")) continue;
+    for (int i = 0; i + 8 <= n; i += 8) {
+      const double* a = &x[i];
+      if (wide)
+        trig::sincos_avx512<8>(&s[i], &c[i], a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+      else
+        trig::sincos_avx2<8>(&s[i], &c[i], a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+    }
+    int differ = 0;
+    for (int i = 0; i < n; ++i) differ += !same_bits(s[i], s2[i]) || !same_bits(c[i], c2[i]);
+    EXPECT_EQ(differ, 0) << (wide ? "AVX-512" : "AVX2");
+  }
+}
+#endif
 
 TEST(KernelSincos, AngleSums) {
   std::mt19937_64 rng(3);

@@ -16,9 +16,12 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-KERNELS = ["fk", "Jgeo", "Jdot", "M", "C", "g", "tau"]
+KERNELS = ["fk", "frames", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "T", "V", "tau_f", "qdd",
+           "Minv", "dtau", "Y", "Yb"]
 SCALING_MARK = "<!-- scaling:"
-LABELS = {"fk": "FK", "Jgeo": "J (geometric)", "Jdot": "J̇", "M": "M", "C": "C", "g": "g", "tau": "τ"}
+LABELS = {"fk": "FK", "frames": "frames", "J": "J (task rows)", "Jgeo": "J (geometric)", "Jdot": "J̇",
+          "M": "M", "C": "C", "g": "g", "tau": "τ", "T": "T", "V": "V", "tau_f": "τ_f", "qdd": "q̈",
+          "Minv": "M⁻¹", "dtau": "∂τ", "Y": "Y", "Yb": "Y_b"}
 
 
 def cpu_model():

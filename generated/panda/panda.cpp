@@ -11,29 +11,35 @@
  *
  * Every generated source holds a copy of this file (as it holds kernel_abi.h), so that it
  * compiles with nothing but Eigen. sincos(n, x, s, c) sets s[i] = sin(x[i]) and c[i] =
- * cos(x[i]) for the n angles a kernel needs, a few lanes at a time with the compiler's vector
- * extensions (SSE2: 2 lanes; AVX: 4), all lanes through the same straight-line code:
- *   - argument reduction x = k pi/2 + y by Cody and Waite's method with pi/2 in three parts
- *     (33 + 33 + 53 bits, as fdlibm's __ieee754_rem_pio2 holds it; k pi/2 for k < 2^20 is
- *     then exact in its first two parts), y kept as a double-double y0 + y1;
+ * cos(x[i]) for the n angles a kernel needs, all of them in one block of 2, 4 or 8 lanes (the
+ * compiler's vector extensions: one SSE2 register per 2 lanes, AVX's per 4) through the same
+ * straight-line code, so that the block costs the latency of one evaluation, not n:
+ *   - argument reduction x = k pi/2 + y0 + y1 by Cody and Waite's method, pi/2 in two parts
+ *     (33 + 53 bits, fdlibm's pio2_1 and pio2_1t: k pi/2 for k < 2^20 is exact in the first),
+ *     y = y0 + y1 within 2^-70 of x - k pi/2 for |x| <= 1e5;
+ *   - where that would lose bits (|y0| < 2^-10 with k != 0, near a multiple of pi/2: rare,
+ *     one branch for the block) those lanes are reduced again with pi/2 in three parts (33 + 33
+ *     + 53 bits, as fdlibm's __ieee754_rem_pio2 holds it), y0 + y1 kept as a double-double:
+ *     over [-1e5, 1e5] the double nearest a multiple of pi/2 comes within 2^-60.5 of it
+ *     (k = 29), and y is still good to about 2^-56 relative there;
  *   - fdlibm's minimax polynomials __kernel_sin and __kernel_cos on [-pi/4, pi/4] (relative
- *     error below 2^-57), which take the tail y1 into account;
+ *     error below 2^-57), evaluated in Estrin's scheme (short dependency chains), with the
+ *     tail y1 taken into account;
  *   - the quadrant k mod 4 chooses and signs the two results.
  * Accuracy (tests/test_kernel_sincos.cpp): within 1 ulp of glibc's libm over 10^7 angles in
- * [-1e4, 1e4], identical to it at 0, -0 and at the doubles nearest k pi/2. Over [-1e5, 1e5]
- * the double nearest a multiple of pi/2 comes within 2^-60.5 of it (k = 29): the three parts
- * give y to about 2^-56 relative even there. Angles beyond 1e5 in magnitude, infinities and
- * NaN are passed to libm (std::sin, std::cos), as is every angle when the compiler has no
- * vector extensions, when it is told that floating-point arithmetic may be reassociated
- * (-ffast-math), or when DHGEN_SINCOS_LIBM is defined.
- * Costs (docs/benchmarks.md): about 2.5 ns for each sine-cosine pair on the benchmark machine
- * at 2 lanes, against about 12 ns for libm's sincos. */
+ * [-1e4, 1e4], identical to it at 0, -0 and at the doubles nearest k pi/2. Angles beyond 1e5
+ * in magnitude, infinities and NaN are passed to libm (std::sin, std::cos), as is every angle
+ * when the compiler has no vector extensions, when it is told that floating-point arithmetic
+ * may be reassociated (-ffast-math), or when DHGEN_SINCOS_LIBM is defined.
+ * Costs (docs/benchmarks.md): the PUMA 560's 5 angles in about a quarter of the time of 5
+ * libm sincos calls. */
 #ifndef DHGEN_KERNEL_SINCOS_H
 #define DHGEN_KERNEL_SINCOS_H
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 
 namespace dhgen {
 namespace trig {
@@ -44,82 +50,217 @@ constexpr double vector_limit = 1e5;
 
 #if defined(__GNUC__) && !defined(__FAST_MATH__) && !defined(DHGEN_SINCOS_LIBM)
 
-#ifdef __AVX__
-constexpr int lanes = 4;
-#else
-constexpr int lanes = 2;
-#endif
-typedef double vdouble __attribute__((vector_size(8 * lanes)));
-typedef std::uint64_t vbits __attribute__((vector_size(8 * lanes)));
+/// Vectors of L doubles (D) and of their bits (B).
+template <int L>
+struct Lanes {
+  typedef double D __attribute__((vector_size(8 * L)));
+  typedef std::int64_t B __attribute__((vector_size(8 * L)));
+};
 
-/// sin and cos of `lanes` angles of magnitude at most vector_limit.
-inline void sincos_lanes(const double* angle, double* sine, double* cosine) {
-  vdouble x;
-  std::memcpy(&x, angle, sizeof x);
+/// Whether any lane of m is negative.
+template <int L>
+[[gnu::always_inline]] inline bool any_negative(const typename Lanes<L>::B& m) {
+  std::int64_t a = 0;
+  for (int i = 0; i < L; ++i) a |= m[i];
+  return a < 0;
+}
+
+/// v = the M <= L angles at x, zeros after them, without a trip through memory.
+template <int L, int M, std::size_t... lane>
+[[gnu::always_inline]] inline void load(const double* x, typename Lanes<L>::D& v,
+                                        std::index_sequence<lane...>) {
+  v = typename Lanes<L>::D{(static_cast<int>(lane) < M ? x[lane] : 0.0)...};
+}
+
+/// sin and cos of L angles; true when some lane is beyond vector_limit in magnitude (or NaN),
+/// whose results are then to be replaced. The tests on the lanes are integer subtractions of
+/// magnitudes' bits (whose order is the numbers'), the sign bit telling which: no comparisons,
+/// which without AVX-512DQ would not stay in the vector registers.
+template <int L>
+[[gnu::always_inline]] inline bool sincos_lanes(const typename Lanes<L>::D& x,
+                                                typename Lanes<L>::D& sine,
+                                                typename Lanes<L>::D& cosine) {
+#ifdef __clang__
+#pragma clang fp contract(off)
+#endif
+  typedef typename Lanes<L>::D D;
+  typedef typename Lanes<L>::B B;
+  const std::int64_t magnitude = 0x7fffffffffffffff;
   // k = round(x 2/pi): adding 1.5 2^52 rounds to an integer, whose low bits are k's.
   const double shifter = 0x1.8p52;
-  const vdouble shifted = x * 0x1.45f306dc9c883p-1 + shifter;
-  const vbits quadrant = (vbits)shifted;
-  const vdouble k = shifted - shifter;
-  // y = x - k (p1 + p2 + p3 + p3t): the products by p1, p2 and p3 are exact, x - k p1 too;
-  // two TwoSums keep y0 + y1 exact up to the rounding of k p3t (and of k p3 - e, which only
-  // matters when y is not small). Each step subtracts, so that -0 stays -0.
-  const vdouble r = x - k * 0x1.921fb54400000p+0;
-  const vdouble a = k * 0x1.0b4611a600000p-34;
-  const vdouble s = r - a, sb = s - r;
-  const vdouble e = (r - (s - sb)) - (a + sb);  // s + e = r - a
-  const vdouble w = k * 0x1.3198a2e000000p-69 - e;
-  const vdouble h = s - w, hb = h - s;
-  const vdouble t = k * 0x1.b839a252049c1p-104 - ((s - (h - hb)) - (w + hb));  // h - t = s - w
-  const vdouble y0 = h - t;
-  const vdouble y1 = (h - y0) - t;
-  // fdlibm's __kernel_sin(y0, y1) and __kernel_cos(y0, y1).
-  const vdouble z = y0 * y0, z2 = z * z, v = z * y0;
-  const vdouble rs = 0x1.111111110f8a6p-7 + z * (-0x1.a01a019c161d5p-13 + z * 0x1.71de357b1fe7dp-19) +
-                     z * z2 * (-0x1.ae5e68a2b9cebp-26 + z * 0x1.5d93a5acfd57cp-33);
-  const vdouble sin_y = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * -0x1.5555555555549p-3);
-  const vdouble rc = z * (0x1.555555555554cp-5 + z * (-0x1.6c16c16c15177p-10 + z * 0x1.a01a019cb1590p-16)) +
-                     z2 * z2 * (-0x1.27e4f809c52adp-22 + z * (0x1.1ee9ebdb4b1c4p-29 + z * -0x1.8fae9be8838d4p-37));
-  const vdouble hz = 0.5 * z, one_hz = 1.0 - hz;
-  const vdouble cos_y = one_hz + (((1.0 - one_hz) - hz) + (z * rc - y0 * y1));
+  const D shifted = x * 0x1.45f306dc9c883p-1 + shifter;
+  const B quadrant = (B)shifted;
+  const D k = shifted - shifter;
+  const D r = x - k * 0x1.921fb54400000p+0;  // exact
+  const D kt = k * 0x1.0b4611a626331p-34;
+  D y0 = r - kt, y1 = (r - y0) - kt;
+  // Negative where |y0| < 2^-10 and |y0| < |x| (that is, k != 0: k = 0 leaves y0 = x), and
+  // where |x| > vector_limit or x is NaN.
+  const B ax = (B)x & magnitude, ay = (B)y0 & magnitude;
+  const B lost = (ay - 0x3f50000000000000) & (ay - ax);  // 0x3f50...: 2^-10
+  const B far = 0x40f86a0000000000 - ax;                 // 0x40f86a...: 1e5
+  static_assert(vector_limit == 1e5, "far's constant is vector_limit's bits");
+  if (__builtin_expect(any_negative<L>(lost | far), 0) && any_negative<L>(lost)) {
+    // Again in the lanes of `lost`, pi/2 in four parts: the products by p1, p2 and p3 are
+    // exact, x - k p1 too; two TwoSums keep y0 + y1 exact up to the rounding of k p3t (and of
+    // k p3 - e, which only matters when y is not small). Each step subtracts, so that -0
+    // stays -0.
+    const D a = k * 0x1.0b4611a600000p-34;
+    const D s = r - a, sb = s - r;
+    const D e = (r - (s - sb)) - (a + sb);  // s + e = r - a
+    const D w = k * 0x1.3198a2e000000p-69 - e;
+    const D h = s - w, hb = h - s;
+    const D t = k * 0x1.b839a252049c1p-104 - ((s - (h - hb)) - (w + hb));  // h - t = s - w
+    const D p0 = h - t, p1 = (h - p0) - t;
+    const B redo = lost >> 63;
+    y0 = (D)(((B)p0 & redo) | ((B)y0 & ~redo));
+    y1 = (D)(((B)p1 & redo) | ((B)y1 & ~redo));
+  }
+  // fdlibm's __kernel_sin(y0, y1) and __kernel_cos(y0, y1), the polynomials in Estrin's form.
+  const D z = y0 * y0, z2 = z * z, z4 = z2 * z2, v = z * y0, hz = 0.5 * z;
+  const D ps = (-0x1.5555555555549p-3 + z * 0x1.111111110f8a6p-7) +
+               (z2 * (-0x1.a01a019c161d5p-13 + z * 0x1.71de357b1fe7dp-19) +
+                z4 * (-0x1.ae5e68a2b9cebp-26 + z * 0x1.5d93a5acfd57cp-33));
+  const D sin_y = y0 - ((hz * y1 - y1) - v * ps);
+  const D pc = (0x1.555555555554cp-5 + z * -0x1.6c16c16c15177p-10) +
+               (z2 * (0x1.a01a019cb1590p-16 + z * -0x1.27e4f809c52adp-22) +
+                z4 * (0x1.1ee9ebdb4b1c4p-29 + z * -0x1.8fae9be8838d4p-37));
+  const D one_hz = 1.0 - hz;
+  const D cos_y = one_hz + ((((1.0 - one_hz) - hz) - y0 * y1) + z2 * pc);
   // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s).
-  const vbits odd = -(quadrant & 1);
-  const vbits sv = (vbits)sin_y, cv = (vbits)cos_y;
-  const vbits sin_bits = ((cv & odd) | (sv & ~odd)) ^ ((quadrant & 2) << 62);
-  const vbits cos_bits = ((sv & odd) | (cv & ~odd)) ^ (((quadrant + 1) & 2) << 62);
-  std::memcpy(sine, &sin_bits, sizeof sin_bits);
-  std::memcpy(cosine, &cos_bits, sizeof cos_bits);
+  const B odd = -(quadrant & 1);
+  const B sv = (B)sin_y, cv = (B)cos_y;
+  sine = (D)(((cv & odd) | (sv & ~odd)) ^ ((quadrant & 2) << 62));
+  cosine = (D)(((sv & odd) | (cv & ~odd)) ^ (((quadrant + 1) & 2) << 62));
+  return __builtin_expect(any_negative<L>(far), 0);
 }
 
-/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
-inline void sincos(int n, const double* x, double* s, double* c) {
-  int i = 0;
-  for (; i + lanes <= n; i += lanes) sincos_lanes(x + i, s + i, c + i);
-  if (i < n) {
-    double xs[lanes] = {}, ss[lanes], cs[lanes];
-    std::memcpy(xs, x + i, sizeof(double) * (n - i));
-    sincos_lanes(xs, ss, cs);
-    std::memcpy(s + i, ss, sizeof(double) * (n - i));
-    std::memcpy(c + i, cs, sizeof(double) * (n - i));
-  }
-  for (i = 0; i < n; ++i)
-    if (!(std::fabs(x[i]) <= vector_limit)) {
-      s[i] = std::sin(x[i]);
-      c[i] = std::cos(x[i]);
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for I <= i < N, L lanes at a time.
+template <int L, int N, int I = 0>
+[[gnu::always_inline]] inline void sincos_block(const double* x, double* __restrict s,
+                                                double* __restrict c) {
+  if constexpr (I < N) {
+    constexpr int m = N - I < L ? N - I : L;
+    typename Lanes<L>::D xv, sv, cv;
+    load<L, m>(x + I, xv, std::make_index_sequence<L>());
+    const bool far = sincos_lanes<L>(xv, sv, cv);
+#pragma GCC unroll 8
+    for (int j = 0; j < m; ++j) {
+      s[I + j] = sv[j];
+      c[I + j] = cv[j];
     }
+    if (far)
+#pragma GCC unroll 8
+      for (int j = 0; j < m; ++j)
+        if (!(std::fabs(xv[j]) <= vector_limit)) {
+          s[I + j] = std::sin(xv[j]);
+          c[I + j] = std::cos(xv[j]);
+        }
+    sincos_block<L, N, I + L>(x, s, c);
+  }
 }
+
+// Wider vectors where the processor has them, chosen at run time unless the compiler may use
+// them anyway: AVX2's 4 lanes from 3 angles on, AVX-512's 8 from 5 on. Without FMA (the
+// AVX-512 instructions have it, so contraction is turned off): the lanes compute the same
+// operations as SSE2's, hence the same results on every x86-64 machine. The angles are passed
+// in registers, 8 at a time: loading vectors from where the caller has just stored the angles
+// one by one would stall (the store buffer forwards one store to one load).
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
+#define DHGEN_SINCOS_DISPATCH 1
+/// s[i] = sin, c[i] = cos of the first M <= 8 of x0 ... x7, L lanes at a time.
+template <int L, int M>
+[[gnu::always_inline]] inline void sincos_wide(double* s, double* c, double x0, double x1,
+                                               double x2, double x3, double x4, double x5,
+                                               double x6, double x7) {
+  const double x[8] = {x0, x1, x2, x3, x4, x5, x6, x7};
+  sincos_block<L, M>(x, s, c);
+}
+template <int M>
+[[gnu::target("avx2"), gnu::noinline]] void sincos_avx2(double* s, double* c, double x0,
+                                                        double x1, double x2, double x3,
+                                                        double x4, double x5, double x6,
+                                                        double x7) {
+  sincos_wide<4, M>(s, c, x0, x1, x2, x3, x4, x5, x6, x7);
+}
+template <int M>
+#ifdef __clang__
+[[gnu::target("avx512f"), gnu::noinline]]
+#else
+[[gnu::target("avx512f"), gnu::optimize("fp-contract=off"), gnu::noinline]]
+#endif
+void sincos_avx512(double* s, double* c, double x0, double x1, double x2, double x3, double x4,
+                   double x5, double x6, double x7) {
+  sincos_wide<8, M>(s, c, x0, x1, x2, x3, x4, x5, x6, x7);
+}
+
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for I <= i < N, 8 angles a call of sincos_avx512 (or
+/// of sincos_avx2).
+template <bool avx512, int N, int I = 0, std::size_t... j>
+[[gnu::always_inline]] inline void sincos_calls(const double* x, double* s, double* c,
+                                                std::index_sequence<j...> lanes) {
+  if constexpr (I < N) {
+    constexpr int m = N - I < 8 ? N - I : 8;
+    if constexpr (avx512)
+      sincos_avx512<m>(s + I, c + I, (static_cast<int>(j) < m ? x[I + j] : 0.0)...);
+    else
+      sincos_avx2<m>(s + I, c + I, (static_cast<int>(j) < m ? x[I + j] : 0.0)...);
+    sincos_calls<avx512, N, I + 8>(x, s, c, lanes);
+  }
+}
+#endif
+
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < N.
+template <int N>
+[[gnu::always_inline]] inline void sincos(const double* x, double* s, double* c) {
+#if defined(__AVX512F__)
+  sincos_block<8, N>(x, s, c);
+#else
+#ifdef DHGEN_SINCOS_DISPATCH
+  if (N >= 5 && __builtin_cpu_supports("avx512f"))
+    return sincos_calls<true, N>(x, s, c, std::make_index_sequence<8>());
+#endif
+#if defined(__AVX2__)
+  sincos_block<4, N>(x, s, c);
+#else
+#ifdef DHGEN_SINCOS_DISPATCH
+  if (N >= 3 && __builtin_cpu_supports("avx2"))
+    return sincos_calls<false, N>(x, s, c, std::make_index_sequence<8>());
+#endif
+  sincos_block<2, N>(x, s, c);
+#endif
+#endif
+}
+#undef DHGEN_SINCOS_DISPATCH
 
 #else
 
-/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
-inline void sincos(int n, const double* x, double* s, double* c) {
-  for (int i = 0; i < n; ++i) {
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < N.
+template <int N>
+inline void sincos(const double* x, double* s, double* c) {
+  for (int i = 0; i < N; ++i) {
     s[i] = std::sin(x[i]);
     c[i] = std::cos(x[i]);
   }
 }
 
 #endif
+
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
+inline void sincos(int n, const double* x, double* s, double* c) {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) sincos<8>(x + i, s + i, c + i);
+  switch (n - i) {
+    case 1: return sincos<1>(x + i, s + i, c + i);
+    case 2: return sincos<2>(x + i, s + i, c + i);
+    case 3: return sincos<3>(x + i, s + i, c + i);
+    case 4: return sincos<4>(x + i, s + i, c + i);
+    case 5: return sincos<5>(x + i, s + i, c + i);
+    case 6: return sincos<6>(x + i, s + i, c + i);
+    case 7: return sincos<7>(x + i, s + i, c + i);
+    default: return;
+  }
+}
 
 /// (s, c) = (sin, cos)(a + b) from (s, c) = (sin, cos)(a) and (sin, cos)(b).
 inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
@@ -246,7 +387,7 @@ void fk(const double* q, const double* p, double* out) {
 
   const double angle[7] = {q[0], q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[7], cos_a[7];
-  dhgen::trig::sincos(7, angle, sin_a, cos_a);
+  dhgen::trig::sincos<7>(angle, sin_a, cos_a);
   fk_body(q, sin_a, cos_a, p, out);
 }
 
@@ -452,7 +593,7 @@ void frames(const double* q, const double* p, double* out) {
 
   const double angle[7] = {q[0], q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[7], cos_a[7];
-  dhgen::trig::sincos(7, angle, sin_a, cos_a);
+  dhgen::trig::sincos<7>(angle, sin_a, cos_a);
   frames_body(q, sin_a, cos_a, p, out);
 }
 
@@ -592,7 +733,7 @@ void jacobian(const double* q, const double* p, double* out) {
 
   const double angle[6] = {q[0], q[1], q[2], q[3], q[4], q[5]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   jacobian_body(q, sin_a, cos_a, p, out);
 }
 
@@ -751,7 +892,7 @@ void jacobian_geometric(const double* q, const double* p, double* out) {
 
   const double angle[6] = {q[0], q[1], q[2], q[3], q[4], q[5]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   jacobian_geometric_body(q, sin_a, cos_a, p, out);
 }
 
@@ -944,7 +1085,7 @@ void jacobian_dot(const double* q, const double* qd, const double* p, double* ou
 
   const double angle[6] = {q[0], q[1], q[2], q[3], q[4], q[5]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
 }
 
@@ -1262,7 +1403,7 @@ void mass_matrix(const double* q, const double* p, double* out) {
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   mass_matrix_body(q, sin_a, cos_a, p, out);
 }
 
@@ -2132,7 +2273,7 @@ void coriolis(const double* q, const double* qd, const double* p, double* out) {
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   coriolis_body(q, sin_a, cos_a, qd, p, out);
 }
 
@@ -2228,7 +2369,7 @@ void gravity(const double* q, const double* p, double* out) {
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   gravity_body(q, sin_a, cos_a, p, out);
 }
 
@@ -2657,7 +2798,7 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
@@ -2802,7 +2943,7 @@ void kinetic_energy(const double* q, const double* qd, const double* p, double* 
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
 }
 
@@ -2889,7 +3030,7 @@ void potential_energy(const double* q, const double* p, double* out) {
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   potential_energy_body(q, sin_a, cos_a, p, out);
 }
 
@@ -3686,7 +3827,7 @@ void forward_dynamics(const double* q, const double* qd, const double* qdd, cons
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
@@ -4144,7 +4285,7 @@ void mass_matrix_inverse(const double* q, const double* p, double* out) {
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
 }
 
@@ -7370,7 +7511,7 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
@@ -8739,7 +8880,7 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
@@ -9675,7 +9816,7 @@ void regressor_base(const double* q, const double* qd, const double* qdd, const 
 
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
-  dhgen::trig::sincos(6, angle, sin_a, cos_a);
+  dhgen::trig::sincos<6>(angle, sin_a, cos_a);
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
