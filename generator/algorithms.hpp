@@ -2,7 +2,7 @@
 //   kinematics.cpp            poses of the joint frames, DH frames, Jacobians
 //   newton_euler.cpp          recursive Newton-Euler inverse dynamics
 //   composite_rigid_body.cpp  mass matrix (composite-rigid-body algorithm)
-//   christoffel.cpp           Coriolis matrix from the derivatives of M
+//   christoffel.cpp           Coriolis matrix (Christoffel form), recursive or from dM/dq
 //   energy.cpp                kinetic and potential energy, gravity torque
 //   actuation.cpp             joint friction of the motors and gears
 //   forward_dynamics.cpp      M = L^T D L (Featherstone's LTL), forward dynamics, M^-1
@@ -100,19 +100,47 @@ std::vector<GiNaC::ex> regressor(Derivation& d);
 
 // ---- composite_rigid_body.cpp -----------------------------------------------------------
 
+/// Spatial vectors of joint frame k in its own axes (Featherstone's Plücker coordinates at
+/// the frame's origin): a motion (angular velocity w, velocity v of the origin) and a wrench
+/// (force f, moment m about the origin).
+struct Motion {
+  Vec3 w, v;
+};
+struct Wrench {
+  Vec3 f, m;
+};
+/// The motion subspace of joint k in its own frame: (z, 0) revolute, (0, z) prismatic.
+Motion joint_axis(const Derivation& d, int k);
+/// The spatial inertia b times a motion: m = I w + h x v, f = m v - h x w (a momentum).
+Wrench inertia_times(Algebra& alg, const BodyInertia& b, const Motion& s);
+/// A body's inertia (or any quantity of the same form, linear in m, h, I) moved from joint
+/// frame k into its parent joint frame.
+BodyInertia inertia_to_parent(Derivation& d, int k, const BodyInertia& b);
+/// The composites sum_{i >= k} own_i, each moved into joint frame k, for every k.
+std::vector<BodyInertia> composite_inertias(Derivation& d, std::vector<BodyInertia> own);
+/// The inertia of each body in its joint frame.
+std::vector<BodyInertia> own_inertias(const Derivation& d);
 /// Joint-space inertia matrix M(q), column-major n x n, with the rotor inertias G^2 Jm on
 /// its diagonal.
 std::vector<GiNaC::ex> mass_matrix(Derivation& d);
 
 // ---- christoffel.cpp --------------------------------------------------------------------
 
-/// Coriolis matrix C(q, qd) in Christoffel form, 1/2 Mdot + 1/2 (P - P^T) with
-/// P = d(M qd)/dq (docs/methods.md §4), from the program of M (computed with the same
-/// derivation's policy), column-major n x n.
-std::vector<GiNaC::ex> coriolis_matrix(Derivation& d, const Program& mass_matrix);
+/// Coriolis matrix C(q, qd) in Christoffel form (docs/methods.md §4), column-major n x n,
+/// by whichever of its two formulations gives the smaller program (coriolis_recursive or
+/// coriolis_from_mass_matrix; the recursive one from 3 joints on).
+std::vector<GiNaC::ex> coriolis_matrix(Derivation& d);
+/// C by the recursive algorithm of Echeandia & Wensing over the Newton-Euler quantities,
+/// O(n^2) operations.
+std::vector<GiNaC::ex> coriolis_recursive(Derivation& d);
+/// C = 1/2 Mdot + 1/2 (P - P^T) with P = d(M qd)/dq, from the program of M (computed with
+/// the same derivation's policy), O(n^3) operations.
+std::vector<GiNaC::ex> coriolis_from_mass_matrix(Derivation& d, const Program& mass_matrix);
 
 // ---- energy.cpp -------------------------------------------------------------------------
 
+/// The twist of every joint frame in its own axes (w, and v of the origin).
+std::vector<Motion> body_velocities(Derivation& d);
 /// Kinetic energy T(q, qd) of the links and the rotors (1/2 G^2 Jm qd^2 each).
 GiNaC::ex kinetic_energy(Derivation& d);
 /// Potential energy V(q) of gravity.

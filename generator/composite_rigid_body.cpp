@@ -2,6 +2,8 @@
 // matrix M(q).
 #include "algorithms.hpp"
 
+#include <tuple>
+
 namespace dhgen {
 
 using GiNaC::ex;
@@ -27,10 +29,9 @@ BodyInertia rotate_about_z(Algebra& alg, const ex& c, const ex& s, const BodyIne
   return out;
 }
 
-/// Inertia of a body moved from joint frame k into its parent joint frame:
-/// rotate by Rot_z(angle) then pre.R, shift the origin by r:
-/// h' = R h + m r,  I' = R I R^T - [h'' x][r x] - [r x][h'' x] - m [r x]^2 with h'' = R h.
-BodyInertia to_parent(Derivation& d, int k, const BodyInertia& b) {
+}  // namespace
+
+BodyInertia inertia_to_parent(Derivation& d, int k, const BodyInertia& b) {
   Algebra& alg = d.alg;
   const BodyInertia z = rotate_about_z(alg, d.body(k).c, d.body(k).s, b);
   const Mat3& R = d.body(k).pre.R;
@@ -60,38 +61,47 @@ BodyInertia to_parent(Derivation& d, int k, const BodyInertia& b) {
   return out;
 }
 
-}  // namespace
-
-std::vector<ex> mass_matrix(Derivation& d) {
+std::vector<BodyInertia> composite_inertias(Derivation& d, std::vector<BodyInertia> own) {
   Algebra& alg = d.alg;
-  const int n = d.n();
-  std::vector<BodyInertia> Ic;
-  for (int k = 0; k < n; ++k) Ic.push_back(d.body(k).inertia);
-  for (int k = n - 1; k > 0; --k) {
-    const BodyInertia moved = to_parent(d, k, Ic[k]);
-    BodyInertia& p = Ic[k - 1];
+  for (int k = d.n() - 1; k > 0; --k) {
+    const BodyInertia moved = inertia_to_parent(d, k, own[k]);
+    BodyInertia& p = own[k - 1];
     p.mass = alg.reduce(p.mass + moved.mass);
     p.h = alg.add(p.h, moved.h);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) p.I[i][j] = alg.reduce(p.I[i][j] + moved.I[i][j]);
   }
+  return own;
+}
+
+std::vector<BodyInertia> own_inertias(const Derivation& d) {
+  std::vector<BodyInertia> out;
+  for (int k = 0; k < d.n(); ++k) out.push_back(d.body(k).inertia);
+  return out;
+}
+
+Motion joint_axis(const Derivation& d, int k) {
+  const Vec3 zero{0, 0, 0}, z{0, 0, 1};
+  return d.revolute(k) ? Motion{z, zero} : Motion{zero, z};
+}
+
+Wrench inertia_times(Algebra& alg, const BodyInertia& b, const Motion& s) {
+  return {alg.add(alg.scale(b.mass, s.v), alg.cross(s.w, b.h)),
+          alg.add(alg.mul(b.I, s.w), alg.cross(b.h, s.v))};
+}
+
+std::vector<ex> mass_matrix(Derivation& d) {
+  Algebra& alg = d.alg;
+  const int n = d.n();
+  const std::vector<BodyInertia> Ic = composite_inertias(d, own_inertias(d));
   std::vector<ex> M(n * n);
   for (int k = 0; k < n; ++k) {
-    const BodyInertia& c = Ic[k];
     // Force and moment (about the origin) that unit motion of joint k needs.
-    Vec3 f, m;
-    if (d.revolute(k)) {
-      f = {-c.h[1], c.h[0], 0};
-      m = column(c.I, 2);
-    } else {
-      f = {0, 0, c.mass};
-      m = {c.h[1], -c.h[0], 0};
-    }
+    auto [f, m] = inertia_times(alg, Ic[k], joint_axis(d, k));
     const ex own = d.revolute(k) ? m[2] : f[2];
     M[k * n + k] = d.body(k).rotor.is_zero() ? own : alg.reduce(own + d.body(k).rotor);
     for (int j = k; j > 0; --j) {
-      f = d.to_parent(j, f);
-      m = alg.add(d.to_parent(j, m), alg.cross(d.offset(j), f));
+      std::tie(f, m) = wrench_to_parent(d, j, f, m);
       const ex value = d.revolute(j - 1) ? m[2] : f[2];
       M[k * n + (j - 1)] = value;
       M[(j - 1) * n + k] = value;

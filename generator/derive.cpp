@@ -53,9 +53,7 @@ std::vector<ex> outputs_jacobian_dot(Derivation& d) {
   return differentiate(J, seeds, d.alg.policy());
 }
 
-std::vector<ex> outputs_coriolis(Derivation& d) {
-  return coriolis_matrix(d, d.alg.policy().program(mass_matrix(d)));
-}
+std::vector<ex> outputs_coriolis(Derivation& d) { return coriolis_matrix(d); }
 
 /// Newton-Euler's rigid-body torques plus G^2 Jm qdd and the friction of each joint.
 std::vector<ex> outputs_inverse_dynamics(Derivation& d) {

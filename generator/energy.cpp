@@ -5,12 +5,10 @@ namespace dhgen {
 
 using GiNaC::ex;
 
-/// T = sum 1/2 m v.v + v.(w x h) + 1/2 w.I w + 1/2 G^2 Jm qd^2, with v the velocity of each
-/// joint-frame origin.
-ex kinetic_energy(Derivation& d) {
+std::vector<Motion> body_velocities(Derivation& d) {
   Algebra& alg = d.alg;
+  std::vector<Motion> out;
   Vec3 w{0, 0, 0}, v{0, 0, 0};
-  ex T = 0;
   for (int k = 0; k < d.n(); ++k) {
     const ex qd = d.in().qd[k];
     const Vec3 vp = alg.add(v, alg.cross(w, d.offset(k)));
@@ -22,6 +20,20 @@ ex kinetic_energy(Derivation& d) {
       w = wc;
       v = alg.reduce(Vec3{v[0], v[1], v[2] + qd});
     }
+    out.push_back({w, v});
+  }
+  return out;
+}
+
+/// T = sum 1/2 m v.v + v.(w x h) + 1/2 w.I w + 1/2 G^2 Jm qd^2, with v the velocity of each
+/// joint-frame origin.
+ex kinetic_energy(Derivation& d) {
+  Algebra& alg = d.alg;
+  const std::vector<Motion> twist = body_velocities(d);
+  ex T = 0;
+  for (int k = 0; k < d.n(); ++k) {
+    const auto& [w, v] = twist[k];
+    const ex qd = d.in().qd[k];
     const BodyInertia& b = d.body(k).inertia;
     T += alg.reduce(b.mass * alg.dot(v, v) / 2 + alg.dot(v, alg.cross(w, b.h)) +
                     alg.dot(w, alg.mul(b.I, w)) / 2 + d.body(k).rotor * qd * qd / 2);
