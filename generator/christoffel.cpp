@@ -22,6 +22,7 @@
 // 1/2 Mdot_kj and W_kj are formed once, for k <= j, and serve both C_kj and C_jk =
 // 1/2 Mdot_kj - W_kj; the 1/2 multiplies qd once. Mdot - 2 C = -2 W is skew-symmetric.
 #include "algorithms.hpp"
+#include "printer.hpp"
 
 #include <tuple>
 
@@ -140,6 +141,32 @@ std::vector<ex> coriolis_from_mass_matrix(Derivation& d, const Program& M) {
   return C;
 }
 
-std::vector<ex> coriolis_matrix(Derivation& d) { return coriolis_recursive(d); }
+namespace {
+
+/// Beyond this many joints the recursive formulation is the smaller on every chain measured
+/// (docs/benchmarks.md, Scaling: 1.5 times smaller at 12 joints, and the gap grows as n),
+/// so the O(n^3) one is not derived to find out.
+constexpr int always_recursive_above = 12;
+
+/// Whether the recursive formulation gives the smaller generated C for this chain.
+bool recursive_is_smaller(const Chain& chain) {
+  if (static_cast<int>(chain.bodies.size()) > always_recursive_above) return true;
+  const auto flops = [&](bool recursive) {
+    Policy policy = Policy::cse_trig();
+    Derivation d(chain, policy);
+    const std::vector<ex> C = recursive
+                                  ? coriolis_recursive(d)
+                                  : coriolis_from_mass_matrix(d, policy.program(mass_matrix(d)));
+    return operation_count(policy.program(C), chain.in.q).flops();
+  };
+  return flops(true) < flops(false);
+}
+
+}  // namespace
+
+std::vector<ex> coriolis_matrix(Derivation& d) {
+  if (recursive_is_smaller(d.chain)) return coriolis_recursive(d);
+  return coriolis_from_mass_matrix(d, d.alg.policy().program(mass_matrix(d)));
+}
 
 }  // namespace dhgen

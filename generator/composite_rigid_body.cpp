@@ -96,8 +96,17 @@ std::vector<ex> mass_matrix(Derivation& d) {
   const std::vector<BodyInertia> Ic = composite_inertias(d, own_inertias(d));
   std::vector<ex> M(n * n);
   for (int k = 0; k < n; ++k) {
-    // Force and moment (about the origin) that unit motion of joint k needs.
-    auto [f, m] = inertia_times(alg, Ic[k], joint_axis(d, k));
+    const BodyInertia& c = Ic[k];
+    // Force and moment (about the origin) that unit motion of joint k needs: inertia_times
+    // of joint_axis, whose products with 0 and 1 are written out here.
+    Vec3 f, m;
+    if (d.revolute(k)) {
+      f = {-c.h[1], c.h[0], 0};
+      m = column(c.I, 2);
+    } else {
+      f = {0, 0, c.mass};
+      m = {c.h[1], -c.h[0], 0};
+    }
     const ex own = d.revolute(k) ? m[2] : f[2];
     M[k * n + k] = d.body(k).rotor.is_zero() ? own : alg.reduce(own + d.body(k).rotor);
     for (int j = k; j > 0; --j) {

@@ -413,6 +413,18 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   return out;
 }
 
+OpCount operation_count(const Program& program, const std::vector<GiNaC::symbol>& joint_angles) {
+  NameMap inputs;
+  const auto name_inputs = [&](const ex& e) {
+    for (const ex& s : symbols_of(e)) inputs.emplace(s, "x");
+  };
+  for (const Temp& t : program.temps) name_inputs(t.value);
+  for (const ex& o : program.outputs) name_inputs(o);
+  for (const Temp& t : program.temps) inputs.erase(t.name);
+  for (const GiNaC::symbol& q : joint_angles) inputs.emplace(q, "x");
+  return print_kernel(program, inputs, joint_angles).ops;
+}
+
 namespace {
 
 void print_parts(const Program& program, NameMap& names, std::size_t size, int rows,

@@ -107,5 +107,7 @@ struct PartSizes {
 PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
                            const std::vector<GiNaC::symbol>& joint_angles, int rows = 1,
                            const std::string& matrix_name = "out", PartSizes sizes = {});
+/// The operation count print_kernel gives `program`, whatever its inputs are named.
+OpCount operation_count(const Program& program, const std::vector<GiNaC::symbol>& joint_angles);
 
 }  // namespace dhgen

@@ -553,20 +553,20 @@ void inverse_dynamics_sincos(const double* q, const double* sin_q, const double*
 static void kinetic_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* p, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
-  const double t0 = 0.3333333333333333*(p[0]*p[0])*p[2]*qd[0];
-  const double t1 = qd[0]*t0;
-  const double t2 = 0.5*t1;
-  const double t3 = p[0]*qd[0];
-  const double t4 = s2*t3;
-  const double t5 = c2*t3;
-  const double t6 = qd[0] + qd[1];
-  const double t7 = 0.3333333333333333*(p[1]*p[1])*p[3]*t6;
-  const double t8 = t6*t7;
-  const double t9 = 0.5*p[1]*p[3]*t6;
-  const double t10 = t5*t9;
-  const double t11 = t4*t4 + t5*t5;
+  const double t0 = p[0]*qd[0];
+  const double t1 = s2*t0;
+  const double t2 = c2*t0;
+  const double t3 = qd[0] + qd[1];
+  const double t4 = 0.3333333333333333*(p[0]*p[0])*p[2]*qd[0];
+  const double t5 = qd[0]*t4;
+  const double t6 = 0.5*t5;
+  const double t7 = 0.3333333333333333*(p[1]*p[1])*p[3]*t3;
+  const double t8 = t3*t7;
+  const double t9 = 0.5*p[1]*p[3]*t3;
+  const double t10 = t2*t9;
+  const double t11 = t1*t1 + t2*t2;
   const double t12 = 0.5*p[3]*t11 + 0.5*t8 + t10;
-  const double t13 = t12 + t2;
+  const double t13 = t12 + t6;
   out[0] = t13;
 }
 
