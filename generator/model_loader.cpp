@@ -29,10 +29,11 @@ namespace dhgen {
 namespace {
 
 constexpr std::size_t max_file_bytes = 1 << 20;
-// The generated code grows as n^3 (the Coriolis matrix) and so does generating and compiling
-// it: docs/benchmarks.md (Scaling) measures a 24-joint arm at a few seconds to generate and
-// about a minute to compile at -O2 on a 2-core machine. Longer chains would still complete,
-// but slowly and into kernels of 100,000+ operations, and every arm in use has far fewer.
+// The generated code grows as n^2 (the Coriolis matrix, the derivatives of tau, the
+// regressor) and so do generating and compiling it: docs/benchmarks.md (Scaling) measures a
+// 24-joint arm at a few seconds to generate, into kernels of up to ~90,000 operations (the
+// derivatives of tau). Longer chains would still complete, but slowly and into ever larger
+// kernels, and every arm in use has far fewer joints.
 constexpr std::size_t max_links = 24;
 constexpr std::size_t max_parameters = 256;
 constexpr std::size_t max_description = 500;
@@ -527,8 +528,8 @@ class Loader {
       fail(f, "a list of " + std::to_string(f.node.size()) + " DH rows; dhgen takes at most " +
                   std::to_string(max_links) +
                   ", because the size of its kernels, and the time to generate and compile them, "
-                  "grow as the cube of the number of joints (24 joints: a Coriolis matrix of "
-                  "about 100,000 operations, a minute to compile)");
+                  "grow as the square of the number of joints (24 joints: kernels of up to about "
+                  "90,000 operations)");
     const std::vector<Field> rows =
         list(f, "a list of 1 to " + std::to_string(max_links) + " DH rows", 1, max_links);
     std::vector<Link> out;

@@ -475,8 +475,8 @@ TEST(RejectedInput, Sizes) {
   for (int i = 0; i < 24; ++i) many += base.substr(base.find("  - mass"));
   expect_rejected(many, 3, "links",
                   "a list of 25 DH rows; dhgen takes at most 24, because the size of its "
-                  "kernels, and the time to generate and compile them, grow as the cube of the "
-                  "number of joints");
+                  "kernels, and the time to generate and compile them, grow as the square of "
+                  "the number of joints");
   // 24 rows are accepted.
   EXPECT_NO_THROW(load_model_text(many.substr(0, many.rfind("  - mass")), "bad.yaml"));
 }
