@@ -128,7 +128,7 @@ std::vector<GiNaC::ex> mass_matrix(Derivation& d);
 
 /// Coriolis matrix C(q, qd) in Christoffel form (docs/methods.md §4), column-major n x n,
 /// by whichever of its two formulations gives the smaller generated code: coriolis_recursive
-/// or coriolis_from_mass_matrix (the bundled arms; the recursive one from ~9 joints on, and
+/// or coriolis_from_mass_matrix (the bundled arms; the recursive one from 7-10 joints on, and
 /// always above 12).
 std::vector<GiNaC::ex> coriolis_matrix(Derivation& d);
 /// C by the recursive algorithm of Echeandia & Wensing over the Newton-Euler quantities,
