@@ -104,6 +104,13 @@ TEST(Coriolis, LongChainsTakeTheRecursiveFormulation) {
     return operation_count(coriolis_program(chain, f), chain.in.q).flops();
   };
   EXPECT_EQ(flops(Formulation::chosen), flops(Formulation::recursive));
+  // O(n^2) as M is: 3.3 times M's operations here, where the O(n^3) form from dM/dq is 6.5
+  // times (and the ratio grows with n, docs/benchmarks.md, Scaling).
+  Policy policy = Policy::cse_trig();
+  Derivation d(chain, policy);
+  const int M = operation_count(policy.program(mass_matrix(d)), chain.in.q).flops();
+  EXPECT_LE(flops(Formulation::chosen), 4 * M);
+  EXPECT_GT(flops(Formulation::from_mass_matrix), 4 * M);
 }
 
 TEST(Coriolis, TheBundledArmsTakeTheSmallerFormulation) {
