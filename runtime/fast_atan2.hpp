@@ -1,6 +1,6 @@
 #pragma once
 // atan2 of our own for the per-point analyses (maps, placements): glibc's atan2 is correctly
-// rounded and takes about 25 ns here, a third of the 2R map's time per point; this one takes a
+// rounded and takes 20-25 ns here, a quarter of the 2R map's time per point; this one takes a
 // fraction of that and stays within 2 ulp of it (tests/test_fast_atan2.cpp: 10^7 pairs).
 
 #include <algorithm>
