@@ -10,20 +10,12 @@
 #include <vector>
 
 #include "kernel_sincos.h"
+#include "support.hpp"
 
 namespace dhgen {
 namespace {
 
-/// Distance of a and b in representable doubles (0: the same number; -0 and +0 are 0 apart).
-std::int64_t ulps(double a, double b) {
-  const auto ordered = [](double v) {
-    std::int64_t i;
-    std::memcpy(&i, &v, sizeof i);
-    return i < 0 ? std::numeric_limits<std::int64_t>::min() - i : i;
-  };
-  const std::int64_t d = ordered(a) - ordered(b);
-  return d < 0 ? -d : d;
-}
+using test::ulps;
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
