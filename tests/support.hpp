@@ -4,11 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
+
+#include "backends.hpp"
+#include "model.hpp"
 
 namespace dhgen::test {
 
@@ -46,6 +50,18 @@ double puma3_det_J(const Eigen::VectorXd& q);
 
 /// Max-norm of (a - b) relative to the larger max-norm of the two; 0 when both are 0.
 double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
+
+/// A bundled robot, the test's parameter, on the generated and the numeric backend.
+class GeneratedAndNumeric : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    model = load_model(robot_path(GetParam()));
+    generated = make_kernels(model, "generated");
+    numeric = make_kernels(model, "numeric");
+  }
+  Model model;
+  std::unique_ptr<Kernels> generated, numeric;
+};
 
 /// Distance of a and b in representable doubles (0: the same number; -0 and +0 are 0 apart).
 std::int64_t ulps(double a, double b);

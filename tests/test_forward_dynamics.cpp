@@ -17,16 +17,7 @@ namespace {
 
 constexpr int kStates = 100;
 
-class ForwardDynamics : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    model = load_model(test::robot_path(GetParam()));
-    generated = make_kernels(model, "generated");
-    numeric = make_kernels(model, "numeric");
-  }
-  Model model;
-  std::unique_ptr<Kernels> generated, numeric;
-};
+class ForwardDynamics : public test::GeneratedAndNumeric {};
 
 TEST_P(ForwardDynamics, SolvesTheEquationsOfMotion) {
   test::RandomStates rs(77);

@@ -17,16 +17,7 @@ namespace {
 constexpr int kStates = 200;
 constexpr double kTol = 1e-10;
 
-class Generated : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    model = load_model(test::robot_path(GetParam()));
-    generated = make_kernels(model, "generated");
-    numeric = make_kernels(model, "numeric");
-  }
-  Model model;
-  std::unique_ptr<Kernels> generated, numeric;
-};
+class Generated : public test::GeneratedAndNumeric {};
 
 TEST_P(Generated, MatchesNumericReferenceAtRandomStates) {
   test::RandomStates rs(2024);
