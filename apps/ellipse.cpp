@@ -74,7 +74,8 @@ void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd&
         e.angles(0), rows[0], rows[1]);
   else if (m == 3)
     std::cout << fmt::format("  {:<28}{} rad   (acos of the major axis's components)\n",
-                             "Psi_x, Psi_y, Psi_z", numbers(e.angles));
+                             fmt::format("Psi_{}, Psi_{}, Psi_{}", rows[0], rows[1], rows[2]),
+                             numbers(e.angles));
 }
 
 /// Units of rows that are all position rows (m), all angular (rad), or mixed: the combined

@@ -88,14 +88,6 @@ py::array evaluate(const Arm& arm, const std::vector<std::pair<Array, const char
   return out;
 }
 
-/// The kernels write NaN where M(q) is singular (kernels.hpp); Python gets the wrappers' error.
-void require_regular(const double* out, int size, const char* kernel) {
-  for (int i = 0; i < size; ++i)
-    if (!std::isfinite(out[i]))
-      throw std::domain_error(std::string(kernel) +
-                              ": the mass matrix M(q) is singular at this q (a joint moves no mass)");
-}
-
 /// Position (out[0..2]) and rotation (out[3..11], column-major) as a 4x4 homogeneous transform,
 /// column-major.
 void homogeneous(const double* fk, double* T) {
@@ -358,7 +350,9 @@ PYBIND11_MODULE(dhgen, m) {
                 a, Inputs{{q, "q"}}, a.kernels->task_rows(), a.n(),
                 [&](const double* const* in, double* out) { a.kernels->jacobian(in[0], out); });
           },
-          py::arg("q"), "Task-row position Jacobian du/dq, m x n.")
+          py::arg("q"),
+          "Task-row Jacobian, m x n: du/dq for x, y, z; the geometric Jacobian's angular rows "
+          "for wx, wy, wz.")
       .def(
           "Jgeo",
           [](const Arm& a, Array q) {
@@ -427,7 +421,7 @@ PYBIND11_MODULE(dhgen, m) {
             return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}, {tau, "tau"}}, a.n(), 0,
                             [&](const double* const* in, double* out) {
                               a.kernels->forward_dynamics(in[0], in[1], in[2], out);
-                              require_regular(out, a.n(), "qdd");
+                              require_regular("qdd", out, a.n());
                             });
           },
           py::arg("q"), py::arg("qd"), py::arg("tau"),
@@ -438,7 +432,7 @@ PYBIND11_MODULE(dhgen, m) {
             return evaluate(a, Inputs{{q, "q"}}, a.n(), a.n(),
                             [&](const double* const* in, double* out) {
                               a.kernels->mass_matrix_inverse(in[0], out);
-                              require_regular(out, a.n() * a.n(), "Minv");
+                              require_regular("Minv", out, a.n() * a.n());
                             });
           },
           py::arg("q"), "Inverse mass matrix M(q)^-1, n x n; ValueError where M(q) is singular.")

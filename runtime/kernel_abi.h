@@ -36,7 +36,7 @@ extern "C" {
 #define DHGEN_KERNELS(X)                                                                       \
   X(fk, Q, 12, 1, "fk", "\\mathrm{fk}", "end point position (3) and orientation (3x3)")        \
   X(frames, Q, 12, FRAMES, "frames", "F", "every DH frame: position (3) and rotation (3x3)")    \
-  X(jacobian, Q, TASK, DOF, "J", "J", "task-row position Jacobian du/dq")                      \
+  X(jacobian, Q, TASK, DOF, "J", "J", "task-row Jacobian: du/dq, angular rows of Jgeo")        \
   X(jacobian_geometric, Q, 6, DOF, "Jgeo", "J^{\\mathrm{geo}}",                                \
     "geometric Jacobian [v; w] of the end point")                                              \
   X(jacobian_dot, QD, TASK, DOF, "Jdot", "\\dot J", "time derivative of the task-row Jacobian") \

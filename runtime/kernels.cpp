@@ -1,5 +1,6 @@
 #include "kernels.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace dhgen {
@@ -17,14 +18,14 @@ void check_size(const char* wrapper, const char* argument, const Eigen::VectorXd
                                 std::to_string(expected));
 }
 
-/// The singular-M flag of forward_dynamics and mass_matrix_inverse (NaN entries) as an error.
-void check_regular(const char* wrapper, const Eigen::MatrixXd& out) {
-  if (!out.allFinite())
-    throw std::domain_error(std::string(wrapper) +
-                            ": the mass matrix M(q) is singular at this q (a joint moves no mass)");
-}
-
 }  // namespace
+
+void require_regular(const char* what, const double* out, std::ptrdiff_t size) {
+  for (std::ptrdiff_t i = 0; i < size; ++i)
+    if (!std::isfinite(out[i]))
+      throw std::domain_error(std::string(what) +
+                              ": the mass matrix M(q) is singular at this q (a joint moves no mass)");
+}
 
 const std::vector<KernelInfo>& kernel_table() {
   using namespace kernel_dim;
@@ -220,7 +221,7 @@ Eigen::VectorXd Kernels::acceleration(const Eigen::VectorXd& q, const Eigen::Vec
   check_size("acceleration", "tau", torque, dof());
   Eigen::VectorXd out(dof());
   forward_dynamics(q.data(), qd.data(), torque.data(), out.data());
-  check_regular("forward dynamics", out);
+  require_regular("forward dynamics", out.data(), out.size());
   return out;
 }
 
@@ -228,7 +229,7 @@ Eigen::MatrixXd Kernels::M_inverse(const Eigen::VectorXd& q) const {
   check_size("M_inverse", "q", q, dof());
   Eigen::MatrixXd out(dof(), dof());
   mass_matrix_inverse(q.data(), out.data());
-  check_regular("M inverse", out);
+  require_regular("M inverse", out.data(), out.size());
   return out;
 }
 

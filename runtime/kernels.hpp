@@ -75,7 +75,8 @@ class Kernels {
   //                              (m), out[3..11] orientation P_n, 3x3 column-major
   //  frames(q, out)              every DH frame after row i (i = 1..L): out[12 (i-1) ...] =
   //                              position (3) then rotation (9, column-major); 12 L
-  //  jacobian(q, out)            task-row position Jacobian du/dq, m x n
+  //  jacobian(q, out)            task-row Jacobian, m x n: du/dq for x, y, z, the geometric
+  //                              Jacobian's angular row for wx, wy, wz
   //  jacobian_geometric(q, out)  6 x n: rows 0..2 linear velocity, 3..5 angular
   //  jacobian_dot(q, qd, out)    sum_j dJ/dq_j qd_j, m x n
   //  mass_matrix(q, out)         M(q), n x n (kg m^2, kg m, kg)
@@ -152,5 +153,9 @@ class Kernels {
   Eigen::MatrixXd Yb(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                      const Eigen::VectorXd& qdd) const;
 };
+
+/// The singular-M flag of forward_dynamics and mass_matrix_inverse (NaN entries among
+/// `out[0..size)`) as std::domain_error "<what>: the mass matrix M(q) is singular at this q ...".
+void require_regular(const char* what, const double* out, std::ptrdiff_t size);
 
 }  // namespace dhgen

@@ -396,7 +396,7 @@ void frames_sincos(const double* q, const double* sin_q, const double* cos_q, co
 }
 
 
-// task-row position Jacobian du/dq: 4 mul, 3 add, 4 calls.
+// task-row Jacobian: du/dq, angular rows of Jgeo: 4 mul, 3 add, 4 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[0] + q[1].
 static void jacobian_body(const double* q, const double* sin_a, const double* cos_a, const double* p, double* out) {
   const double s1 = sin_a[0];

@@ -464,7 +464,7 @@ void frames_sincos(const double* q, const double* sin_q, const double* cos_q, co
 }
 
 
-// task-row position Jacobian du/dq: 25 mul, 11 add, 6 calls.
+// task-row Jacobian: du/dq, angular rows of Jgeo: 25 mul, 11 add, 6 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
 static void jacobian_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];

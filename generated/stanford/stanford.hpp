@@ -52,7 +52,7 @@ extern "C" {
 #define DHGEN_KERNELS(X)                                                                       \
   X(fk, Q, 12, 1, "fk", "\\mathrm{fk}", "end point position (3) and orientation (3x3)")        \
   X(frames, Q, 12, FRAMES, "frames", "F", "every DH frame: position (3) and rotation (3x3)")    \
-  X(jacobian, Q, TASK, DOF, "J", "J", "task-row position Jacobian du/dq")                      \
+  X(jacobian, Q, TASK, DOF, "J", "J", "task-row Jacobian: du/dq, angular rows of Jgeo")        \
   X(jacobian_geometric, Q, 6, DOF, "Jgeo", "J^{\\mathrm{geo}}",                                \
     "geometric Jacobian [v; w] of the end point")                                              \
   X(jacobian_dot, QD, TASK, DOF, "Jdot", "\\dot J", "time derivative of the task-row Jacobian") \
@@ -261,7 +261,7 @@ inline Eigen::Matrix<double, 12, 6> frames(const Eigen::Matrix<double, dof, 1>& 
   return out;
 }
 
-/// task-row position Jacobian du/dq. Output: 3 x 6, 18 values.
+/// task-row Jacobian: du/dq, angular rows of Jgeo. Output: 3 x 6, 18 values.
 /// Operations: 44 mul, 19 add, 8 calls.
 void jacobian(const double* q, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the

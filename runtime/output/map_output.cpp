@@ -372,7 +372,9 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
     };
     std::string script =
         "set termoption noenhanced\nset datafile separator ','\nset key top left font ',9'\nset "
-        "grid\n";
+        "grid\n"
+        // Room above the curves for the key in the top left corner.
+        "set offsets 0, 0, graph 0.3, 0\n";
     script += fmt::format("set multiplot layout 2,2 title {}\n",
                           gnuplot_string(title(map, fmt::format("fits against r along phi = {:.4g}",
                                                                 g.angle(map.ray)))));
