@@ -12,21 +12,45 @@ namespace {
 
 using nlohmann::json;
 
-/// The base parameters: their count, each one's grouping and leading standard parameter, and
-/// the map pi_b = K pi as its non-zero terms [base, standard, coefficient].
-json base_json(const BaseParameters& base, int dof) {
+/// The standard parameters removed for `why` (base_grouping.hpp).
+std::vector<std::string> removed(const BaseGrouping& g, Removal why) {
+  const std::vector<std::string> names = standard_parameter_names(
+      static_cast<int>(g.removal.size()) / parameters_per_body);
+  std::vector<std::string> out;
+  for (std::size_t j = 0; j < g.removal.size(); ++j)
+    if (g.removal[j] == why) out.push_back(names[j]);
+  return out;
+}
+
+/// The base parameters: their count (the QR's and the rules'), each one's grouping and leading
+/// standard parameter, and the map pi_b = K pi as its non-zero terms [base, standard,
+/// coefficient].
+json base_json(const BaseGrouping& g, int dof) {
+  const BaseParameters& base = g.base;
   const std::vector<std::string> names = standard_parameter_names(dof);
   json groups = json::array(), terms = json::array();
   for (int i = 0; i < base.count(); ++i) {
-    groups.push_back({{"leading", names[base.columns[i]]}, {"sum", base.grouping(i, names)}});
+    groups.push_back({{"leading", names[base.columns[i]]},
+                      {"sum", g.sums[i]},
+                      {"exact", g.rules_apply && g.numeric.row(i).isZero()}});
     for (int j = 0; j < base.map.cols(); ++j)
       if (base.map(i, j) != 0) terms.push_back({i, names[j], base.map(i, j)});
   }
   return {{"count", base.count()},
+          {"rules_count", g.rules_count},
+          {"no_effect", removed(g, Removal::no_effect)},
+          {"removed_numerically", removed(g, Removal::numeric)},
           {"standard_count", names.size()},
           {"standard_names", names},
           {"groups", groups},
           {"map", terms}};
+}
+
+/// A list of names, "none" when empty.
+std::string listed(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
+  return out.empty() ? "none" : out;
 }
 
 int run_generate(const std::string& robot, const std::string& out_dir, bool latex, bool as_json,
@@ -64,14 +88,21 @@ int run_generate(const std::string& robot, const std::string& out_dir, bool late
   for (const auto& k : g.kernels)
     std::cout << fmt::format("{:<28} {:>7} {:>7} {:>7} {:>7}\n", k.name, k.ops.mul, k.ops.add,
                              k.ops.flops(), k.ops.calls);
-  const std::vector<std::string> names = standard_parameter_names(model.dof());
+  const BaseGrouping& b = g.base;
+  const std::vector<std::string> no_effect = removed(b, Removal::no_effect),
+                                 numerically = removed(b, Removal::numeric);
   std::cout << fmt::format(
-      "\nbase inertial parameters (docs/methods.md §8): {} of {} standard ones (regressor "
-      "stacked at {} random states, rank by QR with column pivoting); pi_b = K pi, the "
-      "header's base_map:\n",
-      g.base.count(), names.size(), g.base.states);
-  for (int i = 0; i < g.base.count(); ++i)
-    std::cout << fmt::format("  pi_b[{}] = {}\n", i, g.base.grouping(i, names));
+      "\nbase inertial parameters (docs/methods.md §8): {} of {} standard ones\n"
+      "  grouping rules (Khalil & Bennis, exact): {} left{}\n"
+      "  of those without effect (their columns of the symbolic regressor are exactly 0): {}\n"
+      "  of those removed only numerically: {}\n"
+      "  QR with column pivoting (regressor at {} random states): rank {}\n"
+      "pi_b = K pi (the header's base_map), exact where the rules reach, [QR: ...] where not:\n",
+      b.base.count(), parameters_per_body * model.dof(), b.rules_count,
+      b.rules_apply ? "" : " (they disagree with the QR: not used)", listed(no_effect),
+      listed(numerically), b.base.states, b.base.rank);
+  for (int i = 0; i < b.base.count(); ++i)
+    std::cout << fmt::format("  pi_b[{}] = {}\n", i, b.sums[i]);
   return 0;
 }
 

@@ -70,15 +70,21 @@ std::vector<std::string> standard_parameter_names(int dof) {
   return out;
 }
 
-std::string BaseParameters::grouping(int i, const std::vector<std::string>& names) const {
-  std::string out = names.at(columns.at(i));
-  for (int j = 0; j < map.cols(); ++j) {
-    const double c = map(i, j);
-    if (j == columns[i] || c == 0) continue;
+std::string numeric_sum(const Eigen::RowVectorXd& coefficients,
+                        const std::vector<std::string>& names) {
+  std::string out;
+  for (Eigen::Index j = 0; j < coefficients.size(); ++j) {
+    const double c = coefficients[j];
+    if (c == 0) continue;
     const std::string size = std::abs(c) == 1 ? "" : fmt::format("{:.6g} ", std::abs(c));
-    out += fmt::format(" {} {}{}", c < 0 ? '-' : '+', size, names.at(j));
+    out += out.empty() ? (c < 0 ? "-" : "") : (c < 0 ? " - " : " + ");
+    out += size + names.at(j);
   }
   return out;
+}
+
+std::string BaseParameters::grouping(int i, const std::vector<std::string>& names) const {
+  return numeric_sum(map.row(i), names);
 }
 
 BaseParameters find_base_parameters(const RegressorFunction& regressor, int dof) {

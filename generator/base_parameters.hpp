@@ -35,10 +35,14 @@ struct BaseParameters {
   double condition = 0;      // 2-norm condition number of the stacked Y_b (columns scaled to 1)
 
   int count() const { return static_cast<int>(columns.size()); }
-  /// Base parameter i as a sum, e.g. "Izz1 + 0.0625 m2 + 0.25 mx2" (coefficients to 6
-  /// significant digits).
+  /// Base parameter i as a sum, e.g. "mx1 + 0.25 m2" (numeric_sum of its row of the map).
   std::string grouping(int i, const std::vector<std::string>& names) const;
 };
+
+/// A combination of the parameters `names` in their order, coefficients to 6 significant
+/// digits (1 left out): "Izz1 + 0.0625 m2 - Ixx2".
+std::string numeric_sum(const Eigen::RowVectorXd& coefficients,
+                        const std::vector<std::string>& names);
 
 /// Writes Y (n x 10 n, column-major) at (q, qd, qdd).
 using RegressorFunction =

@@ -161,26 +161,6 @@ KernelProgram derive(const Chain& chain, const Recipe& r, Policy policy) {
 
 }  // namespace
 
-BaseParameters chain_base_parameters(const Chain& chain) {
-  Policy policy = Policy::cse_trig();
-  Derivation d(chain, policy);
-  const Program Y = policy.program(regressor(d));
-  const int n = d.n();
-  SymbolValues values;
-  for (std::size_t i = 0; i < chain.in.params.size(); ++i)
-    values[chain.in.params[i]] = chain.in.param_values[i];
-  const auto sampled = [&](const double* q, const double* qd, const double* qdd, double* out) {
-    for (int i = 0; i < n; ++i) {
-      values[chain.in.q[i]] = q[i];
-      values[chain.in.qd[i]] = qd[i];
-      values[chain.in.qdd[i]] = qdd[i];
-    }
-    const std::vector<double> y = evaluate(Y, values);
-    std::copy(y.begin(), y.end(), out);
-  };
-  return find_base_parameters(sampled, n);
-}
-
 std::vector<KernelProgram> derive_kernels(const Chain& chain) {
   std::vector<KernelProgram> out;
   for (const Recipe& r : recipes()) out.push_back(derive(chain, r, Policy::cse_trig()));

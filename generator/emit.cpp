@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "base_grouping.hpp"
 #include "chain.hpp"
 #include "derive.hpp"
 #include "files.hpp"
@@ -295,17 +296,19 @@ std::string latex(const Model& model, const Chain& chain, const std::vector<Kern
   return os.str();
 }
 
-/// The base parameters in the header: their count, the columns of the regressor they lead,
-/// the map pi_b = K pi as its non-zero terms, and each one's grouping as a comment.
-void set_base_parameters(mu::data& data, const BaseParameters& base, int dof) {
-  const std::vector<std::string> names = standard_parameter_names(dof);
-  data.set("standard_count", std::to_string(names.size()));
+/// The base parameters in the header: their count (and the rules'), the columns of the
+/// regressor they lead, the map pi_b = K pi as its non-zero terms, and each one's grouping as
+/// a comment.
+void set_base_parameters(mu::data& data, const BaseGrouping& grouping, int dof) {
+  const BaseParameters& base = grouping.base;
+  data.set("standard_count", std::to_string(parameters_per_body * dof));
   data.set("base_count", std::to_string(base.count()));
+  data.set("rules_count", std::to_string(grouping.rules_count));
   std::string columns, terms;
   mu::data groups{mu::data::type::list};
   for (int i = 0; i < base.count(); ++i) {
     columns += (i ? ", " : "") + std::to_string(base.columns[i]);
-    groups.push_back(mu::data("pi_b[" + std::to_string(i) + "] = " + base.grouping(i, names)));
+    groups.push_back(mu::data("pi_b[" + std::to_string(i) + "] = " + grouping.sums[i]));
     for (int j = 0; j < base.map.cols(); ++j)
       if (base.map(i, j) != 0)
         terms += fmt::format("{}{{{}, {}, {}}}", terms.empty() ? "" : ",\n    ", i, j,
@@ -352,7 +355,7 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   data.set("params", params);
   data.set("kernel_abi", embedded_template("kernel_abi.h"));
   data.set("kernel_sincos", embedded_template("kernel_sincos.h"));
-  g.base = chain_base_parameters(chain);
+  g.base = base_grouping(chain);
   set_base_parameters(data, g.base, model.dof());
 
   mu::data list{mu::data::type::list};

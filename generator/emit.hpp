@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "base_parameters.hpp"
+#include "base_grouping.hpp"
 #include "model.hpp"
 #include "printer.hpp"
 
@@ -23,7 +23,7 @@ struct Generated {
   std::string latex;               // <robot>.tex (when GenerateOptions::latex)
   std::vector<std::string> notes;  // what the user should know (a LaTeX fallback)
   std::vector<KernelSummary> kernels;
-  BaseParameters base;              // of the regressor, at the model file's parameter values
+  BaseGrouping base;  // the base parameters: the QR's, written as the rules group them
   double seconds = 0;  // wall time of derivation, simplification and printing
 };
 
