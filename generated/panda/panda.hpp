@@ -128,29 +128,32 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 // its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
 // its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
 // with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
-// holds the regressor's columns base_columns. K holds at the model file's parameter values:
+// holds the regressor's columns base_columns. K holds at the model file's parameter values;
+// the sums are exact (named parameters by name; [QR: ...] a numeric part, where the grouping
+// rules do not reach). 43 base parameters by QR with column pivoting, of the
+// 49 the grouping rules leave:
 //   pi_b[0] = Izz1 + Iyy2
 //   pi_b[1] = mx2
-//   pi_b[2] = my2 - 0.316 m3 - mz3 - 0.316 m4 - 0.316 m5 - 0.316 m6 - 0.316 m7
-//   pi_b[3] = Ixx2 - Iyy2 + 0.099856 m3 + 0.632 mz3 + Iyy3 + 0.106662 m4 + 0.106662 m5 + 0.106662 m6 + 0.106662 m7
+//   pi_b[2] = my2 - 0.316 (m3 + m4 + m5 + m6 + m7) - mz3
+//   pi_b[3] = Ixx2 - Iyy2 + 0.099856 m3 + 0.632 mz3 + Iyy3 + 0.10666225 (m4 + m5 + m6 + m7)
 //   pi_b[4] = Ixy2
 //   pi_b[5] = Ixz2
 //   pi_b[6] = Iyz2
-//   pi_b[7] = Izz2 + 0.099856 m3 + 0.632 mz3 + Iyy3 + 0.106662 m4 + 0.106662 m5 + 0.106662 m6 + 0.106662 m7
-//   pi_b[8] = mx3 + 0.0825 m4 + 0.0825 m5 + 0.0825 m6 + 0.0825 m7
+//   pi_b[7] = Izz2 + 0.099856 m3 + 0.632 mz3 + Iyy3 + 0.10666225 (m4 + m5 + m6 + m7)
+//   pi_b[8] = mx3 + 0.0825 (m4 + m5 + m6 + m7)
 //   pi_b[9] = my3 - mz4
 //   pi_b[10] = Ixx3 - Iyy3 - 0.00680625 m4 + Iyy4
 //   pi_b[11] = Ixy3 + 0.0825 mz4
 //   pi_b[12] = Ixz3
 //   pi_b[13] = Iyz3
-//   pi_b[14] = Izz3 + 0.00680625 m4 + Iyy4 + 0.0136125 m5 + 0.0136125 m6 + 0.0136125 m7
-//   pi_b[15] = mx4 - 0.0825 m5 - 0.0825 m6 - 0.0825 m7
-//   pi_b[16] = my4 + 0.384 m5 + mz5 + 0.384 m6 + 0.384 m7
-//   pi_b[17] = Ixx4 - Iyy4 + 0.14065 m5 + 0.768 mz5 + Iyy5 + 0.14065 m6 + 0.14065 m7
-//   pi_b[18] = Ixy4 + 0.03168 m5 + 0.0825 mz5 + 0.03168 m6 + 0.03168 m7
+//   pi_b[14] = Izz3 + 0.00680625 m4 + Iyy4 + 0.0136125 (m5 + m6 + m7)
+//   pi_b[15] = mx4 - 0.0825 (m5 + m6 + m7)
+//   pi_b[16] = my4 + 0.384 (m5 + m6 + m7) + mz5
+//   pi_b[17] = Ixx4 - Iyy4 + 0.14064975 (m5 + m6 + m7) + 0.768 mz5 + Iyy5
+//   pi_b[18] = Ixy4 + 0.03168 (m5 + m6 + m7) + 0.0825 mz5
 //   pi_b[19] = Ixz4
 //   pi_b[20] = Iyz4
-//   pi_b[21] = Izz4 + 0.154262 m5 + 0.768 mz5 + Iyy5 + 0.154262 m6 + 0.154262 m7
+//   pi_b[21] = Izz4 + 0.15426225 (m5 + m6 + m7) + 0.768 mz5 + Iyy5
 //   pi_b[22] = mx5
 //   pi_b[23] = my5 - mz6
 //   pi_b[24] = Ixx5 - Iyy5 + Iyy6 + 0.007744 m7

@@ -131,10 +131,13 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 // its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
 // its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
 // with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
-// holds the regressor's columns base_columns. K holds at the model file's parameter values:
-//   pi_b[0] = mx1 + 0.25 m2
+// holds the regressor's columns base_columns. K holds at the model file's parameter values;
+// the sums are exact (named parameters by name; [QR: ...] a numeric part, where the grouping
+// rules do not reach). 6 base parameters by QR with column pivoting, of the
+// 14 the grouping rules leave:
+//   pi_b[0] = mx1 + l1 m2
 //   pi_b[1] = my1
-//   pi_b[2] = Izz1 + 0.0625 m2
+//   pi_b[2] = Izz1 + l1^2 m2
 //   pi_b[3] = mx2
 //   pi_b[4] = my2
 //   pi_b[5] = Izz2

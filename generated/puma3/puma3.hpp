@@ -128,8 +128,11 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 // its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
 // its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
 // with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
-// holds the regressor's columns base_columns. K holds at the model file's parameter values:
-//   pi_b[0] = Izz1 + 0.0222278 m2 + 0.29818 mz2 + Iyy2 + 0.208852 m3 + 0.29818 mz3 + Iyy3
+// holds the regressor's columns base_columns. K holds at the model file's parameter values;
+// the sums are exact (named parameters by name; [QR: ...] a numeric part, where the grouping
+// rules do not reach). 15 base parameters by QR with column pivoting, of the
+// 21 the grouping rules leave:
+//   pi_b[0] = Izz1 + 0.0222278281 m2 + 0.29818 (mz2 + mz3) + Iyy2 + 0.2088518281 m3 + Iyy3
 //   pi_b[1] = mx2 + 0.432 m3
 //   pi_b[2] = my2
 //   pi_b[3] = Ixx2 - Iyy2 - 0.186624 m3

@@ -128,22 +128,25 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 // its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
 // its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
 // with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
-// holds the regressor's columns base_columns. K holds at the model file's parameter values:
-//   pi_b[0] = Izz1 + Iyy2 + 0.208966 m3 + 0.3001 mz3 + Iyy3 + 0.209378 m4 + 0.209378 m5 + 0.209378 m6
-//   pi_b[1] = mx2 + 0.4318 m3 + 0.4318 m4 + 0.4318 m5 + 0.4318 m6
+// holds the regressor's columns base_columns. K holds at the model file's parameter values;
+// the sums are exact (named parameters by name; [QR: ...] a numeric part, where the grouping
+// rules do not reach). 36 base parameters by QR with column pivoting, of the
+// 42 the grouping rules leave:
+//   pi_b[0] = Izz1 + Iyy2 + 0.2089662425 m3 + 0.3001 mz3 + Iyy3 + 0.2093783325 (m4 + m5 + m6)
+//   pi_b[1] = mx2 + 0.4318 (m3 + m4 + m5 + m6)
 //   pi_b[2] = my2
-//   pi_b[3] = Ixx2 - Iyy2 - 0.186451 m3 - 0.186451 m4 - 0.186451 m5 - 0.186451 m6
+//   pi_b[3] = Ixx2 - Iyy2 - 0.18645124 (m3 + m4 + m5 + m6)
 //   pi_b[4] = Ixy2
-//   pi_b[5] = Ixz2 - 0.0647916 m3 - 0.4318 mz3 - 0.0647916 m4 - 0.0647916 m5 - 0.0647916 m6
+//   pi_b[5] = Ixz2 - 0.06479159 (m3 + m4 + m5 + m6) - 0.4318 mz3
 //   pi_b[6] = Iyz2
-//   pi_b[7] = Izz2 + 0.186451 m3 + 0.186451 m4 + 0.186451 m5 + 0.186451 m6
-//   pi_b[8] = mx3 + 0.0203 m4 + 0.0203 m5 + 0.0203 m6
-//   pi_b[9] = my3 + 0.4318 m4 + mz4 + 0.4318 m5 + 0.4318 m6
-//   pi_b[10] = Ixx3 - Iyy3 + 0.186039 m4 + 0.8636 mz4 + Iyy4 + 0.186039 m5 + 0.186039 m6
-//   pi_b[11] = Ixy3 - 0.00876554 m4 - 0.0203 mz4 - 0.00876554 m5 - 0.00876554 m6
+//   pi_b[7] = Izz2 + 0.18645124 (m3 + m4 + m5 + m6)
+//   pi_b[8] = mx3 + 0.0203 (m4 + m5 + m6)
+//   pi_b[9] = my3 + 0.4318 (m4 + m5 + m6) + mz4
+//   pi_b[10] = Ixx3 - Iyy3 + 0.18603915 (m4 + m5 + m6) + 0.8636 mz4 + Iyy4
+//   pi_b[11] = Ixy3 - 0.00876554 (m4 + m5 + m6) - 0.0203 mz4
 //   pi_b[12] = Ixz3
 //   pi_b[13] = Iyz3
-//   pi_b[14] = Izz3 + 0.186863 m4 + 0.8636 mz4 + Iyy4 + 0.186863 m5 + 0.186863 m6
+//   pi_b[14] = Izz3 + 0.18686333 (m4 + m5 + m6) + 0.8636 mz4 + Iyy4
 //   pi_b[15] = mx4
 //   pi_b[16] = my4 - mz5
 //   pi_b[17] = Ixx4 - Iyy4 + Iyy5

@@ -128,7 +128,10 @@ inline std::array<double, param_count> to_array([[maybe_unused]] const Params& p
 // its centre of mass), Ixx, Ixy, Ixz, Iyy, Iyz, Izz (inertia about its joint frame's origin), in
 // its joint frame's axes. tau = regressor(q, qd, qdd) pi = regressor_base(q, qd, qdd) pi_b
 // with pi_b = K pi, K as the terms {base, standard, coefficient} of base_map; regressor_base
-// holds the regressor's columns base_columns. K holds at the model file's parameter values:
+// holds the regressor's columns base_columns. K holds at the model file's parameter values;
+// the sums are exact (named parameters by name; [QR: ...] a numeric part, where the grouping
+// rules do not reach). 33 base parameters by QR with column pivoting, of the
+// 39 the grouping rules leave:
 //   pi_b[0] = Izz1 + 0.023716 m2 + 0.308 mz2 + Iyy2 + Izz3
 //   pi_b[1] = mx2
 //   pi_b[2] = my2
