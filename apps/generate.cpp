@@ -12,16 +12,6 @@ namespace {
 
 using nlohmann::json;
 
-/// The standard parameters removed for `why` (base_grouping.hpp).
-std::vector<std::string> removed(const BaseGrouping& g, Removal why) {
-  const std::vector<std::string> names = standard_parameter_names(
-      static_cast<int>(g.removal.size()) / parameters_per_body);
-  std::vector<std::string> out;
-  for (std::size_t j = 0; j < g.removal.size(); ++j)
-    if (g.removal[j] == why) out.push_back(names[j]);
-  return out;
-}
-
 /// The base parameters: their count (the QR's and the rules'), each one's grouping and leading
 /// standard parameter, and the map pi_b = K pi as its non-zero terms [base, standard,
 /// coefficient].
@@ -38,8 +28,8 @@ json base_json(const BaseGrouping& g, int dof) {
   }
   return {{"count", base.count()},
           {"rules_count", g.rules_count},
-          {"no_effect", removed(g, Removal::no_effect)},
-          {"removed_numerically", removed(g, Removal::numeric)},
+          {"no_effect", removed_names(g, Removal::no_effect)},
+          {"removed_numerically", removed_names(g, Removal::numeric)},
           {"standard_count", names.size()},
           {"standard_names", names},
           {"groups", groups},
@@ -89,8 +79,8 @@ int run_generate(const std::string& robot, const std::string& out_dir, bool late
     std::cout << fmt::format("{:<28} {:>7} {:>7} {:>7} {:>7}\n", k.name, k.ops.mul, k.ops.add,
                              k.ops.flops(), k.ops.calls);
   const BaseGrouping& b = g.base;
-  const std::vector<std::string> no_effect = removed(b, Removal::no_effect),
-                                 numerically = removed(b, Removal::numeric);
+  const std::vector<std::string> no_effect = removed_names(b, Removal::no_effect),
+                                 numerically = removed_names(b, Removal::numeric);
   std::cout << fmt::format(
       "\nbase inertial parameters (docs/methods.md §8): {} of {} standard ones\n"
       "  grouping rules (Khalil & Bennis, exact): {} left{}\n"

@@ -169,6 +169,15 @@ bool rules_form(const std::vector<ex>& grouped, const std::vector<GiNaC::symbol>
 
 BaseParameters chain_base_parameters(const Chain& chain) { return sampled_base(chain).base; }
 
+std::vector<std::string> removed_names(const BaseGrouping& g, Removal why) {
+  const std::vector<std::string> names = standard_parameter_names(
+      static_cast<int>(g.removal.size()) / parameters_per_body);
+  std::vector<std::string> out;
+  for (std::size_t j = 0; j < g.removal.size(); ++j)
+    if (g.removal[j] == why) out.push_back(names[j]);
+  return out;
+}
+
 std::vector<ex> grouped_parameters(const Chain& chain, const std::vector<GiNaC::symbol>& standard) {
   Chain symbolic = chain;
   for (std::size_t k = 0; k < symbolic.bodies.size(); ++k) {

@@ -38,6 +38,9 @@ struct BaseGrouping {
   std::vector<std::string> sums;
 };
 
+/// The standard parameters removed for `why`, by name.
+std::vector<std::string> removed_names(const BaseGrouping& g, Removal why);
+
 /// The grouped parameters of the rules (chain.hpp, grouped_chain) on symbols: per standard
 /// parameter, the grouped parameter it leads as a linear combination of `standard`, or 0 when
 /// the rules group it into others.

@@ -61,15 +61,6 @@ TEST_P(Grouping, BaseRegressorTimesExactBaseParametersIsTheTorque) {
 INSTANTIATE_TEST_SUITE_P(Bundled, Grouping, ::testing::ValuesIn(test::bundled_model_names()),
                          [](const auto& info) { return info.param; });
 
-std::vector<std::string> names_removed(const BaseGrouping& g, Removal why) {
-  const std::vector<std::string> names =
-      standard_parameter_names(static_cast<int>(g.removal.size()) / parameters_per_body);
-  std::vector<std::string> out;
-  for (std::size_t j = 0; j < g.removal.size(); ++j)
-    if (g.removal[j] == why) out.push_back(names[j]);
-  return out;
-}
-
 /// The base parameter led by the standard parameter `name`.
 int row_of(const BaseGrouping& g, const std::string& name) {
   const std::vector<std::string> names =
@@ -99,9 +90,9 @@ TEST(BaseGrouping, Puma560CountsAndHandDerivedGroupings) {
   const BaseGrouping g = base_grouping(build_chain(load_model(test::robot_path("puma560"))));
   EXPECT_EQ(g.rules_count, 42);
   EXPECT_EQ(g.base.count(), 36);
-  EXPECT_EQ(names_removed(g, Removal::no_effect),
+  EXPECT_EQ(removed_names(g, Removal::no_effect),
             (std::vector<std::string>{"mx1", "my1", "Ixx1", "Ixy1", "Ixz1", "Iyz1"}));
-  EXPECT_TRUE(names_removed(g, Removal::numeric).empty());
+  EXPECT_TRUE(removed_names(g, Removal::numeric).empty());
   const auto s = [&](const std::string& name) { return symbol(g, name); };
   const ex M3 = s("m3") + s("m4") + s("m5") + s("m6"), M4 = s("m4") + s("m5") + s("m6");
   const GiNaC::numeric a2(4318, 10000), a3(203, 10000), d4(4318, 10000);
@@ -130,7 +121,7 @@ TEST(BaseGrouping, Planar2rKeepsItsNamedLinkLength) {
   const BaseGrouping g = base_grouping(chain);
   EXPECT_EQ(g.rules_count, 14);
   EXPECT_EQ(g.base.count(), 6);
-  EXPECT_EQ(names_removed(g, Removal::no_effect),
+  EXPECT_EQ(removed_names(g, Removal::no_effect),
             (std::vector<std::string>{"Ixx1", "Ixy1", "Ixz1", "Iyz1", "Ixx2", "Ixy2", "Ixz2",
                                       "Iyz2"}));
   const ex l1 = chain.in.params.at(0);
@@ -208,7 +199,7 @@ TEST(BaseGrouping, ScaraNeedsTheNumericFallback) {
   const BaseGrouping g = base_grouping(chain);
   ASSERT_TRUE(g.rules_apply);
   EXPECT_EQ(g.base.count(), 8);
-  EXPECT_EQ(names_removed(g, Removal::numeric), (std::vector<std::string>{"mx3", "my3"}));
+  EXPECT_EQ(removed_names(g, Removal::numeric), (std::vector<std::string>{"mx3", "my3"}));
   EXPECT_FALSE(g.numeric.isZero());
   // pi_b = mx2 + mx3: a unit coefficient the QR finds (to its rounding).
   EXPECT_NEAR(g.numeric(row_of(g, "mx2"), 20 + 1), 1, 1e-10);
