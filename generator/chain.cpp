@@ -261,6 +261,20 @@ Chain grouped_chain(const Chain& chain) {
     body.rotor = 0;
     break;
   }
+  // A last body that is symmetric about its revolute axis (grouping leaves it no mass, and
+  // here no first moment off the axis, no products of inertia and Ixx = Iyy) exerts the same
+  // wrench on its parent at every angle: its angle can be taken 0 (its rate and acceleration
+  // still enter), which spares turning its motion and its wrench through Rot_z(q).
+  if (out.bodies.empty()) return out;
+  Body& tip = out.bodies.back();
+  const BodyInertia& t = tip.inertia;
+  if (tip.joint == JointType::revolute && t.h[0].is_zero() && t.h[1].is_zero() &&
+      t.I[0][1].is_zero() && t.I[0][2].is_zero() && t.I[1][2].is_zero() &&
+      fold(t.I[0][0] - t.I[1][1]).is_zero()) {
+    tip.angle = 0;
+    tip.c = 1;
+    tip.s = 0;
+  }
   return out;
 }
 

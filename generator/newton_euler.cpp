@@ -35,19 +35,46 @@ Vec3 gyroscopic(Algebra& alg, const Vec3& w, const Mat3& In) {
 
 /// sum_i m_i r_i x (U r_i) = vee(U J - J U^T) with J = sum_i m_i r_i r_i^T = tr(I)/2 1 - I:
 /// I wd + w x (I w) from the entries of U, which the body's motion has already formed.
-Vec3 inertia_moment(Algebra& alg, const Mat3& U, const Mat3& I) {
+/// Component r (with y, z the next axes) is U_zr J_ry - U_yr J_rz + (U_zz - U_yy) J_yz
+/// + U_zy J_yy - U_yz J_zz, where U_zz - U_yy = w_z^2 - w_y^2, and the last pair is
+/// 2 J_yy w_y w_z when I_rr = J_yy + J_zz = 0 (as grouping leaves Iyy) or 2 J_yy wd_r when
+/// J_yy = J_zz.
+Vec3 inertia_moment(Algebra& alg, const Vec3& w, const Vec3& wd, const Mat3& U, const Mat3& I) {
   const ex half_trace = (I[0][0] + I[1][1] + I[2][2]) / 2;
   Mat3 J;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) J[i][j] = alg.reduce((i == j ? half_trace : ex(0)) - I[i][j]);
+  const auto p = [&](int i, int j) { return alg.reduce(w[i] * w[j]); };
   Vec3 out;
   for (int r = 0; r < 3; ++r) {
-    const int y = (r + 1) % 3, z = (r + 2) % 3;  // out_r = (U J)_zy - (U J)_yz
-    ex sum = 0;
-    for (int k = 0; k < 3; ++k) sum += U[z][k] * J[k][y] - U[y][k] * J[k][z];
+    const int y = (r + 1) % 3, z = (r + 2) % 3;
+    ex sum = U[z][r] * J[r][y] - U[y][r] * J[r][z];
+    if (!J[y][z].is_zero()) sum += alg.reduce(p(z, z) - p(y, y)) * J[y][z];
+    if (alg.reduce(J[y][y] + J[z][z]).is_zero())
+      sum += 2 * J[y][y] * p(y, z);
+    else if (alg.reduce(J[y][y] - J[z][z]).is_zero())
+      sum += 2 * J[y][y] * wd[r];
+    else
+      sum += U[z][y] * J[y][y] - U[y][z] * J[z][z];
     out[r] = alg.reduce(sum);
   }
   return out;
+}
+
+/// wrench_to_parent with the offset split as p = l z + r, z the joint axis in the parent's
+/// axes (pre.R e_z) and r normal to it (a x for DH rows): p x (R f) = R (l e_z x f) + r x (R f).
+/// The moment about the axis point is formed before turning, and r x (R f) needs only the two
+/// components of R f normal to r, so where the parent's force is not needed (the first
+/// joints) the third is not formed either. Newton-Euler's torques are smaller so; the other
+/// algorithms, whose forces are all needed, keep wrench_to_parent.
+std::pair<Vec3, Vec3> wrench_to_parent_split(Derivation& d, int k, const Vec3& f, const Vec3& m) {
+  const Vec3 fp = d.to_parent(k, f), p = d.offset(k);
+  const Mat3& R = d.body(k).pre.R;
+  const Vec3 z{R[0][2], R[1][2], R[2][2]};
+  const ex l = (z[0] * p[0] + z[1] * p[1] + z[2] * p[2]).expand();
+  const Vec3 r{(p[0] - l * z[0]).expand(), (p[1] - l * z[1]).expand(), (p[2] - l * z[2]).expand()};
+  const Vec3 about_axis = d.alg.reduce(Vec3{m[0] - l * f[1], m[1] + l * f[0], m[2]});
+  return {fp, d.alg.add(d.to_parent(k, about_axis), d.alg.cross(r, fp))};
 }
 
 }  // namespace
@@ -70,13 +97,25 @@ std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& term
     a = d.to_child(k, a_point);
     if (d.revolute(k)) {
       w = alg.reduce(Vec3{wc[0], wc[1], wc[2] + qd});
-      wd = alg.reduce(Vec3{wdc[0] + wc[1] * qd, wdc[1] - wc[0] * qd, wdc[2] + qdd});
+      // wd = wdc + wc x (qd z). When the parent turns about an axis normal to this joint's
+      // (wc_z = 0), the products wc_x qd and wc_y qd are U's w_x w_z and w_y w_z, and
+      // U_xz = w_x w_z + wd_y = wdc_y, U_yz = w_y w_z - wd_x = -wdc_x: the joint rate
+      // cancels, which the temporaries would hide.
+      const bool normal = wc[2].is_zero();
+      const auto product = [&](const ex& e) { return normal ? alg.reduce(e) : e; };
+      const ex x = product(wc[0] * qd), y = product(wc[1] * qd);
+      wd = alg.reduce(Vec3{wdc[0] + y, wdc[1] - x, wdc[2] + qdd});
+      U = spatial_rate(alg, w, wd);
+      if (normal) {
+        U[0][2] = wdc[1];
+        U[1][2] = alg.reduce(-wdc[0]);
+      }
     } else {
       w = wc;
       wd = wdc;
       a = alg.reduce(Vec3{a[0] + 2 * w[1] * qd, a[1] - 2 * w[0] * qd, a[2] + qdd});
+      U = spatial_rate(alg, w, wd);
     }
-    U = spatial_rate(alg, w, wd);
     out.push_back({w, wd, a, U});
   }
   return out;
@@ -100,14 +139,14 @@ std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
     const int off_diagonal = !b.I[0][1].is_zero() + !b.I[0][2].is_zero() + !b.I[1][2].is_zero();
     const Vec3 inertial = off_diagonal <= 1
                               ? alg.add(alg.mul(b.I, wd), gyroscopic(alg, w, b.I))
-                              : inertia_moment(alg, U, b.I);
+                              : inertia_moment(alg, w, wd, U, b.I);
     N[k] = alg.add(inertial, alg.cross(b.h, a));
   }
   std::vector<ex> tau(n);
   Vec3 f{0, 0, 0}, m{0, 0, 0};
   for (int k = n - 1; k >= 0; --k) {
     if (k + 1 < n) {
-      const auto [fp, mp] = wrench_to_parent(d, k + 1, f, m);
+      const auto [fp, mp] = wrench_to_parent_split(d, k + 1, f, m);
       m = alg.add(mp, N[k]);
       f = alg.add(fp, F[k]);
     } else {
