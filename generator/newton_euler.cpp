@@ -66,15 +66,55 @@ Vec3 inertia_moment(Algebra& alg, const Vec3& w, const Vec3& wd, const Mat3& U, 
 /// The moment about the axis point is formed before turning, and r x (R f) needs only the two
 /// components of R f normal to r, so where the parent's force is not needed (the first
 /// joints) the third is not formed either. Newton-Euler's torques are smaller so; the other
-/// algorithms, whose forces are all needed, keep wrench_to_parent.
-std::pair<Vec3, Vec3> wrench_to_parent_split(Derivation& d, int k, const Vec3& f, const Vec3& m) {
+/// algorithms, whose forces are all needed, keep wrench_to_parent. `f` is the force over
+/// the constant `sigma` (force_scale).
+std::pair<Vec3, Vec3> wrench_to_parent_split(Derivation& d, int k, const Vec3& f, const Vec3& m,
+                                             const ex& sigma) {
   const Vec3 fp = d.to_parent(k, f), p = d.offset(k);
   const Mat3& R = d.body(k).pre.R;
   const Vec3 z{R[0][2], R[1][2], R[2][2]};
   const ex l = (z[0] * p[0] + z[1] * p[1] + z[2] * p[2]).expand();
-  const Vec3 r{(p[0] - l * z[0]).expand(), (p[1] - l * z[1]).expand(), (p[2] - l * z[2]).expand()};
-  const Vec3 about_axis = d.alg.reduce(Vec3{m[0] - l * f[1], m[1] + l * f[0], m[2]});
+  const Vec3 r{(sigma * (p[0] - l * z[0])).expand(), (sigma * (p[1] - l * z[1])).expand(),
+               (sigma * (p[2] - l * z[2])).expand()};
+  const ex sl = (sigma * l).expand();
+  const Vec3 about_axis = d.alg.reduce(Vec3{m[0] - sl * f[1], m[1] + sl * f[0], m[2]});
   return {fp, d.alg.add(d.to_parent(k, about_axis), d.alg.cross(r, fp))};
+}
+
+/// The constant coefficient most terms of the bodies' forces share (1 if fewer than three do).
+/// Forces enter the torques only linearly, through sums, turns and products with constant
+/// offsets, and as the force of a prismatic joint: the backward pass can carry f / sigma, in
+/// which those terms lose their multiplication and the offsets take sigma on.
+ex force_scale(const std::vector<Vec3>& F) {
+  std::vector<std::pair<GiNaC::numeric, int>> counts;
+  const auto note = [&](const ex& term) {
+    const ex last = GiNaC::is_a<GiNaC::mul>(term) ? term.op(term.nops() - 1) : ex(1);
+    if (!GiNaC::is_a<GiNaC::numeric>(last)) return;
+    const GiNaC::numeric c = GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(last));
+    if (c == 1 || !c.is_rational()) return;
+    for (auto& [value, count] : counts)
+      if (value == c) {
+        ++count;
+        return;
+      }
+    counts.emplace_back(c, 1);
+  };
+  for (auto body = F.rbegin(); body != F.rend(); ++body)  // the last bodies first on ties
+    for (const ex& component : *body) {
+      const ex e = component.expand();
+      if (GiNaC::is_a<GiNaC::add>(e))
+        for (std::size_t i = 0; i < e.nops(); ++i) note(e.op(i));
+      else
+        note(e);
+    }
+  GiNaC::numeric best = 1;
+  int most = 2;  // worth it from three such terms on (a whole force's worth)
+  for (const auto& [value, count] : counts)
+    if (count > most) {
+      best = value;
+      most = count;
+    }
+  return best;
 }
 
 }  // namespace
@@ -135,25 +175,35 @@ std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
     const auto& [w, wd, a, U] = motion[k];
     const BodyInertia& b = d.body(k).inertia;
     // F = m a + wd x h + w x (w x h) = m a + U h;  N = I wd + w x (I w) + h x a.
-    F[k] = alg.add(alg.scale(b.mass, a), alg.mul(U, b.h));
+    for (int i = 0; i < 3; ++i)  // unreduced: force_scale only reads its terms
+      F[k][i] = b.mass * a[i] + U[i][0] * b.h[0] + U[i][1] * b.h[1] + U[i][2] * b.h[2];
     const int off_diagonal = !b.I[0][1].is_zero() + !b.I[0][2].is_zero() + !b.I[1][2].is_zero();
     const Vec3 inertial = off_diagonal <= 1
                               ? alg.add(alg.mul(b.I, wd), gyroscopic(alg, w, b.I))
                               : inertia_moment(alg, w, wd, U, b.I);
     N[k] = alg.add(inertial, alg.cross(b.h, a));
   }
+  // A prismatic joint would pay for sigma in its torque and in its offset (l grows with q).
+  bool revolute = true;
+  for (int k = 0; k < n; ++k) revolute = revolute && d.revolute(k);
+  const ex sigma = revolute ? force_scale(F) : ex(1);
+  for (int k = 0; k < n; ++k) {
+    const BodyInertia& b = d.body(k).inertia;
+    const Vec3 h{b.h[0] / sigma, b.h[1] / sigma, b.h[2] / sigma};
+    F[k] = alg.add(alg.scale(b.mass / sigma, motion[k].a), alg.mul(motion[k].U, h));
+  }
   std::vector<ex> tau(n);
-  Vec3 f{0, 0, 0}, m{0, 0, 0};
+  Vec3 f{0, 0, 0}, m{0, 0, 0};  // f: the force over sigma
   for (int k = n - 1; k >= 0; --k) {
     if (k + 1 < n) {
-      const auto [fp, mp] = wrench_to_parent_split(d, k + 1, f, m);
+      const auto [fp, mp] = wrench_to_parent_split(d, k + 1, f, m, sigma);
       m = alg.add(mp, N[k]);
       f = alg.add(fp, F[k]);
     } else {
       f = F[k];
       m = N[k];
     }
-    tau[k] = d.revolute(k) ? m[2] : f[2];
+    tau[k] = d.revolute(k) ? m[2] : alg.reduce(sigma * f[2]);
   }
   return tau;
 }
