@@ -22,6 +22,13 @@ Mat3 spatial_rate(Algebra& alg, const Vec3& w, const Vec3& wd) {
 /// already formed: for a diagonal inertia, one multiplication per component (for a full
 /// one, I w and a cross product are cheaper).
 Vec3 gyroscopic(Algebra& alg, const Vec3& w, const Mat3& In) {
+  bool only_zz = true;  // a rotor about z: (Izz w_z) (w_y, -w_x, 0), one product fewer
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) only_zz = only_zz && (In[i][j].is_zero() || (i == 2 && j == 2));
+  if (only_zz) {
+    const ex spin = alg.reduce(In[2][2] * w[2]);
+    return {alg.reduce(spin * w[1]), alg.reduce(-spin * w[0]), 0};
+  }
   const auto p = [&](int i, int j) { return alg.reduce(w[i] * w[j]); };
   Vec3 out;
   for (int r = 0; r < 3; ++r) {
