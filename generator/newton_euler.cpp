@@ -57,9 +57,9 @@ Vec3 inertia_moment(Algebra& alg, const Vec3& w, const Vec3& wd, const Mat3& U, 
     const int y = (r + 1) % 3, z = (r + 2) % 3;
     ex sum = U[z][r] * J[r][y] - U[y][r] * J[r][z];
     if (!J[y][z].is_zero()) sum += alg.reduce(p(z, z) - p(y, y)) * J[y][z];
-    if (alg.reduce(J[y][y] + J[z][z]).is_zero())
+    if (I[r][r].is_zero())  // J_yy + J_zz
       sum += 2 * J[y][y] * p(y, z);
-    else if (alg.reduce(J[y][y] - J[z][z]).is_zero())
+    else if ((I[z][z] - I[y][y]).expand().is_zero())  // J_yy - J_zz
       sum += 2 * J[y][y] * wd[r];
     else
       sum += U[z][y] * J[y][y] - U[y][z] * J[z][z];

@@ -68,9 +68,9 @@ TEST(Cli, GenerateJsonNamesEveryKernel) {
   EXPECT_LE(flops("mass_matrix"), 300);
   // The budget of tau is for the rigid-body dynamics: the motors add at most 8 operations a
   // joint (G^2 Jm qdd, G^2 B qd, s (Tc_d + Tc_o s) and their sums, docs/methods.md §4).
-  // tau runs on the grouped inertial parameters (docs/methods.md §8); the target for
-  // the rigid body is 300, not reached: 334 (406 on the standard parameters).
-  EXPECT_LE(flops("inverse_dynamics"), 340 + 8 * 6);
+  // tau runs a customised Newton-Euler on the grouped inertial parameters (docs/methods.md
+  // §8); the target for the rigid body is 300 (406 on the standard parameters).
+  EXPECT_LE(flops("inverse_dynamics"), 300 + 8 * 6);
   std::string rigid;
   std::istringstream lines(dhgen::test::read_text(dhgen::test::robot_path("puma560")));
   for (std::string line; std::getline(lines, line);)
@@ -83,7 +83,7 @@ TEST(Cli, GenerateJsonNamesEveryKernel) {
       json_of("generate " + rigid_file.string() + " --json -o " + (out_dir / "rigid").string());
   EXPECT_LE(r["kernels"]["inverse_dynamics"]["mul"].get<int>() +
                 r["kernels"]["inverse_dynamics"]["add"].get<int>(),
-            340);
+            300);
   EXPECT_EQ(r["kernels"]["friction"]["mul"].get<int>(), 0);
   // What it wrote is what is committed.
   for (const char* ext : {".hpp", ".cpp"}) {

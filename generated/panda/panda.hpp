@@ -402,7 +402,7 @@ inline Eigen::Matrix<double, 7, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 7 x 1, 7 values.
-/// Operations: 340 mul, 304 add, 12 calls.
+/// Operations: 307 mul, 287 add, 12 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -454,7 +454,7 @@ inline Eigen::Matrix<double, 7, 1> friction(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument. Output: 7 x 1, 7 values.
-/// Operations: 743 mul, 628 add, 12 calls.
+/// Operations: 718 mul, 623 add, 12 calls.
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -480,7 +480,7 @@ inline Eigen::Matrix<double, 7, 7> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 7 x 14, 98 values.
-/// Operations: 3149 mul, 2519 add, 12 calls.
+/// Operations: 2883 mul, 2385 add, 12 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -493,7 +493,7 @@ inline Eigen::Matrix<double, 7, 14> inverse_dynamics_derivatives(const Eigen::Ma
 }
 
 /// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8). Output: 7 x 70, 490 values.
-/// Operations: 1152 mul, 675 add, 12 calls.
+/// Operations: 1150 mul, 675 add, 12 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -506,7 +506,7 @@ inline Eigen::Matrix<double, 7, 70> regressor(const Eigen::Matrix<double, dof, 1
 }
 
 /// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8). Output: 7 x 43, 301 values.
-/// Operations: 812 mul, 485 add, 12 calls.
+/// Operations: 810 mul, 485 add, 12 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.

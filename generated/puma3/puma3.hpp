@@ -285,7 +285,7 @@ inline Eigen::Matrix<double, 3, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 3 x 1, 3 values.
-/// Operations: 87 mul, 60 add, 4 calls.
+/// Operations: 81 mul, 60 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -337,7 +337,7 @@ inline Eigen::Matrix<double, 3, 1> friction(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument. Output: 3 x 1, 3 values.
-/// Operations: 136 mul, 93 add, 4 calls.
+/// Operations: 132 mul, 93 add, 4 calls.
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -363,7 +363,7 @@ inline Eigen::Matrix<double, 3, 3> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 3 x 6, 18 values.
-/// Operations: 283 mul, 177 add, 4 calls.
+/// Operations: 265 mul, 177 add, 4 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -376,7 +376,7 @@ inline Eigen::Matrix<double, 3, 6> inverse_dynamics_derivatives(const Eigen::Mat
 }
 
 /// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8). Output: 3 x 30, 90 values.
-/// Operations: 161 mul, 95 add, 4 calls.
+/// Operations: 159 mul, 95 add, 4 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -389,7 +389,7 @@ inline Eigen::Matrix<double, 3, 30> regressor(const Eigen::Matrix<double, dof, 1
 }
 
 /// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8). Output: 3 x 15, 45 values.
-/// Operations: 126 mul, 77 add, 4 calls.
+/// Operations: 124 mul, 77 add, 4 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.

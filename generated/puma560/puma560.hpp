@@ -371,7 +371,7 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 6 x 1, 6 values.
-/// Operations: 210 mul, 170 add, 16 calls.
+/// Operations: 187 mul, 159 add, 14 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -423,7 +423,7 @@ inline Eigen::Matrix<double, 6, 1> friction(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument. Output: 6 x 1, 6 values.
-/// Operations: 424 mul, 328 add, 16 calls.
+/// Operations: 416 mul, 326 add, 16 calls.
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -449,7 +449,7 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 6 x 12, 72 values.
-/// Operations: 988 mul, 670 add, 10 calls.
+/// Operations: 861 mul, 617 add, 8 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -462,7 +462,7 @@ inline Eigen::Matrix<double, 6, 12> inverse_dynamics_derivatives(const Eigen::Ma
 }
 
 /// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8). Output: 6 x 60, 360 values.
-/// Operations: 830 mul, 495 add, 10 calls.
+/// Operations: 828 mul, 495 add, 10 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -475,7 +475,7 @@ inline Eigen::Matrix<double, 6, 60> regressor(const Eigen::Matrix<double, dof, 1
 }
 
 /// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8). Output: 6 x 36, 216 values.
-/// Operations: 594 mul, 361 add, 10 calls.
+/// Operations: 592 mul, 361 add, 10 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.

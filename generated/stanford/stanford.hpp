@@ -340,7 +340,7 @@ inline Eigen::Matrix<double, 6, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 6 x 1, 6 values.
-/// Operations: 144 mul, 99 add, 8 calls.
+/// Operations: 132 mul, 95 add, 6 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -392,7 +392,7 @@ inline Eigen::Matrix<double, 6, 1> friction(const Eigen::Matrix<double, dof, 1>&
 }
 
 /// qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument. Output: 6 x 1, 6 values.
-/// Operations: 357 mul, 260 add, 8 calls.
+/// Operations: 356 mul, 260 add, 8 calls.
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -418,7 +418,7 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 6 x 12, 72 values.
-/// Operations: 858 mul, 524 add, 8 calls.
+/// Operations: 770 mul, 492 add, 6 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -431,7 +431,7 @@ inline Eigen::Matrix<double, 6, 12> inverse_dynamics_derivatives(const Eigen::Ma
 }
 
 /// inertial-parameter regressor: tau = Y pi (docs/methods.md section 8). Output: 6 x 60, 360 values.
-/// Operations: 563 mul, 328 add, 8 calls.
+/// Operations: 564 mul, 329 add, 8 calls.
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -444,7 +444,7 @@ inline Eigen::Matrix<double, 6, 60> regressor(const Eigen::Matrix<double, dof, 1
 }
 
 /// base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8). Output: 6 x 33, 198 values.
-/// Operations: 423 mul, 254 add, 8 calls.
+/// Operations: 421 mul, 254 add, 8 calls.
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
