@@ -90,7 +90,9 @@ Chain build_chain(const Model& model);
 /// parent body) and a prismatic one (the inertia moves to the parent), from the tip to the
 /// base, where what arrives is dropped; the first revolute joint's rotor inertia joins its
 /// Izz. Exact, and valid for every value of the named parameters: the joint torques of
-/// Newton-Euler on it are those of `chain` at every state, with many parameters exactly zero.
+/// Newton-Euler on it are those of `chain` at every state, with many parameters exactly zero;
+/// a last revolute body left symmetric about its axis is taken at angle 0 (its wrench on its
+/// parent is the same at every angle).
 /// Not the same bodies: energies, frames and the regressor keep `chain`.
 Chain grouped_chain(const Chain& chain);
 

@@ -88,11 +88,11 @@ std::pair<Vec3, Vec3> wrench_to_parent_split(Derivation& d, int k, const Vec3& f
   return {fp, d.alg.add(d.to_parent(k, about_axis), d.alg.cross(r, fp))};
 }
 
-/// The constant coefficient most terms of the bodies' forces share (1 if fewer than three do).
-/// Forces enter the torques only linearly, through sums, turns and products with constant
-/// offsets, and as the force of a prismatic joint: the backward pass can carry f / sigma, in
-/// which those terms lose their multiplication and the offsets take sigma on.
-ex force_scale(const std::vector<Vec3>& F) {
+/// The constant coefficient most terms of the bodies' forces m a + U h share (1 if fewer than
+/// three do). Forces enter the torques only linearly, through sums, turns and products with
+/// constant offsets, and as the force of a prismatic joint: the backward pass can carry
+/// f / sigma, in which those terms lose their multiplication and the offsets take sigma on.
+ex force_scale(const Derivation& d, const std::vector<BodyMotion>& motion) {
   std::vector<std::pair<GiNaC::numeric, int>> counts;
   const auto note = [&](const ex& term) {
     const ex last = GiNaC::is_a<GiNaC::mul>(term) ? term.op(term.nops() - 1) : ex(1);
@@ -106,9 +106,13 @@ ex force_scale(const std::vector<Vec3>& F) {
       }
     counts.emplace_back(c, 1);
   };
-  for (auto body = F.rbegin(); body != F.rend(); ++body)  // the last bodies first on ties
-    for (const ex& component : *body) {
-      const ex e = component.expand();
+  for (int k = d.n() - 1; k >= 0; --k)  // the last bodies first on ties
+    for (int i = 0; i < 3; ++i) {
+      const BodyInertia& b = d.body(k).inertia;
+      const Mat3& U = motion[k].U;
+      const ex e = (b.mass * motion[k].a[i] + U[i][0] * b.h[0] + U[i][1] * b.h[1] +
+                    U[i][2] * b.h[2])
+                       .expand();
       if (GiNaC::is_a<GiNaC::add>(e))
         for (std::size_t i = 0; i < e.nops(); ++i) note(e.op(i));
       else
@@ -177,27 +181,22 @@ std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
   Algebra& alg = d.alg;
   const int n = d.n();
   const std::vector<BodyMotion> motion = body_motions(d, terms);
-  std::vector<Vec3> F(n), N(n);
+  // A prismatic joint would pay for sigma in its torque and in its offset (l grows with q).
+  bool revolute = true;
+  for (int k = 0; k < n; ++k) revolute = revolute && d.revolute(k);
+  const ex sigma = revolute ? force_scale(d, motion) : ex(1);
+  std::vector<Vec3> F(n), N(n);  // F over sigma
   for (int k = 0; k < n; ++k) {
     const auto& [w, wd, a, U] = motion[k];
     const BodyInertia& b = d.body(k).inertia;
     // F = m a + wd x h + w x (w x h) = m a + U h;  N = I wd + w x (I w) + h x a.
-    for (int i = 0; i < 3; ++i)  // unreduced: force_scale only reads its terms
-      F[k][i] = b.mass * a[i] + U[i][0] * b.h[0] + U[i][1] * b.h[1] + U[i][2] * b.h[2];
+    const Vec3 h{b.h[0] / sigma, b.h[1] / sigma, b.h[2] / sigma};
+    F[k] = alg.add(alg.scale(b.mass / sigma, a), alg.mul(U, h));
     const int off_diagonal = !b.I[0][1].is_zero() + !b.I[0][2].is_zero() + !b.I[1][2].is_zero();
     const Vec3 inertial = off_diagonal <= 1
                               ? alg.add(alg.mul(b.I, wd), gyroscopic(alg, w, b.I))
                               : inertia_moment(alg, w, wd, U, b.I);
     N[k] = alg.add(inertial, alg.cross(b.h, a));
-  }
-  // A prismatic joint would pay for sigma in its torque and in its offset (l grows with q).
-  bool revolute = true;
-  for (int k = 0; k < n; ++k) revolute = revolute && d.revolute(k);
-  const ex sigma = revolute ? force_scale(F) : ex(1);
-  for (int k = 0; k < n; ++k) {
-    const BodyInertia& b = d.body(k).inertia;
-    const Vec3 h{b.h[0] / sigma, b.h[1] / sigma, b.h[2] / sigma};
-    F[k] = alg.add(alg.scale(b.mass / sigma, motion[k].a), alg.mul(motion[k].U, h));
   }
   std::vector<ex> tau(n);
   Vec3 f{0, 0, 0}, m{0, 0, 0};  // f: the force over sigma

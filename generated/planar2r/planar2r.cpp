@@ -652,17 +652,17 @@ static void inverse_dynamics_body(const double* q, const double* sin_a, const do
   const double t11 = (p[0]*p[0])*p[3]*qdd[0] + 0.3333333333333333*(p[0]*p[0])*p[2]*qdd[0];
   const double t12 = 0.5*p[0]*p[2]*t1 + p[0]*p[3]*t1;
   const double t13 = t11 + t12;
-  const double t14 = 0.3333333333333333*(p[1]*p[1])*p[3]*t9;
-  const double t15 = 0.5*p[1]*p[3]*t7;
-  const double t16 = t14 + t15;
-  const double t17 = -p[1]*p[3]*t10;
-  const double t18 = p[1]*p[3]*t9;
-  const double t19 = c2*t18 + s2*t17;
+  const double t14 = -p[1]*p[3]*t10;
+  const double t15 = p[1]*p[3]*t9;
+  const double t16 = 0.3333333333333333*(p[1]*p[1])*p[3]*t9;
+  const double t17 = 0.5*p[1]*p[3]*t7;
+  const double t18 = t16 + t17;
+  const double t19 = c2*t15 + s2*t14;
   const double t20 = 0.5*p[0]*t19;
-  const double t21 = t16 + t20;
+  const double t21 = t18 + t20;
   const double t22 = t13 + t21;
   out[0] = t22;
-  out[1] = t16;
+  out[1] = t18;
 }
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
@@ -791,17 +791,17 @@ static void forward_dynamics_body(const double* q, const double* sin_a, const do
   const double t13 = qd[0] + qd[1];
   const double t14 = t13*t13;
   const double t15 = 0.5*p[0]*p[2]*t7;
-  const double t16 = 0.5*p[1]*p[3]*t12;
-  const double t17 = -0.5*p[1]*p[3]*t14;
-  const double t18 = p[3]*t11;
-  const double t19 = p[3]*t12;
-  const double t20 = t17 + t18;
-  const double t21 = c2*t19 + s2*t20;
+  const double t16 = -0.5*p[1]*p[3]*t14;
+  const double t17 = p[3]*t11;
+  const double t18 = p[3]*t12;
+  const double t19 = t16 + t17;
+  const double t20 = 0.5*p[1]*p[3]*t12;
+  const double t21 = c2*t18 + s2*t19;
   const double t22 = p[0]*t21;
-  const double t23 = t16 + t22;
+  const double t23 = t20 + t22;
   const double t24 = t15 + t23;
   const double t25 = qdd[0] - t24;
-  const double t26 = qdd[1] - t16;
+  const double t26 = qdd[1] - t20;
   const double t27 = pivot_inverse(0.3333333333333333*(p[1]*p[1])*p[3], 0.3333333333333333*(p[1]*p[1])*p[3]);
   const double t28 = t27*t5;
   const double t29 = t3 - t28*t5;
@@ -904,17 +904,17 @@ static void inverse_dynamics_derivatives_body(const double* q, const double* sin
   const double t22 = -p[0]*t21;
   const double t23 = -s2*t22;
   const double t24 = 2.0*t8;
-  const double t25 = 0.5*p[1]*p[3]*t23;
-  const double t26 = -p[1]*p[3]*t24;
-  const double t27 = s2*t26;
+  const double t25 = -p[1]*p[3]*t24;
+  const double t26 = 0.5*p[1]*p[3]*t23;
+  const double t27 = s2*t25;
   const double t28 = 0.5*p[0]*t27;
-  const double t29 = t25 + t28;
+  const double t29 = t26 + t28;
   out[0] = t17;  // dtau(0, 0)
   out[1] = t16;  // dtau(1, 0)
   out[2] = t20;  // dtau(0, 1)
   out[3] = t18;  // dtau(1, 1)
   out[4] = t29;  // dtau(0, 2)
-  out[5] = t25;  // dtau(1, 2)
+  out[5] = t26;  // dtau(1, 2)
   out[6] = t28;  // dtau(0, 3)
   out[7] = 0.0;  // dtau(1, 3)
 }
