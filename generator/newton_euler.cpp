@@ -2,6 +2,8 @@
 // about each joint-frame origin; gravity enters as the base acceleration -g.
 #include "algorithms.hpp"
 
+#include <tuple>
+
 namespace dhgen {
 
 using GiNaC::ex;
@@ -88,25 +90,31 @@ std::pair<Vec3, Vec3> wrench_to_parent_split(Derivation& d, int k, const Vec3& f
   return {fp, d.alg.add(d.to_parent(k, about_axis), d.alg.cross(r, fp))};
 }
 
-/// The constant coefficient most terms of the bodies' forces m a + U h share (1 if fewer than
-/// three do). Forces enter the torques only linearly, through sums, turns and products with
+/// The constant coefficient most terms c t of the bodies' forces m a + U h share (1 if fewer
+/// than three do). Forces enter the torques only linearly, through sums, turns and products with
 /// constant offsets, and as the force of a prismatic joint: the backward pass can carry
 /// f / sigma, in which those terms lose their multiplication and the offsets take sigma on.
 ex force_scale(const Derivation& d, const std::vector<BodyMotion>& motion) {
-  std::vector<std::pair<GiNaC::numeric, int>> counts;
-  const auto note = [&](const ex& term) {
-    const ex last = GiNaC::is_a<GiNaC::mul>(term) ? term.op(term.nops() - 1) : ex(1);
-    if (!GiNaC::is_a<GiNaC::numeric>(last)) return;
-    const GiNaC::numeric c = GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(last));
+  struct Candidate {
+    GiNaC::numeric value;
+    int count, body;  // how many terms; the last body with one
+  };
+  std::vector<Candidate> candidates;
+  // A term c t, t one temporary or input, loses its multiplication when c = sigma.
+  const auto note = [&](const ex& term, int body) {
+    if (!GiNaC::is_a<GiNaC::mul>(term) || term.nops() != 2 ||
+        !GiNaC::is_a<GiNaC::symbol>(term.op(0)) || !GiNaC::is_a<GiNaC::numeric>(term.op(1)))
+      return;
+    const GiNaC::numeric c = GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(term.op(1)));
     if (c == 1 || !c.is_rational()) return;
-    for (auto& [value, count] : counts)
-      if (value == c) {
-        ++count;
+    for (Candidate& candidate : candidates)
+      if (candidate.value == c) {
+        ++candidate.count;
         return;
       }
-    counts.emplace_back(c, 1);
+    candidates.push_back({c, 1, body});
   };
-  for (int k = d.n() - 1; k >= 0; --k)  // the last bodies first on ties
+  for (int k = d.n() - 1; k >= 0; --k)
     for (int i = 0; i < 3; ++i) {
       const BodyInertia& b = d.body(k).inertia;
       const Mat3& U = motion[k].U;
@@ -114,18 +122,19 @@ ex force_scale(const Derivation& d, const std::vector<BodyMotion>& motion) {
                     U[i][2] * b.h[2])
                        .expand();
       if (GiNaC::is_a<GiNaC::add>(e))
-        for (std::size_t i = 0; i < e.nops(); ++i) note(e.op(i));
+        for (std::size_t t = 0; t < e.nops(); ++t) note(e.op(t), k);
       else
-        note(e);
+        note(e, k);
     }
-  GiNaC::numeric best = 1;
-  int most = 2;  // worth it from three such terms on (a whole force's worth)
-  for (const auto& [value, count] : counts)
-    if (count > most) {
-      best = value;
-      most = count;
-    }
-  return best;
+  // The most terms, from three on (a whole force's worth); on ties the later body (the forces
+  // of the first ones are often not needed), then the larger value: a choice that does not
+  // depend on the order GiNaC keeps the terms in.
+  Candidate best{1, 2, -1};
+  for (const Candidate& c : candidates)
+    if (std::tie(c.count, c.body) > std::tie(best.count, best.body) ||
+        (c.count == best.count && c.body == best.body && c.value > best.value))
+      best = c;
+  return best.value;
 }
 
 }  // namespace

@@ -631,7 +631,7 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
 }
 
 
-// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 35 mul, 12 add, 4 calls.
+// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 36 mul, 12 add, 4 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
 static void inverse_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
   const double s1 = sin_a[0];
@@ -652,13 +652,13 @@ static void inverse_dynamics_body(const double* q, const double* sin_a, const do
   const double t11 = (p[0]*p[0])*p[3]*qdd[0] + 0.3333333333333333*(p[0]*p[0])*p[2]*qdd[0];
   const double t12 = 0.5*p[0]*p[2]*t1 + p[0]*p[3]*t1;
   const double t13 = t11 + t12;
-  const double t14 = -p[1]*p[3]*t10;
-  const double t15 = p[1]*p[3]*t9;
+  const double t14 = -0.5*p[1]*p[3]*t10;
+  const double t15 = 0.5*p[1]*p[3]*t9;
   const double t16 = 0.3333333333333333*(p[1]*p[1])*p[3]*t9;
   const double t17 = 0.5*p[1]*p[3]*t7;
   const double t18 = t16 + t17;
   const double t19 = c2*t15 + s2*t14;
-  const double t20 = 0.5*p[0]*t19;
+  const double t20 = p[0]*t19;
   const double t21 = t18 + t20;
   const double t22 = t13 + t21;
   out[0] = t22;
@@ -872,7 +872,7 @@ void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const doub
 }
 
 
-// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 41 mul, 11 add, 4 calls.
+// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 42 mul, 11 add, 4 calls.
 // Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
 static void inverse_dynamics_derivatives_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
   const double s1 = sin_a[0];
@@ -890,24 +890,24 @@ static void inverse_dynamics_derivatives_body(const double* q, const double* sin
   const double t8 = qd[0] + qd[1];
   const double t9 = qdd[0] + qdd[1];
   const double t10 = t8*t8;
-  const double t11 = -p[1]*p[3]*t10;
-  const double t12 = p[1]*p[3]*t9;
+  const double t11 = -0.5*p[1]*p[3]*t10;
+  const double t12 = 0.5*p[1]*p[3]*t9;
   const double t13 = c2*t11 - s2*t12;
   const double t14 = -c2*t0 - s2*t1;
   const double t15 = -0.5*p[0]*p[2]*t0 - p[0]*p[3]*t0;
   const double t16 = 0.5*p[1]*p[3]*t14;
   const double t17 = t15 + t16;
   const double t18 = -0.5*p[1]*p[3]*t7;
-  const double t19 = 0.5*p[0]*t13;
+  const double t19 = p[0]*t13;
   const double t20 = t18 + t19;
   const double t21 = 2.0*qd[0];
   const double t22 = -p[0]*t21;
   const double t23 = -s2*t22;
   const double t24 = 2.0*t8;
-  const double t25 = -p[1]*p[3]*t24;
+  const double t25 = -0.5*p[1]*p[3]*t24;
   const double t26 = 0.5*p[1]*p[3]*t23;
   const double t27 = s2*t25;
-  const double t28 = 0.5*p[0]*t27;
+  const double t28 = p[0]*t27;
   const double t29 = t26 + t28;
   out[0] = t17;  // dtau(0, 0)
   out[1] = t16;  // dtau(1, 0)

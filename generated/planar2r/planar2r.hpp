@@ -260,7 +260,7 @@ inline Eigen::Matrix<double, 2, 1> gravity(const Eigen::Matrix<double, dof, 1>& 
 }
 
 /// tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction). Output: 2 x 1, 2 values.
-/// Operations: 35 mul, 12 add, 4 calls.
+/// Operations: 36 mul, 12 add, 4 calls.
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
@@ -338,7 +338,7 @@ inline Eigen::Matrix<double, 2, 2> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 2 x 4, 8 values.
-/// Operations: 41 mul, 11 add, 4 calls.
+/// Operations: 42 mul, 11 add, 4 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
