@@ -57,9 +57,33 @@ struct Lanes {
   typedef std::int64_t B __attribute__((vector_size(8 * L)));
 };
 
-/// Whether any lane of m is negative.
+/// Whether any lane of m is negative. On x86 the lanes' sign bits are read by one instruction
+/// ((v)movmskpd; vptestmq on 8 lanes, AVX-512F's), written as assembly because the lanes of 4
+/// and 8 are compiled only inside the functions for AVX2 and AVX-512 below, where the
+/// intrinsics' declarations are not visible; an OR of the lanes instead would add its
+/// horizontal steps to the path to the branch.
 template <int L>
 [[gnu::always_inline]] inline bool any_negative(const typename Lanes<L>::B& m) {
+#if defined(__x86_64__)
+  if constexpr (L == 2) {
+    int bits;
+#ifdef __AVX__
+    asm("vmovmskpd %1, %0" : "=r"(bits) : "x"(m));
+#else
+    asm("movmskpd %1, %0" : "=r"(bits) : "x"(m));
+#endif
+    return bits != 0;
+  } else if constexpr (L == 4) {
+    int bits;
+    asm("vmovmskpd %1, %0" : "=r"(bits) : "x"(m));
+    return bits != 0;
+  } else if constexpr (L == 8) {
+    const typename Lanes<8>::B sign = m & static_cast<std::int64_t>(0x8000000000000000u);
+    unsigned short bits;
+    asm("vptestmq %1, %1, %0" : "=k"(bits) : "v"(sign));
+    return bits != 0;
+  }
+#endif
   std::int64_t a = 0;
   for (int i = 0; i < L; ++i) a |= m[i];
   return a < 0;
@@ -116,17 +140,20 @@ template <int L>
     y0 = (D)(((B)p0 & redo) | ((B)y0 & ~redo));
     y1 = (D)(((B)p1 & redo) | ((B)y1 & ~redo));
   }
-  // fdlibm's __kernel_sin(y0, y1) and __kernel_cos(y0, y1), the polynomials in Estrin's form.
-  const D z = y0 * y0, z2 = z * z, z4 = z2 * z2, v = z * y0, hz = 0.5 * z;
-  const D ps = (-0x1.5555555555549p-3 + z * 0x1.111111110f8a6p-7) +
-               (z2 * (-0x1.a01a019c161d5p-13 + z * 0x1.71de357b1fe7dp-19) +
-                z4 * (-0x1.ae5e68a2b9cebp-26 + z * 0x1.5d93a5acfd57cp-33));
-  const D sin_y = y0 - ((hz * y1 - y1) - v * ps);
-  const D pc = (0x1.555555555554cp-5 + z * -0x1.6c16c16c15177p-10) +
-               (z2 * (0x1.a01a019cb1590p-16 + z * -0x1.27e4f809c52adp-22) +
-                z4 * (0x1.1ee9ebdb4b1c4p-29 + z * -0x1.8fae9be8838d4p-37));
+  // fdlibm's __kernel_sin(y0, y1) and __kernel_cos(y0, y1), their polynomials in Estrin's
+  // form with the powers of z = y0^2 multiplied into the pairs of terms, so that the longest
+  // chain from y0 to either result is 8 operations (fdlibm's Horner form has 17).
+  const D z = y0 * y0, z2 = z * z, z4 = z2 * z2, z6 = z4 * z2, hz = 0.5 * z;
+  const D v = z * y0, vz2 = v * z2, vz4 = vz2 * z2;
+  const D vps = (v * (-0x1.5555555555549p-3 + z * 0x1.111111110f8a6p-7) +
+                 vz2 * (-0x1.a01a019c161d5p-13 + z * 0x1.71de357b1fe7dp-19)) +
+                vz4 * (-0x1.ae5e68a2b9cebp-26 + z * 0x1.5d93a5acfd57cp-33);
+  const D sin_y = y0 - ((hz * y1 - y1) - vps);
+  const D z2pc = (z2 * (0x1.555555555554cp-5 + z * -0x1.6c16c16c15177p-10) +
+                  z4 * (0x1.a01a019cb1590p-16 + z * -0x1.27e4f809c52adp-22)) +
+                 z6 * (0x1.1ee9ebdb4b1c4p-29 + z * -0x1.8fae9be8838d4p-37);
   const D one_hz = 1.0 - hz;
-  const D cos_y = one_hz + ((((1.0 - one_hz) - hz) - y0 * y1) + z2 * pc);
+  const D cos_y = one_hz + ((((1.0 - one_hz) - hz) - y0 * y1) + z2pc);
   // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s).
   const B odd = -(quadrant & 1);
   const B sv = (B)sin_y, cv = (B)cos_y;
@@ -135,27 +162,45 @@ template <int L>
   return __builtin_expect(any_negative<L>(far), 0);
 }
 
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for the m <= 8 angles at x, with libm (out of line, so
+/// that the vector code needs no stack frame of its own).
+[[gnu::noinline, gnu::cold]] inline void libm_lanes(int m, const double* x, double* s,
+                                                    double* c) {
+  for (int j = 0; j < m; ++j)
+    if (!(std::fabs(x[j]) <= vector_limit)) {
+      s[j] = std::sin(x[j]);
+      c[j] = std::cos(x[j]);
+    }
+}
+
+/// s[j] = sin, c[j] = cos of the first m lanes of x.
+template <int L, int m>
+[[gnu::always_inline]] inline void sincos_vector(const typename Lanes<L>::D& x,
+                                                 double* __restrict s, double* __restrict c) {
+  typename Lanes<L>::D sv, cv;
+  const bool far = sincos_lanes<L>(x, sv, cv);
+#pragma GCC unroll 8
+  for (int j = 0; j < m; ++j) {
+    s[j] = sv[j];
+    c[j] = cv[j];
+  }
+  if (far) {
+    double xs[L];
+#pragma GCC unroll 8
+    for (int j = 0; j < m; ++j) xs[j] = x[j];
+    libm_lanes(m, xs, s, c);
+  }
+}
+
 /// s[i] = sin(x[i]), c[i] = cos(x[i]) for I <= i < N, L lanes at a time.
 template <int L, int N, int I = 0>
 [[gnu::always_inline]] inline void sincos_block(const double* x, double* __restrict s,
                                                 double* __restrict c) {
   if constexpr (I < N) {
     constexpr int m = N - I < L ? N - I : L;
-    typename Lanes<L>::D xv, sv, cv;
+    typename Lanes<L>::D xv;
     load<L, m>(x + I, xv, std::make_index_sequence<L>());
-    const bool far = sincos_lanes<L>(xv, sv, cv);
-#pragma GCC unroll 8
-    for (int j = 0; j < m; ++j) {
-      s[I + j] = sv[j];
-      c[I + j] = cv[j];
-    }
-    if (far)
-#pragma GCC unroll 8
-      for (int j = 0; j < m; ++j)
-        if (!(std::fabs(xv[j]) <= vector_limit)) {
-          s[I + j] = std::sin(xv[j]);
-          c[I + j] = std::cos(xv[j]);
-        }
+    sincos_vector<L, m>(xv, s + I, c + I);
     sincos_block<L, N, I + L>(x, s, c);
   }
 }
@@ -164,17 +209,42 @@ template <int L, int N, int I = 0>
 // them anyway: AVX2's 4 lanes from 3 angles on, AVX-512's 8 from 5 on. Without FMA (the
 // AVX-512 instructions have it, so contraction is turned off): the lanes compute the same
 // operations as SSE2's, hence the same results on every x86-64 machine. The angles are passed
-// in registers, 8 at a time: loading vectors from where the caller has just stored the angles
-// one by one would stall (the store buffer forwards one store to one load).
+// in registers, 8 at a time, and put together in registers (unpck, insert: 3 steps): loading
+// vectors from where the caller has just stored the angles one by one would stall (the store
+// buffer forwards one store to one load), and so would, by the chain of masked inserts the
+// compiler makes of it, a vector from an array of them.
 #if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
 #define DHGEN_SINCOS_DISPATCH 1
+/// out = the lanes of a, then those of b (through a reference: a vector returned by value from
+/// a function not compiled for AVX would change the ABI, of which GCC warns).
+template <class V, class W>
+[[gnu::always_inline]] inline void join(const V& a, const V& b, W& out) {
+#if defined(__clang__) || __GNUC__ >= 12
+  if constexpr (sizeof(V) == 16) out = __builtin_shufflevector(a, b, 0, 1, 2, 3);
+  else out = __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7);
+#else
+  if constexpr (sizeof(V) == 16) out = W{a[0], a[1], b[0], b[1]};
+  else out = W{a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]};
+#endif
+}
+
 /// s[i] = sin, c[i] = cos of the first M <= 8 of x0 ... x7, L lanes at a time.
 template <int L, int M>
 [[gnu::always_inline]] inline void sincos_wide(double* s, double* c, double x0, double x1,
                                                double x2, double x3, double x4, double x5,
                                                double x6, double x7) {
-  const double x[8] = {x0, x1, x2, x3, x4, x5, x6, x7};
-  sincos_block<L, M>(x, s, c);
+  typedef typename Lanes<2>::D D2;
+  typename Lanes<4>::D low, high;
+  join(D2{x0, x1}, D2{x2, x3}, low);
+  join(D2{x4, x5}, D2{x6, x7}, high);
+  if constexpr (L == 8) {
+    typename Lanes<8>::D all;
+    join(low, high, all);
+    sincos_vector<8, M>(all, s, c);
+  } else {
+    sincos_vector<4, (M < 4 ? M : 4)>(low, s, c);
+    if constexpr (M > 4) sincos_vector<4, M - 4>(high, s + 4, c + 4);
+  }
 }
 template <int M>
 [[gnu::target("avx2"), gnu::noinline]] void sincos_avx2(double* s, double* c, double x0,
