@@ -48,14 +48,15 @@ struct Lanes {
   typedef std::int64_t B __attribute__((vector_size(8 * L)));
 };
 
-/// Whether any lane of m is negative. On x86 the lanes' sign bits are read by one instruction
-/// ((v)movmskpd; vptestmq on 8 lanes, AVX-512F's), written as assembly because the lanes of 4
-/// and 8 are compiled only inside the functions for AVX2 and AVX-512 below, where the
-/// intrinsics' declarations are not visible; an OR of the lanes instead would add its
-/// horizontal steps to the path to the branch.
+/// Whether any lane of m is negative. On x86-64 with GCC the lanes' sign bits are read by one
+/// instruction ((v)movmskpd; vptestmq on 8 lanes, AVX-512F's), written as assembly because the
+/// lanes of 4 and 8 are compiled only inside the functions for AVX2 and AVX-512 below, where
+/// the intrinsics' declarations are not visible (clang rejects such operands outside its
+/// command line's instruction set); an OR of the lanes instead adds its horizontal steps to
+/// the path to the branch.
 template <int L>
 [[gnu::always_inline]] inline bool any_negative(const typename Lanes<L>::B& m) {
-#if defined(__x86_64__)
+#if defined(__x86_64__) && !defined(__clang__)
   if constexpr (L == 2) {
     int bits;
 #ifdef __AVX__
@@ -133,7 +134,7 @@ template <int L>
   }
   // fdlibm's __kernel_sin(y0, y1) and __kernel_cos(y0, y1), their polynomials in Estrin's
   // form with the powers of z = y0^2 multiplied into the pairs of terms, so that the longest
-  // chain from y0 to either result is 8 operations (fdlibm's Horner form has 17).
+  // chain from y0 to either result is 8 operations (9 with the powers outside).
   const D z = y0 * y0, z2 = z * z, z4 = z2 * z2, z6 = z4 * z2, hz = 0.5 * z;
   const D v = z * y0, vz2 = v * z2, vz4 = vz2 * z2;
   const D vps = (v * (-0x1.5555555555549p-3 + z * 0x1.111111110f8a6p-7) +
