@@ -390,6 +390,8 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     std::string angle_list;
     for (const std::string& a : printed.angles) angle_list += (angle_list.empty() ? "" : ", ") + a;
     kd.set("angles", angle_list);
+    kd.set("one_function", !printed.only_function.empty());
+    kd.set("only_function", printed.only_function);
     mu::data from_sincos{mu::data::type::list};
     for (const std::string& line : printed.from_sincos) from_sincos.push_back(mu::data(line));
     kd.set("from_sincos", from_sincos);

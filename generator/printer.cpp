@@ -382,6 +382,8 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
     out.from_sincos.insert(out.from_sincos.end(), lines.begin(), lines.end());
     const std::pair<ex, std::string> functions[] = {{GiNaC::sin(angle), "sin_a"},
                                                     {GiNaC::cos(angle), "cos_a"}};
+    if (by_text.size() == 1 && used.size() == 1)
+      out.only_function = used.count(GiNaC::sin(angle)) ? "sin" : "cos";
     for (const auto& [fn, array] : functions) {
       if (used.count(fn) == 0) continue;
       const std::string name =

@@ -95,6 +95,9 @@ struct PrintedPart {
 struct PrintedKernel {
   std::vector<std::string> angles;       // each angle from q ("q[1] + q[2]")
   std::vector<std::string> from_sincos;  // statements setting sin_a[i], cos_a[i] from sin_q, cos_q
+  // "sin" or "cos" when the kernel has one angle and uses only that function of it: one libm
+  // call is then faster than a block of both (docs/benchmarks.md, Sines and cosines).
+  std::string only_function;
   std::vector<std::string> lines;        // the body
   OpCount ops;
   std::vector<PrintedPart> parts;  // empty unless split

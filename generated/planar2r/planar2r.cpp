@@ -612,7 +612,7 @@ void mass_matrix(const double* q, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double angle[1] = {q[1]};
   double sin_a[1], cos_a[1];
-  dhgen::trig::sincos<1>(angle, sin_a, cos_a);
+  cos_a[0] = std::cos(angle[0]);
   mass_matrix_body(q, sin_a, cos_a, p, out);
 }
 
@@ -649,7 +649,7 @@ void coriolis(const double* q, const double* qd, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double angle[1] = {q[1]};
   double sin_a[1], cos_a[1];
-  dhgen::trig::sincos<1>(angle, sin_a, cos_a);
+  sin_a[0] = std::sin(angle[0]);
   coriolis_body(q, sin_a, cos_a, qd, p, out);
 }
 
@@ -930,7 +930,7 @@ void mass_matrix_inverse(const double* q, const double* p, double* out) {
   if (p == nullptr) p = param_defaults;
   const double angle[1] = {q[1]};
   double sin_a[1], cos_a[1];
-  dhgen::trig::sincos<1>(angle, sin_a, cos_a);
+  cos_a[0] = std::cos(angle[0]);
   mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
 }
 
