@@ -104,6 +104,12 @@ std::vector<int> parse_joints(const std::string& text) {
   return joints;
 }
 
+std::string join_list(const std::vector<std::string>& items) {
+  std::string s;
+  for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
+  return s;
+}
+
 std::string resolve_branch(const Model& model, const std::string& branch,
                            const std::string& start) {
   // A start configuration is the numeric branch's: it implies that branch when none is named.

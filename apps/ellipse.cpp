@@ -24,12 +24,6 @@ JointType joint_type(const Model& model, int j) {
 
 using nlohmann::json;
 
-std::string list(const std::vector<std::string>& items) {
-  std::string s;
-  for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
-  return s;
-}
-
 std::string numbers(const Eigen::VectorXd& v) {
   std::string s;
   for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? "  " : "", v(i) + 0.0);
@@ -67,7 +61,7 @@ void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd&
     std::cout << fmt::format("  {:<28}{}\n", "sampled", "n/a (needs 2 or 3 task rows)");
   std::string axes;
   for (int i = 0; i < m; ++i) axes += (i ? "  " : "") + bracketed(e.axes.col(i));
-  std::cout << fmt::format("  {:<28}{}   (components along {})\n", "axes", axes, list(rows));
+  std::cout << fmt::format("  {:<28}{}   (components along {})\n", "axes", axes, join_list(rows));
   if (m == 2)
     std::cout << fmt::format(
         "  {:<28}{:.6g} rad   (line angle of the major axis from {} towards {})\n", "psi",
@@ -100,15 +94,15 @@ Units task_units(const Units& position, int rows, int angular) {
 /// The translational or rotational part of a mixed selection (Manipulability::TaskPart).
 void print_part(const char* title, const Manipulability::TaskPart& p,
                 const std::vector<std::string>& rows, int samples, const Units& u) {
-  std::cout << fmt::format("{} part, rows {} (Corke's '{}')\n", title, list(rows),
+  std::cout << fmt::format("{} part, rows {} (Corke's '{}')\n", title, join_list(rows),
                            title[0] == 't' ? "trans" : "rot");
   std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "w = sqrt(det J J^T)", p.kinematic.w,
                            u.length_per_joint, rows.size());
   std::cout << fmt::format("  {:<28}{:.6g}\n", "kappa_r = s_min/s_max", p.kinematic.kappa_r);
   print_ellipse("  velocity ellipsoid, per unit |qd|", p.velocity, p.velocity_sampled, samples,
                 rows, u.velocity_axes);
-  print_ellipse("  acceleration ellipsoid, per unit |tau~|", p.acceleration,
-                p.acceleration_sampled, samples, rows, u.acceleration_axes);
+  print_ellipse("  acceleration ellipsoid, per unit |tau~|", p.acceleration, p.acceleration_sampled,
+                samples, rows, u.acceleration_axes);
 }
 
 /// `origin` says where q came from (a line, or empty).
@@ -116,8 +110,8 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
                   const std::vector<std::string>& rows, const std::vector<std::string>& joints,
                   int samples, const std::string& origin, const Units& u) {
   const Conditioning& c = r.kinematic;
-  std::cout << fmt::format("{} ({} backend); task rows {}; joints {}\n", robot, backend, list(rows),
-                           list(joints));
+  std::cout << fmt::format("{} ({} backend); task rows {}; joints {}\n", robot, backend,
+                           join_list(rows), join_list(joints));
   std::cout << origin << fmt::format("q = {}\n", bracketed(r.q));
   if (c.singular)
     std::cout << fmt::format(
@@ -146,7 +140,7 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
   std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "det M", r.det_M, u.inertia, joints.size());
   std::cout << fmt::format("  {:<28}{:.6g} (dimensionless)\n", "DCI mu (W = 1)", r.dci);
   std::cout << fmt::format("  {:<28}{} {}   (joints {})\n", "static torque g(q)",
-                           bracketed(r.static_torque), u.torque, list(joints));
+                           bracketed(r.static_torque), u.torque, join_list(joints));
 }
 
 /// The parts of a selection that mixes position and angular rows, after the combined report.
@@ -190,7 +184,7 @@ int run_ellipse(const Options& o) {
   if (!o.point.empty()) {
     const std::string branch = resolve_branch(model, o.branch, o.start);
     point = parse_vector(o.point, static_cast<int>(task.size()),
-                         "--point (task rows " + list(task) + ")");
+                         "--point (task rows " + join_list(task) + ")");
     const Eigen::VectorXd start =
         o.start.empty() ? Eigen::VectorXd() : parse_vector(o.start, kernels->dof(), "--start");
     ik = ik_solve(model, *kernels, point, branch, start);
@@ -215,7 +209,7 @@ int run_ellipse(const Options& o) {
   if (ik) {
     origin = fmt::format(
         "point ({}) = {}: inverse kinematics, branch {}, residual {:.2g} m, {} iterations{}\n",
-        list(task), bracketed(point), ik->branch, ik->residual, ik->iterations,
+        join_list(task), bracketed(point), ik->branch, ik->residual, ik->iterations,
         o.start.empty() ? "" : ", from --start");
     if (ik->on_boundary) origin += "IK: the point is on a singular boundary of the workspace\n";
     if (ik->near_singular)
