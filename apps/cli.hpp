@@ -65,7 +65,7 @@ std::string resolve_branch(const Model& model, const std::string& branch, const 
 /// selection, backend, power model.
 struct MotionOptions {
   std::string robot, profile = "cycloidal", branch, start, rows, joints, q, backend = "generated";
-  std::string power = "abs", quadrature = "simpson", plane;
+  std::string power = "abs", quadrature = "simpson", plane, nullspace = "minimum-norm";
   std::vector<std::string> params;  // --param name=value
   double time = 0, accel_time = 0;
   int samples = 0;

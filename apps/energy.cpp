@@ -68,6 +68,10 @@ void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples) {
       ->check(CLI::IsMember({"abs", "signed", "positive"}));
   cmd.add_option("--quadrature", o.quadrature, "simpson (default) or trapezoid")
       ->check(CLI::IsMember({"simpson", "trapezoid"}));
+  cmd.add_option("--nullspace", o.nullspace,
+                 "redundant task (fewer rows than moving joints): the null-space motion, "
+                 "minimum-norm (default) or joint-limits (away from the limits)")
+      ->check(CLI::IsMember({"minimum-norm", "joint-limits"}));
 }
 
 MotionSetup resolve_motion(const MotionOptions& o) {
@@ -82,6 +86,7 @@ MotionSetup resolve_motion(const MotionOptions& o) {
   const bool full = static_cast<int>(t.selection.joints.size()) == n &&
                     t.selection.rows.size() == s.model.task.size();
   t.branch = full ? resolve_branch(s.model, o.branch, o.start) : o.branch;
+  t.nullspace = *parse_nullspace(o.nullspace);
   if (!o.q.empty()) t.q = parse_vector(o.q, n, "--q");
   if (!o.start.empty()) {
     const Eigen::VectorXd start = parse_vector(o.start, n, "--start");
@@ -157,6 +162,13 @@ void print_report(const MotionSetup& s, const Trajectory& tr, const EnergyReport
       "{} from {} m to {} m, {} profile, tf = {:.6g} s, N = {} (docs/methods.md §7)\n",
       to_string(tr.motion.path.kind), numbers(tr.u.col(0)), numbers(tr.u.col(tr.samples())),
       to_string(tr.motion.profile.kind), tr.motion.duration, tr.samples());
+  if (tr.redundancy > 0)
+    std::cout << fmt::format(
+        "redundant task: {} redundant degree{} of freedom; closed-loop resolved rates qd = J+ (ud "
+        "+ K e) + (I - J+ J) z with K = {:.6g}/s and z {}, q by fourth-order Runge-Kutta; "
+        "largest |e| = {:.3g} m (docs/methods.md §7)\n",
+        tr.redundancy, tr.redundancy == 1 ? "" : "s", tr.feedback_gain, to_string(tr.nullspace),
+        tr.tracking_error);
   std::cout << fmt::format("  q from {} to {} {}\n", numbers(tr.q.col(0)),
                            numbers(tr.q.col(tr.samples())),
                            all_revolute(s.model) ? "rad" : "(rad or m)");

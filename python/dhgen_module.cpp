@@ -254,11 +254,16 @@ py::dict motion_energy(const Arm& arm, Array from, std::optional<Array> to, cons
                        const std::string& branch, std::optional<Array> q,
                        const std::vector<std::string>& rows, const std::vector<int>& joints,
                        const std::string& power, const std::string& quadrature,
-                       std::optional<Array> normal) {
+                       std::optional<Array> normal, const std::string& nullspace) {
   const Model& model = *arm.model;
   TrajectoryOptions t;
   t.selection = selection_of(model, rows, joints);
   t.branch = branch;
+  const auto scheme = parse_nullspace(nullspace);
+  if (!scheme)
+    throw std::invalid_argument("nullspace: '" + nullspace +
+                                "'; expected minimum-norm or joint-limits");
+  t.nullspace = *scheme;
   const int m = static_cast<int>(t.selection.rows.size());
   if (q) t.q = vector(*q, arm.n(), "q");
   Motion motion;
@@ -507,8 +512,11 @@ PYBIND11_MODULE(dhgen, m) {
            py::arg("q") = py::none(), py::arg("rows") = std::vector<std::string>{},
            py::arg("joints") = std::vector<int>{}, py::arg("power") = "abs",
            py::arg("quadrature") = "simpson", py::arg("normal") = py::none(),
+           py::arg("nullspace") = "minimum-norm",
            "`dhgen energy`: a task-space motion (path line/arc/halfsine, profile, time in s), its "
-           "torques, power and energy; the dict `dhgen energy --json` prints.")
+           "torques, power and energy; the dict `dhgen energy --json` prints. On a redundant "
+           "task the joints follow closed-loop resolved rates with the null-space motion "
+           "`nullspace` (minimum-norm or joint-limits; docs/methods.md §7).")
       .def("__repr__", [](const Arm& a) {
         return "<dhgen.Arm " + a.model->name + ", " + std::to_string(a.n()) + " joints, " +
                a.kernels->backend() + " backend>";

@@ -22,6 +22,10 @@ std::string robot_path(const std::string& name) {
   return std::string(DHGEN_SOURCE_DIR) + "/robots/" + name + ".yaml";
 }
 
+std::string test_model_path(const std::string& name) {
+  return std::string(DHGEN_SOURCE_DIR) + "/tests/models/" + name + ".yaml";
+}
+
 std::vector<std::string> bundled_model_names() {
   std::vector<std::string> names;
   for (const auto& entry :

@@ -18,6 +18,8 @@ namespace dhgen::test {
 
 /// Path of robots/<name>.yaml in the source tree.
 std::string robot_path(const std::string& name);
+/// Path of tests/models/<name>.yaml: arms that are not bundled (iiwa14, a redundant arm).
+std::string test_model_path(const std::string& name);
 /// Names of every model file under robots/, sorted.
 std::vector<std::string> bundled_model_names();
 

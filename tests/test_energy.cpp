@@ -442,10 +442,15 @@ TEST(Puma560, LineAndArcEndToEnd) {
   arc.path = arc_path(Eigen::Vector3d(0.5, -0.15, 0.3), Eigen::Vector3d(0.3, 0.0, 0.3), 1.0);
   for (const Motion& motion : {line, arc}) {
     const Trajectory tr = trajectory(model, *kernels, motion, options);
+    // A redundant task (3 rows, 6 joints): q by the resolved rates, within the tracking error
+    // of the path, and J q̇ = u̇ + K (u − u(q)) (docs/methods.md §7).
+    EXPECT_EQ(tr.redundancy, 3);
+    EXPECT_LT(tr.tracking_error, 1e-8);
     for (int i = 0; i <= 200; i += 50) {
-      const Eigen::VectorXd q = tr.q.col(i);
-      EXPECT_MATRIX_NEAR(kernels->position(q), tr.u.col(i), 1e-11);
-      EXPECT_MATRIX_NEAR(kernels->J(q) * tr.qd.col(i), tr.ud.col(i), 1e-10);
+      const Eigen::VectorXd q = tr.q.col(i), u = kernels->position(q);
+      EXPECT_LE((u - tr.u.col(i)).norm(), tr.tracking_error);
+      EXPECT_MATRIX_NEAR(kernels->J(q) * tr.qd.col(i),
+                         tr.ud.col(i) + tr.feedback_gain * (tr.u.col(i) - u), 1e-12);
       EXPECT_MATRIX_NEAR(kernels->tau(q, tr.qd.col(i), tr.qdd.col(i)), tr.tau.col(i), 1e-12);
     }
     const EnergyReport e = energy(tr);
@@ -473,6 +478,145 @@ TEST(Puma3, VerticalPlaneWithReducedJoints) {
   const EnergyReport e = energy(tr);
   EXPECT_EQ(e.E_joint.size(), 2);
   EXPECT_LT(std::abs(e.energy_balance_residual), 1e-6);
+}
+
+}  // namespace
+}  // namespace dhgen
+
+namespace dhgen {
+namespace {
+
+/// The redundant motion: the iiwa 14 (7 joints, task x, y, z) on a 0.4 m line in 2 s.
+struct RedundantCase {
+  Model model;
+  std::unique_ptr<Kernels> kernels;
+  Motion motion;
+  TrajectoryOptions options;
+};
+
+RedundantCase iiwa_line(int N, const std::string& backend = "numeric") {
+  RedundantCase c{load_model(test::test_model_path("iiwa14")), nullptr, {}, {}};
+  c.kernels = make_kernels(c.model, backend);
+  c.motion.path = segment(Eigen::Vector3d(0.4, -0.2, 0.6), Eigen::Vector3d(0.4, 0.2, 0.6));
+  c.motion.duration = 2;
+  c.motion.samples = N;
+  c.options.q = (Eigen::VectorXd(7) << 0, 0.6, 0, -1.2, 0, 0.8, 0).finished();
+  return c;
+}
+
+double balance_bound(const EnergyReport& e) { return 1e-6 * std::max(e.E, 1e-3); }
+
+TEST(Redundant, IiwaEnergyBalancesAndConvergesAtFourthOrder) {
+  // docs/methods.md §7: q̇ and q̈ from one resolution scheme, q integrated by RK4. The residual
+  // E_signed − (ΔT + ΔV) is within 1e-6 of E and falls by about 2⁴ when N doubles, until it
+  // reaches rounding.
+  std::vector<double> residuals;
+  for (int N : {50, 100, 200, 2000}) {
+    RedundantCase c = iiwa_line(N);
+    const Trajectory tr = trajectory(c.model, *c.kernels, c.motion, c.options);
+    EXPECT_EQ(tr.redundancy, 4);
+    const EnergyReport e = energy(tr);
+    residuals.push_back(std::abs(e.energy_balance_residual));
+    if (N >= 200) {
+      EXPECT_LT(residuals.back(), balance_bound(e)) << "N = " << N;
+    }
+    if (N == 2000) {
+      EXPECT_LT(tr.tracking_error, 1e-12);
+    }
+  }
+  EXPECT_GT(residuals[0] / residuals[1], 10) << residuals[0] << " " << residuals[1];
+  EXPECT_GT(residuals[1] / residuals[2], 10) << residuals[1] << " " << residuals[2];
+}
+
+TEST(Redundant, RatesAreTheDerivativeOfTheIntegratedPath) {
+  // Fourth-order central differences of q and q̇ along a fine run against the q̇ and q̈ columns:
+  // within 1e-6 of their peaks. The end pose is the same at every N (it does not drift).
+  RedundantCase c = iiwa_line(20000);
+  const Trajectory tr = trajectory(c.model, *c.kernels, c.motion, c.options);
+  const double h = tr.step();
+  const auto fd = [&](const Eigen::MatrixXd& x, int i) {
+    return Eigen::VectorXd((x.col(i - 2) - 8 * x.col(i - 1) + 8 * x.col(i + 1) - x.col(i + 2)) /
+                           (12 * h));
+  };
+  double rate_error = 0, acceleration_error = 0;
+  for (int i = 2; i + 2 <= tr.samples(); ++i) {
+    rate_error = std::max(rate_error, (fd(tr.q, i) - tr.qd.col(i)).cwiseAbs().maxCoeff());
+    acceleration_error =
+        std::max(acceleration_error, (fd(tr.qd, i) - tr.qdd.col(i)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(rate_error, 1e-6 * tr.qd.cwiseAbs().maxCoeff());
+  EXPECT_LT(acceleration_error, 1e-6 * tr.qdd.cwiseAbs().maxCoeff());
+  EXPECT_GT(tr.qd.cwiseAbs().maxCoeff(), 0.1);  // the motion is not trivial
+  RedundantCase coarse = iiwa_line(200);
+  const Trajectory tc = trajectory(coarse.model, *coarse.kernels, coarse.motion, coarse.options);
+  EXPECT_LT((tc.q.col(200) - tr.q.col(20000)).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(Redundant, PandaGeneratedKernelsBalanceToo) {
+  const Model model = robot("panda");
+  const auto kernels = make_kernels(model, "generated");
+  TrajectoryOptions options;
+  options.q = (Eigen::VectorXd(7) << 0, -0.3, 0, -2.0, 0, 1.8, 0.8).finished();
+  const Eigen::VectorXd p = kernels->position(options.q);
+  Motion motion;
+  motion.path = segment(p, p + Eigen::Vector3d(0.05, 0.2, 0.1));
+  motion.duration = 1.5;
+  motion.samples = 2000;
+  const Trajectory tr = trajectory(model, *kernels, motion, options);
+  EXPECT_EQ(tr.redundancy, 4);
+  const EnergyReport e = energy(tr);
+  EXPECT_LT(std::abs(e.energy_balance_residual), balance_bound(e)) << e.energy_balance_residual;
+  EXPECT_LT(tr.tracking_error, 1e-12);
+  for (int i = 250; i < 2000; i += 500) {
+    const Eigen::VectorXd q = tr.q.col(i);
+    EXPECT_MATRIX_NEAR(kernels->J(q) * tr.qd.col(i), tr.ud.col(i), 1e-9);
+  }
+}
+
+TEST(Redundant, JointLimitNullspaceMovesTowardTheCentres) {
+  // z = −(1/tf) ∇H pulls the joints toward the middle of their ranges; the balance still closes.
+  const auto H = [](const Model& m, const Eigen::VectorXd& q) {
+    const JointLimits l = joint_limits(m);
+    double h = 0;
+    for (int j = 0; j < q.size(); ++j) {
+      const double c = (l.upper[j] + l.lower[j]) / 2, r = (l.upper[j] - l.lower[j]) / 2;
+      h += 0.5 * std::pow((q[j] - c) / r, 2);
+    }
+    return h;
+  };
+  RedundantCase plain = iiwa_line(400), limits = iiwa_line(400);
+  limits.options.nullspace = Nullspace::joint_limits;
+  const Trajectory a = trajectory(plain.model, *plain.kernels, plain.motion, plain.options);
+  const Trajectory b = trajectory(limits.model, *limits.kernels, limits.motion, limits.options);
+  EXPECT_EQ(b.nullspace, Nullspace::joint_limits);
+  EXPECT_LT(H(limits.model, b.q.col(400)), H(plain.model, a.q.col(400)));
+  EXPECT_MATRIX_NEAR(a.q.col(0), b.q.col(0), 1e-15);
+  const EnergyReport e = energy(b);
+  EXPECT_LT(std::abs(e.energy_balance_residual), balance_bound(e));
+  EXPECT_LT(b.tracking_error, 1e-9);
+}
+
+TEST(Redundant, ReducedJointsOfASixJointArm) {
+  // PUMA 560, task x, z with joints 1, 2, 3 moving (one redundant degree of freedom).
+  const Model model = robot("puma560");
+  const auto kernels = make_kernels(model, "generated");
+  TrajectoryOptions options;
+  options.selection = make_selection(model, {0, 2}, {0, 1, 2});
+  options.q = (Eigen::VectorXd(6) << 0.2, 0.5, -0.5, 0, 0.3, 0).finished();
+  const Eigen::VectorXd p = kernels->position(options.q);
+  Motion motion;
+  motion.path = segment(Eigen::Vector2d(p[0], p[2]), Eigen::Vector2d(p[0] - 0.1, p[2] + 0.1));
+  motion.samples = 400;
+  const Trajectory tr = trajectory(model, *kernels, motion, options);
+  EXPECT_EQ(tr.redundancy, 1);
+  const EnergyReport e = energy(tr);
+  EXPECT_LT(std::abs(e.energy_balance_residual), balance_bound(e)) << e.energy_balance_residual;
+}
+
+TEST(Redundant, SquareTasksKeepInverseKinematics) {
+  const Trajectory tr = chord(0.3, 1.0, 200);
+  EXPECT_EQ(tr.redundancy, 0);
+  EXPECT_EQ(tr.tracking_error, 0);
 }
 
 }  // namespace

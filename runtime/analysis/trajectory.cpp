@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 #include <utility>
@@ -326,6 +327,85 @@ class PseudoInverse {
   signed char det_sign_ = 0;
 };
 
+/// Closed-loop resolved rates of a redundant task (docs/methods.md §7). With G = J Jᵀ and
+/// y = G⁻¹ (v − J z), v = u̇ + K (u − u(q)):
+///   q̇ = z + Jᵀ y = J⁺ v + (I − J⁺J) z,
+/// and its exact time derivative, from J q̇ = v and d(J⁺)/dt = (I − J⁺J) J̇ᵀ G⁻¹ − J⁺ J̇ J⁺:
+///   q̈ = w + Jᵀ G⁻¹ (v̇ − J̇ q̇ − J w),  w = J̇ᵀ y + ż,  v̇ = ü + K (u̇ − v).
+/// J⁺ here is Jᵀ G⁻¹, G factorised by cholesky; no allocation.
+template <class S>
+class ResolvedRates {
+  using Joints = typename S::Joints;
+  using Task = typename S::Task;
+
+ public:
+  /// The scheme of `tr` (its nullspace and feedback_gain) over its selected joints.
+  ResolvedRates(const Trajectory& tr, const JointLimits& limits)
+      : scheme_(tr.nullspace),
+        gain_(tr.feedback_gain),
+        nullspace_gain_(1 / tr.motion.duration) {
+    const int k = static_cast<int>(tr.selection.joints.size());
+    centre_.setZero(k), weight_.setZero(k);
+    for (int b = 0; b < k; ++b) {
+      const int j = tr.selection.joints[b];
+      const double half = (limits.upper[j] - limits.lower[j]) / 2;
+      if (!std::isfinite(half) || !(half > 0)) continue;
+      centre_[b] = (limits.upper[j] + limits.lower[j]) / 2;
+      weight_[b] = 1 / (half * half);
+    }
+  }
+
+  /// q̇ at q with the path at u, u̇: J at q and L = cholesky(J Jᵀ) given; v and y for q̈.
+  void rate(Reduced& system, const Joints& q, const typename S::Map& J, const typename S::Gram& L,
+            const Task& u, const Task& ud, Joints& qd, Task& v, Task& y) const {
+    Task reached;
+    system.position(q, reached);
+    v = ud + gain_ * (u - reached);
+    const Joints z = null_motion(q);
+    y = v - J * z;
+    cholesky_solve(L, y);
+    qd = z + J.transpose() * y;
+  }
+
+  /// q̇ at q alone (a Runge–Kutta stage); false when J Jᵀ is not positive definite.
+  bool rate(Reduced& system, const Joints& q, const Task& u, const Task& ud, Joints& qd) const {
+    typename S::Map J;
+    system.jacobian(q, J);
+    typename S::Gram L = J * J.transpose();
+    if (!cholesky(L)) return false;
+    Task v, y;
+    rate(system, q, J, L, u, ud, qd, v, y);
+    return qd.allFinite();
+  }
+
+  /// q̈ at q, q̇ from rate's v and y, with the path at u̇, ü.
+  void acceleration(Reduced& system, const Joints& q, const Joints& qd, const typename S::Map& J,
+                    const typename S::Gram& L, const Task& v, const Task& y, const Task& ud,
+                    const Task& udd, Joints& qdd) const {
+    typename S::Map Jd;
+    system.jacobian_dot(q, qd, Jd);
+    const Joints w = Jd.transpose() * y + null_rate(qd);
+    Task b = udd + gain_ * (ud - v) - Jd * qd - J * w;
+    cholesky_solve(L, b);
+    qdd = w + J.transpose() * b;
+  }
+
+ private:
+  /// z = −α ∇H (joint_limits) or 0, and its rate ż = −α W q̇, W = diag(1/r_j²).
+  Joints null_motion(const Joints& q) const {
+    if (scheme_ == Nullspace::minimum_norm) return Joints::Zero(q.size());
+    return -nullspace_gain_ * weight_.cwiseProduct(q - centre_);
+  }
+  Joints null_rate(const Joints& qd) const {
+    if (scheme_ == Nullspace::minimum_norm) return Joints::Zero(qd.size());
+    return -nullspace_gain_ * weight_.cwiseProduct(qd);
+  }
+
+  Nullspace scheme_;
+  double gain_, nullspace_gain_;  // K (1/s); α (rad²/s) = 1/tf
+  Joints centre_, weight_;        // c_j, 1/r_j² (0 for a joint without limits)
+};
+
 /// Why a motion cannot be followed, at sample `index`. Of two failures the earlier sample wins,
 /// and at the same sample the check that comes first (Rank): the order a sample-by-sample run
 /// would meet them in.
@@ -385,6 +465,36 @@ auto column(Array& m, Eigen::Index i) {
   return Eigen::Map<Target>(m.col(i).data(), m.rows());
 }
 
+/// The path's point and velocity at time t.
+template <class Task>
+void desired(const PathCurve<Task>& curve, const Motion& motion, double t, Task& u, Task& ud) {
+  const ProfilePoint s = profile_point(motion.profile, t, motion.duration);
+  Task du, ddu;
+  curve.at(s.s, u, du, ddu);
+  ud = du * s.sd;
+}
+
+/// One step of the classical fourth-order Runge–Kutta method for q̇ = f(t, q), the resolved
+/// rates, from t0 to t1 (docs/methods.md §7). False when a stage is singular.
+template <class S>
+bool runge_kutta_step(const ResolvedRates<S>& rates, Reduced& system,
+                      const PathCurve<typename S::Task>& curve, const Motion& motion, double t0,
+                      double t1, typename S::Joints& q) {
+  using Joints = typename S::Joints;
+  const double h = t1 - t0;
+  typename S::Task u, ud;
+  Joints k1, k2, k3, k4;
+  const auto f = [&](double t, const Joints& at, Joints& out) {
+    desired(curve, motion, t, u, ud);
+    return rates.rate(system, at, u, ud, out);
+  };
+  if (!f(t0, q, k1) || !f(t0 + h / 2, Joints(q + h / 2 * k1), k2) ||
+      !f(t0 + h / 2, Joints(q + h / 2 * k2), k3) || !f(t1, Joints(q + h * k3), k4))
+    return false;
+  q += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  return true;
+}
+
 /// What the inverse kinematics along a motion needs besides the system.
 struct MarchSetup {
   const Model& model;
@@ -414,6 +524,7 @@ Eigen::Index march(const MarchSetup& setup, Reduced& system, Trajectory& tr, Fai
     if (l.joint != JointType::fixed) revolute.push_back(l.joint == JointType::revolute);
   Task u, du, ddu;
   Joints q(k);
+  const ResolvedRates<S> rates(tr, limits);
   const auto fail = [&](Eigen::Index i, std::string message) {
     failure = {i, Failure::ik, std::move(message)};
     return i;
@@ -441,6 +552,19 @@ Eigen::Index march(const MarchSetup& setup, Reduced& system, Trajectory& tr, Fai
                              " by Newton steps on the selected rows and joints (unreachable, or "
                              "start too far from it)");
         tr.branch = "numeric";
+      } else if (tr.redundancy > 0) {
+        q = column<Joints>(std::as_const(tr.q), i - 1);
+        if (!runge_kutta_step<S>(rates, system, curve, motion, tr.t[i - 1], t, q))
+          return fail(i, at(t, u) + "singular: J Jᵀ is not positive definite between t = " +
+                             num(tr.t[i - 1]) + " s and this sample (q = " + vec(q) + ")");
+        typename S::Task reached;
+        system.position(q, reached);
+        const double off = (u - reached).norm();
+        tr.tracking_error = std::max(tr.tracking_error, off);
+        if (!(off <= setup.options.tracking_tolerance))
+          return fail(i, at(t, u) + "the resolved rates leave the path by " + num(off) +
+                             " m (more than " + num(setup.options.tracking_tolerance) +
+                             " m): take more samples");
       } else {
         // The previous samples' quadratic (first samples: constant, linear) extrapolation: an
         // O(h³) guess like a Taylor step from q̇ and q̈, which are only computed later.
@@ -486,8 +610,8 @@ Eigen::Index march(const MarchSetup& setup, Reduced& system, Trajectory& tr, Fai
 /// of J M⁻¹, M symmetric), and the sign of det J in `det_sign`. False, with `failure` set, for a
 /// singular sample, an M that is not positive definite, or rates or torques that are not finite.
 template <class S>
-bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double threshold,
-                 signed char& det_sign, Failure& failure) {
+bool fill_sample(Reduced& system, const ResolvedRates<S>* rates, Trajectory& tr, Eigen::Index i,
+                 double threshold, signed char& det_sign, Failure& failure) {
   using Joints = typename S::Joints;
   using Task = typename S::Task;
   const Joints q = column<Joints>(std::as_const(tr.q), i);
@@ -503,11 +627,23 @@ bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double thresho
     return fail(Failure::singular, "singular: sigma_min of J = " + num(sv.min) +
                                        " m/rad is below " + num(threshold) + " (q = " + vec(q) +
                                        ")");
-  const PseudoInverse<S> pinv(J, gram);
-  det_sign = pinv.det_sign();
-  const Joints qd = pinv.solve(column<Task>(std::as_const(tr.ud), i));
-  system.jacobian_dot(q, qd, Jd);
-  const Joints qdd = pinv.solve(column<Task>(std::as_const(tr.udd), i) - Jd * qd);
+  Joints qd, qdd;
+  if (rates) {  // redundant: the resolved rates and their exact derivative
+    typename S::Gram L = gram;
+    if (!cholesky(L))
+      return fail(Failure::singular, "singular: J Jᵀ is not positive definite (q = " + vec(q) + ")");
+    const Task ud = column<Task>(std::as_const(tr.ud), i);
+    Task v, y;
+    rates->rate(system, q, J, L, column<Task>(std::as_const(tr.u), i), ud, qd, v, y);
+    rates->acceleration(system, q, qd, J, L, v, y, ud, column<Task>(std::as_const(tr.udd), i),
+                        qdd);
+  } else {
+    const PseudoInverse<S> pinv(J, gram);
+    det_sign = pinv.det_sign();
+    qd = pinv.solve(column<Task>(std::as_const(tr.ud), i));
+    system.jacobian_dot(q, qd, Jd);
+    qdd = pinv.solve(column<Task>(std::as_const(tr.udd), i) - Jd * qd);
+  }
   Joints g, tau, tau_f;
   system.gravity(q, g);
   system.torque(q, qd, qdd, tau);
@@ -533,10 +669,13 @@ bool fill_sample(Reduced& system, Trajectory& tr, Eigen::Index i, double thresho
 /// sample depends on its own q only, so the results are the same whatever the thread count; the
 /// failure returned is the earliest.
 template <class S>
-Failure fill(const Kernels& kernels, const std::vector<int>& task_axes, Trajectory& tr,
+Failure fill(const Model& model, const Kernels& kernels, const std::vector<int>& task_axes,
+             Trajectory& tr,
              Eigen::Index count, const TrajectoryOptions& options,
              std::vector<signed char>& det_signs) {
   Failure first;
+  std::optional<ResolvedRates<S>> rates;
+  if (tr.redundancy > 0) rates.emplace(tr, joint_limits(model));
   int threads = 1;
 #ifdef _OPENMP
   // KDL's solvers keep work data (kdl_backend.hpp), and a sweep already runs trajectories in
@@ -551,7 +690,8 @@ Failure fill(const Kernels& kernels, const std::vector<int>& task_axes, Trajecto
 #pragma omp for schedule(dynamic, kParallelChunk) nowait
     for (Eigen::Index i = 0; i < count; ++i)
       if (!mine.failed())
-        fill_sample<S>(system, tr, i, options.singular_threshold, det_signs[i], mine);
+        fill_sample<S>(system, rates ? &*rates : nullptr, tr, i, options.singular_threshold,
+                       det_signs[i], mine);
 #pragma omp critical(dhgen_trajectory_failure)
     if (mine < first) first = std::move(mine);
   }
@@ -595,7 +735,7 @@ void run(const MarchSetup& setup, Trajectory& tr) {
   const Eigen::Index solved = march<S>(setup, system, tr, failure);
   std::vector<signed char> det_signs(solved, 0);
   failure =
-      std::min(failure, fill<S>(setup.kernels, task_axes, tr, solved, setup.options, det_signs));
+      std::min(failure, fill<S>(setup.model, setup.kernels, task_axes, tr, solved, setup.options, det_signs));
   // Flips up to the failing sample (inclusive: a flip there comes before its dynamics).
   failure = std::min(
       failure,
@@ -629,6 +769,20 @@ const char* to_string(ProfileKind kind) {
     case ProfileKind::trapezoid: return "trapezoid";
   }
   return "";
+}
+
+const char* to_string(Nullspace scheme) {
+  switch (scheme) {
+    case Nullspace::minimum_norm: return "minimum-norm";
+    case Nullspace::joint_limits: return "joint-limits";
+  }
+  return "";
+}
+
+std::optional<Nullspace> parse_nullspace(const std::string& name) {
+  for (Nullspace n : {Nullspace::minimum_norm, Nullspace::joint_limits})
+    if (name == to_string(n)) return n;
+  return std::nullopt;
 }
 
 TrajectoryError::TrajectoryError(const std::string& message, double time)
@@ -770,6 +924,12 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
         "' is a closed form of the whole task; with reduced rows or joints the branch is "
         "selected by the start configuration q (numeric IK)");
   tr.q_fixed = options.q.size() ? options.q : Eigen::VectorXd::Zero(n);
+  tr.redundancy = k - rows;
+  tr.nullspace = options.nullspace;
+  tr.feedback_gain = 10 / motion.duration;
+  if (!(options.tracking_tolerance > 0))
+    throw std::invalid_argument("trajectory: the tracking tolerance must be positive, got " +
+                                num(options.tracking_tolerance) + " m");
 
   tr.t.resize(N + 1);
   tr.u.resize(rows, N + 1), tr.ud.resize(rows, N + 1), tr.udd.resize(rows, N + 1);

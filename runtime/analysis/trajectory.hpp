@@ -3,8 +3,13 @@
 // A motion is a path u(s), s in [0, 1], in the selected task rows, timed by a profile s(t) on
 // [0, tf] and sampled at t_i = i tf / N, N even (Simpson's rule needs it). At every sample:
 //   u, u̇ = u'(s) ṡ, ü = u''(s) ṡ² + u'(s) s̈            (path and profile)
-//   q by inverse kinematics on the chosen branch, continued from the previous sample
-//   q̇ = J⁺ u̇, q̈ = J⁺ (ü − J̇ q̇)                          (docs/methods.md §3)
+//   square task (as many rows as moving joints):
+//     q by inverse kinematics on the chosen branch, continued from the previous sample,
+//     q̇ = J⁻¹ u̇, q̈ = J⁻¹ (ü − J̇ q̇)                      (docs/methods.md §3)
+//   redundant task (fewer rows than moving joints), closed-loop resolved rates (§7):
+//     q̇ = J⁺ v + (I − J⁺J) z, v = u̇ + K (u − u(q)), z the null-space motion (Nullspace),
+//     q̈ its exact time derivative, q integrated from q̇ by the classical Runge–Kutta method
+//     (order 4) from the first sample's inverse kinematics
 //   τ_static = g(q), τ_inertial = M q̈ + C q̇, τ_friction = τ_f(q̇),
 //   τ = τ_static + τ_inertial + τ_friction                   (§4)
 //   κ_r = σ_min/σ_max of J, κ^a_r = σ_min/σ_max of J M⁻¹      (§5, §6)
@@ -18,6 +23,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -95,6 +101,14 @@ struct Motion {
   int samples = 2000;  // N: the motion is sampled at N + 1 instants
 };
 
+/// The null-space motion z of a redundant task (docs/methods.md §7):
+///  minimum_norm: z = 0 (q̇ = J⁺ v, the smallest joint rates);
+///  joint_limits: z = −(1/tf) ∇H, H = ½ Σ_j ((q_j − c_j)/r_j)², c_j and r_j the centre and
+///                half-width of joint j's limits (joints without limits: no term).
+enum class Nullspace { minimum_norm, joint_limits };
+const char* to_string(Nullspace scheme);  // "minimum-norm", "joint-limits"
+std::optional<Nullspace> parse_nullspace(const std::string& name);
+
 struct TrajectoryOptions {
   Selection selection;  // rows and joints (make_selection); empty vectors: all of them
   std::string branch;   // ik_branch_names(model); "" = the model's first. With a reduced
@@ -103,6 +117,8 @@ struct TrajectoryOptions {
                         // start of numeric IK for the ones that do; empty = zeros (numeric
                         // IK then starts as ik_solve's default)
   double singular_threshold = 1e-4;  // a sample with σ_min(J) below this (m/rad) is an error
+  Nullspace nullspace = Nullspace::minimum_norm;  // redundant tasks only
+  double tracking_tolerance = 1e-6;  // m: a redundant task's q(t) may leave the path by this
   int threads = 0;  // for a long motion: threads that fill the samples (0 = all cores); the
                     // results are the same whatever the count
 };
@@ -121,6 +137,10 @@ struct Trajectory {
   Selection selection;         // as resolved (never empty)
   std::vector<int> axes;       // task axis (0 = x, 1 = y, 2 = z) of each selected row
   std::string branch;          // the IK branch of the first sample
+  int redundancy = 0;          // moving joints − task rows (0: q from IK at every sample)
+  Nullspace nullspace = Nullspace::minimum_norm;  // redundant: the null-space motion z
+  double feedback_gain = 0;    // redundant: K (1/s) of v = u̇ + K (u − u(q)), 10/tf
+  double tracking_error = 0;   // redundant: max over the samples of |u − u(q)| (m)
   Eigen::VectorXd q_fixed;     // every joint; the unselected ones keep these values throughout
   Eigen::VectorXd t;           // N + 1 instants (s)
   Eigen::MatrixXd u, ud, udd;  // task position (m), velocity, acceleration
@@ -137,9 +157,11 @@ struct Trajectory {
 
 /// Runs `motion` on `kernels` (built from `model` at the file's parameter values). The first
 /// sample is solved by ik_solve on options.branch (by Newton steps on the reduced rows and
-/// joints, from options.q, when the selection is reduced); every later one by Newton steps on
-/// the selected rows and joints from the quadratic extrapolation of the previous three samples,
-/// falling back to ik_solve when those do not converge. That inverse kinematics runs sample
+/// joints, from options.q, when the selection is reduced). On a square task every later one is
+/// solved by Newton steps on the selected rows and joints from the quadratic extrapolation of
+/// the previous three samples, falling back to ik_solve when those do not converge; on a
+/// redundant task by one Runge–Kutta step of the resolved rates from the previous sample, and a
+/// sample further than options.tracking_tolerance from the path is an error. That runs sample
 /// after sample; the rest of each sample (q̇, q̈, τ, κ_r, κ^a_r) depends on its q only and runs
 /// on options.threads threads for long motions, with the same results for any count. Of several
 /// problems the earliest in time is reported. Throws std::invalid_argument on bad input (odd or

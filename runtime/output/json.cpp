@@ -104,6 +104,17 @@ json ik_json(const IkSolution& ik, const Eigen::VectorXd& point) {
           {"min_singular_value", ik.min_singular_value}};
 }
 
+nlohmann::json redundancy_json(const Trajectory& tr) {
+  if (tr.redundancy == 0)
+    return {{"degrees_of_freedom", 0}, {"scheme", "inverse kinematics at every sample"}};
+  return {{"degrees_of_freedom", tr.redundancy},
+          {"scheme", "closed-loop resolved rates"},
+          {"nullspace", to_string(tr.nullspace)},
+          {"integrator", "rk4"},
+          {"feedback_gain", tr.feedback_gain},
+          {"tracking_error", tr.tracking_error}};
+}
+
 nlohmann::json energy_json(const EnergyReport& e, const Trajectory& tr) {
   std::vector<int> joints;
   for (int j : tr.selection.joints) joints.push_back(j + 1);
@@ -133,6 +144,7 @@ nlohmann::json energy_json(const EnergyReport& e, const Trajectory& tr) {
           {"friction_loss", e.friction_loss},
           {"friction_loss_joint", to_json(e.friction_loss_joint)},
           {"energy_balance_residual", e.energy_balance_residual},
+          {"redundancy", redundancy_json(tr)},
           {"branch", tr.branch},
           {"joints", joints},
           {"q_start", to_json(tr.q.col(0))},

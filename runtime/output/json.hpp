@@ -29,6 +29,9 @@ nlohmann::json manipulability_json(const Manipulability& r);
 nlohmann::json ik_json(const IkSolution& ik, const Eigen::VectorXd& point);
 
 /// The keys of `dhgen energy --json` (an EnergyReport of `trajectory`; joints 1-based).
+/// How a trajectory's joint motion was resolved: degrees_of_freedom (moving joints − task rows)
+/// and, when redundant, the scheme (docs/methods.md §7).
+nlohmann::json redundancy_json(const Trajectory& trajectory);
 nlohmann::json energy_json(const EnergyReport& e, const Trajectory& trajectory);
 
 }  // namespace dhgen
