@@ -14,6 +14,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// Writes all of `contents` to `fd`; 0, or the errno of the failure.
+int write_all(int fd, const std::string& contents) {
+  const char* data = contents.data();
+  std::size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return errno;
+    if (n == 0) return EIO;
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
 /// Creates a new file beside `target` and writes `contents`; returns its path.
 fs::path write_temporary(const fs::path& target, const std::string& contents) {
   static thread_local std::mt19937_64 random{std::random_device{}()};
@@ -24,19 +39,10 @@ fs::path write_temporary(const fs::path& target, const std::string& contents) {
     if (fd < 0 && errno == EEXIST) continue;
     if (fd < 0)
       throw std::runtime_error("cannot write " + target.string() + ": " + std::strerror(errno));
-    const char* data = contents.data();
-    std::size_t left = contents.size();
-    while (left > 0) {
-      const ssize_t n = ::write(fd, data, left);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        const std::string why = std::strerror(errno);
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        throw std::runtime_error("cannot write " + target.string() + ": " + why);
-      }
-      data += n;
-      left -= static_cast<std::size_t>(n);
+    if (const int error = write_all(fd, contents); error != 0) {
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw std::runtime_error("cannot write " + target.string() + ": " + std::strerror(error));
     }
     if (::close(fd) != 0) {
       ::unlink(tmp.c_str());
@@ -80,6 +86,18 @@ void write_files(const FileSet& files) {
 
 void write_file(const fs::path& path, const std::string& contents) {
   write_files({{path, contents}});
+}
+
+void create_file_at(int folder, const std::string& name, const std::string& contents) {
+  const int fd =
+      ::openat(folder, name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
+  if (fd < 0) throw std::runtime_error("cannot write " + name + ": " + std::strerror(errno));
+  const int error = write_all(fd, contents);
+  if (::close(fd) != 0 || error != 0) {
+    const std::string why = std::strerror(error != 0 ? error : errno);
+    ::unlinkat(folder, name.c_str(), 0);
+    throw std::runtime_error("cannot write " + name + ": " + why);
+  }
 }
 
 }  // namespace dhgen

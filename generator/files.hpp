@@ -22,4 +22,8 @@ void write_files(const FileSet& files);
 /// One file, the same way.
 void write_file(const std::filesystem::path& path, const std::string& contents);
 
+/// Creates the file `name` (mode 0600) in the open folder `folder` and writes `contents`; a
+/// file, folder or symlink already there is an error (std::runtime_error naming `name`).
+void create_file_at(int folder, const std::string& name, const std::string& contents);
+
 }  // namespace dhgen

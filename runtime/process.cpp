@@ -65,10 +65,15 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, options.stdin_file.c_str(), O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, options.log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0600);
+  if (options.log_fd >= 0)
+    posix_spawn_file_actions_adddup2(&actions, options.log_fd, 1);
+  else
+    posix_spawn_file_actions_addopen(&actions, 1, options.log.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0600);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  if (!options.directory.empty())
+  if (options.directory_fd >= 0)
+    posix_spawn_file_actions_addfchdir_np(&actions, options.directory_fd);
+  else if (!options.directory.empty())
     posix_spawn_file_actions_addchdir_np(&actions, options.directory.c_str());
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);

@@ -17,6 +17,9 @@ struct ProcessOptions {
   std::filesystem::path stdin_file = "/dev/null";  // standard input
   std::filesystem::path log = "/dev/null";         // standard output and error, truncated
   std::filesystem::path directory;                 // working directory; empty: this one
+  /// Open descriptors used instead of `log` and `directory` when >= 0: a file or folder that is
+  /// renamed or replaced after it was opened is not followed.
+  int log_fd = -1, directory_fd = -1;
   double timeout_seconds = 0;  // > 0: the program's process group is killed after this long
 };
 
