@@ -132,7 +132,9 @@ TEST(Figures, RendersSvgAndPng) {
   const auto warnings = render_figures({{"square",
                                          "set datafile separator ','\nset key autotitle "
                                          "columnhead\nplot 'data.csv' using 1:2 with lines",
-                                         400, 300}},
+                                         {"data.csv"},
+                                         400,
+                                         300}},
                                        dir);
   EXPECT_TRUE(warnings.empty()) << warnings.front();
   const std::string svg = slurp(dir / "square.svg"), png = slurp(dir / "square.png");

@@ -247,7 +247,8 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
                  fmt::format("{}{} (1 {} drawn as {:.3g} m)",
                              map.rows.size() == 3 ? "shadows of the ellipsoids on the plane, " : "",
                              velocity ? "velocity" : "acceleration", unit, scale)) +
-             overlays(map, false) + "\n"});
+             overlays(map, false) + "\n",
+         {file}});
   }
 
   // Heat maps on a subsampled polar mesh: one scan per radius, the first angle repeated to
@@ -291,7 +292,8 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
                                "Yoshikawa's w = sqrt(det J J^T)"};
   const char* heat_names[] = {"heat_kappa_r", "heat_kappa_a_r", "heat_dci", "heat_w"};
   for (int h = 0; h < 4; ++h)
-    figures.push_back({heat_names[h], heat_setup + heat_plot(h, title(map, heat_labels[h]))});
+    figures.push_back(
+        {heat_names[h], heat_setup + heat_plot(h, title(map, heat_labels[h])), {"fig_heat.csv"}});
   // The static torque: one panel per joint.
   {
     const int k = static_cast<int>(map.joints.size());
@@ -302,8 +304,11 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
           4 + b,
           fmt::format("joint {} ({})", map.joints[b] + 1,
                       map.units[map.column("tau_static_" + std::to_string(map.joints[b] + 1))]));
-    figures.push_back(
-        {"static_torque", script + "unset multiplot\n", 600 * std::max(1, k) + 100, 650});
+    figures.push_back({"static_torque",
+                       script + "unset multiplot\n",
+                       {"fig_heat.csv"},
+                       600 * std::max(1, k) + 100,
+                       650});
   }
   std::string circles;
   for (const Boundary& b : map.boundaries) {
@@ -328,6 +333,11 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
   std::string arm;
   for (const Eigen::Vector3d& p : map.arm) arm += plane_xy(map, p) + "\n";
   files.emplace_back(dir / "fig_arm.csv", arm);
+  // The overlays (boundaries, singular crossings, the arm) are drawn on every figure so far.
+  for (Figure& f : figures)
+    for (const char* overlay : {"fig_boundaries.csv", "fig_arm.csv"}) f.data.push_back(overlay);
+  if (!concentric(map))
+    for (Figure& f : figures) f.data.push_back("fig_singular.csv");
 
   // Fitted curves over the sampled points, in four panels.
   if (!map.fits.empty()) {
@@ -388,7 +398,11 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
         panel("conditioning", "1", [&](const std::string& n) { return n.rfind("kappa", 0) == 0; });
     script += panel("major-axis angles (unwrapped)", "rad",
                     [&](const std::string& n) { return has(n, "angle"); });
-    figures.push_back({"fits", script + "unset multiplot\n", 1200, 900});
+    figures.push_back({"fits",
+                       script + "unset multiplot\n",
+                       {"fig_fit_samples.csv", "fig_fit_curves.csv"},
+                       1200,
+                       900});
   }
   return files;
 }

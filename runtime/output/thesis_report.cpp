@@ -466,7 +466,8 @@ std::vector<Figure> thesis_figures(const ThesisResult& r) {
           "'exact'\n",
           c, c + 1, c, c + 2, 3 * k + 1, 3 * k + 2);
     }
-    figures.push_back({name, script + "unset multiplot\n", 1500, 520});
+    figures.push_back(
+        {name, script + "unset multiplot\n", {"fit_curves.csv", "fit_points.csv"}, 1500, 520});
   };
   fits_figure("fits_2r", 0, "Planar 2R (elbow-down)");
   fits_figure("fits_puma", 3, "PUMA vertical plane (left-down)");
@@ -481,7 +482,9 @@ std::vector<Figure> thesis_figures(const ThesisResult& r) {
                          "set title 'thesis case b (erratum)'\nplot 'static_torque_map.csv' every "
                          "::1 using 1:2:6 with points pt 7 ps 0.5 palette notitle\n"
                          "unset multiplot\n",
-                     1300, 640});
+                     {"static_torque_map.csv"},
+                     1300,
+                     640});
   std::string energy_script =
       "set datafile separator ','\nset datafile missing 'NA'\nset multiplot layout 1,2 title " +
       gnuplot_string("Energy of the 0.20 m chord against the radius of its circle") +
@@ -502,7 +505,11 @@ std::vector<Figure> thesis_figures(const ThesisResult& r) {
         "(its errata, reproduced)'\n",
         2 + 3 * first, 2 + 3 * (first + 1), tf, tf);
   }
-  figures.push_back({"chord_energy", energy_script + "unset multiplot\n", 1400, 560});
+  figures.push_back({"chord_energy",
+                     energy_script + "unset multiplot\n",
+                     {"placement.csv", "chords.csv"},
+                     1400,
+                     560});
   // Shade the case-b half: one rectangle per run of consecutive case-b samples (5 degrees apart).
   std::string shading;
   const auto& cases = r.static_torque;
@@ -534,7 +541,9 @@ std::vector<Figure> thesis_figures(const ThesisResult& r) {
            "(erratum)', \\\n"
            "  '' every ::1 using 1:9 with lines lw 1.5 lc rgb '#777777' title 'g_2 (same in "
            "both)'\n",
-       900, 560});
+       {"static_torque_2r.csv"},
+       900,
+       560});
   return figures;
 }
 

@@ -93,6 +93,7 @@ std::vector<Figure> trajectory_figures(const Trajectory& tr, const std::string& 
       {prefix + "energy", header(title + ": cumulative energy", "t (s)", "E (J)") +
                               fmt::format("plot {} using 1:{} with lines lw 2 title 'E(t)'\n",
                                           gnuplot_string(csv), col.at("E_cumulative"))});
+  for (Figure& f : out) f.data = {csv};
   return out;
 }
 
@@ -154,14 +155,18 @@ std::vector<Figure> placement_figures(const PlacementSweep& sweep, const std::st
                "title 'placement (colour: E)', {0} using ({1} == 0 ? $2 : 1/0):3 with points pt 2 "
                "lc rgb 'gray60' title 'cannot be run'\n",
                data, ok, col.at("E")),
-       900, 800});
+       {csv},
+       900,
+       800});
   const auto scatter = [&](const std::string& name, const std::string& column,
                            const std::string& label) {
     return Figure{
-        name, common + fmt::format("set title {}\nset xlabel {}\nset ylabel 'E (J)'\nset key off\n"
-                                   "plot {} using {}:{} with points pt 7 ps 0.8\n",
-                                   gnuplot_string(title + ": E against " + label),
-                                   gnuplot_string(label), data, col.at(column), col.at("E"))};
+        name,
+        common + fmt::format("set title {}\nset xlabel {}\nset ylabel 'E (J)'\nset key off\n"
+                             "plot {} using {}:{} with points pt 7 ps 0.8\n",
+                             gnuplot_string(title + ": E against " + label), gnuplot_string(label),
+                             data, col.at(column), col.at("E")),
+        {csv}};
   };
   out.push_back(
       scatter("energy_vs_kappa_r", "kappa_r_middle", "kappa_r at the middle of the task"));
