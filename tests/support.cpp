@@ -42,6 +42,14 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
+std::vector<std::string> folders_in(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.is_directory() && !entry.is_symlink()) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 Eigen::VectorXd RandomStates::vector(int n, double range) {
   std::uniform_real_distribution<double> u(-range, range);
   Eigen::VectorXd v(n);

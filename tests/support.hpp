@@ -25,6 +25,8 @@ std::vector<std::string> bundled_model_names();
 std::string read_text(const std::filesystem::path& path);
 /// Replaces a file's contents with `text`.
 void write_text(const std::filesystem::path& path, const std::string& text);
+/// Names of the folders in `dir`, sorted (where a figure run's private folder would be left).
+std::vector<std::string> folders_in(const std::filesystem::path& dir);
 
 /// Reproducible random joint vectors: uniform in [-range, range].
 class RandomStates {

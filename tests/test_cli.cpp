@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kernels.hpp"
+#include "output/figures.hpp"
 #include "support.hpp"
 
 namespace {
@@ -235,6 +236,42 @@ TEST(Cli, PlaceChordsWritesTheMap) {
   EXPECT_TRUE(std::filesystem::exists(dir / "placement.json"));
 }
 
+// Issue #24: `energy` and `place` draw their figures the way `map` does: a symlink planted in
+// the output folder under a figure's name is replaced by the figure, its target left alone.
+TEST(Cli, EnergyAndPlaceFiguresReplacePlantedSymlinks) {
+  if (!dhgen::find_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+  namespace fs = std::filesystem;
+  const auto base = fresh_dir("dhgen_test_cli_planted");
+  dhgen::test::write_text(base / "victim", "precious\n");
+  struct Run {
+    std::string folder, figure, command;
+  };
+  const Run runs[] = {
+      {"energy", "velocities",
+       "energy planar2r --from 0.175697,0.113754 --to 0,0.209307 --time 9 --samples 200 "
+       "--branch elbow-down --out "},
+      {"place", "energy_map",
+       "place planar2r --time 9 --samples 20 --chords --radii 0.3,0.4 --angles 1.5707963267948966 "
+       "--branch elbow-down --out "}};
+  for (const Run& run : runs) {
+    const fs::path dir = base / run.folder;
+    fs::create_directories(dir);
+    for (const char* extension : {".svg", ".png"})
+      fs::create_symlink(base / "victim", dir / (run.figure + extension));
+    const Outcome r = dhgen(run.command + dir.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+    EXPECT_EQ(dhgen::test::read_text(base / "victim"), "precious\n") << run.folder;
+    for (const char* extension : {".svg", ".png"})
+      EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir / (run.figure + extension))))
+          << run.figure << extension;
+    EXPECT_EQ(dhgen::test::read_text(dir / (run.figure + ".png")).substr(0, 4), "\x89PNG")
+        << run.folder;
+    EXPECT_TRUE(dhgen::test::folders_in(dir).empty()) << run.folder;
+  }
+  fs::remove_all(base);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- CLI ergonomics (issue 10 §5)
@@ -303,10 +340,10 @@ TEST(Cli, EvalParamAndOnly) {
 
 TEST(Cli, EvalTextHasUnitsAndFrames) {
   const Outcome all = dhgen("eval planar2r --q 0.3,0.4", true);
-  for (const char* label :
-       {"q (rad) =", "qd (rad/s) =", "fk: end point (m) =", "J: task-row Jacobian (m/rad) =",
-        "M: mass matrix (kg m^2", "g: gravity torque (N m) =", "tau = M qdd + C qd + g + tau_f (N m) =",
-        "T: kinetic energy (J) = 0", "V: potential energy (J) = "})
+  for (const char* label : {"q (rad) =", "qd (rad/s) =", "fk: end point (m) =",
+                            "J: task-row Jacobian (m/rad) =", "M: mass matrix (kg m^2",
+                            "g: gravity torque (N m) =", "tau = M qdd + C qd + g + tau_f (N m) =",
+                            "T: kinetic energy (J) = 0", "V: potential energy (J) = "})
     EXPECT_NE(all.out.find(label), std::string::npos) << label << "\n" << all.out;
   EXPECT_EQ(all.out.find("frame 1"), std::string::npos);
   const Outcome g = dhgen("eval planar2r --q 0.3,0.4 --only g", true);
@@ -500,8 +537,9 @@ namespace {
 TEST(Cli, IkBranches) {
   const nlohmann::json point = json_of("ik planar2r --point 0.3,0.2 --json");
   ASSERT_EQ(point["solutions"].size(), 2u) << point.dump();
-  EXPECT_LT(point["solutions"][0]["q"][1].get<double>() * point["solutions"][1]["q"][1].get<double>(),
-            0.0);  // opposite signs of q2: elbow-down and elbow-up
+  EXPECT_LT(
+      point["solutions"][0]["q"][1].get<double>() * point["solutions"][1]["q"][1].get<double>(),
+      0.0);  // opposite signs of q2: elbow-down and elbow-up
 
   const nlohmann::json pose = json_of("ik puma560 --pose 0.5,0.1,0.3,0,1.5707963,0 --json");
   ASSERT_GT(pose["solutions"].size(), 1u) << pose.dump();
@@ -541,10 +579,12 @@ TEST(Cli, EllipseWithAngularRows) {
   EXPECT_EQ(j["velocity"]["semi_axes"].size(), 6u);
   EXPECT_EQ(j["translational"]["velocity"]["semi_axes"].size(), 3u);
   EXPECT_EQ(j["rotational"]["velocity"]["semi_axes"].size(), 3u);
-  const Outcome text_out = dhgen("ellipse " + file + " --q 0.1,0.5,-1,0.3,0.7,0.2 --backend numeric");
+  const Outcome text_out =
+      dhgen("ellipse " + file + " --q 0.1,0.5,-1,0.3,0.7,0.2 --backend numeric");
   EXPECT_EQ(text_out.status, 0) << text_out.out;
   EXPECT_NE(text_out.out.find("mixed units"), std::string::npos) << text_out.out;
-  EXPECT_NE(text_out.out.find("rotational part, rows wx, wy, wz"), std::string::npos) << text_out.out;
+  EXPECT_NE(text_out.out.find("rotational part, rows wx, wy, wz"), std::string::npos)
+      << text_out.out;
   const Outcome point = dhgen("ellipse " + file + " --point 0.5,0.1,0.3,0,0,0 --backend numeric");
   EXPECT_NE(point.status, 0);
   EXPECT_NE(point.out.find("angular task row"), std::string::npos) << point.out;

@@ -368,6 +368,30 @@ TEST(MapCli, FiguresAreValidSvgAndPng) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue #24's reproduction: symlinks named like figures in the output folder, pointing at a
+// file (and at a name that does not exist yet). The figures replace the symlinks; the files
+// they pointed at are neither written nor created, and no private folder is left.
+TEST(MapCli, PlantedFigureSymlinksAreNotFollowed) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+  namespace fs = std::filesystem;
+  const auto base = fresh_dir("dhgen_map_planted"), dir = base / "m";
+  fs::create_directories(dir);
+  test::write_text(base / "victim", "precious\n");
+  fs::create_symlink(base / "victim", dir / "heat_kappa_r.svg");
+  fs::create_symlink(base / "created", dir / "fits.png");
+  const Outcome r = dhgen("map planar2r --radii 0.01:0.49:9 --angles 12 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+  EXPECT_EQ(read(base / "victim"), "precious\n");
+  EXPECT_FALSE(fs::exists(fs::symlink_status(base / "created")));
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir / "heat_kappa_r.svg")));
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir / "fits.png")));
+  EXPECT_NE(read(dir / "heat_kappa_r.svg").find("</svg>"), std::string::npos);
+  EXPECT_EQ(read(dir / "fits.png").substr(0, 4), "\x89PNG");
+  EXPECT_TRUE(test::folders_in(dir).empty());
+  fs::remove_all(base);
+}
+
 TEST(MapCli, BadGridsAreRejectedByName) {
   const auto dir = fresh_dir("dhgen_map_bad");
   const std::pair<std::string, std::string> cases[] = {

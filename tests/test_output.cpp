@@ -15,6 +15,7 @@
 #include "output/csv.hpp"
 #include "output/figures.hpp"
 #include "process.hpp"
+#include "support.hpp"
 
 namespace dhgen {
 namespace {
@@ -147,6 +148,97 @@ TEST(Figures, RendersSvgAndPng) {
   const auto broken = render_figures({{"broken", "plot 'no-such-file.csv'"}}, dir);
   ASSERT_EQ(broken.size(), 1u);
   EXPECT_NE(broken.front().find("gnuplot failed"), std::string::npos);
+  // A failed run writes no figure and leaves no private folder behind.
+  EXPECT_FALSE(fs::exists(dir / "broken.svg"));
+  EXPECT_FALSE(fs::exists(dir / "broken.png"));
+  EXPECT_TRUE(test::folders_in(dir).empty());
+}
+
+// Issue #24: in an output folder others can write, a symlink named like a figure must not
+// lead gnuplot to write its target; the figure replaces the symlink.
+TEST(Figures, PlantedSymlinksAreReplacedNotFollowed) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+  const fs::path base = scratch("planted"), dir = base / "out";
+  fs::create_directories(dir);
+  write_file(base / "victim", "precious\n");
+  fs::create_symlink(base / "victim", dir / "square.svg");
+  fs::create_symlink(base / "absent", dir / "square.png");  // would be created through it
+  write_file(dir / "data.csv", "x,y\n0,0\n1,1\n2,4\n");
+  const auto warnings =
+      render_figures({{"square",
+                       "set datafile separator ','\nplot 'data.csv' using 1:2 skip 1 with lines",
+                       {"data.csv"}}},
+                     dir);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_EQ(slurp(base / "victim"), "precious\n");
+  EXPECT_FALSE(fs::exists(fs::symlink_status(base / "absent")));
+  for (const char* figure : {"square.svg", "square.png"})
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir / figure))) << figure;
+  EXPECT_NE(slurp(dir / "square.svg").find("</svg>"), std::string::npos);
+  EXPECT_EQ(slurp(dir / "square.png").substr(0, 4), "\x89PNG");
+  EXPECT_TRUE(test::folders_in(dir).empty());
+  fs::remove_all(base);
+}
+
+// A data file replaced by a symlink is refused, not read (gnuplot would plot what it points
+// at into a figure others can read), and the private folder goes all the same.
+TEST(Figures, PlantedDataSymlinkIsNotRead) {
+  if (!find_gnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+  const fs::path base = scratch("planted_data"), dir = base / "out";
+  fs::create_directories(dir);
+  write_file(base / "secret", "x,y\n7,7\n");
+  fs::create_symlink(base / "secret", dir / "data.csv");
+  EXPECT_THROW(render_figures({{"f", "plot 'data.csv' using 1:2", {"data.csv"}}}, dir),
+               std::runtime_error);
+  EXPECT_FALSE(fs::exists(dir / "f.svg"));
+  EXPECT_TRUE(test::folders_in(dir).empty());
+  EXPECT_THROW(render_figures({{"f", "plot x", {"../secret"}}}, dir), std::invalid_argument);
+  fs::remove_all(base);
+}
+
+// The script gnuplot runs cannot be swapped: it is a copy in a folder of mode 0700, gnuplot's
+// working directory, not figures.gp in the output folder. A stand-in for gnuplot on $PATH
+// does what the attacker of issue #24 did (renames its own script over the output folder's
+// figures.gp) before it runs the real gnuplot, and notes the folder it was started in.
+TEST(Figures, ScriptSwappedInTheOutputFolderIsNotRun) {
+  const auto real = find_gnuplot();
+  if (!real) GTEST_SKIP() << "gnuplot is not installed";
+  const fs::path base = scratch("swap"), dir = base / "out", bin = base / "bin";
+  fs::create_directories(dir);
+  fs::create_directories(bin);
+  const fs::path fake = bin / "gnuplot";
+  write_file(fake,
+             "#!/bin/sh\nPATH=/usr/bin:/bin\n"
+             "stat -c '%a %u' . > '" +
+                 (base / "probe").string() +
+                 "'\n"
+                 "pwd -P >> '" +
+                 (base / "probe").string() +
+                 "'\n"
+                 "printf \"system('touch " +
+                 (base / "pwned").string() + "')\\n\" > '" + (dir / "evil").string() +
+                 "'\n"
+                 "mv -f '" +
+                 (dir / "evil").string() + "' '" + (dir / "figures.gp").string() + "'\nexec '" +
+                 real->string() + "' \"$@\"\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  const char* old = std::getenv("PATH");
+  const std::string saved = old ? old : "";
+  ::setenv("PATH", bin.c_str(), 1);
+  const auto warnings = render_figures({{"f", "plot x"}}, dir);
+  ::setenv("PATH", saved.c_str(), 1);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_FALSE(fs::exists(base / "pwned"));
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir / "f.png")));
+  std::istringstream probe(slurp(base / "probe"));
+  std::string mode, owner, cwd;
+  probe >> mode >> owner >> cwd;
+  EXPECT_EQ(mode, "700");
+  EXPECT_EQ(owner, std::to_string(::geteuid()));
+  EXPECT_EQ(fs::path(cwd).parent_path(), fs::canonical(dir));
+  EXPECT_EQ(fs::path(cwd).filename().string().rfind(".dhgen-figures-", 0), 0u) << cwd;
+  EXPECT_TRUE(test::folders_in(dir).empty());
+  fs::remove_all(base);
 }
 
 TEST(Figures, MissingGnuplotIsOneWarning) {

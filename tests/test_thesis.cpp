@@ -241,6 +241,11 @@ void expect_writes_every_listed_file(bool figures) {
   const fs::path dir = fs::temp_directory_path() /
                        ("dhgen_thesis_" + std::to_string(::getpid()) + (figures ? "_f" : "_n"));
   fs::remove_all(dir);
+  // A symlink planted under a figure's name (issue #24) is replaced, its target left alone.
+  const fs::path victim = dir.string() + ".victim";
+  test::write_text(victim, "precious\n");
+  fs::create_directories(dir);
+  fs::create_symlink(victim, dir / "fits_2r.png");
   std::vector<std::string> argv = {DHGEN_BINARY, "thesis", "--out", dir.string()};
   if (!figures) argv.push_back("--no-figures");
   ProcessOptions options;
@@ -263,6 +268,9 @@ void expect_writes_every_listed_file(bool figures) {
       EXPECT_EQ(std::string(magic + 1, 3), "PNG") << f;
     }
   EXPECT_EQ(png, figures);
+  EXPECT_EQ(test::read_text(victim), "precious\n");
+  EXPECT_EQ(fs::is_regular_file(fs::symlink_status(dir / "fits_2r.png")), figures);
+  EXPECT_TRUE(test::folders_in(dir).empty());
   std::ifstream html(dir / "report.html");
   std::stringstream text;
   text << html.rdbuf();
@@ -270,6 +278,7 @@ void expect_writes_every_listed_file(bool figures) {
   EXPECT_EQ(text.str().find("src=\"/"), std::string::npos);  // figures are relative links
   fs::remove_all(dir);
   fs::remove(options.log);
+  fs::remove(victim);
 }
 
 TEST(ThesisCommand, WritesEveryFileItListsWithoutFigures) {
