@@ -72,7 +72,7 @@ class PrivateFolder {
   void remove() noexcept {
     if (folder_ >= 0) {
       std::vector<std::string> names;
-      const int listing = ::dup(folder_);
+      const int listing = ::fcntl(folder_, F_DUPFD_CLOEXEC, 0);
       if (DIR* d = listing >= 0 ? ::fdopendir(listing) : nullptr) {
         while (const dirent* e = ::readdir(d))
           if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0)

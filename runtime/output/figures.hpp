@@ -1,10 +1,10 @@
 // Figures through gnuplot (docs/design.md: gnuplot renders figures from the CSV files dhgen
-// writes). Each figure is written as NAME.svg and NAME.png. gnuplot runs without a shell in a
-// private folder (mode 0700, inside the output folder) on copies of its script and data, and
+// writes). Each figure is written as NAME.svg and NAME.png. gnuplot runs without a shell and
 // reads its data by relative, dhgen-chosen file names, so no user-supplied path ever appears
-// inside a gnuplot script; text that does (titles) goes through gnuplot_string. Nobody else who
-// can write the output folder can change what gnuplot runs or make it write through a symlink:
-// each figure is renamed into the output folder once drawn (docs/design.md "Untrusted input").
+// inside a gnuplot script; text that does (titles) goes through gnuplot_string. It runs in a
+// private folder on copies of its script and data, so that others who can write the output
+// folder can neither change what it runs nor have it write through a symlink (docs/design.md,
+// "Untrusted input").
 #pragma once
 
 #include <filesystem>
