@@ -126,10 +126,13 @@ int run_place(const Options& o) {
   const PlacementSweep sweep =
       place(s.model, *s.kernels, task, placements, plane, s.trajectory, s.energy, progress);
 
+  const int redundancy =
+      static_cast<int>(s.trajectory.selection.joints.size() - s.row_names.size());
   nlohmann::json json = {
       {"placements", sweep.results.size()},
       {"failed", sweep.failed},
       {"power", to_string(s.energy.power)},
+      {"redundancy", redundancy_json(redundancy, s.trajectory.nullspace, task.duration)},
       {"correlation",
        {{"E_vs_kappa_r_middle", optional_json(sweep.correlations.kappa_r_middle)},
         {"E_vs_static_torque_middle", optional_json(sweep.correlations.static_torque_middle)},
@@ -146,6 +149,11 @@ int run_place(const Options& o) {
         "{}: {} of length {:.6g} m, tf = {:.6g} s, {} profile, N = {}, power model {}\n",
         s.model.name, to_string(task.kind), task.length, task.duration,
         to_string(task.profile.kind), task.samples, to_string(s.energy.power));
+    if (redundancy > 0)
+      std::cout << fmt::format(
+          "redundant task: {} redundant degree{} of freedom, closed-loop resolved rates with z {} "
+          "(docs/methods.md §7)\n",
+          redundancy, redundancy == 1 ? "" : "s", to_string(s.trajectory.nullspace));
     std::cout << fmt::format("{} placements in the {}{} plane, {} could not be run\n",
                              sweep.results.size(), a, b, sweep.failed);
     for (const auto& [name, index] :

@@ -779,6 +779,8 @@ const char* to_string(Nullspace scheme) {
   return "";
 }
 
+double feedback_gain(double duration) { return 10 / duration; }
+
 std::optional<Nullspace> parse_nullspace(const std::string& name) {
   for (Nullspace n : {Nullspace::minimum_norm, Nullspace::joint_limits})
     if (name == to_string(n)) return n;
@@ -926,7 +928,7 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
   tr.q_fixed = options.q.size() ? options.q : Eigen::VectorXd::Zero(n);
   tr.redundancy = k - rows;
   tr.nullspace = options.nullspace;
-  tr.feedback_gain = 10 / motion.duration;
+  tr.feedback_gain = feedback_gain(motion.duration);
   if (!(options.tracking_tolerance > 0))
     throw std::invalid_argument("trajectory: the tracking tolerance must be positive, got " +
                                 num(options.tracking_tolerance) + " m");

@@ -109,6 +109,10 @@ enum class Nullspace { minimum_norm, joint_limits };
 const char* to_string(Nullspace scheme);  // "minimum-norm", "joint-limits"
 std::optional<Nullspace> parse_nullspace(const std::string& name);
 
+/// K (1/s) of a redundant task's feedback v = u̇ + K (u − u(q)) for a motion of duration tf:
+/// 10/tf, so that an error decays by e⁻¹⁰ over the motion (docs/methods.md §7).
+double feedback_gain(double duration);
+
 struct TrajectoryOptions {
   Selection selection;  // rows and joints (make_selection); empty vectors: all of them
   std::string branch;   // ik_branch_names(model); "" = the model's first. With a reduced
@@ -139,7 +143,7 @@ struct Trajectory {
   std::string branch;          // the IK branch of the first sample
   int redundancy = 0;          // moving joints − task rows (0: q from IK at every sample)
   Nullspace nullspace = Nullspace::minimum_norm;  // redundant: the null-space motion z
-  double feedback_gain = 0;    // redundant: K (1/s) of v = u̇ + K (u − u(q)), 10/tf
+  double feedback_gain = 0;    // redundant: K (1/s) of v = u̇ + K (u − u(q)), feedback_gain(tf)
   double tracking_error = 0;   // redundant: max over the samples of |u − u(q)| (m)
   Eigen::VectorXd q_fixed;     // every joint; the unselected ones keep these values throughout
   Eigen::VectorXd t;           // N + 1 instants (s)

@@ -104,15 +104,20 @@ json ik_json(const IkSolution& ik, const Eigen::VectorXd& point) {
           {"min_singular_value", ik.min_singular_value}};
 }
 
-nlohmann::json redundancy_json(const Trajectory& tr) {
-  if (tr.redundancy == 0)
+nlohmann::json redundancy_json(int degrees_of_freedom, Nullspace nullspace, double duration) {
+  if (degrees_of_freedom == 0)
     return {{"degrees_of_freedom", 0}, {"scheme", "inverse kinematics at every sample"}};
-  return {{"degrees_of_freedom", tr.redundancy},
+  return {{"degrees_of_freedom", degrees_of_freedom},
           {"scheme", "closed-loop resolved rates"},
-          {"nullspace", to_string(tr.nullspace)},
+          {"nullspace", to_string(nullspace)},
           {"integrator", "rk4"},
-          {"feedback_gain", tr.feedback_gain},
-          {"tracking_error", tr.tracking_error}};
+          {"feedback_gain", feedback_gain(duration)}};
+}
+
+nlohmann::json redundancy_json(const Trajectory& tr) {
+  nlohmann::json j = redundancy_json(tr.redundancy, tr.nullspace, tr.motion.duration);
+  if (tr.redundancy > 0) j["tracking_error"] = tr.tracking_error;
+  return j;
 }
 
 nlohmann::json energy_json(const EnergyReport& e, const Trajectory& tr) {

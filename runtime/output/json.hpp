@@ -29,8 +29,10 @@ nlohmann::json manipulability_json(const Manipulability& r);
 nlohmann::json ik_json(const IkSolution& ik, const Eigen::VectorXd& point);
 
 /// The keys of `dhgen energy --json` (an EnergyReport of `trajectory`; joints 1-based).
-/// How a trajectory's joint motion was resolved: degrees_of_freedom (moving joints − task rows)
-/// and, when redundant, the scheme (docs/methods.md §7).
+/// How a motion's joint motion is resolved: degrees_of_freedom (moving joints − task rows) and,
+/// when redundant, the scheme (docs/methods.md §7): nullspace, integrator, feedback_gain (1/s).
+nlohmann::json redundancy_json(int degrees_of_freedom, Nullspace nullspace, double duration);
+/// The same for a run trajectory, with its tracking_error (m) when redundant.
 nlohmann::json redundancy_json(const Trajectory& trajectory);
 nlohmann::json energy_json(const EnergyReport& e, const Trajectory& trajectory);
 
