@@ -1,6 +1,8 @@
 #include "simplify.hpp"
 
+#include <map>
 #include <set>
+#include <vector>
 
 namespace dhgen {
 
@@ -29,6 +31,98 @@ ex simplify_trig(const ex& e) {
     }
   }
   return best;
+}
+
+namespace {
+
+/// A sum as its monomials (each term without its numeric coefficient) and their coefficients.
+using Terms = std::map<ex, GiNaC::numeric, GiNaC::ex_is_less>;
+
+Terms terms_of(const ex& e) {
+  Terms out;
+  const auto add_term = [&](const ex& t) {
+    GiNaC::numeric coeff = 1;
+    ex monomial = 1;
+    const auto take = [&](const ex& f) {
+      if (GiNaC::is_a<GiNaC::numeric>(f))
+        coeff *= GiNaC::ex_to<GiNaC::numeric>(f);
+      else
+        monomial *= f;
+    };
+    if (GiNaC::is_a<GiNaC::mul>(t))
+      for (std::size_t i = 0; i < t.nops(); ++i) take(t.op(i));
+    else
+      take(t);
+    out[monomial] += coeff;
+  };
+  const ex expanded = e.expand();
+  if (GiNaC::is_a<GiNaC::add>(expanded))
+    for (std::size_t i = 0; i < expanded.nops(); ++i) add_term(expanded.op(i));
+  else
+    add_term(expanded);
+  return out;
+}
+
+bool is_sin(const ex& e) { return GiNaC::is_the_function<GiNaC::sin_SERIAL>(e); }
+bool is_cos(const ex& e) { return GiNaC::is_the_function<GiNaC::cos_SERIAL>(e); }
+
+/// The distinct sines and cosines a monomial has as factors (or as bases of its powers).
+std::vector<ex> trig_factors(const ex& monomial) {
+  std::vector<ex> out;
+  const auto note = [&](const ex& f) {
+    const ex base =
+        GiNaC::is_a<GiNaC::power>(f) && f.op(1).info(GiNaC::info_flags::posint) ? f.op(0) : f;
+    if (is_sin(base) || is_cos(base)) out.push_back(base);
+  };
+  if (GiNaC::is_a<GiNaC::mul>(monomial))
+    for (std::size_t i = 0; i < monomial.nops(); ++i) note(monomial.op(i));
+  else
+    note(monomial);
+  return out;
+}
+
+/// One contraction of `terms` (see contract_angle_sums) if it has one.
+bool contract_once(Terms& terms) {
+  for (auto it = terms.begin(); it != terms.end(); ++it) {
+    const ex monomial = it->first;
+    const GiNaC::numeric coeff = it->second;
+    const std::vector<ex> trig = trig_factors(monomial);
+    for (std::size_t i = 0; i < trig.size(); ++i) {
+      for (std::size_t j = 0; j < trig.size(); ++j) {
+        const ex &a = trig[i], &b = trig[j];
+        const ex x = a.op(0), y = b.op(0);
+        if (i == j || x.is_equal(y) || !is_cos(b)) continue;
+        // cos x cos y - sin x sin y = cos(x + y); sin x cos y + cos x sin y = sin(x + y).
+        const bool cosine = is_cos(a);
+        if (cosine && i > j) continue;  // each pair of cosines once
+        const ex rest = monomial / (a * b);
+        const ex partner =
+            cosine ? rest * GiNaC::sin(x) * GiNaC::sin(y) : rest * GiNaC::cos(x) * GiNaC::sin(y);
+        const auto found = terms.find(partner);
+        if (found == terms.end() || found->second != (cosine ? -coeff : coeff)) continue;
+        const ex sum = rest * (cosine ? GiNaC::cos(x + y) : GiNaC::sin(x + y));
+        terms.erase(found);
+        terms.erase(it);
+        for (const auto& [m, k] : terms_of(coeff * sum)) {
+          terms[m] += k;
+          if (terms[m].is_zero()) terms.erase(m);
+        }
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+ex contract_angle_sums(const ex& e) {
+  Terms terms = terms_of(e);
+  while (contract_once(terms)) {
+  }
+  ex out = 0;
+  for (const auto& [monomial, coeff] : terms) out += coeff * monomial;
+  return out;
 }
 
 }  // namespace dhgen

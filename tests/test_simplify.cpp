@@ -57,6 +57,31 @@ TEST(SimplifyTrig, KeepsTheValue) {
       EXPECT_NEAR(at(s, vx, vy, 0.3, -1.1), at(e, vx, vy, 0.3, -1.1), 1e-13);
 }
 
+TEST(ContractAngleSums, ProductsOfSinesAndCosinesBecomeAngleSums) {
+  // cos x cos y - sin x sin y = cos(x + y), sin x cos y + cos x sin y = sin(x + y), with the
+  // rest of each term and its coefficient alike; a sum of three angles in two steps.
+  EXPECT_TRUE(contract_angle_sums(a * cos(x) * cos(y) - a * sin(x) * sin(y) + b)
+                  .is_equal(a * cos(x + y) + b));
+  EXPECT_TRUE(
+      contract_angle_sums(3 * sin(x) * cos(y) + 3 * cos(x) * sin(y)).is_equal(3 * sin(x + y)));
+  const symbol z("z");
+  const ex three = cos(x + y + z);
+  const ex expanded =
+      (cos(x) * (cos(y) * cos(z) - sin(y) * sin(z)) - sin(x) * (sin(y) * cos(z) + cos(y) * sin(z)))
+          .expand();
+  EXPECT_TRUE(contract_angle_sums(expanded).is_equal(three)) << contract_angle_sums(expanded);
+}
+
+TEST(ContractAngleSums, LeavesTermsThatDoNotPair) {
+  for (const ex& e : {ex(cos(x) * cos(y) - 2 * sin(x) * sin(y)), ex(cos(x) * cos(y)),
+                      ex(sin(x) * cos(x)), ex(a * cos(x) * cos(y) - b * sin(x) * sin(y))})
+    EXPECT_TRUE(contract_angle_sums(e).is_equal(e.expand())) << e;
+  const ex e = (a * sin(x) * cos(y) + a * cos(x) * sin(y) + pow(sin(x), 2) * cos(y)).expand();
+  for (double vx : {-1.3, 0.4})
+    for (double vy : {0.2, 2.9})
+      EXPECT_NEAR(at(contract_angle_sums(e), vx, vy, 0.8, 0), at(e, vx, vy, 0.8, 0), 1e-14);
+}
+
 TEST(ExpressionSize, CountsNodes) {
   EXPECT_EQ(expression_size(x), 1u);
   EXPECT_EQ(expression_size(x + y), 3u);      // add(x, y)
