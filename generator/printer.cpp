@@ -188,10 +188,13 @@ Printer::Text Printer::node(const ex& e) {
 std::string Printer::number(const ex& value) const {
   const std::string text = double_literal(to_double(value));
   if (syntax_ == Syntax::cpp) return text;
-  // In LaTeX: a rational exactly (1/3 as \frac{1}{3}), other constants as decimals without
-  // a trailing .0 and with a power of ten (2.5e-05 as 2.5 \cdot 10^{-5}).
-  if (GiNaC::is_a<GiNaC::numeric>(value) && GiNaC::ex_to<GiNaC::numeric>(value).is_rational() &&
-      !is_decimal(GiNaC::ex_to<GiNaC::numeric>(value))) {
+  // In LaTeX: a rational exactly where it has no finite decimal or is a half (1/3 as
+  // \frac{1}{3}, 1/2 as \frac{1}{2}: the mechanics' ½), other constants as decimals without a
+  // trailing .0 and with a power of ten (0.25, 2.5e-05 as 2.5 \cdot 10^{-5}).
+  const auto fraction = [](const GiNaC::numeric& r) {
+    return r.is_rational() && !r.is_integer() && (!is_decimal(r) || r.denom() == 2);
+  };
+  if (GiNaC::is_a<GiNaC::numeric>(value) && fraction(GiNaC::ex_to<GiNaC::numeric>(value))) {
     const GiNaC::numeric r = GiNaC::ex_to<GiNaC::numeric>(value);
     const std::string sign = r.is_negative() ? "-" : "";
     std::ostringstream os;
@@ -208,26 +211,45 @@ std::string Printer::number(const ex& value) const {
   return digits + " \\cdot 10^{" + std::to_string(std::stoi(text.substr(e + 1))) + "}";
 }
 
-Printer::Text Printer::print_add(const ex& e) {
+std::vector<Printer::Term> Printer::print_terms(const ex& e) {
+  if (!GiNaC::is_a<GiNaC::add>(e) || is_constant(e)) {
+    const Text t = node(e);
+    if (t.precedence == sum && t.text[0] == '-' && !GiNaC::is_a<GiNaC::add>(e))
+      return {{t.text.substr(1), true}};
+    return {{t.text, false}};
+  }
   // Each term as (sort key, text of its magnitude, negative?), positive terms first, then by
-  // key: the text, with a grouped product in its parentheses (as it reads inside a product).
-  struct Term {
-    std::string key, text;
-    bool negative;
+  // key: the text, with a grouped product in its parentheses (as it reads inside a product);
+  // in LaTeX a number after the other terms of its sign (2 \cos^{2} q_{3} - 1).
+  struct Keyed {
+    std::string key;
+    Term term;
+    bool number = false;
   };
-  std::vector<Term> terms;
+  std::vector<Keyed> terms;
   for (std::size_t i = 0; i < e.nops(); ++i) {
     const ex& t = e.op(i);
-    const bool negative = split_product(t).coeff < 0;
+    // (A negative number counts as positive in C++, where it leads as "-1.0 + ...".)
+    const bool number = syntax_ == Syntax::latex && is_constant(t);
+    const bool negative = split_product(t).coeff < 0 || (number && to_double(t) < 0);
     const Text magnitude = node(negative ? ex(-t) : t);
     const bool wrap = magnitude.precedence == grouped;
-    terms.push_back({wrap ? "(" + magnitude.text + ")" : magnitude.text, magnitude.text, negative});
+    terms.push_back(
+        {wrap ? "(" + magnitude.text + ")" : magnitude.text, {magnitude.text, negative}, number});
   }
-  std::sort(terms.begin(), terms.end(), [](const Term& a, const Term& b) {
-    if (a.negative != b.negative) return !a.negative;
+  std::sort(terms.begin(), terms.end(), [](const Keyed& a, const Keyed& b) {
+    if (a.term.negative != b.term.negative) return !a.term.negative;
+    if (a.number != b.number) return !a.number;
     return a.key < b.key;
   });
   ops_.add += static_cast<int>(terms.size()) - 1;
+  std::vector<Term> out;
+  for (const Keyed& k : terms) out.push_back(k.term);
+  return out;
+}
+
+Printer::Text Printer::print_add(const ex& e) {
+  const std::vector<Term> terms = print_terms(e);
   std::string out = terms[0].negative ? "-" + terms[0].text : terms[0].text;
   for (std::size_t i = 1; i < terms.size(); ++i)
     out += (terms[i].negative ? " - " : " + ") + terms[i].text;
@@ -237,16 +259,19 @@ Printer::Text Printer::print_add(const ex& e) {
 Printer::Text Printer::print_mul(const ex& e) {
   const Product split = split_product(e);
   const double coeff = split.coeff;
+  std::vector<std::pair<int, std::string>> ranked;  // (latex_rank, text)
   std::vector<std::string> numerators, denominators;
   for (const ex& f : split.factors) {
     if (GiNaC::is_a<GiNaC::power>(f) && is_negative_number(f.op(1))) {
       const ex inverse = GiNaC::pow(f.op(0), -f.op(1));
       denominators.push_back(syntax_ == Syntax::cpp ? factor(inverse) : print(inverse));
     } else {
-      numerators.push_back(factor(f));
+      const std::string text = factor(f);
+      ranked.emplace_back(syntax_ == Syntax::cpp ? 0 : latex_rank(f, text), text);
     }
   }
-  std::sort(numerators.begin(), numerators.end());
+  std::sort(ranked.begin(), ranked.end());
+  for (auto& [rank, text] : ranked) numerators.push_back(std::move(text));
   std::sort(denominators.begin(), denominators.end());
   const double magnitude = std::abs(coeff);
   if (magnitude != 1.0 || numerators.empty())
@@ -278,6 +303,13 @@ Printer::Text Printer::print_power(const ex& e) {
       GiNaC::ex_to<GiNaC::numeric>(exponent).is_integer()) {
     const int n = GiNaC::ex_to<GiNaC::numeric>(exponent).to_int();
     if (n > 0) {
+      if (!cpp && is_trig(base)) {  // \sin^{2} q_{1}
+        ops_.mul += n - 1;
+        const std::string call = print_call(base).text;
+        const std::size_t name_end = call.find_first_of(" (");
+        return {call.substr(0, name_end) + "^{" + std::to_string(n) + "}" + call.substr(name_end),
+                atom};
+      }
       const std::string b = factor(base);
       ops_.mul += n - 1;
       if (!cpp) return {b + "^{" + std::to_string(n) + "}", atom};
@@ -308,14 +340,25 @@ Printer::Text Printer::print_call(const ex& e) {
     return {(cpp ? "std::tanh(" : "\\tanh(") + x + ")", atom};
   if (GiNaC::is_the_function<GiNaC::abs_SERIAL>(e))
     return {cpp ? "std::abs(" + x + ")" : "\\left|" + x + "\\right|", atom};
+  // \sin q_{1} of a joint variable, \sin(q_{1} + q_{2}) of anything else.
   const bool sine = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
-  return {std::string(sine ? "\\sin" : "\\cos") + "(" + x + ")", atom};
+  const bool bare = GiNaC::is_a<GiNaC::symbol>(e.op(0));
+  return {std::string(sine ? "\\sin" : "\\cos") + (bare ? " " + x : "(" + x + ")"), atom};
 }
 
 Printer::Text Printer::print_pivot_inverse(const ex& e) {
   ops_.mul += 2;  // the division and the tolerance's product
   if (syntax_ == Syntax::latex) return {"\\frac{1}{" + print(e.op(0)) + "}", atom};
   return {"pivot_inverse(" + print(e.op(0)) + ", " + print(e.op(1)) + ")", atom};
+}
+
+int Printer::latex_rank(const ex& f, const std::string& text) {
+  const ex base = GiNaC::is_a<GiNaC::power>(f) ? f.op(0) : f;
+  if (is_trig(base)) return 3;
+  if (text[0] == '(') return 2;
+  const bool variable =
+      text.rfind("q_", 0) == 0 || text.rfind("\\dot", 0) == 0 || text.rfind("\\ddot", 0) == 0;
+  return variable ? 1 : 0;
 }
 
 std::string Printer::factor(const ex& e) {

@@ -35,13 +35,22 @@ using NameMap = std::map<GiNaC::ex, std::string, GiNaC::ex_is_less>;
 enum class Syntax { cpp, latex };
 
 /// Prints GiNaC expressions. In C++, symbols and sin/cos calls must be named in `names`; in
-/// LaTeX, symbols must be named and sin/cos are printed as \sin(...), \cos(...).
+/// LaTeX, symbols must be named and sin/cos are printed as \sin q_{1} (of a symbol),
+/// \sin(q_{1} + q_{2}) (of anything else), \sin^{2} q_{1}; a product's factors read as papers
+/// write them: number, parameters, joint variables and rates, sums, sines and cosines.
 class Printer {
  public:
   explicit Printer(const NameMap& names, Syntax syntax = Syntax::cpp)
       : names_(names), syntax_(syntax) {}
   /// Text of `e` as a whole expression; its operations are added to ops().
   std::string print(const GiNaC::ex& e) { return node(e).text; }
+  /// The terms of `e` (one unless it is a sum), each as the text of its magnitude and its
+  /// sign, in the order print(e) writes them: where a long sum may break across lines.
+  struct Term {
+    std::string text;
+    bool negative;
+  };
+  std::vector<Term> print_terms(const GiNaC::ex& e);
   const OpCount& ops() const { return ops_; }
 
  private:
@@ -60,6 +69,8 @@ class Printer {
   Text print_pivot_inverse(const GiNaC::ex& e);
   std::string number(const GiNaC::ex& value) const;
   std::string factor(const GiNaC::ex& e);  // parenthesised unless an atom
+  // Where factor `f` (printed as `text`) goes in a LaTeX product, smallest first.
+  static int latex_rank(const GiNaC::ex& f, const std::string& text);
 
   const NameMap& names_;
   Syntax syntax_;

@@ -66,9 +66,37 @@ TEST(Printer, Latex) {
   EXPECT_EQ(tex(a * x / 3), "\\frac{1}{3} a x");
   EXPECT_EQ(tex(a * pow(x, 2) - b), "a x^{2} - b");
   EXPECT_EQ(tex(a / (b + c)), "\\frac{a}{b + c}");
-  EXPECT_EQ(tex(GiNaC::sin(x) * ex(GiNaC::numeric(5, 2))), "2.5 \\sin(x)");
+  EXPECT_EQ(tex(GiNaC::sin(x) * ex(GiNaC::numeric(5, 2))), "\\frac{5}{2} \\sin x");
+  EXPECT_EQ(tex(GiNaC::sin(x) * ex(GiNaC::numeric(1, 4))), "0.25 \\sin x");
   EXPECT_EQ(tex(ex(GiNaC::numeric(1, 40000))), "2.5 \\cdot 10^{-5}");
   EXPECT_EQ(tex(GiNaC::sqrt(a)), "\\sqrt{a}");
+}
+
+TEST(Printer, LatexReadsAsAPaperWritesIt) {
+  const symbol qd("qd1");
+  NameMap n = names();
+  n[qd] = "\\dot q_{1}";
+  const auto print = [&](const ex& e) { return Printer(n, Syntax::latex).print(e); };
+  // sin of a symbol without parentheses, of anything else with; powers on the function.
+  EXPECT_EQ(print(GiNaC::sin(x)), "\\sin x");
+  EXPECT_EQ(print(GiNaC::cos(a + x)), "\\cos(a + x)");
+  EXPECT_EQ(print(a * pow(GiNaC::cos(x), 2)), "a \\cos^{2} x");
+  EXPECT_EQ(print(a * pow(GiNaC::sin(a + x), 3)), "a \\sin^{3}(a + x)");
+  // Number, parameters, rates, sums, then sines and cosines; numbers after the other terms.
+  EXPECT_EQ(print(GiNaC::sin(x) * GiNaC::cos(a) * qd * (b + c) * a * 3),
+            "3 a \\dot q_{1} (b + c) \\cos a \\sin x");
+  EXPECT_EQ(print(2 * pow(GiNaC::cos(x), 2) - 1), "2 \\cos^{2} x - 1");
+  EXPECT_EQ(print(a + 1), "a + 1");
+  // The terms where a long sum breaks, in the order print writes them.
+  Printer p(n, Syntax::latex);
+  const std::vector<Printer::Term> terms = p.print_terms(b - a * qd + 2);
+  ASSERT_EQ(terms.size(), 3u);
+  EXPECT_EQ(terms[0].text, "b");
+  EXPECT_EQ(terms[1].text, "2");
+  EXPECT_EQ(terms[2].text, "a \\dot q_{1}");
+  EXPECT_TRUE(terms[2].negative);
+  EXPECT_EQ(p.print_terms(-a * b).size(), 1u);
+  EXPECT_TRUE(p.print_terms(-a * b)[0].negative);
 }
 
 TEST(PrintKernel, MatrixOutputsCarryTheirEntry) {
