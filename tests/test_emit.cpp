@@ -104,19 +104,17 @@ TEST(Emit, HostileFileNamesAndDescriptionsReachEveryFileAsPrintableAscii) {
 
 TEST(Emit, LatexGivesPerEntryClosedFormsWhereTheyStayReadable) {
   // planar2r (uniform rods about their joints, docs/methods.md §2): M_22 = m2 l2^2 / 3,
-  // M_12 = M_21, g_2 = m2 g0 l2/2 cos(q1 + q2), here as the cos/sin products of the expansion.
+  // M_12 = M_21, g_2 = m2 g0 l2/2 cos(q1 + q2) (the whole check against the thesis:
+  // test_latex.cpp).
   const Generated planar = generate(
       load_model_text(test::read_text(test::robot_path("planar2r")), "planar2r.yaml"), {true});
-  EXPECT_NE(planar.latex.find("M_{2,2} &= \\frac{1}{3} \\mathrm{l2}^{2} \\mathrm{m2}"),
-            std::string::npos);
+  EXPECT_NE(planar.latex.find("M_{2,2} &= \\frac{1}{3} l_{2}^{2} m_{2}"), std::string::npos);
   EXPECT_NE(planar.latex.find("M_{1,2} &= M_{2,1}"), std::string::npos);
-  EXPECT_NE(
-      planar.latex.find("g_{2} &= 4.905 \\cos(q_{1}) \\cos(q_{2}) \\mathrm{l2} \\mathrm{m2} - "
-                        "4.905 \\mathrm{l2} \\mathrm{m2} \\sin(q_{1}) \\sin(q_{2})"),
-      std::string::npos);
+  EXPECT_NE(planar.latex.find("g_{2} &= 4.905 l_{2} m_{2} \\cos(q_{1} + q_{2})"),
+            std::string::npos);
   // No intermediate quantities in the polynomial kernels; M^-1 and the forward dynamics, ratios
   // of such polynomials, outgrow the limit even for the 2R and say so.
-  const std::size_t inverse = planar.latex.find("\\subsection*{forward\\_dynamics");
+  const std::size_t inverse = planar.latex.find("\\subsection*{\\texttt{forward\\_dynamics}");
   ASSERT_NE(inverse, std::string::npos);
   EXPECT_GT(planar.latex.find("t_{"), inverse);
   ASSERT_EQ(planar.notes.size(), 2u);
@@ -126,7 +124,7 @@ TEST(Emit, LatexGivesPerEntryClosedFormsWhereTheyStayReadable) {
   // The PUMA 560's mass matrix is too large to read entry by entry: its program instead, said so.
   const Generated puma = generate(
       load_model_text(test::read_text(test::robot_path("puma560")), "puma560.yaml"), {true});
-  const std::size_t section = puma.latex.find("\\subsection*{mass\\_matrix");
+  const std::size_t section = puma.latex.find("\\subsection*{\\texttt{mass\\_matrix}");
   ASSERT_NE(section, std::string::npos);
   EXPECT_EQ(puma.latex.find("\\emph{The closed forms exceed 400 expression nodes", section),
             puma.latex.find('\n', section) + 1);
