@@ -216,6 +216,14 @@ if(DHGEN_BUILD_TESTS)
     set_tests_properties(hostile.${name} PROPERTIES TIMEOUT 60 ENVIRONMENT "${DHGEN_SANITIZER_ENV}"
       PASS_REGULAR_EXPRESSION "${outcome}" FAIL_REGULAR_EXPRESSION "Sanitizer|runtime error")
   endforeach()
+  # Every bundled arm's LaTeX document compiles with pdflatex (skipped without it).
+  foreach(model ${BUNDLED_MODELS})
+    get_filename_component(robot ${model} NAME_WE)
+    add_test(NAME latex_compiles.${robot}
+      COMMAND sh ${PROJECT_SOURCE_DIR}/tests/latex_compiles.sh $<TARGET_FILE:dhgen> ${model}
+              ${PROJECT_BINARY_DIR}/latex_compiles/${robot})
+    set_tests_properties(latex_compiles.${robot} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  endforeach()
   add_test(NAME generated_up_to_date
     COMMAND ${CMAKE_COMMAND} -DREGEN_DIR=${REGEN_DIR} -DGENERATED_DIR=${PROJECT_SOURCE_DIR}/generated
             -P ${PROJECT_SOURCE_DIR}/tests/compare_generated.cmake)

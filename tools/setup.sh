@@ -19,6 +19,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (python/)
   liburdfdom-dev                   # tests of the URDF export
   clang-format                     # tools/format.sh
+  texlive-latex-base texlive-latex-recommended   # the ctest latex_compiles (pdflatex)
 )
 
 missing=()
