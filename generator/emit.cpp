@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -10,7 +9,6 @@
 #include <kainjow/mustache.hpp>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include "base_grouping.hpp"
 #include "chain.hpp"
