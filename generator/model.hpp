@@ -103,6 +103,10 @@ class ModelError : public std::runtime_error {
 /// Reads and validates a model file. Throws ModelError; nothing is half-loaded.
 /// Warnings (such as unused parameters) are appended to `warnings` when it is given.
 Model load_model(const std::string& path, std::vector<std::string>* warnings = nullptr);
+
+/// `text` quoted for a message that reaches a terminal: control characters escaped (\xNN) and
+/// anything past 60 characters cut to "...".
+std::string quote_for_message(const std::string& text);
 /// The same from text in memory; `source` names it in messages.
 Model load_model_text(const std::string& text, const std::string& source,
                       std::vector<std::string>* warnings = nullptr);

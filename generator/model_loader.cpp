@@ -714,4 +714,6 @@ Model load_model(const std::string& path, std::vector<std::string>* warnings) {
   return load_model_text(bytes, path, warnings);
 }
 
+std::string quote_for_message(const std::string& text) { return quote(text); }
+
 }  // namespace dhgen

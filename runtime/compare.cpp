@@ -16,8 +16,10 @@ namespace dhgen {
 
 namespace {
 
-double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  const double scale = std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), 1e-300});
+/// max |a − b| over max(|a|, |b|, floor) (max-norms).
+double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double floor = 0) {
+  const double scale =
+      std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), floor, 1e-300});
   return (a - b).cwiseAbs().maxCoeff() / scale;
 }
 
@@ -106,8 +108,22 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
     };
     calls.push_back({kernel_table()[k].name, {kernel_table()[k].size(n, m, L, base), call}});
   }
+  // The generated values, and each kernel's magnitude over the samples (compare.hpp).
+  std::vector<std::vector<Eigen::VectorXd>> generated(calls.size());
+  std::vector<double> magnitude(calls.size(), 0.0);
+  for (std::size_t k = 0; k < calls.size(); ++k)
+    for (int i = 0; i < samples; ++i) {
+      const auto& [size, call] = calls[k].second;
+      generated[k].emplace_back(size);
+      call(gen, i, generated[k].back().data());
+      if (size > 0)
+        magnitude[k] = std::max(magnitude[k], generated[k].back().cwiseAbs().maxCoeff());
+    }
+  const double model_magnitude = *std::max_element(magnitude.begin(), magnitude.end());
   for (std::size_t k = 0; k < calls.size(); ++k) {
     const auto& [size, call] = calls[k].second;
+    const double floor =
+        compare_floor * (magnitude[k] > 0 ? magnitude[k] : model_magnitude);
     KernelComparison kc;
     kc.kernel = calls[k].first;
     for (const std::string& b : out.backends) {
@@ -118,11 +134,10 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
         continue;
       }
       double worst = 0;
-      Eigen::VectorXd mine(size), theirs(size);
+      Eigen::VectorXd theirs(size);
       for (int i = 0; i < samples; ++i) {
-        call(gen, i, mine.data());
         call(*backends[b], i, theirs.data());
-        worst = std::max(worst, relative(theirs, mine));
+        worst = std::max(worst, relative(theirs, generated[k][i], floor));
       }
       // KDL's friction is the numeric reference's (kdl_backend.hpp): not an independent value.
       if (b != "generated" && !(b == "kdl" && kc.kernel == "friction")) kc.error[b] = worst;

@@ -30,6 +30,12 @@ struct Comparison {
   double lagrange_error = 0;       // |tau - (M qdd + C qd + g + tau_f)| / |tau|
 };
 
+/// A kernel's error at a sample is max |theirs − generated| over the larger of the two values'
+/// max-norms and an absolute floor, compare_floor times the kernel's largest magnitude over the
+/// samples (for a kernel that is zero at every sample, the largest of any kernel): a quantity
+/// that is exactly zero on one backend and 1e-16 on another (the gravity of a SCARA whose axes
+/// are all vertical) is not a relative error of 1. docs/design.md ("dhgen compare").
+constexpr double compare_floor = 1e-6;
 /// Default relative tolerance of check_comparison (`dhgen compare --tolerance`).
 constexpr double default_compare_tolerance = 1e-9;
 /// Ṁ − 2C skew-symmetry is measured with Ṁ from central differences (h = 1e-6), whose error is

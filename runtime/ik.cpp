@@ -604,7 +604,7 @@ IkSolution numeric_report(const Kernels& kernels, const Goal& goal, VectorXd q, 
   const auto m = static_cast<Eigen::Index>(goal.goal.rows.size());
   IkSolution s;
   s.iterations = iterations;
-  s.residual = e.head(m).norm();
+  s.residual = e.head(m).stableNorm();  // finite for a target whose squared distance overflows
   if (goal.goal.rotation) s.rotation_error = e.tail<3>().norm();
   s.converged = converged;
   s.min_singular_value = min_singular_value(goal.jacobian(kernels, q));
@@ -808,8 +808,10 @@ IkBranches ik_branches(const Model& model, const Kernels& kernels, const IkGoal&
     Descent d = descend_from(kernels, g, s, options.limits, options, iterations);
     d.q = wrapped(d.q, joints, options.limits);
     d.iterations = iterations;
-    if (d.error > options.tolerance) {
-      if (d.error < best.error) best = std::move(d);
+    if (!(d.error <= options.tolerance)) {
+      // The first descent is kept even when its error is not finite (a target so far away that
+      // its distance overflows): "no solution" is reported from it.
+      if (best.q.size() == 0 || d.error < best.error) best = std::move(d);
       continue;
     }
     const bool known = std::any_of(out.solutions.begin(), out.solutions.end(), [&](const auto& x) {

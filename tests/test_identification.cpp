@@ -3,6 +3,7 @@
 // values; without noise they are the model's to rounding; bad samples files are rejected with
 // FILE:LINE:COLUMN messages, by the library and by `dhgen identify`.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -116,6 +117,54 @@ TEST(ReadSamples, BadFilesAreRejectedWithLineAndColumn) {
   EXPECT_EQ(samples_error(header + "0,nan,0,0,0,0,1,2\n"), ":2:3: 'nan' (q2) is not a finite number");
   EXPECT_EQ(samples_error(""), ": no header line (and no samples)");
   EXPECT_EQ(samples_error(header + "0,0,0,0,0,0,1,2\r\n"), "");  // CRLF is fine
+}
+
+TEST(ReadSamples, HostileFilesAreRefusedAndEchoedSafely) {
+  const std::string header = "q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2\n";
+  // Terminal escapes are shown as \xNN; a long name is cut short.
+  EXPECT_EQ(samples_error("q1,q2,qd1,qd2,qdd1,qdd2,tau1,\x1b[31mred\n"),
+            ":1:30: unknown column '\\x1b[31mred'; expected q1..q2, qd1..qd2, qdd1..qdd2, "
+            "tau1..tau2");
+  const std::string huge = samples_error("q1," + std::string(100000, 'x') + "\n");
+  EXPECT_NE(huge.find("longer than 64 KiB"), std::string::npos) << huge.substr(0, 200);
+  EXPECT_LT(huge.size(), 200u);
+  const std::string long_name = samples_error("q1," + std::string(1000, 'y') + "\n");
+  EXPECT_NE(long_name.find("...'"), std::string::npos);
+  EXPECT_LT(long_name.size(), 200u);
+  EXPECT_EQ(samples_error(header + std::string("0,0,0,\0,0,0,1,2\n", 17)), ":2:7: a NUL byte");
+  // A FIFO with no writer, a device, a folder: refused at once, not read.
+  const auto fifo = std::filesystem::temp_directory_path() / "dhgen_samples_fifo";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {fifo.string(), std::string("/dev/zero"), std::string("/tmp")}) {
+    try {
+      read_samples(path, 2);
+      ADD_FAILURE() << path << " accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                path + ": not a regular file (a samples file is a CSV file)");
+    }
+  }
+  std::filesystem::remove(fifo);
+}
+
+TEST(Identify, NonFiniteRegressorNamesTheSample) {
+  // qd = 1e160 squares to infinity in the regressor: named, not a NaN estimate.
+  const Model model = load_model(test::robot_path("planar2r"));
+  const auto kernels = make_kernels(model, "numeric");
+  std::vector<MotionSample> samples;
+  for (int i = 0; i < 10; ++i)
+    samples.push_back({Eigen::Vector2d(0.1 * i, 0.2), Eigen::Vector2d(0.3, -0.1 * i),
+                       Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 2), 10 + i});
+  samples[6].qd[0] = 1e160;
+  try {
+    identify(*kernels, samples, evaluate_model(model));
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(),
+                 "sample 7 (line 16 of the samples file): its regressor or torques are not finite "
+                 "(rates or accelerations too large for double precision)");
+  }
 }
 
 TEST(ReadSamples, ColumnsMayComeInAnyOrder) {

@@ -111,6 +111,26 @@ TEST(IkBranches, UnreachablePoseReportsNoSolution) {
                UnreachableTarget);
 }
 
+// A target so far away that its squared distance overflows (issue #24: it crashed): no
+// solution, and the best point's residual is the distance itself, finite.
+TEST(IkBranches, TargetBeyondDoubleRangeReportsNoSolution) {
+  for (const double x : {2e154, 1e300}) {
+    const Model model = load_model(test::robot_path("planar2r"));
+    const auto kernels = make_kernels(model, "generated");
+    const IkBranches b = ik_branches(model, *kernels, point_goal(model, Eigen::Vector2d(x, 0)), 4);
+    EXPECT_TRUE(b.solutions.empty());
+    ASSERT_EQ(b.best.q.size(), 2);
+    EXPECT_TRUE(b.best.q.allFinite());
+    EXPECT_NEAR(b.best.residual, x, 1e-9 * x);
+    const Model puma = load_model(test::robot_path("puma560"));
+    const auto pk = make_kernels(puma, "generated");
+    const IkBranches p = ik_branches(puma, *pk, pose_goal(Vector3d(x, 0, 0), Matrix3d::Identity()), 4);
+    EXPECT_TRUE(p.solutions.empty());
+    EXPECT_NEAR(p.best.residual, x, 1e-9 * x);
+    EXPECT_TRUE(std::isfinite(p.best.rotation_error));
+  }
+}
+
 // A point on the planar 2R: both elbow branches, equal to the closed forms.
 TEST(IkBranches, Planar2RPointGivesBothElbows) {
   const Model model = load_model(test::robot_path("planar2r"));

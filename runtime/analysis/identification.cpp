@@ -11,6 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <sys/stat.h>
+
 #include "output/csv.hpp"
 
 namespace dhgen {
@@ -18,6 +20,21 @@ namespace dhgen {
 namespace {
 
 constexpr double max_condition = 1e12;
+constexpr std::size_t max_line_bytes = 64 << 10;
+constexpr long long max_samples_bytes = 256LL << 20;
+
+/// std::getline that stops reading a line past max_line_bytes (the caller then reports it), so
+/// that a file without newlines is not read into memory whole.
+bool bounded_getline(std::istream& in, std::string& line) {
+  line.clear();
+  char c;
+  while (in.get(c)) {
+    if (c == '\n') return true;
+    line += c;
+    if (line.size() > max_line_bytes) return true;
+  }
+  return !line.empty();
+}
 
 struct Field {
   std::string text;
@@ -65,6 +82,14 @@ std::vector<std::string> sample_columns(int dof) {
 }
 
 std::vector<MotionSample> read_samples(const std::string& path, int dof) {
+  struct stat status {};
+  if (::stat(path.c_str(), &status) != 0)
+    throw std::runtime_error(path + ": cannot read the samples file");
+  if (!S_ISREG(status.st_mode))
+    throw std::runtime_error(path + ": not a regular file (a samples file is a CSV file)");
+  if (status.st_size > max_samples_bytes)
+    throw std::runtime_error(fmt::format("{}: {} bytes; a samples file holds at most {} MiB",
+                                         path, status.st_size, max_samples_bytes >> 20));
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot read the samples file");
   const std::vector<std::string> expected = sample_columns(dof);
@@ -75,7 +100,11 @@ std::vector<MotionSample> read_samples(const std::string& path, int dof) {
   std::vector<int> slot;  // file column -> index into expected
   std::vector<MotionSample> out;
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
+  for (int number = 1; bounded_getline(in, line); ++number) {
+    if (line.size() > max_line_bytes)
+      fail(number, 0, fmt::format("a line longer than {} KiB", max_line_bytes >> 10));
+    if (const std::size_t nul = line.find('\0'); nul != std::string::npos)
+      fail(number, static_cast<int>(nul + 1), "a NUL byte");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     const std::vector<Field> fields = split_fields(line);
@@ -85,11 +114,11 @@ std::vector<MotionSample> read_samples(const std::string& path, int dof) {
         const auto it = std::find(expected.begin(), expected.end(), f.text);
         if (it == expected.end())
           fail(number, f.column,
-               fmt::format("unknown column '{}'; expected q1..q{n}, qd1..qd{n}, qdd1..qdd{n}, "
+               fmt::format("unknown column {}; expected q1..q{n}, qd1..qd{n}, qdd1..qdd{n}, "
                            "tau1..tau{n}",
-                           f.text, fmt::arg("n", dof)));
+                           quote_for_message(f.text), fmt::arg("n", dof)));
         if (!seen.emplace(f.text, f.column).second)
-          fail(number, f.column, "column '" + f.text + "' appears twice");
+          fail(number, f.column, "column " + quote_for_message(f.text) + " appears twice");
         slot.push_back(static_cast<int>(it - expected.begin()));
       }
       for (const std::string& name : expected)
@@ -100,13 +129,14 @@ std::vector<MotionSample> read_samples(const std::string& path, int dof) {
       fail(number, 0,
            fmt::format("{} fields, expected {} (as in the header)", fields.size(), slot.size()));
     MotionSample s{Eigen::VectorXd(dof), Eigen::VectorXd(dof), Eigen::VectorXd(dof),
-                   Eigen::VectorXd(dof)};
+                   Eigen::VectorXd(dof), number};
     Eigen::VectorXd* parts[] = {&s.q, &s.qd, &s.qdd, &s.tau};
     for (std::size_t i = 0; i < fields.size(); ++i) {
       const std::optional<double> v = parse_number(fields[i].text);
       if (!v)
         fail(number, fields[i].column,
-             "'" + fields[i].text + "' (" + expected[slot[i]] + ") is not a finite number");
+             quote_for_message(fields[i].text) + " (" + expected[slot[i]] +
+                 ") is not a finite number");
       (*parts[slot[i] / dof])[slot[i] % dof] = *v;
     }
     out.push_back(s);
@@ -143,6 +173,11 @@ Identification identify(const Kernels& kernels, const std::vector<MotionSample>&
     const MotionSample& m = samples[s];
     W.middleRows(s * n, n) = kernels.Yb(m.q, m.qd, m.qdd);
     tau.segment(s * n, n) = m.tau - motor_torque(motors, m.qd, m.qdd);
+    if (!W.middleRows(s * n, n).allFinite() || !tau.segment(s * n, n).allFinite())
+      throw std::runtime_error(fmt::format(
+          "sample {}{}: its regressor or torques are not finite (rates or accelerations too "
+          "large for double precision)",
+          s + 1, m.line > 0 ? fmt::format(" (line {} of the samples file)", m.line) : ""));
   }
   const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(W).singularValues();
   id.condition = sv[b - 1] > 0 ? sv[0] / sv[b - 1] : INFINITY;

@@ -17,6 +17,7 @@ namespace dhgen {
 /// One measured state and the joint torques (or forces) there.
 struct MotionSample {
   Eigen::VectorXd q, qd, qdd, tau;
+  int line = 0;  // of the samples file (0: not from a file)
 };
 
 /// The column names of a samples file for an arm of `dof` joints, in their documented order:
@@ -26,8 +27,10 @@ std::vector<std::string> sample_columns(int dof);
 /// Reads a samples file: a header naming every column of sample_columns once (in any order, no
 /// others), then one sample per line; blank lines and lines starting with '#' are skipped.
 /// Throws std::runtime_error "FILE:LINE:COLUMN: what" (COLUMN the 1-based character position of
-/// the field) for an unknown, repeated or missing column, a row with the wrong number of fields
-/// and a field that is not a finite number.
+/// the field) for an unknown, repeated or missing column, a row with the wrong number of fields,
+/// a field that is not a finite number, a line longer than 64 KiB and a NUL byte, and
+/// "FILE: what" for a file that is not a regular file (a FIFO, a device: it could block or
+/// never end) or is larger than 256 MiB. Echoed text is escaped and cut short.
 std::vector<MotionSample> read_samples(const std::string& path, int dof);
 
 struct Identification {
@@ -42,7 +45,8 @@ struct Identification {
 };
 
 /// Estimates the base parameters of `kernels`' arm from `samples` (docs/methods.md §8).
-/// Throws std::runtime_error when there are fewer equations than base parameters plus one,
+/// Throws std::runtime_error when a sample's regressor or torques are not finite (naming its
+/// line), when there are fewer equations than base parameters plus one,
 /// when W is numerically rank-deficient (condition number above 1e12: the motions do not
 /// excite every base parameter), or when the base parameters found at the kernels' values
 /// are not those its regressor_base holds.
