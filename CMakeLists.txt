@@ -24,15 +24,9 @@ add_compile_options(-Wall -Wextra)
 if(DHGEN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
-  # Eigen frees with plain free() where glibc's malloc is aligned, but not under ASan (it
-  # stores an offset before the block then): a KDL solver allocated in the unsanitized
-  # liborocos-kdl and destroyed in dhgen (KdlKernels' ChainFdSolver_RNE) read 8 bytes before
-  # its block (heap-buffer-overflow in every test that destroys a KDL backend). The same
-  # allocator as the libraries dhgen links. ASan's malloc returns 16-byte-aligned blocks too,
-  # and Eigen's alignment assertion (on: these flags have no NDEBUG) would report one that is not.
+  # Allocate as the unsanitized libraries dhgen links do (KDL solvers are freed in dhgen code).
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
-  # The test programs and the command line only drive the libraries under test: at -O0 they
-  # compile in half the time (test_ik: 59 -> 28 CPU s) and are checked all the same.
+  # The test programs and the command line only drive the libraries under test: -O0 suffices.
   set(DHGEN_DRIVER_OPTIONS -O0)
 endif()
 if(DHGEN_BUILD_FUZZERS)
@@ -81,10 +75,7 @@ add_library(dhgen_model STATIC generator/expr.cpp generator/model.cpp generator/
 target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator)
 target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
 if(DHGEN_SANITIZE)
-  # Whatever links a sanitized library needs the sanitizers' runtimes, and an installed one's
-  # users (tests/consumer) must be compiled with them too: Eigen's heap allocator depends on
-  # __SANITIZE_ADDRESS__ (malloc plus an offset under ASan, plain malloc without), so a matrix
-  # allocated in the library and freed in unsanitized code was "not malloc()-ed".
+  # Its users (tests/consumer) need the sanitizers too: Eigen allocates differently under ASan.
   target_link_options(dhgen_model INTERFACE -fsanitize=address,undefined)
   target_compile_options(dhgen_model INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>
                                                $<INSTALL_INTERFACE:-fno-omit-frame-pointer>)

@@ -115,7 +115,7 @@ Action add_map(CLI::App& app) {
   cmd->add_option("--plane", o->plane, "plane of the grid: xy, xz or yz (default xy)");
   cmd->add_option("--origin", o->origin,
                   "centre of the grid x,y,z (m; default the base origin); "
-                  "the third coordinate of every point is its");
+                  "the third coordinate of every point is the origin's");
   cmd->add_option("--branch", o->branch,
                   "IK branch: elbow-down/elbow-up (planar2r), left-up/left-down/"
                   "right-up/right-down (puma3), numeric (default: the first the model has)");

@@ -1,6 +1,7 @@
 // Inverse kinematics: inverse position, velocity and acceleration (docs/methods.md §3).
 //
-// Inverse position has three solvers, each returning the same report (IkSolution):
+// Inverse position has five solvers; the first four return one report (IkSolution), the last
+// a list of them (IkBranches):
 //  - ik_planar2r: the closed form of the planar 2R, two branches named by the sign of q2;
 //  - ik_puma3:    the closed form of the PUMA's first three joints (wrist centre), four
 //                 branches, left/right arm x elbow up/down (definitions below);
@@ -10,8 +11,8 @@
 //  - ik_goal:     the same for a position on some rows and, optionally, a full orientation
 //                 (damped least squares on the SE(3) error: position error and the rotation
 //                 vector of R_target R(q)ᵀ; docs/methods.md §3);
-//  - ik_branches: every distinct solution that descents from a deterministic set of seeds find
-//                 (`dhgen ik`).
+//  - ik_branches: every distinct solution that descents from a deterministic set of seeds
+//                 find (`dhgen ik`).
 // ik_solve dispatches among the first three by branch name. Inverse velocity and acceleration
 // (q̇ = J⁻¹ u̇, q̈ = J⁻¹ (ü − J̇ q̇)) run on any Kernels backend, with the damped
 // pseudo-inverse when J is not square or is near-singular.

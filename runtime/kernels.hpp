@@ -1,8 +1,9 @@
 // The kernel interface: the spine of dhgen (docs/design.md, Data flow).
 //
-// Two implementations hold the same quantities: the generated kernels (closed forms emitted
-// by the generator) and the numeric reference model (computed directly from the DH rows).
-// Every analysis runs on either, and `dhgen compare` holds them against each other.
+// Three implementations hold the same quantities: the generated kernels (closed forms emitted
+// by the generator), the numeric reference model (computed directly from the DH rows) and
+// Orocos KDL. Every analysis runs on any of them, and `dhgen compare` holds them against each
+// other.
 //
 // Conventions for every kernel:
 //  - n = dof() joint variables, m = task_rows() task rows, L = frame_count() DH rows.

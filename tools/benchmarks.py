@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Runs build/bench_kernels and build/bench_sincos once each and writes docs/benchmarks.md:
-time per call of every kernel on every bundled arm, generated vs numeric reference vs KDL, the
+"""Runs build/bench_kernels and build/bench_sincos once each and writes its section of
+docs/benchmarks.md (between the `kernels:` marks; the rest of the page, hand-written or
+bench/scaling.py's, is kept as it is): time per call of every kernel on every bundled arm, generated vs numeric reference vs KDL, the
 generated kernels also from precomputed sines and cosines and as they were with libm's sin and
 cos one angle at a time, medians of the repetitions, with the ratios against the generated
 kernels; then the candidates for the kernels' sines and cosines.
@@ -18,6 +19,8 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 KERNELS = ["fk", "frames", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "T", "V", "tau_f", "qdd",
            "Minv", "dtau", "Y", "Yb"]
+BEGIN = "<!-- kernels: written by tools/benchmarks.py; everything up to the end mark is replaced -->"
+END = "<!-- kernels: end -->"
 SCALING_MARK = "<!-- scaling:"
 LABELS = {"fk": "FK", "frames": "frames", "J": "J (task rows)", "Jgeo": "J (geometric)", "Jdot": "J̇",
           "M": "M", "C": "C", "g": "g", "tau": "τ", "T": "T", "V": "V", "tau_f": "τ_f", "qdd": "q̈",
@@ -60,7 +63,7 @@ def operation_counts(robots):
                 counts[(robot, kernel)] = (int(mul), int(add))
                 if kernel not in kernels:
                     kernels.append(kernel)
-    lines = ["## Operation counts", "",
+    lines = ["### Operation counts", "",
              "Multiplications + additions of each generated kernel (from the comments of",
              "`generated/<robot>/<robot>.cpp`).", "",
              "| kernel | " + " | ".join(robots) + " |", "|---|" + "---|" * len(robots)]
@@ -68,6 +71,20 @@ def operation_counts(robots):
         cells = [f"{sum(counts[(r, kernel)])}" if (r, kernel) in counts else "—" for r in robots]
         lines.append(f"| {kernel} | " + " | ".join(cells) + " |")
     return lines + [""]
+
+
+def replace_section(path, section):
+    """Writes `section` (from BEGIN to END) into the page at `path`: in place of the old one,
+    or before bench/scaling.py's section, or at the end; a new page gets a title."""
+    text = open(path).read() if os.path.exists(path) else "# Benchmarks\n\n"
+    if BEGIN in text and END in text:
+        text = text[:text.index(BEGIN)] + section + text[text.index(END) + len(END) + 1:]
+    elif SCALING_MARK in text:
+        text = text[:text.index(SCALING_MARK)] + section + "\n" + text[text.index(SCALING_MARK):]
+    else:
+        text = text.rstrip("\n") + "\n\n" + section
+    with open(path, "w") as f:
+        f.write(text)
 
 
 def main():
@@ -90,7 +107,9 @@ def main():
 
     shown = " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in command[:4])
     lines = [
-        "# Benchmarks",
+        BEGIN,
+        "",
+        "## Time per call: every kernel of every arm",
         "",
         "Time per call of each kernel, generated vs the numeric reference vs Orocos KDL, measured",
         "side by side in one run of `bench/bench_kernels.cpp` (Google Benchmark; random states",
@@ -110,7 +129,7 @@ def main():
     ]
     cell = lambda x: f"{x:.0f}" if x is not None else "—"
     for robot in robots:
-        lines += [f"## {robot}", "",
+        lines += [f"### {robot}", "",
                   "| kernel | generated (ns) | from sin/cos (ns) | libm sin/cos (ns) | numeric (ns) | KDL (ns) "
                   "| libm / generated | numeric / generated | KDL / generated |",
                   "|---|---|---|---|---|---|---|---|---|"]
@@ -126,7 +145,7 @@ def main():
         lines.append("")
     avx2 = [(r, k) for r in robots for k in KERNELS if (r, k, "generated-avx2") in medians]
     if avx2:
-        lines += ["## The generated kernels built with -mavx2", "",
+        lines += ["### The generated kernels built with -mavx2", "",
                   "The same sources compiled with `-mavx2` (4 lanes of sines and cosines instead of 2, "
                   "no FMA, so the same results bit for bit).", "",
                   "| arm | " + " | ".join(LABELS[k] for k in KERNELS) + " |",
@@ -136,7 +155,7 @@ def main():
             lines.append(f"| {robot} | " + " | ".join(cell(x) for x in row) + " |")
         lines.append("")
     if sincos:
-        lines += ["## Sines and cosines: the candidates", "",
+        lines += ["### Sines and cosines: the candidates", "",
                   "`bench/bench_sincos.cpp` in the same way: sin and cos of n angles in [−3, 3] rad "
                   "(n = 5: the PUMA 560's τ), and each candidate's largest distance from libm over "
                   "10⁶ angles in [−10⁴, 10⁴] rad.", "",
@@ -150,16 +169,8 @@ def main():
             lines.append(f"| {name} | {ns:.1f} | {big[0] / 1000:.2f} | {ulp_text} |" if big else
                          f"| {name} | {ns:.1f} | — | {ulp_text} |")
         lines.append("")
-    lines += operation_counts(robots)
-    # The Scaling section, which bench/scaling.py writes, is kept as it is.
-    kept = ""
-    if os.path.exists(args.out):
-        with open(args.out) as f:
-            old = f.read()
-        if SCALING_MARK in old:
-            kept = "\n" + old[old.index(SCALING_MARK):]
-    with open(args.out, "w") as f:
-        f.write("\n".join(lines) + kept)
+    lines += operation_counts(robots) + [END]
+    replace_section(args.out, "\n".join(lines) + "\n")
     print(f"wrote {args.out}")
 
 
