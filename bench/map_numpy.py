@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The planar 2R map of `dhgen map` (IK on the elbow-down branch, J, M, g, velocity and
 acceleration ellipses by batched eigh, kappa_r, w, DCI, det M, static torque) in numpy, as the
-baseline of the README's map benchmark. Closed forms of docs/methods.md §2-6.
+baseline of the map benchmark in docs/benchmarks.md. Closed forms of docs/methods.md §2-6.
 
     /usr/bin/python3 bench/map_numpy.py [radii] [angles]     (default 1000 x 1000)
 
