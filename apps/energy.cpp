@@ -79,6 +79,11 @@ MotionSetup resolve_motion(const MotionOptions& o) {
   s.model = load(o.robot, o.params);
   s.kernels = make_kernels(s.model, o.backend);
   const int n = s.kernels->dof();
+  if (trajectory_bytes(static_cast<int>(s.model.task.size()), n, o.samples) > max_trajectory_bytes)
+    throw std::runtime_error(fmt::format(
+        "--samples {}: the motion's results would need {:.3g} GB, more than the {} GiB allowed",
+        o.samples, trajectory_bytes(static_cast<int>(s.model.task.size()), n, o.samples) / 1e9,
+        max_trajectory_bytes >> 30));
   TrajectoryOptions& t = s.trajectory;
   t.selection = make_selection(s.model, o.rows.empty() ? std::vector<int>{} : parse_axes(o.rows),
                                o.joints.empty() ? std::vector<int>{} : parse_joints(o.joints));

@@ -277,6 +277,10 @@ TEST(Trajectory, Errors) {
   // Ending on the outer circle r = 0.5 (arm stretched): singular there.
   motion.path = segment(Eigen::Vector2d(0.3, 0.0), Eigen::Vector2d(0.5, 0.0));
   expect_error([&] { trajectory(model, *kernels, motion); }, "singular");
+  // Results beyond 2 GiB are refused before they are allocated (issue #24).
+  motion.samples = 100'000'000;
+  expect_error([&] { trajectory(model, *kernels, motion); }, "GB of results, more than the 2 GiB");
+  EXPECT_EQ(trajectory_bytes(2, 2, 2), 3 * (8 * (3 + 6 + 14) + 1));
 }
 
 TEST(Trajectory, BranchFlipIsAnError) {

@@ -402,7 +402,9 @@ TEST(MapCli, BadGridsAreRejectedByName) {
       {"--radii 0.1:0.4:5 --angles 8 --plane xw", "--plane"},
       {"--radii 0.1:0.4 --angles 8", "--radii"},
       {"--radii 0.1:0.4:5 --angles 2:1:5", "--angles"},
-      {"--radii 0.1:0.4:5 --angles 8 --plane xz", "task row"}};
+      {"--radii 0.1:0.4:5 --angles 8 --plane xz", "task row"},
+      // The total is bounded, not only each axis (issue #24): refused before any allocation.
+      {"--radii 0.01:0.49:1e8 --angles 1e8", "more than the 20000000 a map takes"}};
   for (const auto& [args, message] : cases) {
     const Outcome r = dhgen("map planar2r " + args + " --out " + dir.string());
     EXPECT_NE(r.status, 0) << args;

@@ -119,6 +119,11 @@ void validate_grid(const MapGrid& g) {
     fail("--angles: expected phi0 < phif (rad), got " + format_number(g.phi0) + " and " +
          format_number(g.phif));
   if (!g.origin.allFinite()) fail("--origin: expected finite coordinates");
+  if (g.points() > max_map_points)
+    fail("--radii, --angles: " + std::to_string(g.radii) + " x " + std::to_string(g.angles) +
+         " = " + std::to_string(g.points()) + " points, more than the " +
+         std::to_string(max_map_points) + " a map takes (its table would need " +
+         format_number(static_cast<double>(g.points()) * 30 * 8 / 1e9) + " GB or more)");
 }
 
 double Fit::operator()(double r) const {

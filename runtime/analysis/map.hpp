@@ -45,7 +45,7 @@ struct MapGrid {
 
   double radius(int i) const;  // r_i
   double angle(int j) const;   // Φ_j
-  long points() const { return static_cast<long>(radii) * angles; }
+  long points() const { return static_cast<long>(radii) * angles; }  // radii x angles
   Eigen::Vector3d point(int i, int j) const;  // base-frame position of grid point (i, j)
 };
 
@@ -53,8 +53,10 @@ struct MapGrid {
 /// angle fields. Throws std::invalid_argument naming the option and what was expected.
 void parse_radii(const std::string& text, MapGrid& grid);
 void parse_angles(const std::string& text, MapGrid& grid);
-/// Throws std::invalid_argument when n < 2, r0 >= rf, a radius is negative, phi0 >= phif or
-/// a number is not finite.
+/// The most points a map takes (radii x angles): 2·10⁷, a table of about 5 GB at 30 columns.
+constexpr long max_map_points = 20'000'000;
+/// Throws std::invalid_argument when n < 2, r0 >= rf, a radius is negative, phi0 >= phif,
+/// a number is not finite or there are more than max_map_points points.
 void validate_grid(const MapGrid& grid);
 
 struct MapOptions {

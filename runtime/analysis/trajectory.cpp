@@ -781,6 +781,12 @@ const char* to_string(Nullspace scheme) {
 
 double feedback_gain(double duration) { return 10 / duration; }
 
+std::size_t trajectory_bytes(int rows, int joints, long long N) {
+  // t, κ_r, κ^a_r; u, u̇, ü per row; q, q̇, q̈ and four torques per joint; the det J signs.
+  const std::size_t per_sample = sizeof(double) * (3 + 3 * rows + 7 * joints) + 1;
+  return per_sample * static_cast<std::size_t>(std::max(N + 1, 0LL));
+}
+
 std::optional<Nullspace> parse_nullspace(const std::string& name) {
   for (Nullspace n : {Nullspace::minimum_norm, Nullspace::joint_limits})
     if (name == to_string(n)) return n;
@@ -893,6 +899,11 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
     throw std::invalid_argument(
         "trajectory: the number of samples N must be even and >= 2 (Simpson's rule), got " +
         std::to_string(N));
+  const std::size_t bytes = trajectory_bytes(static_cast<int>(model.task.size()), n, N);
+  if (bytes > max_trajectory_bytes)
+    throw std::invalid_argument("trajectory: N = " + std::to_string(N) + " samples need " +
+                                num(bytes / 1e9) + " GB of results, more than the " +
+                                std::to_string(max_trajectory_bytes >> 30) + " GiB allowed");
   if (!(motion.duration > 0) || !std::isfinite(motion.duration))
     throw std::invalid_argument("trajectory: the duration must be positive, got " +
                                 num(motion.duration) + " s");

@@ -159,6 +159,11 @@ struct Trajectory {
   double step() const { return motion.duration / samples(); }     // h = tf / N
 };
 
+/// Memory of a trajectory's results (bytes) for `rows` task rows, `joints` moving joints and N
+/// intervals, and the most trajectory() takes on (2 GiB: about 10⁷ samples of a 7-joint arm).
+std::size_t trajectory_bytes(int rows, int joints, long long N);
+constexpr std::size_t max_trajectory_bytes = std::size_t{2} << 30;
+
 /// Runs `motion` on `kernels` (built from `model` at the file's parameter values). The first
 /// sample is solved by ik_solve on options.branch (by Newton steps on the reduced rows and
 /// joints, from options.q, when the selection is reduced). On a square task every later one is
@@ -169,7 +174,8 @@ struct Trajectory {
 /// after sample; the rest of each sample (q̇, q̈, τ, κ_r, κ^a_r) depends on its q only and runs
 /// on options.threads threads for long motions, with the same results for any count. Of several
 /// problems the earliest in time is reported. Throws std::invalid_argument on bad input (odd or
-/// non-positive N, tf <= 0, sizes), TrajectoryError as described above.
+/// non-positive N, more results than max_trajectory_bytes, tf <= 0, sizes), TrajectoryError as
+/// described above.
 Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& motion,
                       const TrajectoryOptions& options = {});
 
