@@ -12,13 +12,14 @@ namespace dhgen {
 namespace {
 
 // The bounds of expr.hpp: generous for a robot (a double has 17 digits and exponents within
-// +-308; link lengths and inertias are polynomials of degree 2 or 3 in a few parameters),
-// small enough that exact evaluation of any accepted expression takes milliseconds.
+// +-308; link lengths and inertias are polynomials of degree 2 or 3 in a few parameters, of a
+// few terms), small enough that exact evaluation of any accepted expression takes
+// milliseconds, and (the terms) that the products the derivation forms of them stay small.
 constexpr int max_digits = 40;
 constexpr int max_decimal_exponent = 400;
 constexpr double max_power = 64;
 constexpr double max_degree = 64;
-constexpr double max_terms = 10000;
+constexpr double max_terms = 64;
 constexpr double max_bits = 65536;
 constexpr double bits_per_digit = 3.3219280948873623;  // log2(10)
 
@@ -43,13 +44,12 @@ std::string shown(double value) {
   return buffer;
 }
 
-/// Terms of (t terms)^n expanded: at most C(n + t - 1, t - 1).
+}  // namespace
+
 double power_terms(double t, double n) {
   if (t <= 1) return 1;
-  return std::exp(std::lgamma(n + t) - std::lgamma(n + 1) - std::lgamma(t));
+  return std::round(std::exp(std::lgamma(n + t) - std::lgamma(n + 1) - std::lgamma(t)));
 }
-
-}  // namespace
 
 Expr::Size Expr::size_of(Kind kind, const std::string& text, const std::vector<Expr>& args) {
   const auto arg = [&](std::size_t i) { return args[i].node_->size; };
@@ -346,10 +346,12 @@ class ExprParser {
     Expr e(kind, "", std::move(args));
     const Expr::Size& size = e.node_->size;
     const auto at = [&](const std::string& what) {
-      throw ExprError("expanding this exactly gives " + what, static_cast<int>(column) + 1);
+      throw ExprError("expanding this exactly gives " + what, static_cast<int>(column) + 1, true);
     };
     if (size.degree > max_degree) at("a polynomial of degree above 64");
-    if (size.terms > max_terms) at("more than 10000 terms");
+    if (size.terms > max_terms)
+      at("up to " + shown(size.terms) + " terms, more than the " + shown(max_terms) +
+         " a model value may have");
     if (size.bits > max_bits) at("numbers of more than 65536 bits");
     return e;
   }
@@ -360,7 +362,7 @@ class ExprParser {
     const double n = exponent.evaluate({});
     if (!(std::abs(n) <= max_power))
       throw ExprError("the exponent of '^' is " + shown(n) + "; expected a value within +-64",
-                      static_cast<int>(column) + 1);
+                      static_cast<int>(column) + 1, true);
   }
   Expr sum() {
     Expr e = term();

@@ -6,8 +6,10 @@
 // generated source file. The generator evaluates expressions exactly (rationals, symbolic
 // powers), so parse_expr also bounds that work: numbers have at most 40 digits and a decimal
 // exponent within +-400, a constant exponent of `^` lies within +-64, and no sub-expression
-// may expand to a polynomial of degree above 64, more than 10000 terms or numbers of more
-// than 65536 bits (the analogue of CPython's limit on integer digits, CVE-2020-10735).
+// may expand to a polynomial of degree above 64, more than 64 terms or numbers of more
+// than 65536 bits (the analogue of CPython's limit on integer digits, CVE-2020-10735). The
+// derivation multiplies values together (a link's length squared in its inertia), so a value
+// of 64 terms stays well within the budget of the derivation's own expressions (policy.hpp).
 #pragma once
 
 #include <map>
@@ -18,11 +20,14 @@
 
 namespace dhgen {
 
-/// Thrown by parse_expr; `column` is 1-based within the expression text.
+/// Thrown by parse_expr; `column` is 1-based within the expression text. `too_large`: the
+/// expression is well formed but beyond the bounds below.
 class ExprError : public std::runtime_error {
  public:
-  ExprError(const std::string& what, int column) : std::runtime_error(what), column(column) {}
+  ExprError(const std::string& what, int column, bool too_large = false)
+      : std::runtime_error(what), column(column), too_large(too_large) {}
   int column;
+  bool too_large;
 };
 
 /// Immutable expression tree. Leaves are numbers (kept as their decimal text so the
@@ -50,6 +55,8 @@ class Expr {
   bool is_number() const { return kind() == Kind::number; }
   /// Text as it would be written in a model file (fully parenthesised operators).
   std::string str() const;
+  /// Upper bound on the number of terms of the expression once the generator expands it.
+  double expanded_terms() const { return node_->size.terms; }
 
  private:
   /// Upper bounds on the exact form of the expression once the generator expands it:
@@ -75,6 +82,10 @@ class Expr {
 /// | '(' sum ')'). Names other than pi, sqrt, sin and cos are parameter names and must match
 /// [A-Za-z_][A-Za-z0-9_]*. Throws ExprError naming the column.
 Expr parse_expr(const std::string& text);
+
+/// Terms of a sum of `t` terms raised to the power n >= 0, expanded: at most the multinomial
+/// count C(n + t - 1, t - 1) (the monomials of degree n in t variables).
+double power_terms(double t, double n);
 
 /// True if `name` is a valid identifier for generated code: [A-Za-z_][A-Za-z0-9_]*, and not
 /// one of the reserved words pi, sqrt, sin, cos.

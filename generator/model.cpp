@@ -29,6 +29,30 @@ std::vector<double> Model::default_parameters() const {
   return values;
 }
 
+void for_each_value(const Model& model,
+                    const std::function<void(const std::string&, const Expr&)>& f) {
+  const auto item = [](const std::string& field, int i) {
+    return field + "[" + std::to_string(i + 1) + "]";
+  };
+  for (int i = 0; i < 3; ++i) f(item("gravity", i), model.gravity[i]);
+  for (std::size_t i = 0; i < model.links.size(); ++i) {
+    const Link& l = model.links[i];
+    const std::string row = item("links", static_cast<int>(i)) + ".";
+    for (const auto& [key, e] : {std::pair{"a", &l.a},
+                                 {"alpha", &l.alpha},
+                                 {"d", &l.d},
+                                 {"theta", &l.theta},
+                                 {"mass", &l.mass},
+                                 {"Jm", &l.Jm},
+                                 {"G", &l.G},
+                                 {"B", &l.B}})
+      f(row + key, *e);
+    for (int k = 0; k < 2; ++k) f(item(row + "Tc", k), l.Tc[k]);
+    for (int k = 0; k < 3; ++k) f(item(row + "com", k), l.com[k]);
+    for (int k = 0; k < 6; ++k) f(item(row + "inertia", k), l.inertia[k]);
+  }
+}
+
 static std::string locate(const std::string& file, int line) {
   return line > 0 ? file + ":" + std::to_string(line) : file;
 }

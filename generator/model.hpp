@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -99,6 +100,12 @@ class ModelError : public std::runtime_error {
   std::string field;
   std::string message;
 };
+
+/// Calls `f(path, e)` for every expression of `model` with its field path as messages name it
+/// ("gravity[1]", "links[2].a", "links[2].inertia[4]"); Model::lines holds the lines of those
+/// the file gives.
+void for_each_value(const Model& model,
+                    const std::function<void(const std::string&, const Expr&)>& f);
 
 /// Reads and validates a model file. Throws ModelError; nothing is half-loaded.
 /// Warnings (such as unused parameters) are appended to `warnings` when it is given.

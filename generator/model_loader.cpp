@@ -443,8 +443,9 @@ class Loader {
     try {
       return parse_expr(text);
     } catch (const ExprError& e) {
-      fail(f, "malformed expression " + quote(text) + ": " + e.what() + " at column " +
-                  std::to_string(e.column));
+      fail(f, (e.too_large ? "expression " + quote(text) + " is too large: "
+                           : "malformed expression " + quote(text) + ": ") +
+                  e.what() + " at column " + std::to_string(e.column));
     }
   }
 
@@ -675,25 +676,7 @@ Model with_parameters(Model model, const std::vector<std::pair<std::string, doub
             model.source, model.lines.count(path) ? model.lines.at(path) : 0, path,
             quote(e.str()) + " evaluates to " + number_text(v) + "; expected a finite number");
     };
-    const char* axes[] = {"[1]", "[2]", "[3]"};
-    for (int i = 0; i < 3; ++i) finite(std::string("gravity") + axes[i], model.gravity[i]);
-    for (std::size_t i = 0; i < model.links.size(); ++i) {
-      const Link& l = model.links[i];
-      const std::string row = "links[" + std::to_string(i + 1) + "].";
-      for (const auto& [key, e] : {std::pair{"a", &l.a},
-                                   {"alpha", &l.alpha},
-                                   {"d", &l.d},
-                                   {"theta", &l.theta},
-                                   {"mass", &l.mass},
-                                   {"Jm", &l.Jm},
-                                   {"G", &l.G},
-                                   {"B", &l.B}})
-        finite(row + key, *e);
-      for (int k = 0; k < 2; ++k) finite(row + "Tc" + axes[k], l.Tc[k]);
-      for (int k = 0; k < 3; ++k) finite(row + "com" + axes[k], l.com[k]);
-      for (int k = 0; k < 6; ++k)
-        finite(row + "inertia[" + std::to_string(k + 1) + "]", l.inertia[k]);
-    }
+    for_each_value(model, finite);
     check_physics(model, nullptr);
   } catch (const ModelError& e) {
     throw ModelError(e.file, e.line, e.field, e.message + " (with " + changed + ")");

@@ -532,16 +532,36 @@ TEST(HostileInput, PowersAndExpansionsAreBounded) {
                   "the exponent of '^' is 2000");
   expect_rejected(with_link_value("a", "l1^-65") + l1, 8, "links[1].a",
                   "the exponent of '^' is -65");
-  expect_rejected(with_link_value("a", "((l1+1)^64)^2") + l1, 8, "links[1].a",
+  expect_rejected(with_link_value("a", "((l1+1)^32)^4") + l1, 8, "links[1].a",
                   "expanding this exactly gives a polynomial of degree above 64");
   expect_rejected(with_link_value("a", "(l1+l2+l3+1)^40") + l1, 8, "links[1].a",
-                  "expanding this exactly gives more than 10000 terms");
+                  "is too large: expanding this exactly gives up to 12341 terms, more than the "
+                  "64 a model value may have");
+  expect_rejected(with_link_value("a", "(l1+l2+l3+1)^6") + l1, 8, "links[1].a",
+                  "expanding this exactly gives up to 84 terms");
   expect_rejected(with_link_value("a", "(1.2345678901234567890123456789e-300)^64"), 8, "links[1].a",
                   "expanding this exactly gives numbers of more than 65536 bits");
-  // Up to the bounds: degree 64, (15 choose 3) = 455 terms.
+  // Up to the bounds: degree 64, and 64 terms (4 x 4 x 4 before like terms combine).
   EXPECT_NO_THROW(
       load_model_text(with_link_value("a", "(l1+l2+l3+1)^2*l1^61/(1+l2)") + l1, "bad.yaml"));
-  EXPECT_NO_THROW(load_model_text(with_link_value("a", "(l1+l2+l3+1)^12") + l1, "bad.yaml"));
+  EXPECT_NO_THROW(load_model_text(with_link_value("a", "(l1+l2+l3+1)^4") + l1, "bad.yaml"));
+  EXPECT_NO_THROW(load_model_text(
+      with_link_value("a", "(l1+l2+l3+1)*(l1+l2+l3+1)*(l1+l2+l3+1)") + l1, "bad.yaml"));
+}
+
+TEST(HostileInput, AValueThatWouldExpandPastItsBoundFailsAtLoadTime) {
+  // Issue 24: 8008 terms once expanded, which the derivation multiplies further (generate ran
+  // out of memory after minutes). The loader refuses it before any derivation, at its field.
+  const std::string params =
+      "parameters: {l1: 0.25, l2: 0.25, l3: 0.1, l4: 0.1, l5: 0.1, l6: 0.1}\n";
+  expect_rejected(with_link_value("a", "\"(l1+l2+l3+l4+l5+l6+1)^10\"") + params, 8, "links[1].a",
+                  "expression '(l1+l2+l3+l4+l5+l6+1)^10' is too large: expanding this exactly "
+                  "gives up to 8008 terms, more than the 64 a model value may have at column 22");
+  // Every field, and inside functions too.
+  expect_rejected(with_link_value("mass", "(l1+l2+l3+l4+l5+l6+1)^3") + params, 4, "links[1].mass",
+                  "up to 84 terms");
+  expect_rejected(with_link_value("alpha", "sin((l1+l2+l3+l4+l5+l6+1)^3)") + params, 9,
+                  "links[1].alpha", "up to 84 terms");
 }
 
 TEST(HostileInput, NamesThatAreMacrosOrUsedByTheGeneratedCode) {
