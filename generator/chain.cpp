@@ -46,6 +46,9 @@ Algebra& exact() {
 
 ex fold(const ex& e) { return exact().reduce(e); }
 
+/// A fresh Budget for the exact constants of one chain.
+void restart_exact() { exact().policy() = Policy::identity(); }
+
 Transform rot_x(const ex& angle) {
   const auto [c0, s0] = cos_sin(angle);
   const ex c = fold(c0), s = fold(s0);
@@ -174,6 +177,8 @@ ex field_value(const Model& model, const Expr& e, const std::string& path,
     return value;
   } catch (const ModelError&) {
     throw;
+  } catch (const ExpressionTooLarge& error) {
+    fail(error.what());
   } catch (const std::exception& error) {
     fail(std::string("cannot be evaluated exactly: ") + error.what());
   }
@@ -231,7 +236,28 @@ ex to_ginac(const Expr& e, const std::map<std::string, GiNaC::symbol>& params) {
   return 0;
 }
 
+ModelError budget_error(const Model& model, const std::string& what) {
+  std::vector<std::pair<double, std::string>> sizes;
+  for_each_value(model, [&](const std::string& path, const Expr& e) {
+    if (e.expanded_terms() > 1) sizes.emplace_back(e.expanded_terms(), path);
+  });
+  std::stable_sort(sizes.begin(), sizes.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (sizes.empty())
+    return ModelError(model.source, model.links.front().line, "links",
+                      what + "; every value of the model is a single term");
+  std::string largest;
+  for (std::size_t i = 0; i < sizes.size() && i < 3; ++i)
+    largest += (i ? ", " : "") + sizes[i].second + " (" +
+               std::to_string(static_cast<long long>(sizes[i].first)) + " terms)";
+  const auto line = model.lines.find(sizes.front().second);
+  return ModelError(model.source, line == model.lines.end() ? 0 : line->second,
+                    sizes.front().second,
+                    what + "; the model's largest values once expanded: " + largest);
+}
+
 Chain grouped_chain(const Chain& chain) {
+  restart_exact();
   Chain out = chain;
   for (int k = static_cast<int>(out.bodies.size()) - 1; k >= 0; --k) {
     Body& body = out.bodies[k];
@@ -279,6 +305,7 @@ Chain grouped_chain(const Chain& chain) {
 }
 
 Chain build_chain(const Model& model) {
+  restart_exact();
   Chain chain;
   std::map<std::string, GiNaC::symbol> params;
   for (const Parameter& p : model.parameters) {
@@ -305,53 +332,68 @@ Chain build_chain(const Model& model) {
   // frame reached so far.
   Transform acc = identity_transform();
   int owner = -1;
-  for (std::size_t row = 0; row < model.links.size(); ++row) {
-    const Link& link = model.links[row];
-    const std::string at = "links[" + std::to_string(row + 1) + "].";
-    const auto field = [&](const Expr& e, const std::string& name) { return value(e, at + name); };
-    const auto item = [&](const Expr& e, const std::string& name, int i) {
-      return value(e, at + name + "[" + std::to_string(i + 1) + "]");
-    };
-    const ex a = field(link.a, "a"), alpha = field(link.alpha, "alpha"), d = field(link.d, "d"),
-             theta = field(link.theta, "theta");
-    const bool standard = model.convention == Convention::standard;
-    const Transform head = standard ? identity_transform() : compose(rot_x(alpha), trans(a, 0, 0));
-    const Transform tail = standard ? compose(trans(a, 0, 0), rot_x(alpha)) : identity_transform();
-    if (link.joint == JointType::fixed) {
-      acc = compose(compose(compose(acc, head), compose(rot_z(theta), trans(0, 0, d))), tail);
-    } else {
-      Body body;
-      body.joint = link.joint;
-      const int k = static_cast<int>(chain.bodies.size());
-      if (link.joint == JointType::revolute) {
-        body.pre = compose(compose(acc, head), trans(0, 0, d));
-        body.angle = chain.in.q[k] + theta;
-        std::tie(body.c, body.s) = cos_sin(body.angle);
+  // A row whose constants (its frame, its inertia moved into a joint frame) outgrow the
+  // budget of exact arithmetic is named with the model's largest values.
+  std::size_t row = 0;
+  try {
+    for (; row < model.links.size(); ++row) {
+      const Link& link = model.links[row];
+      const std::string at = "links[" + std::to_string(row + 1) + "].";
+      const auto field = [&](const Expr& e, const std::string& name) {
+        return value(e, at + name);
+      };
+      const auto item = [&](const Expr& e, const std::string& name, int i) {
+        return value(e, at + name + "[" + std::to_string(i + 1) + "]");
+      };
+      const ex a = field(link.a, "a"), alpha = field(link.alpha, "alpha"), d = field(link.d, "d"),
+               theta = field(link.theta, "theta");
+      const bool standard = model.convention == Convention::standard;
+      const Transform head =
+          standard ? identity_transform() : compose(rot_x(alpha), trans(a, 0, 0));
+      const Transform tail =
+          standard ? compose(trans(a, 0, 0), rot_x(alpha)) : identity_transform();
+      if (link.joint == JointType::fixed) {
+        acc = compose(compose(compose(acc, head), compose(rot_z(theta), trans(0, 0, d))), tail);
       } else {
-        body.pre = compose(compose(acc, head), compose(rot_z(theta), trans(0, 0, d)));
-        body.angle = 0;
-        body.c = 1;
-        body.s = 0;
+        Body body;
+        body.joint = link.joint;
+        const int k = static_cast<int>(chain.bodies.size());
+        if (link.joint == JointType::revolute) {
+          body.pre = compose(compose(acc, head), trans(0, 0, d));
+          body.angle = chain.in.q[k] + theta;
+          std::tie(body.c, body.s) = cos_sin(body.angle);
+        } else {
+          body.pre = compose(compose(acc, head), compose(rot_z(theta), trans(0, 0, d)));
+          body.angle = 0;
+          body.c = 1;
+          body.s = 0;
+        }
+        const ex G = field(link.G, "G");
+        body.rotor = fold(G * G * field(link.Jm, "Jm"));
+        body.viscous = fold(G * G * field(link.B, "B"));
+        for (int i = 0; i < 2; ++i)
+          body.coulomb[i] = fold(GiNaC::abs(G) * item(link.Tc[i], "Tc", i));
+        chain.bodies.push_back(body);
+        owner = k;
+        acc = tail;
       }
-      const ex G = field(link.G, "G");
-      body.rotor = fold(G * G * field(link.Jm, "Jm"));
-      body.viscous = fold(G * G * field(link.B, "B"));
-      for (int i = 0; i < 2; ++i) body.coulomb[i] = fold(GiNaC::abs(G) * item(link.Tc[i], "Tc", i));
-      chain.bodies.push_back(body);
-      owner = k;
-      acc = tail;
-    }
-    chain.frames.push_back({owner, acc});
+      chain.frames.push_back({owner, acc});
 
-    std::array<ex, 6> in;
-    for (int i = 0; i < 6; ++i) in[i] = item(link.inertia[i], "inertia", i);
-    const Mat3 inertia_com = {Vec3{in[0], in[3], in[5]}, Vec3{in[3], in[1], in[4]},
-                              Vec3{in[5], in[4], in[2]}};
-    const BodyInertia moved = move_inertia(
-        field(link.mass, "mass"),
-        Vec3{item(link.com[0], "com", 0), item(link.com[1], "com", 1), item(link.com[2], "com", 2)},
-        inertia_com, acc);
-    accumulate(owner < 0 ? chain.base_inertia : chain.bodies[owner].inertia, moved);
+      std::array<ex, 6> in;
+      for (int i = 0; i < 6; ++i) in[i] = item(link.inertia[i], "inertia", i);
+      const Mat3 inertia_com = {Vec3{in[0], in[3], in[5]}, Vec3{in[3], in[1], in[4]},
+                                Vec3{in[5], in[4], in[2]}};
+      const BodyInertia moved =
+          move_inertia(field(link.mass, "mass"),
+                       Vec3{item(link.com[0], "com", 0), item(link.com[1], "com", 1),
+                            item(link.com[2], "com", 2)},
+                       inertia_com, acc);
+      accumulate(owner < 0 ? chain.base_inertia : chain.bodies[owner].inertia, moved);
+    }
+  } catch (const ExpressionTooLarge& e) {
+    throw budget_error(model, "the exact constants of links[" + std::to_string(row + 1) +
+                                  "] (line " + std::to_string(model.links[row].line) +
+                                  "): " + e.what());
   }
   return chain;
 }

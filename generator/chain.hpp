@@ -96,6 +96,11 @@ Chain build_chain(const Model& model);
 /// Not the same bodies: energies, frames and the regressor keep `chain`.
 Chain grouped_chain(const Chain& chain);
 
+/// The ModelError for a derivation of `model` beyond its Budget (policy.hpp); `what` says
+/// where and which bound. It is located at the model's value with the most terms once
+/// expanded and lists the largest few, whose products grew too large.
+ModelError budget_error(const Model& model, const std::string& what);
+
 /// The GiNaC value of a model expression; `params` maps parameter names to symbols.
 GiNaC::ex to_ginac(const Expr& e, const std::map<std::string, GiNaC::symbol>& params);
 

@@ -145,7 +145,12 @@ int dimension(int code, const Chain& chain, std::size_t size, int other) {
 
 KernelProgram derive(const Chain& chain, const Recipe& r, Policy policy) {
   Derivation d(chain, policy);
-  const std::vector<ex> outputs = r.outputs(d);
+  std::vector<ex> outputs;
+  try {
+    outputs = r.outputs(d);
+  } catch (const ExpressionTooLarge& e) {
+    throw ExpressionTooLarge("deriving kernel '" + std::string(r.name) + "': " + e.what());
+  }
   KernelProgram k;
   k.name = r.name;
   k.summary = r.summary;
@@ -161,15 +166,15 @@ KernelProgram derive(const Chain& chain, const Recipe& r, Policy policy) {
 
 }  // namespace
 
-std::vector<KernelProgram> derive_kernels(const Chain& chain) {
+std::vector<KernelProgram> derive_kernels(const Chain& chain, const Budget& budget) {
   std::vector<KernelProgram> out;
-  for (const Recipe& r : recipes()) out.push_back(derive(chain, r, Policy::cse_trig()));
+  for (const Recipe& r : recipes()) out.push_back(derive(chain, r, Policy::cse_trig(budget)));
   return out;
 }
 
-KernelProgram derive_kernel(const Chain& chain, const std::string& name) {
+KernelProgram derive_kernel(const Chain& chain, const std::string& name, const Budget& budget) {
   for (const Recipe& r : recipes())
-    if (name == r.name) return derive(chain, r, Policy::cse_trig());
+    if (name == r.name) return derive(chain, r, Policy::cse_trig(budget));
   throw std::invalid_argument("derive_kernel: no kernel named '" + name + "'");
 }
 
@@ -179,6 +184,8 @@ ClosedForms derive_closed_forms(const Chain& chain, std::size_t max_size) {
     try {
       out.kernels.push_back(derive(chain, r, Policy::closed_form(max_size)));
     } catch (const ClosedFormTooLarge&) {
+      out.too_large.push_back(r.name);
+    } catch (const ExpressionTooLarge&) {  // beyond the budget: far beyond max_size too
       out.too_large.push_back(r.name);
     }
   }

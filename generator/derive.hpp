@@ -23,10 +23,11 @@ struct KernelProgram {
 };
 
 /// Every kernel of kernel_names(), in that order, derived with the generated code's policy
-/// (CSE + trigonometric simplification, policy.hpp).
-std::vector<KernelProgram> derive_kernels(const Chain& chain);
+/// (CSE + trigonometric simplification, policy.hpp), each within `budget`: beyond it,
+/// ExpressionTooLarge naming the kernel.
+std::vector<KernelProgram> derive_kernels(const Chain& chain, const Budget& budget = {});
 /// One kernel of derive_kernels by name; std::invalid_argument for a name not in the table.
-KernelProgram derive_kernel(const Chain& chain, const std::string& name);
+KernelProgram derive_kernel(const Chain& chain, const std::string& name, const Budget& budget = {});
 
 /// The base parameters of the chain's regressor (base_parameters.hpp) with its parameters at
 /// the model file's values; regressor_base holds the columns they lead.

@@ -329,10 +329,20 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   ++calls_of_generate;
   const auto start = std::chrono::steady_clock::now();
   const Chain chain = build_chain(model);
-  const std::vector<KernelProgram> kernels = derive_kernels(chain);
+  std::vector<KernelProgram> kernels;
+  Generated g;
+  try {
+    kernels = derive_kernels(chain, options.budget);
+  } catch (const ExpressionTooLarge& e) {
+    throw budget_error(model, e.what());
+  }
+  try {
+    g.base = base_grouping(chain);
+  } catch (const ExpressionTooLarge& e) {
+    throw budget_error(model, std::string("finding the base parameters: ") + e.what());
+  }
   const NameMap inputs = input_names(chain);
 
-  Generated g;
   g.robot = model.name;
   mu::data data;
   data.set("robot", model.name);
@@ -355,7 +365,6 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   data.set("params", params);
   data.set("kernel_abi", embedded_template("kernel_abi.h"));
   data.set("kernel_sincos", embedded_template("kernel_sincos.h"));
-  g.base = base_grouping(chain);
   set_base_parameters(data, g.base, model.dof());
 
   mu::data list{mu::data::type::list};

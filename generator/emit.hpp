@@ -6,6 +6,7 @@
 
 #include "base_grouping.hpp"
 #include "model.hpp"
+#include "policy.hpp"
 #include "printer.hpp"
 
 namespace dhgen {
@@ -23,7 +24,7 @@ struct Generated {
   std::string latex;               // <robot>.tex (when GenerateOptions::latex)
   std::vector<std::string> notes;  // what the user should know (a LaTeX fallback)
   std::vector<KernelSummary> kernels;
-  BaseGrouping base;  // the base parameters: the QR's, written as the rules group them
+  BaseGrouping base;   // the base parameters: the QR's, written as the rules group them
   double seconds = 0;  // wall time of derivation, simplification and printing
 };
 
@@ -32,6 +33,9 @@ struct GenerateOptions {
   /// Largest closed form (expression nodes of one value) the LaTeX document writes out; a
   /// kernel with larger ones is written as its program of intermediate quantities.
   std::size_t closed_form_limit = 400;
+  /// The work each kernel's derivation may do (policy.hpp); beyond it generate throws a
+  /// ModelError naming the kernel.
+  Budget budget{};
 };
 
 /// Derives, simplifies and prints every kernel of `model`. Deterministic: the same model

@@ -1,7 +1,10 @@
 #include "policy.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
+#include "expr.hpp"
 #include "simplify.hpp"
 
 namespace dhgen {
@@ -15,12 +18,55 @@ ex Policy::keep(const ex& e) {
   return e;
 }
 
+double expanded_terms(const ex& e, double limit, double& inner) {
+  const bool sum = GiNaC::is_a<GiNaC::add>(e);
+  if (sum || GiNaC::is_a<GiNaC::mul>(e)) {
+    double n = sum ? 0 : 1;
+    for (std::size_t i = 0; i < e.nops() && n <= limit; ++i) {
+      const double t = expanded_terms(e.op(i), limit, inner);
+      n = sum ? n + t : n * t;
+    }
+    return std::min(n, limit + 1);
+  }
+  if (GiNaC::is_a<GiNaC::power>(e) && GiNaC::is_a<GiNaC::numeric>(e.op(1)) &&
+      GiNaC::ex_to<GiNaC::numeric>(e.op(1)).is_integer()) {
+    // A positive power of a sum multiplies out; a negative one is 1 / (the positive one).
+    const double n = GiNaC::ex_to<GiNaC::numeric>(e.op(1)).to_double();
+    const double t =
+        std::min(power_terms(expanded_terms(e.op(0), limit, inner), std::abs(n)), limit + 1);
+    if (n >= 0) return t;
+    inner += t;
+    return 1;
+  }
+  for (std::size_t i = 0; i < e.nops(); ++i) {
+    const double t = expanded_terms(e.op(i), limit, inner);
+    inner += t;
+  }
+  return 1;
+}
+
+ex Policy::expand(const ex& e) {
+  const auto limit = static_cast<double>(budget_.max_terms);
+  double inner = 0;
+  const double terms = expanded_terms(e, limit, inner);
+  if (terms > limit || inner > limit)
+    throw ExpressionTooLarge("an expression would expand to more than " +
+                             std::to_string(budget_.max_terms) +
+                             " terms, the budget of one expression");
+  expanded_ += terms + inner;
+  if (expanded_ > static_cast<double>(budget_.max_total_terms))
+    throw ExpressionTooLarge("its expressions would expand to more than " +
+                             std::to_string(budget_.max_total_terms) +
+                             " terms in all, the budget of one derivation");
+  return e.expand();
+}
+
 ex Policy::reduce(const ex& e) {
-  const ex expanded = e.expand();
+  const ex expanded = expand(e);
   return keep(trig_ ? simplify_trig(expanded) : expanded);
 }
 
-ex Policy::record(const ex& e) { return cse_ ? keep(e.expand()) : reduce(e); }
+ex Policy::record(const ex& e) { return cse_ ? keep(expand(e)) : reduce(e); }
 
 namespace {
 

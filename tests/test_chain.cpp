@@ -80,6 +80,41 @@ TEST(ChainExactArithmetic, FoldedConstantsAreBounded) {
   EXPECT_NO_THROW(build_chain(load_model_text(with_a("1e15*big"), "bad.yaml")));
 }
 
+TEST(ChainExactArithmetic, ConstantsBeyondTheBudgetAreLocatedModelErrors) {
+  // Every value has 64 terms, within the loader's bound; the link's first moment m c has
+  // 64 * 64 = 4096 and its inertia m |c|^2 about 260000, beyond the budget of an expression.
+  const auto sum = [](const std::string& name) {
+    std::string out;
+    for (int i = 1; i <= 8; ++i) out += (i > 1 ? "+" : "") + name + std::to_string(i);
+    return out;
+  };
+  std::string params = "parameters: {";
+  for (const char* name : {"w", "x", "y", "z"})
+    for (int i = 1; i <= 8; ++i) params += std::string(name) + std::to_string(i) + ": 0.01, ";
+  params.replace(params.size() - 2, 2, "}\n");
+  std::string text = with_a("0.5");
+  text = text.substr(0, text.find("parameters:")) + params;
+  text.replace(text.find("mass: 1"), 7, "mass: (" + sum("w") + ")*(" + sum("x") + ")");
+  text.replace(text.find("com: [0"), 7, "com: [(" + sum("y") + ")*(" + sum("z") + ")");
+  const Model model = load_model_text(text, "bad.yaml");
+  try {
+    build_chain(model);
+    ADD_FAILURE() << "accepted";
+  } catch (const ModelError& e) {
+    // Located at the largest value (the first of those with 64 terms: mass, line 4).
+    EXPECT_EQ(
+        std::string(e.what()).rfind("bad.yaml:4: field 'links[1].mass' (lists count from 1): ", 0),
+        0u)
+        << e.what();
+    EXPECT_NE(e.message.find("the exact constants of links[1] (line 4): an expression would "
+                             "expand to more than 20000 terms, the budget of one expression; "
+                             "the model's largest values once expanded: links[1].mass (64 terms), "
+                             "links[1].com[1] (64 terms)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ChainExactArithmetic, ThePrinterNeverEmitsInfOrNan) {
   EXPECT_THROW(double_literal(HUGE_VAL), std::domain_error);
   EXPECT_THROW(double_literal(std::nan("")), std::domain_error);

@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "chain.hpp"
+#include "derive.hpp"
 #include "emit.hpp"
 #include "process.hpp"
 #include "support.hpp"
@@ -99,6 +101,34 @@ TEST(Emit, HostileFileNamesAndDescriptionsReachEveryFileAsPrintableAscii) {
     if (model.description.find("Bad" + h.utf8) != std::string::npos) {
       EXPECT_NE(g.header.find("// Bad" + h.shown + "Arm "), std::string::npos);
     }
+  }
+}
+
+TEST(Emit, AKernelBeyondItsBudgetIsAModelErrorNamingTheKernel) {
+  // The default budget is far above what the bundled robots need (tests/hostile holds models
+  // beyond it); a deliberately small one trips in the first kernel of the table.
+  const Model model = load_model(test::robot_path("planar2r"));
+  GenerateOptions options;
+  options.budget.max_total_terms = 50;
+  try {
+    generate(model, options);
+    ADD_FAILURE() << "generated";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(e.file, test::robot_path("planar2r"));
+    EXPECT_GT(e.line, 0);
+    EXPECT_NE(e.message.find("deriving kernel 'fk': its expressions would expand to more than 50 "
+                             "terms in all, the budget of one derivation"),
+              std::string::npos)
+        << e.what();
+  }
+  const Chain chain = build_chain(model);
+  try {
+    derive_kernel(chain, "mass_matrix", Budget{2, 1000000});
+    ADD_FAILURE() << "derived";
+  } catch (const ExpressionTooLarge& e) {
+    EXPECT_STREQ(e.what(),
+                 "deriving kernel 'mass_matrix': an expression would expand to more than 2 "
+                 "terms, the budget of one expression");
   }
 }
 

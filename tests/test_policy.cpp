@@ -80,6 +80,48 @@ TEST(Policy, EachPolicyKeepsWhatItPromises) {
   EXPECT_THROW(closed.reduce(GiNaC::pow(a + b + q + r, 3)), ClosedFormTooLarge);
 }
 
+TEST(Budget, TermsAreBoundedBeforeExpanding) {
+  // A sum adds, a product multiplies, a power of a sum is a multinomial count, a negative
+  // power or a function is one term whose expansion counts as inner work.
+  const ex s = a + b + q + r, t = a + b + q - r;
+  double inner = 0;
+  EXPECT_DOUBLE_EQ(expanded_terms(s * (a + b) + q, 1000, inner), 9);
+  EXPECT_DOUBLE_EQ(expanded_terms(GiNaC::pow(s, 3), 1000, inner), 20);  // (6 choose 3)
+  EXPECT_DOUBLE_EQ(inner, 0);
+  EXPECT_DOUBLE_EQ(expanded_terms(a * GiNaC::pow(s, -2) + sin(s * t), 1000, inner), 2);
+  EXPECT_DOUBLE_EQ(inner, 10 + 16);
+  // The count stops past the limit, so a huge expression costs no more than a small one.
+  EXPECT_DOUBLE_EQ(expanded_terms(GiNaC::pow(s, 60) * GiNaC::pow(t, 60), 100, inner), 101);
+}
+
+TEST(Budget, EveryPolicyRefusesAnExpressionBeyondItBeforeExpandingIt) {
+  const ex s = a + b + q + r, t = a + b + q - r, u = a + 2 * b + q + r;
+  for (Policy policy : {Policy::identity({20, 1000}), Policy::cse_trig({20, 1000}),
+                        Policy::closed_form(1000, {20, 1000})}) {
+    EXPECT_NO_THROW(policy.reduce(GiNaC::pow(s, 3)));  // 20 terms
+    try {
+      policy.reduce(s * t * u);  // 64 terms before like terms combine
+      ADD_FAILURE() << "accepted";
+    } catch (const ExpressionTooLarge& e) {
+      EXPECT_STREQ(e.what(),
+                   "an expression would expand to more than 20 terms, the budget of one "
+                   "expression");
+    }
+  }
+  // And the terms of one derivation in all: 20, 21, then 16 more.
+  Policy policy = Policy::cse({1000, 50});
+  policy.reduce(GiNaC::pow(s, 3));
+  policy.reduce(GiNaC::pow(s, 3) + q);
+  try {
+    policy.reduce(s * t);
+    ADD_FAILURE() << "accepted";
+  } catch (const ExpressionTooLarge& e) {
+    EXPECT_STREQ(e.what(),
+                 "its expressions would expand to more than 50 terms in all, the budget of one "
+                 "derivation");
+  }
+}
+
 TEST(Differentiate, AgreesWithTheDerivativeOfTheWrittenOutExpression) {
   // f = (a sin q + b)^2 cos(q + r) through shared temporaries; d/dq and d/dt with q' = r.
   Policy policy = Policy::cse();
