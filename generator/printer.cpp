@@ -180,7 +180,9 @@ Printer::Text Printer::node(const ex& e) {
   if (GiNaC::is_a<GiNaC::add>(e)) return print_add(e);
   if (GiNaC::is_a<GiNaC::mul>(e)) return print_mul(e);
   if (GiNaC::is_a<GiNaC::power>(e)) return print_power(e);
-  if ((syntax_ == Syntax::latex && is_trig(e)) || is_friction_call(e)) return print_call(e);
+  // In C++, sin/cos of an angle are named (print_kernel); a call left is inside an angle, as
+  // in cos(sin(l1)) of `alpha: sin(l1)`, and is computed where the angle's sine is.
+  if (is_trig(e) || is_friction_call(e)) return print_call(e);
   throw std::logic_error(std::string("cannot print ") + GiNaC::ex_to<GiNaC::basic>(e).class_name() +
                          " in generated code");
 }
@@ -309,6 +311,7 @@ Printer::Text Printer::print_call(const ex& e) {
   if (GiNaC::is_the_function<GiNaC::abs_SERIAL>(e))
     return {cpp ? "std::abs(" + x + ")" : "\\left|" + x + "\\right|", atom};
   const bool sine = GiNaC::is_the_function<GiNaC::sin_SERIAL>(e);
+  if (cpp) return {std::string(sine ? "std::sin(" : "std::cos(") + x + ")", atom};
   return {std::string(sine ? "\\sin" : "\\cos") + "(" + x + ")", atom};
 }
 
@@ -364,8 +367,10 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   };
   for (const Temp& t : program.temps) find_trig(t.value);
   for (const ex& o : program.outputs) find_trig(o);
-  // GiNaC orders terms by hash values that change from build to build: sort by text.
-  Printer angle_printer(names);
+  // GiNaC orders terms by hash values that change from build to build: sort by text. The
+  // angles are computed from the inputs before any sine is named (a parameter's sine inside
+  // an angle, `theta: sin(l1)`, is a call there).
+  Printer angle_printer(inputs);
   std::vector<std::pair<std::string, ex>> by_text;
   for (const ex& angle : angles) by_text.emplace_back(Printer(names).print(angle), angle);
   std::sort(by_text.begin(), by_text.end(), [](const auto& a, const auto& b) {

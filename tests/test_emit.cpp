@@ -132,6 +132,15 @@ TEST(Emit, AKernelBeyondItsBudgetIsAModelErrorNamingTheKernel) {
   }
 }
 
+TEST(Emit, SinAndCosOfParametersInsideAnglesArePrinted) {
+  // `alpha: sin(l1)` makes cos(sin(l1)) a constant of the kernels: the angle sin(l1) has its
+  // sine and cosine computed with the joint angles', from the parameters.
+  std::string text = test::read_text(test::robot_path("planar2r"));
+  text.replace(text.find("alpha: 0"), 8, "alpha: sin(l1)");
+  const Generated g = generate(load_model_text(text, "planar2r.yaml"));
+  EXPECT_NE(g.source.find("= std::cos(std::sin(p[0]));"), std::string::npos);
+}
+
 TEST(Emit, LatexGivesPerEntryClosedFormsWhereTheyStayReadable) {
   // planar2r (uniform rods about their joints, docs/methods.md §2): M_22 = m2 l2^2 / 3,
   // M_12 = M_21, g_2 = m2 g0 l2/2 cos(q1 + q2), here as the cos/sin products of the expansion.

@@ -1,7 +1,8 @@
 // The generator on model files unlike the bundled ones: fixed rows before the first joint
 // and between joints, a prismatic first joint, twists and offsets that are not quarter
-// turns, named parameters inside angles, full inertia tensors, both conventions. Each is
-// compiled on demand (one compile per model) and held against the numeric reference.
+// turns, named parameters inside angles (and inside sin and cos there: `alpha: cos(tilt)`),
+// full inertia tensors, both conventions. Each is compiled on demand (one compile per model)
+// and held against the numeric reference.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -29,9 +30,10 @@ links:
      inertia: [0.001, 0.001, 0.0015]}
   - {joint: revolute, a: 0.2, alpha: 0, d: 0, theta: pi, mass: m3, com: [-0.1, 0, 0],
      inertia: [0.001, 0.006, 0.006, 0, 0, 0.0002]}
-  - {joint: revolute, a: 0.0, alpha: sqrt(2)/2, d: 0.12, theta: 0, mass: 0.4, com: [0, 0.02, 0.04],
-     inertia: [0.0011, 0.0012, 0.0009]}
-  - {joint: fixed, a: 0.0, alpha: 0, d: 0.08, theta: 0, mass: 0, com: [0, 0, 0], inertia: [0, 0, 0]}
+  - {joint: revolute, a: 0.0, alpha: sqrt(2)/2, d: 0.12, theta: sin(tilt)/2, mass: 0.4,
+     com: [0, 0.02, 0.04], inertia: [0.0011, 0.0012, 0.0009]}
+  - {joint: fixed, a: 0.0, alpha: cos(tilt), d: 0.08, theta: 0, mass: 0, com: [0, 0, 0],
+     inertia: [0, 0, 0]}
 )";
 
 class EdgeCases : public ::testing::TestWithParam<std::string> {};
