@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "chain.hpp"
+#include "derive.hpp"
 #include "emit.hpp"
 #include "process.hpp"
 #include "support.hpp"
@@ -100,6 +102,43 @@ TEST(Emit, HostileFileNamesAndDescriptionsReachEveryFileAsPrintableAscii) {
       EXPECT_NE(g.header.find("// Bad" + h.shown + "Arm "), std::string::npos);
     }
   }
+}
+
+TEST(Emit, AKernelBeyondItsBudgetIsAModelErrorNamingTheKernel) {
+  // The default budget is far above what the bundled robots need (tests/hostile holds models
+  // beyond it); a deliberately small one trips in the first kernel of the table.
+  const Model model = load_model(test::robot_path("planar2r"));
+  GenerateOptions options;
+  options.budget.max_total_terms = 50;
+  try {
+    generate(model, options);
+    ADD_FAILURE() << "generated";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(e.file, test::robot_path("planar2r"));
+    EXPECT_GT(e.line, 0);
+    EXPECT_NE(e.message.find("deriving kernel 'fk': its expressions would expand to more than 50 "
+                             "terms in all, the budget of one derivation"),
+              std::string::npos)
+        << e.what();
+  }
+  const Chain chain = build_chain(model);
+  try {
+    derive_kernel(chain, "mass_matrix", Budget{2, 1000000});
+    ADD_FAILURE() << "derived";
+  } catch (const ExpressionTooLarge& e) {
+    EXPECT_STREQ(e.what(),
+                 "deriving kernel 'mass_matrix': an expression would expand to more than 2 "
+                 "terms, the budget of one expression");
+  }
+}
+
+TEST(Emit, SinAndCosOfParametersInsideAnglesArePrinted) {
+  // `alpha: sin(l1)` makes cos(sin(l1)) a constant of the kernels: the angle sin(l1) has its
+  // sine and cosine computed with the joint angles', from the parameters.
+  std::string text = test::read_text(test::robot_path("planar2r"));
+  text.replace(text.find("alpha: 0"), 8, "alpha: sin(l1)");
+  const Generated g = generate(load_model_text(text, "planar2r.yaml"));
+  EXPECT_NE(g.source.find("= std::cos(std::sin(p[0]));"), std::string::npos);
 }
 
 TEST(Emit, LatexGivesPerEntryClosedFormsWhereTheyStayReadable) {
