@@ -59,27 +59,34 @@ find_package(orocos_kdl REQUIRED)
 find_package(OpenMP REQUIRED)  # maps and placement sweeps run on every core (libgomp comes with g++)
 find_path(MUSTACHE_INCLUDE_DIR kainjow/mustache.hpp REQUIRED)
 
+# The kernel ABI (templates/abi/): the C entry-point table and the sines and cosines, the
+# headers every generated source is made of (embedded in it verbatim) and the runtime loads by.
+set(DHGEN_ABI_HEADERS ${PROJECT_SOURCE_DIR}/templates/abi/kernel_abi.h
+                      ${PROJECT_SOURCE_DIR}/templates/abi/kernel_sincos.h)
+add_library(dhgen_abi INTERFACE)
+target_include_directories(dhgen_abi INTERFACE ${PROJECT_SOURCE_DIR}/templates/abi)
+
 # Macros of the headers generated kernels include: names a model may not use.
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/reserved_macros.cpp
   COMMAND ${CMAKE_CXX_COMPILER} -x c++ -std=c++17 -dM -E
           "-I$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,;-I>"
-          -I${PROJECT_SOURCE_DIR}/runtime ${PROJECT_SOURCE_DIR}/generator/kernel_headers.hpp
+          -I${PROJECT_SOURCE_DIR}/templates/abi ${PROJECT_SOURCE_DIR}/generator/kernel_headers.hpp
           -o ${PROJECT_BINARY_DIR}/kernel_header_macros.txt
   COMMAND ${CMAKE_COMMAND} -DDUMP=${PROJECT_BINARY_DIR}/kernel_header_macros.txt
           -DOUT=${PROJECT_BINARY_DIR}/reserved_macros.cpp
           -P ${PROJECT_SOURCE_DIR}/generator/reserved_macros.cmake
-  DEPENDS ${PROJECT_SOURCE_DIR}/generator/kernel_headers.hpp ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
-          ${PROJECT_SOURCE_DIR}/runtime/kernel_sincos.h
+  DEPENDS ${PROJECT_SOURCE_DIR}/generator/kernel_headers.hpp ${DHGEN_ABI_HEADERS}
           ${PROJECT_SOURCE_DIR}/generator/reserved_macros.cmake
   COMMAND_EXPAND_LISTS)
 
-# Model files: expressions, loading, validation; sha256 and all-or-nothing file writing (files.hpp).
-# No GiNaC here: the runtime uses it too.
-add_library(dhgen_model STATIC generator/expr.cpp generator/model.cpp generator/model_loader.cpp
-                               generator/sha256.cpp generator/files.cpp
-                               ${PROJECT_BINARY_DIR}/reserved_macros.cpp)
-target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator)
-target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+# The model library (generator/model/): expressions, loading, validation; sha256, all-or-nothing
+# file writing (files.hpp), the base parameters' rank test, the version. No GiNaC here: the
+# runtime uses it too.
+file(GLOB MODEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/model/*.cpp)
+add_library(dhgen_model STATIC ${MODEL_SOURCES} ${PROJECT_BINARY_DIR}/reserved_macros.cpp)
+target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator/model)
+target_compile_definitions(dhgen_model PRIVATE DHGEN_VERSION="${PROJECT_VERSION}")
+target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt)
 if(DHGEN_SANITIZE)
   # Whatever links a sanitized library needs the sanitizers' runtimes, and an installed one's
   # users (tests/consumer) must be compiled with them too: Eigen's heap allocator depends on
@@ -94,35 +101,32 @@ endif()
 
 # The generator: GiNaC derivation, simplification/CSE, emission through templates/.
 file(GLOB GENERATOR_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp)
-list(FILTER GENERATOR_SOURCES EXCLUDE REGEX "/(expr|model|model_loader|sha256|files)\\.cpp$")
 file(GLOB TEMPLATE_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*.mustache)
 # Embedded in every generated header (kernel_abi.h) and source (kernel_sincos.h).
-list(APPEND TEMPLATE_FILES ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
-     ${PROJECT_SOURCE_DIR}/runtime/kernel_sincos.h)
+list(APPEND TEMPLATE_FILES ${DHGEN_ABI_HEADERS})
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/embedded_templates.cpp
   COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/templates
-          -DOUT=${PROJECT_BINARY_DIR}/embedded_templates.cpp -DABI=${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
-          -DSINCOS=${PROJECT_SOURCE_DIR}/runtime/kernel_sincos.h
+          -DOUT=${PROJECT_BINARY_DIR}/embedded_templates.cpp
+          -DABI=${PROJECT_SOURCE_DIR}/templates/abi/kernel_abi.h
+          -DSINCOS=${PROJECT_SOURCE_DIR}/templates/abi/kernel_sincos.h
           -P ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake
   DEPENDS ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake)
 # The build id (version.hpp): the sha256 of everything that decides what a kernel library
 # compiled on demand holds, computed whenever one of these files changes.
-file(GLOB BUILD_ID_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp
+file(GLOB_RECURSE BUILD_ID_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp
      ${PROJECT_SOURCE_DIR}/generator/*.hpp ${PROJECT_SOURCE_DIR}/generator/*.cmake)
-list(APPEND BUILD_ID_FILES ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/runtime/kernel_abi.h
-     ${PROJECT_SOURCE_DIR}/runtime/kernel_cache.cpp)
+list(APPEND BUILD_ID_FILES ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/runtime/kernel_cache.cpp)
 string(REPLACE ";" "|" BUILD_ID_LIST "${BUILD_ID_FILES}")
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/build_id.cpp
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} "-DFILES=${BUILD_ID_LIST}"
           "-DEXTRA=dhgen ${PROJECT_VERSION}, GiNaC ${GINAC_VERSION}"
           -DOUT=${PROJECT_BINARY_DIR}/build_id.cpp -P ${PROJECT_SOURCE_DIR}/generator/build_id.cmake
   DEPENDS ${BUILD_ID_FILES} VERBATIM)
-add_library(dhgen_generator STATIC ${GENERATOR_SOURCES} ${PROJECT_BINARY_DIR}/embedded_templates.cpp
-                                   ${PROJECT_BINARY_DIR}/build_id.cpp)
+target_sources(dhgen_model PRIVATE ${PROJECT_BINARY_DIR}/build_id.cpp)  # version.hpp
+add_library(dhgen_generator STATIC ${GENERATOR_SOURCES} ${PROJECT_BINARY_DIR}/embedded_templates.cpp)
 target_include_directories(dhgen_generator PUBLIC ${PROJECT_SOURCE_DIR}/generator
                                            PRIVATE ${MUSTACHE_INCLUDE_DIR})
-target_compile_definitions(dhgen_generator PRIVATE DHGEN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(dhgen_generator PUBLIC dhgen_model PkgConfig::GINAC fmt::fmt)
+target_link_libraries(dhgen_generator PUBLIC dhgen_model dhgen_abi PkgConfig::GINAC fmt::fmt)
 
 # Kernels emitted for robots/*.yaml, committed under generated/, compiled in.
 file(GLOB GENERATED_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*/*.cpp)
@@ -142,7 +146,7 @@ configure_file(${PROJECT_SOURCE_DIR}/runtime/bundled_registry.cpp.in
 add_library(dhgen_generated STATIC ${GENERATED_SOURCES} ${PROJECT_BINARY_DIR}/bundled_registry.cpp)
 target_include_directories(dhgen_generated PUBLIC ${PROJECT_SOURCE_DIR}/generated
                                            ${PROJECT_SOURCE_DIR}/runtime)
-target_link_libraries(dhgen_generated PUBLIC Eigen3::Eigen)
+target_link_libraries(dhgen_generated PUBLIC dhgen_abi Eigen3::Eigen)
 
 # The runtime: kernel interface, numeric reference, KDL peer, analyses.
 file(GLOB_RECURSE RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/*.cpp)
@@ -150,7 +154,7 @@ add_library(dhgen_runtime STATIC ${RUNTIME_SOURCES})
 target_include_directories(dhgen_runtime PUBLIC ${PROJECT_SOURCE_DIR}/runtime
                                          ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(dhgen_runtime PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_generated ${orocos_kdl_LIBRARIES}
+target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_abi dhgen_generated ${orocos_kdl_LIBRARIES}
                                     ${CMAKE_DL_LIBS} fmt::fmt nlohmann_json::nlohmann_json
                                     PRIVATE dhgen_generator OpenMP::OpenMP_CXX yaml-cpp)
 
@@ -243,7 +247,7 @@ if(DHGEN_BUILD_BENCHMARKS)
     target_compile_definitions(bench_libmvec_${isa} PRIVATE DHGEN_LIBMVEC_NAME=libmvec_${isa}_sincos)
   endforeach()
   add_library(bench_dhgen_avx2 OBJECT bench/sincos/dhgen_avx2.cpp)
-  target_include_directories(bench_dhgen_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/runtime)
+  target_include_directories(bench_dhgen_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/templates/abi)
   target_compile_options(bench_dhgen_avx2 PRIVATE -mavx2)
   target_link_libraries(bench_sincos PRIVATE bench_libmvec_sse bench_libmvec_avx2 bench_dhgen_avx2 mvec)
   # The bundled kernels built again, loaded by bench_kernels beside the compiled-in ones:
@@ -252,7 +256,7 @@ if(DHGEN_BUILD_BENCHMARKS)
   foreach(variant libm avx2)
     add_library(bench_generated_${variant} MODULE ${GENERATED_SOURCES})
     target_include_directories(bench_generated_${variant} PRIVATE ${PROJECT_SOURCE_DIR}/generated
-                                                          ${PROJECT_SOURCE_DIR}/runtime)
+                                                          ${PROJECT_SOURCE_DIR}/templates/abi)
     target_link_libraries(bench_generated_${variant} PRIVATE Eigen3::Eigen)
     target_link_options(bench_generated_${variant} PRIVATE -Wl,-Bsymbolic)
     add_dependencies(bench_kernels bench_generated_${variant})
@@ -278,7 +282,7 @@ target_compile_definitions(dhgen_runtime PRIVATE
   DHGEN_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/dhgen")
 target_link_libraries(dhgen_runtime PUBLIC nlohmann_json::nlohmann_json)  # output/json.hpp
 # The source-tree include folders serve the build tree only; installed, the headers are in one.
-foreach(lib model generator generated runtime)
+foreach(lib abi model generator generated runtime)
   get_target_property(dirs dhgen_${lib} INTERFACE_INCLUDE_DIRECTORIES)
   set(interface "$<INSTALL_INTERFACE:${DHGEN_INSTALL_INCLUDEDIR}>")
   foreach(dir ${dirs})
@@ -291,9 +295,14 @@ foreach(lib model generator generated runtime)
   set_target_properties(dhgen_${lib} PROPERTIES EXPORT_NAME ${lib}
                                                 INTERFACE_INCLUDE_DIRECTORIES "${interface}")
 endforeach()
-install(TARGETS dhgen dhgen_model dhgen_generator dhgen_generated dhgen_runtime
+install(TARGETS dhgen dhgen_abi dhgen_model dhgen_generator dhgen_generated dhgen_runtime
         EXPORT dhgenTargets)
+# One include folder, as the build tree's include folders stack: the runtime's tree as it is
+# (kernels.hpp, analysis/, output/, ...), the generator's and the model library's headers and
+# the ABI headers at its top.
 install(DIRECTORY runtime/ generator/ DESTINATION ${DHGEN_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" PATTERN "model" EXCLUDE)
+install(DIRECTORY generator/model/ templates/abi/ DESTINATION ${DHGEN_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
 install(DIRECTORY generated/ DESTINATION ${DHGEN_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(DIRECTORY robots/ DESTINATION ${DHGEN_INSTALL_DATADIR}/robots)

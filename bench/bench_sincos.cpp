@@ -1,7 +1,7 @@
 // The candidates for the generated kernels' sines and cosines side by side in one run (issue:
 // the trigonometry bottleneck): libm one angle at a time (what the kernels did), Eigen's
 // array sin/cos, glibc's libmvec through `#pragma omp simd` (SSE and AVX2) and dhgen's own
-// (runtime/kernel_sincos.h; SSE2 as the kernels are built, and AVX2). Each is timed on 5
+// (templates/abi/kernel_sincos.h; SSE2 as the kernels are built, and AVX2). Each is timed on 5
 // angles (the PUMA 560's τ) and on 1000, and reports `max_ulp`, its largest distance from libm
 // over 10^6 angles in [-1e4, 1e4]. Run:
 //   ./build/bench_sincos --benchmark_repetitions=9 --benchmark_report_aggregates_only=true

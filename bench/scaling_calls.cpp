@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../runtime/kernel_abi.h"
+#include "kernel_abi.h"
 
 namespace {
 

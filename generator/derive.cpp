@@ -1,11 +1,11 @@
-// derive_kernels: every kernel of the kernel table (runtime/kernel_abi.h) from the algorithms
+// derive_kernels: every kernel of the kernel table (templates/abi/kernel_abi.h) from the algorithms
 // of algorithms.hpp, each in a derivation of its own (a fresh policy, so that a kernel's
 // program holds only what it uses).
 #include "derive.hpp"
 
-#include "../runtime/kernel_abi.h"
 #include "algorithms.hpp"
 #include "base_parameters.hpp"
+#include "kernel_abi.h"
 
 namespace dhgen {
 

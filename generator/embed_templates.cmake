@@ -1,6 +1,6 @@
 # Writes OUT, a C++ file holding every templates/*.mustache, ABI (the C entry-point header
-# runtime/kernel_abi.h, which every generated header includes verbatim) and SINCOS
-# (runtime/kernel_sincos.h, which every generated source includes verbatim) as
+# templates/abi/kernel_abi.h, which every generated header includes verbatim) and SINCOS
+# (templates/abi/kernel_sincos.h, which every generated source includes verbatim) as
 # strings, so that the dhgen binary emits kernels wherever it runs (the files stay the one
 # source of the text).
 file(GLOB templates ${DIR}/*.mustache)

@@ -71,7 +71,7 @@ std::string double_literal(double value);
 
 /// A kernel's program as C++ statements. Its sines and cosines come in two arrays, sin_a
 /// and cos_a, one entry per distinct angle (a joint angle, a sum of them, with its offset) in a fixed
-/// order; the entry points fill them, from q (all at once: runtime/kernel_sincos.h) or from
+/// order; the entry points fill them, from q (all at once: templates/abi/kernel_sincos.h) or from
 /// the caller's sines and cosines of the joint angles (`from_sincos`). The body names the
 /// entries it uses, then holds the temporaries and the assignments to out[0..]; of a matrix
 /// (`rows` and the number of columns both above 1) each commented with the entry it is, as

@@ -248,7 +248,7 @@ class IkSolver {
   /// The same with sin q and cos q (dof() values each) as well, for the kernels' `_sincos`
   /// entry points: the planar 2R's closed form has them without evaluating a sine or cosine
   /// (within an ulp or two of sin q, cos q), the other branches evaluate them all at once
-  /// (runtime/kernel_sincos.h).
+  /// (templates/abi/kernel_sincos.h).
   bool solve(const double* target, double* q, double* sin_q, double* cos_q) const;
   const std::string& branch() const { return branch_; }
 

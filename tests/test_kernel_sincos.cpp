@@ -1,4 +1,4 @@
-// The generated kernels' sines and cosines (runtime/kernel_sincos.h) against glibc's libm:
+// The generated kernels' sines and cosines (templates/abi/kernel_sincos.h) against glibc's libm:
 // within 2 ulp over 10^7 angles in [-1e4, 1e4], bit for bit at 0, -0 and at multiples of pi/2,
 // libm itself beyond the vectorised range and for infinities and NaN; the same bits from every
 // width of vectors.

@@ -1,4 +1,4 @@
-// The kernel table (runtime/kernel_abi.h) and the Kernels interface made from it: every row
+// The kernel table (templates/abi/kernel_abi.h) and the Kernels interface made from it: every row
 // reachable through Kernels::call with the size the table gives, equal to the named kernel;
 // the Eigen wrappers reject arguments of the wrong size.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// runtime/kernel_sincos.h compiled with -mavx2: 4 lanes instead of SSE2's 2.
+// templates/abi/kernel_sincos.h compiled with -mavx2: 4 lanes instead of SSE2's 2.
 #include "candidates.hpp"
 #include "kernel_sincos.h"
 
