@@ -112,10 +112,12 @@ add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/embedded_templates.cpp
           -P ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake
   DEPENDS ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/generator/embed_templates.cmake)
 # The build id (version.hpp): the sha256 of everything that decides what a kernel library
-# compiled on demand holds, computed whenever one of these files changes.
+# compiled on demand holds, computed whenever one of these files changes: the generator (and
+# its model library), the templates and ABI headers, and the flags the kernel cache compiles
+# with (runtime/jit/compile_flags.hpp, the only file of the runtime that decides it).
 file(GLOB_RECURSE BUILD_ID_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.cpp
      ${PROJECT_SOURCE_DIR}/generator/*.hpp ${PROJECT_SOURCE_DIR}/generator/*.cmake)
-list(APPEND BUILD_ID_FILES ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/runtime/kernel_cache.cpp)
+list(APPEND BUILD_ID_FILES ${TEMPLATE_FILES} ${PROJECT_SOURCE_DIR}/runtime/jit/compile_flags.hpp)
 string(REPLACE ";" "|" BUILD_ID_LIST "${BUILD_ID_FILES}")
 add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/build_id.cpp
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} "-DFILES=${BUILD_ID_LIST}"
@@ -141,14 +143,15 @@ foreach(robot ${DHGEN_BUNDLED})
   string(APPEND REGISTRY_DECLS "const dhgen_kernel_table* dhgen_${robot}_kernels(void);\n")
   string(APPEND REGISTRY_ENTRIES "    {\"${robot}\", &dhgen_${robot}_kernels},\n")
 endforeach()
-configure_file(${PROJECT_SOURCE_DIR}/runtime/bundled_registry.cpp.in
+configure_file(${PROJECT_SOURCE_DIR}/runtime/kernels/bundled_registry.cpp.in
                ${PROJECT_BINARY_DIR}/bundled_registry.cpp @ONLY)
 add_library(dhgen_generated STATIC ${GENERATED_SOURCES} ${PROJECT_BINARY_DIR}/bundled_registry.cpp)
 target_include_directories(dhgen_generated PUBLIC ${PROJECT_SOURCE_DIR}/generated
                                            ${PROJECT_SOURCE_DIR}/runtime)
 target_link_libraries(dhgen_generated PUBLIC dhgen_abi Eigen3::Eigen)
 
-# The runtime: kernel interface, numeric reference, KDL peer, analyses.
+# The runtime: the kernel interface and its backends (kernels/), kernels compiled on demand
+# (jit/), the operating system's services (system/), analyses (analysis/), writers (output/).
 file(GLOB_RECURSE RUNTIME_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/*.cpp)
 add_library(dhgen_runtime STATIC ${RUNTIME_SOURCES})
 target_include_directories(dhgen_runtime PUBLIC ${PROJECT_SOURCE_DIR}/runtime
@@ -158,12 +161,19 @@ target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_abi dhgen_generated
                                     ${CMAKE_DL_LIBS} fmt::fmt nlohmann_json::nlohmann_json
                                     PRIVATE dhgen_generator OpenMP::OpenMP_CXX yaml-cpp)
 
+# The thesis's case studies and their report (apps/thesis/): `dhgen thesis` only, not installed.
+file(GLOB THESIS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/thesis/*.cpp)
+add_library(dhgen_thesis STATIC ${THESIS_SOURCES})
+target_include_directories(dhgen_thesis PUBLIC ${PROJECT_SOURCE_DIR}/apps)
+target_compile_definitions(dhgen_thesis PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(dhgen_thesis PUBLIC dhgen_runtime PRIVATE fmt::fmt yaml-cpp)
+
 # The command-line program.
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(dhgen ${APP_SOURCES})
 target_compile_options(dhgen PRIVATE ${DHGEN_DRIVER_OPTIONS})
 target_compile_definitions(dhgen PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(dhgen PRIVATE dhgen_runtime dhgen_generator CLI11::CLI11
+target_link_libraries(dhgen PRIVATE dhgen_thesis dhgen_runtime dhgen_generator CLI11::CLI11
                                     nlohmann_json::nlohmann_json fmt::fmt)
 
 # The build regenerates the bundled robots into the build tree; the test
@@ -203,6 +213,12 @@ if(DHGEN_BUILD_TESTS)
                                           nlohmann_json::nlohmann_json)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
   endforeach()
+  target_link_libraries(test_thesis PRIVATE dhgen_thesis)
+  # Every include points one way: apps -> runtime -> {generator/model, templates/abi};
+  # generator -> {generator/model, templates/abi} (docs/design.md, Layout).
+  add_test(NAME include_direction
+    COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+            -P ${PROJECT_SOURCE_DIR}/tests/include_direction.cmake)
   # The hostile inputs of tests/hostile/ through the fuzz entry point, each in its own
   # process that ctest kills after TIMEOUT: an error naming its line (valid_*.yaml: a valid
   # model), never a hang. With a pass pattern ctest ignores the exit status, so a sanitizer's
@@ -271,7 +287,7 @@ endif()
 # --- Installing, the CMake package, the Debian package, the Python module, URDF tests ---
 # `cmake --install build` installs the program, the runtime libraries and headers (under
 # include/dhgen), the bundled models (share/dhgen/robots, found by the installed program
-# beside itself: runtime/data_dir.hpp) and the package dhgenConfig.cmake with
+# beside itself: runtime/system/data_dir.hpp) and the package dhgenConfig.cmake with
 # dhgen_add_kernels (cmake/).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

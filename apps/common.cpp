@@ -4,9 +4,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis/ik.hpp"
 #include "backends.hpp"
 #include "cli.hpp"
-#include "ik.hpp"
 #include "output/csv.hpp"
 
 namespace dhgen::cli {

@@ -1,6 +1,6 @@
 // dhgen compare ROBOT [--samples N] [--seed S] [--tolerance T] [--json]: generated vs numeric vs
 // KDL; exits 1 when a difference or identity exceeds the tolerance, so it can serve as a check.
-#include "compare.hpp"
+#include "analysis/compare.hpp"
 
 #include <fmt/format.h>
 

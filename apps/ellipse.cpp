@@ -1,16 +1,16 @@
 // dhgen ellipse ROBOT (--q ... | --point ... [--branch ...] [--start q0]) [--backend ...]
 // [--rows x,z] [--joints 2,3] [--samples N] [--json]: kinematic and dynamic manipulability at one
-// configuration (docs/methods.md §5, §6; runtime/manipulability.hpp).
+// configuration (docs/methods.md §5, §6; runtime/analysis/manipulability.hpp).
 #include <fmt/format.h>
 
 #include <iostream>
 #include <optional>
 #include <sstream>
 
+#include "analysis/ik.hpp"
+#include "analysis/manipulability.hpp"
 #include "backends.hpp"
 #include "cli.hpp"
-#include "ik.hpp"
-#include "manipulability.hpp"
 
 namespace dhgen::cli {
 namespace {

@@ -12,10 +12,10 @@
 #include <filesystem>
 #include <iostream>
 
+#include "analysis/ik.hpp"
 #include "backends.hpp"
 #include "cli.hpp"
 #include "files.hpp"
-#include "ik.hpp"
 #include "output/trajectory_files.hpp"
 
 namespace dhgen::cli {

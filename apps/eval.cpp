@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <iostream>
 
+#include "analysis/compare.hpp"
 #include "backends.hpp"
 #include "cli.hpp"
-#include "compare.hpp"
 
 namespace dhgen::cli {
 namespace {

@@ -1,13 +1,13 @@
 // dhgen ik ROBOT (--pose x,y,z,roll,pitch,yaw | --point ...) [--seeds N] [--backend ...]
 // [--json]: every inverse-kinematics branch that multi-start damped least squares finds
-// (docs/methods.md §3; runtime/ik.hpp ik_branches).
+// (docs/methods.md §3; runtime/analysis/ik.hpp ik_branches).
 #include <fmt/format.h>
 
 #include <iostream>
 
+#include "analysis/ik.hpp"
 #include "backends.hpp"
 #include "cli.hpp"
-#include "ik.hpp"
 
 namespace dhgen::cli {
 namespace {

@@ -1,6 +1,6 @@
 // dhgen thesis [--out DIR] [--no-figures]: the thesis's case studies end to end, as a report
-// (report.html, report.md), CSV files and figures in DIR (runtime/analysis/thesis.hpp).
-#include "analysis/thesis.hpp"
+// (report.html, report.md), CSV files and figures in DIR (apps/thesis/thesis.hpp).
+#include "thesis/thesis.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <iostream>
 
 #include "cli.hpp"
-#include "output/thesis_report.hpp"
+#include "thesis/thesis_report.hpp"
 
 namespace dhgen::cli {
 namespace {

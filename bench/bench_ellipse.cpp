@@ -6,8 +6,8 @@
 
 #include <random>
 
+#include "analysis/manipulability.hpp"
 #include "backends.hpp"
-#include "manipulability.hpp"
 
 namespace {
 

@@ -21,7 +21,7 @@
 #include <stdexcept>
 
 #include "backends.hpp"
-#include "generated_backend.hpp"
+#include "kernels/generated_backend.hpp"
 
 namespace {
 

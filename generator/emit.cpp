@@ -17,6 +17,7 @@
 #include "chain.hpp"
 #include "derive.hpp"
 #include "files.hpp"
+#include "kernel_sources.hpp"
 #include "version.hpp"
 
 namespace dhgen {
@@ -411,6 +412,11 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   if (options.latex) g.latex = latex(model, chain, kernels, options.closed_form_limit, g.notes);
   g.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return g;
+}
+
+KernelSources kernel_sources(const Model& model) {
+  Generated g = generate(model);
+  return {std::move(g.header), std::move(g.source)};
 }
 
 void write_generated(const Generated& g, const std::string& dir, bool with_latex) {

@@ -21,11 +21,11 @@
 #include <memory>
 #include <optional>
 
+#include "analysis/ik.hpp"
+#include "analysis/manipulability.hpp"
 #include "analysis/map.hpp"
 #include "analysis/trajectory.hpp"
 #include "backends.hpp"
-#include "ik.hpp"
-#include "manipulability.hpp"
 #include "model.hpp"
 #include "output/json.hpp"
 #include "output/map_output.hpp"

@@ -4,12 +4,12 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "bundled.hpp"
-#include "data_dir.hpp"
-#include "generated_backend.hpp"
-#include "kdl_backend.hpp"
-#include "kernel_cache.hpp"
-#include "numeric_reference.hpp"
+#include "jit/kernel_cache.hpp"
+#include "kernels/bundled.hpp"
+#include "kernels/generated_backend.hpp"
+#include "kernels/kdl_backend.hpp"
+#include "kernels/numeric_reference.hpp"
+#include "system/data_dir.hpp"
 
 namespace dhgen {
 

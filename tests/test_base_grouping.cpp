@@ -5,7 +5,7 @@
 
 #include "base_grouping.hpp"
 #include "derive.hpp"
-#include "numeric_reference.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "support.hpp"
 
 namespace dhgen {

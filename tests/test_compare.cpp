@@ -1,7 +1,7 @@
 // check_comparison: what `dhgen compare --tolerance` counts as a failure.
 #include <gtest/gtest.h>
 
-#include "compare.hpp"
+#include "analysis/compare.hpp"
 
 namespace dhgen {
 namespace {

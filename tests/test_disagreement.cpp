@@ -2,8 +2,8 @@
 // a model that differs in one constant is reported by the quantity that differs.
 #include <gtest/gtest.h>
 
+#include "analysis/compare.hpp"
 #include "backends.hpp"
-#include "compare.hpp"
 #include "support.hpp"
 
 namespace dhgen {

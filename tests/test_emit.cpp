@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "emit.hpp"
-#include "process.hpp"
 #include "support.hpp"
+#include "system/process.hpp"
 
 namespace dhgen {
 namespace {

@@ -10,9 +10,9 @@
 
 #include "allocation_counter.hpp"
 #include "analysis/energy.hpp"
+#include "analysis/ik.hpp"
 #include "analysis/trajectory.hpp"
 #include "backends.hpp"
-#include "ik.hpp"
 #include "support.hpp"
 
 namespace dhgen {

@@ -1,4 +1,4 @@
-// runtime/fast_atan2.hpp against glibc's atan2: within 2 ulp over 10^7 pairs of every sign
+// runtime/analysis/fast_atan2.hpp against glibc's atan2: within 2 ulp over 10^7 pairs of every sign
 // and of magnitudes 2^-30 to 2^30 apart, libm's own values at the quadrant boundaries and
 // signed zeros, and libm itself for zeros, infinities and NaN.
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <limits>
 #include <random>
 
-#include "fast_atan2.hpp"
+#include "analysis/fast_atan2.hpp"
 #include "support.hpp"
 
 namespace dhgen {

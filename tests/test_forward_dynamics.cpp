@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "backends.hpp"
-#include "kdl_backend.hpp"
+#include "kernels/kdl_backend.hpp"
 #include "support.hpp"
 
 namespace dhgen {

@@ -9,8 +9,8 @@
 #include "analysis/energy.hpp"
 #include "analysis/trajectory.hpp"
 #include "backends.hpp"
-#include "kdl_backend.hpp"
-#include "numeric_reference.hpp"
+#include "kernels/kdl_backend.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "support.hpp"
 
 namespace dhgen {

@@ -6,9 +6,9 @@
 #include <Eigen/LU>
 
 #include "backends.hpp"
-#include "bundled.hpp"
-#include "kdl_backend.hpp"
-#include "numeric_reference.hpp"
+#include "kernels/bundled.hpp"
+#include "kernels/kdl_backend.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "support.hpp"
 
 namespace dhgen {

@@ -1,7 +1,7 @@
 // The emitted C++ as a user includes it: Eigen wrappers, the Params struct, the C table.
 #include <gtest/gtest.h>
 
-#include "numeric_reference.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "planar2r/planar2r.hpp"
 #include "puma560/puma560.hpp"
 #include "support.hpp"

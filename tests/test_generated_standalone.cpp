@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "planar2r/planar2r.hpp"
-#include "process.hpp"
 #include "support.hpp"
+#include "system/process.hpp"
 
 namespace dhgen {
 namespace {

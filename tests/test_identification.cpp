@@ -14,7 +14,7 @@
 
 #include "analysis/identification.hpp"
 #include "backends.hpp"
-#include "numeric_reference.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "output/csv.hpp"
 #include "support.hpp"
 

@@ -1,4 +1,4 @@
-// Tests of inverse kinematics (runtime/ik.hpp): round trips fk(ik(x)) = x at random reachable
+// Tests of inverse kinematics (analysis/ik.hpp): round trips fk(ik(x)) = x at random reachable
 // targets for every closed-form branch and every bundled robot, the branch definitions checked
 // against geometry computed independently from the kernels, closed form against damped least
 // squares, the exact distance of unreachable targets, singular boundaries, malformed input, and
@@ -10,8 +10,8 @@
 #include <memory>
 #include <string>
 
+#include "analysis/ik.hpp"
 #include "backends.hpp"
-#include "ik.hpp"
 #include "support.hpp"
 
 namespace dhgen {

@@ -1,13 +1,13 @@
-// Numeric inverse kinematics to a full pose and multi-start branch enumeration (runtime/ik.hpp
+// Numeric inverse kinematics to a full pose and multi-start branch enumeration (analysis/ik.hpp
 // ik_goal, ik_branches; docs/methods.md §3).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "analysis/ik.hpp"
 #include "backends.hpp"
-#include "ik.hpp"
-#include "numeric_reference.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "support.hpp"
 
 namespace dhgen {

@@ -1,4 +1,4 @@
-// Kernels compiled on demand (runtime/kernel_cache.hpp): a model that is not bundled is
+// Kernels compiled on demand (runtime/jit/kernel_cache.hpp): a model that is not bundled is
 // generated, compiled, loaded and cached; the cache is reused without generating anything;
 // stale or corrupt entries are rebuilt, never trusted (including entries built by another
 // build of the generator for the same model file); a cache that others can write is refused;
@@ -21,10 +21,10 @@
 #include <thread>
 
 #include "backends.hpp"
-#include "bundled.hpp"
 #include "emit.hpp"
-#include "kernel_cache.hpp"
-#include "numeric_reference.hpp"
+#include "jit/kernel_cache.hpp"
+#include "kernels/bundled.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "sha256.hpp"
 #include "support.hpp"
 #include "version.hpp"

@@ -1,4 +1,4 @@
-// The KDL peer (runtime/kdl_backend.hpp) against closed forms, published values and
+// The KDL peer (runtime/kernels/kdl_backend.hpp) against closed forms, published values and
 // identities that need no other dhgen backend: the 2R closed form (docs/methods.md §2), the
 // PUMA 560 gravity load and pose from Corke's toolbox, finite differences (J = dfk/dq,
 // J̇ = dJ/dt, g = dV/dq, Ṁ = C + Cᵀ), tau = M qdd + C qd + g, and a standard-DH arm
@@ -10,8 +10,8 @@
 #include <stdexcept>
 
 #include "allocation_counter.hpp"
-#include "kdl_backend.hpp"
-#include "numeric_reference.hpp"
+#include "kernels/kdl_backend.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "support.hpp"
 
 namespace dhgen {

@@ -1,4 +1,4 @@
-// Tests of runtime/manipulability.hpp: the check values of docs/methods.md §5–6, the thesis's sound
+// analysis/manipulability.hpp: the check values of docs/methods.md §5–6, the thesis's sound
 // ellipse tables (thesis-tables.yaml: planar2r_velocity_ellipses, planar2r_acceleration_ellipses,
 // puma3_vertical_plane_ellipses, puma3_horizontal_plane_ellipses) to their printed digits,
 // the eigen procedure against the sampling procedure and against the shape matrices, the three
@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/ik.hpp"
+#include "analysis/manipulability.hpp"
 #include "backends.hpp"
-#include "ik.hpp"
-#include "manipulability.hpp"
 #include "model.hpp"
 #include "support.hpp"
 
@@ -282,7 +282,7 @@ TEST(ThesisTables, Puma3HorizontalPlaneEllipsoids) {
   }
 }
 
-/// The branches of the thesis's rows by their names in runtime/ik.hpp: its "cab" columns are
+/// The branches of the thesis's rows by their names in analysis/ik.hpp: its "cab" columns are
 /// elbow-down (planar 2R) and left-down (PUMA, both tables), "car" elbow-up and left-up.
 TEST(ThesisTables, RowsAreTheNamedIkBranches) {
   const Model planar = robot("planar2r"), puma = robot("puma3");

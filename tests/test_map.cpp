@@ -13,10 +13,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "analysis/ik.hpp"
+#include "analysis/manipulability.hpp"
 #include "analysis/map.hpp"
 #include "backends.hpp"
-#include "ik.hpp"
-#include "manipulability.hpp"
 #include "output/csv.hpp"
 #include "output/figures.hpp"
 #include "support.hpp"

@@ -1,4 +1,4 @@
-// Tests of the numeric reference model (runtime/numeric_reference.hpp) on its own: every
+// Tests of the numeric reference model (runtime/kernels/numeric_reference.hpp) on its own: every
 // kernel against finite differences of another kernel, the identities of docs/methods.md §3–4, the
 // planar 2R closed form of docs/methods.md §2, and standard vs modified DH on the same arm.
 //
@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "model.hpp"
-#include "numeric_reference.hpp"
 #include "support.hpp"
 
 namespace dhgen {

@@ -7,11 +7,11 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "analysis/manipulability.hpp"
 #include "chain.hpp"
 #include "derive.hpp"
-#include "kdl_backend.hpp"
-#include "manipulability.hpp"
-#include "numeric_reference.hpp"
+#include "kernels/kdl_backend.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "support.hpp"
 
 namespace dhgen {

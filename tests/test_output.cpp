@@ -1,4 +1,4 @@
-// The output layer (runtime/output/) and running programs (runtime/process.hpp).
+// The output layer (runtime/output/) and running programs (runtime/system/process.hpp).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -14,8 +14,8 @@
 #include "files.hpp"
 #include "output/csv.hpp"
 #include "output/figures.hpp"
-#include "process.hpp"
 #include "support.hpp"
+#include "system/process.hpp"
 
 namespace dhgen {
 namespace {

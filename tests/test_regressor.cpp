@@ -7,8 +7,8 @@
 
 #include "backends.hpp"
 #include "base_parameters.hpp"
-#include "kdl_backend.hpp"
-#include "numeric_reference.hpp"
+#include "kernels/kdl_backend.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "planar2r/planar2r.hpp"
 #include "support.hpp"
 

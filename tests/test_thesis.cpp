@@ -1,4 +1,4 @@
-// Tests of runtime/analysis/thesis.hpp, runtime/output/report.hpp and `dhgen thesis`: the sound
+// Tests of apps/thesis/thesis.hpp, runtime/output/report.hpp and `dhgen thesis`: the sound
 // tables of the thesis (docs/thesis-tables.yaml) are reproduced to their printed digits, with
 // only the three known misprints of table 4.3 differing; the errata tables (6.3, 6.5) really
 // differ from dhgen's correct energies and are reproduced by applying the thesis's two errata;
@@ -12,10 +12,10 @@
 #include <set>
 #include <sstream>
 
-#include "analysis/thesis.hpp"
 #include "output/report.hpp"
-#include "process.hpp"
 #include "support.hpp"
+#include "system/process.hpp"
+#include "thesis/thesis.hpp"
 
 namespace dhgen {
 namespace {

@@ -12,8 +12,8 @@
 
 #include "backends.hpp"
 #include "output/urdf.hpp"
-#include "process.hpp"
 #include "support.hpp"
+#include "system/process.hpp"
 
 namespace dhgen {
 namespace {

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The coefficients of runtime/fast_atan2.hpp, recomputed (needs python3-mpmath).
+"""The coefficients of runtime/analysis/fast_atan2.hpp, recomputed (needs python3-mpmath).
 
 atan u = u + u z P(z), z = u^2, |u| <= tan(pi/8): P of degree 10 by least squares at 40
 Chebyshev nodes of [0, tan(pi/8)^2], weighted by z (so that the fit minimises the relative

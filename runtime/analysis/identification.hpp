@@ -10,7 +10,7 @@
 
 #include "base_parameters.hpp"
 #include "kernels.hpp"
-#include "numeric_reference.hpp"
+#include "kernels/numeric_reference.hpp"
 
 namespace dhgen {
 

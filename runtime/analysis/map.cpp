@@ -14,10 +14,10 @@
 #include <omp.h>
 #endif
 
-#include "huge_pages.hpp"
-#include "ik.hpp"
-#include "manipulability.hpp"
+#include "analysis/ik.hpp"
+#include "analysis/manipulability.hpp"
 #include "output/csv.hpp"
+#include "system/huge_pages.hpp"
 
 namespace dhgen {
 

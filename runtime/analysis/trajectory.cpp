@@ -14,8 +14,8 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
-#include "huge_pages.hpp"
-#include "ik.hpp"
+#include "analysis/ik.hpp"
+#include "system/huge_pages.hpp"
 
 namespace dhgen {
 namespace {

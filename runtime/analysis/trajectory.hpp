@@ -27,8 +27,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "analysis/manipulability.hpp"
 #include "kernels.hpp"
-#include "manipulability.hpp"
 #include "model.hpp"
 
 namespace dhgen {

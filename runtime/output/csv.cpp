@@ -1,4 +1,4 @@
-#include "csv.hpp"
+#include "output/csv.hpp"
 
 #include <fmt/compile.h>
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-#include "figures.hpp"
+#include "output/figures.hpp"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -12,7 +12,7 @@
 #include <stdexcept>
 
 #include "files.hpp"
-#include "process.hpp"
+#include "system/process.hpp"
 
 namespace dhgen {
 

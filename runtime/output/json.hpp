@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/energy.hpp"
+#include "analysis/ik.hpp"
+#include "analysis/manipulability.hpp"
 #include "analysis/trajectory.hpp"
-#include "ik.hpp"
-#include "manipulability.hpp"
 
 namespace dhgen {
 
@@ -17,7 +17,7 @@ nlohmann::json to_json(const Eigen::MatrixXd& m);
 /// A matrix as an array of rows, even when it has one column (a one-joint arm's J).
 nlohmann::json to_json_rows(const Eigen::MatrixXd& m);
 
-/// The ellipse report of `dhgen ellipse --json` (runtime/manipulability.hpp): q, w, kappa_2,
+/// The ellipse report of `dhgen ellipse --json` (analysis/manipulability.hpp): q, w, kappa_2,
 /// kappa_F (null when singular), kappa_r, sigma_min, singular, near_singular, velocity and
 /// acceleration ({semi_axes, axes (one array per axis, major first), angles,
 /// sampled_semi_axes, sampling_difference}; acceleration also kappa_r and center), dci, det_M,

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "huge_pages.hpp"
-#include "manipulability.hpp"
+#include "analysis/manipulability.hpp"
 #include "output/csv.hpp"
+#include "system/huge_pages.hpp"
 
 namespace dhgen {
 

@@ -1,4 +1,4 @@
-#include "mass_matrix_solve.hpp"
+#include "kernels/mass_matrix_solve.hpp"
 
 #include <Eigen/Cholesky>
 #include <limits>

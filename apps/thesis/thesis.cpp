@@ -1,4 +1,4 @@
-#include "analysis/thesis.hpp"
+#include "thesis/thesis.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -9,9 +9,9 @@
 #include <memory>
 #include <stdexcept>
 
+#include "analysis/ik.hpp"
+#include "analysis/manipulability.hpp"
 #include "backends.hpp"
-#include "ik.hpp"
-#include "manipulability.hpp"
 #include "model.hpp"
 #include "output/csv.hpp"
 

@@ -41,8 +41,8 @@
 #include <vector>
 
 #include "kernels.hpp"
+#include "kernels/numeric_reference.hpp"
 #include "model.hpp"
-#include "numeric_reference.hpp"
 
 namespace dhgen {
 

@@ -1,4 +1,4 @@
-#include "manipulability.hpp"
+#include "analysis/manipulability.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "fast_atan2.hpp"
+#include "analysis/fast_atan2.hpp"
 
 namespace dhgen {
 namespace {

@@ -1,10 +1,10 @@
-#include "kdl_backend.hpp"
+#include "kernels/kdl_backend.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "mass_matrix_solve.hpp"
 #include "base_parameters.hpp"
+#include "kernels/mass_matrix_solve.hpp"
 
 namespace dhgen {
 

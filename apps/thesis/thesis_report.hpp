@@ -1,14 +1,14 @@
-// The report of `dhgen thesis`: the thesis's case studies (analysis/thesis.hpp) as a document
+// The report of `dhgen thesis`: the thesis's case studies (thesis.hpp) as a document
 // (report.md, report.html), CSV files of every table, and gnuplot figures drawn from them.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "analysis/thesis.hpp"
 #include "files.hpp"
 #include "output/figures.hpp"
 #include "output/report.hpp"
+#include "thesis/thesis.hpp"
 
 namespace dhgen {
 

@@ -1,4 +1,4 @@
-#include "kernel_cache.hpp"
+#include "jit/kernel_cache.hpp"
 
 #include <dlfcn.h>
 #include <fcntl.h>
@@ -19,12 +19,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "emit.hpp"
 #include "files.hpp"
-#include "generated_backend.hpp"
 #include "kernel_abi.h"
-#include "process.hpp"
+#include "jit/compile_flags.hpp"
+#include "kernel_sources.hpp"
+#include "kernels/generated_backend.hpp"
 #include "sha256.hpp"
+#include "system/process.hpp"
 #include "version.hpp"
 
 namespace dhgen {
@@ -388,7 +389,7 @@ void build_entry(const Model& model, const fs::path& root, const fs::path& entry
   make_root(root);
   remove_stale(root, timeout);
 
-  const Generated generated = generate(model);
+  const KernelSources generated = kernel_sources(model);
   const RemoveOnExit build{make_temp_dir(root, ".build-" + model.name + "-")};
   const fs::path source = build.dir / (model.name + ".cpp");
   const fs::path object = build.dir / (model.name + ".so");
@@ -397,23 +398,13 @@ void build_entry(const Model& model, const fs::path& root, const fs::path& entry
                {source, generated.source},
                {build_id,
                 "// The build of the generator that emitted the sources compiled with "
-                "this file (runtime/kernel_cache.hpp).\n"
+                "this file (runtime/jit/kernel_cache.hpp).\n"
                 "extern \"C\" __attribute__((visibility(\"default\"))) const char " +
                     build_id_symbol(model) + "[] = \"" + generator_build_id() + "\";\n"}});
-  // -Bsymbolic: the library's references to its own kernels bind inside it, even when the
-  // loading program exports functions of the same name (a bundled robot of that name).
-  const std::vector<std::string> argv = {compiler.string(),
-                                         "-std=c++17",
-                                         "-O2",
-                                         "-fPIC",
-                                         "-shared",
-                                         "-Wl,-Bsymbolic",
-                                         "-I" + build.dir.string(),
-                                         "-I" + eigen.string(),
-                                         "-o",
-                                         object.string(),
-                                         source.string(),
-                                         build_id.string()};
+  std::vector<std::string> argv = {compiler.string()};
+  argv.insert(argv.end(), std::begin(kKernelCompileFlags), std::end(kKernelCompileFlags));
+  argv.insert(argv.end(), {"-I" + build.dir.string(), "-I" + eigen.string(), "-o",
+                           object.string(), source.string(), build_id.string()});
   ProcessOptions run_options;
   run_options.log = build.dir / kLog;
   run_options.timeout_seconds = timeout;

@@ -1,4 +1,4 @@
-#include "compare.hpp"
+#include "analysis/compare.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include <random>
 
 #include "backends.hpp"
-#include "kdl_backend.hpp"
+#include "kernels/kdl_backend.hpp"
 
 namespace dhgen {
 

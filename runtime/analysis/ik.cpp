@@ -1,4 +1,4 @@
-#include "ik.hpp"
+#include "analysis/ik.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -9,9 +9,9 @@
 #include <random>
 #include <sstream>
 
-#include "fast_atan2.hpp"
+#include "analysis/fast_atan2.hpp"
 #include "kernel_sincos.h"
-#include "numeric_reference.hpp"
+#include "kernels/numeric_reference.hpp"
 
 namespace dhgen {
 

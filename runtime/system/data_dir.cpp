@@ -1,4 +1,4 @@
-#include "data_dir.hpp"
+#include "system/data_dir.hpp"
 
 #include <dlfcn.h>
 #include <link.h>

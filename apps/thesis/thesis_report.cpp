@@ -1,4 +1,4 @@
-#include "output/thesis_report.hpp"
+#include "thesis/thesis_report.hpp"
 
 #include <fmt/format.h>
 

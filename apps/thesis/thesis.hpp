@@ -3,7 +3,7 @@
 // bundled planar2r and puma3 and set beside the numbers it published (docs/thesis-tables.yaml).
 //
 // Branch naming (docs/methods.md §3): the thesis's "cab" (codo abajo, elbow down) columns are
-// the planar 2R's q2 > 0 branch, which runtime/ik.hpp calls elbow-down, and the PUMA's left-down
+// the planar 2R's q2 > 0 branch, which analysis/ik.hpp calls elbow-down, and the PUMA's left-down
 // branch; "car" (codo arriba) is q2 < 0, elbow-up, resp. left-up.
 #pragma once
 

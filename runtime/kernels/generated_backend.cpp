@@ -1,8 +1,8 @@
-#include "generated_backend.hpp"
+#include "kernels/generated_backend.hpp"
 
 #include <stdexcept>
 
-#include "bundled.hpp"
+#include "kernels/bundled.hpp"
 
 namespace dhgen {
 

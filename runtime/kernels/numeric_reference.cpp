@@ -1,4 +1,4 @@
-#include "numeric_reference.hpp"
+#include "kernels/numeric_reference.hpp"
 
 #include "base_parameters.hpp"
 
@@ -9,7 +9,7 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
 
-#include "mass_matrix_solve.hpp"
+#include "kernels/mass_matrix_solve.hpp"
 
 namespace dhgen {
 namespace {
