@@ -63,6 +63,9 @@ class Kernels {
   virtual ~Kernels() = default;
 
   virtual std::string backend() const = 0;  // "generated", "numeric", "kdl"
+  /// Whether several threads may call this object's kernels at once, as the analyses' parallel
+  /// loops do (maps, trajectory sweeps, placements); false runs them on one thread.
+  virtual bool thread_safe() const { return true; }
   virtual int dof() const = 0;
   virtual int task_rows() const = 0;
   virtual int frame_count() const = 0;

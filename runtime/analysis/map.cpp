@@ -534,10 +534,10 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
   long failure_index = std::numeric_limits<long>::max();
   int threads = 1;
 #ifdef _OPENMP
-  // KDL's solvers keep mutable work data (kdl_backend.hpp): one thread for it.
-  threads = kernels.backend() == "kdl" ? 1
-            : options.threads > 0      ? options.threads
-                                       : omp_get_max_threads();
+  // A backend that keeps mutable work data (KDL's solvers) runs on one thread.
+  threads = !kernels.thread_safe() ? 1
+            : options.threads > 0  ? options.threads
+                                   : omp_get_max_threads();
 #endif
   result.threads = threads;
   const auto started = std::chrono::steady_clock::now();

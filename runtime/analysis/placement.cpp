@@ -145,8 +145,8 @@ PlacementSweep place(const Model& model, const Kernels& kernels, const Placement
   sweep.results.resize(total);
   std::size_t done = 0;
   std::vector<char> invalid(total, 0);  // bad input rather than a placement that cannot be run
-  // KDL's solvers keep work data: that backend runs on one thread.
-  const bool parallel = kernels.backend() != "kdl";
+  // A backend that keeps work data (KDL's solvers) runs on one thread.
+  const bool parallel = kernels.thread_safe();
   const long count = static_cast<long>(total);
 #pragma omp parallel for schedule(dynamic, 8) if (parallel)
   for (long i = 0; i < count; ++i) {

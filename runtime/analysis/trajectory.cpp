@@ -678,9 +678,9 @@ Failure fill(const Model& model, const Kernels& kernels, const std::vector<int>&
   if (tr.redundancy > 0) rates.emplace(tr, joint_limits(model));
   int threads = 1;
 #ifdef _OPENMP
-  // KDL's solvers keep work data (kdl_backend.hpp), and a sweep already runs trajectories in
-  // parallel.
-  if (count >= kParallelSamples && kernels.backend() != "kdl" && !omp_in_parallel())
+  // A backend that keeps work data (KDL's solvers) runs on one thread, and a sweep already
+  // runs trajectories in parallel.
+  if (count >= kParallelSamples && kernels.thread_safe() && !omp_in_parallel())
     threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 #endif
 #pragma omp parallel num_threads(threads) if (threads > 1)

@@ -62,51 +62,40 @@ class KdlKernels : public Kernels {
   static bool can_represent(const NumericModel& model, std::string* why = nullptr);
 
   std::string backend() const override { return "kdl"; }
+  /// KDL's solvers keep mutable work data: one thread at a time.
+  bool thread_safe() const override { return false; }
   int dof() const override { return dof_; }
   int task_rows() const override { return static_cast<int>(task_.size()); }
   int frame_count() const override { return static_cast<int>(chain_.getNrOfSegments()); }
   /// Found from this backend's own regressor at the model's values (base_parameters.hpp).
   const std::vector<int>& base_columns() const override { return base_columns_; }
 
-  void fk(const double* q, double* out) const override;
-  void frames(const double* q, double* out) const override;
-  void jacobian(const double* q, double* out) const override;
-  void jacobian_geometric(const double* q, double* out) const override;
-  void jacobian_dot(const double* q, const double* qd, double* out) const override;
-  void mass_matrix(const double* q, double* out) const override;
-  /// Christoffel C(q, qd), n x n (docs/methods.md §4). KDL gives only the vector c(v) = C(q, v) v;
-  /// since the Christoffel symbols are symmetric in their two velocity indices, c is a
-  /// quadratic form whose polarisation recovers C exactly: column j of C is
-  /// [c(qd + s e_j) - c(qd - s e_j)] / (4 s) for any s > 0 (s = |qd|_inf here).
-  /// Costs 2n RNE passes.
-  void coriolis(const double* q, const double* qd, double* out) const override;
-  void gravity(const double* q, double* out) const override;
-  void inverse_dynamics(const double* q, const double* qd, const double* qdd,
-                        double* out) const override;
-  /// T = 1/2 sum_i (twist_i . I_i twist_i), from the segment twists of
-  /// ChainFkSolverVel_recursive and the segment inertias.
-  void kinetic_energy(const double* q, const double* qd, double* out) const override;
-  void potential_energy(const double* q, double* out) const override;
-  /// KDL has no friction model: this is the numeric reference's joint_friction, which
-  /// inverse_dynamics adds to KDL's torques, so that KDL is held to the rigid-body part and
-  /// the rotor inertia only (`dhgen compare` leaves this kernel out of KDL's errors).
-  void friction(const double* q, const double* qd, double* out) const override;
-  /// ChainFdSolver_RNE (KDL's M from ChainDynParam, its bias from ChainIdSolver_RNE, its
-  /// own LDL^T); NaN entries where M is singular, as kernels.hpp documents.
-  void forward_dynamics(const double* q, const double* qd, const double* tau,
-                        double* out) const override;
-  /// KDL's M (ChainDynParam::JntToMass) inverted by solve_mass_matrix: KDL has no M^-1.
-  void mass_matrix_inverse(const double* q, double* out) const override;
-  /// Not available: KDL has no derivatives of the dynamics (throws std::logic_error).
-  void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd,
-                                    double* out) const override;
+  // Every kernel of the table (DHGEN_KERNELS; kernels.hpp says what each computes). How KDL
+  // gives those it has no solver for:
+  // - coriolis: Christoffel C(q, qd), n x n (docs/methods.md §4). KDL gives only the vector
+  //   c(v) = C(q, v) v; since the Christoffel symbols are symmetric in their two velocity
+  //   indices, c is a quadratic form whose polarisation recovers C exactly: column j of C is
+  //   [c(qd + s e_j) - c(qd - s e_j)] / (4 s) for any s > 0 (s = |qd|_inf here).
+  //   Costs 2n RNE passes.
+  // - kinetic_energy: T = 1/2 sum_i (twist_i . I_i twist_i), from the segment twists of
+  //   ChainFkSolverVel_recursive and the segment inertias.
+  // - friction: KDL has no friction model: this is the numeric reference's joint_friction,
+  //   which inverse_dynamics adds to KDL's torques, so that KDL is held to the rigid-body part
+  //   and the rotor inertia only (`dhgen compare` leaves this kernel out of KDL's errors).
+  // - forward_dynamics: ChainFdSolver_RNE (KDL's M from ChainDynParam, its bias from
+  //   ChainIdSolver_RNE, its own LDL^T); NaN entries where M is singular, as kernels.hpp
+  //   documents.
+  // - mass_matrix_inverse: KDL's M (ChainDynParam::JntToMass) inverted by solve_mass_matrix:
+  //   KDL has no M^-1.
+  // - inverse_dynamics_derivatives: not available: KDL has no derivatives of the dynamics
+  //   (throws std::logic_error; provides() says so).
+  // - regressor: Y (docs/methods.md §8) from KDL's RNE on a copy of the chain whose only
+  //   inertia is, in turn, the unit body of each standard parameter (KDL's RigidBodyInertia is
+  //   linear in m, h and I, and the RNE in the inertias): 10 n RNE passes.
+#define DHGEN_OVERRIDE_KERNEL(name, inputs, ...) void name(DHGEN_ARGS_##inputs) const override;
+  DHGEN_KERNELS(DHGEN_OVERRIDE_KERNEL)
+#undef DHGEN_OVERRIDE_KERNEL
   bool provides(std::size_t index) const override;
-  /// Y (docs/methods.md §8) from KDL's RNE on a copy of the chain whose only inertia is, in
-  /// turn, the unit body of each standard parameter (KDL's RigidBodyInertia is linear in m, h
-  /// and I, and the RNE in the inertias): 10 n RNE passes.
-  void regressor(const double* q, const double* qd, const double* qdd, double* out) const override;
-  void regressor_base(const double* q, const double* qd, const double* qdd,
-                      double* out) const override;
 
   /// C(q, qd) qd as KDL computes it (ChainDynParam::JntToCoriolis), n. One RNE pass.
   void coriolis_vector(const double* q, const double* qd, double* out) const;

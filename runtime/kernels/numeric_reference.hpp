@@ -66,27 +66,10 @@ class NumericReference : public Kernels {
   /// The model's standard inertial parameters pi (10 n, base_parameters.hpp): tau = Y pi.
   Eigen::VectorXd standard_parameters() const;
 
-  void fk(const double* q, double* out) const override;
-  void frames(const double* q, double* out) const override;
-  void jacobian(const double* q, double* out) const override;
-  void jacobian_geometric(const double* q, double* out) const override;
-  void jacobian_dot(const double* q, const double* qd, double* out) const override;
-  void mass_matrix(const double* q, double* out) const override;
-  void coriolis(const double* q, const double* qd, double* out) const override;
-  void gravity(const double* q, double* out) const override;
-  void inverse_dynamics(const double* q, const double* qd, const double* qdd,
-                        double* out) const override;
-  void kinetic_energy(const double* q, const double* qd, double* out) const override;
-  void potential_energy(const double* q, double* out) const override;
-  void friction(const double* q, const double* qd, double* out) const override;
-  void forward_dynamics(const double* q, const double* qd, const double* tau,
-                        double* out) const override;
-  void mass_matrix_inverse(const double* q, double* out) const override;
-  void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd,
-                                    double* out) const override;
-  void regressor(const double* q, const double* qd, const double* qdd, double* out) const override;
-  void regressor_base(const double* q, const double* qd, const double* qdd,
-                      double* out) const override;
+  // Every kernel of the table (DHGEN_KERNELS; kernels.hpp says what each computes).
+#define DHGEN_OVERRIDE_KERNEL(name, inputs, ...) void name(DHGEN_ARGS_##inputs) const override;
+  DHGEN_KERNELS(DHGEN_OVERRIDE_KERNEL)
+#undef DHGEN_OVERRIDE_KERNEL
 
  private:
   NumericModel model_;
