@@ -20,8 +20,8 @@
 #include <string>
 
 #include "files.hpp"
-#include "kernel_abi.h"
 #include "jit/compile_flags.hpp"
+#include "kernel_abi.h"
 #include "kernel_sources.hpp"
 #include "kernels/generated_backend.hpp"
 #include "sha256.hpp"
@@ -403,8 +403,8 @@ void build_entry(const Model& model, const fs::path& root, const fs::path& entry
                     build_id_symbol(model) + "[] = \"" + generator_build_id() + "\";\n"}});
   std::vector<std::string> argv = {compiler.string()};
   argv.insert(argv.end(), std::begin(kKernelCompileFlags), std::end(kKernelCompileFlags));
-  argv.insert(argv.end(), {"-I" + build.dir.string(), "-I" + eigen.string(), "-o",
-                           object.string(), source.string(), build_id.string()});
+  argv.insert(argv.end(), {"-I" + build.dir.string(), "-I" + eigen.string(), "-o", object.string(),
+                           source.string(), build_id.string()});
   ProcessOptions run_options;
   run_options.log = build.dir / kLog;
   run_options.timeout_seconds = timeout;
