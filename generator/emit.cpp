@@ -14,6 +14,7 @@
 #include "chain.hpp"
 #include "derive.hpp"
 #include "files.hpp"
+#include "kernel_sources.hpp"
 #include "latex.hpp"
 #include "version.hpp"
 
@@ -335,6 +336,11 @@ Generated generate(const Model& model, const GenerateOptions& options) {
                              g.notes);
   g.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return g;
+}
+
+KernelSources kernel_sources(const Model& model) {
+  Generated g = generate(model);
+  return {std::move(g.header), std::move(g.source)};
 }
 
 void write_generated(const Generated& g, const std::string& dir, bool with_latex) {

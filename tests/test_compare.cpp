@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "compare.hpp"
+#include "analysis/compare.hpp"
 #include "model.hpp"
 
 namespace dhgen {

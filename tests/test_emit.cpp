@@ -14,8 +14,8 @@
 #include "chain.hpp"
 #include "derive.hpp"
 #include "emit.hpp"
-#include "process.hpp"
 #include "support.hpp"
+#include "system/process.hpp"
 
 namespace dhgen {
 namespace {
