@@ -5,7 +5,7 @@
 #include <map>
 #include <sstream>
 
-#include "../runtime/kernel_abi.h"
+#include "kernel_abi.h"
 #include "simplify.hpp"
 #include "version.hpp"
 
@@ -15,7 +15,7 @@ using GiNaC::ex;
 
 namespace {
 
-/// The summaries of the kernel table (kernel_abi.h) typeset; a kernel without one here fails
+/// The summaries of the kernel table (templates/abi/kernel_abi.h) typeset; a kernel without one here fails
 /// to compile.
 namespace summary {
 constexpr const char* fk = "end point position (3) and orientation ($3 \\times 3$)";
