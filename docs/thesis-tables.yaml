@@ -1,5 +1,5 @@
 # Values published in the thesis (Flores Díaz, UNAM 2013), transcribed for dhgen's
-# `thesis` report (`dhgen thesis`, runtime/analysis/thesis.hpp), which sets its own results
+# `thesis` report (`dhgen thesis`, apps/thesis/thesis.hpp), which sets its own results
 # beside these. Units SI. Table numbers are the thesis's. "sound" tables are reproduced by an
 # independent computation to the printed digits; "errata" tables contain the mistakes
 # described in docs/methods.md §4 and are shown with the corrected values next to them,

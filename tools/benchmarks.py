@@ -115,7 +115,7 @@ def main():
         "side by side in one run of `bench/bench_kernels.cpp` (Google Benchmark; random states",
         "drawn in set-up; CPU time per call, the median of the repetitions). Written by",
         "`tools/benchmarks.py`. *generated*: the kernels as compiled in (sines and cosines of all",
-        "a kernel's angles at once, runtime/kernel_sincos.h); *from sin/cos*: their `_sincos`",
+        "a kernel's angles at once, templates/abi/kernel_sincos.h); *from sin/cos*: their `_sincos`",
         "entry points given sin q and cos q (computed in set-up); *libm sin/cos*: the same",
         "sources built with `DHGEN_SINCOS_LIBM`, libm's sin and cos one angle at a time, as the",
         "kernels were before (a module loaded beside the others, the same run).",
