@@ -210,6 +210,8 @@ if(DHGEN_BUILD_TESTS)
   add_test(NAME include_direction
     COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
             -P ${PROJECT_SOURCE_DIR}/tests/include_direction.cmake)
+  add_test(NAME suite_names
+    COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/suite_names.cmake)
   # The hostile inputs of tests/hostile/ through the fuzz entry point, each in its own
   # process that ctest kills after TIMEOUT: an error naming its line (valid_*.yaml: a valid
   # model), never a hang. With a pass pattern ctest ignores the exit status, so a sanitizer's

@@ -71,7 +71,7 @@ struct Robot {
 // ---------------------------------------------------------------------------------------------
 // Branch names
 
-TEST(IkBranches, NamesRoundTripAndUnknownNamesAreRejected) {
+TEST(IkBranchNames, NamesRoundTripAndUnknownNamesAreRejected) {
   for (Branch2R b : {Branch2R::elbow_down, Branch2R::elbow_up})
     EXPECT_EQ(parse_branch2r(to_string(b)), b);
   for (Puma3Branch b : {Puma3Branch::left_up, Puma3Branch::left_down, Puma3Branch::right_up,
@@ -82,7 +82,7 @@ TEST(IkBranches, NamesRoundTripAndUnknownNamesAreRejected) {
   EXPECT_EQ(parse_branch2r(""), std::nullopt);
 }
 
-TEST(IkBranches, EachModelListsTheBranchesThatFitIt) {
+TEST(IkBranchNames, EachModelListsTheBranchesThatFitIt) {
   using Names = std::vector<std::string>;
   EXPECT_EQ(ik_branch_names(load_model(test::robot_path("planar2r"))),
             (Names{"elbow-down", "elbow-up", "numeric"}));

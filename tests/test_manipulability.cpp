@@ -667,7 +667,7 @@ std::string run(const std::string& args, int* status, bool merge_stderr) {
   return out;
 }
 
-TEST(Cli, EllipseJsonHasTheContractKeys) {
+TEST(EllipseCli, JsonHasTheContractKeys) {
   int status = 0;
   const VectorXd q = planar2r_q(0.25, 0, true);
   const std::string out = run(
@@ -687,7 +687,7 @@ TEST(Cli, EllipseJsonHasTheContractKeys) {
   EXPECT_FALSE(j["singular"].get<bool>());
 }
 
-TEST(Cli, EllipseReportsSingularAndReducedPlane) {
+TEST(EllipseCli, ReportsSingularAndReducedPlane) {
   int status = 0;
   std::string out = run("ellipse planar2r --json --q 0.3,0", &status);
   ASSERT_EQ(status, 0) << out;
@@ -743,7 +743,7 @@ TEST(Cli, EllipseReportsSingularAndReducedPlane) {
   EXPECT_NE(out.find("not a task row"), std::string::npos) << out;
 }
 
-TEST(Cli, EllipseStartSelectsTheNumericBranch) {
+TEST(EllipseCli, StartSelectsTheNumericBranch) {
   // Two starts on either side of the PUMA 560's elbow: two configurations reaching the point.
   int status = 0;
   const std::string point = "--point 0.4,0.2,0.3";
@@ -756,7 +756,7 @@ TEST(Cli, EllipseStartSelectsTheNumericBranch) {
     for (const char* key : {"on_boundary", "near_singular", "iterations", "residual"})
       EXPECT_TRUE(j["ik"].contains(key)) << key;
     EXPECT_FALSE(j["ik"]["on_boundary"].get<bool>());
-    EXPECT_GE(j["ik"]["iterations"].get<int>(), 0);
+    EXPECT_GE(j["ik"]["iterations"].get<int>(), 1);  // the start is not on the point
     EXPECT_LT(j["ik"]["residual"].get<double>(), 1e-9);
     VectorXd q(6);
     for (int i = 0; i < 6; ++i) q(i) = j["q"][i].get<double>();
