@@ -257,3 +257,26 @@ def test_energy_of_a_motion_and_the_command_line():
     assert np.isclose(np.linalg.norm(arm.fk(arc["q_end"])[:2, 3]), 0.3, atol=1e-9)
     with pytest.raises(ValueError, match="profile: 'jerky'"):
         arm.energy(**args, profile="jerky")
+    assert report["redundancy"]["degrees_of_freedom"] == 0
+
+
+def test_energy_of_a_redundant_task_is_the_command_lines_and_balances():
+    # The panda on a position task: 4 redundant degrees of freedom, closed-loop resolved rates
+    # (docs/methods.md section 7), the same numbers as `dhgen energy --json`.
+    arm = dhgen.load("panda")
+    q0 = [0, -0.3, 0, -2.0, 0, 1.8, 0.8]
+    p = arm.fk(q0)[:3, 3]
+    to = p + [0.05, 0.2, 0.1]
+    for nullspace in ["minimum-norm", "joint-limits"]:
+        report = arm.energy(from_=p, to=to, time=1.5, samples=400, q=q0, nullspace=nullspace)
+        assert report["redundancy"]["degrees_of_freedom"] == 4
+        assert report["redundancy"]["nullspace"] == nullspace
+        assert abs(report["energy_balance_residual"]) <= 1e-6 * max(report["E"], 1e-3)
+        assert np.allclose(arm.fk(report["q_end"])[:3, 3], to, atol=1e-9, rtol=0)
+        printed = cli("energy", "panda", "--from", ",".join("%.17g" % x for x in p), "--to", ",".join("%.17g" % x for x in to),
+                      "--time", "1.5", "--samples", "400", "--start", ",".join(map(str, q0)),
+                      "--nullspace", nullspace, "--json")
+        assert printed.returncode == 0, printed.stderr
+        assert report == json.loads(printed.stdout)
+    with pytest.raises(ValueError, match="nullspace: 'sideways'"):
+        arm.energy(from_=p, to=to, time=1.5, q=q0, nullspace="sideways")
