@@ -27,14 +27,6 @@ namespace mu = kainjow::mustache;
 
 namespace {
 
-/// The symbols a program reads, collected once (a kernel of n joints has O(n^3) temporaries).
-std::set<ex, GiNaC::ex_is_less> symbols_used(const Program& p) {
-  std::set<ex, GiNaC::ex_is_less> used;
-  for (const Temp& t : p.temps) used.merge(symbols_of(t.value));
-  for (const ex& o : p.outputs) used.merge(symbols_of(o));
-  return used;
-}
-
 bool uses_any(const std::set<ex, GiNaC::ex_is_less>& used,
               const std::vector<GiNaC::symbol>& symbols) {
   for (const auto& s : symbols)
@@ -45,15 +37,19 @@ bool uses_any(const std::set<ex, GiNaC::ex_is_less>& used,
 /// Argument lists of one kernel's functions: the raw entry point's declaration and definition
 /// (unused inputs unnamed), the same of the entry point from sines and cosines, of the body
 /// the two share (when the kernel has angles) and the calls of the body; the Eigen wrapper's;
-/// the ABI wrappers'.
+/// the ABI wrappers'. "Used" is what the printed statements read (printer.hpp, PrintedKernel),
+/// not what the symbolic program holds: the body reads the angles' sines and cosines from
+/// sin_a and cos_a, not q.
 struct Signature {
   std::string raw, definition, sincos_raw, sincos_definition, body_definition, body_call, call;
   std::string eigen, eigen_call, abi_definition, abi_call, abi_sincos_definition, abi_sincos_call;
-  bool uses_params = false;  // the body reads p (and so the entry points substitute the defaults)
+  // The body or the angles read p (and so the entry points substitute the defaults).
+  bool uses_params = false;
 };
 
-Signature signature(const KernelProgram& k, const Chain& chain, bool has_angles) {
-  const std::set<ex, GiNaC::ex_is_less> p = symbols_used(k.program);
+Signature signature(const KernelProgram& k, const Chain& chain, const PrintedKernel& printed) {
+  const bool has_angles = !printed.angles.empty();
+  const std::set<ex, GiNaC::ex_is_less>& p = printed.reads;
   struct Arg {
     std::string name;
     bool present, used;
@@ -71,12 +67,12 @@ Signature signature(const KernelProgram& k, const Chain& chain, bool has_angles)
                             (a.used || unused_named ? a.name : "/*" + a.name + "*/") + ", ";
     return out;
   };
-  const Arg sin_q = {"sin_q", true, has_angles}, cos_q = {"cos_q", true, has_angles};
-  const Arg sin_a = {"sin_a", true, true}, cos_a = {"cos_a", true, true};
+  const Arg sin_q = {"sin_q", true, printed.reads_sin_q}, cos_q = {"cos_q", true, printed.reads_sin_q};
+  const Arg sin_a = {"sin_a", true, printed.reads_sin_a}, cos_a = {"cos_a", true, printed.reads_cos_a};
   const std::vector<Arg> plain = {q, qd, qdd, params}, from_sincos = {q, sin_q, cos_q, qd, qdd, params},
                          body = {q, sin_a, cos_a, qd, qdd, params};
   Signature s;
-  s.uses_params = params.used;
+  s.uses_params = params.used || uses_any(printed.angle_reads, chain.in.params);
   s.raw = list(plain, true, true) + "double* out";
   s.definition = list(plain, true, has_angles) + "double* out";
   s.sincos_raw = list(from_sincos, true, true) + "double* out";
@@ -95,7 +91,7 @@ Signature signature(const KernelProgram& k, const Chain& chain, bool has_angles)
     s.eigen_call += a.name + ".data(), ";
   }
   for (const Arg& a : from_sincos) {
-    const std::string arg = "const double* " + (a.present ? a.name : "") + ", ";
+    const std::string arg = "const double* " + (a.present ? a.name : "/*" + a.name + "*/") + ", ";
     s.abi_sincos_definition += arg;
     if (a.name != "sin_q" && a.name != "cos_q") s.abi_definition += arg;
   }
@@ -104,6 +100,9 @@ Signature signature(const KernelProgram& k, const Chain& chain, bool has_angles)
   return s;
 }
 
+/// A section that kainjow/mustache skips (false, or an empty list) keeps the line end of its
+/// tags even where they stand alone on their lines: the templates open such a section after the
+/// text before it and close it at the start of the line after, so that no blank line is left.
 std::string render(const char* name, const mu::data& data) {
   mu::mustache tmpl{std::string(embedded_template(name))};
   if (!tmpl.is_valid()) throw std::logic_error(std::string(name) + ": " + tmpl.error_message());
@@ -111,12 +110,10 @@ std::string render(const char* name, const mu::data& data) {
 }
 
 /// The functions of a split kernel (printer.hpp, PrintedKernel), each taking the inputs the
-/// kernel's lines read (unnamed where the part does not), v and out; appends their calls to the
-/// kernel's lines (the body's, when the kernel has angles).
-mu::data parts(const KernelProgram& k, const Chain& chain, const Signature& s,
-               PrintedKernel& printed) {
+/// kernel's parts read (unnamed where the part does not), v and out; appends their calls to the
+/// kernel's lines (the body's, when the kernel has angles), whose function names those inputs.
+mu::data parts(const KernelProgram& k, const Chain& chain, PrintedKernel& printed) {
   mu::data list{mu::data::type::list};
-  const std::string& enclosing = printed.angles.empty() ? s.definition : s.body_definition;
   const std::pair<const char*, const std::vector<GiNaC::symbol>*> inputs[] = {
       {"q", &chain.in.q}, {"qd", &chain.in.qd}, {"qdd", &chain.in.qdd}, {"p", &chain.in.params}};
   for (std::size_t i = 0; i < printed.parts.size(); ++i) {
@@ -124,8 +121,7 @@ mu::data parts(const KernelProgram& k, const Chain& chain, const Signature& s,
     const std::string name = k.name + "_part" + std::to_string(i);
     std::string definition, call;
     for (const auto& [input, symbols] : inputs) {
-      if (enclosing.find("const double* " + std::string(input) + ",") == std::string::npos)
-        continue;
+      if (!uses_any(printed.reads, *symbols)) continue;  // no part reads it
       const bool used = uses_any(part.symbols, *symbols);
       definition +=
           "const double* " + (used ? std::string(input) : "/*" + std::string(input) + "*/") + ", ";
@@ -287,7 +283,7 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     PrintedKernel printed = print_kernel(k.program, inputs, chain.in.q, k.rows, k.symbol);
     g.kernels.push_back({k.name, printed.ops});
     const bool has_angles = !printed.angles.empty();
-    const Signature s = signature(k, chain, has_angles);
+    const Signature s = signature(k, chain, printed);
     mu::data kd;
     kd.set("name", k.name);
     kd.set("summary", k.summary);
@@ -313,6 +309,7 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     kd.set("uses_params", s.uses_params);
     kd.set("has_angles", has_angles);
     kd.set("angle_count", std::to_string(printed.angles.size()));
+    kd.set("angle_calls", std::to_string(printed.angle_calls));
     std::string angle_list;
     for (const std::string& a : printed.angles) angle_list += (angle_list.empty() ? "" : ", ") + a;
     kd.set("angles", angle_list);
@@ -321,7 +318,7 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     mu::data from_sincos{mu::data::type::list};
     for (const std::string& line : printed.from_sincos) from_sincos.push_back(mu::data(line));
     kd.set("from_sincos", from_sincos);
-    kd.set("parts", parts(k, chain, s, printed));
+    kd.set("parts", parts(k, chain, printed));
     mu::data lines{mu::data::type::list};
     for (const std::string& line : printed.lines) lines.push_back(mu::data(line));
     kd.set("lines", lines);

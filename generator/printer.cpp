@@ -134,20 +134,24 @@ std::string angle_suffix(const AngleTerms& terms, std::size_t joint_count, int& 
 
 /// Statements setting sin_a[i] and cos_a[i] to the sine and cosine of `angle` from those of the
 /// joint angles (sin_q, cos_q) by the angle-sum identities; an angle that is not a signed
-/// sum of joint angles (plus a rest) from q itself.
+/// sum of joint angles (plus a rest) from q itself. Adds the inputs the statements read to
+/// `reads`, and sets `reads_sincos` if they read sin_q and cos_q.
 std::vector<std::string> angle_from_sincos(std::size_t i, const ex& angle, const AngleTerms& terms,
-                                           const NameMap& names) {
+                                           const NameMap& names, Printer::ExSet& reads,
+                                           bool& reads_sincos) {
   const std::string at = "[" + std::to_string(i) + "]";
   const std::string sn = "sin_a" + at, cs = "cos_a" + at;
   if (!terms.linear || terms.joints.empty()) {
     Printer p(names);
     const std::string arg = p.print(angle);
+    reads.insert(p.reads().begin(), p.reads().end());
     return {sn + " = std::sin(" + arg + ");", cs + " = std::cos(" + arg + ");"};
   }
   const auto joint = [](const std::pair<int, int>& j) {
     const std::string k = "[" + std::to_string(j.first) + "]";
     return std::pair{(j.second < 0 ? "-sin_q" : "sin_q") + k, "cos_q" + k};
   };
+  reads_sincos = true;
   const auto [s0, c0] = joint(terms.joints[0]);
   std::vector<std::string> lines = {sn + " = " + s0 + ";", cs + " = " + c0 + ";"};
   const auto add = [&](const std::string& s, const std::string& c) {
@@ -164,6 +168,7 @@ std::vector<std::string> angle_from_sincos(std::size_t i, const ex& angle, const
       return number ? p.print(fn) : std::string("std::") + name + "(" + p.print(terms.rest) + ")";
     };
     add(call(GiNaC::sin(terms.rest), "sin"), call(GiNaC::cos(terms.rest), "cos"));
+    reads.insert(p.reads().begin(), p.reads().end());
   }
   return lines;
 }
@@ -176,7 +181,10 @@ Printer::Text Printer::node(const ex& e) {
     const std::string text = number(e);
     return {text, text[0] == '-' ? sum : atom};
   }
-  if (auto it = names_.find(e); it != names_.end()) return {it->second, atom};
+  if (auto it = names_.find(e); it != names_.end()) {
+    reads_.insert(e);
+    return {it->second, atom};
+  }
   if (GiNaC::is_a<GiNaC::add>(e)) return print_add(e);
   if (GiNaC::is_a<GiNaC::mul>(e)) return print_mul(e);
   if (GiNaC::is_a<GiNaC::power>(e)) return print_power(e);
@@ -373,8 +381,16 @@ namespace {
 
 /// The temporaries of parts of `size` and the outputs (in the last part), as statements of
 /// the parts; `names` maps the sines and cosines to their slots of v.
-void print_parts(const Program& program, NameMap& names, std::size_t size, int rows,
-                 const std::string& matrix_name, PrintedKernel& out);
+void print_parts(const Program& program, const NameMap& inputs, NameMap& names, std::size_t size,
+                 int rows, const std::string& matrix_name, PrintedKernel& out);
+
+/// The entries of `reads` that are inputs (named in `inputs`).
+Printer::ExSet inputs_read(const Printer::ExSet& reads, const NameMap& inputs) {
+  Printer::ExSet out;
+  for (const ex& e : reads)
+    if (inputs.count(e)) out.insert(e);
+  return out;
+}
 
 /// "out[i] = ...;", commented with the matrix entry it is.
 std::string output_line(Printer& printer, const Program& program, std::size_t i, int rows,
@@ -426,7 +442,8 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
     const AngleTerms terms = angle_terms(angle, joint_angles);
     const std::string suffix = angle_suffix(terms, joint_angles.size(), generic);
     out.angles.push_back(angle_printer.print(angle));
-    const std::vector<std::string> lines = angle_from_sincos(i, angle, terms, inputs);
+    const std::vector<std::string> lines =
+        angle_from_sincos(i, angle, terms, inputs, out.angle_reads, out.reads_sin_q);
     out.from_sincos.insert(out.from_sincos.end(), lines.begin(), lines.end());
     const std::pair<ex, std::string> functions[] = {{GiNaC::sin(angle), "sin_a"},
                                                     {GiNaC::cos(angle), "cos_a"}};
@@ -440,12 +457,15 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
       out.lines.push_back((split ? "" : "const double ") + name + " = " + array + "[" +
                           std::to_string(i) + "];");
       out.ops.calls += 1;
+      out.angle_calls += 1;
+      (array == "sin_a" ? out.reads_sin_a : out.reads_cos_a) = true;
     }
   }
   out.ops += angle_printer.ops();
+  out.angle_reads.insert(angle_printer.reads().begin(), angle_printer.reads().end());
 
   if (split) {
-    print_parts(program, names, sizes.part_temps, rows, matrix_name, out);
+    print_parts(program, inputs, names, sizes.part_temps, rows, matrix_name, out);
     out.lines[0] = "double v[" + std::to_string(out.shared) +
                    "];  // sines, cosines and temporaries that the parts share";
     return out;
@@ -460,6 +480,7 @@ PrintedKernel print_kernel(const Program& program, const NameMap& inputs,
   for (std::size_t i = 0; i < program.outputs.size(); ++i)
     out.lines.push_back(output_line(printer, program, i, rows, matrix_name));
   out.ops += printer.ops();
+  out.reads = inputs_read(printer.reads(), inputs);
   return out;
 }
 
@@ -477,31 +498,27 @@ OpCount operation_count(const Program& program, const std::vector<GiNaC::symbol>
 
 namespace {
 
-void print_parts(const Program& program, NameMap& names, std::size_t size, int rows,
-                 const std::string& matrix_name, PrintedKernel& out) {
+void print_parts(const Program& program, const NameMap& inputs, NameMap& names, std::size_t size,
+                 int rows, const std::string& matrix_name, PrintedKernel& out) {
   const std::size_t n = program.temps.size(), count = (n + size - 1) / size;
   std::map<ex, std::size_t, GiNaC::ex_is_less> index;
   for (std::size_t i = 0; i < n; ++i) index.emplace(program.temps[i].name, i);
   // The last part that reads each temporary (the outputs are in the last part).
   std::vector<std::size_t> last(n, 0);
-  // Symbols outside sin/cos calls (those come from v).
-  const std::function<void(const ex&, std::size_t, PrintedPart&)> note_reads =
-      [&](const ex& e, std::size_t part, PrintedPart& into) {
-        if (is_trig(e)) return;
-        if (GiNaC::is_a<GiNaC::symbol>(e)) {
-          const auto it = index.find(e);
-          if (it == index.end())
-            into.symbols.insert(e);
-          else
-            last[it->second] = std::max(last[it->second], part);
-          return;
-        }
-        for (std::size_t k = 0; k < e.nops(); ++k) note_reads(e.op(k), part, into);
-      };
+  // Temporaries outside sin/cos calls (those come from v).
+  const std::function<void(const ex&, std::size_t)> note_reads = [&](const ex& e,
+                                                                     std::size_t part) {
+    if (is_trig(e)) return;
+    if (GiNaC::is_a<GiNaC::symbol>(e)) {
+      if (const auto it = index.find(e); it != index.end())
+        last[it->second] = std::max(last[it->second], part);
+      return;
+    }
+    for (std::size_t k = 0; k < e.nops(); ++k) note_reads(e.op(k), part);
+  };
   out.parts.resize(count);
-  for (std::size_t i = 0; i < n; ++i)
-    note_reads(program.temps[i].value, i / size, out.parts[i / size]);
-  for (const ex& o : program.outputs) note_reads(o, count - 1, out.parts.back());
+  for (std::size_t i = 0; i < n; ++i) note_reads(program.temps[i].value, i / size);
+  for (const ex& o : program.outputs) note_reads(o, count - 1);
 
   std::vector<std::vector<std::size_t>> released(count + 1);  // slots part k - 1 reads last
   std::vector<std::size_t> free_slots;
@@ -531,9 +548,12 @@ void print_parts(const Program& program, NameMap& names, std::size_t size, int r
       names[program.temps[i].name] = name;
       released[last[i] + 1].push_back(slot);
     }
+    if (part + 1 < count) out.parts[part].symbols = inputs_read(printer.take_reads(), inputs);
   }
   for (std::size_t i = 0; i < program.outputs.size(); ++i)
     out.parts.back().lines.push_back(output_line(printer, program, i, rows, matrix_name));
+  out.parts.back().symbols = inputs_read(printer.take_reads(), inputs);
+  for (const PrintedPart& part : out.parts) out.reads.insert(part.symbols.begin(), part.symbols.end());
   out.ops += printer.ops();
 }
 

@@ -15,6 +15,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "program.hpp"
@@ -52,6 +53,11 @@ class Printer {
   };
   std::vector<Term> print_terms(const GiNaC::ex& e);
   const OpCount& ops() const { return ops_; }
+  /// The named expressions (inputs, temporaries, sines) that the text printed so far reads;
+  /// take_reads() also forgets them, so that the next statements are counted apart.
+  using ExSet = std::set<GiNaC::ex, GiNaC::ex_is_less>;
+  const ExSet& reads() const { return reads_; }
+  ExSet take_reads() { return std::exchange(reads_, {}); }
 
  private:
   // How tightly a printed node binds: a sum (or a negated term), a product, a grouped
@@ -75,6 +81,7 @@ class Printer {
   const NameMap& names_;
   Syntax syntax_;
   OpCount ops_;
+  ExSet reads_;
 };
 
 /// Shortest decimal text that reads back as the same double ("0.4318", "1.0", "-2.5e-05").
@@ -99,6 +106,10 @@ std::string double_literal(double value);
 /// once their last reader is done), and copy the sines and cosines from sin_a and cos_a; each
 /// part is a function of the inputs, v and out that computes its temporaries (the last one also
 /// the outputs), and the caller emits the calls. The arithmetic, and so every value, is the same either way.
+///
+/// What the printed statements read decides which parameters of the emitted functions are
+/// named (emit.cpp): a parameter that no statement reads is left unnamed, so that the
+/// generated code compiles without -Wunused-parameter warnings.
 struct PrintedPart {
   std::vector<std::string> lines;
   std::set<GiNaC::ex, GiNaC::ex_is_less> symbols;  // the inputs its statements read
@@ -110,6 +121,13 @@ struct PrintedKernel {
   // call is then faster than a block of both (docs/benchmarks.md, Sines and cosines).
   std::string only_function;
   std::vector<std::string> lines;        // the body
+  std::set<GiNaC::ex, GiNaC::ex_is_less> reads;  // the inputs the body (and its parts) reads
+  bool reads_sin_a = false, reads_cos_a = false;  // the body reads sin_a, cos_a
+  // The inputs that the entry points' angles (from q, and from sin_q and cos_q) read, and
+  // whether from_sincos reads sin_q and cos_q.
+  std::set<GiNaC::ex, GiNaC::ex_is_less> angle_reads;
+  bool reads_sin_q = false;
+  int angle_calls = 0;  // of ops.calls, the sines and cosines of the angles (entry points)
   OpCount ops;
   std::vector<PrintedPart> parts;  // empty unless split
   std::size_t shared = 0;          // size of v when split
