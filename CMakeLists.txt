@@ -235,6 +235,35 @@ if(DHGEN_BUILD_TESTS)
               ${PROJECT_BINARY_DIR}/latex_compiles/${robot})
     set_tests_properties(latex_compiles.${robot} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
   endforeach()
+  # Every generated source compiles without a warning under -Wall -Wextra -Wshadow -Wconversion
+  # (docs/design.md, The generated code): the bundled robots' as committed, and one model's as
+  # the kernel cache generates it on demand.
+  set(DHGEN_WARNING_FLAGS -Wall -Wextra -Wshadow -Wconversion -Werror)
+  get_target_property(eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  set(warning_args -DCOMPILER=${CMAKE_CXX_COMPILER})
+  foreach(var FLAGS EIGEN INCLUDES)
+    set(list ${DHGEN_WARNING_FLAGS})
+    if(var STREQUAL "EIGEN")
+      set(list ${eigen_dirs})
+    elseif(var STREQUAL "INCLUDES")
+      set(list ${PROJECT_SOURCE_DIR}/generated ${PROJECT_SOURCE_DIR}/templates/abi)
+    endif()
+    string(REPLACE ";" "|" list "${list}")
+    list(APPEND warning_args "-D${var}=${list}")
+  endforeach()
+  foreach(src ${GENERATED_SOURCES})
+    get_filename_component(robot ${src} NAME_WE)
+    add_test(NAME generated_warnings.${robot}
+      COMMAND ${CMAKE_COMMAND} ${warning_args} -DSOURCE=${src}
+              -P ${PROJECT_SOURCE_DIR}/tests/generated_warnings.cmake)
+  endforeach()
+  add_test(NAME generated_warnings.on_demand.iiwa14
+    COMMAND ${CMAKE_COMMAND} ${warning_args} -DDHGEN=$<TARGET_FILE:dhgen>
+            -DMODEL=${PROJECT_SOURCE_DIR}/tests/models/iiwa14.yaml
+            -DOUT_DIR=${PROJECT_BINARY_DIR}/generated_warnings
+            -P ${PROJECT_SOURCE_DIR}/tests/generated_warnings.cmake)
+  set_tests_properties(generated_warnings.on_demand.iiwa14 PROPERTIES
+                       ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
   add_test(NAME generated_up_to_date
     COMMAND ${CMAKE_COMMAND} -DREGEN_DIR=${REGEN_DIR} -DGENERATED_DIR=${PROJECT_SOURCE_DIR}/generated
             -P ${PROJECT_SOURCE_DIR}/tests/compare_generated.cmake)
