@@ -317,8 +317,10 @@ inline void sincos(const double* x, double* s, double* c) {
 
 #endif
 
-/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
-inline void sincos(int n, const double* x, double* s, double* c) {
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n. (This and add_angle are maybe_unused: a
+/// source that includes this header need not call them, and clang's -Wunused-function warns of
+/// an unused function of an unnamed namespace, inline or not.)
+[[maybe_unused]] inline void sincos(int n, const double* x, double* s, double* c) {
   int i = 0;
   for (; i + 8 <= n; i += 8) sincos<8>(x + i, s + i, c + i);
   switch (n - i) {
@@ -334,7 +336,7 @@ inline void sincos(int n, const double* x, double* s, double* c) {
 }
 
 /// (s, c) = (sin, cos)(a + b) from (s, c) = (sin, cos)(a) and (sin, cos)(b).
-inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
+[[maybe_unused]] inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
   const double sin_a = s;
   s = sin_a * cos_b + c * sin_b;
   c = c * cos_b - sin_a * sin_b;
@@ -362,8 +364,9 @@ namespace {
 }  // namespace
 
 // end point position (3) and orientation (3x3): 80 mul, 44 add, 14 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[2], q[3], q[4], q[5], q[6].
-static void fk_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (14 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[2], q[3], q[4], q[5], q[6].
+static void fk_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -455,7 +458,6 @@ static void fk_body(const double* q, const double* sin_a, const double* cos_a, c
 }
 
 void fk(const double* q, const double* p, double* out) {
-
   const double angle[7] = {q[0], q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[7], cos_a[7];
   dhgen::trig::sincos<7>(angle, sin_a, cos_a);
@@ -463,7 +465,6 @@ void fk(const double* q, const double* p, double* out) {
 }
 
 void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[7], cos_a[7];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -482,10 +483,10 @@ void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const 
   fk_body(q, sin_a, cos_a, p, out);
 }
 
-
 // every DH frame: position (3) and rotation (3x3): 80 mul, 44 add, 14 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[2], q[3], q[4], q[5], q[6].
-static void frames_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (14 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[2], q[3], q[4], q[5], q[6].
+static void frames_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -661,7 +662,6 @@ static void frames_body(const double* q, const double* sin_a, const double* cos_
 }
 
 void frames(const double* q, const double* p, double* out) {
-
   const double angle[7] = {q[0], q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[7], cos_a[7];
   dhgen::trig::sincos<7>(angle, sin_a, cos_a);
@@ -669,7 +669,6 @@ void frames(const double* q, const double* p, double* out) {
 }
 
 void frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[7], cos_a[7];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -688,10 +687,10 @@ void frames_sincos(const double* q, const double* sin_q, const double* cos_q, co
   frames_body(q, sin_a, cos_a, p, out);
 }
 
-
 // task-row Jacobian: du/dq, angular rows of Jgeo: 102 mul, 53 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[2], q[3], q[4], q[5].
-static void jacobian_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[2], q[3], q[4], q[5].
+static void jacobian_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -801,7 +800,6 @@ static void jacobian_body(const double* q, const double* sin_a, const double* co
 }
 
 void jacobian(const double* q, const double* p, double* out) {
-
   const double angle[6] = {q[0], q[1], q[2], q[3], q[4], q[5]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -809,7 +807,6 @@ void jacobian(const double* q, const double* p, double* out) {
 }
 
 void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -826,10 +823,10 @@ void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, 
   jacobian_body(q, sin_a, cos_a, p, out);
 }
 
-
 // geometric Jacobian [v; w] of the end point: 102 mul, 53 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[2], q[3], q[4], q[5].
-static void jacobian_geometric_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[2], q[3], q[4], q[5].
+static void jacobian_geometric_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -960,7 +957,6 @@ static void jacobian_geometric_body(const double* q, const double* sin_a, const 
 }
 
 void jacobian_geometric(const double* q, const double* p, double* out) {
-
   const double angle[6] = {q[0], q[1], q[2], q[3], q[4], q[5]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -968,7 +964,6 @@ void jacobian_geometric(const double* q, const double* p, double* out) {
 }
 
 void jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -985,10 +980,10 @@ void jacobian_geometric_sincos(const double* q, const double* sin_q, const doubl
   jacobian_geometric_body(q, sin_a, cos_a, p, out);
 }
 
-
 // time derivative of the task-row Jacobian: 323 mul, 174 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[2], q[3], q[4], q[5].
-static void jacobian_dot_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[2], q[3], q[4], q[5].
+static void jacobian_dot_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -1153,7 +1148,6 @@ static void jacobian_dot_body(const double* q, const double* sin_a, const double
 }
 
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[6] = {q[0], q[1], q[2], q[3], q[4], q[5]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -1161,7 +1155,6 @@ void jacobian_dot(const double* q, const double* qd, const double* p, double* ou
 }
 
 void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -1178,10 +1171,10 @@ void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos
   jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // joint-space inertia matrix M(q): 235 mul, 200 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void mass_matrix_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void mass_matrix_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1471,7 +1464,6 @@ static void mass_matrix_body(const double* q, const double* sin_a, const double*
 }
 
 void mass_matrix(const double* q, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -1479,7 +1471,6 @@ void mass_matrix(const double* q, const double* p, double* out) {
 }
 
 void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1496,10 +1487,10 @@ void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_
   mass_matrix_body(q, sin_a, cos_a, p, out);
 }
 
-
 // Coriolis matrix C(q, qd), Christoffel form: 1031 mul, 829 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void coriolis_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void coriolis_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -2341,7 +2332,6 @@ static void coriolis_body(const double* q, const double* sin_a, const double* co
 }
 
 void coriolis(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -2349,7 +2339,6 @@ void coriolis(const double* q, const double* qd, const double* p, double* out) {
 }
 
 void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2366,10 +2355,10 @@ void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, 
   coriolis_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // gravity torque g(q) = dV/dq: 50 mul, 41 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void gravity_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void gravity_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -2437,7 +2426,6 @@ static void gravity_body(const double* q, const double* sin_a, const double* cos
 }
 
 void gravity(const double* q, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -2445,7 +2433,6 @@ void gravity(const double* q, const double* p, double* out) {
 }
 
 void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2462,10 +2449,10 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
   gravity_body(q, sin_a, cos_a, p, out);
 }
 
-
 // tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 307 mul, 287 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void inverse_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void inverse_dynamics_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -2795,7 +2782,6 @@ static void inverse_dynamics_body(const double* q, const double* sin_a, const do
 }
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -2803,7 +2789,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 }
 
 void inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2820,10 +2805,10 @@ void inverse_dynamics_sincos(const double* q, const double* sin_q, const double*
   inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // kinetic energy T (links and rotors): 194 mul, 128 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void kinetic_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void kinetic_energy_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -2940,7 +2925,6 @@ static void kinetic_energy_body(const double* q, const double* sin_a, const doub
 }
 
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -2948,7 +2932,6 @@ void kinetic_energy(const double* q, const double* qd, const double* p, double* 
 }
 
 void kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2965,10 +2948,10 @@ void kinetic_energy_sincos(const double* q, const double* sin_q, const double* c
   kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // potential energy V: 46 mul, 36 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void potential_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void potential_energy_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -3027,7 +3010,6 @@ static void potential_energy_body(const double* q, const double* sin_a, const do
 }
 
 void potential_energy(const double* q, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -3035,7 +3017,6 @@ void potential_energy(const double* q, const double* p, double* out) {
 }
 
 void potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -3052,11 +3033,8 @@ void potential_energy_sincos(const double* q, const double* sin_q, const double*
   potential_energy_body(q, sin_a, cos_a, p, out);
 }
 
-
 // joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
-
 void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
-
   out[0] = 0.0;
   out[1] = 0.0;
   out[2] = 0.0;
@@ -3069,8 +3047,9 @@ void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, do
 void friction_sincos(const double* q, const double* /*sin_q*/, const double* /*cos_q*/, const double* qd, const double* p, double* out) { friction(q, qd, p, out); }
 
 // qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument: 718 mul, 623 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void forward_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void forward_dynamics_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -3784,7 +3763,6 @@ static void forward_dynamics_body(const double* q, const double* sin_a, const do
 }
 
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -3792,7 +3770,6 @@ void forward_dynamics(const double* q, const double* qd, const double* qdd, cons
 }
 
 void forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -3809,10 +3786,10 @@ void forward_dynamics_sincos(const double* q, const double* sin_q, const double*
   forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inverse mass matrix M(q)^-1: 451 mul, 347 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void mass_matrix_inverse_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void mass_matrix_inverse_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -4242,7 +4219,6 @@ static void mass_matrix_inverse_body(const double* q, const double* sin_a, const
 }
 
 void mass_matrix_inverse(const double* q, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -4250,7 +4226,6 @@ void mass_matrix_inverse(const double* q, const double* p, double* out) {
 }
 
 void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -4267,10 +4242,10 @@ void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const doub
   mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
 }
 
-
 // [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 2883 mul, 2385 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void inverse_dynamics_derivatives_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void inverse_dynamics_derivatives_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -6798,7 +6773,6 @@ static void inverse_dynamics_derivatives_body(const double* q, const double* sin
 }
 
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -6806,7 +6780,6 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
 }
 
 void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -6823,10 +6796,10 @@ void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, c
   inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 1150 mul, 675 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void regressor_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void regressor_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -8167,7 +8140,6 @@ static void regressor_body(const double* q, const double* sin_a, const double* c
 }
 
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -8175,7 +8147,6 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
 }
 
 void regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -8192,10 +8163,10 @@ void regressor_sincos(const double* q, const double* sin_q, const double* cos_q,
   regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 810 mul, 485 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5], q[6].
-static void regressor_base_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5], q[6].
+static void regressor_base_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -9103,7 +9074,6 @@ static void regressor_base_body(const double* q, const double* sin_a, const doub
 }
 
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[6] = {q[1], q[2], q[3], q[4], q[5], q[6]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -9111,7 +9081,6 @@ void regressor_base(const double* q, const double* qd, const double* qdd, const 
 }
 
 void regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -9128,41 +9097,40 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 }  // namespace dhgen::generated::panda
 
 namespace {
 
 namespace k = dhgen::generated::panda;
 
-void abi_fk(const double* q, const double* , const double* , const double* p, double* out) { k::fk(q, p, out); }
-void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
-void abi_frames(const double* q, const double* , const double* , const double* p, double* out) { k::frames(q, p, out); }
-void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian(q, p, out); }
-void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_geometric(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric(q, p, out); }
-void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_dot(const double* q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
-void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_mass_matrix(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix(q, p, out); }
-void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
-void abi_coriolis(const double* q, const double* qd, const double* , const double* p, double* out) { k::coriolis(q, qd, p, out); }
-void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_gravity(const double* q, const double* , const double* , const double* p, double* out) { k::gravity(q, p, out); }
-void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
+void abi_fk(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk(q, p, out); }
+void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
+void abi_frames(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames(q, p, out); }
+void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian(q, p, out); }
+void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_geometric(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric(q, p, out); }
+void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_dot(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
+void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_mass_matrix(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix(q, p, out); }
+void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
+void abi_coriolis(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis(q, qd, p, out); }
+void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_gravity(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity(q, p, out); }
+void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
-void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
-void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
-void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
-void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_kinetic_energy(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
+void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_potential_energy(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction(q, qd, p, out); }
+void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
 void abi_forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics(q, qd, qdd, p, out); }
 void abi_forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_mass_matrix_inverse(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
-void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
+void abi_mass_matrix_inverse(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
+void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor(q, qd, qdd, p, out); }

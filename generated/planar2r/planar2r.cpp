@@ -317,8 +317,10 @@ inline void sincos(const double* x, double* s, double* c) {
 
 #endif
 
-/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
-inline void sincos(int n, const double* x, double* s, double* c) {
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n. (This and add_angle are maybe_unused: a
+/// source that includes this header need not call them, and clang's -Wunused-function warns of
+/// an unused function of an unnamed namespace, inline or not.)
+[[maybe_unused]] inline void sincos(int n, const double* x, double* s, double* c) {
   int i = 0;
   for (; i + 8 <= n; i += 8) sincos<8>(x + i, s + i, c + i);
   switch (n - i) {
@@ -334,7 +336,7 @@ inline void sincos(int n, const double* x, double* s, double* c) {
 }
 
 /// (s, c) = (sin, cos)(a + b) from (s, c) = (sin, cos)(a) and (sin, cos)(b).
-inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
+[[maybe_unused]] inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
   const double sin_a = s;
   s = sin_a * cos_b + c * sin_b;
   c = c * cos_b - sin_a * sin_b;
@@ -362,8 +364,9 @@ namespace {
 }  // namespace
 
 // end point position (3) and orientation (3x3): 4 mul, 3 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[0] + q[1].
-static void fk_body(const double* q, const double* sin_a, const double* cos_a, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[0] + q[1].
+static void fk_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s12 = sin_a[1];
@@ -407,10 +410,10 @@ void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const 
   fk_body(q, sin_a, cos_a, p, out);
 }
 
-
 // every DH frame: position (3) and rotation (3x3): 4 mul, 3 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[0] + q[1].
-static void frames_body(const double* q, const double* sin_a, const double* cos_a, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[0] + q[1].
+static void frames_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s12 = sin_a[1];
@@ -466,10 +469,10 @@ void frames_sincos(const double* q, const double* sin_q, const double* cos_q, co
   frames_body(q, sin_a, cos_a, p, out);
 }
 
-
 // task-row Jacobian: du/dq, angular rows of Jgeo: 4 mul, 3 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[0] + q[1].
-static void jacobian_body(const double* q, const double* sin_a, const double* cos_a, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[0] + q[1].
+static void jacobian_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s12 = sin_a[1];
@@ -505,10 +508,10 @@ void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, 
   jacobian_body(q, sin_a, cos_a, p, out);
 }
 
-
 // geometric Jacobian [v; w] of the end point: 4 mul, 3 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[0] + q[1].
-static void jacobian_geometric_body(const double* q, const double* sin_a, const double* cos_a, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[0] + q[1].
+static void jacobian_geometric_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s12 = sin_a[1];
@@ -552,10 +555,10 @@ void jacobian_geometric_sincos(const double* q, const double* sin_q, const doubl
   jacobian_geometric_body(q, sin_a, cos_a, p, out);
 }
 
-
 // time derivative of the task-row Jacobian: 12 mul, 5 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[0] + q[1].
-static void jacobian_dot_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[0] + q[1].
+static void jacobian_dot_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s12 = sin_a[1];
@@ -591,10 +594,10 @@ void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos
   jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // joint-space inertia matrix M(q): 17 mul, 4 add, 1 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1].
-static void mass_matrix_body(const double* q, const double* sin_a, const double* cos_a, const double* p, double* out) {
+// Its angles, whose sines and cosines (1 of the calls) the entry points compute into sin_a
+// and cos_a: q[1].
+static void mass_matrix_body(const double* /*q*/, const double* /*sin_a*/, const double* cos_a, const double* p, double* out) {
   const double c2 = cos_a[0];
   const double t0 = 0.5*c2*p[1]*p[3];
   const double t1 = 0.3333333333333333*(p[1]*p[1])*p[3];
@@ -624,10 +627,10 @@ void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_
   mass_matrix_body(q, sin_a, cos_a, p, out);
 }
 
-
 // Coriolis matrix C(q, qd), Christoffel form: 12 mul, 3 add, 1 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1].
-static void coriolis_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* p, double* out) {
+// Its angles, whose sines and cosines (1 of the calls) the entry points compute into sin_a
+// and cos_a: q[1].
+static void coriolis_body(const double* /*q*/, const double* sin_a, const double* /*cos_a*/, const double* qd, const double* p, double* out) {
   const double s2 = sin_a[0];
   const double t0 = 0.5*p[1]*p[3]*s2;
   const double t1 = -2.0*p[0]*t0;
@@ -661,10 +664,10 @@ void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, 
   coriolis_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // gravity torque g(q) = dV/dq: 18 mul, 4 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
-static void gravity_body(const double* q, const double* sin_a, const double* cos_a, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1].
+static void gravity_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -701,10 +704,10 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
   gravity_body(q, sin_a, cos_a, p, out);
 }
 
-
 // tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 36 mul, 12 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
-static void inverse_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1].
+static void inverse_dynamics_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -754,10 +757,10 @@ void inverse_dynamics_sincos(const double* q, const double* sin_q, const double*
   inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // kinetic energy T (links and rotors): 23 mul, 5 add, 2 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1].
-static void kinetic_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* p, double* out) {
+// Its angles, whose sines and cosines (2 of the calls) the entry points compute into sin_a
+// and cos_a: q[1].
+static void kinetic_energy_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* p, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double t0 = p[0]*qd[0];
@@ -793,10 +796,10 @@ void kinetic_energy_sincos(const double* q, const double* sin_q, const double* c
   kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // potential energy V: 9 mul, 3 add, 2 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[0] + q[1].
-static void potential_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* p, double* out) {
+// Its angles, whose sines and cosines (2 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[0] + q[1].
+static void potential_energy_body(const double* /*q*/, const double* sin_a, const double* /*cos_a*/, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double s12 = sin_a[1];
   const double t0 = p[0]*s1;
@@ -828,11 +831,8 @@ void potential_energy_sincos(const double* q, const double* sin_q, const double*
   potential_energy_body(q, sin_a, cos_a, p, out);
 }
 
-
 // joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
-
 void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
-
   out[0] = 0.0;
   out[1] = 0.0;
 }
@@ -840,8 +840,9 @@ void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, do
 void friction_sincos(const double* q, const double* /*sin_q*/, const double* /*cos_q*/, const double* qd, const double* p, double* out) { friction(q, qd, p, out); }
 
 // qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument: 53 mul, 17 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
-static void forward_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1].
+static void forward_dynamics_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -903,10 +904,10 @@ void forward_dynamics_sincos(const double* q, const double* sin_q, const double*
   forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inverse mass matrix M(q)^-1: 28 mul, 6 add, 1 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1].
-static void mass_matrix_inverse_body(const double* q, const double* sin_a, const double* cos_a, const double* p, double* out) {
+// Its angles, whose sines and cosines (1 of the calls) the entry points compute into sin_a
+// and cos_a: q[1].
+static void mass_matrix_inverse_body(const double* /*q*/, const double* /*sin_a*/, const double* cos_a, const double* p, double* out) {
   const double c2 = cos_a[0];
   const double t0 = 0.5*c2*p[1]*p[3];
   const double t1 = 0.3333333333333333*(p[1]*p[1])*p[3];
@@ -942,10 +943,10 @@ void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const doub
   mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
 }
 
-
 // [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 42 mul, 11 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
-static void inverse_dynamics_derivatives_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1].
+static void inverse_dynamics_derivatives_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -1008,10 +1009,10 @@ void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, c
   inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 19 mul, 11 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
-static void regressor_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1].
+static void regressor_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -1096,10 +1097,10 @@ void regressor_sincos(const double* q, const double* sin_q, const double* cos_q,
   regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 16 mul, 10 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1].
-static void regressor_base_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1].
+static void regressor_base_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* p, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -1154,41 +1155,40 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 }  // namespace dhgen::generated::planar2r
 
 namespace {
 
 namespace k = dhgen::generated::planar2r;
 
-void abi_fk(const double* q, const double* , const double* , const double* p, double* out) { k::fk(q, p, out); }
-void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
-void abi_frames(const double* q, const double* , const double* , const double* p, double* out) { k::frames(q, p, out); }
-void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian(q, p, out); }
-void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_geometric(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric(q, p, out); }
-void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_dot(const double* q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
-void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_mass_matrix(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix(q, p, out); }
-void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
-void abi_coriolis(const double* q, const double* qd, const double* , const double* p, double* out) { k::coriolis(q, qd, p, out); }
-void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_gravity(const double* q, const double* , const double* , const double* p, double* out) { k::gravity(q, p, out); }
-void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
+void abi_fk(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk(q, p, out); }
+void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
+void abi_frames(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames(q, p, out); }
+void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian(q, p, out); }
+void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_geometric(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric(q, p, out); }
+void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_dot(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
+void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_mass_matrix(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix(q, p, out); }
+void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
+void abi_coriolis(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis(q, qd, p, out); }
+void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_gravity(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity(q, p, out); }
+void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
-void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
-void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
-void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
-void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_kinetic_energy(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
+void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_potential_energy(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction(q, qd, p, out); }
+void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
 void abi_forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics(q, qd, qdd, p, out); }
 void abi_forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_mass_matrix_inverse(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
-void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
+void abi_mass_matrix_inverse(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
+void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor(q, qd, qdd, p, out); }

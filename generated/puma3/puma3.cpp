@@ -317,8 +317,10 @@ inline void sincos(const double* x, double* s, double* c) {
 
 #endif
 
-/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
-inline void sincos(int n, const double* x, double* s, double* c) {
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n. (This and add_angle are maybe_unused: a
+/// source that includes this header need not call them, and clang's -Wunused-function warns of
+/// an unused function of an unnamed namespace, inline or not.)
+[[maybe_unused]] inline void sincos(int n, const double* x, double* s, double* c) {
   int i = 0;
   for (; i + 8 <= n; i += 8) sincos<8>(x + i, s + i, c + i);
   switch (n - i) {
@@ -334,7 +336,7 @@ inline void sincos(int n, const double* x, double* s, double* c) {
 }
 
 /// (s, c) = (sin, cos)(a + b) from (s, c) = (sin, cos)(a) and (sin, cos)(b).
-inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
+[[maybe_unused]] inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
   const double sin_a = s;
   s = sin_a * cos_b + c * sin_b;
   c = c * cos_b - sin_a * sin_b;
@@ -362,8 +364,9 @@ namespace {
 }  // namespace
 
 // end point position (3) and orientation (3x3): 17 mul, 10 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
-static void fk_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void fk_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -405,7 +408,6 @@ static void fk_body(const double* q, const double* sin_a, const double* cos_a, c
 }
 
 void fk(const double* q, const double* p, double* out) {
-
   const double angle[3] = {q[0], q[1], q[1] + q[2]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -413,7 +415,6 @@ void fk(const double* q, const double* p, double* out) {
 }
 
 void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -425,10 +426,10 @@ void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const 
   fk_body(q, sin_a, cos_a, p, out);
 }
 
-
 // every DH frame: position (3) and rotation (3x3): 22 mul, 13 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
-static void frames_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void frames_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -514,7 +515,6 @@ static void frames_body(const double* q, const double* sin_a, const double* cos_
 }
 
 void frames(const double* q, const double* p, double* out) {
-
   const double angle[3] = {q[0], q[1], q[1] + q[2]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -522,7 +522,6 @@ void frames(const double* q, const double* p, double* out) {
 }
 
 void frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -534,10 +533,10 @@ void frames_sincos(const double* q, const double* sin_q, const double* cos_q, co
   frames_body(q, sin_a, cos_a, p, out);
 }
 
-
 // task-row Jacobian: du/dq, angular rows of Jgeo: 25 mul, 11 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
-static void jacobian_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void jacobian_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -581,7 +580,6 @@ static void jacobian_body(const double* q, const double* sin_a, const double* co
 }
 
 void jacobian(const double* q, const double* p, double* out) {
-
   const double angle[3] = {q[0], q[1], q[1] + q[2]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -589,7 +587,6 @@ void jacobian(const double* q, const double* p, double* out) {
 }
 
 void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -601,10 +598,10 @@ void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, 
   jacobian_body(q, sin_a, cos_a, p, out);
 }
 
-
 // geometric Jacobian [v; w] of the end point: 25 mul, 11 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
-static void jacobian_geometric_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void jacobian_geometric_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -657,7 +654,6 @@ static void jacobian_geometric_body(const double* q, const double* sin_a, const 
 }
 
 void jacobian_geometric(const double* q, const double* p, double* out) {
-
   const double angle[3] = {q[0], q[1], q[1] + q[2]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -665,7 +661,6 @@ void jacobian_geometric(const double* q, const double* p, double* out) {
 }
 
 void jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -677,10 +672,10 @@ void jacobian_geometric_sincos(const double* q, const double* sin_q, const doubl
   jacobian_geometric_body(q, sin_a, cos_a, p, out);
 }
 
-
 // time derivative of the task-row Jacobian: 91 mul, 37 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
-static void jacobian_dot_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void jacobian_dot_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -739,7 +734,6 @@ static void jacobian_dot_body(const double* q, const double* sin_a, const double
 }
 
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[3] = {q[0], q[1], q[1] + q[2]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -747,7 +741,6 @@ void jacobian_dot(const double* q, const double* qd, const double* p, double* ou
 }
 
 void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -759,10 +752,10 @@ void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos
   jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // joint-space inertia matrix M(q): 32 mul, 26 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void mass_matrix_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void mass_matrix_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -809,7 +802,6 @@ static void mass_matrix_body(const double* q, const double* sin_a, const double*
 }
 
 void mass_matrix(const double* q, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -817,7 +809,6 @@ void mass_matrix(const double* q, const double* p, double* out) {
 }
 
 void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -826,10 +817,10 @@ void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_
   mass_matrix_body(q, sin_a, cos_a, p, out);
 }
 
-
 // Coriolis matrix C(q, qd), Christoffel form: 73 mul, 43 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void coriolis_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void coriolis_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -899,7 +890,6 @@ static void coriolis_body(const double* q, const double* sin_a, const double* co
 }
 
 void coriolis(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -907,7 +897,6 @@ void coriolis(const double* q, const double* qd, const double* p, double* out) {
 }
 
 void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -916,10 +905,10 @@ void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, 
   coriolis_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // gravity torque g(q) = dV/dq: 14 mul, 8 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void gravity_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void gravity_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -940,7 +929,6 @@ static void gravity_body(const double* q, const double* sin_a, const double* cos
 }
 
 void gravity(const double* q, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -948,7 +936,6 @@ void gravity(const double* q, const double* p, double* out) {
 }
 
 void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -957,10 +944,10 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
   gravity_body(q, sin_a, cos_a, p, out);
 }
 
-
 // tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 81 mul, 60 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void inverse_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void inverse_dynamics_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1067,7 +1054,6 @@ static void inverse_dynamics_body(const double* q, const double* sin_a, const do
 }
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -1075,7 +1061,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 }
 
 void inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1084,10 +1069,10 @@ void inverse_dynamics_sincos(const double* q, const double* sin_q, const double*
   inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // kinetic energy T (links and rotors): 50 mul, 24 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void kinetic_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void kinetic_energy_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1131,7 +1116,6 @@ static void kinetic_energy_body(const double* q, const double* sin_a, const doub
 }
 
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -1139,7 +1123,6 @@ void kinetic_energy(const double* q, const double* qd, const double* p, double* 
 }
 
 void kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1148,10 +1131,10 @@ void kinetic_energy_sincos(const double* q, const double* sin_q, const double* c
   kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // potential energy V: 6 mul, 7 add, 3 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[1] + q[2].
-static void potential_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (3 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[1] + q[2].
+static void potential_energy_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double s23 = sin_a[1];
   const double c23 = cos_a[1];
@@ -1169,7 +1152,6 @@ static void potential_energy_body(const double* q, const double* sin_a, const do
 }
 
 void potential_energy(const double* q, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[1] + q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -1177,7 +1159,6 @@ void potential_energy(const double* q, const double* p, double* out) {
 }
 
 void potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1187,11 +1168,8 @@ void potential_energy_sincos(const double* q, const double* sin_q, const double*
   potential_energy_body(q, sin_a, cos_a, p, out);
 }
 
-
 // joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
-
 void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
-
   out[0] = 0.0;
   out[1] = 0.0;
   out[2] = 0.0;
@@ -1200,8 +1178,9 @@ void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, do
 void friction_sincos(const double* q, const double* /*sin_q*/, const double* /*cos_q*/, const double* qd, const double* p, double* out) { friction(q, qd, p, out); }
 
 // qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument: 132 mul, 93 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void forward_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void forward_dynamics_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1351,7 +1330,6 @@ static void forward_dynamics_body(const double* q, const double* sin_a, const do
 }
 
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -1359,7 +1337,6 @@ void forward_dynamics(const double* q, const double* qd, const double* qdd, cons
 }
 
 void forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1368,10 +1345,10 @@ void forward_dynamics_sincos(const double* q, const double* sin_q, const double*
   forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inverse mass matrix M(q)^-1: 52 mul, 35 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void mass_matrix_inverse_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void mass_matrix_inverse_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1434,7 +1411,6 @@ static void mass_matrix_inverse_body(const double* q, const double* sin_a, const
 }
 
 void mass_matrix_inverse(const double* q, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -1442,7 +1418,6 @@ void mass_matrix_inverse(const double* q, const double* p, double* out) {
 }
 
 void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1451,10 +1426,10 @@ void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const doub
   mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
 }
 
-
 // [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 265 mul, 177 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void inverse_dynamics_derivatives_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void inverse_dynamics_derivatives_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1739,7 +1714,6 @@ static void inverse_dynamics_derivatives_body(const double* q, const double* sin
 }
 
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -1747,7 +1721,6 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
 }
 
 void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1756,10 +1729,10 @@ void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, c
   inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 159 mul, 95 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void regressor_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void regressor_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1995,7 +1968,6 @@ static void regressor_body(const double* q, const double* sin_a, const double* c
 }
 
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -2003,7 +1975,6 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
 }
 
 void regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2012,10 +1983,10 @@ void regressor_sincos(const double* q, const double* sin_q, const double* cos_q,
   regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 124 mul, 77 add, 4 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2].
-static void regressor_base_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2].
+static void regressor_base_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -2179,7 +2150,6 @@ static void regressor_base_body(const double* q, const double* sin_a, const doub
 }
 
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[2] = {q[1], q[2]};
   double sin_a[2], cos_a[2];
   dhgen::trig::sincos<2>(angle, sin_a, cos_a);
@@ -2187,7 +2157,6 @@ void regressor_base(const double* q, const double* qd, const double* qdd, const 
 }
 
 void regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[2], cos_a[2];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2196,41 +2165,40 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 }  // namespace dhgen::generated::puma3
 
 namespace {
 
 namespace k = dhgen::generated::puma3;
 
-void abi_fk(const double* q, const double* , const double* , const double* p, double* out) { k::fk(q, p, out); }
-void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
-void abi_frames(const double* q, const double* , const double* , const double* p, double* out) { k::frames(q, p, out); }
-void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian(q, p, out); }
-void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_geometric(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric(q, p, out); }
-void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_dot(const double* q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
-void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_mass_matrix(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix(q, p, out); }
-void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
-void abi_coriolis(const double* q, const double* qd, const double* , const double* p, double* out) { k::coriolis(q, qd, p, out); }
-void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_gravity(const double* q, const double* , const double* , const double* p, double* out) { k::gravity(q, p, out); }
-void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
+void abi_fk(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk(q, p, out); }
+void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
+void abi_frames(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames(q, p, out); }
+void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian(q, p, out); }
+void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_geometric(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric(q, p, out); }
+void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_dot(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
+void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_mass_matrix(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix(q, p, out); }
+void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
+void abi_coriolis(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis(q, qd, p, out); }
+void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_gravity(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity(q, p, out); }
+void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
-void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
-void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
-void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
-void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_kinetic_energy(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
+void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_potential_energy(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction(q, qd, p, out); }
+void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
 void abi_forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics(q, qd, qdd, p, out); }
 void abi_forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_mass_matrix_inverse(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
-void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
+void abi_mass_matrix_inverse(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
+void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor(q, qd, qdd, p, out); }

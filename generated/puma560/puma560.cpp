@@ -317,8 +317,10 @@ inline void sincos(const double* x, double* s, double* c) {
 
 #endif
 
-/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
-inline void sincos(int n, const double* x, double* s, double* c) {
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n. (This and add_angle are maybe_unused: a
+/// source that includes this header need not call them, and clang's -Wunused-function warns of
+/// an unused function of an unnamed namespace, inline or not.)
+[[maybe_unused]] inline void sincos(int n, const double* x, double* s, double* c) {
   int i = 0;
   for (; i + 8 <= n; i += 8) sincos<8>(x + i, s + i, c + i);
   switch (n - i) {
@@ -334,7 +336,7 @@ inline void sincos(int n, const double* x, double* s, double* c) {
 }
 
 /// (s, c) = (sin, cos)(a + b) from (s, c) = (sin, cos)(a) and (sin, cos)(b).
-inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
+[[maybe_unused]] inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
   const double sin_a = s;
   s = sin_a * cos_b + c * sin_b;
   c = c * cos_b - sin_a * sin_b;
@@ -362,8 +364,9 @@ namespace {
 }  // namespace
 
 // end point position (3) and orientation (3x3): 51 mul, 25 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[3], q[4], q[5], q[1] + q[2].
-static void fk_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4], q[5], q[1] + q[2].
+static void fk_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -424,7 +427,6 @@ static void fk_body(const double* q, const double* sin_a, const double* cos_a, c
 }
 
 void fk(const double* q, const double* p, double* out) {
-
   const double angle[6] = {q[0], q[1], q[3], q[4], q[5], q[1] + q[2]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -432,7 +434,6 @@ void fk(const double* q, const double* p, double* out) {
 }
 
 void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -450,10 +451,10 @@ void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const 
   fk_body(q, sin_a, cos_a, p, out);
 }
 
-
 // every DH frame: position (3) and rotation (3x3): 58 mul, 28 add, 12 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[3], q[4], q[5], q[1] + q[2].
-static void frames_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (12 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4], q[5], q[1] + q[2].
+static void frames_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -584,7 +585,6 @@ static void frames_body(const double* q, const double* sin_a, const double* cos_
 }
 
 void frames(const double* q, const double* p, double* out) {
-
   const double angle[6] = {q[0], q[1], q[3], q[4], q[5], q[1] + q[2]};
   double sin_a[6], cos_a[6];
   dhgen::trig::sincos<6>(angle, sin_a, cos_a);
@@ -592,7 +592,6 @@ void frames(const double* q, const double* p, double* out) {
 }
 
 void frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[6], cos_a[6];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -610,10 +609,10 @@ void frames_sincos(const double* q, const double* sin_q, const double* cos_q, co
   frames_body(q, sin_a, cos_a, p, out);
 }
 
-
 // task-row Jacobian: du/dq, angular rows of Jgeo: 25 mul, 11 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
-static void jacobian_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void jacobian_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -662,7 +661,6 @@ static void jacobian_body(const double* q, const double* sin_a, const double* co
 }
 
 void jacobian(const double* q, const double* p, double* out) {
-
   const double angle[3] = {q[0], q[1], q[1] + q[2]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -670,7 +668,6 @@ void jacobian(const double* q, const double* p, double* out) {
 }
 
 void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -682,10 +679,10 @@ void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, 
   jacobian_body(q, sin_a, cos_a, p, out);
 }
 
-
 // geometric Jacobian [v; w] of the end point: 41 mul, 18 add, 10 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[3], q[4], q[1] + q[2].
-static void jacobian_geometric_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (10 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4], q[1] + q[2].
+static void jacobian_geometric_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -765,7 +762,6 @@ static void jacobian_geometric_body(const double* q, const double* sin_a, const 
 }
 
 void jacobian_geometric(const double* q, const double* p, double* out) {
-
   const double angle[5] = {q[0], q[1], q[3], q[4], q[1] + q[2]};
   double sin_a[5], cos_a[5];
   dhgen::trig::sincos<5>(angle, sin_a, cos_a);
@@ -773,7 +769,6 @@ void jacobian_geometric(const double* q, const double* p, double* out) {
 }
 
 void jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[5], cos_a[5];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -789,10 +784,10 @@ void jacobian_geometric_sincos(const double* q, const double* sin_q, const doubl
   jacobian_geometric_body(q, sin_a, cos_a, p, out);
 }
 
-
 // time derivative of the task-row Jacobian: 93 mul, 39 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[1] + q[2].
-static void jacobian_dot_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void jacobian_dot_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
   const double s2 = sin_a[1];
@@ -856,7 +851,6 @@ static void jacobian_dot_body(const double* q, const double* sin_a, const double
 }
 
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[3] = {q[0], q[1], q[1] + q[2]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -864,7 +858,6 @@ void jacobian_dot(const double* q, const double* qd, const double* p, double* ou
 }
 
 void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -876,10 +869,10 @@ void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos
   jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // joint-space inertia matrix M(q): 120 mul, 100 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4].
-static void mass_matrix_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4].
+static void mass_matrix_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1051,7 +1044,6 @@ static void mass_matrix_body(const double* q, const double* sin_a, const double*
 }
 
 void mass_matrix(const double* q, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[2], q[3], q[4]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -1059,7 +1051,6 @@ void mass_matrix(const double* q, const double* p, double* out) {
 }
 
 void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1072,10 +1063,10 @@ void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_
   mass_matrix_body(q, sin_a, cos_a, p, out);
 }
 
-
 // Coriolis matrix C(q, qd), Christoffel form: 419 mul, 314 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4].
-static void coriolis_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4].
+static void coriolis_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1444,7 +1435,6 @@ static void coriolis_body(const double* q, const double* sin_a, const double* co
 }
 
 void coriolis(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[2], q[3], q[4]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -1452,7 +1442,6 @@ void coriolis(const double* q, const double* qd, const double* p, double* out) {
 }
 
 void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1465,10 +1454,10 @@ void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, 
   coriolis_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // gravity torque g(q) = dV/dq: 23 mul, 14 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4].
-static void gravity_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4].
+static void gravity_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1509,7 +1498,6 @@ static void gravity_body(const double* q, const double* sin_a, const double* cos
 }
 
 void gravity(const double* q, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[2], q[3], q[4]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -1517,7 +1505,6 @@ void gravity(const double* q, const double* p, double* out) {
 }
 
 void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1530,10 +1517,10 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
   gravity_body(q, sin_a, cos_a, p, out);
 }
 
-
 // tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 187 mul, 159 add, 14 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4].
-static void inverse_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4].
+static void inverse_dynamics_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1747,7 +1734,6 @@ static void inverse_dynamics_body(const double* q, const double* sin_a, const do
 }
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[2], q[3], q[4]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -1755,7 +1741,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 }
 
 void inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1768,10 +1753,10 @@ void inverse_dynamics_sincos(const double* q, const double* sin_q, const double*
   inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // kinetic energy T (links and rotors): 131 mul, 74 add, 10 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5].
-static void kinetic_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (10 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5].
+static void kinetic_energy_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -1860,7 +1845,6 @@ static void kinetic_energy_body(const double* q, const double* sin_a, const doub
 }
 
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[5] = {q[1], q[2], q[3], q[4], q[5]};
   double sin_a[5], cos_a[5];
   dhgen::trig::sincos<5>(angle, sin_a, cos_a);
@@ -1868,7 +1852,6 @@ void kinetic_energy(const double* q, const double* qd, const double* p, double* 
 }
 
 void kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[5], cos_a[5];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1883,10 +1866,10 @@ void kinetic_energy_sincos(const double* q, const double* sin_q, const double* c
   kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // potential energy V: 16 mul, 12 add, 7 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4], q[1] + q[2].
-static void potential_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (7 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4], q[1] + q[2].
+static void potential_energy_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double c4 = cos_a[1];
@@ -1919,7 +1902,6 @@ static void potential_energy_body(const double* q, const double* sin_a, const do
 }
 
 void potential_energy(const double* q, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[3], q[4], q[1] + q[2]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -1927,7 +1909,6 @@ void potential_energy(const double* q, const double* p, double* out) {
 }
 
 void potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1941,11 +1922,8 @@ void potential_energy_sincos(const double* q, const double* sin_q, const double*
   potential_energy_body(q, sin_a, cos_a, p, out);
 }
 
-
 // joint friction G^2 B qd + |G| Tc(qd): 18 mul, 12 add, 6 calls.
-
 void friction(const double* /*q*/, const double* qd, const double* /*p*/, double* out) {
-
   const double t0 = (qd[0] > 0.0 ? 1.0 : qd[0] < 0.0 ? -1.0 : 0.0);
   const double t1 = 25.9836065 - 1.252222*t0;
   const double t2 = 5.8018217679508*qd[0] + t0*t1;
@@ -1975,8 +1953,9 @@ void friction(const double* /*q*/, const double* qd, const double* /*p*/, double
 void friction_sincos(const double* q, const double* /*sin_q*/, const double* /*cos_q*/, const double* qd, const double* p, double* out) { friction(q, qd, p, out); }
 
 // qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument: 416 mul, 326 add, 16 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5].
-static void forward_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (10 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5].
+static void forward_dynamics_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -2440,7 +2419,6 @@ static void forward_dynamics_body(const double* q, const double* sin_a, const do
 }
 
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[5] = {q[1], q[2], q[3], q[4], q[5]};
   double sin_a[5], cos_a[5];
   dhgen::trig::sincos<5>(angle, sin_a, cos_a);
@@ -2448,7 +2426,6 @@ void forward_dynamics(const double* q, const double* qd, const double* qdd, cons
 }
 
 void forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[5], cos_a[5];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2463,10 +2440,10 @@ void forward_dynamics_sincos(const double* q, const double* sin_q, const double*
   forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inverse mass matrix M(q)^-1: 232 mul, 169 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4].
-static void mass_matrix_inverse_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4].
+static void mass_matrix_inverse_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -2716,7 +2693,6 @@ static void mass_matrix_inverse_body(const double* q, const double* sin_a, const
 }
 
 void mass_matrix_inverse(const double* q, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[2], q[3], q[4]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -2724,7 +2700,6 @@ void mass_matrix_inverse(const double* q, const double* p, double* out) {
 }
 
 void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2737,10 +2712,10 @@ void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const doub
   mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
 }
 
-
 // [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 861 mul, 617 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4].
-static void inverse_dynamics_derivatives_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4].
+static void inverse_dynamics_derivatives_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -3617,7 +3592,6 @@ static void inverse_dynamics_derivatives_body(const double* q, const double* sin
 }
 
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[2], q[3], q[4]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -3625,7 +3599,6 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
 }
 
 void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -3638,10 +3611,10 @@ void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, c
   inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 828 mul, 495 add, 10 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5].
-static void regressor_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (10 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5].
+static void regressor_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -4614,7 +4587,6 @@ static void regressor_body(const double* q, const double* sin_a, const double* c
 }
 
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[5] = {q[1], q[2], q[3], q[4], q[5]};
   double sin_a[5], cos_a[5];
   dhgen::trig::sincos<5>(angle, sin_a, cos_a);
@@ -4622,7 +4594,6 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
 }
 
 void regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[5], cos_a[5];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -4637,10 +4608,10 @@ void regressor_sincos(const double* q, const double* sin_q, const double* cos_q,
   regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 592 mul, 361 add, 10 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[2], q[3], q[4], q[5].
-static void regressor_base_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
+// Its angles, whose sines and cosines (10 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[2], q[3], q[4], q[5].
+static void regressor_base_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
   const double s3 = sin_a[1];
@@ -5303,7 +5274,6 @@ static void regressor_base_body(const double* q, const double* sin_a, const doub
 }
 
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[5] = {q[1], q[2], q[3], q[4], q[5]};
   double sin_a[5], cos_a[5];
   dhgen::trig::sincos<5>(angle, sin_a, cos_a);
@@ -5311,7 +5281,6 @@ void regressor_base(const double* q, const double* qd, const double* qdd, const 
 }
 
 void regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[5], cos_a[5];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -5326,41 +5295,40 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 }  // namespace dhgen::generated::puma560
 
 namespace {
 
 namespace k = dhgen::generated::puma560;
 
-void abi_fk(const double* q, const double* , const double* , const double* p, double* out) { k::fk(q, p, out); }
-void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
-void abi_frames(const double* q, const double* , const double* , const double* p, double* out) { k::frames(q, p, out); }
-void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian(q, p, out); }
-void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_geometric(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric(q, p, out); }
-void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_dot(const double* q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
-void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_mass_matrix(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix(q, p, out); }
-void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
-void abi_coriolis(const double* q, const double* qd, const double* , const double* p, double* out) { k::coriolis(q, qd, p, out); }
-void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_gravity(const double* q, const double* , const double* , const double* p, double* out) { k::gravity(q, p, out); }
-void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
+void abi_fk(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk(q, p, out); }
+void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
+void abi_frames(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames(q, p, out); }
+void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian(q, p, out); }
+void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_geometric(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric(q, p, out); }
+void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_dot(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
+void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_mass_matrix(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix(q, p, out); }
+void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
+void abi_coriolis(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis(q, qd, p, out); }
+void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_gravity(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity(q, p, out); }
+void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
-void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
-void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
-void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
-void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_kinetic_energy(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
+void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_potential_energy(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction(q, qd, p, out); }
+void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
 void abi_forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics(q, qd, qdd, p, out); }
 void abi_forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_mass_matrix_inverse(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
-void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
+void abi_mass_matrix_inverse(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
+void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor(q, qd, qdd, p, out); }

@@ -116,7 +116,6 @@ constexpr int param_count = 0;
 
 /// Named model parameters, defaulting to the model file's values.
 struct Params {
-
 };
 
 inline std::array<double, param_count> to_array([[maybe_unused]] const Params& params) {

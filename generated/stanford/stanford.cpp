@@ -317,8 +317,10 @@ inline void sincos(const double* x, double* s, double* c) {
 
 #endif
 
-/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
-inline void sincos(int n, const double* x, double* s, double* c) {
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n. (This and add_angle are maybe_unused: a
+/// source that includes this header need not call them, and clang's -Wunused-function warns of
+/// an unused function of an unnamed namespace, inline or not.)
+[[maybe_unused]] inline void sincos(int n, const double* x, double* s, double* c) {
   int i = 0;
   for (; i + 8 <= n; i += 8) sincos<8>(x + i, s + i, c + i);
   switch (n - i) {
@@ -334,7 +336,7 @@ inline void sincos(int n, const double* x, double* s, double* c) {
 }
 
 /// (s, c) = (sin, cos)(a + b) from (s, c) = (sin, cos)(a) and (sin, cos)(b).
-inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
+[[maybe_unused]] inline void add_angle(double& s, double& c, double sin_b, double cos_b) {
   const double sin_a = s;
   s = sin_a * cos_b + c * sin_b;
   c = c * cos_b - sin_a * sin_b;
@@ -362,7 +364,8 @@ namespace {
 }  // namespace
 
 // end point position (3) and orientation (3x3): 46 mul, 22 add, 10 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[3], q[4], q[5].
+// Its angles, whose sines and cosines (10 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4], q[5].
 static void fk_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
@@ -425,7 +428,6 @@ static void fk_body(const double* q, const double* sin_a, const double* cos_a, c
 }
 
 void fk(const double* q, const double* p, double* out) {
-
   const double angle[5] = {q[0], q[1], q[3], q[4], q[5]};
   double sin_a[5], cos_a[5];
   dhgen::trig::sincos<5>(angle, sin_a, cos_a);
@@ -433,7 +435,6 @@ void fk(const double* q, const double* p, double* out) {
 }
 
 void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[5], cos_a[5];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -448,9 +449,9 @@ void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const 
   fk_body(q, sin_a, cos_a, p, out);
 }
 
-
 // every DH frame: position (3) and rotation (3x3): 46 mul, 22 add, 10 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[3], q[4], q[5].
+// Its angles, whose sines and cosines (10 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4], q[5].
 static void frames_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
@@ -573,7 +574,6 @@ static void frames_body(const double* q, const double* sin_a, const double* cos_
 }
 
 void frames(const double* q, const double* p, double* out) {
-
   const double angle[5] = {q[0], q[1], q[3], q[4], q[5]};
   double sin_a[5], cos_a[5];
   dhgen::trig::sincos<5>(angle, sin_a, cos_a);
@@ -581,7 +581,6 @@ void frames(const double* q, const double* p, double* out) {
 }
 
 void frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[5], cos_a[5];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -596,9 +595,9 @@ void frames_sincos(const double* q, const double* sin_q, const double* cos_q, co
   frames_body(q, sin_a, cos_a, p, out);
 }
 
-
 // task-row Jacobian: du/dq, angular rows of Jgeo: 44 mul, 19 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[3], q[4].
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4].
 static void jacobian_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
@@ -664,7 +663,6 @@ static void jacobian_body(const double* q, const double* sin_a, const double* co
 }
 
 void jacobian(const double* q, const double* p, double* out) {
-
   const double angle[4] = {q[0], q[1], q[3], q[4]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -672,7 +670,6 @@ void jacobian(const double* q, const double* p, double* out) {
 }
 
 void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -685,9 +682,9 @@ void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, 
   jacobian_body(q, sin_a, cos_a, p, out);
 }
 
-
 // geometric Jacobian [v; w] of the end point: 44 mul, 19 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[3], q[4].
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4].
 static void jacobian_geometric_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
@@ -771,7 +768,6 @@ static void jacobian_geometric_body(const double* q, const double* sin_a, const 
 }
 
 void jacobian_geometric(const double* q, const double* p, double* out) {
-
   const double angle[4] = {q[0], q[1], q[3], q[4]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -779,7 +775,6 @@ void jacobian_geometric(const double* q, const double* p, double* out) {
 }
 
 void jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -792,9 +787,9 @@ void jacobian_geometric_sincos(const double* q, const double* sin_q, const doubl
   jacobian_geometric_body(q, sin_a, cos_a, p, out);
 }
 
-
 // time derivative of the task-row Jacobian: 150 mul, 68 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[0], q[1], q[3], q[4].
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4].
 static void jacobian_dot_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s1 = sin_a[0];
   const double c1 = cos_a[0];
@@ -883,7 +878,6 @@ static void jacobian_dot_body(const double* q, const double* sin_a, const double
 }
 
 void jacobian_dot(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[4] = {q[0], q[1], q[3], q[4]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -891,7 +885,6 @@ void jacobian_dot(const double* q, const double* qd, const double* p, double* ou
 }
 
 void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[0];
   cos_a[0] = cos_q[0];
@@ -904,9 +897,9 @@ void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos
   jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // joint-space inertia matrix M(q): 83 mul, 57 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4].
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4].
 static void mass_matrix_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -1034,7 +1027,6 @@ static void mass_matrix_body(const double* q, const double* sin_a, const double*
 }
 
 void mass_matrix(const double* q, const double* p, double* out) {
-
   const double angle[3] = {q[1], q[3], q[4]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -1042,7 +1034,6 @@ void mass_matrix(const double* q, const double* p, double* out) {
 }
 
 void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1053,9 +1044,9 @@ void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_
   mass_matrix_body(q, sin_a, cos_a, p, out);
 }
 
-
 // Coriolis matrix C(q, qd), Christoffel form: 263 mul, 178 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4].
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4].
 static void coriolis_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -1306,7 +1297,6 @@ static void coriolis_body(const double* q, const double* sin_a, const double* co
 }
 
 void coriolis(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[3] = {q[1], q[3], q[4]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -1314,7 +1304,6 @@ void coriolis(const double* q, const double* qd, const double* p, double* out) {
 }
 
 void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1325,9 +1314,9 @@ void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, 
   coriolis_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // gravity torque g(q) = dV/dq: 17 mul, 7 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4].
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4].
 static void gravity_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -1360,7 +1349,6 @@ static void gravity_body(const double* q, const double* sin_a, const double* cos
 }
 
 void gravity(const double* q, const double* p, double* out) {
-
   const double angle[3] = {q[1], q[3], q[4]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -1368,7 +1356,6 @@ void gravity(const double* q, const double* p, double* out) {
 }
 
 void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1379,9 +1366,9 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
   gravity_body(q, sin_a, cos_a, p, out);
 }
 
-
 // tau = M qdd + C qd + g + tau_f (Newton-Euler, rotor inertia, friction): 132 mul, 95 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4].
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4].
 static void inverse_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -1551,7 +1538,6 @@ static void inverse_dynamics_body(const double* q, const double* sin_a, const do
 }
 
 void inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[3] = {q[1], q[3], q[4]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -1559,7 +1545,6 @@ void inverse_dynamics(const double* q, const double* qd, const double* qdd, cons
 }
 
 void inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1570,9 +1555,9 @@ void inverse_dynamics_sincos(const double* q, const double* sin_q, const double*
   inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // kinetic energy T (links and rotors): 120 mul, 66 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4], q[5].
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4], q[5].
 static void kinetic_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -1665,7 +1650,6 @@ static void kinetic_energy_body(const double* q, const double* sin_a, const doub
 }
 
 void kinetic_energy(const double* q, const double* qd, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[3], q[4], q[5]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -1673,7 +1657,6 @@ void kinetic_energy(const double* q, const double* qd, const double* p, double* 
 }
 
 void kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1686,9 +1669,9 @@ void kinetic_energy_sincos(const double* q, const double* sin_q, const double* c
   kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
 }
 
-
 // potential energy V: 17 mul, 13 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4].
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4].
 static void potential_energy_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -1724,7 +1707,6 @@ static void potential_energy_body(const double* q, const double* sin_a, const do
 }
 
 void potential_energy(const double* q, const double* p, double* out) {
-
   const double angle[3] = {q[1], q[3], q[4]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -1732,7 +1714,6 @@ void potential_energy(const double* q, const double* p, double* out) {
 }
 
 void potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -1743,11 +1724,8 @@ void potential_energy_sincos(const double* q, const double* sin_q, const double*
   potential_energy_body(q, sin_a, cos_a, p, out);
 }
 
-
 // joint friction G^2 B qd + |G| Tc(qd): 0 mul, 0 add, 0 calls.
-
 void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, double* out) {
-
   out[0] = 0.0;
   out[1] = 0.0;
   out[2] = 0.0;
@@ -1759,7 +1737,8 @@ void friction(const double* /*q*/, const double* /*qd*/, const double* /*p*/, do
 void friction_sincos(const double* q, const double* /*sin_q*/, const double* /*cos_q*/, const double* qd, const double* p, double* out) { friction(q, qd, p, out); }
 
 // qdd = M^-1 (tau - C qd - g - tau_f), tau passed in the qdd argument: 356 mul, 260 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4], q[5].
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4], q[5].
 static void forward_dynamics_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -2166,7 +2145,6 @@ static void forward_dynamics_body(const double* q, const double* sin_a, const do
 }
 
 void forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[3], q[4], q[5]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -2174,7 +2152,6 @@ void forward_dynamics(const double* q, const double* qd, const double* qdd, cons
 }
 
 void forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2187,9 +2164,9 @@ void forward_dynamics_sincos(const double* q, const double* sin_q, const double*
   forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inverse mass matrix M(q)^-1: 201 mul, 128 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4].
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4].
 static void mass_matrix_inverse_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -2398,7 +2375,6 @@ static void mass_matrix_inverse_body(const double* q, const double* sin_a, const
 }
 
 void mass_matrix_inverse(const double* q, const double* p, double* out) {
-
   const double angle[3] = {q[1], q[3], q[4]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -2406,7 +2382,6 @@ void mass_matrix_inverse(const double* q, const double* p, double* out) {
 }
 
 void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -2417,9 +2392,9 @@ void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const doub
   mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
 }
 
-
 // [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M): 770 mul, 492 add, 6 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4].
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4].
 static void inverse_dynamics_derivatives_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -3238,7 +3213,6 @@ static void inverse_dynamics_derivatives_body(const double* q, const double* sin
 }
 
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[3] = {q[1], q[3], q[4]};
   double sin_a[3], cos_a[3];
   dhgen::trig::sincos<3>(angle, sin_a, cos_a);
@@ -3246,7 +3220,6 @@ void inverse_dynamics_derivatives(const double* q, const double* qd, const doubl
 }
 
 void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[3], cos_a[3];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -3257,9 +3230,9 @@ void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, c
   inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // inertial-parameter regressor: tau = Y pi (docs/methods.md section 8): 564 mul, 329 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4], q[5].
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4], q[5].
 static void regressor_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -4073,7 +4046,6 @@ static void regressor_body(const double* q, const double* sin_a, const double* c
 }
 
 void regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[3], q[4], q[5]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -4081,7 +4053,6 @@ void regressor(const double* q, const double* qd, const double* qdd, const doubl
 }
 
 void regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -4094,9 +4065,9 @@ void regressor_sincos(const double* q, const double* sin_q, const double* cos_q,
   regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 // base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8): 421 mul, 254 add, 8 calls.
-// Its angles, whose sines and cosines sin_a and cos_a hold: q[1], q[3], q[4], q[5].
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[1], q[3], q[4], q[5].
 static void regressor_base_body(const double* q, const double* sin_a, const double* cos_a, const double* qd, const double* qdd, const double* /*p*/, double* out) {
   const double s2 = sin_a[0];
   const double c2 = cos_a[0];
@@ -4640,7 +4611,6 @@ static void regressor_base_body(const double* q, const double* sin_a, const doub
 }
 
 void regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) {
-
   const double angle[4] = {q[1], q[3], q[4], q[5]};
   double sin_a[4], cos_a[4];
   dhgen::trig::sincos<4>(angle, sin_a, cos_a);
@@ -4648,7 +4618,6 @@ void regressor_base(const double* q, const double* qd, const double* qdd, const 
 }
 
 void regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) {
-
   double sin_a[4], cos_a[4];
   sin_a[0] = sin_q[1];
   cos_a[0] = cos_q[1];
@@ -4661,41 +4630,40 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-
 }  // namespace dhgen::generated::stanford
 
 namespace {
 
 namespace k = dhgen::generated::stanford;
 
-void abi_fk(const double* q, const double* , const double* , const double* p, double* out) { k::fk(q, p, out); }
-void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
-void abi_frames(const double* q, const double* , const double* , const double* p, double* out) { k::frames(q, p, out); }
-void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian(q, p, out); }
-void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_geometric(const double* q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric(q, p, out); }
-void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
-void abi_jacobian_dot(const double* q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
-void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_mass_matrix(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix(q, p, out); }
-void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
-void abi_coriolis(const double* q, const double* qd, const double* , const double* p, double* out) { k::coriolis(q, qd, p, out); }
-void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_gravity(const double* q, const double* , const double* , const double* p, double* out) { k::gravity(q, p, out); }
-void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
+void abi_fk(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk(q, p, out); }
+void abi_fk_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::fk_sincos(q, sin_q, cos_q, p, out); }
+void abi_frames(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames(q, p, out); }
+void abi_frames_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::frames_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian(q, p, out); }
+void abi_jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_geometric(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric(q, p, out); }
+void abi_jacobian_geometric_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_geometric_sincos(q, sin_q, cos_q, p, out); }
+void abi_jacobian_dot(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot(q, qd, p, out); }
+void abi_jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::jacobian_dot_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_mass_matrix(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix(q, p, out); }
+void abi_mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_sincos(q, sin_q, cos_q, p, out); }
+void abi_coriolis(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis(q, qd, p, out); }
+void abi_coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::coriolis_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_gravity(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity(q, p, out); }
+void abi_gravity_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::gravity_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_kinetic_energy(const double* q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
-void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
-void abi_potential_energy(const double* q, const double* , const double* , const double* p, double* out) { k::potential_energy(q, p, out); }
-void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
-void abi_friction(const double* q, const double* qd, const double* , const double* p, double* out) { k::friction(q, qd, p, out); }
-void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* , const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_kinetic_energy(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy(q, qd, p, out); }
+void abi_kinetic_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::kinetic_energy_sincos(q, sin_q, cos_q, qd, p, out); }
+void abi_potential_energy(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy(q, p, out); }
+void abi_potential_energy_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::potential_energy_sincos(q, sin_q, cos_q, p, out); }
+void abi_friction(const double* q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction(q, qd, p, out); }
+void abi_friction_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* /*qdd*/, const double* p, double* out) { k::friction_sincos(q, sin_q, cos_q, qd, p, out); }
 void abi_forward_dynamics(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics(q, qd, qdd, p, out); }
 void abi_forward_dynamics_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::forward_dynamics_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
-void abi_mass_matrix_inverse(const double* q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
-void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* , const double* , const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
+void abi_mass_matrix_inverse(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse(q, p, out); }
+void abi_mass_matrix_inverse_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::mass_matrix_inverse_sincos(q, sin_q, cos_q, p, out); }
 void abi_inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives(q, qd, qdd, p, out); }
 void abi_inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::inverse_dynamics_derivatives_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor(q, qd, qdd, p, out); }
