@@ -247,6 +247,8 @@ TEST_F(Jit, UnbundledModelIsCompiledAndMatchesTheNumericReference) {
   EXPECT_EQ(manifest_field(test::read_text(entry / "manifest"), "build_id"), build_id);
   EXPECT_NE(test::read_text(entry / "build_id.cpp").find("\"" + build_id + "\""),
             std::string::npos);
+  // Compiled without a word from the compiler: no warning under the cache's flags.
+  EXPECT_EQ(test::read_text(entry / "compile.log"), "");
   EXPECT_FALSE(library_of(entry).empty());
   EXPECT_TRUE(leftovers(root / "cache").empty());
   // Nobody but the owner can write the root, the entry or what it holds.
