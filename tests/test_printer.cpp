@@ -16,6 +16,8 @@ const symbol a("a"), b("b"), c("c"), x("x");
 
 NameMap names() { return {{a, "a"}, {b, "b"}, {c, "c"}, {x, "x"}}; }
 
+using ExSet = Printer::ExSet;
+
 std::string cpp(const ex& e) {
   const NameMap n = names();
   return Printer(n).print(e);
@@ -137,6 +139,32 @@ TEST(PrintKernel, SinesAndCosinesOnceEachInAFixedOrder) {
   EXPECT_EQ(k.ops.calls, 2);
   EXPECT_EQ(k.ops.mul, 2);
   EXPECT_EQ(k.ops.add, 2);  // q[0] + q[1] and a*c12 + s1
+  // What the printed statements read, which decides the parameters named (emit.cpp): the body
+  // reads a, sin_a and cos_a, not q, which only the angles read; from_sincos reads sin_q, cos_q.
+  EXPECT_EQ(k.reads, (ExSet{a}));
+  EXPECT_TRUE(k.reads_sin_a);
+  EXPECT_TRUE(k.reads_cos_a);
+  EXPECT_EQ(k.angle_reads, (ExSet{q0, q1}));
+  EXPECT_TRUE(k.reads_sin_q);
+  EXPECT_EQ(k.angle_calls, 2);
+}
+
+TEST(PrintKernel, ReadsAreThoseOfThePrintedStatements) {
+  const symbol q0("q0"), q1("q1");
+  NameMap n = names();
+  n[q0] = "q[0]";
+  n[q1] = "q[1]";
+  Program p;
+  // q1 outside a cosine (as a prismatic joint's), a parameter in the only angle, which is no
+  // sum of joint angles: the body reads q and x but not sin_a; from_sincos not sin_q.
+  p.outputs = {GiNaC::cos(2 * q0 + b) * x + q1};
+  const PrintedKernel k = print_kernel(p, n, {q0, q1});
+  EXPECT_EQ(k.reads, (ExSet{q1, x}));
+  EXPECT_FALSE(k.reads_sin_a);
+  EXPECT_TRUE(k.reads_cos_a);
+  EXPECT_EQ(k.angle_reads, (ExSet{b, q0}));
+  EXPECT_FALSE(k.reads_sin_q);
+  EXPECT_EQ(k.angle_calls, 1);
 }
 
 TEST(PrintKernel, DifferencesOffsetsAndOtherAnglesFromSinesAndCosines) {
@@ -203,6 +231,7 @@ TEST(PrintKernel, ALongProgramIsSplitIntoPartsSharingSlots) {
   // The inputs each part reads (sin(q0) comes from v).
   EXPECT_EQ(k.parts[0].symbols, (std::set<ex, GiNaC::ex_is_less>{a, b, c}));
   EXPECT_EQ(k.parts[2].symbols, (std::set<ex, GiNaC::ex_is_less>{a, x}));
+  EXPECT_EQ(k.reads, (ExSet{a, b, c, x}));
   // The same operations as unsplit.
   const PrintedKernel whole = print_kernel(p, n, {q0});
   EXPECT_TRUE(whole.parts.empty());
