@@ -54,7 +54,8 @@ Signature signature(const KernelProgram& k, const Chain& chain, const PrintedKer
     std::string name;
     bool present, used;
   };
-  const Arg q = {"q", true, uses_any(p, chain.in.q)}, qd = {"qd", k.uses_qd, uses_any(p, chain.in.qd)},
+  const Arg q = {"q", true, uses_any(p, chain.in.q)},
+            qd = {"qd", k.uses_qd, uses_any(p, chain.in.qd)},
             qdd = {"qdd", k.uses_qdd, uses_any(p, chain.in.qdd)},
             params = {"p", true, uses_any(p, chain.in.params)};
   // A function's parameters, the unused ones unnamed (`used` false: only passed on).
@@ -67,9 +68,12 @@ Signature signature(const KernelProgram& k, const Chain& chain, const PrintedKer
                             (a.used || unused_named ? a.name : "/*" + a.name + "*/") + ", ";
     return out;
   };
-  const Arg sin_q = {"sin_q", true, printed.reads_sin_q}, cos_q = {"cos_q", true, printed.reads_sin_q};
-  const Arg sin_a = {"sin_a", true, printed.reads_sin_a}, cos_a = {"cos_a", true, printed.reads_cos_a};
-  const std::vector<Arg> plain = {q, qd, qdd, params}, from_sincos = {q, sin_q, cos_q, qd, qdd, params},
+  const Arg sin_q = {"sin_q", true, printed.reads_sin_q},
+            cos_q = {"cos_q", true, printed.reads_sin_q};
+  const Arg sin_a = {"sin_a", true, printed.reads_sin_a},
+            cos_a = {"cos_a", true, printed.reads_cos_a};
+  const std::vector<Arg> plain = {q, qd, qdd, params},
+                         from_sincos = {q, sin_q, cos_q, qd, qdd, params},
                          body = {q, sin_a, cos_a, qd, qdd, params};
   Signature s;
   s.uses_params = params.used || uses_any(printed.angle_reads, chain.in.params);

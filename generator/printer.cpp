@@ -553,7 +553,8 @@ void print_parts(const Program& program, const NameMap& inputs, NameMap& names, 
   for (std::size_t i = 0; i < program.outputs.size(); ++i)
     out.parts.back().lines.push_back(output_line(printer, program, i, rows, matrix_name));
   out.parts.back().symbols = inputs_read(printer.take_reads(), inputs);
-  for (const PrintedPart& part : out.parts) out.reads.insert(part.symbols.begin(), part.symbols.end());
+  for (const PrintedPart& part : out.parts)
+    out.reads.insert(part.symbols.begin(), part.symbols.end());
   out.ops += printer.ops();
 }
 

@@ -88,9 +88,9 @@ class Printer {
 std::string double_literal(double value);
 
 /// A kernel's program as C++ statements. Its sines and cosines come in two arrays, sin_a
-/// and cos_a, one entry per distinct angle (a joint angle, a sum of them, with its offset) in a fixed
-/// order; the entry points fill them, from q (all at once: templates/abi/kernel_sincos.h) or from
-/// the caller's sines and cosines of the joint angles (`from_sincos`). The body names the
+/// and cos_a, one entry per distinct angle (a joint angle, a sum of them, with its offset) in a
+/// fixed order; the entry points fill them, from q (all at once: templates/abi/kernel_sincos.h) or
+/// from the caller's sines and cosines of the joint angles (`from_sincos`). The body names the
 /// entries it uses, then holds the temporaries and the assignments to out[0..]; of a matrix
 /// (`rows` and the number of columns both above 1) each commented with the entry it is, as
 /// `matrix_name(row, col)` (0-based, as Eigen indexes). `inputs` names the input symbols
@@ -105,7 +105,8 @@ std::string double_literal(double value);
 /// share (the sines and cosines, and each temporary that a later part reads, in slots reused
 /// once their last reader is done), and copy the sines and cosines from sin_a and cos_a; each
 /// part is a function of the inputs, v and out that computes its temporaries (the last one also
-/// the outputs), and the caller emits the calls. The arithmetic, and so every value, is the same either way.
+/// the outputs), and the caller emits the calls. The arithmetic, and so every value, is the same
+/// either way.
 ///
 /// What the printed statements read decides which parameters of the emitted functions are
 /// named (emit.cpp): a parameter that no statement reads is left unnamed, so that the
@@ -120,8 +121,8 @@ struct PrintedKernel {
   // "sin" or "cos" when the kernel has one angle and uses only that function of it: one libm
   // call is then faster than a block of both (docs/benchmarks.md, Sines and cosines).
   std::string only_function;
-  std::vector<std::string> lines;        // the body
-  std::set<GiNaC::ex, GiNaC::ex_is_less> reads;  // the inputs the body (and its parts) reads
+  std::vector<std::string> lines;                 // the body
+  std::set<GiNaC::ex, GiNaC::ex_is_less> reads;   // the inputs the body (and its parts) reads
   bool reads_sin_a = false, reads_cos_a = false;  // the body reads sin_a, cos_a
   // The inputs that the entry points' angles (from q, and from sin_q and cos_q) read, and
   // whether from_sincos reads sin_q and cos_q.
