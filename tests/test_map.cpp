@@ -19,6 +19,7 @@
 #include "backends.hpp"
 #include "output/csv.hpp"
 #include "output/figures.hpp"
+#include "output/map_output.hpp"
 #include "support.hpp"
 
 namespace dhgen {
@@ -62,11 +63,16 @@ TEST(Map, Planar2RCheckValuesOnPhiZero) {
   }
   // Both boundaries along Φ = 0: inner at r = |a1 - a2| = 0, outer at a1 + a2 = 0.5.
   ASSERT_EQ(m.boundaries.size(), 2u);
-  EXPECT_EQ(m.boundaries[0].kind, "inner");
+  EXPECT_EQ(m.boundaries[0].side, "inner");
   EXPECT_NEAR(m.boundaries[0].radius, 0.0, 1e-9);
-  EXPECT_EQ(m.boundaries[1].kind, "outer");
+  EXPECT_EQ(m.boundaries[1].side, "outer");
   EXPECT_NEAR(m.boundaries[1].radius, 0.5, 2e-9);
   EXPECT_LT(m.boundaries[1].sigma_min, 1e-4);
+  // Both circles are singular (q2 = π and q2 = 0); the 2R has no limits.
+  for (const Boundary& b : m.boundaries) {
+    EXPECT_EQ(b.kind, "singular") << b.side;
+    EXPECT_EQ(b.joint, 0);
+  }
   // The static torque is g(q) of the closed form (docs/methods.md §2) at the point's q.
   const long t = point_at(m, 3, 4);
   const Eigen::Vector2d q(m.value(t, m.column("q1")), m.value(t, m.column("q2")));
@@ -222,11 +228,49 @@ TEST(Map, Puma3VerticalPlaneAgreesWithTheEllipseReport) {
   const double L = std::hypot(0.02032, 0.432);
   bool outer = false;
   for (const Boundary& b : m.boundaries)
-    if (b.kind == "outer") {
+    if (b.side == "outer") {
       outer = true;
       EXPECT_NEAR(b.radius, 0.432 + L, 1e-8);
     }
   EXPECT_TRUE(outer);
+}
+
+// Issue #19 §3: the iiwa's inner edge on the plane z = 0.6 m is joint 4 held at its 120°
+// limit (the elbow can fold no further), not a singularity; its outer edge is the stretched
+// arm, singular.
+TEST(Map, BoundariesSayWhatTheyAre) {
+  const Model model = load_model(test::test_model_path("iiwa14"));
+  const auto kernels = make_kernels(model, "numeric");
+  MapOptions o;
+  parse_radii("0.2:0.7:3", o.grid);
+  parse_angles("4", o.grid);
+  o.grid.origin = Eigen::Vector3d(0, 0, 0.6);
+  o.keep_points = false;
+  const MapResult m = workspace_map(model, *kernels, o);
+  ASSERT_EQ(m.boundaries.size(), 2u);
+  const Boundary& inner = m.boundaries[0];
+  EXPECT_EQ(inner.side, "inner");
+  EXPECT_NEAR(inner.radius, 0.1525249, 1e-6);
+  EXPECT_EQ(inner.kind, "joint_limit");
+  EXPECT_EQ(inner.joint, 4);
+  EXPECT_NEAR(std::abs(inner.limit_value), 120 * pi / 180, 1e-12);
+  EXPECT_GT(inner.sigma_min, 0.1);  // J is regular there
+  const Boundary& outer = m.boundaries[1];
+  EXPECT_EQ(outer.side, "outer");
+  EXPECT_EQ(outer.kind, "singular");
+  EXPECT_EQ(outer.joint, 0);
+  // map.json and the text say which.
+  const nlohmann::json j = map_json(m, MapOutputOptions{});
+  const auto& found = j["boundaries"]["found"];
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0]["kind"], "joint_limit");
+  EXPECT_EQ(found[0]["joint"], 4);
+  EXPECT_EQ(found[0]["side"], "inner");
+  EXPECT_EQ(found[1]["kind"], "singular");
+  EXPECT_FALSE(found[1].contains("joint"));
+  const std::string text = map_summary(m);
+  EXPECT_NE(text.find("joint_limit: joint 4 on its"), std::string::npos) << text;
+  EXPECT_NE(text.find("singular: sigma_min of J vanishes"), std::string::npos) << text;
 }
 
 TEST(Map, Puma3HorizontalPlaneIsAnEllipsoidMap) {

@@ -9,6 +9,8 @@
 #include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <tuple>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -365,6 +367,31 @@ double reach_bound(const Model& model, const Eigen::Vector3d& origin) {
   return 1.05 * reach + 1e-3;  // beyond the farthest point, so that the outer boundary is crossed
 }
 
+/// The boundary on `side` at `radius` whose last reachable point has the IK solution q
+/// (dof() values), judged as Boundary says. outward[j]: the rate (m/rad or m/m) at which joint
+/// j moves the point out of the reachable region, along the ray.
+Boundary classify_boundary(const char* side, double radius, const double* q,
+                           const JointLimits& limits, const Conditioning& c,
+                           const std::vector<double>& outward) {
+  Boundary b{side, "reach", radius, c.sigma_min, 0, "", 0.0};
+  if (c.kappa_r <= boundary_singular_kappa_r) {
+    b.kind = "singular";
+    return b;
+  }
+  double fastest = 0;
+  for (Eigen::Index j = 0; j < limits.lower.size(); ++j)
+    for (const auto& [bound, name, past] :
+         {std::tuple<double, const char*, double>(limits.lower[j], "lower", -1.0),
+          std::tuple<double, const char*, double>(limits.upper[j], "upper", 1.0)})
+      if (std::isfinite(bound) && std::abs(q[j] - bound) <= boundary_limit_tolerance &&
+          past * outward[j] > fastest) {
+        fastest = past * outward[j];
+        b.kind = "joint_limit", b.joint = static_cast<int>(j) + 1, b.limit = name;
+        b.limit_value = bound;
+      }
+  return b;
+}
+
 /// The singular crossings of every circle (MapResult::interior): neighbouring angles whose
 /// sides differ (`sides`: per grid point, 0 unreachable, 2 singular, else the sign of det J),
 /// bisected in Φ. side_at(r, phi, report, &kappa_r, &sigma_min) solves one point: 0 when
@@ -616,21 +643,38 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
       result.fits.push_back(fit_polynomial(L.names[k], r, y, options.fit_degree));
   }
 
-  // Singular boundaries along the ray: ends of the reachable intervals, found by bisection on
-  // IK success, with σ_min there; r = 0 counts as an inner boundary when J is singular there.
+  // Boundaries along the ray: ends of the reachable intervals, found by bisection on IK
+  // success, each classified at its last reachable point (joint limit, singular or reach);
+  // r = 0 counts as an inner boundary when J is singular there.
   const double reach = reach_bound(model, grid.origin), phi = grid.angle(result.ray);
   const auto reachable_at = [&](double r, double* q) { return solve_at(r, phi, q); };
-  const auto sigma_min_at = [&](const double* q) {
+  const auto conditioning_at = [&](const double* q) {
     ManipulabilityValues v;
     manipulability_values(kernels, q, selection, report_options, v);
-    return std::pair<double, double>(v.kinematic.sigma_min, v.kinematic.sigma_max);
+    return v.kinematic;
+  };
+  const JointLimits limits = joint_limits(model);
+  // Per joint, the rate at which it moves the end point along the ray (the radial direction
+  // at Φ = 0 in the plane), times `sign` (+1 outward of an outer boundary, -1 of an inner one).
+  const auto outward_at = [&](const double* q, double sign) {
+    std::vector<double> J(static_cast<std::size_t>(kernels.task_rows()) * n), rate(n, 0.0);
+    kernels.jacobian(q, J.data());
+    for (std::size_t t = 0; t < model.task.size(); ++t) {
+      const double along = model.task[t] == plane_a   ? std::cos(phi)
+                           : model.task[t] == plane_b ? std::sin(phi)
+                                                      : 0.0;
+      for (int j = 0; j < n; ++j) rate[j] += sign * along * J[j * kernels.task_rows() + t];
+    }
+    return rate;
   };
   constexpr int line_samples = 256;
   double q[max_report_joints];
   bool previous = reachable_at(0, q);
   if (previous) {
-    const auto [low, high] = sigma_min_at(q);
-    if (low <= 1e-6 * high) result.boundaries.push_back({"inner", 0.0, low});
+    const Conditioning c = conditioning_at(q);
+    if (c.sigma_min <= 1e-6 * c.sigma_max)
+      result.boundaries.push_back(
+          classify_boundary("inner", 0.0, q, limits, c, outward_at(q, -1.0)));
   }
   for (int s = 1; s <= line_samples; ++s) {
     const double r = reach * s / line_samples;
@@ -643,7 +687,8 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
       (reachable_at(mid, q) ? in : out) = mid;
     }
     reachable_at(in, q);
-    result.boundaries.push_back({now ? "inner" : "outer", in, sigma_min_at(q).first});
+    result.boundaries.push_back(classify_boundary(now ? "inner" : "outer", in, q, limits,
+                                                  conditioning_at(q), outward_at(q, now ? -1.0 : 1.0)));
     previous = now;
   }
 

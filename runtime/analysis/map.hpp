@@ -87,13 +87,30 @@ struct Fit {
   double operator()(double r) const;            // evaluated through the scaled form
 };
 
-/// A singular boundary found along Φ = 0: the radius where reachability ends and σ_min of the
-/// reduced J vanishes (inner: reachable outside it, outer: inside it).
+/// A boundary of the reachable region found along Φ = 0: the radius where reachability ends
+/// (inner: reachable outside it, outer: inside it), and what ends it, judged at the IK solution
+/// q of its last reachable point (docs/methods.md §5, "Boundaries along Φ = 0"):
+///  - "singular": κ_r = σ_min/σ_max of the reduced J is at most boundary_singular_kappa_r
+///    (σ_min → 0: no joint rate moves the point outward, whatever the limits);
+///  - "joint_limit": otherwise, when joints lie within boundary_limit_tolerance of a limit; the
+///    one named is the joint whose motion past its limit moves the point outward fastest
+///    (J's column along the outward radial direction, first order);
+///  - "reach": neither (no configuration reaches beyond, yet J is regular and no joint on a
+///    limit would move the point outward).
 struct Boundary {
-  std::string kind;      // "inner" or "outer"
+  std::string side;      // "inner" or "outer"
+  std::string kind;      // "joint_limit", "singular" or "reach"
   double radius = 0;     // m from the origin
   double sigma_min = 0;  // σ_min of the reduced J at the boundary (m/rad), ~0 when singular
+  int joint = 0;         // joint_limit: the joint on its limit (1-based); else 0
+  std::string limit;     // joint_limit: "lower" or "upper"; else empty
+  double limit_value = 0;  // joint_limit: that limit (rad or m)
 };
+/// A joint this close (rad or m) to a limit at a boundary's configuration is on it.
+constexpr double boundary_limit_tolerance = 1e-6;
+/// κ_r at or below which a boundary's configuration is singular: a fold of the reachable
+/// region bisected to IK tolerance leaves σ_min ~ √(distance), far below this.
+constexpr double boundary_singular_kappa_r = 1e-3;
 
 /// Where a circle of the grid crosses a singular curve between two neighbouring angles: the
 /// branch's reachable region ends there (kind "reach", a workspace boundary), or the reduced

@@ -69,8 +69,8 @@ std::string overlays(const MapResult& map, bool splot) {
   if (circles)
     s += ", 'fig_boundaries.csv' using 1:2" + z +
          (concentric(map)
-              ? " with lines lw 2 dt 2 lc rgb '#d62728' title 'singular boundaries (on phi = 0)'"
-              : " with points pt 6 ps 2 lw 2 lc rgb '#d62728' title 'singular boundaries found on "
+              ? " with lines lw 2 dt 2 lc rgb '#d62728' title 'boundaries (on phi = 0)'"
+              : " with points pt 6 ps 2 lw 2 lc rgb '#d62728' title 'boundaries found on "
                 "phi = 0'");
   if (!concentric(map))
     s += ", 'fig_singular.csv' using 1:2" + z +
@@ -94,6 +94,15 @@ std::string axes_setup(const MapResult& map) {
 std::string shape_column(const MapResult& map, const std::string& e, const std::string& what) {
   if (map.rows.size() == 3) return e + "_plane_" + what;
   return e + "_" + what;
+}
+
+/// What ends the reachable region at a boundary, in words (Boundary::kind).
+std::string boundary_cause(const Boundary& b) {
+  if (b.kind == "joint_limit")
+    return fmt::format("joint_limit: joint {} on its {} limit {:.6g}", b.joint, b.limit,
+                       b.limit_value);
+  if (b.kind == "singular") return "singular: sigma_min of J vanishes";
+  return "reach: no configuration beyond, J regular and no joint on a limit";
 }
 
 }  // namespace
@@ -138,7 +147,13 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
   for (std::size_t c = 0; c < map.columns.size(); ++c) columns[map.columns[c]] = map.units[c];
   json boundaries = json::array();
   for (const Boundary& b : map.boundaries)
-    boundaries.push_back({{"kind", b.kind}, {"radius", b.radius}, {"sigma_min", b.sigma_min}});
+  {
+    json entry = {
+        {"side", b.side}, {"kind", b.kind}, {"radius", b.radius}, {"sigma_min", b.sigma_min}};
+    if (b.kind == "joint_limit")
+      entry["joint"] = b.joint, entry["limit"] = b.limit, entry["limit_value"] = b.limit_value;
+    boundaries.push_back(entry);
+  }
   json interior = json::array();
   for (const SingularCrossing& c : map.interior)
     interior.push_back({{"kind", c.kind},
@@ -276,8 +291,8 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
   files.emplace_back(dir / "fig_heat.csv", heat);
   const std::string legend =
       (map.boundaries.empty() ? std::string()
-       : concentric(map)      ? "dashed red: singular boundaries on phi = 0; "
-                              : "red rings: singular boundaries found on phi = 0; ") +
+       : concentric(map)      ? "dashed red: boundaries on phi = 0; "
+                              : "red rings: boundaries found on phi = 0; ") +
       (concentric(map) ? "" : "purple: singular curves crossing the circles; ") +
       (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
   const auto heat_plot = [&](std::size_t column, const std::string& label) {
@@ -415,13 +430,12 @@ std::string map_summary(const MapResult& map) {
       map.robot, map.backend, map.branch, g.radii, g.angles, to_string(g.plane), map.reachable,
       g.points(), map.singular);
   s += fmt::format(
-      "singular boundaries along phi = {:.4g} (sigma_min of J vanishes there; pick r0, rf just "
-      "inside):\n",
+      "boundaries of the reachable region along phi = {:.4g} (pick r0, rf just inside):\n",
       g.angle(map.ray));
   if (map.boundaries.empty()) s += "  none found\n";
   for (const Boundary& b : map.boundaries)
-    s += fmt::format("  {:<6} r = {:.9g} m   (sigma_min = {:.3g} m/rad)\n", b.kind, b.radius,
-                     b.sigma_min);
+    s += fmt::format("  {:<6} r = {:.9g} m   {}   (sigma_min = {:.3g} m/rad)\n", b.side, b.radius,
+                     boundary_cause(b), b.sigma_min);
   std::size_t reach = 0, det = 0;
   for (const SingularCrossing& c : map.interior)
     reach += c.kind == "reach", det += c.kind == "det_sign";
