@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 
 std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& backend,
                                       const std::vector<double>& params) {
+  require_joint_count(model.name, model.dof());  // before a kernel library is compiled
   if (backend == "generated") {
     // The table's defaults are the file's values; the model's may have been changed
     // (with_parameters), so they are always passed.

@@ -20,6 +20,12 @@ void check_size(const char* wrapper, const char* argument, const Eigen::VectorXd
 
 }  // namespace
 
+void require_joint_count(const std::string& robot, int dof) {
+  if (dof > max_joints)
+    throw std::invalid_argument("model '" + robot + "': " + std::to_string(dof) +
+                                " joints, expected at most " + std::to_string(max_joints));
+}
+
 void require_regular(const char* what, const double* out, std::ptrdiff_t size) {
   for (std::ptrdiff_t i = 0; i < size; ++i)
     if (!std::isfinite(out[i]))

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "kernel_abi.h"
+#include "model.hpp"
 
 namespace dhgen {
 
@@ -157,6 +158,11 @@ class Kernels {
   Eigen::MatrixXd Yb(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                      const Eigen::VectorXd& qdd) const;
 };
+
+/// Kernels are made for at most max_joints joints (model.hpp), the capacity of every
+/// analysis's work buffers: throws std::invalid_argument "model 'robot': N joints, expected at
+/// most 24" above it. Every backend's constructor and make_kernels call it.
+void require_joint_count(const std::string& robot, int dof);
 
 /// The singular-M flag of forward_dynamics and mass_matrix_inverse (NaN entries among
 /// `out[0..size)`) as std::domain_error "<what>: the mass matrix M(q) is singular at this q ...".

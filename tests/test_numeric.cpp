@@ -435,8 +435,8 @@ TEST(NumericReference, BuildsFromModelAndParameters) {
 
 TEST(NumericReference, RejectsModelsItCannotHold) {
   NumericModel too_many = planar2r();
-  too_many.links.assign(NumericReference::max_dof + 1, too_many.links[0]);
-  too_many.dof = NumericReference::max_dof + 1;
+  too_many.links.assign(max_joints + 1, too_many.links[0]);
+  too_many.dof = max_joints + 1;
   EXPECT_THROW(NumericReference{too_many}, std::invalid_argument);
 
   NumericModel bad_task = planar2r();

@@ -18,6 +18,12 @@
 
 namespace dhgen {
 
+/// The most DH rows a model file holds (load_model refuses more), and so the most joints,
+/// a row being possibly fixed: the one joint cap. Kernels are made for no more joints
+/// (require_joint_count, runtime/kernels.hpp) and every analysis's fixed-size work buffers are
+/// sized by it. docs/benchmarks.md (Scaling) measures the generator up to it.
+constexpr int max_joints = 24;
+
 enum class Convention { standard, modified };
 enum class JointType { revolute, prismatic, fixed };
 

@@ -33,8 +33,8 @@ constexpr std::size_t max_file_bytes = 1 << 20;
 // regressor) and so do generating and compiling it: docs/benchmarks.md (Scaling) measures a
 // 24-joint arm at a few seconds to generate, into kernels of up to ~90,000 operations (the
 // derivatives of tau). Longer chains would still complete, but slowly and into ever larger
-// kernels, and every arm in use has far fewer joints.
-constexpr std::size_t max_links = 24;
+// kernels, and every arm in use has far fewer joints. The one joint cap (model.hpp).
+constexpr std::size_t max_links = max_joints;
 constexpr std::size_t max_parameters = 256;
 constexpr std::size_t max_description = 500;
 // Relative tolerance of the inertia checks: published tables are rounded, and a thin rod's

@@ -20,13 +20,12 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 constexpr double zero_component = 1e-12;
 
-// Task maps have at most max_task_rows rows; joint-space matrices at most kMaxJoints rows and columns.
+// Task maps have at most max_task_rows rows; joint-space matrices at most max_joints rows and columns.
 // Fixed maximum sizes keep a whole report on the stack (bench/bench_ellipse.cpp).
-constexpr int kMaxJoints = max_report_joints;
-using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_task_rows, kMaxJoints>;
+using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_task_rows, max_joints>;
 using JointMatrix =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
-using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_joints, max_joints>;
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_joints, 1>;
 
 /// Singular values of G (m of them, zero-padded when G has fewer columns than rows,
 /// descending) and its left singular vectors: one SVD serves every quantity of a map.
@@ -98,7 +97,7 @@ MapSvd svd_of(const Map& G) {
 }
 
 Eigen::VectorXd singular_values(const Eigen::MatrixXd& G) {
-  if (G.rows() > max_task_rows || G.cols() > kMaxJoints) {
+  if (G.rows() > max_task_rows || G.cols() > max_joints) {
     Eigen::VectorXd s = Eigen::VectorXd::Zero(G.rows());
     const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(G).singularValues();
     s.head(sv.size()) = sv;
@@ -354,10 +353,10 @@ Conditioning conditioning_of(const Vector& s) {
 }  // namespace
 
 Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
-  if (G.rows() > max_task_rows || G.cols() > kMaxJoints)
+  if (G.rows() > max_task_rows || G.cols() > max_joints)
     throw std::invalid_argument("ellipsoid: expected at most " + std::to_string(max_task_rows) +
                                 " rows and " +
-                                std::to_string(kMaxJoints) + " columns");
+                                std::to_string(max_joints) + " columns");
   return ellipsoid_of_svd(svd_of(TaskMap(G)));
 }
 
@@ -457,7 +456,7 @@ template <class TaskMatrix, class MassMatrix, class TorqueVector>
 void reduced_model(const Kernels& kernels, const double* q, const Selection& selection,
                    TaskMatrix& J, MassMatrix& M, TorqueVector& g, Trig trig = {}) {
   const int n = kernels.dof(), m = kernels.task_rows();
-  double j_full[max_task_rows * kMaxJoints], m_full[kMaxJoints * kMaxJoints], g_full[kMaxJoints];
+  double j_full[max_task_rows * max_joints], m_full[max_joints * max_joints], g_full[max_joints];
   if (trig.sin_q) {
     kernels.jacobian_sincos(q, trig.sin_q, trig.cos_q, j_full);
     kernels.mass_matrix_sincos(q, trig.sin_q, trig.cos_q, m_full);
@@ -481,13 +480,13 @@ void reduced_model(const Kernels& kernels, const double* q, const Selection& sel
 }
 
 /// The eigen procedure of manipulability_values with `Rows` task rows and `K` joints fixed at
-/// compile time (Eigen::Dynamic: any, up to 3 and kMaxJoints): the same code for every size,
+/// compile time (Eigen::Dynamic: any, up to 3 and max_joints): the same code for every size,
 /// unrolled for the small square ones a map meets (2 x 2, 3 x 3).
 template <int Rows, int K>
 void report(const Kernels& kernels, const double* q, Trig trig, const Selection& selection,
             const ManipulabilityOptions& options, ManipulabilityValues& r) {
   constexpr int max_rows = Rows == Eigen::Dynamic ? max_task_rows : Rows,
-                max_k = K == Eigen::Dynamic ? kMaxJoints : K;
+                max_k = K == Eigen::Dynamic ? max_joints : K;
   using Task = Eigen::Matrix<double, Rows, K, 0, max_rows, max_k>;
   using Mass = Eigen::Matrix<double, K, K, 0, max_k, max_k>;
   Task J;
@@ -558,8 +557,8 @@ void manipulability_values(const Kernels& kernels, const double* q, const double
       throw std::invalid_argument("manipulability: joint index " + std::to_string(j) +
                                   " out of range");
 
-  if (n > kMaxJoints)
-    throw std::invalid_argument("manipulability: at most " + std::to_string(kMaxJoints) +
+  if (n > max_joints)
+    throw std::invalid_argument("manipulability: at most " + std::to_string(max_joints) +
                                 " joints");
 
   const std::size_t rows = selection.rows.size(), k = selection.joints.size();

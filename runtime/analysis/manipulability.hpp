@@ -163,13 +163,12 @@ struct Manipulability {
 };
 
 /// Fixed-capacity forms of the report, for loops over many configurations (workspace maps):
-/// at most max_task_rows task rows (x, y, z, wx, wy, wz) and max_report_joints joints, held on
-/// the stack, nothing allocated.
-constexpr int max_report_joints = 16;
+/// at most max_task_rows task rows (x, y, z, wx, wy, wz) and max_joints joints (model.hpp),
+/// held on the stack, nothing allocated.
 constexpr int max_task_rows = 6;
 using TaskValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_task_rows, 1>;
 using TaskAxes = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_task_rows, max_task_rows>;
-using JointValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_report_joints, 1>;
+using JointValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_joints, 1>;
 
 /// Ellipsoid in fixed-capacity storage; the same fields and meaning.
 struct EllipsoidValues {

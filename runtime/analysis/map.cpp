@@ -466,6 +466,7 @@ std::vector<SingularCrossing> singular_crossings(const MapGrid& grid,
 MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOptions& options) {
   const MapGrid& grid = options.grid;
   validate_grid(grid);
+  require_joint_count(model.name, kernels.dof());  // the points' stack buffers hold max_joints
   if (options.fit_degree < 0 || options.fit_degree > 20)
     throw std::invalid_argument("--fit-degree: expected 0 to 20, got " +
                                 std::to_string(options.fit_degree));
@@ -539,7 +540,7 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     angles[j] = grid.angle(j), cos_phi[j] = std::cos(angles[j]), sin_phi[j] = std::sin(angles[j]);
   const auto evaluate = [&](double r, int j, double* row) -> signed char {
     Eigen::Vector3d p;
-    double target[3], q[max_report_joints], sin_q[max_report_joints], cos_q[max_report_joints];
+    double target[3], q[max_joints], sin_q[max_joints], cos_q[max_joints];
     place(r, cos_phi[j], sin_phi[j], p, target);
     std::fill(row, row + ncol, 0.0);
     row[0] = r;
@@ -668,7 +669,7 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     return rate;
   };
   constexpr int line_samples = 256;
-  double q[max_report_joints];
+  double q[max_joints];
   bool previous = reachable_at(0, q);
   if (previous) {
     const Conditioning c = conditioning_at(q);
@@ -694,7 +695,7 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
 
   const auto side_at = [&](double r, double angle, bool report, double* kappa_r,
                            double* sigma_min) -> signed char {
-    double q[max_report_joints];
+    double q[max_joints];
     if (!solve_at(r, angle, q)) return 0;
     if (!report) return 1;
     ManipulabilityValues v;

@@ -21,7 +21,6 @@ namespace dhgen {
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-constexpr int kMaxJoints = 16;
 constexpr int kNewtonIterations = 20;       // per tracked sample
 constexpr double kNewtonTolerance = 1e-12;  // m, as ik_numeric's
 // Fewer samples than this are filled on one thread: starting the others would cost more.
@@ -29,10 +28,10 @@ constexpr Eigen::Index kParallelSamples = 8192;
 constexpr int kParallelChunk = 1024;  // samples a thread takes at a time
 
 using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
-using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, kMaxJoints>;
-using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
+using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, max_joints>;
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, max_joints, 1>;
 using JointMatrix =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_joints, max_joints>;
 
 /// The per-sample types for R task rows and K moving joints: fixed sizes when both are known at
 /// compile time (Eigen unrolls the small products, the loops below unroll too), bounded dynamic
@@ -46,7 +45,7 @@ struct Shapes {
   using Map = std::conditional_t<fixed, Eigen::Matrix<double, R, K>, TaskMap>;  // J, J̇: R x K
   using MapT =
       std::conditional_t<fixed, Eigen::Matrix<double, K, R>,
-                         Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, 3>>;
+                         Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_joints, 3>>;
   using Square = std::conditional_t<fixed, Eigen::Matrix<double, K, K>, JointMatrix>;  // M: K x K
   using Gram =
       std::conditional_t<fixed, Eigen::Matrix<double, R, R>,
@@ -286,7 +285,7 @@ class Reduced {
   const std::vector<int>& task_axes_;  // the model's task: axis of each kernel task row
   int n_, m_;
   Eigen::VectorXd q_, rates_, accelerations_;
-  double buffer_[kMaxJoints * kMaxJoints];
+  double buffer_[max_joints * max_joints];
 };
 
 /// J⁺ of one sample, factorised once for all its right-hand sides (docs/methods.md §3): J⁻¹ by
@@ -889,8 +888,8 @@ Trajectory trajectory(const Model& model, const Kernels& kernels, const Motion& 
   if (kernels.dof() != model.dof() || kernels.task_rows() != static_cast<int>(model.task.size()))
     throw std::invalid_argument("trajectory: kernels (" + kernels.backend() +
                                 ") do not match model '" + model.name + "'");
-  if (n > kMaxJoints)
-    throw std::invalid_argument("trajectory: at most " + std::to_string(kMaxJoints) + " joints");
+  if (n > max_joints)
+    throw std::invalid_argument("trajectory: at most " + std::to_string(max_joints) + " joints");
   for (int row : model.task)
     if (is_angular_row(row))
       throw std::invalid_argument("trajectory: model '" + model.name + "' has the angular task row " +

@@ -15,6 +15,7 @@ GeneratedKernels::GeneratedKernels(const dhgen_kernel_table* table, std::vector<
     throw std::runtime_error(std::string("kernels of ") + table_->robot + " have ABI version " +
                              std::to_string(table_->abi_version) + ", expected " +
                              std::to_string(DHGEN_KERNEL_ABI_VERSION));
+  require_joint_count(table_->robot, table_->dof);
   base_columns_.assign(table_->base_columns, table_->base_columns + table_->base_count);
   if (params_.empty())
     params_.assign(table_->param_defaults, table_->param_defaults + table_->param_count);

@@ -190,6 +190,7 @@ KdlKernels::KdlKernels(const NumericModel& model)
       frames_(chain_.getNrOfSegments()),
       frame_vels_(chain_.getNrOfSegments()),
       no_external_wrenches_(chain_.getNrOfSegments(), KDL::Wrench::Zero()) {
+  require_joint_count(model.name, model.dof);
   jac_dot_solver_.setHybridRepresentation();
   const auto regressor = [this](const double* q, const double* qd, const double* qdd, double* Y) {
     KdlKernels::regressor(q, qd, qdd, Y);

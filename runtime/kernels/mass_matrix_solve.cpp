@@ -8,7 +8,7 @@
 namespace dhgen {
 
 void solve_mass_matrix(const double* M, int n, const double* B, int cols, double* X) {
-  constexpr int cap = mass_matrix_solve_max_dof;
+  constexpr int cap = max_joints;
   if (n > cap)
     throw std::invalid_argument("mass matrix solve: expected at most " + std::to_string(cap) +
                                 " joints, got " + std::to_string(n));

@@ -14,7 +14,7 @@
 namespace dhgen {
 namespace {
 
-constexpr int max_dof = NumericReference::max_dof;
+constexpr int max_dof = max_joints;  // the stack workspaces' capacity in joints
 constexpr int max_rows = NumericReference::max_rows;
 using Row = NumericReference::Row;
 
@@ -371,10 +371,7 @@ NumericReference::NumericReference(NumericModel model) : model_(std::move(model)
   if (L > max_rows)
     throw std::invalid_argument("model '" + model_.name + "': expected at most " +
                                 std::to_string(max_rows) + " DH rows, got " + std::to_string(L));
-  if (model_.dof > max_dof)
-    throw std::invalid_argument("model '" + model_.name + "': expected at most " +
-                                std::to_string(max_dof) + " joints, got " +
-                                std::to_string(model_.dof));
+  require_joint_count(model_.name, model_.dof);
   for (int t : model_.task)
     if (t < 0 || t > 5)
       throw std::invalid_argument("model '" + model_.name + "': task row expected 0 to 5, got " +

@@ -22,8 +22,8 @@ namespace dhgen {
 
 class NumericReference : public Kernels {
  public:
-  /// Capacity of the stack workspaces: joint variables and DH rows (fixed rows included).
-  static constexpr int max_dof = 16;
+  /// Capacity of the stack workspaces in DH rows (fixed rows included); in joint variables it
+  /// is the one joint cap, max_joints (model.hpp).
   static constexpr int max_rows = 32;
 
   /// Constants of one DH row, derived once from its NumericLink.
@@ -47,7 +47,7 @@ class NumericReference : public Kernels {
     Eigen::Vector3d joint_origin;
   };
 
-  /// Throws std::invalid_argument if the model exceeds max_dof or max_rows, if its dof does
+  /// Throws std::invalid_argument if the model exceeds max_joints or max_rows, if its dof does
   /// not match its joint rows, or if a task row is not 0, 1 or 2.
   explicit NumericReference(NumericModel model);
   /// The model evaluated at `parameters` (Model::parameters order; empty: the file's values).
