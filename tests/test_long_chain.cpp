@@ -32,9 +32,8 @@ constexpr int chain_joints = 20;
 /// A spatial chain of n revolute joints, alpha alternating +-pi/2, short links, light bodies,
 /// no limits; task x, y, z (redundant by n - 3).
 std::string chain_text(int n) {
-  std::string s =
-      "name: chain" + std::to_string(n) +
-      "\nconvention: standard\ngravity: [0, 0, -9.81]\ntask: [x, y, z]\nlinks:\n";
+  std::string s = "name: chain" + std::to_string(n) +
+                  "\nconvention: standard\ngravity: [0, 0, -9.81]\ntask: [x, y, z]\nlinks:\n";
   for (int i = 0; i < n; ++i)
     s += std::string("  - joint: revolute\n    a: 0.05\n    alpha: ") +
          (i % 2 == 0 ? "pi/2" : "-pi/2") +
@@ -120,8 +119,7 @@ TEST(LongChain, MapPointsAreTheSvdOfTheReferenceJacobian) {
   for (long p = 0; p < m.grid.points(); ++p) {
     Eigen::VectorXd q(chain_joints);
     for (int j = 0; j < chain_joints; ++j) q[j] = m.value(p, m.column("q" + std::to_string(j + 1)));
-    EXPECT_LT((c.reference.position(q) - m.grid.point(p / m.grid.angles, p % m.grid.angles))
-                  .norm(),
+    EXPECT_LT((c.reference.position(q) - m.grid.point(p / m.grid.angles, p % m.grid.angles)).norm(),
               1e-9);
     const Eigen::Vector3d semi_axes(m.value(p, m.column("vel_major")),
                                     m.value(p, m.column("vel_mid")),
@@ -145,8 +143,8 @@ TEST(LongChain, EnergyOnARedundantLineBalances) {
   const Chain c;
   TrajectoryOptions options;
   options.q = configuration(chain_joints);
-  const Trajectory tr = trajectory(c.model, *c.kernels, short_line(*c.kernels, options.q, 40),
-                                   options);
+  const Trajectory tr =
+      trajectory(c.model, *c.kernels, short_line(*c.kernels, options.q, 40), options);
   EXPECT_EQ(tr.redundancy, chain_joints - 3);
   EXPECT_EQ(tr.q.rows(), chain_joints);
   const EnergyReport e = energy(tr);
@@ -165,8 +163,8 @@ TEST(LongChain, PlacementRunsEveryPlacement) {
   task.samples = 100;
   PlacementPlane plane;
   plane.origin = c.kernels->position(options.q);
-  const PlacementSweep sweep = place(c.model, *c.kernels, task,
-                                     grid_placements({0.0, 0.01}, {0.0}, {0.0}), plane, options);
+  const PlacementSweep sweep =
+      place(c.model, *c.kernels, task, grid_placements({0.0, 0.01}, {0.0}, {0.0}), plane, options);
   ASSERT_EQ(sweep.results.size(), 2u);
   EXPECT_EQ(sweep.failed, 0u) << sweep.results[0].error << sweep.results[1].error;
   for (const PlacementResult& r : sweep.results) EXPECT_GT(r.energy.E, 0);

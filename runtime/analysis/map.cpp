@@ -689,7 +689,8 @@ MapResult workspace_map(const Model& model, const Kernels& kernels, const MapOpt
     }
     reachable_at(in, q);
     result.boundaries.push_back(classify_boundary(now ? "inner" : "outer", in, q, limits,
-                                                  conditioning_at(q), outward_at(q, now ? -1.0 : 1.0)));
+                                                  conditioning_at(q),
+                                                  outward_at(q, now ? -1.0 : 1.0)));
     previous = now;
   }
 

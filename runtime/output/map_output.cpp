@@ -146,8 +146,7 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
   json columns = json::object();
   for (std::size_t c = 0; c < map.columns.size(); ++c) columns[map.columns[c]] = map.units[c];
   json boundaries = json::array();
-  for (const Boundary& b : map.boundaries)
-  {
+  for (const Boundary& b : map.boundaries) {
     json entry = {
         {"side", b.side}, {"kind", b.kind}, {"radius", b.radius}, {"sigma_min", b.sigma_min}};
     if (b.kind == "joint_limit")
