@@ -235,7 +235,8 @@ if(DHGEN_BUILD_TESTS)
     add_test(NAME latex_compiles.${robot}
       COMMAND sh ${PROJECT_SOURCE_DIR}/tests/latex_compiles.sh $<TARGET_FILE:dhgen> ${model}
               ${PROJECT_BINARY_DIR}/latex_compiles/${robot})
-    set_tests_properties(latex_compiles.${robot} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+    set_tests_properties(latex_compiles.${robot} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+                         ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
   endforeach()
   # Every generated source compiles without a warning under -Wall -Wextra -Wshadow -Wconversion
   # (docs/design.md, The generated code): the bundled robots' as committed, and one model's as
