@@ -20,9 +20,9 @@ std::vector<ex> joint_friction(Derivation& d) {
     const ex half_sum = alg.reduce((b.coulomb[0] + b.coulomb[1]) / 2);
     ex coulomb = 0;
     if (!half_difference.is_zero() || !half_sum.is_zero()) {
-      const ex s = alg.reduce(d.chain.coulomb == Coulomb::sign
-                                  ? GiNaC::csgn(qd)
-                                  : GiNaC::tanh(qd / d.chain.coulomb_velocity));
+      const ex s =
+          alg.reduce(d.chain.coulomb == Coulomb::sign ? GiNaC::csgn(qd)
+                                                      : GiNaC::tanh(qd / d.chain.coulomb_velocity));
       coulomb = s * alg.reduce(half_difference + half_sum * s);  // 2 mul, 2 add
     }
     tau[k] = alg.reduce(b.viscous * qd + coulomb);

@@ -170,8 +170,8 @@ bool rules_form(const std::vector<ex>& grouped, const std::vector<GiNaC::symbol>
 BaseParameters chain_base_parameters(const Chain& chain) { return sampled_base(chain).base; }
 
 std::vector<std::string> removed_names(const BaseGrouping& g, Removal why) {
-  const std::vector<std::string> names = standard_parameter_names(
-      static_cast<int>(g.removal.size()) / parameters_per_body);
+  const std::vector<std::string> names =
+      standard_parameter_names(static_cast<int>(g.removal.size()) / parameters_per_body);
   std::vector<std::string> out;
   for (std::size_t j = 0; j < g.removal.size(); ++j)
     if (g.removal[j] == why) out.push_back(names[j]);
@@ -203,8 +203,9 @@ std::string written_sum(const ex& sum, const std::vector<GiNaC::symbol>& standar
   std::map<ex, std::string, GiNaC::ex_is_less> names;
   for (const GiNaC::symbol& s : standard) names[s] = s.get_name();
   for (const GiNaC::symbol& p : params) {
-    const bool taken = std::any_of(standard.begin(), standard.end(),
-                                   [&](const GiNaC::symbol& s) { return s.get_name() == p.get_name(); });
+    const bool taken = std::any_of(standard.begin(), standard.end(), [&](const GiNaC::symbol& s) {
+      return s.get_name() == p.get_name();
+    });
     names[p] = (taken ? "params." : "") + p.get_name();
   }
   const Writer writer(names);
@@ -247,8 +248,8 @@ BaseGrouping base_grouping(const Chain& chain) {
   out.removal.assign(p, Removal::numeric);
   for (int j = 0; j < p; ++j)
     if (grouped[j].is_zero()) out.removal[j] = Removal::rules;
-  out.rules_count = static_cast<int>(std::count(out.removal.begin(), out.removal.end(),
-                                                Removal::numeric));
+  out.rules_count =
+      static_cast<int>(std::count(out.removal.begin(), out.removal.end(), Removal::numeric));
   for (int c : out.base.columns) {
     if (out.removal[c] == Removal::rules) out.rules_apply = false;
     out.removal[c] = Removal::none;
@@ -293,7 +294,8 @@ BaseGrouping base_grouping(const Chain& chain) {
     out.exact.push_back(grouped[out.base.columns[i]]);
     out.base.map.row(i) = values(out.exact[i]) + out.numeric.row(i);
     std::string sum = written_sum(out.exact[i], out.standard, chain.in.params);
-    if (!out.numeric.row(i).isZero()) sum += " + [QR: " + numeric_sum(out.numeric.row(i), names) + "]";
+    if (!out.numeric.row(i).isZero())
+      sum += " + [QR: " + numeric_sum(out.numeric.row(i), names) + "]";
     out.sums.push_back(sum);
   }
   return out;

@@ -105,8 +105,8 @@ BodyInertia transform_parameters(const BodyInertia& b, const Transform& t) {
   for (int i = 0; i < 3; ++i) {
     out.h[i] = fold(c[i] + b.mass * t.p[i]);
     for (int j = 0; j < 3; ++j)
-      out.I[i][j] = fold(rotated[i][j] + (i == j ? 2 * cp + b.mass * pp : ex(0)) -
-                         c[i] * t.p[j] - t.p[i] * c[j] - b.mass * t.p[i] * t.p[j]);
+      out.I[i][j] = fold(rotated[i][j] + (i == j ? 2 * cp + b.mass * pp : ex(0)) - c[i] * t.p[j] -
+                         t.p[i] * c[j] - b.mass * t.p[i] * t.p[j]);
   }
   return out;
 }

@@ -21,10 +21,10 @@
 //   W = 1/2 (P - P^T).
 // 1/2 Mdot_kj and W_kj are formed once, for k <= j, and serve both C_kj and C_jk =
 // 1/2 Mdot_kj - W_kj; the 1/2 multiplies qd once. Mdot - 2 C = -2 W is skew-symmetric.
+#include <tuple>
+
 #include "algorithms.hpp"
 #include "printer.hpp"
-
-#include <tuple>
 
 namespace dhgen {
 
@@ -71,8 +71,8 @@ BodyInertia inertia_rate(Algebra& alg, const BodyInertia& b, const Motion& t) {
   const ex vh = alg.reduce(2 * alg.dot(t.v, b.h));
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j) {
-      out.I[i][j] = out.I[j][i] = alg.reduce(A[i][j] + A[j][i] - b.h[i] * t.v[j] -
-                                             t.v[i] * b.h[j] + (i == j ? vh : ex(0)));
+      out.I[i][j] = out.I[j][i] =
+          alg.reduce(A[i][j] + A[j][i] - b.h[i] * t.v[j] - t.v[i] * b.h[j] + (i == j ? vh : ex(0)));
     }
   return out;
 }

@@ -1,8 +1,8 @@
 // The composite-rigid-body algorithm (Featherstone, RBDA 6.2) in joint frames: the mass
 // matrix M(q).
-#include "algorithms.hpp"
-
 #include <tuple>
+
+#include "algorithms.hpp"
 
 namespace dhgen {
 

@@ -15,8 +15,8 @@ using GiNaC::ex;
 
 namespace {
 
-/// The summaries of the kernel table (templates/abi/kernel_abi.h) typeset; a kernel without one here fails
-/// to compile.
+/// The summaries of the kernel table (templates/abi/kernel_abi.h) typeset; a kernel without one
+/// here fails to compile.
 namespace summary {
 constexpr const char* fk = "end point position (3) and orientation ($3 \\times 3$)";
 constexpr const char* frames = "every DH frame: position (3) and rotation ($3 \\times 3$)";

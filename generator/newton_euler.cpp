@@ -1,8 +1,8 @@
 // Recursive Newton-Euler inverse dynamics (Craig, eqs. 6.45-6.53) in joint frames, moments
 // about each joint-frame origin; gravity enters as the base acceleration -g.
-#include "algorithms.hpp"
-
 #include <tuple>
+
+#include "algorithms.hpp"
 
 namespace dhgen {
 
@@ -118,9 +118,9 @@ ex force_scale(const Derivation& d, const std::vector<BodyMotion>& motion) {
     for (int i = 0; i < 3; ++i) {
       const BodyInertia& b = d.body(k).inertia;
       const Mat3& U = motion[k].U;
-      const ex e = (b.mass * motion[k].a[i] + U[i][0] * b.h[0] + U[i][1] * b.h[1] +
-                    U[i][2] * b.h[2])
-                       .expand();
+      const ex e =
+          (b.mass * motion[k].a[i] + U[i][0] * b.h[0] + U[i][1] * b.h[1] + U[i][2] * b.h[2])
+              .expand();
       if (GiNaC::is_a<GiNaC::add>(e))
         for (std::size_t t = 0; t < e.nops(); ++t) note(e.op(t), k);
       else
@@ -202,9 +202,8 @@ std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
     const Vec3 h{b.h[0] / sigma, b.h[1] / sigma, b.h[2] / sigma};
     F[k] = alg.add(alg.scale(b.mass / sigma, a), alg.mul(U, h));
     const int off_diagonal = !b.I[0][1].is_zero() + !b.I[0][2].is_zero() + !b.I[1][2].is_zero();
-    const Vec3 inertial = off_diagonal <= 1
-                              ? alg.add(alg.mul(b.I, wd), gyroscopic(alg, w, b.I))
-                              : inertia_moment(alg, w, wd, U, b.I);
+    const Vec3 inertial = off_diagonal <= 1 ? alg.add(alg.mul(b.I, wd), gyroscopic(alg, w, b.I))
+                                            : inertia_moment(alg, w, wd, U, b.I);
     N[k] = alg.add(inertial, alg.cross(b.h, a));
   }
   std::vector<ex> tau(n);

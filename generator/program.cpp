@@ -35,7 +35,8 @@ double value_of(const ex& e, const SymbolValues& values) {
   if (GiNaC::is_a<GiNaC::symbol>(e)) {
     const auto it = values.find(e);
     if (it == values.end())
-      throw std::invalid_argument("evaluate: no value for " + GiNaC::ex_to<GiNaC::symbol>(e).get_name());
+      throw std::invalid_argument("evaluate: no value for " +
+                                  GiNaC::ex_to<GiNaC::symbol>(e).get_name());
     return it->second;
   }
   const auto arg = [&](std::size_t i) { return value_of(e.op(i), values); };
@@ -50,7 +51,8 @@ double value_of(const ex& e, const SymbolValues& values) {
   if (GiNaC::is_the_function<GiNaC::cos_SERIAL>(e)) return std::cos(arg(0));
   const ex constant = e.evalf();  // pi and other exact constants
   if (!GiNaC::is_a<GiNaC::numeric>(constant))
-    throw std::invalid_argument(std::string("evaluate: cannot evaluate ") + GiNaC::ex_to<GiNaC::basic>(e).class_name());
+    throw std::invalid_argument(std::string("evaluate: cannot evaluate ") +
+                                GiNaC::ex_to<GiNaC::basic>(e).class_name());
   return GiNaC::ex_to<GiNaC::numeric>(constant).to_double();
 }
 

@@ -3,10 +3,10 @@
 // F = m a + U h and N = I wd + w x (I w) + h x a (newton_euler.cpp), so column (k, p) of Y is
 // the torque that body k's wrench for the unit value of parameter p alone causes at joints
 // k, k-1, ..., 1 (Khalil & Dombre, Modeling, Identification and Control of Robots, 2002, ch. 10).
+#include <tuple>
+
 #include "algorithms.hpp"
 #include "base_parameters.hpp"
-
-#include <tuple>
 
 namespace dhgen {
 

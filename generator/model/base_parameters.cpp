@@ -103,10 +103,10 @@ BaseParameters find_base_parameters(const RegressorFunction& regressor, int dof)
   qr.setThreshold(independence_tolerance);
   base.rank = static_cast<int>(qr.rank());
   if (base.rank != b)
-    throw std::runtime_error(fmt::format(
-        "base parameters: the pivoted QR finds rank {} but the column selection {} "
-        "independent columns; the regressor is numerically ambiguous",
-        base.rank, b));
+    throw std::runtime_error(
+        fmt::format("base parameters: the pivoted QR finds rank {} but the column selection {} "
+                    "independent columns; the regressor is numerically ambiguous",
+                    base.rank, b));
 
   // Each standard column as a combination of the kept ones: W_kept beta = W.
   Eigen::MatrixXd kept(W.rows(), b);

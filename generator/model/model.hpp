@@ -79,14 +79,14 @@ struct Model {
   std::string sha256;  // of the file's bytes, hex
   Convention convention = Convention::standard;
   std::array<Expr, 3> gravity;  // gravitational acceleration in the base frame, m/s^2
-  std::vector<int> task;  // task rows of the geometric Jacobian: 0-2 = x, y, z (position),
-                          // 3-5 = wx, wy, wz (angular velocity); ascending
+  std::vector<int> task;        // task rows of the geometric Jacobian: 0-2 = x, y, z (position),
+                                // 3-5 = wx, wy, wz (angular velocity); ascending
   std::vector<Parameter> parameters;
   std::vector<Link> links;
   std::map<std::string, int> lines;        // line of every expression field, by path ("links[2].a")
   bool allow_nonphysical_inertia = false;  // the file accepts inertias that break I1 + I2 >= I3
-  Coulomb coulomb = Coulomb::sign;          // `coulomb: sign | tanh`
-  double coulomb_velocity = 0;              // v of tanh(qd / v) (rad/s or m/s); 0 with sign
+  Coulomb coulomb = Coulomb::sign;         // `coulomb: sign | tanh`
+  double coulomb_velocity = 0;             // v of tanh(qd / v) (rad/s or m/s); 0 with sign
 
   /// Number of joint variables (revolute and prismatic rows).
   int dof() const;
@@ -137,9 +137,9 @@ struct NumericLink {
   double a, alpha, d, theta;
   double mass;
   Eigen::Vector3d com;
-  Eigen::Matrix3d inertia;  // symmetric, about the COM, link axes
-  double Jm = 0, G = 1, B = 0;         // motor inertia, gear ratio, viscous friction (motor side)
-  Eigen::Vector2d Tc = {0, 0};         // Coulomb friction for qd > 0 and qd < 0 (motor side)
+  Eigen::Matrix3d inertia;      // symmetric, about the COM, link axes
+  double Jm = 0, G = 1, B = 0;  // motor inertia, gear ratio, viscous friction (motor side)
+  Eigen::Vector2d Tc = {0, 0};  // Coulomb friction for qd > 0 and qd < 0 (motor side)
 };
 
 /// A Model evaluated at one set of parameter values, for the numeric backends.

@@ -42,12 +42,13 @@ constexpr std::size_t max_description = 500;
 constexpr double inertia_rtol = 1e-9;
 
 const std::vector<std::string> top_level_keys = {
-    "name",       "description", "convention",
-    "angles",     "gravity",     "task",
-    "parameters", "links",       "allow_nonphysical_inertia",
+    "name",       "description",     "convention",
+    "angles",     "gravity",         "task",
+    "parameters", "links",           "allow_nonphysical_inertia",
     "coulomb",    "coulomb_velocity"};
-const std::vector<std::string> link_keys = {"name", "joint",   "a",      "alpha", "d", "theta", "mass",
-                                            "com",  "inertia", "limits", "Jm",    "G", "B",     "Tc"};
+const std::vector<std::string> link_keys = {"name",  "joint", "a",   "alpha",   "d",
+                                            "theta", "mass",  "com", "inertia", "limits",
+                                            "Jm",    "G",     "B",   "Tc"};
 
 std::string join(const std::vector<std::string>& words) {
   std::string out;
@@ -110,11 +111,13 @@ bool is_valid_name(const std::string& name) {
 /// (Tc[1] >= 0 for qd > 0, Tc[2] <= 0 for qd < 0), so that friction never supplies energy.
 template <class Fail>
 void check_actuation(const NumericLink& n, const std::string& prefix, const Fail& fail) {
-  if (n.G == 0) fail(prefix + "G", "gear ratio 0; expected a non-zero ratio (motor/joint velocity)");
+  if (n.G == 0)
+    fail(prefix + "G", "gear ratio 0; expected a non-zero ratio (motor/joint velocity)");
   if (n.Jm < 0)
     fail(prefix + "Jm", "negative motor inertia " + number_text(n.Jm) + " kg m^2; expected >= 0");
   if (n.B < 0)
-    fail(prefix + "B", "negative viscous friction " + number_text(n.B) + " N m s/rad; expected >= 0");
+    fail(prefix + "B",
+         "negative viscous friction " + number_text(n.B) + " N m s/rad; expected >= 0");
   if (n.Tc[0] < 0 || n.Tc[1] > 0)
     fail(prefix + "Tc", "Coulomb friction [" + number_text(n.Tc[0]) + ", " + number_text(n.Tc[1]) +
                             "] would drive the joint; expected [Tc+ >= 0, Tc- <= 0] (the values "
