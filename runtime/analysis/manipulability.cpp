@@ -20,7 +20,8 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 constexpr double zero_component = 1e-12;
 
-// Task maps have at most max_task_rows rows; joint-space matrices at most max_joints rows and columns.
+// Task maps have at most max_task_rows rows; joint-space matrices at most max_joints (model.hpp)
+// rows and columns.
 // Fixed maximum sizes keep a whole report on the stack (bench/bench_ellipse.cpp).
 using TaskMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_task_rows, max_joints>;
 using JointMatrix =
