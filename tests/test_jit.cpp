@@ -425,6 +425,19 @@ TEST_F(Jit, CacheThatOthersCanWriteIsRefused) {
   expect_same_kernels(*make_kernels(arm3, "generated"), NumericReference(arm3), 2);  // fixed
 }
 
+TEST_F(Jit, SharedSystemFolderAsCacheIsRefusedWithoutAChmodAdvice) {
+  // DHGEN_CACHE=/tmp (sticky, world-writable): "chmod go-w /tmp" would break the system, so
+  // the message says to pick a private folder instead (issue #24).
+  use_cache("/tmp");
+  expect_error([] { make_kernels(arm3, "generated"); }, "is a shared folder");
+  expect_error([] { make_kernels(arm3, "generated"); }, "set DHGEN_CACHE to a private folder");
+  try {
+    make_kernels(arm3, "generated");
+  } catch (const std::exception& e) {
+    EXPECT_EQ(std::string(e.what()).find("chmod"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(Jit, CacheOwnedBySomeoneElseIsRefused) {
   if (::geteuid() != 0) GTEST_SKIP() << "giving an entry another owner needs root";
   const fs::path entry = copy_of_arm3_entry("foreign");

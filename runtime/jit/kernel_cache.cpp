@@ -65,6 +65,12 @@ std::string shell_quoted(const fs::path& path) {
 void require_private(const fs::path& path, const struct stat& st) {
   const uid_t me = ::geteuid();
   const std::string risk = "; whoever can write the kernel cache can make dhgen run their code";
+  if ((st.st_mode & (S_IWGRP | S_IWOTH)) && (st.st_mode & S_ISVTX))
+    throw std::runtime_error(fmt::format(
+        "refusing the kernel cache: {} is a shared folder (mode {:04o}, like /tmp){}. Do not "
+        "change its mode: set DHGEN_CACHE to a private folder of your own, e.g. mkdir -m 700 "
+        "~/.cache/dhgen",
+        path.string(), st.st_mode & 07777, risk));
   if (st.st_uid != me)
     throw std::runtime_error("refusing the kernel cache: " + path.string() + " is owned by uid " +
                              std::to_string(st.st_uid) + ", not by you (uid " + std::to_string(me) +
