@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -19,6 +21,18 @@
 #include "output/json.hpp"
 
 namespace dhgen::cli {
+
+/// A positive, finite number; the message names the value given (CLI11's PositiveNumber states
+/// its range up to DBL_MAX, all 310 digits of it).
+inline const CLI::Validator positive_number(
+    [](std::string& text) {
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0' || !(value > 0) || !std::isfinite(value))
+        return "expected a positive number, got " + text;
+      return std::string();
+    },
+    "POSITIVE");
 
 /// What a subcommand runs once its options are parsed; returns the exit code.
 using Action = std::function<int()>;

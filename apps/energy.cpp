@@ -25,7 +25,7 @@ void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples) {
   cmd.add_option("robot", o.robot, "model file, or a bundled robot's name")->required();
   cmd.add_option("--time", o.time, "duration tf of the motion (s)")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   cmd.add_option("--profile", o.profile,
                  "timing s(t): cycloidal (the thesis's), quintic or trapezoid")
       ->check(CLI::IsMember({"cycloidal", "quintic", "trapezoid"}));

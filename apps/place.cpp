@@ -195,7 +195,7 @@ Action add_place(CLI::App& app) {
       ->check(CLI::IsMember({"line", "arc", "halfsine"}));
   cmd->add_option("--length", o->length,
                   "chord length L of the task, start to end (m; default 0.2)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number);
   cmd->add_option("--amplitude", o->amplitude,
                   "halfsine: peak offset from the chord (m), positive to its left");
   cmd->add_option("--arc-angle", o->arc_angle,

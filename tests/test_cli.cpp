@@ -168,6 +168,18 @@ TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
   EXPECT_FALSE(std::filesystem::exists(bad.parent_path() / "bad"));
 }
 
+// A duration that is not positive names the value, not DBL_MAX's 310 digits (issue #24).
+TEST(Cli, NonPositiveDurationIsNamedBriefly) {
+  for (const char* time : {"0", "-1", "inf"}) {
+    const Outcome r = dhgen(std::string("energy planar2r --from 0.3,0.1 --to 0.1,0.3 --time ") + time);
+    EXPECT_NE(r.status, 0) << time;
+    EXPECT_NE(r.out.find(std::string("--time: expected a positive number, got ") + time),
+              std::string::npos)
+        << r.out;
+    EXPECT_LT(r.out.size(), 200u) << r.out;
+  }
+}
+
 // A target that cannot be replaced leaves nothing half-written.
 TEST(Cli, GenerateWritesAllFilesOrNone) {
   const auto dir = fresh_dir("dhgen_test_cli_blocked");
