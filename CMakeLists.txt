@@ -210,6 +210,11 @@ if(DHGEN_BUILD_TESTS)
   add_test(NAME include_direction
     COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
             -P ${PROJECT_SOURCE_DIR}/tests/include_direction.cmake)
+  add_test(NAME add_kernels_semicolon
+    COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+            -P ${PROJECT_SOURCE_DIR}/tests/add_kernels_semicolon.cmake)
+  set_tests_properties(add_kernels_semicolon PROPERTIES
+    PASS_REGULAR_EXPRESSION "planar2r.yaml contains ';'")
   add_test(NAME suite_names
     COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/suite_names.cmake)
   # The hostile inputs of tests/hostile/ through the fuzz entry point, each in its own

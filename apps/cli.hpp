@@ -99,6 +99,13 @@ struct MotionSetup {
 };
 MotionSetup resolve_motion(const MotionOptions& o);
 
+/// render_figures(figures, dir) after `written` (file names) were written in `dir`: a failure
+/// to draw says that those files were written and are kept, so that a failed run's leftovers
+/// are no surprise.
+std::vector<std::string> render_after_writing(const std::vector<Figure>& figures,
+                                              const std::filesystem::path& dir,
+                                              const std::vector<std::string>& written);
+
 /// Writes `files` (names relative to `dir`) all or nothing, then renders `figures` in `dir`;
 /// warnings and what was written go to stderr.
 void write_results(const std::filesystem::path& dir, const FileSet& files,

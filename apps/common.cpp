@@ -13,9 +13,10 @@ namespace dhgen::cli {
 
 Model load(const std::string& robot, bool all_warnings) {
   std::vector<std::string> warnings;
-  Model model = load_model(resolve_model_path(robot), &warnings);
+  const std::string path = resolve_model_path(robot);
+  Model model = load_model(path, &warnings);
   // A bundled model's warnings are known and explained in its file; a user's own are news.
-  if (all_warnings || std::filesystem::is_regular_file(robot))
+  if (all_warnings || path == robot)
     for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
   else if (!warnings.empty())
     std::cerr << "note: " << model.source << " has " << warnings.size()
@@ -102,6 +103,19 @@ std::vector<int> parse_joints(const std::string& text) {
     joints.push_back(j - 1);
   }
   return joints;
+}
+
+std::vector<std::string> render_after_writing(const std::vector<Figure>& figures,
+                                              const std::filesystem::path& dir,
+                                              const std::vector<std::string>& written) {
+  try {
+    return render_figures(figures, dir);
+  } catch (const std::exception& e) {
+    std::vector<std::string> kept = written;
+    if (!figures.empty()) kept.push_back("figures.gp");
+    throw std::runtime_error(std::string(e.what()) + " (not every figure was drawn; written " +
+                             "before and kept in " + dir.string() + ": " + join_list(kept) + ")");
+  }
 }
 
 std::string join_list(const std::vector<std::string>& items) {

@@ -43,7 +43,7 @@ int run_compare(const std::string& robot, const std::vector<std::string>& params
           {"tau_minus_lagrange_form", c.lagrange_error}}},
         {"check",
          {{"tolerance", tolerance}, {"passed", failures.empty()}, {"failures", failures}}}};
-    std::cout << out.dump(2) << "\n";
+    std::cout << json_text(out) << "\n";
     return verdict(failures, tolerance);
   }
   std::cout << fmt::format(

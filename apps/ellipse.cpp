@@ -196,7 +196,7 @@ int run_ellipse(const Options& o) {
   if (o.json) {
     json out = manipulability_json(r);
     if (ik) out["ik"] = ik_json(*ik, point);
-    std::cout << out.dump(2) << "\n";
+    std::cout << json_text(out) << "\n";
     return 0;
   }
   std::vector<std::string> rows, joints;

@@ -122,17 +122,17 @@ MotionSetup resolve_motion(const MotionOptions& o) {
 void write_results(const std::filesystem::path& dir, const FileSet& files,
                    const std::vector<Figure>& figures) {
   FileSet placed;
-  std::string names;
+  std::vector<std::string> written;
   for (const auto& [name, text] : files) {
     placed.emplace_back(dir / name, text);
-    names += (names.empty() ? "" : ", ") + name.string();
+    written.push_back(name.string());
   }
   write_files(placed);
-  const std::vector<std::string> warnings = render_figures(figures, dir);
+  const std::vector<std::string> warnings = render_after_writing(figures, dir, written);
   for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
   std::string drawn;
   for (const Figure& f : figures) drawn += (drawn.empty() ? "" : ", ") + f.name;
-  std::cerr << "wrote " << names
+  std::cerr << "wrote " << join_list(written)
             << (warnings.empty() && !drawn.empty() ? " and figures (" + drawn + ")" : "") << " in "
             << dir.string() << "\n";
 }
@@ -234,13 +234,13 @@ int run_energy(const Options& o) {
   const EnergyReport e = energy(tr, s.energy);
   const nlohmann::json json = energy_json(e, tr);
   if (o.json)
-    std::cout << json.dump(2) << "\n";
+    std::cout << json_text(json) << "\n";
   else
     print_report(s, tr, e);
   if (o.out.empty()) return 0;
   write_results(o.out,
                 {{"trajectory.csv", trajectory_table(tr, s.energy.power).text()},
-                 {"energy.json", json.dump(2) + "\n"}},
+                 {"energy.json", json_text(json) + "\n"}},
                 o.no_figures
                     ? std::vector<Figure>{}
                     : trajectory_figures(tr, "trajectory.csv",

@@ -180,7 +180,7 @@ int run_eval(const Options& o) {
                      : x.shape == Quantity::matrix ? to_json_rows(x.value)
                                                    : to_json(x.value.transpose());
     if (chosen("frames")) out["frames"] = frames;
-    std::cout << out.dump(2) << "\n";
+    std::cout << json_text(out) << "\n";
     return 0;
   }
   const Eigen::IOFormat fmt(6, 0, "  ", "\n", "    [", "]");

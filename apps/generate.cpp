@@ -54,12 +54,11 @@ int run_generate(const std::string& robot, const std::string& out_dir, bool late
     json kernels = json::object();
     for (const auto& k : g.kernels)
       kernels[k.name] = {{"mul", k.ops.mul}, {"add", k.ops.add}, {"calls", k.ops.calls}};
-    std::cout << json{{"robot", g.robot},
-                      {"folder", folder},
-                      {"seconds", g.seconds},
-                      {"kernels", kernels},
-                      {"base_parameters", base_json(g.base, model.dof())}}
-                     .dump(2)
+    std::cout << json_text(json{{"robot", g.robot},
+                                {"folder", folder},
+                                {"seconds", g.seconds},
+                                {"kernels", kernels},
+                                {"base_parameters", base_json(g.base, model.dof())}})
               << "\n";
     return 0;
   }

@@ -33,16 +33,15 @@ int run_identify(const Options& o) {
                       {"estimate", id.estimate[i]},
                       {"sigma", id.sigma[i]},
                       {"model", id.model[i]}});
-    std::cout << json{{"robot", model.name},
-                      {"backend", kernels->backend()},
-                      {"samples", samples.size()},
-                      {"equations", id.equations},
-                      {"base_count", b},
-                      {"standard_count", 10 * kernels->dof()},
-                      {"condition", id.condition},
-                      {"residual_rms", id.residual_rms},
-                      {"base", base}}
-                     .dump(2)
+    std::cout << json_text(json{{"robot", model.name},
+                                {"backend", kernels->backend()},
+                                {"samples", samples.size()},
+                                {"equations", id.equations},
+                                {"base_count", b},
+                                {"standard_count", 10 * kernels->dof()},
+                                {"condition", id.condition},
+                                {"residual_rms", id.residual_rms},
+                                {"base", base}})
               << "\n";
     return 0;
   }

@@ -86,7 +86,7 @@ int run_ik(const Options& o) {
     for (const IkSolution& s : b.solutions) solutions.push_back(solution_json(s, pose));
     out["solutions"] = solutions;
     if (b.solutions.empty()) out["best"] = solution_json(b.best, pose);
-    std::cout << out.dump(2) << "\n";
+    std::cout << json_text(out) << "\n";
     return b.solutions.empty() ? 1 : 0;
   }
   std::cout << fmt::format("{} ({} backend): inverse kinematics to ", model.name,

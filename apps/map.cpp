@@ -82,8 +82,11 @@ int run_map(const Options& o) {
   out.command_line = command_line(o);
   out.sha256 = model.sha256;
   std::vector<Figure> figures;
-  write_files(map_files(result, out, o.out, figures));
-  std::vector<std::string> warnings = render_figures(figures, o.out);
+  const FileSet files = map_files(result, out, o.out, figures);
+  write_files(files);
+  std::vector<std::string> written;
+  for (const auto& file : files) written.push_back(file.first.filename().string());
+  std::vector<std::string> warnings = render_after_writing(figures, o.out, written);
 
   std::cout << map_summary(result);
   for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";

@@ -143,7 +143,7 @@ int run_place(const Options& o) {
       sweep.dearest ? placement_json(sweep.results[*sweep.dearest]) : nlohmann::json(nullptr);
   const std::string a = s.row_names[plane.first], b = s.row_names[plane.second];
   if (o.json) {
-    std::cout << json.dump(2) << "\n";
+    std::cout << json_text(json) << "\n";
   } else {
     std::cout << fmt::format(
         "{}: {} of length {:.6g} m, tf = {:.6g} s, {} profile, N = {}, power model {}\n",
@@ -175,12 +175,12 @@ int run_place(const Options& o) {
         text(sweep.correlations.kappa_r_middle), text(sweep.correlations.static_torque_middle),
         text(sweep.correlations.kappa_r_mean));
   }
-  write_results(
-      o.out,
-      {{"placements.csv", placement_table(sweep).text()}, {"placement.json", json.dump(2) + "\n"}},
-      o.no_figures ? std::vector<Figure>{}
-                   : placement_figures(sweep, "placements.csv",
-                                       s.model.name + " " + to_string(task.kind), a, b));
+  write_results(o.out,
+                {{"placements.csv", placement_table(sweep).text()},
+                 {"placement.json", json_text(json) + "\n"}},
+                o.no_figures ? std::vector<Figure>{}
+                             : placement_figures(sweep, "placements.csv",
+                                                 s.model.name + " " + to_string(task.kind), a, b));
   return 0;
 }
 

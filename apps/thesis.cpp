@@ -28,7 +28,7 @@ int run_thesis_report(const std::string& out, bool no_figures) {
   bool figures = false;
   if (!no_figures) {
     const std::vector<Figure> list = thesis_figures(result);
-    const std::vector<std::string> warnings = render_figures(list, dir);
+    const std::vector<std::string> warnings = render_after_writing(list, dir, data_names);
     for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
     figures = warnings.empty();
     if (figures) {

@@ -4,13 +4,21 @@
 # (relative paths are from the current source directory). They are generated at build time
 # into <build>/<target>_dhgen/<robot>/ and again whenever the model file changes; include
 # them as "<robot>/<robot>.hpp" (namespace dhgen::generated::<robot>). They need only Eigen.
-# <robot> is the model's `name:`, read from the file (NAME overrides that).
+# <robot> is the model's `name:`, read from the file (NAME overrides that). A model path with
+# ';' in it is refused (CMake would split it).
 function(dhgen_add_kernels target)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "" "MODEL;NAME" "")
   if(NOT ARG_MODEL)
     message(FATAL_ERROR "dhgen_add_kernels(${target}): MODEL <file.yaml> is required")
   endif()
   get_filename_component(model "${ARG_MODEL}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+  # CMake reads ';' as a list separator (DEPENDS, COMMAND), so such a path would reach dhgen
+  # as two arguments: refused here, by name.
+  string(FIND "${model}" ";" semicolon)
+  if(NOT semicolon EQUAL -1)
+    message(FATAL_ERROR "dhgen_add_kernels(${target}): the model path ${model} contains ';', "
+                        "which CMake reads as a list separator; rename the file or its folder")
+  endif()
   if(NOT EXISTS "${model}")
     message(FATAL_ERROR "dhgen_add_kernels(${target}): no model file ${model}")
   endif()

@@ -111,9 +111,8 @@ BodyInertia transform_parameters(const BodyInertia& b, const Transform& t) {
   return out;
 }
 
-// Constants the generator folds are at most this large: every product the derivation forms
-// from a few of them (m c^2 g, ...) then stays far from a double's overflow at 1.8e308.
-constexpr double max_constant = 1e15;
+// Constants the generator folds are at most this large (model.hpp).
+constexpr double max_constant = kMaxConstant;
 // Relative agreement required between a field's exact value and its double-precision value.
 constexpr double agreement_rtol = 1e-9;
 

@@ -12,8 +12,11 @@ pybind11_add_module(dhgen_python dhgen_module.cpp)
 set_target_properties(dhgen_python PROPERTIES OUTPUT_NAME dhgen
                                               LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(dhgen_python PRIVATE dhgen_runtime)
+# The type stubs beside the module, in the build tree as where it is installed.
+configure_file(dhgen.pyi ${CMAKE_CURRENT_BINARY_DIR}/dhgen.pyi COPYONLY)
 # Debian's place for modules of the system Python (<prefix>/lib/python3/dist-packages).
 install(TARGETS dhgen_python LIBRARY DESTINATION lib/python3/dist-packages)
+install(FILES dhgen.pyi DESTINATION lib/python3/dist-packages)
 
 if(DHGEN_BUILD_TESTS)
   add_test(NAME python_module

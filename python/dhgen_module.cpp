@@ -4,14 +4,17 @@
 //   arm = dhgen.load("puma560", backend="generated")   # a model file or a bundled name
 //   arm.M(q), arm.g(q), arm.tau(q, qd, qdd), arm.C(q, qd), arm.J(q), arm.fk(q)   # 4x4
 //   arm.M(Q)                        # Q: (N, n) states -> (N, n, n), one C++ loop
+//   (arm.fk(q)[:3, 3] and [:3, :3] are `dhgen eval --json`'s fk and R)
 //   arm.with_params(m_load=2.0)     # the same model with named parameters changed
 //   arm.ellipse(q=...) / arm.ellipse(point=..., branch=...)   # dict: `dhgen ellipse --json`
 //   arm.map(radii=(r0, rf, n), angles=n)   # dict: map.json, plus "values" (points, columns)
 //   arm.energy(from_=..., to=..., time=T)  # dict: `dhgen energy --json`
 //
 // Errors are Python exceptions carrying the command line's messages: dhgen.ModelError (a
-// ValueError) for model files, dhgen.UnreachableTarget (a RuntimeError) for IK targets,
-// ValueError for inputs of the wrong size, RuntimeError otherwise.
+// ValueError) for model files (a missing one too), dhgen.UnreachableTarget (a RuntimeError)
+// for IK targets, ValueError for inputs of the wrong size or values out of range, TypeError
+// for a parameter value that is not a number, RuntimeError otherwise. python/dhgen.pyi has
+// the type stubs.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -184,11 +187,28 @@ py::dict ellipse(const Arm& arm, std::optional<Array> q, std::optional<Array> po
   return to_python(report);
 }
 
+/// A parameter's value given in Python: a number (float, int, numpy scalar). A string or a
+/// bool is a TypeError naming the parameter, not a number (py::cast would give a RuntimeError
+/// or 1.0).
+double parameter_value(const std::string& name, const py::handle& value) {
+  if (!py::isinstance<py::str>(value) && !py::isinstance<py::bytes>(value) &&
+      !py::isinstance<py::bool_>(value)) {
+    try {
+      return py::cast<double>(value);
+    } catch (const py::cast_error&) {
+    }
+  }
+  throw py::type_error("parameter '" + name + "': expected a number, got " +
+                       py::cast<std::string>(py::repr(value)));
+}
+
 /// `model` with the named `changes` applied and checked (with_parameters).
 std::shared_ptr<const Model> with_changes(const Model& model, const py::dict& changes) {
   std::vector<std::pair<std::string, double>> values;
-  for (auto [key, value] : changes)
-    values.emplace_back(py::cast<std::string>(key), py::cast<double>(value));
+  for (auto [key, value] : changes) {
+    const std::string name = py::cast<std::string>(key);
+    values.emplace_back(name, parameter_value(name, value));
+  }
   return std::make_shared<const Model>(with_parameters(model, values));
 }
 
@@ -313,31 +333,46 @@ PYBIND11_MODULE(dhgen, m) {
   py::register_exception<ModelError>(m, "ModelError", PyExc_ValueError);
   py::register_exception<UnreachableTarget>(m, "UnreachableTarget", PyExc_RuntimeError);
 
+  // The class is registered before the functions that return it, so that their signatures
+  // (help(dhgen.load)) name it dhgen.Arm.
+  py::class_<Arm> arm(m, "Arm",
+                      "A model's kernels on one backend, at the model's parameter values: one "
+                      "method per kernel (fk, J, M, C, g, tau, ...), taking one state (n "
+                      "values) or an (N, n) array of states. Made by dhgen.load.");
   m.def("bundled", &bundled_model_names, "Names of the bundled model files.");
   m.def("load", &load, py::arg("robot"), py::arg("backend") = "generated",
         py::arg("params") = py::dict(),
         "The arm of a model file or bundled robot on the backend 'generated', 'numeric' or "
-        "'kdl'; params: {name: value} for named parameters (default: the file's values).");
+        "'kdl'; params: {name: value} for named parameters (default: the file's values). A "
+        "plain name (no '/' or '.') is a bundled robot. ModelError for a missing or bad model "
+        "file.");
 
   using Inputs = std::vector<std::pair<Array, const char*>>;
-  py::class_<Arm>(m, "Arm")
-      .def_property_readonly("name", [](const Arm& a) { return a.model->name; })
-      .def_property_readonly("backend", [](const Arm& a) { return a.kernels->backend(); })
-      .def_property_readonly("dof", &Arm::n)
-      .def_property_readonly("task_rows", [](const Arm& a) { return a.kernels->task_rows(); })
-      .def_property_readonly("params",
-                             [](const Arm& a) {
-                               py::dict d;
-                               for (const Parameter& p : a.model->parameters)
-                                 d[py::str(p.name)] = p.value;
-                               return d;
-                             })
+  arm.def_property_readonly(
+         "name", [](const Arm& a) { return a.model->name; }, "The model's name.")
+      .def_property_readonly(
+          "backend", [](const Arm& a) { return a.kernels->backend(); },
+          "The backend: 'generated', 'numeric' or 'kdl'.")
+      .def_property_readonly("dof", &Arm::n, "The number of joints n.")
+      .def_property_readonly(
+          "task_rows", [](const Arm& a) { return a.kernels->task_rows(); },
+          "The number of task rows m (rows of J).")
+      .def_property_readonly(
+          "params",
+          [](const Arm& a) {
+            py::dict d;
+            for (const Parameter& p : a.model->parameters) d[py::str(p.name)] = p.value;
+            return d;
+          },
+          "The named parameters and their values in use: {name: value}.")
       .def(
           "with_params",
           [](const Arm& a, const py::kwargs& changes) {
             return Arm(with_changes(*a.model, changes), a.backend);
           },
-          "The same model with named parameters changed: arm.with_params(m_load=2.0).")
+          "The same model with named parameters changed: arm.with_params(m_load=2.0). "
+          "TypeError for a value that is not a number; ValueError for one that is not finite, "
+          "is subnormal or exceeds 1e15 in magnitude, or that the model's checks refuse.")
       .def(
           "fk",
           [](const Arm& a, Array q) {
@@ -347,7 +382,9 @@ PYBIND11_MODULE(dhgen, m) {
               homogeneous(fk, out);
             });
           },
-          py::arg("q"), "End frame as a 4x4 homogeneous transform (base frame, m).")
+          py::arg("q"),
+          "End frame as a 4x4 homogeneous transform [[R, p], [0, 0, 0, 1]] (base frame, m): p "
+          "is what `dhgen eval --json` calls fk, R its R.")
       .def(
           "J",
           [](const Arm& a, Array q) {
@@ -426,7 +463,10 @@ PYBIND11_MODULE(dhgen, m) {
             return evaluate(a, Inputs{{q, "q"}, {qd, "qd"}, {tau, "tau"}}, a.n(), 0,
                             [&](const double* const* in, double* out) {
                               a.kernels->forward_dynamics(in[0], in[1], in[2], out);
-                              require_regular("qdd", out, a.n());
+                              require_regular("qdd", out, a.n(),
+                                              {{"q", in[0], a.n()},
+                                               {"qd", in[1], a.n()},
+                                               {"tau", in[2], a.n()}});
                             });
           },
           py::arg("q"), py::arg("qd"), py::arg("tau"),
@@ -437,7 +477,7 @@ PYBIND11_MODULE(dhgen, m) {
             return evaluate(a, Inputs{{q, "q"}}, a.n(), a.n(),
                             [&](const double* const* in, double* out) {
                               a.kernels->mass_matrix_inverse(in[0], out);
-                              require_regular("Minv", out, a.n() * a.n());
+                              require_regular("Minv", out, a.n() * a.n(), {{"q", in[0], a.n()}});
                             });
           },
           py::arg("q"), "Inverse mass matrix M(q)^-1, n x n; ValueError where M(q) is singular.")
@@ -473,8 +513,9 @@ PYBIND11_MODULE(dhgen, m) {
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"),
           "The regressor's base columns (base_columns), n x b.")
-      .def_property_readonly("base_columns",
-                             [](const Arm& a) { return a.kernels->base_columns(); })
+      .def_property_readonly(
+          "base_columns", [](const Arm& a) { return a.kernels->base_columns(); },
+          "Columns of Y that form the base regressor Yb (docs/methods.md section 8).")
       .def(
           "T",
           [](const Arm& a, Array q, Array qd) {

@@ -49,12 +49,15 @@ std::vector<std::string> bundled_model_names() {
 }
 
 std::string resolve_model_path(const std::string& robot) {
-  if (fs::is_regular_file(robot)) return robot;
   const fs::path bundled = robots_dir() / (robot + ".yaml");
-  if (robot.find('/') == std::string::npos && fs::is_regular_file(bundled)) return bundled.string();
+  const bool plain_name = !robot.empty() && robot.find_first_of("/.") == std::string::npos;
+  if (plain_name && fs::is_regular_file(bundled)) return bundled.string();
+  if (fs::is_regular_file(robot)) return robot;
   std::string names;
   for (const std::string& n : bundled_model_names()) names += (names.empty() ? "" : ", ") + n;
-  throw std::runtime_error("no model file '" + robot + "' (bundled robots: " + names + ")");
+  throw ModelError(
+      robot, 0, "",
+      "no such file, and no bundled robot of that name (bundled robots: " + names + ")");
 }
 
 }  // namespace dhgen

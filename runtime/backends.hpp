@@ -18,8 +18,10 @@ namespace dhgen {
 std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& backend,
                                       const std::vector<double>& params = {});
 
-/// `robot` as a path if such a file exists, else the bundled robots/<robot>.yaml.
-/// Throws std::runtime_error listing the bundled names when neither exists.
+/// The bundled robots/<robot>.yaml when `robot` is a plain name (no '/' and no '.') of a
+/// bundled robot, even if a file of that name is in the current folder (write ./planar2r for
+/// that one); otherwise `robot` as a path. Throws ModelError ("robot: no such file, and no
+/// bundled robot of that name (bundled robots: ...)") when neither exists.
 std::string resolve_model_path(const std::string& robot);
 
 /// Names of the bundled model files (robots/ under data_dir()), sorted.

@@ -1,5 +1,6 @@
 #include "kernels.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -26,11 +27,16 @@ void require_joint_count(const std::string& robot, int dof) {
                                 " joints, expected at most " + std::to_string(max_joints));
 }
 
-void require_regular(const char* what, const double* out, std::ptrdiff_t size) {
-  for (std::ptrdiff_t i = 0; i < size; ++i)
-    if (!std::isfinite(out[i]))
-      throw std::domain_error(std::string(what) +
-                              ": the mass matrix M(q) is singular at this q (a joint moves no mass)");
+void require_regular(const char* what, const double* out, std::ptrdiff_t size,
+                     std::initializer_list<NamedInput> inputs) {
+  if (std::all_of(out, out + size, [](double v) { return std::isfinite(v); })) return;
+  for (const NamedInput& in : inputs)
+    for (std::ptrdiff_t i = 0; i < in.size; ++i)
+      if (!std::isfinite(in.data[i]))
+        throw std::domain_error(std::string(what) + ": " + in.name + "[" + std::to_string(i) +
+                                "] is not finite (" + std::to_string(in.data[i]) + ")");
+  throw std::domain_error(std::string(what) +
+                          ": the mass matrix M(q) is singular at this q (a joint moves no mass)");
 }
 
 const std::vector<KernelInfo>& kernel_table() {
@@ -227,7 +233,10 @@ Eigen::VectorXd Kernels::acceleration(const Eigen::VectorXd& q, const Eigen::Vec
   check_size("acceleration", "tau", torque, dof());
   Eigen::VectorXd out(dof());
   forward_dynamics(q.data(), qd.data(), torque.data(), out.data());
-  require_regular("forward dynamics", out.data(), out.size());
+  require_regular("forward dynamics", out.data(), out.size(),
+                  {{"q", q.data(), q.size()},
+                   {"qd", qd.data(), qd.size()},
+                   {"tau", torque.data(), torque.size()}});
   return out;
 }
 
@@ -235,7 +244,7 @@ Eigen::MatrixXd Kernels::M_inverse(const Eigen::VectorXd& q) const {
   check_size("M_inverse", "q", q, dof());
   Eigen::MatrixXd out(dof(), dof());
   mass_matrix_inverse(q.data(), out.data());
-  require_regular("M inverse", out.data(), out.size());
+  require_regular("M inverse", out.data(), out.size(), {{"q", q.data(), q.size()}});
   return out;
 }
 

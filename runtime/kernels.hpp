@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -164,8 +165,18 @@ class Kernels {
 /// most 24" above it. Every backend's constructor and make_kernels call it.
 void require_joint_count(const std::string& robot, int dof);
 
+/// An input of a kernel, named for messages: `size` doubles at `data`.
+struct NamedInput {
+  const char* name;
+  const double* data;
+  std::ptrdiff_t size;
+};
+
 /// The singular-M flag of forward_dynamics and mass_matrix_inverse (NaN entries among
-/// `out[0..size)`) as std::domain_error "<what>: the mass matrix M(q) is singular at this q ...".
-void require_regular(const char* what, const double* out, std::ptrdiff_t size);
+/// `out[0..size)`) as std::domain_error: "<what>: q[2] is not finite (nan)" when one of
+/// `inputs` is not finite (the kernels propagate it), else "<what>: the mass matrix M(q) is
+/// singular at this q ...".
+void require_regular(const char* what, const double* out, std::ptrdiff_t size,
+                     std::initializer_list<NamedInput> inputs);
 
 }  // namespace dhgen

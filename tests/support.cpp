@@ -1,7 +1,10 @@
 #include "support.hpp"
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -52,6 +55,17 @@ std::vector<std::string> folders_in(const std::filesystem::path& dir) {
     if (entry.is_directory() && !entry.is_symlink()) names.push_back(entry.path().filename());
   std::sort(names.begin(), names.end());
   return names;
+}
+
+ProgramRun run_dhgen(const std::string& args, const std::string& shell_prefix) {
+  const std::string command = shell_prefix + " " + DHGEN_BINARY + " " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return {-1, "cannot run " + command};
+  std::string out;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
 Eigen::VectorXd RandomStates::vector(int n, double range) {

@@ -30,6 +30,15 @@ void write_text(const std::filesystem::path& path, const std::string& text);
 /// Names of the folders in `dir`, sorted (where a figure run's private folder would be left).
 std::vector<std::string> folders_in(const std::filesystem::path& dir);
 
+/// What running the dhgen program gave: its exit status (-1 if killed) and its output.
+struct ProgramRun {
+  int status;
+  std::string out;
+};
+/// Runs `shell_prefix dhgen args 2>&1` through the shell (`shell_prefix` sets variables or
+/// changes folder, e.g. "cd /tmp &&"; every part a fixed string of the test).
+ProgramRun run_dhgen(const std::string& args, const std::string& shell_prefix = "");
+
 /// Reproducible random joint vectors: uniform in [-range, range].
 class RandomStates {
  public:

@@ -149,7 +149,9 @@ TEST(Cli, EvalJsonMatricesAreRowsForOneJoint) {
 TEST(Cli, ErrorsGoToStderrWithNonZeroExit) {
   Outcome r = dhgen("eval nosuchrobot --q 0");
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.out.find("no model file 'nosuchrobot'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("nosuchrobot: no such file, and no bundled robot of that name"),
+            std::string::npos)
+      << r.out;
   r = dhgen("eval planar2r --q 0.1");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.out.find("--q: expected 2 comma-separated values, got 1"), std::string::npos)

@@ -9,6 +9,7 @@
 // (they work on copies of it), two rebuilds, and two processes racing to build one entry.
 // Other compilers are shell scripts set as $CXX.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -539,6 +540,47 @@ TEST_F(Jit, StaleBuildFoldersAreRemoved) {
   ::setenv("CXX", (root / "failing-c++").c_str(), 1);
   expect_error([] { make_kernels(arm3, "generated"); }, "exit status 1");
   EXPECT_EQ(leftovers(cache), std::vector<std::string>{".build-arm3-new123"});
+}
+
+TEST_F(Jit, CompilerDiesWithDhgen) {
+  // #24 item 8: dhgen killed (SIGKILL, SIGTERM) while its "compiler" (a shell with a child,
+  // like g++ and cc1plus) runs: neither survives it, and the build folder the killed process
+  // left is removed by the next build, not an hour later.
+  for (const int signal : {SIGKILL, SIGTERM}) {
+    SCOPED_TRACE(signal == SIGKILL ? "SIGKILL" : "SIGTERM");
+    const fs::path cache = root / ("killed-" + std::to_string(signal));
+    use_cache(cache);
+    const fs::path pids = root / ("killed-pids-" + std::to_string(signal));
+    write_script(root / "hung-c++", "sleep 60 &\necho $$ $! > '" + pids.string() + ".tmp'\nmv '" +
+                                        pids.string() + ".tmp' '" + pids.string() + "'\nwait\n");
+    ::setenv("CXX", (root / "hung-c++").c_str(), 1);
+    const pid_t dhgen = ::fork();
+    ASSERT_GE(dhgen, 0);
+    if (dhgen == 0) {
+      try {
+        make_kernels(arm3, "generated");
+      } catch (...) {
+      }
+      ::_exit(0);
+    }
+    for (int i = 0; i < 3000 && !fs::exists(pids); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ::kill(dhgen, signal);
+    int status = 0;
+    ASSERT_EQ(::waitpid(dhgen, &status, 0), dhgen);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == signal);
+    std::ifstream in(pids);
+    pid_t shell = 0, child = 0;
+    ASSERT_TRUE(in >> shell >> child) << "the compiler did not start";
+    EXPECT_FALSE(still_running(shell));
+    EXPECT_FALSE(still_running(child));
+    ASSERT_EQ(leftovers(cache).size(), 1u);  // the killed process's build folder
+
+    write_script(root / "failing-c++", "exit 1\n");
+    ::setenv("CXX", (root / "failing-c++").c_str(), 1);
+    expect_error([] { make_kernels(arm3, "generated"); }, "exit status 1");
+    EXPECT_TRUE(leftovers(cache).empty());
+  }
 }
 
 TEST_F(Jit, MissingCompilerGivesTheDocumentedError) {

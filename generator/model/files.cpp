@@ -1,11 +1,14 @@
 #include "files.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 namespace dhgen {
@@ -55,10 +58,42 @@ fs::path write_temporary(const fs::path& target, const std::string& contents) {
 
 }  // namespace
 
+bool left_by_dead_process(const std::string& name, const std::string& prefix) {
+  if (name.compare(0, prefix.size(), prefix) != 0) return false;
+  const std::size_t digits = name.find_first_not_of("0123456789", prefix.size());
+  if (digits == prefix.size() || digits == std::string::npos || name[digits] != '-' ||
+      digits - prefix.size() > 9)
+    return false;
+  const long pid = std::stol(name.substr(prefix.size(), digits - prefix.size()));
+  return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+void remove_abandoned_temporaries(const fs::path& folder) {
+  const int dir = ::open(folder.empty() ? "." : folder.c_str(),
+                         O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (dir < 0) return;
+  std::error_code ec;
+  for (const auto& file : fs::directory_iterator(folder.empty() ? "." : folder, ec)) {
+    const std::string name = file.path().filename().string();
+    const std::size_t tmp = name.rfind(".tmp-");
+    if (tmp == std::string::npos || tmp == 0 ||
+        name.find_first_not_of("0123456789-", tmp + 5) != std::string::npos ||
+        !left_by_dead_process(name.substr(tmp), ".tmp-"))
+      continue;
+    struct stat st;
+    if (::fstatat(dir, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(st.st_mode) &&
+        st.st_uid == ::geteuid())
+      ::unlinkat(dir, name.c_str(), 0);
+  }
+  ::close(dir);
+}
+
 void write_files(const FileSet& files) {
+  std::set<fs::path> folders;
   for (const auto& [path, contents] : files) {
     std::error_code ec;
     if (!path.parent_path().empty()) fs::create_directories(path.parent_path(), ec);
+    if (folders.insert(path.parent_path()).second) remove_abandoned_temporaries(path.parent_path());
     const fs::file_status status = fs::symlink_status(path, ec);
     if (fs::exists(status) && !fs::is_regular_file(status))
       throw std::runtime_error("cannot write " + path.string() +

@@ -19,6 +19,16 @@ using FileSet = std::vector<std::pair<std::filesystem::path, std::string>>;
 /// regular file (a folder, a symlink) is an error.
 void write_files(const FileSet& files);
 
+/// Whether `name` begins with `prefix` and then the id of a process ("<prefix><pid>-...") that
+/// is no longer running: a temporary that process created and was killed before removing.
+/// (A process of another PID namespace sharing the folder looks gone too: see docs/security.md.)
+bool left_by_dead_process(const std::string& name, const std::string& prefix);
+
+/// Removes what write_files left in `folder` when it was killed (kill -9) mid-write: regular
+/// files of this user named `<file>.tmp-<pid>-<number>` whose process is gone. write_files
+/// calls it for each folder it writes in.
+void remove_abandoned_temporaries(const std::filesystem::path& folder);
+
 /// One file, the same way.
 void write_file(const std::filesystem::path& path, const std::string& contents);
 

@@ -66,6 +66,11 @@ inline const char* axis_name(int axis) {
 /// True for a task row of the angular velocity (wx, wy, wz).
 inline bool is_angular_row(int row) { return row >= 3; }
 
+/// The largest magnitude of a constant the generator folds (generator/chain.cpp) and of a
+/// parameter value set by with_parameters: products of a few of them (m c^2 g, ...) then stay
+/// far from a double's overflow at 1.8e308.
+constexpr double kMaxConstant = 1e15;
+
 struct Parameter {
   std::string name;   // identifier; becomes a field of the generated Params struct
   double value;       // the value in use: the file's, unless with_parameters changed it
@@ -127,8 +132,10 @@ Model load_model_text(const std::string& text, const std::string& source,
 /// `model` with the named parameters set to new values (e.g. from `--param m_load=2`), checked
 /// as the loader checks the file's values: every value finite, masses >= 0, inertias those of
 /// a rigid body. The analyses and backends then use these values (they are the new defaults).
-/// An unknown name throws std::invalid_argument listing the model's parameters; a value the
-/// checks refuse throws ModelError naming the field and the changed parameters.
+/// An unknown name, or a value that is not finite, is subnormal or exceeds kMaxConstant in
+/// magnitude, throws std::invalid_argument (the first listing the model's parameters); a
+/// value the model's checks refuse throws ModelError naming the field and the changed
+/// parameters.
 Model with_parameters(Model model, const std::vector<std::pair<std::string, double>>& values);
 
 /// A link with every value evaluated.

@@ -667,6 +667,12 @@ Model with_parameters(Model model, const std::vector<std::pair<std::string, doub
     if (p == model.parameters.end())
       throw std::invalid_argument("unknown parameter " + quote(name) + "; " + model.name + " has " +
                                   (names.empty() ? std::string("no named parameters") : names));
+    if (!std::isfinite(value) || std::fpclassify(value) == FP_SUBNORMAL ||
+        std::abs(value) > kMaxConstant)
+      throw std::invalid_argument(
+          "parameter " + quote(name) + " = " + number_text(value) + ": expected a finite number, " +
+          "not subnormal (below 2.2e-308), at most 1e15 in magnitude (as constants of a model " +
+          "file are)");
     p->value = value;
     changed += (changed.empty() ? "" : ", ") + name + " = " + number_text(value);
   }

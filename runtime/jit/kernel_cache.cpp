@@ -241,10 +241,11 @@ std::string log_tail(const fs::path& path) {
          (start == 0 && from > 0 ? "..." : "") + text.substr(start);
 }
 
-/// A fresh, empty directory `<root>/<prefix>XXXXXX` (mode 0700), on the same file system as
-/// the entries so that renaming it is atomic.
+/// A fresh, empty directory `<root>/<prefix><pid>-XXXXXX` (mode 0700), on the same file system
+/// as the entries so that renaming it is atomic; the process id tells remove_stale whether its
+/// creator still runs.
 fs::path make_temp_dir(const fs::path& root, const std::string& prefix) {
-  std::string name = (root / (prefix + "XXXXXX")).string();
+  std::string name = (root / (prefix + std::to_string(::getpid()) + "-XXXXXX")).string();
   if (!::mkdtemp(name.data()))
     throw std::runtime_error("cannot create a directory in " + root.string() + ": " +
                              std::strerror(errno));
@@ -283,9 +284,10 @@ void make_root(const fs::path& root) {
   check_root(root);
 }
 
-/// Removes the build and trash directories of killed processes from `root`: those not
-/// modified for twice the compiler's time limit (an hour at least), which no running build can
-/// still be using.
+/// Removes the build and trash directories of killed processes from `root`: those whose
+/// process (the id after the prefix, make_temp_dir) is gone, and those of older names or of a
+/// process id now reused that were not modified for twice the compiler's time limit (an hour
+/// at least), which no running build can still be using.
 void remove_stale(const fs::path& root, double timeout) {
   const auto age = std::chrono::duration<double>(std::max(kMinStaleAge, 2 * timeout));
   const auto limit = fs::file_time_type::clock::now() -
@@ -295,7 +297,8 @@ void remove_stale(const fs::path& root, double timeout) {
     const std::string name = file.path().filename().string();
     if (name.rfind(".build-", 0) != 0 && name.rfind(".trash-", 0) != 0) continue;
     if (fs::is_directory(fs::symlink_status(file.path(), ec)) &&
-        fs::last_write_time(file.path(), ec) < limit)
+        (left_by_dead_process(name, name.substr(0, 7)) ||
+         fs::last_write_time(file.path(), ec) < limit))
       fs::remove_all(file.path(), ec);
   }
 }
@@ -396,7 +399,7 @@ void build_entry(const Model& model, const fs::path& root, const fs::path& entry
   remove_stale(root, timeout);
 
   const KernelSources generated = kernel_sources(model);
-  const RemoveOnExit build{make_temp_dir(root, ".build-" + model.name + "-")};
+  const RemoveOnExit build{make_temp_dir(root, ".build-")};
   const fs::path source = build.dir / (model.name + ".cpp");
   const fs::path object = build.dir / (model.name + ".so");
   const fs::path build_id = build.dir / kBuildId;
@@ -441,7 +444,15 @@ void build_entry(const Model& model, const fs::path& root, const fs::path& entry
 }  // namespace
 
 fs::path kernel_cache_root() {
-  if (const char* dir = std::getenv("DHGEN_CACHE"); dir && *dir) return fs::absolute(dir);
+  if (const char* dir = std::getenv("DHGEN_CACHE"); dir && *dir) {
+    std::error_code ec;
+    const fs::path real = fs::weakly_canonical(fs::absolute(dir), ec);
+    if (!ec && real.relative_path().empty())  // the cache removes and replaces files in it
+      throw std::runtime_error("refusing the kernel cache DHGEN_CACHE='" + std::string(dir) +
+                               "': it is the file system's root; set DHGEN_CACHE to a private "
+                               "folder of your own, e.g. mkdir -m 700 ~/.cache/dhgen");
+    return fs::absolute(dir);
+  }
   if (const char* home = std::getenv("HOME"); home && *home)
     return fs::absolute(fs::path(home) / ".cache" / "dhgen");
   throw std::runtime_error("no kernel cache directory: set DHGEN_CACHE or HOME");

@@ -5,6 +5,10 @@
 
 namespace dhgen {
 
+std::string json_text(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 using nlohmann::json;
 
 json to_json(const Eigen::MatrixXd& m) {

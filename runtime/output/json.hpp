@@ -12,6 +12,11 @@
 
 namespace dhgen {
 
+/// `j` as text, indented by 2, as every JSON file and `--json` output of dhgen is written: a
+/// string that is not valid UTF-8 (a file name, say) has its bad bytes replaced by U+FFFD
+/// rather than failing the whole output (nlohmann's type_error 316).
+std::string json_text(const nlohmann::json& j);
+
 /// A vector (one column) as an array, any other matrix as an array of rows; -0.0 becomes 0.0.
 nlohmann::json to_json(const Eigen::MatrixXd& m);
 /// A matrix as an array of rows, even when it has one column (a one-joint arm's J).

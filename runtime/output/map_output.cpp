@@ -7,6 +7,7 @@
 
 #include "analysis/manipulability.hpp"
 #include "output/csv.hpp"
+#include "output/json.hpp"
 #include "system/huge_pages.hpp"
 
 namespace dhgen {
@@ -211,7 +212,7 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
 FileSet map_files(const MapResult& map, const MapOutputOptions& options,
                   const std::filesystem::path& dir, std::vector<Figure>& figures) {
   FileSet files;
-  files.emplace_back(dir / "map.json", map_json(map, options).dump(2) + "\n");
+  files.emplace_back(dir / "map.json", json_text(map_json(map, options)) + "\n");
   if (options.csv) files.emplace_back(dir / "map.csv", map_csv(map));
   figures.clear();
   if (!options.figures || map.values.empty()) return files;

@@ -2,7 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -56,34 +56,65 @@ std::string ProcessResult::describe(const ProcessOptions& options) const {
   return s.str();
 }
 
+namespace {
+
+/// The supervisor's group, killed (compiler and everything it started, supervisor included)
+/// when dhgen dies: PR_SET_PDEATHSIG sends SIGTERM to the supervisor then.
+void kill_own_group(int) { ::kill(0, SIGKILL); }
+
+/// What the child of fork() does: only async-signal-safe calls (dhgen may have other threads).
+/// It leads a new process group, arranges to kill that group when `parent` dies, and runs the
+/// program in it as its own child, then exits as the program did (the same status or signal).
+[[noreturn]] void supervise(char* const* args, const ProcessOptions& options, const char* log,
+                            const char* directory, pid_t parent) {
+  ::setpgid(0, 0);
+  struct sigaction on_parent_death {};
+  on_parent_death.sa_handler = kill_own_group;
+  ::sigaction(SIGTERM, &on_parent_death, nullptr);
+  sigset_t none;
+  sigemptyset(&none);
+  ::sigprocmask(SIG_SETMASK, &none, nullptr);
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) kill_own_group(0);  // dhgen died before prctl took effect
+  const int in = ::open(options.stdin_file.c_str(), O_RDONLY | O_CLOEXEC);
+  const int out = options.log_fd >= 0
+                      ? options.log_fd
+                      : ::open(log, O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0600);
+  const bool moved = options.directory_fd >= 0 ? ::fchdir(options.directory_fd) == 0
+                                               : *directory == '\0' || ::chdir(directory) == 0;
+  if (in < 0 || out < 0 || !moved || ::dup2(in, 0) < 0 || ::dup2(out, 1) < 0 || ::dup2(1, 2) < 0)
+    ::_exit(127);
+  const pid_t program = ::fork();
+  if (program == 0) {
+    ::execve(args[0], args, environ);  // resets the SIGTERM handler to the default
+    ::_exit(127);
+  }
+  int status = 0;
+  while (program > 0 && ::waitpid(program, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (program < 0 || WIFEXITED(status)) ::_exit(program < 0 ? 127 : WEXITSTATUS(status));
+  struct sigaction default_action {};
+  default_action.sa_handler = SIG_DFL;
+  ::sigaction(WTERMSIG(status), &default_action, nullptr);
+  ::kill(::getpid(), WTERMSIG(status));
+  ::_exit(128 + WTERMSIG(status));
+}
+
+}  // namespace
+
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options) {
   if (argv.empty()) throw std::invalid_argument("running a program: no program given");
+  if (::access(argv[0].c_str(), X_OK) != 0)
+    throw std::runtime_error("cannot run " + argv[0] + ": " + std::strerror(errno));
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, options.stdin_file.c_str(), O_RDONLY, 0);
-  if (options.log_fd >= 0)
-    posix_spawn_file_actions_adddup2(&actions, options.log_fd, 1);
-  else
-    posix_spawn_file_actions_addopen(&actions, 1, options.log.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0600);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  if (options.directory_fd >= 0)
-    posix_spawn_file_actions_addfchdir_np(&actions, options.directory_fd);
-  else if (!options.directory.empty())
-    posix_spawn_file_actions_addchdir_np(&actions, options.directory.c_str());
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
-  posix_spawnattr_setpgroup(&attributes, 0);  // a new group, led by the child
-  pid_t pid = 0;
-  const int error = posix_spawn(&pid, args[0], &actions, &attributes, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attributes);
-  if (error != 0) throw std::runtime_error("cannot run " + argv[0] + ": " + std::strerror(error));
+  const std::string log = options.log.string(), directory = options.directory.string();
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("cannot run " + argv[0] + ": " + std::strerror(errno));
+  if (pid == 0) supervise(args.data(), options, log.c_str(), directory.c_str(), parent);
+  ::setpgid(pid, pid);  // also here, so that the group exists before a time-out kills it
 
   ProcessResult result;
   const auto deadline =

@@ -32,7 +32,11 @@ struct ProcessResult {
 };
 
 /// Runs argv (argv[0] a full path) in a process group of its own, so that a time-out kills
-/// whatever it started too. Throws std::runtime_error when it cannot be started.
+/// whatever it started too. The group is led by a small supervisor (a fork of this process)
+/// that kills the whole group when this process dies, however it dies (kill -9 included:
+/// PR_SET_PDEATHSIG), so no compiler outlives dhgen; the calling thread must live until this
+/// returns, which it does. Throws std::runtime_error when it cannot be started; a program
+/// that cannot be executed exits with status 127.
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options = {});
 
 }  // namespace dhgen

@@ -280,3 +280,70 @@ def test_energy_of_a_redundant_task_is_the_command_lines_and_balances():
         assert report == json.loads(printed.stdout)
     with pytest.raises(ValueError, match="nullspace: 'sideways'"):
         arm.energy(from_=p, to=to, time=1.5, q=q0, nullspace="sideways")
+
+
+def test_fk_is_the_command_lines_fk_and_R():
+    # docs/guide.md (Python): arm.fk(q) is [[R, p], [0, 0, 0, 1]], p and R as `eval --json`.
+    q = rng.uniform(-1, 1, 7)
+    printed = cli("eval", "panda", "--q", ",".join(repr(v) for v in q), "--only", "fk,R", "--json")
+    assert printed.returncode == 0, printed.stderr
+    out = json.loads(printed.stdout)
+    T = dhgen.load("panda").fk(q)
+    assert np.abs(T[:3, 3] - out["fk"]).max() <= 1e-15
+    assert np.abs(T[:3, :3] - np.array(out["R"])).max() <= 1e-15
+
+
+def test_missing_model_and_bad_parameter_values_raise_their_types():
+    # #23 section 5 and #24 item 12: a missing model file is a ModelError; a parameter value
+    # that is not a number a TypeError; one the command line's --param refuses (subnormal,
+    # beyond 1e15, not finite) a ValueError; NaN input to qdd/Minv is named, not "singular".
+    with pytest.raises(dhgen.ModelError, match="no such file, and no bundled robot"):
+        dhgen.load("no_such_robot.yaml")
+    arm = dhgen.load("planar2r")
+    for value in ["2", b"2", True, None, [1.0]]:
+        with pytest.raises(TypeError, match="parameter 'm2': expected a number"):
+            arm.with_params(m2=value)
+    for value in [1e-310, -5e-324, 1e308, 2e15, float("nan"), float("inf")]:
+        with pytest.raises(ValueError, match="parameter 'm2'"):
+            arm.with_params(m2=value)
+    assert arm.with_params(m2=np.int64(3)).params["m2"] == 3.0
+    assert arm.with_params(m2=1e15).params["m2"] == 1e15
+    q = np.array([0.3, np.nan])
+    with pytest.raises(ValueError, match=r"qdd: q\[1\] is not finite"):
+        arm.qdd(q, np.zeros(2), np.zeros(2))
+    with pytest.raises(ValueError, match=r"Minv: q\[1\] is not finite"):
+        arm.Minv(q)
+
+
+def test_the_class_is_dhgen_Arm_with_docstrings():
+    import pydoc
+    text = pydoc.render_doc(dhgen.load, renderer=pydoc.plaintext)
+    assert "-> dhgen.Arm" in text and "anonymous" not in text
+    assert dhgen.Arm.__name__ == "Arm" and dhgen.Arm.__module__ == "dhgen"
+    assert isinstance(dhgen.load("planar2r"), dhgen.Arm)
+    for name in public(dhgen.Arm):
+        assert getattr(dhgen.Arm, name).__doc__, name
+
+
+def public(namespace):
+    return {name for name in dir(namespace) if not name.startswith("_")}
+
+
+def test_the_type_stubs_declare_every_public_name():
+    import ast
+    stub = os.path.join(os.path.dirname(dhgen.__file__), "dhgen.pyi")  # beside the module
+    tree = ast.parse(open(stub).read())
+    top = {node.name for node in tree.body if isinstance(node, (ast.FunctionDef, ast.ClassDef))}
+    arm = next(node for node in tree.body if isinstance(node, ast.ClassDef) and node.name == "Arm")
+    members = {node.name for node in arm.body if isinstance(node, ast.FunctionDef)}
+    assert public(dhgen) <= top, public(dhgen) - top
+    assert public(dhgen.Arm) == {m for m in members if not m.startswith("_")}
+    # The stubbed parameters are the module's, in order (pybind11's signature line).
+    for node in [n for n in arm.body if isinstance(n, ast.FunctionDef)]:
+        declared = [a.arg for a in node.args.args + node.args.kwonlyargs][1:]
+        signature = getattr(dhgen.Arm, node.name).__doc__.splitlines()[0]
+        if not signature.startswith(node.name + "("):
+            continue  # a property
+        actual = [p.split(":")[0].strip() for p in signature.split("(", 1)[1].rsplit(")", 1)[0]
+                  .split(", ")[1:] if ":" in p]
+        assert declared == actual, node.name
