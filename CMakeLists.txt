@@ -347,8 +347,11 @@ foreach(lib abi model generator generated runtime)
   set_target_properties(dhgen_${lib} PROPERTIES EXPORT_NAME ${lib}
                                                 INTERFACE_INCLUDE_DIRECTORIES "${interface}")
 endforeach()
-install(TARGETS dhgen dhgen_abi dhgen_model dhgen_generator dhgen_generated dhgen_runtime
-        EXPORT dhgenTargets)
+# Two export sets, the package's two components (cmake/dhgenConfig.cmake.in): `kernels`, the
+# program alone (an imported executable needs none of the libraries it links), and `runtime`.
+install(TARGETS dhgen EXPORT dhgenKernelsTargets)
+install(TARGETS dhgen_abi dhgen_model dhgen_generator dhgen_generated dhgen_runtime
+        EXPORT dhgenRuntimeTargets)
 # One include folder, as the build tree's include folders stack: the runtime's tree as it is
 # (kernels.hpp, analysis/, output/, ...), the generator's and the model library's headers and
 # the ABI headers at its top.
@@ -358,7 +361,8 @@ install(DIRECTORY generator/model/ templates/abi/ DESTINATION ${DHGEN_INSTALL_IN
         FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
 install(DIRECTORY generated/ DESTINATION ${DHGEN_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(DIRECTORY robots/ DESTINATION ${DHGEN_INSTALL_DATADIR}/robots)
-install(EXPORT dhgenTargets NAMESPACE dhgen:: DESTINATION ${DHGEN_INSTALL_CMAKEDIR})
+install(EXPORT dhgenKernelsTargets NAMESPACE dhgen:: DESTINATION ${DHGEN_INSTALL_CMAKEDIR})
+install(EXPORT dhgenRuntimeTargets NAMESPACE dhgen:: DESTINATION ${DHGEN_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/dhgenConfig.cmake.in ${PROJECT_BINARY_DIR}/dhgenConfig.cmake
   INSTALL_DESTINATION ${DHGEN_INSTALL_CMAKEDIR} PATH_VARS DHGEN_INSTALL_DATADIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/dhgenConfigVersion.cmake
@@ -391,6 +395,11 @@ if(DHGEN_BUILD_TESTS)
             -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/tests/consumer
             -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)
   set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600 ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
+  # The .deb declares every shared library that its program and module need.
+  add_test(NAME deb_depends
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/deb_test
+            -P ${PROJECT_SOURCE_DIR}/tests/deb_depends.cmake)
+  set_tests_properties(deb_depends PROPERTIES TIMEOUT 600)
   if(TARGET test_urdf)
     find_package(urdfdom REQUIRED)
     target_link_libraries(test_urdf PRIVATE urdfdom::urdfdom_model)

@@ -2,6 +2,8 @@
 # configures and builds the consumer project SOURCE_DIR against it, runs it, changes the model
 # file and builds again (the kernels must be regenerated), and runs the installed program on a
 # model that only the install prefix holds (it must look beside itself, not in the source tree).
+# Between, ../consumer_kernels (generated kernels only) is built with the runtime's
+# dependencies disabled.
 set(prefix ${WORK_DIR}/prefix)
 set(build ${WORK_DIR}/build)
 file(REMOVE_RECURSE ${WORK_DIR})
@@ -31,6 +33,18 @@ run(${build}/consumer)
 # M22 = m2 l2^2 / 3 for a uniform rod (docs/methods.md §2): 1 kg, 0.25 m.
 if(NOT out MATCHES "^M22 0.02083333333333")
   message(FATAL_ERROR "unexpected output of the consumer: ${out}")
+endif()
+
+# A project of generated kernels only: the kernels component, without the runtime's
+# dependencies (#23 §4).
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/../consumer_kernels -B ${WORK_DIR}/kernels_build
+    -DCMAKE_PREFIX_PATH=${prefix} -DMODEL=${WORK_DIR}/arm.yaml -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=TRUE -DCMAKE_DISABLE_FIND_PACKAGE_orocos_kdl=TRUE
+    -DCMAKE_DISABLE_FIND_PACKAGE_fmt=TRUE -DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=TRUE)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/kernels_build)
+run(${WORK_DIR}/kernels_build/kernels_consumer)
+if(NOT out MATCHES "^M22 0.02083333333333")
+  message(FATAL_ERROR "unexpected output of the kernels-only consumer: ${out}")
 endif()
 
 # A heavier second link: only regenerated kernels agree with the file (the program checks).
