@@ -11,9 +11,9 @@ int main() {
   const double q1 = 0.4, q2 = -1.3, m1 = 1, m2 = 1, a1 = 0.25, a2 = 0.25, g0 = 9.81;
   const double lc1 = a1 / 2, lc2 = a2 / 2, I1 = m1 * a1 * a1 / 12, I2 = m2 * a2 * a2 / 12;
   const double M12 = I2 + m2 * (lc2 * lc2 + a1 * lc2 * std::cos(q2));
-  const double M[4] = {I1 + I2 + m1 * lc1 * lc1 +
-                           m2 * (a1 * a1 + lc2 * lc2 + 2 * a1 * lc2 * std::cos(q2)),
-                       M12, M12, I2 + m2 * lc2 * lc2};
+  const double M[4] = {
+      I1 + I2 + m1 * lc1 * lc1 + m2 * (a1 * a1 + lc2 * lc2 + 2 * a1 * lc2 * std::cos(q2)), M12, M12,
+      I2 + m2 * lc2 * lc2};
   const double c1 = std::cos(q1), c12 = std::cos(q1 + q2);
   const double g[2] = {(m1 * lc1 + m2 * a1) * g0 * c1 + m2 * lc2 * g0 * c12, m2 * lc2 * g0 * c12};
   const Eigen::Matrix<double, robot::dof, 1> q(q1, q2);
