@@ -63,21 +63,30 @@ TEST(HostileCli, MapWritesAPathThatIsNotUtf8) {
 }
 
 TEST(HostileCli, TemporariesOfKilledRunsAreRemoved) {
-  // #24 item 11: `kill -9` during `map --out` left map.csv.tmp-PID-RAND for ever. The next run
-  // in that folder removes those of processes that are gone, and only those: a live
-  // process's temporary, a folder and a file of another name stay.
+  // #24 item 11: `kill -9` during `map --out` left map.csv.tmp-PID-RAND for ever (and a
+  // figure run's private folder). The next run in that folder removes those of processes
+  // that are gone, and only those: a live process's, a folder and a file of another name stay.
   const fs::path dir = fresh_dir("dhgen_hostile_tmp");
   const std::string dead = "map.csv.tmp-" + std::to_string(dead_pid()) + "-123456";
   const std::string live = "map.csv.tmp-" + std::to_string(::getpid()) + "-42";
   const std::string other = "notes.tmp-" + std::to_string(dead_pid()) + "-x";
   for (const std::string& name : {dead, live, other}) test::write_text(dir / name, "partial");
   fs::create_directory(dir / ("fits.dat.tmp-" + std::to_string(dead_pid()) + "-1"));
+  const std::string dead_folder = ".dhgen-figures-" + std::to_string(dead_pid()) + "-aB3xYz";
+  const std::string live_folder = ".dhgen-figures-" + std::to_string(::getpid()) + "-aB3xYz";
+  for (const std::string& name : {dead_folder, live_folder}) {
+    fs::create_directory(dir / name);
+    test::write_text(dir / name / "figures.gp", "# partial");
+  }
   const test::ProgramRun r = test::run_dhgen(std::string(kSmallMap) + " --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_FALSE(fs::exists(dir / dead));
   EXPECT_TRUE(fs::exists(dir / live));
   EXPECT_TRUE(fs::exists(dir / other));
-  EXPECT_EQ(test::folders_in(dir).size(), 1u);  // the planted folder, not followed or removed
+  EXPECT_FALSE(fs::exists(dir / dead_folder));
+  // The folder named like a temporary file, and the live process's private folder.
+  EXPECT_EQ(test::folders_in(dir).size(), 2u);
+  EXPECT_TRUE(fs::exists(dir / live_folder / "figures.gp"));
   fs::remove_all(dir);
 }
 

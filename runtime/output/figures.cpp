@@ -39,6 +39,23 @@ class Descriptor {
   throw std::runtime_error(what + " " + path.string() + ": " + std::strerror(error));
 }
 
+constexpr const char* kPrivatePrefix = ".dhgen-figures-";
+
+/// Removes the private folders (PrivateFolder) that runs killed while gnuplot ran left in the
+/// open folder `parent`: folders of this user's named after a process that is gone.
+void remove_abandoned_folders(int parent, const fs::path& path) {
+  std::error_code ec;
+  for (const auto& file : fs::directory_iterator(path, ec)) {
+    const std::string name = file.path().filename().string();
+    struct stat st {};
+    if (!left_by_dead_process(name, kPrivatePrefix) ||
+        ::fstatat(parent, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISDIR(st.st_mode) ||
+        st.st_uid != ::geteuid())
+      continue;
+    fs::remove_all(file.path(), ec);  // a symlink planted there meanwhile: only the link goes
+  }
+}
+
 /// A folder of one gnuplot run: created in `parent` with mkdtemp (mode 0700, so only this
 /// user can put a script or a symlink in it), used through descriptors (a folder renamed or
 /// replaced in `parent` meanwhile is not followed), and removed with its files when it goes.
@@ -47,7 +64,9 @@ class PrivateFolder {
   explicit PrivateFolder(const fs::path& parent)
       : parent_(::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
     if (parent_.get() < 0) fail("cannot draw figures in", parent, errno);
-    std::string path = (parent / ".dhgen-figures-XXXXXX").string();
+    remove_abandoned_folders(parent_.get(), parent);
+    std::string path =
+        (parent / (kPrivatePrefix + std::to_string(::getpid()) + "-XXXXXX")).string();
     if (::mkdtemp(path.data()) == nullptr) fail("cannot draw figures in", parent, errno);
     name_ = fs::path(path).filename().string();
     folder_ =
