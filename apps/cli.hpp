@@ -49,6 +49,7 @@ Action add_place(CLI::App& app);
 Action add_thesis(CLI::App& app);
 Action add_identify(CLI::App& app);
 Action add_ik(CLI::App& app);
+Action add_sweep(CLI::App& app);
 
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate) or `robot` is a file path, otherwise (a bundled robot's known
@@ -84,7 +85,10 @@ struct MotionOptions {
   double time = 0, accel_time = 0;
   int samples = 0;
 };
-void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples);
+/// --time is required unless `time_required` is false (`dhgen sweep`, whose map metrics have
+/// no motion).
+void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples,
+                        bool time_required = true);
 
 /// What MotionOptions resolve to.
 struct MotionSetup {
@@ -98,6 +102,16 @@ struct MotionSetup {
   int plane_first = 0, plane_second = 1;              // --plane: indices into the selected rows
 };
 MotionSetup resolve_motion(const MotionOptions& o);
+
+/// The path of a motion as `dhgen energy` takes it (--path, --from, --to, --centre, --angle,
+/// --amplitude); `energy`, `sweep` and `optimise` share it (apps/energy.cpp).
+struct PathOptions {
+  std::string path = "line", from, to, centre;
+  double angle = 0, amplitude = 0;
+};
+void add_path_options(CLI::App& cmd, PathOptions& o, bool required);
+/// The motion those options, the resolved setup and its timing (--time, --samples) give.
+Motion make_motion(const PathOptions& o, const MotionSetup& s, const MotionOptions& timing);
 
 /// Writes `files` (names relative to `dir`) all or nothing, then renders `figures` in `dir`;
 /// warnings and what was written go to stderr.

@@ -20,12 +20,12 @@
 
 namespace dhgen::cli {
 
-void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples) {
+void add_motion_options(CLI::App& cmd, MotionOptions& o, int default_samples, bool time_required) {
   o.samples = default_samples;
   cmd.add_option("robot", o.robot, "model file, or a bundled robot's name")->required();
-  cmd.add_option("--time", o.time, "duration tf of the motion (s)")
-      ->required()
-      ->check(positive_number);
+  auto* time =
+      cmd.add_option("--time", o.time, "duration tf of the motion (s)")->check(positive_number);
+  if (time_required) time->required();
   cmd.add_option("--profile", o.profile,
                  "timing s(t): cycloidal (the thesis's), quintic or trapezoid")
       ->check(CLI::IsMember({"cycloidal", "quintic", "trapezoid"}));
@@ -137,12 +137,54 @@ void write_results(const std::filesystem::path& dir, const FileSet& files,
             << dir.string() << "\n";
 }
 
+void add_path_options(CLI::App& cmd, PathOptions& o, bool required) {
+  cmd.add_option("--path", o.path, "line (default), arc or halfsine (Diken's half-sine)")
+      ->check(CLI::IsMember({"line", "arc", "halfsine"}));
+  auto* from = cmd.add_option("--from", o.from, "start point on the task rows, comma-separated");
+  if (required) from->required();
+  cmd.add_option("--to", o.to, "end point (line, halfsine)");
+  cmd.add_option("--centre", o.centre, "arc: centre of rotation, comma-separated");
+  cmd.add_option("--angle", o.angle,
+                 "arc: swept angle (rad), positive counter-clockwise in the plane");
+  cmd.add_option("--amplitude", o.amplitude,
+                 "halfsine: peak offset from the chord (m), positive to its left");
+}
+
+Motion make_motion(const PathOptions& o, const MotionSetup& s, const MotionOptions& timing) {
+  const int rows = static_cast<int>(s.row_names.size());
+  const std::string row_text = "task rows " + std::to_string(rows);
+  if (o.from.empty()) throw std::runtime_error("--from: the motion needs its start point");
+  if (!(timing.time > 0)) throw std::runtime_error("--time: the motion needs its duration (s)");
+  Motion motion;
+  motion.path.kind = o.path == "arc"        ? PathKind::arc
+                     : o.path == "halfsine" ? PathKind::halfsine
+                                            : PathKind::line;
+  motion.path.from = parse_vector(o.from, rows, "--from (" + row_text + ")");
+  if (motion.path.kind == PathKind::arc) {
+    if (o.centre.empty()) throw std::runtime_error("--path arc needs --centre and --angle");
+    if (!o.to.empty())
+      throw std::runtime_error(
+          "--to: an arc ends where --angle takes it; give --centre and --angle");
+    motion.path.centre = parse_vector(o.centre, rows, "--centre (" + row_text + ")");
+    motion.path.angle = o.angle;
+  } else {
+    if (o.to.empty()) throw std::runtime_error("--path " + o.path + " needs --to");
+    motion.path.to = parse_vector(o.to, rows, "--to (" + row_text + ")");
+  }
+  motion.path.amplitude = o.amplitude;
+  motion.path.normal = s.normal;
+  motion.profile = s.profile;
+  motion.duration = timing.time;
+  motion.samples = timing.samples;
+  return motion;
+}
+
 namespace {
 
 struct Options {
   MotionOptions motion;
-  std::string path = "line", from, to, centre, out;
-  double angle = 0, amplitude = 0;
+  PathOptions path;
+  std::string out;
   bool json = false, no_figures = false;
 };
 
@@ -207,29 +249,7 @@ void print_report(const MotionSetup& s, const Trajectory& tr, const EnergyReport
 
 int run_energy(const Options& o) {
   const MotionSetup s = resolve_motion(o.motion);
-  const int rows = static_cast<int>(s.row_names.size());
-  const std::string row_text = "task rows " + std::to_string(rows);
-  Motion motion;
-  motion.path.kind = o.path == "arc"        ? PathKind::arc
-                     : o.path == "halfsine" ? PathKind::halfsine
-                                            : PathKind::line;
-  motion.path.from = parse_vector(o.from, rows, "--from (" + row_text + ")");
-  if (motion.path.kind == PathKind::arc) {
-    if (o.centre.empty()) throw std::runtime_error("--path arc needs --centre and --angle");
-    if (!o.to.empty())
-      throw std::runtime_error(
-          "--to: an arc ends where --angle takes it; give --centre and --angle");
-    motion.path.centre = parse_vector(o.centre, rows, "--centre (" + row_text + ")");
-    motion.path.angle = o.angle;
-  } else {
-    if (o.to.empty()) throw std::runtime_error("--path " + o.path + " needs --to");
-    motion.path.to = parse_vector(o.to, rows, "--to (" + row_text + ")");
-  }
-  motion.path.amplitude = o.amplitude;
-  motion.path.normal = s.normal;
-  motion.profile = s.profile;
-  motion.duration = o.motion.time;
-  motion.samples = o.motion.samples;
+  const Motion motion = make_motion(o.path, s, o.motion);
   const Trajectory tr = trajectory(s.model, *s.kernels, motion, s.trajectory);
   const EnergyReport e = energy(tr, s.energy);
   const nlohmann::json json = energy_json(e, tr);
@@ -255,15 +275,7 @@ Action add_energy(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "energy", "a task-space motion: joint motion, torque split, power and energy");
   add_motion_options(*cmd, o->motion, 2000);
-  cmd->add_option("--path", o->path, "line (default), arc or halfsine (Diken's half-sine)")
-      ->check(CLI::IsMember({"line", "arc", "halfsine"}));
-  cmd->add_option("--from", o->from, "start point on the task rows, comma-separated")->required();
-  cmd->add_option("--to", o->to, "end point (line, halfsine)");
-  cmd->add_option("--centre", o->centre, "arc: centre of rotation, comma-separated");
-  cmd->add_option("--angle", o->angle,
-                  "arc: swept angle (rad), positive counter-clockwise in the plane");
-  cmd->add_option("--amplitude", o->amplitude,
-                  "halfsine: peak offset from the chord (m), positive to its left");
+  add_path_options(*cmd, o->path, true);
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--out", o->out, "folder for trajectory.csv, energy.json and the figures");
   cmd->add_flag("--no-figures", o->no_figures, "with --out: write the CSV and JSON only");

@@ -37,6 +37,12 @@ std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& bac
   throw std::runtime_error("unknown backend '" + backend + "'; expected generated, numeric or kdl");
 }
 
+std::unique_ptr<Kernels> kernels_with_parameters(const Kernels& base, const Model& model) {
+  if (const auto* generated = dynamic_cast<const GeneratedKernels*>(&base))
+    return generated->with_params(model.default_parameters());
+  return make_kernels(model, base.backend());
+}
+
 static fs::path robots_dir() { return data_dir() / "robots"; }
 
 std::vector<std::string> bundled_model_names() {

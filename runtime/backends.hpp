@@ -18,6 +18,12 @@ namespace dhgen {
 std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& backend,
                                       const std::vector<double>& params = {});
 
+/// Kernels for `model`, the model `base` was made for with other parameter values
+/// (with_parameters), on base's backend. Generated kernels share base's kernel table, so nothing
+/// is loaded or compiled again (a design sweep makes thousands); the other backends are made
+/// anew from the model (make_kernels).
+std::unique_ptr<Kernels> kernels_with_parameters(const Kernels& base, const Model& model);
+
 /// `robot` as a path if such a file exists, else the bundled robots/<robot>.yaml.
 /// Throws std::runtime_error listing the bundled names when neither exists.
 std::string resolve_model_path(const std::string& robot);

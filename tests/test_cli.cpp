@@ -602,4 +602,38 @@ TEST(Cli, EllipseWithAngularRows) {
   EXPECT_NE(point.out.find("angular task row"), std::string::npos) << point.out;
 }
 
+
+// Issue #25 §1: `dhgen sweep` prints sweep.json with --json, writes sweep.csv, sweep.json and
+// its figure, and its files do not depend on the thread count.
+TEST(Cli, SweepFilesDoNotDependOnThreads) {
+  const auto one = fresh_dir("dhgen_test_cli_sweep1"), two = fresh_dir("dhgen_test_cli_sweep2");
+  const std::string args =
+      "sweep planar2r --param l1=0.2:0.4:5 --param l2=0.2:0.3:3 --metric kappa_r_max "
+      "--radii 0.01:0.69:35 --angles 36 --json --out ";
+  const Outcome a = dhgen(args + one.string() + " --threads 1", true);
+  const Outcome b = dhgen(args + two.string() + " --threads 2", true);
+  ASSERT_EQ(a.status, 0) << a.out;
+  ASSERT_EQ(b.status, 0) << b.out;
+  const nlohmann::json j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j["values"].size(), 15u);
+  EXPECT_EQ(j["grid"]["l1"].size(), 5u);
+  EXPECT_EQ(j["parameters"], (nlohmann::json{"l1", "l2"}));
+  // l1 = 0.35, l2 = 0.25 is the grid's nearest to l1 = √2 l2.
+  EXPECT_DOUBLE_EQ(j["best"]["params"]["l1"].get<double>(), 0.35);
+  EXPECT_DOUBLE_EQ(j["best"]["params"]["l2"].get<double>(), 0.25);
+  EXPECT_GT(j["best"]["value"].get<double>(), 0.98);
+  EXPECT_EQ(dhgen::test::read_text(one / "sweep.csv"), dhgen::test::read_text(two / "sweep.csv"));
+  EXPECT_EQ(dhgen::test::read_text(one / "sweep.json"), a.out);
+  nlohmann::json k = nlohmann::json::parse(b.out), l = j;  // equal but for the --out named
+  k.erase("command"), l.erase("command");
+  EXPECT_EQ(k.dump(), l.dump());
+  if (dhgen::find_gnuplot()) {
+    EXPECT_TRUE(std::filesystem::exists(one / "sweep.png"));
+  }
+  const Outcome bad = dhgen("sweep planar2r --param l9=0:1:3 --metric w_mean --radii 0.1:0.4:4 "
+                            "--angles 8 --out " + one.string());
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("l9"), std::string::npos) << bad.out;
+}
+
 }  // namespace

@@ -26,6 +26,11 @@ class GeneratedKernels : public Kernels {
   /// As the generator found them, at the model file's parameter values (docs/methods.md §8).
   const std::vector<int>& base_columns() const override { return base_columns_; }
   const dhgen_kernel_table& table() const { return *table_; }
+  /// The same kernels at other parameter values (table order), sharing the table and whatever
+  /// keeps its code loaded: nothing is loaded or compiled again (design sweeps).
+  std::unique_ptr<Kernels> with_params(std::vector<double> params) const {
+    return std::make_unique<GeneratedKernels>(table_, std::move(params), keep_alive_);
+  }
 
 #define DHGEN_OVERRIDE_KERNEL(name, inputs, ...)              \
   void name(DHGEN_ARGS_##inputs) const override;              \
