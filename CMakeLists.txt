@@ -44,6 +44,7 @@ set(DHGEN_SANITIZER_ENV
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)  # dhgen optimise (libnlopt-cxx-dev)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
@@ -150,7 +151,8 @@ target_include_directories(dhgen_runtime PUBLIC ${PROJECT_SOURCE_DIR}/runtime
 target_compile_definitions(dhgen_runtime PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_abi dhgen_generated ${orocos_kdl_LIBRARIES}
                                     ${CMAKE_DL_LIBS} fmt::fmt nlohmann_json::nlohmann_json
-                                    PRIVATE dhgen_generator OpenMP::OpenMP_CXX yaml-cpp)
+                                    PRIVATE dhgen_generator OpenMP::OpenMP_CXX yaml-cpp
+                                            PkgConfig::NLOPT)
 
 # The thesis's case studies and their report (apps/thesis/): `dhgen thesis` only, not installed.
 file(GLOB THESIS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/thesis/*.cpp)

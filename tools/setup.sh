@@ -13,6 +13,7 @@ packages=(
   libkainjow-mustache-dev          # kernel templates
   nlohmann-json3-dev               # JSON output
   liborocos-kdl-dev                # the independent numeric peer
+  libnlopt-cxx-dev                 # derivative-free optimisation (dhgen optimise)
   libgtest-dev libgmock-dev        # tests
   libbenchmark-dev                 # bench/
   gnuplot-nox                      # figures
