@@ -52,6 +52,13 @@ nlohmann::json json_of(const std::string& args) {
   return nlohmann::json::parse(r.out);
 }
 
+/// `x` in full precision, as a command-line argument.
+std::string fmt_double(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", x);
+  return text;
+}
+
 TEST(Cli, GenerateJsonNamesEveryKernel) {
   const auto out_dir = fresh_dir("dhgen_test_cli");
   const nlohmann::json j = json_of("generate puma560 --json -o " + out_dir.string());
@@ -634,6 +641,32 @@ TEST(Cli, SweepFilesDoNotDependOnThreads) {
                             "--angles 8 --out " + one.string());
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.out.find("l9"), std::string::npos) << bad.out;
+}
+
+
+// Issue #25 §2: `dhgen optimise --json` gives best.vars and best.objective; --out writes the
+// optimum's motion files as `dhgen energy --out` does, and `dhgen energy` at the optimum's
+// amplitude costs what the optimiser said.
+TEST(Cli, OptimiseJsonAndMotionFiles) {
+  const auto dir = fresh_dir("dhgen_test_cli_optimise");
+  const std::string task =
+      "planar2r --path halfsine --from 0.175697,0.113754 --to 0,0.209307 --time 0.5 "
+      "--branch elbow-down --samples 400";
+  const nlohmann::json j = json_of("optimise " + task +
+                                   " --vary amplitude=-0.05:0.05 --starts 2 --json --out " +
+                                   dir.string());
+  const double a = j["best"]["vars"]["amplitude"].get<double>();
+  EXPECT_NEAR(a, -0.02207, 1e-4);
+  EXPECT_LT(j["best"]["objective"].get<double>(), j["start"]["objective"].get<double>());
+  EXPECT_EQ(j["method"], "bobyqa");
+  for (const char* f : {"trajectory.csv", "energy.json", "history.csv", "optimise.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const nlohmann::json e =
+      json_of("energy " + task + " --amplitude " + fmt_double(a) + " --json");
+  EXPECT_NEAR(e["E"].get<double>(), j["best"]["objective"].get<double>(), 1e-9);
+  const Outcome bad = dhgen("optimise " + task + " --vary wrist=0:1");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("wrist"), std::string::npos) << bad.out;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "analysis/optimise.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <nlopt.hpp>
@@ -66,7 +68,7 @@ std::string to_string(const Objective& o) {
     case ObjectiveKind::energy: return "E";
     case ObjectiveKind::peak_torque: return "peak_torque";
     case ObjectiveKind::minus_w_mean: return "-w_mean";
-    case ObjectiveKind::weighted: return "weighted:" + std::to_string(o.k);
+    case ObjectiveKind::weighted: return fmt::format("weighted:{}", o.k);
   }
   return "?";
 }
