@@ -8,6 +8,8 @@
 //   arm.ellipse(q=...) / arm.ellipse(point=..., branch=...)   # dict: `dhgen ellipse --json`
 //   arm.map(radii=(r0, rf, n), angles=n)   # dict: map.json, plus "values" (points, columns)
 //   arm.energy(from_=..., to=..., time=T)  # dict: `dhgen energy --json`
+//   arm.sweep(params={"l1": (lo, hi, n)}, metric="kappa_r_max", radii=(r0, rf, n))  # sweep.json
+//   arm.optimise(from_=..., to=..., vary={"amplitude": (lo, hi)}, path="halfsine", time=T)
 //
 // Errors are Python exceptions carrying the command line's messages: dhgen.ModelError (a
 // ValueError) for model files, dhgen.UnreachableTarget (a RuntimeError) for IK targets,
@@ -17,6 +19,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -24,11 +27,14 @@
 #include "analysis/ik.hpp"
 #include "analysis/manipulability.hpp"
 #include "analysis/map.hpp"
+#include "analysis/optimise.hpp"
+#include "analysis/sweep.hpp"
 #include "analysis/trajectory.hpp"
 #include "backends.hpp"
 #include "model.hpp"
 #include "output/json.hpp"
 #include "output/map_output.hpp"
+#include "output/sweep_output.hpp"
 
 namespace py = pybind11;
 
@@ -304,6 +310,152 @@ py::dict motion_energy(const Arm& arm, Array from, std::optional<Array> to, cons
   return to_python(energy_json(energy(tr, e), tr));
 }
 
+// ---- Design sweeps and motion optimisation (issue #25 §3): arm.sweep(...), arm.optimise(...).
+
+/// `x` as text that reads back exactly (for the grid parsers of the command line).
+std::string exact(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", x);
+  return text;
+}
+
+/// `dhgen sweep --json` of a map metric over params = {name: (lo, hi, n)}: the dict sweep.json
+/// holds, with "values" an array of the grid's shape (NaN where a grid point failed) and every
+/// "grid" entry an array.
+py::dict design_sweep(const Arm& arm, const py::dict& params, const std::string& metric,
+                      const std::vector<double>& radii, const py::object& angles,
+                      const std::string& plane, std::optional<Array> origin,
+                      const std::string& branch, std::optional<Array> start,
+                      const std::vector<std::string>& rows, const std::vector<int>& joints,
+                      double threshold, int threads) {
+  const Model& model = *arm.model;
+  SweepOptions o;
+  for (auto [key, value] : params) {
+    const auto range = py::cast<std::vector<double>>(value);
+    if (range.size() != 3) throw std::invalid_argument("params: expected {name: (lo, hi, n)}");
+    o.axes.push_back(parse_sweep_axis(py::cast<std::string>(key) + "=" + exact(range[0]) + ":" +
+                                      exact(range[1]) + ":" + exact(range[2]), "params"));
+  }
+  const auto chosen = parse_sweep_metric(metric);
+  if (!chosen || *chosen == SweepMetric::energy)
+    throw std::invalid_argument("metric: '" + metric +
+                                "'; expected kappa_r_max, kappa_r_mean, w_mean, dci_mean or area");
+  o.metric = *chosen;
+  o.threshold = threshold;
+  o.threads = threads;
+  if (radii.size() != 3) throw std::invalid_argument("radii: expected (r0, rf, n)");
+  parse_radii(exact(radii[0]) + ":" + exact(radii[1]) + ":" + exact(radii[2]), o.map.grid);
+  const auto a = py::isinstance<py::sequence>(angles) ? py::cast<std::vector<double>>(angles)
+                                                      : std::vector<double>{py::cast<double>(angles)};
+  parse_angles(a.size() == 3 ? exact(a[0]) + ":" + exact(a[1]) + ":" + exact(a[2])
+                             : a.size() == 1 ? exact(a[0]) : std::string("?"),
+               o.map.grid);
+  o.map.grid.plane = parse_plane(plane);
+  if (origin) o.map.grid.origin = vector(*origin, 3, "origin");
+  o.map.branch = !branch.empty() ? branch : start ? std::string("numeric") : ik_branch_names(model).front();
+  if (start) o.map.start = vector(*start, arm.n(), "start");
+  o.map.axes = axes(rows);
+  o.map.joints = zero_based(joints);
+  const SweepResult r = sweep(model, *arm.kernels, o);
+  py::dict d = to_python(sweep_json(r, "python: arm.sweep", model.sha256));
+  std::vector<py::ssize_t> shape;
+  py::dict grid;
+  for (const SweepAxis& axis : r.axes) {
+    shape.push_back(axis.count);
+    py::array_t<double> values(axis.count);
+    for (int i = 0; i < axis.count; ++i) values.mutable_data()[i] = axis.value(i);
+    grid[py::str(axis.name)] = values;
+  }
+  py::array_t<double> values(shape);
+  for (std::size_t p = 0; p < r.points.size(); ++p)
+    values.mutable_data()[p] = r.points[p].ok ? r.points[p].value : std::nan("");
+  d["values"] = values;
+  d["grid"] = grid;
+  return d;
+}
+
+/// `dhgen optimise --json`: vary = {name: (lo, hi)}; the dict with "history", an (evaluations,
+/// variables) array of the points tried, and "objectives", their objective values.
+py::dict design_optimise(const Arm& arm, Array from, Array to, const py::dict& vary,
+                         const std::string& path, double amplitude, double time, int samples,
+                         const std::string& objective, const std::string& method, int starts,
+                         double tolerance, const std::string& branch,
+                         const std::vector<std::string>& rows, const std::vector<int>& joints,
+                         std::optional<Array> q, const std::string& power, int threads) {
+  const Model& model = *arm.model;
+  OptimiseOptions o;
+  o.trajectory.selection = selection_of(model, rows, joints);
+  o.trajectory.branch = branch;
+  if (q) o.trajectory.q = vector(*q, arm.n(), "q");
+  const int m = static_cast<int>(o.trajectory.selection.rows.size());
+  if (path != "line" && path != "halfsine")
+    throw std::invalid_argument("path: '" + path + "'; expected line or halfsine");
+  o.motion.path.kind = path == "halfsine" ? PathKind::halfsine : PathKind::line;
+  o.motion.path.from = vector(from, m, "from");
+  o.motion.path.to = vector(to, m, "to");
+  o.motion.path.amplitude = amplitude;
+  o.motion.duration = time;
+  o.motion.samples = samples;
+  const auto power_model = parse_power_model(power);
+  if (!power_model) throw std::invalid_argument("power: '" + power + "'; expected abs, signed or positive");
+  o.energy.power = *power_model;
+  for (auto [key, value] : vary) {
+    const auto range = py::cast<std::vector<double>>(value);
+    if (range.size() != 2) throw std::invalid_argument("vary: expected {name: (lo, hi)}");
+    o.variables.push_back(parse_optimise_variable(
+        py::cast<std::string>(key) + "=" + exact(range[0]) + ":" + exact(range[1]), "vary"));
+  }
+  o.objective = parse_objective(objective);
+  if (method != "bobyqa" && method != "cobyla")
+    throw std::invalid_argument("method: '" + method + "'; expected bobyqa or cobyla");
+  o.method = method == "cobyla" ? OptimiseMethod::cobyla : OptimiseMethod::bobyqa;
+  o.starts = starts;
+  o.tolerance = tolerance;
+  o.threads = threads;
+  const OptimiseResult r = optimise(model, *arm.kernels, o);
+  const auto evaluation = [&](const Evaluation& e) {
+    py::dict vars;
+    for (std::size_t i = 0; i < r.variables.size(); ++i)
+      vars[py::str(r.variables[i].name)] = e.vars[i];
+    py::dict d;
+    d["vars"] = vars, d["objective"] = e.objective, d["E"] = e.E;
+    d["peak_torque"] = e.peak_torque, d["w_mean"] = e.w_mean;
+    return d;
+  };
+  py::dict d;
+  d["objective"] = to_string(r.objective), d["method"] = r.method_name;
+  d["tolerance"] = r.tolerance, d["start"] = evaluation(r.start), d["best"] = evaluation(r.best);
+  const py::ssize_t n = static_cast<py::ssize_t>(r.variables.size());
+  py::array_t<double> history({static_cast<py::ssize_t>(r.history.size()), n});
+  py::array_t<double> objectives(static_cast<py::ssize_t>(r.history.size()));
+  for (std::size_t i = 0; i < r.history.size(); ++i) {
+    for (py::ssize_t j = 0; j < n; ++j) history.mutable_data()[i * n + j] = r.history[i].vars[j];
+    objectives.mutable_data()[i] = r.history[i].objective;
+  }
+  d["history"] = history, d["objectives"] = objectives;
+  return d;
+}
+
+/// The methods of this block on the Arm class.
+void add_design_methods(py::class_<Arm>& arm) {
+  arm.def("sweep", &design_sweep, py::arg("params"), py::arg("metric") = "kappa_r_max",
+          py::arg("radii"), py::arg("angles") = py::int_(72), py::arg("plane") = "xy",
+          py::arg("origin") = py::none(), py::arg("branch") = "", py::arg("start") = py::none(),
+          py::arg("rows") = std::vector<std::string>{}, py::arg("joints") = std::vector<int>{},
+          py::arg("threshold") = 0.5, py::arg("threads") = 0,
+          "`dhgen sweep` of a map metric over params={name: (lo, hi, n)}: sweep.json as a dict, "
+          "'values' an array of the grid's shape.");
+  arm.def("optimise", &design_optimise, py::arg("from_"), py::arg("to"), py::arg("vary"),
+          py::arg("path") = "line", py::arg("amplitude") = 0.0, py::arg("time") = 1.0,
+          py::arg("samples") = 400, py::arg("objective") = "E", py::arg("method") = "bobyqa",
+          py::arg("starts") = 4, py::arg("tolerance") = 1e-6, py::arg("branch") = "",
+          py::arg("rows") = std::vector<std::string>{}, py::arg("joints") = std::vector<int>{},
+          py::arg("q") = py::none(), py::arg("power") = "abs", py::arg("threads") = 0,
+          "`dhgen optimise` over vary={name: (lo, hi)}: best {'vars', 'objective', ...}, start, "
+          "and the history of every evaluation as arrays.");
+}
+// ---- end of the design block (issue #25 §3).
+
 }  // namespace
 }  // namespace dhgen
 
@@ -320,7 +472,8 @@ PYBIND11_MODULE(dhgen, m) {
         "'kdl'; params: {name: value} for named parameters (default: the file's values).");
 
   using Inputs = std::vector<std::pair<Array, const char*>>;
-  py::class_<Arm>(m, "Arm")
+  py::class_<Arm> arm_class(m, "Arm");
+  arm_class
       .def_property_readonly("name", [](const Arm& a) { return a.model->name; })
       .def_property_readonly("backend", [](const Arm& a) { return a.kernels->backend(); })
       .def_property_readonly("dof", &Arm::n)
@@ -521,4 +674,5 @@ PYBIND11_MODULE(dhgen, m) {
         return "<dhgen.Arm " + a.model->name + ", " + std::to_string(a.n()) + " joints, " +
                a.kernels->backend() + " backend>";
       });
+  add_design_methods(arm_class);
 }
