@@ -9,27 +9,18 @@
 #include <stdexcept>
 
 #include "analysis/manipulability.hpp"
+#include "analysis/threads.hpp"
 #include "backends.hpp"
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include "output/csv.hpp"
 
 namespace dhgen {
 
 namespace {
 
 double finite_number(const std::string& text, const std::string& what) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(x))
-    throw std::invalid_argument(what + ": '" + text + "' is not a finite number");
-  return x;
+  const std::optional<double> x = parse_number(text);
+  if (!x) throw std::invalid_argument(what + ": '" + text + "' is not a finite number");
+  return *x;
 }
 
 }  // namespace
@@ -334,12 +325,7 @@ OptimiseResult optimise(const Model& model, const Kernels& kernels,
   }
   std::vector<std::vector<Evaluation>> histories(starts.size());
   result.stops.resize(starts.size());
-  int threads = 1;
-#ifdef _OPENMP
-  threads = !kernels.thread_safe() ? 1
-            : options.threads > 0  ? options.threads
-                                   : omp_get_max_threads();
-#endif
+  const int threads = analysis_threads(kernels, options.threads);
   result.threads = threads;
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int s = 0; s < static_cast<int>(starts.size()); ++s)

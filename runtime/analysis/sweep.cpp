@@ -9,7 +9,9 @@
 
 #include "analysis/ik.hpp"
 #include "analysis/manipulability.hpp"
+#include "analysis/threads.hpp"
 #include "backends.hpp"
+#include "output/csv.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -27,16 +29,9 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 /// The number `text` spells in full, or an error naming `what`.
 double number(const std::string& text, const std::string& what) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(x))
-    throw std::invalid_argument(what + ": '" + text + "' is not a finite number");
-  return x;
+  const std::optional<double> x = parse_number(text);
+  if (!x) throw std::invalid_argument(what + ": '" + text + "' is not a finite number");
+  return *x;
 }
 
 }  // namespace
@@ -294,12 +289,7 @@ SweepResult sweep(const Model& model, const Kernels& kernels, const SweepOptions
   long total = 1;
   for (const SweepAxis& a : options.axes) total *= a.count;
   result.points.resize(static_cast<std::size_t>(total));
-  int threads = 1;
-#ifdef _OPENMP
-  threads = !kernels.thread_safe() ? 1
-            : options.threads > 0  ? options.threads
-                                   : omp_get_max_threads();
-#endif
+  const int threads = analysis_threads(kernels, options.threads);
   result.threads = threads;
   std::vector<SweepTiming> timings(threads);
   std::atomic<long> done{0};
