@@ -164,6 +164,9 @@ Action add_sweep(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "sweep", "a workspace or energy metric over a grid of model parameters (design study)");
   add_motion_options(*cmd, o->motion, 200, false);
+  cmd->get_option("--param")->description(
+      "a swept parameter NAME=lo:hi:n (n values, both ends; 1 to 3 of them), or NAME=value to "
+      "fix one (repeatable)");
   cmd->add_option("--metric", o->metric,
                   "kappa_r_max, kappa_r_mean, w_mean, dci_mean, area (with --threshold) or "
                   "energy (of the motion given by --path, --from, ... --time)")
