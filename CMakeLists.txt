@@ -374,7 +374,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "g++ | c++-compiler, libeigen3-dev")
 # What find_package(dhgen) and `import dhgen` need besides.
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
-    "cmake, pkg-config, libginac-dev, libyaml-cpp-dev, libfmt-dev, liborocos-kdl-dev, python3-numpy")
+    "cmake, pkg-config, libginac-dev, libyaml-cpp-dev, libfmt-dev, liborocos-kdl-dev, libnlopt-cxx-dev, python3-numpy")
 include(CPack)
 
 if(DHGEN_BUILD_PYTHON)
