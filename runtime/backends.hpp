@@ -18,6 +18,12 @@ namespace dhgen {
 std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& backend,
                                       const std::vector<double>& params = {});
 
+/// Kernels for `model`, the model `base` was made for with other parameter values
+/// (with_parameters), on base's backend. Generated kernels share base's kernel table, so nothing
+/// is loaded or compiled again (a design sweep makes thousands); the other backends are made
+/// anew from the model (make_kernels).
+std::unique_ptr<Kernels> kernels_with_parameters(const Kernels& base, const Model& model);
+
 /// The bundled robots/<robot>.yaml when `robot` is a plain name (no '/' and no '.') of a
 /// bundled robot, even if a file of that name is in the current folder (write ./planar2r for
 /// that one); otherwise `robot` as a path. Throws ModelError ("robot: no such file, and no
