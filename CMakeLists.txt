@@ -210,6 +210,12 @@ if(DHGEN_BUILD_TESTS)
   add_test(NAME include_direction
     COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
             -P ${PROJECT_SOURCE_DIR}/tests/include_direction.cmake)
+  # No function over 80 lines, no .cpp over 500 (docs/design.md, Sizes).
+  find_program(DHGEN_PYTHON3 python3)
+  if(DHGEN_PYTHON3)
+    add_test(NAME function_lengths
+      COMMAND ${DHGEN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/function_lengths.py ${PROJECT_SOURCE_DIR})
+  endif()
   add_test(NAME suite_names
     COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/suite_names.cmake)
   # The hostile inputs of tests/hostile/ through the fuzz entry point, each in its own
