@@ -31,8 +31,6 @@ FILE_EXCEPTIONS = {
 }
 # Not split yet (#20 §3): each entry here is work left, not a reason.
 PENDING_FUNCTIONS = {
-    ("runtime/analysis/map.cpp", "workspace_map"),
-    ("runtime/output/map_output.cpp", "map_files"),
     ("apps/thesis/thesis_report.cpp", "thesis_document"),
     ("apps/thesis/thesis.cpp", "run_thesis"),
     ("apps/place.cpp", "run_place"),
@@ -47,7 +45,6 @@ PENDING_FILES = {
     "runtime/analysis/ik.cpp",
     "runtime/analysis/trajectory.cpp",
     "apps/thesis/thesis_report.cpp",
-    "runtime/analysis/map.cpp",
     "generator/model/model_loader.cpp",
     "runtime/kernels/numeric_reference.cpp",
     "apps/thesis/thesis.cpp",

@@ -208,17 +208,32 @@ json map_json(const MapResult& map, const MapOutputOptions& options) {
       {"best_kappa_r_circle", best}};
 }
 
-FileSet map_files(const MapResult& map, const MapOutputOptions& options,
-                  const std::filesystem::path& dir, std::vector<Figure>& figures) {
-  FileSet files;
-  files.emplace_back(dir / "map.json", map_json(map, options).dump(2) + "\n");
-  if (options.csv) files.emplace_back(dir / "map.csv", map_csv(map));
-  figures.clear();
-  if (!options.figures || map.values.empty()) return files;
+namespace {
+
+/// The heat maps' common settings.
+std::string heat_setup(const MapResult& map) {
+  return axes_setup(map) + "set pm3d map\nset size ratio -1\nset palette rgb 33,13,10\nunset key\n";
+}
+
+/// The plot of fig_heat.csv's column `column` (0: kappa_r) with the overlays and their legend.
+std::string heat_plot(const MapResult& map, std::size_t column, const std::string& label) {
+  const std::string legend =
+      (map.boundaries.empty() ? std::string()
+       : concentric(map)      ? "dashed red: boundaries on phi = 0; "
+                              : "red rings: boundaries found on phi = 0; ") +
+      (concentric(map) ? "" : "purple: singular curves crossing the circles; ") +
+      (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
+  return "set title " + gnuplot_string(label) + "\nset label 99 " + gnuplot_string(legend) +
+         " at screen 0.01,0.02 left font ',9'\nsplot 'fig_heat.csv' using 1:2:" +
+         std::to_string(column + 3) + " skip 1 with pm3d notitle" + overlays(map, true) + "\n";
+}
+
+/// Ellipses at a subsample of the points, scaled so that the largest fits between neighbours:
+/// fig_vel_ellipses.csv, fig_acc_ellipses.csv and their figures.
+void ellipse_figures(const MapResult& map, const std::filesystem::path& dir, FileSet& files,
+                     std::vector<Figure>& figures) {
   const MapGrid& g = map.grid;
   const std::size_t reachable = map.column("reachable");
-
-  // Ellipses at a subsample of the points, scaled so that the largest fits between neighbours.
   const std::vector<int> radii = subsample(g.radii, 9),
                          angles = subsample(g.angles, g.full_circle ? 24 : 13);
   const double dr = (g.rf - g.r0) / std::max<std::size_t>(1, radii.size() - 1);
@@ -264,9 +279,14 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
              overlays(map, false) + "\n",
          {file}});
   }
+}
 
-  // Heat maps on a subsampled polar mesh: one scan per radius, the first angle repeated to
-  // close a full circle; unreachable points missing.
+/// The heat maps on a subsampled polar mesh (fig_heat.csv): one scan per radius, the first
+/// angle repeated to close a full circle; unreachable points missing.
+void heat_figures(const MapResult& map, const std::filesystem::path& dir, FileSet& files,
+                  std::vector<Figure>& figures) {
+  const MapGrid& g = map.grid;
+  const std::size_t reachable = map.column("reachable");
   const std::vector<int> heat_radii = subsample(g.radii, 120),
                          heat_angles = subsample(g.angles, 180);
   std::vector<std::string> heat_columns = {"kappa_r", "kappa_a_r", "dci", "w"};
@@ -288,42 +308,38 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
     heat += "\n";
   }
   files.emplace_back(dir / "fig_heat.csv", heat);
-  const std::string legend =
-      (map.boundaries.empty() ? std::string()
-       : concentric(map)      ? "dashed red: boundaries on phi = 0; "
-                              : "red rings: boundaries found on phi = 0; ") +
-      (concentric(map) ? "" : "purple: singular curves crossing the circles; ") +
-      (map.arm.empty() ? std::string() : "black: the arm at q = (" + numbers(map.arm_q) + ")");
-  const auto heat_plot = [&](std::size_t column, const std::string& label) {
-    return "set title " + gnuplot_string(label) + "\nset label 99 " + gnuplot_string(legend) +
-           " at screen 0.01,0.02 left font ',9'\nsplot 'fig_heat.csv' using 1:2:" +
-           std::to_string(column + 3) + " skip 1 with pm3d notitle" + overlays(map, true) + "\n";
-  };
-  const std::string heat_setup =
-      axes_setup(map) + "set pm3d map\nset size ratio -1\nset palette rgb 33,13,10\nunset key\n";
   const char* heat_labels[] = {"kappa_r = sigma_min/sigma_max of J",
                                "kappa^a_r of the acceleration ellipse", "DCI mu (kg^2 m^4)",
                                "Yoshikawa's w = sqrt(det J J^T)"};
   const char* heat_names[] = {"heat_kappa_r", "heat_kappa_a_r", "heat_dci", "heat_w"};
   for (int h = 0; h < 4; ++h)
-    figures.push_back(
-        {heat_names[h], heat_setup + heat_plot(h, title(map, heat_labels[h])), {"fig_heat.csv"}});
-  // The static torque: one panel per joint.
-  {
-    const int k = static_cast<int>(map.joints.size());
-    std::string script = heat_setup + fmt::format("set multiplot layout 1,{} title {}\n", k,
-                                                  gnuplot_string(title(map, "static torque g(q)")));
-    for (int b = 0; b < k; ++b)
-      script += heat_plot(
-          4 + b,
-          fmt::format("joint {} ({})", map.joints[b] + 1,
-                      map.units[map.column("tau_static_" + std::to_string(map.joints[b] + 1))]));
-    figures.push_back({"static_torque",
-                       script + "unset multiplot\n",
-                       {"fig_heat.csv"},
-                       600 * std::max(1, k) + 100,
-                       650});
-  }
+    figures.push_back({heat_names[h],
+                       heat_setup(map) + heat_plot(map, h, title(map, heat_labels[h])),
+                       {"fig_heat.csv"}});
+}
+
+/// The static torque: one panel per joint, from fig_heat.csv.
+void torque_figure(const MapResult& map, std::vector<Figure>& figures) {
+  const int k = static_cast<int>(map.joints.size());
+  std::string script =
+      heat_setup(map) + fmt::format("set multiplot layout 1,{} title {}\n", k,
+                                    gnuplot_string(title(map, "static torque g(q)")));
+  for (int b = 0; b < k; ++b)
+    script += heat_plot(
+        map, 4 + b,
+        fmt::format("joint {} ({})", map.joints[b] + 1,
+                    map.units[map.column("tau_static_" + std::to_string(map.joints[b] + 1))]));
+  figures.push_back({"static_torque",
+                     script + "unset multiplot\n",
+                     {"fig_heat.csv"},
+                     600 * std::max(1, k) + 100,
+                     650});
+}
+
+/// The overlays (boundaries, singular crossings, the arm), drawn on every figure so far.
+void overlay_files(const MapResult& map, const std::filesystem::path& dir, FileSet& files,
+                   std::vector<Figure>& figures) {
+  const MapGrid& g = map.grid;
   std::string circles;
   for (const Boundary& b : map.boundaries) {
     if (b.radius <= 0) continue;
@@ -352,72 +368,90 @@ FileSet map_files(const MapResult& map, const MapOutputOptions& options,
     for (const char* overlay : {"fig_boundaries.csv", "fig_arm.csv"}) f.data.push_back(overlay);
   if (!concentric(map))
     for (Figure& f : figures) f.data.push_back("fig_singular.csv");
+}
 
-  // Fitted curves over the sampled points, in four panels.
-  if (!map.fits.empty()) {
-    std::string samples = "r", curves = "r";
-    for (const Fit& f : map.fits) samples += "," + f.column, curves += "," + f.column;
+/// Fitted curves over the sampled points, in four panels.
+void fit_figures(const MapResult& map, const std::filesystem::path& dir, FileSet& files,
+                 std::vector<Figure>& figures) {
+  const MapGrid& g = map.grid;
+  std::string samples = "r", curves = "r";
+  for (const Fit& f : map.fits) samples += "," + f.column, curves += "," + f.column;
+  samples += "\n";
+  curves += "\n";
+  const Fit& first = map.fits.front();
+  for (std::size_t s = 0; s < first.sample_r.size(); ++s) {
+    samples += format_number(first.sample_r[s]);
+    for (const Fit& f : map.fits)
+      samples += "," + format_number(s < f.sample_values.size() ? f.sample_values[s] : 0.0);
     samples += "\n";
-    curves += "\n";
-    const Fit& first = map.fits.front();
-    for (std::size_t s = 0; s < first.sample_r.size(); ++s) {
-      samples += format_number(first.sample_r[s]);
-      for (const Fit& f : map.fits)
-        samples += "," + format_number(s < f.sample_values.size() ? f.sample_values[s] : 0.0);
-      samples += "\n";
-    }
-    const double lo = first.center - first.half_width, hi = first.center + first.half_width;
-    for (int s = 0; s <= 200; ++s) {
-      const double r = lo + (hi - lo) * s / 200;
-      curves += format_number(r);
-      for (const Fit& f : map.fits) curves += "," + format_number(f(r));
-      curves += "\n";
-    }
-    files.emplace_back(dir / "fig_fit_samples.csv", samples);
-    files.emplace_back(dir / "fig_fit_curves.csv", curves);
-    const auto panel = [&](const std::string& label, const std::string& unit, auto wanted) {
-      std::string plot;
-      for (std::size_t c = 0; c < map.fits.size(); ++c) {
-        const Fit& f = map.fits[c];
-        if (!wanted(f.column)) continue;
-        plot += std::string(plot.empty() ? "plot " : ", ") +
-                "'fig_fit_samples.csv' using 1:" + std::to_string(c + 2) +
-                " skip 1 with points pt 7 ps 0.5 title " + gnuplot_string(f.column) +
-                ", 'fig_fit_curves.csv' using 1:" + std::to_string(c + 2) +
-                " skip 1 with lines lw 2 title " +
-                gnuplot_string(fmt::format("degree {} fit, R^2 = {:.6f}", f.degree, f.r2));
-      }
-      if (plot.empty()) return std::string();
-      return "set title " + gnuplot_string(label) + "\nset xlabel 'r (m)'\nset ylabel " +
-             gnuplot_string(unit) + "\n" + plot + "\n";
-    };
-    const auto has = [](const std::string& name, const char* part) {
-      return name.find(part) != std::string::npos;
-    };
-    std::string script =
-        "set termoption noenhanced\nset datafile separator ','\nset key top left font ',9'\nset "
-        "grid\n"
-        // Room above the curves for the key in the top left corner.
-        "set offsets 0, 0, graph 0.3, 0\n";
-    script += fmt::format("set multiplot layout 2,2 title {}\n",
-                          gnuplot_string(title(map, fmt::format("fits against r along phi = {:.4g}",
-                                                                g.angle(map.ray)))));
-    script += panel("velocity semi-axes", "m/s per unit |qd|", [&](const std::string& n) {
-      return n.rfind("vel_", 0) == 0 && !has(n, "angle");
-    });
-    script += panel("acceleration semi-axes", "m/s^2 per unit |tau~|", [&](const std::string& n) {
-      return n.rfind("acc_", 0) == 0 && !has(n, "angle");
-    });
-    script +=
-        panel("conditioning", "1", [&](const std::string& n) { return n.rfind("kappa", 0) == 0; });
-    script += panel("major-axis angles (unwrapped)", "rad",
-                    [&](const std::string& n) { return has(n, "angle"); });
-    figures.push_back({"fits",
-                       script + "unset multiplot\n",
-                       {"fig_fit_samples.csv", "fig_fit_curves.csv"},
-                       1200,
-                       900});
   }
+  const double lo = first.center - first.half_width, hi = first.center + first.half_width;
+  for (int s = 0; s <= 200; ++s) {
+    const double r = lo + (hi - lo) * s / 200;
+    curves += format_number(r);
+    for (const Fit& f : map.fits) curves += "," + format_number(f(r));
+    curves += "\n";
+  }
+  files.emplace_back(dir / "fig_fit_samples.csv", samples);
+  files.emplace_back(dir / "fig_fit_curves.csv", curves);
+  const auto panel = [&](const std::string& label, const std::string& unit, auto wanted) {
+    std::string plot;
+    for (std::size_t c = 0; c < map.fits.size(); ++c) {
+      const Fit& f = map.fits[c];
+      if (!wanted(f.column)) continue;
+      plot += std::string(plot.empty() ? "plot " : ", ") +
+              "'fig_fit_samples.csv' using 1:" + std::to_string(c + 2) +
+              " skip 1 with points pt 7 ps 0.5 title " + gnuplot_string(f.column) +
+              ", 'fig_fit_curves.csv' using 1:" + std::to_string(c + 2) +
+              " skip 1 with lines lw 2 title " +
+              gnuplot_string(fmt::format("degree {} fit, R^2 = {:.6f}", f.degree, f.r2));
+    }
+    if (plot.empty()) return std::string();
+    return "set title " + gnuplot_string(label) + "\nset xlabel 'r (m)'\nset ylabel " +
+           gnuplot_string(unit) + "\n" + plot + "\n";
+  };
+  const auto has = [](const std::string& name, const char* part) {
+    return name.find(part) != std::string::npos;
+  };
+  std::string script =
+      "set termoption noenhanced\nset datafile separator ','\nset key top left font ',9'\nset "
+      "grid\n"
+      // Room above the curves for the key in the top left corner.
+      "set offsets 0, 0, graph 0.3, 0\n";
+  script += fmt::format("set multiplot layout 2,2 title {}\n",
+                        gnuplot_string(title(map, fmt::format("fits against r along phi = {:.4g}",
+                                                              g.angle(map.ray)))));
+  script += panel("velocity semi-axes", "m/s per unit |qd|", [&](const std::string& n) {
+    return n.rfind("vel_", 0) == 0 && !has(n, "angle");
+  });
+  script += panel("acceleration semi-axes", "m/s^2 per unit |tau~|", [&](const std::string& n) {
+    return n.rfind("acc_", 0) == 0 && !has(n, "angle");
+  });
+  script +=
+      panel("conditioning", "1", [&](const std::string& n) { return n.rfind("kappa", 0) == 0; });
+  script += panel("major-axis angles (unwrapped)", "rad",
+                  [&](const std::string& n) { return has(n, "angle"); });
+  figures.push_back({"fits",
+                     script + "unset multiplot\n",
+                     {"fig_fit_samples.csv", "fig_fit_curves.csv"},
+                     1200,
+                     900});
+}
+
+}  // namespace
+
+FileSet map_files(const MapResult& map, const MapOutputOptions& options,
+                  const std::filesystem::path& dir, std::vector<Figure>& figures) {
+  FileSet files;
+  files.emplace_back(dir / "map.json", map_json(map, options).dump(2) + "\n");
+  if (options.csv) files.emplace_back(dir / "map.csv", map_csv(map));
+  figures.clear();
+  if (!options.figures || map.values.empty()) return files;
+  ellipse_figures(map, dir, files, figures);
+  heat_figures(map, dir, files, figures);
+  torque_figure(map, figures);
+  overlay_files(map, dir, files, figures);
+  if (!map.fits.empty()) fit_figures(map, dir, files, figures);
   return files;
 }
 
