@@ -154,7 +154,13 @@ target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_abi dhgen_generated
 
 # The thesis's case studies and their report (apps/thesis/): `dhgen thesis` only, not installed.
 file(GLOB THESIS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/thesis/*.cpp)
-add_library(dhgen_thesis STATIC ${THESIS_SOURCES})
+# The report's text (apps/thesis/report.template) embedded as a string; CMake reruns when it changes.
+file(READ ${PROJECT_SOURCE_DIR}/apps/thesis/report.template DHGEN_THESIS_REPORT)
+configure_file(${PROJECT_SOURCE_DIR}/apps/thesis/report_text.cpp.in
+               ${PROJECT_BINARY_DIR}/thesis_report_text.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/apps/thesis/report.template)
+add_library(dhgen_thesis STATIC ${THESIS_SOURCES} ${PROJECT_BINARY_DIR}/thesis_report_text.cpp)
 target_include_directories(dhgen_thesis PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_compile_definitions(dhgen_thesis PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dhgen_thesis PUBLIC dhgen_runtime PRIVATE fmt::fmt yaml-cpp)

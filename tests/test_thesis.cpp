@@ -15,6 +15,7 @@
 #include "output/report.hpp"
 #include "support.hpp"
 #include "system/process.hpp"
+#include "thesis/report_template.hpp"
 #include "thesis/thesis.hpp"
 
 namespace dhgen {
@@ -288,6 +289,40 @@ TEST(ThesisCommand, WritesEveryFileItListsWithoutFigures) {
 TEST(ThesisCommand, WritesEveryFileItListsWithFigures) {
   if (!find_on_path("gnuplot")) GTEST_SKIP() << "gnuplot is not installed";
   expect_writes_every_listed_file(true);
+}
+
+
+TEST(ReportTemplate, ReadsEachKindOfBlockAndFillsItsPlaces) {
+  TemplateValues v;
+  v.text["x"] = "1.5";
+  v.blocks["table"] = {report::Paragraph{"from the code"}};
+  v.lists["runs"] = {{{"id", "a"}}, {{"id", "b"}}};
+  v.figures = false;
+  const report::Document doc = fill_template(
+      "# a comment\n= Title\n\n## Head {{x}}\n\nline one\nline two = {{x}}\n\n- item one\n"
+      "  continued\n- item two\n\n{{table}}\n\n!note a note\nits text\n\n!figure fig\ncaption\n\n"
+      "!each runs\nrun {{id}}\n\n!without-figures figures\nnot drawn\n",
+      v);
+  EXPECT_EQ(doc.title, "Title");
+  ASSERT_EQ(doc.blocks.size(), 7u);
+  EXPECT_EQ(std::get<report::Heading>(doc.blocks[0]).text, "Head 1.5");
+  EXPECT_EQ(std::get<report::Paragraph>(doc.blocks[1]).text, "line one line two = 1.5");
+  EXPECT_EQ(std::get<report::List>(doc.blocks[2]).items,
+            (std::vector<std::string>{"item one continued", "item two"}));
+  EXPECT_EQ(std::get<report::Paragraph>(doc.blocks[3]).text, "from the code");
+  EXPECT_EQ(std::get<report::Callout>(doc.blocks[4]).title, "a note");
+  EXPECT_EQ(std::get<report::List>(doc.blocks[5]).items,
+            (std::vector<std::string>{"run a", "run b"}));  // the figure is left out
+  EXPECT_EQ(std::get<report::Callout>(doc.blocks[6]).text, "not drawn");
+}
+
+TEST(ReportTemplate, APlaceWithoutAValueNamesItsLine) {
+  try {
+    fill_template("= T\n\ntext {{missing}}\n", TemplateValues{});
+    FAIL() << "no error";
+  } catch (const std::logic_error& e) {
+    EXPECT_STREQ(e.what(), "apps/thesis/report.template:3: no value for {{missing}}");
+  }
 }
 
 }  // namespace

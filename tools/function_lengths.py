@@ -31,11 +31,8 @@ FILE_EXCEPTIONS = {
 }
 # Not split yet (#20 §3): each entry here is work left, not a reason.
 PENDING_FUNCTIONS = {
-    ("apps/thesis/thesis_report.cpp", "thesis_document"),
-    ("apps/thesis/thesis.cpp", "run_thesis"),
     ("apps/place.cpp", "run_place"),
     ("generator/emit.cpp", "generate"),
-    ("apps/thesis/thesis_report.cpp", "thesis_figures"),
     ("runtime/analysis/trajectory.cpp", "march"),
     ("generator/chain.cpp", "build_chain"),
     ("runtime/analysis/trajectory.cpp", "trajectory"),
@@ -44,10 +41,8 @@ PENDING_FUNCTIONS = {
 PENDING_FILES = {
     "runtime/analysis/ik.cpp",
     "runtime/analysis/trajectory.cpp",
-    "apps/thesis/thesis_report.cpp",
     "generator/model/model_loader.cpp",
     "runtime/kernels/numeric_reference.cpp",
-    "apps/thesis/thesis.cpp",
     "runtime/analysis/manipulability.cpp",
     "generator/printer.cpp",
 }
