@@ -70,12 +70,8 @@ nlohmann::json optional_json(const std::optional<double>& x) {
   return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
 }
 
-int run_place(const Options& o) {
-  const MotionSetup s = resolve_motion(o.motion);
-  const int rows = static_cast<int>(s.row_names.size());
-  if (rows < 2)
-    throw std::runtime_error(
-        "place: the task needs two or three task rows (a plane to place it in)");
+/// The task of the options: its path, size and timing.
+PlacementTask placement_task(const Options& o, const MotionSetup& s) {
   PlacementTask task;
   task.kind = o.path == "arc"        ? PathKind::arc
               : o.path == "halfsine" ? PathKind::halfsine
@@ -88,19 +84,18 @@ int run_place(const Options& o) {
   task.samples = o.motion.samples;
   if (task.kind == PathKind::arc && o.arc_angle == 0)
     throw std::runtime_error("--path arc needs --arc-angle");
-  PlacementPlane plane;
-  plane.first = s.plane_first;
-  plane.second = s.plane_second;
-  plane.origin =
-      o.origin.empty() ? Eigen::VectorXd::Zero(rows) : parse_vector(o.origin, rows, "--origin");
-  std::vector<Placement> placements;
+  return task;
+}
+
+/// The placements of --grid (and --headings) or of --radii and --angles.
+std::vector<Placement> placements_of(const Options& o, const PlacementTask& task) {
   if (!o.grid.empty()) {
     const std::size_t semicolon = o.grid.find(';');
     if (semicolon == std::string::npos)
       throw std::runtime_error(
           "--grid: expected 'A;B', each a list or a range first:last:count, e.g. "
           "0.1:0.4:7;-0.2:0.3:6");
-    placements = grid_placements(
+    return grid_placements(
         parse_values(o.grid.substr(0, semicolon), "--grid (first axis)"),
         parse_values(o.grid.substr(semicolon + 1), "--grid (second axis)"),
         o.headings.empty() ? std::vector<double>{0.0} : parse_values(o.headings, "--headings"));
@@ -112,22 +107,18 @@ int run_place(const Options& o) {
     if (o.chords) {
       if (!o.orientations.empty())
         throw std::runtime_error("--chords: the chord's ends fix its heading; drop --orientations");
-      placements = chord_placements(radii, angles, task.length);
-    } else {
-      placements =
-          polar_placements(radii, angles,
-                           o.orientations.empty() ? std::vector<double>{1.5707963267948966}
-                                                  : parse_values(o.orientations, "--orientations"));
+      return chord_placements(radii, angles, task.length);
     }
+    return polar_placements(radii, angles,
+                            o.orientations.empty()
+                                ? std::vector<double>{1.5707963267948966}
+                                : parse_values(o.orientations, "--orientations"));
   }
-  const Progress progress = [](std::size_t done, std::size_t total) {
-    if (total >= 2000) std::cerr << fmt::format("place: {} of {} placements\n", done, total);
-  };
-  const PlacementSweep sweep =
-      place(s.model, *s.kernels, task, placements, plane, s.trajectory, s.energy, progress);
+}
 
-  const int redundancy =
-      static_cast<int>(s.trajectory.selection.joints.size() - s.row_names.size());
+/// placement.json's object.
+nlohmann::json sweep_json(const PlacementSweep& sweep, const MotionSetup& s,
+                          const PlacementTask& task, int redundancy) {
   nlohmann::json json = {
       {"placements", sweep.results.size()},
       {"failed", sweep.failed},
@@ -141,40 +132,69 @@ int run_place(const Options& o) {
       sweep.cheapest ? placement_json(sweep.results[*sweep.cheapest]) : nlohmann::json(nullptr);
   json["dearest"] =
       sweep.dearest ? placement_json(sweep.results[*sweep.dearest]) : nlohmann::json(nullptr);
-  const std::string a = s.row_names[plane.first], b = s.row_names[plane.second];
-  if (o.json) {
-    std::cout << json.dump(2) << "\n";
-  } else {
+  return json;
+}
+
+/// The sweep's summary on standard output.
+void print_sweep(const PlacementSweep& sweep, const MotionSetup& s, const PlacementTask& task,
+                 int redundancy, const std::string& a, const std::string& b) {
+  std::cout << fmt::format(
+      "{}: {} of length {:.6g} m, tf = {:.6g} s, {} profile, N = {}, power model {}\n",
+      s.model.name, to_string(task.kind), task.length, task.duration, to_string(task.profile.kind),
+      task.samples, to_string(s.energy.power));
+  if (redundancy > 0)
     std::cout << fmt::format(
-        "{}: {} of length {:.6g} m, tf = {:.6g} s, {} profile, N = {}, power model {}\n",
-        s.model.name, to_string(task.kind), task.length, task.duration,
-        to_string(task.profile.kind), task.samples, to_string(s.energy.power));
-    if (redundancy > 0)
+        "redundant task: {} redundant degree{} of freedom, closed-loop resolved rates with z {} "
+        "(docs/methods.md §7)\n",
+        redundancy, redundancy == 1 ? "" : "s", to_string(s.trajectory.nullspace));
+  std::cout << fmt::format("{} placements in the {}{} plane, {} could not be run\n",
+                           sweep.results.size(), a, b, sweep.failed);
+  for (const auto& [name, index] :
+       {std::pair{"cheapest", sweep.cheapest}, std::pair{"dearest", sweep.dearest}})
+    if (index) {
+      const PlacementResult& r = sweep.results[*index];
       std::cout << fmt::format(
-          "redundant task: {} redundant degree{} of freedom, closed-loop resolved rates with z {} "
-          "(docs/methods.md §7)\n",
-          redundancy, redundancy == 1 ? "" : "s", to_string(s.trajectory.nullspace));
-    std::cout << fmt::format("{} placements in the {}{} plane, {} could not be run\n",
-                             sweep.results.size(), a, b, sweep.failed);
-    for (const auto& [name, index] :
-         {std::pair{"cheapest", sweep.cheapest}, std::pair{"dearest", sweep.dearest}})
-      if (index) {
-        const PlacementResult& r = sweep.results[*index];
-        std::cout << fmt::format(
-            "  {:<9} E = {:.6g} J at chord midpoint ({:.6g}, {:.6g}), heading {:.6g} rad; "
-            "kappa_r mean {:.4g}, |g| at the middle {:.4g} N m\n",
-            name, r.energy.E, r.placement.anchor.x(), r.placement.anchor.y(), r.placement.heading,
-            r.energy.kappa_r_mean, r.static_torque_middle);
-      }
-    const auto text = [](const std::optional<double>& c) {
-      return c ? fmt::format("{:+.3f}", *c) : std::string("n/a");
-    };
-    std::cout << fmt::format(
-        "correlation of E with: kappa_r at the middle {}, |g(q)| at the middle {}, kappa_r mean "
-        "{}\n",
-        text(sweep.correlations.kappa_r_middle), text(sweep.correlations.static_torque_middle),
-        text(sweep.correlations.kappa_r_mean));
-  }
+          "  {:<9} E = {:.6g} J at chord midpoint ({:.6g}, {:.6g}), heading {:.6g} rad; "
+          "kappa_r mean {:.4g}, |g| at the middle {:.4g} N m\n",
+          name, r.energy.E, r.placement.anchor.x(), r.placement.anchor.y(), r.placement.heading,
+          r.energy.kappa_r_mean, r.static_torque_middle);
+    }
+  const auto text = [](const std::optional<double>& c) {
+    return c ? fmt::format("{:+.3f}", *c) : std::string("n/a");
+  };
+  std::cout << fmt::format(
+      "correlation of E with: kappa_r at the middle {}, |g(q)| at the middle {}, kappa_r mean "
+      "{}\n",
+      text(sweep.correlations.kappa_r_middle), text(sweep.correlations.static_torque_middle),
+      text(sweep.correlations.kappa_r_mean));
+}
+
+int run_place(const Options& o) {
+  const MotionSetup s = resolve_motion(o.motion);
+  const int rows = static_cast<int>(s.row_names.size());
+  if (rows < 2)
+    throw std::runtime_error(
+        "place: the task needs two or three task rows (a plane to place it in)");
+  const PlacementTask task = placement_task(o, s);
+  PlacementPlane plane;
+  plane.first = s.plane_first;
+  plane.second = s.plane_second;
+  plane.origin =
+      o.origin.empty() ? Eigen::VectorXd::Zero(rows) : parse_vector(o.origin, rows, "--origin");
+  const std::vector<Placement> placements = placements_of(o, task);
+  const Progress progress = [](std::size_t done, std::size_t total) {
+    if (total >= 2000) std::cerr << fmt::format("place: {} of {} placements\n", done, total);
+  };
+  const PlacementSweep sweep =
+      place(s.model, *s.kernels, task, placements, plane, s.trajectory, s.energy, progress);
+  const int redundancy =
+      static_cast<int>(s.trajectory.selection.joints.size() - s.row_names.size());
+  const nlohmann::json json = sweep_json(sweep, s, task, redundancy);
+  const std::string a = s.row_names[plane.first], b = s.row_names[plane.second];
+  if (o.json)
+    std::cout << json.dump(2) << "\n";
+  else
+    print_sweep(sweep, s, task, redundancy, a, b);
   write_results(
       o.out,
       {{"placements.csv", placement_table(sweep).text()}, {"placement.json", json.dump(2) + "\n"}},

@@ -31,7 +31,6 @@ FILE_EXCEPTIONS = {
 }
 # Not split yet (#20 §3): each entry here is work left, not a reason.
 PENDING_FUNCTIONS = {
-    ("apps/place.cpp", "run_place"),
     ("generator/emit.cpp", "generate"),
     ("runtime/analysis/trajectory.cpp", "march"),
     ("generator/chain.cpp", "build_chain"),
