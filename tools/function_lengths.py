@@ -32,14 +32,11 @@ FILE_EXCEPTIONS = {
 # Not split yet (#20 §3): each entry here is work left, not a reason.
 PENDING_FUNCTIONS = {
     ("generator/emit.cpp", "generate"),
-    ("runtime/analysis/trajectory.cpp", "march"),
     ("generator/chain.cpp", "build_chain"),
-    ("runtime/analysis/trajectory.cpp", "trajectory"),
     ("runtime/analysis/compare.cpp", "compare_backends"),
 }
 PENDING_FILES = {
     "runtime/analysis/ik.cpp",
-    "runtime/analysis/trajectory.cpp",
     "generator/model/model_loader.cpp",
     "runtime/kernels/numeric_reference.cpp",
     "runtime/analysis/manipulability.cpp",
