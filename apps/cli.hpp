@@ -19,6 +19,7 @@
 #include "model.hpp"
 #include "output/figures.hpp"
 #include "output/json.hpp"
+#include "text.hpp"
 
 namespace dhgen::cli {
 
@@ -59,8 +60,6 @@ Model load(const std::string& robot, bool all_warnings = false);
 Model load(const std::string& robot, const std::vector<std::string>& params);
 /// Adds the repeatable option --param name=value to `cmd`, collected in `params`.
 void add_param_option(CLI::App& cmd, std::vector<std::string>& params);
-/// {"a", "b"} -> "a, b" (empty for no items).
-std::string join_list(const std::vector<std::string>& items);
 /// "a, b,c" -> {"a", "b", "c"}, each item trimmed; empty items are kept (and "a," has two).
 std::vector<std::string> split_list(const std::string& text);
 /// "0.1, 0.2,0.3" -> {0.1, 0.2, 0.3}; `option` names the option in errors.

@@ -8,6 +8,7 @@
 #include "backends.hpp"
 #include "cli.hpp"
 #include "output/csv.hpp"
+#include "text.hpp"
 
 namespace dhgen::cli {
 
@@ -104,12 +105,6 @@ std::vector<int> parse_joints(const std::string& text) {
   return joints;
 }
 
-std::string join_list(const std::vector<std::string>& items) {
-  std::string s;
-  for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
-  return s;
-}
-
 std::string resolve_branch(const Model& model, const std::string& branch,
                            const std::string& start) {
   // A start configuration is the numeric branch's: it implies that branch when none is named.
@@ -127,10 +122,8 @@ std::string resolve_branch(const Model& model, const std::string& branch,
       : parse_puma3_branch(chosen) ? "the PUMA's first three joints (the bundled puma3's structure)"
                                    : "";
   if (arm.empty()) {
-    std::string valid;
-    for (const std::string& name : fit) valid += (valid.empty() ? "" : ", ") + name;
     throw std::runtime_error("--branch: unknown IK branch '" + chosen + "' for " + model.name +
-                             "; expected one of: " + valid);
+                             "; expected one of: " + join(fit));
   }
   throw std::runtime_error("--branch " + chosen + " needs " + arm + "; " + model.name + " has " +
                            std::to_string(model.dof()) +

@@ -11,6 +11,7 @@
 #include "analysis/manipulability.hpp"
 #include "backends.hpp"
 #include "cli.hpp"
+#include "text.hpp"
 
 namespace dhgen::cli {
 namespace {
@@ -24,20 +25,15 @@ JointType joint_type(const Model& model, int j) {
 
 using nlohmann::json;
 
-std::string numbers(const Eigen::VectorXd& v) {
-  std::string s;
-  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? "  " : "", v(i) + 0.0);
-  return s;
-}
+std::string numbers(const Eigen::VectorXd& v) { return join_numbers(v, "  "); }
 
 std::string bracketed(const Eigen::VectorXd& v) {
-  std::string s;
-  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v(i) + 0.0);
+  const std::string s = join_numbers(v);
   return "[" + s + "]";
 }
 
 std::string optional_number(const std::optional<double>& x) {
-  return x ? fmt::format("{:.6g}", *x) : std::string("inf (singular)");
+  return x ? significant(*x) : std::string("inf (singular)");
 }
 
 /// Units of the text report: SI for revolute joints; with a prismatic joint among the selected
@@ -61,7 +57,7 @@ void print_ellipse(const char* title, const Ellipsoid& e, const Eigen::VectorXd&
     std::cout << fmt::format("  {:<28}{}\n", "sampled", "n/a (needs 2 or 3 task rows)");
   std::string axes;
   for (int i = 0; i < m; ++i) axes += (i ? "  " : "") + bracketed(e.axes.col(i));
-  std::cout << fmt::format("  {:<28}{}   (components along {})\n", "axes", axes, join_list(rows));
+  std::cout << fmt::format("  {:<28}{}   (components along {})\n", "axes", axes, join(rows));
   if (m == 2)
     std::cout << fmt::format(
         "  {:<28}{:.6g} rad   (line angle of the major axis from {} towards {})\n", "psi",
@@ -94,7 +90,7 @@ Units task_units(const Units& position, int rows, int angular) {
 /// The translational or rotational part of a mixed selection (Manipulability::TaskPart).
 void print_part(const char* title, const Manipulability::TaskPart& p,
                 const std::vector<std::string>& rows, int samples, const Units& u) {
-  std::cout << fmt::format("{} part, rows {} (Corke's '{}')\n", title, join_list(rows),
+  std::cout << fmt::format("{} part, rows {} (Corke's '{}')\n", title, join(rows),
                            title[0] == 't' ? "trans" : "rot");
   std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "w = sqrt(det J J^T)", p.kinematic.w,
                            u.length_per_joint, rows.size());
@@ -110,8 +106,8 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
                   const std::vector<std::string>& rows, const std::vector<std::string>& joints,
                   int samples, const std::string& origin, const Units& u) {
   const Conditioning& c = r.kinematic;
-  std::cout << fmt::format("{} ({} backend); task rows {}; joints {}\n", robot, backend,
-                           join_list(rows), join_list(joints));
+  std::cout << fmt::format("{} ({} backend); task rows {}; joints {}\n", robot, backend, join(rows),
+                           join(joints));
   std::cout << origin << fmt::format("q = {}\n", bracketed(r.q));
   if (c.singular)
     std::cout << fmt::format(
@@ -140,7 +136,7 @@ void print_report(const std::string& robot, const std::string& backend, const Ma
   std::cout << fmt::format("  {:<28}{:.6g} ({})^{}\n", "det M", r.det_M, u.inertia, joints.size());
   std::cout << fmt::format("  {:<28}{:.6g} (dimensionless)\n", "DCI mu (W = 1)", r.dci);
   std::cout << fmt::format("  {:<28}{} {}   (joints {})\n", "static torque g(q)",
-                           bracketed(r.static_torque), u.torque, join_list(joints));
+                           bracketed(r.static_torque), u.torque, join(joints));
 }
 
 /// The parts of a selection that mixes position and angular rows, after the combined report.
@@ -184,7 +180,7 @@ int run_ellipse(const Options& o) {
   if (!o.point.empty()) {
     const std::string branch = resolve_branch(model, o.branch, o.start);
     point = parse_vector(o.point, static_cast<int>(task.size()),
-                         "--point (task rows " + join_list(task) + ")");
+                         "--point (task rows " + join(task) + ")");
     const Eigen::VectorXd start =
         o.start.empty() ? Eigen::VectorXd() : parse_vector(o.start, kernels->dof(), "--start");
     ik = ik_solve(model, *kernels, point, branch, start);
@@ -209,7 +205,7 @@ int run_ellipse(const Options& o) {
   if (ik) {
     origin = fmt::format(
         "point ({}) = {}: inverse kinematics, branch {}, residual {:.2g} m, {} iterations{}\n",
-        join_list(task), bracketed(point), ik->branch, ik->residual, ik->iterations,
+        join(task), bracketed(point), ik->branch, ik->residual, ik->iterations,
         o.start.empty() ? "" : ", from --start");
     if (ik->on_boundary) origin += "IK: the point is on a singular boundary of the workspace\n";
     if (ik->near_singular)

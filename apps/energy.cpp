@@ -17,6 +17,7 @@
 #include "cli.hpp"
 #include "files.hpp"
 #include "output/trajectory_files.hpp"
+#include "text.hpp"
 
 namespace dhgen::cli {
 
@@ -146,11 +147,7 @@ struct Options {
   bool json = false, no_figures = false;
 };
 
-std::string numbers(const Eigen::VectorXd& v) {
-  std::string s;
-  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.6g}", i ? ", " : "", v[i] + 0.0);
-  return "[" + s + "]";
-}
+std::string numbers(const Eigen::VectorXd& v) { return "[" + join_numbers(v) + "]"; }
 
 bool all_revolute(const Model& model) {
   return std::all_of(model.links.begin(), model.links.end(),

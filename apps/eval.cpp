@@ -9,6 +9,7 @@
 #include "analysis/compare.hpp"
 #include "backends.hpp"
 #include "cli.hpp"
+#include "text.hpp"
 
 namespace dhgen::cli {
 namespace {
@@ -41,8 +42,9 @@ std::string unit(const Model& model, const std::string& revolute, const std::str
 /// Keys of the quantities in output order; "frames" only when asked for.
 const std::vector<std::string>& quantity_keys() {
   static const std::vector<std::string> keys = {
-      "q", "qd", "qdd", "fk", "R", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "tau_f", "T", "V",
-      "forward_dynamics", "frames"};
+      "q",     "qd", "qdd", "fk",  "R",     "J", "Jgeo", "Jdot",
+      "M",     "C",  "g",   "tau", "tau_f", "T", "V",    "forward_dynamics",
+      "frames"};
   return keys;
 }
 
@@ -54,10 +56,8 @@ std::vector<std::string> chosen_keys(const std::string& only, bool frames) {
   } else {
     for (const std::string& key : split_list(only)) {
       if (std::find(quantity_keys().begin(), quantity_keys().end(), key) == quantity_keys().end()) {
-        std::string valid;
-        for (const std::string& k : quantity_keys()) valid += (valid.empty() ? "" : ", ") + k;
         throw std::runtime_error("--only: unknown quantity '" + key + "'; expected some of " +
-                                 valid);
+                                 join(quantity_keys()));
       }
       keys.push_back(key);
     }
@@ -107,15 +107,15 @@ std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eig
        Quantity::matrix},
       {"g", "g: gravity torque (" + u("N m", "N") + ")", k.g(q).transpose()},
       {"tau", "tau = M qdd + C qd + g + tau_f (" + u("N m", "N") + ")",
-        k.tau(q, qd, qdd).transpose()},
-       {"tau_f", "tau_f: joint friction (" + u("N m", "N") + ")", k.tau_f(q, qd).transpose()},
+       k.tau(q, qd, qdd).transpose()},
+      {"tau_f", "tau_f: joint friction (" + u("N m", "N") + ")", k.tau_f(q, qd).transpose()},
       {"T", "T: kinetic energy (J)", scalar(k.T(q, qd)), Quantity::scalar},
       {"V", "V: potential energy (J)", scalar(k.V(q)), Quantity::scalar}};
   if (tau)
-    out.push_back(
-        {"forward_dynamics",
-         "forward_dynamics: qdd = M^-1 (tau - C qd - g - tau_f) at --tau (" + u("rad/s^2", "m/s^2") + ")",
-         k.acceleration(q, qd, *tau).transpose()});
+    out.push_back({"forward_dynamics",
+                   "forward_dynamics: qdd = M^-1 (tau - C qd - g - tau_f) at --tau (" +
+                       u("rad/s^2", "m/s^2") + ")",
+                   k.acceleration(q, qd, *tau).transpose()});
   return out;
 }
 

@@ -38,7 +38,7 @@ json base_json(const BaseGrouping& g, int dof) {
 
 /// A list of names, "none" when empty.
 std::string listed(const std::vector<std::string>& names) {
-  return names.empty() ? "none" : join_list(names);
+  return names.empty() ? "none" : join(names);
 }
 
 int run_generate(const std::string& robot, const std::string& out_dir, bool latex, bool as_json,

@@ -1,4 +1,5 @@
 #include "emit.hpp"
+#include "text.hpp"
 
 #include <fmt/format.h>
 
@@ -314,9 +315,7 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     kd.set("has_angles", has_angles);
     kd.set("angle_count", std::to_string(printed.angles.size()));
     kd.set("angle_calls", std::to_string(printed.angle_calls));
-    std::string angle_list;
-    for (const std::string& a : printed.angles) angle_list += (angle_list.empty() ? "" : ", ") + a;
-    kd.set("angles", angle_list);
+    kd.set("angles", join(printed.angles));
     kd.set("one_function", !printed.only_function.empty());
     kd.set("only_function", printed.only_function);
     mu::data from_sincos{mu::data::type::list};

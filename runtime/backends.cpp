@@ -10,6 +10,7 @@
 #include "kernels/kdl_backend.hpp"
 #include "kernels/numeric_reference.hpp"
 #include "system/data_dir.hpp"
+#include "text.hpp"
 
 namespace dhgen {
 
@@ -52,9 +53,8 @@ std::string resolve_model_path(const std::string& robot) {
   if (fs::is_regular_file(robot)) return robot;
   const fs::path bundled = robots_dir() / (robot + ".yaml");
   if (robot.find('/') == std::string::npos && fs::is_regular_file(bundled)) return bundled.string();
-  std::string names;
-  for (const std::string& n : bundled_model_names()) names += (names.empty() ? "" : ", ") + n;
-  throw std::runtime_error("no model file '" + robot + "' (bundled robots: " + names + ")");
+  throw std::runtime_error("no model file '" + robot +
+                           "' (bundled robots: " + join(bundled_model_names()) + ")");
 }
 
 }  // namespace dhgen

@@ -16,6 +16,7 @@
 #include "output/figures.hpp"
 #include "support.hpp"
 #include "system/process.hpp"
+#include "text.hpp"
 
 namespace dhgen {
 namespace {
@@ -35,6 +36,19 @@ std::string slurp(const fs::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+TEST(Text, SignificantDigitsAsPrintfWithoutNegativeZero) {
+  EXPECT_EQ(significant(-0.0), "0");
+  EXPECT_EQ(significant(-1e-300 * 1e-300), "0");  // underflows to -0
+  EXPECT_EQ(significant(0.1 + 0.2), "0.3");
+  EXPECT_EQ(significant(123456789.0), "1.23457e+08");
+  EXPECT_EQ(significant(-2.5e-7, 3), "-2.5e-07");
+  EXPECT_EQ(significant(3.14159265358979, 4), "3.142");
+  EXPECT_EQ(join_numbers(std::vector<double>{1, -0.0, 0.5}, "  "), "1  0  0.5");
+  EXPECT_EQ(join({"a", "b", "c"}), "a, b, c");
+  EXPECT_EQ(join({}), "");
+  EXPECT_EQ(join({"x"}, " "), "x");
 }
 
 TEST(Csv, NumbersReadBackExactly) {

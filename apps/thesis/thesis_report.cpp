@@ -1,4 +1,5 @@
 #include "thesis/thesis_report.hpp"
+#include "text.hpp"
 
 #include <fmt/format.h>
 
@@ -27,7 +28,7 @@ int printed_decimals(const Printed& p) {
 
 /// dhgen's number with two digits more than the thesis printed.
 std::string dhgen_text(const ThesisComparison& c) {
-  if (!c.thesis) return fmt::format("{:.6g}", c.dhgen);
+  if (!c.thesis) return significant(c.dhgen);
   return fmt::format("{:.{}f}", c.dhgen + 0.0, printed_decimals(*c.thesis) + 2);
 }
 
@@ -156,7 +157,7 @@ void add_table(std::vector<Block>& blocks, const ThesisTable& t) {
   blocks.push_back(Paragraph{fmt::format("CSV: `{}`.", csv_name(t))});
 }
 
-std::string number(double x, int digits = 6) { return fmt::format("{:.{}g}", x + 0.0, digits); }
+std::string number(double x, int digits = 6) { return significant(x, digits); }
 
 Table fit_values_table(const FitComparison& f) {
   Table out;

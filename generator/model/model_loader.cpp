@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "model.hpp"
+#include "text.hpp"
 #include "sha256.hpp"
 
 namespace dhgen {
@@ -49,12 +50,6 @@ const std::vector<std::string> top_level_keys = {
 const std::vector<std::string> link_keys = {"name",  "joint", "a",   "alpha",   "d",
                                             "theta", "mass",  "com", "inertia", "limits",
                                             "Jm",    "G",     "B",   "Tc"};
-
-std::string join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
-  return out;
-}
 
 /// `text` quoted for a message: control characters escaped (the message reaches a
 /// terminal) and long input cut short.

@@ -1,4 +1,5 @@
 #include "analysis/ik.hpp"
+#include "text.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -26,18 +27,9 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 /// Six significant digits, as in every message.
-std::string num(double x) {
-  std::ostringstream out;
-  out.precision(6);
-  out << x;
-  return out.str();
-}
+std::string num(double x) { return significant(x); }
 
-std::string vec(const VectorXd& v) {
-  std::string s = "(";
-  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
-  return s + ")";
-}
+std::string vec(const VectorXd& v) { return "(" + join_numbers(v) + ")"; }
 
 /// Angle in (-pi, pi].
 double wrap(double angle) {
@@ -862,11 +854,8 @@ IkSolution ik_solve(const Model& model, const Kernels& kernels, const VectorXd& 
   else if (const auto b = parse_puma3_branch(branch))
     solution = ik_puma3(evaluate_model(model), target, *b, options);
   else {
-    std::string valid;
-    for (const std::string& name : ik_branch_names(model))
-      valid += (valid.empty() ? "" : ", ") + name;
     throw std::invalid_argument("unknown IK branch '" + branch + "' for model '" + model.name +
-                                "'; expected one of: " + valid);
+                                "'; expected one of: " + join(ik_branch_names(model)));
   }
   validate(options.limits, model.dof());
   for (int i = 0; i < model.dof(); ++i)
@@ -922,11 +911,8 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
     require_fit(puma3_mismatch(numeric), "PUMA first-three-joint", numeric);
     impl_->geometry.emplace(numeric);
   } else {
-    std::string valid;
-    for (const std::string& name : ik_branch_names(model))
-      valid += (valid.empty() ? "" : ", ") + name;
     throw std::invalid_argument("unknown IK branch '" + branch + "' for model '" + model.name +
-                                "'; expected one of: " + valid);
+                                "'; expected one of: " + join(ik_branch_names(model)));
   }
 }
 

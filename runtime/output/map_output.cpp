@@ -1,4 +1,5 @@
 #include "output/map_output.hpp"
+#include "text.hpp"
 
 #include <fmt/format.h>
 
@@ -39,11 +40,7 @@ std::string plane_xy(const MapResult& map, const Eigen::Vector3d& p) {
   return format_number(p[a]) + "," + format_number(p[b]);
 }
 
-std::string numbers(const Eigen::VectorXd& v) {
-  std::string s;
-  for (int i = 0; i < v.size(); ++i) s += fmt::format("{}{:.4g}", i ? ", " : "", v(i) + 0.0);
-  return s;
-}
+std::string numbers(const Eigen::VectorXd& v) { return join_numbers(v, ", ", 4); }
 
 std::string title(const MapResult& map, const std::string& what) {
   const Eigen::Vector3d& o = map.grid.origin;

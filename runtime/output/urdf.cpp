@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "output/csv.hpp"
+#include "text.hpp"
 #include "version.hpp"
 
 namespace dhgen {
@@ -36,9 +37,10 @@ Vector3d rpy(const Matrix3d& R) {
   return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
 }
 
+/// Exact (format_number): the URDF's chain must rebuild the model's.
 std::string numbers(const Vector3d& v) {
-  return format_number(v(0) + 0.0) + " " + format_number(v(1) + 0.0) + " " +
-         format_number(v(2) + 0.0);
+  return join({format_number(v(0) + 0.0), format_number(v(1) + 0.0), format_number(v(2) + 0.0)},
+              " ");
 }
 
 std::string origin(const Affine3d& T) {
