@@ -36,7 +36,6 @@ PENDING_FUNCTIONS = {
     ("runtime/analysis/compare.cpp", "compare_backends"),
 }
 PENDING_FILES = {
-    "runtime/analysis/ik.cpp",
     "generator/model/model_loader.cpp",
     "runtime/kernels/numeric_reference.cpp",
     "runtime/analysis/manipulability.cpp",
