@@ -1,5 +1,4 @@
 #include "emit.hpp"
-#include "text.hpp"
 
 #include <fmt/format.h>
 
@@ -17,6 +16,7 @@
 #include "files.hpp"
 #include "kernel_sources.hpp"
 #include "latex.hpp"
+#include "text.hpp"
 #include "version.hpp"
 
 namespace dhgen {
@@ -234,6 +234,76 @@ void set_base_parameters(mu::data& data, const BaseGrouping& grouping, int dof) 
   data.set("base_groups", groups);
 }
 
+/// The template data of one kernel: its name, shape, operation counts, signatures and body.
+mu::data kernel_data(const KernelProgram& k, const Chain& chain, PrintedKernel& printed) {
+  const bool has_angles = !printed.angles.empty();
+  const Signature s = signature(k, chain, printed);
+  mu::data kd;
+  kd.set("name", k.name);
+  kd.set("summary", k.summary);
+  kd.set("rows", std::to_string(k.rows));
+  kd.set("cols", std::to_string(k.cols));
+  kd.set("size", std::to_string(k.rows * k.cols));
+  kd.set("mul", std::to_string(printed.ops.mul));
+  kd.set("add", std::to_string(printed.ops.add));
+  kd.set("calls", std::to_string(printed.ops.calls));
+  kd.set("raw_signature", s.raw);
+  kd.set("raw_definition", s.definition);
+  kd.set("sincos_signature", s.sincos_raw);
+  kd.set("sincos_definition", s.sincos_definition);
+  kd.set("body_definition", s.body_definition);
+  kd.set("body_call", s.body_call);
+  kd.set("call", s.call);
+  kd.set("eigen_signature", s.eigen);
+  kd.set("eigen_call", s.eigen_call);
+  kd.set("abi_definition", s.abi_definition);
+  kd.set("abi_call", s.abi_call);
+  kd.set("abi_sincos_definition", s.abi_sincos_definition);
+  kd.set("abi_sincos_call", s.abi_sincos_call);
+  kd.set("uses_params", s.uses_params);
+  kd.set("has_angles", has_angles);
+  kd.set("angle_count", std::to_string(printed.angles.size()));
+  kd.set("angle_calls", std::to_string(printed.angle_calls));
+  kd.set("angles", join(printed.angles));
+  kd.set("one_function", !printed.only_function.empty());
+  kd.set("only_function", printed.only_function);
+  mu::data from_sincos{mu::data::type::list};
+  for (const std::string& line : printed.from_sincos) from_sincos.push_back(mu::data(line));
+  kd.set("from_sincos", from_sincos);
+  kd.set("parts", parts(k, chain, printed));
+  mu::data lines{mu::data::type::list};
+  for (const std::string& line : printed.lines) lines.push_back(mu::data(line));
+  kd.set("lines", lines);
+  return kd;
+}
+
+/// The template data of the model: names, sizes, parameters, the ABI headers, base parameters.
+mu::data model_data(const Model& model, const BaseGrouping& base) {
+  mu::data data;
+  data.set("robot", model.name);
+  data.set("version", generator_version());
+  data.set("source", source_name(model));
+  data.set("sha256", model.sha256);
+  data.set("description", comment_text(model.description.empty() ? model.name : model.description));
+  data.set("dof", std::to_string(model.dof()));
+  data.set("task_rows", std::to_string(model.task.size()));
+  data.set("frame_count", std::to_string(model.links.size()));
+  data.set("param_count", std::to_string(model.parameters.size()));
+  mu::data params{mu::data::type::list};
+  for (std::size_t i = 0; i < model.parameters.size(); ++i) {
+    mu::data p;
+    p.set("name", model.parameters[i].name);
+    p.set("value", double_literal(model.parameters[i].value));
+    p.set("first", i == 0);
+    params.push_back(p);
+  }
+  data.set("params", params);
+  data.set("kernel_abi", embedded_template("kernel_abi.h"));
+  data.set("kernel_sincos", embedded_template("kernel_sincos.h"));
+  set_base_parameters(data, base, model.dof());
+  return data;
+}
+
 std::atomic<long> calls_of_generate{0};
 
 }  // namespace
@@ -259,73 +329,14 @@ Generated generate(const Model& model, const GenerateOptions& options) {
   const NameMap inputs = input_names(chain);
 
   g.robot = model.name;
-  mu::data data;
-  data.set("robot", model.name);
-  data.set("version", generator_version());
-  data.set("source", source_name(model));
-  data.set("sha256", model.sha256);
-  data.set("description", comment_text(model.description.empty() ? model.name : model.description));
-  data.set("dof", std::to_string(model.dof()));
-  data.set("task_rows", std::to_string(model.task.size()));
-  data.set("frame_count", std::to_string(model.links.size()));
-  data.set("param_count", std::to_string(model.parameters.size()));
-  mu::data params{mu::data::type::list};
-  for (std::size_t i = 0; i < model.parameters.size(); ++i) {
-    mu::data p;
-    p.set("name", model.parameters[i].name);
-    p.set("value", double_literal(model.parameters[i].value));
-    p.set("first", i == 0);
-    params.push_back(p);
-  }
-  data.set("params", params);
-  data.set("kernel_abi", embedded_template("kernel_abi.h"));
-  data.set("kernel_sincos", embedded_template("kernel_sincos.h"));
-  set_base_parameters(data, g.base, model.dof());
+  mu::data data = model_data(model, g.base);
 
   mu::data list{mu::data::type::list};
   for (std::size_t i = 0; i < kernels.size(); ++i) {
     const KernelProgram& k = kernels[i];
     PrintedKernel printed = print_kernel(k.program, inputs, chain.in.q, k.rows, k.symbol);
     g.kernels.push_back({k.name, printed.ops});
-    const bool has_angles = !printed.angles.empty();
-    const Signature s = signature(k, chain, printed);
-    mu::data kd;
-    kd.set("name", k.name);
-    kd.set("summary", k.summary);
-    kd.set("rows", std::to_string(k.rows));
-    kd.set("cols", std::to_string(k.cols));
-    kd.set("size", std::to_string(k.rows * k.cols));
-    kd.set("mul", std::to_string(printed.ops.mul));
-    kd.set("add", std::to_string(printed.ops.add));
-    kd.set("calls", std::to_string(printed.ops.calls));
-    kd.set("raw_signature", s.raw);
-    kd.set("raw_definition", s.definition);
-    kd.set("sincos_signature", s.sincos_raw);
-    kd.set("sincos_definition", s.sincos_definition);
-    kd.set("body_definition", s.body_definition);
-    kd.set("body_call", s.body_call);
-    kd.set("call", s.call);
-    kd.set("eigen_signature", s.eigen);
-    kd.set("eigen_call", s.eigen_call);
-    kd.set("abi_definition", s.abi_definition);
-    kd.set("abi_call", s.abi_call);
-    kd.set("abi_sincos_definition", s.abi_sincos_definition);
-    kd.set("abi_sincos_call", s.abi_sincos_call);
-    kd.set("uses_params", s.uses_params);
-    kd.set("has_angles", has_angles);
-    kd.set("angle_count", std::to_string(printed.angles.size()));
-    kd.set("angle_calls", std::to_string(printed.angle_calls));
-    kd.set("angles", join(printed.angles));
-    kd.set("one_function", !printed.only_function.empty());
-    kd.set("only_function", printed.only_function);
-    mu::data from_sincos{mu::data::type::list};
-    for (const std::string& line : printed.from_sincos) from_sincos.push_back(mu::data(line));
-    kd.set("from_sincos", from_sincos);
-    kd.set("parts", parts(k, chain, printed));
-    mu::data lines{mu::data::type::list};
-    for (const std::string& line : printed.lines) lines.push_back(mu::data(line));
-    kd.set("lines", lines);
-    list.push_back(kd);
+    list.push_back(kernel_data(k, chain, printed));
   }
   data.set("kernels", list);
 

@@ -31,11 +31,11 @@ FILE_EXCEPTIONS = {
 }
 # Not split yet (#20 §3): each entry here is work left, not a reason.
 PENDING_FUNCTIONS = {
-    ("generator/emit.cpp", "generate"),
+    # Reads every field of a link: split after the model-format change that is reworking them.
     ("generator/chain.cpp", "build_chain"),
-    ("runtime/analysis/compare.cpp", "compare_backends"),
 }
 PENDING_FILES = {
+    # Being reworked by the model-format change; split after it lands.
     "generator/model/model_loader.cpp",
     "runtime/kernels/numeric_reference.cpp",
     "runtime/analysis/manipulability.cpp",

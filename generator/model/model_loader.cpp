@@ -23,8 +23,8 @@
 #include <sstream>
 
 #include "model.hpp"
-#include "text.hpp"
 #include "sha256.hpp"
+#include "text.hpp"
 
 namespace dhgen {
 namespace {

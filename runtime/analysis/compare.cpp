@@ -18,8 +18,7 @@ namespace {
 
 /// max |a − b| over max(|a|, |b|, floor) (max-norms).
 double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double floor = 0) {
-  const double scale =
-      std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), floor, 1e-300});
+  const double scale = std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), floor, 1e-300});
   return (a - b).cwiseAbs().maxCoeff() / scale;
 }
 
@@ -84,6 +83,35 @@ std::string disagreement(const Kernels& a, const Kernels& b, const Eigen::Vector
   return disagreement_text("M", ma.reshaped(), mb.reshaped(), rtol);
 }
 
+namespace {
+
+/// The identities of the generated kernels at the samples: M symmetric and positive definite,
+/// Ṁ − 2C skew-symmetric (central differences), τ = M q̈ + C q̇ + g + τ_f.
+void check_identities(const Kernels& gen, const Samples& s, int samples, Comparison& out) {
+  const int n = gen.dof();
+  const double h = 1e-6;
+  out.min_mass_eigenvalue = INFINITY;
+  for (int i = 0; i < samples; ++i) {
+    const Eigen::VectorXd &q = s.q[i], &qd = s.qd[i], &qdd = s.qdd[i];
+    const Eigen::MatrixXd M = gen.M(q), C = gen.C(q, qd);
+    out.symmetry_error = std::max(
+        out.symmetry_error, (M - M.transpose()).cwiseAbs().maxCoeff() / M.cwiseAbs().maxCoeff());
+    out.min_mass_eigenvalue =
+        std::min(out.min_mass_eigenvalue,
+                 Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues()[0]);
+    const Eigen::MatrixXd S = (gen.M(q + h * qd) - gen.M(q - h * qd)) / (2 * h) - 2 * C;
+    out.skew_error = std::max(out.skew_error, (S + S.transpose()).cwiseAbs().maxCoeff() /
+                                                  std::max(S.cwiseAbs().maxCoeff(), 1e-300));
+    const Eigen::VectorXd tau = gen.tau(q, qd, qdd);
+    Eigen::VectorXd tau_f(n);
+    gen.friction(q.data(), qd.data(), tau_f.data());
+    out.lagrange_error =
+        std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q) + tau_f, tau));
+  }
+}
+
+}  // namespace
+
 Comparison compare_backends(const Model& model, int samples, unsigned seed) {
   Comparison out;
   out.robot = model.name;
@@ -122,8 +150,7 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
   const double model_magnitude = *std::max_element(magnitude.begin(), magnitude.end());
   for (std::size_t k = 0; k < calls.size(); ++k) {
     const auto& [size, call] = calls[k].second;
-    const double floor =
-        compare_floor * (magnitude[k] > 0 ? magnitude[k] : model_magnitude);
+    const double floor = compare_floor * (magnitude[k] > 0 ? magnitude[k] : model_magnitude);
     KernelComparison kc;
     kc.kernel = calls[k].first;
     for (const std::string& b : out.backends) {
@@ -146,25 +173,7 @@ Comparison compare_backends(const Model& model, int samples, unsigned seed) {
     out.kernels.push_back(kc);
   }
 
-  const double h = 1e-6;
-  out.min_mass_eigenvalue = INFINITY;
-  for (int i = 0; i < samples; ++i) {
-    const Eigen::VectorXd &q = s.q[i], &qd = s.qd[i], &qdd = s.qdd[i];
-    const Eigen::MatrixXd M = gen.M(q), C = gen.C(q, qd);
-    out.symmetry_error = std::max(
-        out.symmetry_error, (M - M.transpose()).cwiseAbs().maxCoeff() / M.cwiseAbs().maxCoeff());
-    out.min_mass_eigenvalue =
-        std::min(out.min_mass_eigenvalue,
-                 Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues()[0]);
-    const Eigen::MatrixXd S = (gen.M(q + h * qd) - gen.M(q - h * qd)) / (2 * h) - 2 * C;
-    out.skew_error = std::max(out.skew_error, (S + S.transpose()).cwiseAbs().maxCoeff() /
-                                                  std::max(S.cwiseAbs().maxCoeff(), 1e-300));
-    const Eigen::VectorXd tau = gen.tau(q, qd, qdd);
-    Eigen::VectorXd tau_f(n);
-    gen.friction(q.data(), qd.data(), tau_f.data());
-    out.lagrange_error =
-        std::max(out.lagrange_error, relative(M * qdd + C * qd + gen.g(q) + tau_f, tau));
-  }
+  check_identities(gen, s, samples, out);
   return out;
 }
 
