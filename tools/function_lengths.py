@@ -37,7 +37,6 @@ PENDING_FUNCTIONS = {
 PENDING_FILES = {
     # Being reworked by the model-format change; split after it lands.
     "generator/model/model_loader.cpp",
-    "runtime/kernels/numeric_reference.cpp",
     "runtime/analysis/manipulability.cpp",
     "generator/printer.cpp",
 }
