@@ -241,8 +241,8 @@ bool fill_sample(Reduced& system, const ResolvedRates<S>* rates, Trajectory& tr,
                                        ")");
   Joints qd, qdd;
   if (rates) {  // redundant: the resolved rates and their exact derivative
-    typename S::Gram L = gram;
-    if (!cholesky(L))
+    const Cholesky<typename S::Gram> L(gram);
+    if (L.info() != Eigen::Success)
       return fail(Failure::singular,
                   "singular: J Jᵀ is not positive definite (q = " + vec(q) + ")");
     const Task ud = column<Task>(std::as_const(tr.ud), i);
@@ -260,12 +260,13 @@ bool fill_sample(Reduced& system, const ResolvedRates<S>* rates, Trajectory& tr,
   system.gravity(q, g);
   system.torque(q, qd, qdd, tau);
   system.friction(q, qd, tau_f);
-  typename S::Square L;
-  system.mass_matrix(q, L);
-  if (!cholesky(L))
+  typename S::Square M;
+  system.mass_matrix(q, M);
+  const Cholesky<typename S::Square> L(M);
+  if (L.info() != Eigen::Success)
     return fail(Failure::dynamics, "the mass matrix of the moving joints is not positive definite");
   typename S::MapT Y = J.transpose();
-  cholesky_solve(L, Y);  // M⁻¹ Jᵀ = (J M⁻¹)ᵀ
+  L.solveInPlace(Y);  // M⁻¹ Jᵀ = (J M⁻¹)ᵀ
   if (!qd.allFinite() || !qdd.allFinite() || !tau.allFinite())
     return fail(Failure::dynamics, "joint rates or torques are not finite");
   column<Joints>(tr.qd, i) = qd, column<Joints>(tr.qdd, i) = qdd;

@@ -91,39 +91,10 @@ class PathCurve {
   double angle_, amplitude_;
 };
 
-/// Cholesky factorisation A = L Lᵀ in place: L below the diagonal, 1 / L_jj on it (the solves
-/// then multiply instead of divide); the upper triangle is not read. False when A is not
-/// positive definite. No allocation; small fixed sizes unroll.
+/// A Cholesky factorisation of the R x R Gram matrix J Jᵀ or the K x K mass matrix (Eigen's LLT:
+/// fixed or bounded sizes, no allocation).
 template <class Matrix>
-bool cholesky(Matrix& A) {
-  for (Eigen::Index j = 0; j < A.rows(); ++j) {
-    double d = A(j, j);
-    for (Eigen::Index p = 0; p < j; ++p) d -= A(j, p) * A(j, p);
-    if (!(d > 0)) return false;
-    const double inverse = 1 / std::sqrt(d);
-    A(j, j) = inverse;
-    for (Eigen::Index i = j + 1; i < A.rows(); ++i) {
-      double x = A(i, j);
-      for (Eigen::Index p = 0; p < j; ++p) x -= A(i, p) * A(j, p);
-      A(i, j) = x * inverse;
-    }
-  }
-  return true;
-}
-
-/// B := (L Lᵀ)⁻¹ B with L from cholesky; the columns of B side by side (independent chains).
-template <class Matrix, class Rhs>
-void cholesky_solve(const Matrix& L, Rhs& B) {
-  const Eigen::Index n = L.rows();
-  for (Eigen::Index i = 0; i < n; ++i) {  // L Y = B
-    for (Eigen::Index p = 0; p < i; ++p) B.row(i) -= L(i, p) * B.row(p);
-    B.row(i) *= L(i, i);
-  }
-  for (Eigen::Index i = n - 1; i >= 0; --i) {  // Lᵀ X = Y
-    for (Eigen::Index p = i + 1; p < n; ++p) B.row(i) -= L(p, i) * B.row(p);
-    B.row(i) *= L(i, i);
-  }
-}
+using Cholesky = Eigen::LLT<Matrix>;
 
 /// σ_min and σ_max of an R x k map G (R <= 3 <= k... any k >= R) from its Gram matrix A = G Gᵀ,
 /// whose eigenvalues are the σ².
@@ -261,7 +232,7 @@ template <class S>
 class PseudoInverse {
  public:
   PseudoInverse(const typename S::Map& J, const typename S::Gram& gram)
-      : J_(J), L_(gram), square_(J.rows() == J.cols()) {
+      : J_(J), square_(J.rows() == J.cols()) {
     if constexpr (S::may_be_square) {
       if (square_) {
         lu_.compute(J);
@@ -269,7 +240,8 @@ class PseudoInverse {
         return;
       }
     }
-    factored_ = cholesky(L_);
+    L_.compute(gram);
+    factored_ = L_.info() == Eigen::Success;
   }
   /// J⁺ b; not finite when J Jᵀ is not positive definite (J singular).
   typename S::Joints solve(const typename S::Task& b) const {
@@ -277,7 +249,7 @@ class PseudoInverse {
       if (square_) return lu_.solve(b);
     if (!factored_) return S::Joints::Constant(J_.cols(), std::numeric_limits<double>::quiet_NaN());
     typename S::Task y = b;
-    cholesky_solve(L_, y);
+    L_.solveInPlace(y);
     return J_.transpose() * y;
   }
   /// The sign of det J, 0 unless J is square.
@@ -285,7 +257,7 @@ class PseudoInverse {
 
  private:
   const typename S::Map& J_;
-  typename S::Gram L_;
+  Cholesky<typename S::Gram> L_;
   typename S::Lu lu_;
   bool square_, factored_ = true;
   signed char det_sign_ = 0;
@@ -296,7 +268,7 @@ class PseudoInverse {
 ///   q̇ = z + Jᵀ y = J⁺ v + (I − J⁺J) z,
 /// and its exact time derivative, from J q̇ = v and d(J⁺)/dt = (I − J⁺J) J̇ᵀ G⁻¹ − J⁺ J̇ J⁺:
 ///   q̈ = w + Jᵀ G⁻¹ (v̇ − J̇ q̇ − J w),  w = J̇ᵀ y + ż,  v̇ = ü + K (u̇ − v).
-/// J⁺ here is Jᵀ G⁻¹, G factorised by cholesky; no allocation.
+/// J⁺ here is Jᵀ G⁻¹, G factorised by Cholesky; no allocation.
 template <class S>
 class ResolvedRates {
   using Joints = typename S::Joints;
@@ -317,15 +289,17 @@ class ResolvedRates {
     }
   }
 
-  /// q̇ at q with the path at u, u̇: J at q and L = cholesky(J Jᵀ) given; v and y for q̈.
-  void rate(Reduced& system, const Joints& q, const typename S::Map& J, const typename S::Gram& L,
-            const Task& u, const Task& ud, Joints& qd, Task& v, Task& y) const {
+  /// q̇ at q with the path at u, u̇: J at q and L, the Cholesky factors of J Jᵀ, given; v and y
+  /// for q̈.
+  void rate(Reduced& system, const Joints& q, const typename S::Map& J,
+            const Cholesky<typename S::Gram>& L, const Task& u, const Task& ud, Joints& qd, Task& v,
+            Task& y) const {
     Task reached;
     system.position(q, reached);
     v = ud + gain_ * (u - reached);
     const Joints z = null_motion(q);
     y = v - J * z;
-    cholesky_solve(L, y);
+    L.solveInPlace(y);
     qd = z + J.transpose() * y;
   }
 
@@ -333,8 +307,8 @@ class ResolvedRates {
   bool rate(Reduced& system, const Joints& q, const Task& u, const Task& ud, Joints& qd) const {
     typename S::Map J;
     system.jacobian(q, J);
-    typename S::Gram L = J * J.transpose();
-    if (!cholesky(L)) return false;
+    const Cholesky<typename S::Gram> L(J * J.transpose());
+    if (L.info() != Eigen::Success) return false;
     Task v, y;
     rate(system, q, J, L, u, ud, qd, v, y);
     return qd.allFinite();
@@ -342,13 +316,13 @@ class ResolvedRates {
 
   /// q̈ at q, q̇ from rate's v and y, with the path at u̇, ü.
   void acceleration(Reduced& system, const Joints& q, const Joints& qd, const typename S::Map& J,
-                    const typename S::Gram& L, const Task& v, const Task& y, const Task& ud,
-                    const Task& udd, Joints& qdd) const {
+                    const Cholesky<typename S::Gram>& L, const Task& v, const Task& y,
+                    const Task& ud, const Task& udd, Joints& qdd) const {
     typename S::Map Jd;
     system.jacobian_dot(q, qd, Jd);
     const Joints w = Jd.transpose() * y + null_rate(qd);
     Task b = udd + gain_ * (ud - v) - Jd * qd - J * w;
-    cholesky_solve(L, b);
+    L.solveInPlace(b);
     qdd = w + J.transpose() * b;
   }
 
