@@ -13,6 +13,7 @@
 #include <string>
 
 #include "analysis/fast_atan2.hpp"
+#include "text.hpp"
 
 namespace dhgen {
 namespace {
@@ -180,15 +181,7 @@ Eigen::VectorXd sampled_sphere(const Eigen::MatrixXd& G, int n) {
 }
 
 /// "[a, b, c]" with 6 significant digits, for messages.
-std::string vector_text(const Eigen::VectorXd& v) {
-  std::string s;
-  char buffer[32];
-  for (int i = 0; i < v.size(); ++i) {
-    std::snprintf(buffer, sizeof buffer, "%.6g", v(i));
-    s += (i ? ", " : "") + std::string(buffer);
-  }
-  return "[" + s + "]";
-}
+std::string vector_text(const Eigen::VectorXd& v) { return "[" + join_numbers(v) + "]"; }
 
 }  // namespace
 
@@ -206,11 +199,11 @@ Selection make_selection(const Model& model, const std::vector<int>& axes,
                                   " is given twice");
     const auto row = std::find(model.task.begin(), model.task.end(), wanted[i]);
     if (row == model.task.end()) {
-      std::string rows;
-      for (int t : model.task) rows += std::string(rows.empty() ? "" : ", ") + axis_name(t);
+      std::vector<std::string> rows;
+      for (int t : model.task) rows.push_back(axis_name(t));
       throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) +
                                   " is not a task row of " + model.name +
-                                  " (its task rows: " + rows + ")");
+                                  " (its task rows: " + join(rows) + ")");
     }
     s.rows.push_back(static_cast<int>(row - model.task.begin()));
     if (is_angular_row(wanted[i])) ++s.angular_rows;
@@ -299,7 +292,7 @@ bool plane_ellipse(const Eigen::Matrix2d& G, EllipsoidValues& e) {
   const double minor = (a * c - b * b) / major;
   if (!(minor > 1e-8 * major) || !(2 * h >= 1e-6 * major)) return false;
   double x = d >= 0 ? d + h : b, y = d >= 0 ? b : h - d;  // the major axis, unnormalised
-  if (y < 0 || (y == 0 && x < 0)) x = -x, y = -y;  // ψ's rule: second >= 0, else first > 0
+  if (y < 0 || (y == 0 && x < 0)) x = -x, y = -y;         // ψ's rule: second >= 0, else first > 0
   const double inverse_length = 1 / std::sqrt(x * x + y * y);
   x = x * inverse_length + 0.0;
   y = y * inverse_length + 0.0;
@@ -356,8 +349,7 @@ Conditioning conditioning_of(const Vector& s) {
 Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
   if (G.rows() > max_task_rows || G.cols() > max_joints)
     throw std::invalid_argument("ellipsoid: expected at most " + std::to_string(max_task_rows) +
-                                " rows and " +
-                                std::to_string(max_joints) + " columns");
+                                " rows and " + std::to_string(max_joints) + " columns");
   return ellipsoid_of_svd(svd_of(TaskMap(G)));
 }
 
@@ -604,11 +596,15 @@ Manipulability manipulability(const Kernels& kernels, const Eigen::VectorXd& q,
   if (angular > 0 && angular < rows) {  // the position rows and the angular rows alone
     const auto part = [&](int first, int count, int angular_rows) {
       const Selection s{{selection.rows.begin() + first, selection.rows.begin() + first + count},
-                        selection.joints, angular_rows};
+                        selection.joints,
+                        angular_rows};
       const Manipulability p = manipulability(kernels, q, s, options);
-      return Manipulability::TaskPart{p.kinematic,        p.velocity,
-                                      p.acceleration,     p.velocity_sampled,
-                                      p.acceleration_sampled, p.acceleration_center};
+      return Manipulability::TaskPart{p.kinematic,
+                                      p.velocity,
+                                      p.acceleration,
+                                      p.velocity_sampled,
+                                      p.acceleration_sampled,
+                                      p.acceleration_center};
     };
     r.translational = part(0, rows - angular, 0);
     r.rotational = part(rows - angular, angular, angular);
