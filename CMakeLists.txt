@@ -156,7 +156,13 @@ target_link_libraries(dhgen_runtime PUBLIC dhgen_model dhgen_abi dhgen_generated
 
 # The thesis's case studies and their report (apps/thesis/): `dhgen thesis` only, not installed.
 file(GLOB THESIS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/thesis/*.cpp)
-add_library(dhgen_thesis STATIC ${THESIS_SOURCES})
+# The report's text (apps/thesis/report.template) embedded as a string; CMake reruns when it changes.
+file(READ ${PROJECT_SOURCE_DIR}/apps/thesis/report.template DHGEN_THESIS_REPORT)
+configure_file(${PROJECT_SOURCE_DIR}/apps/thesis/report_text.cpp.in
+               ${PROJECT_BINARY_DIR}/thesis_report_text.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/apps/thesis/report.template)
+add_library(dhgen_thesis STATIC ${THESIS_SOURCES} ${PROJECT_BINARY_DIR}/thesis_report_text.cpp)
 target_include_directories(dhgen_thesis PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 target_compile_definitions(dhgen_thesis PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dhgen_thesis PUBLIC dhgen_runtime PRIVATE fmt::fmt yaml-cpp)
@@ -217,6 +223,12 @@ if(DHGEN_BUILD_TESTS)
             -P ${PROJECT_SOURCE_DIR}/tests/add_kernels_semicolon.cmake)
   set_tests_properties(add_kernels_semicolon PROPERTIES
     PASS_REGULAR_EXPRESSION "planar2r.yaml contains ';'")
+  # No function over 80 lines, no .cpp over 500 (docs/design.md, Sizes).
+  find_program(DHGEN_PYTHON3 python3)
+  if(DHGEN_PYTHON3)
+    add_test(NAME function_lengths
+      COMMAND ${DHGEN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/function_lengths.py ${PROJECT_SOURCE_DIR})
+  endif()
   add_test(NAME suite_names
     COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/suite_names.cmake)
   # The hostile inputs of tests/hostile/ through the fuzz entry point, each in its own

@@ -8,6 +8,7 @@
 #include "backends.hpp"
 #include "cli.hpp"
 #include "output/csv.hpp"
+#include "text.hpp"
 
 namespace dhgen::cli {
 
@@ -114,14 +115,8 @@ std::vector<std::string> render_after_writing(const std::vector<Figure>& figures
     std::vector<std::string> kept = written;
     if (!figures.empty()) kept.push_back("figures.gp");
     throw std::runtime_error(std::string(e.what()) + " (not every figure was drawn; written " +
-                             "before and kept in " + dir.string() + ": " + join_list(kept) + ")");
+                             "before and kept in " + dir.string() + ": " + join(kept) + ")");
   }
-}
-
-std::string join_list(const std::vector<std::string>& items) {
-  std::string s;
-  for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;
-  return s;
 }
 
 std::string resolve_branch(const Model& model, const std::string& branch,
@@ -141,10 +136,8 @@ std::string resolve_branch(const Model& model, const std::string& branch,
       : parse_puma3_branch(chosen) ? "the PUMA's first three joints (the bundled puma3's structure)"
                                    : "";
   if (arm.empty()) {
-    std::string valid;
-    for (const std::string& name : fit) valid += (valid.empty() ? "" : ", ") + name;
     throw std::runtime_error("--branch: unknown IK branch '" + chosen + "' for " + model.name +
-                             "; expected one of: " + valid);
+                             "; expected one of: " + join(fit));
   }
   throw std::runtime_error("--branch " + chosen + " needs " + arm + "; " + model.name + " has " +
                            std::to_string(model.dof()) +

@@ -107,7 +107,7 @@ int run_optimise(const Options& o) {
                          {"stops", stops},
                          {"motion", energy_json(e, tr)}};
   if (o.json) {
-    std::cout << json.dump(2) << "\n";
+    std::cout << json_text(json) << "\n";
   } else {
     std::cout << fmt::format(
         "{}: minimise {} over {} variable{} ({}, {} start{}, tolerance {:g} "
@@ -134,9 +134,9 @@ int run_optimise(const Options& o) {
   }
   write_results(o.out,
                 {{"trajectory.csv", trajectory_table(tr, s.energy.power).text()},
-                 {"energy.json", energy_json(e, tr).dump(2) + "\n"},
+                 {"energy.json", json_text(energy_json(e, tr)) + "\n"},
                  {"history.csv", history_table(r).text()},
-                 {"optimise.json", json.dump(2) + "\n"}},
+                 {"optimise.json", json_text(json) + "\n"}},
                 figures);
   return 0;
 }

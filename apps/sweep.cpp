@@ -141,11 +141,11 @@ int run_sweep(const Options& o) {
 
   const nlohmann::json json = sweep_json(result, command_line(o), model.sha256);
   if (o.json)
-    std::cout << json.dump(2) << "\n";
+    std::cout << json_text(json) << "\n";
   else
     print_summary(result);
   write_results(o.out,
-                {{"sweep.csv", sweep_table(result).text()}, {"sweep.json", json.dump(2) + "\n"}},
+                {{"sweep.csv", sweep_table(result).text()}, {"sweep.json", json_text(json) + "\n"}},
                 o.no_figures ? std::vector<Figure>{} : sweep_figures(result, "sweep.csv"));
   const SweepTiming& t = result.timing;
   std::cerr << fmt::format(

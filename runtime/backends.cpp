@@ -10,6 +10,7 @@
 #include "kernels/kdl_backend.hpp"
 #include "kernels/numeric_reference.hpp"
 #include "system/data_dir.hpp"
+#include "text.hpp"
 
 namespace dhgen {
 
@@ -59,11 +60,9 @@ std::string resolve_model_path(const std::string& robot) {
   const bool plain_name = !robot.empty() && robot.find_first_of("/.") == std::string::npos;
   if (plain_name && fs::is_regular_file(bundled)) return bundled.string();
   if (fs::is_regular_file(robot)) return robot;
-  std::string names;
-  for (const std::string& n : bundled_model_names()) names += (names.empty() ? "" : ", ") + n;
   throw ModelError(
       robot, 0, "",
-      "no such file, and no bundled robot of that name (bundled robots: " + names + ")");
+      "no such file, and no bundled robot of that name (bundled robots: " + join(bundled_model_names()) + ")");
 }
 
 }  // namespace dhgen
