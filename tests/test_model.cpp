@@ -244,10 +244,12 @@ TEST(RejectedInput, UnknownKeys) {
 
 TEST(RejectedInput, MissingFields) {
   expect_rejected(base.substr(base.find('\n') + 1), 1, "name", "missing required key 'name'");
-  expect_rejected("name: arm\nlinks: []\n", 1, "gravity", "missing required key 'gravity'");
   expect_rejected("name: arm\ngravity: [0, 0, -9.81]\n", 1, "links",
                   "missing required key 'links'");
-  for (const char* key : {"joint", "a", "alpha", "d", "theta", "com", "inertia"})
+  expect_rejected(with_link_value("joint", ""), 4, "links[1].joint", "missing required key 'joint'");
+  // a, alpha, d and theta default to 0, a row without mass is massless (test_model_format.cpp);
+  // a row with a mass needs its centre of mass and inertia.
+  for (const char* key : {"com", "inertia"})
     expect_rejected(with_link_value(key, ""), 4, std::string("links[1].") + key,
                     std::string("missing required key '") + key + "'");
   // A forgotten mass line must not load as a massless link.
@@ -255,15 +257,13 @@ TEST(RejectedInput, MissingFields) {
       "name: arm\ngravity: [0, 0, -9.81]\nlinks:\n  - joint: revolute\n"
       "    a: 0.5\n    alpha: 0\n    d: 0\n    theta: 0\n"
       "    com: [0, 0, 0]\n    inertia: [0, 0, 0]\n";
-  expect_rejected(no_mass, 4, "links[1].mass", "missing required key 'mass'");
+  expect_rejected(no_mass, 9, "links[1].com", "a row with a centre of mass or an inertia needs its mass");
 }
 
 TEST(RejectedInput, MistypedFields) {
   expect_rejected(with_link_value("a", "[1, 2]"), 8, "links[1].a",
                   "expected a number or an expression such as pi/2 or l1/2, got a list");
-  expect_rejected(with_link_value("a", ""), 4, "links[1].a", "missing required key 'a'");
   expect_rejected(with_link_value("alpha", "{x: 1}"), 9, "links[1].alpha", "got a mapping");
-  expect_rejected(with_link_value("d", ""), 4, "links[1].d", "missing");
   expect_rejected(with_link_value("mass", "~"), 4, "links[1].mass", "got nothing");
   expect_rejected("name: arm\ngravity: 9.81\nlinks: []\n", 2, "gravity",
                   "expected a list of 3 values [x, y, z], got the scalar '9.81'");
@@ -273,7 +273,8 @@ TEST(RejectedInput, MistypedFields) {
                   "expected a list of 3 values");
   expect_rejected(
       with_link_value("inertia", "[1, 1, 1, 0]"), 6, "links[1].inertia",
-      "expected [Ixx, Iyy, Izz] or [Ixx, Iyy, Izz, Ixy, Iyz, Ixz], got a list of 4 items");
+      "expected [Ixx, Iyy, Izz], [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] or {xx: , yy: , zz: , xy: , xz: , "
+      "yz: }, got a list of 4 items");
   expect_rejected("- 1\n- 2\n", 1, "", "expected a mapping of model keys");
   expect_rejected("", 1, "", "got nothing");
   expect_rejected("name: [arm]\n", 1, "name", "expected a name, got a list");

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <set>
+#include <vector>
 
 namespace dhgen {
 
@@ -105,6 +106,10 @@ Expr Expr::from_degrees(const Expr& degrees) {
               {Expr(Kind::mul, "", {degrees, Expr(Kind::pi, "", {})}), number("180")});
 }
 
+Expr Expr::from_millimetres(const Expr& millimetres) {
+  return Expr(Kind::div, "", {millimetres, number("1000")});
+}
+
 double Expr::evaluate(const std::map<std::string, double>& parameters) const {
   const auto arg = [&](std::size_t i) { return args()[i].evaluate(parameters); };
   switch (kind()) {
@@ -153,134 +158,117 @@ std::string Expr::str() const {
 
 namespace {
 
-const std::set<std::string>& reserved_words() {
-  // The expression language's own names; C++ keywords and alternative tokens; the
-  // namespaces, declarations and local names of the generated code (templates/,
-  // printer.cpp); macros that compilers predefine in GNU mode.
-  static const std::set<std::string> words = {"pi",
-                                              "sqrt",
-                                              "sin",
-                                              "cos",
-                                              "alignas",
-                                              "alignof",
-                                              "and",
-                                              "and_eq",
-                                              "asm",
-                                              "auto",
-                                              "bitand",
-                                              "bitor",
-                                              "bool",
-                                              "break",
-                                              "case",
-                                              "catch",
-                                              "char",
-                                              "char8_t",
-                                              "char16_t",
-                                              "char32_t",
-                                              "class",
-                                              "compl",
-                                              "concept",
-                                              "const",
-                                              "consteval",
-                                              "constexpr",
-                                              "constinit",
-                                              "const_cast",
-                                              "continue",
-                                              "co_await",
-                                              "co_return",
-                                              "co_yield",
-                                              "decltype",
-                                              "default",
-                                              "delete",
-                                              "do",
-                                              "double",
-                                              "dynamic_cast",
-                                              "else",
-                                              "enum",
-                                              "explicit",
-                                              "export",
-                                              "extern",
-                                              "false",
-                                              "final",
-                                              "float",
-                                              "for",
-                                              "friend",
-                                              "goto",
-                                              "if",
-                                              "import",
-                                              "inline",
-                                              "int",
-                                              "long",
-                                              "module",
-                                              "mutable",
-                                              "namespace",
-                                              "new",
-                                              "noexcept",
-                                              "not",
-                                              "not_eq",
-                                              "nullptr",
-                                              "operator",
-                                              "or",
-                                              "or_eq",
-                                              "override",
-                                              "private",
-                                              "protected",
-                                              "public",
-                                              "register",
-                                              "reinterpret_cast",
-                                              "requires",
-                                              "return",
-                                              "short",
-                                              "signed",
-                                              "sizeof",
-                                              "static",
-                                              "static_assert",
-                                              "static_cast",
-                                              "struct",
-                                              "switch",
-                                              "template",
-                                              "this",
-                                              "thread_local",
-                                              "throw",
-                                              "true",
-                                              "try",
-                                              "typedef",
-                                              "typeid",
-                                              "typename",
-                                              "union",
-                                              "unsigned",
-                                              "using",
-                                              "virtual",
-                                              "void",
-                                              "volatile",
-                                              "wchar_t",
-                                              "while",
-                                              "xor",
-                                              "xor_eq",
-                                              "std",
-                                              "Eigen",
-                                              "dhgen",
-                                              "generated",
-                                              "Params",
-                                              "to_array",
-                                              "params",
-                                              "dof",
-                                              "task_rows",
-                                              "frame_count",
-                                              "param_count",
-                                              "k",
-                                              "table",
-                                              "param_names",
-                                              "param_defaults",
-                                              "p",
-                                              "q",
-                                              "qd",
-                                              "qdd",
-                                              "out",
-                                              "linux",
-                                              "unix",
-                                              "i386"};
-  return words;
+// The names a parameter or model name cannot take, by why (identifier_problem says which).
+// The expression language's own names:
+const std::vector<std::string> expression_words = {"pi", "sqrt", "sin", "cos"};
+// C++ keywords and alternative tokens:
+const std::vector<std::string> cpp_keywords = {"alignas",
+                                               "alignof",
+                                               "and",
+                                               "and_eq",
+                                               "asm",
+                                               "auto",
+                                               "bitand",
+                                               "bitor",
+                                               "bool",
+                                               "break",
+                                               "case",
+                                               "catch",
+                                               "char",
+                                               "char8_t",
+                                               "char16_t",
+                                               "char32_t",
+                                               "class",
+                                               "compl",
+                                               "concept",
+                                               "const",
+                                               "consteval",
+                                               "constexpr",
+                                               "constinit",
+                                               "const_cast",
+                                               "continue",
+                                               "co_await",
+                                               "co_return",
+                                               "co_yield",
+                                               "decltype",
+                                               "default",
+                                               "delete",
+                                               "do",
+                                               "double",
+                                               "dynamic_cast",
+                                               "else",
+                                               "enum",
+                                               "explicit",
+                                               "export",
+                                               "extern",
+                                               "false",
+                                               "final",
+                                               "float",
+                                               "for",
+                                               "friend",
+                                               "goto",
+                                               "if",
+                                               "import",
+                                               "inline",
+                                               "int",
+                                               "long",
+                                               "module",
+                                               "mutable",
+                                               "namespace",
+                                               "new",
+                                               "noexcept",
+                                               "not",
+                                               "not_eq",
+                                               "nullptr",
+                                               "operator",
+                                               "or",
+                                               "or_eq",
+                                               "override",
+                                               "private",
+                                               "protected",
+                                               "public",
+                                               "register",
+                                               "reinterpret_cast",
+                                               "requires",
+                                               "return",
+                                               "short",
+                                               "signed",
+                                               "sizeof",
+                                               "static",
+                                               "static_assert",
+                                               "static_cast",
+                                               "struct",
+                                               "switch",
+                                               "template",
+                                               "this",
+                                               "thread_local",
+                                               "throw",
+                                               "true",
+                                               "try",
+                                               "typedef",
+                                               "typeid",
+                                               "typename",
+                                               "union",
+                                               "unsigned",
+                                               "using",
+                                               "virtual",
+                                               "void",
+                                               "volatile",
+                                               "wchar_t",
+                                               "while",
+                                               "xor",
+                                               "xor_eq"};
+// The namespaces, declarations and local names of the generated code (templates/, printer.cpp):
+const std::vector<std::string> generated_names = {
+    "std",         "Eigen",  "dhgen", "generated",   "Params",
+    "to_array",    "params", "dof",   "task_rows",   "frame_count",
+    "param_count", "k",      "table", "param_names", "param_defaults",
+    "p",           "q",      "qd",    "qdd",         "out"};
+// Macros that compilers predefine in GNU mode:
+const std::vector<std::string> predefined_macros = {"linux", "unix", "i386"};
+
+bool contains(const std::vector<std::string>& words, const std::string& name) {
+  return std::find(words.begin(), words.end(), name) != words.end();
 }
 
 /// Names of the generated kernels' temporaries: t0, t1, ... and the sines and cosines
@@ -300,18 +288,38 @@ bool is_generated_local(const std::string& name) {
 
 extern const char* const kernel_header_macros[];  // reserved_macros.cpp, made by the build
 
-bool is_identifier(const std::string& name) {
-  if (name.empty() || name.size() > 64) return false;
-  if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
+std::string identifier_problem(const std::string& name) {
+  if (name.empty()) return "a name must not be empty";
+  if (name.size() > 64) return "a name has at most 64 characters";
+  if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_'))
+    return "a name starts with a letter or '_'";
   for (char c : name)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
+      return std::string("a name holds letters, digits and '_' only, not '") +
+             (std::isprint(static_cast<unsigned char>(c)) ? std::string(1, c)
+                                                          : "a non-ASCII byte") +
+             "'" + (c == '-' ? " (write '_' instead)" : "");
   static const std::set<std::string> macros = [] {
     std::set<std::string> out;
     for (const char* const* m = kernel_header_macros; *m; ++m) out.insert(*m);
     return out;
   }();
-  return reserved_words().count(name) == 0 && macros.count(name) == 0 && !is_generated_local(name);
+  if (contains(expression_words, name))
+    return "pi, sqrt, sin and cos are the expressions' own names";
+  if (contains(cpp_keywords, name))
+    return "a C++ keyword cannot name anything generated code declares";
+  if (contains(generated_names, name)) return "the generated code uses this name itself";
+  if (is_generated_local(name))
+    return "the generated code names its temporaries t0, t1, ... and its sines and cosines s1, "
+           "c12, "
+           "sn0, ...";
+  if (contains(predefined_macros, name) || macros.count(name))
+    return "a macro of the compiler or of the headers generated code includes (errno, M_PI, "
+           "EIGEN_...)";
+  return "";
 }
+
+bool is_identifier(const std::string& name) { return identifier_problem(name).empty(); }
 
 /// Recursive-descent parser over the grammar documented in expr.hpp.
 class ExprParser {
@@ -321,13 +329,30 @@ class ExprParser {
   Expr parse() {
     Expr e = sum();
     skip_space();
-    if (pos_ != text_.size()) fail("unexpected '" + std::string(1, text_[pos_]) + "'");
+    if (pos_ != text_.size()) fail(unexpected());
     return e;
   }
 
  private:
   [[noreturn]] void fail(const std::string& what) const {
     throw ExprError(what, static_cast<int>(pos_) + 1);
+  }
+  /// "unexpected 'X'" for the character at pos_: a whole UTF-8 character, or a byte that is not
+  /// one as \xNN (a terminal would show half a character as a replacement mark).
+  std::string unexpected() const {
+    const unsigned char lead = static_cast<unsigned char>(text_[pos_]);
+    const std::size_t length = lead >= 0xf0 ? 4 : lead >= 0xe0 ? 3 : lead >= 0xc2 ? 2 : 1;
+    bool whole = lead < 0x80 || (length > 1 && pos_ + length <= text_.size());
+    for (std::size_t i = 1; whole && i < length; ++i)
+      whole = (static_cast<unsigned char>(text_[pos_ + i]) & 0xc0) == 0x80;
+    if (text_.compare(pos_, 2, "\xc2\xb0") == 0)
+      return "unexpected '\xc2\xb0': a degree sign follows a whole angle (alpha: 90\xc2\xb0), or "
+             "the file sets angles: degrees";
+    if (whole && std::isprint(lead) == 0 && lead < 0x80) whole = false;
+    if (whole) return "unexpected '" + text_.substr(pos_, length) + "'";
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "\\x%02x", lead);
+    return std::string("unexpected byte ") + hex + " (not a character of UTF-8 text)";
   }
   void skip_space() {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
@@ -417,7 +442,7 @@ class ExprParser {
     }
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') return number();
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') return name();
-    fail("unexpected '" + std::string(1, c) + "'");
+    fail(unexpected());
   }
   Expr number() {
     const std::size_t start = pos_;

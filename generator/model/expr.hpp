@@ -42,6 +42,8 @@ class Expr {
   static Expr parameter(const std::string& name);
   /// degrees * pi / 180: an angle a model file gives in degrees (`angles: degrees`), in radians.
   static Expr from_degrees(const Expr& degrees);
+  /// millimetres / 1000: a length a model file gives in millimetres (`units: mm`), in metres.
+  static Expr from_millimetres(const Expr& millimetres);
 
   Kind kind() const { return node_->kind; }
   /// Decimal text of a number, name of a parameter; empty otherwise.
@@ -90,5 +92,8 @@ double power_terms(double t, double n);
 /// True if `name` is a valid identifier for generated code: [A-Za-z_][A-Za-z0-9_]*, and not
 /// one of the reserved words pi, sqrt, sin, cos.
 bool is_identifier(const std::string& name);
+/// The one rule of is_identifier that `name` breaks, as a sentence for a message; empty when it
+/// is an identifier.
+std::string identifier_problem(const std::string& name);
 
 }  // namespace dhgen

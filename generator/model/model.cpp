@@ -66,11 +66,24 @@ static std::string describe_field(const std::string& field) {
 
 ModelError::ModelError(const std::string& file, int line, const std::string& field,
                        const std::string& message)
-    : std::runtime_error(locate(file, line) + ": " + describe_field(field) + message),
+    : ModelError(file, std::vector<ModelProblem>{{line, field, message}}) {}
+
+static std::string describe_all(const std::string& file, const std::vector<ModelProblem>& all) {
+  std::string out;
+  for (const ModelProblem& p : all)
+    out += (out.empty() ? "" : "\n") + locate(file, p.line) + ": " + describe_field(p.field) +
+           p.message;
+  if (all.size() > 1) out += "\n" + std::to_string(all.size()) + " problems in " + file;
+  return out;
+}
+
+ModelError::ModelError(const std::string& file, const std::vector<ModelProblem>& problems)
+    : std::runtime_error(describe_all(file, problems)),
       file(file),
-      line(line),
-      field(field),
-      message(message) {}
+      line(problems.at(0).line),
+      field(problems.at(0).field),
+      message(problems.at(0).message),
+      problems(problems) {}
 
 NumericModel evaluate_model(const Model& model, const std::vector<double>& parameters) {
   const std::vector<double> values = parameters.empty() ? model.default_parameters() : parameters;

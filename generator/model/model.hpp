@@ -94,17 +94,30 @@ struct Model {
   std::vector<double> default_parameters() const;
 };
 
-/// Thrown for any invalid model file. what() reads "FILE:LINE: field 'F': message", with
-/// "(lists count from 1)" after a field path with an index (links[2].a is the second row), and
-/// without the field part for errors of the file as a whole.
+/// One thing wrong with a model file: its line (1-based; 0 for the file as a whole), the field
+/// path ("links[2].a", empty for the file as a whole) and what is wrong.
+struct ModelProblem {
+  int line;
+  std::string field;
+  std::string message;
+};
+
+/// Thrown for any invalid model file, with every problem the loader found in it (file order).
+/// what() has a line "FILE:LINE: field 'F': message" per problem, with "(lists count from 1)"
+/// after a field path with an index (links[2].a is the second row), and without the field
+/// part for errors of the file as a whole. file, line, field and message are the first
+/// problem's.
 class ModelError : public std::runtime_error {
  public:
   ModelError(const std::string& file, int line, const std::string& field,
              const std::string& message);
+  /// `problems` must not be empty.
+  ModelError(const std::string& file, const std::vector<ModelProblem>& problems);
   std::string file;
   int line;
   std::string field;
   std::string message;
+  std::vector<ModelProblem> problems;  // all of them, the first one included
 };
 
 /// Calls `f(path, e)` for every expression of `model` with its field path as messages name it
