@@ -164,8 +164,9 @@ file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(dhgen ${APP_SOURCES})
 target_compile_options(dhgen PRIVATE ${DHGEN_DRIVER_OPTIONS})
 target_compile_definitions(dhgen PRIVATE DHGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_package(urdfdom REQUIRED)  # dhgen import (apps/urdf_import.cpp)
 target_link_libraries(dhgen PRIVATE dhgen_thesis dhgen_runtime dhgen_generator CLI11::CLI11
-                                    nlohmann_json::nlohmann_json fmt::fmt)
+                                    nlohmann_json::nlohmann_json fmt::fmt urdfdom::urdfdom_model)
 
 # The build regenerates the bundled robots into the build tree; the test
 # `generated_up_to_date` fails if they differ from what is committed under generated/.
@@ -387,7 +388,6 @@ if(DHGEN_BUILD_TESTS)
             -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test -P ${PROJECT_SOURCE_DIR}/tests/consumer/run.cmake)
   set_tests_properties(cmake_consumer PROPERTIES TIMEOUT 600 ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
   if(TARGET test_urdf)
-    find_package(urdfdom REQUIRED)
     target_link_libraries(test_urdf PRIVATE urdfdom::urdfdom_model)
   endif()
 endif()

@@ -49,6 +49,7 @@ Action add_place(CLI::App& app);
 Action add_thesis(CLI::App& app);
 Action add_identify(CLI::App& app);
 Action add_ik(CLI::App& app);
+Action add_import(CLI::App& app);
 
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate) or `robot` is a file path, otherwise (a bundled robot's known

@@ -2,6 +2,10 @@
 // it describes is rebuilt here with a small FK and a COM-Jacobian mass matrix of its own (no
 // DH, no dhgen backend), and FK, M and g are compared with the generated kernels at random
 // states, for every bundled robot (both DH conventions, fixed rows, a prismatic joint).
+// URDF import (apps/urdf_import.cpp, dhgen import): every bundled robot through `dhgen urdf`
+// and back is the same arm (fk, J, M, g, tau of the numeric reference), a URDF whose frames are
+// not DH frames imports to the fk and M of its own URDF-frame chain, and what a DH chain cannot
+// hold is an error naming the URDF's line.
 #include <gtest/gtest.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -58,7 +62,7 @@ struct UrdfChain {
     int k = 0;
     for (const auto& joint : joints) {
       T = T * to_affine(joint->parent_to_joint_origin_transform);
-      const Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
+      const Vector3d axis = Vector3d(joint->axis.x, joint->axis.y, joint->axis.z).normalized();
       if (joint->type == urdf::Joint::PRISMATIC)
         T = T * Eigen::Translation3d(q(k++) * axis);
       else if (joint->type != urdf::Joint::FIXED)
@@ -87,7 +91,8 @@ struct UrdfChain {
       for (std::size_t j = 0, k = 0; j <= i; ++j) {
         if (joints[j]->type == urdf::Joint::FIXED) continue;
         const Vector3d axis =
-            T[j].linear() * Vector3d(joints[j]->axis.x, joints[j]->axis.y, joints[j]->axis.z);
+            T[j].linear() *
+            Vector3d(joints[j]->axis.x, joints[j]->axis.y, joints[j]->axis.z).normalized();
         if (joints[j]->type == urdf::Joint::PRISMATIC) {
           Jv.col(k) = axis;
         } else {
@@ -209,6 +214,158 @@ TEST(Urdf, CommandWritesTheFile) {
   text << in.rdbuf();
   EXPECT_EQ(text.str(), urdf(load_model(test::robot_path("puma560"))));
   fs::remove(file);
+}
+
+// ---------------------------------------------------------------- dhgen import
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// `dhgen import URDF -o YAML ARGS...`; the command's output (stdout and stderr) in `log`.
+bool run_import(const fs::path& urdf_file, const fs::path& yaml, std::vector<std::string> args,
+                std::string& log) {
+  const fs::path log_file = yaml.string() + ".log";
+  std::vector<std::string> argv = {DHGEN_BINARY, "import", urdf_file.string(), "-o", yaml.string()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ProcessOptions options;
+  options.log = log_file;
+  const bool ok = run_process(argv, options).ok();
+  log = read_text(log_file);
+  fs::remove(log_file);
+  return ok;
+}
+
+fs::path temp_file(const std::string& name) {
+  return fs::temp_directory_path() / ("dhgen-import-" + std::to_string(::getpid()) + "-" + name);
+}
+
+class UrdfImportRoundTrip
+    : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+
+TEST_P(UrdfImportRoundTrip, IsTheSameArm) {
+  const auto& [robot, convention] = GetParam();
+  const Model original = load_model(test::robot_path(robot));
+  const NumericModel numeric = evaluate_model(original);
+  const fs::path urdf_file = temp_file(robot + ".urdf"), yaml = temp_file(robot + ".yaml");
+  {
+    std::ofstream(urdf_file) << urdf(original);
+  }
+  const Eigen::Vector3d g0 = numeric.gravity;
+  std::string log;
+  ASSERT_TRUE(run_import(urdf_file, yaml,
+                         {"--convention", convention, "--gravity",
+                          std::to_string(g0.x()) + "," + std::to_string(g0.y()) + "," +
+                              std::to_string(g0.z())},
+                         log))
+      << log;
+  const Model imported = load_model(yaml.string());
+  fs::remove(urdf_file);
+  fs::remove(yaml);
+  EXPECT_EQ(imported.dof(), original.dof());
+  EXPECT_EQ(to_string(imported.convention), convention);
+  const auto a = make_kernels(original, "numeric"), b = make_kernels(imported, "numeric");
+  const int n = original.dof();
+  MatrixXd rotors = MatrixXd::Zero(n, n);  // URDF has no motors
+  for (int j = 0, i = 0; i < static_cast<int>(numeric.links.size()); ++i)
+    if (numeric.links[i].joint != JointType::fixed) {
+      rotors(j, j) = numeric.links[i].G * numeric.links[i].G * numeric.links[i].Jm;
+      ++j;
+    }
+  test::RandomStates rs(29);
+  for (int s = 0; s < 50; ++s) {
+    const VectorXd q = rs.vector(n, 2.0), qd = rs.vector(n, 1.0), qdd = rs.vector(n, 1.0);
+    EXPECT_MATRIX_NEAR(b->position(q), a->position(q), 1e-12);
+    EXPECT_MATRIX_NEAR(b->orientation(q), a->orientation(q), 1e-12);
+    EXPECT_MATRIX_NEAR(b->Jgeo(q), a->Jgeo(q), 1e-12);
+    EXPECT_MATRIX_NEAR(b->M(q), a->M(q) - rotors, 1e-12);
+    EXPECT_MATRIX_NEAR(b->g(q), a->g(q), 1e-12);
+    EXPECT_MATRIX_NEAR(b->tau(q, qd, qdd), a->tau(q, qd, qdd) - rotors * qdd - a->tau_f(q, qd),
+                       1e-12);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryBundledRobot, UrdfImportRoundTrip,
+    ::testing::Combine(::testing::ValuesIn(test::bundled_model_names()),
+                       ::testing::Values(std::string("standard"), std::string("modified"))));
+
+class UrdfImportFrames : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(UrdfImportFrames, ANonDhChainKeepsItsFkAndM) {
+  // tests/models/twisted.urdf: xyz and rpy on every joint, axes off z and not unit, a prismatic
+  // joint, fixed links in the base, in the middle (with a body) and at the tool.
+  const fs::path source = fs::path(DHGEN_SOURCE_DIR) / "tests/models/twisted.urdf";
+  const fs::path yaml = temp_file("twisted-" + GetParam() + ".yaml");
+  std::string log;
+  ASSERT_TRUE(run_import(source, yaml, {"--convention", GetParam()}, log)) << log;
+  const Model imported = load_model(yaml.string());
+  fs::remove(yaml);
+  const auto parsed = parse(read_text(source));
+  ASSERT_TRUE(parsed);
+  const UrdfChain chain(*parsed);
+  ASSERT_EQ(imported.dof(), chain.dof);
+  const auto kernels = make_kernels(imported, "numeric");
+  test::RandomStates rs(31);
+  for (int s = 0; s < 50; ++s) {
+    const VectorXd q = rs.vector(chain.dof, 2.0);
+    const Affine3d end = chain.frames(q).back();
+    EXPECT_MATRIX_NEAR(kernels->position(q), end.translation(), 1e-12);
+    EXPECT_MATRIX_NEAR(kernels->orientation(q), end.linear(), 1e-12);
+    MatrixXd M;
+    VectorXd g;
+    chain.dynamics(q, Vector3d(0, 0, -9.81), M, g);
+    EXPECT_MATRIX_NEAR(kernels->M(q), M, 1e-12);
+    EXPECT_MATRIX_NEAR(kernels->g(q), g, 1e-12);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothConventions, UrdfImportFrames,
+                         ::testing::Values(std::string("standard"), std::string("modified")));
+
+/// The import error for `body` (the inside of <robot>), which must name FILE:LINE.
+std::string import_error(const std::string& body) {
+  const fs::path file = temp_file("bad.urdf"), yaml = temp_file("bad.yaml");
+  std::ofstream(file) << "<?xml version=\"1.0\"?>\n<robot name=\"bad\">\n" << body << "</robot>\n";
+  std::string log;
+  EXPECT_FALSE(run_import(file, yaml, {}, log));
+  EXPECT_FALSE(fs::exists(yaml));
+  fs::remove(file);
+  const std::string prefix = "dhgen: " + file.string() + ":";
+  const std::size_t at = log.find(prefix);
+  return at == std::string::npos ? "(no located error) " + log : log.substr(at + prefix.size());
+}
+
+const std::string two_links =
+    "<link name=\"a\"/>\n<link name=\"b\"/>\n";  // lines 3 and 4
+
+std::string joint(const std::string& name, const std::string& type, const std::string& child,
+                  const std::string& extra = "") {
+  return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"a\"/><child link=\"" +
+         child + "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+         "velocity=\"1\"/>" + extra + "</joint>\n";
+}
+
+TEST(UrdfImport, WhatADhChainCannotHoldIsALocatedError) {
+  EXPECT_EQ(import_error(two_links + "<link name=\"c\"/>\n" + joint("j1", "revolute", "b") +
+                         joint("j2", "revolute", "c"))
+                .substr(0, 60),
+            "3: link 'a' has 2 child joints (a branch); a DH table is one");
+  EXPECT_EQ(import_error(two_links + joint("j1", "floating", "b")).substr(0, 22),
+            "5: joint 'j1' is float");
+  EXPECT_EQ(import_error(two_links + joint("j1", "planar", "b")).substr(0, 22),
+            "5: joint 'j1' is plana");
+  EXPECT_EQ(import_error(two_links + "<link name=\"c\"/>\n" + joint("j1", "revolute", "b") +
+                         "<joint name=\"j2\" type=\"revolute\"><parent link=\"b\"/><child "
+                         "link=\"c\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" "
+                         "effort=\"1\" velocity=\"1\"/><mimic joint=\"j1\"/></joint>\n")
+                .substr(0, 32),
+            "7: joint 'j2' mimics joint 'j1';");
+  EXPECT_EQ(import_error(two_links + joint("j1", "fixed", "b")),
+            "2: the URDF has no movable joint\n");
 }
 
 }  // namespace

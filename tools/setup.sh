@@ -17,7 +17,7 @@ packages=(
   libbenchmark-dev                 # bench/
   gnuplot-nox                      # figures
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (python/)
-  liburdfdom-dev                   # tests of the URDF export
+  liburdfdom-dev                   # dhgen import, tests of the URDF export
   clang-format                     # tools/format.sh
   texlive-latex-base texlive-latex-recommended   # the ctest latex_compiles (pdflatex)
 )
