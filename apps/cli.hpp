@@ -60,6 +60,9 @@ Model load(const std::string& robot, bool all_warnings = false);
 Model load(const std::string& robot, const std::vector<std::string>& params);
 /// Adds the repeatable option --param name=value to `cmd`, collected in `params`.
 void add_param_option(CLI::App& cmd, std::vector<std::string>& params);
+/// Writes `text` to the file `out` (and says so on stderr), or to stdout when `out` is empty;
+/// returns the exit code 0.
+int print_or_write(const std::string& out, const std::string& text);
 /// {"a", "b"} -> "a, b" (empty for no items).
 std::string join_list(const std::vector<std::string>& items);
 /// "a, b,c" -> {"a", "b", "c"}, each item trimmed; empty items are kept (and "a," has two).

@@ -104,6 +104,16 @@ std::vector<int> parse_joints(const std::string& text) {
   return joints;
 }
 
+int print_or_write(const std::string& out, const std::string& text) {
+  if (out.empty()) {
+    std::cout << text;
+    return 0;
+  }
+  write_file(out, text);
+  std::cerr << "wrote " << out << "\n";
+  return 0;
+}
+
 std::string join_list(const std::vector<std::string>& items) {
   std::string s;
   for (const std::string& item : items) s += (s.empty() ? "" : ", ") + item;

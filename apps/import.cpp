@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "cli.hpp"
-#include "files.hpp"
 #include "urdf_import.hpp"
 
 namespace dhgen::cli {
@@ -36,13 +35,7 @@ Action add_import(CLI::App& app) {
     std::vector<std::string> warnings;
     load_model_text(text, o->out.empty() ? "<import>" : o->out, &warnings);
     for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
-    if (o->out.empty()) {
-      std::cout << text;
-      return 0;
-    }
-    write_file(o->out, text);
-    std::cerr << "wrote " << o->out << "\n";
-    return 0;
+    return print_or_write(o->out, text);
   };
 }
 

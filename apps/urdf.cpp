@@ -1,10 +1,7 @@
 // dhgen urdf ROBOT [-o FILE]: the model as URDF (runtime/output/urdf.hpp), on stdout or in FILE.
 #include "output/urdf.hpp"
 
-#include <iostream>
-
 #include "cli.hpp"
-#include "files.hpp"
 
 namespace dhgen::cli {
 
@@ -19,16 +16,7 @@ Action add_urdf(CLI::App& app) {
   cmd->add_option("robot", o->robot, "model file, or a bundled robot's name")->required();
   cmd->add_option("-o,--out", o->out, "file to write (default: standard output)");
   add_param_option(*cmd, o->params);
-  return [o] {
-    const std::string text = urdf(load(o->robot, o->params));
-    if (o->out.empty()) {
-      std::cout << text;
-      return 0;
-    }
-    write_file(o->out, text);
-    std::cerr << "wrote " << o->out << "\n";
-    return 0;
-  };
+  return [o] { return print_or_write(o->out, urdf(load(o->robot, o->params))); };
 }
 
 }  // namespace dhgen::cli

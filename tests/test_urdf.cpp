@@ -243,24 +243,22 @@ fs::path temp_file(const std::string& name) {
   return fs::temp_directory_path() / ("dhgen-import-" + std::to_string(::getpid()) + "-" + name);
 }
 
-class UrdfImportRoundTrip
-    : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
+class UrdfImportRoundTrip : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {
+};
 
 TEST_P(UrdfImportRoundTrip, IsTheSameArm) {
   const auto& [robot, convention] = GetParam();
   const Model original = load_model(test::robot_path(robot));
   const NumericModel numeric = evaluate_model(original);
   const fs::path urdf_file = temp_file(robot + ".urdf"), yaml = temp_file(robot + ".yaml");
-  {
-    std::ofstream(urdf_file) << urdf(original);
-  }
+  { std::ofstream(urdf_file) << urdf(original); }
   const Eigen::Vector3d g0 = numeric.gravity;
   std::string log;
-  ASSERT_TRUE(run_import(urdf_file, yaml,
-                         {"--convention", convention, "--gravity",
-                          std::to_string(g0.x()) + "," + std::to_string(g0.y()) + "," +
-                              std::to_string(g0.z())},
-                         log))
+  ASSERT_TRUE(run_import(
+      urdf_file, yaml,
+      {"--convention", convention, "--gravity",
+       std::to_string(g0.x()) + "," + std::to_string(g0.y()) + "," + std::to_string(g0.z())},
+      log))
       << log;
   const Model imported = load_model(yaml.string());
   fs::remove(urdf_file);
@@ -288,10 +286,10 @@ TEST_P(UrdfImportRoundTrip, IsTheSameArm) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    EveryBundledRobot, UrdfImportRoundTrip,
-    ::testing::Combine(::testing::ValuesIn(test::bundled_model_names()),
-                       ::testing::Values(std::string("standard"), std::string("modified"))));
+INSTANTIATE_TEST_SUITE_P(EveryBundledRobot, UrdfImportRoundTrip,
+                         ::testing::Combine(::testing::ValuesIn(test::bundled_model_names()),
+                                            ::testing::Values(std::string("standard"),
+                                                              std::string("modified"))));
 
 class UrdfImportFrames : public ::testing::TestWithParam<std::string> {};
 
@@ -339,14 +337,15 @@ std::string import_error(const std::string& body) {
   return at == std::string::npos ? "(no located error) " + log : log.substr(at + prefix.size());
 }
 
-const std::string two_links =
-    "<link name=\"a\"/>\n<link name=\"b\"/>\n";  // lines 3 and 4
+const std::string two_links = "<link name=\"a\"/>\n<link name=\"b\"/>\n";  // lines 3 and 4
 
 std::string joint(const std::string& name, const std::string& type, const std::string& child,
                   const std::string& extra = "") {
   return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"a\"/><child link=\"" +
-         child + "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
-         "velocity=\"1\"/>" + extra + "</joint>\n";
+         child +
+         "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+         "velocity=\"1\"/>" +
+         extra + "</joint>\n";
 }
 
 TEST(UrdfImport, WhatADhChainCannotHoldIsALocatedError) {

@@ -196,6 +196,20 @@ def test_a_bad_model_file_raises_model_error(tmp_path):
     assert "bad.yaml:" in str(error.value) and "links[1].mass" in str(error.value)
 
 
+def test_every_problem_of_a_model_file_is_in_one_model_error(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: iiwa-14\nlinks:\n  - {joint: revolute, theta: q1}\n  - {joint: hinge}\n")
+    with pytest.raises(dhgen.ModelError) as error:
+        dhgen.load(str(bad))
+    lines = str(error.value).split("\n")
+    assert [line.split(": field")[0] for line in lines[:3]] == [
+        str(bad) + ":1", str(bad) + ":3", str(bad) + ":4"]
+    assert lines[3] == "3 problems in " + str(bad)
+    printed = cli("eval", str(bad), "--q", "0,0")
+    assert printed.returncode != 0
+    assert printed.stderr.strip() == "dhgen: " + str(error.value)
+
+
 def two_r_ik(x, y, a1, a2, sign=1):
     """The planar 2R's closed-form IK (docs/methods.md section 3), elbow-down for sign = 1."""
     q2 = sign * np.arccos((x * x + y * y - a1 * a1 - a2 * a2) / (2 * a1 * a2))
