@@ -138,6 +138,20 @@ TEST(ModelFormat, EveryProblemOfAFileIsReportedAtOnce) {
   }
 }
 
+TEST(ModelFormat, AFileWithManyProblemsIsReportedByItsFirstForty) {
+  std::string text = full;
+  for (int i = 0; i < 100; ++i) text += "colour" + std::to_string(i) + ": red\n";
+  try {
+    load_model_text(text, "arm.yaml");
+    FAIL() << "accepted";
+  } catch (const ModelError& e) {
+    ASSERT_EQ(e.problems.size(), 41u);
+    EXPECT_EQ(e.problems[0].line, 20);
+    EXPECT_EQ(e.problems[39].line, 59);
+    EXPECT_EQ(e.problems[40].message, "more problems may follow; the first 40 are listed");
+  }
+}
+
 TEST(ModelFormat, ANameErrorSaysTheRuleItBreaks) {
   const auto named = [](const std::string& name) {
     return message_of("name: " + name + "\n" + full.substr(full.find('\n') + 1));
