@@ -52,6 +52,13 @@ nlohmann::json json_of(const std::string& args) {
   return nlohmann::json::parse(r.out);
 }
 
+/// `x` in full precision, as a command-line argument.
+std::string fmt_double(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", x);
+  return text;
+}
+
 TEST(Cli, GenerateJsonNamesEveryKernel) {
   const auto out_dir = fresh_dir("dhgen_test_cli");
   const nlohmann::json j = json_of("generate puma560 --json -o " + out_dir.string());
@@ -600,6 +607,66 @@ TEST(Cli, EllipseWithAngularRows) {
   const Outcome point = dhgen("ellipse " + file + " --point 0.5,0.1,0.3,0,0,0 --backend numeric");
   EXPECT_NE(point.status, 0);
   EXPECT_NE(point.out.find("angular task row"), std::string::npos) << point.out;
+}
+
+
+// Issue #25 §1: `dhgen sweep` prints sweep.json with --json, writes sweep.csv, sweep.json and
+// its figure, and its files do not depend on the thread count.
+TEST(Cli, SweepFilesDoNotDependOnThreads) {
+  const auto one = fresh_dir("dhgen_test_cli_sweep1"), two = fresh_dir("dhgen_test_cli_sweep2");
+  const std::string args =
+      "sweep planar2r --param l1=0.2:0.4:5 --param l2=0.2:0.3:3 --metric kappa_r_max "
+      "--radii 0.01:0.69:35 --angles 36 --json --out ";
+  const Outcome a = dhgen(args + one.string() + " --threads 1", true);
+  const Outcome b = dhgen(args + two.string() + " --threads 2", true);
+  ASSERT_EQ(a.status, 0) << a.out;
+  ASSERT_EQ(b.status, 0) << b.out;
+  const nlohmann::json j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j["values"].size(), 15u);
+  EXPECT_EQ(j["grid"]["l1"].size(), 5u);
+  EXPECT_EQ(j["parameters"], (nlohmann::json{"l1", "l2"}));
+  // l1 = 0.35, l2 = 0.25 is the grid's nearest to l1 = √2 l2.
+  EXPECT_DOUBLE_EQ(j["best"]["params"]["l1"].get<double>(), 0.35);
+  EXPECT_DOUBLE_EQ(j["best"]["params"]["l2"].get<double>(), 0.25);
+  EXPECT_GT(j["best"]["value"].get<double>(), 0.98);
+  EXPECT_EQ(dhgen::test::read_text(one / "sweep.csv"), dhgen::test::read_text(two / "sweep.csv"));
+  EXPECT_EQ(dhgen::test::read_text(one / "sweep.json"), a.out);
+  nlohmann::json k = nlohmann::json::parse(b.out), l = j;  // equal but for the --out named
+  k.erase("command"), l.erase("command");
+  EXPECT_EQ(k.dump(), l.dump());
+  if (dhgen::find_gnuplot()) {
+    EXPECT_TRUE(std::filesystem::exists(one / "sweep.png"));
+  }
+  const Outcome bad = dhgen("sweep planar2r --param l9=0:1:3 --metric w_mean --radii 0.1:0.4:4 "
+                            "--angles 8 --out " + one.string());
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("l9"), std::string::npos) << bad.out;
+}
+
+
+// Issue #25 §2: `dhgen optimise --json` gives best.vars and best.objective; --out writes the
+// optimum's motion files as `dhgen energy --out` does, and `dhgen energy` at the optimum's
+// amplitude costs what the optimiser said.
+TEST(Cli, OptimiseJsonAndMotionFiles) {
+  const auto dir = fresh_dir("dhgen_test_cli_optimise");
+  const std::string task =
+      "planar2r --path halfsine --from 0.175697,0.113754 --to 0,0.209307 --time 0.5 "
+      "--branch elbow-down --samples 400";
+  const nlohmann::json j = json_of("optimise " + task +
+                                   " --vary amplitude=-0.05:0.05 --starts 2 --json --out " +
+                                   dir.string());
+  const double a = j["best"]["vars"]["amplitude"].get<double>();
+  EXPECT_NEAR(a, -0.02207, 1e-4);
+  EXPECT_LT(j["best"]["objective"].get<double>(), j["start"]["objective"].get<double>());
+  EXPECT_EQ(j["method"], "bobyqa");
+  for (const char* f : {"trajectory.csv", "energy.json", "history.csv", "optimise.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const nlohmann::json e =
+      json_of("energy " + task + " --amplitude " + fmt_double(a) + " --json");
+  EXPECT_NEAR(e["E"].get<double>(), j["best"]["objective"].get<double>(), 1e-9);
+  const Outcome bad = dhgen("optimise " + task + " --vary wrist=0:1");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("wrist"), std::string::npos) << bad.out;
 }
 
 }  // namespace
