@@ -52,6 +52,7 @@ Action add_identify(CLI::App& app);
 Action add_ik(CLI::App& app);
 Action add_sweep(CLI::App& app);
 Action add_optimise(CLI::App& app);
+Action add_import(CLI::App& app);
 
 /// Loads a model file or bundled robot. The loader's warnings go to stderr in full when
 /// `all_warnings` (dhgen generate) or `robot` is a file path, otherwise (a bundled robot's known
@@ -62,6 +63,9 @@ Model load(const std::string& robot, bool all_warnings = false);
 Model load(const std::string& robot, const std::vector<std::string>& params);
 /// Adds the repeatable option --param name=value to `cmd`, collected in `params`.
 void add_param_option(CLI::App& cmd, std::vector<std::string>& params);
+/// Writes `text` to the file `out` (and says so on stderr), or to stdout when `out` is empty;
+/// returns the exit code 0.
+int print_or_write(const std::string& out, const std::string& text);
 /// "a, b,c" -> {"a", "b", "c"}, each item trimmed; empty items are kept (and "a," has two).
 std::vector<std::string> split_list(const std::string& text);
 /// "0.1, 0.2,0.3" -> {0.1, 0.2, 0.3}; `option` names the option in errors.

@@ -119,6 +119,16 @@ std::vector<std::string> render_after_writing(const std::vector<Figure>& figures
   }
 }
 
+int print_or_write(const std::string& out, const std::string& text) {
+  if (out.empty()) {
+    std::cout << text;
+    return 0;
+  }
+  write_file(out, text);
+  std::cerr << "wrote " << out << "\n";
+  return 0;
+}
+
 std::string resolve_branch(const Model& model, const std::string& branch,
                            const std::string& start) {
   // A start configuration is the numeric branch's: it implies that branch when none is named.
