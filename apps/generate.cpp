@@ -57,6 +57,7 @@ int run_generate(const std::string& robot, const std::string& out_dir, bool late
     std::cout << json{{"robot", g.robot},
                       {"folder", folder},
                       {"seconds", g.seconds},
+                      {"inverse_kinematics", g.ik_summary},
                       {"kernels", kernels},
                       {"base_parameters", base_json(g.base, model.dof())}}
                      .dump(2)
@@ -67,6 +68,7 @@ int run_generate(const std::string& robot, const std::string& out_dir, bool late
   std::cout << fmt::format(
       "{}: {} joints, {} DH rows; derived, simplified and printed in {:.2f} s\n", g.robot,
       model.dof(), model.links.size(), g.seconds);
+  std::cout << "inverse kinematics: " << g.ik_summary << "\n";
   std::cout << fmt::format(
       "wrote {}.hpp, {}.cpp{} in {}{}\n\n", g.robot, g.robot, latex ? ", " + g.robot + ".tex" : "",
       folder,

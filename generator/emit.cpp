@@ -14,6 +14,7 @@
 #include "chain.hpp"
 #include "derive.hpp"
 #include "files.hpp"
+#include "inverse_kinematics.hpp"
 #include "kernel_sources.hpp"
 #include "latex.hpp"
 #include "version.hpp"
@@ -329,6 +330,14 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     list.push_back(kd);
   }
   data.set("kernels", list);
+  const IkStructure ik = ik_structure(model, chain);
+  g.ik_summary = ik.summary;
+  data.set("has_ik", ik.closed);
+  data.set("ik_summary", ik.summary);
+  if (ik.closed) {
+    data.set("kernel_ik", embedded_template("kernel_ik.h"));
+    data.set("ik_source", ik_source(ik));
+  }
 
   g.header = render("kernels.hpp.mustache", data);
   g.source = render("kernels.cpp.mustache", data);

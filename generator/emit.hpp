@@ -24,8 +24,9 @@ struct Generated {
   std::string latex;               // <robot>.tex (when GenerateOptions::latex)
   std::vector<std::string> notes;  // what the user should know (a LaTeX fallback)
   std::vector<KernelSummary> kernels;
-  BaseGrouping base;   // the base parameters: the QR's, written as the rules group them
-  double seconds = 0;  // wall time of derivation, simplification and printing
+  std::string ik_summary;  // inverse kinematics: "closed form: ..." or "numeric only (why)"
+  BaseGrouping base;       // the base parameters: the QR's, written as the rules group them
+  double seconds = 0;      // wall time of derivation, simplification and printing
 };
 
 struct GenerateOptions {

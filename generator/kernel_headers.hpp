@@ -7,4 +7,5 @@
 #include <cmath>
 
 #include "kernel_abi.h"
+#include "kernel_ik.h"
 #include "kernel_sincos.h"

@@ -74,6 +74,14 @@ int KernelInfo::size(int n, int m, int L, int b) const {
 #define DHGEN_PASS_SINCOS_QD q, sin_q, cos_q, qd, out
 #define DHGEN_PASS_SINCOS_QDD q, sin_q, cos_q, qd, qdd, out
 
+std::string Kernels::ik_structure() const {
+  return "numeric only (the " + backend() + " backend has no closed form)";
+}
+
+void Kernels::inverse_kinematics(const double*, const double*, double*, int*, int*) const {
+  throw std::logic_error("inverse_kinematics: " + ik_structure());
+}
+
 void Kernels::call(std::size_t index, const double* q, const double* qd, const double* qdd,
                    double* out) const {
 #define DHGEN_CALL_KERNEL(name, inputs, ...) \

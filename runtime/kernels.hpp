@@ -119,6 +119,16 @@ class Kernels {
   DHGEN_KERNELS(DHGEN_SINCOS_KERNEL)
 #undef DHGEN_SINCOS_KERNEL
 
+  /// Closed-form inverse kinematics beside the table (kernel_abi.h, dhgen_ik_fn): every solution
+  /// of the end frame's pose (R row-major, then p), at most DHGEN_IK_MAX_SOLUTIONS of dof()
+  /// values, with their flags (DHGEN_IK_*). Only where has_inverse_kinematics(); otherwise it
+  /// throws std::logic_error, and ik_structure() says why (analysis/ik_all.hpp then runs the
+  /// numeric solver).
+  virtual bool has_inverse_kinematics() const { return false; }
+  virtual std::string ik_structure() const;
+  virtual void inverse_kinematics(const double* pose, const double* free_joints, double* solutions,
+                                  int* out_count, int* flags) const;
+
   /// Kernel `index` of kernel_table() with its inputs (those it does not take may be null).
   void call(std::size_t index, const double* q, const double* qd, const double* qdd,
             double* out) const;

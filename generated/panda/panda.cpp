@@ -9146,7 +9146,8 @@ const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "panda", "0.1.0", "ba813d5e00185218450b48736af47e6fe848ec411a988617643bf3b07fbbfbf6",
     k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
     k::base_parameter_count, k::base_columns,
-    DHGEN_KERNELS(DHGEN_TABLE_ENTRY)};
+    DHGEN_KERNELS(DHGEN_TABLE_ENTRY) nullptr,
+    "numeric only (7 joints: closed forms are derived for six)"};
 #undef DHGEN_TABLE_ENTRY
 
 }  // namespace

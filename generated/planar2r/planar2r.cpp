@@ -1204,7 +1204,8 @@ const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "planar2r", "0.1.0", "aa07fe16430d1815ab9716862d180f32e10fbc61230c11d136bec9fd91402991",
     k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
     k::base_parameter_count, k::base_columns,
-    DHGEN_KERNELS(DHGEN_TABLE_ENTRY)};
+    DHGEN_KERNELS(DHGEN_TABLE_ENTRY) nullptr,
+    "numeric only (2 joints: closed forms are derived for six)"};
 #undef DHGEN_TABLE_ENTRY
 
 }  // namespace

@@ -2214,7 +2214,8 @@ const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "puma3", "0.1.0", "b8a378c31f56039a3a712c85f4fb7f042b4e0eb4b033e314843f848f74f60450",
     k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
     k::base_parameter_count, k::base_columns,
-    DHGEN_KERNELS(DHGEN_TABLE_ENTRY)};
+    DHGEN_KERNELS(DHGEN_TABLE_ENTRY) nullptr,
+    "numeric only (3 joints: closed forms are derived for six)"};
 #undef DHGEN_TABLE_ENTRY
 
 }  // namespace

@@ -42,6 +42,12 @@ GeneratedKernels::GeneratedKernels(const dhgen_kernel_table* table, std::vector<
 DHGEN_KERNELS(DHGEN_FORWARD_KERNEL)
 #undef DHGEN_FORWARD_KERNEL
 
+void GeneratedKernels::inverse_kinematics(const double* pose, const double* free_joints,
+                                          double* solutions, int* out_count, int* flags) const {
+  if (!table_->inverse_kinematics) Kernels::inverse_kinematics(pose, free_joints, solutions, out_count, flags);
+  table_->inverse_kinematics(pose, free_joints, solutions, out_count, flags);
+}
+
 std::unique_ptr<Kernels> bundled_kernels(const Model& model, std::vector<double> params) {
   const dhgen_kernel_table* table = find_bundled(model.name);
   if (!table)

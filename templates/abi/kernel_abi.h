@@ -20,7 +20,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 3
+#define DHGEN_KERNEL_ABI_VERSION 4
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -64,6 +64,26 @@ typedef void (*dhgen_kernel_sincos_fn)(const double* q, const double* sin_q, con
                                        const double* qd, const double* qdd, const double* params,
                                        double* out);
 
+/* Closed-form inverse kinematics of a six-joint arm (docs/methods.md section 3):
+ *   pose:      the end frame's target, R (3x3, row-major) then p (3): 12 values
+ *   free:      values of free joints (none for six joints: may be null)
+ *   solutions: caller-owned, DHGEN_IK_MAX_SOLUTIONS x dof: solution i at [dof i, dof i + dof)
+ *   out_count: how many solutions, each within the joint limits and polished by one Newton step
+ *   flags:     caller-owned, DHGEN_IK_MAX_SOLUTIONS: flags[i] of solution i, the branch bits
+ *              and the degenerate cases below. No solution: *out_count = 0, flags[0] is
+ *              DHGEN_IK_UNREACHABLE (solutions[0]: how far, m, the wrist centre lies outside
+ *              the workspace) or DHGEN_IK_OUTSIDE_LIMITS (every solution beyond a limit). */
+typedef void (*dhgen_ik_fn)(const double* pose, const double* free_joints, double* solutions,
+                            int* out_count, int* flags);
+#define DHGEN_IK_MAX_SOLUTIONS 8
+#define DHGEN_IK_SHOULDER_RIGHT 1     /* the second root of the shoulder's subproblem */
+#define DHGEN_IK_ELBOW_DOWN 2         /* the second root of the elbow's */
+#define DHGEN_IK_WRIST_FLIP 4         /* the second root of the wrist's */
+#define DHGEN_IK_WRIST_SINGULAR 8     /* axes 4 and 6 in line: q4 + q6 family, q4 = 0 returned */
+#define DHGEN_IK_SHOULDER_SINGULAR 16 /* wrist centre on axis 1: q1 free, q1 = 0 returned */
+#define DHGEN_IK_UNREACHABLE 32
+#define DHGEN_IK_OUTSIDE_LIMITS 64
+
 typedef struct dhgen_kernel_table {
   int abi_version;           /* DHGEN_KERNEL_ABI_VERSION */
   const char* robot;         /* model name */
@@ -81,6 +101,11 @@ typedef struct dhgen_kernel_table {
   dhgen_kernel_sincos_fn name##_sincos;
   DHGEN_KERNELS(DHGEN_KERNEL_FIELD)
 #undef DHGEN_KERNEL_FIELD
+  /* Closed-form inverse kinematics (docs/methods.md section 3), beside the table's uniform
+   * kernels: null where the generator found none; ik_structure says which it found, or why
+   * none ("numeric only: ..."). */
+  dhgen_ik_fn inverse_kinematics;
+  const char* ik_structure;
 } dhgen_kernel_table;
 
 typedef const dhgen_kernel_table* (*dhgen_table_fn)(void);

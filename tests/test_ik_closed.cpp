@@ -1,0 +1,132 @@
+// Closed-form inverse kinematics generated from the DH rows (templates/abi/kernel_ik.h,
+// generator/inverse_kinematics.cpp; docs/methods.md §3), held against the numeric reference
+// backend's forward kinematics and the numeric multi-start solver.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "analysis/ik.hpp"
+#include "backends.hpp"
+#include "emit.hpp"
+#include "kernels/numeric_reference.hpp"
+#include "support.hpp"
+
+namespace dhgen {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+constexpr double pi = 3.14159265358979323846;
+
+/// A pose as the kernel takes it (R row-major, then p) from fk's output (p, R column-major).
+std::array<double, 12> pose_of(const Kernels& k, const VectorXd& q) {
+  double F[12];
+  k.fk(q.data(), F);
+  std::array<double, 12> pose;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) pose[3 * i + j] = F[3 + i + 3 * j];
+  for (int i = 0; i < 3; ++i) pose[9 + i] = F[i];
+  return pose;
+}
+
+/// Position (m) and rotation (rad) error of q's end frame against `pose`.
+std::pair<double, double> pose_error(const Kernels& k, const double* q, const std::array<double, 12>& pose) {
+  const VectorXd qv = Eigen::Map<const VectorXd>(q, 6);
+  const std::array<double, 12> got = pose_of(k, qv);
+  Matrix3d A, B;
+  Vector3d a, b;
+  for (int i = 0; i < 3; ++i) {
+    a[i] = got[9 + i], b[i] = pose[9 + i];
+    for (int j = 0; j < 3; ++j) A(i, j) = got[3 * i + j], B(i, j) = pose[3 * i + j];
+  }
+  return {(a - b).norm(), rotation_vector(A * B.transpose()).norm()};
+}
+
+/// Largest joint difference, revolute joints modulo 2 pi.
+double joint_distance(const Model& model, const double* a, const VectorXd& b) {
+  double worst = 0;
+  int k = 0;
+  for (const Link& link : model.links) {
+    if (link.joint == JointType::fixed) continue;
+    double d = a[k] - b[k];
+    if (link.joint == JointType::revolute) d = std::remainder(d, 2 * pi);
+    worst = std::max(worst, std::fabs(d));
+    ++k;
+  }
+  return worst;
+}
+
+VectorXd random_within_limits(const JointLimits& limits, std::mt19937_64& engine) {
+  VectorXd q(limits.lower.size());
+  for (int k = 0; k < q.size(); ++k)
+    q[k] = std::uniform_real_distribution<double>(limits.lower[k], limits.upper[k])(engine);
+  return q;
+}
+
+struct Solutions {
+  int count = 0;
+  double q[DHGEN_IK_MAX_SOLUTIONS * 6];
+  int flags[DHGEN_IK_MAX_SOLUTIONS];
+};
+
+Solutions solve(const Kernels& k, const std::array<double, 12>& pose) {
+  Solutions s;
+  k.inverse_kinematics(pose.data(), nullptr, s.q, &s.count, s.flags);
+  return s;
+}
+
+class ClosedIk : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    model = load_model(test::robot_path(GetParam()));
+    generated = make_kernels(model, "generated");
+    reference = make_kernels(model, "numeric");
+    limits = joint_limits(model);
+  }
+  Model model;
+  std::unique_ptr<Kernels> generated, reference;
+  JointLimits limits;
+};
+
+TEST_P(ClosedIk, GeneratorFindsTheStructure) {
+  ASSERT_TRUE(generated->has_inverse_kinematics()) << generated->ik_structure();
+  EXPECT_NE(generated->ik_structure().find("spherical wrist"), std::string::npos);
+}
+
+// 10^5 poses of random q within the limits: q among the solutions, every solution on the pose.
+TEST_P(ClosedIk, RandomPosesWithinLimits) {
+  std::mt19937_64 engine(2026);
+  const int trials = 100000;
+  int missed = 0, bad_pose = 0, eight = 0;
+  double worst_q = 0, worst_p = 0, worst_r = 0;
+  for (int t = 0; t < trials; ++t) {
+    const VectorXd q = random_within_limits(limits, engine);
+    const auto pose = pose_of(*reference, q);
+    const Solutions s = solve(*generated, pose);
+    double nearest = 1e300;
+    for (int i = 0; i < s.count; ++i) {
+      nearest = std::min(nearest, joint_distance(model, s.q + 6 * i, q));
+      const auto [ep, er] = pose_error(*reference, s.q + 6 * i, pose);
+      for (int k = 0; k < 6; ++k) ASSERT_TRUE(std::isfinite(s.q[6 * i + k]));
+      worst_p = std::max(worst_p, ep), worst_r = std::max(worst_r, er);
+      if (ep > 1e-10 || er > 1e-10) ++bad_pose;
+    }
+    eight += s.count == 8;
+    worst_q = std::max(worst_q, nearest);
+    if (nearest > 1e-9) ++missed;
+  }
+  EXPECT_EQ(missed, 0) << "worst " << worst_q;
+  EXPECT_EQ(bad_pose, 0) << "worst " << worst_p << " m, " << worst_r << " rad";
+  RecordProperty("eight_solutions", eight);
+  std::cout << GetParam() << ": worst |q - q_true| " << worst_q << " rad, pose error " << worst_p
+            << " m, " << worst_r << " rad; " << eight << " of " << trials << " poses with 8\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Arms, ClosedIk, ::testing::Values("puma560", "stanford"));
+
+}  // namespace
+}  // namespace dhgen
