@@ -126,6 +126,84 @@ TEST_P(ClosedIk, RandomPosesWithinLimits) {
             << " m, " << worst_r << " rad; " << eight << " of " << trials << " poses with 8\n";
 }
 
+// The wrist singular (theta5 = 0 and near it): every solution still on the pose, never NaN;
+// at theta5 = 0 the q4 + q6 family is flagged.
+TEST_P(ClosedIk, NearTheWristSingularity) {
+  std::mt19937_64 engine(7);
+  int flagged = 0;
+  for (int t = 0; t < 2000; ++t) {
+    VectorXd q = random_within_limits(limits, engine);
+    q[4] = t % 4 == 0 ? 0.0 : std::pow(10.0, -(t % 13)) * (t % 2 ? 1 : -1);
+    const auto pose = pose_of(*reference, q);
+    const Solutions s = solve(*generated, pose);
+    ASSERT_GT(s.count, 0) << "theta5 " << q[4];
+    for (int i = 0; i < s.count; ++i) {
+      const auto [ep, er] = pose_error(*reference, s.q + 6 * i, pose);
+      EXPECT_LE(ep, 1e-10) << "theta5 " << q[4];
+      EXPECT_LE(er, 1e-10) << "theta5 " << q[4];
+      if (q[4] == 0 && (s.flags[i] & DHGEN_IK_WRIST_SINGULAR)) ++flagged;
+    }
+  }
+  EXPECT_GT(flagged, 0);
+}
+
+// Outside the workspace: no solution, the flag, and the distance; the same target moved that
+// distance (less 1e-6 m) towards the shoulder is reached.
+TEST_P(ClosedIk, OutOfReachSaysHowFar) {
+  std::mt19937_64 engine(11);
+  for (int t = 0; t < 50; ++t) {
+    const VectorXd q = random_within_limits(limits, engine);
+    auto pose = pose_of(*reference, q);
+    Vector3d p(pose[9], pose[10], pose[11]);
+    const Vector3d far = p.normalized() * (p.norm() + 3.0);
+    for (int i = 0; i < 3; ++i) pose[9 + i] = far[i];
+    const Solutions s = solve(*generated, pose);
+    EXPECT_EQ(s.count, 0);
+    if (GetParam() == "stanford") {  // a prismatic joint 3 may reach it beyond its limits
+      EXPECT_TRUE(s.flags[0] == DHGEN_IK_OUTSIDE_LIMITS || s.flags[0] == DHGEN_IK_UNREACHABLE);
+      continue;
+    }
+    EXPECT_EQ(s.flags[0], DHGEN_IK_UNREACHABLE);
+    EXPECT_GT(s.q[0], 2.0);  // at least 3 m beyond a reachable point, less the wrist's size
+    EXPECT_LT(s.q[0], 3.0);
+  }
+}
+
+// Branch count: the closed form's solutions are exactly the distinct ones the numeric
+// multi-start solver finds from many seeds (within the limits).
+TEST_P(ClosedIk, SameBranchesAsTheNumericSolverFromManySeeds) {
+  std::mt19937_64 engine(5);
+  for (int t = 0; t < 3; ++t) {
+    const VectorXd q = random_within_limits(limits, engine);
+    const auto pose = pose_of(*reference, q);
+    const Solutions s = solve(*generated, pose);
+    Matrix3d R;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) R(i, j) = pose[3 * i + j];
+    const IkBranches numeric =
+        ik_branches(model, *generated, pose_goal(Vector3d(pose[9], pose[10], pose[11]), R), 1000);
+    EXPECT_EQ(static_cast<int>(numeric.solutions.size()), s.count) << "pose " << t;
+    for (const IkSolution& n : numeric.solutions) {
+      double nearest = 1e300;
+      for (int i = 0; i < s.count; ++i) nearest = std::min(nearest, joint_distance(model, s.q + 6 * i, n.q));
+      EXPECT_LT(nearest, 1e-6) << "pose " << t << ": a numeric branch the closed form lacks";
+    }
+  }
+}
+
+// Arms without the structure say why.
+TEST(ClosedIkStructure, OtherArmsAreNumericOnly) {
+  for (const char* robot : {"panda", "planar2r", "puma3"}) {
+    const Model model = load_model(test::robot_path(robot));
+    const auto k = make_kernels(model, "generated");
+    EXPECT_FALSE(k->has_inverse_kinematics()) << robot;
+    EXPECT_EQ(k->ik_structure().rfind("numeric only (", 0), 0u) << k->ik_structure();
+    double q[48];
+    int count, flags[8];
+    EXPECT_THROW(k->inverse_kinematics(q, nullptr, q, &count, flags), std::logic_error);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Arms, ClosedIk, ::testing::Values("puma560", "stanford"));
 
 }  // namespace

@@ -90,13 +90,15 @@ struct SinCos {
 /// Subproblem 1: the angle that turns v about the unit axis w onto u (their components
 /// perpendicular to w). False (and the angle 0) when either component is below `tiny`: then
 /// every angle is a solution.
+/// The components are formed first, not as v · u − (w · v)(w · u), which cancels where they
+/// are short (near the wrist singularity, where q4 turns a nearly axial vector).
 inline bool turn(const double* w, const double* v, const double* u, double tiny, SinCos& out) {
-  Vec vxu;
-  cross(v, u, vxu);
   const double wv = dot(w, v), wu = dot(w, u);
-  const double s = dot(w, vxu), c = dot(v, u) - wv * wu;
-  const double vv = dot(v, v) - wv * wv, uu = dot(u, u) - wu * wu;
-  if (vv <= tiny * tiny || uu <= tiny * tiny) return out = SinCos{}, false;
+  Vec vp, up, vxu;
+  for (int i = 0; i < 3; ++i) vp[i] = v[i] - wv * w[i], up[i] = u[i] - wu * w[i];
+  cross(vp, up, vxu);
+  const double s = dot(w, vxu), c = dot(vp, up);
+  if (dot(vp, vp) <= tiny * tiny || dot(up, up) <= tiny * tiny) return out = SinCos{}, false;
   const double r = std::hypot(s, c);
   if (!(r > 0)) return out = SinCos{}, false;
   out = {s / r, c / r};
@@ -127,8 +129,12 @@ inline int two_axes(const double* w1, const double* w2, const double* v, const d
   const double k = dot(w1, w2), n2 = 1 - k * k;
   const double a = dot(w1, u), b = dot(w2, v);
   const double alpha = (a - k * b) / n2, beta = (b - k * a) / n2;
-  const double length2 = 0.5 * (dot(u, u) + dot(v, v));
-  const double g2n2 = length2 - alpha * alpha - beta * beta - 2 * alpha * beta * k;
+  // gamma² (1 - k²) = |z|² - |alpha w1 + beta w2|² = |u x w1|² - beta² (1 - k²): accurate where
+  // the cones nearly touch (u near axis 1: the wrist singular), unlike |v|² - alpha² - ...
+  Vec uw;
+  cross(u, w1, uw);
+  const double length2 = dot(u, u);
+  const double g2n2 = dot(uw, uw) - beta * beta * n2;
   excess = g2n2 < 0 ? std::sqrt(-g2n2) : 0;
   if (excess > slack) return 0;
   // Cones that touch (within rounding) meet in one line: one root, not two a rounding apart.
