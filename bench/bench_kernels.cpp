@@ -20,6 +20,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "analysis/ik.hpp"
 #include "backends.hpp"
 #include "kernels/generated_backend.hpp"
 
@@ -165,7 +166,52 @@ void run_row(benchmark::State& state, const std::string& robot, const std::strin
   }
 }
 
+/// Inverse kinematics of 64 poses (fk of random q within the limits): "generated" is the
+/// closed form (every branch, kernel_abi.h's inverse_kinematics), "numeric" today's path of
+/// `dhgen ik` (ik_branches: damped least squares from 64 seeds, on the generated kernels).
+void run_ik(benchmark::State& state, const std::string& robot, const std::string& method) {
+  const dhgen::Kernels& k = kernels(robot, "generated");
+  const dhgen::Model model = dhgen::load_model(dhgen::resolve_model_path(robot));
+  const dhgen::JointLimits limits = dhgen::joint_limits(model);
+  std::mt19937_64 rng(42);
+  std::vector<std::array<double, 12>> poses(64);
+  for (auto& pose : poses) {
+    Eigen::VectorXd q(6);
+    for (int j = 0; j < 6; ++j)
+      q[j] = std::uniform_real_distribution<double>(limits.lower[j], limits.upper[j])(rng);
+    double F[12];
+    k.fk(q.data(), F);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) pose[3 * r + c] = F[3 + r + 3 * c];
+    for (int r = 0; r < 3; ++r) pose[9 + r] = F[r];
+  }
+  double solutions[DHGEN_IK_MAX_SOLUTIONS * 6];
+  int count = 0, flags[DHGEN_IK_MAX_SOLUTIONS];
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto& pose = poses[i++ & 63];
+    if (method == "generated") {
+      k.inverse_kinematics(pose.data(), nullptr, solutions, &count, flags);
+    } else {
+      Eigen::Matrix3d R;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) R(r, c) = pose[3 * r + c];
+      const Eigen::Vector3d p(pose[9], pose[10], pose[11]);
+      count = static_cast<int>(dhgen::ik_branches(model, k, dhgen::pose_goal(p, R)).solutions.size());
+    }
+    benchmark::DoNotOptimize(count);
+    benchmark::ClobberMemory();
+  }
+}
+
 void register_all() {
+  for (const char* robot : {"puma560", "stanford"})
+    for (const char* method : {"generated", "numeric"}) {
+      const std::string label = std::string(robot) + "/ik/" + method;
+      benchmark::RegisterBenchmark(label.c_str(), [robot = std::string(robot),
+                                                   method = std::string(method)](
+                                                      benchmark::State& s) { run_ik(s, robot, method); });
+    }
   const std::pair<const char*, Quantity> quantities[] = {
       {"fk", Quantity::fk},    {"Jgeo", Quantity::J},  {"Jdot", Quantity::Jdot},
       {"M", Quantity::M},      {"C", Quantity::C},     {"g", Quantity::g},

@@ -360,6 +360,7 @@ inline void sincos(const double* x, double* s, double* c) {
 #define DHGEN_KERNEL_IK_H
 
 #include <cmath>
+#include <algorithm>
 #include <utility>
 
 // The DHGEN_IK_* flags are kernel_abi.h's, which comes first wherever this file is used.
@@ -449,7 +450,7 @@ inline bool turn(const double* w, const double* v, const double* u, double tiny,
   cross(vp, up, vxu);
   const double s = dot(w, vxu), c = dot(vp, up);
   if (dot(vp, vp) <= tiny * tiny || dot(up, up) <= tiny * tiny) return out = SinCos{}, false;
-  const double r = std::hypot(s, c);
+  const double r = std::sqrt(s * s + c * c);
   if (!(r > 0)) return out = SinCos{}, false;
   out = {s / r, c / r};
   return true;
@@ -516,7 +517,7 @@ inline int to_distance(const double* w, const double* p, const double* x, const 
   const double E = dot(r, r) + dot(q, q) - 2 * wr * wq;  // |R r - q|² = E - 2 (A c + B s)
   const double K = 0.5 * (E - d * d);
   double ignored;
-  const double rho = std::hypot(A, B);
+  const double rho = std::sqrt(A * A + B * B);
   const double near = std::sqrt(std::fmax(E - 2 * rho, 0)), far = std::sqrt(E + 2 * rho);
   excess = d > far ? d - far : d < near ? near - d : 0;
   if (excess > slack) return 0;
@@ -699,7 +700,7 @@ inline bool within_limits(const Geometry& g, Arm& a) {
 /// direction of the Jacobian: a step along it would be noise).
 inline void solve6(double* A, double* b, double* x) {
   double largest = 0;
-  for (int i = 0; i < 36; ++i) largest = std::fmax(largest, std::fabs(A[i]));
+  for (int i = 0; i < 36; ++i) largest = std::max(largest, std::fabs(A[i]));
   int column_of_row[6];
   bool skipped[6] = {false, false, false, false, false, false};
   for (int k = 0; k < 6; ++k) {
