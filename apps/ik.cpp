@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "analysis/ik.hpp"
+#include "analysis/ik_closed.hpp"
 #include "backends.hpp"
 #include "cli.hpp"
 
@@ -16,6 +17,7 @@ using nlohmann::json;
 
 struct Options {
   std::string robot, pose, point, backend = "generated";
+  std::string method;  // --method: closed, numeric; empty: closed where the arm has one
   std::vector<std::string> params;  // --param name=value
   int seeds = 64;
   bool json = false;
@@ -45,7 +47,20 @@ std::string solution_text(const IkSolution& s, bool pose) {
                       s.iterations);
   if (s.near_singular)
     line += fmt::format(", near-singular (sigma_min = {:.3g})", s.min_singular_value);
+  if (s.branch != "numeric" && !s.branch.empty()) line += "\n      branch: " + s.branch;
   return line;
+}
+
+/// --method: closed (an error where the arm has none), numeric, or by default closed for a pose
+/// where the kernels have it.
+bool use_closed_form(const Options& o, const Kernels& kernels, const Model& model, bool pose) {
+  if (o.method == "numeric") return false;
+  if (o.method.empty()) return pose && kernels.has_inverse_kinematics();
+  if (!kernels.has_inverse_kinematics())
+    throw std::runtime_error("--method closed: " + model.name + " on the " + kernels.backend() +
+                             " backend: inverse kinematics " + kernels.ik_structure());
+  if (!pose) throw std::runtime_error("--method closed: needs --pose (a full pose)");
+  return true;
 }
 
 int run_ik(const Options& o) {
@@ -69,9 +84,17 @@ int run_ik(const Options& o) {
                                  "--point (task rows " + rows + ")");
     given = goal.position;
   }
-  const IkBranches b = ik_branches(model, *kernels, goal, o.seeds);
+  const bool closed = use_closed_form(o, *kernels, model, pose);
+  const ClosedIkResult c = closed ? ik_closed(*kernels, goal) : ClosedIkResult{};
+  const IkBranches b = closed ? c.branches : ik_branches(model, *kernels, goal, o.seeds);
   if (o.json) {
-    json out = {{"robot", model.name}, {"backend", kernels->backend()}, {"seeds", b.seeds}};
+    json out = {{"robot", model.name},
+                {"backend", kernels->backend()},
+                {"method", closed ? "closed" : "numeric"},
+                {"seeds", b.seeds}};
+    if (closed && b.solutions.empty())
+      out["no_solution"] = c.unreachable ? json{{"outside_workspace_m", c.distance}}
+                                         : json{{"beyond_joint_limits", true}};
     if (pose) {
       out["pose"] = {{"position", to_json(Eigen::VectorXd(given.head<3>()))},
                      {"rpy", to_json(Eigen::VectorXd(given.tail<3>()))},
@@ -85,7 +108,7 @@ int run_ik(const Options& o) {
     json solutions = json::array();
     for (const IkSolution& s : b.solutions) solutions.push_back(solution_json(s, pose));
     out["solutions"] = solutions;
-    if (b.solutions.empty()) out["best"] = solution_json(b.best, pose);
+    if (b.solutions.empty() && !closed) out["best"] = solution_json(b.best, pose);
     std::cout << out.dump(2) << "\n";
     return b.solutions.empty() ? 1 : 0;
   }
@@ -98,9 +121,21 @@ int run_ik(const Options& o) {
         bracketed(given.head<3>()), bracketed(given.tail<3>()));
   else
     std::cout << fmt::format("the point ({}) = {} m\n", rows, bracketed(given));
-  std::cout << fmt::format(
-      "{} deterministic seeds, damped least squares within the joint limits of the model\n",
-      b.seeds);
+  if (closed) {
+    std::cout << "inverse kinematics " << kernels->ik_structure()
+              << "; every branch within the joint limits\n";
+    if (b.solutions.empty()) {
+      std::cout << (c.unreachable ? fmt::format("no solution: the wrist centre lies {:.6g} m "
+                                                "outside the workspace\n",
+                                                c.distance)
+                                  : "no solution within the joint limits\n");
+      return 1;
+    }
+  } else {
+    std::cout << fmt::format(
+        "{} deterministic seeds, damped least squares within the joint limits of the model\n",
+        b.seeds);
+  }
   if (b.solutions.empty()) {
     std::cout << "no solution: no descent converged (the target may be outside the workspace "
                  "or beyond the joint limits); the best point found:\n  "
@@ -138,6 +173,11 @@ Action add_ik(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--backend", o->backend, "generated, numeric or kdl")
       ->check(CLI::IsMember({"generated", "numeric", "kdl"}));
+  cmd->add_option("--method", o->method,
+                  "closed: the generated closed form, every branch (the default for --pose where "
+                  "`dhgen generate` derived one); numeric: damped least squares from --seeds "
+                  "starts")
+      ->check(CLI::IsMember({"closed", "numeric"}));
   add_param_option(*cmd, o->params);
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->callback([cmd] {

@@ -8,6 +8,7 @@
 //   arm.ellipse(q=...) / arm.ellipse(point=..., branch=...)   # dict: `dhgen ellipse --json`
 //   arm.map(radii=(r0, rf, n), angles=n)   # dict: map.json, plus "values" (points, columns)
 //   arm.energy(from_=..., to=..., time=T)  # dict: `dhgen energy --json`
+//   arm.ik(pose)                    # every IK solution of a 4x4 pose: dict (docs/methods.md §3)
 //
 // Errors are Python exceptions carrying the command line's messages: dhgen.ModelError (a
 // ValueError) for model files, dhgen.UnreachableTarget (a RuntimeError) for IK targets,
@@ -22,6 +23,7 @@
 #include <optional>
 
 #include "analysis/ik.hpp"
+#include "analysis/ik_closed.hpp"
 #include "analysis/manipulability.hpp"
 #include "analysis/map.hpp"
 #include "analysis/trajectory.hpp"
@@ -155,6 +157,39 @@ std::vector<int> zero_based(const std::vector<int>& joints) {
 Selection selection_of(const Model& model, const std::vector<std::string>& rows,
                        const std::vector<int>& joints) {
   return make_selection(model, axes(rows), zero_based(joints));
+}
+
+/// arm.ik(pose): every solution of a 4x4 end-frame pose, closed form or numeric.
+py::dict inverse_pose(const Arm& arm, Array pose, const std::string& method, int seeds) {
+  if (pose.ndim() != 2 || pose.shape(0) != 4 || pose.shape(1) != 4)
+    throw std::invalid_argument("pose: expected a 4x4 homogeneous transform");
+  if (method != "" && method != "closed" && method != "numeric")
+    throw std::invalid_argument("method: expected 'closed' or 'numeric', got '" + method + "'");
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  for (int i = 0; i < 3; ++i) {
+    p[i] = pose.at(i, 3);
+    for (int j = 0; j < 3; ++j) R(i, j) = pose.at(i, j);
+  }
+  const IkGoal goal = pose_goal(p, R);
+  const bool closed = method == "closed" || (method.empty() && arm.kernels->has_inverse_kinematics());
+  py::dict out;
+  out["method"] = closed ? "closed" : "numeric";
+  ClosedIkResult c;
+  if (closed) c = ik_closed(*arm.kernels, goal);
+  const IkBranches b = closed ? c.branches : ik_branches(*arm.model, *arm.kernels, goal, seeds);
+  const auto k = static_cast<py::ssize_t>(b.solutions.size());
+  py::array_t<double> q({k, static_cast<py::ssize_t>(arm.n())});
+  std::vector<std::string> branches;
+  for (py::ssize_t i = 0; i < k; ++i) {
+    for (int j = 0; j < arm.n(); ++j) q.mutable_at(i, j) = b.solutions[i].q[j];
+    branches.push_back(b.solutions[i].branch);
+  }
+  out["q"] = q;
+  out["branches"] = branches;
+  if (k == 0 && closed && c.unreachable) out["outside_workspace_m"] = c.distance;
+  if (k == 0 && closed && !c.unreachable) out["beyond_joint_limits"] = true;
+  return out;
 }
 
 py::dict ellipse(const Arm& arm, std::optional<Array> q, std::optional<Array> point,
@@ -517,6 +552,11 @@ PYBIND11_MODULE(dhgen, m) {
            "torques, power and energy; the dict `dhgen energy --json` prints. On a redundant "
            "task the joints follow closed-loop resolved rates with the null-space motion "
            "`nullspace` (minimum-norm or joint-limits; docs/methods.md §7).")
+      .def("ik", &inverse_pose, py::arg("pose"), py::arg("method") = "", py::arg("seeds") = 64,
+           "Every inverse-kinematics solution of a 4x4 end-frame pose, as `dhgen ik --json`: "
+           "method 'closed' (the generated closed form, the default where `dhgen generate` "
+           "derived one) or 'numeric' (damped least squares from `seeds` starts). A dict: "
+           "method, q ((k, n) array), branches (labels), and when none, why.")
       .def("__repr__", [](const Arm& a) {
         return "<dhgen.Arm " + a.model->name + ", " + std::to_string(a.n()) + " joints, " +
                a.kernels->backend() + " backend>";

@@ -1,0 +1,30 @@
+// Every solution of a pose from the closed-form inverse kinematics the generator emits
+// (Kernels::inverse_kinematics, kernel_abi.h; docs/methods.md §3), reported as ik_branches
+// reports the numeric multi-start search (analysis/ik.hpp).
+#pragma once
+
+#include <string>
+
+#include "analysis/ik.hpp"
+#include "kernels.hpp"
+
+namespace dhgen {
+
+/// The branch a solution's flags name: "shoulder 1|2, elbow 1|2, wrist 1|2" (which root of each
+/// stage's subproblem, docs/methods.md §3) and ", wrist singular" / ", shoulder singular".
+std::string ik_branch_label(int flags);
+
+/// Every solution of `goal` (a full pose: rows x, y, z and a rotation) by the closed form of
+/// `kernels` (has_inverse_kinematics()), sorted by q, each with its pose errors measured by
+/// the kernels' fk, the smallest singular value of the geometric Jacobian and its branch
+/// label; IkBranches::seeds is 0. No solution: `solutions` is empty and `distance` (when the
+/// target is out of reach) how far the wrist centre lies outside the workspace (m).
+/// std::invalid_argument when the goal is not a full pose or the kernels have no closed form.
+struct ClosedIkResult {
+  IkBranches branches;
+  bool unreachable = false;     // outside the workspace (else, when empty: beyond the limits)
+  double distance = 0;          // m, when unreachable
+};
+ClosedIkResult ik_closed(const Kernels& kernels, const IkGoal& goal);
+
+}  // namespace dhgen
