@@ -37,6 +37,7 @@ json solution_json(const IkSolution& s, bool pose) {
               {"min_singular_value", s.min_singular_value},
               {"near_singular", s.near_singular}};
   if (pose) out["rotation_error"] = s.rotation_error;
+  if (!s.branch.empty() && s.branch != "numeric") out["branch"] = s.branch;
   return out;
 }
 

@@ -21,6 +21,7 @@
 #include <stdexcept>
 
 #include "analysis/ik.hpp"
+#include "analysis/ik_closed.hpp"
 #include "backends.hpp"
 #include "kernels/generated_backend.hpp"
 
@@ -179,11 +180,7 @@ void run_ik(benchmark::State& state, const std::string& robot, const std::string
     Eigen::VectorXd q(6);
     for (int j = 0; j < 6; ++j)
       q[j] = std::uniform_real_distribution<double>(limits.lower[j], limits.upper[j])(rng);
-    double F[12];
-    k.fk(q.data(), F);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) pose[3 * r + c] = F[3 + r + 3 * c];
-    for (int r = 0; r < 3; ++r) pose[9 + r] = F[r];
+    pose = dhgen::end_pose(k, q.data());
   }
   double solutions[DHGEN_IK_MAX_SOLUTIONS * 6];
   int count = 0, flags[DHGEN_IK_MAX_SOLUTIONS];

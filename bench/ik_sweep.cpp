@@ -14,6 +14,7 @@
 #include <random>
 
 #include "analysis/ik.hpp"
+#include "analysis/ik_closed.hpp"
 #include "backends.hpp"
 
 namespace {
@@ -23,18 +24,10 @@ using Eigen::VectorXd;
 
 struct Tally {
   long poses = 0, found = 0, nan = 0, solutions = 0, over_1e10 = 0;
-  double worst_pose = 0;
+  double worst_pose = 0, worst_missed = 0;  // the largest |q - q_true| of a pose it missed
 };
 
-std::array<double, 12> pose_of(const Kernels& k, const VectorXd& q) {
-  double F[12];
-  k.fk(q.data(), F);
-  std::array<double, 12> pose;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) pose[3 * i + j] = F[3 + i + 3 * j];
-  for (int i = 0; i < 3; ++i) pose[9 + i] = F[i];
-  return pose;
-}
+std::array<double, 12> pose_of(const Kernels& k, const VectorXd& q) { return dhgen::end_pose(k, q.data()); }
 
 double pose_error(const Kernels& k, const double* q, const std::array<double, 12>& target) {
   const auto got = pose_of(k, Eigen::Map<const VectorXd>(q, 6));
@@ -66,6 +59,7 @@ void check(const Kernels& gen, const Kernels& ref, const dhgen::Model& model, co
     t.over_1e10 += e > 1e-10;
   }
   t.found += nearest <= 1e-9;
+  if (nearest > 1e-9) t.worst_missed = std::max(t.worst_missed, std::min(nearest, 1e3));
 }
 
 /// q moved onto a root of det Jgeo in joint j (bisection over its range), or false.
@@ -93,9 +87,9 @@ bool onto_singularity(const Kernels& k, const dhgen::JointLimits& lim, int j, Ve
 
 void report(const char* robot, const char* what, const Tally& t, double seconds) {
   std::printf("%-9s %-22s %8ld poses: original q found %8ld (%.4f %%), %9ld solutions, worst "
-              "pose error %.2e, > 1e-10: %ld, NaN: %ld, %.3f s\n",
+              "pose error %.2e, > 1e-10: %ld, NaN: %ld, %.3f s; missed by at most %.2e\n",
               robot, what, t.poses, t.found, 100.0 * t.found / std::max(1L, t.poses), t.solutions,
-              t.worst_pose, t.over_1e10, t.nan, seconds);
+              t.worst_pose, t.over_1e10, t.nan, seconds, t.worst_missed);
 }
 
 }  // namespace

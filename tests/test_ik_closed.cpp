@@ -8,6 +8,7 @@
 #include <random>
 
 #include "analysis/ik.hpp"
+#include "analysis/ik_closed.hpp"
 #include "backends.hpp"
 #include "emit.hpp"
 #include "kernels/numeric_reference.hpp"
@@ -22,16 +23,7 @@ using Eigen::VectorXd;
 
 constexpr double pi = 3.14159265358979323846;
 
-/// A pose as the kernel takes it (R row-major, then p) from fk's output (p, R column-major).
-std::array<double, 12> pose_of(const Kernels& k, const VectorXd& q) {
-  double F[12];
-  k.fk(q.data(), F);
-  std::array<double, 12> pose;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) pose[3 * i + j] = F[3 + i + 3 * j];
-  for (int i = 0; i < 3; ++i) pose[9 + i] = F[i];
-  return pose;
-}
+std::array<double, 12> pose_of(const Kernels& k, const VectorXd& q) { return end_pose(k, q.data()); }
 
 /// Position (m) and rotation (rad) error of q's end frame against `pose`.
 std::pair<double, double> pose_error(const Kernels& k, const double* q, const std::array<double, 12>& pose) {

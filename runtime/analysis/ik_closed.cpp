@@ -15,6 +15,17 @@ std::string ik_branch_label(int flags) {
   return label;
 }
 
+std::array<double, 12> end_pose(const Kernels& kernels, const double* q) {
+  double F[12];  // fk: p, then R column-major
+  kernels.fk(q, F);
+  std::array<double, 12> pose;
+  for (int i = 0; i < 3; ++i) {
+    pose[9 + i] = F[i];
+    for (int j = 0; j < 3; ++j) pose[3 * i + j] = F[3 + i + 3 * j];
+  }
+  return pose;
+}
+
 ClosedIkResult ik_closed(const Kernels& kernels, const IkGoal& goal) {
   if (!kernels.has_inverse_kinematics())
     throw std::invalid_argument("closed-form inverse kinematics: " + kernels.ik_structure());

@@ -3,6 +3,7 @@
 // reports the numeric multi-start search (analysis/ik.hpp).
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "analysis/ik.hpp"
@@ -13,6 +14,9 @@ namespace dhgen {
 /// The branch a solution's flags name: "shoulder 1|2, elbow 1|2, wrist 1|2" (which root of each
 /// stage's subproblem, docs/methods.md §3) and ", wrist singular" / ", shoulder singular".
 std::string ik_branch_label(int flags);
+
+/// The end frame's pose at q as inverse_kinematics takes it: R row-major, then p (12 values).
+std::array<double, 12> end_pose(const Kernels& kernels, const double* q);
 
 /// Every solution of `goal` (a full pose: rows x, y, z and a rotation) by the closed form of
 /// `kernels` (has_inverse_kinematics()), sorted by q, each with its pose errors measured by

@@ -280,3 +280,44 @@ def test_energy_of_a_redundant_task_is_the_command_lines_and_balances():
         assert report == json.loads(printed.stdout)
     with pytest.raises(ValueError, match="nullspace: 'sideways'"):
         arm.energy(from_=p, to=to, time=1.5, q=q0, nullspace="sideways")
+
+
+def test_ik_closed_form_returns_q_among_its_solutions():
+    """arm.ik(T): the generated closed form (docs/methods.md section 3) on the PUMA 560; every
+    solution's fk is T, and the q that made T is among them; the numeric method agrees."""
+    arm = dhgen.load("puma560")
+    q = np.array([0.3, -0.4, 0.5, 0.6, -0.7, 0.8])
+    T = arm.fk(q)
+    closed = arm.ik(T)
+    assert closed["method"] == "closed"
+    assert len(closed["branches"]) == closed["q"].shape[0] > 0
+    for s in closed["q"]:
+        assert np.abs(arm.fk(s) - T).max() < 1e-12
+    assert min(np.abs(np.remainder(s - q + np.pi, 2 * np.pi) - np.pi).max()
+               for s in closed["q"]) < 1e-9
+    numeric = arm.ik(T, method="numeric", seeds=256)
+    assert numeric["method"] == "numeric"
+    assert numeric["q"].shape == closed["q"].shape
+    far = T.copy()
+    far[:3, 3] *= 10
+    assert arm.ik(far)["outside_workspace_m"] > 1
+    with pytest.raises(ValueError):
+        arm.ik(np.eye(3))
+
+
+def test_cli_ik_uses_the_closed_form_for_a_pose():
+    """`dhgen ik --pose` takes the closed form where the arm has one, `--method numeric` the
+    multi-start search; both find the same solutions."""
+    pose = "0.4,0.2,0.3,0.3,0.5,0.2"
+    closed = json.loads(cli("ik", "puma560", "--pose", pose, "--json").stdout)
+    numeric = json.loads(cli("ik", "puma560", "--pose", pose, "--method", "numeric",
+                             "--seeds", "256", "--json").stdout)
+    assert closed["method"] == "closed" and numeric["method"] == "numeric"
+    assert all("branch" in s for s in closed["solutions"])
+    a = np.array([s["q"] for s in closed["solutions"]])
+    b = np.array([s["q"] for s in numeric["solutions"]])
+    assert a.shape == b.shape
+    for q in a:  # each closed-form solution is one of the numeric ones
+        assert np.abs(b - q).max(axis=1).min() < 1e-8
+    refused = cli("ik", "panda", "--pose", pose, "--method", "closed")
+    assert refused.returncode != 0 and "numeric only (7 joints" in refused.stderr
