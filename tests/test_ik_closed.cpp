@@ -10,7 +10,10 @@
 #include "analysis/ik.hpp"
 #include "analysis/ik_closed.hpp"
 #include "backends.hpp"
+#include "chain.hpp"
 #include "emit.hpp"
+#include "inverse_kinematics.hpp"
+#include "kernel_ik.h"
 #include "kernels/numeric_reference.hpp"
 #include "support.hpp"
 
@@ -194,6 +197,54 @@ TEST(ClosedIkStructure, OtherArmsAreNumericOnly) {
     int count, flags[8];
     EXPECT_THROW(k->inverse_kinematics(q, nullptr, q, &count, flags), std::logic_error);
   }
+}
+
+/// The generator's geometry as the solver's constant (what ik_source prints).
+dhgen::ik::Geometry geometry_of(const IkStructure& s) {
+  dhgen::ik::Geometry g{};
+  g.structure = s.structure, g.prismatic3 = s.prismatic3, g.tolerance = s.tolerance;
+  for (int k = 0; k < 6; ++k) {
+    g.revolute[k] = s.revolute[k], g.lower[k] = s.lower[k], g.upper[k] = s.upper[k];
+    for (int i = 0; i < 3; ++i) g.w[k][i] = s.w[k][i], g.p[k][i] = s.p[k][i];
+  }
+  for (int i = 0; i < 3; ++i) g.c[i] = s.c[i], g.o[i] = s.o[i], g.Mp[i] = s.Mp[i], g.v6[i] = s.v6[i];
+  for (int i = 0; i < 9; ++i) g.MR[i] = s.MR[i];
+  return g;
+}
+
+// A modified-DH spherical-wrist arm with a tool offset (tests/models/puma560_craig.yaml): the
+// generator finds the structure, and the subproblems with its geometry, polished with the
+// numeric reference's fk and Jacobian (no generated code), recover 10^4 random q.
+TEST(ClosedIkStructure, ModifiedDhPumaWithAToolOffset) {
+  const Model model = load_model(test::test_model_path("puma560_craig"));
+  const IkStructure s = ik_structure(model, build_chain(model));
+  ASSERT_TRUE(s.closed) << s.summary;
+  const dhgen::ik::Geometry g = geometry_of(s);
+  const auto reference = make_kernels(model, "numeric");
+  const auto fk = [&](const double* q, const double*, const double*, double* out) { reference->fk(q, out); };
+  const auto jacobian = [&](const double* q, const double*, const double*, double* out) {
+    reference->jacobian_geometric(q, out);
+  };
+  std::mt19937_64 engine(3);
+  const JointLimits limits = joint_limits(model);
+  int missed = 0, eight = 0;
+  for (int t = 0; t < 10000; ++t) {
+    const VectorXd q = random_within_limits(limits, engine);
+    const auto pose = pose_of(*reference, q);
+    Solutions out;
+    dhgen::ik::solve(g, pose.data(), out.q, &out.count, out.flags, fk, jacobian);
+    double nearest = 1e300;
+    for (int i = 0; i < out.count; ++i) {
+      nearest = std::min(nearest, joint_distance(model, out.q + 6 * i, q));
+      const auto [ep, er] = pose_error(*reference, out.q + 6 * i, pose);
+      EXPECT_LE(ep, 1e-10);
+      EXPECT_LE(er, 1e-10);
+    }
+    missed += nearest > 1e-9;
+    eight += out.count == 8;
+  }
+  EXPECT_LE(missed, 2);  // a pose drawn next to a singularity may hold q only to ~1e-8
+  EXPECT_GT(eight, 5000);  // limits of +-pi: most poses have all 8 (left/right x up/down x flip)
 }
 
 INSTANTIATE_TEST_SUITE_P(Arms, ClosedIk, ::testing::Values("puma560", "stanford"));
