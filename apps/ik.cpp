@@ -52,6 +52,35 @@ std::string solution_text(const IkSolution& s, bool pose) {
   return line;
 }
 
+/// `dhgen ik --json`: the target, the method and every solution (or why there is none).
+int print_json(const Model& model, const Kernels& kernels, bool pose, bool closed,
+               const IkGoal& goal, const Eigen::VectorXd& given, const ClosedIkResult& c,
+               const IkBranches& b) {
+  json out = {{"robot", model.name},
+              {"backend", kernels.backend()},
+              {"method", closed ? "closed" : "numeric"},
+              {"seeds", b.seeds}};
+  if (closed && b.solutions.empty())
+    out["no_solution"] = c.unreachable ? json{{"outside_workspace_m", c.distance}}
+                                       : json{{"beyond_joint_limits", true}};
+  if (pose) {
+    out["pose"] = {{"position", to_json(Eigen::VectorXd(given.head<3>()))},
+                   {"rpy", to_json(Eigen::VectorXd(given.tail<3>()))},
+                   {"rotation", to_json_rows(*goal.rotation)}};
+  } else {
+    out["point"] = to_json(given);
+    std::vector<std::string> names;
+    for (int t : model.task) names.push_back(axis_name(t));
+    out["rows"] = names;
+  }
+  json solutions = json::array();
+  for (const IkSolution& s : b.solutions) solutions.push_back(solution_json(s, pose));
+  out["solutions"] = solutions;
+  if (b.solutions.empty() && !closed) out["best"] = solution_json(b.best, pose);
+  std::cout << out.dump(2) << "\n";
+  return b.solutions.empty() ? 1 : 0;
+}
+
 /// --method: closed (an error where the arm has none), numeric, or by default closed for a pose
 /// where the kernels have it.
 bool use_closed_form(const Options& o, const Kernels& kernels, const Model& model, bool pose) {
@@ -88,31 +117,7 @@ int run_ik(const Options& o) {
   const bool closed = use_closed_form(o, *kernels, model, pose);
   const ClosedIkResult c = closed ? ik_closed(*kernels, goal) : ClosedIkResult{};
   const IkBranches b = closed ? c.branches : ik_branches(model, *kernels, goal, o.seeds);
-  if (o.json) {
-    json out = {{"robot", model.name},
-                {"backend", kernels->backend()},
-                {"method", closed ? "closed" : "numeric"},
-                {"seeds", b.seeds}};
-    if (closed && b.solutions.empty())
-      out["no_solution"] = c.unreachable ? json{{"outside_workspace_m", c.distance}}
-                                         : json{{"beyond_joint_limits", true}};
-    if (pose) {
-      out["pose"] = {{"position", to_json(Eigen::VectorXd(given.head<3>()))},
-                     {"rpy", to_json(Eigen::VectorXd(given.tail<3>()))},
-                     {"rotation", to_json_rows(*goal.rotation)}};
-    } else {
-      out["point"] = to_json(given);
-      std::vector<std::string> names;
-      for (int t : model.task) names.push_back(axis_name(t));
-      out["rows"] = names;
-    }
-    json solutions = json::array();
-    for (const IkSolution& s : b.solutions) solutions.push_back(solution_json(s, pose));
-    out["solutions"] = solutions;
-    if (b.solutions.empty() && !closed) out["best"] = solution_json(b.best, pose);
-    std::cout << out.dump(2) << "\n";
-    return b.solutions.empty() ? 1 : 0;
-  }
+  if (o.json) return print_json(model, *kernels, pose, closed, goal, given, c, b);
   std::cout << fmt::format("{} ({} backend): inverse kinematics to ", model.name,
                            kernels->backend());
   if (pose)
