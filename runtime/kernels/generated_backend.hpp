@@ -30,6 +30,11 @@ class GeneratedKernels : public Kernels {
   std::string ik_structure() const override { return table_->ik_structure; }
   void inverse_kinematics(const double* pose, const double* free_joints, double* solutions,
                           int* out_count, int* flags) const override;
+  /// The same kernels at other parameter values (table order), sharing the table and whatever
+  /// keeps its code loaded: nothing is loaded or compiled again (design sweeps).
+  std::unique_ptr<Kernels> with_params(std::vector<double> params) const {
+    return std::make_unique<GeneratedKernels>(table_, std::move(params), keep_alive_);
+  }
 
 #define DHGEN_OVERRIDE_KERNEL(name, inputs, ...)              \
   void name(DHGEN_ARGS_##inputs) const override;              \
