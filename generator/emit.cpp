@@ -14,6 +14,7 @@
 #include "chain.hpp"
 #include "derive.hpp"
 #include "files.hpp"
+#include "inverse_kinematics.hpp"
 #include "kernel_sources.hpp"
 #include "latex.hpp"
 #include "text.hpp"
@@ -339,6 +340,14 @@ Generated generate(const Model& model, const GenerateOptions& options) {
     list.push_back(kernel_data(k, chain, printed));
   }
   data.set("kernels", list);
+  const IkStructure ik = ik_structure(model, chain);
+  g.ik_summary = ik.summary;
+  data.set("has_ik", ik.closed);
+  data.set("ik_summary", ik.summary);
+  if (ik.closed) {
+    data.set("kernel_ik", embedded_template("kernel_ik.h"));
+    data.set("ik_source", ik_source(ik));
+  }
 
   g.header = render("kernels.hpp.mustache", data);
   g.source = render("kernels.cpp.mustache", data);

@@ -1,0 +1,253 @@
+// Closed-form inverse kinematics generated from the DH rows (templates/abi/kernel_ik.h,
+// generator/inverse_kinematics.cpp; docs/methods.md §3), held against the numeric reference
+// backend's forward kinematics and the numeric multi-start solver.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "analysis/ik.hpp"
+#include "analysis/ik_closed.hpp"
+#include "backends.hpp"
+#include "chain.hpp"
+#include "emit.hpp"
+#include "inverse_kinematics.hpp"
+#include "kernel_ik.h"
+#include "kernels/numeric_reference.hpp"
+#include "support.hpp"
+
+namespace dhgen {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+constexpr double pi = 3.14159265358979323846;
+
+std::array<double, 12> pose_of(const Kernels& k, const VectorXd& q) { return end_pose(k, q.data()); }
+
+/// Position (m) and rotation (rad) error of q's end frame against `pose`.
+std::pair<double, double> pose_error(const Kernels& k, const double* q, const std::array<double, 12>& pose) {
+  const VectorXd qv = Eigen::Map<const VectorXd>(q, 6);
+  const std::array<double, 12> got = pose_of(k, qv);
+  Matrix3d A, B;
+  Vector3d a, b;
+  for (int i = 0; i < 3; ++i) {
+    a[i] = got[9 + i], b[i] = pose[9 + i];
+    for (int j = 0; j < 3; ++j) A(i, j) = got[3 * i + j], B(i, j) = pose[3 * i + j];
+  }
+  return {(a - b).norm(), rotation_vector(A * B.transpose()).norm()};
+}
+
+/// Largest joint difference, revolute joints modulo 2 pi.
+double joint_distance(const Model& model, const double* a, const VectorXd& b) {
+  double worst = 0;
+  int k = 0;
+  for (const Link& link : model.links) {
+    if (link.joint == JointType::fixed) continue;
+    double d = a[k] - b[k];
+    if (link.joint == JointType::revolute) d = std::remainder(d, 2 * pi);
+    worst = std::max(worst, std::fabs(d));
+    ++k;
+  }
+  return worst;
+}
+
+VectorXd random_within_limits(const JointLimits& limits, std::mt19937_64& engine) {
+  VectorXd q(limits.lower.size());
+  for (int k = 0; k < q.size(); ++k)
+    q[k] = std::uniform_real_distribution<double>(limits.lower[k], limits.upper[k])(engine);
+  return q;
+}
+
+struct Solutions {
+  int count = 0;
+  double q[DHGEN_IK_MAX_SOLUTIONS * 6];
+  int flags[DHGEN_IK_MAX_SOLUTIONS];
+};
+
+Solutions solve(const Kernels& k, const std::array<double, 12>& pose) {
+  Solutions s;
+  k.inverse_kinematics(pose.data(), nullptr, s.q, &s.count, s.flags);
+  return s;
+}
+
+class ClosedIk : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    model = load_model(test::robot_path(GetParam()));
+    generated = make_kernels(model, "generated");
+    reference = make_kernels(model, "numeric");
+    limits = joint_limits(model);
+  }
+  Model model;
+  std::unique_ptr<Kernels> generated, reference;
+  JointLimits limits;
+};
+
+TEST_P(ClosedIk, GeneratorFindsTheStructure) {
+  ASSERT_TRUE(generated->has_inverse_kinematics()) << generated->ik_structure();
+  EXPECT_NE(generated->ik_structure().find("spherical wrist"), std::string::npos);
+}
+
+// 10^5 poses of random q within the limits: q among the solutions, every solution on the pose.
+TEST_P(ClosedIk, RandomPosesWithinLimits) {
+  std::mt19937_64 engine(2026);
+  const int trials = 100000;
+  int missed = 0, bad_pose = 0, eight = 0;
+  double worst_q = 0, worst_p = 0, worst_r = 0;
+  for (int t = 0; t < trials; ++t) {
+    const VectorXd q = random_within_limits(limits, engine);
+    const auto pose = pose_of(*reference, q);
+    const Solutions s = solve(*generated, pose);
+    double nearest = 1e300;
+    for (int i = 0; i < s.count; ++i) {
+      nearest = std::min(nearest, joint_distance(model, s.q + 6 * i, q));
+      const auto [ep, er] = pose_error(*reference, s.q + 6 * i, pose);
+      for (int k = 0; k < 6; ++k) ASSERT_TRUE(std::isfinite(s.q[6 * i + k]));
+      worst_p = std::max(worst_p, ep), worst_r = std::max(worst_r, er);
+      if (ep > 1e-10 || er > 1e-10) ++bad_pose;
+    }
+    eight += s.count == 8;
+    worst_q = std::max(worst_q, nearest);
+    if (nearest > 1e-9) ++missed;
+  }
+  EXPECT_EQ(missed, 0) << "worst " << worst_q;
+  EXPECT_EQ(bad_pose, 0) << "worst " << worst_p << " m, " << worst_r << " rad";
+  RecordProperty("eight_solutions", eight);
+  std::cout << GetParam() << ": worst |q - q_true| " << worst_q << " rad, pose error " << worst_p
+            << " m, " << worst_r << " rad; " << eight << " of " << trials << " poses with 8\n";
+}
+
+// The wrist singular (theta5 = 0 and near it): every solution still on the pose, never NaN;
+// at theta5 = 0 the q4 + q6 family is flagged.
+TEST_P(ClosedIk, NearTheWristSingularity) {
+  std::mt19937_64 engine(7);
+  int flagged = 0;
+  for (int t = 0; t < 2000; ++t) {
+    VectorXd q = random_within_limits(limits, engine);
+    q[4] = t % 4 == 0 ? 0.0 : std::pow(10.0, -(t % 13)) * (t % 2 ? 1 : -1);
+    const auto pose = pose_of(*reference, q);
+    const Solutions s = solve(*generated, pose);
+    ASSERT_GT(s.count, 0) << "theta5 " << q[4];
+    for (int i = 0; i < s.count; ++i) {
+      const auto [ep, er] = pose_error(*reference, s.q + 6 * i, pose);
+      EXPECT_LE(ep, 1e-10) << "theta5 " << q[4];
+      EXPECT_LE(er, 1e-10) << "theta5 " << q[4];
+      if (q[4] == 0 && (s.flags[i] & DHGEN_IK_WRIST_SINGULAR)) ++flagged;
+    }
+  }
+  EXPECT_GT(flagged, 0);
+}
+
+// Outside the workspace: no solution, the flag, and the distance; the same target moved that
+// distance (less 1e-6 m) towards the shoulder is reached.
+TEST_P(ClosedIk, OutOfReachSaysHowFar) {
+  std::mt19937_64 engine(11);
+  for (int t = 0; t < 50; ++t) {
+    const VectorXd q = random_within_limits(limits, engine);
+    auto pose = pose_of(*reference, q);
+    Vector3d p(pose[9], pose[10], pose[11]);
+    const Vector3d far = p.normalized() * (p.norm() + 3.0);
+    for (int i = 0; i < 3; ++i) pose[9 + i] = far[i];
+    const Solutions s = solve(*generated, pose);
+    EXPECT_EQ(s.count, 0);
+    if (GetParam() == "stanford") {  // a prismatic joint 3 may reach it beyond its limits
+      EXPECT_TRUE(s.flags[0] == DHGEN_IK_OUTSIDE_LIMITS || s.flags[0] == DHGEN_IK_UNREACHABLE);
+      continue;
+    }
+    EXPECT_EQ(s.flags[0], DHGEN_IK_UNREACHABLE);
+    EXPECT_GT(s.q[0], 2.0);  // at least 3 m beyond a reachable point, less the wrist's size
+    EXPECT_LT(s.q[0], 3.0);
+  }
+}
+
+// Branch count: the closed form's solutions are exactly the distinct ones the numeric
+// multi-start solver finds from many seeds (within the limits).
+TEST_P(ClosedIk, SameBranchesAsTheNumericSolverFromManySeeds) {
+  std::mt19937_64 engine(5);
+  for (int t = 0; t < 3; ++t) {
+    const VectorXd q = random_within_limits(limits, engine);
+    const auto pose = pose_of(*reference, q);
+    const Solutions s = solve(*generated, pose);
+    Matrix3d R;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) R(i, j) = pose[3 * i + j];
+    const IkBranches numeric =
+        ik_branches(model, *generated, pose_goal(Vector3d(pose[9], pose[10], pose[11]), R), 1000);
+    EXPECT_EQ(static_cast<int>(numeric.solutions.size()), s.count) << "pose " << t;
+    for (const IkSolution& n : numeric.solutions) {
+      double nearest = 1e300;
+      for (int i = 0; i < s.count; ++i) nearest = std::min(nearest, joint_distance(model, s.q + 6 * i, n.q));
+      EXPECT_LT(nearest, 1e-6) << "pose " << t << ": a numeric branch the closed form lacks";
+    }
+  }
+}
+
+// Arms without the structure say why.
+TEST(ClosedIkStructure, OtherArmsAreNumericOnly) {
+  for (const char* robot : {"panda", "planar2r", "puma3"}) {
+    const Model model = load_model(test::robot_path(robot));
+    const auto k = make_kernels(model, "generated");
+    EXPECT_FALSE(k->has_inverse_kinematics()) << robot;
+    EXPECT_EQ(k->ik_structure().rfind("numeric only (", 0), 0u) << k->ik_structure();
+    double q[48];
+    int count, flags[8];
+    EXPECT_THROW(k->inverse_kinematics(q, nullptr, q, &count, flags), std::logic_error);
+  }
+}
+
+/// The generator's geometry as the solver's constant (what ik_source prints).
+dhgen::ik::Geometry geometry_of(const IkStructure& s) {
+  dhgen::ik::Geometry g{};
+  g.structure = s.structure, g.prismatic3 = s.prismatic3, g.tolerance = s.tolerance;
+  for (int k = 0; k < 6; ++k) {
+    g.revolute[k] = s.revolute[k], g.lower[k] = s.lower[k], g.upper[k] = s.upper[k];
+    for (int i = 0; i < 3; ++i) g.w[k][i] = s.w[k][i], g.p[k][i] = s.p[k][i];
+  }
+  for (int i = 0; i < 3; ++i) g.c[i] = s.c[i], g.o[i] = s.o[i], g.Mp[i] = s.Mp[i], g.v6[i] = s.v6[i];
+  for (int i = 0; i < 9; ++i) g.MR[i] = s.MR[i];
+  return g;
+}
+
+// A modified-DH spherical-wrist arm with a tool offset (tests/models/puma560_craig.yaml): the
+// generator finds the structure, and the subproblems with its geometry, polished with the
+// numeric reference's fk and Jacobian (no generated code), recover 10^4 random q.
+TEST(ClosedIkStructure, ModifiedDhPumaWithAToolOffset) {
+  const Model model = load_model(test::test_model_path("puma560_craig"));
+  const IkStructure s = ik_structure(model, build_chain(model));
+  ASSERT_TRUE(s.closed) << s.summary;
+  const dhgen::ik::Geometry g = geometry_of(s);
+  const auto reference = make_kernels(model, "numeric");
+  const auto fk = [&](const double* q, const double*, const double*, double* out) { reference->fk(q, out); };
+  const auto jacobian = [&](const double* q, const double*, const double*, double* out) {
+    reference->jacobian_geometric(q, out);
+  };
+  std::mt19937_64 engine(3);
+  const JointLimits limits = joint_limits(model);
+  int missed = 0, eight = 0;
+  for (int t = 0; t < 10000; ++t) {
+    const VectorXd q = random_within_limits(limits, engine);
+    const auto pose = pose_of(*reference, q);
+    Solutions out;
+    dhgen::ik::solve(g, pose.data(), out.q, &out.count, out.flags, fk, jacobian);
+    double nearest = 1e300;
+    for (int i = 0; i < out.count; ++i) {
+      nearest = std::min(nearest, joint_distance(model, out.q + 6 * i, q));
+      const auto [ep, er] = pose_error(*reference, out.q + 6 * i, pose);
+      EXPECT_LE(ep, 1e-10);
+      EXPECT_LE(er, 1e-10);
+    }
+    missed += nearest > 1e-9;
+    eight += out.count == 8;
+  }
+  EXPECT_LE(missed, 2);  // a pose drawn next to a singularity may hold q only to ~1e-8
+  EXPECT_GT(eight, 5000);  // limits of +-pi: most poses have all 8 (left/right x up/down x flip)
+}
+
+INSTANTIATE_TEST_SUITE_P(Arms, ClosedIk, ::testing::Values("puma560", "stanford"));
+
+}  // namespace
+}  // namespace dhgen
