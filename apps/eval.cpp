@@ -38,19 +38,21 @@ std::string unit(const Model& model, const std::string& revolute, const std::str
                      joints);
 }
 
-/// Keys of the quantities in output order; "frames" only when asked for.
+/// Keys of the quantities in output order; the last `asked_for_only` only when asked for.
 const std::vector<std::string>& quantity_keys() {
   static const std::vector<std::string> keys = {
       "q", "qd", "qdd", "fk", "R", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "tau_f", "T", "V",
-      "forward_dynamics", "frames"};
+      "forward_dynamics", "jacobian_hessian", "manipulability_gradient", "frames"};
   return keys;
 }
+constexpr std::ptrdiff_t asked_for_only = 3;
 
-/// --only "M,g" -> {"M", "g"}; empty text: every quantity but the frames, which `frames` adds.
+/// --only "M,g" -> {"M", "g"}; empty text: every quantity but the frames and the Jacobian's
+/// derivatives (NaN at a singular q), which --only names and `frames` adds.
 std::vector<std::string> chosen_keys(const std::string& only, bool frames) {
   std::vector<std::string> keys;
   if (only.empty()) {
-    keys.assign(quantity_keys().begin(), quantity_keys().end() - 1);
+    keys.assign(quantity_keys().begin(), quantity_keys().end() - asked_for_only);
   } else {
     for (const std::string& key : split_list(only)) {
       if (std::find(quantity_keys().begin(), quantity_keys().end(), key) == quantity_keys().end()) {
@@ -110,7 +112,13 @@ std::vector<Quantity> quantities(const Model& model, const Kernels& k, const Eig
         k.tau(q, qd, qdd).transpose()},
        {"tau_f", "tau_f: joint friction (" + u("N m", "N") + ")", k.tau_f(q, qd).transpose()},
       {"T", "T: kinetic energy (J)", scalar(k.T(q, qd)), Quantity::scalar},
-      {"V", "V: potential energy (J)", scalar(k.V(q)), Quantity::scalar}};
+      {"V", "V: potential energy (J)", scalar(k.V(q)), Quantity::scalar},
+      {"jacobian_hessian",
+       "jacobian_hessian: dJ/dq_k, k = 1..n side by side (J's units per unit of q_k)", k.dJ(q),
+       Quantity::matrix},
+      {"manipulability_gradient",
+       "manipulability_gradient: dw/dq, w = sqrt(det(J J^T)) (NaN where J is singular)",
+       k.dw(q).transpose()}};
   if (tau)
     out.push_back(
         {"forward_dynamics",
@@ -215,7 +223,8 @@ Action add_eval(CLI::App& app) {
   add_param_option(*cmd, o->params);
   cmd->add_option("--only", o->only,
                   "print only these, comma-separated: q, qd, qdd, fk, R, J, Jgeo, Jdot, M, C, g, "
-                  "tau, T, V, forward_dynamics (with --tau), frames");
+                  "tau, tau_f, T, V, forward_dynamics (with --tau), jacobian_hessian, "
+                  "manipulability_gradient, frames");
   cmd->add_flag("--frames", o->frames,
                 "also print every DH frame (origin and rotation in the base frame)");
   cmd->add_option("--backend", o->backend, "generated, numeric or kdl")

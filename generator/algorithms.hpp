@@ -6,6 +6,7 @@
 //   energy.cpp                kinetic and potential energy, gravity torque
 //   actuation.cpp             joint friction of the motors and gears
 //   forward_dynamics.cpp      M = L^T D L (Featherstone's LTL), forward dynamics, M^-1
+//   manipulability.cpp        dJ/dq and the gradient of the manipulability w
 //   regressor.cpp             the inertial-parameter regressor (identification)
 // Every algorithm takes a Derivation: the chain (chain.hpp) and the algebra through whose
 // policy (policy.hpp) every formed quantity goes. With the CSE policy of the generated code
@@ -163,12 +164,25 @@ std::vector<GiNaC::ex> joint_friction(Derivation& d);
 struct LtlFactors {
   std::vector<GiNaC::ex> L;              // L(i, j) = L[j n + i], i > j
   std::vector<GiNaC::ex> inverse_pivot;  // 1 / D_k
+  std::vector<GiNaC::ex> pivot;          // D_k
 };
+/// The factors of any symmetric positive definite M (column-major, its size from M's).
 LtlFactors ltl_factorise(Derivation& d, const std::vector<GiNaC::ex>& M);
+/// x = M^-1 b from M's factors.
+std::vector<GiNaC::ex> ltl_solve(Derivation& d, const LtlFactors& f, std::vector<GiNaC::ex> b);
 /// qdd = M^-1 (tau - C qd - g) from the LTL factors of the closed-form M, with tau the
 /// kernel's third input (the qdd symbols).
 std::vector<GiNaC::ex> forward_dynamics(Derivation& d);
 /// M^-1 = L^-1 D^-1 L^-T, column-major n x n.
 std::vector<GiNaC::ex> mass_matrix_inverse(Derivation& d);
+
+// ---- manipulability.cpp -----------------------------------------------------------------
+
+/// dJ/dq_k (k = 0..n-1) of the task-row Jacobian, each m x n column-major, one after another
+/// (m x n^2), by forward differentiation of J's program.
+std::vector<GiNaC::ex> jacobian_hessian(Derivation& d);
+/// dw/dq (n) of w = sqrt(det(J J^T)): dw/dq_k = w tr(J^+ dJ/dq_k), J^+ = J^T (J J^T)^-1, with
+/// J J^T = L^T D L factorised (ltl_factorise) and w = sqrt(prod D) (docs/methods.md §3).
+std::vector<GiNaC::ex> manipulability_gradient(Derivation& d);
 
 }  // namespace dhgen

@@ -105,6 +105,11 @@ std::vector<ex> outputs_regressor_base(Derivation& d) {
   return out;
 }
 
+std::vector<ex> outputs_jacobian_hessian(Derivation& d) { return jacobian_hessian(d); }
+std::vector<ex> outputs_manipulability_gradient(Derivation& d) {
+  return manipulability_gradient(d);
+}
+
 /// A row of the kernel table and the function that derives its outputs.
 struct Recipe {
   const char* name;
@@ -118,7 +123,7 @@ struct Recipe {
 
 // The kernel table's codes (kernel_abi.h) in this file's terms.
 constexpr int Q = 1, QD = 2, QDD = 3;
-constexpr int DOF = -1, TASK = -2, FRAMES = -3, DOF2 = -4, STANDARD = -5, BASE = -6;
+constexpr int DOF = -1, TASK = -2, FRAMES = -3, DOF2 = -4, STANDARD = -5, BASE = -6, DOFSQ = -7;
 
 /// Every kernel of the table, in its order; a kernel without an outputs_<name> above fails
 /// to compile.
@@ -139,6 +144,7 @@ int dimension(int code, const Chain& chain, std::size_t size, int other) {
     case TASK: return static_cast<int>(chain.task.size());
     case FRAMES: return static_cast<int>(chain.frames.size());
     case DOF2: return 2 * static_cast<int>(chain.bodies.size());
+    case DOFSQ: return static_cast<int>(chain.bodies.size() * chain.bodies.size());
     default: return code;
   }
 }

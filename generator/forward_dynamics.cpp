@@ -2,6 +2,8 @@
 // Featherstone's LTL factorisation M = L^T D L (RBDA 6.5, tables 6.3 and 6.4), emitted as
 // straight-line code. For a chain it needs no fill-in beyond M itself, and every entry that
 // M's structure makes zero stays an exact zero that costs nothing.
+#include <cmath>
+
 #include "algorithms.hpp"
 
 namespace dhgen {
@@ -10,13 +12,15 @@ using GiNaC::ex;
 
 LtlFactors ltl_factorise(Derivation& d, const std::vector<ex>& M) {
   Algebra& alg = d.alg;
-  const int n = d.n();
+  const int n = static_cast<int>(std::lround(std::sqrt(static_cast<double>(M.size()))));
   std::vector<ex> H = M;  // H(i, j) = H[j n + i]; only the lower triangle is used
   const auto h = [&](int i, int j) -> ex& { return H[j * n + i]; };
   LtlFactors out;
   out.inverse_pivot.resize(n);
+  out.pivot.resize(n);
   // Table 6.3 with parent(k) = k - 1: eliminate row k from the bottom up.
   for (int k = n - 1; k >= 0; --k) {
+    out.pivot[k] = h(k, k);
     const ex inverse = alg.reduce(pivot_inverse(h(k, k), M[k * n + k]));
     out.inverse_pivot[k] = inverse;
     for (int i = k - 1; i >= 0; --i) {
@@ -29,13 +33,11 @@ LtlFactors ltl_factorise(Derivation& d, const std::vector<ex>& M) {
   return out;
 }
 
-namespace {
-
 /// x = M^-1 b = L^-1 D^-1 L^-T b (table 6.4): b <- L^-T b from the bottom, scale by D^-1,
 /// then x <- L^-1 x from the top.
 std::vector<ex> ltl_solve(Derivation& d, const LtlFactors& f, std::vector<ex> b) {
   Algebra& alg = d.alg;
-  const int n = d.n();
+  const int n = static_cast<int>(b.size());
   const auto L = [&](int i, int j) { return f.L[j * n + i]; };
   for (int k = n - 1; k >= 0; --k)
     for (int i = k - 1; i >= 0; --i) b[i] = alg.reduce(b[i] - L(k, i) * b[k]);
@@ -44,8 +46,6 @@ std::vector<ex> ltl_solve(Derivation& d, const LtlFactors& f, std::vector<ex> b)
     for (int j = 0; j < i; ++j) b[i] = alg.reduce(b[i] - L(i, j) * b[j]);
   return b;
 }
-
-}  // namespace
 
 std::vector<ex> forward_dynamics(Derivation& d) {
   const std::vector<ex> M = mass_matrix(d);

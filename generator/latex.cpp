@@ -43,6 +43,10 @@ constexpr const char* regressor =
     "inertial-parameter regressor: $\\tau = Y \\pi$ (docs/methods.md, \\S 8)";
 constexpr const char* regressor_base =
     "base-parameter regressor: $\\tau = Y_b \\pi_b$ (docs/methods.md, \\S 8)";
+constexpr const char* jacobian_hessian =
+    "$\\partial J / \\partial q_k$ for $k = 1 \\ldots n$ side by side, $m \\times n^2$";
+constexpr const char* manipulability_gradient =
+    "$\\partial w / \\partial q$ of $w = \\sqrt{\\det(J J^T)}$ (docs/methods.md, \\S 3)";
 }  // namespace summary
 
 const std::map<std::string, const char*>& summaries() {

@@ -530,6 +530,28 @@ PYBIND11_MODULE(dhgen, m) {
           },
           py::arg("q"), py::arg("qd"), "Time derivative of the task-row Jacobian, m x n.")
       .def(
+          "dJ",
+          [](const Arm& a, Array q) {
+            return evaluate(a, Inputs{{q, "q"}}, a.kernels->task_rows(), a.n() * a.n(),
+                            [&](const double* const* in, double* out) {
+                              a.kernels->jacobian_hessian(in[0], out);
+                            });
+          },
+          py::arg("q"),
+          "dJ/dq_k of the task-row Jacobian, k = 0..n-1 side by side: m x n^2, columns "
+          "k n .. k n + n - 1 hold dJ/dq_k.")
+      .def(
+          "dw",
+          [](const Arm& a, Array q) {
+            return evaluate(a, Inputs{{q, "q"}}, a.n(), 0,
+                            [&](const double* const* in, double* out) {
+                              a.kernels->manipulability_gradient(in[0], out);
+                            });
+          },
+          py::arg("q"),
+          "Gradient dw/dq of the manipulability w = sqrt(det(J J^T)), n; NaN where J is "
+          "singular.")
+      .def(
           "M",
           [](const Arm& a, Array q) {
             return evaluate(

@@ -59,6 +59,7 @@ int KernelInfo::size(int n, int m, int L, int b) const {
            : d == TASK     ? m
            : d == FRAMES   ? L
            : d == DOF2     ? 2 * n
+           : d == DOFSQ    ? n * n
            : d == STANDARD ? 10 * n
            : d == BASE     ? b
                            : d;
@@ -135,6 +136,20 @@ Eigen::MatrixXd Kernels::Jdot(const Eigen::VectorXd& q, const Eigen::VectorXd& q
   check_size("Jdot", "qd", qd, dof());
   Eigen::MatrixXd out(task_rows(), dof());
   jacobian_dot(q.data(), qd.data(), out.data());
+  return out;
+}
+
+Eigen::MatrixXd Kernels::dJ(const Eigen::VectorXd& q) const {
+  check_size("dJ", "q", q, dof());
+  Eigen::MatrixXd out(task_rows(), dof() * dof());
+  jacobian_hessian(q.data(), out.data());
+  return out;
+}
+
+Eigen::VectorXd Kernels::dw(const Eigen::VectorXd& q) const {
+  check_size("dw", "q", q, dof());
+  Eigen::VectorXd out(dof());
+  manipulability_gradient(q.data(), out.data());
   return out;
 }
 

@@ -39,7 +39,8 @@ struct KernelInfo {
 /// Codes of KernelInfo::rows and cols that stand for the arm's sizes: STANDARD is 10 n (the
 /// standard inertial parameters), BASE the number of base parameters (docs/methods.md §8).
 namespace kernel_dim {
-constexpr int DOF = -1, TASK = -2, FRAMES = -3, DOF2 = -4, STANDARD = -5, BASE = -6;  // DOF2: 2 dof
+// DOF2: 2 dof; DOFSQ: dof^2
+constexpr int DOF = -1, TASK = -2, FRAMES = -3, DOF2 = -4, STANDARD = -5, BASE = -6, DOFSQ = -7;
 }
 
 /// Every kernel, in table order.
@@ -103,6 +104,11 @@ class Kernels {
   //  regressor(q, qd, qdd, out)  Y, n x 10 n: tau = Y pi, pi the standard inertial parameters
   //                              of base_parameters.hpp (docs/methods.md §8)
   //  regressor_base(q, qd, qdd, out)  the columns base_columns() of Y, n x b
+  //  jacobian_hessian(q, out)    m x n^2: columns k n .. k n + n - 1 hold dJ/dq_k (entry
+  //                              (i, k n + j) = d J_ij / dq_k, out[(k n + j) m + i])
+  //  manipulability_gradient(q, out)  dw/dq, n, of w = sqrt(det(J J^T)) (|det J| for a
+  //                              square J; docs/methods.md §3); NaN where J J^T is singular
+  //                              (w = 0 is a kink of w, where it has no gradient)
 #define DHGEN_PURE_KERNEL(name, inputs, ...) virtual void name(DHGEN_ARGS_##inputs) const = 0;
   DHGEN_KERNELS(DHGEN_PURE_KERNEL)
 #undef DHGEN_PURE_KERNEL
@@ -137,6 +143,10 @@ class Kernels {
   Eigen::MatrixXd J(const Eigen::VectorXd& q) const;
   Eigen::MatrixXd Jgeo(const Eigen::VectorXd& q) const;
   Eigen::MatrixXd Jdot(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
+  /// jacobian_hessian: m x n^2, block k (columns k n .. k n + n - 1) dJ/dq_k.
+  Eigen::MatrixXd dJ(const Eigen::VectorXd& q) const;
+  /// manipulability_gradient: dw/dq, n.
+  Eigen::VectorXd dw(const Eigen::VectorXd& q) const;
   Eigen::MatrixXd M(const Eigen::VectorXd& q) const;
   Eigen::MatrixXd C(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const;
   Eigen::VectorXd g(const Eigen::VectorXd& q) const;

@@ -11,10 +11,13 @@ namespace dhgen {
 namespace {
 
 TEST(KernelTable, NamesAreTheTablesInOrder) {
-  ASSERT_EQ(kernel_table().size(), 17u);
+  ASSERT_EQ(kernel_table().size(), 19u);
   EXPECT_EQ(kernel_names()[11], "friction");
   EXPECT_EQ(kernel_names()[14], "inverse_dynamics_derivatives");
-  EXPECT_EQ(kernel_names().back(), "regressor_base");
+  EXPECT_EQ(kernel_names()[16], "regressor_base");
+  EXPECT_EQ(kernel_names().back(), "manipulability_gradient");
+  EXPECT_EQ(kernel_table()[17].size(7, 6, 7), 6 * 49);  // jacobian_hessian: m x n^2
+  EXPECT_EQ(kernel_table()[18].size(7, 6, 7), 7);       // manipulability_gradient: n
   EXPECT_EQ(kernel_names().front(), "fk");
   EXPECT_EQ(kernel_names()[5], "mass_matrix");
   EXPECT_EQ(kernel_table()[5].size(6, 3, 6), 36);   // n x n

@@ -36,7 +36,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 3
+#define DHGEN_KERNEL_ABI_VERSION 4
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -45,8 +45,8 @@ extern "C" {
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
  *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
- *               (DH rows), DOF2 (2 DOF), STANDARD (10 DOF standard inertial parameters) or
- *               BASE (the model's base parameters, base_count)
+ *               (DH rows), DOF2 (2 DOF), DOFSQ (DOF^2), STANDARD (10 DOF standard inertial
+ *               parameters) or BASE (the model's base parameters, base_count)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -72,7 +72,11 @@ extern "C" {
   X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
     "inertial-parameter regressor: tau = Y pi (docs/methods.md section 8)")              \
   X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
-    "base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8)")
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8)")                    \
+  X(jacobian_hessian, Q, TASK, DOFSQ, "dJ", "\\partial J",                                    \
+    "dJ/dq_k for k = 1..n side by side, m x n^2 (docs/methods.md section 3)")                  \
+  X(manipulability_gradient, Q, DOF, 1, "dw", "\\nabla w",                                    \
+    "dw/dq of w = sqrt(det(J J^T)) (docs/methods.md section 3)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);
@@ -517,6 +521,32 @@ inline Eigen::Matrix<double, 7, 43> regressor_base(const Eigen::Matrix<double, d
   Eigen::Matrix<double, 7, 43> out;
   const auto p = to_array(params);
   regressor_base(q.data(), qd.data(), qdd.data(), p.data(), out.data());
+  return out;
+}
+
+/// dJ/dq_k for k = 1..n side by side, m x n^2 (docs/methods.md section 3). Output: 3 x 49, 147 values.
+/// Operations: 503 mul, 295 add, 12 calls.
+void jacobian_hessian(const double* q, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out);
+inline Eigen::Matrix<double, 3, 49> jacobian_hessian(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
+  Eigen::Matrix<double, 3, 49> out;
+  const auto p = to_array(params);
+  jacobian_hessian(q.data(), p.data(), out.data());
+  return out;
+}
+
+/// dw/dq of w = sqrt(det(J J^T)) (docs/methods.md section 3). Output: 7 x 1, 7 values.
+/// Operations: 747 mul, 484 add, 13 calls.
+void manipulability_gradient(const double* q, const double* p, double* out);
+/// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
+/// entries of prismatic joints are not read), as a controller often has them.
+void manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out);
+inline Eigen::Matrix<double, 7, 1> manipulability_gradient(const Eigen::Matrix<double, dof, 1>& q, const Params& params = Params{}) {
+  Eigen::Matrix<double, 7, 1> out;
+  const auto p = to_array(params);
+  manipulability_gradient(q.data(), p.data(), out.data());
   return out;
 }
 

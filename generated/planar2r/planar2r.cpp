@@ -1155,6 +1155,107 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
+// dJ/dq_k for k = 1..n side by side, m x n^2 (docs/methods.md section 3): 4 mul, 3 add, 4 calls.
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[0] + q[1].
+static void jacobian_hessian_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* p, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s12 = sin_a[1];
+  const double c12 = cos_a[1];
+  const double t0 = c1*p[0];
+  const double t1 = p[0]*s1;
+  const double t2 = c12*p[1];
+  const double t3 = p[1]*s12;
+  const double t4 = t0 + t2;
+  const double t5 = t1 + t3;
+  out[0] = -t4;  // dJ(0, 0)
+  out[1] = -t5;  // dJ(1, 0)
+  out[2] = -t2;  // dJ(0, 1)
+  out[3] = -t3;  // dJ(1, 1)
+  out[4] = -t2;  // dJ(0, 2)
+  out[5] = -t3;  // dJ(1, 2)
+  out[6] = -t2;  // dJ(0, 3)
+  out[7] = -t3;  // dJ(1, 3)
+}
+
+void jacobian_hessian(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  const double angle[2] = {q[0], q[0] + q[1]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos<2>(angle, sin_a, cos_a);
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
+
+void jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[0];
+  cos_a[1] = cos_q[0];
+  dhgen::trig::add_angle(sin_a[1], cos_a[1], sin_q[1], cos_q[1]);
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
+
+// dw/dq of w = sqrt(det(J J^T)) (docs/methods.md section 3): 35 mul, 17 add, 5 calls.
+// Its angles, whose sines and cosines (4 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[0] + q[1].
+static void manipulability_gradient_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* p, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s12 = sin_a[1];
+  const double c12 = cos_a[1];
+  const double t0 = c1*p[0];
+  const double t1 = p[0]*s1;
+  const double t2 = c12*p[1];
+  const double t3 = p[1]*s12;
+  const double t4 = t0 + t2;
+  const double t5 = t1 + t3;
+  const double t6 = t3*t3 + t5*t5;
+  const double t7 = -t2*t3 - t4*t5;
+  const double t8 = t2*t2 + t4*t4;
+  const double t9 = pivot_inverse(t8, t8);
+  const double t10 = t7*t9;
+  const double t11 = t6 - t10*t7;
+  const double t12 = pivot_inverse(t11, t6);
+  const double t13 = t11*t8;
+  const double t14 = std::sqrt(t13);
+  const double t15 = -t10*t4 - t5;
+  const double t16 = t12*t15;
+  const double t17 = t4*t9;
+  const double t18 = t17 - t10*t16;
+  const double t19 = -t10*t2 - t3;
+  const double t20 = t12*t19;
+  const double t21 = t2*t9;
+  const double t22 = t21 - t10*t20;
+  const double t23 = -t16*t4 - t18*t5 - t2*t20 - t22*t3;
+  const double t24 = t14*t23;
+  const double t25 = -t16*t2 - t18*t3 - t2*t20 - t22*t3;
+  const double t26 = t14*t25;
+  out[0] = t24;
+  out[1] = t26;
+}
+
+void manipulability_gradient(const double* q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  const double angle[2] = {q[0], q[0] + q[1]};
+  double sin_a[2], cos_a[2];
+  dhgen::trig::sincos<2>(angle, sin_a, cos_a);
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
+}
+
+void manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  if (p == nullptr) p = param_defaults;
+  double sin_a[2], cos_a[2];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[0];
+  cos_a[1] = cos_q[0];
+  dhgen::trig::add_angle(sin_a[1], cos_a[1], sin_q[1], cos_q[1]);
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
+}
+
 }  // namespace dhgen::generated::planar2r
 
 namespace {
@@ -1195,6 +1296,10 @@ void abi_regressor(const double* q, const double* qd, const double* qdd, const d
 void abi_regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base(q, qd, qdd, p, out); }
 void abi_regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
+void abi_jacobian_hessian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian(q, p, out); }
+void abi_jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian_sincos(q, sin_q, cos_q, p, out); }
+void abi_manipulability_gradient(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient(q, p, out); }
+void abi_manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient_sincos(q, sin_q, cos_q, p, out); }
 
 const char* const param_names[] = {"l1", "l2", "m1", "m2", nullptr};
 

@@ -2165,6 +2165,226 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
+// dJ/dq_k for k = 1..n side by side, m x n^2 (docs/methods.md section 3): 40 mul, 17 add, 6 calls.
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void jacobian_hessian_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s23 = sin_a[2];
+  const double c23 = cos_a[2];
+  const double t0 = -0.14909*s1;
+  const double t1 = 0.14909*c1;
+  const double t2 = c1*c2;
+  const double t3 = -c1*s2;
+  const double t4 = c2*s1;
+  const double t5 = -s1*s2;
+  const double t6 = 0.432*t2;
+  const double t7 = 0.432*t4;
+  const double t8 = -0.432*s2;
+  const double t9 = c1*s23;
+  const double t10 = c1*c23;
+  const double t11 = s1*s23;
+  const double t12 = c23*s1;
+  const double t13 = 0.02032*t9 + 0.432*t10;
+  const double t14 = 0.02032*t11 + 0.432*t12;
+  const double t15 = 0.02032*c23 - 0.432*s23;
+  const double t16 = c1*t15;
+  const double t17 = s1*t15;
+  const double t18 = t13 + t6;
+  const double t19 = t14 + t7;
+  const double t20 = t15 + t8;
+  const double t21 = c1*t20;
+  const double t22 = s1*t20;
+  const double t23 = t0 + t18;
+  const double t24 = t1 + t19;
+  const double t25 = 0.432*t3;
+  const double t26 = 0.432*t5;
+  const double t27 = -0.432*c2;
+  const double t28 = 0.02032*t10 - 0.432*t9;
+  const double t29 = 0.02032*t12 - 0.432*t11;
+  const double t30 = -0.02032*s23 - 0.432*c23;
+  const double t31 = c1*t30;
+  const double t32 = s1*t30;
+  const double t33 = -c1*t28 - s1*t29;
+  const double t34 = t25 + t28;
+  const double t35 = t26 + t29;
+  const double t36 = t27 + t30;
+  const double t37 = c1*t36;
+  const double t38 = s1*t36;
+  const double t39 = -c1*t34 - s1*t35;
+  out[0] = -t23;  // dJ(0, 0)
+  out[1] = -t24;  // dJ(1, 0)
+  out[2] = 0.0;  // dJ(2, 0)
+  out[3] = -t22;  // dJ(0, 1)
+  out[4] = t21;  // dJ(1, 1)
+  out[5] = 0.0;  // dJ(2, 1)
+  out[6] = -t17;  // dJ(0, 2)
+  out[7] = t16;  // dJ(1, 2)
+  out[8] = 0.0;  // dJ(2, 2)
+  out[9] = -t35;  // dJ(0, 3)
+  out[10] = t34;  // dJ(1, 3)
+  out[11] = 0.0;  // dJ(2, 3)
+  out[12] = t37;  // dJ(0, 4)
+  out[13] = t38;  // dJ(1, 4)
+  out[14] = t39;  // dJ(2, 4)
+  out[15] = t31;  // dJ(0, 5)
+  out[16] = t32;  // dJ(1, 5)
+  out[17] = t33;  // dJ(2, 5)
+  out[18] = -t29;  // dJ(0, 6)
+  out[19] = t28;  // dJ(1, 6)
+  out[20] = 0.0;  // dJ(2, 6)
+  out[21] = t31;  // dJ(0, 7)
+  out[22] = t32;  // dJ(1, 7)
+  out[23] = t33;  // dJ(2, 7)
+  out[24] = t31;  // dJ(0, 8)
+  out[25] = t32;  // dJ(1, 8)
+  out[26] = t33;  // dJ(2, 8)
+}
+
+void jacobian_hessian(const double* q, const double* p, double* out) {
+  const double angle[3] = {q[0], q[1], q[1] + q[2]};
+  double sin_a[3], cos_a[3];
+  dhgen::trig::sincos<3>(angle, sin_a, cos_a);
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
+
+void jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  double sin_a[3], cos_a[3];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[1];
+  cos_a[2] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[2], cos_a[2], sin_q[2], cos_q[2]);
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
+
+// dw/dq of w = sqrt(det(J J^T)) (docs/methods.md section 3): 121 mul, 65 add, 7 calls.
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void manipulability_gradient_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s23 = sin_a[2];
+  const double c23 = cos_a[2];
+  const double t0 = -0.14909*s1;
+  const double t1 = 0.14909*c1;
+  const double t2 = c1*c2;
+  const double t3 = -c1*s2;
+  const double t4 = c2*s1;
+  const double t5 = -s1*s2;
+  const double t6 = 0.432*t2;
+  const double t7 = 0.432*t4;
+  const double t8 = -0.432*s2;
+  const double t9 = c1*s23;
+  const double t10 = c1*c23;
+  const double t11 = s1*s23;
+  const double t12 = c23*s1;
+  const double t13 = 0.02032*t9 + 0.432*t10;
+  const double t14 = 0.02032*t11 + 0.432*t12;
+  const double t15 = 0.02032*c23 - 0.432*s23;
+  const double t16 = c1*t15;
+  const double t17 = s1*t15;
+  const double t18 = -c1*t13 - s1*t14;
+  const double t19 = t13 + t6;
+  const double t20 = t14 + t7;
+  const double t21 = t15 + t8;
+  const double t22 = c1*t21;
+  const double t23 = s1*t21;
+  const double t24 = -c1*t19 - s1*t20;
+  const double t25 = t0 + t19;
+  const double t26 = t1 + t20;
+  const double t27 = 0.432*t3;
+  const double t28 = 0.432*t5;
+  const double t29 = -0.432*c2;
+  const double t30 = 0.02032*t10 - 0.432*t9;
+  const double t31 = 0.02032*t12 - 0.432*t11;
+  const double t32 = -0.02032*s23 - 0.432*c23;
+  const double t33 = c1*t32;
+  const double t34 = s1*t32;
+  const double t35 = -c1*t30 - s1*t31;
+  const double t36 = t27 + t30;
+  const double t37 = t28 + t31;
+  const double t38 = t29 + t32;
+  const double t39 = c1*t38;
+  const double t40 = s1*t38;
+  const double t41 = -c1*t36 - s1*t37;
+  const double t42 = t16*t16 + t22*t22 + t26*t26;
+  const double t43 = t16*t17 + t22*t23 - t25*t26;
+  const double t44 = t17*t17 + t23*t23 + t25*t25;
+  const double t45 = t16*t18 + t22*t24;
+  const double t46 = t17*t18 + t23*t24;
+  const double t47 = t18*t18 + t24*t24;
+  const double t48 = pivot_inverse(t47, t47);
+  const double t49 = t46*t48;
+  const double t50 = t44 - t46*t49;
+  const double t51 = t43 - t45*t49;
+  const double t52 = t45*t48;
+  const double t53 = t42 - t45*t52;
+  const double t54 = pivot_inverse(t50, t44);
+  const double t55 = t51*t54;
+  const double t56 = t53 - t51*t55;
+  const double t57 = pivot_inverse(t56, t42);
+  const double t58 = t47*t50*t56;
+  const double t59 = std::sqrt(t58);
+  const double t60 = -t25*t55 - t26;
+  const double t61 = t57*t60;
+  const double t62 = t25*t54;
+  const double t63 = t62 - t55*t61;
+  const double t64 = t23 - t24*t49;
+  const double t65 = t22 - t24*t52;
+  const double t66 = t65 - t55*t64;
+  const double t67 = t57*t66;
+  const double t68 = t54*t64;
+  const double t69 = t24*t48;
+  const double t70 = t68 - t55*t67;
+  const double t71 = t69 - t52*t67;
+  const double t72 = t71 - t49*t70;
+  const double t73 = t17 - t18*t49;
+  const double t74 = t16 - t18*t52;
+  const double t75 = t74 - t55*t73;
+  const double t76 = t57*t75;
+  const double t77 = t54*t73;
+  const double t78 = t18*t48;
+  const double t79 = t77 - t55*t76;
+  const double t80 = t78 - t52*t76;
+  const double t81 = t80 - t49*t79;
+  const double t82 = t16*t79 + t22*t70 - t17*t76 - t23*t67 - t25*t61 - t26*t63;
+  const double t83 = t59*t82;
+  const double t84 = t33*t76 + t34*t79 + t35*t81 + t36*t63 + t39*t67 + t40*t70 + t41*t72 - t37*t61;
+  const double t85 = t59*t84;
+  const double t86 = t30*t63 + t33*t67 + t33*t76 + t34*t70 + t34*t79 + t35*t72 + t35*t81 - t31*t61;
+  const double t87 = t59*t86;
+  out[0] = t83;
+  out[1] = t85;
+  out[2] = t87;
+}
+
+void manipulability_gradient(const double* q, const double* p, double* out) {
+  const double angle[3] = {q[0], q[1], q[1] + q[2]};
+  double sin_a[3], cos_a[3];
+  dhgen::trig::sincos<3>(angle, sin_a, cos_a);
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
+}
+
+void manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  double sin_a[3], cos_a[3];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[1];
+  cos_a[2] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[2], cos_a[2], sin_q[2], cos_q[2]);
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
+}
+
 }  // namespace dhgen::generated::puma3
 
 namespace {
@@ -2205,6 +2425,10 @@ void abi_regressor(const double* q, const double* qd, const double* qdd, const d
 void abi_regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base(q, qd, qdd, p, out); }
 void abi_regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
+void abi_jacobian_hessian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian(q, p, out); }
+void abi_jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian_sincos(q, sin_q, cos_q, p, out); }
+void abi_manipulability_gradient(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient(q, p, out); }
+void abi_manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient_sincos(q, sin_q, cos_q, p, out); }
 
 const char* const param_names[] = {nullptr};
 

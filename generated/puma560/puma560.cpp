@@ -5295,6 +5295,302 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
+// dJ/dq_k for k = 1..n side by side, m x n^2 (docs/methods.md section 3): 40 mul, 17 add, 6 calls.
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void jacobian_hessian_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s23 = sin_a[2];
+  const double c23 = cos_a[2];
+  const double t0 = c1*c2;
+  const double t1 = -c1*s2;
+  const double t2 = c2*s1;
+  const double t3 = -s1*s2;
+  const double t4 = 0.15005*s1 + 0.4318*t0;
+  const double t5 = 0.4318*t2 - 0.15005*c1;
+  const double t6 = 0.4318*s2;
+  const double t7 = c1*c23;
+  const double t8 = -c1*s23;
+  const double t9 = c23*s1;
+  const double t10 = -s1*s23;
+  const double t11 = 0.0203*t7 + 0.4318*t8;
+  const double t12 = 0.0203*t9 + 0.4318*t10;
+  const double t13 = 0.0203*s23 + 0.4318*c23;
+  const double t14 = t11 + t4;
+  const double t15 = t12 + t5;
+  const double t16 = t13 + t6;
+  const double t17 = -c1*t13;
+  const double t18 = -s1*t13;
+  const double t19 = -c1*t16;
+  const double t20 = -s1*t16;
+  const double t21 = 0.4318*t1;
+  const double t22 = 0.4318*t3;
+  const double t23 = 0.4318*c2;
+  const double t24 = 0.0203*t8 - 0.4318*t7;
+  const double t25 = 0.0203*t10 - 0.4318*t9;
+  const double t26 = 0.0203*c23 - 0.4318*s23;
+  const double t27 = t21 + t24;
+  const double t28 = t22 + t25;
+  const double t29 = t23 + t26;
+  const double t30 = -c1*t26;
+  const double t31 = -s1*t26;
+  const double t32 = c1*t24 + s1*t25;
+  const double t33 = -c1*t29;
+  const double t34 = -s1*t29;
+  const double t35 = c1*t27 + s1*t28;
+  out[0] = -t14;  // dJ(0, 0)
+  out[1] = -t15;  // dJ(1, 0)
+  out[2] = 0.0;  // dJ(2, 0)
+  out[3] = -t20;  // dJ(0, 1)
+  out[4] = t19;  // dJ(1, 1)
+  out[5] = 0.0;  // dJ(2, 1)
+  out[6] = -t18;  // dJ(0, 2)
+  out[7] = t17;  // dJ(1, 2)
+  out[8] = 0.0;  // dJ(2, 2)
+  out[9] = 0.0;  // dJ(0, 3)
+  out[10] = 0.0;  // dJ(1, 3)
+  out[11] = 0.0;  // dJ(2, 3)
+  out[12] = 0.0;  // dJ(0, 4)
+  out[13] = 0.0;  // dJ(1, 4)
+  out[14] = 0.0;  // dJ(2, 4)
+  out[15] = 0.0;  // dJ(0, 5)
+  out[16] = 0.0;  // dJ(1, 5)
+  out[17] = 0.0;  // dJ(2, 5)
+  out[18] = -t28;  // dJ(0, 6)
+  out[19] = t27;  // dJ(1, 6)
+  out[20] = 0.0;  // dJ(2, 6)
+  out[21] = t33;  // dJ(0, 7)
+  out[22] = t34;  // dJ(1, 7)
+  out[23] = t35;  // dJ(2, 7)
+  out[24] = t30;  // dJ(0, 8)
+  out[25] = t31;  // dJ(1, 8)
+  out[26] = t32;  // dJ(2, 8)
+  out[27] = 0.0;  // dJ(0, 9)
+  out[28] = 0.0;  // dJ(1, 9)
+  out[29] = 0.0;  // dJ(2, 9)
+  out[30] = 0.0;  // dJ(0, 10)
+  out[31] = 0.0;  // dJ(1, 10)
+  out[32] = 0.0;  // dJ(2, 10)
+  out[33] = 0.0;  // dJ(0, 11)
+  out[34] = 0.0;  // dJ(1, 11)
+  out[35] = 0.0;  // dJ(2, 11)
+  out[36] = -t25;  // dJ(0, 12)
+  out[37] = t24;  // dJ(1, 12)
+  out[38] = 0.0;  // dJ(2, 12)
+  out[39] = t30;  // dJ(0, 13)
+  out[40] = t31;  // dJ(1, 13)
+  out[41] = t32;  // dJ(2, 13)
+  out[42] = t30;  // dJ(0, 14)
+  out[43] = t31;  // dJ(1, 14)
+  out[44] = t32;  // dJ(2, 14)
+  out[45] = 0.0;  // dJ(0, 15)
+  out[46] = 0.0;  // dJ(1, 15)
+  out[47] = 0.0;  // dJ(2, 15)
+  out[48] = 0.0;  // dJ(0, 16)
+  out[49] = 0.0;  // dJ(1, 16)
+  out[50] = 0.0;  // dJ(2, 16)
+  out[51] = 0.0;  // dJ(0, 17)
+  out[52] = 0.0;  // dJ(1, 17)
+  out[53] = 0.0;  // dJ(2, 17)
+  out[54] = 0.0;  // dJ(0, 18)
+  out[55] = 0.0;  // dJ(1, 18)
+  out[56] = 0.0;  // dJ(2, 18)
+  out[57] = 0.0;  // dJ(0, 19)
+  out[58] = 0.0;  // dJ(1, 19)
+  out[59] = 0.0;  // dJ(2, 19)
+  out[60] = 0.0;  // dJ(0, 20)
+  out[61] = 0.0;  // dJ(1, 20)
+  out[62] = 0.0;  // dJ(2, 20)
+  out[63] = 0.0;  // dJ(0, 21)
+  out[64] = 0.0;  // dJ(1, 21)
+  out[65] = 0.0;  // dJ(2, 21)
+  out[66] = 0.0;  // dJ(0, 22)
+  out[67] = 0.0;  // dJ(1, 22)
+  out[68] = 0.0;  // dJ(2, 22)
+  out[69] = 0.0;  // dJ(0, 23)
+  out[70] = 0.0;  // dJ(1, 23)
+  out[71] = 0.0;  // dJ(2, 23)
+  out[72] = 0.0;  // dJ(0, 24)
+  out[73] = 0.0;  // dJ(1, 24)
+  out[74] = 0.0;  // dJ(2, 24)
+  out[75] = 0.0;  // dJ(0, 25)
+  out[76] = 0.0;  // dJ(1, 25)
+  out[77] = 0.0;  // dJ(2, 25)
+  out[78] = 0.0;  // dJ(0, 26)
+  out[79] = 0.0;  // dJ(1, 26)
+  out[80] = 0.0;  // dJ(2, 26)
+  out[81] = 0.0;  // dJ(0, 27)
+  out[82] = 0.0;  // dJ(1, 27)
+  out[83] = 0.0;  // dJ(2, 27)
+  out[84] = 0.0;  // dJ(0, 28)
+  out[85] = 0.0;  // dJ(1, 28)
+  out[86] = 0.0;  // dJ(2, 28)
+  out[87] = 0.0;  // dJ(0, 29)
+  out[88] = 0.0;  // dJ(1, 29)
+  out[89] = 0.0;  // dJ(2, 29)
+  out[90] = 0.0;  // dJ(0, 30)
+  out[91] = 0.0;  // dJ(1, 30)
+  out[92] = 0.0;  // dJ(2, 30)
+  out[93] = 0.0;  // dJ(0, 31)
+  out[94] = 0.0;  // dJ(1, 31)
+  out[95] = 0.0;  // dJ(2, 31)
+  out[96] = 0.0;  // dJ(0, 32)
+  out[97] = 0.0;  // dJ(1, 32)
+  out[98] = 0.0;  // dJ(2, 32)
+  out[99] = 0.0;  // dJ(0, 33)
+  out[100] = 0.0;  // dJ(1, 33)
+  out[101] = 0.0;  // dJ(2, 33)
+  out[102] = 0.0;  // dJ(0, 34)
+  out[103] = 0.0;  // dJ(1, 34)
+  out[104] = 0.0;  // dJ(2, 34)
+  out[105] = 0.0;  // dJ(0, 35)
+  out[106] = 0.0;  // dJ(1, 35)
+  out[107] = 0.0;  // dJ(2, 35)
+}
+
+void jacobian_hessian(const double* q, const double* p, double* out) {
+  const double angle[3] = {q[0], q[1], q[1] + q[2]};
+  double sin_a[3], cos_a[3];
+  dhgen::trig::sincos<3>(angle, sin_a, cos_a);
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
+
+void jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  double sin_a[3], cos_a[3];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[1];
+  cos_a[2] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[2], cos_a[2], sin_q[2], cos_q[2]);
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
+
+// dw/dq of w = sqrt(det(J J^T)) (docs/methods.md section 3): 121 mul, 65 add, 7 calls.
+// Its angles, whose sines and cosines (6 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[1] + q[2].
+static void manipulability_gradient_body(const double* /*q*/, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s23 = sin_a[2];
+  const double c23 = cos_a[2];
+  const double t0 = c1*c2;
+  const double t1 = -c1*s2;
+  const double t2 = c2*s1;
+  const double t3 = -s1*s2;
+  const double t4 = 0.15005*s1 + 0.4318*t0;
+  const double t5 = 0.4318*t2 - 0.15005*c1;
+  const double t6 = 0.4318*s2;
+  const double t7 = c1*c23;
+  const double t8 = -c1*s23;
+  const double t9 = c23*s1;
+  const double t10 = -s1*s23;
+  const double t11 = 0.0203*t7 + 0.4318*t8;
+  const double t12 = 0.0203*t9 + 0.4318*t10;
+  const double t13 = 0.0203*s23 + 0.4318*c23;
+  const double t14 = t11 + t4;
+  const double t15 = t12 + t5;
+  const double t16 = t13 + t6;
+  const double t17 = -c1*t13;
+  const double t18 = -s1*t13;
+  const double t19 = c1*t11 + s1*t12;
+  const double t20 = -c1*t16;
+  const double t21 = -s1*t16;
+  const double t22 = c1*t14 + s1*t15;
+  const double t23 = 0.4318*t1;
+  const double t24 = 0.4318*t3;
+  const double t25 = 0.4318*c2;
+  const double t26 = 0.0203*t8 - 0.4318*t7;
+  const double t27 = 0.0203*t10 - 0.4318*t9;
+  const double t28 = 0.0203*c23 - 0.4318*s23;
+  const double t29 = t23 + t26;
+  const double t30 = t24 + t27;
+  const double t31 = t25 + t28;
+  const double t32 = -c1*t28;
+  const double t33 = -s1*t28;
+  const double t34 = c1*t26 + s1*t27;
+  const double t35 = -c1*t31;
+  const double t36 = -s1*t31;
+  const double t37 = c1*t29 + s1*t30;
+  const double t38 = t15*t15 + t17*t17 + t20*t20;
+  const double t39 = t17*t18 + t20*t21 - t14*t15;
+  const double t40 = t14*t14 + t18*t18 + t21*t21;
+  const double t41 = t17*t19 + t20*t22;
+  const double t42 = t18*t19 + t21*t22;
+  const double t43 = t19*t19 + t22*t22;
+  const double t44 = pivot_inverse(t43, t43);
+  const double t45 = t42*t44;
+  const double t46 = t40 - t42*t45;
+  const double t47 = t39 - t41*t45;
+  const double t48 = t41*t44;
+  const double t49 = t38 - t41*t48;
+  const double t50 = pivot_inverse(t46, t40);
+  const double t51 = t47*t50;
+  const double t52 = t49 - t47*t51;
+  const double t53 = pivot_inverse(t52, t38);
+  const double t54 = t43*t46*t52;
+  const double t55 = std::sqrt(t54);
+  const double t56 = -t14*t51 - t15;
+  const double t57 = t53*t56;
+  const double t58 = t14*t50;
+  const double t59 = t58 - t51*t57;
+  const double t60 = t21 - t22*t45;
+  const double t61 = t20 - t22*t48;
+  const double t62 = t61 - t51*t60;
+  const double t63 = t53*t62;
+  const double t64 = t50*t60;
+  const double t65 = t22*t44;
+  const double t66 = t64 - t51*t63;
+  const double t67 = t65 - t48*t63;
+  const double t68 = t67 - t45*t66;
+  const double t69 = t18 - t19*t45;
+  const double t70 = t17 - t19*t48;
+  const double t71 = t70 - t51*t69;
+  const double t72 = t53*t71;
+  const double t73 = t50*t69;
+  const double t74 = t19*t44;
+  const double t75 = t73 - t51*t72;
+  const double t76 = t74 - t48*t72;
+  const double t77 = t76 - t45*t75;
+  const double t78 = t17*t75 + t20*t66 - t14*t57 - t15*t59 - t18*t72 - t21*t63;
+  const double t79 = t55*t78;
+  const double t80 = t29*t59 + t32*t72 + t33*t75 + t34*t77 + t35*t63 + t36*t66 + t37*t68 - t30*t57;
+  const double t81 = t55*t80;
+  const double t82 = t26*t59 + t32*t63 + t32*t72 + t33*t66 + t33*t75 + t34*t68 + t34*t77 - t27*t57;
+  const double t83 = t55*t82;
+  out[0] = t79;
+  out[1] = t81;
+  out[2] = t83;
+  out[3] = 0.0;
+  out[4] = 0.0;
+  out[5] = 0.0;
+}
+
+void manipulability_gradient(const double* q, const double* p, double* out) {
+  const double angle[3] = {q[0], q[1], q[1] + q[2]};
+  double sin_a[3], cos_a[3];
+  dhgen::trig::sincos<3>(angle, sin_a, cos_a);
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
+}
+
+void manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  double sin_a[3], cos_a[3];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[1];
+  cos_a[2] = cos_q[1];
+  dhgen::trig::add_angle(sin_a[2], cos_a[2], sin_q[2], cos_q[2]);
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
+}
+
 }  // namespace dhgen::generated::puma560
 
 namespace {
@@ -5335,6 +5631,10 @@ void abi_regressor(const double* q, const double* qd, const double* qdd, const d
 void abi_regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base(q, qd, qdd, p, out); }
 void abi_regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
+void abi_jacobian_hessian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian(q, p, out); }
+void abi_jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian_sincos(q, sin_q, cos_q, p, out); }
+void abi_manipulability_gradient(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient(q, p, out); }
+void abi_manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient_sincos(q, sin_q, cos_q, p, out); }
 
 const char* const param_names[] = {nullptr};
 

@@ -4630,6 +4630,439 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
+// dJ/dq_k for k = 1..n side by side, m x n^2 (docs/methods.md section 3): 139 mul, 65 add, 8 calls.
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4].
+static void jacobian_hessian_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s4 = sin_a[2];
+  const double c4 = cos_a[2];
+  const double s5 = sin_a[3];
+  const double c5 = cos_a[3];
+  const double t0 = -0.154*s1;
+  const double t1 = 0.154*c1;
+  const double t2 = c1*c2;
+  const double t3 = -c1*s2;
+  const double t4 = c2*s1;
+  const double t5 = -s1*s2;
+  const double t6 = -q[2]*t3;
+  const double t7 = -q[2]*t5;
+  const double t8 = c2*q[2];
+  const double t9 = c4*s1 + s4*t2;
+  const double t10 = c4*t2 - s1*s4;
+  const double t11 = s4*t4 - c1*c4;
+  const double t12 = c1*s4 + c4*t4;
+  const double t13 = -s2*s4;
+  const double t14 = -c4*s2;
+  const double t15 = c5*t9 + s5*t3;
+  const double t16 = c5*t3 - s5*t9;
+  const double t17 = c5*t11 + s5*t5;
+  const double t18 = c5*t5 - s5*t11;
+  const double t19 = c5*t13 - c2*s5;
+  const double t20 = -c2*c5 - s5*t13;
+  const double t21 = -0.263*t16;
+  const double t22 = -0.263*t18;
+  const double t23 = -0.263*t20;
+  const double t24 = t12*t23 - t14*t22;
+  const double t25 = t14*t21 - t10*t23;
+  const double t26 = -c2*t22 - t23*t5;
+  const double t27 = c2*t21 + t23*t3;
+  const double t28 = t21 + t6;
+  const double t29 = t22 + t7;
+  const double t30 = t23 + t8;
+  const double t31 = c1*t30;
+  const double t32 = s1*t30;
+  const double t33 = t0 + t28;
+  const double t34 = t1 + t29;
+  const double t35 = q[2]*t2;
+  const double t36 = q[2]*t4;
+  const double t37 = -q[2]*s2;
+  const double t38 = s4*t3;
+  const double t39 = c4*t3;
+  const double t40 = s4*t5;
+  const double t41 = c4*t5;
+  const double t42 = -c2*s4;
+  const double t43 = -c2*c4;
+  const double t44 = -c5*t2 - s5*t38;
+  const double t45 = -c5*t4 - s5*t40;
+  const double t46 = c5*s2 - s5*t42;
+  const double t47 = -0.263*t44;
+  const double t48 = -0.263*t45;
+  const double t49 = -0.263*t46;
+  const double t50 = t12*t49 + t23*t41 - t14*t48 - t22*t43;
+  const double t51 = t14*t47 + t21*t43 - t10*t49 - t23*t39;
+  const double t52 = t10*t48 + t22*t39 - t12*t47 - t21*t41;
+  const double t53 = s2*t22 + t23*t4 - c2*t48 - t49*t5;
+  const double t54 = c2*t47 + t3*t49 - s2*t21 - t2*t23;
+  const double t55 = t2*t22 + t47*t5 - t21*t4 - t3*t48;
+  const double t56 = t35 + t47;
+  const double t57 = t36 + t48;
+  const double t58 = t37 + t49;
+  const double t59 = c1*t58;
+  const double t60 = s1*t58;
+  const double t61 = -c1*t56 - s1*t57;
+  const double t62 = c1*t3 + s1*t5;
+  const double t63 = -s5*t10;
+  const double t64 = -s5*t12;
+  const double t65 = -s5*t14;
+  const double t66 = -0.263*t63;
+  const double t67 = -0.263*t64;
+  const double t68 = -0.263*t65;
+  const double t69 = t12*t68 + t13*t22 - t11*t23 - t14*t67;
+  const double t70 = t14*t66 + t23*t9 - t10*t68 - t13*t21;
+  const double t71 = t10*t67 + t11*t21 - t12*t66 - t22*t9;
+  const double t72 = -c2*t67 - t5*t68;
+  const double t73 = c2*t66 + t3*t68;
+  const double t74 = t5*t66 - t3*t67;
+  const double t75 = c1*t68;
+  const double t76 = s1*t68;
+  const double t77 = -c1*t66 - s1*t67;
+  const double t78 = 0.263*t15;
+  const double t79 = 0.263*t17;
+  const double t80 = 0.263*t19;
+  const double t81 = t12*t80 - t14*t79;
+  const double t82 = t14*t78 - t10*t80;
+  const double t83 = t10*t79 - t12*t78;
+  const double t84 = -c2*t79 - t5*t80;
+  const double t85 = c2*t78 + t3*t80;
+  const double t86 = t5*t78 - t3*t79;
+  const double t87 = c1*t80;
+  const double t88 = s1*t80;
+  const double t89 = -c1*t78 - s1*t79;
+  out[0] = -t33;  // dJ(0, 0)
+  out[1] = -t34;  // dJ(1, 0)
+  out[2] = 0.0;  // dJ(2, 0)
+  out[3] = -t32;  // dJ(0, 1)
+  out[4] = t31;  // dJ(1, 1)
+  out[5] = 0.0;  // dJ(2, 1)
+  out[6] = t5;  // dJ(0, 2)
+  out[7] = -t3;  // dJ(1, 2)
+  out[8] = 0.0;  // dJ(2, 2)
+  out[9] = -t27;  // dJ(0, 3)
+  out[10] = t26;  // dJ(1, 3)
+  out[11] = 0.0;  // dJ(2, 3)
+  out[12] = -t25;  // dJ(0, 4)
+  out[13] = t24;  // dJ(1, 4)
+  out[14] = 0.0;  // dJ(2, 4)
+  out[15] = 0.0;  // dJ(0, 5)
+  out[16] = 0.0;  // dJ(1, 5)
+  out[17] = 0.0;  // dJ(2, 5)
+  out[18] = -t57;  // dJ(0, 6)
+  out[19] = t56;  // dJ(1, 6)
+  out[20] = 0.0;  // dJ(2, 6)
+  out[21] = t59;  // dJ(0, 7)
+  out[22] = t60;  // dJ(1, 7)
+  out[23] = t61;  // dJ(2, 7)
+  out[24] = t2;  // dJ(0, 8)
+  out[25] = t4;  // dJ(1, 8)
+  out[26] = -s2;  // dJ(2, 8)
+  out[27] = t53;  // dJ(0, 9)
+  out[28] = t54;  // dJ(1, 9)
+  out[29] = t55;  // dJ(2, 9)
+  out[30] = t50;  // dJ(0, 10)
+  out[31] = t51;  // dJ(1, 10)
+  out[32] = t52;  // dJ(2, 10)
+  out[33] = 0.0;  // dJ(0, 11)
+  out[34] = 0.0;  // dJ(1, 11)
+  out[35] = 0.0;  // dJ(2, 11)
+  out[36] = t5;  // dJ(0, 12)
+  out[37] = -t3;  // dJ(1, 12)
+  out[38] = 0.0;  // dJ(2, 12)
+  out[39] = t2;  // dJ(0, 13)
+  out[40] = t4;  // dJ(1, 13)
+  out[41] = t62;  // dJ(2, 13)
+  out[42] = 0.0;  // dJ(0, 14)
+  out[43] = 0.0;  // dJ(1, 14)
+  out[44] = 0.0;  // dJ(2, 14)
+  out[45] = 0.0;  // dJ(0, 15)
+  out[46] = 0.0;  // dJ(1, 15)
+  out[47] = 0.0;  // dJ(2, 15)
+  out[48] = 0.0;  // dJ(0, 16)
+  out[49] = 0.0;  // dJ(1, 16)
+  out[50] = 0.0;  // dJ(2, 16)
+  out[51] = 0.0;  // dJ(0, 17)
+  out[52] = 0.0;  // dJ(1, 17)
+  out[53] = 0.0;  // dJ(2, 17)
+  out[54] = -t67;  // dJ(0, 18)
+  out[55] = t66;  // dJ(1, 18)
+  out[56] = 0.0;  // dJ(2, 18)
+  out[57] = t75;  // dJ(0, 19)
+  out[58] = t76;  // dJ(1, 19)
+  out[59] = t77;  // dJ(2, 19)
+  out[60] = 0.0;  // dJ(0, 20)
+  out[61] = 0.0;  // dJ(1, 20)
+  out[62] = 0.0;  // dJ(2, 20)
+  out[63] = t72;  // dJ(0, 21)
+  out[64] = t73;  // dJ(1, 21)
+  out[65] = t74;  // dJ(2, 21)
+  out[66] = t69;  // dJ(0, 22)
+  out[67] = t70;  // dJ(1, 22)
+  out[68] = t71;  // dJ(2, 22)
+  out[69] = 0.0;  // dJ(0, 23)
+  out[70] = 0.0;  // dJ(1, 23)
+  out[71] = 0.0;  // dJ(2, 23)
+  out[72] = -t79;  // dJ(0, 24)
+  out[73] = t78;  // dJ(1, 24)
+  out[74] = 0.0;  // dJ(2, 24)
+  out[75] = t87;  // dJ(0, 25)
+  out[76] = t88;  // dJ(1, 25)
+  out[77] = t89;  // dJ(2, 25)
+  out[78] = 0.0;  // dJ(0, 26)
+  out[79] = 0.0;  // dJ(1, 26)
+  out[80] = 0.0;  // dJ(2, 26)
+  out[81] = t84;  // dJ(0, 27)
+  out[82] = t85;  // dJ(1, 27)
+  out[83] = t86;  // dJ(2, 27)
+  out[84] = t81;  // dJ(0, 28)
+  out[85] = t82;  // dJ(1, 28)
+  out[86] = t83;  // dJ(2, 28)
+  out[87] = 0.0;  // dJ(0, 29)
+  out[88] = 0.0;  // dJ(1, 29)
+  out[89] = 0.0;  // dJ(2, 29)
+  out[90] = 0.0;  // dJ(0, 30)
+  out[91] = 0.0;  // dJ(1, 30)
+  out[92] = 0.0;  // dJ(2, 30)
+  out[93] = 0.0;  // dJ(0, 31)
+  out[94] = 0.0;  // dJ(1, 31)
+  out[95] = 0.0;  // dJ(2, 31)
+  out[96] = 0.0;  // dJ(0, 32)
+  out[97] = 0.0;  // dJ(1, 32)
+  out[98] = 0.0;  // dJ(2, 32)
+  out[99] = 0.0;  // dJ(0, 33)
+  out[100] = 0.0;  // dJ(1, 33)
+  out[101] = 0.0;  // dJ(2, 33)
+  out[102] = 0.0;  // dJ(0, 34)
+  out[103] = 0.0;  // dJ(1, 34)
+  out[104] = 0.0;  // dJ(2, 34)
+  out[105] = 0.0;  // dJ(0, 35)
+  out[106] = 0.0;  // dJ(1, 35)
+  out[107] = 0.0;  // dJ(2, 35)
+}
+
+void jacobian_hessian(const double* q, const double* p, double* out) {
+  const double angle[4] = {q[0], q[1], q[3], q[4]};
+  double sin_a[4], cos_a[4];
+  dhgen::trig::sincos<4>(angle, sin_a, cos_a);
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
+
+void jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  double sin_a[4], cos_a[4];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[3];
+  cos_a[2] = cos_q[3];
+  sin_a[3] = sin_q[4];
+  cos_a[3] = cos_q[4];
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
+
+// dw/dq of w = sqrt(det(J J^T)) (docs/methods.md section 3): 283 mul, 165 add, 9 calls.
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4].
+static void manipulability_gradient_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s4 = sin_a[2];
+  const double c4 = cos_a[2];
+  const double s5 = sin_a[3];
+  const double c5 = cos_a[3];
+  const double t0 = -0.154*s1;
+  const double t1 = 0.154*c1;
+  const double t2 = c1*c2;
+  const double t3 = -c1*s2;
+  const double t4 = c2*s1;
+  const double t5 = -s1*s2;
+  const double t6 = -q[2]*t3;
+  const double t7 = -q[2]*t5;
+  const double t8 = c2*q[2];
+  const double t9 = c4*s1 + s4*t2;
+  const double t10 = c4*t2 - s1*s4;
+  const double t11 = s4*t4 - c1*c4;
+  const double t12 = c1*s4 + c4*t4;
+  const double t13 = -s2*s4;
+  const double t14 = -c4*s2;
+  const double t15 = c5*t9 + s5*t3;
+  const double t16 = c5*t3 - s5*t9;
+  const double t17 = c5*t11 + s5*t5;
+  const double t18 = c5*t5 - s5*t11;
+  const double t19 = c5*t13 - c2*s5;
+  const double t20 = -c2*c5 - s5*t13;
+  const double t21 = -0.263*t16;
+  const double t22 = -0.263*t18;
+  const double t23 = -0.263*t20;
+  const double t24 = t12*t23 - t14*t22;
+  const double t25 = t14*t21 - t10*t23;
+  const double t26 = t10*t22 - t12*t21;
+  const double t27 = -c2*t22 - t23*t5;
+  const double t28 = c2*t21 + t23*t3;
+  const double t29 = t21*t5 - t22*t3;
+  const double t30 = t21 + t6;
+  const double t31 = t22 + t7;
+  const double t32 = t23 + t8;
+  const double t33 = c1*t32;
+  const double t34 = s1*t32;
+  const double t35 = -c1*t30 - s1*t31;
+  const double t36 = t0 + t30;
+  const double t37 = t1 + t31;
+  const double t38 = q[2]*t2;
+  const double t39 = q[2]*t4;
+  const double t40 = -q[2]*s2;
+  const double t41 = s4*t3;
+  const double t42 = c4*t3;
+  const double t43 = s4*t5;
+  const double t44 = c4*t5;
+  const double t45 = -c2*s4;
+  const double t46 = -c2*c4;
+  const double t47 = -c5*t2 - s5*t41;
+  const double t48 = -c5*t4 - s5*t43;
+  const double t49 = c5*s2 - s5*t45;
+  const double t50 = -0.263*t47;
+  const double t51 = -0.263*t48;
+  const double t52 = -0.263*t49;
+  const double t53 = t12*t52 + t23*t44 - t14*t51 - t22*t46;
+  const double t54 = t14*t50 + t21*t46 - t10*t52 - t23*t42;
+  const double t55 = t10*t51 + t22*t42 - t12*t50 - t21*t44;
+  const double t56 = s2*t22 + t23*t4 - c2*t51 - t5*t52;
+  const double t57 = c2*t50 + t3*t52 - s2*t21 - t2*t23;
+  const double t58 = t2*t22 + t5*t50 - t21*t4 - t3*t51;
+  const double t59 = t38 + t50;
+  const double t60 = t39 + t51;
+  const double t61 = t40 + t52;
+  const double t62 = c1*t61;
+  const double t63 = s1*t61;
+  const double t64 = -c1*t59 - s1*t60;
+  const double t65 = c1*t3 + s1*t5;
+  const double t66 = -s5*t10;
+  const double t67 = -s5*t12;
+  const double t68 = -s5*t14;
+  const double t69 = -0.263*t66;
+  const double t70 = -0.263*t67;
+  const double t71 = -0.263*t68;
+  const double t72 = t12*t71 + t13*t22 - t11*t23 - t14*t70;
+  const double t73 = t14*t69 + t23*t9 - t10*t71 - t13*t21;
+  const double t74 = t10*t70 + t11*t21 - t12*t69 - t22*t9;
+  const double t75 = -c2*t70 - t5*t71;
+  const double t76 = c2*t69 + t3*t71;
+  const double t77 = t5*t69 - t3*t70;
+  const double t78 = c1*t71;
+  const double t79 = s1*t71;
+  const double t80 = -c1*t69 - s1*t70;
+  const double t81 = 0.263*t15;
+  const double t82 = 0.263*t17;
+  const double t83 = 0.263*t19;
+  const double t84 = t12*t83 - t14*t82;
+  const double t85 = t14*t81 - t10*t83;
+  const double t86 = t10*t82 - t12*t81;
+  const double t87 = -c2*t82 - t5*t83;
+  const double t88 = c2*t81 + t3*t83;
+  const double t89 = t5*t81 - t3*t82;
+  const double t90 = c1*t83;
+  const double t91 = s1*t83;
+  const double t92 = -c1*t81 - s1*t82;
+  const double t93 = t24*t24 + t27*t27 + t3*t3 + t33*t33 + t37*t37;
+  const double t94 = t24*t25 + t27*t28 + t3*t5 + t33*t34 - t36*t37;
+  const double t95 = t25*t25 + t28*t28 + t34*t34 + t36*t36 + t5*t5;
+  const double t96 = t24*t26 + t27*t29 + t33*t35 - c2*t3;
+  const double t97 = t25*t26 + t28*t29 + t34*t35 - c2*t5;
+  const double t98 = c2*c2 + t26*t26 + t29*t29 + t35*t35;
+  const double t99 = pivot_inverse(t98, t98);
+  const double t100 = t97*t99;
+  const double t101 = t95 - t100*t97;
+  const double t102 = t94 - t100*t96;
+  const double t103 = t96*t99;
+  const double t104 = t93 - t103*t96;
+  const double t105 = pivot_inverse(t101, t95);
+  const double t106 = t102*t105;
+  const double t107 = t104 - t102*t106;
+  const double t108 = pivot_inverse(t107, t93);
+  const double t109 = t101*t107*t98;
+  const double t110 = std::sqrt(t109);
+  const double t111 = -t106*t36 - t37;
+  const double t112 = t108*t111;
+  const double t113 = t105*t36;
+  const double t114 = t113 - t106*t112;
+  const double t115 = t34 - t100*t35;
+  const double t116 = t33 - t103*t35;
+  const double t117 = t116 - t106*t115;
+  const double t118 = t108*t117;
+  const double t119 = t105*t115;
+  const double t120 = t35*t99;
+  const double t121 = t119 - t106*t118;
+  const double t122 = t120 - t103*t118;
+  const double t123 = t122 - t100*t121;
+  const double t124 = -c2*t100 - t5;
+  const double t125 = -c2*t103 - t3;
+  const double t126 = t125 - t106*t124;
+  const double t127 = t108*t126;
+  const double t128 = t105*t124;
+  const double t129 = c2*t99;
+  const double t130 = t128 - t106*t127;
+  const double t131 = t129 - t103*t127;
+  const double t132 = t131 - t100*t130;
+  const double t133 = t28 - t100*t29;
+  const double t134 = t27 - t103*t29;
+  const double t135 = t134 - t106*t133;
+  const double t136 = t108*t135;
+  const double t137 = t105*t133;
+  const double t138 = t29*t99;
+  const double t139 = t137 - t106*t136;
+  const double t140 = t138 - t103*t136;
+  const double t141 = t140 - t100*t139;
+  const double t142 = t25 - t100*t26;
+  const double t143 = t24 - t103*t26;
+  const double t144 = t143 - t106*t142;
+  const double t145 = t108*t144;
+  const double t146 = t105*t142;
+  const double t147 = t26*t99;
+  const double t148 = t146 - t106*t145;
+  const double t149 = t147 - t103*t145;
+  const double t150 = t149 - t100*t148;
+  const double t151 = t121*t33 + t127*t5 + t139*t27 + t148*t24 - t112*t36 - t114*t37 - t118*t34 - t130*t3 - t136*t28 - t145*t25;
+  const double t152 = t110*t151;
+  const double t153 = t114*t59 + t118*t62 + t121*t63 + t123*t64 + t127*t2 + t130*t4 + t136*t56 + t139*t57 + t141*t58 + t145*t53 + t148*t54 + t150*t55 - s2*t132 - t112*t60;
+  const double t154 = t110*t153;
+  const double t155 = t112*t5 + t118*t2 + t121*t4 + t123*t65 - t114*t3;
+  const double t156 = t110*t155;
+  const double t157 = t114*t69 + t118*t78 + t121*t79 + t123*t80 + t136*t75 + t139*t76 + t141*t77 + t145*t72 + t148*t73 + t150*t74 - t112*t70;
+  const double t158 = t110*t157;
+  const double t159 = t114*t81 + t118*t90 + t121*t91 + t123*t92 + t136*t87 + t139*t88 + t141*t89 + t145*t84 + t148*t85 + t150*t86 - t112*t82;
+  const double t160 = t110*t159;
+  out[0] = t152;
+  out[1] = t154;
+  out[2] = t156;
+  out[3] = t158;
+  out[4] = t160;
+  out[5] = 0.0;
+}
+
+void manipulability_gradient(const double* q, const double* p, double* out) {
+  const double angle[4] = {q[0], q[1], q[3], q[4]};
+  double sin_a[4], cos_a[4];
+  dhgen::trig::sincos<4>(angle, sin_a, cos_a);
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
+}
+
+void manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  double sin_a[4], cos_a[4];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[3];
+  cos_a[2] = cos_q[3];
+  sin_a[3] = sin_q[4];
+  cos_a[3] = cos_q[4];
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
+}
+
 }  // namespace dhgen::generated::stanford
 
 namespace {
@@ -4670,6 +5103,10 @@ void abi_regressor(const double* q, const double* qd, const double* qdd, const d
 void abi_regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base(q, qd, qdd, p, out); }
 void abi_regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
+void abi_jacobian_hessian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian(q, p, out); }
+void abi_jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian_sincos(q, sin_q, cos_q, p, out); }
+void abi_manipulability_gradient(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient(q, p, out); }
+void abi_manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient_sincos(q, sin_q, cos_q, p, out); }
 
 const char* const param_names[] = {nullptr};
 

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "base_parameters.hpp"
+#include "kernels/jacobian_derivatives.hpp"
 #include "kernels/mass_matrix_solve.hpp"
 
 namespace dhgen {
@@ -383,6 +384,18 @@ void KdlKernels::regressor_base(const double* q, const double* qd, const double*
   regressor(q, qd, qdd, regressor_.data());
   for (std::size_t c = 0; c < base_columns_.size(); ++c)
     Eigen::Map<Eigen::VectorXd>(out + c * dof_, dof_) = regressor_.col(base_columns_[c]);
+}
+
+}  // namespace dhgen
+
+namespace dhgen {
+
+void KdlKernels::jacobian_hessian(const double* q, double* out) const {
+  jacobian_hessian_by_rates(*this, q, out);
+}
+
+void KdlKernels::manipulability_gradient(const double* q, double* out) const {
+  manipulability_gradient_by_duals(*this, q, out);
 }
 
 }  // namespace dhgen

@@ -92,6 +92,8 @@ class KdlKernels : public Kernels {
   // - regressor: Y (docs/methods.md §8) from KDL's RNE on a copy of the chain whose only
   //   inertia is, in turn, the unit body of each standard parameter (KDL's RigidBodyInertia is
   //   linear in m, h and I, and the RNE in the inertias): 10 n RNE passes.
+  // - jacobian_hessian, manipulability_gradient: from KDL's J and J̇ (ChainJntToJacDotSolver at
+  //   qd = e_k gives dJ/dq_k), w differentiated on dual numbers (kernels/jacobian_derivatives.hpp).
 #define DHGEN_OVERRIDE_KERNEL(name, inputs, ...) void name(DHGEN_ARGS_##inputs) const override;
   DHGEN_KERNELS(DHGEN_OVERRIDE_KERNEL)
 #undef DHGEN_OVERRIDE_KERNEL

@@ -20,7 +20,7 @@
 extern "C" {
 #endif
 
-#define DHGEN_KERNEL_ABI_VERSION 3
+#define DHGEN_KERNEL_ABI_VERSION 4
 
 /* The kernel table: the one list of dhgen's kernels, in table order. The entry points below,
  * the Kernels interface (runtime/kernels.hpp), the generator's derivations
@@ -29,8 +29,8 @@ extern "C" {
  * (docs/design.md, The kernel table). X(name, inputs, rows, cols, symbol, tex, summary):
  *   inputs      Q (q), QD (q, qd) or QDD (q, qd, qdd): the arguments before params and out
  *   rows, cols  the output's shape, column-major: a number, DOF, TASK (task rows), FRAMES
- *               (DH rows), DOF2 (2 DOF), STANDARD (10 DOF standard inertial parameters) or
- *               BASE (the model's base parameters, base_count)
+ *               (DH rows), DOF2 (2 DOF), DOFSQ (DOF^2), STANDARD (10 DOF standard inertial
+ *               parameters) or BASE (the model's base parameters, base_count)
  *   symbol, tex the output's name in comments and wrappers (M), and in LaTeX
  *   summary     one line: what it computes */
 #define DHGEN_KERNELS(X)                                                                       \
@@ -56,7 +56,11 @@ extern "C" {
   X(regressor, QDD, DOF, STANDARD, "Y", "Y",                                                   \
     "inertial-parameter regressor: tau = Y pi (docs/methods.md section 8)")              \
   X(regressor_base, QDD, DOF, BASE, "Yb", "Y_b",                                               \
-    "base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8)")
+    "base-parameter regressor: tau = Yb pi_b (docs/methods.md section 8)")                    \
+  X(jacobian_hessian, Q, TASK, DOFSQ, "dJ", "\\partial J",                                    \
+    "dJ/dq_k for k = 1..n side by side, m x n^2 (docs/methods.md section 3)")                  \
+  X(manipulability_gradient, Q, DOF, 1, "dw", "\\nabla w",                                    \
+    "dw/dq of w = sqrt(det(J J^T)) (docs/methods.md section 3)")
 
 typedef void (*dhgen_kernel_fn)(const double* q, const double* qd, const double* qdd,
                                 const double* params, double* out);

@@ -280,3 +280,23 @@ def test_energy_of_a_redundant_task_is_the_command_lines_and_balances():
         assert report == json.loads(printed.stdout)
     with pytest.raises(ValueError, match="nullspace: 'sideways'"):
         arm.energy(from_=p, to=to, time=1.5, q=q0, nullspace="sideways")
+
+
+@pytest.mark.parametrize("robot", dhgen.bundled())
+def test_manipulability_gradient_against_numeric_and_differences(robot):
+    """docs/methods.md section 3: arm.dw(q) = dw/dq of w = sqrt(det(J J^T)), w from an SVD."""
+    generated, numeric = dhgen.load(robot), dhgen.load(robot, backend="numeric")
+    n = generated.dof
+    Q = rng.uniform(-np.pi, np.pi, (5, n))
+    dw, dJ = generated.dw(Q), generated.dJ(Q)
+    assert dw.shape == (5, n) and dJ.shape == (5, len(generated.J(Q[0])), n * n)
+    h = 1e-5
+    for k in range(len(Q)):
+        assert relative_error(dw[k], numeric.dw(Q[k])) <= RTOL, (robot, k)
+        w = lambda q: np.prod(np.linalg.svd(numeric.J(q), compute_uv=False))
+        fd = np.array([(w(Q[k] + h * e) - w(Q[k] - h * e)) / (2 * h) for e in np.eye(n)])
+        assert relative_error(dw[k], fd) <= 1e-7, (robot, k)
+        for j in range(n):
+            e = h * np.eye(n)[j]
+            fdJ = (numeric.J(Q[k] + e) - numeric.J(Q[k] - e)) / (2 * h)
+            assert relative_error(dJ[k][:, j * n:(j + 1) * n], fdJ) <= 1e-7, (robot, k, j)

@@ -1,0 +1,20 @@
+// jacobian_hessian and manipulability_gradient for the hand-written backends (the numeric
+// reference, KDL), from a backend's own jacobian and jacobian_dot: dJ/dq_k is J̇ at qd = e_k
+// (J̇ = sum_k dJ/dq_k qd_k), and dw/dq_k is the derivative of w = sqrt(det(J J^T)) computed on
+// dual numbers J + eps dJ/dq_k through a Cholesky factorisation J J^T = L L^T (w = prod L_ii).
+// This differentiates w itself, not the trace formula the generator uses (docs/methods.md §3),
+// so the two are independent checks of each other. No allocation: fixed-capacity storage.
+#pragma once
+
+#include "kernels.hpp"
+
+namespace dhgen {
+
+/// kernels.hpp's jacobian_hessian (m x n^2) from k.jacobian_dot(q, e_j), j = 0..n-1.
+void jacobian_hessian_by_rates(const Kernels& k, const double* q, double* out);
+
+/// kernels.hpp's manipulability_gradient (n) by forward-mode differentiation of w over
+/// k.jacobian and jacobian_hessian_by_rates; NaN where J J^T is singular.
+void manipulability_gradient_by_duals(const Kernels& k, const double* q, double* out);
+
+}  // namespace dhgen
