@@ -156,9 +156,10 @@ TEST(Emit, LatexGivesPerEntryClosedFormsWhereTheyStayReadable) {
   const std::size_t inverse = planar.latex.find("\\subsection*{\\texttt{forward\\_dynamics}");
   ASSERT_NE(inverse, std::string::npos);
   EXPECT_GT(planar.latex.find("t_{"), inverse);
-  ASSERT_EQ(planar.notes.size(), 2u);
+  ASSERT_EQ(planar.notes.size(), 3u);
   EXPECT_NE(planar.notes[0].find("forward_dynamics"), std::string::npos) << planar.notes[0];
   EXPECT_NE(planar.notes[1].find("mass_matrix_inverse"), std::string::npos) << planar.notes[1];
+  EXPECT_NE(planar.notes[2].find("manipulability_gradient"), std::string::npos) << planar.notes[2];
 
   // The PUMA 560's mass matrix is too large to read entry by entry: its program instead, said so.
   const Generated puma = generate(

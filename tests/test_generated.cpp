@@ -2,6 +2,9 @@
 // same model: DH products, CRBA, RNEA, exact dM/dq), and against identities they must meet.
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+#include <cmath>
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
@@ -176,8 +179,14 @@ TEST_P(Generated, SincosEntryPointsAgreeWithThePlainOnes) {
       generated->call(k, shifted.data(), qd.data(), qdd.data(), at_shifted.data());
       generated->call_sincos(k, q.data(), sin_s.data(), cos_s.data(), qd.data(), qdd.data(),
                              from_shifted.data());
+      // manipulability_gradient solves with J J^T: its rounding grows with cond(J)^2.
+      double conditioning = 1;
+      if (std::string(kernel_table()[k].name) == "manipulability_gradient") {
+        const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(generated->J(shifted)).singularValues();
+        conditioning = std::max(1.0, std::pow(sv[0] / sv[sv.size() - 1], 2) / 100);
+      }
       EXPECT_MATRIX_NEAR(from_shifted, at_shifted,
-                         1e-14 * std::max(1.0, at_shifted.lpNorm<Eigen::Infinity>()));
+                         1e-14 * conditioning * std::max(1.0, at_shifted.lpNorm<Eigen::Infinity>()));
       numeric->call(k, q.data(), qd.data(), qdd.data(), plain.data());
       numeric->call_sincos(k, q.data(), sin_s.data(), cos_s.data(), qd.data(), qdd.data(),
                            from_sincos.data());

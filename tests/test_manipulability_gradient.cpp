@@ -76,7 +76,7 @@ TEST_P(Bundled, KdlEqualsNumeric) { check_arm(*make_kernels(model, "kdl"), *nume
 INSTANTIATE_TEST_SUITE_P(Bundled, Bundled, ::testing::ValuesIn(test::bundled_model_names()),
                          [](const auto& info) { return info.param; });
 
-TEST(Redundant, Iiwa14GeneratedEqualsNumericAndDifferences) {
+TEST(ManipulabilityGradient, Iiwa14GeneratedEqualsNumericAndDifferences) {
   const Model model = load_model(test::test_model_path("iiwa14"));
   check_arm(*make_kernels(model, "generated"), *make_kernels(model, "numeric"), 1e-10);
 }
