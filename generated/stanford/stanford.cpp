@@ -348,448 +348,6 @@ inline void sincos(const double* x, double* s, double* c) {
 
 #endif
 
-// Closed-form inverse kinematics of a six-joint arm with a spherical wrist, by geometric
-// subproblems (docs/methods.md §3, "Closed-form inverse kinematics"). The generator finds the
-// structure and the arm's geometry at q = 0 (generator/inverse_kinematics.cpp) and emits a
-// `dhgen::ik::Geometry` and an `inverse_kinematics` kernel that calls solve() below with the
-// arm's own fk and jacobian_geometric kernels (for the Newton polish). Every generated source
-// of such an arm holds a copy of this file, so that it compiles with nothing but the standard
-// library. Every angle is an atan2 of a sine and cosine found by dot and cross products, every
-// root a guarded sqrt: no acos, no NaN.
-#ifndef DHGEN_KERNEL_IK_H
-#define DHGEN_KERNEL_IK_H
-
-#include <cmath>
-#include <algorithm>
-#include <utility>
-
-// The DHGEN_IK_* flags are kernel_abi.h's, which comes first wherever this file is used.
-
-namespace dhgen::ik {
-
-/// How the first three joints are solved once the wrist centre is known.
-enum Structure {
-  parallel_23 = 1,     // axes 2 and 3 parallel (PUMA, KUKA, ABB, Staubli, Fanuc)
-  intersecting_12 = 2  // axes 1 and 2 meet in a point o (Stanford, prismatic joint 3 too)
-};
-
-/// The arm at q = 0 in product-of-exponentials form: fk(q) = e^{xi_1 q_1} ... e^{xi_6 q_6} M.
-struct Geometry {
-  int structure;
-  bool prismatic3;    // joint 3 prismatic (intersecting_12 only)
-  double w[6][3];     // unit joint axes
-  double p[6][3];     // a point on each axis
-  double c[3];        // wrist centre: where axes 4, 5 and 6 meet
-  double o[3];        // where axes 1 and 2 meet (intersecting_12)
-  double MR[9];       // end frame's rotation at q = 0, row-major
-  double Mp[3];       // and its origin
-  double v6[3];       // a unit vector perpendicular to axis 6
-  bool revolute[6];   // joint types
-  double lower[6], upper[6];  // joint limits (rad or m; +-inf where none)
-  double tolerance;   // a length (m): roots this close to the workspace's boundary are kept
-};
-
-using Vec = double[3];
-
-inline double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline void cross(const double* a, const double* b, double* out) {
-  out[0] = a[1] * b[2] - a[2] * b[1];
-  out[1] = a[2] * b[0] - a[0] * b[2];
-  out[2] = a[0] * b[1] - a[1] * b[0];
-}
-inline void sub(const double* a, const double* b, double* out) {
-  for (int i = 0; i < 3; ++i) out[i] = a[i] - b[i];
-}
-
-/// R(w, angle) v with sin and cos of the angle (Rodrigues).
-inline void rotate(const double* w, double s, double c, const double* v, double* out) {
-  Vec wxv;
-  cross(w, v, wxv);
-  const double k = (1 - c) * dot(w, v);
-  for (int i = 0; i < 3; ++i) out[i] = c * v[i] + s * wxv[i] + k * w[i];
-}
-
-/// The rotation matrix R(w, angle), row-major.
-inline void rotation(const double* w, double s, double c, double* R) {
-  const double t = 1 - c;
-  R[0] = c + t * w[0] * w[0], R[1] = t * w[0] * w[1] - s * w[2], R[2] = t * w[0] * w[2] + s * w[1];
-  R[3] = t * w[1] * w[0] + s * w[2], R[4] = c + t * w[1] * w[1], R[5] = t * w[1] * w[2] - s * w[0];
-  R[6] = t * w[2] * w[0] - s * w[1], R[7] = t * w[2] * w[1] + s * w[0], R[8] = c + t * w[2] * w[2];
-}
-
-/// A B, or Aᵀ B (transpose_a), row-major 3x3.
-inline void multiply(const double* A, const double* B, double* out, bool transpose_a = false) {
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      double sum = 0;
-      for (int k = 0; k < 3; ++k) sum += (transpose_a ? A[3 * k + i] : A[3 * i + k]) * B[3 * k + j];
-      out[3 * i + j] = sum;
-    }
-}
-/// R v, or Rᵀ v (transpose).
-inline void apply(const double* R, const double* v, double* out, bool transpose = false) {
-  for (int i = 0; i < 3; ++i)
-    out[i] = transpose ? R[i] * v[0] + R[3 + i] * v[1] + R[6 + i] * v[2]
-                       : R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
-}
-
-/// An angle as its sine and cosine.
-struct SinCos {
-  double s = 0, c = 1;
-};
-
-/// Subproblem 1: the angle that turns v about the unit axis w onto u (their components
-/// perpendicular to w). False (and the angle 0) when either component is below `tiny`: then
-/// every angle is a solution.
-/// The components are formed first, not as v · u − (w · v)(w · u), which cancels where they
-/// are short (near the wrist singularity, where q4 turns a nearly axial vector).
-inline bool turn(const double* w, const double* v, const double* u, double tiny, SinCos& out) {
-  const double wv = dot(w, v), wu = dot(w, u);
-  Vec vp, up, vxu;
-  for (int i = 0; i < 3; ++i) vp[i] = v[i] - wv * w[i], up[i] = u[i] - wu * w[i];
-  cross(vp, up, vxu);
-  const double s = dot(w, vxu), c = dot(vp, up);
-  if (dot(vp, vp) <= tiny * tiny || dot(up, up) <= tiny * tiny) return out = SinCos{}, false;
-  const double r = std::sqrt(s * s + c * c);
-  if (!(r > 0)) return out = SinCos{}, false;
-  out = {s / r, c / r};
-  return true;
-}
-
-/// The roots of A cos t + B sin t = K (at most two, as sines and cosines). `slack` is how far
-/// |K| may exceed hypot(A, B) to count as on the boundary (one double root); `excess` gets
-/// |K| - hypot(A, B) when there is no root. Returns the number of roots.
-inline int trig_roots(double A, double B, double K, double slack, SinCos* roots, double& excess) {
-  const double rho2 = A * A + B * B, rho = std::sqrt(rho2);
-  excess = std::fabs(K) - rho;
-  if (excess > slack || !(rho2 > 0)) return 0;
-  const double D = rho2 - K * K;
-  const double S = D > 0 ? std::sqrt(D) : 0;
-  if (excess >= 0) K = K > 0 ? rho : -rho;
-  roots[0] = {(B * K + A * S) / rho2, (A * K - B * S) / rho2};
-  roots[1] = {(B * K - A * S) / rho2, (A * K + B * S) / rho2};
-  return S > 0 ? 2 : 1;
-}
-
-/// Subproblem 2: the angles (t1, t2) with R(w1, t1) R(w2, t2) v = u, axes through one point and
-/// not parallel; at most two pairs. `excess` gets how far (in the units of v) the cones about
-/// the two axes miss each other when there is none; `degenerate[i]` is set where t1 is free
-/// (R(w2, t2) v on axis 1: then t1 = 0 is returned).
-inline int two_axes(const double* w1, const double* w2, const double* v, const double* u,
-                    double slack, double tiny, SinCos (*out)[2], bool* degenerate, double& excess) {
-  const double k = dot(w1, w2), n2 = 1 - k * k;
-  const double a = dot(w1, u), b = dot(w2, v);
-  const double alpha = (a - k * b) / n2, beta = (b - k * a) / n2;
-  // gamma² (1 - k²) = |z|² - |alpha w1 + beta w2|² = |u x w1|² - beta² (1 - k²): accurate where
-  // the cones nearly touch (u near axis 1: the wrist singular), unlike |v|² - alpha² - ...
-  Vec uw;
-  cross(u, w1, uw);
-  const double length2 = dot(u, u);
-  const double g2n2 = dot(uw, uw) - beta * beta * n2;
-  excess = g2n2 < 0 ? std::sqrt(-g2n2) : 0;
-  if (excess > slack) return 0;
-  // Cones that touch (within rounding) meet in one line: one root, not two a rounding apart.
-  const double gamma = g2n2 > tiny * tiny * length2 ? std::sqrt(g2n2 / n2) : 0;
-  Vec n;
-  cross(w1, w2, n);
-  const int count = gamma > 0 ? 2 : 1;
-  for (int i = 0; i < count; ++i) {
-    const double g = i == 0 ? gamma : -gamma;
-    Vec z;
-    for (int j = 0; j < 3; ++j) z[j] = alpha * w1[j] + beta * w2[j] + g * n[j];
-    turn(w2, v, z, tiny, out[i][1]);
-    degenerate[i] = !turn(w1, z, u, tiny, out[i][0]);
-  }
-  return count;
-}
-
-/// Subproblem 3: the angles t with |R(w, t)(x - p) + p - o| = d, w through p; at most two.
-/// `excess` gets how far d lies outside the distances reachable when there is none.
-inline int to_distance(const double* w, const double* p, const double* x, const double* o, double d,
-                       double slack, SinCos* roots, double& excess) {
-  Vec r, q;
-  sub(x, p, r);
-  sub(o, p, q);
-  const double wr = dot(w, r), wq = dot(w, q);
-  Vec wxr;
-  cross(w, r, wxr);
-  const double A = dot(r, q) - wr * wq, B = dot(wxr, q);
-  const double E = dot(r, r) + dot(q, q) - 2 * wr * wq;  // |R r - q|² = E - 2 (A c + B s)
-  const double K = 0.5 * (E - d * d);
-  double ignored;
-  const double rho = std::sqrt(A * A + B * B);
-  const double near = std::sqrt(std::fmax(E - 2 * rho, 0)), far = std::sqrt(E + 2 * rho);
-  excess = d > far ? d - far : d < near ? near - d : 0;
-  if (excess > slack) return 0;
-  return trig_roots(A, B, K, rho + 1, roots, ignored);  // within slack: clamp to one root
-}
-
-
-/// One solution as it is assembled: sines and cosines of the angles, q, and its flags.
-struct Arm {
-  SinCos sc[6];
-  double q[6] = {0, 0, 0, 0, 0, 0};
-  int flags = 0;
-};
-
-/// The wrist centre's target and G = T_target M^-1 (rotation RG row-major, translation pG).
-inline void wrist_target(const Geometry& g, const double* pose, double* RG, double* pG, double* wc) {
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      RG[3 * i + j] = pose[3 * i] * g.MR[3 * j] + pose[3 * i + 1] * g.MR[3 * j + 1] +
-                      pose[3 * i + 2] * g.MR[3 * j + 2];
-  Vec Rm;
-  apply(RG, g.Mp, Rm);
-  for (int i = 0; i < 3; ++i) pG[i] = pose[9 + i] - Rm[i];
-  apply(RG, g.c, wc);
-  for (int i = 0; i < 3; ++i) wc[i] += pG[i];
-}
-
-/// Joints 1-3 when axes 2 and 3 are parallel: axis 2's component of the wrist centre, seen from
-/// joint 1's frame, is fixed (subproblem 4: q1), then its distance from axis 2 (subproblem 3:
-/// q3), then the turn about axis 2 (subproblem 1: q2). At most 4 arms; `distance` gets how far
-/// outside the workspace the wrist centre lies when there are none.
-inline int position_parallel_23(const Geometry& g, const double* wc, Arm* arms, double& distance) {
-  const double *w1 = g.w[0], *w2 = g.w[1], *w3 = g.w[2], *p1 = g.p[0], *p2 = g.p[1], *p3 = g.p[2];
-  const double tiny = 1e-12;
-  Vec r, n, cp;
-  sub(wc, p1, r);
-  cross(w1, w2, n);
-  sub(g.c, p1, cp);
-  const double k = dot(w1, w2), w1r = dot(w1, r);
-  const double A = dot(r, w2) - k * w1r, B = dot(r, n), K = dot(w2, cp) - k * w1r;
-  SinCos t1[2];
-  double excess;
-  int n1 = trig_roots(A, B, K, g.tolerance, t1, excess), shoulder_flag = 0;
-  if (A * A + B * B <= tiny * tiny) {  // the wrist centre on axis 1: q1 is free
-    if (std::fabs(K) > g.tolerance) return distance = std::fabs(K), 0;
-    n1 = 1, t1[0] = SinCos{}, shoulder_flag = DHGEN_IK_SHOULDER_SINGULAR;
-  }
-  if (n1 == 0) return distance = excess, 0;
-  int count = 0;
-  distance = 1e300;
-  for (int i = 0; i < n1; ++i) {
-    Vec Y, y, u;
-    rotate(w1, -t1[i].s, t1[i].c, r, y);
-    for (int j = 0; j < 3; ++j) Y[j] = p1[j] + y[j];
-    sub(Y, p2, u);
-    SinCos t3[2];
-    const int n3 = to_distance(w3, p3, g.c, p2, std::sqrt(dot(u, u)), g.tolerance, t3, excess);
-    if (n3 == 0) distance = std::fmin(distance, excess);
-    for (int j = 0; j < n3; ++j) {
-      Vec x, v;
-      sub(g.c, p3, x);
-      rotate(w3, t3[j].s, t3[j].c, x, v);
-      for (int m = 0; m < 3; ++m) v[m] += p3[m] - p2[m];
-      Arm& a = arms[count++];
-      a.sc[0] = t1[i], a.sc[2] = t3[j];
-      a.flags = shoulder_flag | (i ? DHGEN_IK_SHOULDER_RIGHT : 0) | (j ? DHGEN_IK_ELBOW_DOWN : 0);
-      if (!turn(w2, v, u, tiny, a.sc[1])) a.flags |= DHGEN_IK_SHOULDER_SINGULAR;
-    }
-  }
-  return count;
-}
-
-/// Joints 1-3 when axes 1 and 2 meet in o: the wrist centre's distance from o fixes joint 3
-/// (subproblem 3, or a quadratic for a prismatic joint 3), then the two intersecting axes
-/// turn it into place (subproblem 2: q1, q2). At most 4 arms.
-inline int position_intersecting_12(const Geometry& g, const double* wc, Arm* arms,
-                                    double& distance) {
-  const double *w3 = g.w[2], *p3 = g.p[2];
-  const double tiny = 1e-12;
-  Vec u, r;
-  sub(wc, g.o, u);
-  const double d = std::sqrt(dot(u, u));
-  double excess, q3[2];
-  SinCos t3[2];
-  int n3;
-  if (g.prismatic3) {  // |c - o + q3 w3| = d
-    sub(g.c, g.o, r);
-    const double b = dot(w3, r), D = d * d - (dot(r, r) - b * b);
-    excess = D < 0 ? std::sqrt(dot(r, r) - b * b) - d : 0;
-    n3 = excess > g.tolerance ? 0 : D > 0 ? 2 : 1;
-    const double S = D > 0 ? std::sqrt(D) : 0;
-    q3[0] = -b + S, q3[1] = -b - S;
-  } else {
-    n3 = to_distance(w3, p3, g.c, g.o, d, g.tolerance, t3, excess);
-  }
-  if (n3 == 0) return distance = excess, 0;
-  int count = 0;
-  distance = 1e300;
-  for (int j = 0; j < n3; ++j) {
-    Vec v;
-    if (g.prismatic3) {
-      for (int m = 0; m < 3; ++m) v[m] = g.c[m] + q3[j] * w3[m] - g.o[m];
-    } else {
-      Vec x;
-      sub(g.c, p3, x);
-      rotate(w3, t3[j].s, t3[j].c, x, v);
-      for (int m = 0; m < 3; ++m) v[m] += p3[m] - g.o[m];
-    }
-    SinCos pairs[2][2];
-    bool free1[2];
-    const int n12 = two_axes(g.w[0], g.w[1], v, u, g.tolerance, tiny, pairs, free1, excess);
-    if (n12 == 0) distance = std::fmin(distance, excess);
-    for (int i = 0; i < n12; ++i) {
-      Arm& a = arms[count++];
-      a.sc[0] = pairs[i][0], a.sc[1] = pairs[i][1], a.sc[2] = t3[j];
-      a.q[2] = g.prismatic3 ? q3[j] : 0;
-      a.flags = (i ? DHGEN_IK_SHOULDER_RIGHT : 0) | (j ? DHGEN_IK_ELBOW_DOWN : 0) |
-                (free1[i] ? DHGEN_IK_SHOULDER_SINGULAR : 0);
-    }
-  }
-  return count;
-}
-
-/// Joints 4-6 of one arm: R36 = (R1 R2 R3)ᵀ RG = R4 R5 R6; axes 4 and 5 take axis 6 to
-/// R36 w6 (subproblem 2: q4, q5, the wrist flipped or not), then axis 6 turns v6 into place
-/// (subproblem 1: q6). At most 2 solutions; a free q4 (axes 4 and 6 in line, the wrist
-/// singular) is 0 and flagged.
-inline int orientation(const Geometry& g, const double* RG, const Arm& arm, Arm* out) {
-  double R1[9], R2[9], R3[9], R12[9], R123[9], R36[9];
-  rotation(g.w[0], arm.sc[0].s, arm.sc[0].c, R1);
-  rotation(g.w[1], arm.sc[1].s, arm.sc[1].c, R2);
-  multiply(R1, R2, R12);
-  if (g.revolute[2]) {
-    rotation(g.w[2], arm.sc[2].s, arm.sc[2].c, R3);
-    multiply(R12, R3, R123);
-  } else {
-    for (int i = 0; i < 9; ++i) R123[i] = R12[i];
-  }
-  multiply(R123, RG, R36, true);
-  Vec u;
-  apply(R36, g.w[5], u);
-  SinCos pairs[2][2];
-  bool free4[2];
-  double excess;
-  const int n45 = two_axes(g.w[3], g.w[4], g.w[5], u, 1e-9, 1e-12, pairs, free4, excess);
-  for (int i = 0; i < n45; ++i) {
-    double R4[9], R5[9], R45[9];
-    rotation(g.w[3], pairs[i][0].s, pairs[i][0].c, R4);
-    rotation(g.w[4], pairs[i][1].s, pairs[i][1].c, R5);
-    multiply(R4, R5, R45);
-    Vec x, u6;
-    apply(R36, g.v6, x);
-    apply(R45, x, u6, true);
-    out[i] = arm;
-    out[i].sc[3] = pairs[i][0], out[i].sc[4] = pairs[i][1];
-    turn(g.w[5], g.v6, u6, 1e-12, out[i].sc[5]);
-    out[i].flags |= (i ? DHGEN_IK_WRIST_FLIP : 0) | (free4[i] ? DHGEN_IK_WRIST_SINGULAR : 0);
-  }
-  return n45;
-}
-
-/// q from the sines and cosines, revolute joints shifted by a whole turn where that brings them
-/// within their limits; false when a joint stays outside.
-inline bool within_limits(const Geometry& g, Arm& a) {
-  const double turn = 6.283185307179586, slack = 1e-12;
-  for (int k = 0; k < 6; ++k) {
-    double& q = a.q[k];
-    if (g.revolute[k]) {
-      q = std::atan2(a.sc[k].s, a.sc[k].c);
-      if (q < g.lower[k] - slack && q + turn <= g.upper[k] + slack) q += turn;
-      if (q > g.upper[k] + slack && q - turn >= g.lower[k] - slack) q -= turn;
-    }
-    if (!(q >= g.lower[k] - slack && q <= g.upper[k] + slack)) return false;
-  }
-  return true;
-}
-
-/// x = A⁻¹ b for the 6x6 column-major A (overwritten), Gaussian elimination with partial
-/// pivoting; a pivot below 1e-10 of A's largest entry leaves its unknown at 0 (a singular
-/// direction of the Jacobian: a step along it would be noise).
-inline void solve6(double* A, double* b, double* x) {
-  double largest = 0;
-  for (int i = 0; i < 36; ++i) largest = std::max(largest, std::fabs(A[i]));
-  int column_of_row[6];
-  bool skipped[6] = {false, false, false, false, false, false};
-  for (int k = 0; k < 6; ++k) {
-    int pivot = k;
-    for (int i = k + 1; i < 6; ++i)
-      if (std::fabs(A[i + 6 * k]) > std::fabs(A[pivot + 6 * k])) pivot = i;
-    column_of_row[k] = k;
-    if (std::fabs(A[pivot + 6 * k]) <= 1e-10 * largest) {
-      skipped[k] = true;
-      continue;
-    }
-    if (pivot != k) {
-      for (int j = 0; j < 6; ++j) std::swap(A[k + 6 * j], A[pivot + 6 * j]);
-      std::swap(b[k], b[pivot]);
-    }
-    for (int i = k + 1; i < 6; ++i) {
-      const double f = A[i + 6 * k] / A[k + 6 * k];
-      for (int j = k; j < 6; ++j) A[i + 6 * j] -= f * A[k + 6 * j];
-      b[i] -= f * b[k];
-    }
-  }
-  for (int k = 5; k >= 0; --k) {
-    if (skipped[k]) {
-      x[column_of_row[k]] = 0;
-      continue;
-    }
-    double sum = b[k];
-    for (int j = k + 1; j < 6; ++j) sum -= A[k + 6 * j] * x[j];
-    x[k] = sum / A[k + 6 * k];
-  }
-}
-
-/// One Newton step on the pose error [p_target - p(q); rotation vector of R_target R(q)ᵀ]
-/// with the arm's fk and geometric Jacobian kernels (given sin q and cos q).
-template <class Fk, class Jacobian>
-inline void polish(const double* pose, Arm& a, Fk fk, Jacobian jacobian) {
-  double s[6], c[6], F[12], J[36], e[6], dq[6];
-  for (int k = 0; k < 6; ++k) s[k] = a.sc[k].s, c[k] = a.sc[k].c;
-  fk(a.q, s, c, F);
-  jacobian(a.q, s, c, J);
-  for (int i = 0; i < 3; ++i) e[i] = pose[9 + i] - F[i];
-  double E[9];  // R_target R(q)ᵀ; fk's R is column-major, the target's row-major
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      E[3 * i + j] = pose[3 * i] * F[3 + j] + pose[3 * i + 1] * F[6 + j] + pose[3 * i + 2] * F[9 + j];
-  e[3] = 0.5 * (E[7] - E[5]), e[4] = 0.5 * (E[2] - E[6]), e[5] = 0.5 * (E[3] - E[1]);
-  solve6(J, e, dq);
-  for (int k = 0; k < 6; ++k) a.q[k] += dq[k];
-}
-
-/// Every solution of `pose` (R row-major, then p): solutions[6 i ..] and flags[i] for
-/// i < *count (kernel_abi.h, DHGEN_IK_*). None: *count = 0, flags[0] says why and
-/// solutions[0] holds how far (m) the wrist centre lies outside the workspace.
-template <class Fk, class Jacobian>
-inline void solve(const Geometry& g, const double* pose, double* solutions, int* count, int* flags,
-                  Fk fk, Jacobian jacobian) {
-  double RG[9], pG[3], wc[3], distance = 0;
-  wrist_target(g, pose, RG, pG, wc);
-  Arm arms[4], wrists[2];
-  const int n_arms = g.structure == parallel_23 ? position_parallel_23(g, wc, arms, distance)
-                                                : position_intersecting_12(g, wc, arms, distance);
-  int n = 0, outside = 0;
-  for (int i = 0; i < n_arms; ++i) {
-    const int n_wrists = orientation(g, RG, arms[i], wrists);
-    for (int j = 0; j < n_wrists; ++j) {
-      Arm& a = wrists[j];
-      if (!within_limits(g, a)) {
-        ++outside;
-        continue;
-      }
-      polish(pose, a, fk, jacobian);
-      bool finite = true;
-      for (int k = 0; k < 6; ++k) finite = finite && std::isfinite(a.q[k]);
-      if (!finite) continue;
-      for (int k = 0; k < 6; ++k) solutions[6 * n + k] = a.q[k];
-      flags[n++] = a.flags;
-    }
-  }
-  *count = n;
-  if (n == 0) {
-    flags[0] = n_arms > 0 && outside > 0 ? DHGEN_IK_OUTSIDE_LIMITS : DHGEN_IK_UNREACHABLE;
-    solutions[0] = n_arms == 0 ? distance : 0;
-  }
-}
-
-}  // namespace dhgen::ik
-
-#endif
-
 namespace dhgen::generated::stanford {
 
 // The model file's parameter values, used when a kernel is called with p == nullptr.
@@ -5072,48 +4630,437 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
   regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
 }
 
-namespace {
+// dJ/dq_k for k = 1..n side by side, m x n^2 (docs/methods.md section 3): 139 mul, 65 add, 8 calls.
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4].
+static void jacobian_hessian_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s4 = sin_a[2];
+  const double c4 = cos_a[2];
+  const double s5 = sin_a[3];
+  const double c5 = cos_a[3];
+  const double t0 = -0.154*s1;
+  const double t1 = 0.154*c1;
+  const double t2 = c1*c2;
+  const double t3 = -c1*s2;
+  const double t4 = c2*s1;
+  const double t5 = -s1*s2;
+  const double t6 = -q[2]*t3;
+  const double t7 = -q[2]*t5;
+  const double t8 = c2*q[2];
+  const double t9 = c4*s1 + s4*t2;
+  const double t10 = c4*t2 - s1*s4;
+  const double t11 = s4*t4 - c1*c4;
+  const double t12 = c1*s4 + c4*t4;
+  const double t13 = -s2*s4;
+  const double t14 = -c4*s2;
+  const double t15 = c5*t9 + s5*t3;
+  const double t16 = c5*t3 - s5*t9;
+  const double t17 = c5*t11 + s5*t5;
+  const double t18 = c5*t5 - s5*t11;
+  const double t19 = c5*t13 - c2*s5;
+  const double t20 = -c2*c5 - s5*t13;
+  const double t21 = -0.263*t16;
+  const double t22 = -0.263*t18;
+  const double t23 = -0.263*t20;
+  const double t24 = t12*t23 - t14*t22;
+  const double t25 = t14*t21 - t10*t23;
+  const double t26 = -c2*t22 - t23*t5;
+  const double t27 = c2*t21 + t23*t3;
+  const double t28 = t21 + t6;
+  const double t29 = t22 + t7;
+  const double t30 = t23 + t8;
+  const double t31 = c1*t30;
+  const double t32 = s1*t30;
+  const double t33 = t0 + t28;
+  const double t34 = t1 + t29;
+  const double t35 = q[2]*t2;
+  const double t36 = q[2]*t4;
+  const double t37 = -q[2]*s2;
+  const double t38 = s4*t3;
+  const double t39 = c4*t3;
+  const double t40 = s4*t5;
+  const double t41 = c4*t5;
+  const double t42 = -c2*s4;
+  const double t43 = -c2*c4;
+  const double t44 = -c5*t2 - s5*t38;
+  const double t45 = -c5*t4 - s5*t40;
+  const double t46 = c5*s2 - s5*t42;
+  const double t47 = -0.263*t44;
+  const double t48 = -0.263*t45;
+  const double t49 = -0.263*t46;
+  const double t50 = t12*t49 + t23*t41 - t14*t48 - t22*t43;
+  const double t51 = t14*t47 + t21*t43 - t10*t49 - t23*t39;
+  const double t52 = t10*t48 + t22*t39 - t12*t47 - t21*t41;
+  const double t53 = s2*t22 + t23*t4 - c2*t48 - t49*t5;
+  const double t54 = c2*t47 + t3*t49 - s2*t21 - t2*t23;
+  const double t55 = t2*t22 + t47*t5 - t21*t4 - t3*t48;
+  const double t56 = t35 + t47;
+  const double t57 = t36 + t48;
+  const double t58 = t37 + t49;
+  const double t59 = c1*t58;
+  const double t60 = s1*t58;
+  const double t61 = -c1*t56 - s1*t57;
+  const double t62 = c1*t3 + s1*t5;
+  const double t63 = -s5*t10;
+  const double t64 = -s5*t12;
+  const double t65 = -s5*t14;
+  const double t66 = -0.263*t63;
+  const double t67 = -0.263*t64;
+  const double t68 = -0.263*t65;
+  const double t69 = t12*t68 + t13*t22 - t11*t23 - t14*t67;
+  const double t70 = t14*t66 + t23*t9 - t10*t68 - t13*t21;
+  const double t71 = t10*t67 + t11*t21 - t12*t66 - t22*t9;
+  const double t72 = -c2*t67 - t5*t68;
+  const double t73 = c2*t66 + t3*t68;
+  const double t74 = t5*t66 - t3*t67;
+  const double t75 = c1*t68;
+  const double t76 = s1*t68;
+  const double t77 = -c1*t66 - s1*t67;
+  const double t78 = 0.263*t15;
+  const double t79 = 0.263*t17;
+  const double t80 = 0.263*t19;
+  const double t81 = t12*t80 - t14*t79;
+  const double t82 = t14*t78 - t10*t80;
+  const double t83 = t10*t79 - t12*t78;
+  const double t84 = -c2*t79 - t5*t80;
+  const double t85 = c2*t78 + t3*t80;
+  const double t86 = t5*t78 - t3*t79;
+  const double t87 = c1*t80;
+  const double t88 = s1*t80;
+  const double t89 = -c1*t78 - s1*t79;
+  out[0] = -t33;  // dJ(0, 0)
+  out[1] = -t34;  // dJ(1, 0)
+  out[2] = 0.0;  // dJ(2, 0)
+  out[3] = -t32;  // dJ(0, 1)
+  out[4] = t31;  // dJ(1, 1)
+  out[5] = 0.0;  // dJ(2, 1)
+  out[6] = t5;  // dJ(0, 2)
+  out[7] = -t3;  // dJ(1, 2)
+  out[8] = 0.0;  // dJ(2, 2)
+  out[9] = -t27;  // dJ(0, 3)
+  out[10] = t26;  // dJ(1, 3)
+  out[11] = 0.0;  // dJ(2, 3)
+  out[12] = -t25;  // dJ(0, 4)
+  out[13] = t24;  // dJ(1, 4)
+  out[14] = 0.0;  // dJ(2, 4)
+  out[15] = 0.0;  // dJ(0, 5)
+  out[16] = 0.0;  // dJ(1, 5)
+  out[17] = 0.0;  // dJ(2, 5)
+  out[18] = -t57;  // dJ(0, 6)
+  out[19] = t56;  // dJ(1, 6)
+  out[20] = 0.0;  // dJ(2, 6)
+  out[21] = t59;  // dJ(0, 7)
+  out[22] = t60;  // dJ(1, 7)
+  out[23] = t61;  // dJ(2, 7)
+  out[24] = t2;  // dJ(0, 8)
+  out[25] = t4;  // dJ(1, 8)
+  out[26] = -s2;  // dJ(2, 8)
+  out[27] = t53;  // dJ(0, 9)
+  out[28] = t54;  // dJ(1, 9)
+  out[29] = t55;  // dJ(2, 9)
+  out[30] = t50;  // dJ(0, 10)
+  out[31] = t51;  // dJ(1, 10)
+  out[32] = t52;  // dJ(2, 10)
+  out[33] = 0.0;  // dJ(0, 11)
+  out[34] = 0.0;  // dJ(1, 11)
+  out[35] = 0.0;  // dJ(2, 11)
+  out[36] = t5;  // dJ(0, 12)
+  out[37] = -t3;  // dJ(1, 12)
+  out[38] = 0.0;  // dJ(2, 12)
+  out[39] = t2;  // dJ(0, 13)
+  out[40] = t4;  // dJ(1, 13)
+  out[41] = t62;  // dJ(2, 13)
+  out[42] = 0.0;  // dJ(0, 14)
+  out[43] = 0.0;  // dJ(1, 14)
+  out[44] = 0.0;  // dJ(2, 14)
+  out[45] = 0.0;  // dJ(0, 15)
+  out[46] = 0.0;  // dJ(1, 15)
+  out[47] = 0.0;  // dJ(2, 15)
+  out[48] = 0.0;  // dJ(0, 16)
+  out[49] = 0.0;  // dJ(1, 16)
+  out[50] = 0.0;  // dJ(2, 16)
+  out[51] = 0.0;  // dJ(0, 17)
+  out[52] = 0.0;  // dJ(1, 17)
+  out[53] = 0.0;  // dJ(2, 17)
+  out[54] = -t67;  // dJ(0, 18)
+  out[55] = t66;  // dJ(1, 18)
+  out[56] = 0.0;  // dJ(2, 18)
+  out[57] = t75;  // dJ(0, 19)
+  out[58] = t76;  // dJ(1, 19)
+  out[59] = t77;  // dJ(2, 19)
+  out[60] = 0.0;  // dJ(0, 20)
+  out[61] = 0.0;  // dJ(1, 20)
+  out[62] = 0.0;  // dJ(2, 20)
+  out[63] = t72;  // dJ(0, 21)
+  out[64] = t73;  // dJ(1, 21)
+  out[65] = t74;  // dJ(2, 21)
+  out[66] = t69;  // dJ(0, 22)
+  out[67] = t70;  // dJ(1, 22)
+  out[68] = t71;  // dJ(2, 22)
+  out[69] = 0.0;  // dJ(0, 23)
+  out[70] = 0.0;  // dJ(1, 23)
+  out[71] = 0.0;  // dJ(2, 23)
+  out[72] = -t79;  // dJ(0, 24)
+  out[73] = t78;  // dJ(1, 24)
+  out[74] = 0.0;  // dJ(2, 24)
+  out[75] = t87;  // dJ(0, 25)
+  out[76] = t88;  // dJ(1, 25)
+  out[77] = t89;  // dJ(2, 25)
+  out[78] = 0.0;  // dJ(0, 26)
+  out[79] = 0.0;  // dJ(1, 26)
+  out[80] = 0.0;  // dJ(2, 26)
+  out[81] = t84;  // dJ(0, 27)
+  out[82] = t85;  // dJ(1, 27)
+  out[83] = t86;  // dJ(2, 27)
+  out[84] = t81;  // dJ(0, 28)
+  out[85] = t82;  // dJ(1, 28)
+  out[86] = t83;  // dJ(2, 28)
+  out[87] = 0.0;  // dJ(0, 29)
+  out[88] = 0.0;  // dJ(1, 29)
+  out[89] = 0.0;  // dJ(2, 29)
+  out[90] = 0.0;  // dJ(0, 30)
+  out[91] = 0.0;  // dJ(1, 30)
+  out[92] = 0.0;  // dJ(2, 30)
+  out[93] = 0.0;  // dJ(0, 31)
+  out[94] = 0.0;  // dJ(1, 31)
+  out[95] = 0.0;  // dJ(2, 31)
+  out[96] = 0.0;  // dJ(0, 32)
+  out[97] = 0.0;  // dJ(1, 32)
+  out[98] = 0.0;  // dJ(2, 32)
+  out[99] = 0.0;  // dJ(0, 33)
+  out[100] = 0.0;  // dJ(1, 33)
+  out[101] = 0.0;  // dJ(2, 33)
+  out[102] = 0.0;  // dJ(0, 34)
+  out[103] = 0.0;  // dJ(1, 34)
+  out[104] = 0.0;  // dJ(2, 34)
+  out[105] = 0.0;  // dJ(0, 35)
+  out[106] = 0.0;  // dJ(1, 35)
+  out[107] = 0.0;  // dJ(2, 35)
+}
 
-// The arm at q = 0 for the closed-form inverse kinematics (kernel_ik.h): closed form: spherical wrist, axes 1 and 2 meet, joint 3 prismatic.
-constexpr double inf = std::numeric_limits<double>::infinity();
-constexpr dhgen::ik::Geometry ik_geometry = {
-    2, true,
-    // joint axes
-    {{0.0, 0.0, 1.0},
-     {0.0, 1.0, 0.0},
-     {0.0, 0.0, 1.0},
-     {0.0, 0.0, 1.0},
-     {1.0, 0.0, 0.0},
-     {0.0, 0.0, 1.0}},
-    // a point on each
-    {{0.0, 0.0, 0.412},
-     {0.0, 0.154, 0.412},
-     {0.0, 0.154, 0.412},
-     {0.0, 0.154, 0.412},
-     {0.0, 0.154, 0.412},
-     {0.0, 0.154, 0.675}},
-    {0.0, 0.154, 0.412},  // wrist centre
-    {0.0, 0.0, 0.412},  // where axes 1 and 2 meet
-    {0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0},
-    {0.0, 0.154, 0.675},
-    {0.0, -1.0, 0.0},
-    {true, true, false, true, true, true},
-    {-2.9670597283903604, -2.9670597283903604, 0.30479999999999996, -2.9670597283903604, -1.5707963267948966, -2.9670597283903604},
-    {2.9670597283903604, 2.9670597283903604, 1.27, 2.9670597283903604, 1.5707963267948966, 2.9670597283903604},
-    1e-09};
+void jacobian_hessian(const double* q, const double* p, double* out) {
+  const double angle[4] = {q[0], q[1], q[3], q[4]};
+  double sin_a[4], cos_a[4];
+  dhgen::trig::sincos<4>(angle, sin_a, cos_a);
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
 
-}  // namespace
+void jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  double sin_a[4], cos_a[4];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[3];
+  cos_a[2] = cos_q[3];
+  sin_a[3] = sin_q[4];
+  cos_a[3] = cos_q[4];
+  jacobian_hessian_body(q, sin_a, cos_a, p, out);
+}
 
-void inverse_kinematics(const double* pose, const double* /*free_joints*/, double* solutions,
-                        int* out_count, int* flags) {
-  dhgen::ik::solve(
-      ik_geometry, pose, solutions, out_count, flags,
-      [](const double* q, const double* s, const double* c, double* out) {
-        fk_sincos(q, s, c, nullptr, out);
-      },
-      [](const double* q, const double* s, const double* c, double* out) {
-        jacobian_geometric_sincos(q, s, c, nullptr, out);
-      });
+// dw/dq of w = sqrt(det(J J^T)) (docs/methods.md section 3): 283 mul, 165 add, 9 calls.
+// Its angles, whose sines and cosines (8 of the calls) the entry points compute into sin_a
+// and cos_a: q[0], q[1], q[3], q[4].
+static void manipulability_gradient_body(const double* q, const double* sin_a, const double* cos_a, const double* /*p*/, double* out) {
+  const double s1 = sin_a[0];
+  const double c1 = cos_a[0];
+  const double s2 = sin_a[1];
+  const double c2 = cos_a[1];
+  const double s4 = sin_a[2];
+  const double c4 = cos_a[2];
+  const double s5 = sin_a[3];
+  const double c5 = cos_a[3];
+  const double t0 = -0.154*s1;
+  const double t1 = 0.154*c1;
+  const double t2 = c1*c2;
+  const double t3 = -c1*s2;
+  const double t4 = c2*s1;
+  const double t5 = -s1*s2;
+  const double t6 = -q[2]*t3;
+  const double t7 = -q[2]*t5;
+  const double t8 = c2*q[2];
+  const double t9 = c4*s1 + s4*t2;
+  const double t10 = c4*t2 - s1*s4;
+  const double t11 = s4*t4 - c1*c4;
+  const double t12 = c1*s4 + c4*t4;
+  const double t13 = -s2*s4;
+  const double t14 = -c4*s2;
+  const double t15 = c5*t9 + s5*t3;
+  const double t16 = c5*t3 - s5*t9;
+  const double t17 = c5*t11 + s5*t5;
+  const double t18 = c5*t5 - s5*t11;
+  const double t19 = c5*t13 - c2*s5;
+  const double t20 = -c2*c5 - s5*t13;
+  const double t21 = -0.263*t16;
+  const double t22 = -0.263*t18;
+  const double t23 = -0.263*t20;
+  const double t24 = t12*t23 - t14*t22;
+  const double t25 = t14*t21 - t10*t23;
+  const double t26 = t10*t22 - t12*t21;
+  const double t27 = -c2*t22 - t23*t5;
+  const double t28 = c2*t21 + t23*t3;
+  const double t29 = t21*t5 - t22*t3;
+  const double t30 = t21 + t6;
+  const double t31 = t22 + t7;
+  const double t32 = t23 + t8;
+  const double t33 = c1*t32;
+  const double t34 = s1*t32;
+  const double t35 = -c1*t30 - s1*t31;
+  const double t36 = t0 + t30;
+  const double t37 = t1 + t31;
+  const double t38 = q[2]*t2;
+  const double t39 = q[2]*t4;
+  const double t40 = -q[2]*s2;
+  const double t41 = s4*t3;
+  const double t42 = c4*t3;
+  const double t43 = s4*t5;
+  const double t44 = c4*t5;
+  const double t45 = -c2*s4;
+  const double t46 = -c2*c4;
+  const double t47 = -c5*t2 - s5*t41;
+  const double t48 = -c5*t4 - s5*t43;
+  const double t49 = c5*s2 - s5*t45;
+  const double t50 = -0.263*t47;
+  const double t51 = -0.263*t48;
+  const double t52 = -0.263*t49;
+  const double t53 = t12*t52 + t23*t44 - t14*t51 - t22*t46;
+  const double t54 = t14*t50 + t21*t46 - t10*t52 - t23*t42;
+  const double t55 = t10*t51 + t22*t42 - t12*t50 - t21*t44;
+  const double t56 = s2*t22 + t23*t4 - c2*t51 - t5*t52;
+  const double t57 = c2*t50 + t3*t52 - s2*t21 - t2*t23;
+  const double t58 = t2*t22 + t5*t50 - t21*t4 - t3*t51;
+  const double t59 = t38 + t50;
+  const double t60 = t39 + t51;
+  const double t61 = t40 + t52;
+  const double t62 = c1*t61;
+  const double t63 = s1*t61;
+  const double t64 = -c1*t59 - s1*t60;
+  const double t65 = c1*t3 + s1*t5;
+  const double t66 = -s5*t10;
+  const double t67 = -s5*t12;
+  const double t68 = -s5*t14;
+  const double t69 = -0.263*t66;
+  const double t70 = -0.263*t67;
+  const double t71 = -0.263*t68;
+  const double t72 = t12*t71 + t13*t22 - t11*t23 - t14*t70;
+  const double t73 = t14*t69 + t23*t9 - t10*t71 - t13*t21;
+  const double t74 = t10*t70 + t11*t21 - t12*t69 - t22*t9;
+  const double t75 = -c2*t70 - t5*t71;
+  const double t76 = c2*t69 + t3*t71;
+  const double t77 = t5*t69 - t3*t70;
+  const double t78 = c1*t71;
+  const double t79 = s1*t71;
+  const double t80 = -c1*t69 - s1*t70;
+  const double t81 = 0.263*t15;
+  const double t82 = 0.263*t17;
+  const double t83 = 0.263*t19;
+  const double t84 = t12*t83 - t14*t82;
+  const double t85 = t14*t81 - t10*t83;
+  const double t86 = t10*t82 - t12*t81;
+  const double t87 = -c2*t82 - t5*t83;
+  const double t88 = c2*t81 + t3*t83;
+  const double t89 = t5*t81 - t3*t82;
+  const double t90 = c1*t83;
+  const double t91 = s1*t83;
+  const double t92 = -c1*t81 - s1*t82;
+  const double t93 = t24*t24 + t27*t27 + t3*t3 + t33*t33 + t37*t37;
+  const double t94 = t24*t25 + t27*t28 + t3*t5 + t33*t34 - t36*t37;
+  const double t95 = t25*t25 + t28*t28 + t34*t34 + t36*t36 + t5*t5;
+  const double t96 = t24*t26 + t27*t29 + t33*t35 - c2*t3;
+  const double t97 = t25*t26 + t28*t29 + t34*t35 - c2*t5;
+  const double t98 = c2*c2 + t26*t26 + t29*t29 + t35*t35;
+  const double t99 = pivot_inverse(t98, t98);
+  const double t100 = t97*t99;
+  const double t101 = t95 - t100*t97;
+  const double t102 = t94 - t100*t96;
+  const double t103 = t96*t99;
+  const double t104 = t93 - t103*t96;
+  const double t105 = pivot_inverse(t101, t95);
+  const double t106 = t102*t105;
+  const double t107 = t104 - t102*t106;
+  const double t108 = pivot_inverse(t107, t93);
+  const double t109 = t101*t107*t98;
+  const double t110 = std::sqrt(t109);
+  const double t111 = -t106*t36 - t37;
+  const double t112 = t108*t111;
+  const double t113 = t105*t36;
+  const double t114 = t113 - t106*t112;
+  const double t115 = t34 - t100*t35;
+  const double t116 = t33 - t103*t35;
+  const double t117 = t116 - t106*t115;
+  const double t118 = t108*t117;
+  const double t119 = t105*t115;
+  const double t120 = t35*t99;
+  const double t121 = t119 - t106*t118;
+  const double t122 = t120 - t103*t118;
+  const double t123 = t122 - t100*t121;
+  const double t124 = -c2*t100 - t5;
+  const double t125 = -c2*t103 - t3;
+  const double t126 = t125 - t106*t124;
+  const double t127 = t108*t126;
+  const double t128 = t105*t124;
+  const double t129 = c2*t99;
+  const double t130 = t128 - t106*t127;
+  const double t131 = t129 - t103*t127;
+  const double t132 = t131 - t100*t130;
+  const double t133 = t28 - t100*t29;
+  const double t134 = t27 - t103*t29;
+  const double t135 = t134 - t106*t133;
+  const double t136 = t108*t135;
+  const double t137 = t105*t133;
+  const double t138 = t29*t99;
+  const double t139 = t137 - t106*t136;
+  const double t140 = t138 - t103*t136;
+  const double t141 = t140 - t100*t139;
+  const double t142 = t25 - t100*t26;
+  const double t143 = t24 - t103*t26;
+  const double t144 = t143 - t106*t142;
+  const double t145 = t108*t144;
+  const double t146 = t105*t142;
+  const double t147 = t26*t99;
+  const double t148 = t146 - t106*t145;
+  const double t149 = t147 - t103*t145;
+  const double t150 = t149 - t100*t148;
+  const double t151 = t121*t33 + t127*t5 + t139*t27 + t148*t24 - t112*t36 - t114*t37 - t118*t34 - t130*t3 - t136*t28 - t145*t25;
+  const double t152 = t110*t151;
+  const double t153 = t114*t59 + t118*t62 + t121*t63 + t123*t64 + t127*t2 + t130*t4 + t136*t56 + t139*t57 + t141*t58 + t145*t53 + t148*t54 + t150*t55 - s2*t132 - t112*t60;
+  const double t154 = t110*t153;
+  const double t155 = t112*t5 + t118*t2 + t121*t4 + t123*t65 - t114*t3;
+  const double t156 = t110*t155;
+  const double t157 = t114*t69 + t118*t78 + t121*t79 + t123*t80 + t136*t75 + t139*t76 + t141*t77 + t145*t72 + t148*t73 + t150*t74 - t112*t70;
+  const double t158 = t110*t157;
+  const double t159 = t114*t81 + t118*t90 + t121*t91 + t123*t92 + t136*t87 + t139*t88 + t141*t89 + t145*t84 + t148*t85 + t150*t86 - t112*t82;
+  const double t160 = t110*t159;
+  out[0] = t152;
+  out[1] = t154;
+  out[2] = t156;
+  out[3] = t158;
+  out[4] = t160;
+  out[5] = 0.0;
+}
+
+void manipulability_gradient(const double* q, const double* p, double* out) {
+  const double angle[4] = {q[0], q[1], q[3], q[4]};
+  double sin_a[4], cos_a[4];
+  dhgen::trig::sincos<4>(angle, sin_a, cos_a);
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
+}
+
+void manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* p, double* out) {
+  double sin_a[4], cos_a[4];
+  sin_a[0] = sin_q[0];
+  cos_a[0] = cos_q[0];
+  sin_a[1] = sin_q[1];
+  cos_a[1] = cos_q[1];
+  sin_a[2] = sin_q[3];
+  cos_a[2] = cos_q[3];
+  sin_a[3] = sin_q[4];
+  cos_a[3] = cos_q[4];
+  manipulability_gradient_body(q, sin_a, cos_a, p, out);
 }
 
 }  // namespace dhgen::generated::stanford
@@ -5156,6 +5103,10 @@ void abi_regressor(const double* q, const double* qd, const double* qdd, const d
 void abi_regressor_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
 void abi_regressor_base(const double* q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base(q, qd, qdd, p, out); }
 void abi_regressor_base_sincos(const double* q, const double* sin_q, const double* cos_q, const double* qd, const double* qdd, const double* p, double* out) { k::regressor_base_sincos(q, sin_q, cos_q, qd, qdd, p, out); }
+void abi_jacobian_hessian(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian(q, p, out); }
+void abi_jacobian_hessian_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::jacobian_hessian_sincos(q, sin_q, cos_q, p, out); }
+void abi_manipulability_gradient(const double* q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient(q, p, out); }
+void abi_manipulability_gradient_sincos(const double* q, const double* sin_q, const double* cos_q, const double* /*qd*/, const double* /*qdd*/, const double* p, double* out) { k::manipulability_gradient_sincos(q, sin_q, cos_q, p, out); }
 
 const char* const param_names[] = {nullptr};
 
@@ -5165,8 +5116,7 @@ const dhgen_kernel_table table = {
     DHGEN_KERNEL_ABI_VERSION, "stanford", "0.1.0", "c326dfd442a301d023af91ea764a08d9048d3003710873352f5eb64cc6cb4107",
     k::dof, k::task_rows, k::frame_count, k::param_count, param_names, k::param_defaults,
     k::base_parameter_count, k::base_columns,
-    DHGEN_KERNELS(DHGEN_TABLE_ENTRY) &k::inverse_kinematics,
-    "closed form: spherical wrist, axes 1 and 2 meet, joint 3 prismatic"};
+    DHGEN_KERNELS(DHGEN_TABLE_ENTRY)};
 #undef DHGEN_TABLE_ENTRY
 
 }  // namespace
