@@ -15,11 +15,12 @@
 #include <vector>
 
 #include "model.hpp"
+#include "text.hpp"
 
 namespace dhgen {
 namespace loader {
+using dhgen::join;
 
-std::string join(const std::vector<std::string>& words);
 std::string quote(const std::string& text);
 std::string number_text(double value);
 /// "a mapping", "a list", "the scalar '…'" or "nothing", for "expected …, got …" messages.
