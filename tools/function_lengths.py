@@ -22,8 +22,6 @@ MAX_FILE = 500
 FUNCTION_EXCEPTIONS = {
     # The pybind11 module: one statement per bound name, a table in the form pybind11 needs.
     ("python/dhgen_module.cpp", "PYBIND11_MODULE"),
-    # A data table: the names a parameter may not take, one string per line.
-    ("generator/model/expr.cpp", "reserved_words"),
 }
 FILE_EXCEPTIONS = {
     # The pybind11 module: the bindings of the whole runtime, one definition per name.
@@ -36,7 +34,6 @@ PENDING_FUNCTIONS = {
 }
 PENDING_FILES = {
     # Being reworked by the model-format change; split after it lands.
-    "generator/model/model_loader.cpp",
     "runtime/analysis/manipulability.cpp",
     "generator/printer.cpp",
 }

@@ -1,4 +1,5 @@
 #include "kernels/jacobian_derivatives.hpp"
+#include "kernels/numeric_reference.hpp"
 
 #include <array>
 #include <cmath>
@@ -61,6 +62,19 @@ void manipulability_gradient_by_duals(const Kernels& k, const double* q, double*
     const double dw = manipulability(Je).derivatives()[0];
     out[j] = std::isfinite(dw) ? dw : std::numeric_limits<double>::quiet_NaN();
   }
+}
+
+}  // namespace dhgen
+
+namespace dhgen {
+
+// The numeric reference's two Jacobian-derivative kernels, by the functions above.
+void NumericReference::jacobian_hessian(const double* q, double* out) const {
+  jacobian_hessian_by_rates(*this, q, out);
+}
+
+void NumericReference::manipulability_gradient(const double* q, double* out) const {
+  manipulability_gradient_by_duals(*this, q, out);
 }
 
 }  // namespace dhgen

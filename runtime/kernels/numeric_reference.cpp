@@ -8,7 +8,6 @@
 #include <utility>
 
 #include "base_parameters.hpp"
-#include "kernels/jacobian_derivatives.hpp"
 #include "kernels/mass_matrix_solve.hpp"
 #include "kernels/spatial.hpp"
 
@@ -492,18 +491,6 @@ Eigen::VectorXd NumericReference::standard_parameters() const {
     p << I.m, I.h, I.J(0, 0), I.J(0, 1), I.J(0, 2), I.J(1, 1), I.J(1, 2), I.J(2, 2);
   }
   return pi;
-}
-
-}  // namespace dhgen
-
-namespace dhgen {
-
-void NumericReference::jacobian_hessian(const double* q, double* out) const {
-  jacobian_hessian_by_rates(*this, q, out);
-}
-
-void NumericReference::manipulability_gradient(const double* q, double* out) const {
-  manipulability_gradient_by_duals(*this, q, out);
 }
 
 }  // namespace dhgen
