@@ -156,7 +156,6 @@ std::string Expr::str() const {
   return "?";
 }
 
-
 /// Recursive-descent parser over the grammar documented in expr.hpp.
 class ExprParser {
  public:
