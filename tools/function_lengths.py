@@ -29,11 +29,11 @@ FILE_EXCEPTIONS = {
 }
 # Not split yet (#20 §3): each entry here is work left, not a reason.
 PENDING_FUNCTIONS = {
-    # Reads every field of a link: split after the model-format change that is reworking them.
+    # Reads every field of a link: the next split (#20 §3).
     ("generator/chain.cpp", "build_chain"),
 }
 PENDING_FILES = {
-    # Being reworked by the model-format change; split after it lands.
+    # Not split yet (#20 §3): the indices apart from their figures; the printer by output.
     "runtime/analysis/manipulability.cpp",
     "generator/printer.cpp",
 }
