@@ -80,8 +80,9 @@ void print_summary(const SweepResult& r) {
   const std::vector<int> i = r.indices(*r.best);
   for (std::size_t a = 0; a < i.size(); ++a)
     at += fmt::format("{}{} = {:.9g}", a ? ", " : "", r.axes[a].name, r.axes[a].value(i[a]));
-  std::cout << fmt::format("best {} = {:.9g} {} at {}\n", to_string(r.metric), b.value,
-                           sweep_unit(r.metric), at);
+  const std::string unit = sweep_unit(r.metric);  // "1": a dimensionless index
+  std::cout << fmt::format("best {} = {:.9g}{} at {}\n", to_string(r.metric), b.value,
+                           unit == "1" ? "" : " " + unit, at);
   if (r.metric == SweepMetric::kappa_r_max) {
     std::string q;
     for (int j = 0; j < b.q.size(); ++j) q += fmt::format("{}{:.9g}", j ? ", " : "", b.q[j]);

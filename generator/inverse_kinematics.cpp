@@ -122,8 +122,8 @@ IkStructure numeric_only(const std::string& why) {
 
 IkStructure ik_structure(const Model& model, const Chain& chain) {
   if (chain.bodies.size() != 6)
-    return numeric_only(
-        fmt::format("{} joints: closed forms are derived for six", chain.bodies.size()));
+    return numeric_only(fmt::format("{} joint{}: closed forms are derived for six",
+                                    chain.bodies.size(), chain.bodies.size() == 1 ? "" : "s"));
   Home h;
   if (!home_geometry(chain, h)) return numeric_only("the geometry depends on named parameters");
   IkStructure ik;

@@ -22,6 +22,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -40,6 +42,7 @@
 #include "output/json.hpp"
 #include "output/map_output.hpp"
 #include "output/sweep_output.hpp"
+#include "text.hpp"
 
 namespace py = pybind11;
 
@@ -180,6 +183,17 @@ py::dict inverse_pose(const Arm& arm, Array pose, const std::string& method, int
     p[i] = pose.at(i, 3);
     for (int j = 0; j < 3; ++j) R(i, j) = pose.at(i, j);
   }
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (!std::isfinite(pose.at(i, j)))
+        throw std::invalid_argument("pose[" + std::to_string(i) + ", " + std::to_string(j) +
+                                    "] is not finite");
+  // A rotation, not any 3x3: the closed form and the numeric search both assume R^T R = I.
+  const double off = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (off > 1e-9 || R.determinant() < 0)
+    throw std::invalid_argument("pose: the upper-left 3x3 is not a rotation (|R^T R - I| = " +
+                                significant(off, 3) + ", det R = " +
+                                significant(R.determinant(), 6) + ")");
   const IkGoal goal = pose_goal(p, R);
   const bool closed = method == "closed" || (method.empty() && arm.kernels->has_inverse_kinematics());
   py::dict out;

@@ -11,6 +11,7 @@
 #include "analysis/manipulability.hpp"
 #include "analysis/threads.hpp"
 #include "backends.hpp"
+#include "text.hpp"
 #include "output/csv.hpp"
 
 namespace dhgen {
@@ -303,8 +304,8 @@ OptimiseResult optimise(const Model& model, const Kernels& kernels,
     }
     if (value < v.lo || value > v.hi)
       throw std::invalid_argument("--vary " + v.name + ": the start value " +
-                                  std::to_string(value) + " lies outside [" + std::to_string(v.lo) +
-                                  ", " + std::to_string(v.hi) + "]");
+                                  significant(value, 9) + " lies outside [" +
+                                  significant(v.lo, 9) + ", " + significant(v.hi, 9) + "]");
     x0.push_back(value);
   }
   result.start_vars = x0;

@@ -384,6 +384,14 @@ def test_ik_closed_form_returns_q_among_its_solutions():
     assert arm.ik(far)["outside_workspace_m"] > 1
     with pytest.raises(ValueError):
         arm.ik(np.eye(3))
+    nan = T.copy()
+    nan[0, 3] = np.nan
+    with pytest.raises(ValueError, match=r"pose\[0, 3\] is not finite"):
+        arm.ik(nan)
+    sheared = T.copy()
+    sheared[0, 1] += 0.3
+    with pytest.raises(ValueError, match="not a rotation"):
+        arm.ik(sheared)
 
 
 def test_cli_ik_uses_the_closed_form_for_a_pose():
