@@ -70,11 +70,8 @@ std::string quote(const std::string& text) {
   return out + (text.size() > max_shown ? "...'" : "'");
 }
 
-std::string number_text(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
-  return buffer;
-}
+// The loader's numbers in messages: the one formatter (text.hpp), printf's %g.
+std::string number_text(double value) { return significant(value); }
 
 void Loader::problem(int line, const std::string& field, const std::string& message) const {
   problems_.push_back({line, field, message});
