@@ -1,14 +1,11 @@
 #include "base_grouping.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <map>
-#include <sstream>
-#include <tuple>
 
 #include "algorithms.hpp"
 #include "derive.hpp"
+#include "printer.hpp"
 
 namespace dhgen {
 
@@ -43,111 +40,6 @@ Sampled sampled_base(const Chain& chain) {
   out.base = find_base_parameters(sampled, n);
   return out;
 }
-
-std::string printed(const ex& e) {
-  std::ostringstream os;
-  os << e;
-  return os.str();
-}
-
-/// An exact rational as its decimal form when it has one (0.4318, as a model file writes
-/// it), otherwise as p/q; a floating-point number to 6 significant digits.
-std::string number_text(const GiNaC::numeric& x) {
-  if (!x.is_rational()) return fmt::format("{:.6g}", x.to_double());
-  GiNaC::numeric rest = x.denom();
-  int twos = 0, fives = 0;
-  for (; GiNaC::irem(rest, 2).is_zero(); ++twos) rest = rest / 2;
-  for (; GiNaC::irem(rest, 5).is_zero(); ++fives) rest = rest / 5;
-  if (!rest.is_equal(1)) return printed(x);
-  const int k = std::max(twos, fives);
-  std::string digits = printed(GiNaC::abs(x.numer()) * GiNaC::numeric(10).power(k) / x.denom());
-  if (static_cast<int>(digits.size()) <= k) digits.insert(0, k + 1 - digits.size(), '0');
-  if (k > 0) digits.insert(digits.size() - k, ".");
-  return (x.is_negative() ? "-" : "") + digits;
-}
-
-bool negative(const ex& t) {
-  if (GiNaC::is_a<GiNaC::numeric>(t)) return GiNaC::ex_to<GiNaC::numeric>(t).is_negative();
-  if (GiNaC::is_a<GiNaC::mul>(t))
-    for (std::size_t i = 0; i < t.nops(); ++i)
-      if (GiNaC::is_a<GiNaC::numeric>(t.op(i)) && negative(t.op(i))) return true;
-  return false;
-}
-
-/// Coefficients as text: products with spaces ("2 l1 l2"), powers with ^, sums in
-/// parentheses where they are factors.
-class Writer {
- public:
-  explicit Writer(std::map<ex, std::string, GiNaC::ex_is_less> names) : names_(std::move(names)) {}
-
-  // How tightly a text binds: 0 a sum or a negated term, 1 a product, 2 an atom.
-  struct Text {
-    std::string text;
-    int binding;
-  };
-
-  Text write(const ex& e) const {
-    if (GiNaC::is_a<GiNaC::numeric>(e)) {
-      const std::string s = number_text(GiNaC::ex_to<GiNaC::numeric>(e));
-      return {s, s[0] == '-' ? 0 : s.find('/') != std::string::npos ? 1 : 2};
-    }
-    if (GiNaC::is_a<GiNaC::symbol>(e)) {
-      const auto found = names_.find(e);
-      return {found != names_.end() ? found->second : printed(e), 2};
-    }
-    if (e.is_equal(GiNaC::Pi)) return {"pi", 2};
-    // Operands sorted by their text: GiNaC's order changes from run to run (printer.hpp).
-    if (GiNaC::is_a<GiNaC::add>(e)) {
-      std::vector<std::tuple<bool, bool, std::string>> terms;  // (number, negative, magnitude)
-      for (std::size_t i = 0; i < e.nops(); ++i) {
-        const bool minus = negative(e.op(i));
-        terms.emplace_back(GiNaC::is_a<GiNaC::numeric>(e.op(i)), minus,
-                           write(minus ? -e.op(i) : e.op(i)).text);
-      }
-      std::sort(terms.begin(), terms.end());
-      std::string s;
-      for (const auto& [number, minus, term] : terms)
-        s += s.empty() ? (minus ? "-" : "") + term : (minus ? " - " : " + ") + term;
-      return {s, 0};
-    }
-    if (GiNaC::is_a<GiNaC::mul>(e)) {
-      if (negative(e)) return {"-" + factor(-e), 0};
-      std::string number;  // first: "2 l^2"
-      std::vector<std::string> factors;
-      for (std::size_t i = 0; i < e.nops(); ++i)
-        (GiNaC::is_a<GiNaC::numeric>(e.op(i)) ? number : factors.emplace_back()) = factor(e.op(i));
-      std::sort(factors.begin(), factors.end());
-      for (const std::string& f : factors) number += (number.empty() ? "" : " ") + f;
-      return {number, 1};
-    }
-    if (GiNaC::is_a<GiNaC::power>(e)) {
-      const ex exponent = e.op(1);
-      if (exponent.is_equal(GiNaC::numeric(1, 2))) return {"sqrt(" + write(e.op(0)).text + ")", 2};
-      const Text power = write(exponent);
-      const bool plain = GiNaC::is_a<GiNaC::numeric>(exponent) && power.binding == 2;
-      return {atom(e.op(0)) + "^" + (plain ? power.text : "(" + power.text + ")"), 2};
-    }
-    if (GiNaC::is_a<GiNaC::function>(e)) {
-      std::string s = GiNaC::ex_to<GiNaC::function>(e).get_name() + "(";
-      for (std::size_t i = 0; i < e.nops(); ++i) s += (i ? ", " : "") + write(e.op(i)).text;
-      return {s + ")", 2};
-    }
-    return {printed(e), 0};
-  }
-
-  /// `e` as a factor of a product (a sum in parentheses).
-  std::string factor(const ex& e) const {
-    const Text t = write(e);
-    return t.binding == 0 ? "(" + t.text + ")" : t.text;
-  }
-  std::string atom(const ex& e) const {
-    const Text t = write(e);
-    return t.binding < 2 ? "(" + t.text + ")" : t.text;
-  }
-
- private:
-  std::map<ex, std::string, GiNaC::ex_is_less> names_;
-};
 
 /// Every grouped parameter the rules leave is its own standard parameter plus standard
 /// parameters the rules grouped away (at 0 in `grouped`): the form the QR's map has.
@@ -200,7 +92,7 @@ std::vector<ex> grouped_parameters(const Chain& chain, const std::vector<GiNaC::
 
 std::string written_sum(const ex& sum, const std::vector<GiNaC::symbol>& standard,
                         const std::vector<GiNaC::symbol>& params) {
-  std::map<ex, std::string, GiNaC::ex_is_less> names;
+  NameMap names;
   for (const GiNaC::symbol& s : standard) names[s] = s.get_name();
   for (const GiNaC::symbol& p : params) {
     const bool taken = std::any_of(standard.begin(), standard.end(), [&](const GiNaC::symbol& s) {
@@ -208,7 +100,7 @@ std::string written_sum(const ex& sum, const std::vector<GiNaC::symbol>& standar
     });
     names[p] = (taken ? "params." : "") + p.get_name();
   }
-  const Writer writer(names);
+  Printer writer(names, Syntax::text);
   const ex expanded = sum.expand();
   std::vector<ex> c;
   for (const GiNaC::symbol& s : standard) c.push_back(expanded.coeff(s, 1).expand());
@@ -216,7 +108,7 @@ std::string written_sum(const ex& sum, const std::vector<GiNaC::symbol>& standar
   std::string out;
   for (std::size_t j = 0; j < standard.size(); ++j) {
     if (c[j].is_zero() || written[j]) continue;
-    const bool minus = negative(c[j]);
+    const bool minus = is_negative(c[j]);
     const ex size = minus ? -c[j] : c[j];
     std::string members = standard[j].get_name();
     if (!size.is_equal(1)) {
@@ -227,7 +119,7 @@ std::string written_sum(const ex& sum, const std::vector<GiNaC::symbol>& standar
           written[i] = true;
           ++count;
         }
-      members = writer.factor(size) + " " + (count > 1 ? "(" + members + ")" : members);
+      members = writer.print_factor(size) + " " + (count > 1 ? "(" + members + ")" : members);
     }
     out += out.empty() ? (minus ? "-" : "") : (minus ? " - " : " + ");
     out += members;

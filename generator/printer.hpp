@@ -1,5 +1,6 @@
-// Printing: expressions as C++ or LaTeX, straight-line programs as C++ statements with
-// their operation counts.
+// Printing: expressions as C++, JavaScript, LaTeX or plain text (printer.cpp; the text in
+// printer_text.cpp), straight-line programs as C++ statements with their operation counts
+// (printer_kernel.cpp).
 //
 // Parentheses come from operator precedence, not from scanning text: a sum inside a product
 // is parenthesised, a power written out as a product (x*x) or a reciprocal keeps its own
@@ -33,13 +34,18 @@ struct OpCount {
 
 using NameMap = std::map<GiNaC::ex, std::string, GiNaC::ex_is_less>;
 
-/// C++ (std::sin), JavaScript (Math.sin: the same arithmetic, for `dhgen view`) or LaTeX.
-enum class Syntax { cpp, javascript, latex };
+/// C++ (std::sin), JavaScript (Math.sin: the same arithmetic, for `dhgen view`), LaTeX, or
+/// plain text (the base parameters' sums of `dhgen generate`: "2 l1 l2", "l1^2", "sqrt(2)",
+/// exact numbers as decimals or p/q).
+enum class Syntax { cpp, javascript, latex, text };
 
 /// Prints GiNaC expressions. In C++, symbols and sin/cos calls must be named in `names`; in
 /// LaTeX, symbols must be named and sin/cos are printed as \sin q_{1} (of a symbol),
 /// \sin(q_{1} + q_{2}) (of anything else), \sin^{2} q_{1}; a product's factors read as papers
-/// write them: number, parameters, joint variables and rates, sums, sines and cosines.
+/// write them: number, parameters, joint variables and rates, sums, sines and cosines. In text,
+/// an unnamed symbol is written by its own name, constants stay exact (pi, sqrt(2), 1/3: a
+/// decimal where it has a finite one, a float with 6 significant digits), products are
+/// written with spaces (number first), powers with ^ and calls by name; nothing is counted.
 class Printer {
  public:
   explicit Printer(const NameMap& names, Syntax syntax = Syntax::cpp)
@@ -53,6 +59,8 @@ class Printer {
     bool negative;
   };
   std::vector<Term> print_terms(const GiNaC::ex& e);
+  /// Text of `e` as a factor of a product: in parentheses where the syntax needs them there.
+  std::string print_factor(const GiNaC::ex& e) { return factor(e); }
   const OpCount& ops() const { return ops_; }
   /// The named expressions (inputs, temporaries, sines) that the text printed so far reads;
   /// take_reads() also forgets them, so that the next statements are counted apart.
@@ -74,8 +82,12 @@ class Printer {
   Text print_power(const GiNaC::ex& e);
   Text print_call(const GiNaC::ex& e);
   Text print_pivot_inverse(const GiNaC::ex& e);
+  Text text_node(const GiNaC::ex& e);  // Syntax::text (printer_text.cpp)
+  Text text_add(const GiNaC::ex& e);
+  Text text_mul(const GiNaC::ex& e);
+  Text text_power(const GiNaC::ex& e);
   std::string number(const GiNaC::ex& value) const;
-  bool code() const { return syntax_ != Syntax::latex; }  // C++ or JavaScript
+  bool code() const { return syntax_ == Syntax::cpp || syntax_ == Syntax::javascript; }
   // "std::sin(" or "Math.sin(": the opening of a call of a function of <cmath>.
   std::string call(const char* function) const {
     return (syntax_ == Syntax::javascript ? "Math." : "std::") + std::string(function) + "(";
@@ -95,6 +107,10 @@ class Printer {
   OpCount ops_;
   ExSet reads_;
 };
+
+/// Whether the text of `e` in Syntax::text leads with a minus: a negative number, or a product
+/// with a negative number among its factors.
+bool is_negative(const GiNaC::ex& e);
 
 /// Shortest decimal text that reads back as the same double ("0.4318", "1.0", "-2.5e-05").
 std::string double_literal(double value);

@@ -29,11 +29,7 @@ FILE_EXCEPTIONS = {
 }
 # Not split yet (#20 §3): each entry here is work left, not a reason.
 PENDING_FUNCTIONS: set = set()
-PENDING_FILES = {
-    # Not split yet (#20 §3): the indices apart from their figures; the printer by output.
-    "runtime/analysis/manipulability.cpp",
-    "generator/printer.cpp",
-}
+PENDING_FILES: set = set()
 CONTAINER = re.compile(r"\b(namespace|struct|class|union|enum)\b|\bextern\s*\"\"")
 
 

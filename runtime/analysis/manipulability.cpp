@@ -1,21 +1,26 @@
+// The eigen procedure of the ellipses and the report at one configuration (manipulability.hpp);
+// the sampling procedure is in manipulability_sampled.cpp, the shape matrices in
+// manipulability_shapes.cpp, make_selection in selection.cpp.
 #include "analysis/manipulability.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "analysis/fast_atan2.hpp"
+#include "analysis/manipulability_detail.hpp"
 #include "text.hpp"
 
 namespace dhgen {
+
+using manipulability_detail::is_singular;
+using manipulability_detail::singular_values;
+
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
@@ -98,134 +103,9 @@ MapSvd svd_of(const Map& G) {
   return out;
 }
 
-Eigen::VectorXd singular_values(const Eigen::MatrixXd& G) {
-  if (G.rows() > max_task_rows || G.cols() > max_joints) {
-    Eigen::VectorXd s = Eigen::VectorXd::Zero(G.rows());
-    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(G).singularValues();
-    s.head(sv.size()) = sv;
-    return s;
-  }
-  return svd_of(TaskMap(G)).s;
-}
-
-template <class Vector>
-bool is_singular(const Vector& s) {
-  return s.size() == 0 || s(0) == 0.0 || s(s.size() - 1) <= singular_ratio * s(0);
-}
-
-Eigen::LLT<Eigen::MatrixXd> factor_mass_matrix(const Eigen::MatrixXd& M) {
-  Eigen::LLT<Eigen::MatrixXd> llt(M);
-  if (M.rows() != M.cols() || llt.info() != Eigen::Success)
-    throw std::domain_error(
-        "the mass matrix is not positive definite (a massless or degenerate "
-        "model?): no acceleration ellipse exists");
-  return llt;
-}
-
-void require_nonsingular(const Eigen::MatrixXd& J, const char* what) {
-  if (is_singular(singular_values(J)))
-    throw std::domain_error(std::string(what) + ": J is singular (rank-deficient)");
-}
-
-/// Largest and smallest ‖G x‖ over sample directions x (unit vectors), and the x of the largest.
-struct Extremes {
-  double max = 0, min = 0;
-  Eigen::VectorXd argmax;
-};
-
-template <class Direction>
-Extremes extremes(const Eigen::MatrixXd& G, int count, Direction direction) {
-  Extremes e;
-  e.min = std::numeric_limits<double>::infinity();
-  Eigen::VectorXd image(G.rows());  // reused: no allocation per sample
-  for (int i = 0; i < count; ++i) {
-    const auto x = direction(i);
-    image.noalias() = G * x;
-    const double norm = image.norm();
-    if (norm > e.max || e.argmax.size() == 0) {
-      e.max = norm;
-      e.argmax = x;
-    }
-    e.min = std::min(e.min, norm);
-  }
-  return e;
-}
-
-/// Extreme norms of G x over `n` equally spaced x on the unit circle (G has 2 columns).
-Eigen::VectorXd sampled_circle(const Eigen::MatrixXd& G, int n) {
-  const Extremes e = extremes(G, n, [n](int i) {
-    const double t = 2 * pi * i / n;
-    return Eigen::Vector2d(std::cos(t), std::sin(t));
-  });
-  return Eigen::Vector2d(e.max, e.min);
-}
-
-/// Over the unit sphere (G has 3 columns): the largest norm over a Fibonacci sphere of `n`
-/// points, the largest over `n` points of the great circle orthogonal to its argument, and the
-/// smallest seen on either.
-Eigen::VectorXd sampled_sphere(const Eigen::MatrixXd& G, int n) {
-  const double golden = pi * (3.0 - std::sqrt(5.0));
-  const Extremes sphere = extremes(G, n, [n, golden](int i) {
-    const double z = 1.0 - (2.0 * i + 1.0) / n, r = std::sqrt(1.0 - z * z);
-    return Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
-  });
-  // The great circle orthogonal to the major axis's preimage holds the middle and minor axes.
-  const Eigen::Vector3d a = sphere.argmax;
-  const Eigen::Vector3d u = a.unitOrthogonal();
-  const Eigen::Vector3d v = a.cross(u);
-  const Extremes circle = extremes(G, n, [n, &u, &v](int i) {
-    const double t = 2 * pi * i / n;
-    return Eigen::Vector3d(std::cos(t) * u + std::sin(t) * v);
-  });
-  return Eigen::Vector3d(sphere.max, circle.max, std::min(sphere.min, circle.min));
-}
-
 /// "[a, b, c]" with 6 significant digits, for messages.
 std::string vector_text(const Eigen::VectorXd& v) { return "[" + join_numbers(v) + "]"; }
 
-}  // namespace
-
-Selection make_selection(const Model& model, const std::vector<int>& axes,
-                         const std::vector<int>& joints) {
-  std::vector<int> wanted = axes.empty() ? model.task : axes;
-  std::sort(wanted.begin(), wanted.end());
-  Selection s;
-  for (std::size_t i = 0; i < wanted.size(); ++i) {
-    if (wanted[i] < 0 || wanted[i] > 5)
-      throw std::invalid_argument("task axis " + std::to_string(wanted[i]) +
-                                  ": expected 0 to 5 (x, y, z, wx, wy, wz)");
-    if (i > 0 && wanted[i] == wanted[i - 1])
-      throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) +
-                                  " is given twice");
-    const auto row = std::find(model.task.begin(), model.task.end(), wanted[i]);
-    if (row == model.task.end()) {
-      std::vector<std::string> rows;
-      for (int t : model.task) rows.push_back(axis_name(t));
-      throw std::invalid_argument(std::string("task row ") + axis_name(wanted[i]) +
-                                  " is not a task row of " + model.name +
-                                  " (its task rows: " + join(rows) + ")");
-    }
-    s.rows.push_back(static_cast<int>(row - model.task.begin()));
-    if (is_angular_row(wanted[i])) ++s.angular_rows;
-  }
-  const int n = model.dof();
-  if (joints.empty()) {
-    for (int j = 0; j < n; ++j) s.joints.push_back(j);
-    return s;
-  }
-  s.joints = joints;
-  std::sort(s.joints.begin(), s.joints.end());
-  for (std::size_t i = 0; i < s.joints.size(); ++i) {
-    if (s.joints[i] < 0 || s.joints[i] >= n)
-      throw std::invalid_argument("joint " + std::to_string(s.joints[i] + 1) + ": " + model.name +
-                                  " has joints 1.." + std::to_string(n));
-    if (i > 0 && s.joints[i] == s.joints[i - 1])
-      throw std::invalid_argument("joint " + std::to_string(s.joints[i] + 1) + " is given twice");
-  }
-  return s;
-}
-
-namespace {
 
 /// Index of the component that decides an axis's sign: the first non-zero one in the order
 /// y, x, z (two rows: second, first), or -1 when every component is zero.
@@ -241,6 +121,20 @@ int deciding_component(const Vector& v) {
 }
 
 }  // namespace
+
+namespace manipulability_detail {
+
+Eigen::VectorXd singular_values(const Eigen::MatrixXd& G) {
+  if (G.rows() > max_task_rows || G.cols() > max_joints) {
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(G.rows());
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(G).singularValues();
+    s.head(sv.size()) = sv;
+    return s;
+  }
+  return svd_of(TaskMap(G)).s;
+}
+
+}  // namespace manipulability_detail
 
 Eigen::VectorXd canonical_axis(const Eigen::VectorXd& v) {
   const int i = deciding_component(v);
@@ -353,64 +247,7 @@ Ellipsoid ellipsoid_of_map(const Eigen::MatrixXd& G) {
   return ellipsoid_of_svd(svd_of(TaskMap(G)));
 }
 
-Eigen::VectorXd sampled_semi_axes(const Eigen::MatrixXd& G, int samples) {
-  const Eigen::Index m = G.rows();
-  if (m != 2 && m != 3) return {};
-  const int n = samples > 0 ? samples : m == 2 ? default_circle_samples : default_sphere_samples;
-  // Square: the thesis's procedure, unit x in joint space mapped through G. Otherwise the
-  // support function ‖Gᵀ u‖ = max over ‖x‖ = 1 of uᵀ G x over unit task directions u, whose
-  // extremes over the circle/sphere are the same singular values (zero-padded when G has
-  // fewer columns than rows).
-  if (G.cols() == m) return m == 2 ? sampled_circle(G, n) : sampled_sphere(G, n);
-  const Eigen::MatrixXd Gt = G.transpose();
-  return m == 2 ? sampled_circle(Gt, n) : sampled_sphere(Gt, n);
-}
-
 Conditioning conditioning(const Eigen::MatrixXd& J) { return conditioning_of(singular_values(J)); }
-
-Eigen::MatrixXd velocity_shape(const Eigen::MatrixXd& J) {
-  require_nonsingular(J, "velocity shape matrix");
-  return (J * J.transpose()).inverse();
-}
-
-Eigen::MatrixXd acceleration_map(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M) {
-  if (J.cols() != M.rows())
-    throw std::invalid_argument("acceleration map: J has " + std::to_string(J.cols()) +
-                                " columns, M is " + std::to_string(M.rows()) + " x " +
-                                std::to_string(M.cols()));
-  // M is symmetric, so J M^-1 = (M^-1 Jᵀ)ᵀ.
-  return factor_mass_matrix(M).solve(J.transpose()).transpose();
-}
-
-Eigen::MatrixXd acceleration_shape(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M) {
-  const Eigen::MatrixXd G = acceleration_map(J, M);
-  require_nonsingular(J, "acceleration shape matrix");
-  return (G * G.transpose()).inverse();
-}
-
-Eigen::MatrixXd acceleration_shape_square(const Eigen::MatrixXd& J, const Eigen::MatrixXd& M) {
-  if (J.rows() != J.cols())
-    throw std::invalid_argument("acceleration shape (square form): J is " +
-                                std::to_string(J.rows()) + " x " + std::to_string(J.cols()) +
-                                ", expected square");
-  if (M.rows() != J.rows() || M.cols() != J.cols())
-    throw std::invalid_argument("acceleration shape (square form): M must be " +
-                                std::to_string(J.rows()) + " x " + std::to_string(J.rows()));
-  require_nonsingular(J, "acceleration shape matrix (square form)");
-  const Eigen::MatrixXd MJinv = M * J.inverse();
-  return MJinv.transpose() * MJinv;
-}
-
-Eigen::VectorXd dci_deviation(const Eigen::MatrixXd& M) {
-  const int n = static_cast<int>(M.rows());
-  const Eigen::MatrixXd E = M - (M.trace() / n) * Eigen::MatrixXd::Identity(n, n);
-  Eigen::VectorXd e(n * (n + 1) / 2);
-  int k = 0;
-  for (int i = 0; i < n; ++i) e(k++) = E(i, i);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) e(k++) = E(i, j);
-  return e;
-}
 
 namespace {
 
@@ -503,9 +340,9 @@ void report(const Kernels& kernels, const double* q, Trig trig, const Selection&
     if (positive) G = llt.solve(J.transpose()).transpose();
   }
   if (!positive) {
-    std::string joints;
-    for (int j : selection.joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
-    throw std::domain_error("the mass matrix of joints " + joints + " at q = " +
+    std::vector<std::string> joints;
+    for (int j : selection.joints) joints.push_back(std::to_string(j + 1));
+    throw std::domain_error("the mass matrix of joints " + join(joints) + " at q = " +
                             vector_text(Eigen::Map<const Eigen::VectorXd>(q, kernels.dof())) +
                             " is not positive definite (a massless or degenerate model?): no "
                             "acceleration ellipse exists there");
