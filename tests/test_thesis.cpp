@@ -18,9 +18,9 @@
 #include "output/report.hpp"
 #include "support.hpp"
 #include "system/process.hpp"
-#include "view/view_page.hpp"
 #include "thesis/report_template.hpp"
 #include "thesis/thesis.hpp"
+#include "view/view_page.hpp"
 
 namespace dhgen {
 namespace {
@@ -171,7 +171,7 @@ TEST(ThesisReport, DesignHalfSinesBeatTheChordAndTheScan) {
     // A local minimum: both neighbours 0.1 mm away cost more.
     EXPECT_GT(E(c.amplitude - 1e-4), at) << c.chord << " tf " << c.duration;
     EXPECT_GT(E(c.amplitude + 1e-4), at) << c.chord << " tf " << c.duration;
-    EXPECT_NEAR(E(0), c.E_chord, 1e-9 * c.E_chord)        << c.chord;
+    EXPECT_NEAR(E(0), c.E_chord, 1e-9 * c.E_chord) << c.chord;
   }
 }
 
@@ -347,9 +347,10 @@ void expect_writes_every_listed_file(bool figures) {
     }
   EXPECT_EQ(png, figures);
   // The 3D views of both arms (dhgen view), where three.js is installed.
-  if (fs::exists(fs::path(default_three_dir) / "three.min.js"))
+  if (fs::exists(fs::path(default_three_dir) / "three.min.js")) {
     for (const char* view : {"view_planar2r.html", "view_puma3.html"})
       EXPECT_NE(std::find(files.begin(), files.end(), view), files.end()) << view;
+  }
   EXPECT_EQ(test::read_text(victim), "precious\n");
   EXPECT_EQ(fs::is_regular_file(fs::symlink_status(dir / "fits_2r.png")), figures);
   EXPECT_TRUE(test::folders_in(dir).empty());
@@ -373,7 +374,6 @@ TEST(ThesisCommand, WritesEveryFileItListsWithFigures) {
   expect_writes_every_listed_file(true);
 }
 
-
 TEST(ReportTemplate, ReadsEachKindOfBlockAndFillsItsPlaces) {
   TemplateValues v;
   v.text["x"] = "1.5";
@@ -396,6 +396,21 @@ TEST(ReportTemplate, ReadsEachKindOfBlockAndFillsItsPlaces) {
   EXPECT_EQ(std::get<report::List>(doc.blocks[5]).items,
             (std::vector<std::string>{"run a", "run b"}));  // the figure is left out
   EXPECT_EQ(std::get<report::Callout>(doc.blocks[6]).text, "not drawn");
+}
+
+TEST(ReportTemplate, APhraseIsNotShownAndIsFilledWhereTheCodePicksIt) {
+  const std::string text =
+      "= T\n\ntext\n\n!phrase trend\n{{name}} = {{c}}: placements\n  cost more\n";
+  EXPECT_EQ(fill_template(text, TemplateValues{}).blocks.size(), 1u);
+  EXPECT_EQ(template_phrase(text, "trend", {{"name", "corr"}, {"c", "+0.77"}}),
+            "corr = +0.77: placements cost more");
+  EXPECT_THROW(template_phrase(text, "absent"), std::logic_error);
+  EXPECT_THROW(template_phrase(text, "trend", {{"name", "corr"}}), std::logic_error);
+  // Every phrase the report picks is in the embedded template.
+  for (const char* name : {"chord", "kappa_r_mean", "kappa_r_mean_predictor", "torque_middle",
+                           "torque_middle_predictor", "strong", "moderate"})
+    EXPECT_NO_THROW(template_phrase(thesis_report_template(), name, {{"id", "T9"}, {"r", "0.44"}}))
+        << name;
 }
 
 TEST(ReportTemplate, APlaceWithoutAValueNamesItsLine) {

@@ -85,6 +85,7 @@ void add_directive(const Lines& block, const TemplateValues& values, std::vector
   const std::size_t space = head.find(' ');
   const std::string kind = head.substr(1, space - 1);
   const std::string argument = space == std::string::npos ? "" : head.substr(space + 1);
+  if (kind == "phrase") return;  // read by template_phrase, not shown
   if (kind == "each") {
     const auto entries = values.lists.find(argument);
     if (entries == values.lists.end()) fail(block.line, "no list '" + argument + "'");
@@ -140,6 +141,14 @@ report::Document fill_template(const std::string& text, const TemplateValues& va
     }
   }
   return doc;
+}
+
+std::string template_phrase(const std::string& text, const std::string& name,
+                            const std::map<std::string, std::string>& values) {
+  for (const Lines& block : blocks_of(text))
+    if (block.text.front() == "!phrase " + name)
+      return substitute(joined(block.text, 1), values, block.line);
+  throw std::logic_error("apps/thesis/report.template: no !phrase " + name);
 }
 
 }  // namespace dhgen

@@ -23,6 +23,12 @@ struct TemplateValues {
 /// template's line for a place `values` does not fill or a line it cannot read.
 report::Document fill_template(const std::string& text, const TemplateValues& values);
 
+/// The text of the template's `!phrase NAME` block with its {{NAME}}s filled from `values`: a
+/// sentence, or a part of one, that the code picks (as a list item's value) by what the
+/// numbers say. Throws std::logic_error when there is no such phrase or a value is missing.
+std::string template_phrase(const std::string& text, const std::string& name,
+                            const std::map<std::string, std::string>& values = {});
+
 /// The embedded apps/thesis/report.template.
 const char* thesis_report_template();
 

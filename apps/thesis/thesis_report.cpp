@@ -1,20 +1,19 @@
 #include "thesis/thesis_report.hpp"
-#include "text.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 
 #include "output/csv.hpp"
+#include "text.hpp"
 #include "thesis/report_template.hpp"
 #include "thesis/thesis_design.hpp"
 
 namespace dhgen {
-
 namespace {
 
 using report::Block;
-using report::Callout;
 using report::Heading;
 using report::List;
 using report::Paragraph;
@@ -396,34 +395,39 @@ const ChordRun* cheapest_chord(const ThesisResult& r, double tf, const std::stri
   return best;
 }
 
-/// What a correlation of E with a predictor says, in words.
-std::string correlation_words(const std::optional<double>& c, const std::string& more,
-                              const std::string& name) {
-  if (!c) return name + ": not available";
-  if (std::abs(*c) < 0.4)
-    return fmt::format("{} = {:+.2f}: no clear trend with {}", name, *c, more);
-  return fmt::format("{} = {:+.2f}: placements with {} cost {} ({} correlation)", name, *c, more,
-                     *c > 0 ? "more" : "less", std::abs(*c) >= 0.7 ? "strong" : "moderate");
+/// What a correlation of E with `predictor` (a phrase of the template) says, in its words.
+std::string correlation_words(const std::optional<double>& c, const std::string& predictor) {
+  const std::string text = thesis_report_template();
+  std::map<std::string, std::string> words = {
+      {"name", template_phrase(text, predictor)},
+      {"predictor", template_phrase(text, predictor + "_predictor")}};
+  if (!c) return template_phrase(text, "correlation_missing", words);
+  words["c"] = fmt::format("{:+.2f}", *c);
+  if (std::abs(*c) < 0.4) return template_phrase(text, "correlation_weak", words);
+  words["strength"] = template_phrase(text, std::abs(*c) >= 0.7 ? "strong" : "moderate");
+  return template_phrase(text, *c > 0 ? "correlation_positive" : "correlation_negative", words);
 }
 
-std::vector<std::string> placement_answer(const ThesisResult& r) {
-  std::vector<std::string> items;
+/// The answer's items (the template's !each placement_answer): per study, the cheapest and the
+/// dearest placement, the cheapest chord, and what the correlations say.
+std::vector<std::map<std::string, std::string>> placement_answer(const ThesisResult& r) {
+  std::vector<std::map<std::string, std::string>> items;
   for (const PlacementStudy& s : r.placement) {
     if (!s.sweep.cheapest || !s.sweep.dearest) continue;
     const ChordRun* chord = cheapest_chord(r, s.duration, s.branch);
     const Correlations& c = s.sweep.correlations;
-    items.push_back(fmt::format(
-        "tf = {} s, {}: cheapest at r = {} m (E = {} J), dearest at r = {} m (E = {} J){}. {}; {}.",
-        number(s.duration), s.branch, number(s.radii[*s.sweep.cheapest]),
-        number(s.sweep.results[*s.sweep.cheapest].energy.E, 4), number(s.radii[*s.sweep.dearest]),
-        number(s.sweep.results[*s.sweep.dearest].energy.E, 4),
-        chord ? fmt::format("; of the thesis's six chords {} (r = {} m) is cheapest", chord->id,
-                            number(chord->r))
-              : "",
-        correlation_words(c.kappa_r_mean, "a larger mean kappa_r (better conditioned)",
-                          "corr(E, kappa_r_mean)"),
-        correlation_words(c.static_torque_middle, "a larger static torque at mid-motion",
-                          "corr(E, |g| mid)")));
+    items.push_back(
+        {{"duration", number(s.duration)},
+         {"branch", s.branch},
+         {"cheapest_r", number(s.radii[*s.sweep.cheapest])},
+         {"cheapest_E", number(s.sweep.results[*s.sweep.cheapest].energy.E, 4)},
+         {"dearest_r", number(s.radii[*s.sweep.dearest])},
+         {"dearest_E", number(s.sweep.results[*s.sweep.dearest].energy.E, 4)},
+         {"chord", chord ? template_phrase(thesis_report_template(), "chord",
+                                           {{"id", chord->id}, {"r", number(chord->r)}})
+                         : ""},
+         {"kappa_r_mean", correlation_words(c.kappa_r_mean, "kappa_r_mean")},
+         {"torque_middle", correlation_words(c.static_torque_middle, "torque_middle")}});
   }
   return items;
 }
@@ -484,7 +488,7 @@ report::Document thesis_document(const ThesisResult& r, bool figures,
   v.blocks["static_torque_table"] = {static_torque_table(r)};
   v.blocks["chords_table"] = {chords_table(r)};
   v.blocks["placement_table"] = {placement_table_of(r)};
-  v.blocks["placement_answer"] = {List{placement_answer(r)}};
+  v.lists["placement_answer"] = placement_answer(r);
   add_design_values(r.design, v);
   std::vector<std::string> files = {"report.md", "report.html"};
   for (const std::string& f : data_files) files.push_back(f);

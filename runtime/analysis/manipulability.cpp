@@ -106,7 +106,6 @@ MapSvd svd_of(const Map& G) {
 /// "[a, b, c]" with 6 significant digits, for messages.
 std::string vector_text(const Eigen::VectorXd& v) { return "[" + join_numbers(v) + "]"; }
 
-
 /// Index of the component that decides an axis's sign: the first non-zero one in the order
 /// y, x, z (two rows: second, first), or -1 when every component is zero.
 template <class Vector>
