@@ -11,6 +11,7 @@
 
 #include "analysis/fast_atan2.hpp"
 #include "analysis/ik_detail.hpp"
+#include "analysis/pseudo_inverse.hpp"
 #include "kernel_sincos.h"
 #include "kernels/numeric_reference.hpp"
 #include "text.hpp"
@@ -110,12 +111,7 @@ JointRates damped_solve(const MatrixXd& J, const VectorXd& rhs, const RateOption
     const double ratio = out.min_singular_value / options.singular_threshold;
     out.damping = options.max_damping * std::sqrt(1 - ratio * ratio);
   }
-  VectorXd gain(s.size());
-  for (Eigen::Index i = 0; i < s.size(); ++i) {
-    const double denominator = s[i] * s[i] + out.damping * out.damping;
-    gain[i] = denominator > 0 ? s[i] / denominator : 0.0;
-  }
-  out.rates = svd.matrixV() * gain.asDiagonal() * (svd.matrixU().transpose() * rhs);
+  out.rates = damped_pseudo_inverse(svd, rhs, out.damping);
   ensure_finite(out.rates, "joint rates");
   return out;
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "analysis/ik.hpp"
+#include "analysis/pseudo_inverse.hpp"
 #include "analysis/trajectory.hpp"
 #include "kernels/jacobian_derivatives.hpp"
 #include "kernels/numeric_reference.hpp"
@@ -251,45 +252,6 @@ class Reduced {
   Eigen::VectorXd q_, rates_, accelerations_;
   double buffer_[max_joints * max_joints];
   double hessian_[6 * max_joints * max_joints];  // jacobian_hessian: m x n², m <= 6
-};
-
-/// J⁺ of one sample, factorised once for all its right-hand sides (docs/methods.md §3): J⁻¹ by
-/// LU for a square J, Jᵀ (J Jᵀ)⁻¹ by Cholesky of the Gram matrix for more joints than rows. The
-/// same q̇ as ik.hpp's inverse_velocity away from singularities, where the trajectory rejects a
-/// sample anyway; here without allocation.
-template <class S>
-class PseudoInverse {
- public:
-  PseudoInverse(const typename S::Map& J, const typename S::Gram& gram)
-      : J_(J), square_(J.rows() == J.cols()) {
-    if constexpr (S::may_be_square) {
-      if (square_) {
-        lu_.compute(J);
-        det_sign_ = lu_.determinant() > 0 ? 1 : -1;
-        return;
-      }
-    }
-    L_.compute(gram);
-    factored_ = L_.info() == Eigen::Success;
-  }
-  /// J⁺ b; not finite when J Jᵀ is not positive definite (J singular).
-  typename S::Joints solve(const typename S::Task& b) const {
-    if constexpr (S::may_be_square)
-      if (square_) return lu_.solve(b);
-    if (!factored_) return S::Joints::Constant(J_.cols(), std::numeric_limits<double>::quiet_NaN());
-    typename S::Task y = b;
-    L_.solveInPlace(y);
-    return J_.transpose() * y;
-  }
-  /// The sign of det J, 0 unless J is square.
-  signed char det_sign() const { return det_sign_; }
-
- private:
-  const typename S::Map& J_;
-  Cholesky<typename S::Gram> L_;
-  typename S::Lu lu_;
-  bool square_, factored_ = true;
-  signed char det_sign_ = 0;
 };
 
 /// Closed-loop resolved rates of a redundant task (docs/methods.md §7). With G = J Jᵀ and
