@@ -132,8 +132,9 @@ void write_results(const std::filesystem::path& dir, const FileSet& files,
   write_files(placed);
   const std::vector<std::string> warnings = render_after_writing(figures, dir, written);
   for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
-  std::string drawn;
-  for (const Figure& f : figures) drawn += (drawn.empty() ? "" : ", ") + f.name;
+  std::vector<std::string> names;
+  for (const Figure& f : figures) names.push_back(f.name);
+  const std::string drawn = join(names);
   std::cerr << "wrote " << join(written)
             << (warnings.empty() && !drawn.empty() ? " and figures (" + drawn + ")" : "") << " in "
             << dir.string() << "\n";
@@ -198,11 +199,11 @@ bool all_revolute(const Model& model) {
 }
 
 void print_report(const MotionSetup& s, const Trajectory& tr, const EnergyReport& e) {
-  std::string rows, joints;
-  for (const std::string& r : s.row_names) rows += (rows.empty() ? "" : ", ") + r;
-  for (int j : tr.selection.joints) joints += (joints.empty() ? "" : ", ") + std::to_string(j + 1);
+  std::vector<std::string> joints;
+  for (int j : tr.selection.joints) joints.push_back(std::to_string(j + 1));
   std::cout << fmt::format("{} ({} backend); task rows {}; moving joints {}; IK branch {}\n",
-                           s.model.name, s.kernels->backend(), rows, joints, tr.branch);
+                           s.model.name, s.kernels->backend(), join(s.row_names), join(joints),
+                           tr.branch);
   std::cout << fmt::format(
       "{} from {} m to {} m, {} profile, tf = {:.6g} s, N = {} (docs/methods.md §7)\n",
       to_string(tr.motion.path.kind), numbers(tr.u.col(0)), numbers(tr.u.col(tr.samples())),

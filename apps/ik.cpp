@@ -11,6 +11,7 @@
 #include "backends.hpp"
 #include "cli.hpp"
 #include "ik_redundant.hpp"
+#include "text.hpp"
 
 namespace dhgen::cli {
 namespace {
@@ -128,7 +129,9 @@ int run_ik(const Options& o) {
     given = parse_vector(o.pose, 6, "--pose (x, y, z in m, roll, pitch, yaw in rad)");
     goal = pose_goal(given.head<3>(), rpy_rotation(given[3], given[4], given[5]));
   } else {
-    for (int t : model.task) rows += (rows.empty() ? "" : ", ") + std::string(axis_name(t));
+    std::vector<std::string> names;
+    for (int t : model.task) names.push_back(axis_name(t));
+    rows = join(names);
     try {
       goal = point_goal(model, Eigen::VectorXd());
     } catch (const std::invalid_argument& e) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "loader.hpp"
+#include "text.hpp"
 
 namespace dhgen {
 namespace loader {
@@ -114,8 +115,10 @@ Model with_parameters(Model model, const std::vector<std::pair<std::string, doub
   using loader::quote;
   if (values.empty()) return model;
   std::map<std::string, double> env;
-  std::string changed, names;
-  for (const Parameter& p : model.parameters) names += (names.empty() ? "" : ", ") + p.name;
+  std::string changed;
+  std::vector<std::string> parameter_names;
+  for (const Parameter& p : model.parameters) parameter_names.push_back(p.name);
+  const std::string names = join(parameter_names);
   for (const auto& [name, value] : values) {
     const auto p = std::find_if(model.parameters.begin(), model.parameters.end(),
                                 [&n = name](const Parameter& q) { return q.name == n; });

@@ -53,9 +53,9 @@ void ensure_finite(const VectorXd& v, const std::string& what) {
 bool near(double value, double expected) { return std::abs(value - expected) <= structure_tol; }
 
 std::string task_names(const std::vector<int>& task) {
-  std::string s;
-  for (int row : task) s += (s.empty() ? "" : ", ") + std::string(axis_name(row));
-  return s;
+  std::vector<std::string> names;
+  for (int row : task) names.push_back(axis_name(row));
+  return join(names);
 }
 
 double min_singular_value(const MatrixXd& J) {

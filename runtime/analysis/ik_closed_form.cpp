@@ -11,6 +11,7 @@
 #include "analysis/fast_atan2.hpp"
 #include "analysis/ik.hpp"
 #include "analysis/ik_detail.hpp"
+#include "analysis/names.hpp"
 
 namespace dhgen {
 
@@ -119,31 +120,27 @@ Eigen::Vector2d planar2r_angles(double a1, double a2, const Eigen::Vector2d& tar
 
 using namespace ik_detail;
 
-const char* to_string(Branch2R branch) {
-  return branch == Branch2R::elbow_down ? "elbow-down" : "elbow-up";
-}
+namespace {
 
-const char* to_string(Puma3Branch branch) {
-  switch (branch) {
-    case Puma3Branch::left_up: return "left-up";
-    case Puma3Branch::left_down: return "left-down";
-    case Puma3Branch::right_up: return "right-up";
-    case Puma3Branch::right_down: return "right-down";
-  }
-  return "";
-}
+constexpr NameTable<Branch2R, 2> branch2r_names = {
+    {{Branch2R::elbow_down, "elbow-down"}, {Branch2R::elbow_up, "elbow-up"}}};
+constexpr NameTable<Puma3Branch, 4> puma3_branch_names = {
+    {{Puma3Branch::left_up, "left-up"},
+     {Puma3Branch::left_down, "left-down"},
+     {Puma3Branch::right_up, "right-up"},
+     {Puma3Branch::right_down, "right-down"}}};
+
+}  // namespace
+
+const char* to_string(Branch2R branch) { return name_in(branch2r_names, branch); }
+const char* to_string(Puma3Branch branch) { return name_in(puma3_branch_names, branch); }
 
 std::optional<Branch2R> parse_branch2r(const std::string& name) {
-  for (Branch2R b : {Branch2R::elbow_down, Branch2R::elbow_up})
-    if (name == to_string(b)) return b;
-  return std::nullopt;
+  return value_named(branch2r_names, name);
 }
 
 std::optional<Puma3Branch> parse_puma3_branch(const std::string& name) {
-  for (Puma3Branch b : {Puma3Branch::left_up, Puma3Branch::left_down, Puma3Branch::right_up,
-                        Puma3Branch::right_down})
-    if (name == to_string(b)) return b;
-  return std::nullopt;
+  return value_named(puma3_branch_names, name);
 }
 
 IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target, Branch2R branch,
