@@ -58,7 +58,8 @@ TEST(Printer, OrderDoesNotDependOnGinacsTermOrder) {
 TEST(Printer, CountsTheOperationsItPrints) {
   const NameMap n = names();
   Printer p(n);
-  EXPECT_EQ(p.print(a * b + c * pow(x, 3) - GiNaC::sqrt(a)), "(x*x*x)*c + a*b - dhgen::lanes::sqrt(a)");
+  EXPECT_EQ(p.print(a * b + c * pow(x, 3) - GiNaC::sqrt(a)),
+            "(x*x*x)*c + a*b - dhgen::lanes::sqrt(a)");
   EXPECT_EQ(p.ops().mul, 4);  // a*b, x*x*x (2), (..)*c
   EXPECT_EQ(p.ops().add, 2);
   EXPECT_EQ(p.ops().calls, 1);
@@ -101,6 +102,24 @@ TEST(Printer, LatexReadsAsAPaperWritesIt) {
   EXPECT_TRUE(p.print_terms(-a * b)[0].negative);
 }
 
+TEST(Printer, TextKeepsConstantsExactAndWritesProductsWithSpaces) {
+  const NameMap n = names();
+  Printer p(n, Syntax::text);
+  const symbol l("l");  // unnamed: written by its own name
+  EXPECT_EQ(p.print(2 * pow(a, 2) + GiNaC::Pi * b - GiNaC::sqrt(ex(2))), "2 a^2 + b pi - sqrt(2)");
+  EXPECT_EQ(p.print(GiNaC::numeric(1, 3) * l), "1/3 l");
+  EXPECT_EQ(p.print(GiNaC::numeric(1, 8) * a), "0.125 a");
+  EXPECT_EQ(p.print(pow(a + b, 3)), "(a + b)^3");
+  EXPECT_EQ(p.print(pow(a, GiNaC::numeric(1, 3))), "a^(1/3)");
+  EXPECT_EQ(p.print(GiNaC::sin(a) * c), "c sin(a)");
+  // As a factor, a sum is parenthesised and a product is not.
+  EXPECT_EQ(p.print_factor(a + b), "(a + b)");
+  EXPECT_EQ(p.print_factor(2 * a * b), "2 a b");
+  EXPECT_EQ(p.ops().flops(), 0);  // nothing is counted
+  EXPECT_TRUE(is_negative(-2 * a));
+  EXPECT_FALSE(is_negative(b - a));
+}
+
 TEST(PrintKernel, MatrixOutputsCarryTheirEntry) {
   const symbol q("q0");
   Program p;
@@ -133,8 +152,8 @@ TEST(PrintKernel, SinesAndCosinesOnceEachInAFixedOrder) {
   EXPECT_EQ(k.lines, expected);
   // From the joint angles' sines and cosines: a sum by the angle-sum identities.
   const std::vector<std::string> from_sincos = {
-      "sin_a[0] = sin_q[0];", "cos_a[0] = cos_q[0];", "sin_a[1] = sin_q[0];", "cos_a[1] = cos_q[0];",
-      "dhgen::trig::add_angle(sin_a[1], cos_a[1], sin_q[1], cos_q[1]);"};
+      "sin_a[0] = sin_q[0];", "cos_a[0] = cos_q[0];", "sin_a[1] = sin_q[0];",
+      "cos_a[1] = cos_q[0];", "dhgen::trig::add_angle(sin_a[1], cos_a[1], sin_q[1], cos_q[1]);"};
   EXPECT_EQ(k.from_sincos, from_sincos);
   EXPECT_EQ(k.ops.calls, 2);
   EXPECT_EQ(k.ops.mul, 2);
@@ -220,9 +239,11 @@ TEST(PrintKernel, ALongProgramIsSplitIntoPartsSharingSlots) {
   EXPECT_EQ(k.shared, 3u);
   ASSERT_EQ(k.parts.size(), 3u);
   const std::vector<std::string> part1 = {
-      "const auto t0 = a*v[0] + b;", "const auto t1 = 2.0*t0 + c;", "v[1] = dhgen::lanes::as<V>(t0);", "v[2] = dhgen::lanes::as<V>(t1);"};
+      "const auto t0 = a*v[0] + b;", "const auto t1 = 2.0*t0 + c;",
+      "v[1] = dhgen::lanes::as<V>(t0);", "v[2] = dhgen::lanes::as<V>(t1);"};
   const std::vector<std::string> part2 = {
-      "const auto t2 = a + v[1]*x;", "const auto t3 = b*v[2] + c;", "v[2] = dhgen::lanes::as<V>(t2);", "v[1] = dhgen::lanes::as<V>(t3);"};
+      "const auto t2 = a + v[1]*x;", "const auto t3 = b*v[2] + c;",
+      "v[2] = dhgen::lanes::as<V>(t2);", "v[1] = dhgen::lanes::as<V>(t3);"};
   const std::vector<std::string> part3 = {"const auto t4 = v[1]*v[1] + a;", "out[0] = t4 + v[2];",
                                           "out[1] = x;"};
   EXPECT_EQ(k.parts[0].lines, part1);
