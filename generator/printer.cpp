@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <sstream>
 
 #include "printer_detail.hpp"
+#include "text.hpp"
 
 namespace dhgen {
 
@@ -24,12 +23,7 @@ std::string double_literal(double value) {
   // an internal error.
   if (!std::isfinite(value))
     throw std::domain_error("a constant of the generated code is not finite");
-  char buffer[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
-    if (std::strtod(buffer, nullptr) == value) break;
-  }
-  std::string text(buffer);
+  std::string text = round_trip(value);
   if (text.find_first_of(".en") == std::string::npos) text += ".0";
   return text;
 }

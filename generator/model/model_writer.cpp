@@ -11,19 +11,13 @@
 #include <cstdlib>
 
 #include "model.hpp"
+#include "text.hpp"
 
 namespace dhgen {
 namespace {
 
-/// The shortest %g text that strtod reads back as `x` exactly.
-std::string round_trip(double x) {
-  char text[40];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(text, sizeof text, "%.*g", digits, x + 0.0);
-    if (std::strtod(text, nullptr) == x) break;
-  }
-  return text;
-}
+/// A value as model-file text: the shortest that reads back, zero without a sign.
+std::string value_text(double x) { return round_trip(x + 0.0); }
 
 bool is_zero(const Expr& e) { return e.is_number() && std::strtod(e.text().c_str(), nullptr) == 0; }
 
@@ -60,7 +54,7 @@ void row(YAML::Emitter& out, const Link& l) {
   body(out, l);
   if (l.q_min && l.q_max)
     out << YAML::Key << "limits" << YAML::Value << YAML::Flow << YAML::BeginSeq
-        << round_trip(*l.q_min) << round_trip(*l.q_max) << YAML::EndSeq;
+        << value_text(*l.q_min) << value_text(*l.q_max) << YAML::EndSeq;
   if (l.joint != JointType::fixed) {
     if (!is_zero(l.Jm)) out << YAML::Key << "Jm" << YAML::Value << l.Jm.str();
     if (l.G.str() != "1") out << YAML::Key << "G" << YAML::Value << l.G.str();
@@ -90,14 +84,14 @@ std::string model_yaml(const Model& model) {
   if (!model.parameters.empty()) {
     out << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
     for (const Parameter& p : model.parameters)
-      out << YAML::Key << p.name << YAML::Value << round_trip(p.value);
+      out << YAML::Key << p.name << YAML::Value << value_text(p.value);
     out << YAML::EndMap;
   }
   if (model.allow_nonphysical_inertia)
     out << YAML::Key << "allow_nonphysical_inertia" << YAML::Value << true;
   if (model.coulomb == Coulomb::tanh)
     out << YAML::Key << "coulomb" << YAML::Value << "tanh" << YAML::Key << "coulomb_velocity"
-        << YAML::Value << round_trip(model.coulomb_velocity);
+        << YAML::Value << value_text(model.coulomb_velocity);
   out << YAML::Key << "links" << YAML::Value << YAML::BeginSeq;
   for (const Link& l : model.links) row(out, l);
   out << YAML::EndSeq << YAML::EndMap;

@@ -1,6 +1,7 @@
 #include "text.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace dhgen {
 
@@ -8,6 +9,15 @@ std::string significant(double x, int digits) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*g", digits, x + 0.0);
   return buffer;
+}
+
+std::string round_trip(double x) {
+  char text[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, x);
+    if (std::strtod(text, nullptr) == x) break;
+  }
+  return text;
 }
 
 std::string join(const std::vector<std::string>& items, const std::string& separator) {

@@ -1,6 +1,7 @@
 // Numbers and lists as text in messages and reports: the one formatter and the one joiner that
-// the model library, the generator, the runtime and the program share. (Files that must read
-// back exactly use output/csv.hpp's format_number, the shortest round-trip form.)
+// the model library, the generator, the runtime and the program share; and the shortest text
+// that reads back exactly, for model files and generated code (CSV files use output/csv.hpp's
+// format_number, fmt's shortest form, which is faster and may choose another exponent form).
 #pragma once
 
 #include <string>
@@ -11,6 +12,10 @@ namespace dhgen {
 /// `x` with `digits` significant digits as printf's %g writes it ("0.1", "1e-07", "-2.5",
 /// "inf", "nan"); -0 prints as "0".
 std::string significant(double x, int digits = 6);
+
+/// The shortest %g text that strtod reads back as `x` exactly ("0.4318", "1e-05", "-0" for -0):
+/// the form of numbers that must read back, in model files and generated code.
+std::string round_trip(double x);
 
 /// `items` with `separator` between them ("a, b, c").
 std::string join(const std::vector<std::string>& items, const std::string& separator = ", ");
