@@ -289,6 +289,46 @@ TEST(ClosedIkStructure, ModifiedDhPumaWithAToolOffset) {
   EXPECT_GT(eight, 5000);  // limits of +-pi: most poses have all 8 (left/right x up/down x flip)
 }
 
+// Limits are checked after the Newton polish, which may move q by up to 1e-6 rad: with a
+// joint's limit placed exactly at the pose's q (a solution sitting at its limit), at poses near
+// the wrist singularity where the polish moves q most, every solution returned lies within
+// the limits (their slack of 1e-12 rad), and q itself is found at nearly all of them.
+TEST(ClosedIkStructure, LimitsHoldAfterThePolish) {
+  const Model model = load_model(test::robot_path("puma560"));
+  const IkStructure s = ik_structure(model, build_chain(model));
+  ASSERT_TRUE(s.closed) << s.summary;
+  const auto reference = make_kernels(model, "numeric");
+  const auto fk = [&](const double* q, const double*, const double*, double* out) { reference->fk(q, out); };
+  const auto jacobian = [&](const double* q, const double*, const double*, double* out) {
+    reference->jacobian_geometric(q, out);
+  };
+  std::mt19937_64 engine(41);
+  const JointLimits limits = joint_limits(model);
+  int found = 0, trials = 20000;
+  for (int t = 0; t < trials; ++t) {
+    VectorXd q = random_within_limits(limits, engine);
+    q[4] = std::pow(10.0, -(2 + t % 4)) * (t % 2 ? 1 : -1);  // theta5 = +-1e-2 ... 1e-5
+    dhgen::ik::Geometry g = geometry_of(s);
+    const int k = t % 6;
+    (t % 12 < 6 ? g.upper[k] : g.lower[k]) = q[k];  // q sits at this limit
+    const auto pose = pose_of(*reference, q);
+    Solutions out;
+    dhgen::ik::solve(g, pose.data(), out.q, &out.count, out.flags, fk, jacobian);
+    double nearest = 1e300;
+    for (int i = 0; i < out.count; ++i) {
+      for (int j = 0; j < 6; ++j) {
+        ASSERT_GE(out.q[6 * i + j], g.lower[j] - 1e-12) << "pose " << t << ", joint " << j + 1;
+        ASSERT_LE(out.q[6 * i + j], g.upper[j] + 1e-12) << "pose " << t << ", joint " << j + 1;
+      }
+      nearest = std::min(nearest, joint_distance(model, out.q + 6 * i, q));
+    }
+    found += nearest <= 1e-9;
+  }
+  // q4 and q6 at theta5 = 1e-5 are determined to ~1e-11 only: some land beyond the slack
+  EXPECT_GT(found, 0.9 * trials);
+  std::cout << "q at its limit found at " << found << " of " << trials << " poses\n";
+}
+
 INSTANTIATE_TEST_SUITE_P(Arms, ClosedIk, ::testing::Values("puma560", "stanford", "ur5e"));
 
 }  // namespace

@@ -678,11 +678,13 @@ inline void solve(const Geometry& g, const double* pose, double* solutions, int*
   for (int i = 0; i < n_candidates; ++i) {
     Arm& a = candidates[i];
     const bool wrist_family = (a.flags & DHGEN_IK_WRIST_SINGULAR) && g.structure != parallel_234;
-    if (!within_limits(g, a) && !(wrist_family && family_within_limits(g, a))) {
+    if (!within_limits(g, a) && wrist_family) family_within_limits(g, a);
+    // The polish moves q by up to 1e-6 rad, onto or past a limit: the limits are checked after.
+    polish(pose, 1e-5 * g.tolerance, a, fk, jacobian);  // 1e-14 of the arm's size
+    if (!within_limits(g, a)) {
       ++outside;
       continue;
     }
-    polish(pose, 1e-5 * g.tolerance, a, fk, jacobian);  // 1e-14 of the arm's size
     bool finite = true;
     for (int k = 0; k < 6; ++k) finite = finite && std::isfinite(a.q[k]);
     if (!finite) continue;
