@@ -83,7 +83,7 @@ file(GLOB MODEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/model/
 add_library(dhgen_model STATIC ${MODEL_SOURCES} ${PROJECT_BINARY_DIR}/reserved_macros.cpp)
 target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator/model)
 target_compile_definitions(dhgen_model PRIVATE DHGEN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt)
+target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE dhgen_abi yaml-cpp fmt::fmt)  # dhgen_abi: ik_subchain.hpp
 if(DHGEN_SANITIZE)
   # Its users (tests/consumer) need the sanitizers too: Eigen allocates differently under ASan.
   target_link_options(dhgen_model INTERFACE -fsanitize=address,undefined)

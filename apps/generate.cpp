@@ -26,6 +26,9 @@ IkStructure closed_form(const Model& model) {
   if (!ik.closed)
     throw std::runtime_error("--ikfast-api: " + model.name + " has no closed-form inverse " +
                              "kinematics: " + ik.summary);
+  if (ik.subchain)  // IKFast's Transform6D is a pose of six joints
+    throw std::runtime_error("--ikfast-api: " + model.name + " is task-reduced (" + ik.summary +
+                             "): IKFast's interface is for six-joint poses");
   return ik;
 }
 

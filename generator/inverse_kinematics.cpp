@@ -136,9 +136,36 @@ IkStructure numeric_only(const std::string& why) {
   return ik;
 }
 
+/// A task-reduced arm's closed form (ik_subchain.hpp), or numeric only saying why.
+IkStructure task_reduced(const Model& model, const Chain& chain) {
+  IkStructure ik;
+  ik.sub = subchain(evaluate_model(model));
+  if (ik.sub.structure == 0)
+    return numeric_only(fmt::format(
+        "{} joint{}: closed forms are derived for six, the planar 2R and the PUMA's first three",
+        chain.bodies.size(), chain.bodies.size() == 1 ? "" : "s"));
+  int joint = 0;
+  for (const Link& link : model.links) {
+    if (link.joint == JointType::fixed) continue;
+    ik.sub.lower[joint] = link.q_min.value_or(ik.sub.lower[joint]);
+    ik.sub.upper[joint] = link.q_max.value_or(ik.sub.upper[joint]);
+    ++joint;
+  }
+  Home h;
+  const bool numbers = home_geometry(chain, h);
+  ik.closed = ik.subchain = true;
+  ik.summary = std::string(ik.sub.structure == ik::planar_2r
+                               ? "closed form: planar 2R (task rows x, y)"
+                               : "closed form: the PUMA's first three joints to the wrist centre "
+                                 "(task rows x, y, z)") +
+               (numbers ? "" : ", at the model file's parameter values");
+  return ik;
+}
+
 }  // namespace
 
 IkStructure ik_structure(const Model& model, const Chain& chain) {
+  if (chain.bodies.size() == 2 || chain.bodies.size() == 3) return task_reduced(model, chain);
   if (chain.bodies.size() != 6)
     return numeric_only(fmt::format("{} joint{}: closed forms are derived for six",
                                     chain.bodies.size(), chain.bodies.size() == 1 ? "" : "s"));
@@ -206,9 +233,40 @@ std::string rows(const std::array<std::array<double, 3>, 6>& m) {
   return out + "}";
 }
 
+/// The kernel of a task-reduced arm: its SubChain constant and solve_subchain.
+std::string subchain_source(const IkStructure& ik) {
+  const ik::SubChain& s = ik.sub;
+  return fmt::format(
+      R"(// The closed form of the task-reduced arm (kernel_ik.h): {summary}.
+constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr dhgen::ik::SubChain ik_subchain = {{
+    {structure},
+    {a1}, {a2},  // planar 2R: a1, a2
+    {h}, {g}, {k}, {L}, {beta},  // PUMA-3: h, g, k, L, beta
+    {offset},
+    {lower},
+    {upper},
+    {tolerance}}};
+
+}}  // namespace
+
+void inverse_kinematics(const double* pose, const double* /*free_joints*/, double* solutions,
+                        int* out_count, int* flags) {{
+  dhgen::ik::solve_subchain(ik_subchain, pose, solutions, out_count, flags);
+}}
+)",
+      fmt::arg("summary", ik.summary), fmt::arg("structure", s.structure),
+      fmt::arg("a1", literal(s.a1)), fmt::arg("a2", literal(s.a2)), fmt::arg("h", literal(s.h)),
+      fmt::arg("g", literal(s.g)), fmt::arg("k", literal(s.k)), fmt::arg("L", literal(s.L)),
+      fmt::arg("beta", literal(s.beta)), fmt::arg("offset", list(s.offset)),
+      fmt::arg("lower", list(s.lower)), fmt::arg("upper", list(s.upper)),
+      fmt::arg("tolerance", literal(s.tolerance)));
+}
+
 }  // namespace
 
 std::string ik_source(const IkStructure& ik) {
+  if (ik.subchain) return subchain_source(ik);
   std::string revolute = "{";
   for (bool r : ik.revolute)
     revolute += std::string(revolute.size() > 1 ? ", " : "") + (r ? "true" : "false");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "chain.hpp"
+#include "ik_subchain.hpp"
 #include "model.hpp"
 
 namespace dhgen {
@@ -23,6 +24,8 @@ struct IkStructure {
   std::array<bool, 6> revolute{};
   std::array<double, 6> lower{}, upper{};
   double tolerance = 1e-9;
+  bool subchain = false;  // a task-reduced arm's closed form (kernel_ik.h SubChain) in `sub`
+  ik::SubChain sub{};
 };
 
 /// The structure of `model`'s chain: six joints, either the last three revolute with axes

@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 
 #include "analysis/ik.hpp"
@@ -230,7 +232,7 @@ TEST(ClosedIkStructure, Ur5eBranchLabelsAreTheSameRootsEverywhere) {
 
 // Arms without the structure say why.
 TEST(ClosedIkStructure, OtherArmsAreNumericOnly) {
-  for (const char* robot : {"panda", "planar2r", "puma3"}) {
+  for (const char* robot : {"panda"}) {
     const Model model = load_model(test::robot_path(robot));
     const auto k = make_kernels(model, "generated");
     EXPECT_FALSE(k->has_inverse_kinematics()) << robot;
@@ -330,6 +332,65 @@ TEST(ClosedIkStructure, LimitsHoldAfterThePolish) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Arms, ClosedIk, ::testing::Values("puma560", "stanford", "ur5e"));
+
+}  // namespace
+}  // namespace dhgen
+
+namespace dhgen {
+namespace {
+
+/// How many doubles lie between a and b (0: equal).
+std::int64_t ulps(double a, double b) {
+  if (a == b) return 0;
+  std::int64_t x, y;
+  std::memcpy(&x, &a, 8), std::memcpy(&y, &b, 8);
+  if (x < 0) x = std::numeric_limits<std::int64_t>::min() - x;
+  if (y < 0) y = std::numeric_limits<std::int64_t>::min() - y;
+  return x > y ? x - y : y - x;
+}
+
+// The task-reduced arms' generated closed forms against the hand-written ones of
+// runtime/analysis/ik_closed_form.cpp, branch by branch, at 10^4 random reachable targets.
+TEST(ClosedIkSubChain, GeneratedEqualsHandWritten) {
+  for (const char* robot : {"planar2r", "puma3"}) {
+    const Model model = load_model(test::robot_path(robot));
+    const NumericModel numeric = evaluate_model(model);
+    const auto generated = make_kernels(model, "generated");
+    ASSERT_TRUE(generated->has_inverse_kinematics()) << generated->ik_structure();
+    std::mt19937_64 engine(99);
+    std::uniform_real_distribution<double> angle(-pi, pi);
+    std::int64_t worst = 0;
+    int compared = 0, differ = 0;
+    const int n = model.dof();
+    for (int t = 0; t < 10000; ++t) {
+      VectorXd q(n);
+      for (int k = 0; k < n; ++k) q[k] = angle(engine);
+      const VectorXd x = generated->position(q).head(model.task.size());
+      std::array<double, 12> pose{};
+      for (Eigen::Index i = 0; i < x.size(); ++i) pose[9 + i] = x[i];
+      const Solutions s = solve(*generated, pose);
+      ASSERT_EQ(s.count, n == 2 ? 2 : 4);
+      for (int i = 0; i < s.count; ++i) {
+        const bool down = s.flags[i] & DHGEN_IK_ELBOW_DOWN, right = s.flags[i] & DHGEN_IK_SHOULDER_RIGHT;
+        const VectorXd hand =
+            n == 2 ? ik_planar2r(numeric, x, down ? Branch2R::elbow_down : Branch2R::elbow_up).q
+                   : ik_puma3(numeric, x,
+                              right ? (down ? Puma3Branch::right_down : Puma3Branch::right_up)
+                                    : (down ? Puma3Branch::left_down : Puma3Branch::left_up))
+                         .q;
+        for (int k = 0; k < n; ++k) {
+          const std::int64_t d = ulps(s.q[n * i + k], hand[k]);
+          worst = std::max(worst, d);
+          differ += d != 0;
+        }
+        ++compared;
+      }
+    }
+    EXPECT_LE(worst, 1) << robot;
+    std::cout << robot << ": " << compared << " solutions compared, " << differ
+              << " angles differ, worst " << worst << " ulp\n";
+  }
+}
 
 }  // namespace
 }  // namespace dhgen

@@ -193,9 +193,13 @@ inline constexpr BaseTerm base_map[] = {
     {4, 12, 1.0},
     {5, 19, 1.0}};
 
-// Inverse kinematics: numeric only (2 joints: closed forms are derived for six).
-constexpr bool has_inverse_kinematics = false;
-
+// Inverse kinematics: closed form: planar 2R (task rows x, y), at the model file's parameter values.
+constexpr bool has_inverse_kinematics = true;
+/// Every solution of the end frame's pose (R row-major, then p: 12 values; a task-reduced
+/// arm reads p only), at most DHGEN_IK_MAX_SOLUTIONS (8) of dof values each, with their flags
+/// (kernel_abi.h, dhgen_ik_fn).
+void inverse_kinematics(const double* pose, const double* free_joints, double* solutions,
+                        int* out_count, int* flags);
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 4 mul, 3 add, 4 calls.

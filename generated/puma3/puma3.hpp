@@ -217,9 +217,13 @@ inline constexpr BaseTerm base_map[] = {
     {13, 28, 1.0},
     {14, 29, 1.0}};
 
-// Inverse kinematics: numeric only (3 joints: closed forms are derived for six).
-constexpr bool has_inverse_kinematics = false;
-
+// Inverse kinematics: closed form: the PUMA's first three joints to the wrist centre (task rows x, y, z).
+constexpr bool has_inverse_kinematics = true;
+/// Every solution of the end frame's pose (R row-major, then p: 12 values; a task-reduced
+/// arm reads p only), at most DHGEN_IK_MAX_SOLUTIONS (8) of dof values each, with their flags
+/// (kernel_abi.h, dhgen_ik_fn).
+void inverse_kinematics(const double* pose, const double* free_joints, double* solutions,
+                        int* out_count, int* flags);
 
 /// end point position (3) and orientation (3x3). Output: 12 x 1, 12 values.
 /// Operations: 17 mul, 10 add, 6 calls.

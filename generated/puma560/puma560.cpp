@@ -1167,17 +1167,23 @@ struct Arm {
   return count;
 }
 
+/// A revolute angle shifted by a whole turn where that brings it within [lower, upper] (a
+/// slack of 1e-12 rad either side); false when it stays outside. The one such shift of dhgen
+/// (the runtime's analyses include this file).
+inline bool shift_into(double& q, double lower, double upper) {
+  const double turn = 6.283185307179586, slack = 1e-12;
+  if (q < lower - slack && q + turn <= upper + slack) q += turn;
+  if (q > upper + slack && q - turn >= lower - slack) q -= turn;
+  return q >= lower - slack && q <= upper + slack;
+}
+
 /// Revolute joints shifted by a whole turn where that brings them within their limits; false
 /// when a joint stays outside.
 [[gnu::always_inline]] inline bool within_limits(const Geometry& g, Arm& a) {
-  const double turn = 6.283185307179586, slack = 1e-12;
   for (int k = 0; k < 6; ++k) {
-    double& q = a.q[k];
-    if (g.revolute[k]) {
-      if (q < g.lower[k] - slack && q + turn <= g.upper[k] + slack) q += turn;
-      if (q > g.upper[k] + slack && q - turn >= g.lower[k] - slack) q -= turn;
-    }
-    if (!(q >= g.lower[k] - slack && q <= g.upper[k] + slack)) return false;
+    if (g.revolute[k] ? !shift_into(a.q[k], g.lower[k], g.upper[k])
+                      : !(a.q[k] >= g.lower[k] - 1e-12 && a.q[k] <= g.upper[k] + 1e-12))
+      return false;
   }
   return true;
 }
@@ -1285,11 +1291,13 @@ inline void solve(const Geometry& g, const double* pose, double* solutions, int*
   for (int i = 0; i < n_candidates; ++i) {
     Arm& a = candidates[i];
     const bool wrist_family = (a.flags & DHGEN_IK_WRIST_SINGULAR) && g.structure != parallel_234;
-    if (!within_limits(g, a) && !(wrist_family && family_within_limits(g, a))) {
+    if (!within_limits(g, a) && wrist_family) family_within_limits(g, a);
+    // The polish moves q by up to 1e-6 rad, onto or past a limit: the limits are checked after.
+    polish(pose, 1e-5 * g.tolerance, a, fk, jacobian);  // 1e-14 of the arm's size
+    if (!within_limits(g, a)) {
       ++outside;
       continue;
     }
-    polish(pose, 1e-5 * g.tolerance, a, fk, jacobian);  // 1e-14 of the arm's size
     bool finite = true;
     for (int k = 0; k < 6; ++k) finite = finite && std::isfinite(a.q[k]);
     if (!finite) continue;
@@ -1301,6 +1309,135 @@ inline void solve(const Geometry& g, const double* pose, double* solutions, int*
     flags[0] = n_candidates > 0 && outside > 0 ? DHGEN_IK_OUTSIDE_LIMITS : DHGEN_IK_UNREACHABLE;
     solutions[0] = n_candidates == 0 ? distance : 0;
   }
+}
+
+// Task-reduced arms (docs/methods.md section 3, "Planar and positional sub-chains"): the
+// planar 2R on task rows x, y and the PUMA's first three joints to the wrist centre on rows
+// x, y, z, solved for a point, not a pose. Their constants come from the DH rows
+// (generator/model/ik_subchain.hpp), and the runtime's ik_planar2r, ik_puma3 and IkSolver call
+// the same functions, so the generated kernel and the runtime agree bit for bit.
+
+/// A task-reduced arm's closed form.
+struct SubChain {
+  int structure;                     // planar_2r or positional_3r
+  double a1, a2;                     // planar 2R: the links (m)
+  double h, g, k, L, beta;           // PUMA-3: d1, d2, a2, hypot(a3, d4), atan2(d4, a3)
+  double offset[3];                  // PUMA-3: the theta offsets
+  double lower[3], upper[3];         // joint limits (rad; +-inf where none)
+  double tolerance;                  // m: a target this far outside the workspace is on it
+};
+enum SubChainStructure { planar_2r = 4, positional_3r = 5 };
+
+constexpr double pi = 3.14159265358979323846;
+
+/// An angle in (-pi, pi].
+inline double wrap(double angle) {
+  const double w = std::remainder(angle, 2 * pi);
+  return w <= -pi ? w + 2 * pi : w;
+}
+
+/// The planar 2R for the target (x, y) within reach (c2 is clamped): q2 = +-acos(c2) by its
+/// sine sqrt((1 - c2)(1 + c2)) (+ elbow-down), q1 one atan2 of the target rotated by
+/// -atan2(a2 sin q2, a1 + a2 cos q2), in (-pi, pi]. With sin_q and cos_q, their sines and
+/// cosines too: (s2, c2) as computed, (s1, c1) the rotated target over its length ((0, 1) at
+/// the origin, where atan2 gives q1 = 0).
+inline void planar_2r_angles(double a1, double a2, double x, double y, bool elbow_down, double* q,
+                             double* sin_q = nullptr, double* cos_q = nullptr) {
+  const double sign = elbow_down ? 1 : -1;
+  const double c2 = std::clamp((x * x + y * y - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
+  const double s2 = sign * std::sqrt((1 - c2) * (1 + c2));
+  const double u = a1 + a2 * c2, v = a2 * s2;
+  const double Y = y * u - x * v, X = x * u + y * v;
+  const double q1 = trig::atan2(Y, X);
+  q[0] = q1 <= -pi ? q1 + 2 * pi : q1;
+  q[1] = trig::atan2(s2, c2);
+  if (sin_q) {
+    const double length = std::sqrt(X * X + Y * Y), inverse = 1 / length;
+    sin_q[0] = length > 0 ? Y * inverse : 0.0;
+    cos_q[0] = length > 0 ? X * inverse : 1.0;
+    sin_q[1] = s2;
+    cos_q[1] = c2;
+  }
+}
+
+/// Distance from (r, w), r >= 0, to the arc of radius `radius` about the origin where r >= c
+/// (0 <= c <= radius).
+inline double arc_distance(double r, double w, double radius, double c) {
+  const double half_angle = std::acos(std::fmin(1.0, c / radius));
+  if (std::fabs(std::atan2(w, r)) <= half_angle) return std::fabs(std::hypot(r, w) - radius);
+  return std::hypot(r - c, std::fabs(w) - std::sqrt(std::fmax(0.0, radius * radius - c * c)));
+}
+
+/// Where a wrist-centre target lies relative to the PUMA-3 workspace: in the meridian
+/// half-plane (r, w) = (|p_xy|, z - h), the shell inner <= |(r, w)| <= outer with r >= |g|.
+struct Place {
+  bool inside = false;
+  double to_outer = 0, to_inner = 0, boundary = 0;  // distances (m); boundary: the least
+};
+inline Place positional_3r_place(const SubChain& s, const double* target) {
+  const double r = std::hypot(target[0], target[1]), w = target[2] - s.h, c = std::fabs(s.g);
+  const double outer = std::hypot(s.g, s.k + s.L), inner = std::hypot(s.g, s.k - s.L);
+  Place p;
+  p.to_outer = arc_distance(r, w, outer, c);
+  p.to_inner = arc_distance(r, w, inner, c);
+  const double aw = std::fabs(w);
+  const double to_cylinder = std::hypot(r - c, aw - std::clamp(aw, std::fabs(s.k - s.L), s.k + s.L));
+  p.boundary = std::fmin(std::fmin(p.to_outer, p.to_inner), to_cylinder);
+  const double radius = std::hypot(r, w);
+  p.inside = r >= c && radius >= inner && radius <= outer;
+  return p;
+}
+
+/// The PUMA's first three joints for the wrist centre `target`: rho = +-sqrt(x^2 + y^2 - g^2)
+/// (+ right arm), th1 = atan2(g x + rho y, rho x - g y), then the 2R (k, L) in the arm's
+/// vertical plane, elbow-up where rho sin(phi) < 0; q = th - offset in (-pi, pi].
+inline void positional_3r_angles(const SubChain& s, const double* target, bool right, bool up,
+                                 double* q) {
+  const double arm = right ? 1.0 : -1.0, h = s.h, g = s.g, k = s.k, L = s.L;
+  const double r = std::hypot(target[0], target[1]), w = target[2] - h;
+  const double rho2 = std::fmax(0.0, r * r - g * g), rho = arm * std::sqrt(rho2);
+  const double th1 = std::atan2(g * target[0] + rho * target[1], rho * target[0] - g * target[1]);
+  const double cos_phi = std::clamp((rho2 + w * w - k * k - L * L) / (2 * k * L), -1.0, 1.0);
+  const double sin_phi = (up ? -arm : arm) * std::sqrt(1 - cos_phi * cos_phi);
+  const double th2 = std::atan2(w, rho) - std::atan2(L * sin_phi, k + L * cos_phi);
+  const double th3 = std::atan2(sin_phi, cos_phi) - s.beta;
+  q[0] = wrap(th1 - s.offset[0]), q[1] = wrap(th2 - s.offset[1]), q[2] = wrap(th3 - s.offset[2]);
+}
+
+/// Every branch of a task-reduced arm for the point pose[9..] (the rotation is not read): the
+/// planar 2R's elbow-down (DHGEN_IK_ELBOW_DOWN) and elbow-up, the PUMA-3's left/right arm
+/// (DHGEN_IK_SHOULDER_RIGHT) x elbow up/down (DHGEN_IK_ELBOW_DOWN); revolute angles taken into
+/// the limits by a whole turn where that fits (shift_into), the others dropped. As solve().
+inline void solve_subchain(const SubChain& s, const double* pose, double* solutions, int* count,
+                           int* flags) {
+  const double* t = pose + 9;
+  const int dof = s.structure == planar_2r ? 2 : 3;
+  double distance;
+  if (s.structure == planar_2r) {
+    const double r = std::hypot(t[0], t[1]);
+    distance = std::fmax(r - (s.a1 + s.a2), std::fabs(s.a1 - s.a2) - r);
+  } else {
+    const Place p = positional_3r_place(s, t);
+    distance = p.inside ? 0 : p.boundary;
+  }
+  *count = 0;
+  if (distance > s.tolerance) {
+    flags[0] = DHGEN_IK_UNREACHABLE, solutions[0] = distance;
+    return;
+  }
+  const int branches = dof == 2 ? 2 : 4;
+  for (int b = 0; b < branches; ++b) {
+    double q[3];
+    const bool down = b & 1, right = (b & 2) != 0;
+    if (dof == 2) planar_2r_angles(s.a1, s.a2, t[0], t[1], down, q);
+    else positional_3r_angles(s, t, right, !down, q);
+    bool inside = true;
+    for (int k = 0; k < dof; ++k) inside = shift_into(q[k], s.lower[k], s.upper[k]) && inside;
+    if (!inside) continue;
+    for (int k = 0; k < dof; ++k) solutions[dof * *count + k] = q[k];
+    flags[(*count)++] = (down ? DHGEN_IK_ELBOW_DOWN : 0) | (right ? DHGEN_IK_SHOULDER_RIGHT : 0);
+  }
+  if (*count == 0) flags[0] = DHGEN_IK_OUTSIDE_LIMITS, solutions[0] = 0;
 }
 
 }  // namespace dhgen::ik

@@ -274,8 +274,9 @@ inline constexpr BaseTerm base_map[] = {
 
 // Inverse kinematics: closed form: spherical wrist, axes 1 and 2 meet, joint 3 prismatic.
 constexpr bool has_inverse_kinematics = true;
-/// Every solution of the end frame's pose (R row-major, then p: 12 values), at most
-/// DHGEN_IK_MAX_SOLUTIONS (8) of dof values each, with their flags (kernel_abi.h, dhgen_ik_fn).
+/// Every solution of the end frame's pose (R row-major, then p: 12 values; a task-reduced
+/// arm reads p only), at most DHGEN_IK_MAX_SOLUTIONS (8) of dof values each, with their flags
+/// (kernel_abi.h, dhgen_ik_fn).
 void inverse_kinematics(const double* pose, const double* free_joints, double* solutions,
                         int* out_count, int* flags);
 

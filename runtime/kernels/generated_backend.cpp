@@ -1,5 +1,6 @@
 #include "kernels/generated_backend.hpp"
 
+#include <algorithm>
 #include <iterator>
 #include <stdexcept>
 
@@ -54,9 +55,19 @@ void GeneratedKernels::batch(std::size_t index, std::ptrdiff_t count, const doub
   entries[index](static_cast<long>(count), q, qd, qdd, params_.data(), out);
 }
 
+bool GeneratedKernels::has_inverse_kinematics() const {
+  if (!table_->inverse_kinematics) return false;
+  const bool at_file_values =  // generator/inverse_kinematics.cpp's summary says so
+      std::string(table_->ik_structure).find("at the model file's parameter values") !=
+      std::string::npos;
+  return !at_file_values ||
+         std::equal(params_.begin(), params_.end(), table_->param_defaults);
+}
+
 void GeneratedKernels::inverse_kinematics(const double* pose, const double* free_joints,
                                           double* solutions, int* out_count, int* flags) const {
-  if (!table_->inverse_kinematics) Kernels::inverse_kinematics(pose, free_joints, solutions, out_count, flags);
+  if (!has_inverse_kinematics())
+    return Kernels::inverse_kinematics(pose, free_joints, solutions, out_count, flags);
   table_->inverse_kinematics(pose, free_joints, solutions, out_count, flags);
 }
 

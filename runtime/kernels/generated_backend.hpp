@@ -26,7 +26,9 @@ class GeneratedKernels : public Kernels {
   /// As the generator found them, at the model file's parameter values (docs/methods.md §8).
   const std::vector<int>& base_columns() const override { return base_columns_; }
   const dhgen_kernel_table& table() const { return *table_; }
-  bool has_inverse_kinematics() const override { return table_->inverse_kinematics != nullptr; }
+  /// A closed form solved at the model file's parameter values (a task-reduced arm whose
+  /// lengths are named parameters, docs/methods.md §3) is not these kernels' at other values.
+  bool has_inverse_kinematics() const override;
   std::string ik_structure() const override { return table_->ik_structure; }
   void inverse_kinematics(const double* pose, const double* free_joints, double* solutions,
                           int* out_count, int* flags) const override;
