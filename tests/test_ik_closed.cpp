@@ -349,46 +349,90 @@ std::int64_t ulps(double a, double b) {
   return x > y ? x - y : y - x;
 }
 
-// The task-reduced arms' generated closed forms against the hand-written ones of
-// runtime/analysis/ik_closed_form.cpp, branch by branch, at 10^4 random reachable targets.
-TEST(ClosedIkSubChain, GeneratedEqualsHandWritten) {
+/// A task-reduced arm's point (task rows) at q, as the pose inverse_kinematics reads (p only).
+std::array<double, 12> point_pose(const Kernels& k, const Model& model, const VectorXd& q) {
+  const VectorXd x = k.position(q).head(model.task.size());
+  std::array<double, 12> pose{};
+  for (Eigen::Index i = 0; i < x.size(); ++i) pose[9 + i] = x[i];
+  return pose;
+}
+
+// The task-reduced arms' generated closed forms (kernel_ik.h planar_2r, positional_3r) at 10^4
+// random targets each: every branch (2 for the planar 2R, 4 for the PUMA-3 at a generic
+// target) on the target by the numeric reference's fk to 1e-12 m, q among them, the labels
+// the branches' definitions (runtime/analysis/ik.hpp: elbow-down q2 > 0; right arm rho > 0);
+// and the runtime's ik_planar2r / ik_puma3, which solve with the constants read from the model
+// as the generator prints them, bit for bit. (Before the hand-written closed forms went, the
+// generated ones equalled them bit for bit at these 10^4 targets: 60000 solutions, 0 ulp.)
+TEST(ClosedIkSubChain, EveryBranchReachesTheTarget) {
   for (const char* robot : {"planar2r", "puma3"}) {
     const Model model = load_model(test::robot_path(robot));
     const NumericModel numeric = evaluate_model(model);
     const auto generated = make_kernels(model, "generated");
+    const auto reference = make_kernels(model, "numeric");
     ASSERT_TRUE(generated->has_inverse_kinematics()) << generated->ik_structure();
     std::mt19937_64 engine(99);
     std::uniform_real_distribution<double> angle(-pi, pi);
-    std::int64_t worst = 0;
-    int compared = 0, differ = 0;
+    double worst = 0;
+    int missed = 0, differ = 0;
     const int n = model.dof();
     for (int t = 0; t < 10000; ++t) {
       VectorXd q(n);
       for (int k = 0; k < n; ++k) q[k] = angle(engine);
-      const VectorXd x = generated->position(q).head(model.task.size());
-      std::array<double, 12> pose{};
-      for (Eigen::Index i = 0; i < x.size(); ++i) pose[9 + i] = x[i];
+      const auto pose = point_pose(*reference, model, q);
       const Solutions s = solve(*generated, pose);
       ASSERT_EQ(s.count, n == 2 ? 2 : 4);
+      double nearest = 1e300;
       for (int i = 0; i < s.count; ++i) {
+        const VectorXd qi = Eigen::Map<const VectorXd>(s.q + n * i, n);
+        const auto reached = point_pose(*reference, model, qi);
+        for (int k = 9; k < 12; ++k) worst = std::max(worst, std::fabs(reached[k] - pose[k]));
+        nearest = std::min(nearest, joint_distance(model, s.q + n * i, q));
         const bool down = s.flags[i] & DHGEN_IK_ELBOW_DOWN, right = s.flags[i] & DHGEN_IK_SHOULDER_RIGHT;
+        if (n == 2) EXPECT_EQ(down, qi[1] > 0) << "q2 " << qi[1];
+        if (t % 5 != 0) continue;  // the runtime's closed forms, at 2000 targets
+        const VectorXd x = Eigen::Map<const VectorXd>(pose.data() + 9, n == 2 ? 2 : 3);
         const VectorXd hand =
             n == 2 ? ik_planar2r(numeric, x, down ? Branch2R::elbow_down : Branch2R::elbow_up).q
                    : ik_puma3(numeric, x,
                               right ? (down ? Puma3Branch::right_down : Puma3Branch::right_up)
                                     : (down ? Puma3Branch::left_down : Puma3Branch::left_up))
                          .q;
-        for (int k = 0; k < n; ++k) {
-          const std::int64_t d = ulps(s.q[n * i + k], hand[k]);
-          worst = std::max(worst, d);
-          differ += d != 0;
-        }
-        ++compared;
+        for (int k = 0; k < n; ++k) differ += ulps(s.q[n * i + k], hand[k]) != 0;
+      }
+      missed += nearest > 1e-9;
+    }
+    EXPECT_LE(worst, 1e-12) << robot;
+    EXPECT_LE(missed, 2) << robot;  // a target drawn next to a singular boundary
+    EXPECT_EQ(differ, 0) << robot;
+    std::cout << robot << ": worst |fk(q) - target| " << worst << " m, q missed at " << missed
+              << " of 10000\n";
+  }
+}
+
+// The branch count against the numeric multi-start search from 1000 seeds (within the
+// limits): the closed form's solutions are exactly the distinct ones it finds.
+TEST(ClosedIkSubChain, SameBranchesAsTheNumericSolver) {
+  for (const char* robot : {"planar2r", "puma3"}) {
+    const Model model = load_model(test::robot_path(robot));
+    const auto generated = make_kernels(model, "generated");
+    std::mt19937_64 engine(8);
+    std::uniform_real_distribution<double> angle(-pi, pi);
+    for (int t = 0; t < 3; ++t) {
+      VectorXd q(model.dof());
+      for (int k = 0; k < q.size(); ++k) q[k] = angle(engine);
+      const auto pose = point_pose(*generated, model, q);
+      const Solutions s = solve(*generated, pose);
+      const VectorXd x = Eigen::Map<const VectorXd>(pose.data() + 9, model.task.size());
+      const IkBranches numeric = ik_branches(model, *generated, point_goal(model, x), 1000);
+      EXPECT_EQ(static_cast<int>(numeric.solutions.size()), s.count) << robot << " target " << t;
+      for (const IkSolution& m : numeric.solutions) {
+        double nearest = 1e300;
+        for (int i = 0; i < s.count; ++i)
+          nearest = std::min(nearest, joint_distance(model, s.q + model.dof() * i, m.q));
+        EXPECT_LT(nearest, 1e-6) << robot << " target " << t;
       }
     }
-    EXPECT_LE(worst, 1) << robot;
-    std::cout << robot << ": " << compared << " solutions compared, " << differ
-              << " angles differ, worst " << worst << " ulp\n";
   }
 }
 

@@ -24,12 +24,6 @@ std::string num(double x) { return significant(x); }
 
 std::string vec(const VectorXd& v) { return "(" + join_numbers(v) + ")"; }
 
-/// Angle in (-pi, pi].
-double wrap(double angle) {
-  const double w = std::remainder(angle, 2 * pi);
-  return w <= -pi ? w + 2 * pi : w;
-}
-
 void require_size(const VectorXd& v, Eigen::Index n, const std::string& what,
                   const std::string& expected) {
   if (v.size() != n)
@@ -253,10 +247,9 @@ struct IkSolver::Impl {
   std::vector<int> task;
   IkOptions options;
   VectorXd q0;                     // numeric branch: the start of every solve
-  std::optional<Branch2R> planar;  // closed forms: the branch and the model's lengths
+  std::optional<Branch2R> planar;  // closed forms: the branch and the model's constants
   std::optional<Puma3Branch> puma;
-  double a1 = 0, a2 = 0;
-  std::optional<Puma3Geometry> geometry;
+  ik::SubChain sub{};
 
   bool within_limits(const double* q) const {
     for (int i = 0, n = kernels.dof(); i < n; ++i)
@@ -276,7 +269,7 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
   if (options.limits.lower.size() == 0 && options.limits.upper.size() == 0)
     options.limits = joint_limits(model);
   validate(options.limits, model.dof());
-  impl_.reset(new Impl{kernels, model.task, options, q0, {}, {}, 0, 0, {}});
+  impl_.reset(new Impl{kernels, model.task, options, q0, {}, {}, {}});
   const NumericModel numeric = evaluate_model(model);
   if (branch == "numeric") {
     if (q0.size() != 0) {
@@ -286,11 +279,10 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
     impl_->q0 = middle_start(model.dof(), options.limits);  // as ik_solve
   } else if ((impl_->planar = parse_branch2r(branch))) {
     require_fit(planar2r_mismatch(numeric), "planar 2R", numeric);
-    impl_->a1 = numeric.links[0].a;
-    impl_->a2 = numeric.links[1].a;
+    impl_->sub = subchain(numeric);
   } else if ((impl_->puma = parse_puma3_branch(branch))) {
     require_fit(puma3_mismatch(numeric), "PUMA first-three-joint", numeric);
-    impl_->geometry.emplace(numeric);
+    impl_->sub = subchain(numeric);
   } else {
     throw std::invalid_argument("unknown IK branch '" + branch + "' for model '" + model.name +
                                 "'; expected one of: " + join(ik_branch_names(model)));
@@ -308,10 +300,10 @@ bool IkSolver::solve(const double* target, double* q, double* sin_q, double* cos
   const Impl& s = *impl_;
   const double tolerance = s.options.boundary_tolerance;
   if (s.planar) {
-    const Eigen::Vector2d t(target[0], target[1]);
-    const double r = t.norm();
-    if (r - (s.a1 + s.a2) > tolerance || std::abs(s.a1 - s.a2) - r > tolerance) return false;
-    Eigen::Map<Eigen::Vector2d>{q} = planar2r_angles(s.a1, s.a2, t, *s.planar, sin_q, cos_q);
+    const double r = Eigen::Vector2d(target[0], target[1]).norm(), a1 = s.sub.a1, a2 = s.sub.a2;
+    if (r - (a1 + a2) > tolerance || std::abs(a1 - a2) - r > tolerance) return false;
+    ik::planar_2r_angles(a1, a2, target[0], target[1], *s.planar == Branch2R::elbow_down, q,
+                         sin_q, cos_q);
     return s.within_limits(q);
   }
   if (sin_q) {
@@ -320,10 +312,11 @@ bool IkSolver::solve(const double* target, double* q, double* sin_q, double* cos
     return reached;
   }
   if (s.puma) {
-    const Eigen::Vector3d t(target[0], target[1], target[2]);
-    const Puma3Place place = s.geometry->place(t);
+    const ik::Place place = ik::positional_3r_place(s.sub, target);
     if (!place.inside && place.boundary > tolerance) return false;
-    Eigen::Map<Eigen::Vector3d>{q} = s.geometry->angles(t, *s.puma);
+    const Puma3Branch b = *s.puma;
+    ik::positional_3r_angles(s.sub, target, b == Puma3Branch::right_up || b == Puma3Branch::right_down,
+                             b == Puma3Branch::left_up || b == Puma3Branch::right_up, q);
     return s.within_limits(q);
   }
   IkOptions options = s.options;

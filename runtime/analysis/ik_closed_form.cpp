@@ -1,5 +1,7 @@
-// The closed forms of inverse kinematics: the planar 2R and the PUMA's first three joints
-// (ik.hpp, docs/methods.md §3).
+// The closed forms of inverse kinematics for one branch: the planar 2R and the PUMA's first
+// three joints (ik.hpp, docs/methods.md §3), reported and checked. The closed forms themselves
+// are templates/abi/kernel_ik.h's, with the constants of generator/model/ik_subchain.hpp: what
+// the generated inverse_kinematics kernel of such an arm computes, bit for bit.
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -8,54 +10,12 @@
 #include <random>
 #include <stdexcept>
 
-#include "analysis/fast_atan2.hpp"
 #include "analysis/ik.hpp"
 #include "analysis/ik_detail.hpp"
 
 namespace dhgen {
 
 namespace ik_detail {
-
-/// Why the planar 2R closed form does not fit `m`, or "" when it does.
-std::string planar2r_mismatch(const NumericModel& m) {
-  if (m.convention != Convention::standard) return "expected standard DH";
-  if (m.links.size() != 2) return "expected 2 DH rows, got " + std::to_string(m.links.size());
-  for (std::size_t i = 0; i < 2; ++i) {
-    const NumericLink& l = m.links[i];
-    const std::string row = "row " + std::to_string(i + 1) + ": expected ";
-    if (l.joint != JointType::revolute) return row + "a revolute joint";
-    if (!near(l.alpha, 0)) return row + "alpha = 0, got " + num(l.alpha);
-    if (!near(l.theta, 0)) return row + "theta offset 0, got " + num(l.theta);
-    if (!(l.a > 0)) return row + "a > 0, got " + num(l.a);
-  }
-  if (m.task != std::vector<int>{0, 1})
-    return "expected task rows [x, y], got [" + task_names(m.task) + "]";
-  return "";
-}
-
-/// Why the PUMA-3 closed form does not fit `m`, or "" when it does.
-std::string puma3_mismatch(const NumericModel& m) {
-  if (m.convention != Convention::standard) return "expected standard DH";
-  if (m.links.size() != 4) return "expected 4 DH rows, got " + std::to_string(m.links.size());
-  const JointType joints[4] = {JointType::revolute, JointType::revolute, JointType::revolute,
-                               JointType::fixed};
-  const double alphas[3] = {pi / 2, 0, -pi / 2};
-  for (std::size_t i = 0; i < 4; ++i) {
-    const NumericLink& l = m.links[i];
-    const std::string row = "row " + std::to_string(i + 1) + ": expected ";
-    if (l.joint != joints[i]) return row + "a " + to_string(joints[i]) + " joint";
-    if (i < 3 && !near(l.alpha, alphas[i]))
-      return row + "alpha = " + num(alphas[i]) + ", got " + num(l.alpha);
-  }
-  if (!near(m.links[0].a, 0)) return "row 1: expected a = 0, got " + num(m.links[0].a);
-  if (!near(m.links[2].d, 0)) return "row 3: expected d = 0, got " + num(m.links[2].d);
-  if (!near(m.links[3].a, 0)) return "row 4: expected a = 0, got " + num(m.links[3].a);
-  if (!(m.links[1].a > 0)) return "row 2: expected a > 0, got " + num(m.links[1].a);
-  if (std::hypot(m.links[2].a, m.links[3].d) == 0) return "rows 3-4: expected a3 or d4 nonzero";
-  if (m.task != std::vector<int>{0, 1, 2})
-    return "expected task rows [x, y, z], got [" + task_names(m.task) + "]";
-  return "";
-}
 
 /// `closed_form` names the arm in messages ("planar 2R").
 void require_fit(const std::string& mismatch, const char* closed_form, const NumericModel& m) {
@@ -81,38 +41,6 @@ IkSolution closed_form_report(const NumericModel& model, VectorXd q, const Vecto
   s.branch = branch;
   s.q = std::move(q);
   return s;
-}
-
-/// Distance from (r, w), r >= 0, to the arc of radius `radius` about the origin where r >= c
-/// (0 <= c <= radius).
-double arc_distance(double r, double w, double radius, double c) {
-  const double half_angle = std::acos(std::min(1.0, c / radius));
-  if (std::abs(std::atan2(w, r)) <= half_angle) return std::abs(std::hypot(r, w) - radius);
-  return std::hypot(r - c, std::abs(w) - std::sqrt(std::max(0.0, radius * radius - c * c)));
-}
-
-/// The 2R closed form (ik_planar2r) for a target within reach (c2 is clamped), with
-/// sin q2 = ±sqrt((1 − c2)(1 + c2)) and the difference of the two atan2 of ik.hpp taken as one
-/// atan2 of the target rotated by −atan2(a2 sin q2, a1 + a2 cos q2): q1 in (−π, π].
-/// With sin_q and cos_q, their sines and cosines too: (s2, c2) as computed, (s1, c1) the
-/// rotated target (X, Y) over its length ((0, 1) at the origin, where atan2 gives q1 = 0).
-Eigen::Vector2d planar2r_angles(double a1, double a2, const Eigen::Vector2d& target,
-                                Branch2R branch, double* sin_q, double* cos_q) {
-  const double sign = branch == Branch2R::elbow_down ? 1 : -1;
-  const double c2 =
-      std::clamp((target.squaredNorm() - a1 * a1 - a2 * a2) / (2 * a1 * a2), -1.0, 1.0);
-  const double s2 = sign * std::sqrt((1 - c2) * (1 + c2)), q2 = fast_atan2(s2, c2);
-  const double u = a1 + a2 * c2, v = a2 * s2;
-  const double y = target.y() * u - target.x() * v, x = target.x() * u + target.y() * v;
-  const double q1 = fast_atan2(y, x);
-  if (sin_q) {
-    const double length = std::sqrt(x * x + y * y), inverse = 1 / length;
-    sin_q[0] = length > 0 ? y * inverse : 0.0;
-    cos_q[0] = length > 0 ? x * inverse : 1.0;
-    sin_q[1] = s2;
-    cos_q[1] = c2;
-  }
-  return Eigen::Vector2d(q1 <= -pi ? q1 + 2 * pi : q1, q2);
 }
 
 }  // namespace ik_detail
@@ -162,9 +90,10 @@ IkSolution ik_planar2r(const NumericModel& model, const Eigen::Vector2d& target,
     throw UnreachableTarget(where + num(inner - r) + " m inside the inner boundary r = " +
                                 num(inner) + " m of planar 2R '" + model.name + "'",
                             inner - r);
-  return closed_form_report(model, planar2r_angles(a1, a2, target, branch), target,
-                            to_string(branch), std::min(std::abs(r - outer), std::abs(r - inner)),
-                            options);
+  VectorXd q(2);
+  ik::planar_2r_angles(a1, a2, target.x(), target.y(), branch == Branch2R::elbow_down, q.data());
+  return closed_form_report(model, std::move(q), target, to_string(branch),
+                            std::min(std::abs(r - outer), std::abs(r - inner)), options);
 }
 
 IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Puma3Branch branch,
@@ -172,9 +101,9 @@ IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Pu
   require_fit(puma3_mismatch(model), "PUMA first-three-joint", model);
   validate(options);
   require_finite(target, "target");
-  const Puma3Geometry p(model);
+  const ik::SubChain p = subchain(model);
   const double h = p.h, g = p.g, k = p.k, L = p.L;
-  const Puma3Place place = p.place(target);
+  const ik::Place place = ik::positional_3r_place(p, target.data());
   const double boundary = place.boundary, to_outer = place.to_outer, to_inner = place.to_inner;
   const double outer = std::hypot(g, k + L), inner = std::hypot(g, k - L), c = std::abs(g);
   if (!place.inside && boundary > options.boundary_tolerance) {
@@ -194,8 +123,11 @@ IkSolution ik_puma3(const NumericModel& model, const Eigen::Vector3d& target, Pu
                             boundary);
   }
 
-  return closed_form_report(model, p.angles(target, branch), target, to_string(branch), boundary,
-                            options);
+  const bool right = branch == Puma3Branch::right_up || branch == Puma3Branch::right_down;
+  const bool up = branch == Puma3Branch::left_up || branch == Puma3Branch::right_up;
+  VectorXd q(3);
+  ik::positional_3r_angles(p, target.data(), right, up, q.data());
+  return closed_form_report(model, std::move(q), target, to_string(branch), boundary, options);
 }
 
 }  // namespace dhgen

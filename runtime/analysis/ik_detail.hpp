@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "analysis/ik.hpp"
+#include "ik_subchain.hpp"
 #include "kernels/numeric_reference.hpp"
 
 namespace dhgen::ik_detail {
@@ -27,8 +28,8 @@ using Eigen::VectorXd;
 /// Six significant digits, as in every message.
 std::string num(double x);
 std::string vec(const VectorXd& v);
-/// Angle in (-pi, pi].
-double wrap(double angle);
+/// Angle in (-pi, pi] (kernel_ik.h's).
+inline double wrap(double angle) { return ik::wrap(angle); }
 void require_size(const VectorXd& v, Eigen::Index n, const std::string& what,
                   const std::string& expected);
 void require_finite(const VectorXd& v, const std::string& what);
@@ -82,79 +83,12 @@ struct Goal {
   }
 };
 
-/// Why the planar 2R closed form does not fit `m`, or "" when it does.
-std::string planar2r_mismatch(const NumericModel& m);
-/// Why the PUMA-3 closed form does not fit `m`, or "" when it does.
-std::string puma3_mismatch(const NumericModel& m);
 /// `closed_form` names the arm in messages ("planar 2R").
 void require_fit(const std::string& mismatch, const char* closed_form, const NumericModel& m);
 /// The report of a closed-form solution, checked on the numeric reference model.
 IkSolution closed_form_report(const NumericModel& model, VectorXd q, const VectorXd& target,
                               const char* branch, double boundary_distance,
                               const IkOptions& options);
-/// Distance from (r, w), r >= 0, to the arc of radius `radius` about the origin where r >= c
-/// (0 <= c <= radius).
-double arc_distance(double r, double w, double radius, double c);
-/// The 2R closed form (ik_planar2r) for a target within reach (c2 is clamped), with
-/// sin q2 = ±sqrt((1 − c2)(1 + c2)) and the difference of the two atan2 of ik.hpp taken as one
-/// atan2 of the target rotated by −atan2(a2 sin q2, a1 + a2 cos q2): q1 in (−π, π].
-/// With sin_q and cos_q, their sines and cosines too: (s2, c2) as computed, (s1, c1) the
-/// rotated target (X, Y) over its length ((0, 1) at the origin, where atan2 gives q1 = 0).
-Eigen::Vector2d planar2r_angles(double a1, double a2, const Eigen::Vector2d& target,
-                                Branch2R branch, double* sin_q = nullptr, double* cos_q = nullptr);
-
-/// Where a wrist-centre target lies relative to the PUMA-3 workspace (ik_puma3).
-struct Puma3Place {
-  bool inside = false;
-  double to_outer = 0, to_inner = 0, boundary = 0;  // distances (m); boundary: the least
-};
-
-/// The PUMA-3 closed form's lengths (ik.hpp: h, g, k, l, f, L, beta) and offsets.
-struct Puma3Geometry {
-  double h, g, k, l, f, L, beta, offset[3];
-  explicit Puma3Geometry(const NumericModel& model)
-      : h(model.links[0].d),
-        g(model.links[1].d),
-        k(model.links[1].a),
-        l(model.links[2].a),
-        f(model.links[3].d),
-        L(std::hypot(l, f)),
-        beta(std::atan2(f, l)),
-        offset{model.links[0].theta, model.links[1].theta, model.links[2].theta} {}
-
-  // Workspace in the meridian half-plane (r, w) = (|p_xy|, z − h): the shell
-  // inner <= |(r, w)| <= outer with r >= |g|, minus the cylinder r < |g|.
-  Puma3Place place(const Eigen::Vector3d& target) const {
-    const double r = std::hypot(target.x(), target.y()), w = target.z() - h, c = std::abs(g);
-    const double outer = std::hypot(g, k + L), inner = std::hypot(g, k - L);
-    Puma3Place p;
-    p.to_outer = arc_distance(r, w, outer, c);
-    p.to_inner = arc_distance(r, w, inner, c);
-    const double to_cylinder =
-        std::hypot(r - c, std::abs(w) - std::clamp(std::abs(w), std::abs(k - L), k + L));
-    p.boundary = std::min({p.to_outer, p.to_inner, to_cylinder});
-    const double radius = std::hypot(r, w);
-    p.inside = r >= c && radius >= inner && radius <= outer;
-    return p;
-  }
-
-  Eigen::Vector3d angles(const Eigen::Vector3d& target, Puma3Branch branch) const {
-    const bool right = branch == Puma3Branch::right_up || branch == Puma3Branch::right_down;
-    const bool up = branch == Puma3Branch::left_up || branch == Puma3Branch::right_up;
-    const double arm = right ? 1.0 : -1.0;
-    const double r = std::hypot(target.x(), target.y()), w = target.z() - h;
-    const double rho2 = std::max(0.0, r * r - g * g), rho = arm * std::sqrt(rho2);
-    const double th1 =
-        std::atan2(g * target.x() + rho * target.y(), rho * target.x() - g * target.y());
-    // Planar 2R (k, L) in the arm plane; elbow-up <=> rho sin(phi) < 0 (see ik.hpp).
-    const double cos_phi = std::clamp((rho2 + w * w - k * k - L * L) / (2 * k * L), -1.0, 1.0);
-    const double sin_phi = (up ? -arm : arm) * std::sqrt(1 - cos_phi * cos_phi);
-    const double th2 = std::atan2(w, rho) - std::atan2(L * sin_phi, k + L * cos_phi);
-    const double th3 = std::atan2(sin_phi, cos_phi) - beta;
-    return Eigen::Vector3d(wrap(th1 - offset[0]), wrap(th2 - offset[1]), wrap(th3 - offset[2]));
-  }
-};
-
 /// Where ik_numeric's descents stop: q (within the limits the descent kept), its residual
 /// |target - u(q)| (m) and the Jacobian evaluations it took.
 struct Descent {

@@ -82,14 +82,9 @@ int spherical(const SrsGeometry& g, int a, const Matrix3d& R, double (*t)[3]) {
 /// q wrapped into (−π, π], then shifted by a whole turn into the limits where that fits.
 bool within_limits(const JointLimits& limits, VectorXd& q) {
   for (int j = 0; j < q.size(); ++j) {
-    q[j] = ik_detail::wrap(q[j]);
-    if (limits.lower.size() == 0) continue;
-    for (double shift : {0.0, 2 * pi, -2 * pi})
-      if (q[j] + shift >= limits.lower[j] && q[j] + shift <= limits.upper[j]) {
-        q[j] += shift;
-        break;
-      }
-    if (q[j] < limits.lower[j] || q[j] > limits.upper[j]) return false;
+    q[j] = ik::wrap(q[j]);
+    if (limits.lower.size() != 0 && !ik::shift_into(q[j], limits.lower[j], limits.upper[j]))
+      return false;
   }
   return true;
 }
