@@ -113,7 +113,10 @@ bool use_closed_form(const Options& o, const Kernels& kernels, const Model& mode
   if (!kernels.has_inverse_kinematics())
     throw std::runtime_error("--method closed: " + model.name + " on the " + kernels.backend() +
                              " backend: inverse kinematics " + kernels.ik_structure());
-  if (!pose) throw std::runtime_error("--method closed: needs --pose (a full pose)");
+  if (!pose && !closed_form_of_point(kernels))
+    throw std::runtime_error("--method closed: needs --pose (a full pose)");
+  if (pose && closed_form_of_point(kernels))
+    throw std::runtime_error("--method closed: " + model.name + " is task-reduced: give --point");
   return true;
 }
 

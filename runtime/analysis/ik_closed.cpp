@@ -2,6 +2,7 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace dhgen {
@@ -29,19 +30,50 @@ std::array<double, 12> end_pose(const Kernels& kernels, const double* q) {
   return pose;
 }
 
-ClosedIkResult ik_closed(const Kernels& kernels, const IkGoal& goal) {
-  if (!kernels.has_inverse_kinematics())
-    throw std::invalid_argument("closed-form inverse kinematics: " + kernels.ik_structure());
+bool closed_form_of_point(const Kernels& kernels) {
+  return kernels.has_inverse_kinematics() &&
+         kernels.ik_structure().find("(task rows") != std::string::npos;  // ik_subchain
+}
+
+namespace {
+
+/// The name ik_solve gives the branch a task-reduced arm's solution flags name.
+std::string point_branch(int flags, int dof) {
+  const bool down = flags & DHGEN_IK_ELBOW_DOWN, right = flags & DHGEN_IK_SHOULDER_RIGHT;
+  if (dof == 2) return to_string(down ? Branch2R::elbow_down : Branch2R::elbow_up);
+  return to_string(right ? (down ? Puma3Branch::right_down : Puma3Branch::right_up)
+                         : (down ? Puma3Branch::left_down : Puma3Branch::left_up));
+}
+
+/// The pose inverse_kinematics takes for `goal` (a task-reduced arm reads p only).
+void goal_pose(const Kernels& kernels, const IkGoal& goal, double* pose) {
+  std::fill(pose, pose + 12, 0.0);
+  if (closed_form_of_point(kernels)) {
+    if (goal.rotation || static_cast<int>(goal.rows.size()) != kernels.task_rows())
+      throw std::invalid_argument(
+          "the closed-form inverse kinematics of a task-reduced arm solves a point on its task "
+          "rows (" + kernels.ik_structure() + ")");
+    for (std::size_t i = 0; i < goal.rows.size(); ++i) pose[9 + goal.rows[i]] = goal.position[i];
+    return;
+  }
   if (!goal.rotation || goal.rows != std::vector<int>{0, 1, 2})
     throw std::invalid_argument(
         "closed-form inverse kinematics needs a full pose (position and orientation)");
-  const int n = kernels.dof();
-  double pose[12], solutions[DHGEN_IK_MAX_SOLUTIONS * 6];
-  int count = 0, flags[DHGEN_IK_MAX_SOLUTIONS];
   for (int i = 0; i < 3; ++i) {
     pose[9 + i] = goal.position[i];
     for (int j = 0; j < 3; ++j) pose[3 * i + j] = (*goal.rotation)(i, j);
   }
+}
+
+}  // namespace
+
+ClosedIkResult ik_closed(const Kernels& kernels, const IkGoal& goal) {
+  if (!kernels.has_inverse_kinematics())
+    throw std::invalid_argument("closed-form inverse kinematics: " + kernels.ik_structure());
+  const int n = kernels.dof();
+  double pose[12], solutions[DHGEN_IK_MAX_SOLUTIONS * 6];
+  int count = 0, flags[DHGEN_IK_MAX_SOLUTIONS];
+  goal_pose(kernels, goal, pose);
   kernels.inverse_kinematics(pose, nullptr, solutions, &count, flags);
   ClosedIkResult out;
   if (count == 0) {
@@ -52,13 +84,18 @@ ClosedIkResult ik_closed(const Kernels& kernels, const IkGoal& goal) {
   for (int i = 0; i < count; ++i) {
     IkSolution s;
     s.q = Eigen::Map<const Eigen::VectorXd>(solutions + n * i, n);
-    s.residual = (kernels.position(s.q) - goal.position).norm();
-    s.rotation_error = rotation_vector(*goal.rotation * kernels.orientation(s.q).transpose()).norm();
+    const Eigen::VectorXd position = kernels.position(s.q);
+    for (std::size_t r = 0; r < goal.rows.size(); ++r)
+      s.residual = std::hypot(s.residual, position[goal.rows[r]] - goal.position[r]);
+    if (goal.rotation)
+      s.rotation_error =
+          rotation_vector(*goal.rotation * kernels.orientation(s.q).transpose()).norm();
     s.converged = s.residual <= 1e-9 && s.rotation_error <= 1e-9;
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(kernels.Jgeo(s.q));
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(goal.rotation ? kernels.Jgeo(s.q) : kernels.J(s.q));
     s.min_singular_value = svd.singularValues().minCoeff();
     s.near_singular = s.min_singular_value < IkOptions{}.singular_threshold;
-    s.branch = ik_branch_label(flags[i], kernels.ik_structure());
+    s.branch = goal.rotation ? ik_branch_label(flags[i], kernels.ik_structure())
+                             : point_branch(flags[i], n);
     out.branches.solutions.push_back(std::move(s));
   }
   std::sort(out.branches.solutions.begin(), out.branches.solutions.end(),

@@ -16,6 +16,10 @@ namespace dhgen {
 /// wrist's family as the closed form's `structure` (Kernels::ik_structure) has it.
 std::string ik_branch_label(int flags, const std::string& structure);
 
+/// Whether the kernels' closed form solves a point on the task rows (a task-reduced arm: the
+/// planar 2R, the PUMA-3; docs/methods.md §3) rather than a full pose.
+bool closed_form_of_point(const Kernels& kernels);
+
 /// The end frame's pose at q as inverse_kinematics takes it: R row-major, then p (12 values).
 std::array<double, 12> end_pose(const Kernels& kernels, const double* q);
 
@@ -24,7 +28,10 @@ std::array<double, 12> end_pose(const Kernels& kernels, const double* q);
 /// the kernels' fk, the smallest singular value of the geometric Jacobian and its branch
 /// label; IkBranches::seeds is 0. No solution: `solutions` is empty and `distance` (when the
 /// target is out of reach) how far the wrist centre lies outside the workspace (m).
-/// std::invalid_argument when the goal is not a full pose or the kernels have no closed form.
+/// For a task-reduced arm (closed_form_of_point) the goal is a point on the model's task rows,
+/// and the branches are named as ik_solve names them ("elbow-down", "left-up", ...).
+/// std::invalid_argument when the goal is not what the closed form solves or the kernels have
+/// none.
 struct ClosedIkResult {
   IkBranches branches;
   bool unreachable = false;     // outside the workspace (else, when empty: beyond the limits)
