@@ -64,6 +64,13 @@ bool GeneratedKernels::has_inverse_kinematics() const {
          std::equal(params_.begin(), params_.end(), table_->param_defaults);
 }
 
+std::string GeneratedKernels::ik_structure() const {
+  if (table_->inverse_kinematics && !has_inverse_kinematics())
+    return "numeric only (the closed form is solved at the model file's parameter values, and "
+           "these kernels' differ)";
+  return table_->ik_structure;
+}
+
 void GeneratedKernels::inverse_kinematics(const double* pose, const double* free_joints,
                                           double* solutions, int* out_count, int* flags) const {
   if (!has_inverse_kinematics())

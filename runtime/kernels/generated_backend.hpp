@@ -29,7 +29,7 @@ class GeneratedKernels : public Kernels {
   /// A closed form solved at the model file's parameter values (a task-reduced arm whose
   /// lengths are named parameters, docs/methods.md §3) is not these kernels' at other values.
   bool has_inverse_kinematics() const override;
-  std::string ik_structure() const override { return table_->ik_structure; }
+  std::string ik_structure() const override;
   void inverse_kinematics(const double* pose, const double* free_joints, double* solutions,
                           int* out_count, int* flags) const override;
   /// The same kernels at other parameter values (table order), sharing the table and whatever
