@@ -1,6 +1,7 @@
 #include "backends.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <filesystem>
 #include <stdexcept>
 
@@ -33,7 +34,13 @@ std::unique_ptr<Kernels> make_kernels(const Model& model, const std::string& bac
     std::string why;
     if (!KdlKernels::can_represent(numeric, &why))
       throw std::runtime_error("the kdl backend cannot represent " + model.name + ": " + why);
-    return std::make_unique<KdlKernels>(numeric);
+    std::vector<double> lower, upper;  // for its inverse kinematics
+    for (const Link& link : model.links)
+      if (link.joint != JointType::fixed) {
+        lower.push_back(link.q_min.value_or(-std::numeric_limits<double>::infinity()));
+        upper.push_back(link.q_max.value_or(std::numeric_limits<double>::infinity()));
+      }
+    return std::make_unique<KdlKernels>(numeric, std::move(lower), std::move(upper));
   }
   throw std::runtime_error("unknown backend '" + backend + "'; expected generated, numeric or kdl");
 }

@@ -331,6 +331,42 @@ TEST(ClosedIkStructure, LimitsHoldAfterThePolish) {
   std::cout << "q at its limit found at " << found << " of " << trials << " poses\n";
 }
 
+// The KDL backend's inverse kinematics (ChainIkSolverPos_LMA from 64 seeds, polished with
+// KDL's Jacobian) on the PUMA 560 at 300 random poses: every solution on the pose (by the
+// numeric reference's fk) and one of the generated closed form's; most poses all of them.
+TEST(ClosedIkStructure, KdlSolutionsAreAmongTheClosedForms) {
+  const Model model = load_model(test::robot_path("puma560"));
+  const auto generated = make_kernels(model, "generated");
+  const auto kdl = make_kernels(model, "kdl");
+  const auto reference = make_kernels(model, "numeric");
+  ASSERT_TRUE(kdl->has_inverse_kinematics()) << kdl->ik_structure();
+  std::mt19937_64 engine(23);
+  const JointLimits limits = joint_limits(model);
+  int all = 0, solutions = 0;
+  const int trials = 300;
+  for (int t = 0; t < trials; ++t) {
+    const auto pose = pose_of(*reference, random_within_limits(limits, engine));
+    const Solutions closed = solve(*generated, pose), theirs = solve(*kdl, pose);
+    ASSERT_GT(theirs.count, 0) << "pose " << t;
+    EXPECT_LE(theirs.count, closed.count) << "pose " << t;
+    for (int i = 0; i < theirs.count; ++i) {
+      const auto [ep, er] = pose_error(*reference, theirs.q + 6 * i, pose);
+      EXPECT_LE(ep, 1e-10) << "pose " << t;
+      EXPECT_LE(er, 1e-10) << "pose " << t;
+      double nearest = 1e300;
+      for (int j = 0; j < closed.count; ++j)
+        nearest = std::min(nearest, joint_distance(model, closed.q + 6 * j,
+                                                   Eigen::Map<const VectorXd>(theirs.q + 6 * i, 6)));
+      EXPECT_LE(nearest, 1e-8) << "pose " << t << ": a KDL solution the closed form lacks";
+    }
+    all += theirs.count == closed.count;
+    solutions += theirs.count;
+  }
+  EXPECT_GT(all, 0.9 * trials);  // 297 of 300 when written: 64 seeds miss a basin now and then
+  std::cout << "KDL: " << solutions << " solutions at " << trials << " poses, all of the closed "
+            << "form's at " << all << "\n";
+}
+
 INSTANTIATE_TEST_SUITE_P(Arms, ClosedIk, ::testing::Values("puma560", "stanford", "ur5e"));
 
 }  // namespace

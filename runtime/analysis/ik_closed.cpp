@@ -8,6 +8,7 @@
 namespace dhgen {
 
 std::string ik_branch_label(int flags, const std::string& structure) {
+  if (structure.rfind("KDL ", 0) == 0) return "KDL LMA (no branch labels)";
   std::string label = std::string("shoulder ") + (flags & DHGEN_IK_SHOULDER_RIGHT ? "2" : "1") +
                       ", elbow " + (flags & DHGEN_IK_ELBOW_DOWN ? "2" : "1") + ", wrist " +
                       (flags & DHGEN_IK_WRIST_FLIP ? "2" : "1");

@@ -13,7 +13,8 @@ namespace dhgen {
 
 /// The branch a solution's flags name: "shoulder 1|2, elbow 1|2, wrist 1|2" (which root of each
 /// stage's subproblem, docs/methods.md §3) and ", wrist singular" / ", shoulder singular", the
-/// wrist's family as the closed form's `structure` (Kernels::ik_structure) has it.
+/// wrist's family as the closed form's `structure` (Kernels::ik_structure) has it; the KDL
+/// backend's solutions, which have no branches, "KDL LMA (no branch labels)".
 std::string ik_branch_label(int flags, const std::string& structure);
 
 /// Whether the kernels' closed form solves a point on the task rows (a task-reduced arm: the

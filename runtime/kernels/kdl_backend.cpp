@@ -1,6 +1,7 @@
 #include "kernels/kdl_backend.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "base_parameters.hpp"
@@ -163,8 +164,11 @@ bool KdlKernels::can_represent(const NumericModel& model, std::string* why) {
   return reason.empty();
 }
 
-KdlKernels::KdlKernels(const NumericModel& model)
+KdlKernels::KdlKernels(const NumericModel& model, std::vector<double> lower,
+                       std::vector<double> upper)
     : model_(model),
+      lower_(std::move(lower)),
+      upper_(std::move(upper)),
       dof_(model.dof),
       task_(model.task),
       gravity_(to_kdl(model.gravity)),
@@ -192,6 +196,12 @@ KdlKernels::KdlKernels(const NumericModel& model)
       frame_vels_(chain_.getNrOfSegments()),
       no_external_wrenches_(chain_.getNrOfSegments(), KDL::Wrench::Zero()) {
   require_joint_count(model.name, model.dof);
+  if (lower_.empty()) lower_.assign(dof_, -std::numeric_limits<double>::infinity());
+  if (upper_.empty()) upper_.assign(dof_, std::numeric_limits<double>::infinity());
+  if (static_cast<int>(lower_.size()) != dof_ || static_cast<int>(upper_.size()) != dof_)
+    throw std::invalid_argument("joint limits: expected " + std::to_string(dof_) + " each");
+  for (const NumericLink& link : model.links)
+    if (link.joint != JointType::fixed) revolute_.push_back(link.joint == JointType::revolute);
   jac_dot_solver_.setHybridRepresentation();
   const auto regressor = [this](const double* q, const double* qd, const double* qdd, double* Y) {
     KdlKernels::regressor(q, qd, qdd, Y);

@@ -50,7 +50,10 @@ class KdlKernels : public Kernels {
  public:
   /// Builds the chain and its solvers once. Throws std::runtime_error naming the reason
   /// when can_represent(model) is false.
-  explicit KdlKernels(const NumericModel& model);
+  /// `lower`, `upper`: the joint limits inverse_kinematics keeps its solutions within (n
+  /// each; empty: none).
+  explicit KdlKernels(const NumericModel& model, std::vector<double> lower = {},
+                      std::vector<double> upper = {});
   // KDL's solvers hold references to chain_: the object cannot be copied or moved.
   KdlKernels(const KdlKernels&) = delete;
   KdlKernels& operator=(const KdlKernels&) = delete;
@@ -99,6 +102,18 @@ class KdlKernels : public Kernels {
 #undef DHGEN_OVERRIDE_KERNEL
   bool provides(std::size_t index) const override;
 
+  /// Every solution of a pose of a six-joint arm by ChainIkSolverPos_LMA from ik_seeds
+  /// deterministic seeds (the middle of the limits, then uniform draws within them), each end
+  /// polished by Newton steps with KDL's Jacobian (KDL's diff() rounds rotations below 1e-6
+  /// rad to zero, where LMA stops): the converged ends (position and rotation errors <= 1e-10) within the limits, revolute joints
+  /// in (-pi, pi] or a turn from it, distinct (1e-6, modulo a turn), at most 8, flags 0 (no
+  /// branch labels). None: DHGEN_IK_UNREACHABLE and the least position error reached (m).
+  bool has_inverse_kinematics() const override;
+  std::string ik_structure() const override;
+  void inverse_kinematics(const double* pose, const double* free_joints, double* solutions,
+                          int* out_count, int* flags) const override;
+  static constexpr int ik_seeds = 64;  // as dhgen ik's numeric search
+
   /// C(q, qd) qd as KDL computes it (ChainDynParam::JntToCoriolis), n. One RNE pass.
   void coriolis_vector(const double* q, const double* qd, double* out) const;
 
@@ -106,8 +121,11 @@ class KdlKernels : public Kernels {
   void set_q(const double* q) const;
   void set_qd(const double* qd) const;
   void update_frames(const double* q) const;
+  Eigen::Matrix<double, 6, 1> polish(const KDL::Frame& goal, KDL::JntArray& q) const;
 
   NumericModel model_;  // for the friction KDL does not model
+  std::vector<double> lower_, upper_;  // joint limits (inverse_kinematics)
+  std::vector<bool> revolute_;
   int dof_;
   std::vector<int> task_;
   KDL::Vector gravity_;  // gravitational acceleration, base frame, m/s^2
