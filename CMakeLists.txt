@@ -366,6 +366,7 @@ if(DHGEN_BUILD_BENCHMARKS)
   target_compile_definitions(bench_generated_libm PRIVATE DHGEN_SINCOS_LIBM)
   target_compile_options(bench_generated_avx2 PRIVATE -mavx2)
   target_compile_definitions(bench_kernels PRIVATE
+    DHGEN_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"  # tests/models/ur5e.yaml
     DHGEN_BENCH_LIBM="$<TARGET_FILE:bench_generated_libm>"
     DHGEN_BENCH_AVX2="$<TARGET_FILE:bench_generated_avx2>")
 endif()

@@ -207,9 +207,12 @@ void run_batch(benchmark::State& state, const std::string& robot, std::size_t in
 /// Inverse kinematics of 64 poses (fk of random q within the limits): "generated" is the
 /// closed form (every branch, kernel_abi.h's inverse_kinematics), "numeric" today's path of
 /// `dhgen ik` (ik_branches: damped least squares from 64 seeds, on the generated kernels).
+/// The UR5e is tests/models/ur5e.yaml (compiled on demand).
 void run_ik(benchmark::State& state, const std::string& robot, const std::string& method) {
-  const dhgen::Kernels& k = kernels(robot, "generated");
-  const dhgen::Model model = dhgen::load_model(dhgen::resolve_model_path(robot));
+  const std::string arm =
+      robot == "ur5e" ? std::string(DHGEN_BENCH_SOURCE_DIR) + "/tests/models/ur5e.yaml" : robot;
+  const dhgen::Kernels& k = kernels(arm, "generated");
+  const dhgen::Model model = dhgen::load_model(dhgen::resolve_model_path(arm));
   const dhgen::JointLimits limits = dhgen::joint_limits(model);
   std::mt19937_64 rng(42);
   std::vector<std::array<double, 12>> poses(64);
@@ -239,7 +242,7 @@ void run_ik(benchmark::State& state, const std::string& robot, const std::string
 }
 
 void register_all() {
-  for (const char* robot : {"puma560", "stanford"})
+  for (const char* robot : {"puma560", "stanford", "ur5e"})
     for (const char* method : {"generated", "numeric"}) {
       const std::string label = std::string(robot) + "/ik/" + method;
       benchmark::RegisterBenchmark(label.c_str(), [robot = std::string(robot),
