@@ -233,6 +233,14 @@ std::string rows(const std::array<std::array<double, 3>, 6>& m) {
   return out + "}";
 }
 
+/// What follows a kernel's constant: the anonymous namespace closes, the entry point opens.
+constexpr const char* kernel_opening = R"(
+}  // namespace
+
+void inverse_kinematics(const double* pose, const double* /*free_joints*/, double* solutions,
+                        int* out_count, int* flags) {
+)";
+
 /// The kernel of a task-reduced arm: its SubChain constant and solve_subchain.
 std::string subchain_source(const IkStructure& ik) {
   const ik::SubChain& s = ik.sub;
@@ -248,19 +256,15 @@ constexpr dhgen::ik::SubChain ik_subchain = {{
     {upper},
     {tolerance}}};
 
-}}  // namespace
-
-void inverse_kinematics(const double* pose, const double* /*free_joints*/, double* solutions,
-                        int* out_count, int* flags) {{
-  dhgen::ik::solve_subchain(ik_subchain, pose, solutions, out_count, flags);
+{opening}  dhgen::ik::solve_subchain(ik_subchain, pose, solutions, out_count, flags);
 }}
 )",
       fmt::arg("summary", ik.summary), fmt::arg("structure", s.structure),
-      fmt::arg("a1", literal(s.a1)), fmt::arg("a2", literal(s.a2)), fmt::arg("h", literal(s.h)),
-      fmt::arg("g", literal(s.g)), fmt::arg("k", literal(s.k)), fmt::arg("L", literal(s.L)),
-      fmt::arg("beta", literal(s.beta)), fmt::arg("offset", list(s.offset)),
-      fmt::arg("lower", list(s.lower)), fmt::arg("upper", list(s.upper)),
-      fmt::arg("tolerance", literal(s.tolerance)));
+      fmt::arg("opening", kernel_opening), fmt::arg("a1", literal(s.a1)),
+      fmt::arg("a2", literal(s.a2)), fmt::arg("h", literal(s.h)), fmt::arg("g", literal(s.g)),
+      fmt::arg("k", literal(s.k)), fmt::arg("L", literal(s.L)), fmt::arg("beta", literal(s.beta)),
+      fmt::arg("offset", list(s.offset)), fmt::arg("lower", list(s.lower)),
+      fmt::arg("upper", list(s.upper)), fmt::arg("tolerance", literal(s.tolerance)));
 }
 
 }  // namespace
@@ -290,11 +294,7 @@ constexpr dhgen::ik::Geometry ik_geometry = {{
     {upper},
     {tolerance}}};
 
-}}  // namespace
-
-void inverse_kinematics(const double* pose, const double* /*free_joints*/, double* solutions,
-                        int* out_count, int* flags) {{
-  dhgen::ik::solve(
+{opening}  dhgen::ik::solve(
       ik_geometry, pose, solutions, out_count, flags,
       [](const double* q, const double* s, const double* c, double* out) {{
         fk_sincos(q, s, c, nullptr, out);
@@ -305,10 +305,10 @@ void inverse_kinematics(const double* pose, const double* /*free_joints*/, doubl
 }}
 )",
       fmt::arg("summary", ik.summary), fmt::arg("structure", ik.structure),
-      fmt::arg("prismatic3", ik.prismatic3 ? "true" : "false"), fmt::arg("w", rows(ik.w)),
-      fmt::arg("p", rows(ik.p)), fmt::arg("c", list(ik.c)), fmt::arg("o", list(ik.o)),
-      fmt::arg("MR", list(ik.MR)), fmt::arg("Mp", list(ik.Mp)), fmt::arg("v", list(ik.v)),
-      fmt::arg("revolute", revolute), fmt::arg("lower", list(ik.lower)),
+      fmt::arg("opening", kernel_opening), fmt::arg("prismatic3", ik.prismatic3 ? "true" : "false"),
+      fmt::arg("w", rows(ik.w)), fmt::arg("p", rows(ik.p)), fmt::arg("c", list(ik.c)),
+      fmt::arg("o", list(ik.o)), fmt::arg("MR", list(ik.MR)), fmt::arg("Mp", list(ik.Mp)),
+      fmt::arg("v", list(ik.v)), fmt::arg("revolute", revolute), fmt::arg("lower", list(ik.lower)),
       fmt::arg("upper", list(ik.upper)), fmt::arg("tolerance", literal(ik.tolerance)));
 }
 

@@ -256,27 +256,42 @@ dhgen::ik::Geometry geometry_of(const IkStructure& s) {
   return g;
 }
 
+/// The generator's closed form of a model file, solved with the numeric reference's fk and
+/// Jacobian for the polish (no generated code).
+struct ReferenceClosedForm {
+  explicit ReferenceClosedForm(const std::string& path)
+      : model(load_model(path)), structure(ik_structure(model, build_chain(model))),
+        reference(make_kernels(model, "numeric")) {}
+  Solutions solve(const dhgen::ik::Geometry& g, const std::array<double, 12>& pose) const {
+    const auto fk = [&](const double* q, const double*, const double*, double* out) { reference->fk(q, out); };
+    const auto jacobian = [&](const double* q, const double*, const double*, double* out) {
+      reference->jacobian_geometric(q, out);
+    };
+    Solutions out;
+    dhgen::ik::solve(g, pose.data(), out.q, &out.count, out.flags, fk, jacobian);
+    return out;
+  }
+  Model model;
+  IkStructure structure;
+  std::unique_ptr<Kernels> reference;
+};
+
 // A modified-DH spherical-wrist arm with a tool offset (tests/models/puma560_craig.yaml): the
 // generator finds the structure, and the subproblems with its geometry, polished with the
 // numeric reference's fk and Jacobian (no generated code), recover 10^4 random q.
 TEST(ClosedIkStructure, ModifiedDhPumaWithAToolOffset) {
-  const Model model = load_model(test::test_model_path("puma560_craig"));
-  const IkStructure s = ik_structure(model, build_chain(model));
-  ASSERT_TRUE(s.closed) << s.summary;
-  const dhgen::ik::Geometry g = geometry_of(s);
-  const auto reference = make_kernels(model, "numeric");
-  const auto fk = [&](const double* q, const double*, const double*, double* out) { reference->fk(q, out); };
-  const auto jacobian = [&](const double* q, const double*, const double*, double* out) {
-    reference->jacobian_geometric(q, out);
-  };
+  const ReferenceClosedForm arm(test::test_model_path("puma560_craig"));
+  const Model& model = arm.model;
+  ASSERT_TRUE(arm.structure.closed) << arm.structure.summary;
+  const dhgen::ik::Geometry g = geometry_of(arm.structure);
+  const Kernels* reference = arm.reference.get();
   std::mt19937_64 engine(3);
   const JointLimits limits = joint_limits(model);
   int missed = 0, eight = 0;
   for (int t = 0; t < 10000; ++t) {
     const VectorXd q = random_within_limits(limits, engine);
     const auto pose = pose_of(*reference, q);
-    Solutions out;
-    dhgen::ik::solve(g, pose.data(), out.q, &out.count, out.flags, fk, jacobian);
+    const Solutions out = arm.solve(g, pose);
     double nearest = 1e300;
     for (int i = 0; i < out.count; ++i) {
       nearest = std::min(nearest, joint_distance(model, out.q + 6 * i, q));
@@ -296,26 +311,19 @@ TEST(ClosedIkStructure, ModifiedDhPumaWithAToolOffset) {
 // the wrist singularity where the polish moves q most, every solution returned lies within
 // the limits (their slack of 1e-12 rad), and q itself is found at nearly all of them.
 TEST(ClosedIkStructure, LimitsHoldAfterThePolish) {
-  const Model model = load_model(test::robot_path("puma560"));
-  const IkStructure s = ik_structure(model, build_chain(model));
-  ASSERT_TRUE(s.closed) << s.summary;
-  const auto reference = make_kernels(model, "numeric");
-  const auto fk = [&](const double* q, const double*, const double*, double* out) { reference->fk(q, out); };
-  const auto jacobian = [&](const double* q, const double*, const double*, double* out) {
-    reference->jacobian_geometric(q, out);
-  };
+  const ReferenceClosedForm arm(test::robot_path("puma560"));
+  const Model& model = arm.model;
+  ASSERT_TRUE(arm.structure.closed) << arm.structure.summary;
   std::mt19937_64 engine(41);
   const JointLimits limits = joint_limits(model);
   int found = 0, trials = 20000;
   for (int t = 0; t < trials; ++t) {
     VectorXd q = random_within_limits(limits, engine);
     q[4] = std::pow(10.0, -(2 + t % 4)) * (t % 2 ? 1 : -1);  // theta5 = +-1e-2 ... 1e-5
-    dhgen::ik::Geometry g = geometry_of(s);
+    dhgen::ik::Geometry g = geometry_of(arm.structure);
     const int k = t % 6;
     (t % 12 < 6 ? g.upper[k] : g.lower[k]) = q[k];  // q sits at this limit
-    const auto pose = pose_of(*reference, q);
-    Solutions out;
-    dhgen::ik::solve(g, pose.data(), out.q, &out.count, out.flags, fk, jacobian);
+    const Solutions out = arm.solve(g, pose_of(*arm.reference, q));
     double nearest = 1e300;
     for (int i = 0; i < out.count; ++i) {
       for (int j = 0; j < 6; ++j) {

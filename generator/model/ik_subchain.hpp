@@ -7,9 +7,12 @@
 
 #include <string>
 
+// kernel_ik.h needs kernel_abi.h and kernel_sincos.h before it.
+// clang-format off
 #include "kernel_abi.h"
 #include "kernel_sincos.h"
 #include "kernel_ik.h"
+// clang-format on
 #include "model.hpp"
 
 namespace dhgen {
