@@ -234,8 +234,7 @@ std::string rows(const std::array<std::array<double, 3>, 6>& m) {
 }
 
 /// What follows a kernel's constant: the anonymous namespace closes, the entry point opens.
-constexpr const char* kernel_opening = R"(
-}  // namespace
+constexpr const char* kernel_opening = R"(}  // namespace
 
 void inverse_kinematics(const double* pose, const double* /*free_joints*/, double* solutions,
                         int* out_count, int* flags) {
