@@ -91,7 +91,8 @@ int print_json(const Model& model, const Kernels& kernels, bool pose, bool close
                const IkGoal& goal, const Eigen::VectorXd& given, const ClosedIkResult& c,
                const IkBranches& b) {
   json out = target_json(model, kernels, pose, goal, given);
-  out["method"] = closed ? "closed" : "numeric";
+  // the KDL backend's inverse_kinematics is its LMA search, not a closed form (kdl_ik.cpp)
+  out["method"] = !closed ? "numeric" : kernels.backend() == "kdl" ? "kdl" : "closed";
   out["seeds"] = b.seeds;
   out["redundancy"] = std::max(0, kernels.dof() - (pose ? 6 : static_cast<int>(model.task.size())));
   if (closed && b.solutions.empty())

@@ -104,7 +104,7 @@ py::dict inverse_kinematics(const Arm& arm, std::optional<Array> pose, std::opti
   const bool closed =
       method == "closed" || (method.empty() && pose && arm.kernels->has_inverse_kinematics());
   py::dict out;
-  out["method"] = closed ? "closed" : "numeric";
+  out["method"] = !closed ? "numeric" : arm.kernels->backend() == "kdl" ? "kdl" : "closed";
   ClosedIkResult c;
   if (closed) c = ik_closed(*arm.kernels, goal);
   const IkBranches b = closed ? c.branches : ik_branches(*arm.model, *arm.kernels, goal, seeds);

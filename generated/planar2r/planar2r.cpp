@@ -607,7 +607,8 @@ template <int W>
 
 // Closed-form inverse kinematics of a six-joint arm with a spherical wrist or with three
 // parallel axes, by geometric subproblems (docs/methods.md section 3, "Closed-form inverse
-// kinematics"). The generator finds the structure and the arm's geometry at q = 0
+// kinematics"), and of the task-reduced planar 2R and PUMA-3 (at the end of this file; "Planar
+// and positional sub-chains": their workspace distance is the one acos). The generator finds the structure and the arm's geometry at q = 0
 // (generator/inverse_kinematics.cpp) and emits a
 // `dhgen::ik::Geometry` and an `inverse_kinematics` kernel that calls solve() below with the
 // arm's own fk and jacobian_geometric kernels (for the Newton polish). Every generated source
