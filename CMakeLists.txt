@@ -83,7 +83,7 @@ file(GLOB MODEL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/model/
 add_library(dhgen_model STATIC ${MODEL_SOURCES} ${PROJECT_BINARY_DIR}/reserved_macros.cpp)
 target_include_directories(dhgen_model PUBLIC ${PROJECT_SOURCE_DIR}/generator/model)
 target_compile_definitions(dhgen_model PRIVATE DHGEN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt)
+target_link_libraries(dhgen_model PUBLIC Eigen3::Eigen PRIVATE dhgen_abi yaml-cpp fmt::fmt)  # dhgen_abi: ik_subchain.hpp
 if(DHGEN_SANITIZE)
   # Its users (tests/consumer) need the sanitizers too: Eigen allocates differently under ASan.
   target_link_options(dhgen_model INTERFACE -fsanitize=address,undefined)
@@ -366,6 +366,7 @@ if(DHGEN_BUILD_BENCHMARKS)
   target_compile_definitions(bench_generated_libm PRIVATE DHGEN_SINCOS_LIBM)
   target_compile_options(bench_generated_avx2 PRIVATE -mavx2)
   target_compile_definitions(bench_kernels PRIVATE
+    DHGEN_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"  # tests/models/ur5e.yaml
     DHGEN_BENCH_LIBM="$<TARGET_FILE:bench_generated_libm>"
     DHGEN_BENCH_AVX2="$<TARGET_FILE:bench_generated_avx2>")
 endif()

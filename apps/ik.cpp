@@ -92,7 +92,8 @@ int print_json(const Model& model, const Kernels& kernels, bool pose, bool close
                const IkGoal& goal, const Eigen::VectorXd& given, const ClosedIkResult& c,
                const IkBranches& b) {
   json out = target_json(model, kernels, pose, goal, given);
-  out["method"] = closed ? "closed" : "numeric";
+  // the KDL backend's inverse_kinematics is its LMA search, not a closed form (kdl_ik.cpp)
+  out["method"] = !closed ? "numeric" : kernels.backend() == "kdl" ? "kdl" : "closed";
   out["seeds"] = b.seeds;
   out["redundancy"] = std::max(0, kernels.dof() - (pose ? 6 : static_cast<int>(model.task.size())));
   if (closed && b.solutions.empty())
@@ -114,7 +115,10 @@ bool use_closed_form(const Options& o, const Kernels& kernels, const Model& mode
   if (!kernels.has_inverse_kinematics())
     throw std::runtime_error("--method closed: " + model.name + " on the " + kernels.backend() +
                              " backend: inverse kinematics " + kernels.ik_structure());
-  if (!pose) throw std::runtime_error("--method closed: needs --pose (a full pose)");
+  if (!pose && !closed_form_of_point(kernels))
+    throw std::runtime_error("--method closed: needs --pose (a full pose)");
+  if (pose && closed_form_of_point(kernels))
+    throw std::runtime_error("--method closed: " + model.name + " is task-reduced: give --point");
   return true;
 }
 

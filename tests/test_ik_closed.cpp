@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 
 #include "analysis/ik.hpp"
@@ -230,7 +232,7 @@ TEST(ClosedIkStructure, Ur5eBranchLabelsAreTheSameRootsEverywhere) {
 
 // Arms without the structure say why.
 TEST(ClosedIkStructure, OtherArmsAreNumericOnly) {
-  for (const char* robot : {"panda", "planar2r", "puma3"}) {
+  for (const char* robot : {"panda"}) {
     const Model model = load_model(test::robot_path(robot));
     const auto k = make_kernels(model, "generated");
     EXPECT_FALSE(k->has_inverse_kinematics()) << robot;
@@ -254,27 +256,42 @@ dhgen::ik::Geometry geometry_of(const IkStructure& s) {
   return g;
 }
 
+/// The generator's closed form of a model file, solved with the numeric reference's fk and
+/// Jacobian for the polish (no generated code).
+struct ReferenceClosedForm {
+  explicit ReferenceClosedForm(const std::string& path)
+      : model(load_model(path)), structure(ik_structure(model, build_chain(model))),
+        reference(make_kernels(model, "numeric")) {}
+  Solutions solve(const dhgen::ik::Geometry& g, const std::array<double, 12>& pose) const {
+    const auto fk = [&](const double* q, const double*, const double*, double* out) { reference->fk(q, out); };
+    const auto jacobian = [&](const double* q, const double*, const double*, double* out) {
+      reference->jacobian_geometric(q, out);
+    };
+    Solutions out;
+    dhgen::ik::solve(g, pose.data(), out.q, &out.count, out.flags, fk, jacobian);
+    return out;
+  }
+  Model model;
+  IkStructure structure;
+  std::unique_ptr<Kernels> reference;
+};
+
 // A modified-DH spherical-wrist arm with a tool offset (tests/models/puma560_craig.yaml): the
 // generator finds the structure, and the subproblems with its geometry, polished with the
 // numeric reference's fk and Jacobian (no generated code), recover 10^4 random q.
 TEST(ClosedIkStructure, ModifiedDhPumaWithAToolOffset) {
-  const Model model = load_model(test::test_model_path("puma560_craig"));
-  const IkStructure s = ik_structure(model, build_chain(model));
-  ASSERT_TRUE(s.closed) << s.summary;
-  const dhgen::ik::Geometry g = geometry_of(s);
-  const auto reference = make_kernels(model, "numeric");
-  const auto fk = [&](const double* q, const double*, const double*, double* out) { reference->fk(q, out); };
-  const auto jacobian = [&](const double* q, const double*, const double*, double* out) {
-    reference->jacobian_geometric(q, out);
-  };
+  const ReferenceClosedForm arm(test::test_model_path("puma560_craig"));
+  const Model& model = arm.model;
+  ASSERT_TRUE(arm.structure.closed) << arm.structure.summary;
+  const dhgen::ik::Geometry g = geometry_of(arm.structure);
+  const Kernels* reference = arm.reference.get();
   std::mt19937_64 engine(3);
   const JointLimits limits = joint_limits(model);
   int missed = 0, eight = 0;
   for (int t = 0; t < 10000; ++t) {
     const VectorXd q = random_within_limits(limits, engine);
     const auto pose = pose_of(*reference, q);
-    Solutions out;
-    dhgen::ik::solve(g, pose.data(), out.q, &out.count, out.flags, fk, jacobian);
+    const Solutions out = arm.solve(g, pose);
     double nearest = 1e300;
     for (int i = 0; i < out.count; ++i) {
       nearest = std::min(nearest, joint_distance(model, out.q + 6 * i, q));
@@ -289,7 +306,179 @@ TEST(ClosedIkStructure, ModifiedDhPumaWithAToolOffset) {
   EXPECT_GT(eight, 5000);  // limits of +-pi: most poses have all 8 (left/right x up/down x flip)
 }
 
+// Limits are checked after the Newton polish, which may move q by up to 1e-6 rad: with a
+// joint's limit placed exactly at the pose's q (a solution sitting at its limit), at poses near
+// the wrist singularity where the polish moves q most, every solution returned lies within
+// the limits (their slack of 1e-12 rad), and q itself is found at nearly all of them.
+TEST(ClosedIkStructure, LimitsHoldAfterThePolish) {
+  const ReferenceClosedForm arm(test::robot_path("puma560"));
+  const Model& model = arm.model;
+  ASSERT_TRUE(arm.structure.closed) << arm.structure.summary;
+  std::mt19937_64 engine(41);
+  const JointLimits limits = joint_limits(model);
+  int found = 0, trials = 20000;
+  for (int t = 0; t < trials; ++t) {
+    VectorXd q = random_within_limits(limits, engine);
+    q[4] = std::pow(10.0, -(2 + t % 4)) * (t % 2 ? 1 : -1);  // theta5 = +-1e-2 ... 1e-5
+    dhgen::ik::Geometry g = geometry_of(arm.structure);
+    const int k = t % 6;
+    (t % 12 < 6 ? g.upper[k] : g.lower[k]) = q[k];  // q sits at this limit
+    const Solutions out = arm.solve(g, pose_of(*arm.reference, q));
+    double nearest = 1e300;
+    for (int i = 0; i < out.count; ++i) {
+      for (int j = 0; j < 6; ++j) {
+        ASSERT_GE(out.q[6 * i + j], g.lower[j] - 1e-12) << "pose " << t << ", joint " << j + 1;
+        ASSERT_LE(out.q[6 * i + j], g.upper[j] + 1e-12) << "pose " << t << ", joint " << j + 1;
+      }
+      nearest = std::min(nearest, joint_distance(model, out.q + 6 * i, q));
+    }
+    found += nearest <= 1e-9;
+  }
+  // q4 and q6 at theta5 = 1e-5 are determined to ~1e-11 only: some land beyond the slack
+  EXPECT_GT(found, 0.9 * trials);
+  std::cout << "q at its limit found at " << found << " of " << trials << " poses\n";
+}
+
+// The KDL backend's inverse kinematics (ChainIkSolverPos_LMA from 64 seeds, polished with
+// KDL's Jacobian) on the PUMA 560 at 300 random poses: every solution on the pose (by the
+// numeric reference's fk) and one of the generated closed form's; most poses all of them.
+TEST(ClosedIkStructure, KdlSolutionsAreAmongTheClosedForms) {
+  const Model model = load_model(test::robot_path("puma560"));
+  const auto generated = make_kernels(model, "generated");
+  const auto kdl = make_kernels(model, "kdl");
+  const auto reference = make_kernels(model, "numeric");
+  ASSERT_TRUE(kdl->has_inverse_kinematics()) << kdl->ik_structure();
+  std::mt19937_64 engine(23);
+  const JointLimits limits = joint_limits(model);
+  int all = 0, solutions = 0;
+  const int trials = 300;
+  for (int t = 0; t < trials; ++t) {
+    const auto pose = pose_of(*reference, random_within_limits(limits, engine));
+    const Solutions closed = solve(*generated, pose), theirs = solve(*kdl, pose);
+    ASSERT_GT(theirs.count, 0) << "pose " << t;
+    EXPECT_LE(theirs.count, closed.count) << "pose " << t;
+    for (int i = 0; i < theirs.count; ++i) {
+      const auto [ep, er] = pose_error(*reference, theirs.q + 6 * i, pose);
+      EXPECT_LE(ep, 1e-10) << "pose " << t;
+      EXPECT_LE(er, 1e-10) << "pose " << t;
+      double nearest = 1e300;
+      for (int j = 0; j < closed.count; ++j)
+        nearest = std::min(nearest, joint_distance(model, closed.q + 6 * j,
+                                                   Eigen::Map<const VectorXd>(theirs.q + 6 * i, 6)));
+      EXPECT_LE(nearest, 1e-8) << "pose " << t << ": a KDL solution the closed form lacks";
+    }
+    all += theirs.count == closed.count;
+    solutions += theirs.count;
+  }
+  EXPECT_GT(all, 0.9 * trials);  // 297 of 300 when written: 64 seeds miss a basin now and then
+  std::cout << "KDL: " << solutions << " solutions at " << trials << " poses, all of the closed "
+            << "form's at " << all << "\n";
+}
+
 INSTANTIATE_TEST_SUITE_P(Arms, ClosedIk, ::testing::Values("puma560", "stanford", "ur5e"));
+
+}  // namespace
+}  // namespace dhgen
+
+namespace dhgen {
+namespace {
+
+/// How many doubles lie between a and b (0: equal).
+std::int64_t ulps(double a, double b) {
+  if (a == b) return 0;
+  std::int64_t x, y;
+  std::memcpy(&x, &a, 8), std::memcpy(&y, &b, 8);
+  if (x < 0) x = std::numeric_limits<std::int64_t>::min() - x;
+  if (y < 0) y = std::numeric_limits<std::int64_t>::min() - y;
+  return x > y ? x - y : y - x;
+}
+
+/// A task-reduced arm's point (task rows) at q, as the pose inverse_kinematics reads (p only).
+std::array<double, 12> point_pose(const Kernels& k, const Model& model, const VectorXd& q) {
+  const VectorXd x = k.position(q).head(model.task.size());
+  std::array<double, 12> pose{};
+  for (Eigen::Index i = 0; i < x.size(); ++i) pose[9 + i] = x[i];
+  return pose;
+}
+
+// The task-reduced arms' generated closed forms (kernel_ik.h planar_2r, positional_3r) at 10^4
+// random targets each: every branch (2 for the planar 2R, 4 for the PUMA-3 at a generic
+// target) on the target by the numeric reference's fk to 1e-12 m, q among them, the labels
+// the branches' definitions (runtime/analysis/ik.hpp: elbow-down q2 > 0; right arm rho > 0);
+// and the runtime's ik_planar2r / ik_puma3, which solve with the constants read from the model
+// as the generator prints them, bit for bit. (Before the hand-written closed forms went, the
+// generated ones equalled them bit for bit at these 10^4 targets: 60000 solutions, 0 ulp.)
+TEST(ClosedIkSubChain, EveryBranchReachesTheTarget) {
+  for (const char* robot : {"planar2r", "puma3"}) {
+    const Model model = load_model(test::robot_path(robot));
+    const NumericModel numeric = evaluate_model(model);
+    const auto generated = make_kernels(model, "generated");
+    const auto reference = make_kernels(model, "numeric");
+    ASSERT_TRUE(generated->has_inverse_kinematics()) << generated->ik_structure();
+    std::mt19937_64 engine(99);
+    std::uniform_real_distribution<double> angle(-pi, pi);
+    double worst = 0;
+    int missed = 0, differ = 0;
+    const int n = model.dof();
+    for (int t = 0; t < 10000; ++t) {
+      VectorXd q(n);
+      for (int k = 0; k < n; ++k) q[k] = angle(engine);
+      const auto pose = point_pose(*reference, model, q);
+      const Solutions s = solve(*generated, pose);
+      ASSERT_EQ(s.count, n == 2 ? 2 : 4);
+      double nearest = 1e300;
+      for (int i = 0; i < s.count; ++i) {
+        const VectorXd qi = Eigen::Map<const VectorXd>(s.q + n * i, n);
+        const auto reached = point_pose(*reference, model, qi);
+        for (int k = 9; k < 12; ++k) worst = std::max(worst, std::fabs(reached[k] - pose[k]));
+        nearest = std::min(nearest, joint_distance(model, s.q + n * i, q));
+        const bool down = s.flags[i] & DHGEN_IK_ELBOW_DOWN, right = s.flags[i] & DHGEN_IK_SHOULDER_RIGHT;
+        if (n == 2) EXPECT_EQ(down, qi[1] > 0) << "q2 " << qi[1];
+        if (t % 5 != 0) continue;  // the runtime's closed forms, at 2000 targets
+        const VectorXd x = Eigen::Map<const VectorXd>(pose.data() + 9, n == 2 ? 2 : 3);
+        const VectorXd hand =
+            n == 2 ? ik_planar2r(numeric, x, down ? Branch2R::elbow_down : Branch2R::elbow_up).q
+                   : ik_puma3(numeric, x,
+                              right ? (down ? Puma3Branch::right_down : Puma3Branch::right_up)
+                                    : (down ? Puma3Branch::left_down : Puma3Branch::left_up))
+                         .q;
+        for (int k = 0; k < n; ++k) differ += ulps(s.q[n * i + k], hand[k]) != 0;
+      }
+      missed += nearest > 1e-9;
+    }
+    EXPECT_LE(worst, 1e-12) << robot;
+    EXPECT_LE(missed, 2) << robot;  // a target drawn next to a singular boundary
+    EXPECT_EQ(differ, 0) << robot;
+    std::cout << robot << ": worst |fk(q) - target| " << worst << " m, q missed at " << missed
+              << " of 10000\n";
+  }
+}
+
+// The branch count against the numeric multi-start search from 1000 seeds (within the
+// limits): the closed form's solutions are exactly the distinct ones it finds.
+TEST(ClosedIkSubChain, SameBranchesAsTheNumericSolver) {
+  for (const char* robot : {"planar2r", "puma3"}) {
+    const Model model = load_model(test::robot_path(robot));
+    const auto generated = make_kernels(model, "generated");
+    std::mt19937_64 engine(8);
+    std::uniform_real_distribution<double> angle(-pi, pi);
+    for (int t = 0; t < 3; ++t) {
+      VectorXd q(model.dof());
+      for (int k = 0; k < q.size(); ++k) q[k] = angle(engine);
+      const auto pose = point_pose(*generated, model, q);
+      const Solutions s = solve(*generated, pose);
+      const VectorXd x = Eigen::Map<const VectorXd>(pose.data() + 9, model.task.size());
+      const IkBranches numeric = ik_branches(model, *generated, point_goal(model, x), 1000);
+      EXPECT_EQ(static_cast<int>(numeric.solutions.size()), s.count) << robot << " target " << t;
+      for (const IkSolution& m : numeric.solutions) {
+        double nearest = 1e300;
+        for (int i = 0; i < s.count; ++i)
+          nearest = std::min(nearest, joint_distance(model, s.q + model.dof() * i, m.q));
+        EXPECT_LT(nearest, 1e-6) << robot << " target " << t;
+      }
+    }
+  }
+}
 
 }  // namespace
 }  // namespace dhgen
