@@ -8,6 +8,7 @@
 //   forward_dynamics.cpp      M = L^T D L (Featherstone's LTL), forward dynamics, M^-1
 //   manipulability.cpp        dJ/dq and the gradient of the manipulability w
 //   regressor.cpp             the inertial-parameter regressor (identification)
+//   newton_euler_derivatives.cpp  tau and [dtau/dq, dtau/dqd]
 // Every algorithm takes a Derivation: the chain (chain.hpp) and the algebra through whose
 // policy (policy.hpp) every formed quantity goes. With the CSE policy of the generated code
 // each non-trivial vector component becomes a temporary as soon as it is formed, which keeps
@@ -91,6 +92,16 @@ std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& term
 /// A wrench (force f, moment m about the origin) of joint frame k as force and moment about
 /// the origin of its parent joint frame, in the parent's axes.
 std::pair<Vec3, Vec3> wrench_to_parent(Derivation& d, int k, const Vec3& f, const Vec3& m);
+
+// ---- newton_euler_derivatives.cpp -------------------------------------------------------
+
+/// tau (n): Newton-Euler on the grouped parameters (grouped_chain, docs/methods.md §8) plus
+/// G^2 Jm qdd and the friction of each joint.
+std::vector<GiNaC::ex> inverse_dynamics(Derivation& d);
+/// [dtau/dq, dtau/dqd], column-major n x 2n: dtau/dq by forward differentiation of tau's
+/// program; dtau/dqd the same way or as 2 C + dtau_f/dqd (C Christoffel's), whichever gives
+/// the smaller generated code (docs/methods.md §4).
+std::vector<GiNaC::ex> inverse_dynamics_derivatives(Derivation& d);
 
 // ---- regressor.cpp ----------------------------------------------------------------------
 

@@ -57,17 +57,7 @@ std::vector<ex> outputs_coriolis(Derivation& d) { return coriolis_matrix(d); }
 
 /// Newton-Euler's rigid-body torques plus G^2 Jm qdd and the friction of each joint, on the
 /// grouped parameters (grouped_chain): the same torques, fewer operations (docs/methods.md §8).
-std::vector<ex> outputs_inverse_dynamics(Derivation& d) {
-  const Chain grouped = grouped_chain(d.chain);
-  Derivation g(grouped, d.alg.policy());
-  std::vector<ex> tau = newton_euler(g, NewtonEulerTerms{});
-  const std::vector<ex> friction = joint_friction(d);
-  for (int k = 0; k < d.n(); ++k) {
-    const ex actuation = g.body(k).rotor * d.in().qdd[k] + friction[k];
-    if (!actuation.is_zero()) tau[k] = d.alg.reduce(tau[k] + actuation);
-  }
-  return tau;
-}
+std::vector<ex> outputs_inverse_dynamics(Derivation& d) { return inverse_dynamics(d); }
 
 std::vector<ex> outputs_mass_matrix(Derivation& d) { return mass_matrix(d); }
 std::vector<ex> outputs_gravity(Derivation& d) { return gravity_torque(d); }
@@ -80,17 +70,9 @@ std::vector<ex> outputs_friction(Derivation& d) { return joint_friction(d); }
 std::vector<ex> outputs_forward_dynamics(Derivation& d) { return forward_dynamics(d); }
 std::vector<ex> outputs_mass_matrix_inverse(Derivation& d) { return mass_matrix_inverse(d); }
 
-/// [dtau/dq, dtau/dqd] by forward differentiation of the Newton-Euler program, one input
-/// direction at a time (docs/methods.md §4).
+/// [dtau/dq, dtau/dqd] (docs/methods.md §4).
 std::vector<ex> outputs_inverse_dynamics_derivatives(Derivation& d) {
-  const Program tau = d.alg.policy().program(outputs_inverse_dynamics(d));
-  std::vector<ex> all;
-  for (const auto* inputs : {&d.in().q, &d.in().qd})
-    for (const GiNaC::symbol& x : *inputs) {
-      const std::vector<ex> column = differentiate(tau, {{x, 1}}, d.alg.policy());
-      all.insert(all.end(), column.begin(), column.end());
-    }
-  return all;
+  return inverse_dynamics_derivatives(d);
 }
 
 std::vector<ex> outputs_regressor(Derivation& d) { return regressor(d); }

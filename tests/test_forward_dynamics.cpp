@@ -64,7 +64,8 @@ TEST_P(ForwardDynamics, AgreesWithKdl) {
   EXPECT_THROW(kdl->inverse_dynamics_derivatives(nullptr, nullptr, nullptr, out), std::logic_error);
 }
 
-/// dtau/dq and dtau/dqd against the numeric reference's dual numbers (exact to rounding) and
+/// dtau/dq and dtau/dqd against the numeric reference's dual numbers (exact to rounding: 1e-12
+/// relative, whichever derivation the kernel took, docs/methods.md §4) and
 /// against central differences of the generated tau (h = 1e-6: truncation ~1e-12 h^-0,
 /// rounding ~1e-16/h, so 1e-6 relative is ample).
 TEST_P(ForwardDynamics, DerivativesOfInverseDynamics) {
@@ -77,7 +78,7 @@ TEST_P(ForwardDynamics, DerivativesOfInverseDynamics) {
     const Eigen::MatrixXd D = generated->tau_derivatives(q, qd, qdd);
     ASSERT_EQ(D.rows(), n);
     ASSERT_EQ(D.cols(), 2 * n);
-    EXPECT_MATRIX_NEAR(D, numeric->tau_derivatives(q, qd, qdd), 1e-10);
+    EXPECT_MATRIX_NEAR(D, numeric->tau_derivatives(q, qd, qdd), 1e-12);
     Eigen::MatrixXd central(n, 2 * n);
     for (int j = 0; j < n; ++j) {
       const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, j) * h;

@@ -474,7 +474,7 @@ inline Eigen::Matrix<double, 3, 3> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 3 x 6, 18 values.
-/// Operations: 265 mul, 177 add, 4 calls.
+/// Operations: 218 mul, 146 add, 4 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.

@@ -532,7 +532,7 @@ inline Eigen::Matrix<double, 6, 6> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 6 x 12, 72 values.
-/// Operations: 770 mul, 492 add, 6 calls.
+/// Operations: 678 mul, 454 add, 6 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
