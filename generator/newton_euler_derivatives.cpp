@@ -93,8 +93,7 @@ int flops(const Chain& chain, Rates rates) {
 }  // namespace
 
 std::vector<ex> inverse_dynamics_derivatives(Derivation& d) {
-  const bool christoffel =
-      flops(d.chain, Rates::christoffel) < flops(d.chain, Rates::forward);
+  const bool christoffel = flops(d.chain, Rates::christoffel) < flops(d.chain, Rates::forward);
   return derivatives(d, christoffel ? Rates::christoffel : Rates::forward);
 }
 
