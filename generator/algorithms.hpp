@@ -150,6 +150,19 @@ std::vector<GiNaC::ex> coriolis_recursive(Derivation& d);
 /// the same derivation's policy), O(n^3) operations.
 std::vector<GiNaC::ex> coriolis_from_mass_matrix(Derivation& d, const Program& mass_matrix);
 
+/// Spatial algebra in one joint frame's axes, as the recursions of christoffel.cpp and
+/// newton_euler_derivatives.cpp use it: a x b of two motions, s x* h of a motion and a
+/// wrench, sums, multiples, the power s^T f and a wrench moved to the parent joint frame.
+Motion cross(Algebra& alg, const Motion& a, const Motion& b);
+Wrench cross(Algebra& alg, const Motion& s, const Wrench& h);
+Wrench add(Algebra& alg, const Wrench& a, const Wrench& b);
+Wrench scale(Algebra& alg, const GiNaC::ex& k, const Wrench& a);
+GiNaC::ex power(Algebra& alg, const Motion& s, const Wrench& f);
+Wrench to_parent(Derivation& d, int k, const Wrench& f);
+/// Idot = v x* I - I v x, the rate of a body's inertia b in fixed axes as it moves with
+/// twist t, in the form of an inertia (mass 0).
+BodyInertia inertia_rate(Algebra& alg, const BodyInertia& b, const Motion& t);
+
 // ---- energy.cpp -------------------------------------------------------------------------
 
 /// The twist of every joint frame in its own axes (w, and v of the origin).

@@ -30,8 +30,6 @@ namespace dhgen {
 
 using GiNaC::ex;
 
-namespace {
-
 /// a x b of two motions (the rate of b carried by a).
 Motion cross(Algebra& alg, const Motion& a, const Motion& b) {
   return {alg.cross(a.w, b.w), alg.add(alg.cross(a.w, b.v), alg.cross(a.v, b.w))};
@@ -76,8 +74,6 @@ BodyInertia inertia_rate(Algebra& alg, const BodyInertia& b, const Motion& t) {
     }
   return out;
 }
-
-}  // namespace
 
 std::vector<ex> coriolis_recursive(Derivation& d) {
   Algebra& alg = d.alg;

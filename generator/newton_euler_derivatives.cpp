@@ -1,13 +1,13 @@
-// Inverse dynamics and its derivatives [dtau/dq, dtau/dqd] (docs/methods.md §4).
-//
-// tau = M qdd + C qd + g + tau_f. With C in Christoffel form, C qd = Gamma(qd, qd) for the
-// Christoffel symbols Gamma_ijk = Gamma_ikj, so d(C qd)/dqd_l = 2 sum_k Gamma_ilk qd_k =
-// 2 C_il: dtau/dqd = 2 C(q, qd) + diag(dtau_f,k/dqd_k), and C comes from its own recursion
-// (christoffel.cpp, Echeandia & Wensing's Newton-Euler-like one for the Panda). dtau/dq is
-// forward differentiation of the Newton-Euler program, one joint angle at a time, whose
-// derivatives of the turns Rot_z(q_j) are the turned vectors' other components (the
-// temporaries they already are). The derivative kernel is whichever of the two derivations
-// gives the smaller generated code: that one, or forward differentiation in qd as well.
+// Inverse dynamics and its derivatives [dtau/dq, dtau/dqd] (docs/methods.md §4), the latter
+// three ways, each on the grouped parameters, the kernel being whichever gives the smallest
+// generated code:
+//   forward      forward differentiation of tau's program, one input direction at a time;
+//   christoffel  dtau/dq so, dtau/dqd = 2 C + dtau_f/dqd (C qd = Gamma(qd, qd) with Gamma
+//                symmetric in its rate indices, so d(C qd)/dqd = 2 C);
+//   recursive    the recursion of the derivatives (Carpentier & Mansard 2018's structure in
+//                joint frames): per joint, four wrenches from the composite inertia, its
+//                rate, the composite momentum and the Newton-Euler wrench, carried towards
+//                the base as forces, one entry per frame they reach.
 #include "algorithms.hpp"
 #include "printer.hpp"
 
@@ -53,6 +53,18 @@ Chain doubled_inertias(const Chain& chain) {
   return out;
 }
 
+/// dtau_f,k/dqd_k added to the diagonal of the last n x n block of `out` (dtau/dqd).
+void add_friction_slopes(Derivation& d, std::vector<ex>& out) {
+  const int n = d.n();
+  const std::size_t offset = out.size() - static_cast<std::size_t>(n * n);
+  const Program friction = d.alg.policy().program(joint_friction(d));
+  for (int k = 0; k < n; ++k) {
+    const ex slope = differentiate(friction, {{d.in().qd[k], 1}}, d.alg.policy())[k];
+    ex& diagonal = out[offset + static_cast<std::size_t>(k * n + k)];
+    if (!slope.is_zero()) diagonal = d.alg.reduce(diagonal + slope);
+  }
+}
+
 /// dtau/dqd = 2 C + diag(dtau_f/dqd), column-major n x n. C of the grouped chain (the same
 /// M, hence the same Christoffel matrix, in fewer operations).
 std::vector<ex> rate_columns(Derivation& d) {
@@ -60,17 +72,102 @@ std::vector<ex> rate_columns(Derivation& d) {
   const Chain doubled = doubled_inertias(grouped_chain(d.chain));
   Derivation g(doubled, d.alg.policy());
   std::vector<ex> out = coriolis_matrix(g);
-  const Program friction = d.alg.policy().program(joint_friction(d));
+  add_friction_slopes(d, out);
+  return out;
+}
+
+/// The quantities of the recursion of docs/methods.md §4 for one chain, each joint frame's
+/// own axes: twists v, axes s and their rates sdot = v x s, alpha = a x s + v x sdot (a the
+/// spatial acceleration, -g at the base), composite inertias Ic, their rates D (mass 0),
+/// momenta K and Newton-Euler wrenches F.
+struct Recursion {
+  std::vector<Motion> v, s, sdot, alpha;
+  std::vector<BodyInertia> Ic, D;
+  std::vector<Wrench> K, F;
+};
+
+Recursion recursion(Derivation& d) {
+  Algebra& alg = d.alg;
+  const int n = d.n();
+  Recursion r;
+  r.v = body_velocities(d);
+  const std::vector<BodyMotion> motion = body_motions(d, NewtonEulerTerms{});
+  std::vector<BodyInertia> rates;
+  std::vector<Wrench> own(n), force(n);
   for (int k = 0; k < n; ++k) {
-    const ex slope = differentiate(friction, {{d.in().qd[k], 1}}, d.alg.policy())[k];
-    if (!slope.is_zero()) out[k * n + k] = d.alg.reduce(out[k * n + k] + slope);
+    const BodyInertia& b = d.body(k).inertia;
+    // The spatial acceleration: wd and the origin's acceleration less w x v.
+    const Motion a{motion[k].wd,
+                   alg.add(motion[k].a, alg.scale(-1, alg.cross(r.v[k].w, r.v[k].v)))};
+    r.s.push_back(joint_axis(d, k));
+    r.sdot.push_back(cross(alg, r.v[k], r.s[k]));
+    const Motion as = cross(alg, a, r.s[k]), vsdot = cross(alg, r.v[k], r.sdot[k]);
+    r.alpha.push_back({alg.add(as.w, vsdot.w), alg.add(as.v, vsdot.v)});
+    rates.push_back(inertia_rate(alg, b, r.v[k]));
+    own[k] = inertia_times(alg, b, r.v[k]);
+    force[k] = add(alg, inertia_times(alg, b, a), cross(alg, r.v[k], own[k]));
+  }
+  r.Ic = composite_inertias(d, own_inertias(d));
+  r.D = composite_inertias(d, rates);
+  r.K = own;
+  r.F = force;
+  for (int k = n - 2; k >= 0; --k) {
+    r.K[k] = add(alg, own[k], to_parent(d, k + 1, r.K[k + 1]));
+    r.F[k] = add(alg, force[k], to_parent(d, k + 1, r.F[k + 1]));
+  }
+  return r;
+}
+
+/// [dtau/dq, dtau/dqd] of the rigid bodies by the recursion of docs/methods.md §4: for row k
+/// and column j, with the wrenches of column j carried to joint frame k < j and those of row
+/// k to joint frame j < k as Newton-Euler carries forces.
+std::vector<ex> recursive_derivatives(Derivation& d) {
+  Algebra& alg = d.alg;
+  const int n = d.n();
+  const Recursion r = recursion(d);
+  std::vector<ex> out(2 * n * n);
+  std::vector<Motion> twice;  // 2 sdot
+  for (const Motion& m : r.sdot) twice.push_back({alg.scale(2, m.w), alg.scale(2, m.v)});
+  const auto entry = [&](int row, int col, bool rate) -> ex& {
+    return out[(rate ? n + col : col) * n + row];
+  };
+  for (int k = 0; k < n; ++k) {
+    const Motion& s = r.s[k];
+    const Wrench a = inertia_times(alg, r.Ic[k], s);  // Ic s
+    const Wrench b = inertia_times(alg, r.D[k], s), c = cross(alg, s, r.K[k]);
+    Wrench G = add(alg, b, scale(alg, -1, c));  // D s - s x* K
+    // Column k's wrenches: 2 Ic sdot + D s + s x* K (qd), and s x* F + Ic alpha + D sdot +
+    // sdot x* K (q).
+    Wrench Fv = add(alg, add(alg, inertia_times(alg, r.Ic[k], twice[k]), b), c);
+    Wrench Fq = add(alg, add(alg, cross(alg, s, r.F[k]), inertia_times(alg, r.Ic[k], r.alpha[k])),
+                    add(alg, inertia_times(alg, r.D[k], r.sdot[k]), cross(alg, r.sdot[k], r.K[k])));
+    Wrench A = a;
+    entry(k, k, true) = power(alg, s, Fv);
+    entry(k, k, false) = power(alg, s, Fq);
+    for (int j = k - 1; j >= 0; --j) {
+      A = to_parent(d, j + 1, A);
+      G = to_parent(d, j + 1, G);
+      Fv = to_parent(d, j + 1, Fv);
+      Fq = to_parent(d, j + 1, Fq);
+      entry(j, k, true) = power(alg, r.s[j], Fv);
+      entry(j, k, false) = power(alg, r.s[j], Fq);
+      entry(k, j, true) = alg.reduce(power(alg, twice[j], A) + power(alg, r.s[j], G));
+      entry(k, j, false) = alg.reduce(power(alg, r.alpha[j], A) + power(alg, r.sdot[j], G));
+    }
   }
   return out;
 }
 
-enum class Rates { forward, christoffel };
+enum class Rates { forward, christoffel, recursive };
 
 std::vector<ex> derivatives(Derivation& d, Rates rates) {
+  if (rates == Rates::recursive) {
+    const Chain grouped = grouped_chain(d.chain);
+    Derivation g(grouped, d.alg.policy());
+    std::vector<ex> out = recursive_derivatives(g);
+    add_friction_slopes(d, out);
+    return out;
+  }
   const Program tau = d.alg.policy().program(inverse_dynamics(d));
   std::vector<ex> out;
   forward_columns(d, tau, d.in().q, out);
@@ -93,8 +190,14 @@ int flops(const Chain& chain, Rates rates) {
 }  // namespace
 
 std::vector<ex> inverse_dynamics_derivatives(Derivation& d) {
-  const bool christoffel = flops(d.chain, Rates::christoffel) < flops(d.chain, Rates::forward);
-  return derivatives(d, christoffel ? Rates::christoffel : Rates::forward);
+  Rates best = Rates::forward;
+  int fewest = flops(d.chain, best);
+  for (Rates r : {Rates::christoffel, Rates::recursive})
+    if (const int f = flops(d.chain, r); f < fewest) {
+      best = r;
+      fewest = f;
+    }
+  return derivatives(d, best);
 }
 
 }  // namespace dhgen
