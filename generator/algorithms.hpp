@@ -98,9 +98,10 @@ std::pair<Vec3, Vec3> wrench_to_parent(Derivation& d, int k, const Vec3& f, cons
 /// tau (n): Newton-Euler on the grouped parameters (grouped_chain, docs/methods.md §8) plus
 /// G^2 Jm qdd and the friction of each joint.
 std::vector<GiNaC::ex> inverse_dynamics(Derivation& d);
-/// [dtau/dq, dtau/dqd], column-major n x 2n: dtau/dq by forward differentiation of tau's
-/// program; dtau/dqd the same way or as 2 C + dtau_f/dqd (C Christoffel's), whichever gives
-/// the smaller generated code (docs/methods.md §4).
+/// [dtau/dq, dtau/dqd], column-major n x 2n, by whichever of three derivations gives the
+/// smallest generated code (docs/methods.md §4): forward differentiation of tau's program;
+/// dtau/dq so and dtau/dqd = 2 C + dtau_f/dqd (C Christoffel's); the recursion of the
+/// derivatives on the Newton-Euler quantities of the recursive C.
 std::vector<GiNaC::ex> inverse_dynamics_derivatives(Derivation& d);
 
 // ---- regressor.cpp ----------------------------------------------------------------------
