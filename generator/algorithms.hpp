@@ -8,6 +8,7 @@
 //   forward_dynamics.cpp      M = L^T D L (Featherstone's LTL), forward dynamics, M^-1
 //   manipulability.cpp        dJ/dq and the gradient of the manipulability w
 //   regressor.cpp             the inertial-parameter regressor (identification)
+//   newton_euler_derivatives.cpp  tau and [dtau/dq, dtau/dqd]
 // Every algorithm takes a Derivation: the chain (chain.hpp) and the algebra through whose
 // policy (policy.hpp) every formed quantity goes. With the CSE policy of the generated code
 // each non-trivial vector component becomes a temporary as soon as it is formed, which keeps
@@ -92,6 +93,17 @@ std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& term
 /// the origin of its parent joint frame, in the parent's axes.
 std::pair<Vec3, Vec3> wrench_to_parent(Derivation& d, int k, const Vec3& f, const Vec3& m);
 
+// ---- newton_euler_derivatives.cpp -------------------------------------------------------
+
+/// tau (n): Newton-Euler on the grouped parameters (grouped_chain, docs/methods.md §8) plus
+/// G^2 Jm qdd and the friction of each joint.
+std::vector<GiNaC::ex> inverse_dynamics(Derivation& d);
+/// [dtau/dq, dtau/dqd], column-major n x 2n, by whichever of three derivations gives the
+/// smallest generated code (docs/methods.md §4): forward differentiation of tau's program;
+/// dtau/dq so and dtau/dqd = 2 C + dtau_f/dqd (C Christoffel's); the recursion of the
+/// derivatives on the Newton-Euler quantities of the recursive C.
+std::vector<GiNaC::ex> inverse_dynamics_derivatives(Derivation& d);
+
 // ---- regressor.cpp ----------------------------------------------------------------------
 
 /// The inertial-parameter regressor Y (n x 10 n, column-major): tau = Y pi for the standard
@@ -138,6 +150,19 @@ std::vector<GiNaC::ex> coriolis_recursive(Derivation& d);
 /// C = 1/2 Mdot + 1/2 (P - P^T) with P = d(M qd)/dq, from the program of M (computed with
 /// the same derivation's policy), O(n^3) operations.
 std::vector<GiNaC::ex> coriolis_from_mass_matrix(Derivation& d, const Program& mass_matrix);
+
+/// Spatial algebra in one joint frame's axes, as the recursions of christoffel.cpp and
+/// newton_euler_derivatives.cpp use it: a x b of two motions, s x* h of a motion and a
+/// wrench, sums, multiples, the power s^T f and a wrench moved to the parent joint frame.
+Motion cross(Algebra& alg, const Motion& a, const Motion& b);
+Wrench cross(Algebra& alg, const Motion& s, const Wrench& h);
+Wrench add(Algebra& alg, const Wrench& a, const Wrench& b);
+Wrench scale(Algebra& alg, const GiNaC::ex& k, const Wrench& a);
+GiNaC::ex power(Algebra& alg, const Motion& s, const Wrench& f);
+Wrench to_parent(Derivation& d, int k, const Wrench& f);
+/// Idot = v x* I - I v x, the rate of a body's inertia b in fixed axes as it moves with
+/// twist t, in the form of an inertia (mass 0).
+BodyInertia inertia_rate(Algebra& alg, const BodyInertia& b, const Motion& t);
 
 // ---- energy.cpp -------------------------------------------------------------------------
 
