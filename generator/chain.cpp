@@ -412,9 +412,8 @@ Chain build_chain(const Model& model) {
       add_inertia(model.links[row], field, acc, owner, chain);
     }
   } catch (const ExpressionTooLarge& e) {
-    throw budget_error(model, "the exact constants of links[" + std::to_string(row + 1) +
-                                  "] (line " + std::to_string(model.links[row].line) +
-                                  "): " + e.what());
+    throw budget_error(model, "the exact constants of links[" + std::to_string(row + 1) + "]" +
+                                  line_note(model.links[row].line) + ": " + e.what());
   }
   return chain;
 }

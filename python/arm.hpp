@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -44,6 +45,21 @@ std::vector<int> zero_based(const std::vector<int>& joints);
 /// Task rows and 1-based joints -> a Selection of `model`.
 Selection selection_of(const Model& model, const std::vector<std::string>& rows,
                        const std::vector<int>& joints);
+/// Path 'line', 'arc' or 'halfsine'; ValueError for another.
+PathKind path_kind(const std::string& path);
+/// What arm.energy and arm.place share: the selection (task rows, 1-based joints), IK branch,
+/// joint positions q, null-space motion, timing profile, power model and quadrature, each
+/// checked (ValueError naming the keyword).
+struct MotionSettings {
+  TrajectoryOptions trajectory;
+  EnergyOptions energy;
+  Profile profile;
+};
+MotionSettings motion_settings(const Arm& arm, const std::string& branch, std::optional<Array> q,
+                               const std::vector<std::string>& rows, const std::vector<int>& joints,
+                               const std::string& nullspace, const std::string& profile,
+                               double accel_time, const std::string& power,
+                               const std::string& quadrature);
 /// `model` with the named `changes` applied and checked (with_parameters).
 std::shared_ptr<const Model> with_changes(const Model& model, const py::dict& changes);
 
@@ -51,6 +67,9 @@ std::shared_ptr<const Model> with_changes(const Model& model, const py::dict& ch
 /// {column: array}: what arm.energy(..., series=True) adds and dhgen.plot.trajectory draws.
 py::dict trajectory_series(const Trajectory& trajectory, PowerModel power);
 
+/// The model loader's warnings (unused parameters, no gravity, ...) as Python UserWarnings
+/// (python/arm_data.cpp): dhgen.load, loads and Arm.from_dict give them alike.
+void warn_all(const std::vector<std::string>& warnings);
 /// Arms from Python data and YAML text, arm.to_yaml, the DH table in notebooks
 /// (python/arm_data.cpp).
 void add_arm_data(py::module_& m, py::class_<Arm>& arm);

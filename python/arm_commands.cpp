@@ -122,8 +122,9 @@ py::dict inverse_kinematics(const Arm& arm, std::optional<Array> pose, std::opti
   return out;
 }
 
-/// Where arm.place puts the task: on a grid (xs, ys; headings), on the thesis's chords (both
-/// ends on the circle of each radius, angles the chords' end angles) or polar (chord
+/// Where arm.place puts the task (as `dhgen place`'s --radii, --angles, --chords,
+/// --orientations, --grid, --headings): on a grid (xs, ys; headings), on the thesis's chords
+/// (both ends on the circle of each radius, angles the chords' end angles) or polar (chord
 /// midpoints at radii and angles; orientations relative to the radial direction).
 struct Where {
   std::optional<std::vector<double>> radii, angles, orientations, headings;
@@ -133,59 +134,106 @@ struct Where {
 
 std::vector<Placement> placements_of(const Where& w, double length) {
   if (w.grid) {
+    if (w.radii || w.angles || w.orientations || w.chords)
+      throw std::invalid_argument("grid: give grid (and headings) or radii and angles, not both");
     if (w.grid->size() != 2) throw std::invalid_argument("grid: expected (xs, ys)");
     return grid_placements((*w.grid)[0], (*w.grid)[1], w.headings.value_or(std::vector{0.0}));
   }
+  if (w.headings) throw std::invalid_argument("headings: only with grid");
   if (!w.radii || !w.angles) throw std::invalid_argument("place: give radii and angles, or grid");
-  if (w.chords) return chord_placements(*w.radii, *w.angles, length);
+  if (w.chords) {
+    if (w.orientations)
+      throw std::invalid_argument("chords: the chord's ends fix its heading; drop orientations");
+    return chord_placements(*w.radii, *w.angles, length);
+  }
   return polar_placements(*w.radii, *w.angles, w.orientations.value_or(std::vector{M_PI / 2}));
 }
 
-py::dict place_task(const Arm& arm, const std::string& path, double length, double time,
-                    int samples, double amplitude, double arc_angle, const std::string& branch,
-                    const std::string& power, const std::string& nullspace,
-                    std::optional<std::vector<double>> radii,
-                    std::optional<std::vector<double>> angles,
-                    std::optional<std::vector<double>> orientations, bool chords,
-                    std::optional<std::vector<std::vector<double>>> grid,
-                    std::optional<std::vector<double>> headings) {
-  const Where where{radii, angles, orientations, headings, grid, chords};
-  const Model& model = *arm.model;
+/// The task's shape and timing, as `dhgen place`'s --path, --length, --amplitude, --arc-angle,
+/// --time, --samples and --profile give it.
+struct PlaceTask {
+  std::string path;
+  double length, time;
+  int samples;
+  double amplitude, arc_angle;
+};
+
+/// The plane the placements live in: the selected rows' own with two of them; with three the
+/// plane 'xy', 'xz' or 'yz' of them, through `origin` (`dhgen place --plane, --origin`).
+PlacementPlane placement_plane(int rows, const std::string& plane, std::optional<Array> origin) {
+  if (rows < 2)
+    throw std::invalid_argument("place: the task needs two or three task rows (a plane to place it in)");
+  PlacementPlane p;
+  if (rows == 3) {
+    const std::string name = plane.empty() ? "xy" : plane;
+    if (name != "xy" && name != "xz" && name != "yz")
+      throw std::invalid_argument("plane: '" + plane + "'; expected xy, xz or yz");
+    p.first = name[0] - 'x', p.second = name[1] - 'x';
+  } else if (!plane.empty()) {
+    throw std::invalid_argument("plane: only for three task rows; with two the plane is the rows' own");
+  }
+  p.origin = origin ? vector(*origin, rows, "origin") : Eigen::VectorXd::Zero(rows);
+  return p;
+}
+
+py::dict place_task(const Arm& arm, const PlaceTask& shape, const std::string& profile,
+                    double accel_time, const std::string& branch, std::optional<Array> start,
+                    std::optional<Array> q, const std::vector<std::string>& rows,
+                    const std::vector<int>& joints, const std::string& plane,
+                    std::optional<Array> origin, const std::string& power,
+                    const std::string& quadrature, const std::string& nullspace, const Where& where) {
+  MotionSettings s = motion_settings(arm, branch, q, rows, joints, nullspace, profile, accel_time,
+                                     power, quadrature);
+  TrajectoryOptions& t = s.trajectory;
+  if (start) {  // as --start: the numeric branch from there (the selected joints)
+    if (!branch.empty() && branch != "numeric")
+      throw std::invalid_argument("start: the start configuration selects the numeric branch; "
+                                  "branch '" + branch + "' is a closed form and takes none");
+    const Eigen::VectorXd q0 = vector(*start, arm.n(), "start");
+    if (t.q.size() == 0) t.q = q0;
+    for (int j : t.selection.joints) t.q[j] = q0[j];
+    if (t.selection.joints.size() == static_cast<std::size_t>(arm.n()) &&
+        t.selection.rows.size() == arm.model->task.size())
+      t.branch = "numeric";
+  }
+  if (s.profile.kind == ProfileKind::trapezoid && accel_time <= 0)
+    throw std::invalid_argument("profile 'trapezoid' needs accel_time (s, at most time/2)");
+  const int m = static_cast<int>(t.selection.rows.size());
+  const PlacementPlane p = placement_plane(m, plane, origin);
   PlacementTask task;
-  if (path != "line" && path != "arc" && path != "halfsine")
-    throw std::invalid_argument("path: '" + path + "'; expected line, arc or halfsine");
-  task.kind = path == "arc"        ? PathKind::arc
-              : path == "halfsine" ? PathKind::halfsine
-                                   : PathKind::line;
-  task.length = length, task.duration = time, task.samples = samples;
-  task.amplitude = amplitude, task.arc_angle = arc_angle;
-  if (task.kind == PathKind::arc && arc_angle == 0)
+  task.kind = path_kind(shape.path);
+  task.length = shape.length, task.duration = shape.time, task.samples = shape.samples;
+  task.amplitude = shape.amplitude, task.arc_angle = shape.arc_angle;
+  task.profile = s.profile;
+  if (task.kind == PathKind::arc && shape.arc_angle == 0)
     throw std::invalid_argument("path 'arc' needs arc_angle");
-  TrajectoryOptions t;
-  t.selection = make_selection(model);
-  if (t.selection.rows.size() != 2)
-    throw std::invalid_argument("place: the arm's task needs two task rows (a plane)");
-  t.branch = branch.empty() ? ik_branch_names(model).front() : branch;
-  const auto scheme = parse_nullspace(nullspace);
-  const auto power_model = parse_power_model(power);
-  if (!scheme || !power_model)
-    throw std::invalid_argument(
-        "power or nullspace: expected abs, signed or positive; "
-        "minimum-norm or joint-limits");
-  t.nullspace = *scheme;
-  EnergyOptions e;
-  e.power = *power_model;
-  PlacementPlane plane;
-  plane.origin = Eigen::VectorXd::Zero(2);
   const PlacementSweep sweep =
-      place(model, *arm.kernels, task, placements_of(where, length), plane, t, e);
-  const int redundancy = static_cast<int>(t.selection.joints.size()) - 2;
-  py::dict d = to_python(placement_sweep_json(sweep, e.power, t.nullspace, time, redundancy));
+      place(*arm.model, *arm.kernels, task, placements_of(where, shape.length), p, t, s.energy);
+  const int redundancy = static_cast<int>(t.selection.joints.size()) - m;
+  py::dict d = to_python(placement_sweep_json(sweep, s.energy.power, t.nullspace, shape.time, redundancy));
   py::array_t<double> energies(static_cast<py::ssize_t>(sweep.results.size()));
   for (std::size_t i = 0; i < sweep.results.size(); ++i)
     energies.mutable_data()[i] = sweep.results[i].ok ? sweep.results[i].energy.E : std::nan("");
   d["E"] = energies;
   return d;
+}
+
+/// arm.place's keywords, in `dhgen place`'s order.
+py::dict place_method(const Arm& a, const std::string& path, double length, double time,
+                      int samples, double amplitude, double arc_angle, const std::string& profile,
+                      double accel_time, const std::string& branch, std::optional<Array> start,
+                      std::optional<Array> q, const std::vector<std::string>& rows,
+                      const std::vector<int>& joints, const std::string& plane,
+                      std::optional<Array> origin, const std::string& power,
+                      const std::string& quadrature, const std::string& nullspace,
+                      std::optional<std::vector<double>> radii,
+                      std::optional<std::vector<double>> angles,
+                      std::optional<std::vector<double>> orientations, bool chords,
+                      std::optional<std::vector<std::vector<double>>> grid,
+                      std::optional<std::vector<double>> headings) {
+  return place_task(a, {path, length, time, samples, amplitude, arc_angle}, profile, accel_time,
+                    branch, start, q, rows, joints, plane, origin, power, quadrature, nullspace,
+                    {radii, angles, orientations, headings, grid, chords});
 }
 
 py::dict generate_kernels(const Arm& arm, const std::string& folder, bool latex) {
@@ -221,17 +269,26 @@ void add_arm_commands(py::class_<Arm>& arm) {
            "end-frame pose (m; the generated closed form where `dhgen generate` derived one, "
            "method 'closed', else 'numeric') or of a point on the task rows (m; numeric). A "
            "dict: method, q ((k, n) array, rad or m), branches (labels), and when none, why.")
-      .def("place", &place_task, py::arg("path") = "line", py::arg("length") = 0.2,
-           py::arg("time") = 1.0, py::arg("samples") = 200, py::arg("amplitude") = 0.0,
-           py::arg("arc_angle") = 0.0, py::arg("branch") = "", py::arg("power") = "abs",
-           py::arg("nullspace") = "minimum-norm", py::arg("radii") = py::none(),
-           py::arg("angles") = py::none(), py::arg("orientations") = py::none(),
-           py::arg("chords") = false, py::arg("grid") = py::none(),
-           py::arg("headings") = py::none(),
-           "`dhgen place`'s placement.json: one task (path, chord length in m, time in s) at "
-           "many placements in the task plane, given as radii=..., angles=... (rad; "
-           "orientations=..., or chords=True) or grid=(xs, ys) (m; headings=...); plus 'E', "
-           "each placement's energy (J, NaN where it failed).")
+      .def(
+          "place",
+          &place_method,
+          py::arg("path") = "line", py::arg("length") = 0.2, py::arg("time") = 1.0,
+          py::arg("samples") = 200, py::arg("amplitude") = 0.0, py::arg("arc_angle") = 0.0,
+          py::arg("profile") = "cycloidal", py::arg("accel_time") = 0.0, py::arg("branch") = "",
+          py::arg("start") = py::none(), py::arg("q") = py::none(),
+          py::arg("rows") = std::vector<std::string>{}, py::arg("joints") = std::vector<int>{},
+          py::arg("plane") = "", py::arg("origin") = py::none(), py::arg("power") = "abs",
+          py::arg("quadrature") = "simpson", py::arg("nullspace") = "minimum-norm",
+          py::arg("radii") = py::none(), py::arg("angles") = py::none(),
+          py::arg("orientations") = py::none(), py::arg("chords") = false,
+          py::arg("grid") = py::none(), py::arg("headings") = py::none(),
+          "`dhgen place`'s placement.json: one task (path line/arc/halfsine, chord length in m, "
+          "amplitude in m, arc_angle in rad, time in s, profile) at many placements in the task "
+          "plane, given as radii=..., angles=... (rad; orientations=..., or chords=True) or "
+          "grid=(xs, ys) (m; headings=...). The task as arm.energy's: rows and joints (1-based) "
+          "to select, q for the joints that stay, branch or start (numeric IK), nullspace for a "
+          "redundant task; with three task rows plane='xy', 'xz' or 'yz' and origin (m). Plus "
+          "'E', each placement's energy (J, NaN where it failed).")
       .def("identify", &identify_parameters, py::arg("data"),
            "`dhgen identify --json`: the base inertial parameters estimated by least squares "
            "from samples, an (N, 4n) array (q, qd, qdd in rad, rad/s, rad/s^2; tau in N m) or "

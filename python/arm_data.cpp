@@ -84,29 +84,15 @@ void append_data(const py::handle& value, const std::string& path, int depth, st
   }
 }
 
-/// The loader's warnings (unused parameters, no gravity, ...) as Python warnings.
-void warn_all(const std::vector<std::string>& warnings) {
-  for (const std::string& w : warnings)
-    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 2) != 0) throw py::error_already_set();
-}
-
-/// The model of `data` (the model file's structure). Its problems are located by key path
-/// only, and the Model keeps no lines: those of the JSON text would mean nothing to its writer.
+/// The model of `data` (the model file's structure): load_model_data, whose problems and
+/// warnings are located by key path only, and whose Model keeps no lines (those of the JSON
+/// text would mean nothing to its writer).
 Model model_of_data(const py::dict& data) {
   std::string text;
   append_data(data, "", 0, text);
   std::vector<std::string> warnings;
-  Model model;
-  try {
-    model = load_model_text(text, dict_source, &warnings);
-  } catch (const ModelError& e) {
-    std::vector<ModelProblem> problems = e.problems;
-    for (ModelProblem& p : problems) p.line = 0;
-    throw ModelError(dict_source, problems);
-  }
+  Model model = load_model_data(text, dict_source, &warnings);
   warn_all(warnings);
-  model.lines.clear();
-  for (Link& l : model.links) l.line = 0;
   return model;
 }
 
@@ -190,6 +176,11 @@ py::list submodule_path() {
 }
 
 }  // namespace
+
+void warn_all(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings)
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 2) != 0) throw py::error_already_set();
+}
 
 void add_arm_data(py::module_& m, py::class_<Arm>& arm) {
   // A module with __path__ is a package: `import dhgen.plot` finds dhgen/plot.py there.

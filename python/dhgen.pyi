@@ -208,8 +208,17 @@ class Arm:
         samples: int = 200,
         amplitude: float = 0.0,
         arc_angle: float = 0.0,
+        profile: str = "cycloidal",
+        accel_time: float = 0.0,
         branch: str = "",
+        start: Optional[ArrayLike] = None,
+        q: Optional[ArrayLike] = None,
+        rows: Sequence[str] = [],
+        joints: Sequence[int] = [],
+        plane: str = "",
+        origin: Optional[ArrayLike] = None,
         power: str = "abs",
+        quadrature: str = "simpson",
         nullspace: str = "minimum-norm",
         radii: Optional[Sequence[float]] = None,
         angles: Optional[Sequence[float]] = None,
@@ -218,10 +227,13 @@ class Arm:
         grid: Optional[Tuple[Sequence[float], Sequence[float]]] = None,
         headings: Optional[Sequence[float]] = None,
     ) -> Dict[str, Any]:
-        """`dhgen place`'s placement.json for a two-row task: the task (chord length m, time
-        s) at polar placements (radii m, angles rad, orientations rad relative to radial;
-        chords=True: the thesis's chords) or on a grid ((xs, ys) m, headings rad); plus 'E',
-        an array of each placement's energy (J; NaN where it failed), in placement order."""
+        """`dhgen place`'s placement.json: the task (path line/arc/halfsine, chord length m,
+        amplitude m, arc_angle rad, time s, profile) at polar placements (radii m, angles rad,
+        orientations rad relative to radial; chords=True: the thesis's chords) or on a grid
+        ((xs, ys) m, headings rad). The task rows and joints as arm.energy's (rows, 1-based
+        joints, q for the others, branch or start, nullspace when redundant); with three
+        task rows plane 'xy', 'xz' or 'yz' through origin (m, on the rows). Plus 'E', an
+        array of each placement's energy (J; NaN where it failed), in placement order."""
     def identify(self, data: Union[ArrayLike, str]) -> Dict[str, Any]:
         """`dhgen identify --json`: base inertial parameters by least squares from an (N, 4n)
         array (q rad, qd rad/s, qdd rad/s^2, tau N m) or a CSV file's path (header

@@ -136,6 +136,33 @@ py::array evaluate(const Arm& arm, const char* name, const Inputs& inputs, int r
   return std::move(e.out);
 }
 
+/// The shape of kernel `info`'s result for `arm`, from the kernel table's rows and cols (each
+/// resolved by KernelInfo::size of a one-column copy): rows x cols; a vector (cols 0) where the
+/// table has one column, a scalar (0 x 0) where it has 1 x 1 (T, V; g of a one-joint arm
+/// stays a vector).
+std::pair<int, int> result_shape(const Arm& arm, const KernelInfo& info) {
+  const int base = static_cast<int>(arm.kernels->base_columns().size());
+  const auto size = [&](int code) {
+    KernelInfo column = info;
+    column.rows = code, column.cols = 1;
+    return column.size(arm.n(), arm.kernels->task_rows(), arm.kernels->frame_count(), base);
+  };
+  if (info.cols == 1) return {info.rows == 1 ? 0 : size(info.rows), 0};
+  return {size(info.rows), size(info.cols)};
+}
+
+/// evaluate() of the kernel named `name` in the table, its result shaped as the table says
+/// (result_shape): the methods' shapes cannot disagree with the kernels.
+py::array kernel_result(const Arm& arm, const char* name, const Inputs& inputs,
+                        const StateFunction& check = {}) {
+  for (const KernelInfo& info : kernel_table())
+    if (std::string(info.name) == name) {
+      const auto [rows, cols] = result_shape(arm, info);
+      return evaluate(arm, name, inputs, rows, cols, check);
+    }
+  throw std::logic_error(std::string(name) + ": not a kernel of the table");
+}
+
 /// Position (out[0..2]) and rotation (out[3..11], column-major) as a 4x4 homogeneous transform,
 /// column-major.
 void homogeneous(const double* fk, double* T) {
@@ -150,6 +177,44 @@ void homogeneous(const double* fk, double* T) {
 }  // namespace
 
 // Shared with the other files of the module (arm.hpp).
+PathKind path_kind(const std::string& path) {
+  if (path != "line" && path != "arc" && path != "halfsine")
+    throw std::invalid_argument("path: '" + path + "'; expected line, arc or halfsine");
+  return path == "arc" ? PathKind::arc : path == "halfsine" ? PathKind::halfsine : PathKind::line;
+}
+
+MotionSettings motion_settings(const Arm& arm, const std::string& branch, std::optional<Array> q,
+                               const std::vector<std::string>& rows, const std::vector<int>& joints,
+                               const std::string& nullspace, const std::string& profile,
+                               double accel_time, const std::string& power,
+                               const std::string& quadrature) {
+  MotionSettings s;
+  TrajectoryOptions& t = s.trajectory;
+  t.selection = selection_of(*arm.model, rows, joints);
+  t.branch = branch;
+  const auto scheme = parse_nullspace(nullspace);
+  if (!scheme)
+    throw std::invalid_argument("nullspace: '" + nullspace +
+                                "'; expected minimum-norm, joint-limits or manipulability");
+  t.nullspace = *scheme;
+  if (q) t.q = vector(*q, arm.n(), "q");
+  if (profile != "cycloidal" && profile != "quintic" && profile != "trapezoid")
+    throw std::invalid_argument("profile: '" + profile +
+                                "'; expected cycloidal, quintic or trapezoid");
+  s.profile.kind = profile == "quintic"     ? ProfileKind::quintic
+                   : profile == "trapezoid" ? ProfileKind::trapezoid
+                                            : ProfileKind::cycloidal;
+  s.profile.accel_time = accel_time;
+  const auto model_of_power = parse_power_model(power);
+  if (!model_of_power)
+    throw std::invalid_argument("power: '" + power + "'; expected abs, signed or positive");
+  s.energy.power = *model_of_power;
+  if (quadrature != "simpson" && quadrature != "trapezoid")
+    throw std::invalid_argument("quadrature: '" + quadrature + "'; expected simpson or trapezoid");
+  s.energy.quadrature = quadrature == "trapezoid" ? Quadrature::trapezoid : Quadrature::simpson;
+  return s;
+}
+
 py::object to_python(const nlohmann::json& j) {
   switch (j.type()) {
     case nlohmann::json::value_t::null: return py::none();
@@ -267,7 +332,13 @@ std::shared_ptr<const Model> with_changes(const Model& model, const py::dict& ch
 namespace {
 
 Arm load(const std::string& robot, const std::string& backend, const py::dict& params) {
-  return Arm(with_changes(load_model(resolve_model_path(robot)), params), backend);
+  std::vector<std::string> warnings;
+  const std::string path = resolve_model_path(robot);
+  const Model model = load_model(path, &warnings);
+  // As the command line: a user's own file's warnings are news, a bundled model's are known
+  // and explained in its file.
+  if (path == robot) warn_all(warnings);
+  return Arm(with_changes(model, params), backend);
 }
 
 /// `dhgen map` over the grid radii = (r0, rf, n), angles = n (over [0, 2 pi)) or (phi0, phif, n):
@@ -337,23 +408,11 @@ TaskMotion task_motion(const Arm& arm, Array from, std::optional<Array> to, cons
                        const std::vector<std::string>& rows, const std::vector<int>& joints,
                        const std::string& power, const std::string& quadrature,
                        std::optional<Array> normal, const std::string& nullspace) {
-  const Model& model = *arm.model;
-  TrajectoryOptions t;
-  t.selection = selection_of(model, rows, joints);
-  t.branch = branch;
-  const auto scheme = parse_nullspace(nullspace);
-  if (!scheme)
-    throw std::invalid_argument("nullspace: '" + nullspace +
-                                "'; expected minimum-norm, joint-limits or manipulability");
-  t.nullspace = *scheme;
-  const int m = static_cast<int>(t.selection.rows.size());
-  if (q) t.q = vector(*q, arm.n(), "q");
+  const MotionSettings settings = motion_settings(arm, branch, q, rows, joints, nullspace, profile,
+                                                  accel_time, power, quadrature);
+  const int m = static_cast<int>(settings.trajectory.selection.rows.size());
   Motion motion;
-  motion.path.kind = path == "arc"        ? PathKind::arc
-                     : path == "halfsine" ? PathKind::halfsine
-                                          : PathKind::line;
-  if (path != "line" && path != "arc" && path != "halfsine")
-    throw std::invalid_argument("path: '" + path + "'; expected line, arc or halfsine");
+  motion.path.kind = path_kind(path);
   motion.path.from = vector(from, m, "from");
   if (motion.path.kind == PathKind::arc) {
     if (!centre) throw std::invalid_argument("path 'arc' needs centre and angle");
@@ -365,24 +424,10 @@ TaskMotion task_motion(const Arm& arm, Array from, std::optional<Array> to, cons
   motion.path.angle = angle;
   motion.path.amplitude = amplitude;
   if (normal) motion.path.normal = vector(*normal, 3, "normal");
-  motion.profile.kind = profile == "quintic"     ? ProfileKind::quintic
-                        : profile == "trapezoid" ? ProfileKind::trapezoid
-                                                 : ProfileKind::cycloidal;
-  if (profile != "cycloidal" && profile != "quintic" && profile != "trapezoid")
-    throw std::invalid_argument("profile: '" + profile +
-                                "'; expected cycloidal, quintic or trapezoid");
-  motion.profile.accel_time = accel_time;
+  motion.profile = settings.profile;
   motion.duration = time;
   motion.samples = samples;
-  EnergyOptions e;
-  const auto model_of_power = parse_power_model(power);
-  if (!model_of_power)
-    throw std::invalid_argument("power: '" + power + "'; expected abs, signed or positive");
-  e.power = *model_of_power;
-  if (quadrature != "simpson" && quadrature != "trapezoid")
-    throw std::invalid_argument("quadrature: '" + quadrature + "'; expected simpson or trapezoid");
-  e.quadrature = quadrature == "trapezoid" ? Quadrature::trapezoid : Quadrature::simpson;
-  return {motion, t, e};
+  return {motion, settings.trajectory, settings.energy};
 }
 
 py::dict motion_energy(const Arm& arm, Array from, std::optional<Array> to, const std::string& path,
@@ -637,7 +682,7 @@ PYBIND11_MODULE(dhgen, m) {
       .def(
           "J",
           [](const Arm& a, Array q) {
-            return evaluate(a, "jacobian", Inputs{{q, "q"}}, a.kernels->task_rows(), a.n());
+            return kernel_result(a, "jacobian", Inputs{{q, "q"}});
           },
           py::arg("q"),
           "Task-row Jacobian, m x n: du/dq for x, y, z; the geometric Jacobian's angular rows "
@@ -645,19 +690,19 @@ PYBIND11_MODULE(dhgen, m) {
       .def(
           "Jgeo",
           [](const Arm& a, Array q) {
-            return evaluate(a, "jacobian_geometric", Inputs{{q, "q"}}, 6, a.n());
+            return kernel_result(a, "jacobian_geometric", Inputs{{q, "q"}});
           },
           py::arg("q"), "Geometric Jacobian [v; w] of the end point, 6 x n.")
       .def(
           "Jdot",
           [](const Arm& a, Array q, Array qd) {
-            return evaluate(a, "jacobian_dot", Inputs{{q, "q"}, {qd, "qd"}}, a.kernels->task_rows(), a.n());
+            return kernel_result(a, "jacobian_dot", Inputs{{q, "q"}, {qd, "qd"}});
           },
           py::arg("q"), py::arg("qd"), "Time derivative of the task-row Jacobian, m x n.")
       .def(
           "dJ",
           [](const Arm& a, Array q) {
-            return evaluate(a, "jacobian_hessian", Inputs{{q, "q"}}, a.kernels->task_rows(), a.n() * a.n());
+            return kernel_result(a, "jacobian_hessian", Inputs{{q, "q"}});
           },
           py::arg("q"),
           "dJ/dq_k of the task-row Jacobian, k = 0..n-1 side by side: m x n^2, columns "
@@ -665,7 +710,7 @@ PYBIND11_MODULE(dhgen, m) {
       .def(
           "dw",
           [](const Arm& a, Array q) {
-            return evaluate(a, "manipulability_gradient", Inputs{{q, "q"}}, a.n(), 0);
+            return kernel_result(a, "manipulability_gradient", Inputs{{q, "q"}});
           },
           py::arg("q"),
           "Gradient dw/dq of the manipulability w = sqrt(det(J J^T)), n; NaN where J is "
@@ -673,39 +718,38 @@ PYBIND11_MODULE(dhgen, m) {
       .def(
           "M",
           [](const Arm& a, Array q) {
-            return evaluate(a, "mass_matrix", Inputs{{q, "q"}}, a.n(), a.n());
+            return kernel_result(a, "mass_matrix", Inputs{{q, "q"}});
           },
           py::arg("q"), "Mass matrix M(q), n x n.")
       .def(
           "C",
           [](const Arm& a, Array q, Array qd) {
-            return evaluate(a, "coriolis", Inputs{{q, "q"}, {qd, "qd"}}, a.n(), a.n());
+            return kernel_result(a, "coriolis", Inputs{{q, "q"}, {qd, "qd"}});
           },
           py::arg("q"), py::arg("qd"), "Coriolis matrix C(q, qd), Christoffel form, n x n.")
       .def(
           "g",
           [](const Arm& a, Array q) {
-            return evaluate(a, "gravity", Inputs{{q, "q"}}, a.n(), 0);
+            return kernel_result(a, "gravity", Inputs{{q, "q"}});
           },
           py::arg("q"), "Gravity torque g(q), n.")
       .def(
           "tau",
           [](const Arm& a, Array q, Array qd, Array qdd) {
-            return evaluate(a, "inverse_dynamics", Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}}, a.n(), 0);
+            return kernel_result(a, "inverse_dynamics", Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}});
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"),
           "Inverse dynamics M qdd + C qd + g + tau_f, n.")
       .def(
           "tau_f",
           [](const Arm& a, Array q, Array qd) {
-            return evaluate(a, "friction", Inputs{{q, "q"}, {qd, "qd"}}, a.n(), 0);
+            return kernel_result(a, "friction", Inputs{{q, "q"}, {qd, "qd"}});
           },
           py::arg("q"), py::arg("qd"), "Joint friction of the motors and gears, n.")
       .def(
           "qdd",
           [](const Arm& a, Array q, Array qd, Array tau) {
-            return evaluate(a, "forward_dynamics", Inputs{{q, "q"}, {qd, "qd"}, {tau, "tau"}},
-                            a.n(), 0, [&](const double* const* in, double* out) {
+            return kernel_result(a, "forward_dynamics", Inputs{{q, "q"}, {qd, "qd"}, {tau, "tau"}}, [&](const double* const* in, double* out) {
                               require_regular("qdd", out, a.n(),
                                               {{"q", in[0], a.n()},
                                                {"qd", in[1], a.n()},
@@ -717,7 +761,7 @@ PYBIND11_MODULE(dhgen, m) {
       .def(
           "Minv",
           [](const Arm& a, Array q) {
-            return evaluate(a, "mass_matrix_inverse", Inputs{{q, "q"}}, a.n(), a.n(),
+            return kernel_result(a, "mass_matrix_inverse", Inputs{{q, "q"}},
                             [&](const double* const* in, double* out) {
                               require_regular("Minv", out, a.n() * a.n(), {{"q", in[0], a.n()}});
                             });
@@ -726,14 +770,14 @@ PYBIND11_MODULE(dhgen, m) {
       .def(
           "dtau",
           [](const Arm& a, Array q, Array qd, Array qdd) {
-            return evaluate(a, "inverse_dynamics_derivatives", Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}}, a.n(), 2 * a.n());
+            return kernel_result(a, "inverse_dynamics_derivatives", Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}});
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"),
           "[dtau/dq, dtau/dqd], n x 2n (dtau/dqdd is M).")
       .def(
           "Y",
           [](const Arm& a, Array q, Array qd, Array qdd) {
-            return evaluate(a, "regressor", Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}}, a.n(), 10 * a.n());
+            return kernel_result(a, "regressor", Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}});
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"),
           "Regressor Y, n x 10n: rigid-body tau = Y pi, pi the standard inertial parameters "
@@ -741,8 +785,7 @@ PYBIND11_MODULE(dhgen, m) {
       .def(
           "Yb",
           [](const Arm& a, Array q, Array qd, Array qdd) {
-            const int b = static_cast<int>(a.kernels->base_columns().size());
-            return evaluate(a, "regressor_base", Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}}, a.n(), b);
+            return kernel_result(a, "regressor_base", Inputs{{q, "q"}, {qd, "qd"}, {qdd, "qdd"}});
           },
           py::arg("q"), py::arg("qd"), py::arg("qdd"),
           "The regressor's base columns (base_columns), n x b.")
@@ -752,13 +795,13 @@ PYBIND11_MODULE(dhgen, m) {
       .def(
           "T",
           [](const Arm& a, Array q, Array qd) {
-            return evaluate(a, "kinetic_energy", Inputs{{q, "q"}, {qd, "qd"}}, 0, 0);
+            return kernel_result(a, "kinetic_energy", Inputs{{q, "q"}, {qd, "qd"}});
           },
           py::arg("q"), py::arg("qd"), "Kinetic energy (J).")
       .def(
           "V",
           [](const Arm& a, Array q) {
-            return evaluate(a, "potential_energy", Inputs{{q, "q"}}, 0, 0);
+            return kernel_result(a, "potential_energy", Inputs{{q, "q"}});
           },
           py::arg("q"), "Potential energy (J).")
       .def("ellipse", &ellipse, py::arg("q") = py::none(), py::arg("point") = py::none(),

@@ -332,7 +332,9 @@ TEST(RejectedInput, NonphysicalInertiaOptOut) {
   warnings.clear();
   load_model_text(base + "allow_nonphysical_inertia: true\n", "bad.yaml", &warnings);
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find("every inertia is physical"), std::string::npos);
+  // Located by the key's line: appended text starts on line 12.
+  EXPECT_EQ(warnings[0],
+            "bad.yaml: allow_nonphysical_inertia is set (line 12) but every inertia is physical");
 }
 
 TEST(RejectedInput, NonFiniteNumbers) {

@@ -50,8 +50,11 @@ struct Abandoned {};
 
 class Loader {
  public:
-  Loader(const std::string& source, std::vector<std::string>* warnings)
-      : source_(source), warnings_(warnings) {}
+  /// `by_line`: the text is a file's, its problems located by line and field path; false for
+  /// data (Arm.from_dict's JSON text), whose lines would mean nothing to its writer: every
+  /// problem and warning is then located by field path alone, and the Model has no lines.
+  Loader(const std::string& source, std::vector<std::string>* warnings, bool by_line = true)
+      : source_(source), warnings_(warnings), by_line_(by_line) {}
   /// The validated model, or a ModelError with every problem found.
   Model load(const std::string& text);
 
@@ -106,7 +109,9 @@ class Loader {
   static std::string child_path(const std::string& parent, const std::string& key) {
     return parent.empty() ? key : parent + "." + key;
   }
-  static int line_of(const YAML::Node& node, int fallback) {
+  /// The 1-based line of `node` (else `fallback`); 0, no line, for data.
+  int line_of(const YAML::Node& node, int fallback) const {
+    if (!by_line_) return 0;
     return node.Mark().line >= 0 ? node.Mark().line + 1 : fallback;
   }
 
@@ -131,6 +136,7 @@ class Loader {
 
   std::string source_;
   std::vector<std::string>* warnings_;
+  bool by_line_;
   mutable std::vector<ModelProblem> problems_;
   bool degrees_ = false;                  // angles: degrees (or units: deg)
   bool millimetres_ = false;              // units: mm

@@ -108,7 +108,7 @@ Expr Loader::angle(const Field& f) {
   if (degrees_ || marked) return Expr::from_degrees(e);
   const double value = e.evaluate(values_);
   if (std::abs(value) > 2 * M_PI)
-    warn(f.path + " (line " + std::to_string(f.line) + ") is " + number_text(value) +
+    warn(f.path + line_note(f.line) + " is " + number_text(value) +
          " rad, more than 2 pi in magnitude: did you mean degrees? (set angles: degrees)");
   return e;
 }

@@ -141,6 +141,14 @@ std::string quote_for_message(const std::string& text);
 /// The same from text in memory; `source` names it in messages.
 Model load_model_text(const std::string& text, const std::string& source,
                       std::vector<std::string>* warnings = nullptr);
+/// The same from data that is no file (Arm.from_dict's JSON text, python/arm_data.cpp): the
+/// same checks, every problem and warning located by field path alone (links[3].name), the
+/// Model without lines (Model::lines empty, Link::line 0).
+Model load_model_data(const std::string& text, const std::string& source,
+                      std::vector<std::string>* warnings = nullptr);
+/// " (line N)" for a message that names a field of a model, or nothing where there is no line
+/// (0: a model from data).
+std::string line_note(int line);
 
 /// `model` as model-file text that load_model_text reads back into the same rows, bodies,
 /// actuation, gravity and task (model_writer.cpp): every value as its expression's text, in m

@@ -87,7 +87,7 @@ Model Loader::load(const std::string& text) {
   Model model;
   try {
     attempt([&] {
-      const Field root{parse_yaml(text), "", 1};
+      const Field root{parse_yaml(text), "", by_line_ ? 1 : 0};
       check_tags(root);
       if (!root.node.IsMap())
         fail(root,
@@ -143,7 +143,7 @@ void Loader::top_level(const Field& root, Model& model) {
     problem(links_field->line, links_field->path,
             "the model has no joint: every row is fixed; expected at least one "
             "revolute or prismatic row");
-  model.lines = field_lines_;
+  if (by_line_) model.lines = field_lines_;  // data has none (load_model_data)
   physics(model);
   warn_unused_parameters(model);
   if (!millimetres_) warn_millimetres(model);
@@ -195,7 +195,8 @@ std::vector<Link> Loader::links(const Field& f) {
       if (!out[i].name.empty() && out[j].name == out[i].name)
         problem(rows[i].line, rows[i].path,
                 "duplicate link name " + quote(out[i].name) + " (also links[" +
-                    std::to_string(j + 1) + "], line " + std::to_string(out[j].line) + ")");
+                    std::to_string(j + 1) + "]" +
+                    (out[j].line > 0 ? ", line " + std::to_string(out[j].line) : "") + ")");
   }
   return out;
 }
@@ -370,7 +371,7 @@ void Loader::warn_millimetres(const Model& model) const {
   const auto n_big = std::count_if(lengths.begin(), lengths.end(), big);
   if (n_big == 0) return;
   const auto line = [&](const std::string& path) {
-    return model.lines.count(path) ? " (line " + std::to_string(model.lines.at(path)) + ")" : "";
+    return line_note(model.lines.count(path) ? model.lines.at(path) : 0);
   };
   if (static_cast<std::size_t>(n_big) == lengths.size()) {
     warn("every length of the arm is 10 m or more: did you mean millimetres? (set units: mm)");
@@ -395,6 +396,14 @@ Model load_model_text(const std::string& text, const std::string& source,
   if (text.size() > loader::max_file_bytes) loader::throw_too_large(source);
   return loader::Loader(source, warnings).load(text);
 }
+
+Model load_model_data(const std::string& text, const std::string& source,
+                      std::vector<std::string>* warnings) {
+  if (text.size() > loader::max_file_bytes) loader::throw_too_large(source);
+  return loader::Loader(source, warnings, false).load(text);
+}
+
+std::string line_note(int line) { return line > 0 ? " (line " + std::to_string(line) + ")" : ""; }
 
 Model load_model(const std::string& path, std::vector<std::string>* warnings) {
   std::ifstream in(path, std::ios::binary);

@@ -102,9 +102,11 @@ void check_physics(const Model& model, const std::set<std::size_t>& skip,
     any_nonphysical = true;
   }
   if (model.allow_nonphysical_inertia && !any_nonphysical && skip.empty() && warnings)
-    warnings->push_back(model.source + ": allow_nonphysical_inertia is set (line " +
-                        std::to_string(model.lines.at("allow_nonphysical_inertia")) +
-                        ") but every inertia is physical");
+    warnings->push_back(model.source + ": allow_nonphysical_inertia is set" +
+                        line_note(model.lines.count("allow_nonphysical_inertia")
+                                      ? model.lines.at("allow_nonphysical_inertia")
+                                      : 0) +
+                        " but every inertia is physical");
 }
 
 }  // namespace loader

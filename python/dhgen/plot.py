@@ -68,16 +68,19 @@ def _ellipse_outline(centre, major, minor, angle, scale):
 
 
 def _from_points(arm, points, kind, branch):
-    """Centres and (major, minor, angle) of each point's ellipse in the task's first two rows:
-    for three rows the ellipsoid's shadow on that plane (the singular values and vectors of
-    the 2 x 3 matrix whose columns are its semi-axes' projections)."""
+    """Points, (major, minor, angle) and centre shift of each point's ellipse in the task's
+    first two rows: for three rows the ellipsoid's shadow on that plane (the singular values
+    and vectors of the 2 x 3 matrix whose columns are its semi-axes' projections). The shift
+    is the acceleration ellipse's centre -J M^-1 g (arm.ellipse's acceleration "center", as
+    `dhgen ellipse` prints it; docs/methods.md section 6), zero for velocity."""
     rows = []
     for p in np.atleast_2d(np.asarray(points, dtype=float)):
         report = arm.ellipse(point=p, branch=branch) if branch else arm.ellipse(point=p)
         e = report[kind]
         shadow = np.asarray(e["axes"], dtype=float)[:, :2].T * np.asarray(e["semi_axes"], dtype=float)
         u, sigma, _ = np.linalg.svd(shadow)
-        rows.append((p[:2], sigma[0], sigma[1], np.arctan2(u[1, 0], u[0, 0])))
+        shift = np.asarray(e["center"], dtype=float)[:2] if kind == "acceleration" else np.zeros(2)
+        rows.append((p[:2], sigma[0], sigma[1], np.arctan2(u[1, 0], u[0, 0]), shift))
     return rows
 
 
@@ -89,17 +92,21 @@ def _plane_columns(columns, values):
 
 
 def _from_map(m, kind, every):
+    """The same from a map's columns: the shape's, and acc_center_<axis> of the plane's two
+    axes for the acceleration ellipse's centre."""
     columns, values = m["columns"], m["values"]
     e = "vel" if kind == "velocity" else "acc"
     names = ([e + "_major", e + "_minor", e + "_angle"] if e + "_angle" in columns
              else [e + "_plane_major", e + "_plane_minor", e + "_plane_angle"])
     a, b = _plane_columns(columns, values)
+    centre = [columns.index("acc_center_" + c) for c in (a, b)] if kind == "acceleration" else None
     rows = []
     for v in values[::every]:
         if not v[columns.index("reachable")] or v[columns.index("singular")]:
             continue
         rows.append((v[[columns.index(a), columns.index(b)]],
-                     *(v[columns.index(n)] for n in names)))
+                     *(v[columns.index(n)] for n in names),
+                     v[centre] if centre else np.zeros(2)))
     return rows, (a, b)
 
 
@@ -107,13 +114,19 @@ def ellipses(arm: Any, points: Optional[Sequence[Sequence[float]]] = None,
              map: Optional[Dict[str, Any]] = None, kind: str = "velocity",
              branch: str = "", scale: Optional[float] = None, every: int = 1):
     """Velocity (kind="velocity", semi-axes in m/s per unit |qd|) or acceleration
-    (kind="acceleration") ellipses of the arm at task points (K points of its task rows, m;
-    the IK branch as arm.ellipse takes it), or at the reachable, non-singular points of a
-    map (the dict of arm.map; every k-th point with every=k), drawn in the task's first two
-    rows (a map's own plane; of a three-row task the ellipsoids' shadows on it). The ellipses are scaled by `scale` (default: the largest spans a
-    fifth of the points' extent); the title says the scale."""
+    (kind="acceleration", m/s^2 per unit |tau~|) ellipses of the arm at task points (K points
+    of its task rows, m; the IK branch as arm.ellipse takes it), or at the reachable,
+    non-singular points of a map (the dict of arm.map; every k-th point with every=k), drawn
+    in the task's first two rows (a map's own plane; of a three-row task the ellipsoids'
+    shadows on it). An acceleration ellipse is displaced by gravity: drawn about its centre
+    -J M^-1 g (the "center" of `dhgen ellipse --json`, a map's acc_center_ columns;
+    docs/methods.md section 6), a line from the point to it. Everything is scaled by `scale`
+    (m drawn per m/s or m/s^2; default: the largest ellipse with its shift spans a fifth of
+    the points' extent); the title says the scale."""
     if (points is None) == (map is None):
         raise ValueError("ellipses: give exactly one of points and map")
+    if kind not in ("velocity", "acceleration"):
+        raise ValueError(f"ellipses: kind {kind!r}; expected 'velocity' or 'acceleration'")
     if map is not None:
         rows, labels = _from_map(map, kind, every)
     else:
@@ -122,16 +135,21 @@ def ellipses(arm: Any, points: Optional[Sequence[Sequence[float]]] = None,
         raise ValueError("ellipses: no reachable, non-singular point to draw")
     centres = np.array([r[0] for r in rows])
     extent = max(np.ptp(centres[:, 0]), np.ptp(centres[:, 1])) or 0.1
-    largest = max(r[1] for r in rows)
+    largest = max(r[1] + np.linalg.norm(r[4]) for r in rows)
     if scale is None:
         scale = 0.2 * extent / (2 * largest) if largest > 0 else 1.0
     fig, ax = _figure()
-    for centre, major, minor, angle in rows:
-        ax.plot(*_ellipse_outline(centre, major, minor, angle, scale), color="C0", lw=1)
+    for point, major, minor, angle, shift in rows:
+        centre = point + scale * shift
+        ax.plot(*_ellipse_outline(centre, major, minor, angle, scale), color="C0", lw=1,
+                gid="ellipse")
+        if kind == "acceleration":
+            ax.plot([point[0], centre[0]], [point[1], centre[1]], color="C2", lw=0.8)
     ax.plot(centres[:, 0], centres[:, 1], ".", color="C3", ms=3)
     ax.set_aspect("equal"), ax.grid(True, alpha=0.3)
     ax.set_xlabel(labels[0] + " (m)"), ax.set_ylabel(labels[1] + " (m)")
-    ax.set_title(f"{arm.name}: {kind} ellipses (semi-axes x {scale:.3g})")
+    shifted = ", centres shifted by -J M^-1 g" if kind == "acceleration" else ""
+    ax.set_title(f"{arm.name}: {kind} ellipses (semi-axes x {scale:.3g}{shifted})")
     return fig
 
 
