@@ -146,10 +146,12 @@ def ellipses(arm: Any, points: Optional[Sequence[Sequence[float]]] = None,
         if kind == "acceleration":
             ax.plot([point[0], centre[0]], [point[1], centre[1]], color="C2", lw=0.8)
     ax.plot(centres[:, 0], centres[:, 1], ".", color="C3", ms=3)
-    ax.set_aspect("equal"), ax.grid(True, alpha=0.3)
+    # Equal scales by widening the limits, not by narrowing the box: points along a line
+    # keep a readable plot.
+    ax.set_aspect("equal", adjustable="datalim"), ax.grid(True, alpha=0.3)
     ax.set_xlabel(labels[0] + " (m)"), ax.set_ylabel(labels[1] + " (m)")
-    shifted = ", centres shifted by -J M^-1 g" if kind == "acceleration" else ""
-    ax.set_title(f"{arm.name}: {kind} ellipses (semi-axes x {scale:.3g}{shifted})")
+    shifted = "\ncentres shifted by -J M^-1 g (gravity), as the semi-axes" if kind == "acceleration" else ""
+    ax.set_title(f"{arm.name}: {kind} ellipses (semi-axes x {scale:.3g}){shifted}")
     return fig
 
 
