@@ -1,7 +1,8 @@
 // The commands of the command line as Arm methods (issue #27 §2): compare, ik, place, identify,
 // urdf and generate. Each calls the library function its command calls and returns the object
 // that the command's --json prints (runtime/output/command_json.hpp, generator/
-// generation_json.hpp), as Python data, with the same numbers.
+// generation_json.hpp), as Python data, with the same numbers. Also the motion settings that
+// arm.energy and arm.place share (motion_settings: selection, branch, profile, power model).
 #include <pybind11/stl.h>
 
 #include <Eigen/LU>
@@ -245,6 +246,44 @@ py::dict generate_kernels(const Arm& arm, const std::string& folder, bool latex)
 }
 
 }  // namespace
+
+PathKind path_kind(const std::string& path) {
+  if (path != "line" && path != "arc" && path != "halfsine")
+    throw std::invalid_argument("path: '" + path + "'; expected line, arc or halfsine");
+  return path == "arc" ? PathKind::arc : path == "halfsine" ? PathKind::halfsine : PathKind::line;
+}
+
+MotionSettings motion_settings(const Arm& arm, const std::string& branch, std::optional<Array> q,
+                               const std::vector<std::string>& rows, const std::vector<int>& joints,
+                               const std::string& nullspace, const std::string& profile,
+                               double accel_time, const std::string& power,
+                               const std::string& quadrature) {
+  MotionSettings s;
+  TrajectoryOptions& t = s.trajectory;
+  t.selection = selection_of(*arm.model, rows, joints);
+  t.branch = branch;
+  const auto scheme = parse_nullspace(nullspace);
+  if (!scheme)
+    throw std::invalid_argument("nullspace: '" + nullspace +
+                                "'; expected minimum-norm, joint-limits or manipulability");
+  t.nullspace = *scheme;
+  if (q) t.q = vector(*q, arm.n(), "q");
+  if (profile != "cycloidal" && profile != "quintic" && profile != "trapezoid")
+    throw std::invalid_argument("profile: '" + profile +
+                                "'; expected cycloidal, quintic or trapezoid");
+  s.profile.kind = profile == "quintic"     ? ProfileKind::quintic
+                   : profile == "trapezoid" ? ProfileKind::trapezoid
+                                            : ProfileKind::cycloidal;
+  s.profile.accel_time = accel_time;
+  const auto model_of_power = parse_power_model(power);
+  if (!model_of_power)
+    throw std::invalid_argument("power: '" + power + "'; expected abs, signed or positive");
+  s.energy.power = *model_of_power;
+  if (quadrature != "simpson" && quadrature != "trapezoid")
+    throw std::invalid_argument("quadrature: '" + quadrature + "'; expected simpson or trapezoid");
+  s.energy.quadrature = quadrature == "trapezoid" ? Quadrature::trapezoid : Quadrature::simpson;
+  return s;
+}
 
 py::dict trajectory_series(const Trajectory& trajectory, PowerModel power) {
   const CsvData table = parse_csv(trajectory_table(trajectory, power).text());

@@ -6,8 +6,10 @@
 // parameters' default values, finite), the names (identifiers, unique) and the physics
 // (non-negative masses, inertias that a rigid body can have). Each problem names the file,
 // the line and the field path, e.g. `links[2].inertia`; list indices in field paths are
-// 1-based, like DH row numbers. The loader reads on past a problem and reports every one of
-// the file in one ModelError; the Model is returned only when there is none.
+// 1-based, like DH row numbers. Data that is no file (load_model_data: Arm.from_dict's) has no
+// lines: its problems and warnings name the field path alone. The loader reads on past a problem
+// and reports every one of the file in one ModelError; the Model is returned only when there is
+// none.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
