@@ -62,6 +62,13 @@ const std::vector<std::string>& kernel_names() {
   return names;
 }
 
+std::size_t kernel_index(const std::string& name) {
+  const std::vector<std::string>& names = kernel_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::out_of_range("no kernel '" + name + "'");
+  return static_cast<std::size_t>(it - names.begin());
+}
+
 int KernelInfo::size(int n, int m, int L, int b) const {
   const auto dim = [&](int d) {
     using namespace kernel_dim;

@@ -50,6 +50,10 @@ const std::vector<KernelInfo>& kernel_table();
 /// Names of the kernels, in table order.
 const std::vector<std::string>& kernel_names();
 
+/// The index in kernel_table() of the kernel named `name` (for Kernels::call_batch); throws
+/// std::out_of_range "no kernel 'name'" for a name the table does not hold.
+std::size_t kernel_index(const std::string& name);
+
 // The arguments of each kind of kernel (KernelInfo::inputs).
 #define DHGEN_ARGS_Q const double *q, double *out
 #define DHGEN_ARGS_QD const double *q, const double *qd, double *out

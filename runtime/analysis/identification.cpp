@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <sys/stat.h>
 
@@ -57,6 +58,33 @@ std::vector<Field> split_fields(const std::string& line) {
   }
 }
 
+/// W: Y_b at `count` states stacked, n rows a state, from one batch of regressor_base
+/// (Kernels::call_batch: the lanes and threads of docs/design.md Batches, the same bits as
+/// one state at a time); q, qd, qdd row-major, count x n.
+Eigen::MatrixXd stacked_regressor(const Kernels& kernels, std::ptrdiff_t count, const double* q,
+                                  const double* qd, const double* qdd, int b) {
+  const std::ptrdiff_t n = kernels.dof();
+  std::vector<double> Y(static_cast<std::size_t>(n * b * count));  // n x b column-major each
+  kernels.call_batch(kernel_index("regressor_base"), count, q, qd, qdd, Y.data());
+  Eigen::MatrixXd W(n * count, b);
+  for (std::ptrdiff_t s = 0; s < count; ++s)
+    W.middleRows(s * n, n) = Eigen::Map<const Eigen::MatrixXd>(&Y[s * n * b], n, b);
+  return W;
+}
+
+/// The states of `samples` as rows (count x n each): q, then qd, then qdd.
+std::vector<double> state_rows(const std::vector<MotionSample>& samples, int n) {
+  const std::size_t count = samples.size();
+  std::vector<double> rows(3 * n * count);
+  for (std::size_t s = 0; s < count; ++s)
+    for (int j = 0; j < n; ++j) {
+      rows[s * n + j] = samples[s].q[j];
+      rows[(count + s) * n + j] = samples[s].qd[j];
+      rows[(2 * count + s) * n + j] = samples[s].qdd[j];
+    }
+  return rows;
+}
+
 /// The state of the kernels' own model at random states, and pi_b fitted to its torques:
 /// the model's base parameters, exact to rounding. An entry within the fit's rounding (64 eps
 /// times the condition number of the stacked Y_b, by the QR's diagonal, times the largest
@@ -65,13 +93,16 @@ Eigen::VectorXd model_base_parameters(const Kernels& k, const NumericModel& moto
   const int n = k.dof(), states = 3 * b / n + 3;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-2, 2);
-  Eigen::MatrixXd W(states * n, b);
+  Eigen::MatrixXd rows(n, 3 * states);  // column s: q, s + states: qd, s + 2 states: qdd
+  for (int s = 0; s < states; ++s)
+    for (int j = 0; j < n; ++j)
+      rows(j, s) = u(rng), rows(j, states + s) = u(rng), rows(j, 2 * states + s) = u(rng);
+  const double* q = rows.data();
+  const Eigen::MatrixXd W = stacked_regressor(k, states, q, q + n * states, q + 2 * n * states, b);
   Eigen::VectorXd tau(states * n);
   for (int s = 0; s < states; ++s) {
-    Eigen::VectorXd q(n), qd(n), qdd(n);
-    for (int j = 0; j < n; ++j) q[j] = u(rng), qd[j] = u(rng), qdd[j] = u(rng);
-    W.middleRows(s * n, n) = k.Yb(q, qd, qdd);
-    tau.segment(s * n, n) = k.tau(q, qd, qdd) - motor_torque(motors, qd, qdd);
+    const Eigen::VectorXd qd = rows.col(states + s), qdd = rows.col(2 * states + s);
+    tau.segment(s * n, n) = k.tau(rows.col(s), qd, qdd) - motor_torque(motors, qd, qdd);
   }
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(W);
   Eigen::VectorXd pi_b = qr.solve(tau);
@@ -179,11 +210,13 @@ Identification identify(const Kernels& kernels, const std::vector<MotionSample>&
     throw std::runtime_error(fmt::format(
         "{} samples give {} equations for {} base parameters: at least {} samples are needed",
         samples.size(), id.equations, b, b / n + 1));
-  Eigen::MatrixXd W(id.equations, b);
+  const std::vector<double> rows = state_rows(samples, n);
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(samples.size());
+  const Eigen::MatrixXd W =
+      stacked_regressor(kernels, count, rows.data(), &rows[n * count], &rows[2 * n * count], b);
   Eigen::VectorXd tau(id.equations);
   for (std::size_t s = 0; s < samples.size(); ++s) {
     const MotionSample& m = samples[s];
-    W.middleRows(s * n, n) = kernels.Yb(m.q, m.qd, m.qdd);
     tau.segment(s * n, n) = m.tau - motor_torque(motors, m.qd, m.qdd);
     if (!W.middleRows(s * n, n).allFinite() || !tau.segment(s * n, n).allFinite())
       throw std::runtime_error(fmt::format(
