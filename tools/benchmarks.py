@@ -4,7 +4,8 @@ docs/benchmarks.md (between the `kernels:` marks; the rest of the page, hand-wri
 bench/scaling.py's, is kept as it is): time per call of every kernel on every bundled arm, generated vs numeric reference vs KDL, the
 generated kernels also from precomputed sines and cosines and as they were with libm's sin and
 cos one angle at a time, medians of the repetitions, with the ratios against the generated
-kernels; then the candidates for the kernels' sines and cosines.
+kernels; every kernel's batch entry point per state at each lane width (AVX-512, AVX2, SSE2)
+beside one state's; then the candidates for the kernels' sines and cosines.
 Usage: tools/benchmarks.py [--repetitions N] [--min-time S] [--out FILE]
 """
 import argparse
@@ -28,14 +29,25 @@ LABELS = {"fk": "FK", "frames": "frames", "J": "J (task rows)", "Jgeo": "J (geom
 
 
 def cpu_model():
+    """The processor's name, family and model, and which of the batches' instruction sets it
+    has (from /proc/cpuinfo's first processor)."""
+    fields = {}
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
+                if not line.strip():
+                    break
+                key, _, value = line.partition(":")
+                fields[key.strip()] = value.strip()
     except OSError:
         pass
-    return platform.processor() or "unknown"
+    if "model name" not in fields:
+        return platform.processor() or "unknown"
+    flags = fields.get("flags", "").split()
+    sets = ", ".join(name for flag, name in (("avx512f", "AVX-512F"), ("avx2", "AVX2"), ("fma", "FMA"))
+                     if flag in flags)
+    return (f"{fields['model name']} (family {fields.get('cpu family', '?')}, model "
+            f"{fields.get('model', '?')}; {sets or 'SSE2 only'})")
 
 
 def run_medians(command, counters=False):
@@ -48,6 +60,9 @@ def run_medians(command, counters=False):
             continue
         key = tuple(b["run_name"].split("/"))
         scale = {"ns": 1, "us": 1e3, "ms": 1e6}[b["time_unit"]]
+        if "per_state" in b:  # a batch: processor time per state (s), not per call
+            medians[key] = b["per_state"] * 1e9
+            continue
         medians[key] = (b["cpu_time"] * scale, b.get("max_ulp")) if counters else b["cpu_time"] * scale
     return medians
 
@@ -71,6 +86,36 @@ def operation_counts(robots):
         cells = [f"{sum(counts[(r, kernel)])}" if (r, kernel) in counts else "—" for r in robots]
         lines.append(f"| {kernel} | " + " | ".join(cells) + " |")
     return lines + [""]
+
+
+def batch_tables(medians, robots):
+    """Markdown lines: every kernel of every arm through its batch entry point (1024 states a
+    call, processor time per state) at each lane width, beside one state's time per call."""
+    if not any(key[2] == "batch" for key in medians):
+        return []
+    lines = ["### Batches: time per state", "",
+             "`<arm>/<kernel>/batch`: the kernel at 1024 states (in cache) through one call of its",
+             "batch entry point (`Kernels::call_batch` on one thread, docs/design.md Batches),",
+             "processor time per state; `batch-avx2` and `batch-sse2` cap the lanes at 4 and 2",
+             "(`DHGEN_BATCH_LANES`), `batch` takes the processor's widest (8 where it has",
+             "AVX-512F). Ratios: one state's time (*generated* above) over the batch's per state,",
+             "from the same run.", ""]
+    for robot in robots:
+        lines += [f"#### {robot}", "",
+                  "| kernel | one state (ns) | widest (ns/state) | AVX2, 4 | SSE2, 2 "
+                  "| one / widest | one / AVX2 | one / SSE2 |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|"]
+        for kernel in KERNELS:
+            gen = medians.get((robot, kernel, "generated"))
+            batch = [medians.get((robot, kernel, b)) for b in ("batch", "batch-avx2", "batch-sse2")]
+            if gen is None or batch[0] is None:
+                continue
+            cell = lambda x: f"{x:.1f}" if x is not None else "—"
+            ratio = lambda x: f"{gen / x:.1f}×" if x else "—"
+            lines.append(f"| {LABELS[kernel]} | {gen:.1f} | " + " | ".join(cell(x) for x in batch) +
+                         " | " + " | ".join(ratio(x) for x in batch) + " |")
+        lines.append("")
+    return lines
 
 
 def replace_section(path, section):
@@ -154,6 +199,7 @@ def main():
             row = [medians.get((robot, k, "generated-avx2")) for k in KERNELS]
             lines.append(f"| {robot} | " + " | ".join(cell(x) for x in row) + " |")
         lines.append("")
+    lines += batch_tables(medians, robots)
     if sincos:
         lines += ["### Sines and cosines: the candidates", "",
                   "`bench/bench_sincos.cpp` in the same way: sin and cos of n angles in [−3, 3] rad "
