@@ -6,8 +6,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <memory>
 #include <random>
+#include <string>
 
+#include "kernel_sources.hpp"
 #include "support.hpp"
 
 namespace dhgen {
@@ -162,6 +166,47 @@ TEST(BatchThreads, EnvironmentIsChecked) {
   setenv("DHGEN_THREADS", "3", 1);
   EXPECT_EQ(batch_threads(), 3);
   unsetenv("DHGEN_THREADS");
+}
+
+/// A spatial chain of n revolute joints (alpha alternating +-pi/2, short links, light bodies).
+std::string chain_text(int n) {
+  std::string s = "name: chain" + std::to_string(n) +
+                  "\nconvention: standard\ngravity: [0, 0, -9.81]\ntask: [x, y, z]\nlinks:\n";
+  for (int i = 0; i < n; ++i)
+    s += std::string("  - joint: revolute\n    a: 0.05\n    alpha: ") + (i % 2 == 0 ? "pi/2" : "-pi/2") +
+         "\n    d: 0.02\n    theta: 0\n    mass: " + std::to_string(0.2 + 0.01 * i) +
+         "\n    com: [-0.02, 0.003, 0.005]\n    inertia: [0.0004, 0.0005, 0.0006]\n";
+  return s;
+}
+
+// A kernel of more than 4000 temporaries is printed as parts, functions of their own
+// (generator/printer.hpp, PartSizes), and its batch runs them on 2 lanes (docs/design.md,
+// Batches). No bundled arm has one; the 10-joint chain's ∂τ has, compiled on demand here
+// (minutes under load: the compiler's limit is raised).
+TEST(BatchOfSplitKernel, BitForBitAtEveryWidth) {
+  const Model model = load_model_text(chain_text(10), "chain10.yaml");
+  ASSERT_NE(kernel_sources(model).source.find("void inverse_dynamics_derivatives_part0("),
+            std::string::npos)
+      << "the chain's dtau is no longer split: the test needs a larger arm";
+  setenv("DHGEN_CACHE", (std::filesystem::path(DHGEN_BINARY).parent_path() / "test-split-cache").c_str(), 1);
+  setenv("DHGEN_COMPILE_TIMEOUT", "1800", 1);
+  const std::unique_ptr<Kernels> generated = make_kernels(model, "generated");
+  unsetenv("DHGEN_COMPILE_TIMEOUT");
+  const std::size_t k = kernel_index("inverse_dynamics_derivatives");
+  const Batch b = states(2000, generated->dof());
+  const std::vector<double> expected = one_by_one(*generated, k, b, 2000);
+  for (const char* width : widths()) {
+    SCOPED_TRACE(std::string(width) + " lanes");
+    setenv("DHGEN_BATCH_LANES", width, 1);
+    for (std::ptrdiff_t count : {0, 1, 3, 8, 9, 2000}) {
+      const std::vector<double> batch = batched(*generated, k, b, count);
+      EXPECT_EQ(first_difference(batch, std::vector<double>(expected.begin(),
+                                                            expected.begin() + batch.size())),
+                -1)
+          << count << " states";
+    }
+    unsetenv("DHGEN_BATCH_LANES");
+  }
 }
 
 }  // namespace

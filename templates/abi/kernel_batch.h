@@ -132,23 +132,80 @@ struct Out {
   [[gnu::always_inline]] void operator=(double x) { v = as<typename Lane<W>::D>(x); }
 };
 
-/// x[j][l] = rows[l * n + j]: n inputs of W states, row-major (state l at rows + l n).
+/// Vectors of 4 doubles: a row's 4 consecutive entries, the blocks of the transposes below;
+/// QuadIn the same read or written in place at any double's address (one unaligned load or
+/// store, where a copy through memory would stall forwarding 16-byte stores to a 32-byte load).
+typedef double Quad __attribute__((vector_size(32)));
+typedef double QuadIn __attribute__((vector_size(32), aligned(8), may_alias));
+
+/// The 4 x 4 transpose: c[j][l] = r[l][j] (its own inverse), in 8 shuffles.
+[[gnu::always_inline]] inline void transpose4(const Quad* r, Quad* c) {
+  const Quad t0 = __builtin_shufflevector(r[0], r[1], 0, 4, 2, 6),
+             t1 = __builtin_shufflevector(r[0], r[1], 1, 5, 3, 7),
+             t2 = __builtin_shufflevector(r[2], r[3], 0, 4, 2, 6),
+             t3 = __builtin_shufflevector(r[2], r[3], 1, 5, 3, 7);
+  c[0] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+  c[1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  c[2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  c[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+}
+
+/// x[j0 + j] for j < 4 from 4 whole-row loads a group of 4 lanes and transposes (W 4 or 8).
+template <int W>
+[[gnu::always_inline]] inline void load_columns(const double* rows, int n, int j0,
+                                                typename Lane<W>::D* x) {
+  Quad c[W / 4][4];
+  for (int g = 0; g < W / 4; ++g) {
+    Quad r[4];
+    for (int l = 0; l < 4; ++l) r[l] = *reinterpret_cast<const QuadIn*>(rows + (4 * g + l) * n + j0);
+    transpose4(r, c[g]);
+  }
+  for (int j = 0; j < 4; ++j) {
+    if constexpr (W == 4)
+      x[j0 + j] = c[0][j];
+    else
+      x[j0 + j] = __builtin_shufflevector(c[0][j], c[1][j], 0, 1, 2, 3, 4, 5, 6, 7);
+  }
+}
+
+/// x[j][l] = rows[l * n + j]: n inputs of W states, row-major (state l at rows + l n). Blocks
+/// of 4 columns through transpose4 where there are lanes of 4 or 8, the rest entry by entry.
 template <int W, std::size_t... l>
 [[gnu::always_inline]] inline void load(const double* rows, int n, typename Lane<W>::D* x,
                                         std::index_sequence<l...>) {
-  for (int j = 0; j < n; ++j) x[j] = typename Lane<W>::D{rows[static_cast<int>(l) * n + j]...};
+  int j = 0;
+  if constexpr (W % 4 == 0)
+    for (; j + 4 <= n; j += 4) load_columns<W>(rows, n, j, x);
+  for (; j < n; ++j) x[j] = typename Lane<W>::D{rows[static_cast<int>(l) * n + j]...};
 }
 template <int W>
 [[gnu::always_inline]] inline void load(const double* rows, int n, typename Lane<W>::D* x) {
   load<W>(rows, n, x, std::make_index_sequence<W>());
 }
 
-/// rows[l * size + i] = out[i].v[l]: the outputs of W states, row-major.
+/// rows[l * size + i] = out[i].v[l]: the outputs of W states, row-major; blocks of 4 outputs
+/// through transpose4 where there are lanes of 4 or 8, the rest entry by entry.
 template <int W>
 [[gnu::always_inline]] inline void store(const Out<W>* out, int size, double* rows) {
+  int i = 0;
+  if constexpr (W % 4 == 0)
+    for (; i + 4 <= size; i += 4)
+      for (int g = 0; g < W / 4; ++g) {
+        Quad c[4], r[4];
+        for (int k = 0; k < 4; ++k) {
+          if constexpr (W == 4)
+            c[k] = out[i + k].v;
+          else if (g == 0)
+            c[k] = __builtin_shufflevector(out[i + k].v, out[i + k].v, 0, 1, 2, 3);
+          else
+            c[k] = __builtin_shufflevector(out[i + k].v, out[i + k].v, 4, 5, 6, 7);
+        }
+        transpose4(c, r);
+        for (int l = 0; l < 4; ++l) *reinterpret_cast<QuadIn*>(rows + (4 * g + l) * size + i) = r[l];
+      }
 #pragma GCC unroll 8
   for (int l = 0; l < W; ++l)
-    for (int i = 0; i < size; ++i) rows[l * size + i] = out[i].v[l];
+    for (int k = i; k < size; ++k) rows[l * size + k] = out[k].v[l];
 }
 
 /// s[k] = sin(x[k]), c[k] = cos(x[k]) for the N angles of W states, as trig::sincos computes
