@@ -22,6 +22,8 @@ KERNELS = ["fk", "frames", "J", "Jgeo", "Jdot", "M", "C", "g", "tau", "T", "V", 
            "Minv", "dtau", "Y", "Yb"]
 BEGIN = "<!-- kernels: written by tools/benchmarks.py; everything up to the end mark is replaced -->"
 END = "<!-- kernels: end -->"
+BATCH_BEGIN = "<!-- batches: written by tools/benchmarks.py --batches; up to the end mark is replaced -->"
+BATCH_END = "<!-- batches: end -->"
 SCALING_MARK = "<!-- scaling:"
 LABELS = {"fk": "FK", "frames": "frames", "J": "J (task rows)", "Jgeo": "J (geometric)", "Jdot": "J̇",
           "M": "M", "C": "C", "g": "g", "tau": "τ", "T": "T", "V": "V", "tau_f": "τ_f", "qdd": "q̈",
@@ -132,16 +134,44 @@ def replace_section(path, section):
         f.write(text)
 
 
+def write_batches(command, args):
+    """--batches: the batch table alone, from one run of the generated kernels and batches."""
+    command = command + ["--benchmark_filter=/(generated|batch|batch-avx2|batch-sse2)$"]
+    medians = run_medians(command)
+    robots = list(dict.fromkeys(robot for robot, _, _ in medians))
+    shown = " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in command[:4])
+    lines = [BATCH_BEGIN, "", f"- command: `{shown} '{command[-1]}'` (`tools/benchmarks.py "
+             f"--batches --repetitions {args.repetitions} --min-time {args.min_time}`)",
+             f"- machine: {cpu_model()}, {os.cpu_count()} cores, shared; date: "
+             f"{datetime.date.today().isoformat()}", ""]
+    lines += batch_tables(medians, robots) + [BATCH_END]
+    text = open(args.out).read()
+    section = "\n".join(lines) + "\n"
+    if BATCH_BEGIN in text and BATCH_END in text:
+        text = text[:text.index(BATCH_BEGIN)] + section + text[text.index(BATCH_END) + len(BATCH_END) + 1:]
+    else:
+        text = text[:text.index(BEGIN)] + section + "\n" + text[text.index(BEGIN):]
+    with open(args.out, "w") as f:
+        f.write(text)
+    print(f"wrote {args.out}")
+    return 0
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repetitions", type=int, default=9)
     parser.add_argument("--min-time", type=float, default=0.5)
     parser.add_argument("--binary", default=os.path.join(ROOT, "build", "bench_kernels"))
     parser.add_argument("--out", default=os.path.join(ROOT, "docs", "benchmarks.md"))
+    parser.add_argument("--batches", action="store_true",
+                        help="run only the generated kernels and their batches, and write only "
+                             "the batches' section (between the `batches:` marks)")
     args = parser.parse_args()
     command = [args.binary, f"--benchmark_repetitions={args.repetitions}",
                f"--benchmark_min_time={args.min_time}",
                "--benchmark_report_aggregates_only=true", "--benchmark_format=json"]
+    if args.batches:
+        return write_batches(command, args)
     medians = run_medians(command)
     robots = []
     for robot, _, _ in medians:
