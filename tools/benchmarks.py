@@ -100,8 +100,8 @@ def batch_tables(medians, robots):
              "batch entry point (`Kernels::call_batch` on one thread, docs/design.md Batches),",
              "processor time per state; `batch-avx2` and `batch-sse2` cap the lanes at 4 and 2",
              "(`DHGEN_BATCH_LANES`), `batch` takes the processor's widest (8 where it has",
-             "AVX-512F). Ratios: one state's time (*generated* above) over the batch's per state,",
-             "from the same run.", ""]
+             "AVX-512F). Ratios: one state's time (`<arm>/<kernel>/generated`) over the batch's",
+             "per state, from the same run.", ""]
     for robot in robots:
         lines += [f"#### {robot}", "",
                   "| kernel | one state (ns) | widest (ns/state) | AVX2, 4 | SSE2, 2 "
