@@ -280,6 +280,13 @@ if(DHGEN_BUILD_TESTS)
     set_tests_properties(latex_compiles.${robot} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
                          ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
   endforeach()
+  # The LaTeX of the arm whose simplification depended on GiNaC's term order is the same in
+  # every process (tests/latex_deterministic.sh).
+  add_test(NAME latex_deterministic.puma3
+    COMMAND sh ${PROJECT_SOURCE_DIR}/tests/latex_deterministic.sh $<TARGET_FILE:dhgen>
+            ${PROJECT_SOURCE_DIR}/robots/puma3.yaml ${PROJECT_BINARY_DIR}/latex_deterministic 40)
+  set_tests_properties(latex_deterministic.puma3 PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "${DHGEN_SANITIZER_ENV}")
   # Every generated source compiles without a warning under -Wall -Wextra -Wshadow -Wconversion
   # (docs/design.md, The generated code): the bundled robots' as committed, and one model's as
   # the kernel cache generates it on demand.

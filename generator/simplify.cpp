@@ -1,7 +1,9 @@
 #include "simplify.hpp"
 
+#include <algorithm>
 #include <map>
-#include <set>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace dhgen {
@@ -14,13 +16,44 @@ std::size_t expression_size(const ex& e) {
   return n;
 }
 
+namespace {
+
+/// A text of `e` that orders sums and products by their operands' own texts: the same in every
+/// run, where GiNaC's canonical order is not (its hashes follow the addresses it is loaded at).
+std::string stable_key(const ex& e) {
+  std::ostringstream os;
+  if (GiNaC::is_a<GiNaC::add>(e) || GiNaC::is_a<GiNaC::mul>(e)) {
+    std::vector<std::string> keys;
+    for (std::size_t i = 0; i < e.nops(); ++i) keys.push_back(stable_key(e.op(i)));
+    std::sort(keys.begin(), keys.end());
+    os << (GiNaC::is_a<GiNaC::add>(e) ? "+(" : "*(");
+    for (const std::string& k : keys) os << k << ',';
+    os << ')';
+  } else if (GiNaC::is_a<GiNaC::symbol>(e) || GiNaC::is_a<GiNaC::numeric>(e) || e.nops() == 0) {
+    os << e;
+  } else {
+    os << (GiNaC::is_a<GiNaC::function>(e) ? GiNaC::ex_to<GiNaC::function>(e).get_name()
+                                           : std::string(GiNaC::is_a<GiNaC::power>(e) ? "^" : "?"))
+       << '(';
+    for (std::size_t i = 0; i < e.nops(); ++i) os << stable_key(e.op(i)) << ',';
+    os << ')';
+  }
+  return os.str();
+}
+
+}  // namespace
+
 ex simplify_trig(const ex& e) {
-  // Angles whose sine and cosine both appear squared.
-  std::set<ex, GiNaC::ex_is_less> angles;
+  // Angles whose sine and cosine both appear squared, in an order that does not depend on
+  // GiNaC's hashes (which follow the addresses a run happens to load at): the greedy choice
+  // below depends on the order, and the generator's output must not.
+  std::map<std::string, ex> by_key;
   for (GiNaC::const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
     if (GiNaC::is_a<GiNaC::power>(*it) && it->op(1).is_equal(2) &&
         GiNaC::is_the_function<GiNaC::sin_SERIAL>(it->op(0)))
-      angles.insert(it->op(0).op(0));
+      by_key.emplace(stable_key(it->op(0).op(0)), it->op(0).op(0));
+  std::vector<ex> angles;
+  for (const auto& [key, x] : by_key) angles.push_back(x);
   ex best = e;
   for (const ex& x : angles) {
     if (!best.has(GiNaC::pow(GiNaC::cos(x), 2))) continue;
@@ -83,10 +116,19 @@ std::vector<ex> trig_factors(const ex& monomial) {
 
 /// One contraction of `terms` (see contract_angle_sums) if it has one.
 bool contract_once(Terms& terms) {
-  for (auto it = terms.begin(); it != terms.end(); ++it) {
+  // Which pair contracts first decides the result: the terms and their factors are taken in
+  // stable_key's order, not GiNaC's.
+  std::vector<std::pair<std::string, Terms::iterator>> order;
+  for (auto it = terms.begin(); it != terms.end(); ++it)
+    order.emplace_back(stable_key(it->first), it);
+  std::sort(order.begin(), order.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [key, it] : order) {
     const ex monomial = it->first;
     const GiNaC::numeric coeff = it->second;
-    const std::vector<ex> trig = trig_factors(monomial);
+    std::vector<ex> trig = trig_factors(monomial);
+    std::sort(trig.begin(), trig.end(),
+              [](const ex& a, const ex& b) { return stable_key(a) < stable_key(b); });
     for (std::size_t i = 0; i < trig.size(); ++i) {
       for (std::size_t j = 0; j < trig.size(); ++j) {
         const ex &a = trig[i], &b = trig[j];
