@@ -68,7 +68,6 @@ void add_friction_slopes(Derivation& d, std::vector<ex>& out) {
 /// dtau/dqd = 2 C + diag(dtau_f/dqd), column-major n x n. C of the grouped chain (the same
 /// M, hence the same Christoffel matrix, in fewer operations).
 std::vector<ex> rate_columns(Derivation& d) {
-  const int n = d.n();
   const Chain doubled = doubled_inertias(grouped_chain(d.chain));
   Derivation g(doubled, d.alg.policy());
   std::vector<ex> out = coriolis_matrix(g);

@@ -181,18 +181,21 @@ std::string chain_text(int n) {
 
 // A kernel of more than 4000 temporaries is printed as parts, functions of their own
 // (generator/printer.hpp, PartSizes), and its batch runs them on 2 lanes (docs/design.md,
-// Batches). No bundled arm has one; the 10-joint chain's ∂τ has, compiled on demand here
-// (minutes under load: the compiler's limit is raised).
+// Batches). No bundled arm has one; the 10-joint chain has (its first such kernel is taken),
+// compiled on demand here (minutes under load: the compiler's limit is raised).
 TEST(BatchOfSplitKernel, BitForBitAtEveryWidth) {
   const Model model = load_model_text(chain_text(10), "chain10.yaml");
-  ASSERT_NE(kernel_sources(model).source.find("void inverse_dynamics_derivatives_part0("),
-            std::string::npos)
-      << "the chain's dtau is no longer split: the test needs a larger arm";
+  const std::string source = kernel_sources(model).source;
+  const std::size_t part = source.find("_part0(");
+  ASSERT_NE(part, std::string::npos) << "no kernel of the chain is split: the test needs a larger arm";
+  const std::size_t name_start = source.rfind(' ', part) + 1;
+  const std::string split = source.substr(name_start, part - name_start);
   setenv("DHGEN_CACHE", (std::filesystem::path(DHGEN_BINARY).parent_path() / "test-split-cache").c_str(), 1);
   setenv("DHGEN_COMPILE_TIMEOUT", "1800", 1);
   const std::unique_ptr<Kernels> generated = make_kernels(model, "generated");
   unsetenv("DHGEN_COMPILE_TIMEOUT");
-  const std::size_t k = kernel_index("inverse_dynamics_derivatives");
+  const std::size_t k = kernel_index(split);
+  SCOPED_TRACE("the split kernel " + split);
   const Batch b = states(2000, generated->dof());
   const std::vector<double> expected = one_by_one(*generated, k, b, 2000);
   for (const char* width : widths()) {

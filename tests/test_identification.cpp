@@ -173,6 +173,24 @@ TEST(Identify, NonFiniteRegressorNamesTheSample) {
   }
 }
 
+TEST(Identify, ASampleOfTheWrongSizeIsNamed) {
+  // A sample built in code with too few values: an error naming it and its field, not a read
+  // beyond its end.
+  const Model model = load_model(test::robot_path("planar2r"));
+  const auto kernels = make_kernels(model, "numeric");
+  std::vector<MotionSample> samples;
+  for (int i = 0; i < 10; ++i)
+    samples.push_back({Eigen::Vector2d(0.1 * i, 0.2), Eigen::Vector2d(0.3, -0.1 * i),
+                       Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 2), 0});
+  samples[3].qdd = Eigen::VectorXd::Ones(1);
+  try {
+    identify(*kernels, samples, evaluate_model(model));
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "sample 4: qdd has 1 values, the arm has 2 joints");
+  }
+}
+
 TEST(ReadSamples, ColumnsMayComeInAnyOrder) {
   const auto path = temp_file("dhgen_shuffled_samples");
   test::write_text(path, "tau2,tau1,qdd2,qdd1,qd2,qd1,q2,q1\n8,7,6,5,4,3,2,1\n");

@@ -99,7 +99,13 @@ def _from_map(m, kind, every):
     names = ([e + "_major", e + "_minor", e + "_angle"] if e + "_angle" in columns
              else [e + "_plane_major", e + "_plane_minor", e + "_plane_angle"])
     a, b = _plane_columns(columns, values)
-    centre = [columns.index("acc_center_" + c) for c in (a, b)] if kind == "acceleration" else None
+    centre = None
+    if kind == "acceleration":
+        missing = [c for c in (a, b) if "acc_center_" + c not in columns]
+        if missing:
+            raise ValueError("ellipses: the map has no acc_center_%s column (the acceleration "
+                             "ellipses' centres): make it again with arm.map" % missing[0])
+        centre = [columns.index("acc_center_" + c) for c in (a, b)]
     rows = []
     for v in values[::every]:
         if not v[columns.index("reachable")] or v[columns.index("singular")]:

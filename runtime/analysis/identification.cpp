@@ -72,16 +72,26 @@ Eigen::MatrixXd stacked_regressor(const Kernels& kernels, std::ptrdiff_t count, 
   return W;
 }
 
-/// The states of `samples` as rows (count x n each): q, then qd, then qdd.
+/// The states of `samples` as rows (count x n each): q, then qd, then qdd. Every vector of a
+/// sample must hold n values (a sample built in code may not; a file's are checked on reading).
 std::vector<double> state_rows(const std::vector<MotionSample>& samples, int n) {
   const std::size_t count = samples.size();
   std::vector<double> rows(3 * n * count);
-  for (std::size_t s = 0; s < count; ++s)
+  for (std::size_t s = 0; s < count; ++s) {
+    const MotionSample& m = samples[s];
+    for (const auto& [field, v] : {std::pair{"q", &m.q}, std::pair{"qd", &m.qd},
+                                   std::pair{"qdd", &m.qdd}, std::pair{"tau", &m.tau}})
+      if (v->size() != n)
+        throw std::runtime_error(fmt::format(
+            "sample {}{}: {} has {} values, the arm has {} joints", s + 1,
+            m.line > 0 ? fmt::format(" (line {} of the samples file)", m.line) : "", field,
+            v->size(), n));
     for (int j = 0; j < n; ++j) {
       rows[s * n + j] = samples[s].q[j];
       rows[(count + s) * n + j] = samples[s].qd[j];
       rows[(2 * count + s) * n + j] = samples[s].qdd[j];
     }
+  }
   return rows;
 }
 

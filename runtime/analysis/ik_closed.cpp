@@ -50,7 +50,10 @@ std::string point_branch(int flags, int dof) {
 void goal_pose(const Kernels& kernels, const IkGoal& goal, double* pose) {
   std::fill(pose, pose + 12, 0.0);
   if (closed_form_of_point(kernels)) {
-    if (goal.rotation || static_cast<int>(goal.rows.size()) != kernels.task_rows())
+    bool leading_rows = static_cast<int>(goal.rows.size()) == kernels.task_rows();
+    for (std::size_t i = 0; leading_rows && i < goal.rows.size(); ++i)
+      leading_rows = goal.rows[i] == static_cast<int>(i);  // x, y (, z): what the kernel reads
+    if (goal.rotation || !leading_rows)
       throw std::invalid_argument(
           "the closed-form inverse kinematics of a task-reduced arm solves a point on its task "
           "rows (" + kernels.ik_structure() + ")");

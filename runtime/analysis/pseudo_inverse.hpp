@@ -1,5 +1,8 @@
 // J⁺, the pseudo-inverse of a task Jacobian (docs/methods.md §3): the one home of its two forms,
-// both on Eigen's decompositions, which agree to rounding away from singularities.
+// both on Eigen's decompositions, which agree to rounding away from singularities. Two solves
+// stay where they are, as their numbers are their own: the numeric IK's Levenberg-Marquardt
+// step (ik_numeric.cpp, an LDLT of J Jᵀ + μ I) and the self-motion's complete orthogonal
+// decomposition (self_motion.cpp).
 //  - damped_pseudo_inverse: through Eigen's SVD J = U S Vᵀ, V diag(s / (s² + λ²)) Uᵀ b: the
 //    inverse (square J) or the minimum-norm least-squares solution at λ = 0, damped least
 //    squares (Nakamura & Hanafusa 1986) at λ > 0, finite at a singularity (ik.hpp's

@@ -42,13 +42,19 @@ bool same(const double* a, const double* b, const std::vector<bool>& revolute) {
 
 /// The pose error [p_goal - p; rotation vector of R_goal R^T] of `reached`, the rotation to
 /// first order (half the skew part of R_goal R^T), which is what matters below 1e-6 rad:
-/// KDL's diff() rounds a rotation below that to zero.
+/// KDL's diff() rounds a rotation below that to zero. The skew part is sin(angle) times the
+/// axis, small again near a half turn: beyond a quarter turn (trace of R_goal R^T below 1) the
+/// rotation vector is KDL's, so that a flipped end frame is never taken for the goal.
 Eigen::Matrix<double, 6, 1> pose_error(const KDL::Frame& goal, const KDL::Frame& reached) {
   const KDL::Rotation E = goal.M * reached.M.Inverse();
   Eigen::Matrix<double, 6, 1> e;
   const KDL::Vector dp = goal.p - reached.p;
   e << dp.x(), dp.y(), dp.z(), 0.5 * (E(2, 1) - E(1, 2)), 0.5 * (E(0, 2) - E(2, 0)),
       0.5 * (E(1, 0) - E(0, 1));
+  if (E(0, 0) + E(1, 1) + E(2, 2) < 1) {
+    const KDL::Vector r = KDL::diff(reached.M, goal.M);
+    e.tail<3>() << r.x(), r.y(), r.z();
+  }
   return e;
 }
 
