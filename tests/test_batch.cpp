@@ -181,10 +181,10 @@ std::string chain_text(int n) {
 
 // A kernel of more than 4000 temporaries is printed as parts, functions of their own
 // (generator/printer.hpp, PartSizes), and its batch runs them on 2 lanes (docs/design.md,
-// Batches). No bundled arm has one; the 10-joint chain has (its first such kernel is taken),
+// Batches). No bundled arm has one; the 12-joint chain has (its first such kernel is taken),
 // compiled on demand here (minutes under load: the compiler's limit is raised).
 TEST(BatchOfSplitKernel, BitForBitAtEveryWidth) {
-  const Model model = load_model_text(chain_text(10), "chain10.yaml");
+  const Model model = load_model_text(chain_text(12), "chain12.yaml");
   const std::string source = kernel_sources(model).source;
   const std::size_t part = source.find("_part0(");
   ASSERT_NE(part, std::string::npos) << "no kernel of the chain is split: the test needs a larger arm";
