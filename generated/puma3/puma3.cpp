@@ -1226,21 +1226,21 @@ struct Arm {
 }
 
 /// A revolute angle shifted by a whole turn where that brings it within [lower, upper] (a
-/// slack of 1e-12 rad either side); false when it stays outside. The one such shift of dhgen
-/// (the runtime's analyses include this file).
-inline bool shift_into(double& q, double lower, double upper) {
-  const double turn = 6.283185307179586, slack = 1e-12;
+/// slack of 1e-12 rad either side, or `slack`); false when it stays outside. The one such
+/// shift of dhgen (the runtime's analyses include this file).
+inline bool shift_into(double& q, double lower, double upper, double slack = 1e-12) {
+  const double turn = 6.283185307179586;
   if (q < lower - slack && q + turn <= upper + slack) q += turn;
   if (q > upper + slack && q - turn >= lower - slack) q -= turn;
   return q >= lower - slack && q <= upper + slack;
 }
 
-/// Revolute joints shifted by a whole turn where that brings them within their limits; false
-/// when a joint stays outside.
-[[gnu::always_inline]] inline bool within_limits(const Geometry& g, Arm& a) {
+/// Revolute joints shifted by a whole turn where that brings them within their limits (to
+/// `slack`); false when a joint stays outside.
+[[gnu::always_inline]] inline bool within_limits(const Geometry& g, Arm& a, double slack = 1e-12) {
   for (int k = 0; k < 6; ++k) {
-    if (g.revolute[k] ? !shift_into(a.q[k], g.lower[k], g.upper[k])
-                      : !(a.q[k] >= g.lower[k] - 1e-12 && a.q[k] <= g.upper[k] + 1e-12))
+    if (g.revolute[k] ? !shift_into(a.q[k], g.lower[k], g.upper[k], slack)
+                      : !(a.q[k] >= g.lower[k] - slack && a.q[k] <= g.upper[k] + slack))
       return false;
   }
   return true;
@@ -1349,8 +1349,13 @@ inline void solve(const Geometry& g, const double* pose, double* solutions, int*
   for (int i = 0; i < n_candidates; ++i) {
     Arm& a = candidates[i];
     const bool wrist_family = (a.flags & DHGEN_IK_WRIST_SINGULAR) && g.structure != parallel_234;
-    if (!within_limits(g, a) && wrist_family) family_within_limits(g, a);
-    // The polish moves q by up to 1e-6 rad, onto or past a limit: the limits are checked after.
+    const bool inside = within_limits(g, a) || (wrist_family && family_within_limits(g, a));
+    // The polish moves each joint by at most 1e-6 (rad or m), onto or past a limit: the limits
+    // are checked after it, and a solution further outside than it can move is not polished.
+    if (!inside && !within_limits(g, a, 2e-6)) {
+      ++outside;
+      continue;
+    }
     polish(pose, 1e-5 * g.tolerance, a, fk, jacobian);  // 1e-14 of the arm's size
     if (!within_limits(g, a)) {
       ++outside;
