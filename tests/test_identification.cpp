@@ -154,14 +154,20 @@ TEST(ReadSamples, HostileFilesAreRefusedAndEchoedSafely) {
   std::filesystem::remove(fifo);
 }
 
+/// Ten samples of the planar 2R, of lines first_line, first_line + 1, ... (0: not from a file).
+std::vector<MotionSample> planar_samples(int first_line) {
+  std::vector<MotionSample> samples;
+  for (int i = 0; i < 10; ++i)
+    samples.push_back({Eigen::Vector2d(0.1 * i, 0.2), Eigen::Vector2d(0.3, -0.1 * i),
+                       Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 2), first_line ? first_line + i : 0});
+  return samples;
+}
+
 TEST(Identify, NonFiniteRegressorNamesTheSample) {
   // qd = 1e160 squares to infinity in the regressor: named, not a NaN estimate.
   const Model model = load_model(test::robot_path("planar2r"));
   const auto kernels = make_kernels(model, "numeric");
-  std::vector<MotionSample> samples;
-  for (int i = 0; i < 10; ++i)
-    samples.push_back({Eigen::Vector2d(0.1 * i, 0.2), Eigen::Vector2d(0.3, -0.1 * i),
-                       Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 2), 10 + i});
+  std::vector<MotionSample> samples = planar_samples(10);
   samples[6].qd[0] = 1e160;
   try {
     identify(*kernels, samples, evaluate_model(model));
@@ -178,10 +184,7 @@ TEST(Identify, ASampleOfTheWrongSizeIsNamed) {
   // beyond its end.
   const Model model = load_model(test::robot_path("planar2r"));
   const auto kernels = make_kernels(model, "numeric");
-  std::vector<MotionSample> samples;
-  for (int i = 0; i < 10; ++i)
-    samples.push_back({Eigen::Vector2d(0.1 * i, 0.2), Eigen::Vector2d(0.3, -0.1 * i),
-                       Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 2), 0});
+  std::vector<MotionSample> samples = planar_samples(0);
   samples[3].qdd = Eigen::VectorXd::Ones(1);
   try {
     identify(*kernels, samples, evaluate_model(model));
