@@ -89,6 +89,14 @@ struct BodyMotion {
 };
 /// The forward pass of newton_euler: every body's motion.
 std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& terms);
+/// The Newton-Euler wrench of body k alone (force over `sigma`, moment about its joint
+/// frame's origin), from its motion: m a + U h and I wd + w x (I w) + h x a.
+std::pair<Vec3, Vec3> body_wrench(Derivation& d, int k, const BodyMotion& motion,
+                                  const GiNaC::ex& sigma = 1);
+/// wrench_to_parent for a force given over the constant `sigma`, the moment formed about the
+/// joint axis before turning (newton_euler.cpp).
+std::pair<Vec3, Vec3> wrench_to_parent_split(Derivation& d, int k, const Vec3& f, const Vec3& m,
+                                             const GiNaC::ex& sigma);
 /// A wrench (force f, moment m about the origin) of joint frame k as force and moment about
 /// the origin of its parent joint frame, in the parent's axes.
 std::pair<Vec3, Vec3> wrench_to_parent(Derivation& d, int k, const Vec3& f, const Vec3& m);
@@ -103,6 +111,10 @@ std::vector<GiNaC::ex> inverse_dynamics(Derivation& d);
 /// dtau/dq so and dtau/dqd = 2 C + dtau_f/dqd (C Christoffel's); the recursion of the
 /// derivatives on the Newton-Euler quantities of the recursive C.
 std::vector<GiNaC::ex> inverse_dynamics_derivatives(Derivation& d);
+/// The three derivations of [dtau/dq, dtau/dqd] named above.
+enum class TauDerivatives { forward, christoffel, recursive };
+/// [dtau/dq, dtau/dqd] by one of them (the tests compare each with the numeric reference).
+std::vector<GiNaC::ex> inverse_dynamics_derivatives(Derivation& d, TauDerivatives form);
 
 // ---- regressor.cpp ----------------------------------------------------------------------
 

@@ -65,12 +65,16 @@ Wrench to_parent(Derivation& d, int k, const Wrench& f) {
 BodyInertia inertia_rate(Algebra& alg, const BodyInertia& b, const Motion& t) {
   BodyInertia out;
   out.h = alg.add(alg.cross(t.w, b.h), alg.scale(b.mass, t.v));
-  const Mat3 A = alg.mul(skew(t.w), b.I);
-  const ex vh = alg.reduce(2 * alg.dot(t.v, b.h));
+  // Each entry formed whole before it becomes a temporary: its products of w with I (and of
+  // v with h) share coefficients, e.g. w_z (Ixx - Iyy) in entry xy, which terms of A formed
+  // one by one would hide.
+  const Mat3 w = skew(t.w);
   for (int i = 0; i < 3; ++i)
     for (int j = i; j < 3; ++j) {
-      out.I[i][j] = out.I[j][i] =
-          alg.reduce(A[i][j] + A[j][i] - b.h[i] * t.v[j] - t.v[i] * b.h[j] + (i == j ? vh : ex(0)));
+      ex e = i == j ? 2 * (t.v[0] * b.h[0] + t.v[1] * b.h[1] + t.v[2] * b.h[2] - t.v[i] * b.h[i])
+                    : -b.h[i] * t.v[j] - t.v[i] * b.h[j];
+      for (int l = 0; l < 3; ++l) e += w[i][l] * b.I[l][j] + w[j][l] * b.I[l][i];
+      out.I[i][j] = out.I[j][i] = alg.reduce(e.expand());
     }
   return out;
 }

@@ -70,26 +70,6 @@ Vec3 inertia_moment(Algebra& alg, const Vec3& w, const Vec3& wd, const Mat3& U, 
   return out;
 }
 
-/// wrench_to_parent with the offset split as p = l z + r, z the joint axis in the parent's
-/// axes (pre.R e_z) and r normal to it (a x for DH rows): p x (R f) = R (l e_z x f) + r x (R f).
-/// The moment about the axis point is formed before turning, and r x (R f) needs only the two
-/// components of R f normal to r, so where the parent's force is not needed (the first
-/// joints) the third is not formed either. Newton-Euler's torques are smaller so; the other
-/// algorithms, whose forces are all needed, keep wrench_to_parent. `f` is the force over
-/// the constant `sigma` (force_scale).
-std::pair<Vec3, Vec3> wrench_to_parent_split(Derivation& d, int k, const Vec3& f, const Vec3& m,
-                                             const ex& sigma) {
-  const Vec3 fp = d.to_parent(k, f), p = d.offset(k);
-  const Mat3& R = d.body(k).pre.R;
-  const Vec3 z{R[0][2], R[1][2], R[2][2]};
-  const ex l = (z[0] * p[0] + z[1] * p[1] + z[2] * p[2]).expand();
-  const Vec3 r{(sigma * (p[0] - l * z[0])).expand(), (sigma * (p[1] - l * z[1])).expand(),
-               (sigma * (p[2] - l * z[2])).expand()};
-  const ex sl = (sigma * l).expand();
-  const Vec3 about_axis = d.alg.reduce(Vec3{m[0] - sl * f[1], m[1] + sl * f[0], m[2]});
-  return {fp, d.alg.add(d.to_parent(k, about_axis), d.alg.cross(r, fp))};
-}
-
 /// The constant coefficient most terms c t of the bodies' forces m a + U h share (1 if fewer
 /// than three do). Forces enter the torques only linearly, through sums, turns and products with
 /// constant offsets, and as the force of a prismatic joint: the backward pass can carry
@@ -139,6 +119,26 @@ ex force_scale(const Derivation& d, const std::vector<BodyMotion>& motion) {
 
 }  // namespace
 
+/// wrench_to_parent with the offset split as p = l z + r, z the joint axis in the parent's
+/// axes (pre.R e_z) and r normal to it (a x for DH rows): p x (R f) = R (l e_z x f) + r x (R f).
+/// The moment about the axis point is formed before turning, and r x (R f) needs only the two
+/// components of R f normal to r, so where the parent's force is not needed (the first
+/// joints) the third is not formed either. Newton-Euler's torques are smaller so; the other
+/// algorithms, whose forces are all needed, keep wrench_to_parent. `f` is the force over
+/// the constant `sigma` (force_scale).
+std::pair<Vec3, Vec3> wrench_to_parent_split(Derivation& d, int k, const Vec3& f, const Vec3& m,
+                                             const ex& sigma) {
+  const Vec3 fp = d.to_parent(k, f), p = d.offset(k);
+  const Mat3& R = d.body(k).pre.R;
+  const Vec3 z{R[0][2], R[1][2], R[2][2]};
+  const ex l = (z[0] * p[0] + z[1] * p[1] + z[2] * p[2]).expand();
+  const Vec3 r{(sigma * (p[0] - l * z[0])).expand(), (sigma * (p[1] - l * z[1])).expand(),
+               (sigma * (p[2] - l * z[2])).expand()};
+  const ex sl = (sigma * l).expand();
+  const Vec3 about_axis = d.alg.reduce(Vec3{m[0] - sl * f[1], m[1] + sl * f[0], m[2]});
+  return {fp, d.alg.add(d.to_parent(k, about_axis), d.alg.cross(r, fp))};
+}
+
 std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& terms) {
   Algebra& alg = d.alg;
   const Vec3 zero{0, 0, 0};
@@ -181,6 +181,19 @@ std::vector<BodyMotion> body_motions(Derivation& d, const NewtonEulerTerms& term
   return out;
 }
 
+std::pair<Vec3, Vec3> body_wrench(Derivation& d, int k, const BodyMotion& motion, const ex& sigma) {
+  Algebra& alg = d.alg;
+  const auto& [w, wd, a, U] = motion;
+  const BodyInertia& b = d.body(k).inertia;
+  // F = m a + wd x h + w x (w x h) = m a + U h;  N = I wd + w x (I w) + h x a.
+  const Vec3 h{b.h[0] / sigma, b.h[1] / sigma, b.h[2] / sigma};
+  const Vec3 F = alg.add(alg.scale(b.mass / sigma, a), alg.mul(U, h));
+  const int off_diagonal = !b.I[0][1].is_zero() + !b.I[0][2].is_zero() + !b.I[1][2].is_zero();
+  const Vec3 inertial = off_diagonal <= 1 ? alg.add(alg.mul(b.I, wd), gyroscopic(alg, w, b.I))
+                                          : inertia_moment(alg, w, wd, U, b.I);
+  return {F, alg.add(inertial, alg.cross(b.h, a))};
+}
+
 std::pair<Vec3, Vec3> wrench_to_parent(Derivation& d, int k, const Vec3& f, const Vec3& m) {
   const Vec3 fp = d.to_parent(k, f);
   return {fp, d.alg.add(d.to_parent(k, m), d.alg.cross(d.offset(k), fp))};
@@ -195,17 +208,7 @@ std::vector<ex> newton_euler(Derivation& d, const NewtonEulerTerms& terms) {
   for (int k = 0; k < n; ++k) revolute = revolute && d.revolute(k);
   const ex sigma = revolute ? force_scale(d, motion) : ex(1);
   std::vector<Vec3> F(n), N(n);  // F over sigma
-  for (int k = 0; k < n; ++k) {
-    const auto& [w, wd, a, U] = motion[k];
-    const BodyInertia& b = d.body(k).inertia;
-    // F = m a + wd x h + w x (w x h) = m a + U h;  N = I wd + w x (I w) + h x a.
-    const Vec3 h{b.h[0] / sigma, b.h[1] / sigma, b.h[2] / sigma};
-    F[k] = alg.add(alg.scale(b.mass / sigma, a), alg.mul(U, h));
-    const int off_diagonal = !b.I[0][1].is_zero() + !b.I[0][2].is_zero() + !b.I[1][2].is_zero();
-    const Vec3 inertial = off_diagonal <= 1 ? alg.add(alg.mul(b.I, wd), gyroscopic(alg, w, b.I))
-                                            : inertia_moment(alg, w, wd, U, b.I);
-    N[k] = alg.add(inertial, alg.cross(b.h, a));
-  }
+  for (int k = 0; k < n; ++k) std::tie(F[k], N[k]) = body_wrench(d, k, motion[k], sigma);
   std::vector<ex> tau(n);
   Vec3 f{0, 0, 0}, m{0, 0, 0};  // f: the force over sigma
   for (int k = n - 1; k >= 0; --k) {

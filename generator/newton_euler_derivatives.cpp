@@ -6,8 +6,10 @@
 //                symmetric in its rate indices, so d(C qd)/dqd = 2 C);
 //   recursive    the recursion of the derivatives (Carpentier & Mansard 2018's structure in
 //                joint frames): per joint, four wrenches from the composite inertia, its
-//                rate, the composite momentum and the Newton-Euler wrench, carried towards
-//                the base as forces, one entry per frame they reach.
+//                rate, the composite momentum and the Newton-Euler wrench (Newton-Euler's
+//                own body wrenches), carried towards the base as Newton-Euler's torques
+//                carry forces (the moment about the joint axis formed before turning), one
+//                entry per frame they reach.
 #include "algorithms.hpp"
 #include "printer.hpp"
 
@@ -28,6 +30,13 @@ std::vector<ex> inverse_dynamics(Derivation& d) {
 }
 
 namespace {
+
+/// A wrench of joint frame k in its parent joint frame, the moment formed about the joint
+/// axis before turning (wrench_to_parent_split, fewer operations than to_parent).
+Wrench carried(Derivation& d, int k, const Wrench& w) {
+  const auto [f, m] = wrench_to_parent_split(d, k, w.f, w.m, 1);
+  return {f, m};
+}
 
 /// The columns dtau/dx for x in `inputs`, by forward differentiation of tau's program.
 void forward_columns(Derivation& d, const Program& tau, const std::vector<GiNaC::symbol>& inputs,
@@ -104,15 +113,16 @@ Recursion recursion(Derivation& d) {
     r.alpha.push_back({alg.add(as.w, vsdot.w), alg.add(as.v, vsdot.v)});
     rates.push_back(inertia_rate(alg, b, r.v[k]));
     own[k] = inertia_times(alg, b, r.v[k]);
-    force[k] = add(alg, inertia_times(alg, b, a), cross(alg, r.v[k], own[k]));
+    const auto [f, m] = body_wrench(d, k, motion[k]);
+    force[k] = {f, m};
   }
   r.Ic = composite_inertias(d, own_inertias(d));
   r.D = composite_inertias(d, rates);
   r.K = own;
   r.F = force;
   for (int k = n - 2; k >= 0; --k) {
-    r.K[k] = add(alg, own[k], to_parent(d, k + 1, r.K[k + 1]));
-    r.F[k] = add(alg, force[k], to_parent(d, k + 1, r.F[k + 1]));
+    r.K[k] = add(alg, own[k], carried(d, k + 1, r.K[k + 1]));
+    r.F[k] = add(alg, force[k], carried(d, k + 1, r.F[k + 1]));
   }
   return r;
 }
@@ -130,24 +140,30 @@ std::vector<ex> recursive_derivatives(Derivation& d) {
   const auto entry = [&](int row, int col, bool rate) -> ex& {
     return out[(rate ? n + col : col) * n + row];
   };
+  // The wrenches of each joint formed whole before they become temporaries, so that terms
+  // of their parts that share a temporary combine (raw: expanded, not recorded).
+  Policy expanded = Policy::identity();
+  Algebra raw(expanded);
+  const auto whole = [&](const Wrench& w) { return Wrench{alg.reduce(w.f), alg.reduce(w.m)}; };
   for (int k = 0; k < n; ++k) {
     const Motion& s = r.s[k];
     const Wrench a = inertia_times(alg, r.Ic[k], s);  // Ic s
-    const Wrench b = inertia_times(alg, r.D[k], s), c = cross(alg, s, r.K[k]);
-    Wrench G = add(alg, b, scale(alg, -1, c));  // D s - s x* K
+    const Wrench b = inertia_times(raw, r.D[k], s), c = cross(raw, s, r.K[k]);
+    Wrench G = whole(add(raw, b, scale(raw, -1, c)));  // D s - s x* K
     // Column k's wrenches: 2 Ic sdot + D s + s x* K (qd), and s x* F + Ic alpha + D sdot +
     // sdot x* K (q).
-    Wrench Fv = add(alg, add(alg, inertia_times(alg, r.Ic[k], twice[k]), b), c);
-    Wrench Fq = add(alg, add(alg, cross(alg, s, r.F[k]), inertia_times(alg, r.Ic[k], r.alpha[k])),
-                    add(alg, inertia_times(alg, r.D[k], r.sdot[k]), cross(alg, r.sdot[k], r.K[k])));
+    Wrench Fv = whole(add(raw, add(raw, inertia_times(raw, r.Ic[k], twice[k]), b), c));
+    Wrench Fq =
+        whole(add(raw, add(raw, cross(raw, s, r.F[k]), inertia_times(raw, r.Ic[k], r.alpha[k])),
+                  add(raw, inertia_times(raw, r.D[k], r.sdot[k]), cross(raw, r.sdot[k], r.K[k]))));
     Wrench A = a;
     entry(k, k, true) = power(alg, s, Fv);
     entry(k, k, false) = power(alg, s, Fq);
     for (int j = k - 1; j >= 0; --j) {
-      A = to_parent(d, j + 1, A);
-      G = to_parent(d, j + 1, G);
-      Fv = to_parent(d, j + 1, Fv);
-      Fq = to_parent(d, j + 1, Fq);
+      A = carried(d, j + 1, A);
+      G = carried(d, j + 1, G);
+      Fv = carried(d, j + 1, Fv);
+      Fq = carried(d, j + 1, Fq);
       entry(j, k, true) = power(alg, r.s[j], Fv);
       entry(j, k, false) = power(alg, r.s[j], Fq);
       entry(k, j, true) = alg.reduce(power(alg, twice[j], A) + power(alg, r.s[j], G));
@@ -157,10 +173,8 @@ std::vector<ex> recursive_derivatives(Derivation& d) {
   return out;
 }
 
-enum class Rates { forward, christoffel, recursive };
-
-std::vector<ex> derivatives(Derivation& d, Rates rates) {
-  if (rates == Rates::recursive) {
+std::vector<ex> derivatives(Derivation& d, TauDerivatives form) {
+  if (form == TauDerivatives::recursive) {
     const Chain grouped = grouped_chain(d.chain);
     Derivation g(grouped, d.alg.policy());
     std::vector<ex> out = recursive_derivatives(g);
@@ -170,7 +184,7 @@ std::vector<ex> derivatives(Derivation& d, Rates rates) {
   const Program tau = d.alg.policy().program(inverse_dynamics(d));
   std::vector<ex> out;
   forward_columns(d, tau, d.in().q, out);
-  if (rates == Rates::forward) {
+  if (form == TauDerivatives::forward) {
     forward_columns(d, tau, d.in().qd, out);
   } else {
     const std::vector<ex> columns = rate_columns(d);
@@ -180,7 +194,7 @@ std::vector<ex> derivatives(Derivation& d, Rates rates) {
 }
 
 /// The generated operations of one derivation, in a policy of its own.
-int flops(const Chain& chain, Rates rates) {
+int flops(const Chain& chain, TauDerivatives rates) {
   Policy policy = Policy::cse_trig();
   Derivation d(chain, policy);
   return operation_count(policy.program(derivatives(d, rates)), chain.in.q).flops();
@@ -188,10 +202,14 @@ int flops(const Chain& chain, Rates rates) {
 
 }  // namespace
 
+std::vector<ex> inverse_dynamics_derivatives(Derivation& d, TauDerivatives form) {
+  return derivatives(d, form);
+}
+
 std::vector<ex> inverse_dynamics_derivatives(Derivation& d) {
-  Rates best = Rates::forward;
+  TauDerivatives best = TauDerivatives::forward;
   int fewest = flops(d.chain, best);
-  for (Rates r : {Rates::christoffel, Rates::recursive})
+  for (TauDerivatives r : {TauDerivatives::christoffel, TauDerivatives::recursive})
     if (const int f = flops(d.chain, r); f < fewest) {
       best = r;
       fewest = f;

@@ -591,7 +591,7 @@ inline Eigen::Matrix<double, 7, 7> mass_matrix_inverse(const Eigen::Matrix<doubl
 }
 
 /// [dtau/dq, dtau/dqd], n x 2n (dtau/dqdd = M). Output: 7 x 14, 98 values.
-/// Operations: 1892 mul, 1525 add, 12 calls.
+/// Operations: 1773 mul, 1426 add, 12 calls.
 void inverse_dynamics_derivatives(const double* q, const double* qd, const double* qdd, const double* p, double* out);
 /// The same from the sines and cosines of the joint angles, sin_q and cos_q (dof each; the
 /// entries of prismatic joints are not read), as a controller often has them.
