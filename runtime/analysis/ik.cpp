@@ -288,6 +288,15 @@ IkSolver::IkSolver(const Model& model, const Kernels& kernels, const std::string
 IkSolver::~IkSolver() = default;
 IkSolver::IkSolver(IkSolver&&) noexcept = default;
 
+std::optional<IkSolver::Planar2R> IkSolver::planar_2r() const {
+  const Impl& s = *impl_;
+  if (!s.planar) return std::nullopt;
+  const auto& limits = s.options.limits;
+  return Planar2R{s.sub.a1,           s.sub.a2,           s.options.boundary_tolerance,
+                  *s.planar == Branch2R::elbow_down,
+                  {limits.lower[0], limits.lower[1]}, {limits.upper[0], limits.upper[1]}};
+}
+
 bool IkSolver::solve(const double* target, double* q) const {
   return solve(target, q, nullptr, nullptr);
 }

@@ -252,6 +252,14 @@ class IkSolver {
   /// (templates/abi/kernel_sincos.h).
   bool solve(const double* target, double* q, double* sin_q, double* cos_q) const;
   const std::string& branch() const { return branch_; }
+  /// What solve() computes a planar 2R's closed form from, for solving many targets lane by
+  /// lane with the same operations (analysis/map_lanes.cpp); empty on the other branches.
+  struct Planar2R {
+    double a1, a2, tolerance;
+    bool elbow_down;
+    double lower[2], upper[2];  // the joint limits
+  };
+  std::optional<Planar2R> planar_2r() const;
 
  private:
   struct Impl;

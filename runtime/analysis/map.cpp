@@ -166,6 +166,7 @@ MapPoints::MapPoints(const Model& model, const Kernels& kernels, const MapGrid& 
   report_options.sample = false;
   for (int j = 0; j < grid.angles; ++j)
     angles[j] = grid.angle(j), cos_phi[j] = std::cos(angles[j]), sin_phi[j] = std::sin(angles[j]);
+  if (lanes_fit()) lanes = solver.planar_2r();
 }
 
 void MapPoints::place(double r, double cos_angle, double sin_angle, Eigen::Vector3d& p,
@@ -291,13 +292,51 @@ int map_threads(const Kernels& kernels, const MapOptions& options) {
   return threads;
 }
 
-/// Every point of the grid (MapPoints::evaluate), circles on `threads` threads; the rows into
+/// Circle i of the grid into pass (its statistics, sides and ray row), lane_chunk points at a
+/// time (MapPoints::evaluate_lanes where the points fit it, else or where it leaves a point,
+/// MapPoints::evaluate); the rows into `table` (the whole table), or when null into scratch
+/// rows. Returns -1, or the index of the point that failed with `failure` its exception (the
+/// rest of the circle is then left).
+long evaluate_circle(const MapPoints& points, int i, int ray, double* table, GridPass& pass,
+                     std::exception_ptr& failure) {
+  const MapGrid& grid = points.grid;
+  const Layout& L = points.layout;
+  const std::size_t ncol = L.names.size();
+  CircleStats& c = pass.circles[i] = circle_stats(L);
+  std::vector<double> scratch(table ? 0 : lane_chunk * ncol);
+  const double r = grid.radius(i);
+  for (int j0 = 0; j0 < grid.angles; j0 += lane_chunk) {
+    const int count = std::min(lane_chunk, grid.angles - j0);
+    const long first = static_cast<long>(i) * grid.angles + j0;
+    double* rows = table ? table + first * ncol : scratch.data();
+    bool redo[lane_chunk];
+    std::fill(redo, redo + count, true);
+    if (points.lanes) points.evaluate_lanes(r, j0, count, rows, &pass.sides[first], redo);
+    for (int k = 0; k < count; ++k) {
+      double* row = rows + k * ncol;
+      const int j = j0 + k;
+      try {
+        if (redo[k]) pass.sides[first + k] = points.evaluate(r, j, row);
+        if (pass.sides[first + k] != 0) accumulate(L, row, points.angles[j], c);
+      } catch (...) {
+        failure = std::current_exception();
+        return first + k;
+      }
+      if (j == ray) {
+        std::copy(row, row + ncol, &pass.ray_rows[i * ncol]);
+        pass.ray_reached[i] = row[column::reachable] != 0;
+      }
+    }
+  }
+  return -1;
+}
+
+/// Every point of the grid (evaluate_circle), circles on `threads` threads; the rows into
 /// result.values when options.keep_points.
 GridPass evaluate_grid(const MapPoints& points, const MapOptions& options, int threads,
                        MapResult& result) {
   const MapGrid& grid = points.grid;
-  const Layout& L = points.layout;
-  const std::size_t ncol = L.names.size();
+  const std::size_t ncol = points.layout.names.size();
   GridPass pass;
   pass.circles.resize(grid.radii);
   pass.ray_rows.assign(static_cast<std::size_t>(grid.radii) * ncol, 0.0);
@@ -307,27 +346,15 @@ GridPass evaluate_grid(const MapPoints& points, const MapOptions& options, int t
   std::mutex failure_mutex;
   std::exception_ptr failure;
   long failure_index = std::numeric_limits<long>::max();
+  double* table = options.keep_points ? result.values.data() : nullptr;
   const auto started = std::chrono::steady_clock::now();
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
   for (int i = 0; i < grid.radii; ++i) {
-    CircleStats& c = pass.circles[i] = circle_stats(L);
-    std::vector<double> scratch(ncol);
-    const double r = grid.radius(i);
-    for (int j = 0; j < grid.angles; ++j) {
-      const long index = static_cast<long>(i) * grid.angles + j;
-      double* row = options.keep_points ? &result.values[index * ncol] : scratch.data();
-      try {
-        pass.sides[index] = points.evaluate(r, j, row);
-        if (pass.sides[index] != 0) accumulate(L, row, points.angles[j], c);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (index < failure_index) failure_index = index, failure = std::current_exception();
-        break;
-      }
-      if (j == result.ray) {
-        std::copy(row, row + ncol, &pass.ray_rows[i * ncol]);
-        pass.ray_reached[i] = row[column::reachable] != 0;
-      }
+    std::exception_ptr circle_failure;
+    const long failed = evaluate_circle(points, i, result.ray, table, pass, circle_failure);
+    if (failed >= 0) {
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (failed < failure_index) failure_index = failed, failure = circle_failure;
     }
     done += grid.angles;
 #ifdef _OPENMP

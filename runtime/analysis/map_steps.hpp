@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,9 @@ CircleStats circle_stats(const Layout& L);
 /// Adds the reachable point `row` at angle `phi` to its circle's statistics.
 void accumulate(const Layout& L, const double* row, double phi, CircleStats& c);
 
+/// How many points of a circle MapPoints::evaluate_lanes takes at once.
+constexpr int lane_chunk = 16;
+
 /// One point of the map: its IK target, its solution and report. Read-only, shared by the
 /// threads of the grid's pass.
 struct MapPoints {
@@ -65,6 +69,9 @@ struct MapPoints {
   int plane_a = 0, plane_b = 1, n = 0;
   bool square = false;                           // as many task rows as joints in the report
   std::vector<double> angles, cos_phi, sin_phi;  // of the grid's angles, as MapGrid::point has them
+  /// Set when the points can be evaluated in lanes (evaluate_lanes): the planar 2R's closed
+  /// form, its 2 x 2 report, unweighted DCI.
+  std::optional<IkSolver::Planar2R> lanes;
 
   MapPoints(const Model& model, const Kernels& kernels, const MapGrid& grid,
             const Selection& selection, const IkSolver& solver, const Layout& layout);
@@ -78,6 +85,13 @@ struct MapPoints {
   /// The row of grid point (r, angle j); 0 when unreachable (the row zero but for r, Φ, x, y,
   /// z), else its side.
   signed char evaluate(double r, int j, double* row) const;
+  /// evaluate() of angles j0 .. j0 + count - 1 (count <= lane_chunk) into rows (count rows)
+  /// and sides, the same bits, in vector lanes (map_lanes.cpp); where redo[k] is set, row k
+  /// and its side are left to evaluate() (near a circle or singular, M not positive).
+  /// Requires `lanes`.
+  void evaluate_lanes(double r, int j0, int count, double* rows, signed char* sides,
+                      bool* redo) const;
+  bool lanes_fit() const;
   /// 0 when (r, angle) is unreachable, else 1 without `report`, or with it the point's side,
   /// κ_r and σ_min.
   signed char side_at(double r, double angle, bool report, double* kappa_r,
