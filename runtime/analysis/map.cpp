@@ -313,19 +313,18 @@ long evaluate_circle(const MapPoints& points, int i, int ray, double* table, Gri
     std::fill(redo, redo + count, true);
     if (points.lanes) points.evaluate_lanes(r, j0, count, rows, &pass.sides[first], redo);
     for (int k = 0; k < count; ++k) {
-      double* row = rows + k * ncol;
-      const int j = j0 + k;
       try {
-        if (redo[k]) pass.sides[first + k] = points.evaluate(r, j, row);
-        if (pass.sides[first + k] != 0) accumulate(L, row, points.angles[j], c);
+        if (redo[k]) pass.sides[first + k] = points.evaluate(r, j0 + k, rows + k * ncol);
       } catch (...) {
         failure = std::current_exception();
         return first + k;
       }
-      if (j == ray) {
-        std::copy(row, row + ncol, &pass.ray_rows[i * ncol]);
-        pass.ray_reached[i] = row[column::reachable] != 0;
-      }
+    }
+    accumulate(L, rows, count, &pass.sides[first], &points.angles[j0], c);
+    if (ray >= j0 && ray < j0 + count) {
+      const double* row = rows + (ray - j0) * ncol;
+      std::copy(row, row + ncol, &pass.ray_rows[i * ncol]);
+      pass.ray_reached[i] = row[column::reachable] != 0;
     }
   }
   return -1;

@@ -116,29 +116,55 @@ CircleStats circle_stats(const Layout& L) {
 
 namespace {
 
+/// std::nearbyint(v) in the default rounding mode (to nearest, ties to even), without its
+/// library call (x86-64's baseline has no rounding instruction): below 2^52 in magnitude,
+/// adding and subtracting 2^52 rounds |v| to an integer, exactly as nearbyint does; from 2^52
+/// on (and NaN) v is returned.
+double nearest_integer(double v) {
+  constexpr double two_52 = 4503599627370496.0;
+  const double a = std::abs(v);
+  if (!(a < two_52)) return v;
+  return std::copysign((a + two_52) - two_52, v);
+}
+
 /// Ψ - Φ within π/2 of `reference`, the first one seen (`first`: this one).
 double relative_angle(double psi, double phi, double& reference, bool first) {
   const double d = psi - phi;
   if (first) reference = d;
   const double x = d - reference;
-  return reference + (x - pi * std::nearbyint(x * (1 / pi)));
+  return reference + (x - pi * nearest_integer(x * (1 / pi)));
 }
 
 }  // namespace
 
-void accumulate(const Layout& L, const double* row, double phi, CircleStats& c) {
-  const bool first = c.reachable == 0;
-  ++c.reachable;
-  c.singular += row[column::singular] != 0;
-  c.kappa_sum += row[L.kappa_r];
-  for (std::size_t i = L.first_report; i < L.names.size(); ++i) {
-    c.low[i] = std::min(c.low[i], row[i]);
-    c.high[i] = std::max(c.high[i], row[i]);
+void accumulate(const Layout& L, const double* rows, int count, const signed char* sides,
+                const double* phi, CircleStats& c) {
+  const std::size_t ncol = L.names.size();
+  const long reachable_before = c.reachable;
+  for (int k = 0; k < count; ++k) {
+    if (sides[k] == 0) continue;
+    const double* row = rows + k * ncol;
+    ++c.reachable;
+    c.singular += row[column::singular] != 0;
+    c.kappa_sum += row[L.kappa_r];
+  }
+  // Column by column, each over the points in their order: the same minima and maxima as
+  // point by point.
+  for (std::size_t i = L.first_report; i < ncol; ++i) {
+    double low = c.low[i], high = c.high[i];
+    for (int k = 0; k < count; ++k)
+      if (sides[k] != 0) low = std::min(low, rows[k * ncol + i]), high = std::max(high, rows[k * ncol + i]);
+    c.low[i] = low, c.high[i] = high;
   }
   for (std::size_t a = 0; a < L.plane_angles.size(); ++a) {
-    const double x = relative_angle(row[L.plane_angles[a]], phi, c.reference[a], first);
-    c.angle_low[a] = std::min(c.angle_low[a], x);
-    c.angle_high[a] = std::max(c.angle_high[a], x);
+    long seen = reachable_before;
+    for (int k = 0; k < count; ++k) {
+      if (sides[k] == 0) continue;
+      const double x =
+          relative_angle(rows[k * ncol + L.plane_angles[a]], phi[k], c.reference[a], seen++ == 0);
+      c.angle_low[a] = std::min(c.angle_low[a], x);
+      c.angle_high[a] = std::max(c.angle_high[a], x);
+    }
   }
 }
 

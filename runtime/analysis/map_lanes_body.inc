@@ -38,7 +38,7 @@ inline B any(B m) {
 
 /// trig::atan2 lane by lane; the lanes it passes to libm (infinite, NaN, both zero) are
 /// computed by it afterwards.
-inline D atan2(D y, D x) {
+[[gnu::always_inline]] inline D atan2(D y, D x) {
   const std::int64_t magnitude = 0x7fffffffffffffff, sign = ~magnitude;
   const D ax = (D)((B)x & magnitude), ay = (D)((B)y & magnitude);
   constexpr double huge = 1.7976931348623157e308;
@@ -46,7 +46,8 @@ inline D atan2(D y, D x) {
   const B steep = ay > ax;
   const D small = ay < ax ? ay : ax, large = ax < ay ? ay : ax;  // std::min, std::max
   const B reduced_by_pi_4 = small > 0.41421356237309503 * large;
-  const D u = reduced_by_pi_4 ? (small - large) / (small + large) : small / large;
+  // The one division of whichever quotient the lane takes.
+  const D u = (reduced_by_pi_4 ? small - large : small) / (reduced_by_pi_4 ? small + large : large);
   const D z = u * u, z2 = z * z, z4 = z2 * z2;
   constexpr double c[] = {-0.33333333333333187, 0.19999999999951815,  -0.14285714280044026,
                           0.11111110776759447,  -0.09090897585414695, 0.07692057439988456,
@@ -73,7 +74,7 @@ inline D atan2(D y, D x) {
 }
 
 /// IkSolver::solve on the planar 2R for the targets of lanes [i, i + L) of `c`.
-inline void solve(const IkSolver::Planar2R& s, LaneChunk& c, int i) {
+[[gnu::always_inline]] inline void solve(const IkSolver::Planar2R& s, LaneChunk& c, int i) {
   constexpr double pi = 3.14159265358979323846;
   const double a1 = s.a1, a2 = s.a2;
   const D x = load(&c.x[i]), y = load(&c.y[i]);
@@ -100,7 +101,7 @@ inline void solve(const IkSolver::Planar2R& s, LaneChunk& c, int i) {
 
 /// plane_ellipse of the 2 x 2 map (g00, g10; g01, g11) (column-major): semi-axes, ψ and κ_r
 /// into out[0..3]; ok false where plane_ellipse would return false.
-inline void ellipse(D g00, D g10, D g01, D g11, D* out, B& ok) {
+[[gnu::always_inline]] inline void ellipse(D g00, D g10, D g01, D g11, D* out, B& ok) {
   constexpr double pi = 3.14159265358979323846;
   const D a = g00 * g00 + g01 * g01, b = g00 * g10 + g01 * g11, c = g10 * g10 + g11 * g11;
   const D d = (a - c) / 2.0, h = root(d * d + b * b), major = (a + c) / 2.0 + h;
@@ -123,7 +124,7 @@ inline void ellipse(D g00, D g10, D g01, D g11, D* out, B& ok) {
 
 /// report<2, 2> on lanes [i, i + L) of `c` (J, M, g from the kernels): the report columns;
 /// c.redo set where the scalar path must decide (M not positive, an ellipse not in closed form).
-inline void report(double near_singular_kappa_r, LaneChunk& c, int i) {
+[[gnu::always_inline]] inline void report(double near_singular_kappa_r, LaneChunk& c, int i) {
   D J[4], M[4], g[2];
   for (int e = 0; e < 4; ++e) J[e] = load(&c.J[e][i]), M[e] = load(&c.M[e][i]);
   for (int e = 0; e < 2; ++e) g[e] = load(&c.g[e][i]);

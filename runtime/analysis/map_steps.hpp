@@ -50,8 +50,10 @@ struct CircleStats {
   double kappa_sum = 0;
 };
 CircleStats circle_stats(const Layout& L);
-/// Adds the reachable point `row` at angle `phi` to its circle's statistics.
-void accumulate(const Layout& L, const double* row, double phi, CircleStats& c);
+/// Adds `count` consecutive points of a circle, rows `rows` (of the layout's width) at angles
+/// phi[k], to its statistics: those whose side (MapPoints::evaluate) is not 0, the reachable.
+void accumulate(const Layout& L, const double* rows, int count, const signed char* sides,
+                const double* phi, CircleStats& c);
 
 /// How many points of a circle MapPoints::evaluate_lanes takes at once.
 constexpr int lane_chunk = 16;
