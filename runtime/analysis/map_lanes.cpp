@@ -69,8 +69,7 @@ template <class KernelValues>
 void solve_and_report(const MapPoints& points, LaneChunk& c, const KernelValues& kernels) {
 #if defined(__GNUC__)
 #ifdef DHGEN_LANES_AVX2
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) {
+  if (points.lane_width == 4) {
     lanes4::solve_chunk(*points.lanes, c);
     kernels(c);
     lanes4::report_chunk(points.report_options.near_singular_kappa_r, c);
@@ -86,6 +85,14 @@ void solve_and_report(const MapPoints& points, LaneChunk& c, const KernelValues&
 }
 
 }  // namespace
+
+int MapPoints::widest_lanes() {
+#ifdef DHGEN_LANES_AVX2
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return 4;
+#endif
+  return 2;
+}
 
 bool MapPoints::lanes_fit() const {
   return lanes_available() && solver.planar_2r() && n == 2 && model.task.size() == 2 &&

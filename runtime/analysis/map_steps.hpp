@@ -94,6 +94,10 @@ struct MapPoints {
   void evaluate_lanes(double r, int j0, int count, double* rows, signed char* sides,
                       bool* redo) const;
   bool lanes_fit() const;
+  /// The lanes evaluate_lanes computes at once: 2 (SSE2), or 4 where the processor has AVX2
+  /// (widest_lanes(), the default); the rows are the same either way.
+  int lane_width = widest_lanes();
+  static int widest_lanes();
   /// 0 when (r, angle) is unreachable, else 1 without `report`, or with it the point's side,
   /// κ_r and σ_min.
   signed char side_at(double r, double angle, bool report, double* kappa_r,
