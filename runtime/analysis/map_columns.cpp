@@ -158,13 +158,14 @@ void accumulate(const Layout& L, const double* rows, int count, const signed cha
   }
   for (std::size_t a = 0; a < L.plane_angles.size(); ++a) {
     long seen = reachable_before;
+    double low = c.angle_low[a], high = c.angle_high[a], reference = c.reference[a];
     for (int k = 0; k < count; ++k) {
       if (sides[k] == 0) continue;
       const double x =
-          relative_angle(rows[k * ncol + L.plane_angles[a]], phi[k], c.reference[a], seen++ == 0);
-      c.angle_low[a] = std::min(c.angle_low[a], x);
-      c.angle_high[a] = std::max(c.angle_high[a], x);
+          relative_angle(rows[k * ncol + L.plane_angles[a]], phi[k], reference, seen++ == 0);
+      low = std::min(low, x), high = std::max(high, x);
     }
+    c.angle_low[a] = low, c.angle_high[a] = high, c.reference[a] = reference;
   }
 }
 

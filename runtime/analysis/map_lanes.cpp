@@ -139,7 +139,7 @@ void MapPoints::evaluate_lanes(double r, int j0, int count, double* rows, signed
     double* row = rows + k * ncol;
     redo[k] = c.reached[k] && c.redo[k];
     if (redo[k]) continue;
-    std::fill(row, row + ncol, 0.0);
+    if (!c.reached[k]) std::fill(row, row + ncol, 0.0);  // a reached row is written whole
     row[column::r] = r;
     row[column::phi] = angles[j0 + k];
     for (int e = 0; e < 3; ++e) row[column::position + e] = p[k][e] + 0.0;
