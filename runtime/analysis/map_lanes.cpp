@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__x86_64__)
+#ifdef __x86_64__
 #include <immintrin.h>
 #endif
 
@@ -34,13 +34,13 @@ struct LaneChunk {
 
 }  // namespace
 
-#if defined(__GNUC__)
+#ifdef __GNUC__
 #define DHGEN_LANES 2
 #define DHGEN_LANES_NAMESPACE lanes2
 #include "analysis/map_lanes_body.inc"
 #undef DHGEN_LANES
 #undef DHGEN_LANES_NAMESPACE
-#if defined(__x86_64__) && !defined(__clang__)
+#if __x86_64__ && !__clang__
 #define DHGEN_LANES_AVX2 1
 #pragma GCC push_options
 #pragma GCC target("avx2")
@@ -56,7 +56,7 @@ struct LaneChunk {
 namespace {
 
 bool lanes_available() {
-#if defined(__GNUC__)
+#ifdef __GNUC__
   return true;
 #else
   return false;
@@ -67,7 +67,7 @@ bool lanes_available() {
 /// has AVX2.
 template <class KernelValues>
 void solve_and_report(const MapPoints& points, LaneChunk& c, const KernelValues& kernels) {
-#if defined(__GNUC__)
+#ifdef __GNUC__
 #ifdef DHGEN_LANES_AVX2
   if (points.lane_width == 4) {
     lanes4::solve_chunk(*points.lanes, c);
