@@ -1,6 +1,7 @@
 // The steps of workspace_map (map.cpp): the columns of a row (map_columns.cpp), one point's
-// IK and report, the pass over the grid, and what is found along the ray Φ = 0 and around the
-// circles (map_ray.cpp). Internal to the runtime.
+// IK and report (on the planar 2R, 16 at a time in vector lanes: map_lanes.cpp), the pass over
+// the grid, and what is found along the ray Φ = 0 and around the circles (map_ray.cpp).
+// Internal to the runtime.
 #pragma once
 
 #include <Eigen/Core>
