@@ -141,20 +141,25 @@ void accumulate(const Layout& L, const double* rows, int count, const signed cha
                 const double* phi, CircleStats& c) {
   const std::size_t ncol = L.names.size();
   const long reachable_before = c.reachable;
+  long reachable = c.reachable, singular = c.singular;
+  double kappa_sum = c.kappa_sum;
   for (int k = 0; k < count; ++k) {
     if (sides[k] == 0) continue;
     const double* row = rows + k * ncol;
-    ++c.reachable;
-    c.singular += row[column::singular] != 0;
-    c.kappa_sum += row[L.kappa_r];
+    ++reachable;
+    singular += row[column::singular] != 0;
+    kappa_sum += row[L.kappa_r];
   }
-  // Column by column, each over the points in their order: the same minima and maxima as
-  // point by point.
-  for (std::size_t i = L.first_report; i < ncol; ++i) {
-    double low = c.low[i], high = c.high[i];
-    for (int k = 0; k < count; ++k)
-      if (sides[k] != 0) low = std::min(low, rows[k * ncol + i]), high = std::max(high, rows[k * ncol + i]);
-    c.low[i] = low, c.high[i] = high;
+  c.reachable = reachable, c.singular = singular, c.kappa_sum = kappa_sum;
+  // Point by point, every column at once (the compiler's vector min and max, whose operand
+  // order is std::min's and std::max's): each column over the points in their order.
+  double* __restrict low = c.low.data();
+  double* __restrict high = c.high.data();
+  for (int k = 0; k < count; ++k) {
+    if (sides[k] == 0) continue;
+    const double* __restrict row = rows + k * ncol;
+    for (std::size_t i = L.first_report; i < ncol; ++i)
+      low[i] = std::min(low[i], row[i]), high[i] = std::max(high[i], row[i]);
   }
   for (std::size_t a = 0; a < L.plane_angles.size(); ++a) {
     long seen = reachable_before;
