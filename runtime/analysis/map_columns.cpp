@@ -116,29 +116,61 @@ CircleStats circle_stats(const Layout& L) {
 
 namespace {
 
+/// std::nearbyint(v) in the default rounding mode (to nearest, ties to even), without its
+/// library call (x86-64's baseline has no rounding instruction): below 2^52 in magnitude,
+/// adding and subtracting 2^52 rounds |v| to an integer, exactly as nearbyint does; from 2^52
+/// on (and NaN) v is returned.
+double nearest_integer(double v) {
+  constexpr double two_52 = 4503599627370496.0;
+  const double a = std::abs(v);
+  if (!(a < two_52)) return v;
+  return std::copysign((a + two_52) - two_52, v);
+}
+
 /// Ψ - Φ within π/2 of `reference`, the first one seen (`first`: this one).
 double relative_angle(double psi, double phi, double& reference, bool first) {
   const double d = psi - phi;
   if (first) reference = d;
   const double x = d - reference;
-  return reference + (x - pi * std::nearbyint(x * (1 / pi)));
+  return reference + (x - pi * nearest_integer(x * (1 / pi)));
 }
 
 }  // namespace
 
-void accumulate(const Layout& L, const double* row, double phi, CircleStats& c) {
-  const bool first = c.reachable == 0;
-  ++c.reachable;
-  c.singular += row[column::singular] != 0;
-  c.kappa_sum += row[L.kappa_r];
-  for (std::size_t i = L.first_report; i < L.names.size(); ++i) {
-    c.low[i] = std::min(c.low[i], row[i]);
-    c.high[i] = std::max(c.high[i], row[i]);
+void accumulate(const Layout& L, const double* rows, int count, const signed char* sides,
+                const double* phi, CircleStats& c) {
+  const std::size_t ncol = L.names.size();
+  const long reachable_before = c.reachable;
+  long reachable = c.reachable, singular = c.singular;
+  double kappa_sum = c.kappa_sum;
+  for (int k = 0; k < count; ++k) {
+    if (sides[k] == 0) continue;
+    const double* row = rows + k * ncol;
+    ++reachable;
+    singular += row[column::singular] != 0;
+    kappa_sum += row[L.kappa_r];
+  }
+  c.reachable = reachable, c.singular = singular, c.kappa_sum = kappa_sum;
+  // Point by point, every column at once (the compiler's vector min and max, whose operand
+  // order is std::min's and std::max's): each column over the points in their order.
+  double* __restrict low = c.low.data();
+  double* __restrict high = c.high.data();
+  for (int k = 0; k < count; ++k) {
+    if (sides[k] == 0) continue;
+    const double* __restrict row = rows + k * ncol;
+    for (std::size_t i = L.first_report; i < ncol; ++i)
+      low[i] = std::min(low[i], row[i]), high[i] = std::max(high[i], row[i]);
   }
   for (std::size_t a = 0; a < L.plane_angles.size(); ++a) {
-    const double x = relative_angle(row[L.plane_angles[a]], phi, c.reference[a], first);
-    c.angle_low[a] = std::min(c.angle_low[a], x);
-    c.angle_high[a] = std::max(c.angle_high[a], x);
+    long seen = reachable_before;
+    double low = c.angle_low[a], high = c.angle_high[a], reference = c.reference[a];
+    for (int k = 0; k < count; ++k) {
+      if (sides[k] == 0) continue;
+      const double x =
+          relative_angle(rows[k * ncol + L.plane_angles[a]], phi[k], reference, seen++ == 0);
+      low = std::min(low, x), high = std::max(high, x);
+    }
+    c.angle_low[a] = low, c.angle_high[a] = high, c.reference[a] = reference;
   }
 }
 

@@ -1,10 +1,12 @@
 // The steps of workspace_map (map.cpp): the columns of a row (map_columns.cpp), one point's
-// IK and report, the pass over the grid, and what is found along the ray Φ = 0 and around the
-// circles (map_ray.cpp). Internal to the runtime.
+// IK and report (on the planar 2R, 16 at a time in vector lanes: map_lanes.cpp), the pass over
+// the grid, and what is found along the ray Φ = 0 and around the circles (map_ray.cpp).
+// Internal to the runtime.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,8 +51,13 @@ struct CircleStats {
   double kappa_sum = 0;
 };
 CircleStats circle_stats(const Layout& L);
-/// Adds the reachable point `row` at angle `phi` to its circle's statistics.
-void accumulate(const Layout& L, const double* row, double phi, CircleStats& c);
+/// Adds `count` consecutive points of a circle, rows `rows` (of the layout's width) at angles
+/// phi[k], to its statistics: those whose side (MapPoints::evaluate) is not 0, the reachable.
+void accumulate(const Layout& L, const double* rows, int count, const signed char* sides,
+                const double* phi, CircleStats& c);
+
+/// How many points of a circle MapPoints::evaluate_lanes takes at once.
+constexpr int lane_chunk = 16;
 
 /// One point of the map: its IK target, its solution and report. Read-only, shared by the
 /// threads of the grid's pass.
@@ -65,6 +72,9 @@ struct MapPoints {
   int plane_a = 0, plane_b = 1, n = 0;
   bool square = false;                           // as many task rows as joints in the report
   std::vector<double> angles, cos_phi, sin_phi;  // of the grid's angles, as MapGrid::point has them
+  /// Set when the points can be evaluated in lanes (evaluate_lanes): the planar 2R's closed
+  /// form, its 2 x 2 report, unweighted DCI.
+  std::optional<IkSolver::Planar2R> lanes;
 
   MapPoints(const Model& model, const Kernels& kernels, const MapGrid& grid,
             const Selection& selection, const IkSolver& solver, const Layout& layout);
@@ -78,6 +88,17 @@ struct MapPoints {
   /// The row of grid point (r, angle j); 0 when unreachable (the row zero but for r, Φ, x, y,
   /// z), else its side.
   signed char evaluate(double r, int j, double* row) const;
+  /// evaluate() of angles j0 .. j0 + count - 1 (count <= lane_chunk) into rows (count rows)
+  /// and sides, the same bits, in vector lanes (map_lanes.cpp); where redo[k] is set, row k
+  /// and its side are left to evaluate() (near a circle or singular, M not positive).
+  /// Requires `lanes`.
+  void evaluate_lanes(double r, int j0, int count, double* rows, signed char* sides,
+                      bool* redo) const;
+  bool lanes_fit() const;
+  /// The lanes evaluate_lanes computes at once: 2 (SSE2), or 4 where the processor has AVX2
+  /// (widest_lanes(), the default); the rows are the same either way.
+  int lane_width = widest_lanes();
+  static int widest_lanes();
   /// 0 when (r, angle) is unreachable, else 1 without `report`, or with it the point's side,
   /// κ_r and σ_min.
   signed char side_at(double r, double angle, bool report, double* kappa_r,
