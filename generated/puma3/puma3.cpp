@@ -405,8 +405,9 @@ inline void sincos(const double* x, double* s, double* c) {
  *   - the sines and cosines of each angle through kernel_sincos.h's sincos_lanes, whose lanes
  *     compute what the kernel of one state computes for each of its angles (or libm, lane by
  *     lane, wherever that kernel calls libm);
- *   - sqrt, |x|, tanh, pow lane by lane through libm's functions; sign and pivot_inverse by
- *     the same comparisons.
+ *   - sqrt, tanh, pow lane by lane through libm's functions; sign, |x| and pivot_inverse on
+ *     whole vectors, by the same comparisons, product and quotient (each one IEEE operation,
+ *     so the same in every lane) and a selection of bits instead of a branch.
  * Vectors are used on x86-64 with GCC or clang, without -ffast-math; elsewhere the batch
  * entry points evaluate one state after another. */
 #ifndef DHGEN_KERNEL_BATCH_H
@@ -476,12 +477,19 @@ struct Lane {
 template <class V>
 constexpr int width = static_cast<int>(sizeof(V) / sizeof(double));
 
-// W states (V a vector of doubles): the same functions lane by lane.
+// W states (V a vector of doubles): the same functions, on vectors or lane by lane.
+/// The lanes' bits as integers: what a comparison of two vectors V gives (-1 where true, else 0).
+template <class V>
+using Mask = decltype(V{} < V{});
+/// a where m is true (-1), else b: bits chosen, no arithmetic.
+template <class V>
+[[gnu::always_inline]] inline V select(const Mask<V>& m, const V& a, const V& b) {
+  return (V)((m & (Mask<V>)a) | (~m & (Mask<V>)b));
+}
 template <class V>
 [[gnu::always_inline]] inline V sign(const V& x) {
-  V r{};
-  for (int i = 0; i < width<V>; ++i) r[i] = sign(x[i]);
-  return r;
+  const V zero{};
+  return select<V>(x > zero, as<V>(1.0), select<V>(x < zero, as<V>(-1.0), zero));
 }
 template <class V>
 [[gnu::always_inline]] inline V sqrt(const V& x) {
@@ -491,9 +499,7 @@ template <class V>
 }
 template <class V>
 [[gnu::always_inline]] inline V abs(const V& x) {
-  V r{};
-  for (int i = 0; i < width<V>; ++i) r[i] = std::abs(x[i]);
-  return r;
+  return (V)((Mask<V>)x & 0x7fffffffffffffff);
 }
 template <class V>
 [[gnu::always_inline]] inline V tanh(const V& x) {
@@ -510,10 +516,10 @@ template <class X, class Y>
 }
 template <class X, class Y>
 [[gnu::always_inline]] inline auto pivot_inverse(const X& d, const Y& m) {
-  decltype(d + m) r{};
-  for (int i = 0; i < width<decltype(d + m)>; ++i)
-    r[i] = pivot_inverse(as<decltype(d + m)>(d)[i], as<decltype(d + m)>(m)[i]);
-  return r;
+  typedef decltype(d + m) V;
+  const V dv = as<V>(d);
+  return select<V>(dv > 1e-12 * as<V>(m), 1.0 / dv,
+                   as<V>(std::numeric_limits<double>::quiet_NaN()));
 }
 
 /// An output entry of W states: takes a vector, or a number the same for all.
