@@ -159,11 +159,21 @@ template <int L>
                  z6 * (0x1.1ee9ebdb4b1c4p-29 + z * -0x1.8fae9be8838d4p-37);
   const D one_hz = 1.0 - hz;
   const D cos_y = one_hz + ((((1.0 - one_hz) - hz) - y0 * y1) + z2pc);
-  // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s).
-  const B odd = -(quadrant & 1);
+  // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s); the signs from bit 1
+  // of k and of k + 1. The odd quadrants' by a selection of bits: on 4 and 8 lanes one blend a
+  // result on the sign bit of k << 63 (SSE2 has no blend, and GCC makes scalar code of it).
   const B sv = (B)sin_y, cv = (B)cos_y;
-  sine = (D)(((cv & odd) | (sv & ~odd)) ^ ((quadrant & 2) << 62));
-  cosine = (D)(((sv & odd) | (cv & ~odd)) ^ (((quadrant + 1) & 2) << 62));
+  const std::int64_t sign_bit = static_cast<std::int64_t>(0x8000000000000000u);
+  const B sine_sign = (quadrant << 62) & sign_bit, cosine_sign = ((quadrant + 1) << 62) & sign_bit;
+  if constexpr (L == 2) {
+    const B odd = -(quadrant & 1);
+    sine = (D)(((cv & odd) | (sv & ~odd)) ^ sine_sign);
+    cosine = (D)(((sv & odd) | (cv & ~odd)) ^ cosine_sign);
+  } else {
+    const B odd = quadrant << 63;
+    sine = (D)((odd < 0 ? cv : sv) ^ sine_sign);
+    cosine = (D)((odd < 0 ? sv : cv) ^ cosine_sign);
+  }
   return __builtin_expect(any_negative<L>(far), 0);
 }
 
@@ -581,11 +591,43 @@ template <int W>
   load<W>(rows, n, x, std::make_index_sequence<W>());
 }
 
-/// rows[l * size + i] = out[i].v[l]: the outputs of W states, row-major; blocks of 4 outputs
-/// through transpose4 where there are lanes of 4 or 8, the rest entry by entry.
+/// Vectors of 8 doubles, the same read or written in place at any double's address.
+typedef double Octet __attribute__((vector_size(64)));
+typedef double OctetIn __attribute__((vector_size(64), aligned(8), may_alias));
+
+/// The 8 x 8 transpose, c[j][l] = r[l][j], in 24 shuffles (pairs, then pairs of pairs within
+/// each half of 4, then the halves).
+[[gnu::always_inline]] inline void transpose8(const Octet* r, Octet* c) {
+  Octet t[8], u[8];
+  for (int k = 0; k < 8; k += 2) {
+    t[k] = __builtin_shufflevector(r[k], r[k + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    t[k + 1] = __builtin_shufflevector(r[k], r[k + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  for (int k = 0; k < 8; k += 4)
+    for (int odd = 0; odd < 2; ++odd) {
+      u[k + odd] = __builtin_shufflevector(t[k + odd], t[k + odd + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+      u[k + odd + 2] = __builtin_shufflevector(t[k + odd], t[k + odd + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+  // u[k] (k < 4) holds columns k and k + 4 of r[0 .. 3], u[k + 4] the same of r[4 .. 7].
+  for (int k = 0; k < 4; ++k) {
+    c[k] = __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+    c[k + 4] = __builtin_shufflevector(u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+  }
+}
+
+/// rows[l * size + i] = out[i].v[l]: the outputs of W states, row-major; blocks of 8 outputs
+/// through transpose8 where there are 8 lanes, of 4 through transpose4 where there are 4 or 8,
+/// the rest entry by entry.
 template <int W>
 [[gnu::always_inline]] inline void store(const Out<W>* out, int size, double* rows) {
   int i = 0;
+  if constexpr (W == 8)
+    for (; i + 8 <= size; i += 8) {
+      Octet r[8], c[8];
+      for (int k = 0; k < 8; ++k) r[k] = out[i + k].v;
+      transpose8(r, c);
+      for (int l = 0; l < 8; ++l) *reinterpret_cast<OctetIn*>(rows + l * size + i) = c[l];
+    }
   if constexpr (W % 4 == 0)
     for (; i + 4 <= size; i += 4)
       for (int g = 0; g < W / 4; ++g) {
@@ -1610,15 +1652,25 @@ void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const 
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void fk_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][6], cosines[2][6];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[6] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[6], cos_a[6];
     dhgen::lanes::sincos<W, 6>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[12];
     fk_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 12, out_rows + b * W * 12);
@@ -1814,15 +1866,25 @@ void frames_sincos(const double* q, const double* sin_q, const double* cos_q, co
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void frames_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][6], cosines[2][6];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[6] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[6], cos_a[6];
     dhgen::lanes::sincos<W, 6>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[72];
     frames_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 72, out_rows + b * W * 72);
@@ -1930,15 +1992,25 @@ void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, 
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void jacobian_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][3], cosines[2][3];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[3], cos_a[3];
     dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[18];
     jacobian_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 18, out_rows + b * W * 18);
@@ -2081,15 +2153,25 @@ void jacobian_geometric_sincos(const double* q, const double* sin_q, const doubl
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void jacobian_geometric_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[5] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[5], cos_a[5];
     dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[36];
     jacobian_geometric_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 36, out_rows + b * W * 36);
@@ -2212,17 +2294,27 @@ void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void jacobian_dot_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][3], cosines[2][3];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
+    dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
-    const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[3], cos_a[3];
-    dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[18];
     jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
     dhgen::lanes::store<W>(out, 18, out_rows + b * W * 18);
@@ -2454,15 +2546,25 @@ void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void mass_matrix_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
     dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[36];
     mass_matrix_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 36, out_rows + b * W * 36);
@@ -2891,17 +2993,27 @@ void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, 
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void coriolis_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
+    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
-    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
-    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[36];
     coriolis_body(q, sin_a, cos_a, qd, p, out);
     dhgen::lanes::store<W>(out, 36, out_rows + b * W * 36);
@@ -3002,15 +3114,25 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void gravity_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
     dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[6];
     gravity_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 6, out_rows + b * W * 6);
@@ -3284,19 +3406,29 @@ void inverse_dynamics_sincos(const double* q, const double* sin_q, const double*
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void inverse_dynamics_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
+    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
-    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[6];
     inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 6, out_rows + b * W * 6);
@@ -3447,17 +3579,27 @@ void kinetic_energy_sincos(const double* q, const double* sin_q, const double* c
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void kinetic_energy_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
+    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
-    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
-    V sin_a[5], cos_a[5];
-    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[1];
     kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
     dhgen::lanes::store<W>(out, 1, out_rows + b * W * 1);
@@ -3551,15 +3693,25 @@ void potential_energy_sincos(const double* q, const double* sin_q, const double*
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void potential_energy_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[4], cos_a[4];
     dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[1];
     potential_energy_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 1, out_rows + b * W * 1);
@@ -4164,19 +4316,29 @@ void forward_dynamics_sincos(const double* q, const double* sin_q, const double*
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void forward_dynamics_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
+    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
-    V sin_a[5], cos_a[5];
-    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[6];
     forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 6, out_rows + b * W * 6);
@@ -4486,15 +4648,25 @@ void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const doub
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void mass_matrix_inverse_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
     dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[36];
     mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 36, out_rows + b * W * 36);
@@ -5431,19 +5603,29 @@ void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, c
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void inverse_dynamics_derivatives_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
+    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
-    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[72];
     inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 72, out_rows + b * W * 72);
@@ -6478,19 +6660,29 @@ void regressor_sincos(const double* q, const double* sin_q, const double* cos_q,
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void regressor_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
+    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
-    V sin_a[5], cos_a[5];
-    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[360];
     regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 360, out_rows + b * W * 360);
@@ -7215,19 +7407,29 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void regressor_base_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
+    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
-    V sin_a[5], cos_a[5];
-    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[216];
     regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 216, out_rows + b * W * 216);
@@ -7440,15 +7642,25 @@ void jacobian_hessian_sincos(const double* q, const double* sin_q, const double*
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void jacobian_hessian_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][3], cosines[2][3];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[3], cos_a[3];
     dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[108];
     jacobian_hessian_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 108, out_rows + b * W * 108);
@@ -7607,15 +7819,25 @@ void manipulability_gradient_sincos(const double* q, const double* sin_q, const 
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void manipulability_gradient_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][3], cosines[2][3];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[3], cos_a[3];
     dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[6];
     manipulability_gradient_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 6, out_rows + b * W * 6);

@@ -189,11 +189,43 @@ template <int W>
   load<W>(rows, n, x, std::make_index_sequence<W>());
 }
 
-/// rows[l * size + i] = out[i].v[l]: the outputs of W states, row-major; blocks of 4 outputs
-/// through transpose4 where there are lanes of 4 or 8, the rest entry by entry.
+/// Vectors of 8 doubles, the same read or written in place at any double's address.
+typedef double Octet __attribute__((vector_size(64)));
+typedef double OctetIn __attribute__((vector_size(64), aligned(8), may_alias));
+
+/// The 8 x 8 transpose, c[j][l] = r[l][j], in 24 shuffles (pairs, then pairs of pairs within
+/// each half of 4, then the halves).
+[[gnu::always_inline]] inline void transpose8(const Octet* r, Octet* c) {
+  Octet t[8], u[8];
+  for (int k = 0; k < 8; k += 2) {
+    t[k] = __builtin_shufflevector(r[k], r[k + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    t[k + 1] = __builtin_shufflevector(r[k], r[k + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  for (int k = 0; k < 8; k += 4)
+    for (int odd = 0; odd < 2; ++odd) {
+      u[k + odd] = __builtin_shufflevector(t[k + odd], t[k + odd + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+      u[k + odd + 2] = __builtin_shufflevector(t[k + odd], t[k + odd + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+  // u[k] (k < 4) holds columns k and k + 4 of r[0 .. 3], u[k + 4] the same of r[4 .. 7].
+  for (int k = 0; k < 4; ++k) {
+    c[k] = __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+    c[k + 4] = __builtin_shufflevector(u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+  }
+}
+
+/// rows[l * size + i] = out[i].v[l]: the outputs of W states, row-major; blocks of 8 outputs
+/// through transpose8 where there are 8 lanes, of 4 through transpose4 where there are 4 or 8,
+/// the rest entry by entry.
 template <int W>
 [[gnu::always_inline]] inline void store(const Out<W>* out, int size, double* rows) {
   int i = 0;
+  if constexpr (W == 8)
+    for (; i + 8 <= size; i += 8) {
+      Octet r[8], c[8];
+      for (int k = 0; k < 8; ++k) r[k] = out[i + k].v;
+      transpose8(r, c);
+      for (int l = 0; l < 8; ++l) *reinterpret_cast<OctetIn*>(rows + l * size + i) = c[l];
+    }
   if constexpr (W % 4 == 0)
     for (; i + 4 <= size; i += 4)
       for (int g = 0; g < W / 4; ++g) {

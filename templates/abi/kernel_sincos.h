@@ -150,11 +150,21 @@ template <int L>
                  z6 * (0x1.1ee9ebdb4b1c4p-29 + z * -0x1.8fae9be8838d4p-37);
   const D one_hz = 1.0 - hz;
   const D cos_y = one_hz + ((((1.0 - one_hz) - hz) - y0 * y1) + z2pc);
-  // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s).
-  const B odd = -(quadrant & 1);
+  // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s); the signs from bit 1
+  // of k and of k + 1. The odd quadrants' by a selection of bits: on 4 and 8 lanes one blend a
+  // result on the sign bit of k << 63 (SSE2 has no blend, and GCC makes scalar code of it).
   const B sv = (B)sin_y, cv = (B)cos_y;
-  sine = (D)(((cv & odd) | (sv & ~odd)) ^ ((quadrant & 2) << 62));
-  cosine = (D)(((sv & odd) | (cv & ~odd)) ^ (((quadrant + 1) & 2) << 62));
+  const std::int64_t sign_bit = static_cast<std::int64_t>(0x8000000000000000u);
+  const B sine_sign = (quadrant << 62) & sign_bit, cosine_sign = ((quadrant + 1) << 62) & sign_bit;
+  if constexpr (L == 2) {
+    const B odd = -(quadrant & 1);
+    sine = (D)(((cv & odd) | (sv & ~odd)) ^ sine_sign);
+    cosine = (D)(((sv & odd) | (cv & ~odd)) ^ cosine_sign);
+  } else {
+    const B odd = quadrant << 63;
+    sine = (D)((odd < 0 ? cv : sv) ^ sine_sign);
+    cosine = (D)((odd < 0 ? sv : cv) ^ cosine_sign);
+  }
   return __builtin_expect(any_negative<L>(far), 0);
 }
 
