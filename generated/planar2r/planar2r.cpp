@@ -576,14 +576,46 @@ template <int W>
   }
 }
 
+/// Vectors of 2 doubles, the same read or written in place at any double's address.
+typedef double Pair __attribute__((vector_size(16)));
+typedef double PairIn __attribute__((vector_size(16), aligned(8), may_alias));
+
+/// x[j0], x[j0 + 1] from a 16-byte load a row: rows 0 and 2 (1 and 3) of each group of 4 lanes
+/// joined, then the columns unpacked from the two (W 4 or 8).
+template <int W>
+[[gnu::always_inline]] inline void load_pair(const double* rows, int n, int j0,
+                                             typename Lane<W>::D* x) {
+  Quad c[W / 4][2];
+  for (int g = 0; g < W / 4; ++g) {
+    Pair r[4];
+    for (int l = 0; l < 4; ++l) r[l] = *reinterpret_cast<const PairIn*>(rows + (4 * g + l) * n + j0);
+    const Quad a = __builtin_shufflevector(r[0], r[2], 0, 1, 2, 3),
+               b = __builtin_shufflevector(r[1], r[3], 0, 1, 2, 3);
+    c[g][0] = __builtin_shufflevector(a, b, 0, 4, 2, 6);
+    c[g][1] = __builtin_shufflevector(a, b, 1, 5, 3, 7);
+  }
+  for (int j = 0; j < 2; ++j) {
+    if constexpr (W == 4)
+      x[j0 + j] = c[0][j];
+    else
+      x[j0 + j] = __builtin_shufflevector(c[0][j], c[1][j], 0, 1, 2, 3, 4, 5, 6, 7);
+  }
+}
+
 /// x[j][l] = rows[l * n + j]: n inputs of W states, row-major (state l at rows + l n). Blocks
-/// of 4 columns through transpose4 where there are lanes of 4 or 8, the rest entry by entry.
+/// of 4 columns through transpose4 where there are lanes of 4 or 8, then a pair of columns
+/// through load_pair, the rest entry by entry.
 template <int W, std::size_t... l>
 [[gnu::always_inline]] inline void load(const double* rows, int n, typename Lane<W>::D* x,
                                         std::index_sequence<l...>) {
   int j = 0;
-  if constexpr (W % 4 == 0)
+  if constexpr (W % 4 == 0) {
     for (; j + 4 <= n; j += 4) load_columns<W>(rows, n, j, x);
+    if (j + 2 <= n) {
+      load_pair<W>(rows, n, j, x);
+      j += 2;
+    }
+  }
   for (; j < n; ++j) x[j] = typename Lane<W>::D{rows[static_cast<int>(l) * n + j]...};
 }
 template <int W>
@@ -617,7 +649,7 @@ typedef double OctetIn __attribute__((vector_size(64), aligned(8), may_alias));
 
 /// rows[l * size + i] = out[i].v[l]: the outputs of W states, row-major; blocks of 8 outputs
 /// through transpose8 where there are 8 lanes, of 4 through transpose4 where there are 4 or 8,
-/// the rest entry by entry.
+/// then a pair of outputs, the rest entry by entry.
 template <int W>
 [[gnu::always_inline]] inline void store(const Out<W>* out, int size, double* rows) {
   int i = 0;
@@ -643,6 +675,30 @@ template <int W>
         transpose4(c, r);
         for (int l = 0; l < 4; ++l) *reinterpret_cast<QuadIn*>(rows + (4 * g + l) * size + i) = r[l];
       }
+  if constexpr (W % 4 == 0)
+    if (i + 2 <= size) {
+      // A pair of outputs: unpacked into rows 0 and 2 (1 and 3) of each group of 4 lanes,
+      // stored 16 bytes a row.
+      for (int g = 0; g < W / 4; ++g) {
+        Quad o[2];
+        for (int k = 0; k < 2; ++k) {
+          if constexpr (W == 4)
+            o[k] = out[i + k].v;
+          else if (g == 0)
+            o[k] = __builtin_shufflevector(out[i + k].v, out[i + k].v, 0, 1, 2, 3);
+          else
+            o[k] = __builtin_shufflevector(out[i + k].v, out[i + k].v, 4, 5, 6, 7);
+        }
+        const Quad a = __builtin_shufflevector(o[0], o[1], 0, 4, 2, 6),
+                   b = __builtin_shufflevector(o[0], o[1], 1, 5, 3, 7);
+        double* row = rows + 4 * g * size + i;
+        *reinterpret_cast<PairIn*>(row) = __builtin_shufflevector(a, a, 0, 1);
+        *reinterpret_cast<PairIn*>(row + size) = __builtin_shufflevector(b, b, 0, 1);
+        *reinterpret_cast<PairIn*>(row + 2 * size) = __builtin_shufflevector(a, a, 2, 3);
+        *reinterpret_cast<PairIn*>(row + 3 * size) = __builtin_shufflevector(b, b, 2, 3);
+      }
+      i += 2;
+    }
 #pragma GCC unroll 8
   for (int l = 0; l < W; ++l)
     for (int k = i; k < size; ++k) rows[l * size + k] = out[k].v[l];
