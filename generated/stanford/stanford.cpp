@@ -454,7 +454,11 @@ namespace lanes {
 namespace {
 
 // One state (V = double): the functions the printed statements call.
-[[maybe_unused]] inline double sign(double x) { return x > 0.0 ? 1.0 : x < 0.0 ? -1.0 : 0.0; }
+/// sign(x): 1, -1 or 0 (0 for NaN), from the two comparisons' difference, without a branch (a
+/// branch on the sign of a random rate is mispredicted half of the time).
+[[maybe_unused]] inline double sign(double x) {
+  return static_cast<double>(static_cast<int>(x > 0.0) - static_cast<int>(x < 0.0));
+}
 [[maybe_unused]] inline double sqrt(double x) { return std::sqrt(x); }
 [[maybe_unused]] inline double abs(double x) { return std::abs(x); }
 [[maybe_unused]] inline double tanh(double x) { return std::tanh(x); }
