@@ -159,11 +159,21 @@ template <int L>
                  z6 * (0x1.1ee9ebdb4b1c4p-29 + z * -0x1.8fae9be8838d4p-37);
   const D one_hz = 1.0 - hz;
   const D cos_y = one_hz + ((((1.0 - one_hz) - hz) - y0 * y1) + z2pc);
-  // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s).
-  const B odd = -(quadrant & 1);
+  // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s); the signs from bit 1
+  // of k and of k + 1. The odd quadrants' by a selection of bits: on 4 and 8 lanes one blend a
+  // result on the sign bit of k << 63 (SSE2 has no blend, and GCC makes scalar code of it).
   const B sv = (B)sin_y, cv = (B)cos_y;
-  sine = (D)(((cv & odd) | (sv & ~odd)) ^ ((quadrant & 2) << 62));
-  cosine = (D)(((sv & odd) | (cv & ~odd)) ^ (((quadrant + 1) & 2) << 62));
+  const std::int64_t sign_bit = static_cast<std::int64_t>(0x8000000000000000u);
+  const B sine_sign = (quadrant << 62) & sign_bit, cosine_sign = ((quadrant + 1) << 62) & sign_bit;
+  if constexpr (L == 2) {
+    const B odd = -(quadrant & 1);
+    sine = (D)(((cv & odd) | (sv & ~odd)) ^ sine_sign);
+    cosine = (D)(((sv & odd) | (cv & ~odd)) ^ cosine_sign);
+  } else {
+    const B odd = quadrant << 63;
+    sine = (D)((odd < 0 ? cv : sv) ^ sine_sign);
+    cosine = (D)((odd < 0 ? sv : cv) ^ cosine_sign);
+  }
   return __builtin_expect(any_negative<L>(far), 0);
 }
 
@@ -405,8 +415,9 @@ inline void sincos(const double* x, double* s, double* c) {
  *   - the sines and cosines of each angle through kernel_sincos.h's sincos_lanes, whose lanes
  *     compute what the kernel of one state computes for each of its angles (or libm, lane by
  *     lane, wherever that kernel calls libm);
- *   - sqrt, |x|, tanh, pow lane by lane through libm's functions; sign and pivot_inverse by
- *     the same comparisons.
+ *   - sqrt, tanh, pow lane by lane through libm's functions; sign, |x| and pivot_inverse on
+ *     whole vectors, by the same comparisons, product and quotient (each one IEEE operation,
+ *     so the same in every lane) and a selection of bits instead of a branch.
  * Vectors are used on x86-64 with GCC or clang, without -ffast-math; elsewhere the batch
  * entry points evaluate one state after another. */
 #ifndef DHGEN_KERNEL_BATCH_H
@@ -443,7 +454,11 @@ namespace lanes {
 namespace {
 
 // One state (V = double): the functions the printed statements call.
-[[maybe_unused]] inline double sign(double x) { return x > 0.0 ? 1.0 : x < 0.0 ? -1.0 : 0.0; }
+/// sign(x): 1, -1 or 0 (0 for NaN), from the two comparisons' difference, without a branch (a
+/// branch on the sign of a random rate is mispredicted half of the time).
+[[maybe_unused]] inline double sign(double x) {
+  return static_cast<double>(static_cast<int>(x > 0.0) - static_cast<int>(x < 0.0));
+}
 [[maybe_unused]] inline double sqrt(double x) { return std::sqrt(x); }
 [[maybe_unused]] inline double abs(double x) { return std::abs(x); }
 [[maybe_unused]] inline double tanh(double x) { return std::tanh(x); }
@@ -476,12 +491,19 @@ struct Lane {
 template <class V>
 constexpr int width = static_cast<int>(sizeof(V) / sizeof(double));
 
-// W states (V a vector of doubles): the same functions lane by lane.
+// W states (V a vector of doubles): the same functions, on vectors or lane by lane.
+/// The lanes' bits as integers: what a comparison of two vectors V gives (-1 where true, else 0).
+template <class V>
+using Mask = decltype(V{} < V{});
+/// a where m is true (-1), else b: bits chosen, no arithmetic.
+template <class V>
+[[gnu::always_inline]] inline V select(const Mask<V>& m, const V& a, const V& b) {
+  return (V)((m & (Mask<V>)a) | (~m & (Mask<V>)b));
+}
 template <class V>
 [[gnu::always_inline]] inline V sign(const V& x) {
-  V r{};
-  for (int i = 0; i < width<V>; ++i) r[i] = sign(x[i]);
-  return r;
+  const V zero{};
+  return select<V>(x > zero, as<V>(1.0), select<V>(x < zero, as<V>(-1.0), zero));
 }
 template <class V>
 [[gnu::always_inline]] inline V sqrt(const V& x) {
@@ -491,9 +513,7 @@ template <class V>
 }
 template <class V>
 [[gnu::always_inline]] inline V abs(const V& x) {
-  V r{};
-  for (int i = 0; i < width<V>; ++i) r[i] = std::abs(x[i]);
-  return r;
+  return (V)((Mask<V>)x & 0x7fffffffffffffff);
 }
 template <class V>
 [[gnu::always_inline]] inline V tanh(const V& x) {
@@ -510,10 +530,10 @@ template <class X, class Y>
 }
 template <class X, class Y>
 [[gnu::always_inline]] inline auto pivot_inverse(const X& d, const Y& m) {
-  decltype(d + m) r{};
-  for (int i = 0; i < width<decltype(d + m)>; ++i)
-    r[i] = pivot_inverse(as<decltype(d + m)>(d)[i], as<decltype(d + m)>(m)[i]);
-  return r;
+  typedef decltype(d + m) V;
+  const V dv = as<V>(d);
+  return select<V>(dv > 1e-12 * as<V>(m), 1.0 / dv,
+                   as<V>(std::numeric_limits<double>::quiet_NaN()));
 }
 
 /// An output entry of W states: takes a vector, or a number the same for all.
@@ -560,14 +580,46 @@ template <int W>
   }
 }
 
+/// Vectors of 2 doubles, the same read or written in place at any double's address.
+typedef double Pair __attribute__((vector_size(16)));
+typedef double PairIn __attribute__((vector_size(16), aligned(8), may_alias));
+
+/// x[j0], x[j0 + 1] from a 16-byte load a row: rows 0 and 2 (1 and 3) of each group of 4 lanes
+/// joined, then the columns unpacked from the two (W 4 or 8).
+template <int W>
+[[gnu::always_inline]] inline void load_pair(const double* rows, int n, int j0,
+                                             typename Lane<W>::D* x) {
+  Quad c[W / 4][2];
+  for (int g = 0; g < W / 4; ++g) {
+    Pair r[4];
+    for (int l = 0; l < 4; ++l) r[l] = *reinterpret_cast<const PairIn*>(rows + (4 * g + l) * n + j0);
+    const Quad a = __builtin_shufflevector(r[0], r[2], 0, 1, 2, 3),
+               b = __builtin_shufflevector(r[1], r[3], 0, 1, 2, 3);
+    c[g][0] = __builtin_shufflevector(a, b, 0, 4, 2, 6);
+    c[g][1] = __builtin_shufflevector(a, b, 1, 5, 3, 7);
+  }
+  for (int j = 0; j < 2; ++j) {
+    if constexpr (W == 4)
+      x[j0 + j] = c[0][j];
+    else
+      x[j0 + j] = __builtin_shufflevector(c[0][j], c[1][j], 0, 1, 2, 3, 4, 5, 6, 7);
+  }
+}
+
 /// x[j][l] = rows[l * n + j]: n inputs of W states, row-major (state l at rows + l n). Blocks
-/// of 4 columns through transpose4 where there are lanes of 4 or 8, the rest entry by entry.
+/// of 4 columns through transpose4 where there are lanes of 4 or 8, then a pair of columns
+/// through load_pair, the rest entry by entry.
 template <int W, std::size_t... l>
 [[gnu::always_inline]] inline void load(const double* rows, int n, typename Lane<W>::D* x,
                                         std::index_sequence<l...>) {
   int j = 0;
-  if constexpr (W % 4 == 0)
+  if constexpr (W % 4 == 0) {
     for (; j + 4 <= n; j += 4) load_columns<W>(rows, n, j, x);
+    if (j + 2 <= n) {
+      load_pair<W>(rows, n, j, x);
+      j += 2;
+    }
+  }
   for (; j < n; ++j) x[j] = typename Lane<W>::D{rows[static_cast<int>(l) * n + j]...};
 }
 template <int W>
@@ -575,11 +627,43 @@ template <int W>
   load<W>(rows, n, x, std::make_index_sequence<W>());
 }
 
-/// rows[l * size + i] = out[i].v[l]: the outputs of W states, row-major; blocks of 4 outputs
-/// through transpose4 where there are lanes of 4 or 8, the rest entry by entry.
+/// Vectors of 8 doubles, the same read or written in place at any double's address.
+typedef double Octet __attribute__((vector_size(64)));
+typedef double OctetIn __attribute__((vector_size(64), aligned(8), may_alias));
+
+/// The 8 x 8 transpose, c[j][l] = r[l][j], in 24 shuffles (pairs, then pairs of pairs within
+/// each half of 4, then the halves).
+[[gnu::always_inline]] inline void transpose8(const Octet* r, Octet* c) {
+  Octet t[8], u[8];
+  for (int k = 0; k < 8; k += 2) {
+    t[k] = __builtin_shufflevector(r[k], r[k + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    t[k + 1] = __builtin_shufflevector(r[k], r[k + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  for (int k = 0; k < 8; k += 4)
+    for (int odd = 0; odd < 2; ++odd) {
+      u[k + odd] = __builtin_shufflevector(t[k + odd], t[k + odd + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+      u[k + odd + 2] = __builtin_shufflevector(t[k + odd], t[k + odd + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+  // u[k] (k < 4) holds columns k and k + 4 of r[0 .. 3], u[k + 4] the same of r[4 .. 7].
+  for (int k = 0; k < 4; ++k) {
+    c[k] = __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+    c[k + 4] = __builtin_shufflevector(u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+  }
+}
+
+/// rows[l * size + i] = out[i].v[l]: the outputs of W states, row-major; blocks of 8 outputs
+/// through transpose8 where there are 8 lanes, of 4 through transpose4 where there are 4 or 8,
+/// then a pair of outputs, the rest entry by entry.
 template <int W>
 [[gnu::always_inline]] inline void store(const Out<W>* out, int size, double* rows) {
   int i = 0;
+  if constexpr (W == 8)
+    for (; i + 8 <= size; i += 8) {
+      Octet r[8], c[8];
+      for (int k = 0; k < 8; ++k) r[k] = out[i + k].v;
+      transpose8(r, c);
+      for (int l = 0; l < 8; ++l) *reinterpret_cast<OctetIn*>(rows + l * size + i) = c[l];
+    }
   if constexpr (W % 4 == 0)
     for (; i + 4 <= size; i += 4)
       for (int g = 0; g < W / 4; ++g) {
@@ -595,6 +679,30 @@ template <int W>
         transpose4(c, r);
         for (int l = 0; l < 4; ++l) *reinterpret_cast<QuadIn*>(rows + (4 * g + l) * size + i) = r[l];
       }
+  if constexpr (W % 4 == 0)
+    if (i + 2 <= size) {
+      // A pair of outputs: unpacked into rows 0 and 2 (1 and 3) of each group of 4 lanes,
+      // stored 16 bytes a row.
+      for (int g = 0; g < W / 4; ++g) {
+        Quad o[2];
+        for (int k = 0; k < 2; ++k) {
+          if constexpr (W == 4)
+            o[k] = out[i + k].v;
+          else if (g == 0)
+            o[k] = __builtin_shufflevector(out[i + k].v, out[i + k].v, 0, 1, 2, 3);
+          else
+            o[k] = __builtin_shufflevector(out[i + k].v, out[i + k].v, 4, 5, 6, 7);
+        }
+        const Quad a = __builtin_shufflevector(o[0], o[1], 0, 4, 2, 6),
+                   b = __builtin_shufflevector(o[0], o[1], 1, 5, 3, 7);
+        double* row = rows + 4 * g * size + i;
+        *reinterpret_cast<PairIn*>(row) = __builtin_shufflevector(a, a, 0, 1);
+        *reinterpret_cast<PairIn*>(row + size) = __builtin_shufflevector(b, b, 0, 1);
+        *reinterpret_cast<PairIn*>(row + 2 * size) = __builtin_shufflevector(a, a, 2, 3);
+        *reinterpret_cast<PairIn*>(row + 3 * size) = __builtin_shufflevector(b, b, 2, 3);
+      }
+      i += 2;
+    }
 #pragma GCC unroll 8
   for (int l = 0; l < W; ++l)
     for (int k = i; k < size; ++k) rows[l * size + k] = out[k].v[l];
@@ -1604,15 +1712,25 @@ void fk_sincos(const double* q, const double* sin_q, const double* cos_q, const 
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void fk_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][6], cosines[2][6];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[6] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[6], cos_a[6];
     dhgen::lanes::sincos<W, 6>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[12];
     fk_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 12, out_rows + b * W * 12);
@@ -1808,15 +1926,25 @@ void frames_sincos(const double* q, const double* sin_q, const double* cos_q, co
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void frames_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][6], cosines[2][6];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[6] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[6], cos_a[6];
     dhgen::lanes::sincos<W, 6>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[72];
     frames_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 72, out_rows + b * W * 72);
@@ -1924,15 +2052,25 @@ void jacobian_sincos(const double* q, const double* sin_q, const double* cos_q, 
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void jacobian_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][3], cosines[2][3];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[3], cos_a[3];
     dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[18];
     jacobian_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 18, out_rows + b * W * 18);
@@ -2075,15 +2213,25 @@ void jacobian_geometric_sincos(const double* q, const double* sin_q, const doubl
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void jacobian_geometric_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[5] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[5], cos_a[5];
     dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[36];
     jacobian_geometric_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 36, out_rows + b * W * 36);
@@ -2206,17 +2354,27 @@ void jacobian_dot_sincos(const double* q, const double* sin_q, const double* cos
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void jacobian_dot_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][3], cosines[2][3];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
+    dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
-    const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[3], cos_a[3];
-    dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[18];
     jacobian_dot_body(q, sin_a, cos_a, qd, p, out);
     dhgen::lanes::store<W>(out, 18, out_rows + b * W * 18);
@@ -2448,15 +2606,25 @@ void mass_matrix_sincos(const double* q, const double* sin_q, const double* cos_
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void mass_matrix_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
     dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[36];
     mass_matrix_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 36, out_rows + b * W * 36);
@@ -2885,17 +3053,27 @@ void coriolis_sincos(const double* q, const double* sin_q, const double* cos_q, 
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void coriolis_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
+    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
-    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
-    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[36];
     coriolis_body(q, sin_a, cos_a, qd, p, out);
     dhgen::lanes::store<W>(out, 36, out_rows + b * W * 36);
@@ -2996,15 +3174,25 @@ void gravity_sincos(const double* q, const double* sin_q, const double* cos_q, c
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void gravity_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
     dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[6];
     gravity_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 6, out_rows + b * W * 6);
@@ -3278,19 +3466,29 @@ void inverse_dynamics_sincos(const double* q, const double* sin_q, const double*
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void inverse_dynamics_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
+    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
-    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[6];
     inverse_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 6, out_rows + b * W * 6);
@@ -3441,17 +3639,27 @@ void kinetic_energy_sincos(const double* q, const double* sin_q, const double* c
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void kinetic_energy_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
+    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
-    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
-    V sin_a[5], cos_a[5];
-    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[1];
     kinetic_energy_body(q, sin_a, cos_a, qd, p, out);
     dhgen::lanes::store<W>(out, 1, out_rows + b * W * 1);
@@ -3545,15 +3753,25 @@ void potential_energy_sincos(const double* q, const double* sin_q, const double*
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void potential_energy_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[4], cos_a[4];
     dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[1];
     potential_energy_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 1, out_rows + b * W * 1);
@@ -4158,19 +4376,29 @@ void forward_dynamics_sincos(const double* q, const double* sin_q, const double*
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void forward_dynamics_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
+    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
-    V sin_a[5], cos_a[5];
-    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[6];
     forward_dynamics_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 6, out_rows + b * W * 6);
@@ -4480,15 +4708,25 @@ void mass_matrix_inverse_sincos(const double* q, const double* sin_q, const doub
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void mass_matrix_inverse_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
     dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[36];
     mass_matrix_inverse_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 36, out_rows + b * W * 36);
@@ -5425,19 +5663,29 @@ void inverse_dynamics_derivatives_sincos(const double* q, const double* sin_q, c
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void inverse_dynamics_derivatives_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][4], cosines[2][4];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
+    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[4] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4])};
-    V sin_a[4], cos_a[4];
-    dhgen::lanes::sincos<W, 4>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[72];
     inverse_dynamics_derivatives_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 72, out_rows + b * W * 72);
@@ -6472,19 +6720,29 @@ void regressor_sincos(const double* q, const double* sin_q, const double* cos_q,
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void regressor_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
+    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
-    V sin_a[5], cos_a[5];
-    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[360];
     regressor_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 360, out_rows + b * W * 360);
@@ -7209,19 +7467,29 @@ void regressor_base_sincos(const double* q, const double* sin_q, const double* c
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void regressor_base_lanes(long blocks, const double* q_rows, const double* qd_rows, const double* qdd_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
+  V sines[2][5], cosines[2][5];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
+    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
+    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
   for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     V qd[dof] = {};
     dhgen::lanes::load<W>(qd_rows + b * W * dof, dof, qd);
     V qdd[dof] = {};
     dhgen::lanes::load<W>(qdd_rows + b * W * dof, dof, qdd);
-    const V angle[5] = {dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[2]), dhgen::lanes::as<V>(q[3]), dhgen::lanes::as<V>(q[4]), dhgen::lanes::as<V>(q[5])};
-    V sin_a[5], cos_a[5];
-    dhgen::lanes::sincos<W, 5>(angle, sin_a, cos_a);
     dhgen::lanes::Out<W> out[216];
     regressor_base_body(q, sin_a, cos_a, qd, qdd, p, out);
     dhgen::lanes::store<W>(out, 216, out_rows + b * W * 216);
@@ -7434,15 +7702,25 @@ void jacobian_hessian_sincos(const double* q, const double* sin_q, const double*
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void jacobian_hessian_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][3], cosines[2][3];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[3], cos_a[3];
     dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[108];
     jacobian_hessian_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 108, out_rows + b * W * 108);
@@ -7601,15 +7879,25 @@ void manipulability_gradient_sincos(const double* q, const double* sin_q, const 
 
 #ifdef DHGEN_BATCH_LANES
 // blocks of W states, one a lane: the body's statements on vectors (kernel_batch.h).
+// The sines and cosines of block b + 1 are computed before the body of block b: the two
+// are independent, and the processor overlaps their long chains of operations.
 template <int W>
 [[gnu::always_inline]] inline void manipulability_gradient_lanes(long blocks, const double* q_rows, const double* p, double* out_rows) {
   typedef typename dhgen::lanes::Lane<W>::D V;
-  for (long b = 0; b < blocks; ++b) {
+  V sines[2][3], cosines[2][3];
+  const auto angles = [&](long b, [[maybe_unused]] V* sin_a, [[maybe_unused]] V* cos_a) {
     V q[dof] = {};
     dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     const V angle[3] = {dhgen::lanes::as<V>(q[0]), dhgen::lanes::as<V>(q[1]), dhgen::lanes::as<V>(q[1] + q[2])};
-    V sin_a[3], cos_a[3];
     dhgen::lanes::sincos<W, 3>(angle, sin_a, cos_a);
+  };
+  if (blocks > 0) angles(0, sines[0], cosines[0]);
+  for (long b = 0; b < blocks; ++b) {
+    if (b + 1 < blocks) angles(b + 1, sines[(b + 1) & 1], cosines[(b + 1) & 1]);
+    const V* sin_a = sines[b & 1];
+    const V* cos_a = cosines[b & 1];
+    V q[dof] = {};
+    dhgen::lanes::load<W>(q_rows + b * W * dof, dof, q);
     dhgen::lanes::Out<W> out[6];
     manipulability_gradient_body(q, sin_a, cos_a, p, out);
     dhgen::lanes::store<W>(out, 6, out_rows + b * W * 6);
