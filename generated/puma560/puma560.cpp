@@ -773,14 +773,14 @@ template <int W>
 // Closed-form inverse kinematics of a six-joint arm with a spherical wrist or with three
 // parallel axes, by geometric subproblems (docs/methods.md section 3, "Closed-form inverse
 // kinematics"), and of the task-reduced planar 2R and PUMA-3 (at the end of this file; "Planar
-// and positional sub-chains": their workspace distance is the one acos). The generator finds the structure and the arm's geometry at q = 0
-// (generator/inverse_kinematics.cpp) and emits a
+// and positional sub-chains"). The generator finds the structure and the arm's geometry at
+// q = 0 (generator/inverse_kinematics.cpp) and emits a
 // `dhgen::ik::Geometry` and an `inverse_kinematics` kernel that calls solve() below with the
 // arm's own fk and jacobian_geometric kernels (for the Newton polish). Every generated source
 // of such an arm holds a copy of this file, so that it compiles with nothing but the standard
-// library. Every angle is an atan2 of a sine and cosine found by dot and cross products, every
-// root a guarded sqrt: no acos, no NaN. The subproblems are inlined into solve(), whose one
-// instance per arm reads the arm's constant geometry.
+// library. Every joint angle is an atan2 of a sine and cosine found by dot and cross products,
+// every root a guarded sqrt, every acos argument clamped: no NaN. The subproblems are inlined
+// into solve(), whose one instance per arm reads the arm's constant geometry.
 #ifndef DHGEN_KERNEL_IK_H
 #define DHGEN_KERNEL_IK_H
 
@@ -1569,7 +1569,7 @@ inline void positional_3r_angles(const SubChain& s, const double* target, bool r
   const double rho2 = std::fmax(0.0, r * r - g * g), rho = arm * std::sqrt(rho2);
   const double th1 = std::atan2(g * target[0] + rho * target[1], rho * target[0] - g * target[1]);
   const double cos_phi = std::clamp((rho2 + w * w - k * k - L * L) / (2 * k * L), -1.0, 1.0);
-  const double sin_phi = (up ? -arm : arm) * std::sqrt(1 - cos_phi * cos_phi);
+  const double sin_phi = (up ? -arm : arm) * std::sqrt((1 - cos_phi) * (1 + cos_phi));
   const double th2 = std::atan2(w, rho) - std::atan2(L * sin_phi, k + L * cos_phi);
   const double th3 = std::atan2(sin_phi, cos_phi) - s.beta;
   q[0] = wrap(th1 - s.offset[0]), q[1] = wrap(th2 - s.offset[1]), q[2] = wrap(th3 - s.offset[2]);
