@@ -343,6 +343,7 @@ endif()
 if(DHGEN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+  list(FILTER BENCH_SOURCES EXCLUDE REGEX "/bench_pinocchio\\.cpp$")  # below, when found
   foreach(src ${BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
@@ -376,6 +377,28 @@ if(DHGEN_BUILD_BENCHMARKS)
     DHGEN_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"  # tests/models/ur5e.yaml
     DHGEN_BENCH_LIBM="$<TARGET_FILE:bench_generated_libm>"
     DHGEN_BENCH_AVX2="$<TARGET_FILE:bench_generated_avx2>")
+  # Pinocchio side by side (bench/bench_pinocchio.cpp, docs/benchmarks.md, Pinocchio side by
+  # side): built only when a Pinocchio is at hand, its headers at DHGEN_PINOCCHIO_INCLUDE_DIR
+  # (used header-only) or an installed CMake package. Debian 12 packages none, and nothing
+  # else in dhgen needs it: left empty, this is skipped.
+  set(DHGEN_PINOCCHIO_INCLUDE_DIR "" CACHE PATH
+      "Folder holding pinocchio/fwd.hpp, to build bench_pinocchio header-only (optional)")
+  if(DHGEN_PINOCCHIO_INCLUDE_DIR)
+    if(NOT EXISTS "${DHGEN_PINOCCHIO_INCLUDE_DIR}/pinocchio/fwd.hpp")
+      message(FATAL_ERROR "DHGEN_PINOCCHIO_INCLUDE_DIR: no pinocchio/fwd.hpp in "
+                          "'${DHGEN_PINOCCHIO_INCLUDE_DIR}'")
+    endif()
+    add_executable(bench_pinocchio bench/bench_pinocchio.cpp)
+    target_include_directories(bench_pinocchio SYSTEM PRIVATE ${DHGEN_PINOCCHIO_INCLUDE_DIR})
+    target_link_libraries(bench_pinocchio PRIVATE dhgen_runtime benchmark::benchmark)
+  else()
+    find_package(pinocchio CONFIG QUIET)
+    if(pinocchio_FOUND)
+      add_executable(bench_pinocchio bench/bench_pinocchio.cpp)
+      target_link_libraries(bench_pinocchio PRIVATE dhgen_runtime benchmark::benchmark
+                                                    pinocchio::pinocchio)
+    endif()
+  endif()
 endif()
 
 # --- Installing, the CMake package, the Debian package, the Python module, URDF tests ---
