@@ -14,9 +14,9 @@
 // a message if any output differs by more than 1e-9 of its largest entry. Run:
 //   ./build/bench_pinocchio --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Names: pinocchio/<arm>/<kernel> (-world: Convention::WORLD instead of Pinocchio's default
-// LOCAL) beside <arm>/<kernel>/generated (one state a call, through dhgen::Kernels as in
-// bench_kernels) and <arm>/<kernel>/batch (1024 states a call on one thread; the counter
-// per_state is the time per state).
+// LOCAL) beside <arm>/<kernel>/generated (both one state a call, 64 states in turn; dhgen's
+// through dhgen::Kernels as in bench_kernels) and <arm>/<kernel>/batch (1024 states a call on one
+// thread; the counter per_state is the time per state).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -189,10 +189,13 @@ bool check_arms() {
 
 enum class Kernel { tau, M, qdd, dtau };
 
+/// The one-state benchmarks cycle through this many states, as bench_kernels does.
+constexpr std::size_t one_state_cycle = 64;
+
 const std::pair<const char*, Kernel> timed_kernels[] = {
     {"tau", Kernel::tau}, {"M", Kernel::M}, {"qdd", Kernel::qdd}, {"dtau", Kernel::dtau}};
 
-/// One state a call, the 1024 states in turn (Convention::WORLD when `world`).
+/// One state a call, the first one_state_cycle states in turn (Convention::WORLD when `world`).
 void run_pinocchio(benchmark::State& state, const std::string& name, Kernel what, bool world) {
   Arm& a = arm(name);
   pinocchio::Data data(a.model);
@@ -200,7 +203,7 @@ void run_pinocchio(benchmark::State& state, const std::string& name, Kernel what
       world ? pinocchio::Convention::WORLD : pinocchio::Convention::LOCAL;
   std::size_t i = 0;
   for (auto _ : state) {
-    const std::size_t j = i++ & 1023;
+    const std::size_t j = i++ % one_state_cycle;
     switch (what) {
       case Kernel::tau: pinocchio::rnea(a.model, data, a.q[j], a.qd[j], a.qdd[j]); break;
       case Kernel::M: pinocchio::crba(a.model, data, a.q[j], convention); break;
@@ -226,14 +229,14 @@ std::size_t table_index(Kernel what) {
   return dhgen::kernel_index("inverse_dynamics_derivatives");
 }
 
-/// dhgen's kernel at one state a call, the 1024 states in turn.
+/// dhgen's kernel at one state a call, the first one_state_cycle states in turn.
 void run_generated(benchmark::State& state, const std::string& name, Kernel what) {
   Arm& a = arm(name);
   const std::size_t index = table_index(what);
   std::vector<double> out(static_cast<std::size_t>(a.kernels->output_size(index)));
   std::size_t i = 0;
   for (auto _ : state) {
-    const std::size_t j = i++ & 1023;
+    const std::size_t j = i++ % one_state_cycle;
     a.kernels->call(index, a.q[j].data(), a.qd[j].data(), a.qdd[j].data(), out.data());
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
