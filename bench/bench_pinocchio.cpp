@@ -96,7 +96,9 @@ struct Arm {
   dhgen::NumericModel numeric;
   std::unique_ptr<dhgen::Kernels> kernels;  // "generated"
   pinocchio::Model model;
-  std::vector<VectorXd> q, qd, qdd;  // 1024 random states, qdd standing for τ in forward dynamics
+  // 1024 random states, one a column (so count x n row-major, a batch's layout); qdd stands
+  // for τ in forward dynamics.
+  MatrixXd q, qd, qdd;
 };
 
 const char* const arm_names[] = {"puma560", "panda"};
@@ -113,11 +115,9 @@ Arm& arm(const std::string& name) {
   if (a.model.nv != n) throw std::logic_error(name + ": the Pinocchio model has another dof");
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-3, 3);
-  for (int i = 0; i < 1024; ++i) {
-    VectorXd q(n), qd(n), qdd(n);
-    for (int j = 0; j < n; ++j) q[j] = u(rng), qd[j] = u(rng), qdd[j] = u(rng);
-    a.q.push_back(q), a.qd.push_back(qd), a.qdd.push_back(qdd);
-  }
+  a.q.resize(n, 1024), a.qd.resize(n, 1024), a.qdd.resize(n, 1024);
+  for (int i = 0; i < 1024; ++i)
+    for (int j = 0; j < n; ++j) a.q(j, i) = u(rng), a.qd(j, i) = u(rng), a.qdd(j, i) = u(rng);
   return a;
 }
 
@@ -141,7 +141,7 @@ std::array<double, 4> compare(Arm& a) {
       viscous[j++] = link.G * link.G * link.B;
     }
   for (int s = 0; s < 256; ++s) {
-    const VectorXd &q = a.q[s], &qd = a.qd[s], &qdd = a.qdd[s];
+    const VectorXd q = a.q.col(s), qd = a.qd.col(s), qdd = a.qdd.col(s);
     k.friction(q.data(), qd.data(), friction.data());
     k.inverse_dynamics(q.data(), qd.data(), qdd.data(), out.data());
     worst[0] = std::max(
@@ -205,11 +205,15 @@ void run_pinocchio(benchmark::State& state, const std::string& name, Kernel what
   for (auto _ : state) {
     const std::size_t j = i++ % one_state_cycle;
     switch (what) {
-      case Kernel::tau: pinocchio::rnea(a.model, data, a.q[j], a.qd[j], a.qdd[j]); break;
-      case Kernel::M: pinocchio::crba(a.model, data, a.q[j], convention); break;
-      case Kernel::qdd: pinocchio::aba(a.model, data, a.q[j], a.qd[j], a.qdd[j], convention); break;
+      case Kernel::tau:
+        pinocchio::rnea(a.model, data, a.q.col(j), a.qd.col(j), a.qdd.col(j));
+        break;
+      case Kernel::M: pinocchio::crba(a.model, data, a.q.col(j), convention); break;
+      case Kernel::qdd:
+        pinocchio::aba(a.model, data, a.q.col(j), a.qd.col(j), a.qdd.col(j), convention);
+        break;
       case Kernel::dtau:
-        pinocchio::computeRNEADerivatives(a.model, data, a.q[j], a.qd[j], a.qdd[j]);
+        pinocchio::computeRNEADerivatives(a.model, data, a.q.col(j), a.qd.col(j), a.qdd.col(j));
         break;
     }
     benchmark::DoNotOptimize(data.tau.data());
@@ -237,7 +241,7 @@ void run_generated(benchmark::State& state, const std::string& name, Kernel what
   std::size_t i = 0;
   for (auto _ : state) {
     const std::size_t j = i++ % one_state_cycle;
-    a.kernels->call(index, a.q[j].data(), a.qd[j].data(), a.qdd[j].data(), out.data());
+    a.kernels->call(index, a.q.col(j).data(), a.qd.col(j).data(), a.qdd.col(j).data(), out.data());
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
@@ -248,14 +252,10 @@ void run_generated(benchmark::State& state, const std::string& name, Kernel what
 void run_batch(benchmark::State& state, const std::string& name, Kernel what) {
   Arm& a = arm(name);
   const std::size_t index = table_index(what);
-  const int n = a.kernels->dof(), count = static_cast<int>(a.q.size());
-  std::vector<double> q, qd, qdd;
-  for (int i = 0; i < count; ++i)
-    for (int j = 0; j < n; ++j)
-      q.push_back(a.q[i][j]), qd.push_back(a.qd[i][j]), qdd.push_back(a.qdd[i][j]);
+  const auto count = static_cast<std::ptrdiff_t>(a.q.cols());
   std::vector<double> out(static_cast<std::size_t>(count) * a.kernels->output_size(index));
   for (auto _ : state) {
-    a.kernels->call_batch(index, count, q.data(), qd.data(), qdd.data(), out.data(), 1);
+    a.kernels->call_batch(index, count, a.q.data(), a.qd.data(), a.qdd.data(), out.data(), 1);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
