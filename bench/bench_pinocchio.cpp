@@ -10,9 +10,10 @@
 // which is dhgen's rotor model exactly (docs/methods.md §4: a diagonal term of M, nothing in
 // C). Pinocchio has no friction in its algorithms: dhgen's τ_f (its friction kernel) is
 // subtracted before comparing, and ∂τ_f/∂q̇ = diag(G² B) (sign Coulomb term) likewise. Before
-// anything is timed, both are compared at random states (check_arm); the program stops with
+// anything is timed, both are compared at 256 random states (check_arms); the program stops with
 // a message if any output differs by more than 1e-9 of its largest entry. Run:
 //   ./build/bench_pinocchio --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// or bench/pinocchio_table.py, which runs it and prints docs/benchmarks.md's table.
 // Names: pinocchio/<arm>/<kernel> (-world: Convention::WORLD instead of Pinocchio's default
 // LOCAL) beside <arm>/<kernel>/generated (both one state a call, 64 states in turn; dhgen's
 // through dhgen::Kernels as in bench_kernels) and <arm>/<kernel>/batch (1024 states a call on one
@@ -20,6 +21,8 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <map>
 #include <memory>
