@@ -103,10 +103,7 @@ def batch_tables(medians, robots):
              "AVX-512F). Ratios: one state's time (`<arm>/<kernel>/generated`) over the batch's",
              "per state, from the same run.", ""]
     for robot in robots:
-        lines += [f"#### {robot}", "",
-                  "| kernel | one state (ns) | widest (ns/state) | AVX2, 4 | SSE2, 2 "
-                  "| one / widest | one / AVX2 | one / SSE2 |",
-                  "|---|---:|---:|---:|---:|---:|---:|---:|"]
+        rows = []
         for kernel in KERNELS:
             gen = medians.get((robot, kernel, "generated"))
             batch = [medians.get((robot, kernel, b)) for b in ("batch", "batch-avx2", "batch-sse2")]
@@ -114,9 +111,14 @@ def batch_tables(medians, robots):
                 continue
             cell = lambda x: f"{x:.1f}" if x is not None else "—"
             ratio = lambda x: f"{gen / x:.1f}×" if x else "—"
-            lines.append(f"| {LABELS[kernel]} | {gen:.1f} | " + " | ".join(cell(x) for x in batch) +
-                         " | " + " | ".join(ratio(x) for x in batch) + " |")
-        lines.append("")
+            rows.append(f"| {LABELS[kernel]} | {gen:.1f} | " + " | ".join(cell(x) for x in batch) +
+                        " | " + " | ".join(ratio(x) for x in batch) + " |")
+        if not rows:  # an arm compiled on demand has no batch benchmarks
+            continue
+        lines += [f"#### {robot}", "",
+                  "| kernel | one state (ns) | widest (ns/state) | AVX2, 4 | SSE2, 2 "
+                  "| one / widest | one / AVX2 | one / SSE2 |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|"] + rows + [""]
     return lines
 
 
