@@ -389,10 +389,10 @@ if(DHGEN_BUILD_BENCHMARKS)
                           "'${DHGEN_PINOCCHIO_INCLUDE_DIR}'")
     endif()
     add_executable(bench_pinocchio bench/bench_pinocchio.cpp)
-    target_include_directories(bench_pinocchio SYSTEM PRIVATE ${DHGEN_PINOCCHIO_INCLUDE_DIR})
+    target_include_directories(bench_pinocchio SYSTEM PRIVATE "${DHGEN_PINOCCHIO_INCLUDE_DIR}")
     target_link_libraries(bench_pinocchio PRIVATE dhgen_runtime benchmark::benchmark)
   else()
-    find_package(pinocchio CONFIG QUIET)
+    find_package(pinocchio 3 CONFIG QUIET)  # Convention and crba/aba's convention: 3.x
     if(pinocchio_FOUND)
       add_executable(bench_pinocchio bench/bench_pinocchio.cpp)
       target_link_libraries(bench_pinocchio PRIVATE dhgen_runtime benchmark::benchmark

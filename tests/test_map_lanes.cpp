@@ -32,7 +32,10 @@ Counts compare_lanes(const std::string& branch, const MapGrid& grid, int width =
   const map_steps::Layout layout = map_steps::make_layout(model, selection);
   map_steps::MapPoints points(model, *kernels, grid, selection, solver, layout);
   if (width) points.lane_width = width;
-  EXPECT_TRUE(points.lanes.has_value());
+  if (!points.lanes) {  // the lanes would dereference it
+    ADD_FAILURE() << "the planar 2R's map does not take the lanes";
+    return {};
+  }
   const std::size_t ncol = layout.names.size();
   std::vector<double> lanes(lane_chunk * ncol), scalar(ncol);
   Counts n;

@@ -122,7 +122,7 @@ def main(argv):
     all_functions, all_files = [], []
     for folder in FOLDERS:
         for path in sorted((root / folder).rglob("*")):
-            if path.suffix not in (".cpp", ".hpp", ".h") or not path.is_file():
+            if path.suffix not in (".cpp", ".hpp", ".h", ".inc") or not path.is_file():
                 continue
             rel = path.relative_to(root).as_posix()
             text = path.read_text(encoding="utf-8")

@@ -311,7 +311,12 @@ long evaluate_circle(const MapPoints& points, int i, int ray, double* table, Gri
     double* rows = table ? table + first * ncol : scratch.data();
     bool redo[lane_chunk];
     std::fill(redo, redo + count, true);
-    if (points.lanes) points.evaluate_lanes(r, j0, count, rows, &pass.sides[first], redo);
+    try {  // a throw must not leave the thread (OpenMP): the circle's failure, as below
+      if (points.lanes) points.evaluate_lanes(r, j0, count, rows, &pass.sides[first], redo);
+    } catch (...) {
+      failure = std::current_exception();
+      return first;
+    }
     for (int k = 0; k < count; ++k) {
       try {
         if (redo[k]) pass.sides[first + k] = points.evaluate(r, j0 + k, rows + k * ncol);

@@ -2,7 +2,7 @@
 // MapPoints::evaluate_lanes): the closed-form IK and the 2 x 2 report in vector lanes (2 or,
 // where the processor has AVX2, 4 at once; map_lanes_body.inc), the kernels J, M and g point
 // by point between them. The same operations as the scalar path's, lane by lane, so the same
-// bits: a row equals MapPoints::evaluate's (tests/test_map.cpp).
+// bits: a row equals MapPoints::evaluate's (tests/test_map_lanes.cpp).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -69,7 +69,7 @@ template <class KernelValues>
 void solve_and_report(const MapPoints& points, LaneChunk& c, const KernelValues& kernels) {
 #ifdef __GNUC__
 #ifdef DHGEN_LANES_AVX2
-  if (points.lane_width == 4) {
+  if (points.lane_width == 4 && MapPoints::widest_lanes() == 4) {  // never without AVX2
     lanes4::solve_chunk(*points.lanes, c);
     kernels(c);
     lanes4::report_chunk(points.report_options.near_singular_kappa_r, c);

@@ -58,6 +58,7 @@ void accumulate(const Layout& L, const double* rows, int count, const signed cha
 
 /// How many points of a circle MapPoints::evaluate_lanes takes at once.
 constexpr int lane_chunk = 16;
+static_assert(lane_chunk % 4 == 0, "the lanes step by 2 or 4 through a chunk");
 
 /// One point of the map: its IK target, its solution and report. Read-only, shared by the
 /// threads of the grid's pass.
