@@ -173,7 +173,9 @@ std::vector<ex> recursive_derivatives(Derivation& d) {
   return out;
 }
 
-std::vector<ex> derivatives(Derivation& d, TauDerivatives form) {
+}  // namespace
+
+std::vector<ex> inverse_dynamics_derivatives(Derivation& d, TauDerivatives form) {
   if (form == TauDerivatives::recursive) {
     const Chain grouped = grouped_chain(d.chain);
     Derivation g(grouped, d.alg.policy());
@@ -193,18 +195,17 @@ std::vector<ex> derivatives(Derivation& d, TauDerivatives form) {
   return out;
 }
 
+namespace {
+
 /// The generated operations of one derivation, in a policy of its own.
 int flops(const Chain& chain, TauDerivatives rates) {
   Policy policy = Policy::cse_trig();
   Derivation d(chain, policy);
-  return operation_count(policy.program(derivatives(d, rates)), chain.in.q).flops();
+  return operation_count(policy.program(inverse_dynamics_derivatives(d, rates)), chain.in.q)
+      .flops();
 }
 
 }  // namespace
-
-std::vector<ex> inverse_dynamics_derivatives(Derivation& d, TauDerivatives form) {
-  return derivatives(d, form);
-}
 
 std::vector<ex> inverse_dynamics_derivatives(Derivation& d) {
   TauDerivatives best = TauDerivatives::forward;
@@ -214,7 +215,7 @@ std::vector<ex> inverse_dynamics_derivatives(Derivation& d) {
       best = r;
       fewest = f;
     }
-  return derivatives(d, best);
+  return inverse_dynamics_derivatives(d, best);
 }
 
 }  // namespace dhgen
